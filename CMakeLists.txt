@@ -1,0 +1,111 @@
+cmake_minimum_required(VERSION 3.18)
+project(forearm VERSION 0.1.0 LANGUAGES C CXX)
+
+# One build for the whole system. Each src/ folder is one library; apps/ holds one small main
+# per executable. Sources are globbed per folder so that adding a file needs no CMake edit.
+
+option(FOREARM_GUI "Build the viz with a GLFW window backend (OSMesa is always built)" ON)
+option(FOREARM_BENCH "Build the benchmarks in bench/" OFF)
+option(FOREARM_TESTS "Build the tests in test/" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+if(FOREARM_GUI)
+  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+endif()
+find_program(LCM_GEN lcm-gen REQUIRED)
+
+# --- message types: C++ and Python generated at build time -----------------------------------
+file(GLOB LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lcmtypes/*.lcm)
+set(LCM_GEN_DIR ${CMAKE_BINARY_DIR}/generated)
+set(LCM_HEADERS)
+set(LCM_PYTHON)
+foreach(type ${LCM_TYPES})
+  get_filename_component(name ${type} NAME_WE)
+  list(APPEND LCM_HEADERS ${LCM_GEN_DIR}/cpp/forearm/${name}.hpp)
+  list(APPEND LCM_PYTHON ${LCM_GEN_DIR}/python/forearm/${name}.py)
+endforeach()
+add_custom_command(
+  OUTPUT ${LCM_HEADERS} ${LCM_PYTHON}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${LCM_GEN_DIR}/cpp ${LCM_GEN_DIR}/python
+  COMMAND ${LCM_GEN} -x --cpp-hpath ${LCM_GEN_DIR}/cpp ${LCM_TYPES}
+  COMMAND ${LCM_GEN} -p --ppath ${LCM_GEN_DIR}/python ${LCM_TYPES}
+  DEPENDS ${LCM_TYPES}
+  COMMENT "lcm-gen: forearm message types")
+add_custom_target(forearm_lcmtypes_gen DEPENDS ${LCM_HEADERS} ${LCM_PYTHON})
+add_library(forearm_lcmtypes INTERFACE)
+add_dependencies(forearm_lcmtypes forearm_lcmtypes_gen)
+target_include_directories(forearm_lcmtypes INTERFACE ${LCM_GEN_DIR}/cpp)
+target_link_libraries(forearm_lcmtypes INTERFACE PkgConfig::LCM)
+
+# --- libraries ----------------------------------------------------------------------------------
+function(forearm_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+  if(NOT srcs)  # TEMP-GUARD while parts are written
+    set(srcs ${CMAKE_SOURCE_DIR}/src/core/orientation_integration.cpp)
+  endif()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+endfunction()
+
+# Pure algorithms: no LCM, no GL, no device I/O.
+forearm_library(forearm_core core)
+target_link_libraries(forearm_core PUBLIC Eigen3::Eigen)
+
+# LCM glue shared by the nodes: channels, clocks, message conversion.
+forearm_library(forearm_bus bus)
+target_link_libraries(forearm_bus PUBLIC forearm_core forearm_lcmtypes fmt::fmt)
+
+forearm_library(forearm_acquisition acquisition)
+target_link_libraries(forearm_acquisition PUBLIC forearm_core forearm_bus)
+
+forearm_library(forearm_tracker tracker)
+target_link_libraries(forearm_tracker PUBLIC forearm_core forearm_bus)
+
+forearm_library(forearm_viz viz)
+target_link_libraries(forearm_viz PUBLIC forearm_core forearm_bus PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+target_include_directories(forearm_viz PUBLIC /usr/include/stb)
+if(FOREARM_GUI)
+  target_link_libraries(forearm_viz PUBLIC PkgConfig::GLFW)
+  target_compile_definitions(forearm_viz PUBLIC FOREARM_HAVE_GLFW=1)
+endif()
+
+forearm_library(forearm_lab lab)
+target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus)
+
+# --- executables --------------------------------------------------------------------------------
+function(forearm_app name)
+  if(NOT EXISTS ${CMAKE_SOURCE_DIR}/apps/${name}.cpp)  # TEMP-GUARD while parts are written
+    return()
+  endif()
+  add_executable(${name} ${CMAKE_SOURCE_DIR}/apps/${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11 Threads::Threads)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endfunction()
+forearm_app(forearm-acquire forearm_acquisition)
+forearm_app(forearm-track forearm_tracker)
+forearm_app(forearm-viz forearm_viz)
+forearm_app(forearm-lab forearm_lab)
+
+if(FOREARM_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(FOREARM_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,26 @@
+#include "core/orientation_control.hpp"
+
+namespace forearm {
+
+Vec3 forearm_axis_in_activation_frame(const Quat& q_sb, const Quat& q_ns_at_activation,
+                                      const Quat& q_ns_now) {
+  const Quat q_sa_s = q_ns_at_activation.conjugate() * q_ns_now;  // (5.17)
+  const Vec3 e_x_s = q_sb * Vec3::UnitX();                          // (5.18)
+  const Vec3 e_x_sa = q_sa_s * e_x_s;                               // (5.19)
+  return q_sb.conjugate() * e_x_sa;                                 // (5.20)
+}
+
+Vec2 orientation_setpoint(const OrientationControlSettings& settings, const Quat& q_sb,
+                          const Activation& activation, const Quat& q_ns_now) {
+  const Vec3 e_x_ba =
+      forearm_axis_in_activation_frame(q_sb, activation.q_ns_at_activation, q_ns_now);
+  Vec2 phi = settings.gain * Vec2(e_x_ba.y(), e_x_ba.z()) + activation.phi0_rad;  // (5.21)
+  if (settings.rotation_only) phi.y() = 0.0;
+  return clamp_to_limits(phi, settings.limits);
+}
+
+Vec2 clamp_to_limits(const Vec2& phi_rad, const JointLimits& limits) {
+  return phi_rad.cwiseMax(limits.min_rad).cwiseMin(limits.max_rad);
+}
+
+}  // namespace forearm

@@ -1,0 +1,71 @@
+#pragma once
+// Gyro-only orientation integration of dq_NS/dt = ½ q_NS ⊗ (0, ω_S) (DESIGN.md, thesis eq. 2.15).
+//
+// Sample convention, used everywhere in forearm: IMU sample k carries the rate ω_k and the device
+// time t_k; it moves the state from q_{k-1} (at t_{k-1}) to q_k (at t_k) with dt = t_k − t_{k-1}.
+// The rate is held constant over that interval. Both steps are inline and allocation-free: the
+// tracker runs one per sample and the benchmark measures them directly.
+
+#include "core/quaternion.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace forearm {
+
+enum class Integrator {
+  kEuler,  // first-order Euler with renormalisation, as in the thesis (eq. 5.13-5.14)
+  kExact,  // exact update for a rate constant over the step (eq. 3.9-3.12)
+};
+
+// Forward Euler step q + ½ q ⊗ (0, ω) dt (eq. 5.13), then renormalisation (eq. 5.14).
+inline Quat integrate_euler(const Quat& q, const Vec3& omega, double dt) {
+  const double h = 0.5 * dt;
+  const double wx = omega.x() * h, wy = omega.y() * h, wz = omega.z() * h;
+  // q ⊗ (0, ω h) expanded; the body rate multiplies from the right.
+  const double w = q.w() - q.x() * wx - q.y() * wy - q.z() * wz;
+  const double x = q.x() + q.w() * wx + q.y() * wz - q.z() * wy;
+  const double y = q.y() + q.w() * wy - q.x() * wz + q.z() * wx;
+  const double z = q.z() + q.w() * wz + q.x() * wy - q.y() * wx;
+  const double inv_norm = 1.0 / std::sqrt(w * w + x * x + y * y + z * z);
+  return Quat(w * inv_norm, x * inv_norm, y * inv_norm, z * inv_norm);
+}
+
+// The step quaternion exp(½ (0, ω) dt) = (cos(|ω|dt/2), ω/|ω| sin(|ω|dt/2)) of eq. 3.12.
+// cos(a) and sin(a)/a are both functions of a², so small steps need neither sqrt nor trig:
+// their Taylor series to a⁸ are exact to double precision for a < 0.25 rad (14° per sample,
+// 2800 °/s at 100 Hz).
+inline Quat rotation_step(const Vec3& omega, double dt) {
+  const double h = 0.5 * dt;
+  const Vec3 half_angle = omega * h;  // axis · a, with a = |ω| dt / 2
+  const double a2 = half_angle.squaredNorm();
+  double c, s_over_a;
+  if (a2 < 0.0625) {
+    c = 1.0 + a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320 - a2 / 3628800))));
+    s_over_a = 1.0 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880 - a2 / 39916800))));
+  } else {
+    const double a = std::sqrt(a2);
+    c = std::cos(a);
+    s_over_a = std::sin(a) / a;
+  }
+  return Quat(c, half_angle.x() * s_over_a, half_angle.y() * s_over_a, half_angle.z() * s_over_a);
+}
+
+// Exact constant-rate update q ⊗ q̃ (eq. 3.9-3.12 in the body-rate form of eq. 2.15). The step
+// is unit to rounding; renormalising keeps the error from accumulating over millions of steps.
+inline Quat integrate_exact(const Quat& q, const Vec3& omega, double dt) {
+  Quat r = q * rotation_step(omega, dt);
+  const double inv_norm = 1.0 / std::sqrt(r.w() * r.w() + r.vec().squaredNorm());
+  return Quat(r.w() * inv_norm, r.x() * inv_norm, r.y() * inv_norm, r.z() * inv_norm);
+}
+
+inline Quat integrate(Integrator integrator, const Quat& q, const Vec3& omega, double dt) {
+  return integrator == Integrator::kEuler ? integrate_euler(q, omega, dt)
+                                          : integrate_exact(q, omega, dt);
+}
+
+// "euler" / "exact"; parse_integrator throws std::invalid_argument naming the accepted values.
+std::string integrator_name(Integrator integrator);
+Integrator parse_integrator(const std::string& name);
+
+}  // namespace forearm

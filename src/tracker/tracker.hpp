@@ -1,0 +1,82 @@
+#pragma once
+// The tracker's logic as plain code: orientation integration, the control law with activation,
+// and the safety hold. The node (tracker_node) feeds it samples, commands and the time, and
+// publishes what it returns; nothing here touches the bus or a clock.
+//
+// Safety (DESIGN.md): set-points never leave the joint limits; a non-finite sample is rejected;
+// when samples stop for longer than stale_after_s the set-point freezes and control deactivates,
+// and the status says why.
+
+#include "core/imu_sample.hpp"
+#include "core/orientation_control.hpp"
+#include "core/orientation_integration.hpp"
+#include "core/sequence_monitor.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace forearm {
+
+struct TrackerSettings {
+  Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
+  OrientationControlSettings control;
+  Quat q_sb = Quat::Identity();                // sensor-to-forearm alignment A_SB
+  double stale_after_s = 0.05;                 // no sample for this long: freeze
+  double max_step_s = 0.1;                     // a device-time step longer than this is a break
+};
+
+enum class TrackerState { kWaitingForImu, kTracking, kActive, kFrozen };
+
+struct TrackerOutput {
+  Quat q_ns = Quat::Identity();
+  Vec2 phi_rad = Vec2::Zero();
+  bool active = false;
+  bool frozen = false;
+  bool integrated = false;  // false when the sample was rejected or started a new time base
+};
+
+class Tracker {
+ public:
+  explicit Tracker(TrackerSettings settings);
+
+  // One IMU sample with its bus sequence number, received at host time now_s.
+  TrackerOutput on_imu(const ImuSample& sample, int64_t seq, double now_s);
+
+  // Control mode on: stores q(t_a) and φ0 = the set-point held now (eq. 5.17, 5.21).
+  void activate(const std::string& why);
+  void deactivate(const std::string& why);
+  void set_rotation_only(bool rotation_only);
+  void reset_setpoint();
+
+  // Call regularly with the host time; freezes when samples have gone stale. Returns true when
+  // this call froze the output.
+  bool check_stale(double now_s);
+
+  TrackerState state() const;
+  bool control_active() const { return active_; }
+  const std::string& reason() const { return reason_; }
+  const SequenceStats& sequence() const { return sequence_; }
+  int64_t rejected() const { return rejected_; }
+  double rate_hz() const { return rate_hz_; }
+  double sample_age_s(double now_s) const;
+  const Quat& orientation() const { return q_ns_; }
+  const Vec2& setpoint() const { return phi_; }
+  const TrackerSettings& settings() const { return settings_; }
+
+ private:
+  TrackerSettings settings_;
+  Quat q_ns_ = Quat::Identity();   // q(t0) = identity: the start orientation is irrelevant (§5.3.2)
+  Activation activation_;
+  Vec2 phi_ = Vec2::Zero();
+  bool active_ = false;
+  bool frozen_ = false;
+  bool have_sample_ = false;
+  int64_t last_device_time_us_ = 0;
+  double last_sample_host_s_ = 0.0;
+  double rate_hz_ = 0.0;
+  int64_t rejected_ = 0;
+  SequenceStats sequence_;
+  std::string reason_ = "waiting for IMU samples";
+};
+
+}  // namespace forearm

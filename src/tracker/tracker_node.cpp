@@ -1,0 +1,149 @@
+#include "tracker/tracker_node.hpp"
+
+#include "bus/clock.hpp"
+#include "bus/convert.hpp"
+#include "bus/shutdown.hpp"
+
+#include "forearm/control_cmd_t.hpp"
+#include "forearm/imu_sample_t.hpp"
+#include "forearm/orientation_t.hpp"
+#include "forearm/setpoint_t.hpp"
+#include "forearm/tracker_status_t.hpp"
+
+#include <cmath>
+
+namespace forearm {
+namespace {
+
+double host_seconds() { return double(bus::monotonic_ns()) * 1e-9; }
+
+int8_t status_state(TrackerState s) {
+  switch (s) {
+    case TrackerState::kWaitingForImu: return tracker_status_t::STATE_WAITING_FOR_IMU;
+    case TrackerState::kTracking: return tracker_status_t::STATE_TRACKING;
+    case TrackerState::kActive: return tracker_status_t::STATE_ACTIVE;
+    case TrackerState::kFrozen: return tracker_status_t::STATE_FROZEN;
+  }
+  return tracker_status_t::STATE_WAITING_FOR_IMU;
+}
+
+class TrackerNode {
+ public:
+  explicit TrackerNode(const TrackerNodeSettings& s)
+      : settings_(s), channels_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), tracker_(s.tracker) {
+    lcm_->subscribe(channels_.imu(), &TrackerNode::on_imu, this);
+    lcm_->subscribe(channels_.control_cmd(), &TrackerNode::on_command, this);
+    setpoint_.source = "forearm-track";
+    setpoint_.mode = setpoint_t::MODE_IMU_ORIENTATION;
+    orientation_.filter = integrator_name(s.tracker.integrator);
+  }
+
+  TrackerNodeReport run() {
+    const double start = host_seconds();
+    double next_status = start;
+    while (!bus::shutdown_requested()) {
+      if (settings_.duration_s > 0 && host_seconds() - start > settings_.duration_s) break;
+      // Short timeout: staleness must be noticed within a few ms of the limit.
+      lcm_->handleTimeout(5);
+      const double now = host_seconds();
+      if (tracker_.check_stale(now)) publish_setpoint(now);  // announce the freeze at once
+      if (now >= next_status) {
+        publish_status(now);
+        next_status = now + settings_.status_period_s;
+      }
+    }
+    // Drain what is already queued so the last samples of a run are not lost at shutdown.
+    while (lcm_->handleTimeout(20) > 0) {
+    }
+    publish_status(host_seconds());
+    const auto& seq = tracker_.sequence();
+    return {seq.received, seq.gaps, seq.missing, tracker_.rejected()};
+  }
+
+ private:
+  void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
+    last_sample_utime_ = m->utime;
+    last_sample_seq_ = m->seq;
+    const TrackerOutput out = tracker_.on_imu(bus::from_message(*m), m->seq, host_seconds());
+    orientation_.utime = bus::host_utime();
+    orientation_.seq = orientation_seq_++;
+    orientation_.sample_utime = m->utime;
+    orientation_.sample_seq = m->seq;
+    to_wxyz(out.q_ns, orientation_.q_ns);
+    to_wxyz(out.q_ns * tracker_.settings().q_sb, orientation_.q_nb);
+    orientation_.has_position = false;
+    lcm_->publish(channels_.orientation(), &orientation_);
+    publish_setpoint(host_seconds());
+  }
+
+  void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
+    const std::string who = m->source.empty() ? "CONTROL_CMD" : m->source;
+    switch (m->command) {
+      case control_cmd_t::ACTIVATE: tracker_.activate(who); break;
+      case control_cmd_t::DEACTIVATE: tracker_.deactivate("requested by " + who); break;
+      case control_cmd_t::TOGGLE:
+        if (tracker_.control_active()) tracker_.deactivate("toggled by " + who);
+        else tracker_.activate(who);
+        break;
+      case control_cmd_t::SET_DOF:
+        tracker_.set_rotation_only(m->dof == setpoint_t::DOF_ROTATION_ONLY);
+        break;
+      case control_cmd_t::RESET_SETPOINT: tracker_.reset_setpoint(); break;
+      default: return;  // commands for other nodes (e.g. the viz's CAPTURE_FRAME)
+    }
+    publish_status(host_seconds());
+  }
+
+  void publish_setpoint(double now) {
+    setpoint_.utime = bus::host_utime();
+    setpoint_.seq = setpoint_seq_++;
+    setpoint_.sample_utime = last_sample_utime_;
+    setpoint_.sample_seq = last_sample_seq_;
+    setpoint_.phi_rad[0] = tracker_.setpoint().x();
+    setpoint_.phi_rad[1] = tracker_.setpoint().y();
+    setpoint_.active = tracker_.control_active();
+    setpoint_.frozen = tracker_.state() == TrackerState::kFrozen;
+    setpoint_.dof = tracker_.settings().control.rotation_only ? setpoint_t::DOF_ROTATION_ONLY
+                                                              : setpoint_t::DOF_BOTH;
+    lcm_->publish(channels_.setpoint(), &setpoint_);
+  }
+
+  void publish_status(double now) {
+    tracker_status_t m{};
+    m.utime = bus::host_utime();
+    m.seq = status_seq_++;
+    m.state = status_state(tracker_.state());
+    m.control_active = tracker_.control_active();
+    m.mode = setpoint_t::MODE_IMU_ORIENTATION;
+    m.reason = tracker_.reason();
+    m.imu_rate_hz = tracker_.rate_hz();
+    const double age = tracker_.sample_age_s(now);
+    m.sample_age_ms = std::isfinite(age) ? age * 1e3 : -1.0;
+    const auto& seq = tracker_.sequence();
+    m.samples_received = seq.received;
+    m.samples_rejected = tracker_.rejected();
+    m.gaps = seq.gaps;
+    m.samples_missing = seq.missing;
+    m.samples_out_of_order = seq.out_of_order;
+    m.filter = integrator_name(tracker_.settings().integrator);
+    lcm_->publish(channels_.tracker_status(), &m);
+  }
+
+  TrackerNodeSettings settings_;
+  bus::Channels channels_;
+  std::unique_ptr<lcm::LCM> lcm_;
+  Tracker tracker_;
+  orientation_t orientation_{};
+  setpoint_t setpoint_{};
+  int64_t orientation_seq_ = 0, setpoint_seq_ = 0, status_seq_ = 0;
+  int64_t last_sample_utime_ = 0, last_sample_seq_ = -1;
+};
+
+}  // namespace
+
+TrackerNodeReport run_tracker_node(const TrackerNodeSettings& settings) {
+  TrackerNode node(settings);
+  return node.run();
+}
+
+}  // namespace forearm

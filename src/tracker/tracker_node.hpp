@@ -1,0 +1,26 @@
+#pragma once
+// forearm-track's node: IMU in; ORIENTATION and SETPOINT out for every sample, TRACKER_STATUS a
+// few times per second; CONTROL_CMD handled. All logic is in Tracker; this is the bus glue.
+
+#include "bus/node_options.hpp"
+#include "tracker/tracker.hpp"
+
+namespace forearm {
+
+struct TrackerNodeSettings {
+  bus::NodeOptions bus;
+  TrackerSettings tracker;
+  double status_period_s = 0.2;
+  double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
+};
+
+struct TrackerNodeReport {
+  int64_t received = 0;
+  int64_t gaps = 0;
+  int64_t missing = 0;
+  int64_t rejected = 0;
+};
+
+TrackerNodeReport run_tracker_node(const TrackerNodeSettings& settings);
+
+}  // namespace forearm

@@ -1,0 +1,31 @@
+# Every test/test_*.cpp is one GoogleTest binary linked against all forearm libraries, and each
+# of its tests is registered with ctest. Tests that start processes find the executables
+# through FOREARM_BIN_DIR.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(forearm_test_support STATIC ${support_sources})
+target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(forearm_test_support PUBLIC forearm_lab forearm_viz forearm_tracker
+                      forearm_acquisition forearm_bus forearm_core GTest::gtest Threads::Threads)
+target_compile_definitions(forearm_test_support PUBLIC
+  FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FOREARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+foreach(src ${test_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE forearm_test_support GTest::gtest_main)
+  foreach(app forearm-acquire forearm-track forearm-viz forearm-lab)
+    if(TARGET ${app})  # TEMP-GUARD
+      add_dependencies(${name} ${app})
+    endif()
+  endforeach()
+  # Tests named *_process_* start real processes on a real bus: run them one at a time.
+  if(name MATCHES "_process_")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+  endif()
+endforeach()

@@ -1,0 +1,75 @@
+// The simulated IMU reads what physics says it must: gravity at rest, the mounted body rate,
+// white noise of the configured density, and the same stream for the same seed.
+#include "acquisition/simulated_imu.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace forearm;
+
+namespace {
+
+TEST(SimulatedImu, AtRestReadsPlusGOnTheUpAxis) {
+  SimulatedImuSettings s;
+  s.q_sb = rot_x(kPi / 2);  // sensor rolled 90° on the forearm
+  s.g = 9.81;
+  SimulatedImu imu(s);
+  const ImuSample sample = imu.sample(10);
+  // N z (up) in S: q_NS* (0,0,1) with q_NS = q_SB* → up = q_SB (0,0,1) = −y for rot_x(90°).
+  EXPECT_NEAR((sample.accel_m_s2 - Vec3(0, -9.81, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(sample.gyro_rad_s, Vec3::Zero());
+  EXPECT_EQ(sample.device_time_us, 100000);
+}
+
+TEST(SimulatedImu, GyroReadsTheForearmRateInSensorCoordinates) {
+  SimulatedImuSettings s;
+  s.q_sb = rot_z(kPi / 2);
+  s.motion.keyframes = {{0.0, 0, 0, 0}, {1.0, 0, 0, 1.0}};  // roll about B x
+  SimulatedImu imu(s);
+  ImuTruth truth;
+  const ImuSample sample = imu.sample(50, &truth);
+  // B x is S y under a 90° yaw of the mount; minimum jerk peaks at 1.875 rad/s mid-way.
+  EXPECT_NEAR(sample.gyro_rad_s.x(), 0.0, 1e-12);
+  EXPECT_NEAR(sample.gyro_rad_s.y(), 1.875, 1e-12);
+  EXPECT_EQ(sample.gyro_rad_s, truth.omega_s_rad_s);
+}
+
+TEST(SimulatedImu, WhiteNoiseHasTheConfiguredDensity) {
+  SimulatedImuSettings s;
+  s.rate_hz = 400;
+  s.gyro_noise_density = 0.002;
+  s.accel_noise_density = 0.01;
+  SimulatedImu imu(s);
+  const int n = 40000;
+  double sum2g = 0, sum2a = 0;
+  for (int k = 0; k < n; ++k) {
+    const ImuSample x = imu.sample(k);
+    sum2g += x.gyro_rad_s.squaredNorm();
+    sum2a += (x.accel_m_s2 - Vec3(0, 0, kStandardGravity)).squaredNorm();
+  }
+  // σ per sample = density·√rate; the estimate from 3n values is good to about 1 %.
+  EXPECT_NEAR(std::sqrt(sum2g / (3 * n)), 0.002 * 20, 0.002 * 20 * 0.03);
+  EXPECT_NEAR(std::sqrt(sum2a / (3 * n)), 0.01 * 20, 0.01 * 20 * 0.03);
+}
+
+TEST(SimulatedImu, SameSeedSameStream) {
+  SimulatedImuSettings s;
+  s.gyro_noise_density = 0.01;
+  SimulatedImu a(s), b(s);
+  s.seed = 2;
+  SimulatedImu c(s);
+  for (int k = 0; k < 5; ++k) {
+    const Vec3 ga = a.sample(k).gyro_rad_s;
+    EXPECT_EQ(ga, b.sample(k).gyro_rad_s);
+    EXPECT_NE(ga, c.sample(k).gyro_rad_s);
+  }
+}
+
+TEST(SimulatedImu, RejectsANonPositiveRate) {
+  SimulatedImuSettings s;
+  s.rate_hz = 0;
+  EXPECT_THROW(SimulatedImu{s}, std::invalid_argument);
+}
+
+}  // namespace
