@@ -86,7 +86,7 @@ if(FOREARM_GUI)
 endif()
 
 forearm_library(forearm_lab lab)
-target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus)
+target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus nlohmann_json::nlohmann_json)
 
 # --- executables --------------------------------------------------------------------------------
 function(forearm_app name)

@@ -4,14 +4,24 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace forearm::bus {
 
 std::unique_ptr<lcm::LCM> open_lcm(const std::string& url) {
-  // liblcm prints its own diagnostics to stderr; keep them (they name the socket call that
-  // failed) but follow them with what to do.
+  // liblcm prints a page of diagnostics (with ifconfig/route advice) when it fails; silence
+  // it while connecting and say it in one line instead.
+  std::fflush(stderr);
+  const int saved_stderr = dup(STDERR_FILENO);
+  const int devnull = open("/dev/null", O_WRONLY);
+  if (saved_stderr >= 0 && devnull >= 0) dup2(devnull, STDERR_FILENO);
   auto lcm = std::make_unique<lcm::LCM>(url);
+  if (saved_stderr >= 0) {
+    dup2(saved_stderr, STDERR_FILENO);
+    close(saved_stderr);
+  }
+  if (devnull >= 0) close(devnull);
   if (!lcm->good()) {
     throw std::runtime_error(fmt::format(
         "cannot open LCM at '{}': no multicast route? Try 'ip route add 224.0.0.0/4 dev lo' "

@@ -1,6 +1,9 @@
 #include "viz/text2d.hpp"
 
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"  // third-party header of static functions
 #include <stb_easy_font.h>
+#pragma GCC diagnostic pop
 
 #include <array>
 #include <cstdint>
@@ -15,8 +18,8 @@ struct Segment {
   float x, y, w, h;
 };
 constexpr Segment kPhiGlyph[] = {
-    {2, 0, 1, 10},                                // stem, ascender to descender
-    {0, 2, 5, 1}, {0, 6, 5, 1}, {0, 2, 1, 5}, {4, 2, 1, 5}};  // bowl at x-height
+    {2, 0, 1, 10},                                            // stem, ascender to descender
+    {1, 2, 3, 1}, {1, 6, 3, 1}, {0, 3, 1, 3}, {4, 3, 1, 3}};  // round bowl at x-height
 constexpr float kPhiAdvance = 6;
 constexpr Segment kDegreeGlyph[] = {{0, 0, 3, 1}, {0, 2, 3, 1}, {0, 0, 1, 3}, {2, 0, 1, 3}};
 constexpr float kDegreeAdvance = 4;

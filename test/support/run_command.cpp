@@ -37,6 +37,8 @@ CommandResult run_command(const std::vector<std::string>& argv, const CommandOpt
   close(out_pipe[1]);
   close(err_pipe[1]);
   CommandResult result;
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<bool> done(options.actions.size(), false);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.timeout_s);
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   int open_fds = 2;
@@ -48,7 +50,14 @@ CommandResult run_command(const std::vector<std::string>& argv, const CommandOpt
       kill(pid, SIGKILL);
       break;
     }
-    if (poll(fds, 2, int(std::min<long long>(left, 200))) <= 0) continue;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    for (size_t i = 0; i < options.actions.size(); ++i) {
+      if (!done[i] && elapsed >= options.actions[i].at_s) {
+        done[i] = true;
+        options.actions[i].run(pid);
+      }
+    }
+    if (poll(fds, 2, int(std::min<long long>(left, 20))) <= 0) continue;
     for (int i = 0; i < 2; ++i) {
       if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP))) continue;
       const ssize_t n = read(fds[i].fd, buf, sizeof buf);

@@ -2,6 +2,7 @@
 // Running a real executable from a test: arguments, environment changes, captured output, a
 // time limit after which it is killed (and the test fails rather than hangs).
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -21,6 +22,12 @@ struct CommandOptions {
   double timeout_s = 60.0;
   // Variables to set (value) or unset (nullopt) in the child's environment.
   std::map<std::string, std::optional<std::string>> env;
+  // Things to do to the running process, each once, `at_s` seconds after it started.
+  struct Action {
+    double at_s;
+    std::function<void(int pid)> run;
+  };
+  std::vector<Action> actions;
 };
 
 CommandResult run_command(const std::vector<std::string>& argv, const CommandOptions& options = {});

@@ -1,0 +1,317 @@
+#include "lab/lab_session.hpp"
+
+#include "bus/clock.hpp"
+#include "bus/shutdown.hpp"
+#include "lab/child_process.hpp"
+#include "lab/session_summary.hpp"
+
+#include "forearm/control_cmd_t.hpp"
+#include "forearm/tracker_status_t.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace forearm::lab {
+namespace {
+
+double now_s() { return double(bus::monotonic_ns()) * 1e-9; }
+
+std::string timestamp_for_folder() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+fs::path make_session_folder(const LabSettings& s) {
+  const fs::path base = fs::path(s.session_root) / (timestamp_for_folder() + "-" + s.label);
+  fs::path dir = base;
+  for (int i = 2; fs::exists(dir); ++i) dir = base.string() + "-" + std::to_string(i);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create session folder '" + dir.string() + "': " + ec.message());
+  return dir;
+}
+
+std::string find_on_path(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  std::string p = path ? path : "/usr/bin:/bin";
+  size_t start = 0;
+  while (start <= p.size()) {
+    const size_t end = p.find(':', start);
+    const fs::path candidate = fs::path(p.substr(start, end - start)) / name;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  throw std::runtime_error(name + " not found on PATH: install liblcm-bin ('make setup')");
+}
+
+// Watches TRACKER_STATUS so the lab knows when the tracker is up and tracking.
+class TrackerWatch {
+ public:
+  TrackerWatch(lcm::LCM& lcm, const std::string& channel) {
+    lcm.subscribe(channel, &TrackerWatch::on_status, this);
+  }
+  bool heard = false;
+  bool tracking = false;
+
+ private:
+  void on_status(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m) {
+    heard = true;
+    if (m->state == tracker_status_t::STATE_TRACKING || m->state == tracker_status_t::STATE_ACTIVE) tracking = true;
+  }
+};
+
+class Session {
+ public:
+  explicit Session(const LabSettings& s) : s_(s), channels_(s.bus.channels()) {}
+
+  int run() {
+    for (char c : s_.bus.channel_prefix) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') {
+        throw std::invalid_argument("--channel-prefix '" + s_.bus.channel_prefix +
+                                    "': use letters, digits and '_' only");
+      }
+    }
+    headless_ = s_.headless || std::getenv("DISPLAY") == nullptr;
+    lcm_ = bus::open_lcm(s_.bus.lcm_url);
+    watch_ = std::make_unique<TrackerWatch>(*lcm_, channels_.tracker_status());
+    dir_ = make_session_folder(s_);
+    partial_log_ = dir_ / "session.lcmlog.partial";
+    say(fmt::format("session folder {}", dir_.string()));
+    write_manifest("running");
+
+    const std::string url_arg = "--lcm-url=" + s_.bus.lcm_url;
+    const std::string prefix_arg = "--channel-prefix=" + s_.bus.channel_prefix;
+    start("logger", {find_on_path(s_.logger), "-q", "-f", url_arg,
+                     "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
+                     partial_log_.string()});
+    start("track", {bin("forearm-track"), url_arg, prefix_arg, "--q-sb", s_.q_sb, "--integrator", s_.integrator});
+    if (s_.viz) {
+      std::vector<std::string> viz = {bin("forearm-viz"), url_arg, prefix_arg, "--frames-dir",
+                                      (dir_ / "frames").string(), "--frame-every-s",
+                                      fmt::format("{}", s_.frame_every_s)};
+      if (headless_) viz.push_back("--headless");
+      start("viz", viz);
+    }
+    if (headless_ && s_.viz) say("no display: the viz renders offscreen (OSMesa) and writes PNG frames");
+
+    // The source starts only once the tracker is listening and the logger is recording, so
+    // that the first sample is both tracked and logged.
+    if (!wait_until([&] { return watch_->heard && log_has_data(); }, "the tracker and the logger to start")) {
+      return finish(3);
+    }
+    start("acquire", {bin("forearm-acquire"), url_arg, prefix_arg, "--rate", fmt::format("{}", s_.rate_hz),
+                      "--duration", fmt::format("{}", s_.motion_s), "--motion-duration",
+                      fmt::format("{}", s_.motion_s), "--rest", fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb});
+
+    bool activated = !s_.activate;
+    while (true) {
+      lcm_->handleTimeout(20);
+      if (!activated && watch_->tracking) {
+        send_command(control_cmd_t::ACTIVATE);
+        say("sent ACTIVATE (control on, during the rest)");
+        activated = true;
+      }
+      if (bus::shutdown_requested()) {
+        say("stop requested: stopping the nodes");
+        stop_all();
+        return finish(0, "stopped on request");
+      }
+      for (auto& child : children_) {
+        const auto status = child->poll();
+        if (!status) continue;
+        if (child->name() == "acquire" && status->code == 0 && status->signal == 0) {
+          say("the scripted run is over: stopping the nodes");
+          stop_all();
+          return finish(0);
+        }
+        std::fprintf(stderr, "forearm-lab: error: node '%s' %s unexpectedly; stopping the others\n",
+                     child->name().c_str(), status->describe().c_str());
+        failed_node_ = child->name();
+        stop_all();
+        return finish(2, "node '" + child->name() + "' " + status->describe());
+      }
+    }
+  }
+
+ private:
+  std::string bin(const std::string& name) const { return (fs::path(s_.bin_dir) / name).string(); }
+
+  void say(const std::string& text) {
+    std::lock_guard<std::mutex> lock(output_mutex_);
+    std::printf("[lab] %s\n", text.c_str());
+    std::fflush(stdout);
+  }
+
+  void start(const std::string& name, std::vector<std::string> argv) {
+    children_.push_back(std::make_unique<ChildProcess>(name, std::move(argv), output_mutex_));
+    say(fmt::format("started {} (pid {}): {}", name, children_.back()->pid(), children_.back()->command_line()));
+  }
+
+  ChildProcess* child(const std::string& name) {
+    for (auto& c : children_)
+      if (c->name() == name) return c.get();
+    return nullptr;
+  }
+
+  bool log_has_data() const {
+    std::error_code ec;
+    return fs::exists(partial_log_, ec) && fs::file_size(partial_log_, ec) > 0;
+  }
+
+  template <typename Condition>
+  bool wait_until(Condition done, const std::string& what) {
+    const double deadline = now_s() + s_.startup_timeout_s;
+    while (!done()) {
+      lcm_->handleTimeout(20);
+      for (auto& c : children_) {
+        if (const auto status = c->poll()) {
+          std::fprintf(stderr, "forearm-lab: error: node '%s' %s while waiting for %s\n", c->name().c_str(),
+                       status->describe().c_str(), what.c_str());
+          failed_node_ = c->name();
+          stop_all();
+          return false;
+        }
+      }
+      if (bus::shutdown_requested() || now_s() > deadline) {
+        std::fprintf(stderr, "forearm-lab: error: timed out after %.0f s waiting for %s\n",
+                     s_.startup_timeout_s, what.c_str());
+        stop_all();
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void send_command(int8_t command) {
+    control_cmd_t m{};
+    m.utime = bus::host_utime();
+    m.seq = command_seq_++;
+    m.command = command;
+    m.source = "lab:script";
+    lcm_->publish(channels_.control_cmd(), &m);
+  }
+
+  void pause(double seconds) {
+    const double until = now_s() + seconds;
+    while (now_s() < until) lcm_->handleTimeout(10);
+  }
+
+  // Source first, so nothing new arrives; then the consumers, each of which publishes a final
+  // status; the logger last, so it records those.
+  void stop_one(const std::string& name, int sig, double timeout_s) {
+    if (ChildProcess* c = child(name)) {
+      const bool was_running = !c->poll();
+      const ExitStatus st = c->stop(sig, timeout_s);
+      if (was_running && st.signal == SIGKILL) say(name + " did not stop in time and was killed");
+      exit_codes_[name] = st.describe();
+    }
+  }
+
+  void stop_all() {
+    stop_one("acquire", SIGTERM, 3.0);
+    pause(0.3);  // the tracker drains the last samples
+    if (child("track") && !child("track")->poll()) send_command(control_cmd_t::DEACTIVATE);
+    pause(0.1);
+    stop_one("track", SIGTERM, 3.0);
+    stop_one("viz", SIGTERM, 5.0);
+    pause(0.3);  // the logger receives the final statuses
+    stop_one("logger", SIGINT, 5.0);
+  }
+
+  int finish(int code, const std::string& outcome = "completed") {
+    int exit_code = code;
+    std::string log_state = "missing";
+    const fs::path log = dir_ / "session.lcmlog";
+    std::error_code ec;
+    if (fs::exists(partial_log_, ec)) {
+      try {
+        const SessionSummary summary = summarize_session_log(partial_log_.string(), channels_);
+        fs::rename(partial_log_, log);
+        log_state = "complete";
+        std::ofstream(dir_ / "summary.json") << summary_json(summary);
+        std::lock_guard<std::mutex> lock(output_mutex_);
+        std::printf("[lab] summary\n%s", format_summary(summary).c_str());
+        std::printf("  frames                 %d PNG in %s\n", count_frames(), (dir_ / "frames").c_str());
+        std::printf("  session folder         %s\n", dir_.c_str());
+        std::fflush(stdout);
+        if (code == 0 && summary.imu_published < 0) exit_code = 4;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "forearm-lab: error: the log %s cannot be read back (%s); left as .partial\n",
+                     partial_log_.c_str(), e.what());
+        log_state = "unreadable";
+        exit_code = code ? code : 4;
+      }
+    } else {
+      std::fprintf(stderr, "forearm-lab: error: no log was written to %s\n", partial_log_.c_str());
+      exit_code = code ? code : 4;
+    }
+    write_manifest(outcome, log_state);
+    return exit_code;
+  }
+
+  int count_frames() const {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir_ / "frames", ec))
+      if (e.path().extension() == ".png") ++n;
+    return n;
+  }
+
+  void write_manifest(const std::string& outcome, const std::string& log_state = "recording") {
+    nlohmann::json j;
+    j["forearm_version"] = "0.1.0";
+    j["label"] = s_.label;
+    j["outcome"] = outcome;
+    j["log"] = {{"file", "session.lcmlog"}, {"state", log_state}};
+    j["lcm_url"] = s_.bus.lcm_url;
+    j["channel_prefix"] = s_.bus.channel_prefix;
+    j["run"] = {{"source", "sim"}, {"motion", "demo"}, {"rate_hz", s_.rate_hz}, {"motion_s", s_.motion_s},
+                {"rest_s", s_.rest_s}, {"q_sb_wxyz", s_.q_sb}, {"integrator", s_.integrator},
+                {"activate", s_.activate}, {"headless", headless_}};
+    for (const auto& c : children_) j["nodes"][c->name()] = {{"command", c->command_line()}};
+    for (const auto& [name, status] : exit_codes_) j["nodes"][name]["exit"] = status;
+    if (!failed_node_.empty()) j["failed_node"] = failed_node_;
+    const fs::path tmp = dir_ / "manifest.json.tmp";
+    std::ofstream(tmp) << j.dump(2) << "\n";
+    fs::rename(tmp, dir_ / "manifest.json");
+  }
+
+  LabSettings s_;
+  bus::Channels channels_;
+  bool headless_ = false;
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::unique_ptr<TrackerWatch> watch_;
+  fs::path dir_, partial_log_;
+  std::mutex output_mutex_;
+  std::vector<std::unique_ptr<ChildProcess>> children_;
+  std::map<std::string, std::string> exit_codes_;
+  std::string failed_node_;
+  int64_t command_seq_ = 0;
+};
+
+}  // namespace
+
+int run_lab_session(const LabSettings& settings) {
+  Session session(settings);
+  return session.run();
+}
+
+}  // namespace forearm::lab

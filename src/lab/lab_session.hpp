@@ -1,0 +1,40 @@
+#pragma once
+// forearm-lab's session: starts lcm-logger, forearm-track, forearm-viz and forearm-acquire for
+// one session folder, forwards their output, notices a node that dies (names it, stops the
+// rest, fails), and stops everything in order — source first, logger last — so the log holds
+// every sample and the final status of every node. The log is written as
+// session.lcmlog.partial and renamed to session.lcmlog only after it has been read back whole.
+
+#include "bus/node_options.hpp"
+
+#include <string>
+
+namespace forearm::lab {
+
+struct LabSettings {
+  bus::NodeOptions bus;
+  std::string session_root = "sessions";
+  std::string label = "demo";
+  std::string bin_dir;               // where the forearm-* executables are
+  std::string logger = "lcm-logger";  // looked up on PATH unless a path
+
+  // The scripted run (forwarded to the nodes).
+  double rate_hz = 100.0;
+  double motion_s = 8.0;
+  double rest_s = 1.5;
+  std::string q_sb = "1,0,0,0";
+  std::string integrator = "euler";
+  bool activate = true;              // send ACTIVATE once the tracker tracks (during the rest)
+
+  bool viz = true;
+  bool headless = false;             // forced on when there is no display
+  double frame_every_s = 0.5;
+
+  double startup_timeout_s = 10.0;
+};
+
+// Runs one session; returns the process exit code (0 on success). Prints progress with a
+// "[lab]" prefix and the summary at the end.
+int run_lab_session(const LabSettings& settings);
+
+}  // namespace forearm::lab

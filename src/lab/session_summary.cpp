@@ -1,0 +1,84 @@
+#include "lab/session_summary.hpp"
+
+#include "bus/log_reader.hpp"
+
+#include "forearm/acquire_status_t.hpp"
+#include "forearm/setpoint_t.hpp"
+#include "forearm/tracker_status_t.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace forearm::lab {
+
+SessionSummary summarize_session_log(const std::string& log_path, const bus::Channels& ch) {
+  SessionSummary s;
+  const std::string imu = ch.imu(), acq = ch.acquire_status(), trk = ch.tracker_status(), sp = ch.setpoint();
+  acquire_status_t a;
+  tracker_status_t t;
+  setpoint_t p;
+  s.events = bus::for_each_log_event(log_path, [&](const bus::LogEvent& e) {
+    ++s.events_per_channel[*e.channel];
+    if (*e.channel == imu) {
+      ++s.imu_logged;
+    } else if (*e.channel == acq) {
+      if (!bus::decode(e, a)) { ++s.undecodable; return; }
+      s.imu_published = a.imu_published;
+    } else if (*e.channel == trk) {
+      if (!bus::decode(e, t)) { ++s.undecodable; return; }
+      s.tracker_received = t.samples_received;
+      s.tracker_gaps = t.gaps;
+      s.tracker_missing = t.samples_missing;
+    } else if (*e.channel == sp) {
+      if (!bus::decode(e, p)) { ++s.undecodable; return; }
+      ++s.setpoints;
+      if (p.active) ++s.active_setpoints;
+      const Vec2 phi(p.phi_rad[0], p.phi_rad[1]);
+      s.phi_min_rad = s.phi_min_rad.cwiseMin(phi);
+      s.phi_max_rad = s.phi_max_rad.cwiseMax(phi);
+    }
+  });
+  return s;
+}
+
+std::string format_summary(const SessionSummary& s) {
+  std::string out;
+  out += fmt::format("  IMU samples published  {}\n", s.imu_published);
+  out += fmt::format("  IMU samples logged     {}\n", s.imu_logged);
+  out += fmt::format("  received by tracker    {}  (dropped {}, gaps {}, missing {})\n",
+                     s.tracker_received, s.dropped(), s.tracker_gaps, s.tracker_missing);
+  out += fmt::format("  set-points             {}  ({} with control active)\n", s.setpoints, s.active_setpoints);
+  if (s.setpoints > 0) {
+    out += fmt::format("  phi1 range             {:.1f} .. {:.1f} deg\n", rad_to_deg(s.phi_min_rad.x()),
+                       rad_to_deg(s.phi_max_rad.x()));
+    out += fmt::format("  phi2 range             {:.1f} .. {:.1f} deg\n", rad_to_deg(s.phi_min_rad.y()),
+                       rad_to_deg(s.phi_max_rad.y()));
+  }
+  out += fmt::format("  log events             {}", s.events);
+  if (s.undecodable) out += fmt::format("  ({} undecodable)", s.undecodable);
+  return out + "\n";
+}
+
+std::string summary_json(const SessionSummary& s) {
+  nlohmann::json j;
+  j["imu_published"] = s.imu_published;
+  j["imu_logged"] = s.imu_logged;
+  j["tracker_received"] = s.tracker_received;
+  j["dropped"] = s.dropped();
+  j["tracker_gaps"] = s.tracker_gaps;
+  j["tracker_missing"] = s.tracker_missing;
+  j["setpoints"] = s.setpoints;
+  j["active_setpoints"] = s.active_setpoints;
+  if (s.setpoints > 0) {
+    j["phi1_min_deg"] = rad_to_deg(s.phi_min_rad.x());
+    j["phi1_max_deg"] = rad_to_deg(s.phi_max_rad.x());
+    j["phi2_min_deg"] = rad_to_deg(s.phi_min_rad.y());
+    j["phi2_max_deg"] = rad_to_deg(s.phi_max_rad.y());
+  }
+  j["log_events"] = s.events;
+  j["events_per_channel"] = s.events_per_channel;
+  j["undecodable_events"] = s.undecodable;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace forearm::lab

@@ -1,0 +1,36 @@
+#pragma once
+// What a session's log says happened: samples published and received, gaps, the set-point
+// range. Computed from the recorded log after the run, so the summary describes what was kept.
+
+#include "bus/channels.hpp"
+#include "core/quaternion.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace forearm::lab {
+
+struct SessionSummary {
+  int64_t events = 0;
+  std::map<std::string, int64_t> events_per_channel;
+  int64_t imu_logged = 0;
+  int64_t imu_published = -1;       // from the source's final ACQUIRE_STATUS; -1 if none logged
+  int64_t tracker_received = -1;    // from the tracker's last TRACKER_STATUS
+  int64_t tracker_gaps = -1;
+  int64_t tracker_missing = -1;
+  int64_t setpoints = 0;
+  int64_t active_setpoints = 0;
+  Vec2 phi_min_rad = Vec2::Constant(INFINITY);
+  Vec2 phi_max_rad = Vec2::Constant(-INFINITY);
+  int64_t undecodable = 0;           // events on our channels that did not decode
+  int64_t dropped() const { return imu_published >= 0 && tracker_received >= 0 ? imu_published - tracker_received : -1; }
+};
+
+SessionSummary summarize_session_log(const std::string& log_path, const bus::Channels& channels);
+
+// A human-readable block for the terminal, and the same as JSON for the session folder.
+std::string format_summary(const SessionSummary& s);
+std::string summary_json(const SessionSummary& s);
+
+}  // namespace forearm::lab
