@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       "  forearm-viz --headless --frames-dir /tmp/frames --duration-s 5\n"
       "                                   offscreen, one PNG per second, stop after 5 s\n"
       "A CONTROL_CMD CAPTURE_FRAME message writes the next frame as PNG (to its argument, or\n"
-      "capture_NNNNNN.png in --frames-dir or the current directory).");
+      "capture_NNNNNN.png in --frames-dir or the current directory).\n");
 
   return bus::run_main(app, argc, argv, [&] {
     std::string error;

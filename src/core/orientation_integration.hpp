@@ -52,11 +52,12 @@ inline Quat rotation_step(const Vec3& omega, double dt) {
 }
 
 // Exact constant-rate update q ⊗ q̃ (eq. 3.9-3.12 in the body-rate form of eq. 2.15). The step
-// is unit to rounding; renormalising keeps the error from accumulating over millions of steps.
+// is unit to rounding, so the norm drifts only by rounding; one Newton step of 1/√n about n = 1,
+// (3 − n)/2, removes that drift to double precision without a square root or a division.
 inline Quat integrate_exact(const Quat& q, const Vec3& omega, double dt) {
-  Quat r = q * rotation_step(omega, dt);
-  const double inv_norm = 1.0 / std::sqrt(r.w() * r.w() + r.vec().squaredNorm());
-  return Quat(r.w() * inv_norm, r.x() * inv_norm, r.y() * inv_norm, r.z() * inv_norm);
+  const Quat r = q * rotation_step(omega, dt);
+  const double s = 0.5 * (3.0 - (r.w() * r.w() + r.vec().squaredNorm()));
+  return Quat(r.w() * s, r.x() * s, r.y() * s, r.z() * s);
 }
 
 inline Quat integrate(Integrator integrator, const Quat& q, const Vec3& omega, double dt) {

@@ -17,6 +17,7 @@ constexpr float kTickLabelGapPx = 8.0f;   // plot edge to tick label
 constexpr float kTitleGapPx = 10.0f;      // tick labels to axis title
 constexpr float kTickLengthPx = 5.0f;
 constexpr float kStatusInsetPx = 10.0f;   // status text from the frame's left/right edge
+constexpr float kStatusLineStepPx = 18.0f;  // two status lines fit above the plot's labels
 constexpr Rgba8 kStatusActiveColour{20, 120, 20, 255};
 constexpr Rgba8 kStatusInactiveColour{90, 90, 90, 255};
 constexpr Rgba8 kStatusFrozenColour{200, 90, 0, 255};
@@ -91,8 +92,8 @@ void build_cursor_scene(const CursorSceneState& state, int width_px, int height_
   }
 
   // Axis titles: x centred below the x labels, y rotated and centred left of the y labels.
-  constexpr const char* kXTitle = "rotation \xcf\x86" "1 [deg]";
-  constexpr const char* kYTitle = "flexion \xcf\x86" "2 [deg]";
+  constexpr const char* kXTitle = "rotation φ1 [deg]";  // UTF-8; text2d draws φ itself
+  constexpr const char* kYTitle = "flexion φ2 [deg]";
   TextStyle title_style{kTitleScale, kCursorTextColour, TextDirection::LeftToRight};
   const float x_title_w = text_width(kXTitle, kTitleScale);
   draw_text(out, snap(left + side / 2 - x_title_w / 2),
@@ -103,27 +104,30 @@ void build_cursor_scene(const CursorSceneState& state, int width_px, int height_
                           kFontLineHeight * kTitleScale;
   draw_text(out, snap(y_title_x), snap(top + side / 2 + y_title_w / 2), kYTitle, title_style);
 
-  // Target, then the cursor over it.
-  if (state.show_target) {
-    float tx, ty;
-    layout.to_pixel(state.target_rad, tx, ty);
-    const float radius = float(rad_to_deg(state.target_radius_rad) * layout.px_per_deg());
+  // Target, then the cursor over it. Non-finite input is not drawn (the readout shows it).
+  float tx, ty;
+  layout.to_pixel(state.target_rad, tx, ty);
+  const float radius = float(rad_to_deg(state.target_radius_rad) * layout.px_per_deg());
+  if (state.show_target && std::isfinite(tx) && std::isfinite(ty) && std::isfinite(radius) &&
+      radius > 0) {
     const Rgba8 fill = cursor_in_target(state) ? kCursorTargetInColour : kCursorTargetOutColour;
     out.disc(tx, ty, radius, fill);
     out.ring(tx, ty, std::max(radius - 1.0f, 0.0f), radius, kTargetEdgeDarken);
   }
   float cx, cy;
   layout.to_pixel(state.cursor_rad, cx, cy);
-  cx = std::clamp(cx, left, right);
-  cy = std::clamp(cy, top, bottom);
-  out.rect(cx - kCursorArmPx, cy - kCursorStrokePx / 2, cx + kCursorArmPx,
-           cy + kCursorStrokePx / 2, kCursorColour);
-  out.rect(cx - kCursorStrokePx / 2, cy - kCursorArmPx, cx + kCursorStrokePx / 2,
-           cy + kCursorArmPx, kCursorColour);
-  out.disc(cx, cy, kCursorDotRadiusPx, kCursorColour, 24);
+  if (std::isfinite(cx) && std::isfinite(cy)) {
+    cx = std::clamp(cx, left, right);
+    cy = std::clamp(cy, top, bottom);
+    out.rect(cx - kCursorArmPx, cy - kCursorStrokePx / 2, cx + kCursorArmPx,
+             cy + kCursorStrokePx / 2, kCursorColour);
+    out.rect(cx - kCursorStrokePx / 2, cy - kCursorArmPx, cx + kCursorStrokePx / 2,
+             cy + kCursorArmPx, kCursorColour);
+    out.disc(cx, cy, kCursorDotRadiusPx, kCursorColour, 24);
+  }
 
   // Status: control state on the left, the set-point on the right, details below.
-  const float status_y = 8.0f;
+  const float status_y = 6.0f;
   TextStyle status_style{kStatusScale, kStatusInactiveColour, TextDirection::LeftToRight};
   const char* status = "control inactive: click to start";
   if (state.frozen) {
@@ -136,13 +140,13 @@ void build_cursor_scene(const CursorSceneState& state, int width_px, int height_
   draw_text(out, kStatusInsetPx, status_y, status, status_style);
 
   char readout[64];
-  std::snprintf(readout, sizeof(readout), "\xcf\x86" "1 %+.1f\xc2\xb0  \xcf\x86" "2 %+.1f\xc2\xb0",
+  std::snprintf(readout, sizeof(readout), "φ1 %+.1f°  φ2 %+.1f°",
                 rad_to_deg(state.cursor_rad.x()), rad_to_deg(state.cursor_rad.y()));
   status_style.colour = kCursorTextColour;
   draw_text(out, snap(float(width_px) - kStatusInsetPx - text_width(readout, kStatusScale)),
             status_y, readout, status_style);
   if (!state.status_detail.empty())
-    draw_text(out, kStatusInsetPx, status_y + kFontLineHeight * kStatusScale - 4, state.status_detail,
+    draw_text(out, kStatusInsetPx, status_y + kStatusLineStepPx, state.status_detail,
               status_style);
 }
 

@@ -5,9 +5,8 @@
 #include <stb_easy_font.h>
 #pragma GCC diagnostic pop
 
-#include <array>
 #include <cstdint>
-#include <cstring>
+#include <vector>
 
 namespace forearm::viz {
 
@@ -78,16 +77,22 @@ struct EasyFontVertex {
 };
 static_assert(sizeof(EasyFontVertex) == 16, "stb_easy_font vertex layout");
 
-// Up to kRunMax ASCII characters are drawn per stb call (~270 bytes each), longer runs in parts.
+// Up to kRunMax ASCII characters are drawn per stb call (~270 bytes each, at most 20 quads),
+// longer runs in parts. The scratch buffer is allocated once per thread, on first use.
 constexpr std::size_t kRunMax = 128;
-thread_local std::array<EasyFontVertex, kRunMax * 80> scratch;
+constexpr std::size_t kScratchVertices = kRunMax * 80;
+std::vector<EasyFontVertex>& scratch_buffer() {
+  thread_local std::vector<EasyFontVertex> scratch(kScratchVertices);
+  return scratch;
+}
 
 void flush_run(Batch2D& batch, const Placement& at, float& pen_u, char* run, std::size_t& n,
                Rgba8 colour) {
   if (n == 0) return;
   run[n] = '\0';
+  std::vector<EasyFontVertex>& scratch = scratch_buffer();
   const int quads = stb_easy_font_print(pen_u, 0.0f, run, nullptr, scratch.data(),
-                                        int(sizeof(scratch)));
+                                        int(scratch.size() * sizeof(EasyFontVertex)));
   for (int q = 0; q < quads; ++q) {
     const EasyFontVertex* v = &scratch[std::size_t(q) * 4];
     float p[4][2];

@@ -139,8 +139,10 @@ void VizNode::handle_input() {
     if (e.kind == SurfaceEvent::Kind::MousePress && e.button == kLeftMouseButton) {
       // Toggle from what the tracker last said, not from a local guess: the set-point's flag
       // is the truth (the tracker may have refused or deactivated on its own).
-      publish_command(scene_.control_active ? forearm::control_cmd_t::DEACTIVATE
-                                            : forearm::control_cmd_t::ACTIVATE);
+      // (The int8_t() copies: lcm-gen's constants are declared, never defined, so they must
+      // not be bound to references, as a plain ?: would.)
+      publish_command(scene_.control_active ? int8_t(forearm::control_cmd_t::DEACTIVATE)
+                                            : int8_t(forearm::control_cmd_t::ACTIVATE));
     }
   }
 }

@@ -1,0 +1,12 @@
+# Benchmarks, built with -DFOREARM_BENCH=ON (make bench). Not part of make test.
+find_package(benchmark REQUIRED)
+
+add_executable(bench_orientation_update bench_orientation_update.cpp)
+target_link_libraries(bench_orientation_update PRIVATE forearm_core benchmark::benchmark)
+
+add_executable(bench_latency bench_latency.cpp)
+target_link_libraries(bench_latency PRIVATE forearm_lab forearm_bus CLI11::CLI11 Threads::Threads)
+target_compile_definitions(bench_latency PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+
+set_target_properties(bench_orientation_update bench_latency PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -1,0 +1,109 @@
+// End-to-end latency of the live loop over LCM on loopback: IMU sample published by
+// forearm-acquire → SETPOINT received here from forearm-track, at 1 kHz. The one-hop latency of
+// the IMU message itself (acquire → here) is measured in the same run as the reference.
+// Issue target: p99 ≤ 1 ms and 0 drops on an idle machine.
+
+#include "bus/clock.hpp"
+#include "bus/lcm_connection.hpp"
+#include "bus/shutdown.hpp"
+#include "lab/child_process.hpp"
+
+#include "forearm/acquire_status_t.hpp"
+#include "forearm/imu_sample_t.hpp"
+#include "forearm/setpoint_t.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+#include <unordered_set>
+#include <vector>
+
+using namespace forearm;
+
+namespace {
+
+struct Collector {
+  std::vector<int64_t> loop_us, hop_us;
+  std::unordered_set<int64_t> seen;
+  int64_t published = -1;
+  bool finished = false;
+
+  void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const setpoint_t* m) {
+    if (m->sample_seq < 0 || !seen.insert(m->sample_seq).second) return;  // freeze announcements
+    loop_us.push_back(bus::host_utime() - m->sample_utime);
+  }
+  void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
+    hop_us.push_back(bus::host_utime() - m->utime);
+  }
+  void on_status(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m) {
+    published = m->imu_published;
+    if (m->state == acquire_status_t::STATE_FINISHED) finished = true;
+  }
+};
+
+double percentile(std::vector<int64_t> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, size_t(p / 100.0 * double(v.size() - 1) + 0.5));
+  return double(v[i]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_latency: IMU sample → SETPOINT latency of forearm-acquire + forearm-track", "bench_latency"};
+  app.footer("Example:\n  bench_latency --duration 60 --rate 1000 --out latency.json\n");
+  double duration = 60, rate = 1000;
+  std::string out_path, bin_dir = FOREARM_BIN_DIR;
+  app.add_option("--duration", duration, "seconds of streaming")->capture_default_str();
+  app.add_option("--rate", rate, "IMU rate, Hz")->capture_default_str();
+  app.add_option("--out", out_path, "write the figures as JSON here");
+  app.add_option("--bin-dir", bin_dir, "where forearm-acquire and forearm-track are")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  const std::string url = "udpm://239.255.76.67:" + std::to_string(9000 + getpid() % 500) + "?ttl=0";
+  const std::string prefix = "BENCH" + std::to_string(getpid()) + "_";
+  auto lcm = bus::open_lcm(url);
+  Collector c;
+  lcm->subscribe(prefix + "SETPOINT", &Collector::on_setpoint, &c);
+  lcm->subscribe(prefix + "IMU", &Collector::on_imu, &c);
+  lcm->subscribe(prefix + "ACQUIRE_STATUS", &Collector::on_status, &c);
+
+  std::mutex out_mutex;
+  bus::install_shutdown_handler();
+  lab::ChildProcess track("track", {bin_dir + "/forearm-track", "--lcm-url=" + url, "--channel-prefix=" + prefix}, out_mutex);
+  usleep(500000);  // the tracker subscribes before the first sample
+  std::printf("bench_latency: %.0f s at %.0f Hz ...\n", duration, rate);
+  std::fflush(stdout);
+  lab::ChildProcess acquire("acquire",
+                            {bin_dir + "/forearm-acquire", "--lcm-url=" + url, "--channel-prefix=" + prefix,
+                             "--rate", fmt::format("{}", rate), "--duration", fmt::format("{}", duration),
+                             "--motion-duration", fmt::format("{}", duration), "--rest", "0.5"},
+                            out_mutex);
+  const int64_t deadline = bus::monotonic_ns() + int64_t((duration + 10) * 1e9);
+  while (!c.finished && !bus::shutdown_requested() && bus::monotonic_ns() < deadline) lcm->handleTimeout(50);
+  const int64_t drain_until = bus::monotonic_ns() + 300000000;
+  while (bus::monotonic_ns() < drain_until) lcm->handleTimeout(10);
+  acquire.stop(SIGTERM, 3);
+  track.stop(SIGTERM, 3);
+
+  const int64_t drops = c.published >= 0 ? c.published - int64_t(c.seen.size()) : -1;
+  const double p50 = percentile(c.loop_us, 50), p99 = percentile(c.loop_us, 99);
+  const double mx = c.loop_us.empty() ? NAN : double(*std::max_element(c.loop_us.begin(), c.loop_us.end()));
+  const double hop50 = percentile(c.hop_us, 50), hop99 = percentile(c.hop_us, 99);
+  std::printf("IMU publish -> SETPOINT received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, %lld dropped\n",
+              p50, p99, mx, (long long)c.seen.size(), (long long)drops);
+  std::printf("reference, one LCM hop (IMU publish -> received): p50 %.0f us, p99 %.0f us\n", hop50, hop99);
+  if (!out_path.empty()) {
+    std::ofstream(out_path) << fmt::format(
+        "{{\"rate_hz\": {}, \"duration_s\": {}, \"samples\": {}, \"dropped\": {}, \"loop_p50_us\": {}, "
+        "\"loop_p99_us\": {}, \"loop_max_us\": {}, \"hop_p50_us\": {}, \"hop_p99_us\": {}}}\n",
+        rate, duration, c.seen.size(), drops, p50, p99, mx, hop50, hop99);
+  }
+  return drops == 0 ? 0 : 1;
+}
