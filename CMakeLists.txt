@@ -56,9 +56,6 @@ target_link_libraries(forearm_lcmtypes INTERFACE PkgConfig::LCM)
 # --- libraries ----------------------------------------------------------------------------------
 function(forearm_library name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
-  if(NOT srcs)  # TEMP-GUARD while parts are written
-    set(srcs ${CMAKE_SOURCE_DIR}/src/core/orientation_integration.cpp)
-  endif()
   add_library(${name} STATIC ${srcs})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
 endfunction()
@@ -90,9 +87,6 @@ target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus nlohmann_json:
 
 # --- executables --------------------------------------------------------------------------------
 function(forearm_app name)
-  if(NOT EXISTS ${CMAKE_SOURCE_DIR}/apps/${name}.cpp)  # TEMP-GUARD while parts are written
-    return()
-  endif()
   add_executable(${name} ${CMAKE_SOURCE_DIR}/apps/${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11 Threads::Threads)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

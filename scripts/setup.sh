@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  build-essential cmake pkg-config git python3 python3-venv
+  build-essential cmake pkg-config git python3
   # buses and algorithms
   liblcm-dev liblcm-bin libglib2.0-dev libeigen3-dev libceres-dev
   # rendering and devices

@@ -17,11 +17,7 @@ foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE forearm_test_support GTest::gtest_main)
-  foreach(app forearm-acquire forearm-track forearm-viz forearm-lab)
-    if(TARGET ${app})  # TEMP-GUARD
-      add_dependencies(${name} ${app})
-    endif()
-  endforeach()
+  add_dependencies(${name} forearm-acquire forearm-track forearm-viz forearm-lab)
   # Tests named *_process_* start real processes on a real bus: run them one at a time.
   if(name MATCHES "_process_")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)

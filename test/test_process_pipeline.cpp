@@ -71,9 +71,11 @@ TEST(PipelineProcess, EverySampleIsTrackedAndSetpointsFollowTheControlLaw) {
   ASSERT_GE(first_active, 0) << "control never became active\n" << r.out;
   EXPECT_LT(double(first_active) / kRate, kRest) << "activation came after the rest";
   EXPECT_GT(compared, int64_t(0.9 * kRate * (kDuration - kRest)));
-  // Euler at 1 kHz on this motion stays within a few hundredths of a degree; 0.25° is the
-  // stated tolerance (a wrong sign, axis or mount is tens of degrees off).
-  EXPECT_LT(worst_deg, 0.25);
+  // The simulated gyro reads the mean rate over each period, so Euler's own error at 1 kHz is
+  // about 1e-5°; 0.01° is the stated tolerance (a wrong sign, axis or mount is degrees off).
+  // Lost samples are checked above, by sequence number: the device-time step hides them here.
+  std::printf("worst set-point error against the closed form: %.6f deg over %lld set-points\n", worst_deg, (long long)compared);
+  EXPECT_LT(worst_deg, 0.01);
 
   // The headless viz wrote frames.
   int frames = 0;

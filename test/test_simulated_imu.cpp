@@ -1,6 +1,7 @@
 // The simulated IMU reads what physics says it must: gravity at rest, the mounted body rate,
 // white noise of the configured density, and the same stream for the same seed.
 #include "acquisition/simulated_imu.hpp"
+#include "core/orientation_integration.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,7 @@ TEST(SimulatedImu, AtRestReadsPlusGOnTheUpAxis) {
   const ImuSample sample = imu.sample(10);
   // N z (up) in S: q_NS* (0,0,1) with q_NS = q_SB* → up = q_SB (0,0,1) = −y for rot_x(90°).
   EXPECT_NEAR((sample.accel_m_s2 - Vec3(0, -9.81, 0)).norm(), 0.0, 1e-12);
-  EXPECT_EQ(sample.gyro_rad_s, Vec3::Zero());
+  EXPECT_LT(sample.gyro_rad_s.norm(), 1e-15);
   EXPECT_EQ(sample.device_time_us, 100000);
 }
 
@@ -29,10 +30,15 @@ TEST(SimulatedImu, GyroReadsTheForearmRateInSensorCoordinates) {
   SimulatedImu imu(s);
   ImuTruth truth;
   const ImuSample sample = imu.sample(50, &truth);
-  // B x is S y under a 90° yaw of the mount; minimum jerk peaks at 1.875 rad/s mid-way.
+  // B x is S y under a 90° yaw of the mount. The reading is the mean rate over the sample
+  // period (0.49 s, 0.5 s]: the minimum-jerk roll angle s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ rad differenced.
+  auto roll = [](double tau) { return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau); };
   EXPECT_NEAR(sample.gyro_rad_s.x(), 0.0, 1e-12);
-  EXPECT_NEAR(sample.gyro_rad_s.y(), 1.875, 1e-12);
-  EXPECT_EQ(sample.gyro_rad_s, truth.omega_s_rad_s);
+  EXPECT_NEAR(sample.gyro_rad_s.y(), (roll(0.5) - roll(0.49)) / 0.01, 1e-12);
+  EXPECT_NEAR(sample.gyro_rad_s.z(), 0.0, 1e-12);
+  // The truth has the instantaneous rate, which peaks at 1.875 rad/s mid-way.
+  EXPECT_NEAR(truth.omega_s_rad_s.y(), 1.875, 1e-12);
+  EXPECT_NEAR(truth.omega_s_rad_s.x(), 0.0, 1e-12);
 }
 
 TEST(SimulatedImu, WhiteNoiseHasTheConfiguredDensity) {
@@ -72,4 +78,26 @@ TEST(SimulatedImu, RejectsANonPositiveRate) {
   EXPECT_THROW(SimulatedImu{s}, std::invalid_argument);
 }
 
+}  // namespace
+
+namespace {
+// Integrating the readings with the exact update reproduces the true orientation: the gyro
+// reading is the rate that is constant over each sample period.
+TEST(SimulatedImu, ExactIntegrationOfTheReadingsReproducesTheTruth) {
+  SimulatedImuSettings s;
+  s.rate_hz = 200;
+  s.q_sb = axis_angle(Vec3(1, 2, 3), 0.9);
+  s.motion = demo_motion_script(3.0, 0.5);
+  SimulatedImu imu(s);
+  ImuTruth truth;
+  imu.sample(0, &truth);
+  Quat q = truth.q_ns;
+  double worst = 0;
+  for (int k = 1; k <= 600; ++k) {
+    const ImuSample x = imu.sample(k, &truth);
+    q = integrate_exact(q, x.gyro_rad_s, 1.0 / s.rate_hz);
+    worst = std::max(worst, angle_between(q, truth.q_ns));
+  }
+  EXPECT_LT(worst, 1e-9);
+}
 }  // namespace

@@ -123,7 +123,8 @@ TEST(Tracker, FollowsTheSimulatedDemoMotion) {
                           -5 * std::sin(truth.pitch_rad));
       worst = std::max(worst, (out.phi_rad - expected).cwiseAbs().maxCoeff());
     }
-    EXPECT_LT(rad_to_deg(worst), 0.5) << integrator_name(integrator);
+    std::printf("%s: worst %.5f deg\n", integrator_name(integrator).c_str(), rad_to_deg(worst));
+    EXPECT_LT(rad_to_deg(worst), 0.005) << integrator_name(integrator);
   }
   (void)imu;
 }

@@ -4,7 +4,13 @@
 // asks for sample k and publishes it at its time.
 //
 // The sensor sits at the forearm's rotation centre, so it reads gravity only (no lever-arm
-// acceleration): f_S = q_NS* ⊗ (0, 0, g) (eq. 3.1, +g up at rest), ω_S = q_SB ω_B.
+// acceleration): f_S = q_NS* ⊗ (0, 0, g) (eq. 3.1, +g up at rest).
+//
+// The gyro of sample k reads the constant rate that turns q_NS(t_{k-1}) into q_NS(t_k) over the
+// sample period, as a sensor whose output filter averages over its output period would; the
+// instantaneous rate q_SB ω_B(t_k) is in the ground truth. With that reading the exact
+// integrator reproduces the true orientation, so what a test sees is the integrator's own error
+// (or the noise), not an artefact of sampling a fast motion.
 
 #include "core/forearm_motion.hpp"
 #include "core/imu_sample.hpp"
@@ -27,7 +33,7 @@ struct SimulatedImuSettings {
 // Ground truth of one sample, for IMU_TRUTH and tests.
 struct ImuTruth {
   Quat q_ns = Quat::Identity();
-  Vec3 omega_s_rad_s = Vec3::Zero();
+  Vec3 omega_s_rad_s = Vec3::Zero();  // instantaneous, at the sample time
   Vec3 specific_force_s_m_s2 = Vec3::Zero();
 };
 

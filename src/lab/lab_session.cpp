@@ -98,15 +98,13 @@ class Session {
     write_manifest("running");
 
     const std::string url_arg = "--lcm-url=" + s_.bus.lcm_url;
-    const std::string prefix_arg = "--channel-prefix=" + s_.bus.channel_prefix;
     start("logger", {find_on_path(s_.logger), "-q", "-f", url_arg,
                      "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
                      partial_log_.string()});
-    start("track", {bin("forearm-track"), url_arg, prefix_arg, "--q-sb", s_.q_sb, "--integrator", s_.integrator});
+    start("track", node_command("forearm-track", {"--q-sb", s_.q_sb, "--integrator", s_.integrator}));
     if (s_.viz) {
-      std::vector<std::string> viz = {bin("forearm-viz"), url_arg, prefix_arg, "--frames-dir",
-                                      (dir_ / "frames").string(), "--frame-every-s",
-                                      fmt::format("{}", s_.frame_every_s)};
+      std::vector<std::string> viz = node_command(
+          "forearm-viz", {"--frames-dir", (dir_ / "frames").string(), "--frame-every-s", fmt::format("{}", s_.frame_every_s)});
       if (headless_) viz.push_back("--headless");
       start("viz", viz);
     }
@@ -117,9 +115,10 @@ class Session {
     if (!wait_until([&] { return watch_->heard && log_has_data(); }, "the tracker and the logger to start")) {
       return finish(3);
     }
-    start("acquire", {bin("forearm-acquire"), url_arg, prefix_arg, "--rate", fmt::format("{}", s_.rate_hz),
-                      "--duration", fmt::format("{}", s_.motion_s), "--motion-duration",
-                      fmt::format("{}", s_.motion_s), "--rest", fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb});
+    start("acquire", node_command("forearm-acquire",
+                                  {"--rate", fmt::format("{}", s_.rate_hz), "--duration", fmt::format("{}", s_.motion_s),
+                                   "--motion-duration", fmt::format("{}", s_.motion_s), "--rest",
+                                   fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb}));
 
     bool activated = !s_.activate;
     while (true) {
@@ -152,7 +151,14 @@ class Session {
   }
 
  private:
-  std::string bin(const std::string& name) const { return (fs::path(s_.bin_dir) / name).string(); }
+  // A node's command line: the executable, the bus options, then its own arguments.
+  std::vector<std::string> node_command(const std::string& name, std::vector<std::string> args) const {
+    std::vector<std::string> argv = {(fs::path(s_.bin_dir) / name).string(), "--lcm-url=" + s_.bus.lcm_url};
+    // An empty "--channel-prefix=" would make CLI11 take the next argument as the value.
+    if (!s_.bus.channel_prefix.empty()) argv.push_back("--channel-prefix=" + s_.bus.channel_prefix);
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
 
   void say(const std::string& text) {
     std::lock_guard<std::mutex> lock(output_mutex_);
