@@ -52,6 +52,14 @@ TEST(PipelineProcess, EverySampleIsTrackedAndSetpointsFollowTheControlLaw) {
   EXPECT_EQ(log.tracker_status.back().samples_received, published);
   EXPECT_EQ(log.tracker_status.back().gaps, 0);
 
+  // Paced on the monotonic clock by absolute deadlines: the publication times keep step with the
+  // device clock over the whole run (no cumulative drift), whatever single wake-ups cost.
+  ASSERT_EQ(int64_t(log.imu.size()), published);
+  const double host_span_s = double(log.imu.back().utime - log.imu.front().utime) * 1e-6;
+  const double device_span_s = double(log.imu.back().device_time_us - log.imu.front().device_time_us) * 1e-6;
+  EXPECT_NEAR(device_span_s, (published - 1) / kRate, 1e-9);
+  EXPECT_NEAR(host_span_s, device_span_s, 0.02);
+
   // Control was switched on during the rest, where the forearm is at zero angles; from then on
   // the demo motion's closed form holds: φ1 = k sin ψ cos θ, φ2 = −k sin θ (roll moves neither).
   const MotionScript motion = demo_motion_script(kDuration, kRest);
