@@ -9,15 +9,10 @@
 #include "viz/png_writer.hpp"
 #include "viz/renderer2d.hpp"
 
-#include <gtest/gtest.h>
+#include "support/png_read.hpp"
+#include "support/run_command.hpp"
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#include <stb_image.h>
-#pragma GCC diagnostic pop
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -305,28 +300,19 @@ TEST(CursorInTarget, UsesTheDistanceInPhiSpace) {
 
 // --- PNG round trip -----------------------------------------------------------------------------
 
-std::string temp_dir() {
-  char pattern[] = "/tmp/forearm_viz_test_XXXXXX";
-  const char* dir = mkdtemp(pattern);
-  if (dir == nullptr) throw std::runtime_error("mkdtemp failed");
-  return dir;
-}
-
 TEST_F(CursorSceneImage, PngRoundTripKeepsPixelsAndOrientation) {
   const auto state = state_deg(-45, 45, 30, 20, 6);
   const RgbaImage image = render(state);
-  const std::string dir = temp_dir();
-  const std::string path = dir + "/frame.png";
+  const test::TempDir dir("viz-png");
+  const std::string path = dir.path() + "/frame.png";
   write_png(path, image);
 
-  int w = 0, h = 0, channels = 0;
-  unsigned char* png = stbi_load(path.c_str(), &w, &h, &channels, 4);
-  ASSERT_NE(png, nullptr) << stbi_failure_reason();
-  EXPECT_EQ(w, kWidth);
-  EXPECT_EQ(h, kHeight);
+  const test::PngImage png = test::read_png(path);
+  ASSERT_EQ(png.width, kWidth);
+  ASSERT_EQ(png.height, kHeight);
   // PNG rows are top-down: row y of the file is row y from the top of the frame.
   auto png_pixel = [&](int x, int y) {
-    const unsigned char* p = png + (std::size_t(y) * w + x) * 4;
+    const unsigned char* p = png.rgba.data() + (std::size_t(y) * png.width + x) * 4;
     return Rgba8{p[0], p[1], p[2], p[3]};
   };
   const ExpectedLayout e(kWidth, kHeight);
@@ -342,9 +328,6 @@ TEST_F(CursorSceneImage, PngRoundTripKeepsPixelsAndOrientation) {
   // Upper half of the file holds the cursor at φ2 = 45° (not flipped).
   EXPECT_TRUE(colour_near(png_pixel(e.col(-45), e.row(45)), kCursorColour));
   EXPECT_TRUE(colour_near(png_pixel(e.col(30), e.row(20)), kCursorTargetOutColour));
-  stbi_image_free(png);
-  std::remove(path.c_str());
-  rmdir(dir.c_str());
 }
 
 TEST(PngWriter, FailureNamesThePath) {

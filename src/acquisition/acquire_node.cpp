@@ -5,99 +5,121 @@
 #include "bus/shutdown.hpp"
 
 #include "forearm/acquire_status_t.hpp"
+#include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
 #include "forearm/imu_truth_t.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace forearm {
 namespace {
 
-void publish_status(lcm::LCM& lcm, const bus::Channels& ch, int64_t seq, int8_t state,
-                    const AcquireNodeSettings& s, const std::string& device_id,
-                    const AcquireNodeReport& r, const std::string& message) {
-  acquire_status_t m{};
-  m.utime = bus::host_utime();
-  m.seq = seq;
-  m.source = "sim";
-  m.device_id = device_id;
-  m.state = state;
-  m.rate_hz = s.sim.rate_hz;
-  m.imu_published = r.published;
-  m.emg_published = 0;
-  m.device_gaps = 0;
-  m.late_wakeups = r.late_wakeups;
-  m.message = message;
-  lcm.publish(ch.acquire_status(), &m);
-}
+class AcquireNode {
+ public:
+  AcquireNode(const AcquireNodeSettings& s, SampleSource& source)
+      : s_(s), ch_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), source_(source) {
+    imu_.device_id = source.device_id();
+    for (auto& m : imu_.mag_ut) m = std::nan("");
+    truth_.motion = s.motion_name;
+    emg_.device_id = source.device_id();
+  }
+
+  AcquireNodeReport run() {
+    publish_status(acquire_status_t::STATE_STARTING, "starting");
+    const int64_t start_ns = bus::monotonic_ns();
+    const int64_t status_period_ns = int64_t(s_.status_period_s * 1e9);
+    int64_t next_status_ns = start_ns;
+    SourceState state = SourceState::kStreaming;
+    std::vector<SourceReading> batch;
+    while (!bus::shutdown_requested()) {
+      batch.clear();
+      const SourceState now_state = source_.read(batch, std::min(next_status_ns, bus::monotonic_ns() + 100000000));
+      for (const SourceReading& r : batch) publish(r);
+      if (now_state == SourceState::kFinished) break;
+      if (now_state != state || bus::monotonic_ns() >= next_status_ns) {
+        state = now_state;
+        publish_status(state == SourceState::kDeviceLost ? acquire_status_t::STATE_DEVICE_LOST
+                                                         : acquire_status_t::STATE_STREAMING,
+                       source_.message().empty() ? "streaming" : source_.message());
+        next_status_ns = bus::monotonic_ns() + status_period_ns;
+      }
+    }
+    AcquireNodeReport report{published_, source_.late_wakeups(), double(bus::monotonic_ns() - start_ns) * 1e-9};
+    publish_status(acquire_status_t::STATE_FINISHED,
+                   bus::shutdown_requested() ? "stopped by signal" : "source finished");
+    return report;
+  }
+
+ private:
+  void publish(const SourceReading& r) {
+    imu_.utime = bus::host_utime();
+    imu_.seq = imu_seq_;
+    imu_.device_time_us = r.imu.device_time_us;
+    imu_.device_counter = r.imu.counter;
+    bus::to_array(r.imu.gyro_rad_s, imu_.gyro_rad_s);
+    bus::to_array(r.imu.accel_m_s2, imu_.accel_m_s2);
+    imu_.temperature_c = r.imu.temperature_c;
+    imu_.flags = r.flags | (std::isfinite(r.imu.temperature_c) ? imu_sample_t::FLAG_TEMPERATURE_VALID : 0);
+    lcm_->publish(ch_.imu(), &imu_);
+    if (s_.publish_truth && r.truth) {
+      truth_.utime = imu_.utime;
+      truth_.seq = imu_seq_;
+      truth_.device_time_us = r.imu.device_time_us;
+      to_wxyz(r.truth->q_ns, truth_.q_ns);
+      to_wxyz(r.truth->q_sb, truth_.q_sb);
+      bus::to_array(r.truth->omega_s_rad_s, truth_.omega_s_rad_s);
+      bus::to_array(r.truth->specific_force_s_m_s2, truth_.specific_force_s_m_s2);
+      bus::to_array(r.truth->gyro_bias_rad_s, truth_.gyro_bias_rad_s);
+      bus::to_array(r.truth->accel_bias_m_s2, truth_.accel_bias_m_s2);
+      truth_.temperature_c = r.truth->temperature_c;
+      lcm_->publish(ch_.imu_truth(), &truth_);
+    }
+    if (!r.emg_v.empty()) {
+      emg_.utime = imu_.utime;
+      emg_.seq = emg_seq_++;
+      emg_.device_time_us = r.imu.device_time_us;
+      emg_.num_channels = int32_t(r.emg_v.size());
+      emg_.envelope_v = r.emg_v;
+      emg_.flags = (r.flags & imu_sample_t::FLAG_SIMULATED) ? emg_sample_t::FLAG_SIMULATED : 0;
+      lcm_->publish(ch_.emg(), &emg_);
+    }
+    ++imu_seq_;
+    ++published_;
+  }
+
+  void publish_status(int8_t state, const std::string& message) {
+    acquire_status_t m{};
+    m.utime = bus::host_utime();
+    m.seq = status_seq_++;
+    m.source = source_.kind();
+    m.device_id = source_.device_id();
+    m.state = state;
+    m.rate_hz = source_.rate_hz();
+    m.imu_published = published_;
+    m.emg_published = emg_seq_;
+    m.device_gaps = source_.device_gaps();
+    m.late_wakeups = source_.late_wakeups();
+    m.message = message;
+    lcm_->publish(ch_.acquire_status(), &m);
+  }
+
+  AcquireNodeSettings s_;
+  bus::Channels ch_;
+  std::unique_ptr<lcm::LCM> lcm_;
+  SampleSource& source_;
+  imu_sample_t imu_{};
+  imu_truth_t truth_{};
+  emg_sample_t emg_{};
+  int64_t imu_seq_ = 0, emg_seq_ = 0, status_seq_ = 0, published_ = 0;
+};
 
 }  // namespace
 
-AcquireNodeReport run_acquire_node(const AcquireNodeSettings& settings) {
-  auto lcm = bus::open_lcm(settings.bus.lcm_url);
-  const bus::Channels ch = settings.bus.channels();
-  SimulatedImu imu(settings.sim);
-  const std::string device_id = "sim:" + std::to_string(settings.sim.seed);
-
-  AcquireNodeReport report;
-  int64_t status_seq = 0;
-  publish_status(*lcm, ch, status_seq++, acquire_status_t::STATE_STARTING, settings, device_id,
-                 report, "starting");
-
-  const double period_ns = 1e9 / settings.sim.rate_hz;
-  const int64_t total = settings.duration_s > 0
-                            ? int64_t(std::floor(settings.duration_s * settings.sim.rate_hz)) + 1
-                            : INT64_MAX;
-  const int64_t status_every = std::max<int64_t>(1, int64_t(settings.status_period_s * settings.sim.rate_hz));
-  const int64_t start_ns = bus::monotonic_ns();
-
-  imu_sample_t msg{};
-  msg.device_id = device_id;
-  msg.flags = imu_sample_t::FLAG_SIMULATED;
-  imu_truth_t truth_msg{};
-  truth_msg.motion = settings.sim.motion.name;
-  to_wxyz(settings.sim.q_sb, truth_msg.q_sb);
-  for (auto& m : msg.mag_ut) m = std::nan("");
-  msg.temperature_c = std::nan("");
-
-  for (int64_t k = 0; k < total && !bus::shutdown_requested(); ++k) {
-    // Absolute deadlines: sample k is due at start + k·period, whatever earlier ones cost.
-    const int64_t deadline = start_ns + int64_t(std::llround(double(k) * period_ns));
-    bus::sleep_until_monotonic_ns(deadline);
-    if (bus::monotonic_ns() - deadline > int64_t(period_ns)) ++report.late_wakeups;
-
-    ImuTruth truth;
-    const ImuSample s = imu.sample(k, &truth);
-    msg.utime = bus::host_utime();
-    msg.seq = k;
-    msg.device_time_us = s.device_time_us;
-    msg.device_counter = s.counter;
-    bus::to_array(s.gyro_rad_s, msg.gyro_rad_s);
-    bus::to_array(s.accel_m_s2, msg.accel_m_s2);
-    lcm->publish(ch.imu(), &msg);
-    ++report.published;
-
-    if (settings.publish_truth) {
-      truth_msg.utime = msg.utime;
-      truth_msg.seq = k;
-      truth_msg.device_time_us = s.device_time_us;
-      to_wxyz(truth.q_ns, truth_msg.q_ns);
-      bus::to_array(truth.omega_s_rad_s, truth_msg.omega_s_rad_s);
-      bus::to_array(truth.specific_force_s_m_s2, truth_msg.specific_force_s_m_s2);
-      truth_msg.temperature_c = std::nan("");
-      lcm->publish(ch.imu_truth(), &truth_msg);
-    }
-    if (k % status_every == 0) {
-      publish_status(*lcm, ch, status_seq++, acquire_status_t::STATE_STREAMING, settings,
-                     device_id, report, "streaming");
-    }
-  }
-  report.elapsed_s = double(bus::monotonic_ns() - start_ns) * 1e-9;
-  publish_status(*lcm, ch, status_seq++, acquire_status_t::STATE_FINISHED, settings, device_id,
-                 report, bus::shutdown_requested() ? "stopped by signal" : "script finished");
-  return report;
+AcquireNodeReport run_acquire_node(const AcquireNodeSettings& settings, SampleSource& source) {
+  AcquireNode node(settings, source);
+  return node.run();
 }
 
 }  // namespace forearm

@@ -1,8 +1,9 @@
 #pragma once
-// forearm-acquire's node: paces a sample source on the monotonic clock and publishes IMU,
-// IMU_TRUTH and ACQUIRE_STATUS. The source itself (here the simulator) knows nothing of the bus.
+// forearm-acquire's node: publishes what a SampleSource yields on IMU (and IMU_TRUTH, EMG when
+// the source has them) and reports on ACQUIRE_STATUS a few times per second and once at the end.
+// The sources know nothing of the bus.
 
-#include "acquisition/simulated_imu.hpp"
+#include "acquisition/sample_source.hpp"
 #include "bus/node_options.hpp"
 
 #include <cstdint>
@@ -12,10 +13,9 @@ namespace forearm {
 
 struct AcquireNodeSettings {
   bus::NodeOptions bus;
-  SimulatedImuSettings sim;
-  double duration_s = 0.0;      // 0: run until SIGINT/SIGTERM
   bool publish_truth = true;
   double status_period_s = 0.25;
+  std::string motion_name;  // for IMU_TRUTH
 };
 
 struct AcquireNodeReport {
@@ -24,7 +24,7 @@ struct AcquireNodeReport {
   double elapsed_s = 0.0;
 };
 
-// Runs until the duration is reached or shutdown is requested; throws on a bus failure.
-AcquireNodeReport run_acquire_node(const AcquireNodeSettings& settings);
+// Runs until the source finishes or shutdown is requested; throws on a bus failure.
+AcquireNodeReport run_acquire_node(const AcquireNodeSettings& settings, SampleSource& source);
 
 }  // namespace forearm

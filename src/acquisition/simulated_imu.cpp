@@ -43,6 +43,7 @@ ImuSample SimulatedImu::sample(int64_t k, ImuTruth* truth) {
   if (sa > 0) s.accel_m_s2 += sa * Vec3(normal_(rng_), normal_(rng_), normal_(rng_));
   if (truth) {
     truth->q_ns = q_ns;
+    truth->q_sb = settings_.q_sb;
     truth->omega_s_rad_s = omega_s;
     truth->specific_force_s_m_s2 = f_s;
   }

@@ -33,8 +33,12 @@ struct SimulatedImuSettings {
 // Ground truth of one sample, for IMU_TRUTH and tests.
 struct ImuTruth {
   Quat q_ns = Quat::Identity();
+  Quat q_sb = Quat::Identity();
   Vec3 omega_s_rad_s = Vec3::Zero();  // instantaneous, at the sample time
   Vec3 specific_force_s_m_s2 = Vec3::Zero();
+  Vec3 gyro_bias_rad_s = Vec3::Zero();
+  Vec3 accel_bias_m_s2 = Vec3::Zero();
+  double temperature_c = std::numeric_limits<double>::quiet_NaN();
 };
 
 class SimulatedImu {

@@ -9,7 +9,15 @@
 
 namespace forearm::bus {
 
-std::unique_ptr<lcm::LCM> open_lcm(const std::string& url) {
+std::string with_receive_buffer(const std::string& url) {
+  const std::string base = url.empty() ? kDefaultLcmUrl : url;
+  if (base.rfind("udpm://", 0) != 0 || base.find("recv_buf_size=") != std::string::npos) return base;
+  return base + (base.find('?') == std::string::npos ? "?" : "&") +
+         "recv_buf_size=" + std::to_string(kReceiveBufferBytes);
+}
+
+std::unique_ptr<lcm::LCM> open_lcm(const std::string& requested_url) {
+  const std::string url = with_receive_buffer(requested_url);
   // liblcm prints a page of diagnostics (with ifconfig/route advice) when it fails; silence
   // it while connecting and say it in one line instead.
   std::fflush(stderr);
@@ -26,7 +34,7 @@ std::unique_ptr<lcm::LCM> open_lcm(const std::string& url) {
     throw std::runtime_error(fmt::format(
         "cannot open LCM at '{}': no multicast route? Try 'ip route add 224.0.0.0/4 dev lo' "
         "(and 'ip link set lo up multicast on'), or pass another --lcm-url",
-        url.empty() ? kDefaultLcmUrl : url));
+        requested_url.empty() ? kDefaultLcmUrl : requested_url));
   }
   return lcm;
 }

@@ -97,7 +97,7 @@ class Session {
     say(fmt::format("session folder {}", dir_.string()));
     write_manifest("running");
 
-    const std::string url_arg = "--lcm-url=" + s_.bus.lcm_url;
+    const std::string url_arg = "--lcm-url=" + bus::with_receive_buffer(s_.bus.lcm_url);
     start("logger", {find_on_path(s_.logger), "-q", "-f", url_arg,
                      "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
                      partial_log_.string()});
