@@ -1,4 +1,4 @@
-// forearm-lab: runs one session — logger, tracker, viz and source — into one session folder.
+// forearm-lab: runs one session — recorder, tracker, viz and source — into one session folder.
 
 #include "bus/cli.hpp"
 #include "bus/parse.hpp"
@@ -19,7 +19,7 @@ std::string own_directory(const char* argv0) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"forearm-lab: run one session (simulated IMU, tracker, viz, lcm-logger) into a session folder",
+  CLI::App app{"forearm-lab: run one session (simulated IMU, tracker, viz, recorder) into a session folder",
                "forearm-lab"};
   app.footer(
       "Example:\n"

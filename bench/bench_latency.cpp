@@ -70,9 +70,9 @@ int main(int argc, char** argv) {
   const std::string prefix = "BENCH" + std::to_string(getpid()) + "_";
   auto lcm = bus::open_lcm(url);
   Collector c;
-  lcm->subscribe(prefix + "SETPOINT", &Collector::on_setpoint, &c);
-  lcm->subscribe(prefix + "IMU", &Collector::on_imu, &c);
-  lcm->subscribe(prefix + "ACQUIRE_STATUS", &Collector::on_status, &c);
+  bus::subscribe(*lcm, prefix + "SETPOINT", &Collector::on_setpoint, &c);
+  bus::subscribe(*lcm, prefix + "IMU", &Collector::on_imu, &c);
+  bus::subscribe(*lcm, prefix + "ACQUIRE_STATUS", &Collector::on_status, &c);
 
   std::mutex out_mutex;
   bus::install_shutdown_handler();

@@ -21,6 +21,30 @@ inline constexpr int kReceiveBufferBytes = 2 * 1024 * 1024;
 // `url` with recv_buf_size=kReceiveBufferBytes added when it is a udpm:// URL that sets none.
 std::string with_receive_buffer(const std::string& url);
 
+// LCM keeps at most 30 messages queued per subscription and silently drops the rest: 30 ms of a
+// 1 kHz stream. Every forearm subscription gets room for 10 s instead.
+inline constexpr int kSubscriptionQueueCapacity = 10000;
+
+// lcm.subscribe() with kSubscriptionQueueCapacity; use it for every subscription.
+template <class Message, class Handler>
+lcm::Subscription* subscribe(lcm::LCM& lcm, const std::string& channel,
+                             void (Handler::*method)(const lcm::ReceiveBuffer*, const std::string&, const Message*),
+                             Handler* handler) {
+  lcm::Subscription* subscription = lcm.subscribe(channel, method, handler);
+  if (subscription) subscription->setQueueCapacity(kSubscriptionQueueCapacity);
+  return subscription;
+}
+
+// The same for an undecoded subscription (a channel regex, for recording).
+template <class Handler>
+lcm::Subscription* subscribe_raw(lcm::LCM& lcm, const std::string& channel_regex,
+                                 void (Handler::*method)(const lcm::ReceiveBuffer*, const std::string&),
+                                 Handler* handler) {
+  lcm::Subscription* subscription = lcm.subscribe(channel_regex, method, handler);
+  if (subscription) subscription->setQueueCapacity(kSubscriptionQueueCapacity);
+  return subscription;
+}
+
 // Returns a connected lcm::LCM (with_receive_buffer applied) or throws std::runtime_error
 // naming the URL and what to try.
 std::unique_ptr<lcm::LCM> open_lcm(const std::string& url);

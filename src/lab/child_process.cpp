@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,7 +19,7 @@ std::string ExitStatus::describe() const {
   return "exited with code " + std::to_string(code);
 }
 
-ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, std::mutex& output_mutex)
+ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, std::mutex& output_mutex, int nice)
     : name_(std::move(name)), argv_(std::move(argv)), output_mutex_(output_mutex) {
   int out_pipe[2], err_pipe[2];
   if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe: " + std::string(strerror(errno)));
@@ -30,6 +31,7 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, std:
   if (pid_ < 0) throw std::runtime_error("fork: " + std::string(strerror(errno)));
   if (pid_ == 0) {
     setpgid(0, 0);
+    if (nice != 0) setpriority(PRIO_PROCESS, 0, nice);  // best effort: EPERM leaves it as it is
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(1);  // the lab died before prctl took effect
     dup2(out_pipe[1], STDOUT_FILENO);
@@ -65,6 +67,12 @@ ChildProcess::~ChildProcess() {
   if (!exit_) stop(SIGTERM, 2.0);
   if (out_thread_.joinable()) out_thread_.join();
   if (err_thread_.joinable()) err_thread_.join();
+}
+
+int ChildProcess::nice_value() const {
+  errno = 0;
+  const int value = getpriority(PRIO_PROCESS, pid_);
+  return errno == 0 ? value : 0;
 }
 
 std::string ChildProcess::command_line() const {

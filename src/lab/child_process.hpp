@@ -24,7 +24,9 @@ class ChildProcess {
  public:
   // Starts argv[0] (a path) in its own process group, so a terminal's Ctrl-C reaches only the
   // lab, which then stops the children in order. Throws std::runtime_error if it cannot start.
-  ChildProcess(std::string name, std::vector<std::string> argv, std::mutex& output_mutex);
+  // `nice` < 0 raises its priority where that is permitted (root, or CAP_SYS_NICE); elsewhere
+  // it runs at the lab's own priority. nice_value() says what it got.
+  ChildProcess(std::string name, std::vector<std::string> argv, std::mutex& output_mutex, int nice = 0);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -32,6 +34,7 @@ class ChildProcess {
   const std::string& name() const { return name_; }
   pid_t pid() const { return pid_; }
   std::string command_line() const;
+  int nice_value() const;
 
   // The exit status once it has exited (non-blocking).
   std::optional<ExitStatus> poll();

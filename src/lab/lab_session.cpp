@@ -47,26 +47,11 @@ fs::path make_session_folder(const LabSettings& s) {
   return dir;
 }
 
-std::string find_on_path(const std::string& name) {
-  if (name.find('/') != std::string::npos) return name;
-  const char* path = std::getenv("PATH");
-  std::string p = path ? path : "/usr/bin:/bin";
-  size_t start = 0;
-  while (start <= p.size()) {
-    const size_t end = p.find(':', start);
-    const fs::path candidate = fs::path(p.substr(start, end - start)) / name;
-    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  throw std::runtime_error(name + " not found on PATH: install liblcm-bin ('make setup')");
-}
-
 // Watches TRACKER_STATUS so the lab knows when the tracker is up and tracking.
 class TrackerWatch {
  public:
   TrackerWatch(lcm::LCM& lcm, const std::string& channel) {
-    lcm.subscribe(channel, &TrackerWatch::on_status, this);
+    bus::subscribe(lcm, channel, &TrackerWatch::on_status, this);
   }
   bool heard = false;
   bool tracking = false;
@@ -98,9 +83,9 @@ class Session {
     write_manifest("running");
 
     const std::string url_arg = "--lcm-url=" + bus::with_receive_buffer(s_.bus.lcm_url);
-    start("logger", {find_on_path(s_.logger), "-q", "-f", url_arg,
-                     "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
-                     partial_log_.string()});
+    start("recorder", {(fs::path(s_.bin_dir) / "forearm-record").string(), url_arg,
+                       "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
+                       partial_log_.string()});
     start("track", node_command("forearm-track", {"--q-sb", s_.q_sb, "--integrator", s_.integrator}));
     if (s_.viz) {
       std::vector<std::string> viz = node_command(
@@ -110,9 +95,9 @@ class Session {
     }
     if (headless_ && s_.viz) say("no display: the viz renders offscreen (OSMesa) and writes PNG frames");
 
-    // The source starts only once the tracker is listening and the logger is recording, so
+    // The source starts only once the tracker is listening and the recorder is recording, so
     // that the first sample is both tracked and logged.
-    if (!wait_until([&] { return watch_->heard && log_has_data(); }, "the tracker and the logger to start")) {
+    if (!wait_until([&] { return watch_->heard && log_has_data(); }, "the tracker and the recorder to start")) {
       return finish(3);
     }
     start("acquire", node_command("forearm-acquire",
@@ -166,8 +151,16 @@ class Session {
     std::fflush(stdout);
   }
 
+  // The recorder and the real-time path (source, tracker) run at raised priority where allowed:
+  // the tracker's latency is the control loop's.
+  static int priority_for(const std::string& name) {
+    if (name == "recorder") return -10;
+    if (name == "track" || name == "acquire") return -5;
+    return 0;
+  }
+
   void start(const std::string& name, std::vector<std::string> argv) {
-    children_.push_back(std::make_unique<ChildProcess>(name, std::move(argv), output_mutex_));
+    children_.push_back(std::make_unique<ChildProcess>(name, std::move(argv), output_mutex_, priority_for(name)));
     say(fmt::format("started {} (pid {}): {}", name, children_.back()->pid(), children_.back()->command_line()));
   }
 
@@ -221,7 +214,7 @@ class Session {
   }
 
   // Source first, so nothing new arrives; then the consumers, each of which publishes a final
-  // status; the logger last, so it records those.
+  // status; the recorder last, so it records those.
   void stop_one(const std::string& name, int sig, double timeout_s) {
     if (ChildProcess* c = child(name)) {
       const bool was_running = !c->poll();
@@ -238,8 +231,8 @@ class Session {
     pause(0.1);
     stop_one("track", SIGTERM, 3.0);
     stop_one("viz", SIGTERM, 5.0);
-    pause(0.3);  // the logger receives the final statuses
-    stop_one("logger", SIGINT, 5.0);
+    pause(0.3);  // the recorder receives the final statuses
+    stop_one("recorder", SIGINT, 5.0);
   }
 
   int finish(int code, const std::string& outcome = "completed") {
@@ -292,7 +285,10 @@ class Session {
     j["run"] = {{"source", "sim"}, {"motion", "demo"}, {"rate_hz", s_.rate_hz}, {"motion_s", s_.motion_s},
                 {"rest_s", s_.rest_s}, {"q_sb_wxyz", s_.q_sb}, {"integrator", s_.integrator},
                 {"activate", s_.activate}, {"headless", headless_}};
-    for (const auto& c : children_) j["nodes"][c->name()] = {{"command", c->command_line()}};
+    for (const auto& c : children_) {
+      j["nodes"][c->name()] = {{"command", c->command_line()}};
+      if (!c->poll()) j["nodes"][c->name()]["nice"] = c->nice_value();
+    }
     for (const auto& [name, status] : exit_codes_) j["nodes"][name]["exit"] = status;
     if (!failed_node_.empty()) j["failed_node"] = failed_node_;
     const fs::path tmp = dir_ / "manifest.json.tmp";

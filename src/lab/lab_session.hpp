@@ -1,7 +1,7 @@
 #pragma once
-// forearm-lab's session: starts lcm-logger, forearm-track, forearm-viz and forearm-acquire for
+// forearm-lab's session: starts forearm-record, forearm-track, forearm-viz and forearm-acquire for
 // one session folder, forwards their output, notices a node that dies (names it, stops the
-// rest, fails), and stops everything in order — source first, logger last — so the log holds
+// rest, fails), and stops everything in order — source first, recorder last — so the log holds
 // every sample and the final status of every node. The log is written as
 // session.lcmlog.partial and renamed to session.lcmlog only after it has been read back whole.
 
@@ -16,7 +16,6 @@ struct LabSettings {
   std::string session_root = "sessions";
   std::string label = "demo";
   std::string bin_dir;               // where the forearm-* executables are
-  std::string logger = "lcm-logger";  // looked up on PATH unless a path
 
   // The scripted run (forwarded to the nodes).
   double rate_hz = 100.0;

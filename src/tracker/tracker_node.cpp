@@ -31,8 +31,8 @@ class TrackerNode {
  public:
   explicit TrackerNode(const TrackerNodeSettings& s)
       : settings_(s), channels_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), tracker_(s.tracker) {
-    lcm_->subscribe(channels_.imu(), &TrackerNode::on_imu, this);
-    lcm_->subscribe(channels_.control_cmd(), &TrackerNode::on_command, this);
+    bus::subscribe(*lcm_, channels_.imu(), &TrackerNode::on_imu, this);
+    bus::subscribe(*lcm_, channels_.control_cmd(), &TrackerNode::on_command, this);
     setpoint_.source = "forearm-track";
     setpoint_.mode = setpoint_t::MODE_IMU_ORIENTATION;
     orientation_.filter = integrator_name(s.tracker.integrator);

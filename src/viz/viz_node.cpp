@@ -1,5 +1,7 @@
 #include "viz/viz_node.hpp"
 
+#include "bus/lcm_connection.hpp"
+
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
 #include "viz/png_writer.hpp"
@@ -61,10 +63,10 @@ VizNode::VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
   scene_.target_rad = options_.default_target.centre_rad;
   scene_.target_radius_rad = options_.default_target.radius_rad;
   events_.reserve(16);
-  subscriptions_.push_back(lcm_.subscribe(channels_.setpoint(), &VizNode::on_setpoint, this));
-  subscriptions_.push_back(lcm_.subscribe(channels_.task_state(), &VizNode::on_task_state, this));
+  subscriptions_.push_back(bus::subscribe(lcm_, channels_.setpoint(), &VizNode::on_setpoint, this));
+  subscriptions_.push_back(bus::subscribe(lcm_, channels_.task_state(), &VizNode::on_task_state, this));
   subscriptions_.push_back(
-      lcm_.subscribe(channels_.control_cmd(), &VizNode::on_control_cmd, this));
+      bus::subscribe(lcm_, channels_.control_cmd(), &VizNode::on_control_cmd, this));
 }
 
 VizNode::~VizNode() {
