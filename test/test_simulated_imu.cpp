@@ -44,8 +44,10 @@ TEST(SimulatedImu, GyroReadsTheForearmRateInSensorCoordinates) {
 TEST(SimulatedImu, WhiteNoiseHasTheConfiguredDensity) {
   SimulatedImuSettings s;
   s.rate_hz = 400;
-  s.gyro_noise_density = 0.002;
-  s.accel_noise_density = 0.01;
+  for (int i = 0; i < 3; ++i) {
+    s.errors.gyro_noise[i].white_density = 0.002;
+    s.errors.accel_noise[i].white_density = 0.01;
+  }
   SimulatedImu imu(s);
   const int n = 40000;
   double sum2g = 0, sum2a = 0;
@@ -61,7 +63,7 @@ TEST(SimulatedImu, WhiteNoiseHasTheConfiguredDensity) {
 
 TEST(SimulatedImu, SameSeedSameStream) {
   SimulatedImuSettings s;
-  s.gyro_noise_density = 0.01;
+  s.errors.gyro_noise[0].white_density = 0.01;
   SimulatedImu a(s), b(s);
   s.seed = 2;
   SimulatedImu c(s);

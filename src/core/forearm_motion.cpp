@@ -1,6 +1,9 @@
 #include "core/forearm_motion.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 
 namespace forearm {
@@ -65,6 +68,96 @@ MotionScript demo_motion_script(double duration_s, double rest_s) {
   const double moving = duration_s - rest_s;
   for (const auto& m : moves) {
     script.keyframes.push_back({rest_s + m[0] * moving, m[1] * d, m[2] * d, m[3] * d});
+  }
+  return script;
+}
+
+}  // namespace forearm
+
+namespace forearm {
+
+MotionScript static_motion(const Quat& q_nb, double duration_s) {
+  MotionScript script;
+  script.name = "static";
+  script.q_nb0 = q_nb.normalized();
+  script.keyframes = {{0.0, 0, 0, 0}, {duration_s, 0, 0, 0}};
+  return script;
+}
+
+MotionScript calibration_sequence(const CalibrationSequenceSettings& s) {
+  if (s.poses < 1 || !(s.hold_s > 0) || !(s.rotation_rate_rad_s > 0)) {
+    throw std::invalid_argument("calibration sequence: need poses >= 1, hold_s > 0 and a positive rotation rate");
+  }
+  std::mt19937_64 rng(s.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // Gravity ("up") directions in B on a Fibonacci lattice, turned at random.
+  const Quat turn = axis_angle(Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5), 2 * kPi * unit(rng));
+  std::vector<Vec3> up(s.poses);
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < s.poses; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / s.poses;
+    const double r = std::sqrt(1.0 - z * z);
+    up[i] = turn * Vec3(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+  std::shuffle(up.begin(), up.end(), rng);
+
+  MotionScript script;
+  script.name = "calibration";
+  double t = 0.0;
+  Vec3 previous(0, 0, 0);
+  for (int i = 0; i < s.poses; ++i) {
+    // up_B = Rx(ρ)ᵀ Ry(θ)ᵀ e_z = (−sin θ, cos θ sin ρ, cos θ cos ρ); the heading ψ is free.
+    const Vec3& d = up[i];
+    const Vec3 angles(kPi * (2.0 * unit(rng) - 1.0), -std::asin(std::clamp(d.x(), -1.0, 1.0)),
+                      std::atan2(d.y(), d.z()));
+    if (i > 0) {
+      const double largest = (angles - previous).cwiseAbs().maxCoeff();
+      // Minimum jerk peaks at 1.875 × the mean rate.
+      t += std::max(s.min_transition_s, 1.875 * largest / s.rotation_rate_rad_s);
+    }
+    script.keyframes.push_back({t, angles.x(), angles.y(), angles.z()});
+    t += s.hold_s;
+    script.keyframes.push_back({t, angles.x(), angles.y(), angles.z()});
+    previous = angles;
+  }
+  return script;
+}
+
+std::vector<std::pair<double, double>> static_intervals(const MotionScript& script) {
+  std::vector<std::pair<double, double>> out;
+  const auto& k = script.keyframes;
+  for (size_t i = 0; i + 1 < k.size(); ++i) {
+    if (k[i].yaw_rad == k[i + 1].yaw_rad && k[i].pitch_rad == k[i + 1].pitch_rad &&
+        k[i].roll_rad == k[i + 1].roll_rad && k[i + 1].t_s > k[i].t_s) {
+      out.emplace_back(k[i].t_s, k[i + 1].t_s);
+    }
+  }
+  return out;
+}
+
+MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
+  std::mt19937_64 rng(s.seed);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  MotionScript script;
+  script.name = "forearm";
+  Vec3 at(0, 0, 0);
+  double t = 0.0;
+  script.keyframes.push_back({0.0, 0, 0, 0});
+  t = s.initial_rest_s;
+  script.keyframes.push_back({t, 0, 0, 0});
+  while (t < s.duration_s) {
+    const double movement_end = std::min(s.duration_s, t + uniform(s.movement_min_s, s.movement_max_s));
+    while (t < movement_end) {
+      const double step = std::min(uniform(s.submovement_min_s, s.submovement_max_s), movement_end - t);
+      if (step <= 1e-3) break;
+      at = Vec3(uniform(-s.yaw_range_rad, s.yaw_range_rad), uniform(s.pitch_min_rad, s.pitch_max_rad),
+                uniform(-s.roll_range_rad, s.roll_range_rad));
+      t += step;
+      script.keyframes.push_back({t, at.x(), at.y(), at.z()});
+    }
+    if (t >= s.duration_s) break;
+    t = std::min(s.duration_s, t + uniform(s.rest_min_s, s.rest_max_s));
+    script.keyframes.push_back({t, at.x(), at.y(), at.z()});
   }
   return script;
 }

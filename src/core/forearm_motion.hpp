@@ -9,7 +9,9 @@
 
 #include "core/quaternion.hpp"
 
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace forearm {
@@ -36,6 +38,41 @@ struct ForearmState {
 
 // The state at time t (s since the start of the script).
 ForearmState forearm_motion_at(const MotionScript& script, double t_s);
+
+// Holds one orientation for `duration_s`.
+MotionScript static_motion(const Quat& q_nb, double duration_s);
+
+// A calibration sequence (thesis §5.1, Tedaldi et al.): `poses` static orientations whose
+// gravity directions cover the sphere (a Fibonacci lattice, randomly turned and shuffled by the
+// seed, with a random heading each), held `hold_s` each, joined by minimum-jerk rotations at
+// about `rotation_rate_rad_s` peak. The first pose starts at t = 0: no long initial rest.
+struct CalibrationSequenceSettings {
+  int poses = 50;
+  double hold_s = 3.5;
+  double rotation_rate_rad_s = deg_to_rad(90.0);
+  double min_transition_s = 1.0;
+  uint64_t seed = 1;
+};
+MotionScript calibration_sequence(const CalibrationSequenceSettings& settings);
+
+// The static intervals of a calibration sequence, [start, end] in s, for tests.
+std::vector<std::pair<double, double>> static_intervals(const MotionScript& script);
+
+// Forearm-like use: a rest, then movements of movement_s (drawn in range) made of aimed
+// point-to-point submovements within human ranges (shoulder rotation ψ, elbow flexion θ,
+// pronation/supination ρ), separated by rests. Deterministic for a seed.
+struct ForearmLikeSettings {
+  double duration_s = 600.0;
+  double initial_rest_s = 2.0;
+  double rest_min_s = 1.0, rest_max_s = 3.0;
+  double movement_min_s = 5.0, movement_max_s = 15.0;
+  double submovement_min_s = 0.4, submovement_max_s = 1.2;
+  double yaw_range_rad = deg_to_rad(40.0);
+  double pitch_min_rad = deg_to_rad(-30.0), pitch_max_rad = deg_to_rad(60.0);
+  double roll_range_rad = deg_to_rad(80.0);
+  uint64_t seed = 1;
+};
+MotionScript forearm_like_motion(const ForearmLikeSettings& settings);
 
 // The demo's script: rest, then sweeps about z, y and x separately and together, within the
 // ±18° of forearm motion that k = 5 maps to the whole wrist range. Rest for `rest_s` first
