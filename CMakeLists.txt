@@ -95,6 +95,7 @@ forearm_app(forearm-acquire forearm_acquisition)
 forearm_app(forearm-track forearm_tracker)
 forearm_app(forearm-viz forearm_viz)
 forearm_app(forearm-lab forearm_lab)
+forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
 forearm_app(forearm-record forearm_lab)
 
 if(FOREARM_TESTS)

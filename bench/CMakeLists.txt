@@ -10,3 +10,7 @@ target_compile_definitions(bench_latency PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY
 
 set_target_properties(bench_orientation_update bench_latency PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(bench_allan bench_allan.cpp)
+target_link_libraries(bench_allan PRIVATE forearm_core CLI11::CLI11 Threads::Threads)
+set_target_properties(bench_allan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

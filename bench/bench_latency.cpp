@@ -1,7 +1,9 @@
 // End-to-end latency of the live loop over LCM on loopback: IMU sample published by
 // forearm-acquire → SETPOINT received here from forearm-track, at 1 kHz. The one-hop latency of
 // the IMU message itself (acquire → here) is measured in the same run as the reference.
-// Issue target: p99 ≤ 1 ms and 0 drops on an idle machine.
+// Issue target: p99 ≤ 1 ms and 0 drops on an idle machine. Also the source's soak figures (issue
+// 3: run with --duration 600): IMU gaps seen by a subscriber, and the publish-time jitter, the
+// deviation of each sample's publication from its schedule start + k / rate.
 
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
@@ -16,6 +18,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -29,6 +32,8 @@ namespace {
 
 struct Collector {
   std::vector<int64_t> loop_us, hop_us;
+  std::vector<int64_t> publish_utime;  // by IMU seq order of arrival
+  int64_t imu_gaps = 0, last_imu_seq = -1;
   std::unordered_set<int64_t> seen;
   int64_t published = -1;
   bool finished = false;
@@ -39,6 +44,9 @@ struct Collector {
   }
   void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
     hop_us.push_back(bus::host_utime() - m->utime);
+    if (last_imu_seq >= 0 && m->seq != last_imu_seq + 1) ++imu_gaps;
+    last_imu_seq = m->seq;
+    if (m->seq == int64_t(publish_utime.size())) publish_utime.push_back(m->utime);
   }
   void on_status(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m) {
     published = m->imu_published;
@@ -99,11 +107,23 @@ int main(int argc, char** argv) {
   std::printf("IMU publish -> SETPOINT received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, %lld dropped\n",
               p50, p99, mx, (long long)c.seen.size(), (long long)drops);
   std::printf("reference, one LCM hop (IMU publish -> received): p50 %.0f us, p99 %.0f us\n", hop50, hop99);
+  // Publish-time jitter against the schedule, anchored at the earliest-published sample so that
+  // only lateness counts (the pacing never publishes early).
+  std::vector<int64_t> jitter_us;
+  const double period_us = 1e6 / rate;
+  double offset = INFINITY;
+  for (size_t k = 0; k < c.publish_utime.size(); ++k) offset = std::min(offset, c.publish_utime[k] - k * period_us);
+  for (size_t k = 0; k < c.publish_utime.size(); ++k) jitter_us.push_back(int64_t(c.publish_utime[k] - k * period_us - offset));
+  const double j50 = percentile(jitter_us, 50), j99 = percentile(jitter_us, 99);
+  const double jmax = jitter_us.empty() ? NAN : double(*std::max_element(jitter_us.begin(), jitter_us.end()));
+  std::printf("source soak: %lld IMU samples, %lld gaps seen by a subscriber; publish-time jitter p50 %.0f us, p99 %.0f us, max %.0f us\n",
+              (long long)c.publish_utime.size(), (long long)c.imu_gaps, j50, j99, jmax);
   if (!out_path.empty()) {
     std::ofstream(out_path) << fmt::format(
         "{{\"rate_hz\": {}, \"duration_s\": {}, \"samples\": {}, \"dropped\": {}, \"loop_p50_us\": {}, "
-        "\"loop_p99_us\": {}, \"loop_max_us\": {}, \"hop_p50_us\": {}, \"hop_p99_us\": {}}}\n",
-        rate, duration, c.seen.size(), drops, p50, p99, mx, hop50, hop99);
+        "\"loop_p99_us\": {}, \"loop_max_us\": {}, \"hop_p50_us\": {}, \"hop_p99_us\": {}, "
+        "\"imu_gaps\": {}, \"publish_jitter_p50_us\": {}, \"publish_jitter_p99_us\": {}, \"publish_jitter_max_us\": {}}}\n",
+        rate, duration, c.seen.size(), drops, p50, p99, mx, hop50, hop99, c.imu_gaps, j50, j99, jmax);
   }
-  return drops == 0 ? 0 : 1;
+  return drops == 0 && c.imu_gaps == 0 ? 0 : 1;
 }

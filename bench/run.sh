@@ -10,4 +10,16 @@ echo "== orientation update throughput (one core) =="
 echo
 echo "== latency IMU -> SETPOINT over LCM, 1 kHz for ${FOREARM_BENCH_LATENCY_S:-60} s =="
 "$build/bench/bench_latency" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --out "$out/latency.json"
+echo
+echo "== overlapping ADEV, 12 h at 100 Hz x 6 axes, 92 log-spaced tau, with intervals =="
+"$build/bench/bench_allan" --write-raw "$out/imu_12h_100hz.f64" --out "$out/allan.json"
+echo "-- whole process: forearm-allan on the raw float64 file (207 MB) --"
+allan_cmd=("$build/bin/forearm-allan" "$out/imu_12h_100hz.f64" --columns 6 --rate 100 --taus log:92 \
+  --plots off --quiet --out "$out/allan")
+if [ -x /usr/bin/time ]; then
+  /usr/bin/time -f "wall %e s, peak RSS %M kB (input 207360 kB)" "${allan_cmd[@]}"
+else
+  time "${allan_cmd[@]}"   # no GNU time here: wall time only, no peak RSS
+fi
+rm -f "$out/imu_12h_100hz.f64"
 echo "results in $out"

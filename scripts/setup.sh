@@ -15,8 +15,10 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # plots of the offline tools (forearm-allan)
+  python3-numpy python3-matplotlib
   # network namespaces and process tools used by integration tests
-  iproute2 procps util-linux
+  iproute2 procps util-linux time
 )
 
 missing=()

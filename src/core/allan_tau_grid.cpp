@@ -95,10 +95,17 @@ std::vector<int64_t> tau_grid(const TauGridSpec& spec, int64_t n, double rate_hz
       for (int64_t v = 1; v <= m_max; ++v) m.push_back(v);
       break;
     case TauGridKind::kLog: {
-      const double top = std::log10(static_cast<double>(m_max));
-      for (int k = 0; k < spec.log_points; ++k) {
-        const double e = spec.log_points == 1 ? 0.0 : top * k / (spec.log_points - 1);
-        m.push_back(std::clamp<int64_t>(std::llround(std::pow(10.0, e)), 1, m_max));
+      // N distinct m from 1 to m_max, log-spaced; where log spacing would step by less than one
+      // sample (the short end), consecutive integers instead. Fewer only when m_max < N.
+      const int64_t count = std::min<int64_t>(spec.log_points, m_max);
+      m.push_back(1);
+      for (int64_t k = 1; k < count; ++k) {
+        const double prev = static_cast<double>(m.back());
+        const int64_t left = count - k;  // points still to place, the last one at m_max
+        const double ratio = std::pow(static_cast<double>(m_max) / prev, 1.0 / left);
+        int64_t next = std::max<int64_t>(m.back() + 1, std::llround(prev * ratio));
+        next = std::min<int64_t>(next, m_max - (left - 1));
+        m.push_back(next);
       }
       break;
     }

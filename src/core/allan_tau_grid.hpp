@@ -1,7 +1,8 @@
 #pragma once
 // The averaging times τ = m·τ0 at which an Allan deviation is evaluated (thesis §3.6; NIST SP
-// 1065 §5.2): octave (m = 1, 2, 4, …), decade (1, 2, 4 × 10^k, as allantools), log:N (N points
-// log-spaced in m, rounded to integers and de-duplicated, so possibly fewer), all (every m), or
+// 1065 §5.2): octave (m = 1, 2, 4, …), decade (1, 2, 4 × 10^k, as allantools), log:N (N distinct
+// integer m from 1 to the maximum, log-spaced; consecutive at the short end where log spacing
+// would step by less than one sample), all (every m), or
 // list:τ1,τ2,… in seconds. Every grid stops at the largest m the record allows, m ≤ N/2 (two
 // clusters, one difference); a listed τ beyond that is an error naming the record length.
 

@@ -1,0 +1,25 @@
+#pragma once
+// Reading a static IMU record from an lcm-logger log: the imu_sample_t events of one channel
+// (default "IMU", or prefix + "IMU"), as canonical noise-record rows (core/noise_record.hpp):
+// t = device_time_us (the device clock, not the host's), specific force, rate, and temperature
+// when every sample has FLAG_TEMPERATURE_VALID. Events of other channels are skipped. An event
+// that does not decode, a non-finite value, a device-clock step back or gap, or a
+// FLAG_GAP_BEFORE sample is an error naming the file and the event number.
+
+#include "core/noise_record.hpp"
+
+#include <string>
+
+namespace forearm::bus {
+
+struct ImuLogReadSettings {
+  std::string channel = "IMU";
+  double rate_hz = 0.0;     // 0: from the device clock
+  int64_t chunk_rows = 1 << 16;
+  double gap_factor = 1.5;
+};
+
+RecordInfo probe_imu_log(const std::string& path, const ImuLogReadSettings& settings);
+int64_t stream_imu_log(const RecordInfo& info, const ImuLogReadSettings& settings, const RecordSink& sink);
+
+}  // namespace forearm::bus
