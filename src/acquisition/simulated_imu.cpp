@@ -89,8 +89,15 @@ ImuErrorSettings imu_preset(const std::string& name, uint64_t seed) {
 
 void apply_imu_preset(SimulatedImuSettings& s, const std::string& name) {
   s.errors = imu_preset(name, s.seed);
-  s.quantize = name != "ideal";
   s.saturate = name != "ideal";
+  // The BMX055 at its power-on ranges: ±2 g over 12 bits (0.98 mg, below the 1.5 mg noise of a
+  // 100 Hz sample), ±500 °/s over 16 bits. The thesis' noise figures were read off the real
+  // output, quantisation included, so that preset adds none of its own.
+  s.quantize = name == "bmx055";
+  if (name == "bmx055") {
+    s.accel_range = {2.0 * kStandardGravity, 12};
+    s.gyro_range = {deg_to_rad(500.0), 16};
+  }
 }
 
 SimulatedImu::SimulatedImu(SimulatedImuSettings settings)

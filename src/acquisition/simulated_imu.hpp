@@ -87,8 +87,10 @@ struct SimulatedImuSettings {
 //  "bmx055" datasheet noise (gyro 0.014 °/s/√Hz, accelerometer 150 µg/√Hz), misalignment
 //           0.5–2°, scale 0.97–1.03, accelerometer bias ~0.03 g, gyro turn-on bias ~0.5 °/s,
 //           a cubic bias–temperature characteristic, quantisation and saturation on;
+//           (ranges ±2 g / 12 bit, ±500 °/s / 16 bit);
 //  "thesis" as bmx055 but the noise the thesis identified (Tables 6.1, 6.3): ARW
-//           0.005/0.007/0.0037 °/√s, gyro bias instability ~0.001 °/s, VRW 8.5e-5/1.3e-4/4.9e-4.
+//           0.005/0.007/0.0037 °/√s, gyro bias instability ~0.001 °/s, VRW 8.5e-5/1.3e-4/4.9e-4,
+//           no quantisation of its own (the identified noise includes the real one's).
 // Throws std::invalid_argument naming the accepted presets.
 ImuErrorSettings imu_preset(const std::string& name, uint64_t seed);
 // Sets errors, quantize and saturate for the preset.
