@@ -2,6 +2,7 @@
 // simulator's ground truth), EMG and ACQUIRE_STATUS.
 
 #include "acquisition/acquire_node.hpp"
+#include "acquisition/hid_cli.hpp"
 #include "acquisition/sim_cli.hpp"
 #include "bus/cli.hpp"
 #include "bus/shutdown.hpp"
@@ -11,19 +12,32 @@
 using namespace forearm;
 
 int main(int argc, char** argv) {
-  CLI::App app{"forearm-acquire: publish IMU samples from a simulated forearm IMU", "forearm-acquire"};
+  CLI::App app{"forearm-acquire: publish IMU samples from a simulated forearm IMU or a USB HID IMU board", "forearm-acquire"};
   app.footer(
       "Example:\n"
       "  forearm-acquire --rate 1000 --motion demo --duration 8\n"
       "  forearm-acquire --preset bmx055 --motion calibration --poses 20 --tremor-deg-s 1.7\n"
+      "  forearm-acquire --list                                   # HID boards plugged in\n"
+      "  forearm-acquire --source hid --device 1209:A055 --hid-capture raw.hidcap\n"
+      "  forearm-acquire --source hid --hid-replay raw.hidcap     # the same reports again\n"
       "  lcm-spy   # or forearm-track, to see the IMU channel\n");
   AcquireNodeSettings s;
   SimCliOptions sim;
   bus::add_node_options(app, s.bus);
   add_sim_options(app, sim);
+  std::string source_kind = "sim";
+  bool list = false;
+  HidCliOptions hid;
+  app.add_option("--source", source_kind, "where samples come from: sim | hid (docs/hid_protocol.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sim", "hid"}));
+  app.add_flag("--list", list, "list the forearm HID boards plugged in, and exit");
+  add_hid_options(app, hid);
 
   return bus::run_main(app, argc, argv, [&] {
-    std::unique_ptr<SampleSource> source = make_sim_source(sim, &s.motion_name);
+    if (list) return list_hid_devices(hid, stdout);
+    std::unique_ptr<SampleSource> source =
+        source_kind == "hid" ? make_hid_source(hid) : make_sim_source(sim, &s.motion_name);
     bus::install_shutdown_handler();
     const AcquireNodeReport r = run_acquire_node(s, *source);
     std::printf("forearm-acquire: published %lld IMU samples in %.2f s (%lld late wake-ups)\n",

@@ -21,7 +21,6 @@ class AcquireNode {
   AcquireNode(const AcquireNodeSettings& s, SampleSource& source)
       : s_(s), ch_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), source_(source) {
     imu_.device_id = source.device_id();
-    for (auto& m : imu_.mag_ut) m = std::nan("");
     truth_.motion = s.motion_name;
     emg_.device_id = source.device_id();
   }
@@ -62,6 +61,12 @@ class AcquireNode {
     bus::to_array(r.imu.accel_m_s2, imu_.accel_m_s2);
     imu_.temperature_c = r.imu.temperature_c;
     imu_.flags = r.flags | (std::isfinite(r.imu.temperature_c) ? imu_sample_t::FLAG_TEMPERATURE_VALID : 0);
+    if (r.mag_ut) {
+      bus::to_array(*r.mag_ut, imu_.mag_ut);
+      imu_.flags |= imu_sample_t::FLAG_MAG_VALID;
+    } else {
+      for (auto& m : imu_.mag_ut) m = std::nan("");
+    }
     lcm_->publish(ch_.imu(), &imu_);
     if (s_.publish_truth && r.truth) {
       truth_.utime = imu_.utime;

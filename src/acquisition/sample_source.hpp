@@ -22,6 +22,7 @@ struct SourceReading {
   int32_t flags = 0;               // imu_sample_t::FLAG_* bits
   std::optional<ImuTruth> truth;   // simulated sources only
   std::vector<double> emg_v;       // EMG envelopes that came with this sample, if any
+  std::optional<Vec3> mag_ut;      // magnetometer, when the device has a valid reading
 };
 
 enum class SourceState {

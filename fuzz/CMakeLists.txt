@@ -1,0 +1,20 @@
+# The HID report fuzzer: a project of its own, so the main build never depends on clang.
+#   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++   # libFuzzer + ASan + UBSan
+#   cmake -S fuzz -B build-fuzz                                # any compiler: ASan + UBSan driver
+cmake_minimum_required(VERSION 3.18)
+project(forearm_fuzz LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set(srcs hid_report_fuzzer.cpp ${root}/src/acquisition/hid_report.cpp ${root}/src/acquisition/hid_sample_clock.cpp)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_executable(hid_report_fuzzer ${srcs})
+  target_compile_options(hid_report_fuzzer PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
+  target_link_options(hid_report_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+else()
+  add_executable(hid_report_fuzzer ${srcs} standalone_main.cpp)
+  target_compile_options(hid_report_fuzzer PRIVATE -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all)
+  target_link_options(hid_report_fuzzer PRIVATE -fsanitize=address,undefined)
+endif()
+target_include_directories(hid_report_fuzzer PRIVATE ${root}/src)
+target_link_libraries(hid_report_fuzzer PRIVATE Eigen3::Eigen)

@@ -1,0 +1,168 @@
+#include "acquisition/hid_source.hpp"
+
+#include "bus/clock.hpp"
+
+#include "forearm/imu_sample_t.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace forearm {
+namespace {
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", s);
+  return buf;
+}
+
+// At most this many reports per read() call, so the node gets to publish its status even when
+// a backlog is waiting.
+constexpr int kMaxReportsPerRead = 64;
+
+}  // namespace
+
+HidSource::HidSource(std::unique_ptr<hid::Transport> transport, HidSourceSettings settings)
+    : transport_(std::move(transport)), settings_(std::move(settings)) {}
+
+bool HidSource::try_open(std::string& error) {
+  auto info = transport_->open(settings_.device, error);
+  if (!info) return false;
+  std::vector<uint8_t> bytes;
+  std::string why;
+  if (!transport_->get_feature_report(hid::kFeatureReportId, bytes, why)) {
+    error = "cannot read the feature report of " + to_string(settings_.device) + ": " + why;
+    transport_->close();
+    return false;
+  }
+  const auto parsed = hid::parse_feature_report(bytes.data(), bytes.size());
+  if (!parsed.ok()) {
+    error = "device " + to_string(settings_.device) + ": " + parsed.reason;
+    transport_->close();
+    return false;
+  }
+  config_ = parsed.value;
+  device_ = *info;
+  connected_ = true;
+  return true;
+}
+
+void HidSource::start() {
+  std::string error;
+  if (!try_open(error)) throw std::runtime_error(error);
+  // From now on only this board: a reconnect must not silently switch to another one.
+  const std::string serial = !config_.serial.empty() ? config_.serial : device_.serial;
+  if (settings_.device.serial.empty() && !device_.serial.empty()) settings_.device.serial = device_.serial;
+  device_id_ = !serial.empty() ? serial : "hid:" + to_string(settings_.device);
+  last_data_ns_ = bus::monotonic_ns();
+}
+
+void HidSource::on_disconnect(int64_t now_ns) {
+  transport_->close();
+  connected_ = false;
+  ++stats_.disconnects;
+  backoff_s_ = settings_.backoff_initial_s;
+  next_retry_ns_ = now_ns + int64_t(backoff_s_ * 1e9);
+  last_open_error_.clear();
+}
+
+SourceState HidSource::read(std::vector<SourceReading>& out, int64_t deadline_ns) {
+  if (!connected_) {
+    if (bus::monotonic_ns() < next_retry_ns_) {
+      bus::sleep_until_monotonic_ns(std::min(next_retry_ns_, deadline_ns));
+      if (bus::monotonic_ns() < next_retry_ns_) return SourceState::kDeviceLost;
+    }
+    const int64_t now = bus::monotonic_ns();
+    if (!try_open(last_open_error_)) {
+      if (transport_->ended()) return SourceState::kFinished;
+      backoff_s_ = std::min(2.0 * backoff_s_, settings_.backoff_max_s);
+      next_retry_ns_ = now + int64_t(backoff_s_ * 1e9);
+      return SourceState::kDeviceLost;
+    }
+    ++stats_.reconnects;
+    hid::mark_interruption(clock_, (now - last_data_ns_) / 1000);
+    return SourceState::kStreaming;
+  }
+  const size_t before = out.size();
+  for (int n = 0; n < kMaxReportsPerRead; ++n) {
+    // Wait for the first report until the deadline; then only take what is already there.
+    const int64_t left_ns = out.size() > before ? 0 : std::max<int64_t>(0, deadline_ns - bus::monotonic_ns());
+    const int timeout_ms = int((left_ns + 999999) / 1000000);
+    switch (transport_->read(buffer_, timeout_ms)) {
+      case hid::ReadStatus::kData:
+        last_data_ns_ = bus::monotonic_ns();
+        handle_report(buffer_, out);
+        continue;
+      case hid::ReadStatus::kTimeout:
+        if (out.size() == before && bus::monotonic_ns() < deadline_ns && left_ns > 0) continue;
+        return SourceState::kStreaming;
+      case hid::ReadStatus::kDisconnected:
+        // The readings already in `out` are good; the node publishes them, then the loss.
+        on_disconnect(bus::monotonic_ns());
+        return SourceState::kDeviceLost;
+      case hid::ReadStatus::kEnded:
+        return SourceState::kFinished;
+    }
+  }
+  return SourceState::kStreaming;
+}
+
+void HidSource::handle_report(const std::vector<uint8_t>& bytes, std::vector<SourceReading>& out) {
+  ++stats_.reports;
+  const auto parsed = hid::parse_input_report(bytes.data(), bytes.size(), config_);
+  if (!parsed.ok()) {
+    ++stats_.malformed;
+    stats_.last_malformed = parsed.reason;
+    return;
+  }
+  for (const hid::RawSample& raw : parsed.value.samples) {
+    const hid::Step st = hid::step(clock_, raw.counter, raw.timestamp_us, config_.odr_hz);
+    if (st.kind == hid::StepKind::kDuplicate) {
+      ++stats_.duplicates;
+      continue;
+    }
+    SourceReading r;
+    if (st.kind == hid::StepKind::kGap) {
+      r.flags |= imu_sample_t::FLAG_GAP_BEFORE;
+      ++stats_.gaps;
+      stats_.missing += st.missing;
+    }
+    if (st.restarted) ++stats_.restarts;
+    const hid::SiSample si = hid::to_si(raw, config_);
+    r.imu.counter = st.counter;
+    r.imu.device_time_us = st.time_us;
+    r.imu.gyro_rad_s = si.gyro_rad_s;
+    r.imu.accel_m_s2 = si.accel_m_s2;
+    r.imu.temperature_c = si.temperature_c;  // NaN unless valid: the node sets the flag from that
+    if (si.gyro_saturated) r.flags |= imu_sample_t::FLAG_GYRO_SATURATED;
+    if (si.accel_saturated) r.flags |= imu_sample_t::FLAG_ACCEL_SATURATED;
+    if (si.mag_valid) r.mag_ut = si.mag_ut;
+    r.emg_v = si.emg_v;
+    out.push_back(std::move(r));
+    ++stats_.samples;
+  }
+}
+
+std::string HidSource::message() const {
+  if (!connected_) {
+    std::string m = "disconnected: retrying in " + seconds(backoff_s_);
+    if (!last_open_error_.empty()) m += "; last attempt: " + last_open_error_;
+    return m;
+  }
+  std::string m;
+  const auto add = [&m](const std::string& part) { m += (m.empty() ? "streaming; " : "; ") + part; };
+  if (stats_.malformed > 0) {
+    add(std::to_string(stats_.malformed) + " malformed report" + (stats_.malformed == 1 ? "" : "s") +
+        " skipped (last: " + stats_.last_malformed + ")");
+  }
+  if (stats_.duplicates > 0) add(std::to_string(stats_.duplicates) + " duplicate samples dropped");
+  if (stats_.missing > 0) add(std::to_string(stats_.missing) + " samples missing in " + std::to_string(stats_.gaps) + " gaps");
+  if (stats_.reconnects > 0) {
+    add("reconnected " + std::to_string(stats_.reconnects) + (stats_.reconnects == 1 ? " time" : " times"));
+  }
+  return m;
+}
+
+}  // namespace forearm
