@@ -78,6 +78,10 @@ target_link_libraries(forearm_tracker PUBLIC forearm_core forearm_bus)
 forearm_library(forearm_viz viz)
 target_link_libraries(forearm_viz PUBLIC forearm_core forearm_bus PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 target_include_directories(forearm_viz PUBLIC /usr/include/stb)
+# The operator panel. Debian's libimgui is a static archive that also holds backends; only the
+# core is used (the panel draws through our GL table, see src/viz/imgui_renderer.hpp).
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+target_link_libraries(forearm_viz PUBLIC PkgConfig::IMGUI)
 if(FOREARM_GUI)
   target_link_libraries(forearm_viz PUBLIC PkgConfig::GLFW)
   target_compile_definitions(forearm_viz PUBLIC FOREARM_HAVE_GLFW=1)

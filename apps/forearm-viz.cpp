@@ -1,6 +1,8 @@
-// forearm-viz: the participant's display. Shows the cursor task (thesis Fig. 5.10) for the
-// set-points on the bus, turns clicks into ACTIVATE/DEACTIVATE, and renders offscreen with
-// OSMesa when run --headless (CI, recordings, machines without a display).
+// forearm-viz: the participant's display. Shows the cursor task (thesis Fig. 5.10) or the
+// virtual prosthesis (Fig. 5.11) for the set-points on the bus, turns clicks into
+// ACTIVATE/DEACTIVATE, takes the mouse or the keyboard (sEMG emulation) as input device, opens
+// the operator panel for the test conductor, and renders offscreen with OSMesa when run
+// --headless (CI, recordings, machines without a display).
 
 #include "bus/cli.hpp"
 #include "bus/lcm_connection.hpp"
@@ -19,14 +21,18 @@
 
 int main(int argc, char** argv) {
   using namespace forearm;
-  CLI::App app{"Cursor-task display: shows the wrist set-points (φ1 rotation, φ2 flexion) and "
-               "the target; a left click in the window activates or deactivates control.",
+  CLI::App app{"Participant display of the TAC tasks: the cursor task or the virtual prosthesis "
+               "for the wrist set-points (φ1 rotation, φ2 flexion); a left click in the window "
+               "activates or deactivates control. Optionally the mouse or the keyboard as input "
+               "device and an operator panel for the test conductor.",
                "forearm-viz"};
   bus::NodeOptions node;
   viz::VizNodeOptions options;
   bool headless = false;
   int width = 640, height = 480;
   std::string target_deg = "30,20,6";
+  bool operator_panel = false;
+  int panel_width = 560, panel_height = 440;
 
   app.add_flag("--headless", headless,
                "render offscreen with OSMesa (no display needed); use --frames-dir to see frames");
@@ -59,25 +65,70 @@ int main(int argc, char** argv) {
             return viz::parse_target_deg(text, error) ? std::string() : error;
           },
           "X,Y,R"));
+  std::string scene = "task", input = "tracker";
+  app.add_option("--scene", scene,
+                 "task | cursor | prosthesis: the scene TASK_STATE names (the cursor until a "
+                 "task runner speaks), or always this one")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"task", "cursor", "prosthesis"}));
+  app.add_option("--input", input,
+                 "tracker | mouse | keyboard-emg. tracker: show the tracker's set-points. mouse: "
+                 "the pointer sets φ1, φ2 (2 px/° at 640x480, the cursor plot's scale) and "
+                 "the viz publishes them on SETPOINT. keyboard-emg: hold J / K for sEMG "
+                 "channel 1 / 2 (with Shift: a fast contraction, switching to flexion), "
+                 "published on EMG")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"tracker", "mouse", "keyboard-emg"}));
+  app.add_flag("--operator-panel", operator_panel,
+               "open the test conductor's panel in a second window (headless: rendered offscreen "
+               "and written as panel_NNNNNN.png next to the frames)");
+  app.add_option("--panel-width", panel_width, "operator panel width, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(200, 8192));
+  app.add_option("--panel-height", panel_height, "operator panel height, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(200, 8192));
+  app.add_option("--participant", options.participant_id, "participant id, for the panel");
+  app.add_option("--group", options.group, "participant group, for the panel");
   bus::add_node_options(app, node);
   app.footer(
       "Examples:\n"
       "  forearm-viz                      window on $DISPLAY; click to (de)activate control\n"
       "  forearm-viz --headless --frames-dir /tmp/frames --duration-s 5\n"
       "                                   offscreen, one PNG per second, stop after 5 s\n"
+      "  forearm-viz --scene prosthesis --input mouse\n"
+      "                                   the virtual prosthesis, driven by the mouse\n"
+      "  forearm-viz --input keyboard-emg --operator-panel --participant P07 --group amputee\n"
+      "                                   J/K as sEMG electrodes, and the conductor's panel\n"
+      "  forearm-viz --headless --scene prosthesis --operator-panel --frames-dir /tmp/f\n"
+      "                                   frame_NNNNNN.png and panel_NNNNNN.png, once a second\n"
+      "Operator panel buttons publish CONTROL_CMD (source forearm-viz:panel): Start / Pause /\n"
+      "Resume / Abort as command 0 with argument task:start / task:pause / task:resume /\n"
+      "task:abort for the task runner; Align sensor / Calibrate as ALIGN_START / CALIBRATE_START.\n"
       "A CONTROL_CMD CAPTURE_FRAME message writes the next frame as PNG (to its argument, or\n"
       "capture_NNNNNN.png in --frames-dir or the current directory).\n");
 
   return bus::run_main(app, argc, argv, [&] {
     std::string error;
     options.default_target = *viz::parse_target_deg(target_deg, error);  // validated above
+    options.scene = scene == "cursor"       ? viz::SceneChoice::Cursor
+                    : scene == "prosthesis" ? viz::SceneChoice::Prosthesis
+                                            : viz::SceneChoice::FromTask;
+    options.input = input == "mouse"          ? viz::InputDevice::Mouse
+                    : input == "keyboard-emg" ? viz::InputDevice::KeyboardEmg
+                                              : viz::InputDevice::Tracker;
 
     // The surface first: without a display that is the error worth reporting, not the bus.
     std::unique_ptr<viz::RenderSurface> surface =
         headless ? viz::make_osmesa_surface(width, height)
-                 : viz::make_glfw_surface(width, height, "forearm-viz: cursor task");
+                 : viz::make_glfw_surface(width, height, "forearm-viz: participant");
+    std::unique_ptr<viz::RenderSurface> panel;
+    if (operator_panel)
+      panel = headless ? viz::make_osmesa_surface(panel_width, panel_height)
+                       : viz::make_glfw_surface(panel_width, panel_height,
+                                                "forearm-viz: operator panel", /*vsync=*/false);
     std::unique_ptr<lcm::LCM> lcm = bus::open_lcm(node.lcm_url);
-    viz::VizNode viz_node(*lcm, node.channels(), *surface, options);
+    viz::VizNode viz_node(*lcm, node.channels(), *surface, options, panel.get());
 
     bus::install_shutdown_handler();
     viz_node.run();

@@ -14,3 +14,7 @@ set_target_properties(bench_orientation_update bench_latency PROPERTIES
 add_executable(bench_allan bench_allan.cpp)
 target_link_libraries(bench_allan PRIVATE forearm_core CLI11::CLI11 Threads::Threads)
 set_target_properties(bench_allan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(bench_viz bench_viz.cpp)
+target_link_libraries(bench_viz PRIVATE forearm_viz CLI11::CLI11)
+set_target_properties(bench_viz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

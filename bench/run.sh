@@ -22,4 +22,7 @@ else
   time "${allan_cmd[@]}"   # no GNU time here: wall time only, no peak RSS
 fi
 rm -f "$out/imu_12h_100hz.f64"
+echo
+echo "== viz frame time, headless 640x480 (prosthesis target <= 8 ms median) =="
+"$build/bench/bench_viz" --frames 300 --out "$out/viz.json"
 echo "results in $out"

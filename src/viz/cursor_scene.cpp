@@ -1,10 +1,10 @@
 #include "viz/cursor_scene.hpp"
 
+#include "viz/status_overlay.hpp"
 #include "viz/text2d.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace forearm::viz {
 
@@ -12,15 +12,9 @@ namespace {
 
 constexpr float kTickLabelScale = 2.0f;
 constexpr float kTitleScale = 2.0f;
-constexpr float kStatusScale = 2.0f;
 constexpr float kTickLabelGapPx = 8.0f;   // plot edge to tick label
 constexpr float kTitleGapPx = 10.0f;      // tick labels to axis title
 constexpr float kTickLengthPx = 5.0f;
-constexpr float kStatusInsetPx = 10.0f;   // status text from the frame's left/right edge
-constexpr float kStatusLineStepPx = 18.0f;  // two status lines fit above the plot's labels
-constexpr Rgba8 kStatusActiveColour{20, 120, 20, 255};
-constexpr Rgba8 kStatusInactiveColour{90, 90, 90, 255};
-constexpr Rgba8 kStatusFrozenColour{200, 90, 0, 255};
 constexpr Rgba8 kTargetEdgeDarken{0, 0, 0, 70};  // a faint edge keeps small targets visible
 
 // The labels of the grid lines, from −90 to 90 in kCursorGridStepDeg (no per-frame formatting).
@@ -126,28 +120,13 @@ void build_cursor_scene(const CursorSceneState& state, int width_px, int height_
     out.disc(cx, cy, kCursorDotRadiusPx, kCursorColour, 24);
   }
 
-  // Status: control state on the left, the set-point on the right, details below.
-  const float status_y = 6.0f;
-  TextStyle status_style{kStatusScale, kStatusInactiveColour, TextDirection::LeftToRight};
-  const char* status = "control inactive: click to start";
-  if (state.frozen) {
-    status = "control FROZEN: input stale";
-    status_style.colour = kStatusFrozenColour;
-  } else if (state.control_active) {
-    status = "control ACTIVE: click to stop";
-    status_style.colour = kStatusActiveColour;
-  }
-  draw_text(out, kStatusInsetPx, status_y, status, status_style);
-
-  char readout[64];
-  std::snprintf(readout, sizeof(readout), "φ1 %+.1f°  φ2 %+.1f°",
-                rad_to_deg(state.cursor_rad.x()), rad_to_deg(state.cursor_rad.y()));
-  status_style.colour = kCursorTextColour;
-  draw_text(out, snap(float(width_px) - kStatusInsetPx - text_width(readout, kStatusScale)),
-            status_y, readout, status_style);
-  if (!state.status_detail.empty())
-    draw_text(out, kStatusInsetPx, status_y + kStatusLineStepPx, state.status_detail,
-              status_style);
+  StatusLines status;
+  status.control_active = state.control_active;
+  status.frozen = state.frozen;
+  status.mouse_input = state.mouse_input;
+  status.phi_rad = state.cursor_rad;
+  status.detail = state.status_detail;
+  draw_status_lines(status, width_px, out);
 }
 
 }  // namespace forearm::viz

@@ -53,6 +53,7 @@ struct CursorSceneState {
   bool show_target = true;
   bool control_active = false;
   bool frozen = false;           // the set-point is held by the tracker's safety logic
+  bool mouse_input = false;      // the viz's mouse drives the set-point (status says so)
   std::string status_detail;     // an optional second status line (e.g. the task's progress)
 };
 

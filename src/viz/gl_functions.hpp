@@ -30,6 +30,7 @@ using GetProcAddress = void* (*)(const char* name);
   X(PFNGLENABLEPROC, Enable)                                       \
   X(PFNGLDISABLEPROC, Disable)                                     \
   X(PFNGLBLENDFUNCPROC, BlendFunc)                                 \
+  X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                 \
   X(PFNGLFINISHPROC, Finish)                                       \
   X(PFNGLPIXELSTOREIPROC, PixelStorei)                             \
   X(PFNGLREADPIXELSPROC, ReadPixels)                               \
@@ -60,7 +61,27 @@ using GetProcAddress = void* (*)(const char* name);
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                         \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)             \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)     \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                               \
+  /* 3-D scenes: depth, culling, matrices, a depth-only pre-pass */ \
+  X(PFNGLDEPTHMASKPROC, DepthMask)                                 \
+  X(PFNGLDEPTHFUNCPROC, DepthFunc)                                 \
+  X(PFNGLCULLFACEPROC, CullFace)                                   \
+  X(PFNGLCOLORMASKPROC, ColorMask)                                 \
+  X(PFNGLUNIFORM1FPROC, Uniform1f)                                 \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                 \
+  X(PFNGLUNIFORM3FPROC, Uniform3f)                                 \
+  X(PFNGLUNIFORM4FPROC, Uniform4f)                                 \
+  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                   \
+  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                   \
+  /* the operator panel (Dear ImGui): a font texture, scissored indexed draws */ \
+  X(PFNGLGENTEXTURESPROC, GenTextures)                             \
+  X(PFNGLDELETETEXTURESPROC, DeleteTextures)                       \
+  X(PFNGLBINDTEXTUREPROC, BindTexture)                             \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                         \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                               \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                         \
+  X(PFNGLSCISSORPROC, Scissor)                                     \
+  X(PFNGLDRAWELEMENTSPROC, DrawElements)
 
 struct GlFunctions {
 #define FOREARM_GL_DECLARE(type, name) type name = nullptr;

@@ -38,9 +38,15 @@ void on_glfw_error(int code, const char* description) {
 
 void* glfw_get_proc(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
 
+// Open windows: glfwTerminate would destroy every window, so only the last one calls it.
+int& open_windows() {
+  static int count = 0;
+  return count;
+}
+
 class GlfwSurface final : public RenderSurface {
  public:
-  GlfwSurface(int width, int height, const std::string& title) {
+  GlfwSurface(int width, int height, const std::string& title, bool vsync) {
     const char* display = std::getenv("DISPLAY");
     if (display == nullptr || *display == '\0')
       throw std::runtime_error(fmt::format("no display (DISPLAY is not set): {}", kHeadlessHint));
@@ -56,7 +62,7 @@ class GlfwSurface final : public RenderSurface {
     window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
     if (window_ == nullptr) {
       std::string why = last_glfw_error();
-      glfwTerminate();
+      if (open_windows() == 0) glfwTerminate();
       throw std::runtime_error(fmt::format(
           "cannot open a {}x{} window with an OpenGL 3.3 core context on DISPLAY={}: {}; {}",
           width, height, display, why, kHeadlessHint));
@@ -64,27 +70,30 @@ class GlfwSurface final : public RenderSurface {
     glfwSetWindowUserPointer(window_, this);
     glfwSetMouseButtonCallback(window_, &GlfwSurface::on_mouse_button);
     glfwSetKeyCallback(window_, &GlfwSurface::on_key);
+    glfwSetCursorPosCallback(window_, &GlfwSurface::on_cursor_pos);
     glfwMakeContextCurrent(window_);
-    glfwSwapInterval(1);  // tear-free; the node paces frames itself
+    glfwSwapInterval(vsync ? 1 : 0);  // vsync: tear-free; the node paces frames itself
     try {
       gl_ = load_gl_functions(&glfw_get_proc, "glfwGetProcAddress");
     } catch (...) {
       glfwDestroyWindow(window_);
-      glfwTerminate();
+      if (open_windows() == 0) glfwTerminate();
       throw;
     }
+    ++open_windows();
     pending_.reserve(16);
   }
 
   ~GlfwSurface() override {
     glfwDestroyWindow(window_);
-    glfwTerminate();
+    if (--open_windows() == 0) glfwTerminate();
   }
   GlfwSurface(const GlfwSurface&) = delete;
   GlfwSurface& operator=(const GlfwSurface&) = delete;
 
   std::string backend_name() const override { return "glfw"; }
   const GlFunctions& gl() const override { return gl_; }
+  void make_current() override { glfwMakeContextCurrent(window_); }
 
   int width_px() const override {
     int w = 0, h = 0;
@@ -121,22 +130,33 @@ class GlfwSurface final : public RenderSurface {
   }
 
   static void on_mouse_button(GLFWwindow* window, int button, int action, int /*mods*/) {
-    if (action != GLFW_PRESS) return;
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
     SurfaceEvent event;
-    event.kind = SurfaceEvent::Kind::MousePress;
+    event.kind = action == GLFW_PRESS ? SurfaceEvent::Kind::MousePress
+                                      : SurfaceEvent::Kind::MouseRelease;
     event.button = button;
     self->cursor_px(event.x_px, event.y_px);
     self->pending_.push_back(event);
   }
 
   static void on_key(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
-    if (action != GLFW_PRESS) return;
-    if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
+    if (action == GLFW_REPEAT) return;
+    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS)
+      glfwSetWindowShouldClose(window, GLFW_TRUE);
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
     SurfaceEvent event;
-    event.kind = SurfaceEvent::Kind::KeyPress;
+    event.kind =
+        action == GLFW_PRESS ? SurfaceEvent::Kind::KeyPress : SurfaceEvent::Kind::KeyRelease;
     event.key = key;
+    self->cursor_px(event.x_px, event.y_px);
+    self->pending_.push_back(event);
+  }
+
+  // Window coordinates to framebuffer pixels, like cursor_px().
+  static void on_cursor_pos(GLFWwindow* window, double /*x*/, double /*y*/) {
+    auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
+    SurfaceEvent event;
+    event.kind = SurfaceEvent::Kind::MouseMove;
     self->cursor_px(event.x_px, event.y_px);
     self->pending_.push_back(event);
   }
@@ -149,13 +169,13 @@ class GlfwSurface final : public RenderSurface {
 }  // namespace
 
 std::unique_ptr<RenderSurface> make_glfw_surface(int width_px, int height_px,
-                                                 const std::string& title) {
-  return std::make_unique<GlfwSurface>(width_px, height_px, title);
+                                                 const std::string& title, bool vsync) {
+  return std::make_unique<GlfwSurface>(width_px, height_px, title, vsync);
 }
 
 #else  // built with FOREARM_GUI=OFF
 
-std::unique_ptr<RenderSurface> make_glfw_surface(int, int, const std::string&) {
+std::unique_ptr<RenderSurface> make_glfw_surface(int, int, const std::string&, bool) {
   throw std::runtime_error(
       fmt::format("no display (built without GLFW, FOREARM_GUI=OFF): {}", kHeadlessHint));
 }

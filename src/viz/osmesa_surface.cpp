@@ -53,6 +53,10 @@ class OsmesaSurface final : public RenderSurface {
 
   std::string backend_name() const override { return "osmesa"; }
   const GlFunctions& gl() const override { return gl_; }
+  void make_current() override {
+    if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_))
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
   int width_px() const override { return width_; }
   int height_px() const override { return height_; }
   void poll_events(std::vector<SurfaceEvent>& out) override { out.clear(); }

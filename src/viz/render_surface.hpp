@@ -14,11 +14,19 @@ namespace forearm::viz {
 
 // Input from the surface, in framebuffer pixels with the origin at the top-left (the
 // coordinates the scenes are laid out in), so a click can be compared with scene geometry.
+// x_px/y_px is the pointer position for every kind. Tests inject these through a wrapping
+// surface: the node and the operator panel read them the same way from a window.
 struct SurfaceEvent {
-  enum class Kind { MousePress, KeyPress };
+  enum class Kind {
+    MousePress,
+    MouseRelease,
+    MouseMove,   // the pointer moved within the window (mouse input, the panel's hover)
+    KeyPress,    // first press only; key repeats are not reported
+    KeyRelease,
+  };
   Kind kind = Kind::MousePress;
-  int button = 0;  // for MousePress: 0 left, 1 right, 2 middle (GLFW numbering)
-  int key = 0;     // for KeyPress: the GLFW key code
+  int button = 0;  // for MousePress/MouseRelease: 0 left, 1 right, 2 middle (GLFW numbering)
+  int key = 0;     // for KeyPress/KeyRelease: the GLFW key code
   double x_px = 0;
   double y_px = 0;
 };
@@ -28,7 +36,11 @@ class RenderSurface {
   virtual ~RenderSurface() = default;
 
   virtual std::string backend_name() const = 0;  // "osmesa", "glfw"
-  virtual const GlFunctions& gl() const = 0;     // the context's functions; it is current
+  virtual const GlFunctions& gl() const = 0;     // the context's functions
+
+  // Makes this surface's context current on the calling thread. A new surface is current; call
+  // this before drawing when a process draws into more than one (the operator panel).
+  virtual void make_current() {}
 
   // Current framebuffer size in pixels (a window's can change between frames).
   virtual int width_px() const = 0;

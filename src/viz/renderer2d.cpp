@@ -1,6 +1,6 @@
 #include "viz/renderer2d.hpp"
 
-#include <fmt/format.h>
+#include "viz/gl_program.hpp"
 
 #include <stdexcept>
 #include <string>
@@ -30,46 +30,10 @@ out vec4 frag_colour;
 void main() { frag_colour = v_colour; }
 )";
 
-GLuint compile(const GlFunctions& gl, GLenum type, const char* source, const char* what) {
-  GLuint shader = gl.CreateShader(type);
-  gl.ShaderSource(shader, 1, &source, nullptr);
-  gl.CompileShader(shader);
-  GLint ok = GL_FALSE;
-  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048] = {};
-    gl.GetShaderInfoLog(shader, sizeof(log), nullptr, log);
-    gl.DeleteShader(shader);
-    throw std::runtime_error(fmt::format("cannot compile the 2-D {} shader: {}", what, log));
-  }
-  return shader;
-}
-
 }  // namespace
 
 Renderer2D::Renderer2D(const GlFunctions& gl) : gl_(gl) {
-  GLuint vs = compile(gl_, GL_VERTEX_SHADER, kVertexShader, "vertex");
-  GLuint fs = 0;
-  try {
-    fs = compile(gl_, GL_FRAGMENT_SHADER, kFragmentShader, "fragment");
-  } catch (...) {
-    gl_.DeleteShader(vs);
-    throw;
-  }
-  program_ = gl_.CreateProgram();
-  gl_.AttachShader(program_, vs);
-  gl_.AttachShader(program_, fs);
-  gl_.LinkProgram(program_);
-  gl_.DeleteShader(vs);  // flagged; freed with the program
-  gl_.DeleteShader(fs);
-  GLint ok = GL_FALSE;
-  gl_.GetProgramiv(program_, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048] = {};
-    gl_.GetProgramInfoLog(program_, sizeof(log), nullptr, log);
-    gl_.DeleteProgram(program_);
-    throw std::runtime_error(fmt::format("cannot link the 2-D shader program: {}", log));
-  }
+  program_ = build_gl_program(gl_, kVertexShader, kFragmentShader, "2-D");
   viewport_uniform_ = gl_.GetUniformLocation(program_, "u_viewport_px");
 
   gl_.GenVertexArrays(1, &vao_);
@@ -98,13 +62,20 @@ void Renderer2D::draw_frame(const Batch2D& batch, int width_px, int height_px,
   gl_.ClearColor(background.r / 255.0f, background.g / 255.0f, background.b / 255.0f,
                  background.a / 255.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  draw_overlay(batch, width_px, height_px);
+}
+
+void Renderer2D::draw_overlay(const Batch2D& batch, int width_px, int height_px) {
   const auto& vertices = batch.vertices();
   if (vertices.empty()) return;
 
+  gl_.Viewport(0, 0, width_px, height_px);
   gl_.Disable(GL_DEPTH_TEST);
   gl_.Disable(GL_CULL_FACE);  // the batch does not keep a winding order
+  gl_.Disable(GL_SCISSOR_TEST);
   gl_.Enable(GL_BLEND);
-  gl_.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  // Alpha accumulates towards 1, so the frame (and a PNG of it) stays opaque under overlays.
+  gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   gl_.UseProgram(program_);
   gl_.Uniform2f(viewport_uniform_, float(width_px), float(height_px));
   gl_.BindVertexArray(vao_);

@@ -22,6 +22,9 @@ class Renderer2D {
   // Clears a width × height framebuffer to `background` and draws `batch` over it, with batch
   // pixel coordinates mapped 1:1 (origin top-left).
   void draw_frame(const Batch2D& batch, int width_px, int height_px, Rgba8 background);
+  // Draws `batch` over whatever the frame holds (no clear, no depth test): overlays on a 3-D
+  // scene, such as the tolerance square and the status text.
+  void draw_overlay(const Batch2D& batch, int width_px, int height_px);
 
  private:
   const GlFunctions& gl_;

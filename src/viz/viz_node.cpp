@@ -4,7 +4,11 @@
 
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
+#include "viz/mouse_input.hpp"
 #include "viz/png_writer.hpp"
+#include "viz/status_overlay.hpp"
+
+#include "forearm/emg_sample_t.hpp"
 
 #include <fmt/format.h>
 
@@ -42,15 +46,23 @@ const char* phase_name(int8_t phase) {
 
 double ms_between(int64_t from_ns, int64_t to_ns) { return double(to_ns - from_ns) * 1e-6; }
 
+// The participant's GL objects must be made in its context: the operator panel's surface, made
+// later by the caller, is the current one.
+const GlFunctions& made_current(RenderSurface& surface) {
+  surface.make_current();
+  return surface.gl();
+}
+
 }  // namespace
 
 VizNode::VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
-                 VizNodeOptions options)
+                 VizNodeOptions options, RenderSurface* panel_surface)
     : lcm_(lcm),
       channels_(std::move(channels)),
       surface_(surface),
       options_(std::move(options)),
-      renderer_(surface.gl()) {
+      renderer_(made_current(surface)),
+      prosthesis_scene_(surface.gl()) {
   if (!(options_.fps > 0.0)) throw std::runtime_error("--fps must be positive");
   if (!options_.frames_dir.empty()) {
     std::error_code ec;
@@ -62,32 +74,81 @@ VizNode::VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
   }
   scene_.target_rad = options_.default_target.centre_rad;
   scene_.target_radius_rad = options_.default_target.radius_rad;
+  scene_.mouse_input = prosthesis_.mouse_input = options_.input == InputDevice::Mouse;
+  panel_info_.participant_id = options_.participant_id;
+  panel_info_.group = options_.group;
+  if (panel_surface != nullptr) {
+    panel_ = std::make_unique<OperatorPanel>(*panel_surface);
+    surface_.make_current();  // the panel made its own context current
+  }
   events_.reserve(16);
   subscriptions_.push_back(bus::subscribe(lcm_, channels_.setpoint(), &VizNode::on_setpoint, this));
   subscriptions_.push_back(bus::subscribe(lcm_, channels_.task_state(), &VizNode::on_task_state, this));
   subscriptions_.push_back(
       bus::subscribe(lcm_, channels_.control_cmd(), &VizNode::on_control_cmd, this));
+  subscriptions_.push_back(
+      bus::subscribe(lcm_, channels_.tracker_status(), &VizNode::on_tracker_status, this));
+  subscriptions_.push_back(
+      bus::subscribe(lcm_, channels_.trial_result(), &VizNode::on_trial_result, this));
 }
 
 VizNode::~VizNode() {
   for (lcm::Subscription* s : subscriptions_) lcm_.unsubscribe(s);
 }
 
+void VizNode::set_phi(const Vec2& phi_rad, bool active, bool frozen) {
+  scene_.cursor_rad = prosthesis_.phi_rad = phi_rad;
+  scene_.control_active = prosthesis_.control_active = active;
+  scene_.frozen = prosthesis_.frozen = frozen;
+}
+
 void VizNode::on_setpoint(const lcm::ReceiveBuffer*, const std::string&,
                           const forearm::setpoint_t* msg) {
-  scene_.cursor_rad = Vec2(msg->phi_rad[0], msg->phi_rad[1]);
-  scene_.control_active = msg->active;
-  scene_.frozen = msg->frozen;
   ++stats_.setpoints_received;
+  // With the mouse as the device the display shows the mouse (already, this frame); a tracker
+  // still publishing must not make the cursor jump between the two.
+  if (options_.input == InputDevice::Mouse) return;
+  set_phi(Vec2(msg->phi_rad[0], msg->phi_rad[1]), msg->active, msg->frozen);
 }
 
 void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
                             const forearm::task_state_t* msg) {
-  scene_.target_rad = Vec2(msg->target_rad[0], msg->target_rad[1]);
-  scene_.target_radius_rad = msg->target_radius_rad;
-  scene_.status_detail = fmt::format("{} run {} trial {}/{}: {}", msg->task, msg->run, msg->trial,
-                                     msg->trials_in_run, phase_name(msg->phase));
+  // Cursor: the target circle. Prosthesis: the target configuration (neutral) and tolerance.
+  scene_.target_rad = prosthesis_.target_rad = Vec2(msg->target_rad[0], msg->target_rad[1]);
+  scene_.target_radius_rad = prosthesis_.tolerance_rad = msg->target_radius_rad;
+  scene_.status_detail = prosthesis_.status_detail =
+      fmt::format("{} run {} trial {}/{}: {} {:.1f} s", msg->task, msg->run, msg->trial,
+                  msg->trials_in_run, phase_name(msg->phase), msg->elapsed_s);
+  task_ = msg->task;
+  panel_info_.task = *msg;
   ++stats_.task_states_received;
+}
+
+void VizNode::on_tracker_status(const lcm::ReceiveBuffer*, const std::string&,
+                                const forearm::tracker_status_t* msg) {
+  const bool guided = msg->state == forearm::tracker_status_t::STATE_ALIGNING ||
+                      msg->state == forearm::tracker_status_t::STATE_CALIBRATING;
+  banner_.clear();
+  if (guided) {
+    const char* what =
+        msg->state == forearm::tracker_status_t::STATE_ALIGNING ? "alignment" : "calibration";
+    banner_ = msg->step_total > 0
+                  ? fmt::format("{} {}/{}: {}", what, msg->step_done, msg->step_total, msg->guidance)
+                  : fmt::format("{}: {}", what, msg->guidance);
+  }
+  panel_info_.tracker = *msg;
+  ++stats_.tracker_statuses_received;
+}
+
+void VizNode::on_trial_result(const lcm::ReceiveBuffer*, const std::string&,
+                              const forearm::trial_result_t* msg) {
+  panel_info_.tally.add(*msg);
+  ++stats_.trial_results_received;
+}
+
+bool VizNode::showing_prosthesis() const {
+  if (options_.scene != SceneChoice::FromTask) return options_.scene == SceneChoice::Prosthesis;
+  return task_ == "prosthesis";
 }
 
 void VizNode::on_control_cmd(const lcm::ReceiveBuffer*, const std::string&,
@@ -125,19 +186,32 @@ void VizNode::wait_for_bus_until(int64_t deadline_ns) {
   }
 }
 
-void VizNode::publish_command(int8_t command) {
+void VizNode::publish_command(int8_t command, const char* source, const std::string& argument) {
   forearm::control_cmd_t msg{};
   msg.utime = bus::host_utime();
   msg.seq = command_seq_++;
   msg.command = command;
-  msg.source = "viz:click";
+  msg.source = source;
+  msg.argument = argument;
   lcm_.publish(channels_.control_cmd(), &msg);
   ++stats_.commands_published;
 }
 
 void VizNode::handle_input() {
   surface_.poll_events(events_);
+  const bool mouse = options_.input == InputDevice::Mouse;
   for (const SurfaceEvent& e : events_) {
+    if (mouse && e.kind != SurfaceEvent::Kind::KeyPress && e.kind != SurfaceEvent::Kind::KeyRelease) {
+      // Every pointer event carries the position, so a click without a move counts too.
+      mouse_phi_rad_ = mouse_to_phi(e.x_px, e.y_px, surface_.width_px(), surface_.height_px());
+      mouse_utime_ = bus::host_utime();
+      mouse_seen_ = true;
+      continue;  // with the mouse as the device there is nothing to activate
+    }
+    if (options_.input == InputDevice::KeyboardEmg) {
+      if (e.kind == SurfaceEvent::Kind::KeyPress) keyboard_emg_.key_pressed(e.key);
+      if (e.kind == SurfaceEvent::Kind::KeyRelease) keyboard_emg_.key_released(e.key);
+    }
     if (e.kind == SurfaceEvent::Kind::MousePress && e.button == kLeftMouseButton) {
       // Toggle from what the tracker last said, not from a local guess: the set-point's flag
       // is the truth (the tracker may have refused or deactivated on its own).
@@ -149,9 +223,48 @@ void VizNode::handle_input() {
   }
 }
 
-void VizNode::write_due_frames(int64_t now_ns) {
+void VizNode::publish_mouse_setpoint() {
+  if (!mouse_seen_) return;  // no position yet: nothing worth commanding
+  Vec2 phi = mouse_phi_rad_;
+  const bool single_dof = task_ == "single_dof";
+  if (single_dof) phi.y() = 0;  // §5.5.2: the other set-point held at zero
+  set_phi(phi, true, false);
+  forearm::setpoint_t msg{};
+  msg.utime = bus::host_utime();
+  msg.seq = setpoint_seq_++;
+  msg.sample_utime = mouse_utime_;
+  msg.sample_seq = msg.seq;
+  msg.phi_rad[0] = phi.x();
+  msg.phi_rad[1] = phi.y();
+  msg.active = true;
+  msg.frozen = false;
+  msg.mode = forearm::setpoint_t::MODE_MOUSE;
+  msg.dof = single_dof ? int8_t(forearm::setpoint_t::DOF_ROTATION_ONLY)
+                       : int8_t(forearm::setpoint_t::DOF_BOTH);  // copies, see handle_input
+  msg.source = kMouseSetpointSource;
+  lcm_.publish(channels_.setpoint(), &msg);
+  ++stats_.mouse_setpoints_published;
+}
+
+void VizNode::publish_keyboard_emg(int64_t now_ns) {
+  const double dt_s = last_emg_ns_ > 0 ? double(now_ns - last_emg_ns_) * 1e-9 : 0.0;
+  last_emg_ns_ = now_ns;
+  const auto& u = keyboard_emg_.advance(dt_s);
+  forearm::emg_sample_t msg{};
+  msg.utime = bus::host_utime();
+  msg.seq = emg_seq_++;
+  msg.device_time_us = now_ns / 1000;  // the monotonic clock stands in for a device clock
+  msg.device_id = kKeyboardEmgDeviceId;
+  msg.num_channels = KeyboardEmg::kChannels;
+  msg.envelope_v.assign(u.begin(), u.end());
+  msg.flags = forearm::emg_sample_t::FLAG_SIMULATED;
+  lcm_.publish(channels_.emg(), &msg);
+  ++stats_.emg_samples_published;
+}
+
+bool VizNode::write_due_frames(int64_t now_ns) {
   const bool periodic_due = !options_.frames_dir.empty() && now_ns >= next_frame_write_ns_;
-  if (!periodic_due && pending_captures_.empty()) return;
+  if (!periodic_due && pending_captures_.empty()) return false;
   surface_.read_pixels(frame_);
   if (periodic_due) {
     // A failure here is fatal: periodic frames are a headless run's whole output.
@@ -174,17 +287,60 @@ void VizNode::write_due_frames(int64_t now_ns) {
     }
   }
   pending_captures_.clear();
+  return periodic_due;
+}
+
+void VizNode::render_participant(int width, int height) {
+  batch_.clear();
+  if (showing_prosthesis()) {
+    prosthesis_scene_.draw_3d(prosthesis_, width, height);
+    build_prosthesis_overlay(prosthesis_, width, height, batch_);
+    draw_banner(banner_, width, batch_);
+    renderer_.draw_overlay(batch_, width, height);
+  } else {
+    build_cursor_scene(scene_, width, height, batch_);
+    draw_banner(banner_, width, batch_);
+    renderer_.draw_frame(batch_, width, height, kCursorBackgroundColour);
+  }
+}
+
+void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
+  const double dt_s = last_panel_ns_ > 0 ? double(now_ns - last_panel_ns_) * 1e-9 : 0.0;
+  last_panel_ns_ = now_ns;
+  const std::vector<PanelAction> clicked = panel_->frame(panel_info_, dt_s);
+  ++stats_.panel_frames_rendered;
+  if (write_png_frame) {
+    panel_->surface().read_pixels(panel_frame_);
+    write_png(fmt::format("{}/panel_{:06d}.png", options_.frames_dir, stats_.frames_written - 1),
+              panel_frame_);
+    ++stats_.panel_frames_written;
+  }
+  panel_->surface().present();
+  surface_.make_current();
+  for (PanelAction action : clicked) {
+    switch (action) {
+      case PanelAction::AlignStart:
+        publish_command(forearm::control_cmd_t::ALIGN_START, kPanelSource);
+        break;
+      case PanelAction::CalibrateStart:
+        publish_command(forearm::control_cmd_t::CALIBRATE_START, kPanelSource);
+        break;
+      default:
+        publish_command(kTaskCommand, kPanelSource, panel_action_argument(action));
+    }
+  }
 }
 
 void VizNode::step() {
   drain_bus();
+  surface_.make_current();
   handle_input();
+  if (options_.input == InputDevice::Mouse) publish_mouse_setpoint();
+  if (options_.input == InputDevice::KeyboardEmg) publish_keyboard_emg(bus::monotonic_ns());
 
   const int64_t start_ns = bus::monotonic_ns();
   const int width = surface_.width_px(), height = surface_.height_px();
-  batch_.clear();
-  build_cursor_scene(scene_, width, height, batch_);
-  renderer_.draw_frame(batch_, width, height, kCursorBackgroundColour);
+  render_participant(width, height);
   surface_.gl().Finish();  // so the time below is the rendering, not just the queuing
   const int64_t end_ns = bus::monotonic_ns();
   const double ms = ms_between(start_ns, end_ns);
@@ -192,8 +348,9 @@ void VizNode::step() {
   stats_.render_ms_max = std::max(stats_.render_ms_max, ms);
   ++stats_.frames_rendered;
 
-  write_due_frames(end_ns);
+  const bool wrote_frame = write_due_frames(end_ns);
   surface_.present();
+  if (panel_) render_panel(end_ns, wrote_frame);
 }
 
 void VizNode::run() {
@@ -229,6 +386,13 @@ std::string VizNode::summary() const {
   text += fmt::format(", received {} set-points and {} task states, published {} commands",
                       stats_.setpoints_received, stats_.task_states_received,
                       stats_.commands_published);
+  if (stats_.mouse_setpoints_published > 0)
+    text += fmt::format(", {} mouse set-points", stats_.mouse_setpoints_published);
+  if (stats_.emg_samples_published > 0)
+    text += fmt::format(", {} keyboard EMG samples", stats_.emg_samples_published);
+  if (panel_)
+    text += fmt::format(", operator panel {} frames ({} PNG)", stats_.panel_frames_rendered,
+                        stats_.panel_frames_written);
   return text;
 }
 

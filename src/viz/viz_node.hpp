@@ -1,13 +1,31 @@
 #pragma once
-// forearm-viz's bus glue: shows the cursor task for the set-points on SETPOINT, takes the
-// target from TASK_STATE when a task runner publishes one, turns a left click in the window
-// into ACTIVATE/DEACTIVATE on CONTROL_CMD (thesis §5.3.1: control starts with a click in the
-// task window), writes frames as PNG when asked (CAPTURE_FRAME) or periodically (headless runs
-// and CI). Scenes and rendering stay bus-free; this class only moves data between them.
+// forearm-viz's bus glue: shows the task the runner announces on TASK_STATE (task "prosthesis":
+// the prosthesis scene, anything else: the cursor scene; --scene forces one) for the set-points
+// on SETPOINT; turns a left click in the window into ACTIVATE/DEACTIVATE on CONTROL_CMD (thesis
+// §5.3.1: control starts with a click in the task window); shows the tracker's guidance
+// (TRACKER_STATUS, while aligning or calibrating) as a banner; writes frames as PNG when asked
+// (CAPTURE_FRAME) or periodically (headless runs and CI).
+//
+// Input devices (--input): "tracker" (the default: the tracker's set-points, clicks activate),
+// "mouse" (§5.5.1: the pointer sets (φ1, φ2) by mouse_input.hpp's mapping; the node publishes
+// setpoint_t on SETPOINT every frame once the pointer has been in the window, mode MODE_MOUSE,
+// source kMouseSetpointSource, active; it then shows only its own set-points, and in the
+// single-DoF task holds φ2 at 0), "keyboard-emg" (keyboard_emg.hpp: emg_sample_t on EMG every
+// frame, for the tracker's four-channel control; clicks still activate).
+//
+// With an operator-panel surface, each frame also draws operator_panel and publishes its clicks
+// on CONTROL_CMD (source kPanelSource): task buttons as command kTaskCommand with argument
+// "task:start" / "task:pause" / "task:resume" / "task:abort" for the task runner; "Align
+// sensor" / "Calibrate" as ALIGN_START / CALIBRATE_START for the tracker. Periodic frames then
+// include panel_NNNNNN.png next to frame_NNNNNN.png.
+// Scenes and rendering stay bus-free; this class only moves data between them.
 
 #include "bus/channels.hpp"
 #include "viz/batch2d.hpp"
 #include "viz/cursor_scene.hpp"
+#include "viz/keyboard_emg.hpp"
+#include "viz/operator_panel.hpp"
+#include "viz/prosthesis_scene.hpp"
 #include "viz/render_surface.hpp"
 #include "viz/renderer2d.hpp"
 #include "viz/target_spec.hpp"
@@ -15,16 +33,33 @@
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/setpoint_t.hpp"
 #include "forearm/task_state_t.hpp"
+#include "forearm/tracker_status_t.hpp"
+#include "forearm/trial_result_t.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace forearm::viz {
 
+enum class SceneChoice { FromTask, Cursor, Prosthesis };
+enum class InputDevice { Tracker, Mouse, KeyboardEmg };
+
+inline constexpr const char* kMouseSetpointSource = "forearm-viz:mouse";
+inline constexpr const char* kKeyboardEmgDeviceId = "forearm-viz:keyboard";
+inline constexpr const char* kPanelSource = "forearm-viz:panel";
+// control_cmd_t has no task commands; 0 is none of the tracker's, so it ignores these, and the
+// task runner reads the argument ("task:start", …).
+inline constexpr int8_t kTaskCommand = 0;
+
 struct VizNodeOptions {
+  SceneChoice scene = SceneChoice::FromTask;
+  InputDevice input = InputDevice::Tracker;
+  std::string participant_id;  // shown on the operator panel
+  std::string group;
   double fps = 30.0;
   std::string frames_dir;      // where periodic frames go; "" writes none
   double frame_every_s = 1.0;  // period of the periodic frames; 0 writes every frame
@@ -40,6 +75,12 @@ struct VizStats {
   int64_t setpoints_received = 0;
   int64_t task_states_received = 0;
   int64_t commands_published = 0;
+  int64_t tracker_statuses_received = 0;
+  int64_t trial_results_received = 0;
+  int64_t mouse_setpoints_published = 0;
+  int64_t emg_samples_published = 0;
+  int64_t panel_frames_rendered = 0;
+  int64_t panel_frames_written = 0;
   double render_ms_total = 0;    // scene build + draw + glFinish, per frame, summed
   double render_ms_max = 0;
   double elapsed_s = 0;          // wall time of run()
@@ -51,10 +92,11 @@ struct VizStats {
 
 class VizNode {
  public:
-  // Subscribes on `lcm`; `lcm` and `surface` must outlive the node. Creates frames_dir if it is
-  // given and missing; throws std::runtime_error naming it if that fails.
+  // Subscribes on `lcm`; `lcm`, `surface` and `panel_surface` must outlive the node. Creates
+  // frames_dir if it is given and missing; throws std::runtime_error naming it if that fails.
+  // `panel_surface`: where the operator panel goes (a second window or offscreen); none if null.
   VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
-          VizNodeOptions options);
+          VizNodeOptions options, RenderSurface* panel_surface = nullptr);
   ~VizNode();
   VizNode(const VizNode&) = delete;
   VizNode& operator=(const VizNode&) = delete;
@@ -69,6 +111,12 @@ class VizNode {
 
   const VizStats& stats() const { return stats_; }
   const CursorSceneState& scene_state() const { return scene_; }
+  const ProsthesisSceneState& prosthesis_state() const { return prosthesis_; }
+  const PanelInfo& panel_info() const { return panel_info_; }
+  // The scene the last frame showed.
+  bool showing_prosthesis() const;
+  // The panel, if there is one (tests find its buttons through it).
+  OperatorPanel* panel() { return panel_.get(); }
   // "rendered 30 frames in 1.0 s (…), wrote 2 PNG frames to …, received …": for the exit line.
   std::string summary() const;
 
@@ -78,23 +126,49 @@ class VizNode {
                      const forearm::task_state_t* msg);
   void on_control_cmd(const lcm::ReceiveBuffer*, const std::string&,
                       const forearm::control_cmd_t* msg);
+  void on_tracker_status(const lcm::ReceiveBuffer*, const std::string&,
+                         const forearm::tracker_status_t* msg);
+  void on_trial_result(const lcm::ReceiveBuffer*, const std::string&,
+                       const forearm::trial_result_t* msg);
 
   void drain_bus();
   void wait_for_bus_until(int64_t deadline_ns);
   void handle_input();
-  void publish_command(int8_t command);
-  void write_due_frames(int64_t now_ns);
+  void publish_command(int8_t command, const char* source = "viz:click",
+                       const std::string& argument = "");
+  void set_phi(const Vec2& phi_rad, bool active, bool frozen);
+  void publish_mouse_setpoint();
+  void publish_keyboard_emg(int64_t now_ns);
+  void render_participant(int width, int height);
+  void render_panel(int64_t now_ns, bool write_png_frame);
+  // Returns whether a periodic frame was written (the panel's is written with it).
+  bool write_due_frames(int64_t now_ns);
 
   lcm::LCM& lcm_;
   bus::Channels channels_;
   RenderSurface& surface_;
   VizNodeOptions options_;
   Renderer2D renderer_;
+  ProsthesisScene prosthesis_scene_;
+  std::unique_ptr<OperatorPanel> panel_;
   std::vector<lcm::Subscription*> subscriptions_;
 
   CursorSceneState scene_;
+  ProsthesisSceneState prosthesis_;
+  std::string task_;     // TASK_STATE.task, "" until one arrives
+  std::string banner_;   // the tracker's guidance while aligning or calibrating
+  PanelInfo panel_info_;
+  KeyboardEmg keyboard_emg_;
+  bool mouse_seen_ = false;          // the pointer has been in the window
+  Vec2 mouse_phi_rad_ = Vec2::Zero();
+  int64_t mouse_utime_ = 0;          // host time of the last pointer event
+  int64_t last_emg_ns_ = 0;
+  int64_t last_panel_ns_ = 0;
+  int64_t setpoint_seq_ = 0;
+  int64_t emg_seq_ = 0;
   Batch2D batch_;
   RgbaImage frame_;
+  RgbaImage panel_frame_;
   std::vector<SurfaceEvent> events_;
   std::vector<std::string> pending_captures_;  // paths for CAPTURE_FRAME, written next frame
 

@@ -1,0 +1,211 @@
+#include "viz/operator_panel.hpp"
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace forearm::viz {
+
+namespace {
+
+const char* tracker_state_name(int8_t state) {
+  switch (state) {
+    case forearm::tracker_status_t::STATE_WAITING_FOR_IMU: return "waiting for IMU";
+    case forearm::tracker_status_t::STATE_TRACKING: return "tracking";
+    case forearm::tracker_status_t::STATE_ACTIVE: return "ACTIVE";
+    case forearm::tracker_status_t::STATE_FROZEN: return "FROZEN";
+    case forearm::tracker_status_t::STATE_ALIGNING: return "aligning";
+    case forearm::tracker_status_t::STATE_CALIBRATING: return "calibrating";
+    default: return "?";
+  }
+}
+
+const char* task_phase_name(int8_t phase) {
+  switch (phase) {
+    case forearm::task_state_t::PHASE_IDLE: return "idle";
+    case forearm::task_state_t::PHASE_WAITING: return "waiting";
+    case forearm::task_state_t::PHASE_RUNNING: return "running";
+    case forearm::task_state_t::PHASE_IN_TARGET: return "in target";
+    case forearm::task_state_t::PHASE_SUCCESS: return "success";
+    case forearm::task_state_t::PHASE_TIMEOUT: return "timeout";
+    case forearm::task_state_t::PHASE_BREAK: return "break";
+    case forearm::task_state_t::PHASE_DONE: return "done";
+    default: return "?";
+  }
+}
+
+const char* or_dash(const std::string& s) { return s.empty() ? "-" : s.c_str(); }
+
+}  // namespace
+
+const char* panel_action_argument(PanelAction action) {
+  switch (action) {
+    case PanelAction::TaskStart: return "task:start";
+    case PanelAction::TaskPause: return "task:pause";
+    case PanelAction::TaskResume: return "task:resume";
+    case PanelAction::TaskAbort: return "task:abort";
+    default: return "";
+  }
+}
+
+void TrialTally::add(const forearm::trial_result_t& r) {
+  ++trials;
+  overshoots += r.overshoots;
+  if (r.success) {
+    ++successes;
+    completion_time_sum_s += r.completion_time_s;
+    if (std::isfinite(r.path_efficiency)) {
+      path_efficiency_sum += r.path_efficiency;
+      ++path_efficiency_count;
+    }
+  }
+  last = fmt::format("run {} trial {}: {}, CT {:.2f} s, PE {:.2f}, {} overshoots", r.run, r.trial,
+                     r.success ? "success" : "timeout", r.completion_time_s, r.path_efficiency,
+                     r.overshoots);
+}
+
+OperatorPanel::OperatorPanel(RenderSurface& surface) : surface_(surface) {
+  surface_.make_current();
+  IMGUI_CHECKVERSION();
+  context_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(context_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // no imgui.ini in the lab's working directory
+  io.LogFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 0;
+  try {
+    renderer_.emplace(surface_.gl());
+  } catch (...) {
+    ImGui::DestroyContext(context_);
+    throw;
+  }
+}
+
+OperatorPanel::~OperatorPanel() {
+  surface_.make_current();
+  renderer_.reset();
+  ImGui::DestroyContext(context_);
+}
+
+void OperatorPanel::feed_input() {
+  ImGuiIO& io = ImGui::GetIO();
+  // ImGui 1.86 samples the button state once per frame, so a press and its release in the same
+  // poll would be lost: the release waits for the next frame.
+  for (int b = 0; b < 3; ++b) {
+    if (release_next_frame_[b]) io.MouseDown[b] = false;
+    release_next_frame_[b] = false;
+  }
+  surface_.poll_events(events_);
+  std::array<bool, 3> pressed_now{};
+  for (const SurfaceEvent& e : events_) {
+    io.MousePos = ImVec2(float(e.x_px), float(e.y_px));
+    if (e.button < 0 || e.button > 2) continue;
+    if (e.kind == SurfaceEvent::Kind::MousePress) {
+      io.MouseDown[e.button] = true;
+      pressed_now[e.button] = true;
+    } else if (e.kind == SurfaceEvent::Kind::MouseRelease) {
+      if (pressed_now[e.button])
+        release_next_frame_[e.button] = true;
+      else
+        io.MouseDown[e.button] = false;
+    }
+  }
+}
+
+bool OperatorPanel::button(const char* label, PanelAction action) {
+  const bool clicked = ImGui::Button(label);
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  button_rects_[int(action)] = std::array<float, 4>{a.x, a.y, b.x, b.y};
+  return clicked;
+}
+
+void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clicked) {
+  ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(io.DisplaySize);
+  ImGui::Begin("operator", nullptr,
+               ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
+                   ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Text("forearm operator panel");
+  ImGui::Separator();
+  ImGui::Text("participant %s   group %s", or_dash(info.participant_id), or_dash(info.group));
+  if (info.task) {
+    const forearm::task_state_t& t = *info.task;
+    ImGui::Text("device %s   task %s   schedule %s", or_dash(t.device), or_dash(t.task),
+                or_dash(t.schedule_id));
+    ImGui::Text("run %d   trial %d/%d   %s   %.1f s (dwell %.1f/%.1f s, timeout %.0f s)", t.run,
+                t.trial, t.trials_in_run, task_phase_name(t.phase), t.elapsed_s, t.dwell_s,
+                t.dwell_required_s, t.timeout_s);
+  } else {
+    ImGui::TextDisabled("no task runner heard yet (TASK_STATE)");
+  }
+
+  // Task buttons: the task runner acts on them (CONTROL_CMD, argument task:*).
+  const std::pair<const char*, PanelAction> task_buttons[] = {
+      {"Start", PanelAction::TaskStart}, {"Pause", PanelAction::TaskPause},
+      {"Resume", PanelAction::TaskResume}, {"Abort", PanelAction::TaskAbort}};
+  for (const auto& [label, action] : task_buttons) {
+    if (action != PanelAction::TaskStart) ImGui::SameLine();
+    if (button(label, action)) clicked.push_back(action);
+  }
+
+  ImGui::Separator();
+  const TrialTally& s = info.tally;
+  ImGui::Text("trials finished %d   successes %d (%.0f %%)   overshoots %d", s.trials, s.successes,
+              100.0 * s.completion_rate(), s.overshoots);
+  if (s.successes > 0)
+    ImGui::Text("mean CT %.2f s   mean PE %.2f (successful trials)",
+                s.completion_time_sum_s / s.successes,
+                s.path_efficiency_count > 0 ? s.path_efficiency_sum / s.path_efficiency_count
+                                            : NAN);
+  if (!s.last.empty()) ImGui::TextWrapped("last: %s", s.last.c_str());
+
+  ImGui::Separator();
+  if (info.tracker) {
+    const forearm::tracker_status_t& tr = *info.tracker;
+    ImGui::Text("tracker %s   control %s   filter %s", tracker_state_name(tr.state),
+                tr.control_active ? "on" : "off", or_dash(tr.filter));
+    ImGui::Text("IMU %.1f Hz   age %.1f ms   received %lld   rejected %lld", tr.imu_rate_hz,
+                tr.sample_age_ms, (long long)tr.samples_received, (long long)tr.samples_rejected);
+    ImGui::Text("gaps %lld   missing %lld   out of order %lld", (long long)tr.gaps,
+                (long long)tr.samples_missing, (long long)tr.samples_out_of_order);
+    ImGui::Text("calibration %s   alignment %s",
+                tr.calibration_id.empty() ? "none (uncalibrated)" : tr.calibration_id.c_str(),
+                tr.alignment_id.empty() ? "default" : tr.alignment_id.c_str());
+    if (!tr.reason.empty()) ImGui::TextWrapped("reason: %s", tr.reason.c_str());
+    if (tr.step_total > 0 || !tr.guidance.empty())
+      ImGui::TextWrapped("step %d/%d: %s", tr.step_done, tr.step_total, or_dash(tr.guidance));
+  } else {
+    ImGui::TextDisabled("no tracker heard yet (TRACKER_STATUS)");
+  }
+  if (button("Align sensor", PanelAction::AlignStart)) clicked.push_back(PanelAction::AlignStart);
+  ImGui::SameLine();
+  if (button("Calibrate", PanelAction::CalibrateStart))
+    clicked.push_back(PanelAction::CalibrateStart);
+  ImGui::End();
+}
+
+std::vector<PanelAction> OperatorPanel::frame(const PanelInfo& info, double dt_s) {
+  surface_.make_current();
+  ImGui::SetCurrentContext(context_);
+  ImGuiIO& io = ImGui::GetIO();
+  const int w = surface_.width_px(), h = surface_.height_px();
+  io.DisplaySize = ImVec2(float(w), float(h));
+  io.DeltaTime = dt_s > 0 ? float(dt_s) : 1.0f / 60.0f;  // ImGui asserts on a zero step
+  feed_input();
+  std::vector<PanelAction> clicked;
+  ImGui::NewFrame();
+  layout(info, clicked);
+  ImGui::Render();
+  renderer_->render(*ImGui::GetDrawData(), w, h);
+  return clicked;
+}
+
+std::optional<std::array<float, 4>> OperatorPanel::button_rect(PanelAction action) const {
+  return button_rects_[int(action)];
+}
+
+}  // namespace forearm::viz

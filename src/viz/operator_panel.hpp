@@ -1,0 +1,96 @@
+#pragma once
+// The test conductor's operator panel (Dear ImGui), in its own window or, headless, its own
+// offscreen surface, separate from what the participant sees: participant, device, task and
+// run; buttons to start, pause, resume and abort the task and to start the tracker's guided
+// alignment and calibration; the live trial count and metrics from TRIAL_RESULT; the tracker's
+// status from TRACKER_STATUS (rates, gaps, active, reason, calibration and alignment ids,
+// guidance). The panel only shows and reports clicks; the node turns clicks into CONTROL_CMD.
+//
+// Input comes as SurfaceEvents from the panel's surface (MouseMove, MousePress, MouseRelease),
+// so a test drives the buttons with synthetic events exactly as a GLFW window would.
+
+#include "viz/imgui_renderer.hpp"
+#include "viz/render_surface.hpp"
+
+#include "forearm/task_state_t.hpp"
+#include "forearm/tracker_status_t.hpp"
+#include "forearm/trial_result_t.hpp"
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct ImGuiContext;
+
+namespace forearm::viz {
+
+enum class PanelAction {
+  TaskStart,
+  TaskPause,
+  TaskResume,
+  TaskAbort,
+  AlignStart,
+  CalibrateStart,
+};
+inline constexpr int kPanelActionCount = 6;
+
+// "task:start", "task:pause", "task:resume", "task:abort" for the task actions (the
+// control_cmd_t argument the task runner acts on); "" for the tracker's own commands.
+const char* panel_action_argument(PanelAction action);
+
+// Running totals over the finished trials of the session (as TRIAL_RESULT reports them).
+struct TrialTally {
+  int trials = 0;
+  int successes = 0;
+  int overshoots = 0;
+  double completion_time_sum_s = 0;  // over successful trials
+  double path_efficiency_sum = 0;    // over successful trials with a finite PE
+  int path_efficiency_count = 0;
+  std::string last;                  // one line about the latest trial
+
+  void add(const forearm::trial_result_t& result);
+  double completion_rate() const { return trials > 0 ? double(successes) / trials : 0.0; }
+};
+
+struct PanelInfo {
+  std::string participant_id;
+  std::string group;
+  std::optional<forearm::task_state_t> task;         // the last TASK_STATE
+  std::optional<forearm::tracker_status_t> tracker;  // the last TRACKER_STATUS
+  TrialTally tally;
+};
+
+class OperatorPanel {
+ public:
+  // Makes `surface` current and sets up ImGui and its renderer on it; `surface` must outlive
+  // the panel.
+  explicit OperatorPanel(RenderSurface& surface);
+  ~OperatorPanel();
+  OperatorPanel(const OperatorPanel&) = delete;
+  OperatorPanel& operator=(const OperatorPanel&) = delete;
+
+  // One panel frame: makes the surface current, polls its events, lays out and draws the panel
+  // (not presented: the caller may read the pixels first). Returns the buttons clicked.
+  std::vector<PanelAction> frame(const PanelInfo& info, double dt_s);
+
+  // Where a button was drawn in the last frame (x0, y0, x1, y1 in framebuffer pixels), for
+  // tests that click it; nullopt before the first frame.
+  std::optional<std::array<float, 4>> button_rect(PanelAction action) const;
+
+  RenderSurface& surface() { return surface_; }
+
+ private:
+  void feed_input();
+  void layout(const PanelInfo& info, std::vector<PanelAction>& clicked);
+  bool button(const char* label, PanelAction action);
+
+  RenderSurface& surface_;
+  ImGuiContext* context_ = nullptr;
+  std::optional<ImGuiRenderer> renderer_;
+  std::vector<SurfaceEvent> events_;
+  std::array<bool, 3> release_next_frame_{};  // a press and release in one poll: see feed_input
+  std::array<std::optional<std::array<float, 4>>, kPanelActionCount> button_rects_;
+};
+
+}  // namespace forearm::viz

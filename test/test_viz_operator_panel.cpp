@@ -1,0 +1,208 @@
+// The node's new paths, in one process on memq:// with injected input (test/support/
+// scripted_surface.hpp): the scene follows TASK_STATE.task; the mouse publishes MODE_MOUSE
+// set-points; keyboard sEMG publishes EMG; the tracker's guidance becomes a banner; the operator
+// panel renders offscreen with text, counts TRIAL_RESULTs, and its buttons publish CONTROL_CMD.
+
+#include "viz/status_overlay.hpp"
+#include "viz/viz_node.hpp"
+
+#include "support/scripted_surface.hpp"
+
+#include "forearm/emg_sample_t.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace forearm::viz {
+namespace {
+
+using Kind = SurfaceEvent::Kind;
+
+template <class T>
+struct Log {
+  std::vector<T> messages;
+  void on(const lcm::ReceiveBuffer*, const std::string&, const T* msg) { messages.push_back(*msg); }
+};
+
+class NodePaths : public ::testing::Test {
+ protected:
+  NodePaths() : lcm_("memq://"), surface_(640, 480) {}
+  void publish_task(const std::string& task) {
+    forearm::task_state_t ts{};
+    ts.task = task;
+    ts.device = "mouse";
+    ts.run = 2;
+    ts.trial = 5;
+    ts.trials_in_run = 20;
+    ts.phase = forearm::task_state_t::PHASE_RUNNING;
+    ts.target_radius_rad = deg_to_rad(9);
+    lcm_.publish("TASK_STATE", &ts);
+  }
+  lcm::LCM lcm_;
+  test::ScriptedSurface surface_;
+};
+
+TEST_F(NodePaths, SceneFollowsTheTaskUnlessForced) {
+  VizNode node(lcm_, bus::Channels{}, surface_, VizNodeOptions{});
+  node.step();
+  EXPECT_FALSE(node.showing_prosthesis()) << "the cursor until a task runner speaks";
+  publish_task("prosthesis");
+  node.step();
+  EXPECT_TRUE(node.showing_prosthesis());
+  EXPECT_NEAR(node.prosthesis_state().tolerance_rad, deg_to_rad(9), 1e-12);
+  publish_task("single_dof");
+  node.step();
+  EXPECT_FALSE(node.showing_prosthesis());
+
+  VizNodeOptions forced;
+  forced.scene = SceneChoice::Prosthesis;
+  VizNode forced_node(lcm_, bus::Channels{}, surface_, forced);
+  forced_node.step();
+  EXPECT_TRUE(forced_node.showing_prosthesis());
+}
+
+TEST_F(NodePaths, MouseMotionPublishesMouseSetPointsAndIgnoresOthers) {
+  Log<forearm::setpoint_t> log;
+  lcm_.subscribe("SETPOINT", &Log<forearm::setpoint_t>::on, &log);
+  VizNodeOptions options;
+  options.input = InputDevice::Mouse;
+  VizNode node(lcm_, bus::Channels{}, surface_, options);
+  node.step();
+  lcm_.handleTimeout(0);
+  EXPECT_TRUE(log.messages.empty()) << "no set-point before the pointer is seen";
+
+  surface_.inject(Kind::MouseMove, 350 + 60, 230 - 40);  // (30°, 20°)
+  node.step();
+  while (lcm_.handleTimeout(0) > 0) {
+  }
+  ASSERT_EQ(log.messages.size(), 1u);
+  const forearm::setpoint_t& sp = log.messages.back();
+  EXPECT_NEAR(rad_to_deg(sp.phi_rad[0]), 30, 1e-9);
+  EXPECT_NEAR(rad_to_deg(sp.phi_rad[1]), 20, 1e-9);
+  EXPECT_EQ(sp.mode, int8_t(forearm::setpoint_t::MODE_MOUSE));  // a copy: lcm-gen constants are never defined
+  EXPECT_TRUE(sp.active);
+  EXPECT_EQ(sp.source, kMouseSetpointSource);
+  EXPECT_NEAR(rad_to_deg(node.scene_state().cursor_rad.x()), 30, 1e-9) << "shown at once";
+
+  // A tracker's set-point does not move the mouse's cursor; in single-DoF φ2 is held at 0.
+  forearm::setpoint_t other{};
+  other.phi_rad[0] = 1.0;
+  lcm_.publish("SETPOINT", &other);
+  publish_task("single_dof");
+  node.step();
+  EXPECT_NEAR(rad_to_deg(node.scene_state().cursor_rad.x()), 30, 1e-9);
+  EXPECT_NEAR(node.scene_state().cursor_rad.y(), 0, 1e-12);
+}
+
+TEST_F(NodePaths, KeyboardEmgPublishesRisingEnvelopes) {
+  Log<forearm::emg_sample_t> log;
+  lcm_.subscribe("EMG", &Log<forearm::emg_sample_t>::on, &log);
+  VizNodeOptions options;
+  options.input = InputDevice::KeyboardEmg;
+  VizNode node(lcm_, bus::Channels{}, surface_, options);
+  node.step();
+  surface_.inject(Kind::KeyPress, 0, 0, 75);  // K: channel 2
+  for (int i = 0; i < 5; ++i) node.step();
+  while (lcm_.handleTimeout(0) > 0) {
+  }
+  ASSERT_EQ(log.messages.size(), 6u);
+  const forearm::emg_sample_t& last = log.messages.back();
+  ASSERT_EQ(last.num_channels, 2);
+  EXPECT_EQ(last.device_id, kKeyboardEmgDeviceId);
+  EXPECT_DOUBLE_EQ(last.envelope_v[0], kKeyboardEmgRestV);
+  EXPECT_GT(last.envelope_v[1], kKeyboardEmgRestV);
+  EXPECT_GT(last.device_time_us, log.messages.front().device_time_us);
+}
+
+TEST_F(NodePaths, TrackerGuidanceIsABannerInTheParticipantView) {
+  VizNode node(lcm_, bus::Channels{}, surface_, VizNodeOptions{});
+  auto banner_pixels = [&] {
+    RgbaImage im;
+    surface_.read_pixels(im);
+    int n = 0;
+    for (int x = 0; x < 640; ++x) {
+      // The banner is a dark box over the light plot (only its 2-px frame lines are as dark).
+      const Rgba8 c = im.at_top_left(x, int(kBannerTopPx) + 4);
+      n += c.r < 90 && c.g < 90;
+    }
+    return n;
+  };
+  node.step();
+  EXPECT_LT(banner_pixels(), 50);
+  forearm::tracker_status_t st{};
+  st.state = forearm::tracker_status_t::STATE_ALIGNING;
+  st.step_done = 0;
+  st.step_total = 2;
+  st.guidance = "hold the forearm vertical, hand up, and keep still";
+  lcm_.publish("TRACKER_STATUS", &st);
+  node.step();
+  EXPECT_GT(banner_pixels(), 400);
+  st.state = forearm::tracker_status_t::STATE_TRACKING;
+  lcm_.publish("TRACKER_STATUS", &st);
+  node.step();
+  EXPECT_LT(banner_pixels(), 50);
+}
+
+TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {
+  Log<forearm::control_cmd_t> commands;
+  lcm_.subscribe("CONTROL_CMD", &Log<forearm::control_cmd_t>::on, &commands);
+  test::ScriptedSurface panel_surface(560, 440);
+  VizNodeOptions options;
+  options.participant_id = "P07";
+  VizNode node(lcm_, bus::Channels{}, surface_, options, &panel_surface);
+  ASSERT_NE(node.panel(), nullptr);
+  forearm::trial_result_t r{};
+  r.success = true;
+  r.completion_time_s = 2.5;
+  r.path_efficiency = 0.8;
+  r.overshoots = 1;
+  lcm_.publish("TRIAL_RESULT", &r);
+  node.step();
+  EXPECT_EQ(node.panel_info().tally.trials, 1);
+  EXPECT_EQ(node.panel_info().tally.overshoots, 1);
+
+  // Text: light pixels on the dark panel.
+  RgbaImage im;
+  panel_surface.read_pixels(im);
+  int light = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) light += im.at_top_left(x, y).r > 150;
+  EXPECT_GT(light, 300);
+
+  // Click Start: move over it, press, release, one frame each (ImGui reads the state per frame).
+  const auto rect = node.panel()->button_rect(PanelAction::TaskStart);
+  ASSERT_TRUE(rect);
+  const double cx = ((*rect)[0] + (*rect)[2]) / 2, cy = ((*rect)[1] + (*rect)[3]) / 2;
+  panel_surface.inject(Kind::MouseMove, cx, cy);
+  node.step();
+  panel_surface.inject(Kind::MousePress, cx, cy, 0);
+  node.step();
+  panel_surface.inject(Kind::MouseRelease, cx, cy, 0);
+  node.step();
+  while (lcm_.handleTimeout(0) > 0) {
+  }
+  ASSERT_EQ(commands.messages.size(), 1u);
+  EXPECT_EQ(commands.messages[0].command, kTaskCommand);
+  EXPECT_EQ(commands.messages[0].argument, "task:start");
+  EXPECT_EQ(commands.messages[0].source, kPanelSource);
+
+  // A press and release in the same poll still clicks (Calibrate → CALIBRATE_START).
+  const auto cal = node.panel()->button_rect(PanelAction::CalibrateStart);
+  ASSERT_TRUE(cal);
+  const double kx = ((*cal)[0] + (*cal)[2]) / 2, ky = ((*cal)[1] + (*cal)[3]) / 2;
+  panel_surface.inject(Kind::MouseMove, kx, ky);
+  node.step();
+  panel_surface.inject(Kind::MousePress, kx, ky, 0);
+  panel_surface.inject(Kind::MouseRelease, kx, ky, 0);
+  node.step();
+  node.step();
+  while (lcm_.handleTimeout(0) > 0) {
+  }
+  ASSERT_EQ(commands.messages.size(), 2u);
+  EXPECT_EQ(commands.messages[1].command, int8_t(forearm::control_cmd_t::CALIBRATE_START));
+}
+
+}  // namespace
+}  // namespace forearm::viz
