@@ -23,6 +23,7 @@ find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Ceres REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
@@ -63,7 +64,7 @@ endfunction()
 
 # Pure algorithms: no LCM, no GL, no device I/O.
 forearm_library(forearm_core core)
-target_link_libraries(forearm_core PUBLIC Eigen3::Eigen)
+target_link_libraries(forearm_core PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json)
 
 # LCM glue shared by the nodes: channels, clocks, message conversion.
 forearm_library(forearm_bus bus)
@@ -102,6 +103,7 @@ forearm_app(forearm-viz forearm_viz)
 forearm_app(forearm-lab forearm_lab)
 forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
 forearm_app(forearm-record forearm_lab)
+forearm_app(forearm-calibrate forearm_bus)
 
 if(FOREARM_TESTS)
   enable_testing()

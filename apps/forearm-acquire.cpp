@@ -3,6 +3,7 @@
 
 #include "acquisition/acquire_node.hpp"
 #include "acquisition/hid_cli.hpp"
+#include "acquisition/replay_cli.hpp"
 #include "acquisition/sim_cli.hpp"
 #include "bus/cli.hpp"
 #include "bus/shutdown.hpp"
@@ -20,6 +21,10 @@ int main(int argc, char** argv) {
       "  forearm-acquire --list                                   # HID boards plugged in\n"
       "  forearm-acquire --source hid --device 1209:A055 --hid-capture raw.hidcap\n"
       "  forearm-acquire --source hid --hid-replay raw.hidcap     # the same reports again\n"
+      "  forearm-acquire --replay session.lcmlog                  # a recorded session, in real time\n"
+      "  forearm-acquire --replay rec.csv --speed 0               # a CSV, as fast as possible\n"
+      "  forearm-acquire --replay session.lcmlog --replay-channel RIG2_IMU --channel-prefix SIM_\n"
+      "  forearm-acquire --replay session.lcmlog --export-csv imu.csv   # the IMU channel to CSV\n"
       "  lcm-spy   # or forearm-track, to see the IMU channel\n");
   AcquireNodeSettings s;
   SimCliOptions sim;
@@ -28,20 +33,28 @@ int main(int argc, char** argv) {
   std::string source_kind = "sim";
   bool list = false;
   HidCliOptions hid;
-  app.add_option("--source", source_kind, "where samples come from: sim | hid (docs/hid_protocol.md)")
+  app.add_option("--source", source_kind, "where samples come from: sim | hid (docs/hid_protocol.md) | replay (--replay FILE)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"sim", "hid"}));
+      ->check(CLI::IsMember({"sim", "hid", "replay"}));
   app.add_flag("--list", list, "list the forearm HID boards plugged in, and exit");
   add_hid_options(app, hid);
+  ReplayCliOptions replay;
+  add_replay_options(app, replay);
 
   return bus::run_main(app, argc, argv, [&] {
     if (list) return list_hid_devices(hid, stdout);
+    if (!replay.file.empty() && app.count("--source") == 0) source_kind = "replay";
+    check_replay_options(replay, source_kind);
+    if (!replay.export_csv.empty()) return run_replay_export(replay, s.bus, stdout, stderr);
     std::unique_ptr<SampleSource> source =
-        source_kind == "hid" ? make_hid_source(hid) : make_sim_source(sim, &s.motion_name);
+        source_kind == "hid"      ? make_hid_source(hid)
+        : source_kind == "replay" ? make_replay_source(replay, s.bus, &s.motion_name)
+                                  : make_sim_source(sim, &s.motion_name);
     bus::install_shutdown_handler();
     const AcquireNodeReport r = run_acquire_node(s, *source);
     std::printf("forearm-acquire: published %lld IMU samples in %.2f s (%lld late wake-ups)\n",
                 (long long)r.published, r.elapsed_s, (long long)r.late_wakeups);
+    report_replay_end(*source, stderr);
     return 0;
   });
 }

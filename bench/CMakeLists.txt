@@ -18,3 +18,8 @@ set_target_properties(bench_allan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BI
 add_executable(bench_viz bench_viz.cpp)
 target_link_libraries(bench_viz PRIVATE forearm_viz CLI11::CLI11)
 set_target_properties(bench_viz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(bench_calibration bench_calibration.cpp)
+target_link_libraries(bench_calibration PRIVATE forearm_core forearm_acquisition CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(bench_calibration PRIVATE ${CMAKE_SOURCE_DIR}/test)
+set_target_properties(bench_calibration PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -23,6 +23,9 @@ else
 fi
 rm -f "$out/imu_12h_100hz.f64"
 echo
+echo "== calibration vs truth: 50 poses at 100 Hz (bmx055), 10 poses, 1.5-s poses, tremor; 5 seeds each =="
+"$build/bench/bench_calibration" --seeds 5 --out "$out/calibration.json"
+echo
 echo "== viz frame time, headless 640x480 (prosthesis target <= 8 ms median) =="
 "$build/bench/bench_viz" --frames 300 --out "$out/viz.json"
 echo "results in $out"

@@ -46,8 +46,10 @@ class AcquireNode {
       }
     }
     AcquireNodeReport report{published_, source_.late_wakeups(), double(bus::monotonic_ns() - start_ns) * 1e-9};
+    // The source's last word (e.g. where a damaged recording stopped) goes into the final status.
+    const std::string last = source_.message();
     publish_status(acquire_status_t::STATE_FINISHED,
-                   bus::shutdown_requested() ? "stopped by signal" : "source finished");
+                   bus::shutdown_requested() ? "stopped by signal" : last.empty() ? "source finished" : last);
     return report;
   }
 

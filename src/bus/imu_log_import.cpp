@@ -35,6 +35,7 @@ RecordInfo probe_imu_log(const std::string& path, const ImuLogReadSettings& s) {
     ++event;
     if (*e.channel != s.channel) return;
     decode_or_throw(e, m, path, event);
+    if (samples == 0) info.device_id = m.device_id;
     if (times.size() < 2000) times.push_back(m.device_time_us * 1e-6);
     if (m.flags & imu_sample_t::FLAG_TEMPERATURE_VALID) ++with_temp;
     ++samples;
@@ -69,7 +70,7 @@ int64_t stream_imu_log(const RecordInfo& info, const ImuLogReadSettings& s, cons
     if (*e.channel != s.channel) return;
     decode_or_throw(e, m, info.path, event);
     const std::string where = event_where(info.path, event);
-    if (row > 0 && (m.flags & imu_sample_t::FLAG_GAP_BEFORE)) {
+    if (row > 0 && !s.allow_gaps && (m.flags & imu_sample_t::FLAG_GAP_BEFORE)) {
       throw std::runtime_error(where + ": the device counter skipped before this sample (FLAG_GAP_BEFORE); "
                                "the Allan deviation needs an unbroken record");
     }

@@ -4,7 +4,8 @@
 // t = device_time_us (the device clock, not the host's), specific force, rate, and temperature
 // when every sample has FLAG_TEMPERATURE_VALID. Events of other channels are skipped. An event
 // that does not decode, a non-finite value, a device-clock step back or gap, or a
-// FLAG_GAP_BEFORE sample is an error naming the file and the event number.
+// FLAG_GAP_BEFORE sample is an error naming the file and the event number (unless allow_gaps).
+// probe_imu_log also reports the device_id of the first sample.
 
 #include "core/noise_record.hpp"
 
@@ -17,6 +18,9 @@ struct ImuLogReadSettings {
   double rate_hz = 0.0;     // 0: from the device clock
   int64_t chunk_rows = 1 << 16;
   double gap_factor = 1.5;
+  // Accept samples flagged FLAG_GAP_BEFORE (calibration copes with gaps: it skips the rotation
+  // that contains one); the Allan deviation cannot, so the default refuses them.
+  bool allow_gaps = false;
 };
 
 RecordInfo probe_imu_log(const std::string& path, const ImuLogReadSettings& settings);

@@ -21,7 +21,7 @@ void check_timestamp(TimestampCheck& c, double t, const std::string& where) {
       o << where << ": timestamp " << t << " s does not increase (previous " << c.last_t << " s)";
       throw std::runtime_error(o.str());
     }
-    if (c.period_s > 0 && dt > c.gap_factor * c.period_s) {
+    if (c.reject_gaps && c.period_s > 0 && dt > c.gap_factor * c.period_s) {
       std::ostringstream o;
       o.precision(12);
       o << where << ": gap in timestamps: " << c.last_t << " s -> " << t << " s, a step of " << dt

@@ -30,17 +30,20 @@ struct RecordInfo {
   int64_t rows = 0;
   double rate_hz = 0.0;          // given, or from the timestamps
   bool present[kRecordCols] = {};  // which canonical columns the file has
+  std::string device_id;           // when the format carries one (LCM logs)
 };
 
 // Called with n rows of kRecordCols doubles (absent columns NaN), the first being row first_row
 // (0-based) of the record.
 using RecordSink = std::function<void(const double* rows, int64_t n, int64_t first_row)>;
 
-// Checks a stream of timestamps against the nominal period: strictly increasing and no step
-// longer than `gap_factor` periods. `where` names the row for the message.
+// Checks a stream of timestamps against the nominal period: strictly increasing and, unless
+// gaps are allowed (replay republishes a record with its gaps), no step longer than
+// `gap_factor` periods. `where` names the row for the message.
 struct TimestampCheck {
   double period_s = 0.0;
   double gap_factor = 1.5;
+  bool reject_gaps = true;
   double last_t = NAN;
 };
 

@@ -1,5 +1,6 @@
 #include "core/noise_record_files.hpp"
 
+#include <charconv>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -102,13 +103,13 @@ int parse_record_column(const std::string& raw, const std::string& where) {
                {"ay", kColAy},         {"az", kColAz},        {"ax_m_s2", kColAx},   {"ay_m_s2", kColAy},
                {"az_m_s2", kColAz},    {"gx", kColGx},        {"gy", kColGy},        {"gz", kColGz},
                {"gx_rad_s", kColGx},   {"gy_rad_s", kColGy},  {"gz_rad_s", kColGz},  {"temp_c", kColTemp},
-               {"temperature_c", kColTemp}, {"temperature", kColTemp}};
+               {"temperature_c", kColTemp}, {"temperature", kColTemp}, {"temp", kColTemp}};
   for (const auto& k : known) {
     if (n == k.name) return k.col;
   }
   throw std::invalid_argument(where + ": unknown column '" + n +
                               "' (known: t, ax, ay, az, gx, gy, gz, temp_c; also t_s, ax_m_s2, gx_rad_s, "
-                              "temperature_c; '-' skips a raw column)");
+                              "temp, temperature_c; '-' skips a raw column)");
 }
 
 RecordFormat detect_record_format(const std::string& path) {
@@ -125,36 +126,63 @@ RecordFormat detect_record_format(const std::string& path) {
                            "magic at the start)");
 }
 
+namespace {
+
+bool is_comment_or_blank(const std::string& line) {
+  const size_t a = line.find_first_not_of(" \t\r");
+  return a == std::string::npos || line[a] == '#';
+}
+
+bool is_comment(const std::string& line) {
+  const size_t a = line.find_first_not_of(" \t\r");
+  return a != std::string::npos && line[a] == '#';
+}
+
+// The header: the first line that is not a comment (nor blank). Returns its line number.
+int64_t read_header(std::FILE* f, const std::string& path, std::string& header) {
+  int64_t line_no = 0;
+  while (read_line(f, header)) {
+    ++line_no;
+    if (!is_comment_or_blank(header)) return line_no;
+  }
+  throw std::runtime_error(path + ":" + std::to_string(line_no + 1) +
+                           ": no header line, expected column names such as t,ax,ay,az,gx,gy,gz");
+}
+
+std::vector<std::string> split_header(const std::string& header) {
+  std::vector<std::string> names;
+  std::stringstream h(header);
+  std::string name;
+  while (std::getline(h, name, ',')) names.push_back(trim(name));
+  return names;
+}
+
+}  // namespace
+
 RecordInfo probe_csv(const std::string& path, const RecordReadSettings& s) {
   RecordInfo info;
   info.path = path;
   info.format = RecordFormat::kCsv;
   File f = open_file(path);
   std::string line;
-  if (!read_line(f.get(), line)) throw std::runtime_error(path + ":1: empty file, expected a header line");
-  std::stringstream header(line);
-  std::string name;
-  int col = 0;
-  while (std::getline(header, name, ',')) {
-    ++col;
-    const int c = parse_record_column(name, path + ":1: column " + std::to_string(col));
-    if (c < 0) throw std::runtime_error(path + ":1: column " + std::to_string(col) + ": '-' is for raw files only");
-    if (info.present[c]) throw std::runtime_error(path + ":1: column '" + trim(name) + "' appears twice");
+  const int64_t header_line = read_header(f.get(), path, line);
+  const std::string here = path + ":" + std::to_string(header_line);
+  const std::vector<std::string> names = split_header(line);
+  int t_index = -1;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string col = "column " + std::to_string(i + 1);
+    const int c = parse_record_column(names[i], here + ": " + col);
+    if (c < 0) throw std::runtime_error(here + ": " + col + ": '-' is for raw files only");
+    if (info.present[c]) throw std::runtime_error(here + ": column '" + names[i] + "' appears twice");
     info.present[c] = true;
+    if (c == kColTime) t_index = int(i);
   }
+  // Times of the first rows for the rate; the rest only counted (comments included: an upper
+  // bound is all the probe promises).
   std::vector<double> times;
   int64_t lines = 0;
-  // Times of the first rows for the rate; the rest only counted.
-  int t_index = -1;
-  {
-    std::stringstream h2(line);
-    int i = 0;
-    while (std::getline(h2, name, ',')) {
-      if (parse_record_column(name, "") == kColTime) t_index = i;
-      ++i;
-    }
-  }
-  while (lines < 2000 && read_line(f.get(), line)) {
+  while (times.size() < 2000 && read_line(f.get(), line)) {
+    if (is_comment_or_blank(line)) continue;
     ++lines;
     if (t_index >= 0) {
       const char* p = line.c_str();
@@ -179,89 +207,141 @@ RecordInfo probe_csv(const std::string& path, const RecordReadSettings& s) {
   return info;
 }
 
-int64_t stream_csv(const RecordInfo& info, const RecordReadSettings& s, const RecordSink& sink) {
-  File f = open_file(info.path);
-  std::string line;
-  read_line(f.get(), line);
+struct CsvRecordStream::State {
+  File file;
   std::vector<int> layout;
-  {
-    std::stringstream header(line);
-    std::string name;
-    while (std::getline(header, name, ',')) layout.push_back(parse_record_column(name, info.path + ":1"));
-  }
   std::vector<std::string> names;
-  {
-    std::stringstream header(line);
-    std::string name;
-    while (std::getline(header, name, ',')) names.push_back(trim(name));
-  }
-  const int64_t chunk = std::max<int64_t>(1, s.chunk_rows);
-  std::vector<double> rows(chunk * kRecordCols, NAN);
-  int64_t in_chunk = 0, row = 0, line_no = 1, first_row = 0;
   TimestampCheck tc;
-  tc.period_s = 1.0 / info.rate_hz;
-  tc.gap_factor = s.gap_factor;
-  while (read_line(f.get(), line)) {
-    ++line_no;
-    const std::string where = "";
+  int64_t line_no = 0;
+  bool done = false;
+};
+
+CsvRecordStream::CsvRecordStream(const RecordInfo& info, const RecordReadSettings& s)
+    : info_(info), state_(std::make_unique<State>()) {
+  State& st = *state_;
+  st.file = open_file(info.path);
+  std::string line;
+  st.line_no = read_header(st.file.get(), info.path, line);
+  st.names = split_header(line);
+  for (const auto& n : st.names) st.layout.push_back(parse_record_column(n, info.path + ":" + std::to_string(st.line_no)));
+  st.tc.period_s = 1.0 / info.rate_hz;
+  st.tc.gap_factor = s.gap_factor;
+  st.tc.reject_gaps = s.reject_gaps;
+}
+
+CsvRecordStream::~CsvRecordStream() = default;
+
+int64_t CsvRecordStream::line() const { return state_->line_no; }
+
+int64_t CsvRecordStream::read(double* rows, int64_t max_rows) {
+  State& st = *state_;
+  const std::string& path = info_.path;
+  int64_t n = 0;
+  std::string line;
+  while (n < max_rows && !st.done && read_line(st.file.get(), line)) {
+    ++st.line_no;
+    if (is_comment(line)) continue;
     if (trim(line).empty()) {
-      // blank lines only at the very end
+      // Blank lines (and comments) only at the very end.
       std::string rest;
-      while (read_line(f.get(), rest)) {
-        ++line_no;
-        if (!trim(rest).empty()) {
-          throw std::runtime_error(info.path + ":" + std::to_string(line_no) + ": data after a blank line");
+      while (read_line(st.file.get(), rest)) {
+        ++st.line_no;
+        if (!is_comment_or_blank(rest)) {
+          throw std::runtime_error(path + ":" + std::to_string(st.line_no) + ": data after a blank line");
         }
       }
+      st.done = true;
       break;
     }
-    double* out = rows.data() + in_chunk * kRecordCols;
+    const std::string here = path + ":" + std::to_string(st.line_no);
+    double* out = rows + n * kRecordCols;
     for (int c = 0; c < kRecordCols; ++c) out[c] = NAN;
     const char* p = line.c_str();
-    for (size_t i = 0; i < layout.size(); ++i) {
+    const size_t fields = st.layout.size();
+    for (size_t i = 0; i < fields; ++i) {
       auto bad = [&](const std::string& why) {
-        return std::runtime_error(info.path + ":" + std::to_string(line_no) + ": field '" + names[i] + "' " + why);
+        return std::runtime_error(here + ": field '" + st.names[i] + "' " + why);
       };
       while (*p == ' ' || *p == '\t') ++p;
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(p, &end);
       if (end == p) {
-        if (*p == ',' || *p == '\0') throw bad("is empty");
+        if (*p == ',' || *p == '\0') throw bad("is empty, expected a number");
         throw bad("is not a number: '" + std::string(p, std::strcspn(p, ",")) + "'");
       }
-      if (std::isnan(v)) throw bad("is NaN");
-      if (!std::isfinite(v)) throw bad("is infinite");
+      if (std::isnan(v)) throw bad("is NaN, expected a finite number");
+      if (!std::isfinite(v)) throw bad("is infinite, expected a finite number");
       p = end;
       while (*p == ' ' || *p == '\t') ++p;
-      if (i + 1 < layout.size()) {
+      if (i + 1 < fields) {
         if (*p != ',') {
           if (*p == '\0') {
-            throw std::runtime_error(info.path + ":" + std::to_string(line_no) + ": " + std::to_string(i + 1) +
-                                     " fields, the header has " + std::to_string(layout.size()));
+            throw std::runtime_error(here + ": " + std::to_string(i + 1) + " fields, expected " +
+                                     std::to_string(fields) + " as in the header");
           }
           throw bad("is not a number: has '" + std::string(p, std::strcspn(p, ",")) + "' after it");
         }
         ++p;
       } else if (*p != '\0') {
         if (*p == ',') {
-          throw std::runtime_error(info.path + ":" + std::to_string(line_no) + ": more fields than the " +
-                                   std::to_string(layout.size()) + " of the header");
+          throw std::runtime_error(here + ": more fields than the " + std::to_string(fields) + " of the header");
         }
         throw bad("is not a number: has '" + std::string(p) + "' after it");
       }
-      out[layout[i]] = v;
+      out[st.layout[i]] = v;
     }
-    if (info.present[kColTime]) check_timestamp(tc, out[kColTime], info.path + ":" + std::to_string(line_no));
-    ++row;
-    if (++in_chunk == chunk) {
-      sink(rows.data(), in_chunk, first_row);
-      first_row = row;
-      in_chunk = 0;
-    }
+    if (info_.present[kColTime]) check_timestamp(st.tc, out[kColTime], here);
+    ++n;
   }
-  if (in_chunk > 0) sink(rows.data(), in_chunk, first_row);
+  return n;
+}
+
+int64_t stream_csv(const RecordInfo& info, const RecordReadSettings& s, const RecordSink& sink) {
+  CsvRecordStream stream(info, s);
+  const int64_t chunk = std::max<int64_t>(1, s.chunk_rows);
+  std::vector<double> rows(chunk * kRecordCols, NAN);
+  int64_t row = 0;
+  while (const int64_t n = stream.read(rows.data(), chunk)) {
+    sink(rows.data(), n, row);
+    row += n;
+  }
   return row;
+}
+
+CsvRecordWriter::CsvRecordWriter(const std::string& path, bool with_temperature,
+                                 const std::vector<std::string>& comments)
+    : path_(path), with_temperature_(with_temperature) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  for (const auto& c : comments) std::fprintf(file_, "# %s\n", c.c_str());
+  std::fputs(with_temperature ? "t,ax,ay,az,gx,gy,gz,temp_c\n" : "t,ax,ay,az,gx,gy,gz\n", file_);
+}
+
+CsvRecordWriter::~CsvRecordWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void CsvRecordWriter::write(const double* row) {
+  char line[kRecordCols * 32];
+  char* p = line;
+  char* const end = line + sizeof line;
+  const int last = with_temperature_ ? kColTemp : kColGz;
+  for (int c = 0; c <= last; ++c) {
+    if (c > 0) *p++ = ',';
+    p = std::to_chars(p, end, row[c]).ptr;  // shortest round-trip form
+  }
+  *p++ = '\n';
+  std::fwrite(line, 1, size_t(p - line), file_);
+  ++rows_;
+}
+
+void CsvRecordWriter::close() {
+  if (!file_) return;
+  const bool failed = std::ferror(file_) != 0;
+  const int rc = std::fclose(file_);
+  file_ = nullptr;
+  if (failed || rc != 0) throw std::runtime_error("writing '" + path_ + "' failed: " + std::strerror(errno));
 }
 
 RecordInfo probe_raw(const std::string& path, const RecordReadSettings& s) {
@@ -313,6 +393,7 @@ int64_t stream_raw(const RecordInfo& info, const RecordReadSettings& s, const Re
   TimestampCheck tc;
   tc.period_s = 1.0 / info.rate_hz;
   tc.gap_factor = s.gap_factor;
+  tc.reject_gaps = s.reject_gaps;
   int64_t row = 0;
   while (row < info.rows) {
     const int64_t want = std::min<int64_t>(chunk, info.rows - row);

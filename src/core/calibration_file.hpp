@@ -1,0 +1,44 @@
+#pragma once
+// The calibration file: one JSON document per device serial holding an ImuCalibration
+// (imu_calibration.hpp; model of thesis eq. 3.2–3.5, temperature polynomial of §6.1.4).
+// Versioned ("format": "forearm-calibration", "version": 1); units are in the field names
+// (b_m_s2, b_rad_s, misalignment_deg, …); T is a 3×3 array of rows, K the 3 diagonal scale
+// factors. Loading checks every field and throws CalibrationFileError naming the file and the
+// field ("calib.json: accel.T: expected 3 rows of 3 numbers"). A newer version than this code
+// reads is refused rather than half-read.
+//
+// Example (abridged):
+//   {"format": "forearm-calibration", "version": 1, "device_serial": "BMX055-0042",
+//    "g_m_s2": 9.80665,
+//    "accel": {"T": [[1,-0.01,0.02],[0,1,-0.015],[0,0,1]], "K": [1.01,0.99,1.0],
+//              "b_m_s2": [0.2,-0.1,0.3], ...},
+//    "gyro": {"T": [[...]], "K": [...], "b_rad_s": [...], ...},
+//    "temperature": null | {"reference_c": 25, "order": 3,
+//                           "accel_bias_m_s2_per_K^i": [[c1x,c1y,c1z],[c2…],[c3…]],
+//                           "gyro_bias_rad_s_per_K^i": [[…],[…],[…]]}}
+
+#include "core/imu_calibration.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace forearm {
+
+constexpr int kCalibrationFileVersion = 1;
+
+class CalibrationFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+nlohmann::json calibration_to_json(const ImuCalibration& calibration);
+// `where` names the source in messages (a path).
+ImuCalibration calibration_from_json(const nlohmann::json& j, const std::string& where);
+
+// Writes atomically (a temporary next to it, then rename) so a reader never sees half a file.
+void save_calibration_file(const std::string& path, const ImuCalibration& calibration);
+ImuCalibration load_calibration_file(const std::string& path);
+
+}  // namespace forearm

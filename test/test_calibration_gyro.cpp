@@ -1,0 +1,142 @@
+// Gyro calibration (Tedaldi et al.): bias from all static intervals; T_g and K_g from the
+// rotations between poses. Checked against the simulator's truth: exact recovery without noise
+// (the simulated gyro reads the mean rate over each period, which the exact update integrates
+// without error), the bmx055 preset within the targets, a rotation with a timestamp gap
+// skipped, rotations about one axis only refused.
+
+#include "core/accel_calibration.hpp"
+#include "core/gyro_calibration.hpp"
+#include "core/static_detector.hpp"
+#include "support/calibration_data.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace forearm;
+using forearm::test::CalibrationRecordSettings;
+using forearm::test::simulate_calibration;
+
+namespace {
+
+double max_offdiag_error_deg(const Mat3& a, const Mat3& b) {
+  double e = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (i != j) e = std::max(e, std::fabs(a(i, j) - b(i, j)));
+  return rad_to_deg(e);
+}
+
+struct Fitted {
+  GyroCalibration gyro;
+  std::vector<GyroTransition> transitions;
+  int skipped = 0;
+};
+
+Fitted fit(const forearm::test::CalibrationRecord& rec, const TriadErrorModel& accel) {
+  const StaticDetection d = detect_static_intervals(rec.samples, {}, 100.0);
+  Fitted f;
+  f.transitions = gyro_transitions(rec.samples, d.intervals, accel, 1.5, &f.skipped);
+  f.gyro = calibrate_gyro(f.transitions, gyro_bias_from_static(d.intervals), {});
+  return f;
+}
+
+}  // namespace
+
+TEST(GyroCalibration, RecoversScaleAndMisalignmentExactlyWithoutNoise) {
+  CalibrationRecordSettings s;
+  s.poses = 15;
+  s.noise_free = true;
+  const auto rec = simulate_calibration(s);
+  const Fitted f = fit(rec, rec.truth.accel);
+  EXPECT_EQ(f.skipped, 0);
+  EXPECT_EQ(f.gyro.transitions, 14);
+  EXPECT_LT(max_offdiag_error_deg(f.gyro.model.misalignment, rec.truth.gyro.misalignment), 1e-6);
+  EXPECT_LT((f.gyro.model.scale - rec.truth.gyro.scale).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((f.gyro.model.bias - rec.truth.gyro.bias).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(rad_to_deg(f.gyro.residual_rms_rad), 1e-5);
+  EXPECT_TRUE(f.gyro.converged);
+  // An analytic Jacobian that were wrong would need many more iterations than this.
+  EXPECT_LT(f.gyro.iterations, 15);
+  // The uncorrected rates miss by degrees: the fit did something.
+  TriadErrorModel bias_only;
+  bias_only.bias = f.gyro.model.bias;
+  double worst = 0;
+  for (double e : gyro_angle_errors(f.transitions, bias_only)) worst = std::max(worst, rad_to_deg(e));
+  EXPECT_GT(worst, 1.0);
+}
+
+TEST(GyroCalibration, SimulatedBmx055WithinTargets) {
+  CalibrationRecordSettings s;
+  s.poses = 50;
+  s.seed = 3;
+  const auto rec = simulate_calibration(s);
+  const StaticDetection d = detect_static_intervals(rec.samples, {}, 100.0);
+  std::vector<Vec3> means;
+  for (const auto& iv : d.intervals) means.push_back(iv.mean_accel_m_s2);
+  const AccelCalibration a = calibrate_accel(means, {});
+  const Fitted f = fit(rec, a.model);
+  // Targets are RMS over seeds: 0.006°, 80 ppm, 0.003 °/s; a single seed gets room.
+  EXPECT_LT(max_offdiag_error_deg(f.gyro.model.misalignment, rec.truth.gyro.misalignment), 0.015);
+  EXPECT_LT((f.gyro.model.scale.cwiseQuotient(rec.truth.gyro.scale) - Vec3::Ones()).cwiseAbs().maxCoeff(), 200e-6);
+  EXPECT_LT(rad_to_deg((f.gyro.model.bias - rec.mean_gyro_bias_rad_s).cwiseAbs().maxCoeff()), 0.005);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(f.gyro.scale_sigma[i], 5e-6);
+    EXPECT_LT(f.gyro.scale_sigma[i], 300e-6);
+  }
+}
+
+TEST(GyroCalibration, ARotationWithAGapIsSkipped) {
+  CalibrationRecordSettings s;
+  s.poses = 12;
+  s.noise_free = true;
+  auto rec = simulate_calibration(s);
+  const auto truth = static_intervals(rec.motion);
+  // Drop 10 samples from the middle of the third rotation.
+  const double t_mid = 0.5 * (truth[2].second + truth[3].first);
+  const auto at = std::find_if(rec.samples.begin(), rec.samples.end(),
+                               [&](const ImuSample& x) { return x.device_time_us * 1e-6 >= t_mid; });
+  rec.samples.erase(at, at + 10);
+  const Fitted f = fit(rec, rec.truth.accel);
+  EXPECT_EQ(f.skipped, 1);
+  EXPECT_EQ(f.gyro.transitions, 10);
+  EXPECT_LT((f.gyro.model.scale - rec.truth.gyro.scale).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+TEST(GyroCalibration, RotationsAboutOneAxisOnlyAreRefused) {
+  // Poses that differ only by roll about the forearm (= sensor) x axis.
+  CalibrationRecordSettings s;
+  s.noise_free = true;
+  MotionScript m;
+  double t = 0;
+  for (int i = 0; i < 10; ++i) {
+    const double roll = deg_to_rad(-150.0 + 33.0 * i);
+    m.keyframes.push_back({t, 0.0, 0.0, roll});
+    t += 2.0;
+    m.keyframes.push_back({t, 0.0, 0.0, roll});
+    t += 1.5;
+  }
+  s.motion = m;
+  const auto rec = simulate_calibration(s);
+  const StaticDetection d = detect_static_intervals(rec.samples, {}, 100.0);
+  ASSERT_EQ(d.intervals.size(), 10u);
+  const auto trs = gyro_transitions(rec.samples, d.intervals, rec.truth.accel);
+  try {
+    calibrate_gyro(trs, gyro_bias_from_static(d.intervals), {});
+    FAIL() << "one-axis rotations accepted";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("all three of its axes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GyroCalibration, BiasIsTheMeanOverAllIntervals) {
+  std::vector<StaticInterval> ivs(3);
+  ivs[0].samples = 100;
+  ivs[0].mean_gyro_rad_s = Vec3(1, 0, 0);
+  ivs[1].samples = 300;
+  ivs[1].mean_gyro_rad_s = Vec3(2, 0, 0);
+  ivs[2].samples = 100;
+  ivs[2].mean_gyro_rad_s = Vec3(3, 0, 0);
+  Vec3 se;
+  EXPECT_NEAR(gyro_bias_from_static(ivs, &se).x(), 2.0, 1e-12);
+  EXPECT_GT(se.x(), 0.0);
+  EXPECT_THROW(gyro_bias_from_static({}), CalibrationError);
+}
