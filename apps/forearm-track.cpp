@@ -3,9 +3,11 @@
 #include "bus/cli.hpp"
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
+#include "tracker/offline_replay.hpp"
 #include "tracker/tracker_node.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 using namespace forearm;
 
@@ -16,6 +18,7 @@ int main(int argc, char** argv) {
       "Example:\n"
       "  forearm-acquire --duration 10 &\n"
       "  forearm-track --integrator exact --gain 5\n"
+      "  forearm-track --filter ekf --replay session.lcmlog --out orientation.csv\n"
       "Activate control with a CONTROL_CMD (forearm-viz: click in the window).\n");
   TrackerNodeSettings s;
   std::string integrator = "euler";
@@ -23,9 +26,25 @@ int main(int argc, char** argv) {
   double limit_deg = 90.0;
   double stale_ms = 50.0;
   bus::add_node_options(app, s.bus);
-  app.add_option("--integrator", integrator, "euler (thesis eq. 5.13-5.14) | exact (eq. 3.9-3.12)")
+  std::string replay_input, replay_output;
+  double activate_after_s = 2.0;
+  bool no_bias_estimation = false;
+  app.add_option("--integrator,--filter", integrator,
+                 "euler (thesis eq. 5.13-5.14) | exact (eq. 3.9-3.12) | madgwick | mahony | ekf "
+                 "(accelerometer-aided, thesis §3.4)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"euler", "exact"}));
+      ->check(CLI::IsMember({"euler", "exact", "madgwick", "mahony", "ekf"}));
+  app.add_flag("--no-bias-estimation", no_bias_estimation,
+               "do not estimate the gyro bias from still periods (the thesis' plain integration)");
+  app.add_option("--replay", replay_input,
+                 "offline: run the tracker as fast as possible on an lcm-logger log or a CSV "
+                 "(t,ax,ay,az,gx,gy,gz) instead of the bus")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", replay_output,
+                 "with --replay: CSV of t,qw,qx,qy,qz, bias estimates, stillness and set-points");
+  app.add_option("--activate-after", activate_after_s,
+                 "with --replay: activate control this many seconds after the first sample (<0: never)")
+      ->capture_default_str();
   app.add_option("--gain", s.tracker.control.gain, "control gain k of eq. 5.21")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 50.0));
@@ -43,10 +62,25 @@ int main(int argc, char** argv) {
 
   return bus::run_main(app, argc, argv, [&] {
     s.tracker.integrator = parse_integrator(integrator);
+    s.tracker.estimation.bias.enabled = !no_bias_estimation;
     s.tracker.q_sb = bus::parse_quaternion(q_sb, "--q-sb");
     s.tracker.stale_after_s = stale_ms * 1e-3;
     s.tracker.control.limits.min_rad = Vec2::Constant(-deg_to_rad(limit_deg));
     s.tracker.control.limits.max_rad = Vec2::Constant(deg_to_rad(limit_deg));
+    if (!replay_input.empty()) {
+      if (replay_output.empty()) throw std::runtime_error("--replay needs --out FILE.csv");
+      OfflineReplaySettings r;
+      r.input = replay_input;
+      r.output = replay_output;
+      r.tracker = s.tracker;
+      r.channel = s.bus.channels().imu();
+      r.activate_after_s = activate_after_s;
+      const OfflineReplayReport rep = run_offline_replay(r);
+      std::printf("forearm-track: replayed %lld samples (%.1f s of data, %lld restarts) in %.2f s with %s\n",
+                  (long long)rep.samples, rep.duration_s, (long long)rep.restarts, rep.wall_s, integrator.c_str());
+      return 0;
+    }
+    if (!replay_output.empty()) throw std::runtime_error("--out is for --replay");
     bus::install_shutdown_handler();
     const TrackerNodeReport r = run_tracker_node(s);
     std::printf("forearm-track: received %lld IMU samples, %lld gaps (%lld missing), %lld rejected\n",

@@ -8,6 +8,13 @@ echo "== orientation update throughput (one core) =="
 "$build/bench/bench_orientation_update" --benchmark_min_time=1 \
   --benchmark_out="$out/orientation_update.json" --benchmark_out_format=json
 echo
+echo "== orientation filter step throughput (one core): Madgwick/Mahony >= 30 M/s, EKF >= 2 M/s =="
+"$build/bench/bench_filters" --benchmark_min_time=1 \
+  --benchmark_out="$out/filters.json" --benchmark_out_format=json
+echo
+echo "== 5-s relative-orientation drift, 10-min forearm-like motion, bmx055 and thesis noise (<= 1.15 x floor) =="
+"$build/bench/bench_drift" --seeds 3 | tee "$out/drift.txt"
+echo
 echo "== latency IMU -> SETPOINT over LCM, 1 kHz for ${FOREARM_BENCH_LATENCY_S:-60} s =="
 "$build/bench/bench_latency" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --out "$out/latency.json"
 echo

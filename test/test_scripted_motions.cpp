@@ -70,6 +70,14 @@ TEST(ScriptedMotions, ForearmLikeMotionStaysInHumanRangesWithRests) {
     EXPECT_LE(k.pitch_rad, f.pitch_max_rad);
     EXPECT_LE(std::abs(k.roll_rad), f.roll_range_rad);
   }
+  // No angle moves faster than max_rate (checked on the motion itself, 1 ms apart).
+  double peak = 0;
+  for (double t = 0; t < 120.0; t += 0.001) {
+    const ForearmState a = forearm_motion_at(script, t), b = forearm_motion_at(script, t + 0.001);
+    peak = std::max({peak, std::abs(b.yaw_rad - a.yaw_rad), std::abs(b.pitch_rad - a.pitch_rad),
+                     std::abs(b.roll_rad - a.roll_rad)});
+  }
+  EXPECT_LE(peak / 0.001, f.max_rate_rad_s * 1.01);
   const auto rests = static_intervals(script);
   ASSERT_GE(rests.size(), 5u);
   EXPECT_NEAR(rests.front().second - rests.front().first, f.initial_rest_s, 1e-12);

@@ -148,10 +148,13 @@ MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
   while (t < s.duration_s) {
     const double movement_end = std::min(s.duration_s, t + uniform(s.movement_min_s, s.movement_max_s));
     while (t < movement_end) {
-      const double step = std::min(uniform(s.submovement_min_s, s.submovement_max_s), movement_end - t);
-      if (step <= 1e-3) break;
-      at = Vec3(uniform(-s.yaw_range_rad, s.yaw_range_rad), uniform(s.pitch_min_rad, s.pitch_max_rad),
-                uniform(-s.roll_range_rad, s.roll_range_rad));
+      const Vec3 next(uniform(-s.yaw_range_rad, s.yaw_range_rad), uniform(s.pitch_min_rad, s.pitch_max_rad),
+                      uniform(-s.roll_range_rad, s.roll_range_rad));
+      // Long enough that the minimum-jerk peak (1.875 × the mean rate) stays within max_rate.
+      const double needed = 1.875 * (next - at).cwiseAbs().maxCoeff() / s.max_rate_rad_s;
+      const double step = std::max(uniform(s.submovement_min_s, s.submovement_max_s), needed);
+      if (t + step > movement_end) break;  // no time left for a whole submovement: rest instead
+      at = next;
       t += step;
       script.keyframes.push_back({t, at.x(), at.y(), at.z()});
     }

@@ -70,6 +70,7 @@ struct ForearmLikeSettings {
   double yaw_range_rad = deg_to_rad(40.0);
   double pitch_min_rad = deg_to_rad(-30.0), pitch_max_rad = deg_to_rad(60.0);
   double roll_range_rad = deg_to_rad(80.0);
+  double max_rate_rad_s = deg_to_rad(300.0);  // peak angular rate of any one angle
   uint64_t seed = 1;
 };
 MotionScript forearm_like_motion(const ForearmLikeSettings& settings);

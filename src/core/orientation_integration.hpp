@@ -13,9 +13,15 @@
 
 namespace forearm {
 
+// The tracker's one selection point for the orientation estimate. The first two integrate the
+// gyro alone (this header); the others also use the accelerometer and are stepped through
+// orientation_estimator.hpp, which dispatches on this value.
 enum class Integrator {
-  kEuler,  // first-order Euler with renormalisation, as in the thesis (eq. 5.13-5.14)
-  kExact,  // exact update for a rate constant over the step (eq. 3.9-3.12)
+  kEuler,     // first-order Euler with renormalisation, as in the thesis (eq. 5.13-5.14)
+  kExact,     // exact update for a rate constant over the step (eq. 3.9-3.12)
+  kMadgwick,  // gradient-descent filter (ref. [38]), madgwick.hpp
+  kMahony,    // complementary filter with integral bias feedback (ref. [41]), mahony.hpp
+  kEkf,       // multiplicative EKF with a gyro-bias state (ref. [33]), orientation_ekf.hpp
 };
 
 // Forward Euler step q + ½ q ⊗ (0, ω) dt (eq. 5.13), then renormalisation (eq. 5.14).
@@ -54,18 +60,29 @@ inline Quat rotation_step(const Vec3& omega, double dt) {
 // Exact constant-rate update q ⊗ q̃ (eq. 3.9-3.12 in the body-rate form of eq. 2.15). The step
 // is unit to rounding, so the norm drifts only by rounding; one Newton step of 1/√n about n = 1,
 // (3 − n)/2, removes that drift to double precision without a square root or a division.
+// q/|q| for a q whose norm is already close to 1 (|q|² within 1e-3 of 1: the Newton step's
+// error is then below 1e-6², i.e. double precision); a farther one is normalised in full.
+inline Quat renormalize_near_unit(const Quat& r) {
+  const double n = r.w() * r.w() + r.vec().squaredNorm();
+  const double s = std::fabs(n - 1.0) < 1e-3 ? 0.5 * (3.0 - n) : 1.0 / std::sqrt(n);
+  return Quat(r.w() * s, r.x() * s, r.y() * s, r.z() * s);
+}
+
 inline Quat integrate_exact(const Quat& q, const Vec3& omega, double dt) {
   const Quat r = q * rotation_step(omega, dt);
   const double s = 0.5 * (3.0 - (r.w() * r.w() + r.vec().squaredNorm()));
   return Quat(r.w() * s, r.x() * s, r.y() * s, r.z() * s);
 }
 
+// Gyro-only step; the aided kinds fall back to the exact update here (their correction needs the
+// accelerometer and a filter state: orientation_step in orientation_estimator.hpp).
 inline Quat integrate(Integrator integrator, const Quat& q, const Vec3& omega, double dt) {
   return integrator == Integrator::kEuler ? integrate_euler(q, omega, dt)
                                           : integrate_exact(q, omega, dt);
 }
 
-// "euler" / "exact"; parse_integrator throws std::invalid_argument naming the accepted values.
+// "euler" / "exact" / "madgwick" / "mahony" / "ekf"; parse_integrator throws
+// std::invalid_argument naming the accepted values.
 std::string integrator_name(Integrator integrator);
 Integrator parse_integrator(const std::string& name);
 

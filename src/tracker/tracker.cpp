@@ -19,7 +19,7 @@ TrackerOutput Tracker::on_imu(const ImuSample& sample, int64_t seq, double now_s
   } else {
     const double dt = double(sample.device_time_us - last_device_time_us_) * 1e-6;
     if (have_sample_ && dt > 0.0 && dt <= settings_.max_step_s) {
-      q_ns_ = integrate(settings_.integrator, q_ns_, sample.gyro_rad_s, dt);
+      q_ns_ = orientation_step(settings_.integrator, settings_.estimation, estimator_, sample, dt);
       rate_hz_ = rate_hz_ == 0.0 ? 1.0 / dt : 0.99 * rate_hz_ + 0.01 / dt;
       out.integrated = true;
     } else if (have_sample_) {
@@ -27,6 +27,7 @@ TrackerOutput Tracker::on_imu(const ImuSample& sample, int64_t seq, double now_s
       if (active_) deactivate("IMU device time jumped by " + std::to_string(dt) + " s: control off");
       reason_ = "IMU device time jumped by " + std::to_string(dt) + " s";
     }
+    if (!out.integrated) q_ns_ = orientation_restart(settings_.integrator, settings_.estimation, estimator_, sample);
     if (!have_sample_ || frozen_) {
       if (!active_) reason_ = frozen_ ? "IMU samples resumed; control is off" : "tracking";
       frozen_ = false;

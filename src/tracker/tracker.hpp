@@ -9,6 +9,7 @@
 
 #include "core/imu_sample.hpp"
 #include "core/orientation_control.hpp"
+#include "core/orientation_estimator.hpp"
 #include "core/orientation_integration.hpp"
 #include "core/sequence_monitor.hpp"
 
@@ -19,6 +20,7 @@ namespace forearm {
 
 struct TrackerSettings {
   Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
+  OrientationEstimatorSettings estimation;     // gyro bias estimator and the aided filters' settings
   OrientationControlSettings control;
   Quat q_sb = Quat::Identity();                // sensor-to-forearm alignment A_SB
   double stale_after_s = 0.05;                 // no sample for this long: freeze
@@ -60,12 +62,14 @@ class Tracker {
   double rate_hz() const { return rate_hz_; }
   double sample_age_s(double now_s) const;
   const Quat& orientation() const { return q_ns_; }
+  const OrientationEstimatorState& estimation() const { return estimator_; }  // bias, stillness
   const Vec2& setpoint() const { return phi_; }
   const TrackerSettings& settings() const { return settings_; }
 
  private:
   TrackerSettings settings_;
   Quat q_ns_ = Quat::Identity();   // q(t0) = identity: the start orientation is irrelevant (§5.3.2)
+  OrientationEstimatorState estimator_;
   Activation activation_;
   Vec2 phi_ = Vec2::Zero();
   bool active_ = false;

@@ -1,0 +1,70 @@
+#pragma once
+// The one selection point of the orientation estimate (issue 6): the tracker names an Integrator
+// ("euler", "exact", "madgwick", "mahony", "ekf") and steps this per sample; the offline replay,
+// the tests and the drift benchmark step the same code.
+//
+// Per sample, in this order:
+//  1. the stillness-based gyro bias estimator (gyro_bias_estimator.hpp) sees the raw sample;
+//  2. the rate with the estimated bias removed drives the chosen integrator or filter:
+//     euler / exact: gyro only (orientation_integration.hpp, eq. 5.13-5.14 and 3.9-3.12);
+//     madgwick: gradient descent with the accelerometer (madgwick.hpp, ref. [38]);
+//     mahony: complementary filter whose integral term learns what bias is left (mahony.hpp, [41]);
+//     ekf: gets the rate without the estimator's bias; its own bias state learns the bias from the
+//          accelerometer, and every still block the estimator uses is a direct measurement of that
+//          state (orientation_ekf.hpp, ref. [33]).
+// The bias reported is the total that was removed: the estimator's plus the filter's own.
+//
+// Start and breaks: orientation_restart is called for a sample that is not integrated (the first
+// one, or after a gap the tracker will not bridge); the aided filters then take roll and pitch
+// from the accelerometer (init_tilt_from_accel: on the first sample absolutely, after a gap by
+// re-levelling the estimate, its heading kept), the gyro-only ones keep q(t0) = identity (thesis
+// §5.3.2: the start orientation is irrelevant for relative control) and bridge nothing.
+//
+// Convention: q = q_NS, dq/dt = ½ q ⊗ (0, ω_S); sample k moves q_{k-1} to q_k with
+// dt = t_k − t_{k-1} (orientation_integration.hpp).
+
+#include "core/gyro_bias_estimator.hpp"
+#include "core/imu_sample.hpp"
+#include "core/madgwick.hpp"
+#include "core/mahony.hpp"
+#include "core/orientation_ekf.hpp"
+#include "core/orientation_integration.hpp"
+
+namespace forearm {
+
+struct OrientationEstimatorSettings {
+  GyroBiasSettings bias;
+  MadgwickSettings madgwick;
+  MahonySettings mahony;
+  EkfSettings ekf;
+  bool init_tilt_from_accel = true;  // aided filters only
+};
+
+struct OrientationEstimatorState {
+  Quat q = Quat::Identity();  // the estimate after the last sample
+  GyroBiasState bias;
+  MadgwickState madgwick;
+  MahonyState mahony;
+  EkfState ekf;
+  bool started = false;
+  bool still = false;  // the bias estimator's last decision
+  Vec3 bias_rad_s = Vec3::Zero();  // total bias removed from the last sample
+};
+
+inline bool is_aided(Integrator kind) {
+  return kind == Integrator::kMadgwick || kind == Integrator::kMahony || kind == Integrator::kEkf;
+}
+
+// Sample k with dt = t_k − t_{k-1} > 0; returns q_k.
+const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings& settings,
+                             OrientationEstimatorState& state, const ImuSample& sample, double dt);
+
+// A sample that is not integrated: the first, or the first after a break.
+const Quat& orientation_restart(Integrator kind, const OrientationEstimatorSettings& settings,
+                                OrientationEstimatorState& state, const ImuSample& sample);
+
+// Sets the orientation of every filter (tests: a deliberately wrong start); the EKF's attitude
+// covariance returns to its initial value.
+void set_orientation(const OrientationEstimatorSettings& settings, OrientationEstimatorState& state, const Quat& q);
+
+}  // namespace forearm

@@ -1,0 +1,144 @@
+// The stillness-based gyro bias estimator against the simulator's true bias: the start-up
+// capture within the tolerance that white noise allows (σ_b = ARW/√T), refinement at rests,
+// stillness detection that adapts to the noise level (the same settings for the bmx055 and the
+// thesis' noise), no detection during motion or a slow steady rotation, and the temperature hook.
+#include "core/gyro_bias_estimator.hpp"
+#include "support/orientation_sim_data.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace forearm;
+
+namespace {
+
+struct BiasRun {
+  GyroBiasState st;
+  int64_t used_in_motion = 0;  // used blocks that overlapped any true motion
+  int64_t used = 0;
+  double rest_s = 0.0;        // true rest time, for the detection rate
+};
+
+// Steps the estimator over the record; checks every used block (the one ending a block before
+// the current sample) against the true rate.
+BiasRun run_estimator(const GyroBiasSettings& s, const test::SimRecord& r, double moving_rad_s = 1e-9) {
+  BiasRun out;
+  const double dt = 1.0 / r.rate_hz;
+  const int64_t block = std::llround(s.block_s / dt);
+  for (size_t k = 1; k < r.samples.size(); ++k) {
+    const ImuSample& x = r.samples[k];
+    const GyroBiasUpdate u = gyro_bias_step(s, out.st, x.gyro_rad_s, x.accel_m_s2, x.temperature_c, dt);
+    if (r.truth[k].omega_s_rad_s.norm() < 1e-9) out.rest_s += dt;
+    if (!u.used) continue;
+    ++out.used;
+    bool moving = false;
+    for (int64_t j = int64_t(k) - 2 * block - 1; j <= int64_t(k) - block + 1; ++j) {
+      if (j >= 0 && r.truth[j].omega_s_rad_s.norm() > moving_rad_s) moving = true;
+    }
+    out.used_in_motion += moving;
+  }
+  return out;
+}
+
+double arw(const SimulatedImuSettings& sim, int axis) { return sim.errors.gyro_noise[axis].white_density; }
+
+TEST(GyroBiasEstimator, StartUpCaptureIsAsGoodAsTheNoiseAllows) {
+  for (const char* preset : {"bmx055", "thesis"}) {
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const SimulatedImuSettings sim = test::calibrated_sim(preset, seed, static_motion(rot_x(0.2), 10.0), false);
+      const test::SimRecord r = test::record(sim, 10.0);
+      const BiasRun x = run_estimator({}, r);
+      ASSERT_TRUE(x.st.have_estimate) << preset;
+      const double T = x.st.still_time_used_s;
+      EXPECT_GT(T, 9.0) << preset << ": most of the 10 s of stillness is used";
+      for (int i = 0; i < 3; ++i) {
+        const double sigma = arw(sim, i) / std::sqrt(T);  // σ_b = ARW/√T
+        const double err = x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
+        EXPECT_LT(std::fabs(err), 4.0 * sigma) << preset << " seed " << seed << " axis " << i;
+        // The estimator's own variance says the same.
+        EXPECT_NEAR(std::sqrt(x.st.variance[i]) / sigma, 1.0, 0.25) << preset << " axis " << i;
+      }
+    }
+  }
+}
+
+// Rests of 1-3 s between movements: the estimate keeps improving with the still time it used,
+// never takes a block that touched motion, and finds most of the rest time; the same defaults
+// for a noise level 3× apart.
+TEST(GyroBiasEstimator, RefinesAtRestsAndNeverDuringMotionForBothNoiseLevels) {
+  for (const char* preset : {"bmx055", "thesis"}) {
+    const SimulatedImuSettings sim = test::calibrated_sim(preset, 7, test::human_forearm_motion(300.0, 7), false);
+    const test::SimRecord r = test::record(sim, 300.0);
+    const BiasRun x = run_estimator({}, r);
+    const double T = x.st.still_time_used_s;
+    std::printf("%s: %lld blocks used, %.1f s of %.1f s of rest, floor sigma %.4f deg/s (ARW*sqrt(rate) %.4f)\n",
+                preset, (long long)x.used, T, x.rest_s, rad_to_deg(std::sqrt(gyro_noise_floor(x.st).x())),
+                rad_to_deg(arw(sim, 0) * std::sqrt(r.rate_hz)));
+    EXPECT_EQ(x.used_in_motion, 0) << preset;
+    EXPECT_GT(T, 0.4 * x.rest_s) << preset;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(std::sqrt(gyro_noise_floor(x.st)[i]) / (arw(sim, i) * std::sqrt(r.rate_hz)), 1.0, 0.15) << preset;
+      const double err = x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
+      EXPECT_LT(std::fabs(err), 4.0 * arw(sim, i) / std::sqrt(T)) << preset << " axis " << i;
+    }
+  }
+}
+
+// A steady rotation about the vertical changes neither the accelerometer nor the rate variance:
+// only the mean gives it away, and once there is an estimate it must not be taken for bias.
+TEST(GyroBiasEstimator, ASlowSteadyRotationIsNotStillness) {
+  MotionScript m = static_motion(Quat::Identity(), 3.0);
+  m.keyframes.push_back({13.0, deg_to_rad(5.0), 0, 0});  // 0.5 °/s about the (vertical) forearm z
+  m.keyframes.push_back({16.0, deg_to_rad(5.0), 0, 0});
+  SimulatedImuSettings sim = test::calibrated_sim("bmx055", 2, m, false);
+  sim.q_sb = Quat::Identity();
+  const test::SimRecord r = test::record(sim, 16.0);
+  // Minimum-jerk, peak 0.94 °/s: above 0.2 °/s for 8 of the 10 s. Below the gate (4σ of a block
+  // mean, 0.18 °/s for the BMX055) a rotation cannot be told from noise; above it none is used.
+  const BiasRun x = run_estimator({}, r, deg_to_rad(0.2));
+  EXPECT_EQ(x.used_in_motion, 0);
+  EXPECT_GT(x.used, 30);  // the rests before and after
+  const Vec3 err = x.st.offset_rad_s - r.truth.back().gyro_bias_rad_s;
+  EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.02);
+}
+
+TEST(GyroBiasEstimator, AppliesTheTemperatureModelAndLearnsTheOffset) {
+  GyroBiasSettings s;
+  const Vec3 slope(deg_to_rad(0.01), deg_to_rad(-0.02), deg_to_rad(0.005));  // rad/s per K
+  s.temperature_bias = [&](double t) { return Vec3(slope * (t - 25.0)); };
+  const Vec3 offset(deg_to_rad(0.2), deg_to_rad(0.1), deg_to_rad(-0.3));
+  NoiseRng rng(3);
+  GyroBiasState st;
+  const double sigma = deg_to_rad(0.014) * 10.0;  // BMX055 per-sample σ at 100 Hz
+  Vec3 truth = Vec3::Zero();
+  double temp = 25.0;
+  for (int k = 0; k < 6000; ++k) {
+    temp = 25.0 + 10.0 * k / 6000.0;  // a 10 K warm-up over 60 s, still
+    truth = offset + slope * (temp - 25.0);
+    const Vec3 g = truth + sigma * Vec3(next_normal(rng), next_normal(rng), next_normal(rng));
+    gyro_bias_step(s, st, g, Vec3(0, 0, kStandardGravity), temp, 0.01);
+  }
+  const Vec3 err = gyro_bias(s, st, temp) - truth;
+  EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.005);
+  // Without the model the same data gives a bias that lags the warm-up.
+  GyroBiasSettings plain;
+  GyroBiasState st2;
+  NoiseRng rng2(3);
+  for (int k = 0; k < 6000; ++k) {
+    const double t = 25.0 + 10.0 * k / 6000.0;
+    const Vec3 g = offset + slope * (t - 25.0) + sigma * Vec3(next_normal(rng2), next_normal(rng2), next_normal(rng2));
+    gyro_bias_step(plain, st2, g, Vec3(0, 0, kStandardGravity), t, 0.01);
+  }
+  EXPECT_GT(rad_to_deg((gyro_bias(plain, st2, temp) - truth).cwiseAbs().maxCoeff()), 0.02);
+}
+
+TEST(GyroBiasEstimator, DisabledLeavesTheModelOnly) {
+  GyroBiasSettings s;
+  s.enabled = false;
+  GyroBiasState st;
+  for (int k = 0; k < 500; ++k) gyro_bias_step(s, st, Vec3(0.01, 0, 0), Vec3(0, 0, kStandardGravity), NAN, 0.01);
+  EXPECT_EQ(gyro_bias(s, st, NAN), Vec3::Zero());
+}
+
+}  // namespace
