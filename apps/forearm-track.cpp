@@ -4,6 +4,7 @@
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
 #include "tracker/offline_replay.hpp"
+#include "tracker/control_config.hpp"
 #include "tracker/tracker_node.hpp"
 
 #include <cstdio>
@@ -57,6 +58,20 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1.0, 10000.0));
   app.add_flag("--rotation-only", s.tracker.control.rotation_only, "single-DoF: hold flexion at zero");
+  std::string scheme = "imu", emg_config, prosthesis = "instantaneous";
+  double prosthesis_tau_s = 0.1, prosthesis_hz = 3.0, prosthesis_max_speed_deg_s = 0.0;
+  app.add_option("--scheme", scheme, "control law: imu (orientation, eq. 5.21) | emg4 (four-channel sEMG, §3.2)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"imu", "emg4"}));
+  app.add_option("--emg-config", emg_config, "four-channel parameters of the participant (JSON: u_on_v, u_high_v, t_s, v_max_deg_s, second_mode)");
+  app.add_flag("--emg-activation", s.tracker.emg_cocontraction_activation,
+               "an sEMG co-contraction (both channels above threshold together) toggles the IMU control");
+  app.add_option("--prosthesis", prosthesis, "joint model: instantaneous (thesis) | first-order | second-order")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"instantaneous", "first-order", "second-order"}));
+  app.add_option("--prosthesis-tau", prosthesis_tau_s, "first-order lag time constant, s")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--prosthesis-hz", prosthesis_hz, "second-order natural frequency, Hz")->capture_default_str()->check(CLI::Range(0.1, 20.0));
+  app.add_option("--prosthesis-max-speed-deg-s", prosthesis_max_speed_deg_s, "joint speed limit (0: none)")->check(CLI::NonNegativeNumber);
   app.add_option("--duration", s.duration_s, "stop after this many seconds (0: until stopped)")
       ->check(CLI::NonNegativeNumber);
 
@@ -64,6 +79,15 @@ int main(int argc, char** argv) {
     s.tracker.integrator = parse_integrator(integrator);
     s.tracker.estimation.bias.enabled = !no_bias_estimation;
     s.tracker.q_sb = bus::parse_quaternion(q_sb, "--q-sb");
+    s.tracker.scheme = scheme == "emg4" ? ControlScheme::kFourChannelEmg : ControlScheme::kImuOrientation;
+    if (!emg_config.empty()) s.tracker.four_channel = load_four_channel_config(emg_config);
+    using Model = JointDynamicsSettings::Model;
+    s.tracker.prosthesis.model = prosthesis == "first-order"    ? Model::kFirstOrder
+                                 : prosthesis == "second-order" ? Model::kSecondOrder
+                                                                : Model::kInstantaneous;
+    s.tracker.prosthesis.time_constant_s = prosthesis_tau_s;
+    s.tracker.prosthesis.natural_frequency_hz = prosthesis_hz;
+    if (prosthesis_max_speed_deg_s > 0) s.tracker.prosthesis.max_speed_rad_s = deg_to_rad(prosthesis_max_speed_deg_s);
     s.tracker.stale_after_s = stale_ms * 1e-3;
     s.tracker.control.limits.min_rad = Vec2::Constant(-deg_to_rad(limit_deg));
     s.tracker.control.limits.max_rad = Vec2::Constant(deg_to_rad(limit_deg));

@@ -147,21 +147,26 @@ MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
   script.keyframes.push_back({t, 0, 0, 0});
   while (t < s.duration_s) {
     const double movement_end = std::min(s.duration_s, t + uniform(s.movement_min_s, s.movement_max_s));
+    bool moved = false;
     while (t < movement_end) {
       const Vec3 next(uniform(-s.yaw_range_rad, s.yaw_range_rad), uniform(s.pitch_min_rad, s.pitch_max_rad),
                       uniform(-s.roll_range_rad, s.roll_range_rad));
       // Long enough that the minimum-jerk peak (1.875 × the mean rate) stays within max_rate.
       const double needed = 1.875 * (next - at).cwiseAbs().maxCoeff() / s.max_rate_rad_s;
       const double step = std::max(uniform(s.submovement_min_s, s.submovement_max_s), needed);
-      if (t + step > movement_end) break;  // no time left for a whole submovement: rest instead
+      // No time left for a whole submovement: rest instead. A movement makes at least one, so
+      // that time always advances (rests may be zero).
+      if (t + step > (moved ? movement_end : s.duration_s)) break;
+      moved = true;
       at = next;
       t += step;
       script.keyframes.push_back({t, at.x(), at.y(), at.z()});
     }
-    if (t >= s.duration_s) break;
+    if (t >= s.duration_s || !moved) break;
     t = std::min(s.duration_s, t + uniform(s.rest_min_s, s.rest_max_s));
     script.keyframes.push_back({t, at.x(), at.y(), at.z()});
   }
+  if (script.keyframes.back().t_s < s.duration_s) script.keyframes.push_back({s.duration_s, at.x(), at.y(), at.z()});
   return script;
 }
 

@@ -35,13 +35,60 @@ TrackerOutput Tracker::on_imu(const ImuSample& sample, int64_t seq, double now_s
     have_sample_ = true;
     last_device_time_us_ = sample.device_time_us;
     last_sample_host_s_ = now_s;
-    if (active_) phi_ = orientation_setpoint(settings_.control, settings_.q_sb, activation_, q_ns_);
+    if (active_ && settings_.scheme == ControlScheme::kImuOrientation) {
+      command_ = orientation_setpoint(settings_.control, settings_.q_sb, activation_, q_ns_);
+    }
+    if (settings_.scheme == ControlScheme::kImuOrientation) apply_command(double(sample.device_time_us) * 1e-6);
   }
   out.q_ns = q_ns_;
   out.phi_rad = phi_;
   out.active = active_;
   out.frozen = frozen_;
   return out;
+}
+
+void Tracker::apply_command(double t_s) {
+  const double dt = std::isnan(last_dynamics_t_s_) ? 0.0 : t_s - last_dynamics_t_s_;
+  last_dynamics_t_s_ = t_s;
+  JointDynamicsSettings prosthesis = settings_.prosthesis;
+  prosthesis.limits = settings_.control.limits;  // one set of joint limits for law and joint
+  if (dt > 0.0 && dt <= settings_.max_step_s) phi_ = joint_dynamics_step(prosthesis, joints_, command_, dt);
+  else if (prosthesis.model == JointDynamicsSettings::Model::kInstantaneous) phi_ = clamp_to_limits(command_, prosthesis.limits);
+  if (settings_.control.rotation_only) phi_.y() = 0.0;
+}
+
+Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2) {
+  EmgOutput out;
+  const double dt = std::isnan(last_emg_t_s_) ? 0.0 : t_s - last_emg_t_s_;
+  last_emg_t_s_ = t_s;
+  if (settings_.scheme == ControlScheme::kFourChannelEmg) {
+    FourChannelSettings fc = settings_.four_channel;
+    if (settings_.control.rotation_only) fc.second_mode_enabled = false;  // single-DoF test (§5.5.2)
+    const FourChannelOutput f = four_channel_step(fc, four_channel_, t_s, u1, u2);
+    out.joint = f.joint;
+    out.velocity_rad_s = active_ ? f.velocity_rad_s : 0.0;
+    if (active_ && dt > 0.0 && dt <= settings_.max_step_s) {
+      command_[f.joint] += f.velocity_rad_s * dt;
+      command_ = clamp_to_limits(command_, settings_.control.limits);
+    }
+    apply_command(t_s);
+  } else if (settings_.emg_cocontraction_activation &&
+             cocontraction_step(settings_.cocontraction, cocontraction_, t_s, u1, u2)) {
+    if (active_) deactivate("co-contraction");
+    else activate("co-contraction");
+    out.activation_changed = true;
+  }
+  out.phi_rad = phi_;
+  out.active = active_;
+  return out;
+}
+
+void Tracker::set_scheme(ControlScheme scheme) {
+  if (scheme == settings_.scheme) return;
+  if (active_) deactivate("control scheme changed");
+  settings_.scheme = scheme;
+  command_ = phi_;
+  four_channel_ = {};
 }
 
 void Tracker::activate(const std::string& why) {
@@ -52,6 +99,7 @@ void Tracker::activate(const std::string& why) {
   }
   activation_.q_ns_at_activation = q_ns_;
   activation_.phi0_rad = phi_;
+  command_ = phi_;
   active_ = true;
   reason_ = "control activated by " + why;
 }
@@ -63,11 +111,13 @@ void Tracker::deactivate(const std::string& why) {
 
 void Tracker::set_rotation_only(bool rotation_only) {
   settings_.control.rotation_only = rotation_only;
-  if (rotation_only) phi_.y() = 0.0;
+  if (rotation_only) phi_.y() = command_.y() = 0.0;
 }
 
 void Tracker::reset_setpoint() {
   phi_.setZero();
+  command_.setZero();
+  joints_ = {};
   // A running activation continues from neutral with the current orientation as reference.
   activation_.q_ns_at_activation = q_ns_;
   activation_.phi0_rad = phi_;

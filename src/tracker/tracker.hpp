@@ -11,6 +11,9 @@
 #include "core/orientation_control.hpp"
 #include "core/orientation_estimator.hpp"
 #include "core/orientation_integration.hpp"
+#include "core/cocontraction.hpp"
+#include "core/four_channel_control.hpp"
+#include "core/joint_dynamics.hpp"
 #include "core/sequence_monitor.hpp"
 
 #include <cstdint>
@@ -18,7 +21,18 @@
 
 namespace forearm {
 
+// Which control law drives the set-points while control is active.
+enum class ControlScheme {
+  kImuOrientation,   // the orientation-based 2-DoF control (§5.3, eq. 5.17-5.21)
+  kFourChannelEmg,   // the clinical reference: four-channel sEMG velocity control (§3.2)
+};
+
 struct TrackerSettings {
+  ControlScheme scheme = ControlScheme::kImuOrientation;
+  FourChannelSettings four_channel;
+  bool emg_cocontraction_activation = false;   // a co-contraction toggles the IMU control
+  CoContractionSettings cocontraction;
+  JointDynamicsSettings prosthesis;            // instantaneous by default, as in the thesis
   Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
   OrientationEstimatorSettings estimation;     // gyro bias estimator and the aided filters' settings
   OrientationControlSettings control;
@@ -43,6 +57,20 @@ class Tracker {
 
   // One IMU sample with its bus sequence number, received at host time now_s.
   TrackerOutput on_imu(const ImuSample& sample, int64_t seq, double now_s);
+
+  // One sample of the two electrodes' envelopes (V) at device time t_s: drives the four-channel
+  // control, or detects a co-contraction that toggles the IMU control. The output's
+  // `activation_changed` says whether it did.
+  struct EmgOutput {
+    Vec2 phi_rad = Vec2::Zero();
+    bool active = false;
+    bool activation_changed = false;
+    int joint = 0;                 // four-channel control: the joint it drives now
+    double velocity_rad_s = 0.0;
+  };
+  EmgOutput on_emg(double t_s, double u1_v, double u2_v);
+
+  void set_scheme(ControlScheme scheme);
 
   // Control mode on: stores q(t_a) and φ0 = the set-point held now (eq. 5.17, 5.21).
   void activate(const std::string& why);
@@ -71,7 +99,14 @@ class Tracker {
   Quat q_ns_ = Quat::Identity();   // q(t0) = identity: the start orientation is irrelevant (§5.3.2)
   OrientationEstimatorState estimator_;
   Activation activation_;
-  Vec2 phi_ = Vec2::Zero();
+  Vec2 phi_ = Vec2::Zero();          // the prosthesis' joints (after the dynamics model)
+  Vec2 command_ = Vec2::Zero();      // what the control law asks for
+  JointDynamicsState joints_;
+  FourChannelState four_channel_;
+  CoContractionState cocontraction_;
+  double last_emg_t_s_ = NAN;
+  double last_dynamics_t_s_ = NAN;
+  void apply_command(double t_s);
   bool active_ = false;
   bool frozen_ = false;
   bool have_sample_ = false;

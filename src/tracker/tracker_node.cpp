@@ -5,9 +5,11 @@
 #include "bus/shutdown.hpp"
 
 #include "forearm/control_cmd_t.hpp"
+#include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
 #include "forearm/orientation_t.hpp"
 #include "forearm/setpoint_t.hpp"
+#include "forearm/task_state_t.hpp"
 #include "forearm/tracker_status_t.hpp"
 
 #include <cmath>
@@ -33,6 +35,8 @@ class TrackerNode {
       : settings_(s), channels_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), tracker_(s.tracker) {
     bus::subscribe(*lcm_, channels_.imu(), &TrackerNode::on_imu, this);
     bus::subscribe(*lcm_, channels_.control_cmd(), &TrackerNode::on_command, this);
+    bus::subscribe(*lcm_, channels_.emg(), &TrackerNode::on_emg, this);
+    bus::subscribe(*lcm_, channels_.task_state(), &TrackerNode::on_task_state, this);
     setpoint_.source = "forearm-track";
     setpoint_.mode = setpoint_t::MODE_IMU_ORIENTATION;
     orientation_.filter = integrator_name(s.tracker.integrator);
@@ -73,7 +77,33 @@ class TrackerNode {
     to_wxyz(out.q_ns * tracker_.settings().q_sb, orientation_.q_nb);
     orientation_.has_position = false;
     lcm_->publish(channels_.orientation(), &orientation_);
-    publish_setpoint(host_seconds());
+    // Under the four-channel control the set-point moves with the EMG samples instead.
+    if (tracker_.settings().scheme == ControlScheme::kImuOrientation) publish_setpoint(host_seconds());
+  }
+
+  void on_emg(const lcm::ReceiveBuffer*, const std::string&, const emg_sample_t* m) {
+    if (m->num_channels < 2 || m->envelope_v.size() < 2) return;
+    const Tracker::EmgOutput out =
+        tracker_.on_emg(double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1]);
+    emg_joint_ = int8_t(out.joint);
+    emg_velocity_ = out.velocity_rad_s;
+    if (tracker_.settings().scheme == ControlScheme::kFourChannelEmg) {
+      last_sample_utime_ = m->utime;
+      last_sample_seq_ = m->seq;
+      publish_setpoint(host_seconds());
+    }
+    if (out.activation_changed) publish_status(host_seconds());
+  }
+
+  // The end of a trial ends the control mode (§5.5: control deactivates after every trial).
+  void on_task_state(const lcm::ReceiveBuffer*, const std::string&, const task_state_t* m) {
+    const bool ended = m->phase == task_state_t::PHASE_SUCCESS || m->phase == task_state_t::PHASE_TIMEOUT;
+    if (ended && !last_phase_ended_ && tracker_.control_active()) {
+      tracker_.deactivate("trial " + std::to_string(m->trial) + " ended");
+      publish_setpoint(host_seconds());
+      publish_status(host_seconds());
+    }
+    last_phase_ended_ = ended;
   }
 
   void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
@@ -89,6 +119,10 @@ class TrackerNode {
         tracker_.set_rotation_only(m->dof == setpoint_t::DOF_ROTATION_ONLY);
         break;
       case control_cmd_t::RESET_SETPOINT: tracker_.reset_setpoint(); break;
+      case control_cmd_t::SET_MODE:
+        if (m->mode == setpoint_t::MODE_FOUR_CHANNEL_EMG) tracker_.set_scheme(ControlScheme::kFourChannelEmg);
+        else if (m->mode == setpoint_t::MODE_IMU_ORIENTATION) tracker_.set_scheme(ControlScheme::kImuOrientation);
+        break;
       default: return;  // commands for other nodes (e.g. the viz's CAPTURE_FRAME)
     }
     publish_status(host_seconds());
@@ -105,6 +139,11 @@ class TrackerNode {
     setpoint_.frozen = tracker_.state() == TrackerState::kFrozen;
     setpoint_.dof = tracker_.settings().control.rotation_only ? setpoint_t::DOF_ROTATION_ONLY
                                                               : setpoint_t::DOF_BOTH;
+    const bool emg = tracker_.settings().scheme == ControlScheme::kFourChannelEmg;
+    setpoint_.mode = emg ? setpoint_t::MODE_FOUR_CHANNEL_EMG : setpoint_t::MODE_IMU_ORIENTATION;
+    setpoint_.emg_joint = emg ? emg_joint_ : 0;
+    setpoint_.velocity_rad_s[0] = emg && emg_joint_ == 0 ? emg_velocity_ : 0.0;
+    setpoint_.velocity_rad_s[1] = emg && emg_joint_ == 1 ? emg_velocity_ : 0.0;
     lcm_->publish(channels_.setpoint(), &setpoint_);
   }
 
@@ -114,7 +153,8 @@ class TrackerNode {
     m.seq = status_seq_++;
     m.state = status_state(tracker_.state());
     m.control_active = tracker_.control_active();
-    m.mode = setpoint_t::MODE_IMU_ORIENTATION;
+    m.mode = tracker_.settings().scheme == ControlScheme::kFourChannelEmg ? setpoint_t::MODE_FOUR_CHANNEL_EMG
+                                                                          : setpoint_t::MODE_IMU_ORIENTATION;
     m.reason = tracker_.reason();
     m.imu_rate_hz = tracker_.rate_hz();
     const double age = tracker_.sample_age_s(now);
@@ -137,6 +177,9 @@ class TrackerNode {
   setpoint_t setpoint_{};
   int64_t orientation_seq_ = 0, setpoint_seq_ = 0, status_seq_ = 0;
   int64_t last_sample_utime_ = 0, last_sample_seq_ = -1;
+  int8_t emg_joint_ = 0;
+  double emg_velocity_ = 0.0;
+  bool last_phase_ended_ = false;
 };
 
 }  // namespace
