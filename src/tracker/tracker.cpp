@@ -27,6 +27,22 @@ TrackerOutput Tracker::on_imu(const ImuSample& sample, int64_t seq, double now_s
       if (active_) deactivate("IMU device time jumped by " + std::to_string(dt) + " s: control off");
       reason_ = "IMU device time jumped by " + std::to_string(dt) + " s";
     }
+    if (aligning_ && out.integrated) {
+      const AlignmentEvent e = alignment_step(settings_.alignment, alignment_, sample.gyro_rad_s, sample.accel_m_s2, dt);
+      if (e == AlignmentEvent::kAccepted) {
+        settings_.q_sb = alignment_.result.q_sb;
+        aligning_ = false;
+        alignment_finished_ = true;
+        reason_ = "alignment accepted (axes " + std::to_string(int(std::lround(alignment_.result.axis_angle_deg))) +
+                  " deg apart)";
+      } else if (e == AlignmentEvent::kRefused) {
+        aligning_ = false;
+        alignment_finished_ = true;
+        reason_ = "alignment refused: " + alignment_.result.reason;
+      } else {
+        reason_ = alignment_guidance(alignment_);
+      }
+    }
     if (!out.integrated) q_ns_ = orientation_restart(settings_.integrator, settings_.estimation, estimator_, sample);
     if (!have_sample_ || frozen_) {
       if (!active_) reason_ = frozen_ ? "IMU samples resumed; control is off" : "tracking";
@@ -83,6 +99,20 @@ Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2) {
   return out;
 }
 
+void Tracker::start_alignment() {
+  if (active_) deactivate("alignment started");
+  alignment_ = {};
+  aligning_ = true;
+  alignment_finished_ = false;
+  reason_ = alignment_guidance(alignment_);
+}
+
+void Tracker::cancel_alignment(const std::string& why) {
+  if (!aligning_) return;
+  aligning_ = false;
+  reason_ = "alignment cancelled: " + why;
+}
+
 void Tracker::set_scheme(ControlScheme scheme) {
   if (scheme == settings_.scheme) return;
   if (active_) deactivate("control scheme changed");
@@ -92,6 +122,10 @@ void Tracker::set_scheme(ControlScheme scheme) {
 }
 
 void Tracker::activate(const std::string& why) {
+  if (aligning_) {
+    reason_ = "activation refused (" + why + "): the alignment is running";
+    return;
+  }
   if (!have_sample_ || frozen_) {
     reason_ = "activation refused (" + why + "): " +
               (have_sample_ ? "IMU samples are stale or bad" : "no IMU samples yet");
@@ -142,6 +176,7 @@ bool Tracker::check_stale(double now_s) {
 TrackerState Tracker::state() const {
   if (!have_sample_) return TrackerState::kWaitingForImu;
   if (frozen_) return TrackerState::kFrozen;
+  if (aligning_) return TrackerState::kAligning;
   return active_ ? TrackerState::kActive : TrackerState::kTracking;
 }
 

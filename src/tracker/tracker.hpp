@@ -11,6 +11,7 @@
 #include "core/orientation_control.hpp"
 #include "core/orientation_estimator.hpp"
 #include "core/orientation_integration.hpp"
+#include "core/alignment_procedure.hpp"
 #include "core/cocontraction.hpp"
 #include "core/four_channel_control.hpp"
 #include "core/joint_dynamics.hpp"
@@ -33,6 +34,7 @@ struct TrackerSettings {
   bool emg_cocontraction_activation = false;   // a co-contraction toggles the IMU control
   CoContractionSettings cocontraction;
   JointDynamicsSettings prosthesis;            // instantaneous by default, as in the thesis
+  AlignmentProcedureSettings alignment;
   Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
   OrientationEstimatorSettings estimation;     // gyro bias estimator and the aided filters' settings
   OrientationControlSettings control;
@@ -41,7 +43,7 @@ struct TrackerSettings {
   double max_step_s = 0.1;                     // a device-time step longer than this is a break
 };
 
-enum class TrackerState { kWaitingForImu, kTracking, kActive, kFrozen };
+enum class TrackerState { kWaitingForImu, kTracking, kActive, kFrozen, kAligning };
 
 struct TrackerOutput {
   Quat q_ns = Quat::Identity();
@@ -71,6 +73,20 @@ class Tracker {
   EmgOutput on_emg(double t_s, double u1_v, double u2_v);
 
   void set_scheme(ControlScheme scheme);
+
+  // The guided alignment (§5.3.2): control goes off; the next two held poses give A_SB. The
+  // result of the last one is in alignment_result(); an accepted one replaces q_sb.
+  void start_alignment();
+  void cancel_alignment(const std::string& why);
+  bool aligning() const { return aligning_; }
+  const AlignmentProcedureState& alignment_progress() const { return alignment_; }
+  // True once after an alignment finished (accepted or refused); clears the flag.
+  bool take_alignment_finished() {
+    const bool f = alignment_finished_;
+    alignment_finished_ = false;
+    return f;
+  }
+  const AlignmentResult& alignment_result() const { return alignment_.result; }
 
   // Control mode on: stores q(t_a) and φ0 = the set-point held now (eq. 5.17, 5.21).
   void activate(const std::string& why);
@@ -105,6 +121,9 @@ class Tracker {
   FourChannelState four_channel_;
   CoContractionState cocontraction_;
   double last_emg_t_s_ = NAN;
+  bool aligning_ = false;
+  bool alignment_finished_ = false;
+  AlignmentProcedureState alignment_;
   double last_dynamics_t_s_ = NAN;
   void apply_command(double t_s);
   bool active_ = false;

@@ -4,6 +4,7 @@
 #include "bus/convert.hpp"
 #include "bus/shutdown.hpp"
 
+#include "forearm/alignment_t.hpp"
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
@@ -25,6 +26,7 @@ int8_t status_state(TrackerState s) {
     case TrackerState::kTracking: return tracker_status_t::STATE_TRACKING;
     case TrackerState::kActive: return tracker_status_t::STATE_ACTIVE;
     case TrackerState::kFrozen: return tracker_status_t::STATE_FROZEN;
+    case TrackerState::kAligning: return tracker_status_t::STATE_ALIGNING;
   }
   return tracker_status_t::STATE_WAITING_FOR_IMU;
 }
@@ -77,6 +79,7 @@ class TrackerNode {
     to_wxyz(out.q_ns * tracker_.settings().q_sb, orientation_.q_nb);
     orientation_.has_position = false;
     lcm_->publish(channels_.orientation(), &orientation_);
+    if (tracker_.take_alignment_finished()) publish_alignment();
     // Under the four-channel control the set-point moves with the EMG samples instead.
     if (tracker_.settings().scheme == ControlScheme::kImuOrientation) publish_setpoint(host_seconds());
   }
@@ -119,6 +122,8 @@ class TrackerNode {
         tracker_.set_rotation_only(m->dof == setpoint_t::DOF_ROTATION_ONLY);
         break;
       case control_cmd_t::RESET_SETPOINT: tracker_.reset_setpoint(); break;
+      case control_cmd_t::ALIGN_START: tracker_.start_alignment(); break;
+      case control_cmd_t::ALIGN_CANCEL: tracker_.cancel_alignment("requested by " + who); break;
       case control_cmd_t::SET_MODE:
         if (m->mode == setpoint_t::MODE_FOUR_CHANNEL_EMG) tracker_.set_scheme(ControlScheme::kFourChannelEmg);
         else if (m->mode == setpoint_t::MODE_IMU_ORIENTATION) tracker_.set_scheme(ControlScheme::kImuOrientation);
@@ -147,6 +152,24 @@ class TrackerNode {
     lcm_->publish(channels_.setpoint(), &setpoint_);
   }
 
+  void publish_alignment() {
+    const AlignmentResult& r = tracker_.alignment_result();
+    const AlignmentProcedureState& p = tracker_.alignment_progress();
+    alignment_t m{};
+    m.utime = bus::host_utime();
+    m.seq = alignment_seq_++;
+    m.accepted = r.accepted;
+    m.reason = r.reason;
+    m.alignment_id = r.accepted ? "aligned@" + std::to_string(m.utime) : "";
+    if (r.accepted) alignment_id_ = m.alignment_id;
+    to_wxyz(r.accepted ? r.q_sb : tracker_.settings().q_sb, m.q_sb);
+    m.axis_angle_deg = r.axis_angle_deg;
+    m.stillness_vertical_rad_s = p.poses[0].rms_gyro_rad_s;
+    m.stillness_horizontal_rad_s = p.poses[1].rms_gyro_rad_s;
+    lcm_->publish(channels_.alignment(), &m);
+    publish_status(host_seconds());
+  }
+
   void publish_status(double now) {
     tracker_status_t m{};
     m.utime = bus::host_utime();
@@ -166,6 +189,12 @@ class TrackerNode {
     m.samples_missing = seq.missing;
     m.samples_out_of_order = seq.out_of_order;
     m.filter = integrator_name(tracker_.settings().integrator);
+    m.alignment_id = alignment_id_;
+    if (tracker_.aligning()) {
+      m.step_done = tracker_.alignment_progress().poses_captured;
+      m.step_total = 2;
+      m.guidance = alignment_guidance(tracker_.alignment_progress());
+    }
     lcm_->publish(channels_.tracker_status(), &m);
   }
 
@@ -180,6 +209,8 @@ class TrackerNode {
   int8_t emg_joint_ = 0;
   double emg_velocity_ = 0.0;
   bool last_phase_ended_ = false;
+  int64_t alignment_seq_ = 0;
+  std::string alignment_id_;
 };
 
 }  // namespace

@@ -1,0 +1,40 @@
+#pragma once
+// The guided sensor-to-forearm alignment (thesis §5.3.2, Fig. 5.6) as a per-sample state
+// machine: the participant holds the forearm vertical (hand down), then horizontal; each pose is
+// captured once the forearm has been still for hold_s, the second only after the forearm moved
+// and its gravity direction differs from the first by min_separation_deg. Then align_forearm()
+// (eq. 5.15-5.16) builds A_SB or refuses with the reason. guidance() says what to do next.
+
+#include "core/forearm_alignment.hpp"
+
+#include <string>
+
+namespace forearm {
+
+struct AlignmentProcedureSettings {
+  double hold_s = 1.5;
+  double still_rms_rad_s = deg_to_rad(3.0);  // a person holding still, not a sensor at rest
+  double min_separation_deg = 45.0;
+  AlignmentSettings alignment;
+};
+
+enum class AlignmentEvent { kNone, kPoseCaptured, kAccepted, kRefused };
+
+struct AlignmentProcedureState {
+  int poses_captured = 0;        // 0: vertical next, 1: horizontal next, 2: finished
+  AlignmentPose poses[2];
+  bool need_motion = false;      // after a capture, the forearm must move before the next one
+  // The current still window.
+  double window_s = 0.0;
+  Vec3 accel_sum = Vec3::Zero();
+  double gyro_sq_sum = 0.0;
+  int64_t window_n = 0;
+  AlignmentResult result;
+};
+
+AlignmentEvent alignment_step(const AlignmentProcedureSettings& settings, AlignmentProcedureState& state,
+                              const Vec3& gyro_rad_s, const Vec3& accel_m_s2, double dt_s);
+
+std::string alignment_guidance(const AlignmentProcedureState& state);
+
+}  // namespace forearm
