@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "IMU rate, Hz")->capture_default_str();
   app.add_option("--out", out_path, "write the figures as JSON here");
   app.add_option("--bin-dir", bin_dir, "where forearm-acquire and forearm-track are")->capture_default_str();
+  int nice = -5;
+  app.add_option("--nice", nice, "priority of the two nodes (forearm-lab uses -5)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const std::string url = "udpm://239.255.76.67:" + std::to_string(9000 + getpid() % 500) + "?ttl=0";
@@ -84,7 +86,10 @@ int main(int argc, char** argv) {
 
   std::mutex out_mutex;
   bus::install_shutdown_handler();
-  lab::ChildProcess track("track", {bin_dir + "/forearm-track", "--lcm-url=" + url, "--channel-prefix=" + prefix}, out_mutex);
+  // The nodes run at the priority forearm-lab gives them (nice −5 where permitted), so the figures
+  // describe a lab session; --nice 0 measures them as plain processes.
+  lab::ChildProcess track("track", {bin_dir + "/forearm-track", "--lcm-url=" + url, "--channel-prefix=" + prefix},
+                          out_mutex, nice);
   usleep(500000);  // the tracker subscribes before the first sample
   std::printf("bench_latency: %.0f s at %.0f Hz ...\n", duration, rate);
   std::fflush(stdout);
@@ -92,7 +97,7 @@ int main(int argc, char** argv) {
                             {bin_dir + "/forearm-acquire", "--lcm-url=" + url, "--channel-prefix=" + prefix,
                              "--rate", fmt::format("{}", rate), "--duration", fmt::format("{}", duration),
                              "--motion-duration", fmt::format("{}", duration), "--rest", "0.5"},
-                            out_mutex);
+                            out_mutex, nice);
   const int64_t deadline = bus::monotonic_ns() + int64_t((duration + 10) * 1e9);
   while (!c.finished && !bus::shutdown_requested() && bus::monotonic_ns() < deadline) lcm->handleTimeout(50);
   const int64_t drain_until = bus::monotonic_ns() + 300000000;
