@@ -1,5 +1,7 @@
 #include "viz/operator_panel.hpp"
 
+#include "bus/message_names.hpp"
+
 #include <fmt/format.h>
 #include <imgui.h>
 
@@ -10,31 +12,8 @@ namespace forearm::viz {
 
 namespace {
 
-const char* tracker_state_name(int8_t state) {
-  switch (state) {
-    case forearm::tracker_status_t::STATE_WAITING_FOR_IMU: return "waiting for IMU";
-    case forearm::tracker_status_t::STATE_TRACKING: return "tracking";
-    case forearm::tracker_status_t::STATE_ACTIVE: return "ACTIVE";
-    case forearm::tracker_status_t::STATE_FROZEN: return "FROZEN";
-    case forearm::tracker_status_t::STATE_ALIGNING: return "aligning";
-    case forearm::tracker_status_t::STATE_CALIBRATING: return "calibrating";
-    default: return "?";
-  }
-}
-
-const char* task_phase_name(int8_t phase) {
-  switch (phase) {
-    case forearm::task_state_t::PHASE_IDLE: return "idle";
-    case forearm::task_state_t::PHASE_WAITING: return "waiting";
-    case forearm::task_state_t::PHASE_RUNNING: return "running";
-    case forearm::task_state_t::PHASE_IN_TARGET: return "in target";
-    case forearm::task_state_t::PHASE_SUCCESS: return "success";
-    case forearm::task_state_t::PHASE_TIMEOUT: return "timeout";
-    case forearm::task_state_t::PHASE_BREAK: return "break";
-    case forearm::task_state_t::PHASE_DONE: return "done";
-    default: return "?";
-  }
-}
+using bus::task_phase_name;
+using bus::tracker_state_name;
 
 const char* or_dash(const std::string& s) { return s.empty() ? "-" : s.c_str(); }
 

@@ -1,6 +1,7 @@
 #include "viz/viz_node.hpp"
 
 #include "bus/lcm_connection.hpp"
+#include "bus/message_names.hpp"
 
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
@@ -29,20 +30,6 @@ namespace {
 // A burst larger than this is left for the next frame, so a flood cannot freeze the display.
 constexpr int kMaxMessagesPerFrame = 10000;
 constexpr int kLeftMouseButton = 0;  // GLFW_MOUSE_BUTTON_LEFT
-
-const char* phase_name(int8_t phase) {
-  switch (phase) {
-    case forearm::task_state_t::PHASE_IDLE: return "idle";
-    case forearm::task_state_t::PHASE_WAITING: return "waiting";
-    case forearm::task_state_t::PHASE_RUNNING: return "running";
-    case forearm::task_state_t::PHASE_IN_TARGET: return "in target";
-    case forearm::task_state_t::PHASE_SUCCESS: return "success";
-    case forearm::task_state_t::PHASE_TIMEOUT: return "timeout";
-    case forearm::task_state_t::PHASE_BREAK: return "break";
-    case forearm::task_state_t::PHASE_DONE: return "done";
-    default: return "?";
-  }
-}
 
 double ms_between(int64_t from_ns, int64_t to_ns) { return double(to_ns - from_ns) * 1e-6; }
 
@@ -118,7 +105,7 @@ void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
   scene_.target_radius_rad = prosthesis_.tolerance_rad = msg->target_radius_rad;
   scene_.status_detail = prosthesis_.status_detail =
       fmt::format("{} run {} trial {}/{}: {} {:.1f} s", msg->task, msg->run, msg->trial,
-                  msg->trials_in_run, phase_name(msg->phase), msg->elapsed_s);
+                  msg->trials_in_run, bus::task_phase_name(msg->phase), msg->elapsed_s);
   task_ = msg->task;
   panel_info_.task = *msg;
   ++stats_.task_states_received;
