@@ -2,6 +2,7 @@
 // hold, and sequence accounting.
 #include "acquisition/simulated_imu.hpp"
 #include "tracker/tracker.hpp"
+#include "support/imu_samples.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,14 +12,7 @@ using namespace forearm;
 
 namespace {
 
-ImuSample sample_at(int64_t k, const Vec3& gyro, double rate_hz = 100.0) {
-  ImuSample s;
-  s.device_time_us = int64_t(std::llround(k * 1e6 / rate_hz));
-  s.counter = k;
-  s.gyro_rad_s = gyro;
-  s.accel_m_s2 = Vec3(0, 0, kStandardGravity);
-  return s;
-}
+using test::level_sample;
 
 TEST(Tracker, ConstantRateAboutForearmZDrivesPhi1FromTheActivationSetpoint) {
   TrackerSettings settings;
@@ -28,21 +22,21 @@ TEST(Tracker, ConstantRateAboutForearmZDrivesPhi1FromTheActivationSetpoint) {
   const Vec3 omega_s = settings.q_sb * Vec3(0, 0, 0.2);  // 0.2 rad/s about the forearm's z
   double t = 0;
   int64_t k = 0;
-  for (; k < 50; ++k) tracker.on_imu(sample_at(k, Vec3::Zero()), k, t += 0.01);
+  for (; k < 50; ++k) tracker.on_imu(level_sample(k, Vec3::Zero()), k, t += 0.01);
   tracker.activate("test");
   ASSERT_TRUE(tracker.control_active());
   TrackerOutput out;
-  for (int i = 0; i < 100; ++i, ++k) out = tracker.on_imu(sample_at(k, omega_s), k, t += 0.01);
+  for (int i = 0; i < 100; ++i, ++k) out = tracker.on_imu(level_sample(k, omega_s), k, t += 0.01);
   EXPECT_NEAR(out.phi_rad.x(), 5.0 * std::sin(0.2), 1e-9);  // 1 s at 0.2 rad/s
   EXPECT_NEAR(out.phi_rad.y(), 0.0, 1e-9);
   EXPECT_NEAR(tracker.rate_hz(), 100.0, 1e-6);
 
   // Deactivation holds the set-point; reactivation continues from it (φ0 of eq. 5.21).
   tracker.deactivate("test");
-  for (int i = 0; i < 50; ++i, ++k) out = tracker.on_imu(sample_at(k, omega_s), k, t += 0.01);
+  for (int i = 0; i < 50; ++i, ++k) out = tracker.on_imu(level_sample(k, omega_s), k, t += 0.01);
   EXPECT_NEAR(out.phi_rad.x(), 5.0 * std::sin(0.2), 1e-9);
   tracker.activate("test");
-  for (int i = 0; i < 50; ++i, ++k) out = tracker.on_imu(sample_at(k, -omega_s), k, t += 0.01);
+  for (int i = 0; i < 50; ++i, ++k) out = tracker.on_imu(level_sample(k, -omega_s), k, t += 0.01);
   EXPECT_NEAR(out.phi_rad.x(), 5.0 * std::sin(0.2) - 5.0 * std::sin(0.1), 1e-9);
 }
 
@@ -57,10 +51,10 @@ TEST(Tracker, StaleSamplesFreezeTheSetpointAndDeactivate) {
   TrackerSettings settings;
   settings.stale_after_s = 0.05;
   Tracker tracker(settings);
-  tracker.on_imu(sample_at(0, Vec3::Zero()), 0, 1.00);
-  tracker.on_imu(sample_at(1, Vec3(0, 0, 1)), 1, 1.01);
+  tracker.on_imu(level_sample(0, Vec3::Zero()), 0, 1.00);
+  tracker.on_imu(level_sample(1, Vec3(0, 0, 1)), 1, 1.01);
   tracker.activate("test");
-  tracker.on_imu(sample_at(2, Vec3(0, 0, 1)), 2, 1.02);
+  tracker.on_imu(level_sample(2, Vec3(0, 0, 1)), 2, 1.02);
   const Vec2 held = tracker.setpoint();
   EXPECT_FALSE(tracker.check_stale(1.06));
   EXPECT_TRUE(tracker.check_stale(1.08));
@@ -68,7 +62,7 @@ TEST(Tracker, StaleSamplesFreezeTheSetpointAndDeactivate) {
   EXPECT_FALSE(tracker.control_active());
   EXPECT_NE(tracker.reason().find("no IMU sample for 60 ms"), std::string::npos) << tracker.reason();
   // Samples resume: tracking again, but control stays off until asked for, set-point held.
-  const TrackerOutput out = tracker.on_imu(sample_at(3, Vec3(0, 0, 1)), 3, 1.09);
+  const TrackerOutput out = tracker.on_imu(level_sample(3, Vec3(0, 0, 1)), 3, 1.09);
   EXPECT_EQ(tracker.state(), TrackerState::kTracking);
   EXPECT_FALSE(out.active);
   EXPECT_EQ(out.phi_rad, held);
@@ -76,22 +70,22 @@ TEST(Tracker, StaleSamplesFreezeTheSetpointAndDeactivate) {
 
 TEST(Tracker, NonFiniteSamplesAreRejectedAndNeverReachTheOrientation) {
   Tracker tracker({});
-  tracker.on_imu(sample_at(0, Vec3::Zero()), 0, 0.0);
+  tracker.on_imu(level_sample(0, Vec3::Zero()), 0, 0.0);
   tracker.activate("test");
-  ImuSample bad = sample_at(1, Vec3(NAN, 0, 0));
+  ImuSample bad = level_sample(1, Vec3(NAN, 0, 0));
   const TrackerOutput out = tracker.on_imu(bad, 1, 0.01);
   EXPECT_TRUE(out.frozen);
   EXPECT_FALSE(out.active);
   EXPECT_EQ(tracker.rejected(), 1);
   EXPECT_TRUE(out.q_ns.coeffs().allFinite());
-  tracker.on_imu(sample_at(2, Vec3(0.1, 0, 0)), 2, 0.02);
+  tracker.on_imu(level_sample(2, Vec3(0.1, 0, 0)), 2, 0.02);
   EXPECT_TRUE(tracker.orientation().coeffs().allFinite());
   EXPECT_EQ(tracker.state(), TrackerState::kTracking);
 }
 
 TEST(Tracker, SequenceGapsAreCounted) {
   Tracker tracker({});
-  for (int64_t seq : {0, 1, 2, 5, 6, 10, 9}) tracker.on_imu(sample_at(seq, Vec3::Zero()), seq, seq * 0.01);
+  for (int64_t seq : {0, 1, 2, 5, 6, 10, 9}) tracker.on_imu(level_sample(seq, Vec3::Zero()), seq, seq * 0.01);
   EXPECT_EQ(tracker.sequence().received, 7);
   EXPECT_EQ(tracker.sequence().gaps, 2);
   EXPECT_EQ(tracker.sequence().missing, 5);

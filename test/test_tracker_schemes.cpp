@@ -3,6 +3,7 @@
 // control law and the prosthesis.
 #include "tracker/control_config.hpp"
 #include "tracker/tracker.hpp"
+#include "support/imu_samples.hpp"
 #include "support/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -14,14 +15,7 @@ using namespace forearm;
 
 namespace {
 
-ImuSample still_sample(int64_t k, double rate_hz = 100.0, const Vec3& gyro = Vec3::Zero()) {
-  ImuSample s;
-  s.device_time_us = int64_t(std::llround(k * 1e6 / rate_hz));
-  s.counter = k;
-  s.gyro_rad_s = gyro;
-  s.accel_m_s2 = Vec3(0, 0, kStandardGravity);
-  return s;
-}
+using test::level_sample;
 
 TEST(TrackerSchemes, FourChannelVelocityIntegratesIntoTheJoints) {
   TrackerSettings settings;
@@ -31,7 +25,7 @@ TEST(TrackerSchemes, FourChannelVelocityIntegratesIntoTheJoints) {
   settings.four_channel.u_high_v = 0.5;
   settings.four_channel.v_max_rad_s = 1.0;
   Tracker tracker(settings);
-  tracker.on_imu(still_sample(0), 0, 0.0);
+  tracker.on_imu(level_sample(0), 0, 0.0);
   tracker.activate("test");
   // Channel 1 held at 0.3 V for 1 s after a slow ramp: φ1 grows at 0.5 rad/s.
   double t = 0;
@@ -62,7 +56,7 @@ TEST(TrackerSchemes, SingleDofDisablesTheModeSwitch) {
   settings.scheme = ControlScheme::kFourChannelEmg;
   settings.control.rotation_only = true;
   Tracker tracker(settings);
-  tracker.on_imu(still_sample(0), 0, 0.0);
+  tracker.on_imu(level_sample(0), 0, 0.0);
   tracker.activate("test");
   Tracker::EmgOutput out;
   double t = 0;
@@ -76,7 +70,7 @@ TEST(TrackerSchemes, InactiveFourChannelControlHoldsTheSetpoint) {
   TrackerSettings settings;
   settings.scheme = ControlScheme::kFourChannelEmg;
   Tracker tracker(settings);
-  tracker.on_imu(still_sample(0), 0, 0.0);
+  tracker.on_imu(level_sample(0), 0, 0.0);
   Tracker::EmgOutput out;
   for (int k = 0; k < 100; ++k) out = tracker.on_emg(k * 0.01, 0.4, 0.0);
   EXPECT_EQ(out.phi_rad, Vec2::Zero());
@@ -87,13 +81,15 @@ TEST(TrackerSchemes, ACoContractionTogglesTheImuControl) {
   TrackerSettings settings;
   settings.emg_cocontraction_activation = true;
   Tracker tracker(settings);
-  tracker.on_imu(still_sample(0), 0, 0.0);
+  tracker.on_imu(level_sample(0), 0, 0.0);
   int changes = 0;
   for (int k = 0; k < 400; ++k) {
     const double t = k * 0.01;
     const bool on = (t > 0.5 && t < 1.0) || (t > 2.5 && t < 3.0);
     changes += tracker.on_emg(t, on ? 0.8 : 0.0, on ? 0.8 : 0.0).activation_changed;
-    if (k == 150) EXPECT_TRUE(tracker.control_active());
+    if (k == 150) {
+      EXPECT_TRUE(tracker.control_active());
+    }
   }
   EXPECT_EQ(changes, 2);
   EXPECT_FALSE(tracker.control_active());
@@ -108,14 +104,14 @@ TEST(TrackerSchemes, AFirstOrderProsthesisLagsTheControlLaw) {
   settings.prosthesis.time_constant_s = 0.2;
   Tracker tracker(settings);
   int64_t k = 0;
-  tracker.on_imu(still_sample(k++), 0, 0.0);
+  tracker.on_imu(level_sample(k++), 0, 0.0);
   tracker.activate("test");
   // 0.1 s at 1 rad/s about the forearm's z, then still: the law asks for 5 sin(0.1) at once.
   TrackerOutput out;
-  for (int i = 0; i < 10; ++i, ++k) out = tracker.on_imu(still_sample(k, 100, Vec3(0, 0, 1.0)), k, k * 0.01);
+  for (int i = 0; i < 10; ++i, ++k) out = tracker.on_imu(level_sample(k, Vec3(0, 0, 1.0), 100), k, k * 0.01);
   const double law = 5 * std::sin(0.1);
   EXPECT_LT(out.phi_rad.x(), 0.6 * law);
-  for (int i = 0; i < 200; ++i, ++k) out = tracker.on_imu(still_sample(k), k, k * 0.01);
+  for (int i = 0; i < 200; ++i, ++k) out = tracker.on_imu(level_sample(k), k, k * 0.01);
   EXPECT_NEAR(out.phi_rad.x(), law, 1e-3);
 }
 
