@@ -89,13 +89,9 @@ std::string utc_now() {
   return buf;
 }
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json vec(const Vec3& v) { return json::array({num(v[0]), num(v[1]), num(v[2])}); }
-json rows(const Mat3& m) {
-  json r = json::array();
-  for (int i = 0; i < 3; ++i) r.push_back(json::array({m(i, 0), m(i, 1), m(i, 2)}));
-  return r;
-}
+json num(double v) { return json_number(v); }
+json vec(const Vec3& v) { return json_vec3(v); }
+json rows(const Mat3& m) { return json_rows(m); }
 
 json summary_json(const Options& o, const Record& rec, const CalibrationResult& r, const ImuCalibration& cal) {
   json j;

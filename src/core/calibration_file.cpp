@@ -13,16 +13,20 @@ namespace forearm {
 
 using json = nlohmann::json;
 
-namespace {
-
 // NaN is not JSON: unknown figures are written as null and read back as NaN.
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json vec(const Vec3& v) { return json::array({num(v[0]), num(v[1]), num(v[2])}); }
-json rows(const Mat3& m) {
+json json_number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json json_vec3(const Vec3& v) { return json::array({json_number(v[0]), json_number(v[1]), json_number(v[2])}); }
+json json_rows(const Mat3& m) {
   json r = json::array();
   for (int i = 0; i < 3; ++i) r.push_back(json::array({m(i, 0), m(i, 1), m(i, 2)}));
   return r;
 }
+
+namespace {
+
+json num(double v) { return json_number(v); }
+json vec(const Vec3& v) { return json_vec3(v); }
+json rows(const Mat3& m) { return json_rows(m); }
 
 struct Reader {
   std::string where;

@@ -33,6 +33,12 @@ class CalibrationFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The JSON forms the file uses: a number (NaN, which JSON lacks, as null), a vector of three, a
+// 3×3 matrix as nested rows. Summaries written next to calibration files use the same.
+nlohmann::json json_number(double value);
+nlohmann::json json_vec3(const Vec3& v);
+nlohmann::json json_rows(const Mat3& m);
+
 nlohmann::json calibration_to_json(const ImuCalibration& calibration);
 // `where` names the source in messages (a path).
 ImuCalibration calibration_from_json(const nlohmann::json& j, const std::string& where);
