@@ -88,6 +88,10 @@ if(FOREARM_GUI)
   target_compile_definitions(forearm_viz PUBLIC FOREARM_HAVE_GLFW=1)
 endif()
 
+# The TAC task runner's bus glue (the runner itself is in core).
+forearm_library(forearm_task task)
+target_link_libraries(forearm_task PUBLIC forearm_core forearm_bus)
+
 forearm_library(forearm_lab lab)
 target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus nlohmann_json::nlohmann_json)
 
@@ -101,6 +105,7 @@ forearm_app(forearm-acquire forearm_acquisition)
 forearm_app(forearm-track forearm_tracker)
 forearm_app(forearm-viz forearm_viz)
 forearm_app(forearm-lab forearm_lab)
+forearm_app(forearm-task forearm_task)
 forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
 forearm_app(forearm-record forearm_lab)
 forearm_app(forearm-calibrate forearm_bus)

@@ -96,6 +96,36 @@ TEST_F(NodePaths, MouseMotionPublishesMouseSetPointsAndIgnoresOthers) {
   EXPECT_NEAR(node.scene_state().cursor_rad.y(), 0, 1e-12);
 }
 
+TEST_F(NodePaths, MouseMovesTheHandOnFromTheStartTheTaskRunnerSets) {
+  Log<forearm::setpoint_t> log;
+  lcm_.subscribe("SETPOINT", &Log<forearm::setpoint_t>::on, &log);
+  VizNodeOptions options;
+  options.input = InputDevice::Mouse;
+  VizNode node(lcm_, bus::Channels{}, surface_, options);
+  surface_.inject(Kind::MouseMove, 350 + 60, 230 - 40);  // (30°, 20°)
+  node.step();
+  // The runner's SET_SETPOINT for a prosthesis trial starting at (−40°, 10°).
+  forearm::control_cmd_t cmd{};
+  cmd.command = forearm::control_cmd_t::SET_SETPOINT;
+  cmd.setpoint_rad[0] = deg_to_rad(-40);
+  cmd.setpoint_rad[1] = deg_to_rad(10);
+  lcm_.publish("CONTROL_CMD", &cmd);
+  node.step();
+  node.step();
+  while (lcm_.handleTimeout(0) > 0) {
+  }
+  ASSERT_FALSE(log.messages.empty());
+  EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[0]), -40, 1e-9);
+  EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[1]), 10, 1e-9);
+  // 10 px right and 6 px up (5°, 3°) moves it on from there.
+  surface_.inject(Kind::MouseMove, 350 + 70, 230 - 46);
+  node.step();
+  while (lcm_.handleTimeout(0) > 0) {
+  }
+  EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[0]), -35, 1e-9);
+  EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[1]), 13, 1e-9);
+}
+
 TEST_F(NodePaths, KeyboardEmgPublishesRisingEnvelopes) {
   Log<forearm::emg_sample_t> log;
   lcm_.subscribe("EMG", &Log<forearm::emg_sample_t>::on, &log);

@@ -148,11 +148,13 @@ void Tracker::set_rotation_only(bool rotation_only) {
   if (rotation_only) phi_.y() = command_.y() = 0.0;
 }
 
-void Tracker::reset_setpoint() {
-  phi_.setZero();
-  command_.setZero();
+void Tracker::set_setpoint(const Vec2& phi_rad) {
+  if (!phi_rad.allFinite()) return;  // a malformed command must not poison the set-point
+  phi_ = clamp_to_limits(phi_rad, settings_.control.limits);
+  command_ = phi_;
   joints_ = {};
-  // A running activation continues from neutral with the current orientation as reference.
+  joints_.angle_rad = phi_;
+  // A running activation continues from here with the current orientation as reference.
   activation_.q_ns_at_activation = q_ns_;
   activation_.phi0_rad = phi_;
 }

@@ -92,7 +92,10 @@ class Tracker {
   void activate(const std::string& why);
   void deactivate(const std::string& why);
   void set_rotation_only(bool rotation_only);
-  void reset_setpoint();
+  // Moves the set-point to phi_rad (clamped to the joint limits), e.g. to a prosthesis trial's
+  // start configuration; a running activation continues from there (φ0 = phi_rad, q(t_a) now).
+  void set_setpoint(const Vec2& phi_rad);
+  void reset_setpoint() { set_setpoint(Vec2::Zero()); }
 
   // Call regularly with the host time; freezes when samples have gone stale. Returns true when
   // this call froze the output.

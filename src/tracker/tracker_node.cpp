@@ -122,6 +122,10 @@ class TrackerNode {
         tracker_.set_rotation_only(m->dof == setpoint_t::DOF_ROTATION_ONLY);
         break;
       case control_cmd_t::RESET_SETPOINT: tracker_.reset_setpoint(); break;
+      case control_cmd_t::SET_SETPOINT:
+        tracker_.set_setpoint(Vec2(m->setpoint_rad[0], m->setpoint_rad[1]));
+        publish_setpoint(host_seconds());  // the task waits for the start to show
+        break;
       case control_cmd_t::ALIGN_START: tracker_.start_alignment(); break;
       case control_cmd_t::ALIGN_CANCEL: tracker_.cancel_alignment("requested by " + who); break;
       case control_cmd_t::SET_MODE:

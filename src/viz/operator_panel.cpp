@@ -1,6 +1,7 @@
 #include "viz/operator_panel.hpp"
 
 #include "bus/message_names.hpp"
+#include "bus/task_commands.hpp"
 
 #include <fmt/format.h>
 #include <imgui.h>
@@ -21,10 +22,10 @@ const char* or_dash(const std::string& s) { return s.empty() ? "-" : s.c_str(); 
 
 const char* panel_action_argument(PanelAction action) {
   switch (action) {
-    case PanelAction::TaskStart: return "task:start";
-    case PanelAction::TaskPause: return "task:pause";
-    case PanelAction::TaskResume: return "task:resume";
-    case PanelAction::TaskAbort: return "task:abort";
+    case PanelAction::TaskStart: return bus::kTaskStart;
+    case PanelAction::TaskPause: return bus::kTaskPause;
+    case PanelAction::TaskResume: return bus::kTaskResume;
+    case PanelAction::TaskAbort: return bus::kTaskAbort;
     default: return "";
   }
 }

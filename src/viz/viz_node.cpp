@@ -140,6 +140,16 @@ bool VizNode::showing_prosthesis() const {
 
 void VizNode::on_control_cmd(const lcm::ReceiveBuffer*, const std::string&,
                              const forearm::control_cmd_t* msg) {
+  // With the mouse as the device, the task runner's SET_SETPOINT (a prosthesis trial's start)
+  // is for us: the pointer keeps moving the hand from there, by the offset this sets.
+  if (msg->command == forearm::control_cmd_t::SET_SETPOINT && options_.input == InputDevice::Mouse) {
+    const Vec2 start(msg->setpoint_rad[0], msg->setpoint_rad[1]);
+    if (start.allFinite()) {
+      mouse_offset_rad_ = start - mouse_phi_rad_;
+      mouse_seen_ = true;  // publish the start even before the pointer has been in the window
+    }
+    return;
+  }
   // Commands for the tracker (including this node's own clicks, which come back) are not ours.
   if (msg->command != forearm::control_cmd_t::CAPTURE_FRAME) return;
   if (!msg->argument.empty()) {
@@ -212,7 +222,8 @@ void VizNode::handle_input() {
 
 void VizNode::publish_mouse_setpoint() {
   if (!mouse_seen_) return;  // no position yet: nothing worth commanding
-  Vec2 phi = mouse_phi_rad_;
+  const double limit = deg_to_rad(kCursorPlotRangeDeg);  // the joint limits, as mouse_to_phi's
+  Vec2 phi = (mouse_phi_rad_ + mouse_offset_rad_).cwiseMax(-limit).cwiseMin(limit);
   const bool single_dof = task_ == "single_dof";
   if (single_dof) phi.y() = 0;  // §5.5.2: the other set-point held at zero
   set_phi(phi, true, false);

@@ -10,8 +10,9 @@
 // "mouse" (§5.5.1: the pointer sets (φ1, φ2) by mouse_input.hpp's mapping; the node publishes
 // setpoint_t on SETPOINT every frame once the pointer has been in the window, mode MODE_MOUSE,
 // source kMouseSetpointSource, active; it then shows only its own set-points, and in the
-// single-DoF task holds φ2 at 0), "keyboard-emg" (keyboard_emg.hpp: emg_sample_t on EMG every
-// frame, for the tracker's four-channel control; clicks still activate).
+// single-DoF task holds φ2 at 0; the task runner's SET_SETPOINT moves the hand to a prosthesis
+// trial's start, from where the pointer moves it on), "keyboard-emg" (keyboard_emg.hpp:
+// emg_sample_t on EMG every frame, for the tracker's four-channel control; clicks still activate).
 //
 // With an operator-panel surface, each frame also draws operator_panel and publishes its clicks
 // on CONTROL_CMD (source kPanelSource): task buttons as command kTaskCommand with argument
@@ -21,6 +22,7 @@
 // Scenes and rendering stay bus-free; this class only moves data between them.
 
 #include "bus/channels.hpp"
+#include "bus/task_commands.hpp"
 #include "viz/batch2d.hpp"
 #include "viz/cursor_scene.hpp"
 #include "viz/keyboard_emg.hpp"
@@ -51,9 +53,7 @@ enum class InputDevice { Tracker, Mouse, KeyboardEmg };
 inline constexpr const char* kMouseSetpointSource = "forearm-viz:mouse";
 inline constexpr const char* kKeyboardEmgDeviceId = "forearm-viz:keyboard";
 inline constexpr const char* kPanelSource = "forearm-viz:panel";
-// control_cmd_t has no task commands; 0 is none of the tracker's, so it ignores these, and the
-// task runner reads the argument ("task:start", …).
-inline constexpr int8_t kTaskCommand = 0;
+using bus::kTaskCommand;  // bus/task_commands.hpp
 
 struct VizNodeOptions {
   SceneChoice scene = SceneChoice::FromTask;
@@ -160,7 +160,8 @@ class VizNode {
   PanelInfo panel_info_;
   KeyboardEmg keyboard_emg_;
   bool mouse_seen_ = false;          // the pointer has been in the window
-  Vec2 mouse_phi_rad_ = Vec2::Zero();
+  Vec2 mouse_phi_rad_ = Vec2::Zero();     // the pointer's mapping (mouse_input.hpp)
+  Vec2 mouse_offset_rad_ = Vec2::Zero();  // added to it since the last SET_SETPOINT
   int64_t mouse_utime_ = 0;          // host time of the last pointer event
   int64_t last_emg_ns_ = 0;
   int64_t last_panel_ns_ = 0;

@@ -1,0 +1,312 @@
+#include "core/tac_runner.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace forearm {
+
+namespace {
+
+int64_t to_us(double s) { return std::llround(s * 1e6); }
+
+}  // namespace
+
+const char* to_string(TacDevice device) {
+  switch (device) {
+    case TacDevice::imu: return "imu";
+    case TacDevice::emg4: return "emg4";
+    case TacDevice::mouse: return "mouse";
+  }
+  return "?";
+}
+
+TacDevice parse_tac_device(const std::string& name) {
+  for (TacDevice d : {TacDevice::imu, TacDevice::emg4, TacDevice::mouse})
+    if (name == to_string(d)) return d;
+  throw std::invalid_argument("unknown device \"" + name + "\" (known: imu, emg4, mouse)");
+}
+
+const char* to_string(RunnerPhase phase) {
+  switch (phase) {
+    case RunnerPhase::idle: return "idle";
+    case RunnerPhase::preparing: return "preparing";
+    case RunnerPhase::trial: return "trial";
+    case RunnerPhase::interval: return "interval";
+    case RunnerPhase::break_between_runs: return "break";
+    case RunnerPhase::paused: return "paused";
+    case RunnerPhase::done: return "done";
+  }
+  return "?";
+}
+
+void validate(const TacRunnerSettings& s) {
+  auto require = [](bool ok, const char* field, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string(field) + ": " + what);
+  };
+  require(std::isfinite(s.interval_s) && s.interval_s >= 0, "interval_s", "must be ≥ 0");
+  require(std::isfinite(s.break_s), "break_s", "must be finite (< 0: wait for the operator)");
+  require(std::isfinite(s.stall_s) && s.stall_s > 0, "stall_s", "must be > 0");
+  require(std::isfinite(s.start_tolerance_deg) && s.start_tolerance_deg > 0, "start_tolerance_deg",
+          "must be > 0");
+  require(std::isfinite(s.start_retry_s) && s.start_retry_s > 0, "start_retry_s", "must be > 0");
+  require(std::isfinite(s.metrics.first_movement_deg) && s.metrics.first_movement_deg > 0,
+          "metrics.first_movement_deg", "must be > 0");
+}
+
+void RunnerActions::merge(RunnerActions o) {
+  activate_control = activate_control || o.activate_control;
+  deactivate_control = deactivate_control || o.deactivate_control;
+  if (o.rotation_only) rotation_only = o.rotation_only;
+  if (o.move_setpoint) move_setpoint = o.move_setpoint;
+  for (TacTrialRecord& r : o.finished) finished.push_back(std::move(r));
+  changed = changed || o.changed;
+}
+
+TacRunner::TacRunner(TacSchedule schedule, TacRunnerSettings settings)
+    : schedule_(std::move(schedule)), settings_(std::move(settings)) {
+  validate(settings_);
+  if (schedule_.runs.empty()) throw std::invalid_argument("the schedule has no runs");
+  for (size_t r = 0; r < schedule_.runs.size(); ++r)
+    if (schedule_.runs[r].targets.empty())
+      throw std::invalid_argument("the schedule's run " + std::to_string(r + 1) + " has no targets");
+  config_ = forearm::trial_config(schedule_, settings_.metrics,
+                                  settings_.device == TacDevice::mouse);
+}
+
+const ScheduledTarget& TacRunner::current_target() const {
+  return schedule_.runs[run_index_].targets[trial_index_];
+}
+
+RunnerActions TacRunner::command(const std::string& name, int64_t utime) {
+  if (name == "task:start") return start(utime);
+  if (name == "task:pause") return pause(utime);
+  if (name == "task:resume") return resume(utime);
+  if (name == "task:abort") return abort(utime);
+  throw std::invalid_argument("unknown task command \"" + name +
+                              "\" (known: task:start, task:pause, task:resume, task:abort)");
+}
+
+RunnerActions TacRunner::start(int64_t utime) {
+  if (phase_ != RunnerPhase::idle) return {};
+  RunnerActions out;
+  out.rotation_only = schedule_.task == TacTask::single_dof;
+  out.merge(begin_target(utime));
+  return out;
+}
+
+RunnerActions TacRunner::pause(int64_t utime) {
+  RunnerActions out;
+  switch (phase_) {
+    case RunnerPhase::trial:
+      out = abort_trial(utime);
+      if (!advance()) {
+        phase_ = RunnerPhase::done;
+        return out;
+      }
+      break;
+    case RunnerPhase::interval:
+      if (!advance()) {
+        phase_ = RunnerPhase::done;
+        out.changed = true;
+        return out;
+      }
+      break;
+    case RunnerPhase::preparing:
+    case RunnerPhase::break_between_runs: break;  // the same target comes on resume
+    default: return {};
+  }
+  phase_ = RunnerPhase::paused;
+  phase_since_utime_ = utime;
+  out.changed = true;
+  return out;
+}
+
+RunnerActions TacRunner::resume(int64_t utime) {
+  if (phase_ == RunnerPhase::idle) return start(utime);
+  if (phase_ == RunnerPhase::paused || phase_ == RunnerPhase::break_between_runs)
+    return begin_target(utime);
+  return {};
+}
+
+RunnerActions TacRunner::abort(int64_t utime) {
+  if (phase_ == RunnerPhase::done) return {};
+  RunnerActions out;
+  if (phase_ == RunnerPhase::trial) out = abort_trial(utime);
+  phase_ = RunnerPhase::done;
+  phase_since_utime_ = utime;
+  out.changed = true;
+  return out;
+}
+
+RunnerActions TacRunner::begin_target(int64_t utime) {
+  target_ = trial_target(current_target());
+  phase_since_utime_ = utime;
+  if (!target_.has_start) return show_target(utime);
+  phase_ = RunnerPhase::preparing;
+  RunnerActions out;
+  out.move_setpoint = target_.start_rad;
+  out.changed = true;
+  return out;
+}
+
+RunnerActions TacRunner::show_target(int64_t utime) {
+  phase_ = RunnerPhase::trial;
+  phase_since_utime_ = utime;
+  trial_ = trial_begin(utime);
+  last_step_ = TrialStep{};
+  last_step_utime_ = utime;
+  RunnerActions out;
+  out.activate_control = settings_.device == TacDevice::emg4;
+  out.changed = true;
+  return out;
+}
+
+bool TacRunner::attempt_started(const RunnerSetpoint& sp) const {
+  switch (settings_.device) {
+    case TacDevice::imu: return sp.active;
+    case TacDevice::emg4: return sp.active && sp.velocity_rad_s.squaredNorm() > 0.0;
+    case TacDevice::mouse: return false;  // the first movement, by the trial's own rule
+  }
+  return false;
+}
+
+RunnerActions TacRunner::on_setpoint(const RunnerSetpoint& sp) {
+  if (!sp.phi_rad.allFinite()) return {};  // the tracker never sends these; a bad peer must not count
+  have_setpoint_ = true;
+  last_setpoint_ = sp;
+  if (phase_ == RunnerPhase::preparing) {
+    const double tol = deg_to_rad(settings_.start_tolerance_deg);
+    if ((sp.phi_rad - target_.start_rad).norm() > tol) return {};
+    RunnerActions out = show_target(sp.utime);
+    out.merge(step_trial({sp.utime, sp.phi_rad, attempt_started(sp)}));
+    return out;
+  }
+  if (phase_ != RunnerPhase::trial) return {};
+  return step_trial({sp.utime, sp.phi_rad, attempt_started(sp)});
+}
+
+RunnerActions TacRunner::step_trial(const TrialInput& input) {
+  const TrialPhase before = trial_.phase;
+  last_step_ = trial_step(trial_, target_, config_, input);
+  last_step_utime_ = input.utime;
+  RunnerActions out;
+  out.changed = trial_.phase != before;
+  if (last_step_.finished) out.merge(end_trial(input.utime));
+  return out;
+}
+
+RunnerActions TacRunner::end_trial(int64_t utime) {
+  RunnerActions out;
+  out.finished.push_back(make_trial_record(int(run_index_) + 1, int(trial_index_) + 1,
+                                           current_target(), trial_, config_));
+  ++trials_done_;
+  out.deactivate_control = settings_.device != TacDevice::mouse;
+  out.changed = true;
+  phase_ = RunnerPhase::interval;
+  phase_since_utime_ = utime;
+  return out;
+}
+
+RunnerActions TacRunner::abort_trial(int64_t utime) {
+  // A trial aborted before its first set-point has no home; give it the last one known.
+  if (trial_.trajectory.empty() && have_setpoint_)
+    trial_.trajectory.push_back({utime, last_setpoint_.phi_rad});
+  last_step_ = trial_abort(trial_, utime);
+  return end_trial(utime);
+}
+
+bool TacRunner::advance() {
+  new_run_ = false;
+  if (++trial_index_ < schedule_.runs[run_index_].targets.size()) return true;
+  trial_index_ = 0;
+  new_run_ = true;
+  if (++run_index_ < schedule_.runs.size()) return true;
+  run_index_ = schedule_.runs.size() - 1;  // keep the indices valid for view()
+  trial_index_ = schedule_.runs[run_index_].targets.size() - 1;
+  return false;
+}
+
+RunnerActions TacRunner::after_interval(int64_t utime) {
+  RunnerActions out;
+  out.changed = true;
+  if (!advance()) {
+    phase_ = RunnerPhase::done;
+    phase_since_utime_ = utime;
+    return out;
+  }
+  if (new_run_) {
+    phase_ = RunnerPhase::break_between_runs;
+    phase_since_utime_ = utime;
+    return out;
+  }
+  return begin_target(utime);
+}
+
+RunnerActions TacRunner::tick(int64_t utime) {
+  const int64_t since = utime - phase_since_utime_;
+  switch (phase_) {
+    case RunnerPhase::trial:
+      // Only a running attempt has a clock to run out; a waiting one waits for its start.
+      if (have_setpoint_ && !trial_.trajectory.empty() && trial_.phase != TrialPhase::waiting &&
+          utime - last_step_utime_ >= to_us(settings_.stall_s))
+        return step_trial({utime, last_setpoint_.phi_rad, false});
+      return {};
+    case RunnerPhase::preparing:
+      if (since >= to_us(settings_.start_retry_s)) {
+        RunnerActions out;
+        out.move_setpoint = target_.start_rad;
+        phase_since_utime_ = utime;
+        return out;
+      }
+      return {};
+    case RunnerPhase::interval:
+      if (since >= to_us(settings_.interval_s)) return after_interval(utime);
+      return {};
+    case RunnerPhase::break_between_runs:
+      if (settings_.break_s >= 0 && since >= to_us(settings_.break_s)) return begin_target(utime);
+      return {};
+    default: return {};
+  }
+}
+
+RunnerView TacRunner::view(int64_t utime) const {
+  RunnerView v;
+  v.phase = phase_;
+  v.trial_phase = trial_.phase;
+  v.control_active = have_setpoint_ && last_setpoint_.active;
+  v.cursor_rad = have_setpoint_ ? last_setpoint_.phi_rad : Vec2::Zero();
+  v.trials_done = trials_done_;
+  if (phase_ != RunnerPhase::idle) {
+    v.run = int(run_index_) + 1;
+    v.trial = int(trial_index_) + 1;
+    v.trials_in_run = int(schedule_.runs[run_index_].targets.size());
+    v.target = current_target();
+  }
+  if (phase_ == RunnerPhase::trial || phase_ == RunnerPhase::interval) {
+    v.elapsed_s = last_step_.elapsed_s;
+    v.dwell_s = last_step_.dwell_s;
+  }
+  const double since_s = double(utime - phase_since_utime_) * 1e-6;
+  switch (phase_) {
+    case RunnerPhase::idle: v.message = "waiting for the operator to start"; break;
+    case RunnerPhase::preparing: v.message = "moving to the start configuration"; break;
+    case RunnerPhase::trial:
+      v.message = trial_.phase == TrialPhase::waiting
+                      ? (settings_.device == TacDevice::imu ? "click to start" : "start when ready")
+                      : "";
+      break;
+    case RunnerPhase::interval: v.message = to_string(trial_.phase); break;
+    case RunnerPhase::break_between_runs:
+      v.message = settings_.break_s < 0
+                      ? "break: resume when ready"
+                      : "break: next run in " +
+                            std::to_string(int(std::ceil(std::max(0.0, settings_.break_s - since_s)))) +
+                            " s";
+      break;
+    case RunnerPhase::paused: v.message = "paused: resume when ready"; break;
+    case RunnerPhase::done: v.message = "done"; break;
+  }
+  return v;
+}
+
+}  // namespace forearm

@@ -1,0 +1,339 @@
+// The TAC session runner: runs and trials in order, the interval and the break between runs, the
+// prosthesis start configuration, per-device attempt starts, pause / resume / abort, and
+// timeouts while no set-points arrive (thesis §5.5). Driven by scripted set-points whose
+// completion times and path efficiencies are known in closed form.
+#include "core/tac_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace forearm {
+namespace {
+
+constexpr int64_t kT0 = 10'000'000;  // µs
+constexpr int64_t kStep = 10'000;    // 100 Hz set-points
+
+// Two runs of two cursor targets: (30°, 0) r 5°, then the origin r 4°; then (0, −40°) r 6°, origin r 3°.
+TacSchedule cursor_schedule() {
+  TacSchedule s;
+  s.task = TacTask::cursor;
+  s.name = "test";
+  s.dwell_s = 1.0;
+  s.timeout_s = 15.0;
+  s.runs = {TacRun{{ScheduledTarget{TargetKind::peripheral, Vec2(30, 0), 5.0, Vec2::Zero()},
+                    ScheduledTarget{TargetKind::origin, Vec2(0, 0), 4.0, Vec2::Zero()}}},
+            TacRun{{ScheduledTarget{TargetKind::peripheral, Vec2(0, -40), 6.0, Vec2::Zero()},
+                    ScheduledTarget{TargetKind::origin, Vec2(0, 0), 3.0, Vec2::Zero()}}}};
+  return s;
+}
+
+TacSchedule prosthesis_schedule() {
+  TacSchedule s;
+  s.task = TacTask::prosthesis;
+  s.name = "test";
+  s.runs = {TacRun{{ScheduledTarget{TargetKind::start_configuration, Vec2::Zero(), 9.0, Vec2(40, 30)}}}};
+  return s;
+}
+
+Vec2 deg(double a, double b) { return Vec2(deg_to_rad(a), deg_to_rad(b)); }
+
+// Feeds set-points and ticks like the node does, collecting everything the runner asks for.
+struct Driver {
+  TacRunner runner;
+  int64_t now = kT0;
+  Vec2 phi = Vec2::Zero();
+  bool active = false;
+  Vec2 velocity = Vec2::Zero();
+  RunnerActions all;
+  int activations = 0, deactivations = 0, moves = 0;
+
+  Driver(TacSchedule s, TacRunnerSettings settings) : runner(std::move(s), settings) {}
+
+  void take(RunnerActions a) {
+    activations += a.activate_control;
+    deactivations += a.deactivate_control;
+    moves += a.move_setpoint.has_value();
+    if (a.move_setpoint) phi = *a.move_setpoint;  // an obliging tracker
+    all.merge(std::move(a));
+  }
+  // One 10-ms step: a set-point at `now`, then a tick.
+  void step() {
+    now += kStep;
+    take(runner.on_setpoint({now, phi, active, velocity}));
+    take(runner.tick(now));
+  }
+  void wait(double s) {
+    for (int64_t end = now + std::llround(s * 1e6); now < end;) step();
+  }
+  // Straight line from the current phi to `to` in `s` seconds.
+  void move_to(const Vec2& to, double s) {
+    const Vec2 from = phi;
+    const int n = int(std::lround(s * 1e6 / double(kStep)));
+    for (int k = 1; k <= n; ++k) {
+      phi = from + (to - from) * (double(k) / n);
+      step();
+    }
+  }
+  void command(const std::string& name) { take(runner.command(name, now)); }
+};
+
+TacRunnerSettings imu_settings() {
+  TacRunnerSettings s;
+  s.device = TacDevice::imu;
+  s.interval_s = 0.5;
+  s.break_s = -1.0;
+  return s;
+}
+
+TEST(TacRunner, IdleUntilTheOperatorStarts) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.wait(1.0);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::idle);
+  d.command("task:start");
+  const RunnerView v = d.runner.view(d.now);
+  EXPECT_EQ(v.phase, RunnerPhase::trial);
+  EXPECT_EQ(v.run, 1);
+  EXPECT_EQ(v.trial, 1);
+  EXPECT_EQ(v.trials_in_run, 2);
+  EXPECT_EQ(v.target.centre_deg, Vec2(30, 0));
+  ASSERT_TRUE(d.all.rotation_only.has_value());
+  EXPECT_FALSE(*d.all.rotation_only);
+}
+
+TEST(TacRunner, ImuTrialStartsWithActivationAndEndsWithDeactivation) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.command("task:start");
+  d.wait(2.0);  // shown, not started: no timeout however long
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::waiting);
+  d.active = true;  // the click
+  d.wait(0.3);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::running);
+  // Straight to the centre in 1 s: enters the 5° circle at 25°, i.e. after 25/30 of the move.
+  d.move_to(deg(30, 0), 1.0);
+  d.wait(1.2);
+  ASSERT_EQ(d.all.finished.size(), 1u);
+  const TacTrialRecord& r = d.all.finished[0];
+  EXPECT_EQ(r.run, 1);
+  EXPECT_EQ(r.trial, 1);
+  EXPECT_EQ(r.outcome, TrialPhase::success);
+  // s0: the first sample ≥ 1° from home, 0.04 s into the move (1.2°); s1: the first ≥ 25°
+  // (k = 84 of 100, 25.2°). CT = 0.80 s; a straight path gives PE = 1.
+  EXPECT_NEAR(r.metrics.completion_time_s, 0.80, 1e-9);
+  EXPECT_NEAR(r.metrics.path_efficiency, 1.0, 1e-9);
+  EXPECT_EQ(r.metrics.overshoots, 0);
+  EXPECT_EQ(d.deactivations, 1);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::interval);
+}
+
+TEST(TacRunner, IntervalThenNextTargetThenBreakBetweenRunsThenDone) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.command("task:start");
+  const Vec2 targets[] = {deg(30, 0), deg(0, 0), deg(0, -40), deg(0, 0)};
+  for (int i = 0; i < 4; ++i) {
+    if (i == 2) {
+      d.wait(3.0);  // break_s < 0: waits for the operator however long
+      EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::break_between_runs);
+      EXPECT_EQ(d.runner.view(d.now).run, 2);
+      d.command("task:resume");
+    }
+    ASSERT_EQ(d.runner.view(d.now).phase, RunnerPhase::trial) << "trial " << i;
+    d.active = true;
+    d.step();
+    d.move_to(targets[i], 0.5);
+    d.wait(1.1);
+    d.active = false;  // the tracker obeyed the deactivation
+    EXPECT_EQ(d.all.finished.size(), size_t(i + 1));
+    // Success came 1.0 s after the entry (at 0.42 s of 0.5): 0.18 s into the 0.5-s interval.
+    EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::interval);
+    d.wait(0.25);
+    EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::interval);
+    d.wait(0.2);
+  }
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::done);
+  EXPECT_TRUE(d.runner.done());
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(d.all.finished[i].outcome, TrialPhase::success);
+    EXPECT_EQ(d.all.finished[i].run, int(i / 2) + 1);
+    EXPECT_EQ(d.all.finished[i].trial, int(i % 2) + 1);
+  }
+}
+
+TEST(TacRunner, TimedBreakContinuesByItself) {
+  TacRunnerSettings s = imu_settings();
+  s.break_s = 2.0;
+  s.interval_s = 0.0;
+  Driver d(cursor_schedule(), s);
+  d.command("task:start");
+  for (int i = 0; i < 2; ++i) {
+    d.active = true;
+    d.step();
+    d.move_to(i == 0 ? deg(30, 0) : deg(0, 0), 0.3);
+    d.wait(1.05);
+    d.active = false;
+  }
+  d.wait(0.05);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::break_between_runs);
+  d.wait(1.5);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::break_between_runs);
+  d.wait(0.7);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::trial);
+  EXPECT_EQ(d.runner.view(d.now).run, 2);
+}
+
+TEST(TacRunner, TimeoutFiresWhileSetpointsStop) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.command("task:start");
+  d.active = true;
+  d.step();
+  // No more set-points (a frozen tracker): ticks alone must end the trial at 15 s.
+  for (int k = 0; k < 1600; ++k) {
+    d.now += kStep;
+    d.take(d.runner.tick(d.now));
+  }
+  ASSERT_EQ(d.all.finished.size(), 1u);
+  const TacTrialRecord& r = d.all.finished[0];
+  EXPECT_EQ(r.outcome, TrialPhase::timeout);
+  EXPECT_NEAR(end_time_s(r) - event_time_s(r, TrialEventType::start), 15.0, 0.11);
+  EXPECT_TRUE(std::isnan(r.metrics.completion_time_s));
+  EXPECT_EQ(d.deactivations, 1);
+}
+
+TEST(TacRunner, ProsthesisTrialIsShownOnlyOnceTheSetpointIsAtTheStart) {
+  TacRunnerSettings s = imu_settings();
+  Driver d(prosthesis_schedule(), s);
+  // A tracker that does not (yet) obey: the request is repeated, nothing is shown.
+  d.take(d.runner.start(d.now));
+  ASSERT_EQ(d.moves, 1);
+  ASSERT_TRUE(d.all.move_setpoint.has_value());
+  EXPECT_NEAR((*d.all.move_setpoint - deg(40, 30)).norm(), 0.0, 1e-12);
+  d.phi = Vec2::Zero();  // ignore the request
+  for (int k = 0; k < 120; ++k) {
+    d.now += kStep;
+    d.runner.on_setpoint({d.now, Vec2::Zero(), false, Vec2::Zero()});
+    const RunnerActions a = d.runner.tick(d.now);
+    d.moves += a.move_setpoint.has_value();
+  }
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::preparing);
+  EXPECT_EQ(d.moves, 3);  // at 0, 0.5 and 1.0 s
+  // Now it obeys: the trial is shown with the start as its first sample.
+  d.phi = deg(40, 30);
+  d.step();
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::trial);
+  d.active = true;
+  d.step();
+  d.move_to(Vec2::Zero(), 1.0);
+  d.wait(1.1);
+  ASSERT_EQ(d.all.finished.size(), 1u);
+  const TacTrialRecord& r = d.all.finished[0];
+  EXPECT_EQ(r.outcome, TrialPhase::success);
+  EXPECT_NEAR((r.trajectory.front().phi_rad - deg(40, 30)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(r.metrics.path_efficiency, 1.0, 1e-9);
+  EXPECT_TRUE(d.runner.done() || d.runner.view(d.now).phase == RunnerPhase::interval);
+}
+
+TEST(TacRunner, FourChannelControlIsSwitchedOnAtShowAndStartsWithVelocity) {
+  TacRunnerSettings s = imu_settings();
+  s.device = TacDevice::emg4;
+  Driver d(cursor_schedule(), s);
+  d.command("task:start");
+  EXPECT_EQ(d.activations, 1);
+  d.active = true;  // the tracker obeyed
+  d.wait(1.0);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::waiting);  // active, but no EMG yet
+  d.velocity = Vec2(0.5, 0);
+  d.step();
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::running);
+}
+
+TEST(TacRunner, MouseStartsWithTheFirstMovementAndHasNoControlToSwitch) {
+  TacRunnerSettings s = imu_settings();
+  s.device = TacDevice::mouse;
+  Driver d(cursor_schedule(), s);
+  d.command("task:start");
+  d.active = true;  // the mouse's set-points are always active
+  d.wait(1.0);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::waiting);
+  d.move_to(deg(30, 0), 0.5);
+  d.wait(1.1);
+  ASSERT_EQ(d.all.finished.size(), 1u);
+  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::success);
+  EXPECT_EQ(d.activations + d.deactivations, 0);
+}
+
+TEST(TacRunner, PauseAbortsTheRunningTrialAndResumesWithTheNextTarget) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.command("task:start");
+  d.active = true;
+  d.step();
+  d.move_to(deg(10, 0), 0.3);
+  d.command("task:pause");
+  ASSERT_EQ(d.all.finished.size(), 1u);
+  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::aborted);
+  EXPECT_EQ(d.deactivations, 1);
+  d.active = false;
+  d.wait(5.0);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::paused);
+  d.command("task:resume");
+  const RunnerView v = d.runner.view(d.now);
+  EXPECT_EQ(v.phase, RunnerPhase::trial);
+  EXPECT_EQ(v.trial, 2);
+  EXPECT_EQ(v.target.kind, TargetKind::origin);
+}
+
+TEST(TacRunner, AbortEndsTheSessionKeepingTheTrial) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.command("task:start");
+  d.active = true;
+  d.step();
+  d.move_to(deg(10, 0), 0.3);
+  d.command("task:abort");
+  ASSERT_EQ(d.all.finished.size(), 1u);
+  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::aborted);
+  EXPECT_TRUE(d.runner.done());
+  d.command("task:resume");  // nothing more after the end
+  d.wait(1.0);
+  EXPECT_EQ(d.all.finished.size(), 1u);
+}
+
+TEST(TacRunner, NonFiniteSetpointsAreIgnored) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.command("task:start");
+  d.active = true;
+  d.step();
+  d.take(d.runner.on_setpoint({d.now + 1, Vec2(NAN, 0), true, Vec2::Zero()}));
+  d.move_to(deg(30, 0), 0.5);
+  d.wait(1.1);
+  ASSERT_EQ(d.all.finished.size(), 1u);
+  for (const TrajectorySample& p : d.all.finished[0].trajectory) EXPECT_TRUE(p.phi_rad.allFinite());
+}
+
+TEST(TacRunner, SingleDofSessionsAskForRotationOnly) {
+  TacSchedule s = cursor_schedule();
+  s.task = TacTask::single_dof;
+  Driver d(s, imu_settings());
+  d.command("task:start");
+  ASSERT_TRUE(d.all.rotation_only.has_value());
+  EXPECT_TRUE(*d.all.rotation_only);
+}
+
+TEST(TacRunner, BadInputIsRefusedWithTheName) {
+  Driver d(cursor_schedule(), imu_settings());
+  try {
+    d.command("task:stop");
+    FAIL() << "accepted an unknown command";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("task:stop"), std::string::npos);
+  }
+  TacRunnerSettings bad = imu_settings();
+  bad.stall_s = 0;
+  EXPECT_THROW(TacRunner(cursor_schedule(), bad), std::invalid_argument);
+  TacSchedule empty = cursor_schedule();
+  empty.runs.clear();
+  EXPECT_THROW(TacRunner(empty, imu_settings()), std::invalid_argument);
+  EXPECT_EQ(parse_tac_device("emg4"), TacDevice::emg4);
+  EXPECT_THROW(parse_tac_device("joystick"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace forearm
