@@ -1,12 +1,14 @@
 // forearm-track: orientation tracking and the orientation-based control law (thesis §5.3).
 
 #include "bus/cli.hpp"
+#include "core/calibration_file.hpp"
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
 #include "tracker/offline_replay.hpp"
 #include "tracker/control_config.hpp"
 #include "tracker/tracker_node.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -20,7 +22,10 @@ int main(int argc, char** argv) {
       "  forearm-acquire --duration 10 &\n"
       "  forearm-track --integrator exact --gain 5\n"
       "  forearm-track --filter ekf --replay session.lcmlog --out orientation.csv\n"
-      "Activate control with a CONTROL_CMD (forearm-viz: click in the window).\n");
+      "  forearm-track --calibration calibration-FA055-0042.json\n"
+      "  forearm-track --calibration-out today.json --calibration-poses 15   # then CALIBRATE_START\n"
+      "Activate control with a CONTROL_CMD (forearm-viz: click in the window). A CONTROL_CMD\n"
+      "CALIBRATE_START (forearm-viz: 'Calibrate' in the operator panel) starts the guided capture.\n");
   TrackerNodeSettings s;
   std::string integrator = "euler";
   std::string q_sb = "1,0,0,0";
@@ -72,6 +77,23 @@ int main(int argc, char** argv) {
   app.add_option("--prosthesis-tau", prosthesis_tau_s, "first-order lag time constant, s")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--prosthesis-hz", prosthesis_hz, "second-order natural frequency, Hz")->capture_default_str()->check(CLI::Range(0.1, 20.0));
   app.add_option("--prosthesis-max-speed-deg-s", prosthesis_max_speed_deg_s, "joint speed limit (0: none)")->check(CLI::NonNegativeNumber);
+  std::string calibration_in;
+  app.add_option("--calibration", calibration_in,
+                 "calibration file (forearm-calibrate --out, or saved by a live capture) applied to every "
+                 "sample; a device serial other than the samples' is warned about");
+  app.add_option("--calibration-out", s.calibration_out,
+                 "where a live calibration (CALIBRATE_START) is saved (default: calibration-<device serial>.json)");
+  app.add_option("--calibration-poses", s.tracker.calibration_capture.target_poses,
+                 "live calibration: distinct static poses to capture before solving")
+      ->capture_default_str()
+      ->check(CLI::Range(9, 100));
+  app.add_option("--calibration-separation-deg", s.tracker.calibration_capture.min_separation_deg,
+                 "live calibration: a pose closer than this to a captured one does not count")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
+  app.add_option("--g", s.tracker.calibration_capture.solve.g, "local gravity for a live calibration, m/s^2")
+      ->capture_default_str()
+      ->check(CLI::Range(9.7, 9.9));
   app.add_option("--duration", s.duration_s, "stop after this many seconds (0: until stopped)")
       ->check(CLI::NonNegativeNumber);
 
@@ -89,6 +111,23 @@ int main(int argc, char** argv) {
     s.tracker.prosthesis.natural_frequency_hz = prosthesis_hz;
     if (prosthesis_max_speed_deg_s > 0) s.tracker.prosthesis.max_speed_rad_s = deg_to_rad(prosthesis_max_speed_deg_s);
     s.tracker.stale_after_s = stale_ms * 1e-3;
+    auto& capture = s.tracker.calibration_capture;
+    capture.max_poses = std::max(capture.max_poses, capture.target_poses + 2 * capture.extra_poses_on_failure);
+    s.tracker.estimation.bias.g = capture.solve.g;
+    if (!calibration_in.empty()) {
+      const ImuCalibration c = load_calibration_file(calibration_in);  // throws naming file and field
+      s.tracker.calibration = c;
+      s.tracker.calibration_id = calibration_id(c);
+      s.calibration_file = calibration_in;
+      std::fprintf(stderr,
+                   "forearm-track: calibration %s from %s (device %s, created %s, %d poses, g %.5f m/s^2, "
+                   "temperature model %s)\n",
+                   s.tracker.calibration_id.c_str(), calibration_in.c_str(), c.device_serial.c_str(),
+                   c.created_utc.empty() ? "?" : c.created_utc.c_str(), c.poses, c.g_m_s2,
+                   c.temperature.present ? "yes" : "no");
+    } else {
+      std::fprintf(stderr, "forearm-track: no calibration (raw samples); --calibration FILE to use one\n");
+    }
     s.tracker.control.limits.min_rad = Vec2::Constant(-deg_to_rad(limit_deg));
     s.tracker.control.limits.max_rad = Vec2::Constant(deg_to_rad(limit_deg));
     if (!replay_input.empty()) {

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -222,6 +223,18 @@ ImuCalibration calibration_from_json(const json& j, const std::string& where) {
     }
   }
   return c;
+}
+
+std::string calibration_id(const ImuCalibration& c) {
+  // FNV-1a: stable across runs and platforms, unlike std::hash.
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : calibration_to_json(c).dump()) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char hex[9];
+  std::snprintf(hex, sizeof hex, "%08x", unsigned((h >> 32) ^ (h & 0xffffffffu)));
+  return (c.device_serial.empty() ? std::string("unknown") : c.device_serial) + "-" + hex;
 }
 
 void save_calibration_file(const std::string& path, const ImuCalibration& c) {

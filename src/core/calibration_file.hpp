@@ -43,6 +43,11 @@ nlohmann::json calibration_to_json(const ImuCalibration& calibration);
 // `where` names the source in messages (a path).
 ImuCalibration calibration_from_json(const nlohmann::json& j, const std::string& where);
 
+// A short name for a calibration that changes with its content: "<device_serial>-<8 hex digits
+// of a hash of its JSON form>", e.g. "sim:7-3fa2c91b". TRACKER_STATUS and CALIBRATION carry it
+// so a log says which parameters were in effect.
+std::string calibration_id(const ImuCalibration& calibration);
+
 // Writes atomically (a temporary next to it, then rename) so a reader never sees half a file.
 void save_calibration_file(const std::string& path, const ImuCalibration& calibration);
 ImuCalibration load_calibration_file(const std::string& path);

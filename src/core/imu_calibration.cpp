@@ -92,6 +92,23 @@ ImuSample apply_calibration(const ImuCalibration& c, const ImuSample& raw) {
   return out;
 }
 
+ImuSample apply_calibration_except_gyro_temperature(const ImuCalibration& c, const ImuSample& raw) {
+  ImuSample out = raw;
+  TriadErrorModel accel = c.accel;
+  if (c.temperature.present && std::isfinite(raw.temperature_c)) {
+    accel.bias += temperature_offset(c.temperature.accel_m_s2, raw.temperature_c - c.temperature.reference_c);
+  }
+  out.accel_m_s2 = correct(accel, raw.accel_m_s2);
+  out.gyro_rad_s = correct(c.gyro, raw.gyro_rad_s);
+  return out;
+}
+
+Vec3 gyro_temperature_bias(const ImuCalibration& c, double temperature_c) {
+  if (!c.temperature.present || !std::isfinite(temperature_c)) return Vec3::Zero();
+  const Vec3 offset = temperature_offset(c.temperature.gyro_rad_s, temperature_c - c.temperature.reference_c);
+  return c.gyro.misalignment * c.gyro.scale.asDiagonal() * offset;
+}
+
 double rate_from_samples(const std::vector<ImuSample>& samples) {
   if (samples.size() < 2) throw CalibrationError("fewer than 2 samples: nothing to calibrate");
   std::vector<double> dt;
@@ -138,7 +155,7 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
   as.g = s.g;
 
   // 1. Static intervals for each threshold; the best accelerometer fit picks the threshold.
-  const NoiseFloor floor = estimate_noise_floor(samples, s.detector, res.rate_hz);
+  const StaticNoiseFloor floor = estimate_noise_floor(samples, s.detector, res.rate_hz);
   if (!floor.valid()) throw CalibrationError("the record is shorter than one detector window");
   double best = INFINITY;
   int most_intervals = -1;

@@ -69,6 +69,17 @@ struct ImuCalibration {
 // temperature offsets when the model is present and the sample has a temperature.
 ImuSample apply_calibration(const ImuCalibration& calibration, const ImuSample& raw);
 
+// The same correction split for a node whose gyro bias estimator carries the temperature model
+// (gyro_bias_estimator.hpp, GyroBiasSettings::temperature_bias): the accelerometer fully
+// corrected, the gyro as T_g K_g (ω_m − b_g) with only the bias at the reference temperature
+// removed. Since T K is linear, subtracting gyro_temperature_bias() of the same sample from that
+// rate gives exactly apply_calibration()'s ω0; the estimator then learns only what the file does
+// not know (turn-on bias change), in corrected units.
+ImuSample apply_calibration_except_gyro_temperature(const ImuCalibration& calibration, const ImuSample& raw);
+// T_g K_g Σ c_i (T − T_ref)^i: the temperature part of the bias, corrected units (zero without a
+// model or a finite temperature).
+Vec3 gyro_temperature_bias(const ImuCalibration& calibration, double temperature_c);
+
 struct CalibrationSettings {
   double g = kStandardGravity;
   StaticDetectorSettings detector;

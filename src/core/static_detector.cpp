@@ -41,10 +41,10 @@ void window_variance(const ImuSample* w, int n, double& accel_var, double& gyro_
   gyro_var = ((sg2 * inv) - (sg * inv).cwiseProduct(sg * inv)).sum() * bessel;
 }
 
-NoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, const StaticDetectorSettings& s,
+StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, const StaticDetectorSettings& s,
                                 double rate_hz) {
   const int w = static_window_samples(s, rate_hz);
-  NoiseFloor f;
+  StaticNoiseFloor f;
   if (static_cast<int64_t>(samples.size()) < w) return f;
   std::vector<double> va, vg;
   va.reserve(samples.size());
@@ -68,7 +68,7 @@ NoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, const Sta
 }
 
 StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, const StaticDetectorSettings& s,
-                                        double rate_hz, NoiseFloor floor) {
+                                        double rate_hz, StaticNoiseFloor floor) {
   StaticDetection d;
   d.threshold_factor = s.threshold_factor;
   d.floor = floor.valid() ? floor : estimate_noise_floor(samples, s, rate_hz);
@@ -81,12 +81,12 @@ StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, c
   return d;
 }
 
-StaticDetector::StaticDetector(const StaticDetectorSettings& s, double rate_hz, NoiseFloor floor)
+StaticDetector::StaticDetector(const StaticDetectorSettings& s, double rate_hz, StaticNoiseFloor floor)
     : settings_(s), rate_hz_(rate_hz), window_(static_window_samples(s, rate_hz)), given_floor_(floor) {
   if (!(s.threshold_factor > 0)) throw std::invalid_argument("static detector: threshold_factor must be positive");
 }
 
-NoiseFloor StaticDetector::floor() const {
+StaticNoiseFloor StaticDetector::floor() const {
   if (given_floor_.valid()) return given_floor_;
   if (static_cast<int>(block_accel_var_.size()) < settings_.min_floor_windows) return {};
   if (cached_blocks_ != block_accel_var_.size()) {
@@ -123,7 +123,7 @@ std::optional<StaticInterval> StaticDetector::push(const ImuSample& x) {
 }
 
 void StaticDetector::judge(const ImuSample& c, int64_t index, double va, double vg) {
-  const NoiseFloor f = floor();
+  const StaticNoiseFloor f = floor();
   const double ra = f.valid() ? va / f.accel_var : INFINITY, rg = f.valid() ? vg / f.gyro_var : INFINITY;
   const bool quiet = ra <= settings_.threshold_factor && rg <= settings_.threshold_factor &&
                      va <= 3 * settings_.max_accel_std_m_s2 * settings_.max_accel_std_m_s2 &&

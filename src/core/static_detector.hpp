@@ -41,7 +41,7 @@ struct StaticDetectorSettings {
 };
 
 // Window variances, summed over the three axes, of a still sensor: (m/s²)² and (rad/s)².
-struct NoiseFloor {
+struct StaticNoiseFloor {
   double accel_var = std::numeric_limits<double>::quiet_NaN();
   double gyro_var = std::numeric_limits<double>::quiet_NaN();
   bool valid() const { return accel_var > 0 && gyro_var > 0; }
@@ -65,19 +65,19 @@ struct StaticInterval {
 int static_window_samples(const StaticDetectorSettings& settings, double rate_hz);
 
 // The noise floor of a record: the floor_quantile of its centred-window variances.
-NoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, const StaticDetectorSettings& settings,
+StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, const StaticDetectorSettings& settings,
                                 double rate_hz);
 
 struct StaticDetection {
   std::vector<StaticInterval> intervals;
-  NoiseFloor floor;
+  StaticNoiseFloor floor;
   double threshold_factor = 0.0;
 };
 
 // The static intervals of a whole record. The floor is estimated from the record unless one is
 // given. Samples are in time order; intervals carry indices into `samples`.
 StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, const StaticDetectorSettings& settings,
-                                        double rate_hz, NoiseFloor floor = {});
+                                        double rate_hz, StaticNoiseFloor floor = {});
 
 // The same classifier stepped per sample. Without a given floor it estimates one as it goes
 // (a quantile of the variances of non-overlapping windows seen so far) and calls nothing static
@@ -85,7 +85,7 @@ StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, c
 // A sample's verdict is known half a window after it arrives.
 class StaticDetector {
  public:
-  StaticDetector(const StaticDetectorSettings& settings, double rate_hz, NoiseFloor floor = {});
+  StaticDetector(const StaticDetectorSettings& settings, double rate_hz, StaticNoiseFloor floor = {});
 
   // Feeds the next sample (index = number of samples pushed before). Returns an interval when
   // one has just ended.
@@ -96,7 +96,7 @@ class StaticDetector {
   // Whether the latest judged sample (half a window back) is static, and the current run.
   bool is_static() const { return in_run_; }
   double current_run_s() const;
-  NoiseFloor floor() const;
+  StaticNoiseFloor floor() const;
   int64_t samples_pushed() const { return pushed_; }
 
  private:
@@ -115,11 +115,11 @@ class StaticDetector {
   StaticDetectorSettings settings_;
   double rate_hz_;
   int window_;
-  NoiseFloor given_floor_;
+  StaticNoiseFloor given_floor_;
   std::deque<ImuSample> buffer_;
   int64_t pushed_ = 0;
   std::vector<double> block_accel_var_, block_gyro_var_;  // adaptive floor: one per window
-  mutable NoiseFloor cached_floor_;
+  mutable StaticNoiseFloor cached_floor_;
   mutable size_t cached_blocks_ = 0;
   bool in_run_ = false;
   Run run_;

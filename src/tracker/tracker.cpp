@@ -1,16 +1,75 @@
 #include "tracker/tracker.hpp"
 
+#include "core/calibration_file.hpp"
+
 #include <cmath>
 
 namespace forearm {
 
 Tracker::Tracker(TrackerSettings settings) : settings_(std::move(settings)) {
   settings_.q_sb.normalize();
+  set_calibration(settings_.calibration, settings_.calibration_id);
 }
 
-TrackerOutput Tracker::on_imu(const ImuSample& sample, int64_t seq, double now_s) {
+void Tracker::set_calibration(std::optional<ImuCalibration> calibration, const std::string& id) {
+  settings_.calibration = std::move(calibration);
+  settings_.calibration_id = settings_.calibration ? id : "";
+  auto& bias = settings_.estimation.bias;
+  bias.temperature_bias = nullptr;
+  if (settings_.calibration && settings_.calibration->temperature.present) {
+    bias.temperature_bias = [c = *settings_.calibration](double temperature_c) {
+      return gyro_temperature_bias(c, temperature_c);
+    };
+  }
+  // Estimates made in the old units would be wrong by the change of T K and b: learn afresh.
+  estimator_.bias = {};
+  estimator_.mahony.bias_rad_s.setZero();
+  estimator_.ekf.bias_rad_s.setZero();
+}
+
+void Tracker::step_calibration(const ImuSample& raw) {
+  const CaptureEvent e = calibration_capture_step(settings_.calibration_capture, capture_, raw);
+  if (e == CaptureEvent::kSolved) {
+    ImuCalibration c = capture_.result.calibration();
+    c.source = "forearm-track live capture (" + std::to_string(c.poses) + " poses)";
+    calibrating_ = false;
+    calibration_finished_ = true;
+    const std::string id = forearm::calibration_id(c);
+    set_calibration(std::move(c), id);
+    reason_ = "calibration solved from " + std::to_string(capture_.result.accel.poses) + " poses and in effect";
+  } else if (e == CaptureEvent::kFailed) {
+    calibrating_ = false;
+    calibration_finished_ = true;
+    reason_ = "calibration refused: " + capture_.note;
+  } else if (e != CaptureEvent::kNone) {
+    reason_ = "calibration: " + std::to_string(capture_.poses.size()) + " of " + std::to_string(capture_.target) +
+              " poses" + (capture_.note.empty() ? "" : "; " + capture_.note);
+  }
+}
+
+void Tracker::start_calibration() {
+  if (active_) deactivate("calibration started");
+  cancel_alignment("calibration started");
+  calibration_capture_start(settings_.calibration_capture, capture_);
+  calibrating_ = true;
+  calibration_finished_ = false;
+  reason_ = "calibration started";
+}
+
+void Tracker::cancel_calibration(const std::string& why) {
+  if (!calibrating_) return;
+  calibrating_ = false;
+  capture_.samples = {};  // release the recording
+  reason_ = "calibration cancelled: " + why;
+}
+
+TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
   record_sequence(sequence_, seq);
   TrackerOutput out;
+  if (is_finite(raw) && calibrating_) step_calibration(raw);  // the capture needs raw readings
+  const ImuSample sample =
+      settings_.calibration && is_finite(raw) ? apply_calibration_except_gyro_temperature(*settings_.calibration, raw)
+                                              : raw;
   if (!is_finite(sample)) {
     ++rejected_;
     if (active_) deactivate("non-finite IMU sample: set-point frozen, control off");
@@ -101,6 +160,7 @@ Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2) {
 
 void Tracker::start_alignment() {
   if (active_) deactivate("alignment started");
+  cancel_calibration("alignment started");
   alignment_ = {};
   aligning_ = true;
   alignment_finished_ = false;
@@ -122,8 +182,8 @@ void Tracker::set_scheme(ControlScheme scheme) {
 }
 
 void Tracker::activate(const std::string& why) {
-  if (aligning_) {
-    reason_ = "activation refused (" + why + "): the alignment is running";
+  if (aligning_ || calibrating_) {
+    reason_ = "activation refused (" + why + "): the " + (aligning_ ? "alignment" : "calibration") + " is running";
     return;
   }
   if (!have_sample_ || frozen_) {
@@ -179,6 +239,7 @@ TrackerState Tracker::state() const {
   if (!have_sample_) return TrackerState::kWaitingForImu;
   if (frozen_) return TrackerState::kFrozen;
   if (aligning_) return TrackerState::kAligning;
+  if (calibrating_) return TrackerState::kCalibrating;
   return active_ ? TrackerState::kActive : TrackerState::kTracking;
 }
 

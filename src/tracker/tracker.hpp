@@ -6,18 +6,27 @@
 // Safety (DESIGN.md): set-points never leave the joint limits; a non-finite sample is rejected;
 // when samples stop for longer than stale_after_s the set-point freezes and control deactivates,
 // and the status says why.
+//
+// Calibration (thesis §5.1, eq. 3.2-3.5): with a calibration in effect every raw sample is
+// corrected before the orientation filter, the bias estimator and the alignment see it; the
+// gyro's temperature model goes to the bias estimator (imu_calibration.hpp,
+// apply_calibration_except_gyro_temperature). The guided capture (calibration_capture.hpp) records
+// raw samples, solves, and puts its result in effect from the next sample on.
 
 #include "core/imu_sample.hpp"
 #include "core/orientation_control.hpp"
 #include "core/orientation_estimator.hpp"
 #include "core/orientation_integration.hpp"
 #include "core/alignment_procedure.hpp"
+#include "core/calibration_capture.hpp"
+#include "core/imu_calibration.hpp"
 #include "core/cocontraction.hpp"
 #include "core/four_channel_control.hpp"
 #include "core/joint_dynamics.hpp"
 #include "core/sequence_monitor.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace forearm {
@@ -35,6 +44,9 @@ struct TrackerSettings {
   CoContractionSettings cocontraction;
   JointDynamicsSettings prosthesis;            // instantaneous by default, as in the thesis
   AlignmentProcedureSettings alignment;
+  CalibrationCaptureSettings calibration_capture;
+  std::optional<ImuCalibration> calibration;   // in effect from the first sample; none: raw
+  std::string calibration_id;                  // its name for TRACKER_STATUS ("" with none)
   Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
   OrientationEstimatorSettings estimation;     // gyro bias estimator and the aided filters' settings
   OrientationControlSettings control;
@@ -43,7 +55,7 @@ struct TrackerSettings {
   double max_step_s = 0.1;                     // a device-time step longer than this is a break
 };
 
-enum class TrackerState { kWaitingForImu, kTracking, kActive, kFrozen, kAligning };
+enum class TrackerState { kWaitingForImu, kTracking, kActive, kFrozen, kAligning, kCalibrating };
 
 struct TrackerOutput {
   Quat q_ns = Quat::Identity();
@@ -88,6 +100,25 @@ class Tracker {
   }
   const AlignmentResult& alignment_result() const { return alignment_.result; }
 
+  // The guided calibration capture (§5.1): control goes off; held poses are collected until the
+  // set is solvable, then the result is in effect (calibration()) and
+  // take_calibration_finished() says so once. A refused or cancelled capture leaves the
+  // calibration in effect before it unchanged. Not while aligning, and vice versa.
+  void start_calibration();
+  void cancel_calibration(const std::string& why);
+  bool calibrating() const { return calibrating_; }
+  const CalibrationCaptureState& calibration_progress() const { return capture_; }
+  bool take_calibration_finished() {
+    const bool f = calibration_finished_;
+    calibration_finished_ = false;
+    return f;
+  }
+  // Puts a calibration in effect (or none); the gyro bias estimate starts again, since its units
+  // change. id names it in the status.
+  void set_calibration(std::optional<ImuCalibration> calibration, const std::string& id);
+  const std::optional<ImuCalibration>& calibration() const { return settings_.calibration; }
+  const std::string& calibration_id() const { return settings_.calibration_id; }
+
   // Control mode on: stores q(t_a) and φ0 = the set-point held now (eq. 5.17, 5.21).
   void activate(const std::string& why);
   void deactivate(const std::string& why);
@@ -127,6 +158,10 @@ class Tracker {
   bool aligning_ = false;
   bool alignment_finished_ = false;
   AlignmentProcedureState alignment_;
+  bool calibrating_ = false;
+  bool calibration_finished_ = false;
+  CalibrationCaptureState capture_;
+  void step_calibration(const ImuSample& raw);
   double last_dynamics_t_s_ = NAN;
   void apply_command(double t_s);
   bool active_ = false;

@@ -4,7 +4,10 @@
 #include "bus/convert.hpp"
 #include "bus/shutdown.hpp"
 
+#include "core/calibration_file.hpp"
+
 #include "forearm/alignment_t.hpp"
+#include "forearm/calibration_t.hpp"
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
@@ -13,12 +16,31 @@
 #include "forearm/task_state_t.hpp"
 #include "forearm/tracker_status_t.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 
 namespace forearm {
 namespace {
 
 double host_seconds() { return double(bus::monotonic_ns()) * 1e-9; }
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+// "sim:7" → "calibration-sim_7.json": a serial may hold characters a file name should not.
+std::string default_calibration_path(const std::string& serial) {
+  std::string name = serial.empty() ? "unknown" : serial;
+  for (char& c : name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  }
+  return "calibration-" + name + ".json";
+}
 
 int8_t status_state(TrackerState s) {
   switch (s) {
@@ -27,6 +49,7 @@ int8_t status_state(TrackerState s) {
     case TrackerState::kActive: return tracker_status_t::STATE_ACTIVE;
     case TrackerState::kFrozen: return tracker_status_t::STATE_FROZEN;
     case TrackerState::kAligning: return tracker_status_t::STATE_ALIGNING;
+    case TrackerState::kCalibrating: return tracker_status_t::STATE_CALIBRATING;
   }
   return tracker_status_t::STATE_WAITING_FOR_IMU;
 }
@@ -42,11 +65,13 @@ class TrackerNode {
     setpoint_.source = "forearm-track";
     setpoint_.mode = setpoint_t::MODE_IMU_ORIENTATION;
     orientation_.filter = integrator_name(s.tracker.integrator);
+    calibration_file_ = s.calibration_file;
   }
 
   TrackerNodeReport run() {
     const double start = host_seconds();
     double next_status = start;
+    if (tracker_.calibration()) publish_calibration();
     while (!bus::shutdown_requested()) {
       if (settings_.duration_s > 0 && host_seconds() - start > settings_.duration_s) break;
       // Short timeout: staleness must be noticed within a few ms of the limit.
@@ -70,6 +95,7 @@ class TrackerNode {
   void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
     last_sample_utime_ = m->utime;
     last_sample_seq_ = m->seq;
+    if (m->device_id != device_id_) on_device(m->device_id);
     const TrackerOutput out = tracker_.on_imu(bus::from_message(*m), m->seq, host_seconds());
     orientation_.utime = bus::host_utime();
     orientation_.seq = orientation_seq_++;
@@ -80,6 +106,7 @@ class TrackerNode {
     orientation_.has_position = false;
     lcm_->publish(channels_.orientation(), &orientation_);
     if (tracker_.take_alignment_finished()) publish_alignment();
+    if (tracker_.take_calibration_finished()) finish_calibration();
     // Under the four-channel control the set-point moves with the EMG samples instead.
     if (tracker_.settings().scheme == ControlScheme::kImuOrientation) publish_setpoint(host_seconds());
   }
@@ -128,6 +155,8 @@ class TrackerNode {
         break;
       case control_cmd_t::ALIGN_START: tracker_.start_alignment(); break;
       case control_cmd_t::ALIGN_CANCEL: tracker_.cancel_alignment("requested by " + who); break;
+      case control_cmd_t::CALIBRATE_START: tracker_.start_calibration(); break;
+      case control_cmd_t::CALIBRATE_CANCEL: tracker_.cancel_calibration("requested by " + who); break;
       case control_cmd_t::SET_MODE:
         if (m->mode == setpoint_t::MODE_FOUR_CHANNEL_EMG) tracker_.set_scheme(ControlScheme::kFourChannelEmg);
         else if (m->mode == setpoint_t::MODE_IMU_ORIENTATION) tracker_.set_scheme(ControlScheme::kImuOrientation);
@@ -174,6 +203,82 @@ class TrackerNode {
     publish_status(host_seconds());
   }
 
+  // A calibration is per device: say so when the samples come from another one. A warning, not
+  // a stop: the tracker is supervised by forearm-lab mid-session, and a neighbouring device's
+  // calibration is still closer to the truth than none; the status keeps saying it.
+  void on_device(const std::string& id) {
+    device_id_ = id;
+    const auto& c = tracker_.calibration();
+    if (!c || c->device_serial == id || c->device_serial == "unknown" || c->device_serial.empty()) {
+      serial_warning_.clear();
+      return;
+    }
+    serial_warning_ = "calibration " + tracker_.calibration_id() + " is for device '" + c->device_serial +
+                      "' but samples come from '" + id + "'";
+    std::fprintf(stderr, "forearm-track: warning: %s\n", serial_warning_.c_str());
+  }
+
+  void finish_calibration() {
+    const auto& c = tracker_.calibration();
+    const CalibrationCaptureState& p = tracker_.calibration_progress();
+    if (!p.solved || !c) {
+      std::fprintf(stderr, "forearm-track: %s\n", tracker_.reason().c_str());
+      publish_status(host_seconds());
+      return;
+    }
+    ImuCalibration saved = *c;
+    saved.device_serial = device_id_.empty() ? "unknown" : device_id_;
+    saved.created_utc = utc_now();
+    const std::string path =
+        settings_.calibration_out.empty() ? default_calibration_path(saved.device_serial) : settings_.calibration_out;
+    const std::string id = calibration_id(saved);
+    tracker_.set_calibration(saved, id);
+    serial_warning_.clear();
+    try {
+      save_calibration_file(path, saved);
+      calibration_file_ = path;
+      std::fprintf(stderr, "forearm-track: calibration %s solved from %d poses, saved to %s\n", id.c_str(),
+                   saved.poses, path.c_str());
+    } catch (const std::exception& e) {
+      // In effect all the same; the operator must know it will not survive a restart.
+      calibration_file_.clear();
+      std::fprintf(stderr, "forearm-track: error: calibration %s not saved: %s\n", id.c_str(), e.what());
+    }
+    publish_calibration();
+    publish_status(host_seconds());
+  }
+
+  void publish_calibration() {
+    const ImuCalibration& c = *tracker_.calibration();
+    calibration_t m{};
+    m.utime = bus::host_utime();
+    m.seq = calibration_seq_++;
+    m.device_id = c.device_serial;
+    m.calibration_id = tracker_.calibration_id();
+    m.file_path = calibration_file_;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        m.accel_misalignment[3 * i + j] = c.accel.misalignment(i, j);
+        m.gyro_misalignment[3 * i + j] = c.gyro.misalignment(i, j);
+      }
+      m.accel_scale[i] = c.accel.scale[i];
+      m.accel_bias_m_s2[i] = c.accel.bias[i];
+      m.gyro_scale[i] = c.gyro.scale[i];
+      m.gyro_bias_rad_s[i] = c.gyro.bias[i];
+    }
+    m.temperature_ref_c = c.temperature.present ? c.temperature.reference_c : NAN;
+    m.temp_poly_len = c.temperature.present ? 3 : 0;
+    for (int k = 0; k < m.temp_poly_len; ++k) {
+      const Vec3& v = c.temperature.gyro_rad_s[k];
+      m.gyro_bias_temp_poly.push_back({v.x(), v.y(), v.z()});
+    }
+    m.g_m_s2 = c.g_m_s2;
+    m.num_poses = c.poses;
+    m.accel_mae_before_m_s2 = c.accel_mae_before_m_s2;
+    m.accel_mae_after_m_s2 = c.accel_mae_after_m_s2;
+    lcm_->publish(channels_.calibration(), &m);
+  }
+
   void publish_status(double now) {
     tracker_status_t m{};
     m.utime = bus::host_utime();
@@ -194,6 +299,19 @@ class TrackerNode {
     m.samples_out_of_order = seq.out_of_order;
     m.filter = integrator_name(tracker_.settings().integrator);
     m.alignment_id = alignment_id_;
+    m.calibration_id = tracker_.calibration_id();
+    if (!serial_warning_.empty() && !tracker_.calibrating()) m.reason = serial_warning_ + "; " + m.reason;
+    if (tracker_.calibrating()) {
+      const CalibrationCaptureState& p = tracker_.calibration_progress();
+      const CalibrationCaptureSettings& cs = tracker_.settings().calibration_capture;
+      m.step_done = int32_t(p.poses.size());
+      m.step_total = p.target;
+      m.guidance = calibration_capture_guidance(cs, p);
+      const Vec3 up = calibration_capture_next_up(p);
+      for (int i = 0; i < 3; ++i) m.guidance_direction_s[i] = up[i];
+      m.poses_rejected = p.rejected;
+      m.direction_coverage = p.check.coverage;
+    }
     if (tracker_.aligning()) {
       m.step_done = tracker_.alignment_progress().poses_captured;
       m.step_total = 2;
@@ -215,6 +333,8 @@ class TrackerNode {
   bool last_phase_ended_ = false;
   int64_t alignment_seq_ = 0;
   std::string alignment_id_;
+  int64_t calibration_seq_ = 0;
+  std::string calibration_file_, device_id_, serial_warning_;
 };
 
 }  // namespace

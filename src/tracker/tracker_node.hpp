@@ -1,6 +1,8 @@
 #pragma once
 // forearm-track's node: IMU in; ORIENTATION and SETPOINT out for every sample, TRACKER_STATUS a
-// few times per second; CONTROL_CMD handled. All logic is in Tracker; this is the bus glue.
+// few times per second; CONTROL_CMD handled; CALIBRATION once at start when a calibration is in
+// effect and whenever a live capture solves one (which it also saves). All logic is in Tracker;
+// this is the bus glue.
 
 #include "bus/node_options.hpp"
 #include "tracker/tracker.hpp"
@@ -10,6 +12,10 @@ namespace forearm {
 struct TrackerNodeSettings {
   bus::NodeOptions bus;
   TrackerSettings tracker;
+  // Where a live calibration is saved; "" : calibration-<device serial>.json in the working
+  // directory. calibration_file: the file the tracker's calibration came from, for CALIBRATION.
+  std::string calibration_out;
+  std::string calibration_file;
   double status_period_s = 0.2;
   double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
 };
