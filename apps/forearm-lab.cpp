@@ -6,6 +6,9 @@
 #include "lab/lab_session.hpp"
 
 #include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <utility>
 #include <unistd.h>
 
 using namespace forearm;
@@ -22,9 +25,14 @@ int main(int argc, char** argv) {
   CLI::App app{"forearm-lab: run one session (simulated IMU, tracker, viz, recorder) into a session folder",
                "forearm-lab"};
   app.footer(
-      "Example:\n"
+      "Examples:\n"
       "  forearm-lab --demo --session-root sessions\n"
-      "  lcm-logplayer sessions/<folder>/session.lcmlog   # replay it onto the bus\n");
+      "  lcm-logplayer sessions/<folder>/session.lcmlog   # replay it onto the bus\n"
+      "  forearm-lab --task cursor --device imu --participant P01 --group able-bodied\n"
+      "      a TAC session (Table 5.1's cursor schedule): window and operator panel; the panel's\n"
+      "      Start begins it; sessions/P01/<date>/<time>-cursor-imu/ holds log, tac/ results, manifest\n"
+      "  forearm-lab --task prosthesis --device mouse --runs 1 --trials-per-run 5 --autostart\n"
+      "  forearm-lab --task cursor --acquire-arg=--source=hid --acquire-arg=--device=/dev/hidraw3\n");
   lab::LabSettings s;
   s.bin_dir = own_directory(argv[0]);
   bool demo = false;
@@ -44,7 +52,37 @@ int main(int argc, char** argv) {
   app.add_option("--bin-dir", s.bin_dir, "where the forearm-* executables are")->capture_default_str();
   app.add_option("--startup-timeout", s.startup_timeout_s, "seconds to wait for the nodes to come up")->capture_default_str()->check(CLI::PositiveNumber);
 
+  std::string schedule, seed, runs, trials, dwell, timeout, break_s;
+  bool autostart = false;
+  app.add_option("--task", s.task, "run a TAC task with forearm-task instead of the scripted motion")
+      ->check(CLI::IsMember({"cursor", "prosthesis", "single_dof"}));
+  app.add_option("--device", s.device, "task input device: imu | emg4 | mouse")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"imu", "emg4", "mouse"}));
+  app.add_option("--participant", s.participant_id, "participant id: the session goes to <root>/<id>/<date>/");
+  app.add_option("--group", s.group, "participant group, e.g. able-bodied, prosthesis-user");
+  app.add_option("--schedule", schedule, "task: a saved schedule instead of the preset");
+  app.add_option("--seed", seed, "task: seed of the preset schedule");
+  app.add_option("--runs", runs, "task: runs of the preset schedule");
+  app.add_option("--trials-per-run", trials, "task: trials per run of the preset schedule");
+  app.add_option("--dwell-s", dwell, "task: dwell, s");
+  app.add_option("--timeout-s", timeout, "task: trial timeout, s");
+  app.add_option("--break-s", break_s, "task: break between runs, s (< 0: wait for Resume)");
+  app.add_flag("--autostart", autostart, "task: start without the operator's Start");
+  app.add_option("--acquire-arg", s.acquire_args,
+                 "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
+
   return bus::run_main(app, argc, argv, [&] {
+    const std::pair<const char*, const std::string*> pass[] = {
+        {"--schedule", &schedule}, {"--seed", &seed}, {"--runs", &runs}, {"--trials-per-run", &trials},
+        {"--dwell-s", &dwell}, {"--timeout-s", &timeout}, {"--break-s", &break_s}};
+    for (const auto& [flag, value] : pass) {
+      if (value->empty()) continue;
+      if (s.task.empty()) throw std::invalid_argument(std::string(flag) + " is a task option: add --task");
+      s.task_args.insert(s.task_args.end(), {flag, *value});
+    }
+    if (autostart) s.task_args.push_back("--autostart");
+    if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
     bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
     if (demo && s.label.empty()) s.label = "demo";
     bus::install_shutdown_handler();

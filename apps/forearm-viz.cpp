@@ -17,6 +17,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 int main(int argc, char** argv) {
@@ -88,6 +89,9 @@ int main(int argc, char** argv) {
   app.add_option("--panel-height", panel_height, "operator panel height, pixels")
       ->capture_default_str()
       ->check(CLI::Range(200, 8192));
+  std::string latency_out;
+  app.add_option("--latency-out", latency_out,
+                 "at exit, write the set-point-to-frame latency figures here (JSON, ms)");
   app.add_option("--participant", options.participant_id, "participant id, for the panel");
   app.add_option("--group", options.group, "participant group, for the panel");
   bus::add_node_options(app, node);
@@ -133,6 +137,13 @@ int main(int argc, char** argv) {
     bus::install_shutdown_handler();
     viz_node.run();
     std::printf("forearm-viz: %s\n", viz_node.summary().c_str());
+    if (!latency_out.empty()) {
+      std::FILE* f = std::fopen(latency_out.c_str(), "w");
+      const std::string json = viz_node.latency_json();
+      if (f == nullptr || std::fwrite(json.data(), 1, json.size(), f) != json.size() ||
+          std::fclose(f) != 0)
+        throw std::runtime_error("--latency-out " + latency_out + ": cannot write");
+    }
     return 0;
   });
 }

@@ -3,6 +3,7 @@
 // from the last set-point's flag, CAPTURE_FRAME and the periodic frames write PNGs. Clicks are
 // injected through a surface wrapping the offscreen one, since there is no window here.
 
+#include "bus/clock.hpp"
 #include "viz/osmesa_surface.hpp"
 #include "viz/viz_node.hpp"
 
@@ -96,6 +97,30 @@ TEST_F(VizNodeTest, SetPointMovesTheCursorAndSetsTheControlFlag) {
   EXPECT_TRUE(node.scene_state().control_active);
   EXPECT_EQ(node.stats().setpoints_received, 1);
   EXPECT_EQ(node.stats().frames_rendered, 1);
+}
+
+TEST_F(VizNodeTest, LatencyIsMeasuredFromTheShownSetPointToItsFrame) {
+  VizNode node(lcm_, bus::Channels{}, surface_, VizNodeOptions{});
+  node.step();
+  EXPECT_TRUE(node.stats().setpoint_to_frame_ms.empty()) << "no set-point, nothing to time";
+  // Published 20 ms ago, from a sample 30 ms ago: the frame that shows it is at least that late.
+  forearm::setpoint_t sp{};
+  sp.utime = bus::host_utime() - 20'000;
+  sp.sample_utime = sp.utime - 10'000;
+  lcm_.publish("SETPOINT", &sp);
+  sp.utime += 5'000;  // a newer one in the same frame: only the shown (newest) one counts
+  sp.sample_utime += 5'000;
+  lcm_.publish("SETPOINT", &sp);
+  node.step();
+  ASSERT_EQ(node.stats().setpoint_to_frame_ms.size(), 1u);
+  ASSERT_EQ(node.stats().sample_to_frame_ms.size(), 1u);
+  EXPECT_GE(node.stats().setpoint_to_frame_ms[0], 15.0);
+  EXPECT_LT(node.stats().setpoint_to_frame_ms[0], 20.0 + 5000.0);
+  EXPECT_GE(node.stats().sample_to_frame_ms[0], 25.0);
+  node.step();  // nothing new shown: nothing counted
+  EXPECT_EQ(node.stats().setpoint_to_frame_ms.size(), 1u);
+  EXPECT_NE(node.latency_json().find("\"setpoint_to_frame\": {\"count\": 1"), std::string::npos)
+      << node.latency_json();
 }
 
 TEST_F(VizNodeTest, AllPendingMessagesAreHandledInOneFrame) {

@@ -5,12 +5,15 @@
 #include "lab/child_process.hpp"
 #include "lab/session_summary.hpp"
 
+#include "forearm/alignment_t.hpp"
+#include "forearm/calibration_t.hpp"
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/tracker_status_t.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -37,8 +40,20 @@ std::string timestamp_for_folder() {
   return buf;
 }
 
+std::string local_date() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  return buf;
+}
+
+// <root>/<stamp>-<label>, or for a participant <root>/<id>/<date>/<stamp>-<label>.
 fs::path make_session_folder(const LabSettings& s) {
-  const fs::path base = fs::path(s.session_root) / (timestamp_for_folder() + "-" + s.label);
+  fs::path root = s.session_root;
+  if (!s.participant_id.empty()) root = root / s.participant_id / local_date();
+  const fs::path base = root / (timestamp_for_folder() + "-" + s.label);
   fs::path dir = base;
   for (int i = 2; fs::exists(dir); ++i) dir = base.string() + "-" + std::to_string(i);
   std::error_code ec;
@@ -46,6 +61,62 @@ fs::path make_session_folder(const LabSettings& s) {
   if (ec) throw std::runtime_error("cannot create session folder '" + dir.string() + "': " + ec.message());
   return dir;
 }
+
+// Writes `j` to `path` by way of a temporary file, so a crash never leaves half a file.
+void write_json_file(const fs::path& path, const nlohmann::json& j) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+// Keeps what the tracker settles during a session in the session folder as it happens: the
+// accepted sensor-to-forearm alignment (§5.3.2) and the calibration in effect (§5.1).
+class SettledWatch {
+ public:
+  SettledWatch(lcm::LCM& lcm, const bus::Channels& ch, fs::path dir) : dir_(std::move(dir)) {
+    bus::subscribe(lcm, ch.alignment(), &SettledWatch::on_alignment, this);
+    bus::subscribe(lcm, ch.calibration(), &SettledWatch::on_calibration, this);
+  }
+  nlohmann::json alignment, calibration;  // null until one arrives
+  std::vector<nlohmann::json> refused_alignments;
+
+ private:
+  void on_alignment(const lcm::ReceiveBuffer*, const std::string&, const alignment_t* m) {
+    nlohmann::json j = {{"utime", m->utime},
+                        {"alignment_id", m->alignment_id},
+                        {"accepted", m->accepted},
+                        {"reason", m->reason},
+                        {"q_sb_wxyz", {m->q_sb[0], m->q_sb[1], m->q_sb[2], m->q_sb[3]}},
+                        {"axis_angle_deg", m->axis_angle_deg},
+                        {"stillness_vertical_rad_s", m->stillness_vertical_rad_s},
+                        {"stillness_horizontal_rad_s", m->stillness_horizontal_rad_s}};
+    if (!m->accepted) {
+      refused_alignments.push_back(j);
+      return;
+    }
+    alignment = j;
+    write_json_file(dir_ / "alignment.json", j);
+  }
+  void on_calibration(const lcm::ReceiveBuffer*, const std::string&, const calibration_t* m) {
+    const auto arr = [](const double* v, int n) { return std::vector<double>(v, v + n); };
+    calibration = {{"utime", m->utime},
+                   {"device_id", m->device_id},
+                   {"calibration_id", m->calibration_id},
+                   {"file_path", m->file_path},
+                   {"accel", {{"T", arr(m->accel_misalignment, 9)}, {"K", arr(m->accel_scale, 3)},
+                              {"b_m_s2", arr(m->accel_bias_m_s2, 3)}}},
+                   {"gyro", {{"T", arr(m->gyro_misalignment, 9)}, {"K", arr(m->gyro_scale, 3)},
+                             {"b_rad_s", arr(m->gyro_bias_rad_s, 3)}}},
+                   {"num_poses", m->num_poses},
+                   {"note", "T row-major; the calibration file named here is the full record"}};
+    write_json_file(dir_ / "calibration.json", calibration);
+  }
+  fs::path dir_;
+};
 
 // Watches TRACKER_STATUS so the lab knows when the tracker is up and tracking.
 class TrackerWatch {
@@ -78,6 +149,7 @@ class Session {
     lcm_ = bus::open_lcm(s_.bus.lcm_url);
     watch_ = std::make_unique<TrackerWatch>(*lcm_, channels_.tracker_status());
     dir_ = make_session_folder(s_);
+    settled_ = std::make_unique<SettledWatch>(*lcm_, channels_, dir_);
     partial_log_ = dir_ / "session.lcmlog.partial";
     say(fmt::format("session folder {}", dir_.string()));
     write_manifest("running");
@@ -89,8 +161,15 @@ class Session {
     start("track", node_command("forearm-track", {"--q-sb", s_.q_sb, "--integrator", s_.integrator}));
     if (s_.viz) {
       std::vector<std::string> viz = node_command(
-          "forearm-viz", {"--frames-dir", (dir_ / "frames").string(), "--frame-every-s", fmt::format("{}", s_.frame_every_s)});
+          "forearm-viz", {"--frames-dir", (dir_ / "frames").string(), "--frame-every-s", fmt::format("{}", s_.frame_every_s),
+                          "--latency-out", (dir_ / "latency.json").string()});
       if (headless_) viz.push_back("--headless");
+      if (!s_.task.empty()) {
+        if (s_.device == "mouse") viz.insert(viz.end(), {"--input", "mouse"});
+        if (!headless_) viz.push_back("--operator-panel");  // the conductor drives the task
+        if (!s_.participant_id.empty()) viz.insert(viz.end(), {"--participant", s_.participant_id});
+        if (!s_.group.empty()) viz.insert(viz.end(), {"--group", s_.group});
+      }
       start("viz", viz);
     }
     if (headless_ && s_.viz) say("no display: the viz renders offscreen (OSMesa) and writes PNG frames");
@@ -100,12 +179,26 @@ class Session {
     if (!wait_until([&] { return watch_->heard && log_has_data(); }, "the tracker and the recorder to start")) {
       return finish(3);
     }
-    start("acquire", node_command("forearm-acquire",
-                                  {"--rate", fmt::format("{}", s_.rate_hz), "--duration", fmt::format("{}", s_.motion_s),
-                                   "--motion-duration", fmt::format("{}", s_.motion_s), "--rest",
-                                   fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb}));
+    if (s_.task.empty()) {
+      start("acquire", node_command("forearm-acquire",
+                                    {"--rate", fmt::format("{}", s_.rate_hz), "--duration", fmt::format("{}", s_.motion_s),
+                                     "--motion-duration", fmt::format("{}", s_.motion_s), "--rest",
+                                     fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb}));
+    } else {
+      std::vector<std::string> args = {"--rate", fmt::format("{}", s_.rate_hz), "--q-sb", s_.q_sb};
+      if (std::find(s_.acquire_args.begin(), s_.acquire_args.end(), "--motion") == s_.acquire_args.end())
+        args.insert(args.end(), {"--motion", "static"});
+      args.insert(args.end(), s_.acquire_args.begin(), s_.acquire_args.end());
+      start("acquire", node_command("forearm-acquire", args));
+      std::vector<std::string> task = {"--task", s_.task, "--device", s_.device, "--results", (dir_ / "tac").string()};
+      if (!s_.participant_id.empty()) task.insert(task.end(), {"--participant", s_.participant_id});
+      if (!s_.group.empty()) task.insert(task.end(), {"--group", s_.group});
+      task.insert(task.end(), s_.task_args.begin(), s_.task_args.end());
+      start("task", node_command("forearm-task", task));
+    }
 
-    bool activated = !s_.activate;
+    // The scripted run switches control on itself; in a task, the participant does.
+    bool activated = !s_.activate || !s_.task.empty();
     while (true) {
       lcm_->handleTimeout(20);
       if (!activated && watch_->tracking) {
@@ -121,8 +214,14 @@ class Session {
       for (auto& child : children_) {
         const auto status = child->poll();
         if (!status) continue;
-        if (child->name() == "acquire" && status->code == 0 && status->signal == 0) {
+        const bool clean = status->code == 0 && status->signal == 0;
+        if (s_.task.empty() && child->name() == "acquire" && clean) {
           say("the scripted run is over: stopping the nodes");
+          stop_all();
+          return finish(0);
+        }
+        if (child->name() == "task" && clean) {
+          say("the task is done: stopping the nodes");
           stop_all();
           return finish(0);
         }
@@ -225,6 +324,7 @@ class Session {
   }
 
   void stop_all() {
+    stop_one("task", SIGTERM, 3.0);  // first: a running trial is kept, as aborted
     stop_one("acquire", SIGTERM, 3.0);
     pause(0.3);  // the tracker drains the last samples
     if (child("track") && !child("track")->poll()) send_command(control_cmd_t::DEACTIVATE);
@@ -249,6 +349,12 @@ class Session {
         std::lock_guard<std::mutex> lock(output_mutex_);
         std::printf("[lab] summary\n%s", format_summary(summary).c_str());
         std::printf("  frames                 %d PNG in %s\n", count_frames(), (dir_ / "frames").c_str());
+        if (const nlohmann::json l = read_latency(); !l.is_null() && l.contains("setpoint_to_frame"))
+          std::printf("  set-point -> frame     p50 %.1f ms, p99 %.1f ms, max %.1f ms (frame period %.1f ms)\n",
+                      l["setpoint_to_frame"].value("p50_ms", 0.0), l["setpoint_to_frame"].value("p99_ms", 0.0),
+                      l["setpoint_to_frame"].value("max_ms", 0.0), l.value("frame_period_ms", 0.0));
+        if (!s_.task.empty() && fs::exists(dir_ / "tac" / "trials.jsonl"))
+          std::printf("  task results           %s\n", (dir_ / "tac").c_str());
         std::printf("  session folder         %s\n", dir_.c_str());
         std::fflush(stdout);
         if (code == 0 && summary.imu_published < 0) exit_code = 4;
@@ -264,6 +370,17 @@ class Session {
     }
     write_manifest(outcome, log_state);
     return exit_code;
+  }
+
+  // The viz's latency figures (forearm-viz --latency-out), or null when there are none.
+  nlohmann::json read_latency() const {
+    std::ifstream in(dir_ / "latency.json");
+    if (!in) return nullptr;
+    try {
+      return nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      return nullptr;
+    }
   }
 
   int count_frames() const {
@@ -282,18 +399,29 @@ class Session {
     j["log"] = {{"file", "session.lcmlog"}, {"state", log_state}};
     j["lcm_url"] = s_.bus.lcm_url;
     j["channel_prefix"] = s_.bus.channel_prefix;
-    j["run"] = {{"source", "sim"}, {"motion", "demo"}, {"rate_hz", s_.rate_hz}, {"motion_s", s_.motion_s},
-                {"rest_s", s_.rest_s}, {"q_sb_wxyz", s_.q_sb}, {"integrator", s_.integrator},
-                {"activate", s_.activate}, {"headless", headless_}};
+    if (s_.task.empty()) {
+      j["run"] = {{"source", "sim"}, {"motion", "demo"}, {"rate_hz", s_.rate_hz}, {"motion_s", s_.motion_s},
+                  {"rest_s", s_.rest_s}, {"q_sb_wxyz", s_.q_sb}, {"integrator", s_.integrator},
+                  {"activate", s_.activate}, {"headless", headless_}};
+    } else {
+      j["run"] = {{"task", s_.task}, {"device", s_.device}, {"task_args", s_.task_args},
+                  {"acquire_args", s_.acquire_args}, {"rate_hz", s_.rate_hz}, {"q_sb_wxyz", s_.q_sb},
+                  {"integrator", s_.integrator}, {"headless", headless_}, {"results", "tac/"}};
+    }
+    if (!s_.participant_id.empty()) j["participant"] = {{"id", s_.participant_id}, {"group", s_.group}};
+    if (settled_) {
+      if (!settled_->alignment.is_null()) j["alignment"] = settled_->alignment;
+      if (!settled_->refused_alignments.empty()) j["refused_alignments"] = settled_->refused_alignments;
+      if (!settled_->calibration.is_null()) j["calibration"] = settled_->calibration;
+    }
+    if (const nlohmann::json l = read_latency(); !l.is_null()) j["latency"] = l;
     for (const auto& c : children_) {
       j["nodes"][c->name()] = {{"command", c->command_line()}};
       if (!c->poll()) j["nodes"][c->name()]["nice"] = c->nice_value();
     }
     for (const auto& [name, status] : exit_codes_) j["nodes"][name]["exit"] = status;
     if (!failed_node_.empty()) j["failed_node"] = failed_node_;
-    const fs::path tmp = dir_ / "manifest.json.tmp";
-    std::ofstream(tmp) << j.dump(2) << "\n";
-    fs::rename(tmp, dir_ / "manifest.json");
+    write_json_file(dir_ / "manifest.json", j);
   }
 
   LabSettings s_;
@@ -301,6 +429,7 @@ class Session {
   bool headless_ = false;
   std::unique_ptr<lcm::LCM> lcm_;
   std::unique_ptr<TrackerWatch> watch_;
+  std::unique_ptr<SettledWatch> settled_;
   fs::path dir_, partial_log_;
   std::mutex output_mutex_;
   std::vector<std::unique_ptr<ChildProcess>> children_;

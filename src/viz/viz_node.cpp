@@ -5,6 +5,7 @@
 
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
+#include "core/latency_stats.hpp"
 #include "viz/mouse_input.hpp"
 #include "viz/png_writer.hpp"
 #include "viz/status_overlay.hpp"
@@ -96,6 +97,9 @@ void VizNode::on_setpoint(const lcm::ReceiveBuffer*, const std::string&,
   // still publishing must not make the cursor jump between the two.
   if (options_.input == InputDevice::Mouse) return;
   set_phi(Vec2(msg->phi_rad[0], msg->phi_rad[1]), msg->active, msg->frozen);
+  setpoint_unshown_ = true;
+  unshown_setpoint_utime_ = msg->utime;
+  unshown_sample_utime_ = msg->sample_utime;
 }
 
 void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
@@ -348,6 +352,17 @@ void VizNode::step() {
 
   const bool wrote_frame = write_due_frames(end_ns);
   surface_.present();
+  if (setpoint_unshown_) {
+    // Bounded: an hour at 60 fps is 216 000 entries per series.
+    constexpr size_t kMaxLatencySamples = 1 << 20;
+    const int64_t shown_utime = bus::host_utime();
+    if (stats_.setpoint_to_frame_ms.size() < kMaxLatencySamples) {
+      stats_.setpoint_to_frame_ms.push_back(double(shown_utime - unshown_setpoint_utime_) * 1e-3);
+      if (unshown_sample_utime_ > 0)
+        stats_.sample_to_frame_ms.push_back(double(shown_utime - unshown_sample_utime_) * 1e-3);
+    }
+    setpoint_unshown_ = false;
+  }
   if (panel_) render_panel(end_ns, wrote_frame);
 }
 
@@ -391,7 +406,27 @@ std::string VizNode::summary() const {
   if (panel_)
     text += fmt::format(", operator panel {} frames ({} PNG)", stats_.panel_frames_rendered,
                         stats_.panel_frames_written);
+  const LatencySummary l = summarize_latencies(stats_.setpoint_to_frame_ms);
+  if (l.count > 0)
+    text += fmt::format("; set-point to frame p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms "
+                        "(frame period {:.1f} ms)",
+                        l.p50, l.p99, l.max, 1e3 / options_.fps);
   return text;
+}
+
+std::string VizNode::latency_json() const {
+  const auto series = [](const std::vector<double>& v) {
+    const LatencySummary l = summarize_latencies(v);
+    return fmt::format("{{\"count\": {}, \"p50_ms\": {:.3f}, \"p99_ms\": {:.3f}, \"max_ms\": {:.3f}}}",
+                       l.count, l.p50, l.p99, l.max);
+  };
+  return fmt::format(
+      "{{\"format\": \"forearm-viz-latency\", \"version\": 1, \"fps\": {}, \"frame_period_ms\": {:.3f}, "
+      "\"backend\": \"{}\",\n \"setpoint_to_frame\": {},\n \"sample_to_frame\": {},\n "
+      "\"definition\": \"host ms from the newest tracker set-point's publication (setpoint_t.utime) or "
+      "its input sample's (sample_utime) to present() of the first frame that shows it\"}}\n",
+      options_.fps, 1e3 / options_.fps, surface_.backend_name(), series(stats_.setpoint_to_frame_ms),
+      series(stats_.sample_to_frame_ms));
 }
 
 }  // namespace forearm::viz

@@ -84,6 +84,12 @@ struct VizStats {
   double render_ms_total = 0;    // scene build + draw + glFinish, per frame, summed
   double render_ms_max = 0;
   double elapsed_s = 0;          // wall time of run()
+  // Per frame that showed a new tracker set-point, host ms from that set-point's publication
+  // (setpoint_t.utime), and from its input sample's (sample_utime: IMU or EMG, end to end), to
+  // the frame's present() returning (with vsync, the buffer swap). The set-point shown is the
+  // newest; one that is never shown (a newer one came within the frame) is not counted.
+  std::vector<double> setpoint_to_frame_ms;
+  std::vector<double> sample_to_frame_ms;
 
   double render_ms_mean() const {
     return frames_rendered > 0 ? render_ms_total / double(frames_rendered) : 0.0;
@@ -119,6 +125,8 @@ class VizNode {
   OperatorPanel* panel() { return panel_.get(); }
   // "rendered 30 frames in 1.0 s (…), wrote 2 PNG frames to …, received …": for the exit line.
   std::string summary() const;
+  // The latency figures above as JSON (ms; p50, p99, max, count) with the frame period.
+  std::string latency_json() const;
 
  private:
   void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const forearm::setpoint_t* msg);
@@ -166,6 +174,9 @@ class VizNode {
   int64_t last_emg_ns_ = 0;
   int64_t last_panel_ns_ = 0;
   int64_t setpoint_seq_ = 0;
+  bool setpoint_unshown_ = false;    // a tracker set-point arrived since the last frame
+  int64_t unshown_setpoint_utime_ = 0;
+  int64_t unshown_sample_utime_ = 0;
   int64_t emg_seq_ = 0;
   Batch2D batch_;
   RgbaImage frame_;

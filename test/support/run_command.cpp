@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <poll.h>
 #include <signal.h>
@@ -15,7 +16,11 @@ namespace forearm::test {
 
 CommandResult run_command(const std::vector<std::string>& argv, const CommandOptions& options) {
   int out_pipe[2], err_pipe[2];
-  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
+  // Close-on-exec: a command started at the same time from another thread must not inherit
+  // these pipes' write ends, or this one's output would not end until that one exits. (dup2
+  // below clears the flag on the child's own stdout and stderr.)
+  if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe failed");
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {

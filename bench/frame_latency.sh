@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Set-point → displayed frame latency of the live stack (issue 7 target: ≤ one frame; issue 8:
+# IMU sample → set-point → frame, p50 / p99 / max): forearm-acquire (simulated, 1 kHz) →
+# forearm-track → forearm-viz (headless OSMesa, prosthesis scene, 60 fps) on a multicast port of
+# its own, for DURATION seconds. The viz measures each frame that shows a new set-point (see
+# VizStats in src/viz/viz_node.hpp) and writes the figures as JSON.
+# Usage: bench/frame_latency.sh [BUILD_DIR] [DURATION_S] [OUT_JSON]
+set -euo pipefail
+build=${1:-build}
+duration=${2:-20}
+out=${3:-$build/bench/results/frame_latency.json}
+mkdir -p "$(dirname "$out")"
+url="udpm://239.255.76.67:$((7700 + RANDOM % 200))?ttl=0"
+prefix="FRAMELAT$$_"
+common=(--lcm-url "$url" --channel-prefix "$prefix")
+"$build/bin/forearm-viz" --headless --scene prosthesis --fps 60 --duration-s "$((duration + 2))" \
+  --latency-out "$out" "${common[@]}" > "$out.viz.txt" 2>&1 &
+viz=$!
+"$build/bin/forearm-track" --duration "$((duration + 2))" "${common[@]}" > /dev/null 2>&1 &
+track=$!
+sleep 1
+"$build/bin/forearm-acquire" --rate 1000 --duration "$duration" "${common[@]}" > /dev/null 2>&1
+wait "$track" "$viz"
+python3 - "$out" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+p = j["frame_period_ms"]
+for key, what in (("setpoint_to_frame", "set-point -> frame"), ("sample_to_frame", "IMU sample -> frame")):
+    s = j[key]
+    print(f"{what}: p50 {s['p50_ms']:.1f} ms, p99 {s['p99_ms']:.1f} ms, max {s['max_ms']:.1f} ms "
+          f"over {s['count']} frames; p99 = {s['p99_ms'] / p:.2f} frame periods ({p:.1f} ms, {j['backend']})")
+PY
