@@ -23,6 +23,7 @@ set_target_properties(bench_calibration PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CM
 # Orientation filters (issue 6): throughput of each step, and the 5-s drift target.
 add_executable(bench_filters bench_filters.cpp)
 target_link_libraries(bench_filters PRIVATE forearm_core benchmark::benchmark)
+target_include_directories(bench_filters PRIVATE ${CMAKE_SOURCE_DIR}/test)
 add_executable(bench_drift bench_drift.cpp)
 target_link_libraries(bench_drift PRIVATE forearm_acquisition forearm_core CLI11::CLI11)
 target_include_directories(bench_drift PRIVATE ${CMAKE_SOURCE_DIR}/test)

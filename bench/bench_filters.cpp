@@ -3,11 +3,19 @@
 // As in the tracker, each step depends on the last, so this is the latency-bound chain. The
 // accelerometer input is near g so that every step does its full correction; "estimator" is the
 // tracker's whole per-sample path (orientation_step: bias estimator + filter).
+//
+// The machine is shared, so absolute figures move with its load; three references in the same
+// process make them comparable: the textbook form of each filter step (test/support/
+// textbook_filters.hpp, the code before it was written for its dependency chain) and the float
+// Euler step of bench_orientation_update (the way a small C AHRS library does it). Read the ratios.
 
 #include "core/orientation_estimator.hpp"
+#include "support/textbook_filters.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -33,33 +41,37 @@ const Inputs& inputs() {
   return in;
 }
 
+template <auto kStep>
 void BM_Madgwick(benchmark::State& state) {
   const Inputs& in = inputs();
   MadgwickSettings s;
   MadgwickState st;
   size_t i = 0;
   for (auto _ : state) {
-    madgwick_step(s, st, in.gyro[i], in.accel[i], 0.001);
+    kStep(s, st, in.gyro[i], in.accel[i], 0.001);
     i = (i + 1) & 1023;
     benchmark::DoNotOptimize(st.q);
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Madgwick)->Name("filter_step/madgwick");
+BENCHMARK_TEMPLATE(BM_Madgwick, madgwick_step)->Name("filter_step/madgwick");
+BENCHMARK_TEMPLATE(BM_Madgwick, test::textbook_madgwick_step)->Name("reference/madgwick_textbook");
 
+template <auto kStep>
 void BM_Mahony(benchmark::State& state) {
   const Inputs& in = inputs();
   MahonySettings s;
   MahonyState st;
   size_t i = 0;
   for (auto _ : state) {
-    mahony_step(s, st, in.gyro[i], in.accel[i], 0.001);
+    kStep(s, st, in.gyro[i], in.accel[i], 0.001);
     i = (i + 1) & 1023;
     benchmark::DoNotOptimize(st.q);
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Mahony)->Name("filter_step/mahony");
+BENCHMARK_TEMPLATE(BM_Mahony, mahony_step)->Name("filter_step/mahony");
+BENCHMARK_TEMPLATE(BM_Mahony, test::textbook_mahony_step)->Name("reference/mahony_textbook");
 
 void BM_Ekf(benchmark::State& state) {
   const Inputs& in = inputs();
@@ -96,6 +108,29 @@ BENCHMARK_CAPTURE(BM_Estimator, exact, Integrator::kExact)->Name("estimator_step
 BENCHMARK_CAPTURE(BM_Estimator, madgwick, Integrator::kMadgwick)->Name("estimator_step/madgwick+bias");
 BENCHMARK_CAPTURE(BM_Estimator, mahony, Integrator::kMahony)->Name("estimator_step/mahony+bias");
 BENCHMARK_CAPTURE(BM_Estimator, ekf, Integrator::kEkf)->Name("estimator_step/ekf+bias");
+
+// The float Euler step of bench_orientation_update's reference, for the ratio in this process.
+void BM_ReferenceFloatEuler(benchmark::State& state) {
+  const Inputs& in = inputs();
+  std::vector<std::array<float, 3>> omega(in.gyro.size());
+  for (size_t k = 0; k < omega.size(); ++k) omega[k] = {float(in.gyro[k].x()), float(in.gyro[k].y()), float(in.gyro[k].z())};
+  struct QuatF {
+    float w, x, y, z;
+  } q{1, 0, 0, 0};
+  size_t i = 0;
+  for (auto _ : state) {
+    const float h = 0.5f * 0.001f;
+    const float wx = omega[i][0] * h, wy = omega[i][1] * h, wz = omega[i][2] * h;
+    QuatF r{q.w - q.x * wx - q.y * wy - q.z * wz, q.x + q.w * wx + q.y * wz - q.z * wy,
+            q.y + q.w * wy - q.x * wz + q.z * wx, q.z + q.w * wz + q.x * wy - q.y * wx};
+    const float inv = 1.0f / std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
+    q = {r.w * inv, r.x * inv, r.y * inv, r.z * inv};
+    i = (i + 1) & 1023;
+    benchmark::DoNotOptimize(q);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ReferenceFloatEuler)->Name("reference/float_euler_fusion_style");
 
 }  // namespace
 

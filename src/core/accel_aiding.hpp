@@ -24,12 +24,16 @@ struct AccelWeightSettings {
 };
 
 // Weight in [0, 1] of a reading of magnitude a_norm.
+// Without a branch on the reading (during motion the weight changes sample by sample, and a
+// branch on it would be mispredicted): the fade clamped to [0, 1] is exactly 1 for e ≤ lo and 0
+// for e ≥ hi. A NaN reading gives NaN, which the filters read as "no weight" (w > 0 is false).
 inline double accel_weight(const AccelWeightSettings& s, double a_norm) {
   const double e = std::fabs(a_norm - s.g);
   const double lo = s.full_within * s.g, hi = s.zero_beyond * s.g;
-  if (e <= lo) return 1.0;
-  if (e >= hi || !(hi > lo)) return 0.0;
-  return (hi - e) / (hi - lo);
+  if (!(hi > lo)) return e <= lo ? 1.0 : 0.0;  // a step instead of a fade (settings only)
+  const double fade = (hi - e) / (hi - lo);
+  const double at_least_0 = fade < 0.0 ? 0.0 : fade;
+  return at_least_0 > 1.0 ? 1.0 : at_least_0;
 }
 
 // Up (N z) seen in S: q_NS* e_z, the third row of the rotation matrix of q_NS.

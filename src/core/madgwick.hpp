@@ -15,7 +15,11 @@
 // dt = t_k − t_{k-1} (orientation_integration.hpp).
 
 #include "core/accel_aiding.hpp"
+#include "core/orientation_integration.hpp"
 #include "core/quaternion.hpp"
+#include "core/rotation_step_estrin.hpp"
+
+#include <cmath>
 
 namespace forearm {
 
@@ -28,7 +32,66 @@ struct MadgwickState {
   Quat q = Quat::Identity();
 };
 
-void madgwick_step(const MadgwickSettings& settings, MadgwickState& state, const Vec3& gyro_rad_s,
-                   const Vec3& accel_m_s2, double dt);
+// Inline, and written for the dependency chain through q (each sample feeds the next, as in
+// the tracker), not for the operation count: what depends only on the sample (the gyro step,
+// 1/|a|, the weight) runs ahead of the chain; on the chain are the product, the gradient in
+// closed form, one √ and one ÷ side by side, and a renormalisation whose norm is known without
+// waiting for the corrected quaternion. Equal to the equations above up to rounding
+// (test_filter_equivalence.cpp checks it against their textbook form).
+inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Vec3& gyro, const Vec3& accel,
+                          double dt) {
+  // --- From the sample alone. ---
+  const Quat d = rotation_step_estrin(gyro.x(), gyro.y(), gyro.z(), dt);
+  const double a2 = accel.squaredNorm();
+  const double a_norm = std::sqrt(a2);
+  const double w = accel_weight(s.accel, a_norm);
+  // A weight of zero (also for |a| = 0 or a non-finite a) makes the correction exactly zero by
+  // selection, not by a branch: the weight changes sample by sample during motion, where a branch
+  // on it would be mispredicted. The measured up is zeroed too, so that a NaN reading cannot leak
+  // into the gradient (0 · NaN).
+  const bool use = w > 0.0;
+  const double inv_a = a_norm * (1.0 / a2);  // 1/|a|, the √ and the ÷ side by side
+  const double hv1 = use ? 0.5 * accel.x() * inv_a : 0.0;  // v/2, v_z: J^T v/4 is linear in these
+  const double hv2 = use ? 0.5 * accel.y() * inv_a : 0.0;
+  const double v3 = use ? accel.z() * inv_a : 0.0;
+  const double c = use ? w * s.beta * dt : 0.0;  // the step length w·β·dt
+
+  // --- The chain. r = q⁻, the gyro prediction at t_k, where a_k was measured. ---
+  const double q0 = st.q.w(), q1 = st.q.x(), q2 = st.q.y(), q3 = st.q.z();
+  const double rw = (q0 * d.w() - q1 * d.x()) - (q2 * d.y() + q3 * d.z());
+  const double rx = (q0 * d.x() + q1 * d.w()) + (q2 * d.z() - q3 * d.y());
+  const double ry = (q0 * d.y() + q2 * d.w()) + (q3 * d.x() - q1 * d.z());
+  const double rz = (q0 * d.z() + q3 * d.w()) + (q1 * d.y() - q2 * d.x());
+  // G = ∇f/4, ∇f = J^T (up(r) − v) split as J^T up(r) − J^T v (only the direction of ∇f is used,
+  // and the factor 4 is exact). With p = x² + y² and n = |r|², the products of up's entries
+  // cancel to J^T up(r) = 4 (w p, x (p + n − 1), y (p + n − 1), z p), so the predicted up need
+  // not be formed. n − 1 is not quite 0: the Newton renormalisation of the last step leaves |q|²
+  // about 1e-7 from 1 (renormalize_near_unit); n = |q|² |d|² is ready before r is.
+  const double nr = ((q0 * q0 + q1 * q1) + (q2 * q2 + q3 * q3)) * d.squaredNorm();
+  const double p = rx * rx + ry * ry;
+  const double pn = p + (nr - 1.0);
+  const double g0 = p * rw - (hv2 * rx - hv1 * ry);
+  const double g1 = pn * rx - ((hv2 * rw + hv1 * rz) - v3 * rx);
+  const double g2 = pn * ry - ((hv2 * rz - hv1 * rw) - v3 * ry);
+  const double g3 = p * rz - (hv1 * rx + hv2 * ry);
+  const double n2 = (g0 * g0 + g1 * g1) + (g2 * g2 + g3 * g3);
+  // At the minimum the gradient vanishes and its direction is noise: no correction then.
+  if (!(n2 > 1e-30 / 16)) {
+    st.q = renormalize_near_unit(Quat(rw, rx, ry, rz));
+    return;
+  }
+  // k = c/|G| as √n2 · (c/n2): the square root and the division run side by side.
+  const double k = std::sqrt(n2) * (c / n2);
+  // The corrected r' = r − k G has |r'|² = |r|² − 2k r·G + c² (as k² n2 = c²), so the Newton
+  // factor (3 − |r'|²)/2 of renormalize_near_unit follows from k at once.
+  const double rg = (rw * g0 + rx * g1) + (ry * g2 + rz * g3);
+  const double f = (1.5 - 0.5 * (nr + c * c)) + k * rg;
+  const Quat corrected(rw - k * g0, rx - k * g1, ry - k * g2, rz - k * g3);
+  // renormalize_near_unit's choice: the Newton step for |r'|² within 1e-3 of 1, i.e. f within
+  // 5e-4 of 1 (β·dt ≈ 3e-4 keeps it there), the full normalisation farther.
+  st.q = std::fabs(f - 1.0) < 0.5e-3
+             ? Quat(corrected.w() * f, corrected.x() * f, corrected.y() * f, corrected.z() * f)
+             : renormalize_near_unit(corrected);
+}
 
 }  // namespace forearm

@@ -20,6 +20,7 @@
 
 #include "core/accel_aiding.hpp"
 #include "core/quaternion.hpp"
+#include "core/rotation_step_estrin.hpp"
 
 #include <cmath>
 
@@ -42,7 +43,50 @@ struct MahonyState {
   Vec3 bias_rad_s = Vec3::Zero();  // b̂: subtracted from the rate the filter is given
 };
 
-void mahony_step(const MahonySettings& settings, MahonyState& state, const Vec3& gyro_rad_s,
-                 const Vec3& accel_m_s2, double dt);
+// Inline, and written for its two dependency chains from one sample to the next (q, and b̂
+// through the gyro step), not for the operation count: what depends only on the sample (|a|,
+// the weighted measured up) runs ahead, the weight acts by selection rather than by a branch,
+// the gyro step's series is evaluated with a short chain (rotation_step_estrin.hpp), and the
+// renormalisation knows the corrected quaternion's norm from its factors'. Equal to the
+// equations above up to rounding (test_filter_equivalence.cpp checks it against their textbook form).
+inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro, const Vec3& accel, double dt) {
+  // --- From the sample alone: u = (w/|a|) a, so that e = u × v̂. A weight of zero (also for
+  // |a| = 0 or a non-finite a) gives u = 0 and e = 0: no correction and nothing integrated. ---
+  const double a_norm = accel.norm();
+  const double w = accel_weight(s.accel, a_norm);
+  const bool use = w > 0.0;
+  const double wa = w / a_norm;
+  const double ux = use ? wa * accel.x() : 0.0, uy = use ? wa * accel.y() : 0.0, uz = use ? wa * accel.z() : 0.0;
+
+  // --- The chains: predict with the gyro, compare a_k with the prediction at t_k, correct. ---
+  const Vec3 b = st.bias_rad_s;
+  const Quat d = rotation_step_estrin(gyro.x() - b.x(), gyro.y() - b.y(), gyro.z() - b.z(), dt);
+  const double q0 = st.q.w(), q1 = st.q.x(), q2 = st.q.y(), q3 = st.q.z();
+  const double pw = (q0 * d.w() - q1 * d.x()) - (q2 * d.y() + q3 * d.z());
+  const double px = (q0 * d.x() + q1 * d.w()) + (q2 * d.z() - q3 * d.y());
+  const double py = (q0 * d.y() + q2 * d.w()) + (q3 * d.x() - q1 * d.z());
+  const double pz = (q0 * d.z() + q3 * d.w()) + (q1 * d.y() - q2 * d.x());
+  // v̂ = up_in_sensor(q⁻) (accel_aiding.hpp), e = u × v̂.
+  const double vx = 2.0 * (px * pz - pw * py), vy = 2.0 * (py * pz + pw * px), vz = 1.0 - 2.0 * (px * px + py * py);
+  const double ex = uy * vz - uz * vy, ey = uz * vx - ux * vz, ez = ux * vy - uy * vx;
+  if ((ex * ex + ey * ey) + ez * ez <= s.integral_error_limit * s.integral_error_limit) {
+    const double kid = s.ki * dt;
+    Vec3 nb(b.x() - kid * ex, b.y() - kid * ey, b.z() - kid * ez);
+    // The clamp (anti-windup) rarely acts: testing first keeps it off the chain. (With e = 0 the
+    // bias is unchanged, as it stays inside the clamp once there.)
+    if (nb.cwiseAbs().maxCoeff() > s.max_bias_rad_s) nb = nb.cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
+    st.bias_rad_s = nb;
+  }
+  // The correction turns q by k_P·|e|·dt (≤ 0.005 rad at 100 Hz): the first-order step
+  // q⁻ ⊗ (1, ½ k_P e dt) is exact to its square, far below the noise it corrects, and needs no
+  // series. |q⁻ ⊗ (1, h)|² = |q⁻|² (1 + |h|²), so the Newton factor of renormalize_near_unit is
+  // known without waiting for the product.
+  const double kh = 0.5 * s.kp * dt;
+  const double hx = kh * ex, hy = kh * ey, hz = kh * ez;
+  const double n = ((pw * pw + px * px) + (py * py + pz * pz)) * (1.0 + ((hx * hx + hy * hy) + hz * hz));
+  const double f = std::fabs(n - 1.0) < 1e-3 ? 0.5 * (3.0 - n) : 1.0 / std::sqrt(n);
+  st.q = Quat(f * ((pw - px * hx) - (py * hy + pz * hz)), f * ((px + pw * hx) + (py * hz - pz * hy)),
+              f * ((py + pw * hy) + (pz * hx - px * hz)), f * ((pz + pw * hz) + (px * hy - py * hx)));
+}
 
 }  // namespace forearm
