@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
       "       sessions/P01/<date>/<time>-cursor-imu/)\n"
       "  forearm-task --task prosthesis --runs 1 --trials-per-run 4 --autostart --break-s 5\n"
       "  forearm-task --task cursor --seed 7 --write-schedule cursor-seed7.json   # then exit\n"
+      "  forearm-task --long-term-day 3 --long-term-list training --device imu --participant P05\n"
       "  forearm-task --schedule cursor-seed7.json --device mouse --results /data/P03/cursor-mouse\n"
       "The same saved schedule gives every device and participant the same targets.\n");
   task::TaskNodeSettings s;
@@ -63,6 +64,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   app.add_option("--dwell-s", dwell_s, "preset: dwell in the target (default 1 s)")->check(CLI::PositiveNumber);
   app.add_option("--timeout-s", timeout_s, "preset: trial timeout (default 15 s)")->check(CLI::PositiveNumber);
+  int long_term_day = 0;
+  std::string long_term_list = "test";
+  app.add_option("--long-term-day", long_term_day,
+                 "the long-term protocol's list of this day (§5.5.3: 45 prosthesis configurations in "
+                 "3 runs of 15), from --seed; instead of --task")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--long-term-list", long_term_list, "which list of the day: training | test")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"training", "test"}));
   app.add_option("--write-schedule", write_schedule, "write the schedule to this file and exit");
   app.add_option("--device", device, "input device: imu (click starts) | emg4 (first EMG activity "
                  "starts) | mouse (first movement starts)")
@@ -92,6 +102,9 @@ int main(int argc, char** argv) {
   return bus::run_main(app, argc, argv, [&] {
     if (!schedule_path.empty()) {
       s.schedule = load_schedule(schedule_path);
+    } else if (long_term_day > 0) {
+      const LongTermDay day = forearm::long_term_day(seed, long_term_day);
+      s.schedule = long_term_list == "training" ? day.training : day.test;
     } else {
       const TacTask task = parse_tac_task(task_name);
       ScheduleSettings g = task == TacTask::cursor       ? cursor_preset(seed)

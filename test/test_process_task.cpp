@@ -325,3 +325,45 @@ TEST(TaskProcess, ProsthesisScheduleStartsEachTrialFromItsConfiguration) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(TaskProcess, WritesTheScheduleItWouldRunAndTheLongTermLists) {
+  TempDir dir("task-schedule");
+  const std::string path = dir.path() + "/day2.json";
+  const CommandResult r = run_command({bin("forearm-task"), "--long-term-day", "2", "--long-term-list",
+                                       "training", "--seed", "5", "--write-schedule", path});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const TacSchedule written = load_schedule(path);
+  EXPECT_EQ(schedule_id(written), schedule_id(long_term_day(5, 2).training));
+  EXPECT_NE(schedule_id(written), schedule_id(long_term_day(5, 2).test));
+  ASSERT_EQ(written.runs.size(), 3u);
+  EXPECT_EQ(written.runs[0].targets.size(), 15u);
+
+  const std::string cursor = dir.path() + "/cursor.json";
+  ASSERT_EQ(run_command({bin("forearm-task"), "--task", "cursor", "--seed", "9", "--runs", "1",
+                         "--trials-per-run", "4", "--write-schedule", cursor})
+                .exit_code,
+            0);
+  ScheduleSettings g = cursor_preset(9);
+  g.runs = 1;
+  g.trials_per_run = 4;
+  EXPECT_EQ(schedule_id(load_schedule(cursor)), schedule_id(generate_schedule(g)));
+}
+
+TEST(TaskProcess, BadInputIsOneClearLine) {
+  TempDir dir("task-bad");
+  const CommandResult missing = run_command({bin("forearm-task"), "--schedule", dir.path() + "/none.json",
+                                             "--results", dir.path() + "/r"});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("none.json"), std::string::npos) << missing.err;
+  const CommandResult odd = run_command({bin("forearm-task"), "--task", "cursor", "--trials-per-run", "3",
+                                         "--results", dir.path() + "/r2"});
+  EXPECT_NE(odd.exit_code, 0);
+  EXPECT_NE(odd.err.find("trials_per_run"), std::string::npos) << odd.err;
+  const CommandResult device = run_command({bin("forearm-task"), "--device", "joystick"});
+  EXPECT_NE(device.exit_code, 0);
+  EXPECT_NE(device.err.find("joystick"), std::string::npos) << device.err;
+}
+
+}  // namespace
