@@ -104,7 +104,8 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
     }
     if (!out.integrated) q_ns_ = orientation_restart(settings_.integrator, settings_.estimation, estimator_, sample);
     if (!have_sample_ || frozen_) {
-      if (!active_) reason_ = frozen_ ? "IMU samples resumed; control is off" : "tracking";
+      // Keep the cause: the next sample comes within milliseconds, before any status is sent.
+      if (!active_) reason_ = frozen_ ? "IMU samples resumed; control is off (" + reason_ + ")" : "tracking";
       frozen_ = false;
     }
     have_sample_ = true;
