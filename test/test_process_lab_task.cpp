@@ -10,6 +10,8 @@
 #include "core/tac_results.hpp"
 #include "support/run_command.hpp"
 
+#include "forearm/alignment_t.hpp"
+#include "forearm/calibration_t.hpp"
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/setpoint_t.hpp"
 #include "forearm/task_state_t.hpp"
@@ -45,8 +47,12 @@ class ClickingParticipant {
     if (m->phase == task_state_t::PHASE_DONE) ++done_states;
     const int key = m->run * 1000 + m->trial;
     const double off = std::hypot(m->cursor_rad[0] - m->start_rad[0], m->cursor_rad[1] - m->start_rad[1]);
-    if (m->phase != task_state_t::PHASE_WAITING || key == clicked_key_ || off > 1e-6) return;
+    if (m->phase != task_state_t::PHASE_WAITING || off > 1e-6) return;
+    // Like a person, click again if nothing happened (e.g. the tracker was not tracking yet).
+    const int64_t now = bus::host_utime();
+    if (key == clicked_key_ && now - clicked_utime_ < 500'000) return;
     clicked_key_ = key;
+    clicked_utime_ = now;
     control_cmd_t c{};
     c.utime = bus::host_utime();
     c.command = control_cmd_t::ACTIVATE;
@@ -61,6 +67,7 @@ class ClickingParticipant {
   std::unique_ptr<lcm::LCM> lcm_;
   bus::Channels ch_;
   int clicked_key_ = -1;
+  int64_t clicked_utime_ = 0;
   bool was_active_ = false;
 };
 
@@ -106,7 +113,7 @@ TEST(LabTaskProcess, ProsthesisTrialsStartFromTheirConfigurationAndTimeOut) {
     // Clicked, never moved: the timeout counts from the click.
     EXPECT_NEAR(end_time_s(t) - event_time_s(t, TrialEventType::start), 1.5, 0.05);
   }
-  EXPECT_EQ(participant.clicks, 2);
+  EXPECT_GE(participant.clicks, 2);
   EXPECT_GE(participant.switched_off, 2) << "control must switch off at the end of every trial";
   EXPECT_GT(participant.done_states, 0);
 
@@ -118,6 +125,72 @@ TEST(LabTaskProcess, ProsthesisTrialsStartFromTheirConfigurationAndTimeOut) {
   ASSERT_TRUE(m.contains("latency")) << m.dump(1);
   EXPECT_GT(m["latency"]["setpoint_to_frame"]["count"].get<int>(), 0);
   EXPECT_TRUE(m["nodes"].contains("task"));
+}
+
+}  // namespace
+
+namespace {
+
+// What the tracker settles during a session is kept in the session folder as it arrives: an
+// accepted ALIGNMENT (a refused one only in the manifest) and the CALIBRATION in effect.
+TEST(LabTaskProcess, AlignmentAndCalibrationAreKeptInTheSessionFolder) {
+  TempDir root("labsettled");
+  const std::string url = isolated_lcm_url();
+  const std::string prefix = "LABSET" + std::to_string(getpid()) + "_";
+  const bus::Channels ch{prefix};
+  std::thread announcer([&] {
+    std::unique_ptr<lcm::LCM> lcm = bus::open_lcm(url);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    alignment_t refused{};
+    refused.accepted = false;
+    refused.reason = "forearm not still";
+    refused.q_sb[0] = 1;
+    lcm->publish(ch.alignment(), &refused);
+    alignment_t a{};
+    a.utime = bus::host_utime();
+    a.accepted = true;
+    a.alignment_id = "aligned@test";
+    a.reason = "ok";
+    const double q[4] = {0.5, 0.5, -0.5, 0.5};
+    std::copy(q, q + 4, a.q_sb);
+    a.axis_angle_deg = 89.5;
+    lcm->publish(ch.alignment(), &a);
+    calibration_t c{};
+    c.device_id = "SIM-0001";
+    c.calibration_id = "calibration-test";
+    for (int i = 0; i < 3; ++i) {
+      c.accel_misalignment[4 * i] = c.gyro_misalignment[4 * i] = 1.0;
+      c.accel_scale[i] = 1.0 + 0.01 * i;
+      c.gyro_scale[i] = 1.0;
+    }
+    c.num_poses = 12;
+    lcm->publish(ch.calibration(), &c);
+  });
+  const CommandResult r = run_command(
+      {bin("forearm-lab"), "--session-root", root.path(), "--duration", "3", "--rest", "1", "--no-viz",
+       "--lcm-url", url, "--channel-prefix", prefix},
+      CommandOptions{60.0, {}, {}});
+  announcer.join();
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::recursive_directory_iterator(root.path()))
+    if (e.path().filename() == "manifest.json") found.push_back(e.path().parent_path());
+  ASSERT_EQ(found.size(), 1u);
+  const fs::path dir = found[0];
+  ASSERT_TRUE(fs::exists(dir / "alignment.json"));
+  ASSERT_TRUE(fs::exists(dir / "calibration.json"));
+  const nlohmann::json a = nlohmann::json::parse(std::ifstream(dir / "alignment.json"));
+  EXPECT_EQ(a["alignment_id"], "aligned@test");
+  EXPECT_EQ(a["q_sb_wxyz"][1].get<double>(), 0.5);
+  EXPECT_EQ(a["q_sb_wxyz"][2].get<double>(), -0.5);
+  const nlohmann::json c = nlohmann::json::parse(std::ifstream(dir / "calibration.json"));
+  EXPECT_EQ(c["calibration_id"], "calibration-test");
+  EXPECT_NEAR(c["accel"]["K"][2].get<double>(), 1.02, 1e-12);
+  const nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "manifest.json"));
+  EXPECT_EQ(m["alignment"]["alignment_id"], "aligned@test");
+  ASSERT_EQ(m["refused_alignments"].size(), 1u);
+  EXPECT_EQ(m["refused_alignments"][0]["reason"], "forearm not still");
+  EXPECT_EQ(m["calibration"]["device_id"], "SIM-0001");
 }
 
 }  // namespace
