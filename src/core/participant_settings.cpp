@@ -1,0 +1,103 @@
+#include "core/participant_settings.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace forearm {
+
+namespace {
+
+void need(bool ok, const std::string& field, const char* what) {
+  if (!ok) throw std::invalid_argument("participant: " + field + " " + what);
+}
+
+void validate_motor(const DeviceMotorSettings& m, const std::string& name) {
+  need(m.fitts.a_s >= 0.0, name + ".fitts_a_s", "must be >= 0");
+  need(m.fitts.b_s_per_bit > 0.0, name + ".fitts_b_s_per_bit", "must be > 0");
+  need(m.endpoint_sd_along >= 0.0 && m.endpoint_sd_along < 1.0, name + ".endpoint_sd_along", "must be in [0, 1)");
+  need(m.endpoint_sd_across >= 0.0 && m.endpoint_sd_across < 1.0, name + ".endpoint_sd_across", "must be in [0, 1)");
+  need(m.duration_sd >= 0.0 && m.duration_sd < 0.5, name + ".duration_sd", "must be in [0, 0.5)");
+  need(m.min_duration_s > 0.0, name + ".min_duration_s", "must be > 0");
+}
+
+void validate_task(const TaskStrategySettings& t, const std::string& name) {
+  need(t.sequential_probability >= 0.0 && t.sequential_probability <= 1.0, name + ".sequential_probability",
+       "must be in [0, 1]");
+  need(t.time_factor > 0.0, name + ".time_factor", "must be > 0");
+  need(t.noise_factor > 0.0, name + ".noise_factor", "must be > 0");
+  need(t.segment_pause_s >= 0.0, name + ".segment_pause_s", "must be >= 0");
+}
+
+}  // namespace
+
+void validate(const ParticipantSettings& s) {
+  need(s.reaction_time_mean_s > 0.0, "reaction_time_mean_s", "must be > 0");
+  need(s.reaction_time_sd_s >= 0.0, "reaction_time_sd_s", "must be >= 0");
+  need(s.reaction_time_min_s >= 0.0 && s.reaction_time_min_s <= s.reaction_time_mean_s, "reaction_time_min_s",
+       "must be in [0, reaction_time_mean_s]");
+  need(s.click_to_move_s >= 0.0, "click_to_move_s", "must be >= 0");
+  need(s.verification_s > 0.0, "verification_s", "must be > 0");
+  validate_motor(s.mouse, "mouse");
+  validate_motor(s.imu, "imu");
+  validate_motor(s.emg4, "emg4");
+  validate_task(s.cursor, "cursor");
+  validate_task(s.prosthesis, "prosthesis");
+  validate_task(s.single_dof, "single_dof");
+  need(s.learning.time_exponent >= 0.0, "learning.time_exponent", "must be >= 0");
+  need(s.learning.noise_exponent >= 0.0, "learning.noise_exponent", "must be >= 0");
+  need(s.learning.sequential_exponent >= 0.0, "learning.sequential_exponent", "must be >= 0");
+  need(s.four_channel.peak_speed_fraction > 0.0 && s.four_channel.peak_speed_fraction < 1.0,
+       "four_channel.peak_speed_fraction", "must be in (0, 1) (at 1 the channel reaches U_high)");
+  need(s.four_channel.relax_s > 0.0, "four_channel.relax_s", "must be > 0");
+  need(s.four_channel.skip_fraction > 0.0 && s.four_channel.skip_fraction < 0.7, "four_channel.skip_fraction",
+       "must be in (0, 0.7) (above 1/√2 a miss could leave both joints alone)");
+  need(s.tremor.rms_rad >= 0.0, "tremor.rms_rad", "must be >= 0");
+  need(s.tremor.freq_min_hz > 0.0 && s.tremor.freq_max_hz >= s.tremor.freq_min_hz, "tremor.freq_max_hz",
+       "must be >= tremor.freq_min_hz > 0");
+  validate(s.emg);  // names its fields "emg.…"
+}
+
+const DeviceMotorSettings& device_motor(const ParticipantSettings& s, TacDevice d) {
+  switch (d) {
+    case TacDevice::mouse: return s.mouse;
+    case TacDevice::emg4: return s.emg4;
+    case TacDevice::imu: break;
+  }
+  return s.imu;
+}
+
+const TaskStrategySettings& task_strategy(const ParticipantSettings& s, TacTask t) {
+  switch (t) {
+    case TacTask::prosthesis: return s.prosthesis;
+    case TacTask::single_dof: return s.single_dof;
+    case TacTask::cursor: break;
+  }
+  return s.cursor;
+}
+
+double power_law_of_practice(double value_day1, double exponent, double day) {
+  if (!(day >= 1.0)) throw std::invalid_argument("participant: day must be >= 1");
+  return value_day1 * std::pow(day, -exponent);
+}
+
+EffectiveMotor effective_motor(const ParticipantSettings& s, TacDevice device, TacTask task, double day) {
+  const DeviceMotorSettings& m = device_motor(s, device);
+  const TaskStrategySettings& t = task_strategy(s, task);
+  const LearningSettings& l = s.learning;
+  EffectiveMotor e;
+  e.fitts.a_s = t.time_factor * power_law_of_practice(m.fitts.a_s, l.time_exponent, day);
+  e.fitts.b_s_per_bit = t.time_factor * power_law_of_practice(m.fitts.b_s_per_bit, l.time_exponent, day);
+  e.endpoint_sd_along = t.noise_factor * power_law_of_practice(m.endpoint_sd_along, l.noise_exponent, day);
+  e.endpoint_sd_across = t.noise_factor * power_law_of_practice(m.endpoint_sd_across, l.noise_exponent, day);
+  e.duration_sd = m.duration_sd;
+  e.min_duration_s = m.min_duration_s;
+  // Four-channel control moves one joint at a time by construction (§3.2), whatever the day.
+  e.sequential_probability = device == TacDevice::emg4
+                                 ? 1.0
+                                 : power_law_of_practice(t.sequential_probability, l.sequential_exponent, day);
+  e.segment_pause_s = t.segment_pause_s;
+  return e;
+}
+
+}  // namespace forearm

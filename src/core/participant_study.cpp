@@ -1,0 +1,168 @@
+#include "core/participant_study.hpp"
+
+#include "core/participant_random.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace forearm {
+
+namespace {
+
+int64_t to_utime(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
+
+// The device between the person and the trial: set-point from intent (see header).
+class Plant {
+ public:
+  Plant(const ParticipantSettings& participant, const StudyPlantSettings& plant, TacDevice device,
+        bool single_dof, uint64_t seed)
+      : p_(participant), s_(plant), device_(device), single_dof_(single_dof), rng_(seed) {
+    s_.four_channel.second_mode_enabled = !single_dof;
+    s_.orientation.rotation_only = single_dof;
+    tremor_ = tremor_begin(p_.tremor, rng_);
+  }
+
+  // A new trial: the set-point at its home (the start configuration, or where it is).
+  void begin_trial(const TrialTarget& target, const Vec2& intent) {
+    if (target.has_start) phi_ = target.start_rad;
+    home_ = phi_;
+    intent_at_show_ = intent;
+    // Control is off between trials, so the person brings the forearm back to a comfortable
+    // pose: the forearm's angles count from the intent at the trial's start.
+    forearm_ref_ = intent;
+    active_ = false;
+    started_ = false;
+    fc_ = FourChannelState{};
+  }
+
+  bool control_active() const { return active_; }
+  const Vec2& setpoint() const { return phi_; }
+
+  // One sample at t with what the person does; returns the attempt-start condition.
+  bool step(const ParticipantOutput& out, double t, double dt) {
+    switch (device_) {
+      case TacDevice::mouse: {
+        phi_ = clamp_to_limits(home_ + out.intent_rad - intent_at_show_, s_.orientation.limits);
+        if (single_dof_) phi_.y() = 0.0;
+        return false;  // the trial's first-movement rule starts the attempt
+      }
+      case TacDevice::imu: {
+        const Quat q_now = forearm_now(out.intent_rad, t);
+        if (out.click && !active_) {
+          active_ = true;
+          activation_ = {q_now, phi_};
+        }
+        if (active_) phi_ = orientation_setpoint(s_.orientation, Quat::Identity(), activation_, q_now);
+        return active_;
+      }
+      case TacDevice::emg4: {
+        const EmgEnvelopes u = emg_envelopes(p_.emg, s_.four_channel, out.emg, rng_);
+        const FourChannelOutput o = four_channel_step(s_.four_channel, fc_, t, u.u1_v, u.u2_v);
+        if (o.velocity_rad_s != 0.0) started_ = true;
+        phi_[o.joint] += o.velocity_rad_s * dt;
+        if (single_dof_) phi_.y() = 0.0;
+        phi_ = clamp_to_limits(phi_, s_.orientation.limits);
+        return started_;
+      }
+    }
+    return false;
+  }
+
+ private:
+  // The forearm: the intent through the person's internal model, plus tremor; the control law
+  // only uses the rotation since activation.
+  Quat forearm_now(const Vec2& intent, double t) const {
+    ForearmAngles a = forearm_angles_for_intent(intent - forearm_ref_, s_.orientation.gain);
+    const ForearmAngles tremor = tremor_at(p_.tremor, tremor_, t);
+    a.yaw_rad += tremor.yaw_rad;
+    a.pitch_rad += tremor.pitch_rad;
+    return forearm_rotation(a);
+  }
+
+  const ParticipantSettings& p_;
+  StudyPlantSettings s_;
+  TacDevice device_;
+  bool single_dof_;
+  std::mt19937_64 rng_;
+  TremorState tremor_;
+  Vec2 phi_ = Vec2::Zero();
+  Vec2 home_ = Vec2::Zero();
+  Vec2 intent_at_show_ = Vec2::Zero();
+  Vec2 forearm_ref_ = Vec2::Zero();
+  bool active_ = false;
+  bool started_ = false;
+  Activation activation_;
+  FourChannelState fc_;
+};
+
+}  // namespace
+
+SimulatedBlock simulate_block(const ParticipantSettings& participant, const StudyPlantSettings& plant_settings,
+                              const TacSchedule& schedule, TacDevice device, double day, uint64_t seed) {
+  if (!(plant_settings.sample_rate_hz > 0.0)) throw std::invalid_argument("study: sample_rate_hz must be > 0");
+  if (!(plant_settings.interval_s >= 0.0)) throw std::invalid_argument("study: interval_s must be >= 0");
+  validate(plant_settings.four_channel);
+  if (!(participant.emg.baseline_v < plant_settings.four_channel.u_on_v))
+    throw std::invalid_argument("study: participant emg.baseline_v must be below the control's u_on_v");
+  if (device == TacDevice::mouse && schedule.task == TacTask::prosthesis)
+    throw std::invalid_argument("study: the prosthesis task has no mouse block (Table 5.1)");
+
+  SimulatedBlock block;
+  block.device = device;
+  block.task = schedule.task;
+  block.day = day;
+  ParticipantBlock pb;
+  pb.device = device;
+  pb.task = schedule.task;
+  pb.day = day;
+  pb.v_max_rad_s = plant_settings.four_channel.v_max_rad_s;
+  ParticipantState person = participant_begin(participant, pb, participant_seed(seed, 0));
+  Plant plant(participant, plant_settings, device, schedule.task == TacTask::single_dof, participant_seed(seed, 1));
+  const TrialConfig config =
+      trial_config(schedule, plant_settings.metrics, /*start_on_first_movement=*/device == TacDevice::mouse);
+  const double dt = 1.0 / plant_settings.sample_rate_hz;
+  // A hard stop well past the timeout, in case a trial never ends.
+  const int max_samples = static_cast<int>(std::ceil((schedule.timeout_s + 5.0) / dt));
+
+  double t = 0.0;
+  int64_t key = 0;
+  for (size_t r = 0; r < schedule.runs.size(); ++r) {
+    for (size_t i = 0; i < schedule.runs[r].targets.size(); ++i) {
+      const ScheduledTarget& scheduled = schedule.runs[r].targets[i];
+      const TrialTarget target = trial_target(scheduled);
+      plant.begin_trial(target, person.intent);
+      TrialState trial = trial_begin(to_utime(t));
+      ParticipantView view;
+      view.target_shown = true;
+      view.target_key = ++key;
+      view.target = target.circle;
+      for (int k = 0; k < max_samples && !trial_finished(trial); ++k) {
+        t += dt;
+        view.setpoint_rad = plant.setpoint();
+        view.control_active = plant.control_active();
+        const ParticipantOutput out = participant_step(participant, person, view, t);
+        TrialInput input;
+        input.start = plant.step(out, t, dt);
+        input.utime = to_utime(t);
+        input.phi_rad = plant.setpoint();
+        trial_step(trial, target, config, input);
+      }
+      if (!trial_finished(trial)) trial_abort(trial, to_utime(t));
+      const int index = static_cast<int>(block.records.size());
+      for (size_t m = 0; m < person.movement_durations_s.size(); ++m)
+        block.submovements.push_back({index, m == 0, person.movement_amplitudes[m], 2.0 * target.circle.radius,
+                                      person.movement_durations_s[m]});
+      block.records.push_back(
+          make_trial_record(static_cast<int>(r) + 1, static_cast<int>(i) + 1, scheduled, trial, config));
+      // The interval: no target; the person relaxes and waits.
+      ParticipantView idle;
+      idle.setpoint_rad = plant.setpoint();
+      participant_step(participant, person, idle, t);
+      t += plant_settings.interval_s;
+    }
+  }
+  block.summary = summarize_runs(block.records).back();
+  return block;
+}
+
+}  // namespace forearm
