@@ -48,6 +48,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--out", replay_output,
                  "with --replay: CSV of t,qw,qx,qy,qz, bias estimates, stillness and set-points");
+  bool position = false, no_zupt = false;
+  app.add_flag("--position", position,
+               "with --replay: also px_m,py_m,pz_m,zupt, the position by double integration with "
+               "zero-velocity updates at rest (thesis §3.5; analysis only, not for control)");
+  app.add_flag("--no-zupt", no_zupt, "with --position: no zero-velocity updates (the plain double integration)");
   app.add_option("--activate-after", activate_after_s,
                  "with --replay: activate control this many seconds after the first sample (<0: never)")
       ->capture_default_str();
@@ -138,6 +143,8 @@ int main(int argc, char** argv) {
       r.tracker = s.tracker;
       r.channel = s.bus.channels().imu();
       r.activate_after_s = activate_after_s;
+      r.position = position;
+      r.position_tracking.zero_velocity_updates = !no_zupt;
       const OfflineReplayReport rep = run_offline_replay(r);
       std::printf("forearm-track: replayed %lld samples (%.1f s of data, %lld restarts) in %.2f s with %s\n",
                   (long long)rep.samples, rep.duration_s, (long long)rep.restarts, rep.wall_s, integrator.c_str());

@@ -16,7 +16,12 @@
 // control was active. Control is activated once, activate_after_s after the first sample (as a
 // click would), unless that is negative. The host time the tracker sees is the device time, so
 // staleness never fires; gaps show as restarts.
+// With `position`, three more columns px_m,py_m,pz_m and zupt: the position by double
+// integration with the tracker's bias-corrected rate and zero-velocity updates (position_tracking.hpp,
+// §3.5, eq. 5.8-5.11; an analysis output, not used for control), and whether the sample's
+// zero-velocity update applied. NaN before the position starts (the first still sample).
 
+#include "core/position_tracking.hpp"
 #include "tracker/tracker.hpp"
 
 #include <cstdint>
@@ -30,6 +35,8 @@ struct OfflineReplaySettings {
   TrackerSettings tracker;
   std::string channel = "IMU";      // lcm-logger input only
   double activate_after_s = 2.0;    // < 0: never
+  bool position = false;            // also write px_m,py_m,pz_m,zupt
+  PositionTrackingSettings position_tracking;
 };
 
 struct OfflineReplayReport {
@@ -38,6 +45,7 @@ struct OfflineReplayReport {
   int64_t restarts = 0;  // samples not integrated: the first and those after a gap
   double duration_s = 0.0;  // device time covered
   double wall_s = 0.0;
+  int64_t zero_velocity_updates = 0;  // with position
 };
 
 // Throws std::runtime_error naming the file (and line/event) for unreadable input.
