@@ -109,6 +109,9 @@ forearm_app(forearm-task forearm_task)
 forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
 forearm_app(forearm-record forearm_lab)
 forearm_app(forearm-calibrate forearm_bus)
+# forearm-report is Python (matplotlib): copied next to the other executables.
+configure_file(${CMAKE_SOURCE_DIR}/scripts/forearm_report.py ${CMAKE_BINARY_DIR}/bin/forearm-report COPYONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
 if(FOREARM_TESTS)
   enable_testing()

@@ -1,0 +1,442 @@
+#!/usr/bin/env python3
+"""forearm-report: the TAC study report from one or many session folders (issue 8).
+
+Finds every TAC results folder (a folder with trials.jsonl, as forearm-task writes it) under the
+given paths, and writes an HTML report readable offline with PNG plots and CSV tables:
+
+  - CT and PE per task and device: boxplots of all trials and of participant means, separated by
+    participant group (as thesis Fig. 6.13-6.15, 6.19);
+  - completion and overshoot rates, ISO 9241-9 throughput (nominal and effective, from each
+    folder's summary.json, i.e. computed by the C++ metrics that wrote the trials);
+  - the learning curve of the long-term protocol (Fig. 6.20): mean PE and CT per day;
+  - latency (set-point -> frame, IMU sample -> frame) from each session's latency.json.
+
+Statistics: a participant mean is the mean over that participant's successful trials of a task
+with a device (CT and PE are defined for successful trials only, tac_metrics.hpp); the device
+figure is the mean of participant means, as the thesis reports them (§6.3.4). Aborted trials are
+not counted anywhere. Only the Python standard library and matplotlib are used.
+
+Example:
+  forearm-report sessions/ --out report/
+  forearm-report sessions/P01 sessions/P02 --out pilot-report --title "Pilot, Dec 2026"
+"""
+
+import argparse
+import csv
+import html
+import json
+import math
+import os
+import statistics
+import sys
+from collections import defaultdict
+
+plt = None  # matplotlib.pyplot, imported once there is something to plot (it is slow to load)
+
+
+def import_pyplot():
+    global plt
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")  # files only, no display
+        import matplotlib.pyplot as pyplot
+    except ImportError:
+        # A pyenv or venv python without Debian's matplotlib: the system one has it (make setup).
+        if os.path.realpath(sys.executable) != "/usr/bin/python3" and os.path.exists("/usr/bin/python3"):
+            os.execv("/usr/bin/python3", ["/usr/bin/python3", os.path.abspath(__file__)] + sys.argv[1:])
+        raise ReportError("matplotlib is missing; run `make setup` (it installs python3-matplotlib)")
+    plt = pyplot
+
+DEVICE_ORDER = ["mouse", "imu", "emg4"]
+DEVICE_NAMES = {"mouse": "mouse", "imu": "IMU control", "emg4": "four-channel sEMG"}
+TASK_ORDER = ["cursor", "prosthesis", "single_dof"]
+
+
+class ReportError(Exception):
+    pass
+
+
+def progress(text):
+    print(f"forearm-report: {text}", file=sys.stderr, flush=True)
+
+
+# --- reading ------------------------------------------------------------------------------------
+
+def find_results_folders(paths):
+    found = []
+    for p in paths:
+        if not os.path.exists(p):
+            raise ReportError(f"{p}: no such file or folder")
+        if os.path.isfile(os.path.join(p, "trials.jsonl")):
+            found.append(p)
+            continue
+        for root, _dirs, files in os.walk(p):
+            if "trials.jsonl" in files:
+                found.append(root)
+    return sorted(set(os.path.normpath(f) for f in found))
+
+
+def read_json_file(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except FileNotFoundError:
+        return None
+    except json.JSONDecodeError as e:
+        raise ReportError(f"{path}: not valid JSON ({e})")
+
+
+def read_results_folder(folder):
+    """One TAC results folder: its session line, trials, schedule name, summary, latency."""
+    path = os.path.join(folder, "trials.jsonl")
+    session, trials, warnings = None, [], []
+    with open(path) as f:
+        lines = f.read().split("\n")
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            j = json.loads(line)
+        except json.JSONDecodeError:
+            # Only the last line may be torn (a crash while writing); anything else is damage.
+            if n >= len(lines) - 1:
+                warnings.append(f"{path}:{n}: torn last line skipped")
+                continue
+            raise ReportError(f"{path}:{n}: not valid JSON")
+        if j.get("type") == "session":
+            session = j
+        elif j.get("type") == "trial":
+            for field in ("participant_id", "device", "task", "outcome", "run", "trial"):
+                if field not in j:
+                    raise ReportError(f"{path}:{n}: trial without '{field}'")
+            trials.append(j)
+    if session is None:
+        raise ReportError(f"{path}: no session line (is this a forearm-task results folder?)")
+    schedule = read_json_file(os.path.join(folder, "schedule.json")) or {}
+    summary = read_json_file(os.path.join(folder, "summary.json")) or {}
+    # The viz's latency figures belong to the lab session around the results (…/<session>/tac).
+    latency = read_json_file(os.path.join(folder, "latency.json")) or read_json_file(
+        os.path.join(os.path.dirname(folder), "latency.json"))
+    info = session.get("session", {})
+    return {
+        "folder": folder,
+        "session_id": info.get("session_id", ""),
+        "participant_id": info.get("participant_id", ""),
+        "group": info.get("group", "") or "unspecified",
+        "device": info.get("device", ""),
+        "task": session.get("task", ""),
+        "schedule_name": schedule.get("name", ""),
+        "day": long_term_day(schedule.get("name", "")),
+        "trials": trials,
+        "summary": summary,
+        "latency": latency,
+        "warnings": warnings,
+    }
+
+
+def long_term_day(schedule_name):
+    # tac_schedule names the long-term lists "long-term-day<N>-training" / "-test".
+    if not schedule_name.startswith("long-term-day"):
+        return None
+    digits = schedule_name[len("long-term-day"):].split("-")[0]
+    return int(digits) if digits.isdigit() else None
+
+
+# --- statistics ---------------------------------------------------------------------------------
+
+def finite(values):
+    return [v for v in values if v is not None and isinstance(v, (int, float)) and math.isfinite(v)]
+
+
+def mean_or_none(values):
+    v = finite(values)
+    return statistics.fmean(v) if v else None
+
+
+def participant_means(sessions):
+    """(task, device, group, participant) -> counts and means over the participant's trials."""
+    acc = defaultdict(lambda: {"trials": 0, "successes": 0, "overshoots": 0, "ct": [], "pe": []})
+    for s in sessions:
+        for t in s["trials"]:
+            if t["outcome"] == "aborted":
+                continue
+            a = acc[(t["task"], t["device"], s["group"], t["participant_id"])]
+            a["trials"] += 1
+            a["overshoots"] += int(t.get("overshoots") or 0)
+            if t["outcome"] == "success":
+                a["successes"] += 1
+                a["ct"].append(t.get("completion_time_s"))
+                a["pe"].append(t.get("path_efficiency"))
+    rows = []
+    for (task, device, group, pid), a in sorted(acc.items()):
+        rows.append({
+            "task": task, "device": device, "group": group, "participant_id": pid,
+            "trials": a["trials"], "successes": a["successes"],
+            "completion_rate": a["successes"] / a["trials"] if a["trials"] else None,
+            "overshoot_rate": a["overshoots"] / a["trials"] if a["trials"] else None,
+            "mean_ct_s": mean_or_none(a["ct"]), "mean_pe": mean_or_none(a["pe"]),
+        })
+    return rows
+
+
+def device_table(pmeans, sessions):
+    """(task, device, group) -> mean of participant means, and throughput from the summaries."""
+    groups = defaultdict(list)
+    for r in pmeans:
+        groups[(r["task"], r["device"], r["group"])].append(r)
+    tp = defaultdict(lambda: {"nominal": [], "effective": []})
+    for s in sessions:
+        whole = [r for r in s["summary"].get("runs", []) if r.get("run") == 0]
+        if whole:
+            t = whole[0].get("throughput", {})
+            tp[(s["task"], s["device"], s["group"])]["nominal"].append(t.get("throughput_nominal_bit_s"))
+            tp[(s["task"], s["device"], s["group"])]["effective"].append(t.get("throughput_effective_bit_s"))
+    rows = []
+    for key in sorted(groups, key=lambda k: (order(TASK_ORDER, k[0]), order(DEVICE_ORDER, k[1]), k[2])):
+        rs = groups[key]
+        rows.append({
+            "task": key[0], "device": key[1], "group": key[2], "participants": len(rs),
+            "mean_ct_s": mean_or_none([r["mean_ct_s"] for r in rs]),
+            "mean_pe": mean_or_none([r["mean_pe"] for r in rs]),
+            "completion_rate": mean_or_none([r["completion_rate"] for r in rs]),
+            "overshoot_rate": mean_or_none([r["overshoot_rate"] for r in rs]),
+            "throughput_nominal_bit_s": mean_or_none(tp[key]["nominal"]),
+            "throughput_effective_bit_s": mean_or_none(tp[key]["effective"]),
+        })
+    return rows
+
+
+def learning_table(sessions):
+    """Long-term protocol: (device, day) -> mean CT and PE over successful trials."""
+    acc = defaultdict(lambda: {"ct": [], "pe": [], "participants": set()})
+    for s in sessions:
+        if s["day"] is None:
+            continue
+        for t in s["trials"]:
+            if t["outcome"] == "success":
+                a = acc[(s["device"], s["day"])]
+                a["ct"].append(t.get("completion_time_s"))
+                a["pe"].append(t.get("path_efficiency"))
+                a["participants"].add(t["participant_id"])
+    return [{"device": d, "day": day, "participants": len(a["participants"]), "trials": len(a["ct"]),
+             "mean_ct_s": mean_or_none(a["ct"]), "mean_pe": mean_or_none(a["pe"])}
+            for (d, day), a in sorted(acc.items(), key=lambda kv: (order(DEVICE_ORDER, kv[0][0]), kv[0][1]))]
+
+
+def latency_table(sessions):
+    rows, seen = [], set()
+    for s in sessions:
+        lat = s["latency"]
+        if not lat or id(lat) in seen:
+            continue
+        seen.add(id(lat))
+        for key in ("setpoint_to_frame", "sample_to_frame"):
+            if key in lat:
+                v = lat[key]
+                rows.append({"session_id": s["session_id"], "series": key, "count": v.get("count"),
+                             "p50_ms": v.get("p50_ms"), "p99_ms": v.get("p99_ms"), "max_ms": v.get("max_ms"),
+                             "frame_period_ms": lat.get("frame_period_ms")})
+    return rows
+
+
+def order(sequence, value):
+    return sequence.index(value) if value in sequence else len(sequence)
+
+
+# --- output -------------------------------------------------------------------------------------
+
+def write_csv(path, rows, fields):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in fields})
+
+
+def boxplot(path, title, ylabel, series):
+    """series: list of (label, values). Empty series are drawn as gaps with a note."""
+    fig, ax = plt.subplots(figsize=(max(4.0, 1.3 * len(series) + 1.5), 3.6), dpi=100)
+    data = [finite(v) or [float("nan")] for _, v in series]
+    ax.boxplot(data, labels=[label for label, _ in series], showmeans=True)
+    ax.set_title(title, fontsize=10)
+    ax.set_ylabel(ylabel)
+    ax.grid(axis="y", alpha=0.3)
+    plt.setp(ax.get_xticklabels(), fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def learning_plot(path, rows):
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 3.4), dpi=100)
+    for device in sorted({r["device"] for r in rows}, key=lambda d: order(DEVICE_ORDER, d)):
+        rs = [r for r in rows if r["device"] == device]
+        days = [r["day"] for r in rs]
+        a1.plot(days, [r["mean_pe"] for r in rs], "o-", label=DEVICE_NAMES.get(device, device))
+        a2.plot(days, [r["mean_ct_s"] for r in rs], "o-", label=DEVICE_NAMES.get(device, device))
+    a1.set_xlabel("day")
+    a1.set_ylabel("mean path efficiency")
+    a2.set_xlabel("day")
+    a2.set_ylabel("mean completion time, s")
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle("Long-term protocol (thesis Fig. 6.20)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def fmt(v, digits=2):
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return f"{v:.{digits}f}"
+    return str(v)
+
+
+def html_table(rows, fields, headers):
+    out = ["<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in headers) + "</tr>"]
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{html.escape(fmt(r.get(k)))}</td>" for k in fields) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def make_report(paths, out, title):
+    folders = find_results_folders(paths)
+    if not folders:
+        raise ReportError(f"no TAC results (trials.jsonl) under {', '.join(paths)}: "
+                          "run a task with forearm-task or forearm-lab --task first")
+    import_pyplot()
+    progress(f"reading {len(folders)} results folder(s)")
+    sessions = []
+    for i, f in enumerate(folders, 1):
+        sessions.append(read_results_folder(f))
+        for w in sessions[-1]["warnings"]:
+            progress("warning: " + w)
+        if i % 20 == 0 or i == len(folders):
+            progress(f"  read {i}/{len(folders)}")
+    os.makedirs(out, exist_ok=True)
+
+    all_trials = []
+    for s in sessions:
+        for t in s["trials"]:
+            all_trials.append(dict(t, group=s["group"], day=s["day"], folder=s["folder"]))
+    pmeans = participant_means(sessions)
+    devices = device_table(pmeans, sessions)
+    learning = learning_table(sessions)
+    latency = latency_table(sessions)
+
+    write_csv(os.path.join(out, "trials.csv"), all_trials,
+              ["participant_id", "group", "device", "task", "day", "session_id", "run", "trial", "kind",
+               "outcome", "completion_time_s", "path_efficiency", "overshoots", "folder"])
+    write_csv(os.path.join(out, "participant_means.csv"), pmeans,
+              ["task", "device", "group", "participant_id", "trials", "successes", "completion_rate",
+               "overshoot_rate", "mean_ct_s", "mean_pe"])
+    write_csv(os.path.join(out, "devices.csv"), devices,
+              ["task", "device", "group", "participants", "mean_ct_s", "mean_pe", "completion_rate",
+               "overshoot_rate", "throughput_nominal_bit_s", "throughput_effective_bit_s"])
+    write_csv(os.path.join(out, "learning.csv"), learning,
+              ["device", "day", "participants", "trials", "mean_ct_s", "mean_pe"])
+    write_csv(os.path.join(out, "latency.csv"), latency,
+              ["session_id", "series", "count", "p50_ms", "p99_ms", "max_ms", "frame_period_ms"])
+
+    # Plots: per task, CT and PE, all trials and participant means, per device and group.
+    sections, plots = [], []
+    tasks = sorted({t["task"] for t in all_trials}, key=lambda x: order(TASK_ORDER, x))
+    for task in tasks:
+        keys = sorted({(t["device"], t["group"]) for t in all_trials if t["task"] == task},
+                      key=lambda k: (k[1], order(DEVICE_ORDER, k[0])))
+        for metric, ylabel, field in (("ct", "completion time, s", "completion_time_s"),
+                                      ("pe", "path efficiency", "path_efficiency")):
+            label = lambda k: f"{DEVICE_NAMES.get(k[0], k[0])}\n{k[1]}"
+            trial_series = [(label(k), [t.get(field) for t in all_trials
+                                        if t["task"] == task and (t["device"], t["group"]) == k
+                                        and t["outcome"] == "success"]) for k in keys]
+            mean_series = [(label(k), [r["mean_ct_s" if metric == "ct" else "mean_pe"] for r in pmeans
+                                       if r["task"] == task and (r["device"], r["group"]) == k]) for k in keys]
+            for kind, series in (("trials", trial_series), ("participants", mean_series)):
+                name = f"{task}_{metric}_{kind}.png"
+                plots.append((os.path.join(out, name), f"{task}: {ylabel}, "
+                              f"{'all trials' if kind == 'trials' else 'participant means'}", ylabel, series))
+                sections.append((task, name))
+    for i, (path, t, ylabel, series) in enumerate(plots, 1):
+        boxplot(path, t, ylabel, series)
+        progress(f"  plot {i}/{len(plots)}")
+    if learning:
+        learning_plot(os.path.join(out, "learning_curve.png"), learning)
+
+    # HTML, relative links only, so the folder can be copied and opened anywhere.
+    parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>",
+             "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;}"
+             "table{border-collapse:collapse;margin:1em 0;}td,th{border:1px solid #ccc;padding:3px 8px;"
+             "text-align:right;}th{background:#eee;}img{margin:4px;border:1px solid #ddd;}</style></head><body>",
+             f"<h1>{html.escape(title)}</h1>",
+             f"<p>{len(folders)} results folder(s), {len({r['participant_id'] for r in pmeans})} participant(s), "
+             f"{sum(1 for t in all_trials if t['outcome'] != 'aborted')} trials counted "
+             f"({sum(1 for t in all_trials if t['outcome'] == 'aborted')} aborted, not counted). "
+             "Device figures are means of participant means over successful trials (thesis §6.3.4); "
+             "CT eq. 5.23, PE eq. 5.22 as each results folder's metrics.json defines them.</p>",
+             "<h2>Devices</h2>",
+             html_table(devices, ["task", "device", "group", "participants", "mean_ct_s", "mean_pe",
+                                  "completion_rate", "overshoot_rate", "throughput_nominal_bit_s",
+                                  "throughput_effective_bit_s"],
+                        ["task", "device", "group", "participants", "CT (s)", "PE", "completion",
+                         "overshoots/trial", "TP nominal (bit/s)", "TP effective (bit/s)"]),
+             "<p>Tables: <a href='devices.csv'>devices.csv</a>, "
+             "<a href='participant_means.csv'>participant_means.csv</a>, <a href='trials.csv'>trials.csv</a>, "
+             "<a href='learning.csv'>learning.csv</a>, <a href='latency.csv'>latency.csv</a>.</p>"]
+    for task in tasks:
+        parts.append(f"<h2>{html.escape(task)} task</h2>")
+        parts.extend(f"<img src='{html.escape(name)}' alt='{html.escape(name)}'>" for t, name in sections if t == task)
+    parts.append("<h2>Participants</h2>")
+    parts.append(html_table(pmeans, ["participant_id", "group", "task", "device", "trials", "successes",
+                                     "completion_rate", "overshoot_rate", "mean_ct_s", "mean_pe"],
+                            ["participant", "group", "task", "device", "trials", "successes", "completion",
+                             "overshoots/trial", "CT (s)", "PE"]))
+    if learning:
+        parts.append("<h2>Long-term protocol</h2><img src='learning_curve.png' alt='learning curve'>")
+        parts.append(html_table(learning, ["device", "day", "participants", "trials", "mean_ct_s", "mean_pe"],
+                                ["device", "day", "participants", "trials", "CT (s)", "PE"]))
+    parts.append("<h2>Latency</h2>")
+    if latency:
+        parts.append(html_table(latency, ["session_id", "series", "count", "p50_ms", "p99_ms", "max_ms",
+                                          "frame_period_ms"],
+                                ["session", "series", "frames", "p50 (ms)", "p99 (ms)", "max (ms)",
+                                 "frame period (ms)"]))
+    else:
+        parts.append("<p>No latency figures (latency.json) next to these results.</p>")
+    parts.append("</body></html>\n")
+    with open(os.path.join(out, "index.html"), "w") as f:
+        f.write("\n".join(parts))
+
+    # The short table on stdout.
+    print(f"{'task':<11} {'device':<7} {'group':<16} {'n':>3} {'CT s':>6} {'PE':>5} {'compl':>6}")
+    for r in devices:
+        print(f"{r['task']:<11} {r['device']:<7} {r['group'][:16]:<16} {r['participants']:>3} "
+              f"{fmt(r['mean_ct_s']):>6} {fmt(r['mean_pe']):>5} {fmt(r['completion_rate']):>6}")
+    print(f"report: {os.path.join(out, 'index.html')}")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(
+        prog="forearm-report",
+        description="The TAC study report (HTML with PNG plots and CSV tables) from session folders.",
+        epilog="Example: forearm-report sessions/ --out report/   (every trials.jsonl under sessions/)",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("paths", nargs="+", help="session folders, results folders, or folders holding them")
+    parser.add_argument("--out", default="report", help="output folder (default: report)")
+    parser.add_argument("--title", default="forearm TAC report", help="report title")
+    args = parser.parse_args(argv)
+    try:
+        make_report(args.paths, args.out, args.title)
+    except ReportError as e:
+        print(f"forearm-report: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
