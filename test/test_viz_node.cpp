@@ -155,6 +155,11 @@ TEST_F(VizNodeTest, DefaultTargetUntilTaskStateGivesOne) {
   EXPECT_NEAR(rad_to_deg(node.scene_state().target_radius_rad), 5, 1e-9);
   EXPECT_EQ(node.stats().task_states_received, 1);
   EXPECT_NE(node.scene_state().status_detail.find("trial 3/30"), std::string::npos);
+  ts.message = "click to start";
+  lcm_.publish("TASK_STATE", &ts);
+  node.step();
+  EXPECT_NE(node.scene_state().status_detail.find("click to start"), std::string::npos)
+      << "the runner's words for the participant are shown";
 }
 
 TEST_F(VizNodeTest, LeftClickTogglesFromTheLastSetPoint) {

@@ -50,6 +50,7 @@ task_state_t task_state_message(const RunnerView& v, const TacRunner& runner,
   m.dwell_required_s = runner.trial_config().dwell_s;
   m.timeout_s = runner.trial_config().timeout_s;
   m.control_active = v.control_active;
+  m.message = v.message;
   return m;
 }
 

@@ -108,8 +108,9 @@ void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
   scene_.target_rad = prosthesis_.target_rad = Vec2(msg->target_rad[0], msg->target_rad[1]);
   scene_.target_radius_rad = prosthesis_.tolerance_rad = msg->target_radius_rad;
   scene_.status_detail = prosthesis_.status_detail =
-      fmt::format("{} run {} trial {}/{}: {} {:.1f} s", msg->task, msg->run, msg->trial,
-                  msg->trials_in_run, bus::task_phase_name(msg->phase), msg->elapsed_s);
+      fmt::format("{} run {} trial {}/{}: {} {:.1f} s{}{}", msg->task, msg->run, msg->trial,
+                  msg->trials_in_run, bus::task_phase_name(msg->phase), msg->elapsed_s,
+                  msg->message.empty() ? "" : " - ", msg->message);
   task_ = msg->task;
   panel_info_.task = *msg;
   ++stats_.task_states_received;
