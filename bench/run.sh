@@ -8,7 +8,7 @@ echo "== orientation update throughput (one core) =="
 "$build/bench/bench_orientation_update" --benchmark_min_time=1 \
   --benchmark_out="$out/orientation_update.json" --benchmark_out_format=json
 echo
-echo "== orientation filter step throughput (one core): Madgwick/Mahony >= 30 M/s, EKF >= 2 M/s =="
+echo "== orientation filter step throughput (one core): Madgwick/Mahony >= 30 M/s, EKF >= 2 M/s (ratios: textbook form, float Euler) =="
 "$build/bench/bench_filters" --benchmark_min_time=1 \
   --benchmark_out="$out/filters.json" --benchmark_out_format=json
 echo
@@ -17,6 +17,9 @@ echo "== 5-s relative-orientation drift, 10-min forearm-like motion, bmx055 and 
 echo
 echo "== latency IMU -> SETPOINT over LCM, 1 kHz for ${FOREARM_BENCH_LATENCY_S:-60} s =="
 "$build/bench/bench_latency" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --out "$out/latency.json"
+echo "-- the same with the full control stack (EKF + bias estimation, second-order prosthesis, control active) --"
+"$build/bench/bench_latency" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --full-stack \
+  --out "$out/latency_full_stack.json"
 echo
 echo "== overlapping ADEV, 12 h at 100 Hz x 6 axes, 92 log-spaced tau, with intervals =="
 "$build/bench/bench_allan" --write-raw "$out/imu_12h_100hz.f64" --out "$out/allan.json"
