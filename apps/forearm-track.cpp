@@ -124,14 +124,16 @@ int main(int argc, char** argv) {
       s.tracker.calibration = c;
       s.tracker.calibration_id = calibration_id(c);
       s.calibration_file = calibration_in;
-      std::fprintf(stderr,
-                   "forearm-track: calibration %s from %s (device %s, created %s, %d poses, g %.5f m/s^2, "
-                   "temperature model %s)\n",
-                   s.tracker.calibration_id.c_str(), calibration_in.c_str(), c.device_serial.c_str(),
-                   c.created_utc.empty() ? "?" : c.created_utc.c_str(), c.poses, c.g_m_s2,
-                   c.temperature.present ? "yes" : "no");
+      char note[512];
+      std::snprintf(note, sizeof note,
+                    "calibration %s from %s (device %s, created %s, %d poses, g %.5f m/s^2, "
+                    "temperature model %s)",
+                    s.tracker.calibration_id.c_str(), calibration_in.c_str(), c.device_serial.c_str(),
+                    c.created_utc.empty() ? "?" : c.created_utc.c_str(), c.poses, c.g_m_s2,
+                    c.temperature.present ? "yes" : "no");
+      s.startup_note = note;
     } else {
-      std::fprintf(stderr, "forearm-track: no calibration (raw samples); --calibration FILE to use one\n");
+      s.startup_note = "no calibration (raw samples); --calibration FILE to use one";
     }
     s.tracker.control.limits.min_rad = Vec2::Constant(-deg_to_rad(limit_deg));
     s.tracker.control.limits.max_rad = Vec2::Constant(deg_to_rad(limit_deg));
@@ -145,6 +147,7 @@ int main(int argc, char** argv) {
       r.activate_after_s = activate_after_s;
       r.position = position;
       r.position_tracking.zero_velocity_updates = !no_zupt;
+      std::fprintf(stderr, "forearm-track: %s\n", s.startup_note.c_str());
       const OfflineReplayReport rep = run_offline_replay(r);
       std::printf("forearm-track: replayed %lld samples (%.1f s of data, %lld restarts) in %.2f s with %s\n",
                   (long long)rep.samples, rep.duration_s, (long long)rep.restarts, rep.wall_s, integrator.c_str());

@@ -58,6 +58,7 @@ class TrackerNode {
  public:
   explicit TrackerNode(const TrackerNodeSettings& s)
       : settings_(s), channels_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), tracker_(s.tracker) {
+    if (!s.startup_note.empty()) std::fprintf(stderr, "forearm-track: %s\n", s.startup_note.c_str());
     bus::subscribe(*lcm_, channels_.imu(), &TrackerNode::on_imu, this);
     bus::subscribe(*lcm_, channels_.control_cmd(), &TrackerNode::on_command, this);
     bus::subscribe(*lcm_, channels_.emg(), &TrackerNode::on_emg, this);

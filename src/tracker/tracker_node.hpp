@@ -7,6 +7,8 @@
 #include "bus/node_options.hpp"
 #include "tracker/tracker.hpp"
 
+#include <string>
+
 namespace forearm {
 
 struct TrackerNodeSettings {
@@ -16,6 +18,9 @@ struct TrackerNodeSettings {
   // directory. calibration_file: the file the tracker's calibration came from, for CALIBRATION.
   std::string calibration_out;
   std::string calibration_file;
+  // Said on stderr once the bus is open (e.g. which calibration is in use), so that a bus error
+  // stays the one line a failed start prints.
+  std::string startup_note;
   double status_period_s = 0.2;
   double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
 };
