@@ -38,4 +38,7 @@ echo "== calibration vs truth: 50 poses at 100 Hz (bmx055), 10 poses, 1.5-s pose
 echo
 echo "== viz frame time, headless 640x480 (prosthesis target <= 8 ms median) =="
 "$build/bench/bench_viz" --frames 300 --out "$out/viz.json"
+echo
+echo "== set-point -> displayed frame, live stack, headless prosthesis scene at 60 fps (target <= one frame) =="
+bash "$(dirname "$0")/frame_latency.sh" "$build" "${FOREARM_BENCH_FRAME_S:-20}" "$out/frame_latency.json"
 echo "results in $out"

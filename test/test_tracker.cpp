@@ -83,6 +83,29 @@ TEST(Tracker, NonFiniteSamplesAreRejectedAndNeverReachTheOrientation) {
   EXPECT_EQ(tracker.state(), TrackerState::kTracking);
 }
 
+TEST(Tracker, ImplausibleReadingsAreRejectedLikeNonFiniteOnes) {
+  Tracker tracker({});
+  tracker.on_imu(level_sample(0), 0, 0.0);
+  tracker.activate("test");
+  // 3000 °/s: beyond any wearable gyro's range, so a glitch, not a movement.
+  const TrackerOutput out = tracker.on_imu(level_sample(1, Vec3(0, 0, deg_to_rad(3000))), 1, 0.01);
+  EXPECT_TRUE(out.frozen);
+  EXPECT_FALSE(out.active);
+  EXPECT_EQ(tracker.rejected(), 1);
+  EXPECT_NE(tracker.reason().find("implausible (|gyro| 3000 deg/s"), std::string::npos) << tracker.reason();
+  EXPECT_NEAR(Quat(tracker.orientation()).angularDistance(Quat::Identity()), 0.0, 1e-12)
+      << "the glitch must not reach the orientation";
+  ImuSample shock = level_sample(2);
+  shock.accel_m_s2 = Vec3(0, 0, 30 * kStandardGravity);
+  tracker.on_imu(shock, 2, 0.02);
+  EXPECT_EQ(tracker.rejected(), 2);
+  EXPECT_NE(tracker.reason().find("|accel|"), std::string::npos) << tracker.reason();
+  // A fast but possible rotation (1000 °/s) is tracked.
+  tracker.on_imu(level_sample(3, Vec3(0, 0, deg_to_rad(1000))), 3, 0.03);
+  EXPECT_EQ(tracker.rejected(), 2);
+  EXPECT_EQ(tracker.state(), TrackerState::kTracking);
+}
+
 TEST(Tracker, SequenceGapsAreCounted) {
   Tracker tracker({});
   for (int64_t seq : {0, 1, 2, 5, 6, 10, 9}) tracker.on_imu(level_sample(seq, Vec3::Zero()), seq, seq * 0.01);

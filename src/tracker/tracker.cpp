@@ -3,6 +3,7 @@
 #include "core/calibration_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace forearm {
 
@@ -63,6 +64,21 @@ void Tracker::cancel_calibration(const std::string& why) {
   reason_ = "calibration cancelled: " + why;
 }
 
+std::string Tracker::implausibility(const ImuSample& s) const {
+  char text[96];
+  if (s.gyro_rad_s.norm() > settings_.max_rate_rad_s) {
+    std::snprintf(text, sizeof text, "implausible (|gyro| %.0f deg/s > %.0f)", rad_to_deg(s.gyro_rad_s.norm()),
+                  rad_to_deg(settings_.max_rate_rad_s));
+    return text;
+  }
+  if (s.accel_m_s2.norm() > settings_.max_accel_m_s2) {
+    std::snprintf(text, sizeof text, "implausible (|accel| %.0f m/s^2 > %.0f)", s.accel_m_s2.norm(),
+                  settings_.max_accel_m_s2);
+    return text;
+  }
+  return "";
+}
+
 TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
   record_sequence(sequence_, seq);
   TrackerOutput out;
@@ -70,11 +86,12 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
   const ImuSample sample =
       settings_.calibration && is_finite(raw) ? apply_calibration_except_gyro_temperature(*settings_.calibration, raw)
                                               : raw;
-  if (!is_finite(sample)) {
+  const std::string implausible = is_finite(sample) ? implausibility(sample) : "non-finite";
+  if (!implausible.empty()) {
     ++rejected_;
-    if (active_) deactivate("non-finite IMU sample: set-point frozen, control off");
+    if (active_) deactivate(implausible + " IMU sample: set-point frozen, control off");
     frozen_ = true;
-    reason_ = "non-finite IMU sample rejected (seq " + std::to_string(seq) + ")";
+    reason_ = implausible + " IMU sample rejected (seq " + std::to_string(seq) + ")";
   } else {
     const double dt = double(sample.device_time_us - last_device_time_us_) * 1e-6;
     if (have_sample_ && dt > 0.0 && dt <= settings_.max_step_s) {

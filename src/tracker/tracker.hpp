@@ -53,6 +53,10 @@ struct TrackerSettings {
   Quat q_sb = Quat::Identity();                // sensor-to-forearm alignment A_SB
   double stale_after_s = 0.05;                 // no sample for this long: freeze
   double max_step_s = 0.1;                     // a device-time step longer than this is a break
+  // Readings no forearm makes and no wearable IMU can report (BMX055-class ranges are ±2000 °/s
+  // and ±16 g): a glitch or a corrupt frame, rejected like a non-finite one.
+  double max_rate_rad_s = 2500.0 * M_PI / 180.0;
+  double max_accel_m_s2 = 20.0 * 9.80665;
 };
 
 enum class TrackerState { kWaitingForImu, kTracking, kActive, kFrozen, kAligning, kCalibrating };
@@ -131,6 +135,8 @@ class Tracker {
   // Call regularly with the host time; freezes when samples have gone stale. Returns true when
   // this call froze the output.
   bool check_stale(double now_s);
+  // "" for a plausible sample, else why not ("implausible (|gyro| … > …)").
+  std::string implausibility(const ImuSample& sample) const;
 
   TrackerState state() const;
   bool control_active() const { return active_; }
