@@ -92,6 +92,10 @@ endif()
 forearm_library(forearm_task task)
 target_link_libraries(forearm_task PUBLIC forearm_core forearm_bus)
 
+# The simulated participant's bus glue (the model itself is in core).
+forearm_library(forearm_participant participant)
+target_link_libraries(forearm_participant PUBLIC forearm_core forearm_bus forearm_tracker)
+
 forearm_library(forearm_lab lab)
 target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus nlohmann_json::nlohmann_json)
 
@@ -106,6 +110,7 @@ forearm_app(forearm-track forearm_tracker)
 forearm_app(forearm-viz forearm_viz)
 forearm_app(forearm-lab forearm_lab)
 forearm_app(forearm-task forearm_task)
+forearm_app(forearm-participant forearm_participant)
 forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
 forearm_app(forearm-record forearm_lab)
 forearm_app(forearm-calibrate forearm_bus)

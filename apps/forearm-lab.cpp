@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
       "      a TAC session (Table 5.1's cursor schedule): window and operator panel; the panel's\n"
       "      Start begins it; sessions/P01/<date>/<time>-cursor-imu/ holds log, tac/ results, manifest\n"
       "  forearm-lab --task prosthesis --device mouse --runs 1 --trials-per-run 5 --autostart\n"
-      "  forearm-lab --task cursor --acquire-arg=--source=hid --acquire-arg=--device=/dev/hidraw3\n");
+      "  forearm-lab --task cursor --acquire-arg=--source=hid --acquire-arg=--device=/dev/hidraw3\n"
+      "  forearm-lab --task cursor --device emg4 --simulated-participant --runs 1 --trials-per-run 6 --autostart\n");
   lab::LabSettings s;
   s.bin_dir = own_directory(argv[0]);
   bool demo = false;
@@ -69,6 +70,12 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-s", timeout, "task: trial timeout, s");
   app.add_option("--break-s", break_s, "task: break between runs, s (< 0: wait for Resume)");
   app.add_flag("--autostart", autostart, "task: start without the operator's Start");
+  std::string person_day, person_seed, person_file;
+  app.add_flag("--simulated-participant", s.simulated_participant,
+               "task: a simulated participant (forearm-participant) does it, with --device mouse or emg4");
+  app.add_option("--participant-day", person_day, "simulated participant: training day (learning)");
+  app.add_option("--participant-seed", person_seed, "simulated participant: seed");
+  app.add_option("--participant-file", person_file, "simulated participant: parameters (JSON)");
   app.add_option("--acquire-arg", s.acquire_args,
                  "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
 
@@ -82,6 +89,16 @@ int main(int argc, char** argv) {
       s.task_args.insert(s.task_args.end(), {flag, *value});
     }
     if (autostart) s.task_args.push_back("--autostart");
+    const std::pair<const char*, const std::string*> person[] = {
+        {"--day", &person_day}, {"--seed", &person_seed}, {"--participant-file", &person_file}};
+    for (const auto& [flag, value] : person) {
+      if (value->empty()) continue;
+      if (!s.simulated_participant) throw std::invalid_argument("--participant-* options need --simulated-participant");
+      s.participant_args.insert(s.participant_args.end(), {flag, *value});
+    }
+    if (s.simulated_participant && (s.task.empty() || s.device == "imu"))
+      throw std::invalid_argument("--simulated-participant needs --task and --device mouse or emg4 "
+                                  "(the simulated IMU participant is not wired yet)");
     if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
     bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
     if (demo && s.label.empty()) s.label = "demo";

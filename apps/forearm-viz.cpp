@@ -80,6 +80,12 @@ int main(int argc, char** argv) {
                  "published on EMG")
       ->capture_default_str()
       ->check(CLI::IsMember({"tracker", "mouse", "keyboard-emg"}));
+  std::string setpoints_from = "any";
+  app.add_option("--setpoints-from", setpoints_from,
+                 "with --input tracker, show the set-points of: any | tracker | mouse (a simulated "
+                 "participant's mouse on the bus)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"any", "tracker", "mouse"}));
   app.add_flag("--operator-panel", operator_panel,
                "open the test conductor's panel in a second window (headless: rendered offscreen "
                "and written as panel_NNNNNN.png next to the frames)");
@@ -122,6 +128,9 @@ int main(int argc, char** argv) {
                     : input == "keyboard-emg" ? viz::InputDevice::KeyboardEmg
                                               : viz::InputDevice::Tracker;
 
+    options.show_setpoints = setpoints_from == "tracker" ? viz::SetpointSource::Tracker
+                             : setpoints_from == "mouse" ? viz::SetpointSource::Mouse
+                                                         : viz::SetpointSource::Any;
     // The surface first: without a display that is the error worth reporting, not the bus.
     std::unique_ptr<viz::RenderSurface> surface =
         headless ? viz::make_osmesa_surface(width, height)

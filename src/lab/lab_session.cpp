@@ -158,14 +158,23 @@ class Session {
     start("recorder", {(fs::path(s_.bin_dir) / "forearm-record").string(), url_arg,
                        "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
                        partial_log_.string()});
-    start("track", node_command("forearm-track", {"--q-sb", s_.q_sb, "--integrator", s_.integrator}));
+    std::vector<std::string> track = {"--q-sb", s_.q_sb, "--integrator", s_.integrator};
+    if (!s_.task.empty() && s_.device == "emg4") track.insert(track.end(), {"--scheme", "emg4"});
+    start("track", node_command("forearm-track", track));
     if (s_.viz) {
       std::vector<std::string> viz = node_command(
           "forearm-viz", {"--frames-dir", (dir_ / "frames").string(), "--frame-every-s", fmt::format("{}", s_.frame_every_s),
                           "--latency-out", (dir_ / "latency.json").string()});
       if (headless_) viz.push_back("--headless");
       if (!s_.task.empty()) {
-        if (s_.device == "mouse") viz.insert(viz.end(), {"--input", "mouse"});
+        // The participant's device: the pointer in the window, or a simulated participant's
+        // mouse on the bus; the tracker's set-points otherwise.
+        if (s_.device == "mouse" && s_.simulated_participant)
+          viz.insert(viz.end(), {"--setpoints-from", "mouse"});
+        else if (s_.device == "mouse")
+          viz.insert(viz.end(), {"--input", "mouse"});
+        else
+          viz.insert(viz.end(), {"--setpoints-from", "tracker"});
         if (!headless_) viz.push_back("--operator-panel");  // the conductor drives the task
         if (!s_.participant_id.empty()) viz.insert(viz.end(), {"--participant", s_.participant_id});
         if (!s_.group.empty()) viz.insert(viz.end(), {"--group", s_.group});
@@ -194,6 +203,11 @@ class Session {
       if (!s_.participant_id.empty()) task.insert(task.end(), {"--participant", s_.participant_id});
       if (!s_.group.empty()) task.insert(task.end(), {"--group", s_.group});
       task.insert(task.end(), s_.task_args.begin(), s_.task_args.end());
+      if (s_.simulated_participant) {
+        std::vector<std::string> person = {"--device", s_.device};
+        person.insert(person.end(), s_.participant_args.begin(), s_.participant_args.end());
+        start("participant", node_command("forearm-participant", person));
+      }
       start("task", node_command("forearm-task", task));
     }
 
@@ -220,6 +234,7 @@ class Session {
           stop_all();
           return finish(0);
         }
+        if (child->name() == "participant" && clean) continue;  // it leaves when the task is done
         if (child->name() == "task" && clean) {
           say("the task is done: stopping the nodes");
           stop_all();
@@ -325,6 +340,7 @@ class Session {
 
   void stop_all() {
     stop_one("task", SIGTERM, 3.0);  // first: a running trial is kept, as aborted
+    stop_one("participant", SIGTERM, 3.0);
     stop_one("acquire", SIGTERM, 3.0);
     pause(0.3);  // the tracker drains the last samples
     if (child("track") && !child("track")->poll()) send_command(control_cmd_t::DEACTIVATE);
@@ -405,6 +421,7 @@ class Session {
                   {"activate", s_.activate}, {"headless", headless_}};
     } else {
       j["run"] = {{"task", s_.task}, {"device", s_.device}, {"task_args", s_.task_args},
+                  {"simulated_participant", s_.simulated_participant}, {"participant_args", s_.participant_args},
                   {"acquire_args", s_.acquire_args}, {"rate_hz", s_.rate_hz}, {"q_sb_wxyz", s_.q_sb},
                   {"integrator", s_.integrator}, {"headless", headless_}, {"results", "tac/"}};
     }

@@ -37,6 +37,9 @@ struct LabSettings {
   std::string participant_id, group;      // a participant's sessions go to <root>/<id>/<date>/
   std::vector<std::string> task_args;     // more forearm-task options, e.g. --runs 1 --autostart
   std::vector<std::string> acquire_args;  // more forearm-acquire options, e.g. --source hid
+  // A simulated participant (forearm-participant) does the task with the device (mouse, emg4).
+  bool simulated_participant = false;
+  std::vector<std::string> participant_args;  // e.g. --day 2 --seed 7
 
   bool viz = true;
   bool headless = false;             // forced on when there is no display

@@ -96,6 +96,10 @@ void VizNode::on_setpoint(const lcm::ReceiveBuffer*, const std::string&,
   // With the mouse as the device the display shows the mouse (already, this frame); a tracker
   // still publishing must not make the cursor jump between the two.
   if (options_.input == InputDevice::Mouse) return;
+  const bool mouse = msg->mode == forearm::setpoint_t::MODE_MOUSE;
+  if ((options_.show_setpoints == SetpointSource::Tracker && mouse) ||
+      (options_.show_setpoints == SetpointSource::Mouse && !mouse))
+    return;
   set_phi(Vec2(msg->phi_rad[0], msg->phi_rad[1]), msg->active, msg->frozen);
   setpoint_unshown_ = true;
   unshown_setpoint_utime_ = msg->utime;

@@ -49,6 +49,9 @@ namespace forearm::viz {
 
 enum class SceneChoice { FromTask, Cursor, Prosthesis };
 enum class InputDevice { Tracker, Mouse, KeyboardEmg };
+// Whose set-points the display shows (with --input tracker): any, only the tracker's, or only
+// mouse set-points from the bus (a simulated participant's mouse, forearm-participant).
+enum class SetpointSource { Any, Tracker, Mouse };
 
 inline constexpr const char* kMouseSetpointSource = "forearm-viz:mouse";
 inline constexpr const char* kKeyboardEmgDeviceId = "forearm-viz:keyboard";
@@ -58,6 +61,7 @@ using bus::kTaskCommand;  // bus/task_commands.hpp
 struct VizNodeOptions {
   SceneChoice scene = SceneChoice::FromTask;
   InputDevice input = InputDevice::Tracker;
+  SetpointSource show_setpoints = SetpointSource::Any;
   std::string participant_id;  // shown on the operator panel
   std::string group;
   double fps = 30.0;

@@ -1,0 +1,53 @@
+// forearm-participant: the simulated participant on the bus (issue 8), for sessions without
+// anyone present: in CI, in the demo, and to pilot a protocol before recruiting.
+
+#include "bus/cli.hpp"
+#include "bus/shutdown.hpp"
+#include "core/participant_file.hpp"
+#include "participant/participant_node.hpp"
+#include "tracker/control_config.hpp"
+
+#include <cstdio>
+
+using namespace forearm;
+
+int main(int argc, char** argv) {
+  CLI::App app{"forearm-participant: a simulated person doing the TAC tasks (reaction time, minimum-jerk "
+               "submovements with Fitts' law durations and signal-dependent noise, corrections, the "
+               "four-channel control's joint-by-joint strategy, learning over days). It watches "
+               "TASK_STATE and the set-points like a person at the screen and acts through the device: "
+               "the mouse (SETPOINT) or the two sEMG electrodes (EMG, for forearm-track --scheme emg4).",
+               "forearm-participant"};
+  app.footer(
+      "Examples:\n"
+      "  forearm-participant --device mouse &  forearm-task --task cursor --device mouse --autostart\n"
+      "  forearm-participant --device emg4 --day 3 --seed 7 --participant-file data/participant/default.json\n"
+      "  forearm-lab --task cursor --device mouse --simulated-participant   (the lab starts it)\n"
+      "Parameters and their sources: data/participant/default.json (the compiled-in defaults).\n");
+  participant::ParticipantNodeSettings s;
+  bus::add_node_options(app, s.bus);
+  std::string device = "mouse", person_file, emg_config;
+  app.add_option("--device", device, "mouse | emg4")->capture_default_str()->check(CLI::IsMember({"mouse", "emg4", "imu"}));
+  app.add_option("--participant-file", person_file, "the person's parameters (JSON with units and sources)");
+  app.add_option("--emg-config", emg_config, "the four-channel parameters the tracker uses (forearm-track --emg-config)");
+  app.add_option("--day", s.day, "training day, for the learning law (1 = first session)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--seed", s.seed, "seed: the same seed is the same person doing the same")->capture_default_str();
+  app.add_option("--rate-hz", s.rate_hz, "model steps per second (mouse set-points / EMG samples)")
+      ->capture_default_str()
+      ->check(CLI::Range(20.0, 2000.0));
+  app.add_option("--duration-s", s.duration_s, "stop after this long (default: when the task runner says done)")
+      ->check(CLI::PositiveNumber);
+
+  return bus::run_main(app, argc, argv, [&] {
+    s.device = parse_tac_device(device);
+    if (!person_file.empty()) s.person = load_participant_settings(person_file);
+    if (!emg_config.empty()) s.four_channel = load_four_channel_config(emg_config);
+    bus::install_shutdown_handler();
+    const participant::ParticipantNodeReport r = participant::run_participant_node(s);
+    std::printf("forearm-participant: %d targets seen, %lld steps, %lld messages published\n", r.targets_seen,
+                (long long)r.steps, (long long)r.published);
+    return 0;
+  });
+}

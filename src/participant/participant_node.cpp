@@ -1,0 +1,165 @@
+#include "participant/participant_node.hpp"
+
+#include "bus/clock.hpp"
+#include "bus/lcm_connection.hpp"
+#include "bus/shutdown.hpp"
+#include "core/participant_emg.hpp"
+#include "core/participant_model.hpp"
+
+#include "forearm/control_cmd_t.hpp"
+#include "forearm/emg_sample_t.hpp"
+#include "forearm/setpoint_t.hpp"
+#include "forearm/task_state_t.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace forearm::participant {
+namespace {
+
+// The mouse's reach: the cursor plot's ±90° (viz/mouse_input.hpp), the joint limits.
+constexpr double kMouseLimitRad = M_PI / 2;
+
+class ParticipantNode {
+ public:
+  explicit ParticipantNode(const ParticipantNodeSettings& s)
+      : s_(s), ch_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), rng_(s.seed ^ 0x9e3779b97f4a7c15ull) {
+    if (s.device == TacDevice::imu)
+      throw std::invalid_argument("--device imu: the simulated IMU participant is not wired yet (use mouse or emg4)");
+    if (!(s.rate_hz >= 20 && s.rate_hz <= 2000)) throw std::invalid_argument("--rate-hz must be in [20, 2000]");
+    validate(s.person);
+    bus::subscribe(*lcm_, ch_.task_state(), &ParticipantNode::on_task_state, this);
+    bus::subscribe(*lcm_, ch_.setpoint(), &ParticipantNode::on_setpoint, this);
+    bus::subscribe(*lcm_, ch_.control_cmd(), &ParticipantNode::on_command, this);
+    begin(TacTask::cursor);
+  }
+
+  ParticipantNodeReport run() {
+    const int64_t period_ns = std::llround(1e9 / s_.rate_hz);
+    const int64_t start_ns = bus::monotonic_ns();
+    int64_t next_ns = start_ns;
+    while (!bus::shutdown_requested()) {
+      const int64_t now_ns = bus::monotonic_ns();
+      if (s_.duration_s > 0 && now_ns - start_ns > std::llround(s_.duration_s * 1e9)) break;
+      if (s_.exit_when_done && done_) break;
+      if (now_ns >= next_ns) {
+        step(double(now_ns - start_ns) * 1e-9, now_ns);
+        next_ns += period_ns;
+        if (next_ns < now_ns) next_ns = now_ns + period_ns;  // fell behind: no burst
+      }
+      const int64_t wait_ms = std::max<int64_t>(0, (next_ns - bus::monotonic_ns()) / 1000000);
+      lcm_->handleTimeout(int(std::min<int64_t>(wait_ms, 5)));
+    }
+    return report_;
+  }
+
+ private:
+  void begin(TacTask task) {
+    ParticipantBlock b;
+    b.device = s_.device;
+    b.task = task;
+    b.day = s_.day;
+    b.v_max_rad_s = s_.four_channel.v_max_rad_s;
+    person_ = participant_begin(s_.person, b, s_.seed + uint64_t(blocks_++), person_.intent);
+    task_ = task;
+  }
+
+  void on_task_state(const lcm::ReceiveBuffer*, const std::string&, const task_state_t* m) {
+    if (m->phase == task_state_t::PHASE_DONE) done_ = true;
+    if (m->task == "none") return;
+    const TacTask task = parse_tac_task(m->task);
+    if (task != task_) begin(task);
+    const bool shown = m->phase == task_state_t::PHASE_WAITING || m->phase == task_state_t::PHASE_RUNNING ||
+                       m->phase == task_state_t::PHASE_IN_TARGET;
+    // A prosthesis trial is shown only once the hand is at its start: before that the person waits.
+    const bool at_start = task != TacTask::prosthesis ||
+                          std::hypot(seen_.x() - m->start_rad[0], seen_.y() - m->start_rad[1]) < 1e-3;
+    view_.target_shown = shown && at_start;
+    const int64_t key = int64_t(m->run) * 100000 + m->trial;
+    if (view_.target_shown && key != view_.target_key) ++report_.targets_seen;
+    view_.target_key = key;
+    view_.target = TargetCircle{Vec2(m->target_rad[0], m->target_rad[1]), m->target_radius_rad};
+    single_dof_ = task == TacTask::single_dof;
+  }
+
+  void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const setpoint_t* m) {
+    // The mouse sees its own cursor; four-channel control sees the tracker's set-point.
+    const bool mine = m->source == kMouseSource;
+    if (s_.device == TacDevice::mouse ? !mine : m->mode != setpoint_t::MODE_FOUR_CHANNEL_EMG) return;
+    seen_ = Vec2(m->phi_rad[0], m->phi_rad[1]);
+    control_active_ = m->active;
+  }
+
+  void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
+    if (m->command != control_cmd_t::SET_SETPOINT || s_.device != TacDevice::mouse) return;
+    const Vec2 start(m->setpoint_rad[0], m->setpoint_rad[1]);
+    if (start.allFinite()) offset_ = start - person_.intent;  // like the viz's mouse (viz_node.cpp)
+  }
+
+  void step(double t_s, int64_t now_ns) {
+    view_.setpoint_rad = seen_;
+    view_.control_active = control_active_;
+    const ParticipantOutput out = participant_step(s_.person, person_, view_, t_s);
+    ++report_.steps;
+    if (s_.device == TacDevice::mouse) publish_mouse(out);
+    else publish_emg(out, now_ns);
+  }
+
+  void publish_mouse(const ParticipantOutput& out) {
+    Vec2 phi = (out.intent_rad + offset_).cwiseMax(-kMouseLimitRad).cwiseMin(kMouseLimitRad);
+    if (single_dof_) phi.y() = 0;  // as the viz's mouse does (§5.5.2)
+    setpoint_t m{};
+    m.utime = bus::host_utime();
+    m.seq = seq_++;
+    m.sample_utime = m.utime;
+    m.sample_seq = m.seq;
+    m.phi_rad[0] = phi.x();
+    m.phi_rad[1] = phi.y();
+    m.active = true;
+    m.mode = setpoint_t::MODE_MOUSE;
+    m.dof = single_dof_ ? int8_t(setpoint_t::DOF_ROTATION_ONLY) : int8_t(setpoint_t::DOF_BOTH);
+    m.source = kMouseSource;
+    lcm_->publish(ch_.setpoint(), &m);
+    seen_ = phi;  // the person sees the cursor move at once
+    ++report_.published;
+  }
+
+  void publish_emg(const ParticipantOutput& out, int64_t now_ns) {
+    const EmgEnvelopes u = emg_envelopes(s_.person.emg, s_.four_channel, out.emg, rng_);
+    emg_sample_t m{};
+    m.utime = bus::host_utime();
+    m.seq = seq_++;
+    m.device_time_us = now_ns / 1000;
+    m.device_id = kEmgDeviceId;
+    m.num_channels = 2;
+    m.envelope_v = {u.u1_v, u.u2_v};
+    m.flags = emg_sample_t::FLAG_SIMULATED;
+    lcm_->publish(ch_.emg(), &m);
+    ++report_.published;
+  }
+
+  ParticipantNodeSettings s_;
+  bus::Channels ch_;
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::mt19937_64 rng_;
+  ParticipantState person_;
+  ParticipantView view_;
+  TacTask task_ = TacTask::cursor;
+  int blocks_ = 0;
+  bool single_dof_ = false;
+  bool done_ = false;
+  Vec2 seen_ = Vec2::Zero();
+  Vec2 offset_ = Vec2::Zero();
+  bool control_active_ = false;
+  int64_t seq_ = 0;
+  ParticipantNodeReport report_;
+};
+
+}  // namespace
+
+ParticipantNodeReport run_participant_node(const ParticipantNodeSettings& settings) {
+  ParticipantNode node(settings);
+  return node.run();
+}
+
+}  // namespace forearm::participant

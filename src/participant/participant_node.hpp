@@ -1,0 +1,45 @@
+#pragma once
+// forearm-participant's node: the simulated participant (core/participant_model.hpp) on the bus,
+// so that a whole TAC session runs without anyone present (issue 8). It sees what a person sees:
+// TASK_STATE (the target) and SETPOINT (the cursor or the hand); it acts through the device:
+//  - mouse: publishes SETPOINT as forearm-viz's mouse would (MODE_MOUSE, source kMouseSource),
+//    and obeys the task runner's SET_SETPOINT (a prosthesis trial's start) by moving its cursor;
+//  - emg4:  publishes the two EMG envelopes (emg_sample_t) for forearm-track's four-channel
+//    control, which turns them into set-points.
+// (IMU control needs the forearm's motion inside the IMU simulator: not here yet.)
+
+#include "bus/node_options.hpp"
+#include "core/four_channel_control.hpp"
+#include "core/participant_settings.hpp"
+#include "core/tac_runner.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace forearm::participant {
+
+inline constexpr const char* kMouseSource = "forearm-participant:mouse";
+inline constexpr const char* kEmgDeviceId = "forearm-participant:emg";
+
+struct ParticipantNodeSettings {
+  bus::NodeOptions bus;
+  ParticipantSettings person;
+  FourChannelSettings four_channel;  // the control the person is adjusted to (the tracker's)
+  TacDevice device = TacDevice::mouse;
+  double day = 1.0;                  // training day (learning law)
+  uint64_t seed = 1;
+  double rate_hz = 200.0;            // model steps (and mouse set-points / EMG samples) per second
+  double duration_s = 0.0;           // 0: until SIGINT/SIGTERM or the task runner says done
+  bool exit_when_done = true;
+};
+
+struct ParticipantNodeReport {
+  int64_t steps = 0;
+  int64_t published = 0;
+  int targets_seen = 0;
+};
+
+// Throws std::invalid_argument for an unsupported device or bad settings.
+ParticipantNodeReport run_participant_node(const ParticipantNodeSettings& settings);
+
+}  // namespace forearm::participant

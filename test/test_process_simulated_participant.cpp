@@ -1,0 +1,63 @@
+// The whole loop without anyone present (issue 8): forearm-lab runs a TAC task with the
+// simulated participant (forearm-participant) as the person, through the real task runner, the
+// real tracker (four-channel sEMG control) or the mouse path, and the headless viz. Every trial
+// must end in success, the results must be in the session folder, and the four-channel control
+// must be slower than the mouse (thesis §6.3.4: 4.5 s vs faster than IMU's 1.6 s).
+#include "core/tac_results.hpp"
+#include "support/run_command.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace forearm;
+using namespace forearm::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+TacSessionData run_simulated(const std::string& device, int trials, const std::string& tag) {
+  TempDir root("simpart-" + tag);
+  const CommandResult r = run_command(
+      {bin("forearm-lab"), "--session-root", root.path(), "--task", "cursor", "--device", device,
+       "--simulated-participant", "--participant-seed", "3", "--runs", "1", "--trials-per-run",
+       std::to_string(trials), "--autostart", "--headless", "--frame-every-s", "2", "--lcm-url",
+       isolated_lcm_url(), "--channel-prefix", "SIMP" + std::to_string(getpid()) + tag + "_"},
+      CommandOptions{120.0, {}, {}});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("the task is done"), std::string::npos) << r.out;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::recursive_directory_iterator(root.path()))
+    if (e.path().filename() == "trials.jsonl") found.push_back(e.path().parent_path());
+  if (found.size() != 1) {
+    ADD_FAILURE() << "expected one results folder, found " << found.size() << "\n" << r.out;
+    return {};
+  }
+  return read_tac_session(found[0].string());
+}
+
+double mean_ct(const TacSessionData& s) {
+  double sum = 0;
+  for (const TacTrialRecord& t : s.trials) sum += t.metrics.completion_time_s;
+  return sum / double(s.trials.size());
+}
+
+TEST(SimulatedParticipantProcess, MouseAndFourChannelCursorSessionsRunToTheEnd) {
+  const TacSessionData mouse = run_simulated("mouse", 4, "m");
+  const TacSessionData emg = run_simulated("emg4", 2, "e");
+  ASSERT_EQ(mouse.trials.size(), 4u);
+  ASSERT_EQ(emg.trials.size(), 2u);
+  for (const auto* s : {&mouse, &emg})
+    for (const TacTrialRecord& t : s->trials) {
+      EXPECT_EQ(t.outcome, TrialPhase::success) << s->info.device << " trial " << t.trial;
+      EXPECT_GT(t.metrics.path_efficiency, 0.3);
+      EXPECT_LE(t.metrics.path_efficiency, 1.0 + 1e-9);
+    }
+  EXPECT_EQ(mouse.info.device, "mouse");
+  EXPECT_EQ(emg.info.device, "emg4");
+  // Sequential joints at velocity control's pace are slower than pointing (§6.3.4).
+  EXPECT_LT(mean_ct(mouse), mean_ct(emg));
+  EXPECT_LT(mean_ct(mouse), 2.0);
+}
+
+}  // namespace
