@@ -23,7 +23,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 300
 
 demo: build
-	@$(BUILD)/bin/forearm-lab --session-root $(DEMO_DIR) --demo
+	@bash scripts/demo.sh $(BUILD) $(DEMO_DIR)
 
 bench: setup
 	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) -DFOREARM_BENCH=ON > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
