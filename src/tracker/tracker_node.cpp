@@ -78,7 +78,11 @@ class TrackerNode {
       // Short timeout: staleness must be noticed within a few ms of the limit.
       lcm_->handleTimeout(5);
       const double now = host_seconds();
-      if (tracker_.check_stale(now)) publish_setpoint(now);  // announce the freeze at once
+      if (tracker_.check_stale(now)) {  // announce the freeze, and why, at once
+        publish_setpoint(now);
+        publish_status(now);
+        was_active_ = false;
+      }
       if (now >= next_status) {
         publish_status(now);
         next_status = now + settings_.status_period_s;
@@ -110,6 +114,10 @@ class TrackerNode {
     if (tracker_.take_calibration_finished()) finish_calibration();
     // Under the four-channel control the set-point moves with the EMG samples instead.
     if (tracker_.settings().scheme == ControlScheme::kImuOrientation) publish_setpoint(host_seconds());
+    // Control switched off by the safety logic (a bad sample, a clock jump): say why at once,
+    // not with the next periodic status.
+    if (was_active_ && !tracker_.control_active()) publish_status(host_seconds());
+    was_active_ = tracker_.control_active();
   }
 
   void on_emg(const lcm::ReceiveBuffer*, const std::string&, const emg_sample_t* m) {
@@ -331,6 +339,7 @@ class TrackerNode {
   int64_t last_sample_utime_ = 0, last_sample_seq_ = -1;
   int8_t emg_joint_ = 0;
   double emg_velocity_ = 0.0;
+  bool was_active_ = false;  // control on after the previous sample
   bool last_phase_ended_ = false;
   int64_t alignment_seq_ = 0;
   std::string alignment_id_;
