@@ -2,6 +2,7 @@
 // device over the bus and writes the session's results as the trials happen.
 
 #include "bus/cli.hpp"
+#include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
 #include "core/tac_schedule.hpp"
 #include "task/task_node.hpp"
@@ -15,19 +16,6 @@
 #include <string>
 
 using namespace forearm;
-
-namespace {
-
-std::string local_time(const char* format) {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char buf[64];
-  std::strftime(buf, sizeof buf, format, &tm);
-  return buf;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"forearm-task: the TAC task runner. Shows the targets of a schedule one by one on "
@@ -124,10 +112,10 @@ int main(int argc, char** argv) {
     s.runner.device = parse_tac_device(device);
     const std::string task = to_string(s.schedule.task);
     if (s.info.session_id.empty())
-      s.info.session_id = s.info.participant_id + "-" + local_time("%Y%m%d-%H%M%S");
+      s.info.session_id = s.info.participant_id + "-" + bus::local_time_text("%Y%m%d-%H%M%S");
     if (s.results_dir.empty())
       s.results_dir = fmt::format("{}/{}/{}/{}-{}-{}", results_root, s.info.participant_id,
-                                  local_time("%Y-%m-%d"), local_time("%H%M%S"), task, device);
+                                  bus::local_time_text("%Y-%m-%d"), bus::local_time_text("%H%M%S"), task, device);
     bus::install_shutdown_handler();
     std::fprintf(stderr, "forearm-task: %s with %s, schedule %s, results in %s%s\n", task.c_str(),
                  device.c_str(), schedule_id(s.schedule).c_str(), s.results_dir.c_str(),

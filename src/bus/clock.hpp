@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <ctime>
+#include <string>
 
 namespace forearm::bus {
 
@@ -27,6 +28,15 @@ inline void sleep_until_monotonic_ns(int64_t deadline_ns) {
   ts.tv_nsec = deadline_ns % 1000000000;
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
   }
+}
+
+// The local wall time now as strftime(format) gives it, e.g. "%Y-%m-%d" for folder names.
+inline std::string local_time_text(const char* format) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[64];
+  return std::string(buf, std::strftime(buf, sizeof buf, format, &tm));
 }
 
 }  // namespace forearm::bus

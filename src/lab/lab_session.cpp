@@ -31,29 +31,11 @@ namespace {
 
 double now_s() { return double(bus::monotonic_ns()) * 1e-9; }
 
-std::string timestamp_for_folder() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
-  return buf;
-}
-
-std::string local_date() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-  return buf;
-}
-
 // <root>/<stamp>-<label>, or for a participant <root>/<id>/<date>/<stamp>-<label>.
 fs::path make_session_folder(const LabSettings& s) {
   fs::path root = s.session_root;
-  if (!s.participant_id.empty()) root = root / s.participant_id / local_date();
-  const fs::path base = root / (timestamp_for_folder() + "-" + s.label);
+  if (!s.participant_id.empty()) root = root / s.participant_id / bus::local_time_text("%Y-%m-%d");
+  const fs::path base = root / (bus::local_time_text("%Y%m%d-%H%M%S") + "-" + s.label);
   fs::path dir = base;
   for (int i = 2; fs::exists(dir); ++i) dir = base.string() + "-" + std::to_string(i);
   std::error_code ec;
