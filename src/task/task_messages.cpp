@@ -4,6 +4,21 @@
 
 namespace forearm::task {
 
+namespace {
+
+// Both messages carry the target the same way: centre, radius and start in rad.
+template <typename Message>
+void set_target(Message& m, const ScheduledTarget& target) {
+  const TrialTarget t = trial_target(target);
+  m.target_rad[0] = t.circle.centre.x();
+  m.target_rad[1] = t.circle.centre.y();
+  m.target_radius_rad = t.circle.radius;
+  m.start_rad[0] = t.start_rad.x();
+  m.start_rad[1] = t.start_rad.y();
+}
+
+}  // namespace
+
 int8_t task_phase(const RunnerView& v) {
   switch (v.phase) {
     case RunnerPhase::idle: return task_state_t::PHASE_IDLE;
@@ -36,12 +51,7 @@ task_state_t task_state_message(const RunnerView& v, const TacRunner& runner,
   m.trial = v.trial;
   m.trials_in_run = v.trials_in_run;
   m.phase = task_phase(v);
-  const TrialTarget t = trial_target(v.target);
-  m.target_rad[0] = t.circle.centre.x();
-  m.target_rad[1] = t.circle.centre.y();
-  m.target_radius_rad = t.circle.radius;
-  m.start_rad[0] = t.start_rad.x();
-  m.start_rad[1] = t.start_rad.y();
+  set_target(m, v.target);
   m.cursor_rad[0] = v.cursor_rad.x();
   m.cursor_rad[1] = v.cursor_rad.y();
   m.is_origin_target = v.target.kind == TargetKind::origin;
@@ -65,12 +75,7 @@ trial_result_t trial_result_message(const TacTrialRecord& r, const TacSessionInf
   m.trial = r.trial;
   m.is_origin_target = r.target.kind == TargetKind::origin;
   m.success = r.outcome == TrialPhase::success;
-  const TrialTarget t = trial_target(r.target);
-  m.target_rad[0] = t.circle.centre.x();
-  m.target_rad[1] = t.circle.centre.y();
-  m.target_radius_rad = t.circle.radius;
-  m.start_rad[0] = t.start_rad.x();
-  m.start_rad[1] = t.start_rad.y();
+  set_target(m, r.target);
   m.t_start_s = event_time_s(r, TrialEventType::start);
   m.t_first_move_s = event_time_s(r, TrialEventType::first_movement);
   m.t_final_entry_s = final_entry_time_s(r);
