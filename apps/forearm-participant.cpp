@@ -4,6 +4,7 @@
 #include "bus/cli.hpp"
 #include "bus/shutdown.hpp"
 #include "core/participant_file.hpp"
+#include "core/participant_population.hpp"
 #include "participant/participant_node.hpp"
 #include "tracker/control_config.hpp"
 
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  forearm-participant --device mouse &  forearm-task --task cursor --device mouse --autostart\n"
       "  forearm-participant --device emg4 --day 3 --seed 7 --participant-file data/participant/default.json\n"
+      "      (seed 7 is one person of the population the file describes; --population-mean for its mean)\n"
       "  forearm-lab --task cursor --device mouse --simulated-participant   (the lab starts it)\n"
       "Parameters and their sources: data/participant/default.json (the compiled-in defaults).\n");
   participant::ParticipantNodeSettings s;
@@ -34,6 +36,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1000.0));
   app.add_option("--seed", s.seed, "seed: the same seed is the same person doing the same")->capture_default_str();
+  bool population_mean = false;
+  app.add_flag("--population-mean", population_mean,
+               "be the population's mean person instead of the individual the seed draws "
+               "(core/participant_population.hpp: between-person spread of speed and precision)");
   app.add_option("--rate-hz", s.rate_hz, "model steps per second (mouse set-points / EMG samples)")
       ->capture_default_str()
       ->check(CLI::Range(20.0, 2000.0));
@@ -44,6 +50,7 @@ int main(int argc, char** argv) {
     s.device = parse_tac_device(device);
     if (!person_file.empty()) s.person = load_participant_settings(person_file);
     if (!emg_config.empty()) s.four_channel = load_four_channel_config(emg_config);
+    if (!population_mean) s.person = individual_participant(s.person, PopulationSpread{}, s.seed);
     bus::install_shutdown_handler();
     const participant::ParticipantNodeReport r = participant::run_participant_node(s);
     std::printf("forearm-participant: %d targets seen, %lld steps, %lld messages published\n", r.targets_seen,
