@@ -94,7 +94,7 @@ target_link_libraries(forearm_task PUBLIC forearm_core forearm_bus)
 
 # The simulated participant's bus glue (the model itself is in core).
 forearm_library(forearm_participant participant)
-target_link_libraries(forearm_participant PUBLIC forearm_core forearm_bus forearm_tracker)
+target_link_libraries(forearm_participant PUBLIC forearm_core forearm_bus forearm_tracker forearm_acquisition)
 
 forearm_library(forearm_lab lab)
 target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus nlohmann_json::nlohmann_json)

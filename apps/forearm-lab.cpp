@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   app.add_flag("--autostart", autostart, "task: start without the operator's Start");
   std::string person_day, person_seed, person_file;
   app.add_flag("--simulated-participant", s.simulated_participant,
-               "task: a simulated participant (forearm-participant) does it, with --device mouse or emg4");
+               "task: a simulated participant (forearm-participant) does it with the --device");
   app.add_option("--participant-day", person_day, "simulated participant: training day (learning)");
   app.add_option("--participant-seed", person_seed, "simulated participant: seed");
   app.add_option("--participant-file", person_file, "simulated participant: parameters (JSON)");
@@ -96,9 +96,11 @@ int main(int argc, char** argv) {
       if (!s.simulated_participant) throw std::invalid_argument("--participant-* options need --simulated-participant");
       s.participant_args.insert(s.participant_args.end(), {flag, *value});
     }
-    if (s.simulated_participant && (s.task.empty() || s.device == "imu"))
-      throw std::invalid_argument("--simulated-participant needs --task and --device mouse or emg4 "
-                                  "(the simulated IMU participant is not wired yet)");
+    if (s.simulated_participant && s.task.empty())
+      throw std::invalid_argument("--simulated-participant needs --task");
+    if (s.simulated_participant && s.device == "imu" && s.q_sb != "1,0,0,0")
+      throw std::invalid_argument("--simulated-participant with --device imu: the simulated forearm "
+                                  "carries the sensor unturned; leave --q-sb at 1,0,0,0");
     if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
     bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
     if (demo && s.label.empty()) s.label = "demo";

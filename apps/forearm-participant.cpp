@@ -17,11 +17,13 @@ int main(int argc, char** argv) {
                "submovements with Fitts' law durations and signal-dependent noise, corrections, the "
                "four-channel control's joint-by-joint strategy, learning over days). It watches "
                "TASK_STATE and the set-points like a person at the screen and acts through the device: "
-               "the mouse (SETPOINT) or the two sEMG electrodes (EMG, for forearm-track --scheme emg4).",
+               "the mouse (SETPOINT), the two sEMG electrodes (EMG, for forearm-track --scheme emg4), or "
+               "the forearm with the IMU on it (IMU, for forearm-track's orientation control).",
                "forearm-participant"};
   app.footer(
       "Examples:\n"
       "  forearm-participant --device mouse &  forearm-task --task cursor --device mouse --autostart\n"
+      "  forearm-participant --device imu --rate-hz 100 &  forearm-track &  forearm-task --device imu --autostart\n"
       "  forearm-participant --device emg4 --day 3 --seed 7 --participant-file data/participant/default.json\n"
       "      (seed 7 is one person of the population the file describes; --population-mean for its mean)\n"
       "  forearm-lab --task cursor --device mouse --simulated-participant   (the lab starts it)\n"
@@ -29,7 +31,15 @@ int main(int argc, char** argv) {
   participant::ParticipantNodeSettings s;
   bus::add_node_options(app, s.bus);
   std::string device = "mouse", person_file, emg_config;
-  app.add_option("--device", device, "mouse | emg4")->capture_default_str()->check(CLI::IsMember({"mouse", "emg4", "imu"}));
+  app.add_option("--device", device, "mouse | emg4 | imu (then this process is the simulated IMU, in place of forearm-acquire)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"mouse", "emg4", "imu"}));
+  app.add_option("--gain", s.gain, "imu: the control law's k (forearm-track --gain) the person is used to")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--imu-preset", s.imu_preset, "imu: the simulated sensor: ideal | bmx055 | thesis")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ideal", "bmx055", "thesis"}));
   app.add_option("--participant-file", person_file, "the person's parameters (JSON with units and sources)");
   app.add_option("--emg-config", emg_config, "the four-channel parameters the tracker uses (forearm-track --emg-config)");
   app.add_option("--day", s.day, "training day, for the learning law (1 = first session)")

@@ -13,8 +13,8 @@ echo "== 1/3 the scripted live session =="
 "$bin/forearm-lab" --session-root "$sessions" --demo
 
 echo
-echo "== 2/3 TAC cursor task with the simulated participant (mouse, then four-channel sEMG) =="
-for device in mouse emg4; do
+echo "== 2/3 TAC cursor task with the simulated participant (mouse, IMU control, four-channel sEMG) =="
+for device in mouse imu emg4; do
   trials=6
   [ "$device" = emg4 ] && trials=4
   "$bin/forearm-lab" --session-root "$sessions" --task cursor --device "$device" \

@@ -1,8 +1,9 @@
 // The whole loop without anyone present (issue 8): forearm-lab runs a TAC task with the
 // simulated participant (forearm-participant) as the person, through the real task runner, the
-// real tracker (four-channel sEMG control) or the mouse path, and the headless viz. Every trial
-// must end in success, the results must be in the session folder, and the four-channel control
-// must be slower than the mouse (thesis §6.3.4: 4.5 s vs faster than IMU's 1.6 s).
+// real tracker (IMU orientation control from the simulated IMU the person's forearm moves, or
+// four-channel sEMG control) or the mouse path, and the headless viz. Every trial must end in
+// success, the results must be in the session folder, and the thesis' ordering must hold
+// (§6.3.4: the mouse faster than IMU control, 1.6 s, faster than four-channel control, 4.5 s).
 #include "core/tac_results.hpp"
 #include "support/run_command.hpp"
 
@@ -42,12 +43,14 @@ double mean_ct(const TacSessionData& s) {
   return sum / double(s.trials.size());
 }
 
-TEST(SimulatedParticipantProcess, MouseAndFourChannelCursorSessionsRunToTheEnd) {
+TEST(SimulatedParticipantProcess, MouseImuAndFourChannelCursorSessionsRunToTheEnd) {
   const TacSessionData mouse = run_simulated("mouse", 4, "m");
+  const TacSessionData imu = run_simulated("imu", 4, "i");
   const TacSessionData emg = run_simulated("emg4", 2, "e");
   ASSERT_EQ(mouse.trials.size(), 4u);
+  ASSERT_EQ(imu.trials.size(), 4u);
   ASSERT_EQ(emg.trials.size(), 2u);
-  for (const auto* s : {&mouse, &emg})
+  for (const auto* s : {&mouse, &imu, &emg})
     for (const TacTrialRecord& t : s->trials) {
       EXPECT_EQ(t.outcome, TrialPhase::success) << s->info.device << " trial " << t.trial;
       EXPECT_GT(t.metrics.path_efficiency, 0.3);
@@ -55,8 +58,10 @@ TEST(SimulatedParticipantProcess, MouseAndFourChannelCursorSessionsRunToTheEnd) 
     }
   EXPECT_EQ(mouse.info.device, "mouse");
   EXPECT_EQ(emg.info.device, "emg4");
-  // Sequential joints at velocity control's pace are slower than pointing (§6.3.4).
-  EXPECT_LT(mean_ct(mouse), mean_ct(emg));
+  EXPECT_EQ(imu.info.device, "imu");
+  // Pointing, then the forearm, then sequential joints at velocity control's pace (§6.3.4).
+  EXPECT_LT(mean_ct(mouse), mean_ct(imu));
+  EXPECT_LT(mean_ct(imu), mean_ct(emg));
   EXPECT_LT(mean_ct(mouse), 2.0);
 }
 

@@ -120,6 +120,10 @@ class SimulatedImu {
   const SimulatedImuSettings& settings() const { return settings_; }
   int64_t device_time_us(int64_t k) const;
 
+  // Appends a keyframe to the motion while it runs (a live motion, e.g. the simulated
+  // participant's forearm): keyframes must come in time order and ahead of the samples read.
+  void extend_motion(const MotionKeyframe& keyframe) { settings_.motion.keyframes.push_back(keyframe); }
+
  private:
   struct Pose {
     Quat q_nb;

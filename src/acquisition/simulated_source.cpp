@@ -41,6 +41,7 @@ SourceState SimulatedSource::read(std::vector<SourceReading>& out, int64_t deadl
   }
   SourceReading r;
   r.truth.emplace();
+  if (settings_.before_sample) settings_.before_sample(double(imu_.device_time_us(k)) * 1e-6, imu_);
   r.imu = imu_.sample(k, &*r.truth);
   r.flags = imu_sample_t::FLAG_SIMULATED;
   if (std::isfinite(r.imu.temperature_c)) r.flags |= imu_sample_t::FLAG_TEMPERATURE_VALID;

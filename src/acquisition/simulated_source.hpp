@@ -9,6 +9,7 @@
 #include "acquisition/simulated_emg.hpp"
 #include "acquisition/simulated_imu.hpp"
 
+#include <functional>
 #include <optional>
 #include <random>
 
@@ -18,6 +19,8 @@ struct SimulatedSourceSettings {
   double duration_s = 0.0;        // 0: endless
   double drop_probability = 0.0;  // per sample
   std::optional<EmgScript> emg;   // EMG envelopes published with every IMU sample
+  // Called before each sample with its device time (s), e.g. to extend a live motion.
+  std::function<void(double t_s, SimulatedImu& imu)> before_sample;
 };
 
 class SimulatedSource : public SampleSource {

@@ -176,17 +176,21 @@ class Session {
                                      "--motion-duration", fmt::format("{}", s_.motion_s), "--rest",
                                      fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb}));
     } else {
-      std::vector<std::string> args = {"--rate", fmt::format("{}", s_.rate_hz), "--q-sb", s_.q_sb};
-      if (std::find(s_.acquire_args.begin(), s_.acquire_args.end(), "--motion") == s_.acquire_args.end())
-        args.insert(args.end(), {"--motion", "static"});
-      args.insert(args.end(), s_.acquire_args.begin(), s_.acquire_args.end());
-      start("acquire", node_command("forearm-acquire", args));
+      // A simulated participant with the IMU is the IMU itself: its forearm moves the simulator.
+      if (!(s_.simulated_participant && s_.device == "imu")) {
+        std::vector<std::string> args = {"--rate", fmt::format("{}", s_.rate_hz), "--q-sb", s_.q_sb};
+        if (std::find(s_.acquire_args.begin(), s_.acquire_args.end(), "--motion") == s_.acquire_args.end())
+          args.insert(args.end(), {"--motion", "static"});
+        args.insert(args.end(), s_.acquire_args.begin(), s_.acquire_args.end());
+        start("acquire", node_command("forearm-acquire", args));
+      }
       std::vector<std::string> task = {"--task", s_.task, "--device", s_.device, "--results", (dir_ / "tac").string()};
       if (!s_.participant_id.empty()) task.insert(task.end(), {"--participant", s_.participant_id});
       if (!s_.group.empty()) task.insert(task.end(), {"--group", s_.group});
       task.insert(task.end(), s_.task_args.begin(), s_.task_args.end());
       if (s_.simulated_participant) {
         std::vector<std::string> person = {"--device", s_.device};
+        if (s_.device == "imu") person.insert(person.end(), {"--rate-hz", fmt::format("{}", s_.rate_hz)});
         person.insert(person.end(), s_.participant_args.begin(), s_.participant_args.end());
         start("participant", node_command("forearm-participant", person));
       }

@@ -1,9 +1,12 @@
 #include "participant/participant_node.hpp"
 
+#include "acquisition/acquire_node.hpp"
+#include "acquisition/simulated_source.hpp"
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
 #include "bus/shutdown.hpp"
 #include "core/participant_emg.hpp"
+#include "core/participant_imu.hpp"
 #include "core/participant_model.hpp"
 
 #include "forearm/control_cmd_t.hpp"
@@ -19,19 +22,39 @@ namespace {
 
 // The mouse's reach: the cursor plot's ±90° (viz/mouse_input.hpp), the joint limits.
 constexpr double kMouseLimitRad = M_PI / 2;
+constexpr double kRelaxTimeConstantS = 0.4;  // the arm's drift back to neutral between trials
 
 class ParticipantNode {
  public:
   explicit ParticipantNode(const ParticipantNodeSettings& s)
       : s_(s), ch_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), rng_(s.seed ^ 0x9e3779b97f4a7c15ull) {
-    if (s.device == TacDevice::imu)
-      throw std::invalid_argument("--device imu: the simulated IMU participant is not wired yet (use mouse or emg4)");
     if (!(s.rate_hz >= 20 && s.rate_hz <= 2000)) throw std::invalid_argument("--rate-hz must be in [20, 2000]");
     validate(s.person);
     bus::subscribe(*lcm_, ch_.task_state(), &ParticipantNode::on_task_state, this);
     bus::subscribe(*lcm_, ch_.setpoint(), &ParticipantNode::on_setpoint, this);
     bus::subscribe(*lcm_, ch_.control_cmd(), &ParticipantNode::on_command, this);
     begin(TacTask::cursor);
+    tremor_ = tremor_begin(s.person.tremor, rng_);
+  }
+
+  // IMU control: the person's forearm moves a simulated IMU (forearm-acquire's simulator and node,
+  // in this process): before each sample the model steps and the forearm's pose is appended to
+  // the simulator's motion. The click goes out as a CONTROL_CMD ACTIVATE.
+  ParticipantNodeReport run_imu() {
+    SimulatedImuSettings imu;
+    imu.rate_hz = s_.rate_hz;
+    imu.seed = s_.seed;
+    apply_imu_preset(imu, s_.imu_preset);
+    imu.motion.name = "participant";  // no keyframes yet: the forearm horizontal, at rest
+    SimulatedSourceSettings src;
+    src.duration_s = s_.duration_s;
+    src.before_sample = [this](double t_s, SimulatedImu& sim) { step_forearm(t_s, sim); };
+    SimulatedSource source(imu, src);
+    AcquireNodeSettings a;
+    a.bus = s_.bus;
+    a.motion_name = "participant";
+    run_acquire_node(a, source);  // until SIGINT/SIGTERM, or the task runner says done (below)
+    return report_;
   }
 
   ParticipantNodeReport run() {
@@ -83,9 +106,11 @@ class ParticipantNode {
   }
 
   void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const setpoint_t* m) {
-    // The mouse sees its own cursor; four-channel control sees the tracker's set-point.
+    // The mouse sees its own cursor; the control schemes see the tracker's set-point.
     const bool mine = m->source == kMouseSource;
-    if (s_.device == TacDevice::mouse ? !mine : m->mode != setpoint_t::MODE_FOUR_CHANNEL_EMG) return;
+    const int8_t mode = s_.device == TacDevice::emg4 ? int8_t(setpoint_t::MODE_FOUR_CHANNEL_EMG)
+                                                     : int8_t(setpoint_t::MODE_IMU_ORIENTATION);
+    if (s_.device == TacDevice::mouse ? !mine : m->mode != mode) return;
     seen_ = Vec2(m->phi_rad[0], m->phi_rad[1]);
     control_active_ = m->active;
   }
@@ -103,6 +128,52 @@ class ParticipantNode {
     ++report_.steps;
     if (s_.device == TacDevice::mouse) publish_mouse(out);
     else publish_emg(out, now_ns);
+  }
+
+  void step_forearm(double t_s, SimulatedImu& sim) {
+    while (lcm_->handleTimeout(0) > 0) {
+    }
+    if (s_.exit_when_done && done_) bus::shutdown_flag().store(true);  // ends run_acquire_node
+    view_.setpoint_rad = seen_;
+    view_.control_active = control_active_;
+    const ParticipantOutput out = participant_step(s_.person, person_, view_, t_s);
+    ++report_.steps;
+    if (out.click) publish_click();
+    const double dt = last_t_s_ < 0 ? 0.0 : t_s - last_t_s_;
+    last_t_s_ = t_s;
+    if (control_active_ && view_.target_shown) {
+      // Control follows the forearm from the activation on (eq. 5.21): the arm moves by the
+      // intended change since then, through the person's internal model of the gain.
+      if (!driving_) {
+        driving_ = true;
+        arm_at_activation_ = arm_;
+        intent_at_activation_ = out.intent_rad;
+      }
+      const ForearmAngles d = forearm_angles_for_intent(out.intent_rad - intent_at_activation_, s_.gain);
+      arm_ = {arm_at_activation_.yaw_rad + d.yaw_rad, arm_at_activation_.pitch_rad + d.pitch_rad};
+    } else {
+      // Control off (between trials): the arm drifts back towards neutral, as people do,
+      // so that the angles do not wander over a session; the set-point does not move.
+      driving_ = false;
+      const double f = std::exp(-dt / kRelaxTimeConstantS);
+      arm_ = {arm_.yaw_rad * f, arm_.pitch_rad * f};
+    }
+    const ForearmAngles tremor = tremor_at(s_.person.tremor, tremor_, t_s);
+    MotionKeyframe k;
+    k.t_s = t_s;
+    k.yaw_rad = arm_.yaw_rad + tremor.yaw_rad;
+    k.pitch_rad = arm_.pitch_rad + tremor.pitch_rad;
+    sim.extend_motion(k);
+  }
+
+  void publish_click() {
+    control_cmd_t c{};
+    c.utime = bus::host_utime();
+    c.seq = click_seq_++;
+    c.command = control_cmd_t::ACTIVATE;
+    c.source = kClickSource;
+    lcm_->publish(ch_.control_cmd(), &c);
+    ++report_.published;
   }
 
   void publish_mouse(const ParticipantOutput& out) {
@@ -148,6 +219,12 @@ class ParticipantNode {
   int blocks_ = 0;
   bool single_dof_ = false;
   bool done_ = false;
+  TremorState tremor_;
+  ForearmAngles arm_, arm_at_activation_;
+  Vec2 intent_at_activation_ = Vec2::Zero();
+  bool driving_ = false;
+  double last_t_s_ = -1.0;
+  int64_t click_seq_ = 0;
   Vec2 seen_ = Vec2::Zero();
   Vec2 offset_ = Vec2::Zero();
   bool control_active_ = false;
@@ -159,7 +236,7 @@ class ParticipantNode {
 
 ParticipantNodeReport run_participant_node(const ParticipantNodeSettings& settings) {
   ParticipantNode node(settings);
-  return node.run();
+  return settings.device == TacDevice::imu ? node.run_imu() : node.run();
 }
 
 }  // namespace forearm::participant

@@ -5,8 +5,11 @@
 //  - mouse: publishes SETPOINT as forearm-viz's mouse would (MODE_MOUSE, source kMouseSource),
 //    and obeys the task runner's SET_SETPOINT (a prosthesis trial's start) by moving its cursor;
 //  - emg4:  publishes the two EMG envelopes (emg_sample_t) for forearm-track's four-channel
-//    control, which turns them into set-points.
-// (IMU control needs the forearm's motion inside the IMU simulator: not here yet.)
+//    control, which turns them into set-points;
+//  - imu:   is the IMU: the person's forearm (the intent through their internal model of the
+//    control law, participant_imu.hpp, plus tremor) moves forearm-acquire's simulator, published
+//    by the acquire node's code (IMU, IMU_TRUTH, ACQUIRE_STATUS), in place of forearm-acquire;
+//    the click that starts an attempt is a CONTROL_CMD ACTIVATE (source kClickSource).
 
 #include "bus/node_options.hpp"
 #include "core/four_channel_control.hpp"
@@ -20,6 +23,7 @@ namespace forearm::participant {
 
 inline constexpr const char* kMouseSource = "forearm-participant:mouse";
 inline constexpr const char* kEmgDeviceId = "forearm-participant:emg";
+inline constexpr const char* kClickSource = "forearm-participant:click";
 
 struct ParticipantNodeSettings {
   bus::NodeOptions bus;
@@ -28,7 +32,9 @@ struct ParticipantNodeSettings {
   TacDevice device = TacDevice::mouse;
   double day = 1.0;                  // training day (learning law)
   uint64_t seed = 1;
-  double rate_hz = 200.0;            // model steps (and mouse set-points / EMG samples) per second
+  double rate_hz = 200.0;            // model steps (mouse set-points / EMG / IMU samples) per second
+  double gain = 5.0;                 // imu: the control law's k the person is used to (eq. 5.21)
+  std::string imu_preset = "ideal";  // imu: the simulated sensor (forearm-acquire --preset)
   double duration_s = 0.0;           // 0: until SIGINT/SIGTERM or the task runner says done
   bool exit_when_done = true;
 };
