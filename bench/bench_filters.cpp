@@ -9,6 +9,7 @@
 // textbook_filters.hpp, the code before it was written for its dependency chain) and the float
 // Euler step of bench_orientation_update (the way a small C AHRS library does it). Read the ratios.
 
+#include "reference_float_euler.hpp"
 #include "core/orientation_estimator.hpp"
 #include "support/textbook_filters.hpp"
 
@@ -114,17 +115,10 @@ void BM_ReferenceFloatEuler(benchmark::State& state) {
   const Inputs& in = inputs();
   std::vector<std::array<float, 3>> omega(in.gyro.size());
   for (size_t k = 0; k < omega.size(); ++k) omega[k] = {float(in.gyro[k].x()), float(in.gyro[k].y()), float(in.gyro[k].z())};
-  struct QuatF {
-    float w, x, y, z;
-  } q{1, 0, 0, 0};
+  bench::QuatF q{1, 0, 0, 0};
   size_t i = 0;
   for (auto _ : state) {
-    const float h = 0.5f * 0.001f;
-    const float wx = omega[i][0] * h, wy = omega[i][1] * h, wz = omega[i][2] * h;
-    QuatF r{q.w - q.x * wx - q.y * wy - q.z * wz, q.x + q.w * wx + q.y * wz - q.z * wy,
-            q.y + q.w * wy - q.x * wz + q.z * wx, q.z + q.w * wz + q.x * wy - q.y * wx};
-    const float inv = 1.0f / std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
-    q = {r.w * inv, r.x * inv, r.y * inv, r.z * inv};
+    q = bench::float_euler_step(q, omega[i], 0.5f * 0.001f);
     i = (i + 1) & 1023;
     benchmark::DoNotOptimize(q);
   }

@@ -3,6 +3,7 @@
 // latency-bound chain, not independent streams. The reference is the same Euler step in float,
 // the way a small C AHRS library (x-io Fusion's gyro-only path) does it; read the ratios.
 
+#include "reference_float_euler.hpp"
 #include "core/orientation_integration.hpp"
 
 #include <benchmark/benchmark.h>
@@ -38,23 +39,14 @@ void BM_OrientationUpdate(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_OrientationUpdate, Integrator::kEuler)->Name("orientation_update/euler");
 BENCHMARK_TEMPLATE(BM_OrientationUpdate, Integrator::kExact)->Name("orientation_update/exact");
 
-struct QuatF {
-  float w, x, y, z;
-};
-
 void BM_ReferenceFloatEuler(benchmark::State& state) {
   const std::vector<Vec3> omega64 = rates();
   std::vector<std::array<float, 3>> omega(omega64.size());
   for (size_t k = 0; k < omega.size(); ++k) omega[k] = {float(omega64[k].x()), float(omega64[k].y()), float(omega64[k].z())};
-  QuatF q{1, 0, 0, 0};
+  bench::QuatF q{1, 0, 0, 0};
   size_t i = 0;
   for (auto _ : state) {
-    const float h = 0.5f * 0.001f;
-    const float wx = omega[i][0] * h, wy = omega[i][1] * h, wz = omega[i][2] * h;
-    QuatF r{q.w - q.x * wx - q.y * wy - q.z * wz, q.x + q.w * wx + q.y * wz - q.z * wy,
-            q.y + q.w * wy - q.x * wz + q.z * wx, q.z + q.w * wz + q.x * wy - q.y * wx};
-    const float inv = 1.0f / std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
-    q = {r.w * inv, r.x * inv, r.y * inv, r.z * inv};
+    q = bench::float_euler_step(q, omega[i], 0.5f * 0.001f);
     i = (i + 1) & 1023;
     benchmark::DoNotOptimize(q);
   }
