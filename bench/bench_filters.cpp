@@ -42,11 +42,12 @@ const Inputs& inputs() {
   return in;
 }
 
-template <auto kStep>
-void BM_Madgwick(benchmark::State& state) {
+// One filter's step, chained: Settings and State are the filter's, kStep its step function.
+template <typename Settings, typename State, auto kStep>
+void BM_FilterStep(benchmark::State& state) {
   const Inputs& in = inputs();
-  MadgwickSettings s;
-  MadgwickState st;
+  Settings s;
+  State st;
   size_t i = 0;
   for (auto _ : state) {
     kStep(s, st, in.gyro[i], in.accel[i], 0.001);
@@ -55,24 +56,12 @@ void BM_Madgwick(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_TEMPLATE(BM_Madgwick, madgwick_step)->Name("filter_step/madgwick");
-BENCHMARK_TEMPLATE(BM_Madgwick, test::textbook_madgwick_step)->Name("reference/madgwick_textbook");
-
-template <auto kStep>
-void BM_Mahony(benchmark::State& state) {
-  const Inputs& in = inputs();
-  MahonySettings s;
-  MahonyState st;
-  size_t i = 0;
-  for (auto _ : state) {
-    kStep(s, st, in.gyro[i], in.accel[i], 0.001);
-    i = (i + 1) & 1023;
-    benchmark::DoNotOptimize(st.q);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK_TEMPLATE(BM_Mahony, mahony_step)->Name("filter_step/mahony");
-BENCHMARK_TEMPLATE(BM_Mahony, test::textbook_mahony_step)->Name("reference/mahony_textbook");
+BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, madgwick_step)->Name("filter_step/madgwick");
+BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, test::textbook_madgwick_step)
+    ->Name("reference/madgwick_textbook");
+BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step)->Name("filter_step/mahony");
+BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, test::textbook_mahony_step)
+    ->Name("reference/mahony_textbook");
 
 void BM_Ekf(benchmark::State& state) {
   const Inputs& in = inputs();
