@@ -43,5 +43,29 @@ struct TremorState {
 TremorState tremor_begin(const ParticipantTremorSettings& settings, std::mt19937_64& rng);
 // The tremor's (yaw, pitch) at time t; a pure function of t once drawn.
 ForearmAngles tremor_at(const ParticipantTremorSettings& settings, const TremorState& state, double t_s);
+// The RMS of the tremor's angular rate, both axes together (what a gyro sees of it): each
+// sinusoid A·sin(ωt) contributes (A·ω)²/2. 1.4-2.1 deg/s for the default 0.02 deg at 8-12 Hz,
+// under the guided alignment's stillness limit of 3 deg/s.
+double tremor_rate_rms(const ParticipantTremorSettings& settings, const TremorState& state);
+
+// The guided sensor-to-forearm alignment (alignment_procedure.hpp; thesis §5.3.2, Fig. 5.6) as
+// the person does it, in the simulator's forearm angles (forearm_motion.hpp: q_NB = Rz(ψ)·Ry(θ),
+// zero angles being the forearm horizontal, pointing forward, elbow-flexion axis B y horizontal,
+// B z up; the participant's neutral):
+//  - step 0, "vertical, hand down": θ = +90°, ψ = 0. Ry(90°) turns B x onto −N z, so at rest the
+//    sensor reads g along −x and align_forearm's S e_x = −ā_v/|ā_v| is the forearm's x (5.15);
+//  - step 1, "horizontal": θ = 0, ψ = 0: B z is up, so S e_z = +ā_h/|ā_h| is the forearm's z.
+// With the sensor carried unturned (q_SB = I) an accepted alignment is then the identity.
+// Any other step (done) is the neutral pose, which is also the horizontal one.
+ForearmAngles alignment_pose(int step_done);
+
+// A point-to-point forearm movement with a minimum-jerk profile (rate and acceleration zero at
+// both ends, as in the simulator's keyframes); `from` before the start, `to` after the end.
+struct ForearmMove {
+  ForearmAngles from, to;
+  double start_s = 0.0;
+  double duration_s = 1.0;
+};
+ForearmAngles forearm_move_at(const ForearmMove& move, double t_s);
 
 }  // namespace forearm

@@ -5,16 +5,21 @@
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
 #include "bus/shutdown.hpp"
+#include "core/alignment_procedure.hpp"
 #include "core/participant_emg.hpp"
 #include "core/participant_imu.hpp"
 #include "core/participant_model.hpp"
+#include "core/participant_random.hpp"
 
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/emg_sample_t.hpp"
 #include "forearm/setpoint_t.hpp"
 #include "forearm/task_state_t.hpp"
+#include "forearm/tracker_status_t.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace forearm::participant {
@@ -23,6 +28,12 @@ namespace {
 // The mouse's reach: the cursor plot's ±90° (viz/mouse_input.hpp), the joint limits.
 constexpr double kMouseLimitRad = M_PI / 2;
 constexpr double kRelaxTimeConstantS = 0.4;  // the arm's drift back to neutral between trials
+// The guided alignment: a deliberate movement of the whole forearm to the pose asked for.
+constexpr double kAlignMoveS = 1.0;
+// The tracker's status comes 5 times a second: without one for this long it has stopped asking.
+constexpr double kStatusLostS = 1.5;
+constexpr int kAlignNone = -1;     // not aligning
+constexpr int kAlignNeutral = 2;   // done: back to neutral, then the tasks again
 
 class ParticipantNode {
  public:
@@ -35,6 +46,16 @@ class ParticipantNode {
     bus::subscribe(*lcm_, ch_.control_cmd(), &ParticipantNode::on_command, this);
     begin(TacTask::cursor);
     tremor_ = tremor_begin(s.person.tremor, rng_);
+    if (s.device == TacDevice::imu) {
+      bus::subscribe(*lcm_, ch_.tracker_status(), &ParticipantNode::on_tracker_status, this);
+      const double tremor = tremor_rate_rms(s.person.tremor, tremor_);
+      const double still = AlignmentProcedureSettings{}.still_rms_rad_s;
+      if (tremor > 0.8 * still)
+        std::fprintf(stderr,
+                     "forearm-participant: warning: this person's tremor (%.1f deg/s RMS) is near or above the "
+                     "guided alignment's stillness limit (%.1f deg/s): the tracker may never capture a pose\n",
+                     rad_to_deg(tremor), rad_to_deg(still));
+    }
   }
 
   // IMU control: the person's forearm moves a simulated IMU (forearm-acquire's simulator and node,
@@ -121,6 +142,44 @@ class ParticipantNode {
     if (start.allFinite()) offset_ = start - person_.intent;  // like the viz's mouse (viz_node.cpp)
   }
 
+  // The tracker asking for the guided alignment (STATE_ALIGNING, step_done: the pose next).
+  void on_tracker_status(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m) {
+    tracker_aligning_ = m->state == tracker_status_t::STATE_ALIGNING;
+    tracker_align_step_ = std::clamp(int(m->step_done), 0, 1);
+    status_t_s_ = now_s_;
+  }
+
+  double reaction_time() {
+    const ParticipantSettings& p = s_.person;
+    return std::max(p.reaction_time_min_s, p.reaction_time_mean_s + p.reaction_time_sd_s * participant_normal(rng_));
+  }
+
+  // The guided alignment as a person does it (participant_imu.hpp, alignment_pose): on seeing the
+  // tracker ask for a pose, after a reaction time, a minimum-jerk movement of kAlignMoveS to it,
+  // then holding it (with the usual tremor, added by the caller) until the tracker asks for the
+  // next; when it stops asking (accepted, refused or cancelled), back to neutral the same way.
+  // A refused alignment is tried again only when the tracker asks again (a new ALIGN_START).
+  // Returns whether the alignment has the forearm (the tasks wait meanwhile).
+  bool step_alignment(double t_s) {
+    const bool asking = tracker_aligning_ && t_s - status_t_s_ < kStatusLostS;
+    const int want = asking ? tracker_align_step_ : align_goal_ == kAlignNone ? kAlignNone : kAlignNeutral;
+    if (want != align_goal_) {
+      align_goal_ = want;
+      align_react_at_s_ = t_s + reaction_time();
+      align_moving_ = false;
+    }
+    if (align_goal_ == kAlignNone) return false;
+    if (!align_moving_ && t_s >= align_react_at_s_) {
+      align_move_ = ForearmMove{arm_, alignment_pose(align_goal_), t_s, kAlignMoveS};
+      align_moving_ = true;
+    }
+    if (align_moving_) arm_ = forearm_move_at(align_move_, t_s);
+    if (align_goal_ == kAlignNeutral && align_moving_ && t_s >= align_move_.start_s + align_move_.duration_s)
+      align_goal_ = kAlignNone;  // back at neutral: the tasks may have the forearm again
+    driving_ = false;
+    return true;
+  }
+
   void step(double t_s, int64_t now_ns) {
     view_.setpoint_rad = seen_;
     view_.control_active = control_active_;
@@ -131,6 +190,7 @@ class ParticipantNode {
   }
 
   void step_forearm(double t_s, SimulatedImu& sim) {
+    now_s_ = t_s;
     while (lcm_->handleTimeout(0) > 0) {
     }
     if (s_.exit_when_done && done_) bus::shutdown_flag().store(true);  // ends run_acquire_node
@@ -138,10 +198,13 @@ class ParticipantNode {
     view_.control_active = control_active_;
     const ParticipantOutput out = participant_step(s_.person, person_, view_, t_s);
     ++report_.steps;
-    if (out.click) publish_click();
+    const bool aligning = step_alignment(t_s);
+    if (out.click && !aligning) publish_click();
     const double dt = last_t_s_ < 0 ? 0.0 : t_s - last_t_s_;
     last_t_s_ = t_s;
-    if (control_active_ && view_.target_shown) {
+    if (aligning) {
+      // The alignment has the forearm (step_alignment moved arm_).
+    } else if (control_active_ && view_.target_shown) {
       // Control follows the forearm from the activation on (eq. 5.21): the arm moves by the
       // intended change since then, through the person's internal model of the gain.
       if (!driving_) {
@@ -223,6 +286,14 @@ class ParticipantNode {
   ForearmAngles arm_, arm_at_activation_;
   Vec2 intent_at_activation_ = Vec2::Zero();
   bool driving_ = false;
+  // The guided alignment (step_alignment).
+  bool tracker_aligning_ = false;
+  int tracker_align_step_ = 0;
+  double now_s_ = 0.0, status_t_s_ = -1e9;
+  int align_goal_ = kAlignNone;
+  double align_react_at_s_ = 0.0;
+  bool align_moving_ = false;
+  ForearmMove align_move_;
   double last_t_s_ = -1.0;
   int64_t click_seq_ = 0;
   Vec2 seen_ = Vec2::Zero();

@@ -10,6 +10,12 @@
 //    control law, participant_imu.hpp, plus tremor) moves forearm-acquire's simulator, published
 //    by the acquire node's code (IMU, IMU_TRUTH, ACQUIRE_STATUS), in place of forearm-acquire;
 //    the click that starts an attempt is a CONTROL_CMD ACTIVATE (source kClickSource).
+//    It also does the tracker's guided sensor-to-forearm alignment when asked (TRACKER_STATUS
+//    STATE_ALIGNING after a CONTROL_CMD ALIGN_START from anyone): after a reaction time, a ~1 s
+//    minimum-jerk movement to the pose step_done asks for (0: vertical, hand down; 1: horizontal,
+//    pointing forward), held with the usual tremor until the tracker asks for the next; then back
+//    to neutral. With the sensor unturned the accepted q_sb is the identity. A refused alignment
+//    is tried again when the tracker asks again.
 
 #include "bus/node_options.hpp"
 #include "core/four_channel_control.hpp"
