@@ -115,13 +115,22 @@ class ParticipantNode {
     if (task != task_) begin(task);
     const bool shown = m->phase == task_state_t::PHASE_WAITING || m->phase == task_state_t::PHASE_RUNNING ||
                        m->phase == task_state_t::PHASE_IN_TARGET;
-    // A prosthesis trial is shown only once the hand is at its start: before that the person waits.
-    const bool at_start = task != TacTask::prosthesis ||
-                          std::hypot(seen_.x() - m->start_rad[0], seen_.y() - m->start_rad[1]) < 1e-3;
-    view_.target_shown = shown && at_start;
+    // A prosthesis trial is shown only once the hand is at its start: before that the person
+    // waits. Once there, the trial stays shown while the hand moves away from the start (the
+    // person's own movement must not hide it again).
     const int64_t key = int64_t(m->run) * 100000 + m->trial;
-    if (view_.target_shown && key != view_.target_key) ++report_.targets_seen;
-    view_.target_key = key;
+    if (key != view_.target_key) {
+      view_.target_key = key;
+      reached_start_ = false;
+    }
+    if (task != TacTask::prosthesis ||
+        std::hypot(seen_.x() - m->start_rad[0], seen_.y() - m->start_rad[1]) < 1e-3)
+      reached_start_ = true;
+    view_.target_shown = shown && reached_start_;
+    if (view_.target_shown && key != counted_key_) {
+      counted_key_ = key;
+      ++report_.targets_seen;
+    }
     view_.target = TargetCircle{Vec2(m->target_rad[0], m->target_rad[1]), m->target_radius_rad};
     single_dof_ = task == TacTask::single_dof;
   }
@@ -281,6 +290,8 @@ class ParticipantNode {
   TacTask task_ = TacTask::cursor;
   int blocks_ = 0;
   bool single_dof_ = false;
+  bool reached_start_ = false;  // the current trial's hand has been at its start
+  int64_t counted_key_ = -1;
   bool done_ = false;
   TremorState tremor_;
   ForearmAngles arm_, arm_at_activation_;
