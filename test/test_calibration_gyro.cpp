@@ -1,8 +1,9 @@
 // Gyro calibration (Tedaldi et al.): bias from all static intervals; T_g and K_g from the
 // rotations between poses. Checked against the simulator's truth: exact recovery without noise
 // (the simulated gyro reads the mean rate over each period, which the exact update integrates
-// without error), the bmx055 preset within the targets, a rotation with a timestamp gap
-// skipped, rotations about one axis only refused.
+// without error), the bmx055 preset within the targets, the integration window found in
+// the rates against the script's true rotation times, a rotation with a timestamp gap skipped,
+// rotations about one axis only refused.
 
 #include "core/accel_calibration.hpp"
 #include "core/gyro_calibration.hpp"
@@ -34,7 +35,7 @@ struct Fitted {
 Fitted fit(const forearm::test::CalibrationRecord& rec, const TriadErrorModel& accel) {
   const StaticDetection d = detect_static_intervals(rec.samples, {}, 100.0);
   Fitted f;
-  f.transitions = gyro_transitions(rec.samples, d.intervals, accel, 1.5, &f.skipped);
+  f.transitions = gyro_transitions(rec.samples, d.intervals, accel, {}, &f.skipped);
   f.gyro = calibrate_gyro(f.transitions, gyro_bias_from_static(d.intervals), {});
   return f;
 }
@@ -82,6 +83,50 @@ TEST(GyroCalibration, SimulatedBmx055WithinTargets) {
     EXPECT_GT(f.gyro.scale_sigma[i], 5e-6);
     EXPECT_LT(f.gyro.scale_sigma[i], 300e-6);
   }
+}
+
+TEST(GyroCalibration, IntegrationWindowIsTheRotation) {
+  // Against the script's rest times: the window found in the rates leaves out almost nothing of
+  // the rotation and carries little rest; the fixed window (detected intervals ± 0.1 s) carries
+  // several times more rest, i.e. angle random walk.
+  CalibrationRecordSettings s;
+  s.poses = 30;
+  s.seed = 7;
+  const auto rec = simulate_calibration(s);
+  const auto truth = static_intervals(rec.motion);
+  const StaticDetection d = detect_static_intervals(rec.samples, {}, 100.0);
+  ASSERT_EQ(d.intervals.size(), truth.size());
+  GyroCalibrationSettings fixed;
+  fixed.trim_to_motion = false;
+  const auto found = gyro_transitions(rec.samples, d.intervals, rec.truth.accel);
+  const auto margin = gyro_transitions(rec.samples, d.intervals, rec.truth.accel, fixed);
+  ASSERT_EQ(found.size(), truth.size() - 1);
+  ASSERT_EQ(margin.size(), found.size());
+  auto attitude = [&](int64_t k) { return forearm_motion_at(rec.motion, rec.samples[k].device_time_us * 1e-6).q_nb; };
+  double worst_missed = 0, missed_sum = 0, rest_found = 0, rest_fixed = 0;
+  for (size_t i = 0; i < found.size(); ++i) {
+    const GyroTransition& t = found[i];
+    EXPECT_TRUE(t.motion_found) << i;
+    EXPECT_FALSE(margin[i].motion_found) << i;
+    // Rotation the window leaves out: between the true rest attitude and the window's ends.
+    const Quat rest_a = attitude(static_cast<int64_t>(std::floor(truth[i].second * 100.0)));
+    const Quat rest_b = attitude(static_cast<int64_t>(std::ceil(truth[i + 1].first * 100.0)));
+    for (const double missed : {rest_a.angularDistance(attitude(t.first_sample)),
+                                rest_b.angularDistance(attitude(t.last_sample))}) {
+      worst_missed = std::max(worst_missed, missed);
+      missed_sum += missed;
+    }
+    const double motion_s = truth[i + 1].first - truth[i].second;
+    rest_found += (t.last_sample - t.first_sample) * 0.01 - motion_s;
+    rest_fixed += (margin[i].last_sample - margin[i].first_sample) * 0.01 - motion_s;
+  }
+  const double m = static_cast<double>(found.size());
+  // One rotation's angle random walk is ~4e-4 rad (0.014 °/s/√Hz over ~3 s).
+  EXPECT_LT(worst_missed, 1e-4);
+  EXPECT_LT(missed_sum / (2 * m), 2e-5);
+  EXPECT_GT(rest_found / m, -0.02);
+  EXPECT_LT(rest_found / m, 0.1);
+  EXPECT_GT(rest_fixed / m, 0.3);
 }
 
 TEST(GyroCalibration, ARotationWithAGapIsSkipped) {

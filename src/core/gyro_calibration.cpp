@@ -124,12 +124,65 @@ Vec3 gyro_bias_from_static(const std::vector<StaticInterval>& intervals, Vec3* s
   return mean;
 }
 
+namespace {
+
+struct Window {
+  int64_t k0 = 0, k1 = 0;  // the state moves from sample k0 to k1
+  bool motion = false;
+};
+
+// The rotation between intervals a and b found in the rates (see gyro_transitions()); false
+// when no window is surely motion or the two ends found do not enclose a rotation.
+bool motion_window(const std::vector<ImuSample>& samples, const StaticInterval& a, const StaticInterval& b,
+                   int64_t reach, const GyroCalibrationSettings& s, Window* w) {
+  const int h = std::max(1, s.motion_window_samples / 2);
+  const int64_t lo = std::max(a.first, a.last - reach);
+  const int64_t hi = std::min(std::min(b.last, b.first + reach), static_cast<int64_t>(samples.size()) - 1);
+  if (hi - lo < 4 * h + 2) return false;
+  // Per-axis variance of the pose's readings; the floor keeps noise-free records (zero
+  // variance) testable: any rotation at all is then far above it.
+  auto rest_var = [](const StaticInterval& iv) { return std::max(1e-12, iv.std_gyro_rad_s.squaredNorm() / 3.0); };
+  const double var_a = rest_var(a), var_b = rest_var(b);
+  auto energy = [&](int64_t centre, const Vec3& mean, double var) {
+    double e = 0;
+    for (int64_t j = centre - h; j <= centre + h; ++j) e += (samples[j].gyro_rad_s - mean).squaredNorm();
+    return e / (2 * h + 1) / (3.0 * var);
+  };
+  auto energy_a = [&](int64_t c) { return energy(c, a.mean_gyro_rad_s, var_a); };
+  auto energy_b = [&](int64_t c) { return energy(c, b.mean_gyro_rad_s, var_b); };
+  int64_t start = -1, end = -1;
+  for (int64_t c = lo + h; c <= hi - h; ++c) {
+    if (energy_a(c) > s.motion_enter) {
+      start = c;
+      break;
+    }
+  }
+  for (int64_t c = hi - h; c >= lo + h; --c) {
+    if (energy_b(c) > s.motion_enter) {
+      end = c;
+      break;
+    }
+  }
+  if (start < 0 || end < start) return false;
+  while (start - 1 >= lo + h && energy_a(start - 1) > s.motion_leave) --start;
+  while (end + 1 <= hi - h && energy_b(end + 1) > s.motion_leave) ++end;
+  // The quiet windows are centred on start − 1 and end + 1; the window spans them but for the
+  // first sample (the state before the rotation).
+  w->k0 = std::max(lo, start - 1 - h);
+  w->k1 = std::min(hi, end + 1 + h);
+  w->motion = true;
+  return true;
+}
+
+}  // namespace
+
 std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& samples,
                                              const std::vector<StaticInterval>& intervals,
-                                             const TriadErrorModel& accel, double gap_factor, int* skipped,
-                                             double margin_s) {
+                                             const TriadErrorModel& accel, const GyroCalibrationSettings& s,
+                                             int* skipped) {
   std::vector<GyroTransition> out;
   int skip = 0;
+  const int64_t n_samples = static_cast<int64_t>(samples.size());
   // Median period of the record: the reference for gaps.
   std::vector<double> periods;
   for (size_t i = 1; i < samples.size(); i += std::max<size_t>(1, samples.size() / 2000)) {
@@ -148,28 +201,68 @@ std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& sampl
     std::nth_element(gyro_var.begin(), gyro_var.begin() + gyro_var.size() / 2, gyro_var.end());
     gyro_sample_var = gyro_var[gyro_var.size() / 2];
   }
-  // Per-axis variance of a pose's mean gravity direction.
-  auto direction_var = [](const StaticInterval& iv) {
-    const double g2 = std::max(1e-12, iv.mean_accel_m_s2.squaredNorm());
-    return iv.std_accel_m_s2.squaredNorm() / 3.0 / std::max<int64_t>(1, iv.samples) / g2;
+  auto samples_for = [&](double seconds) {
+    return median > 0 ? static_cast<int64_t>(std::lround(seconds / median)) : int64_t{0};
   };
-  for (size_t i = 0; i + 1 < intervals.size(); ++i) {
+
+  // 1. The integration window of each rotation.
+  const size_t m = intervals.size() > 0 ? intervals.size() - 1 : 0;
+  std::vector<Window> windows(m);
+  for (size_t i = 0; i < m; ++i) {
     const StaticInterval& a = intervals[i];
     const StaticInterval& b = intervals[i + 1];
+    Window& w = windows[i];
+    if (!(s.trim_to_motion && motion_window(samples, a, b, samples_for(s.motion_search_s), s, &w))) {
+      const int64_t margin = samples_for(s.margin_s);
+      w.k0 = std::max(a.first, a.last - margin);
+      w.k1 = std::min(b.last, b.first + margin);
+      w.motion = false;
+    }
+  }
+
+  // 2. Each pose's gravity direction from its samples outside those windows (all of them if
+  // that would leave fewer than half).
+  std::vector<Vec3> up(intervals.size());
+  std::vector<int64_t> used(intervals.size());
+  for (size_t i = 0; i < intervals.size(); ++i) {
+    const StaticInterval& iv = intervals[i];
+    int64_t r0 = iv.first, r1 = iv.last;
+    if (i > 0 && windows[i - 1].motion) r0 = std::max(r0, windows[i - 1].k1);
+    if (i < m && windows[i].motion) r1 = std::min(r1, windows[i].k0);
+    Vec3 mean = iv.mean_accel_m_s2;
+    used[i] = std::max<int64_t>(1, iv.samples);
+    if ((r0 != iv.first || r1 != iv.last) && r1 < n_samples && 2 * (r1 - r0 + 1) >= iv.samples) {
+      Vec3 sum = Vec3::Zero();
+      for (int64_t k = r0; k <= r1; ++k) sum += samples[k].accel_m_s2 - iv.mean_accel_m_s2;
+      mean = iv.mean_accel_m_s2 + sum / double(r1 - r0 + 1);
+      used[i] = r1 - r0 + 1;
+    }
+    up[i] = correct(accel, mean).normalized();
+  }
+  // Per-axis variance of a pose's mean gravity direction.
+  auto direction_var = [&](size_t i) {
+    const StaticInterval& iv = intervals[i];
+    const double g2 = std::max(1e-12, iv.mean_accel_m_s2.squaredNorm());
+    return iv.std_accel_m_s2.squaredNorm() / 3.0 / double(used[i]) / g2;
+  };
+
+  // 3. The transitions.
+  for (size_t i = 0; i < m; ++i) {
     GyroTransition tr;
     tr.from = static_cast<int>(i);
     tr.to = static_cast<int>(i + 1);
-    tr.up_from = correct(accel, a.mean_accel_m_s2).normalized();
-    tr.up_to = correct(accel, b.mean_accel_m_s2).normalized();
+    tr.up_from = up[i];
+    tr.up_to = up[i + 1];
     tr.rotation_rad = angle_between(tr.up_from, tr.up_to);
-    const int64_t margin = median > 0 ? static_cast<int64_t>(std::lround(margin_s / median)) : 0;
-    const int64_t k0 = std::max(a.first, a.last - margin);
-    const int64_t k1 = std::min(b.last, b.first + margin);
-    bool gap = k0 >= k1 || k1 >= static_cast<int64_t>(samples.size());
+    const int64_t k0 = windows[i].k0, k1 = windows[i].k1;
+    tr.first_sample = k0;
+    tr.last_sample = k1;
+    tr.motion_found = windows[i].motion;
+    bool gap = k0 >= k1 || k1 >= n_samples;
     // Samples k0+1 … k1 move the state from sample k0 (still in pose a) to k1 (already in b).
     for (int64_t k = k0 + 1; !gap && k <= k1; ++k) {
       const double dt = (samples[k].device_time_us - samples[k - 1].device_time_us) * 1e-6;
-      if (!(dt > 0) || (median > 0 && dt > gap_factor * median) || !samples[k].gyro_rad_s.allFinite()) gap = true;
+      if (!(dt > 0) || (median > 0 && dt > s.gap_factor * median) || !samples[k].gyro_rad_s.allFinite()) gap = true;
       tr.rates_rad_s.push_back(samples[k].gyro_rad_s);
       tr.dt_s.push_back(dt);
     }
@@ -181,7 +274,7 @@ std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& sampl
     for (double dt : tr.dt_s) duration += dt;
     // Angle random walk: per-axis angle variance σ_ω² dt T after T seconds.
     const double arw_var = gyro_sample_var * (median > 0 ? median : 0.0) * duration;
-    tr.sigma_rad = std::sqrt(std::max(1e-18, direction_var(a) + direction_var(b) + arw_var));
+    tr.sigma_rad = std::sqrt(std::max(1e-18, direction_var(i) + direction_var(i + 1) + arw_var));
     out.push_back(std::move(tr));
   }
   if (skipped) *skipped = skip;

@@ -15,6 +15,13 @@
 // Each transition's residual is weighted by its expected noise (GyroTransition::sigma_rad).
 // T_g is relative to the accelerometer's orthogonal frame, since gravity is measured by it.
 //
+// The integration window is the rotation itself, found in the gyro rates (beyond Tedaldi, who
+// integrates between the detected intervals): every rest sample inside it adds the gyro's angle
+// random walk (σ_ω² dt per axis) and nothing else, and that random walk is what limits K_g. The
+// detector's intervals lie about half its window inside the rest and a fixed margin had to be
+// added for gentle starts, so a fixed window carries ~0.3 s of rest per rotation; the window
+// found here carries a few samples (see gyro_transitions()).
+//
 // A transition whose timestamps have a gap is skipped: the rotation during the gap is unknown.
 
 #include "core/accel_calibration.hpp"
@@ -34,6 +41,9 @@ struct GyroTransition {
   Vec3 up_to = Vec3::UnitZ();
   std::vector<Vec3> rates_rad_s;   // raw readings of the samples that move the state across
   std::vector<double> dt_s;        // their periods
+  // The state moves from sample first_sample (at rest in `from`) to last_sample (at rest in `to`).
+  int64_t first_sample = 0, last_sample = 0;
+  bool motion_found = false;       // the window is the motion found in the rates, not the margin
   double rotation_rad = 0.0;       // angle between up_from and up_to
   // Expected error of the predicted direction, rad: the two poses' accelerometer noise and the
   // gyro's angle random walk over the transition's duration. Weights the fit (1/σ), so long,
@@ -43,6 +53,13 @@ struct GyroTransition {
 
 struct GyroCalibrationSettings {
   double gap_factor = 1.5;            // a period longer than this × the median is a gap
+  // The integration window of each rotation (gyro_transitions()).
+  bool trim_to_motion = true;         // false: the detected intervals ± margin_s
+  double motion_search_s = 0.3;       // how far into each interval to look for the motion's ends
+  int motion_window_samples = 5;      // the rate-energy window (odd)
+  double motion_enter = 2.5;          // window energy, × the pose's rest level, that is surely motion
+  double motion_leave = 4.0 / 3.0;    // ... and at or below which a window is rest again
+  double margin_s = 0.1;              // without trimming, or where no motion is found
   double min_conditioning = 0.02;     // smallest/largest singular value ratio of the Jacobian
   int max_iterations = 100;
 };
@@ -71,14 +88,32 @@ Vec3 gyro_bias_from_static(const std::vector<StaticInterval>& intervals, Vec3* s
 // The transitions between consecutive intervals of `samples` (indices as in the intervals),
 // gravity directions from the calibrated accelerometer `accel`. `skipped` counts those dropped
 // for a gap.
-// The integration starts `margin_s` before the end of interval i and stops `margin_s` after the
-// start of interval i+1: a detector calls the first ~0.05 s of a gentle (minimum-jerk) start
-// still, and a rotation left out there would bias the scale factors; integrating a little of
-// the real rest costs only its noise.
+//
+// Window (trim_to_motion): within motion_search_s of the end of interval i and of the start of
+// interval i+1 the rates are tested per sample by their energy over motion_window_samples,
+// E = mean ‖ω_m − ω̄‖² / (3 σ²) with the adjacent pose's mean reading ω̄ and per-axis variance σ²
+// (E ≈ 1 at rest, hand tremor included). Hysteresis: the first window from each pose above
+// motion_enter is surely the rotation; from there the window widens towards the pose while
+// windows stay above motion_leave, i.e. until the rate is about the noise (≈ 1 σ per axis). The
+// state moves from the first sample of the first quiet window before the rotation to the last
+// of the first quiet window after it. What a smooth start below the noise leaves out is small
+// (~1e-5 rad per end, ~1 ppm of scale on the benchmark's minimum-jerk rotations), against
+// 0.3 s less rest per rotation than the fixed window, i.e. ~8% less angle-random-walk variance
+// (test_calibration_gyro checks both against the script's truth). Under hand tremor the rest
+// level is the tremor's and the window stops where the rotation falls below it (~1e-4 rad left
+// out per end); the scale error still falls there, the fixed window also misses the starts the
+// detector let into its intervals. A false start at rest only widens the window. Where no motion is found (or without trimming)
+// the window runs from margin_s before the end of interval i to margin_s after the start of
+// interval i+1: a detector calls the first ~0.05 s of a gentle (minimum-jerk) start still, and
+// a rotation left out there would bias the scale factors.
+//
+// Gravity directions: the mean over the interval's samples outside the windows of its two
+// rotations (a detector that let the slow start of a rotation into the interval would tilt the
+// mean towards it; the accelerometer fit's magnitudes do not see that, the direction does).
 std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& samples,
                                              const std::vector<StaticInterval>& intervals,
-                                             const TriadErrorModel& accel, double gap_factor = 1.5,
-                                             int* skipped = nullptr, double margin_s = 0.1);
+                                             const TriadErrorModel& accel,
+                                             const GyroCalibrationSettings& settings = {}, int* skipped = nullptr);
 
 // T_g and K_g from the transitions with b_g fixed. Throws CalibrationError with too few
 // transitions (< 3) or rotations that do not separate the parameters (all about one axis).

@@ -1,6 +1,9 @@
 #include "core/imu_calibration.hpp"
 
+#include "core/calibration_file.hpp"
 #include "core/temperature_bias.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -138,7 +141,15 @@ ImuCalibration CalibrationResult::calibration() const {
   c.accel_mae_after_m_s2 = held_out.accel_mae_after_m_s2;
   c.gyro_rms_before_rad = held_out.gyro_rms_bias_only_rad;
   c.gyro_rms_after_rad = held_out.gyro_rms_after_rad;
-  return c;
+  // Literally as a file holds it: the file keeps some figures in degrees, and ~5% of doubles do
+  // not survive rad → deg → rad to the last bit, which would give the calibration in memory
+  // another calibration_id than the same calibration loaded from its file. (One pass through the
+  // file's form is stable.) A result the file reader refuses is returned as it is.
+  try {
+    return calibration_from_json(calibration_to_json(c), "calibration result");
+  } catch (const std::exception&) {
+    return c;
+  }
 }
 
 CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const CalibrationSettings& s) {
@@ -215,7 +226,7 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
   res.gyro_bias_rad_s = gyro_bias_from_static(intervals, &res.gyro_bias_sigma_rad_s);
   std::vector<GyroTransition> transitions;
   if (s.gyro_fit) {
-    transitions = gyro_transitions(samples, intervals, res.accel.model, s.gyro.gap_factor, &res.gyro_skipped_transitions);
+    transitions = gyro_transitions(samples, intervals, res.accel.model, s.gyro, &res.gyro_skipped_transitions);
     res.gyro = calibrate_gyro(transitions, res.gyro_bias_rad_s, s.gyro);
     res.gyro_fitted = true;
   } else {
