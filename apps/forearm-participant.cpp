@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
       "  forearm-participant --device imu --rate-hz 100 &  forearm-track &  forearm-task --device imu --autostart\n"
       "  forearm-participant --device emg4 --day 3 --seed 7 --participant-file data/participant/default.json\n"
       "      (seed 7 is one person of the population the file describes; --population-mean for its mean)\n"
+      "  forearm-participant --device emg4 --group prosthesis-user   (prior four-channel practice; the mouse in the left hand)\n"
       "  forearm-lab --task cursor --device mouse --simulated-participant   (the lab starts it)\n"
       "Parameters and their sources: data/participant/default.json (the compiled-in defaults).\n");
   participant::ParticipantNodeSettings s;
@@ -42,6 +43,22 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ideal", "bmx055", "thesis"}));
   app.add_option("--participant-file", person_file, "the person's parameters (JSON with units and sources)");
   app.add_option("--emg-config", emg_config, "the four-channel parameters the tracker uses (forearm-track --emg-config)");
+  std::string group = to_string(ParticipantGroup::able_bodied);
+  app.add_option("--group", group,
+                 "the participant group of §5.5.1: able-bodied (novices of both controls, the mouse in the dominant "
+                 "hand) | prosthesis-user (prior four-channel practice, the mouse in the healthy left hand); the "
+                 "differences and their sources are the file's \"groups\"")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            try {
+              parse_participant_group(value);
+              return std::string();
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+          },
+          "able-bodied|prosthesis-user", "participant group"));
   app.add_option("--day", s.day, "training day, for the learning law (1 = first session)")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1000.0));
@@ -59,6 +76,7 @@ int main(int argc, char** argv) {
   return bus::run_main(app, argc, argv, [&] {
     s.device = parse_tac_device(device);
     if (!person_file.empty()) s.person = load_participant_settings(person_file);
+    s.person.group = parse_participant_group(group);  // before the draw: the individual keeps the group
     if (!emg_config.empty()) s.four_channel = load_four_channel_config(emg_config);
     if (!population_mean) s.person = individual_participant(s.person, PopulationSpread{}, s.seed);
     bus::install_shutdown_handler();

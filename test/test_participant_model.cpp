@@ -288,6 +288,13 @@ TEST(ParticipantFile, DefaultFileIsTheCompiledDefaults) {
   const ParticipantSettings loaded = load_participant_settings(default_file());
   EXPECT_EQ(participant_settings_values(loaded).dump(), participant_settings_values(ParticipantSettings{}).dump());
   EXPECT_NEAR(loaded.tremor.rms_rad, deg_to_rad(0.02), 1e-15);  // degrees in the file
+  // The file describes both groups; the person's group is not a file field (default able-bodied).
+  EXPECT_EQ(loaded.group, ParticipantGroup::able_bodied);
+  ParticipantSettings pu = loaded;
+  pu.group = ParticipantGroup::prosthesis_user;
+  EXPECT_EQ(participant_settings_values(pu)["group"], "prosthesis-user");
+  EXPECT_EQ(participant_settings_values(pu)["groups"]["prosthesis-user"]["emg4_prior_sessions"],
+            loaded.prosthesis_user.emg4_prior_sessions);
 }
 
 TEST(ParticipantFile, ErrorsNameTheField) {
@@ -314,8 +321,28 @@ TEST(ParticipantFile, ErrorsNameTheField) {
   bad["tremor"]["freq_max_hz"]["value"] = 1.0;
   EXPECT_NE(error_of(bad.dump()).find("tremor.freq_max_hz:"), std::string::npos) << error_of(bad.dump());
 
+  // The groups (§5.5.1): nested one level deeper, the same rules.
   bad = doc;
-  bad["version"] = 2;
+  bad["groups"]["prosthesis-user"]["mouse_time_factor"]["value"] = 0.0;
+  EXPECT_NE(error_of(bad.dump()).find("p.json: groups.prosthesis-user.mouse_time_factor:"), std::string::npos)
+      << error_of(bad.dump());
+  bad = doc;
+  bad["groups"]["able-bodied"].erase("emg4_prior_sessions");
+  EXPECT_NE(error_of(bad.dump()).find("groups.able-bodied.emg4_prior_sessions: missing"), std::string::npos);
+  bad = doc;
+  bad["groups"]["amputee"] = doc["groups"]["prosthesis-user"];
+  EXPECT_NE(error_of(bad.dump()).find("groups.amputee: unknown field"), std::string::npos) << error_of(bad.dump());
+  bad = doc;
+  bad["groups"]["able-bodied"]["handedness"] = doc["groups"]["able-bodied"]["mouse_time_factor"];
+  EXPECT_NE(error_of(bad.dump()).find("groups.able-bodied.handedness: unknown field"), std::string::npos);
+  bad = doc;
+  bad.erase("groups");
+  EXPECT_NE(error_of(bad.dump()).find("groups: missing"), std::string::npos) << error_of(bad.dump());
+
+  bad = doc;
+  bad["version"] = 1;  // before the groups: refused, saying why
+  EXPECT_NE(error_of(bad.dump()).find("version 1 has no \"groups\""), std::string::npos) << error_of(bad.dump());
+  bad["version"] = 3;
   EXPECT_NE(error_of(bad.dump()).find("version"), std::string::npos);
   EXPECT_NE(error_of("{").find("not valid JSON"), std::string::npos);
   EXPECT_THROW(load_participant_settings("/nonexistent/p.json"), std::runtime_error);

@@ -1,10 +1,12 @@
 // The in-silico user study (issue #8, thesis §6.3.4): the simulated participant through the real
-// trial state machine and metrics, with a simple plant per device, on the Table 5.1 presets.
-// It checks the thesis' orderings and prints the simulated means next to the thesis' ones.
+// trial state machine and metrics, with a simple plant per device, on the Table 5.1 presets, per
+// participant group (§5.5.1). It checks the thesis' orderings and prints the simulated means next
+// to the thesis' ones, each thesis figure against the group it belongs to.
 #include "core/participant_study.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 using namespace forearm;
@@ -31,46 +33,132 @@ Figures study(const TacSchedule& schedule, TacDevice device, double day, int par
 
 }  // namespace
 
-TEST(ParticipantStudy, ReproducesTheThesisOrderings) {
-  const TacSchedule cursor = generate_schedule(cursor_preset(1));
-  const TacSchedule prosthesis = generate_schedule(prosthesis_preset(2));
-  const TacSchedule single = generate_schedule(single_dof_preset(3));
-  const Figures c_mouse = study(cursor, TacDevice::mouse, 1);
-  const Figures c_imu = study(cursor, TacDevice::imu, 1);
-  const Figures c_emg = study(cursor, TacDevice::emg4, 1);
-  const Figures p_imu = study(prosthesis, TacDevice::imu, 1);
-  const Figures p_emg = study(prosthesis, TacDevice::emg4, 1);
-  // The single-DoF participants had all done the two-DoF test (§5.5.2): their second day.
-  const Figures s_imu = study(single, TacDevice::imu, 2);
-  const Figures s_emg = study(single, TacDevice::emg4, 2);
+// The thesis' design per group (§5.5.1, §5.5.2): 12 able-bodied participants and 5 prosthesis
+// users, each one an individual of the population (participant_population.hpp); the single-DoF
+// test with 4 per group on their second day (the thesis had 4 able-bodied only). Printed as a
+// table: `build-participant/test/test_participant_study --gtest_filter='*PerGroup*'`.
+//
+// Tolerance for the thesis' means: 25 %. Each thesis figure is a mean of 5 (or 4) participants'
+// means; with the between-person spread the model assumes (movement-time CV 15 %, end-point CV
+// 20 %) such a mean has a standard error of about 7 %, so the thesis' own figure is uncertain by
+// ±14 % (2 SE), and the simulated mean over as few people by as much again; the hand calibration
+// left residuals of up to ~10 % (e.g. prosthesis-user sEMG cursor 4.3 vs 4.5 s). 25 % covers
+// that and still fails for any change that moves a cell by a quarter (e.g. the able-bodied
+// novices' sEMG parameters in place of the prosthesis users': 6.2 vs 4.5 s).
+constexpr double kThesisTolerance = 0.25;
 
-  std::printf("task        device  CT sim  CT thesis  PE sim  completion\n");
-  auto row = [](const char* task, const char* dev, const Figures& f, const char* thesis) {
-    std::printf("%-11s %-7s %6.2f  %9s  %6.2f  %10.2f\n", task, dev, f.ct, thesis, f.pe, f.completion);
+TEST(ParticipantStudy, ReproducesTheThesisPerGroup) {
+  const std::vector<GroupStudyCell> cells = simulate_group_study(ParticipantSettings{}, StudyPlantSettings{},
+                                                                 GroupStudyDesign{});
+  const ParticipantGroup ab = ParticipantGroup::able_bodied, pu = ParticipantGroup::prosthesis_user;
+  auto ct = [&](TacTask t, TacDevice d, ParticipantGroup g) {
+    const GroupStudyCell* c = find_cell(cells, t, d, g);
+    EXPECT_NE(c, nullptr) << to_string(t) << " " << to_string(d) << " " << to_string(g);
+    return c ? c->ct_mean_s : NAN;
   };
-  row("cursor", "mouse", c_mouse, "< IMU");
-  row("cursor", "imu", c_imu, "1.6");
-  row("cursor", "emg4", c_emg, "4.5");
-  row("prosthesis", "imu", p_imu, "2.3");
-  row("prosthesis", "emg4", p_emg, "3.8");
-  row("single_dof", "imu", s_imu, "0.7");
-  row("single_dof", "emg4", s_emg, "1.16");
+  auto pe = [&](TacTask t, TacDevice d, ParticipantGroup g) {
+    const GroupStudyCell* c = find_cell(cells, t, d, g);
+    return c ? c->pe_mean : NAN;
+  };
+  // The thesis' figure for a cell, where it has one (§6.3.4): the two-DoF means are the
+  // prosthesis users', the single-DoF ones the able-bodied participants' (day 2).
+  auto thesis = [&](const GroupStudyCell& c) -> double {
+    if (c.group == pu && c.task == TacTask::cursor && c.device == TacDevice::imu) return 1.6;
+    if (c.group == pu && c.task == TacTask::cursor && c.device == TacDevice::emg4) return 4.5;
+    if (c.group == pu && c.task == TacTask::prosthesis && c.device == TacDevice::imu) return 2.3;
+    if (c.group == pu && c.task == TacTask::prosthesis && c.device == TacDevice::emg4) return 3.8;
+    if (c.group == ab && c.task == TacTask::single_dof && c.device == TacDevice::imu) return 0.7;
+    if (c.group == ab && c.task == TacTask::single_dof && c.device == TacDevice::emg4) return 1.16;
+    return NAN;
+  };
 
-  // §6.3.4 orderings.
-  EXPECT_LT(c_imu.ct, c_emg.ct);
-  EXPECT_LT(p_imu.ct, p_emg.ct);
-  EXPECT_LT(s_imu.ct, s_emg.ct);
-  EXPECT_LT(c_mouse.ct, c_imu.ct);
-  EXPECT_NEAR(c_mouse.pe, c_imu.pe, 0.1);  // "very similar" path efficiency (Fig. 6.13b)
-  EXPECT_LT(p_imu.pe, c_imu.pe);           // the prosthesis task: joints moved sequentially
-  // And roughly the thesis' means (a calibration: within 30 %).
-  EXPECT_NEAR(c_imu.ct, 1.6, 0.3 * 1.6);
-  EXPECT_NEAR(c_emg.ct, 4.5, 0.3 * 4.5);
-  EXPECT_NEAR(p_imu.ct, 2.3, 0.3 * 2.3);
-  EXPECT_NEAR(p_emg.ct, 3.8, 0.3 * 3.8);
-  EXPECT_NEAR(s_imu.ct, 0.7, 0.3 * 0.7);
-  EXPECT_NEAR(s_emg.ct, 1.16, 0.3 * 1.16);
-  for (const Figures* f : {&c_mouse, &c_imu, &c_emg, &p_imu, &p_emg, &s_imu, &s_emg}) EXPECT_GT(f->completion, 0.9);
+  std::printf("in-process study, default participant file, thesis design (GroupStudyDesign{})\n");
+  std::printf("task        device  group            day   n  CT mean of means (SD)  CT thesis   PE   completion\n");
+  for (const GroupStudyCell& c : cells) {
+    const double t = thesis(c);
+    char ref[16];
+    if (std::isnan(t))
+      std::snprintf(ref, sizeof ref, "%s", c.task == TacTask::cursor && c.device == TacDevice::mouse ? "< IMU" : "model");
+    else
+      std::snprintf(ref, sizeof ref, "%.2f", t);
+    std::printf("%-11s %-7s %-15s %4.0f %3d  %8.2f s (%4.2f)       %9s  %4.2f  %10.2f\n", to_string(c.task),
+                to_string(c.device), to_string(c.group), c.day, c.participants, c.ct_mean_s, c.ct_sd_s, ref,
+                c.pe_mean, c.completion);
+  }
+
+  ASSERT_EQ(cells.size(), 14u);
+  for (ParticipantGroup g : {ab, pu}) {
+    SCOPED_TRACE(to_string(g));
+    // §6.3.4: IMU faster than sEMG in every task, the mouse faster than the IMU.
+    for (TacTask t : {TacTask::cursor, TacTask::prosthesis, TacTask::single_dof})
+      EXPECT_LT(ct(t, TacDevice::imu, g), ct(t, TacDevice::emg4, g)) << to_string(t);
+    EXPECT_LT(ct(TacTask::cursor, TacDevice::mouse, g), ct(TacTask::cursor, TacDevice::imu, g));
+    // Path efficiency: mouse and IMU "very similar" in the cursor task (Fig. 6.13b), lower in
+    // the prosthesis task (joints moved sequentially).
+    EXPECT_NEAR(pe(TacTask::cursor, TacDevice::mouse, g), pe(TacTask::cursor, TacDevice::imu, g), 0.1);
+    EXPECT_LT(pe(TacTask::prosthesis, TacDevice::imu, g), pe(TacTask::cursor, TacDevice::imu, g));
+  }
+  // §6.3.1: prosthesis users are more confident with the four-channel control (experience).
+  for (TacTask t : {TacTask::cursor, TacTask::prosthesis, TacTask::single_dof})
+    EXPECT_LT(ct(t, TacDevice::emg4, pu), ct(t, TacDevice::emg4, ab)) << to_string(t);
+  // The thesis' means, each for the group it belongs to.
+  int compared = 0;
+  for (const GroupStudyCell& c : cells) {
+    const double t = thesis(c);
+    EXPECT_GT(c.completion, 0.9) << to_string(c.task) << " " << to_string(c.device) << " " << to_string(c.group);
+    if (std::isnan(t)) continue;
+    ++compared;
+    EXPECT_NEAR(c.ct_mean_s, t, kThesisTolerance * t)
+        << to_string(c.task) << " " << to_string(c.device) << " " << to_string(c.group);
+  }
+  EXPECT_EQ(compared, 6);
+}
+
+TEST(ParticipantStudy, GroupsDifferOnlyWhereTheFileSays) {
+  ParticipantSettings ab;
+  ParticipantSettings pu;
+  pu.group = ParticipantGroup::prosthesis_user;
+  for (TacTask t : {TacTask::cursor, TacTask::prosthesis, TacTask::single_dof}) {
+    // IMU control: both groups are novices (§5.5.1).
+    const EffectiveMotor ia = effective_motor(ab, TacDevice::imu, t, 1), ip = effective_motor(pu, TacDevice::imu, t, 1);
+    EXPECT_EQ(ia.fitts.a_s, ip.fitts.a_s);
+    EXPECT_EQ(ia.endpoint_sd_along, ip.endpoint_sd_along);
+    EXPECT_EQ(ia.sequential_probability, ip.sequential_probability);
+    // sEMG: the prosthesis users' day 1 is the novices' day 1 + E.
+    const double e = pu.prosthesis_user.emg4_prior_sessions;
+    ASSERT_GT(e, 0.0);
+    const EffectiveMotor ea = effective_motor(ab, TacDevice::emg4, t, 1 + e);
+    const EffectiveMotor ep = effective_motor(pu, TacDevice::emg4, t, 1);
+    EXPECT_NEAR(ep.fitts.a_s, ea.fitts.a_s, 1e-12);
+    EXPECT_NEAR(ep.fitts.b_s_per_bit, ea.fitts.b_s_per_bit, 1e-12);
+    EXPECT_NEAR(ep.endpoint_sd_along, ea.endpoint_sd_along, 1e-12);
+    EXPECT_NEAR(ep.relax_s, ea.relax_s, 1e-12);
+    EXPECT_LT(ep.relax_s, effective_motor(ab, TacDevice::emg4, t, 1).relax_s);
+  }
+  // The mouse in the other hand.
+  const EffectiveMotor ma = effective_motor(ab, TacDevice::mouse, TacTask::cursor, 1);
+  const EffectiveMotor mp = effective_motor(pu, TacDevice::mouse, TacTask::cursor, 1);
+  EXPECT_NEAR(mp.fitts.b_s_per_bit, ma.fitts.b_s_per_bit * pu.prosthesis_user.mouse_time_factor, 1e-12);
+  EXPECT_EQ(mp.endpoint_sd_along, ma.endpoint_sd_along);
+
+  // The names forearm-lab and forearm-task record, and a clear error for any other.
+  EXPECT_STREQ(to_string(ParticipantGroup::able_bodied), "able-bodied");
+  EXPECT_STREQ(to_string(ParticipantGroup::prosthesis_user), "prosthesis-user");
+  EXPECT_EQ(parse_participant_group("prosthesis-user"), ParticipantGroup::prosthesis_user);
+  try {
+    parse_participant_group("amputee");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("able-bodied, prosthesis-user"), std::string::npos) << e.what();
+  }
+  // The individual draw keeps the group and is the same person (same factors) in either group.
+  const ParticipantSettings a7 = individual_participant(ab, PopulationSpread{}, 7);
+  const ParticipantSettings p7 = individual_participant(pu, PopulationSpread{}, 7);
+  EXPECT_EQ(p7.group, ParticipantGroup::prosthesis_user);
+  EXPECT_EQ(a7.imu.fitts.a_s, p7.imu.fitts.a_s);
+  GroupStudyDesign negative;
+  negative.prosthesis_users = -1;
+  EXPECT_THROW(simulate_group_study(ab, StudyPlantSettings{}, negative), std::invalid_argument);
 }
 
 TEST(ParticipantStudy, PathEfficiencyRisesOverTheLongTermDays) {

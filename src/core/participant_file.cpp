@@ -3,10 +3,10 @@
 #include "core/json_fields.hpp"
 
 #include <fstream>
-#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace forearm {
 
@@ -16,11 +16,24 @@ namespace {
 
 // One parameter: its place in the file, and the struct field in SI (value_si = file · scale).
 struct Field {
-  const char* group;  // "" for top level
+  std::string group;  // "" for top level; nested objects joined by '.' ("groups.able-bodied")
   const char* key;
   double* value;
   double scale;
 };
+
+// "a.b" → {"a", "b"}; "" → {}.
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start < path.size()) {
+    const size_t dot = path.find('.', start);
+    const size_t end = dot == std::string::npos ? path.size() : dot;
+    out.push_back(path.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
 
 std::vector<Field> fields(ParticipantSettings& s) {
   std::vector<Field> f = {
@@ -64,7 +77,28 @@ std::vector<Field> fields(ParticipantSettings& s) {
   f.push_back({"tremor", "rms_deg", &s.tremor.rms_rad, kRadPerDeg});
   f.push_back({"tremor", "freq_min_hz", &s.tremor.freq_min_hz, 1});
   f.push_back({"tremor", "freq_max_hz", &s.tremor.freq_max_hz, 1});
+  auto group = [&f](ParticipantGroup g, GroupSettings& gs) {
+    const std::string name = std::string("groups.") + to_string(g);
+    f.push_back({name, "emg4_prior_sessions", &gs.emg4_prior_sessions, 1});
+    f.push_back({name, "imu_prior_sessions", &gs.imu_prior_sessions, 1});
+    f.push_back({name, "mouse_time_factor", &gs.mouse_time_factor, 1});
+  };
+  group(ParticipantGroup::able_bodied, s.able_bodied);
+  group(ParticipantGroup::prosthesis_user, s.prosthesis_user);
   return f;
+}
+
+// Every object member of the document must be a known parameter, a known section, or one of the
+// top level's descriptive fields; a section must be an object.
+void check_known(const JsonFields& in, const json& obj, const std::string& path, const std::set<std::string>& leaves,
+                 const std::set<std::string>& sections) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    const std::string full = JsonFields::join(path, it.key().c_str());
+    if (leaves.count(full)) continue;  // read and checked field by field
+    if (!sections.count(full)) in.fail(full, "unknown field");
+    if (!it->is_object()) in.fail(full, "expected an object");
+    check_known(in, *it, full, leaves, sections);
+  }
 }
 
 // validate() names struct fields; the file's names differ only here.
@@ -87,24 +121,28 @@ ParticipantSettings participant_settings_from_json_text(const std::string& text,
   if (in.string(doc, "", "format") != kParticipantFileFormat)
     in.fail("format", std::string("expected \"") + kParticipantFileFormat + "\"");
   const int64_t version = in.integer(doc, "", "version");
+  if (version == 1)
+    in.fail("version", "version 1 has no \"groups\" and calibrated emg4 to one population; this build reads " +
+                           std::to_string(kParticipantFileVersion) + " (see data/participant/default.json)");
   if (version < 1 || version > kParticipantFileVersion)
-    in.fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1)");
+    in.fail("version", "unsupported version " + std::to_string(version) + " (this build reads " +
+                           std::to_string(kParticipantFileVersion) + ")");
 
   ParticipantSettings s;
-  std::set<std::string> known = {"format", "version", "name", "description"};
-  std::map<std::string, std::set<std::string>> known_in_group;
+  std::set<std::string> leaves = {"format", "version", "name", "description"};
+  std::set<std::string> sections;
   for (const Field& f : fields(s)) {
-    const std::string group = f.group;
     const json* obj = &doc;
-    if (!group.empty()) {
-      known.insert(group);
-      known_in_group[group].insert(f.key);
-      obj = &in.member(doc, "", f.group);
-    } else {
-      known.insert(f.key);
+    std::string at;
+    for (const std::string& part : split_path(f.group)) {
+      obj = &in.member(*obj, at, part.c_str());
+      if (!obj->is_object()) in.fail(JsonFields::join(at, part.c_str()), "expected an object");
+      at = JsonFields::join(at, part.c_str());
+      sections.insert(at);
     }
-    const json& leaf = in.member(*obj, group, f.key);
-    const std::string path = JsonFields::join(group, f.key);
+    const std::string path = JsonFields::join(f.group, f.key);
+    leaves.insert(path);
+    const json& leaf = in.member(*obj, f.group, f.key);
     if (!leaf.is_object()) in.fail(path, "expected {\"value\", \"unit\", \"source\"}");
     const double value = in.number(leaf, path, "value");
     for (const char* k : {"unit", "source"})
@@ -114,14 +152,7 @@ ParticipantSettings participant_settings_from_json_text(const std::string& text,
         in.fail(JsonFields::join(path, it.key().c_str()), "unknown field");
     *f.value = value * f.scale;
   }
-  for (auto it = doc.begin(); it != doc.end(); ++it) {
-    if (!known.count(it.key())) in.fail(it.key(), "unknown field");
-    auto g = known_in_group.find(it.key());
-    if (g == known_in_group.end()) continue;
-    if (!it->is_object()) in.fail(it.key(), "expected an object");
-    for (auto jt = it->begin(); jt != it->end(); ++jt)
-      if (!g->second.count(jt.key())) in.fail(it.key() + "." + jt.key(), "unknown field");
-  }
+  check_known(in, doc, "", leaves, sections);
   try {
     validate(s);
   } catch (const std::invalid_argument& e) {
@@ -147,12 +178,11 @@ json participant_settings_values(const ParticipantSettings& settings) {
   ParticipantSettings copy = settings;
   json out = json::object();
   for (const Field& f : fields(copy)) {
-    const double v = *f.value / f.scale;
-    if (std::string(f.group).empty())
-      out[f.key] = v;
-    else
-      out[f.group][f.key] = v;
+    json* obj = &out;
+    for (const std::string& part : split_path(f.group)) obj = &(*obj)[part];
+    (*obj)[f.key] = *f.value / f.scale;
   }
+  out["group"] = to_string(settings.group);  // whom of the two the settings simulate
   return out;
 }
 

@@ -56,7 +56,7 @@ void start_plan(const ParticipantSettings& s, ParticipantState& st, const Partic
     const bool emg4 = st.block.device == TacDevice::emg4;
     if (rotate) st.plan.push_back({PlanStepKind::move, PlanAxis::rotation, 0.0});
     if (rotate && flex)
-      st.plan.push_back(emg4 ? PlanStep{PlanStepKind::relax, PlanAxis::both, s.four_channel.relax_s}
+      st.plan.push_back(emg4 ? PlanStep{PlanStepKind::relax, PlanAxis::both, st.motor.relax_s}
                              : PlanStep{PlanStepKind::pause, PlanAxis::both, st.motor.segment_pause_s});
     if (flex) {
       if (emg4) st.plan.push_back({PlanStepKind::switch_burst, PlanAxis::flexion, s.emg.burst_rise_s});

@@ -29,7 +29,31 @@ void validate_task(const TaskStrategySettings& t, const std::string& name) {
   need(t.segment_pause_s >= 0.0, name + ".segment_pause_s", "must be >= 0");
 }
 
+void validate_group(const GroupSettings& g, const std::string& name) {
+  need(g.emg4_prior_sessions >= 0.0, name + ".emg4_prior_sessions", "must be >= 0");
+  need(g.imu_prior_sessions >= 0.0, name + ".imu_prior_sessions", "must be >= 0");
+  need(g.mouse_time_factor > 0.0, name + ".mouse_time_factor", "must be > 0");
+}
+
 }  // namespace
+
+const char* to_string(ParticipantGroup group) {
+  switch (group) {
+    case ParticipantGroup::prosthesis_user: return "prosthesis-user";
+    case ParticipantGroup::able_bodied: break;
+  }
+  return "able-bodied";
+}
+
+ParticipantGroup parse_participant_group(const std::string& name) {
+  for (ParticipantGroup g : {ParticipantGroup::able_bodied, ParticipantGroup::prosthesis_user})
+    if (name == to_string(g)) return g;
+  throw std::invalid_argument("participant group '" + name + "': expected one of " + kParticipantGroupNames);
+}
+
+const GroupSettings& group_settings(const ParticipantSettings& s, ParticipantGroup group) {
+  return group == ParticipantGroup::prosthesis_user ? s.prosthesis_user : s.able_bodied;
+}
 
 void validate(const ParticipantSettings& s) {
   need(s.reaction_time_mean_s > 0.0, "reaction_time_mean_s", "must be > 0");
@@ -56,6 +80,10 @@ void validate(const ParticipantSettings& s) {
   need(s.tremor.freq_min_hz > 0.0 && s.tremor.freq_max_hz >= s.tremor.freq_min_hz, "tremor.freq_max_hz",
        "must be >= tremor.freq_min_hz > 0");
   validate(s.emg);  // names its fields "emg.…"
+  need(s.group == ParticipantGroup::able_bodied || s.group == ParticipantGroup::prosthesis_user, "group",
+       "must be able-bodied or prosthesis-user");
+  validate_group(s.able_bodied, "groups.able-bodied");
+  validate_group(s.prosthesis_user, "groups.prosthesis-user");
 }
 
 const DeviceMotorSettings& device_motor(const ParticipantSettings& s, TacDevice d) {
@@ -81,22 +109,37 @@ double power_law_of_practice(double value_day1, double exponent, double day) {
   return value_day1 * std::pow(day, -exponent);
 }
 
+double prior_sessions(const ParticipantSettings& s, TacDevice device) {
+  const GroupSettings& g = group_settings(s);
+  switch (device) {
+    case TacDevice::emg4: return g.emg4_prior_sessions;
+    case TacDevice::imu: return g.imu_prior_sessions;
+    case TacDevice::mouse: break;
+  }
+  return 0.0;
+}
+
 EffectiveMotor effective_motor(const ParticipantSettings& s, TacDevice device, TacTask task, double day) {
+  if (!(day >= 1.0)) throw std::invalid_argument("participant: day must be >= 1");
   const DeviceMotorSettings& m = device_motor(s, device);
   const TaskStrategySettings& t = task_strategy(s, task);
   const LearningSettings& l = s.learning;
+  // Newell & Rosenbloom's N + E: the sessions of practice with this device so far.
+  const double practice = day + prior_sessions(s, device);
+  const double time = t.time_factor * (device == TacDevice::mouse ? group_settings(s).mouse_time_factor : 1.0);
   EffectiveMotor e;
-  e.fitts.a_s = t.time_factor * power_law_of_practice(m.fitts.a_s, l.time_exponent, day);
-  e.fitts.b_s_per_bit = t.time_factor * power_law_of_practice(m.fitts.b_s_per_bit, l.time_exponent, day);
-  e.endpoint_sd_along = t.noise_factor * power_law_of_practice(m.endpoint_sd_along, l.noise_exponent, day);
-  e.endpoint_sd_across = t.noise_factor * power_law_of_practice(m.endpoint_sd_across, l.noise_exponent, day);
+  e.fitts.a_s = time * power_law_of_practice(m.fitts.a_s, l.time_exponent, practice);
+  e.fitts.b_s_per_bit = time * power_law_of_practice(m.fitts.b_s_per_bit, l.time_exponent, practice);
+  e.endpoint_sd_along = t.noise_factor * power_law_of_practice(m.endpoint_sd_along, l.noise_exponent, practice);
+  e.endpoint_sd_across = t.noise_factor * power_law_of_practice(m.endpoint_sd_across, l.noise_exponent, practice);
   e.duration_sd = m.duration_sd;
   e.min_duration_s = m.min_duration_s;
   // Four-channel control moves one joint at a time by construction (§3.2), whatever the day.
-  e.sequential_probability = device == TacDevice::emg4
-                                 ? 1.0
-                                 : power_law_of_practice(t.sequential_probability, l.sequential_exponent, day);
+  e.sequential_probability =
+      device == TacDevice::emg4 ? 1.0
+                                : power_law_of_practice(t.sequential_probability, l.sequential_exponent, practice);
   e.segment_pause_s = t.segment_pause_s;
+  e.relax_s = power_law_of_practice(s.four_channel.relax_s, l.time_exponent, practice);
   return e;
 }
 

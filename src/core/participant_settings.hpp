@@ -11,9 +11,10 @@
 //  - Fitts' a, b per device (Fitts 1954; MacKenzie 1992): the mouse from the pointing
 //    literature (MacKenzie, Sellen & Buxton 1991: b ≈ 0.1–0.2 s/bit), the IMU slower because the
 //    whole forearm moves (§6.3.4), the four-channel control slowest (velocity control, v_max a
-//    speed–accuracy compromise, §3.2, §6.3.4). Fitted so that the in-silico study gives the
-//    thesis' orderings and roughly its means (§6.3.4: CT 1.6/4.5 s cursor, 2.3/3.8 s prosthesis,
-//    0.7/1.16 s single-DoF, IMU/sEMG); they are calibrations, not measurements.
+//    speed–accuracy compromise, §3.2, §6.3.4). Fitted so that the in-silico group study
+//    (participant_study.hpp) gives the thesis' orderings and roughly its means, each for the group
+//    it belongs to (§6.3.4: prosthesis users 1.6/4.5 s cursor, 2.3/3.8 s prosthesis, IMU/sEMG;
+//    able-bodied 0.7/1.16 s single-DoF); they are calibrations, not measurements.
 //  - End-point SD ∝ amplitude (Harris & Wolpert 1998; Schmidt et al. 1979), along > across.
 //  - Verification before a correction ~0.2 s: visual feedback loop time (Carlton 1981; Meyer et
 //    al. 1988 optimised submovements).
@@ -24,7 +25,20 @@
 //    sequentially" on the first day (§6.3.4) and learnt simultaneous control within days
 //    (Fig. 6.20); a per-trial probability of moving joint by joint models that.
 //  - Learning: power law of practice (Newell & Rosenbloom 1981), p(day) = p(1)·day^(−α), for
-//    Fitts' a and b, the end-point noise and the sequential probability.
+//    Fitts' a and b, the end-point noise, the sequential probability and the four-channel relax
+//    time between the joints; with prior practice E (their general form T = B·(N + E)^(−α)),
+//    p = p(1)·(day + E)^(−α).
+//  - Groups (§5.5.1): twelve able-bodied participants and five prosthesis users (right hand
+//    amputated, Ottobock prostheses worn daily, three of five switching joints with the
+//    four-channel control every day; the IMU on the prosthesis, the mouse in the healthy left
+//    hand). What differs is a short list (GroupSettings): the prior sEMG practice E (prosthesis
+//    users: an assumed 10 session-equivalents, on the flat part of the law; able-bodied: none,
+//    day 1 is their first session), the prior IMU practice (none for either: all were novices of
+//    the orientation control), and a factor on the mouse's Fitts a, b for the hand holding it
+//    (an assumed +15 % for the non-dominant hand). The device parameters (mouse, imu, emg4) and
+//    the relax time are those of a novice's first session (E = 0) with the dominant hand. The
+//    thesis quotes no able-bodied two-DoF sEMG mean, so E is an assumption and the able-bodied
+//    two-DoF sEMG figures are the model's prediction; the file says which value is which.
 
 #include "core/participant_emg.hpp"
 #include "core/participant_imu.hpp"
@@ -32,7 +46,24 @@
 #include "core/tac_runner.hpp"
 #include "core/tac_schedule.hpp"
 
+#include <string>
+
 namespace forearm {
+
+// The thesis' two participant groups (§5.5.1). The names are what forearm-lab and forearm-task
+// record as the participant's group.
+enum class ParticipantGroup { able_bodied, prosthesis_user };
+inline constexpr const char* kParticipantGroupNames = "able-bodied, prosthesis-user";
+const char* to_string(ParticipantGroup group);  // "able-bodied" | "prosthesis-user"
+// Throws std::invalid_argument naming the accepted names for anything else.
+ParticipantGroup parse_participant_group(const std::string& name);
+
+// What distinguishes a group (data/participant/default.json "groups" gives each value's source).
+struct GroupSettings {
+  double emg4_prior_sessions = 0;  // E of the power law for four-channel control, in sessions
+  double imu_prior_sessions = 0;   // E for IMU control
+  double mouse_time_factor = 1.0;  // multiplies the mouse's Fitts a and b (the hand holding it)
+};
 
 // How one input device moves for this person.
 struct DeviceMotorSettings {
@@ -59,8 +90,8 @@ struct LearningSettings {
 
 // Four-channel strategy: what the person does with the joints (the envelopes are participant_emg).
 struct FourChannelStrategySettings {
-  double peak_speed_fraction = 0.6;  // of v_max: stays below U_high, so no accidental switch
-  double relax_s = 0.75;             // relax between the joints (back to rotation)
+  double peak_speed_fraction = 0.8;  // of v_max: stays below U_high, so no accidental switch
+  double relax_s = 2.0;              // relax between the joints (back to rotation); day 1, E = 0
   double skip_fraction = 0.5;        // a joint whose error is below this · radius is left alone
 };
 
@@ -72,7 +103,7 @@ struct ParticipantSettings {
   double verification_s = 0.2;       // judging the end point before a correction
   DeviceMotorSettings mouse{{0.25, 0.20}, 0.06, 0.04, 0.1, 0.12};
   DeviceMotorSettings imu{{0.55, 0.50}, 0.08, 0.05, 0.1, 0.15};
-  DeviceMotorSettings emg4{{0.70, 0.50}, 0.15, 0.0, 0.1, 0.2};
+  DeviceMotorSettings emg4{{0.70, 0.50}, 0.24, 0.0, 0.1, 0.2};
   TaskStrategySettings cursor{0.05, 1.0, 1.0, 0.1};
   TaskStrategySettings prosthesis{0.7, 1.2, 1.5, 0.4};
   TaskStrategySettings single_dof{0.0, 0.6, 0.7, 0.0};
@@ -80,7 +111,16 @@ struct ParticipantSettings {
   FourChannelStrategySettings four_channel;
   ParticipantEmgSettings emg;
   ParticipantTremorSettings tremor;
+  // The person's group (not in the file: forearm-participant --group), and both groups' settings.
+  ParticipantGroup group = ParticipantGroup::able_bodied;
+  GroupSettings able_bodied{0.0, 0.0, 1.0};
+  GroupSettings prosthesis_user{10.0, 0.0, 1.15};
 };
+
+const GroupSettings& group_settings(const ParticipantSettings& settings, ParticipantGroup group);
+inline const GroupSettings& group_settings(const ParticipantSettings& settings) {
+  return group_settings(settings, settings.group);
+}
 
 // Throws std::invalid_argument naming the bad field ("participant: imu.fitts_a_s must be >= 0", the file's names).
 void validate(const ParticipantSettings& settings);
@@ -97,9 +137,16 @@ struct EffectiveMotor {
   double min_duration_s = 0;
   double sequential_probability = 0;  // 1 for four-channel control
   double segment_pause_s = 0;
+  double relax_s = 0;                 // four-channel: relaxing between the joints
 };
 // p(day) = p(1)·day^(−α) (power law of practice). Throws std::invalid_argument for day < 1.
 double power_law_of_practice(double value_day1, double exponent, double day);
+// The device's prior practice E of the settings' group (0 for the mouse: its parameters are
+// already those of a practised user).
+double prior_sessions(const ParticipantSettings& settings, TacDevice device);
+// On `day` of the study the person has day + E sessions of practice with the device: a, b, the
+// end-point SDs and the four-channel relax time follow p(1)·(day + E)^(−α) (relax with the time
+// exponent: it is a motor time like a and b), the mouse's a, b also the group's mouse_time_factor.
 EffectiveMotor effective_motor(const ParticipantSettings& settings, TacDevice device, TacTask task, double day);
 
 }  // namespace forearm

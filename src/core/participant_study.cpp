@@ -2,6 +2,7 @@
 
 #include "core/participant_random.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -163,6 +164,74 @@ SimulatedBlock simulate_block(const ParticipantSettings& participant, const Stud
   }
   block.summary = summarize_runs(block.records).back();
   return block;
+}
+
+std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& population,
+                                                 const StudyPlantSettings& plant, const GroupStudyDesign& d) {
+  if (d.able_bodied < 0 || d.prosthesis_users < 0 || d.single_dof < 0)
+    throw std::invalid_argument("study: group sizes must be >= 0");
+  validate(d.spread);
+  struct Block {
+    TacTask task;
+    TacDevice device;
+  };
+  const Block two_dof[] = {{TacTask::cursor, TacDevice::mouse},
+                           {TacTask::cursor, TacDevice::imu},
+                           {TacTask::cursor, TacDevice::emg4},
+                           {TacTask::prosthesis, TacDevice::imu},
+                           {TacTask::prosthesis, TacDevice::emg4}};
+  const Block single[] = {{TacTask::single_dof, TacDevice::imu}, {TacTask::single_dof, TacDevice::emg4}};
+  const TacSchedule cursor = generate_schedule(cursor_preset(d.schedule_seed));
+  const TacSchedule prosthesis = generate_schedule(prosthesis_preset(d.schedule_seed + 1));
+  const TacSchedule single_dof = generate_schedule(single_dof_preset(d.schedule_seed + 2));
+  auto schedule_of = [&](TacTask t) -> const TacSchedule& {
+    return t == TacTask::prosthesis ? prosthesis : t == TacTask::single_dof ? single_dof : cursor;
+  };
+
+  std::vector<GroupStudyCell> cells;
+  const ParticipantGroup groups[] = {ParticipantGroup::able_bodied, ParticipantGroup::prosthesis_user};
+  for (size_t gi = 0; gi < 2; ++gi) {
+    const ParticipantGroup g = groups[gi];
+    const int size = g == ParticipantGroup::able_bodied ? d.able_bodied : d.prosthesis_users;
+    ParticipantSettings group_population = population;
+    group_population.group = g;
+    auto run = [&](const Block& b, int participants, double day) {
+      if (participants == 0) return;
+      GroupStudyCell c;
+      c.task = b.task;
+      c.device = b.device;
+      c.group = g;
+      c.day = day;
+      c.participants = participants;
+      std::vector<double> means;
+      for (int i = 0; i < participants; ++i) {
+        const uint64_t person_seed = participant_seed(d.seed, 1000 * gi + uint64_t(i));
+        const ParticipantSettings person = individual_participant(group_population, d.spread, person_seed);
+        const uint64_t block_seed = participant_seed(person_seed, 10 * uint64_t(b.task) + uint64_t(b.device));
+        const SimulatedBlock sb = simulate_block(person, plant, schedule_of(b.task), b.device, day, block_seed);
+        means.push_back(sb.summary.mean_completion_time_s);
+        c.pe_mean += sb.summary.mean_path_efficiency / participants;
+        c.completion += sb.summary.completion_rate / participants;
+      }
+      for (double m : means) c.ct_mean_s += m / participants;
+      if (participants > 1) {
+        double ss = 0;
+        for (double m : means) ss += (m - c.ct_mean_s) * (m - c.ct_mean_s);
+        c.ct_sd_s = std::sqrt(ss / (participants - 1));
+      }
+      cells.push_back(c);
+    };
+    for (const Block& b : two_dof) run(b, size, d.two_dof_day);
+    for (const Block& b : single) run(b, std::min(size, d.single_dof), d.single_dof_day);
+  }
+  return cells;
+}
+
+const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTask task, TacDevice device,
+                                ParticipantGroup group) {
+  for (const GroupStudyCell& c : cells)
+    if (c.task == task && c.device == device && c.group == group) return &c;
+  return nullptr;
 }
 
 }  // namespace forearm

@@ -13,10 +13,19 @@
 //           first non-zero velocity (the runner's rule).
 // Single-DoF blocks hold φ2 at zero and disable the second mode (§5.5.2). It is meant for
 // tests, for piloting a protocol and for the README's figures; the nodes do the same for real.
+//
+// simulate_group_study() runs the thesis' design per participant group (§5.5.1, §5.5.2): each
+// group's individuals (participant_population.hpp, one per seed) do the two-DoF test on day 1
+// (cursor: mouse, IMU, sEMG; prosthesis: IMU, sEMG; Table 5.1) and the single-DoF test on day 2
+// (they had done the two-DoF test first), all on the same target lists, and each cell reports the
+// thesis' statistic, the mean over participants of each participant's mean. The thesis' figures
+// belong to one group each (§6.3.4): the two-DoF sEMG and IMU means to the prosthesis users, the
+// single-DoF means to able-bodied participants; the other cells are the model's prediction.
 
 #include "core/four_channel_control.hpp"
 #include "core/orientation_control.hpp"
 #include "core/participant_model.hpp"
+#include "core/participant_population.hpp"
 #include "core/tac_summary.hpp"
 
 #include <vector>
@@ -53,5 +62,35 @@ struct SimulatedBlock {
 // device of that task, Table 5.1).
 SimulatedBlock simulate_block(const ParticipantSettings& participant, const StudyPlantSettings& plant,
                               const TacSchedule& schedule, TacDevice device, double day, uint64_t seed);
+
+struct GroupStudyDesign {
+  int able_bodied = 12;       // §5.5.1
+  int prosthesis_users = 5;   // §5.5.1
+  int single_dof = 4;         // §5.5.2 (able-bodied only in the thesis); per group here, 0 to skip
+  double two_dof_day = 1.0;
+  double single_dof_day = 2.0;
+  uint64_t schedule_seed = 1; // the target lists (the same for every device and participant)
+  uint64_t seed = 1000;       // the participants: group g's person i is participant_seed(seed, 1000·g + i)
+  PopulationSpread spread;    // between participants (all zero: everyone the population mean)
+};
+
+struct GroupStudyCell {
+  TacTask task = TacTask::cursor;
+  TacDevice device = TacDevice::imu;
+  ParticipantGroup group = ParticipantGroup::able_bodied;
+  double day = 1;
+  int participants = 0;
+  double ct_mean_s = 0;      // mean of the participants' mean completion times
+  double ct_sd_s = 0;        // SD of those means (between participants)
+  double pe_mean = 0;        // mean of the participants' mean path efficiencies
+  double completion = 0;     // mean completion rate
+};
+
+// Throws std::invalid_argument for a negative group size (and what simulate_block throws).
+std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& population,
+                                                 const StudyPlantSettings& plant, const GroupStudyDesign& design);
+// The cell, or nullptr.
+const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTask task, TacDevice device,
+                                ParticipantGroup group);
 
 }  // namespace forearm
