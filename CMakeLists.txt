@@ -98,6 +98,15 @@ target_link_libraries(forearm_participant PUBLIC forearm_core forearm_bus forear
 
 forearm_library(forearm_lab lab)
 target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus nlohmann_json::nlohmann_json)
+# The study protocols (data/protocols/*.json) are compiled in as forearm-lab's presets.
+file(GLOB protocol_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/protocols/*.json)
+set(protocol_presets_cpp ${CMAKE_BINARY_DIR}/generated/protocol_presets.cpp)
+add_custom_command(OUTPUT ${protocol_presets_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${protocol_presets_cpp} -DIN_DIR=${CMAKE_SOURCE_DIR}/data/protocols
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_protocols.cmake
+  DEPENDS ${protocol_files} ${CMAKE_SOURCE_DIR}/cmake/embed_protocols.cmake
+  COMMENT "embedding the protocol presets")
+target_sources(forearm_lab PRIVATE ${protocol_presets_cpp})
 
 # --- executables --------------------------------------------------------------------------------
 function(forearm_app name)

@@ -4,8 +4,11 @@
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
 #include "lab/lab_session.hpp"
+#include "lab/protocol.hpp"
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -22,7 +25,8 @@ std::string own_directory(const char* argv0) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"forearm-lab: run one session (simulated IMU, tracker, viz, recorder) into a session folder",
+  CLI::App app{"forearm-lab: run one session (a study protocol, one TAC task, or the scripted demo) with "
+               "recorder, tracker, viz and source into one session folder",
                "forearm-lab"};
   app.footer(
       "Examples:\n"
@@ -33,7 +37,15 @@ int main(int argc, char** argv) {
       "      Start begins it; sessions/P01/<date>/<time>-cursor-imu/ holds log, tac/ results, manifest\n"
       "  forearm-lab --task prosthesis --device mouse --runs 1 --trials-per-run 5 --autostart\n"
       "  forearm-lab --task cursor --acquire-arg=--source=hid --acquire-arg=--device=/dev/hidraw3\n"
-      "  forearm-lab --task cursor --device emg4 --simulated-participant --runs 1 --trials-per-run 6 --autostart\n");
+      "  forearm-lab --task cursor --device emg4 --simulated-participant --runs 1 --trials-per-run 6 --autostart\n"
+      "  forearm-lab --protocol two-dof --participant P07 --group prosthesis-user --participant-info P07.json\n"
+      "      the thesis' two-DoF user test (§6.3.1) block by block: sEMG cursor and repositioning,\n"
+      "      alignment, IMU cursor and repositioning, mouse; the panel's Start begins each block\n"
+      "  forearm-lab --protocol two-dof --simulated-participant --participant SIM01 --group able-bodied \\\n"
+      "      --runs 1 --trials-per-run 6 --autostart      # a shortened in-silico pilot\n"
+      "  forearm-lab --protocol long-term --day 3 --participant P02   # day 3 of §5.5.3\n"
+      "  forearm-lab --write-protocol single-dof > my-protocol.json   # a preset to edit; then --protocol my-protocol.json\n"
+      "Protocol presets: two-dof (§5.5.1), single-dof (§5.5.2), long-term (§5.5.3).\n");
   lab::LabSettings s;
   s.bin_dir = own_directory(argv[0]);
   bool demo = false;
@@ -76,16 +88,57 @@ int main(int argc, char** argv) {
   app.add_option("--participant-day", person_day, "simulated participant: training day (learning)");
   app.add_option("--participant-seed", person_seed, "simulated participant: seed");
   app.add_option("--participant-file", person_file, "simulated participant: parameters (JSON)");
+  std::string protocol, write_protocol, participant_info;
+  app.add_option("--protocol", protocol, "run a study protocol: a preset (two-dof, single-dof, long-term) or a "
+                 "protocol file; --runs/--trials-per-run then shorten every task block");
+  app.add_option("--write-protocol", write_protocol, "print a protocol preset (JSON) to edit, and exit");
+  app.add_option("--day", s.day, "protocol: the long-term protocol's day (§5.5.3), also the simulated "
+                 "participant's training day")->check(CLI::Range(1, 1000));
+  app.add_option("--participant-info", participant_info,
+                 "protocol: the participant's metadata (JSON object: age, sex, dominant_hand, …) for the manifest");
+  app.add_option("--max-restarts", s.max_restarts, "restarts of a crashed viz, source or simulated participant "
+                 "per block before the session stops")->capture_default_str()->check(CLI::Range(0, 100));
   app.add_option("--acquire-arg", s.acquire_args,
                  "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
 
   return bus::run_main(app, argc, argv, [&] {
+    if (!write_protocol.empty()) {
+      std::fputs(lab::protocol_preset_text(write_protocol).c_str(), stdout);
+      return 0;
+    }
+    if (!protocol.empty()) {
+      if (!s.task.empty()) throw std::invalid_argument("--protocol and --task: a protocol names its own tasks; give one");
+      s.protocol = lab::load_protocol(protocol);
+      s.label = s.protocol->name;
+      // The protocol's blocks set the schedule; --runs/--trials-per-run shorten them all.
+      for (const auto& [flag, value] : {std::pair{"--schedule", &schedule}, {"--seed", &seed}})
+        if (!value->empty()) throw std::invalid_argument(std::string(flag) + " with --protocol: set it in the protocol file");
+      if (!runs.empty()) s.runs_override = std::stoi(runs);
+      if (!trials.empty()) s.trials_override = std::stoi(trials);
+      runs.clear();
+      trials.clear();
+      s.device = "imu";
+    }
+    if (s.day > 0 && !s.protocol) throw std::invalid_argument("--day is a protocol option: add --protocol long-term");
+    if (!participant_info.empty()) {
+      std::ifstream in(participant_info);
+      if (!in) throw std::invalid_argument("--participant-info " + participant_info + ": cannot open");
+      try {
+        s.participant_info = nlohmann::json::parse(in);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("--participant-info " + participant_info + ": not valid JSON (" + e.what() + ")");
+      }
+      if (!s.participant_info.is_object())
+        throw std::invalid_argument("--participant-info " + participant_info +
+                                    ": expected a JSON object such as {\"age\": 27, \"dominant_hand\": \"right\"}");
+    }
+    const bool tasks = !s.task.empty() || s.protocol.has_value();
     const std::pair<const char*, const std::string*> pass[] = {
         {"--schedule", &schedule}, {"--seed", &seed}, {"--runs", &runs}, {"--trials-per-run", &trials},
         {"--dwell-s", &dwell}, {"--timeout-s", &timeout}, {"--break-s", &break_s}};
     for (const auto& [flag, value] : pass) {
       if (value->empty()) continue;
-      if (s.task.empty()) throw std::invalid_argument(std::string(flag) + " is a task option: add --task");
+      if (!tasks) throw std::invalid_argument(std::string(flag) + " is a task option: add --task or --protocol");
       s.task_args.insert(s.task_args.end(), {flag, *value});
     }
     if (autostart) s.task_args.push_back("--autostart");
@@ -96,9 +149,9 @@ int main(int argc, char** argv) {
       if (!s.simulated_participant) throw std::invalid_argument("--participant-* options need --simulated-participant");
       s.participant_args.insert(s.participant_args.end(), {flag, *value});
     }
-    if (s.simulated_participant && s.task.empty())
-      throw std::invalid_argument("--simulated-participant needs --task");
-    if (s.simulated_participant && s.device == "imu" && s.q_sb != "1,0,0,0")
+    if (s.simulated_participant && !tasks)
+      throw std::invalid_argument("--simulated-participant needs --task or --protocol");
+    if (s.simulated_participant && (s.device == "imu" || s.protocol) && s.q_sb != "1,0,0,0")
       throw std::invalid_argument("--simulated-participant with --device imu: the simulated forearm "
                                   "carries the sensor unturned; leave --q-sb at 1,0,0,0");
     if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;

@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"cursor", "prosthesis", "single_dof"}));
   app.add_option("--schedule", schedule_path, "a saved schedule (JSON) to run instead of a preset");
   app.add_option("--seed", seed, "seed of the preset schedule")->capture_default_str();
-  app.add_option("--runs", runs, "preset: number of runs (default: Table 5.1's 3)")->check(CLI::Range(1, 100));
+  app.add_option("--runs", runs, "preset: number of runs (default: Table 5.1's 3); long-term: the day's first runs")->check(CLI::Range(1, 100));
   app.add_option("--trials-per-run", trials_per_run,
                  "preset: trials per run, origin targets included (default: Table 5.1's)")
       ->check(CLI::Range(1, 1000));
@@ -93,6 +93,11 @@ int main(int argc, char** argv) {
     } else if (long_term_day > 0) {
       const LongTermDay day = forearm::long_term_day(seed, long_term_day);
       s.schedule = long_term_list == "training" ? day.training : day.test;
+      // A shortened day (a pilot, CI): the first runs and trials of the day's list, unchanged.
+      if (runs > 0 && runs < int(s.schedule.runs.size())) s.schedule.runs.resize(runs);
+      if (trials_per_run > 0)
+        for (TacRun& run : s.schedule.runs)
+          if (trials_per_run < int(run.targets.size())) run.targets.resize(trials_per_run);
     } else {
       const TacTask task = parse_tac_task(task_name);
       ScheduleSettings g = task == TacTask::cursor       ? cursor_preset(seed)

@@ -1,27 +1,29 @@
 #!/usr/bin/env bash
-# make demo: the in-silico tour. (1) The scripted live session: simulated IMU, tracker, viz,
-# recorder. (2) Two short TAC cursor sessions done by the simulated participant (forearm-participant)
-# through the real task runner: with the mouse, and with four-channel sEMG control through the
-# real tracker. (3) forearm-report over everything, with its summary table.
-# Usage: scripts/demo.sh BUILD_DIR SESSIONS_DIR
+# make demo: the in-silico version of the thesis' two-DoF user test (§5.5.1, §6.3.1). The
+# two-DoF protocol (four-channel sEMG cursor and repositioning tasks, the alignment, IMU control
+# cursor and repositioning tasks, the mouse), shortened to one run of a few trials per block, done
+# by one simulated participant of each group through the real processes (forearm-lab: recorder,
+# tracker, headless viz, task runner, simulated participant), then forearm-report over both
+# sessions with its summary table.
+# Usage: scripts/demo.sh BUILD_DIR SESSIONS_DIR [TRIALS_PER_BLOCK]
 set -euo pipefail
 build=${1:-build}
 sessions=${2:-sessions}
+trials=${3:-6}
 bin="$build/bin"
+start=$(date +%s)
 
-echo "== 1/3 the scripted live session =="
-"$bin/forearm-lab" --session-root "$sessions" --demo
-
-echo
-echo "== 2/3 TAC cursor task with the simulated participant (mouse, IMU control, four-channel sEMG) =="
-for device in mouse imu emg4; do
-  trials=6
-  [ "$device" = emg4 ] && trials=4
-  "$bin/forearm-lab" --session-root "$sessions" --task cursor --device "$device" \
-    --simulated-participant --participant SIM01 --group able-bodied --participant-seed 1 \
-    --runs 1 --trials-per-run "$trials" --autostart --frame-every-s 1 | grep -v '^\[lab\] started'
+step=0
+for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do
+  read -r id group seed <<<"$who"
+  step=$((step + 1))
+  echo "== $step/3 two-DoF protocol, simulated participant $id ($group) =="
+  "$bin/forearm-lab" --session-root "$sessions" --protocol two-dof --simulated-participant \
+    --participant "$id" --group "$group" --participant-seed "$seed" \
+    --runs 1 --trials-per-run "$trials" --autostart --frame-every-s 2 | grep -v '^\[lab\] started'
+  echo
 done
 
-echo
 echo "== 3/3 the report =="
-"$bin/forearm-report" "$sessions" --out "$sessions/report" --title "forearm demo (simulated participant)"
+"$bin/forearm-report" "$sessions" --out "$sessions/report" --title "forearm demo: two-DoF protocol, simulated participants"
+echo "demo took $(( $(date +%s) - start )) s"

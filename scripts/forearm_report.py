@@ -15,6 +15,8 @@ Statistics: a participant mean is the mean over that participant's successful tr
 with a device (CT and PE are defined for successful trials only, tac_metrics.hpp); the device
 figure is the mean of participant means, as the thesis reports them (§6.3.4). Aborted trials are
 not counted anywhere. Only the Python standard library and matplotlib are used.
+Training folders (schedule "long-term-day<N>-training") are left out: the thesis recorded no data
+during training (§6.3.3).
 
 Example:
   forearm-report sessions/ --out report/
@@ -128,6 +130,8 @@ def read_results_folder(folder):
         "task": session.get("task", ""),
         "schedule_name": schedule.get("name", ""),
         "day": long_term_day(schedule.get("name", "")),
+        # The long-term protocol's training list is practice, not data (§6.3.3).
+        "training": schedule.get("name", "").endswith("-training"),
         "trials": trials,
         "summary": summary,
         "latency": latency,
@@ -319,6 +323,12 @@ def make_report(paths, out, title):
         if i % 20 == 0 or i == len(folders):
             progress(f"  read {i}/{len(folders)}")
     os.makedirs(out, exist_ok=True)
+    training = [s for s in sessions if s["training"]]
+    if training:
+        progress(f"{len(training)} training folder(s) (long-term protocol, §6.3.3) left out of the figures")
+    sessions = [s for s in sessions if not s["training"]]
+    if not sessions:
+        raise ReportError("only training results found: the report evaluates the test blocks")
 
     all_trials = []
     for s in sessions:

@@ -1,6 +1,7 @@
 // forearm-report as a real process on results folders written by the real TacResultsWriter:
 // two participants in two groups, two devices, a cursor task, plus two days of the long-term
-// protocol. Each trial is a straight, scripted movement whose CT and PE the state machine gives;
+// protocol and a training list of it that the report must leave out (§6.3.3).
+// Each trial is a straight, scripted movement whose CT and PE the state machine gives;
 // the report's participant means, device means and learning curve must equal the means computed
 // here from those records, and its HTML must name plots that exist.
 #include "core/tac_results.hpp"
@@ -146,6 +147,20 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
       days[day].pe.push_back(r.metrics.path_efficiency);
     }
   }
+  // Day 1's training list: practice with long detours, which the thesis did not record (§6.3.3)
+  // and the report must leave out.
+  {
+    TacSchedule s = long_term_day(3, 1).training;
+    s.runs.resize(1);
+    s.runs[0].targets.resize(2);
+    const std::string dir = (fs::path(root.path()) / "P1" / "long-term-1-training").string();
+    TacResultsWriter w(dir, TacSessionInfo{"P1-lt1-training", "P1", "able-bodied", "imu"}, s, {});
+    for (size_t i = 0; i < 2; ++i) {
+      const ScheduledTarget& t = s.runs[0].targets[i];
+      const TacTrialRecord r = scripted_trial(1, int(i) + 1, t, Vec2(60, -60), 30.0, trial_config(s, {}));
+      w.append(r);
+    }
+  }
   std::ofstream(fs::path(root.path()) / "P1" / "latency.json")
       << R"({"format": "forearm-viz-latency", "version": 1, "fps": 60, "frame_period_ms": 16.667,
             "setpoint_to_frame": {"count": 10, "p50_ms": 4.5, "p99_ms": 9.0, "max_ms": 12.0},
@@ -154,7 +169,8 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
   const std::string out = root.path() + "/report";
   const CommandResult r = run_command({bin("forearm-report"), root.path(), "--out", out}, CommandOptions{120.0, {}, {}});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.err.find("reading 6 results folder(s)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("reading 7 results folder(s)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 training folder(s)"), std::string::npos) << r.err;
 
   // Participant means: each equal to the mean of that participant's records.
   int matched = 0;

@@ -1,14 +1,29 @@
 #pragma once
 // forearm-lab's session: starts forearm-record, forearm-track, forearm-viz and forearm-acquire for
-// one session folder, forwards their output, notices a node that dies (names it, stops the
-// rest, fails), and stops everything in order — source first, recorder last — so the log holds
-// every sample and the final status of every node. The log is written as
-// session.lcmlog.partial and renamed to session.lcmlog only after it has been read back whole.
-// What the tracker settles during the session is written as it happens: alignment.json (each
-// accepted ALIGNMENT), calibration.json (each CALIBRATION); the viz's latency figures
-// (latency.json) go into the manifest at the end.
+// one session folder, forwards their output, notices a node that dies, and stops everything in
+// order — source first, recorder last — so the log holds every sample and the final status of
+// every node. The log is written as session.lcmlog.partial and renamed to session.lcmlog only
+// after it has been read back whole.
+//
+// Three kinds of session: the scripted demo run; one TAC task (--task); a study protocol
+// (protocol.hpp), run block by block in one session folder with one log: each block gets its own
+// tracker, viz, source, task runner (and simulated participant), an alignment block the
+// tracker's guided alignment, whose result the later blocks' trackers use.
+//
+// What the session settles is written as it happens: alignment.json (each accepted ALIGNMENT),
+// calibration.json (each CALIBRATION), the manifest after every block and every restart. A node
+// that crashes is restarted where that is safe — the viz (display only), the IMU source (the
+// tracker freezes the set-point across the gap and wants a new activation), a simulated
+// participant — up to max_restarts times per block, and the manifest records it; a crash of the
+// tracker (control state), the task runner (the results) or the recorder (the log) ends the
+// session.
 
 #include "bus/node_options.hpp"
+#include "lab/protocol.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
 
 #include <string>
 #include <vector>
@@ -40,6 +55,16 @@ struct LabSettings {
   // A simulated participant (forearm-participant) does the task with the device (mouse, emg4).
   bool simulated_participant = false;
   std::vector<std::string> participant_args;  // e.g. --day 2 --seed 7
+
+  // A study protocol instead of one task: its blocks in one session folder (task, device and
+  // the task options above are then the blocks'). day: the long-term protocol's day (also the
+  // simulated participant's training day unless participant_args say otherwise).
+  std::optional<Protocol> protocol;
+  int day = 0;
+  int runs_override = 0, trials_override = 0;  // > 0: shorten every task block (pilot, CI)
+  nlohmann::json participant_info = nlohmann::json::object();  // metadata (protocol's participant_fields)
+  int max_restarts = 3;                        // per restartable node and block
+  double alignment_timeout_s = 120.0;          // per attempt; 3 attempts
 
   bool viz = true;
   bool headless = false;             // forced on when there is no display

@@ -17,18 +17,35 @@ SessionSummary summarize_session_log(const std::string& log_path, const bus::Cha
   acquire_status_t a;
   tracker_status_t t;
   setpoint_t p;
+  // A protocol session runs a new source and a new tracker per block, each counting from zero:
+  // a count that falls starts a new process, whose counts add to the earlier ones' last.
+  struct Running {
+    int64_t done = 0, last = -1;
+    void see(int64_t v) {
+      if (last >= 0 && v < last) done += last;
+      last = v;
+    }
+    int64_t total() const { return last < 0 ? -1 : done + last; }
+  } published, received, gaps, missing;
   s.events = bus::for_each_log_event(log_path, [&](const bus::LogEvent& e) {
     ++s.events_per_channel[*e.channel];
     if (*e.channel == imu) {
       ++s.imu_logged;
     } else if (*e.channel == acq) {
       if (!bus::decode(e, a)) { ++s.undecodable; return; }
-      s.imu_published = a.imu_published;
+      published.see(a.imu_published);
     } else if (*e.channel == trk) {
       if (!bus::decode(e, t)) { ++s.undecodable; return; }
-      s.tracker_received = t.samples_received;
-      s.tracker_gaps = t.gaps;
-      s.tracker_missing = t.samples_missing;
+      // A new tracker's first count is below the last one's: gaps and losses restart with it.
+      const bool new_tracker = received.last >= 0 && t.samples_received < received.last;
+      received.see(t.samples_received);
+      if (new_tracker) {
+        gaps.done += gaps.last;
+        missing.done += missing.last;
+        gaps.last = missing.last = -1;
+      }
+      gaps.see(t.gaps);
+      missing.see(t.samples_missing);
     } else if (*e.channel == sp) {
       if (!bus::decode(e, p)) { ++s.undecodable; return; }
       ++s.setpoints;
@@ -38,6 +55,10 @@ SessionSummary summarize_session_log(const std::string& log_path, const bus::Cha
       s.phi_max_rad = s.phi_max_rad.cwiseMax(phi);
     }
   });
+  s.imu_published = published.total();
+  s.tracker_received = received.total();
+  s.tracker_gaps = gaps.total();
+  s.tracker_missing = missing.total();
   return s;
 }
 

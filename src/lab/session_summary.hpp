@@ -15,8 +15,10 @@ struct SessionSummary {
   int64_t events = 0;
   std::map<std::string, int64_t> events_per_channel;
   int64_t imu_logged = 0;
-  int64_t imu_published = -1;       // from the source's final ACQUIRE_STATUS; -1 if none logged
-  int64_t tracker_received = -1;    // from the tracker's last TRACKER_STATUS
+  // Summed over the session's sources and trackers (one per protocol block), each from its last
+  // ACQUIRE_STATUS / TRACKER_STATUS; -1 if none was logged.
+  int64_t imu_published = -1;
+  int64_t tracker_received = -1;
   int64_t tracker_gaps = -1;
   int64_t tracker_missing = -1;
   int64_t setpoints = 0;
