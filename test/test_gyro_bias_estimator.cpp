@@ -103,6 +103,45 @@ TEST(GyroBiasEstimator, ASlowSteadyRotationIsNotStillness) {
   EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.02);
 }
 
+// An arm held in the air, on a noiseless sensor: hand tremor (1 °/s) sets the noise floor, and
+// the tracker starts during a slow pitch (about a horizontal axis) whose rate, under the 3 °/s a
+// turn-on bias may have, is steady enough to look still. Gravity turns in the sensor frame while a bias would turn nothing: no block of the turn
+// may be used, and the estimate must stay near the true (zero) bias. Without the gravity test a
+// simulated participant's settling arm gave a 1.5 °/s "bias" and a drifting cursor.
+TEST(GyroBiasEstimator, ASlowTurnOfATremblingArmIsNotTakenForBias) {
+  MotionScript m;
+  m.name = "settling";
+  m.keyframes.push_back({0.0, 0, 0, 0});
+  m.keyframes.push_back({1.0, 0, 0, 0});
+  m.keyframes.push_back({7.0, 0, deg_to_rad(8.0), 0});  // minimum-jerk, mean 1.3 °/s, peak 2.5 °/s
+  m.keyframes.push_back({10.0, 0, deg_to_rad(8.0), 0});
+  SimulatedImuSettings sim;
+  sim.rate_hz = 100.0;
+  sim.seed = 4;
+  sim.motion = m;
+  apply_imu_preset(sim, "ideal");
+  sim.q_sb = Quat::Identity();
+  sim.tremor.rate_amplitude_rad_s = deg_to_rad(1.0);
+  const test::SimRecord r = test::record(sim, 10.0);
+  // The tremor is in the true rate too, so "in motion" is judged from the turn alone.
+  GyroBiasSettings s;
+  GyroBiasState st;
+  double worst_deg_s = 0;
+  int used = 0;
+  // The tracker starts in the middle of the turn (2.5 s: about 2 °/s), so there is no rest first.
+  for (size_t k = 250; k < r.samples.size(); ++k) {
+    const ImuSample& x = r.samples[k];
+    used += gyro_bias_step(s, st, x.gyro_rad_s, x.accel_m_s2, x.temperature_c, 0.01).used;
+    worst_deg_s = std::max(worst_deg_s, rad_to_deg(st.offset_rad_s.cwiseAbs().maxCoeff()));
+  }
+  EXPECT_GT(used, 5);  // the rest after it
+  // Over the 0.2 s between a block's neighbours the tremor lets the accelerometer resolve some
+  // 0.1° of turn: the end of the turn, slower than about 0.5 °/s, still passes; the faster part
+  // (which gave 1.5 °/s before the gravity test) must not.
+  EXPECT_LT(worst_deg_s, 0.5);
+  EXPECT_LT(rad_to_deg(st.offset_rad_s.cwiseAbs().maxCoeff()), 0.1);  // after the rest
+}
+
 TEST(GyroBiasEstimator, AppliesTheTemperatureModelAndLearnsTheOffset) {
   GyroBiasSettings s;
   const Vec3 slope(deg_to_rad(0.01), deg_to_rad(-0.02), deg_to_rad(0.005));  // rad/s per K

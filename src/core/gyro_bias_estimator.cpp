@@ -52,6 +52,7 @@ void gyro_bias_break(GyroBiasState& st) {
   st.n = 0;
   st.have_pending = false;
   st.before_pending_still = false;
+  st.have_before_pending = false;
   st.still = false;
 }
 
@@ -114,8 +115,21 @@ GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& s, GyroBiasState& st, cons
   }
   st.still = b.still;
 
-  // The pending block is used when it and both its neighbours are still.
-  if (st.have_pending && st.pending.still && st.before_pending_still && b.still) {
+  // The pending block is used when it and both its neighbours are still, and gravity did not
+  // turn across them (a rotation about a horizontal axis; a bias turns nothing).
+  // The very first block has no block before it to compare with: it waits for the next one.
+  bool gravity_steady = false;
+  if (st.have_before_pending) {
+    const double turned = std::atan2(st.before_pending_accel.cross(b.accel_mean).norm(),
+                                     st.before_pending_accel.dot(b.accel_mean));
+    // Each block mean's direction has a per-axis SD of sqrt(var / n) / g, var the noise floor
+    // (the block's own variance until there is one); the difference of two.
+    const double var = st.accel_floor.floor.minCoeff() >= 0 ? st.accel_floor.floor.maxCoeff()
+                                                             : st.pending.accel_var.maxCoeff();
+    const double sd = std::sqrt(2.0 * var / n) / s.g;
+    gravity_steady = turned <= std::max(s.gate_sigma * sd, 1e-6);
+  }
+  if (st.have_pending && st.pending.still && st.before_pending_still && b.still && gravity_steady) {
     const GyroBiasBlock& p = st.pending;
     out.used = true;
     out.mean_rad_s = p.gyro_mean - gyro_bias_model(s, p.temperature_c);
@@ -136,6 +150,10 @@ GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& s, GyroBiasState& st, cons
     st.still_time_used_s += double(p.n) * dt;
   }
   st.before_pending_still = st.have_pending ? st.pending.still : st.before_pending_still;
+  if (st.have_pending) {
+    st.before_pending_accel = st.pending.accel_mean;
+    st.have_before_pending = true;
+  }
   st.pending = b;
   st.have_pending = true;
   return out;

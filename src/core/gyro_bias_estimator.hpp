@@ -15,7 +15,12 @@
 // variance is not raised, are caught by the mean: before the first estimate |mean| must be a
 // plausible turn-on bias (max_bias_rad_s), afterwards within gate_sigma standard deviations of
 // the current estimate. A still block is used only when both neighbours are still too, so that
-// the slow ends of a minimum-jerk movement never leak into the estimate.
+// the slow ends of a minimum-jerk movement never leak into the estimate. A turn about a
+// horizontal axis also turns gravity in the sensor frame, which a bias does not: a block is not
+// used when the mean specific force of its neighbours differs in direction by more than
+// gate_sigma times what the accelerometer's noise floor allows. This matters before the first
+// estimate, when a slow steady turn (an arm settling at start-up, under 3 °/s) is otherwise a
+// plausible bias; a turn about the vertical stays invisible to this test.
 //
 // The estimate is a per-axis Kalman filter on a random-walk bias: each used block is a
 // measurement of variance floor/n; between blocks the variance grows by K² Δt (bias_random_walk,
@@ -84,6 +89,8 @@ struct GyroBiasState {
   GyroBiasBlock pending;
   bool have_pending = false;
   bool before_pending_still = true;  // at start-up there is no motion before the first block
+  Vec3 before_pending_accel = Vec3::Zero();  // mean specific force of the block before `pending`
+  bool have_before_pending = false;
   bool still = false;                // the last decided block was still
   int64_t blocks_used = 0;
   double still_time_used_s = 0.0;
