@@ -1,6 +1,7 @@
 // The guided alignment on simulated data: a sensor mounted with an unknown rotation, the forearm
-// held vertical (hand down), moved, then held horizontal — the procedure captures both poses and
-// recovers the mounting; holding one pose only never completes it.
+// moved vertical (hand down) and held, then moved horizontal and held — the procedure captures
+// both poses and recovers the mounting; holding one pose only never completes it; a pose the
+// forearm was already in when the procedure started is not taken.
 #include "acquisition/simulated_imu.hpp"
 #include "core/alignment_procedure.hpp"
 
@@ -18,9 +19,10 @@ SimulatedImuSettings two_pose_session(const Quat& q_sb, bool second_pose) {
   s.seed = 3;
   apply_imu_preset(s, "bmx055");
   s.tremor.rate_amplitude_rad_s = deg_to_rad(1.0);
+  // From the horizontal (where the procedure starts) down, hold, then back to the horizontal.
   const double down = deg_to_rad(90.0);
-  s.motion.keyframes = {{0.0, 0, down, 0}, {3.0, 0, down, 0}};
-  if (second_pose) s.motion.keyframes.insert(s.motion.keyframes.end(), {{4.5, 0, 0, 0}, {8.0, 0, 0, 0}});
+  s.motion.keyframes = {{0.0, 0, 0, 0}, {0.5, 0, 0, 0}, {1.7, 0, down, 0}, {4.5, 0, down, 0}};
+  if (second_pose) s.motion.keyframes.insert(s.motion.keyframes.end(), {{6.0, 0, 0, 0}, {9.5, 0, 0, 0}});
   return s;
 }
 
@@ -32,7 +34,7 @@ TEST(AlignmentProcedure, RecoversTheMountingFromTheTwoHeldPoses) {
   EXPECT_NE(alignment_guidance(st).find("vertical"), std::string::npos);
   AlignmentEvent last = AlignmentEvent::kNone;
   int captured = 0;
-  for (int64_t k = 0; k < 800 && last != AlignmentEvent::kAccepted; ++k) {
+  for (int64_t k = 0; k < 1100 && last != AlignmentEvent::kAccepted; ++k) {
     const ImuSample x = imu.sample(k);
     last = alignment_step(settings, st, x.gyro_rad_s, x.accel_m_s2, 0.01);
     captured += last == AlignmentEvent::kPoseCaptured;
@@ -48,11 +50,31 @@ TEST(AlignmentProcedure, RecoversTheMountingFromTheTwoHeldPoses) {
 TEST(AlignmentProcedure, OnePoseHeldNeverCompletes) {
   SimulatedImu imu(two_pose_session(Quat::Identity(), false));
   AlignmentProcedureState st;
-  for (int64_t k = 0; k < 800; ++k) {
+  for (int64_t k = 0; k < 1100; ++k) {
     const ImuSample x = imu.sample(k);
     EXPECT_NE(alignment_step({}, st, x.gyro_rad_s, x.accel_m_s2, 0.01), AlignmentEvent::kAccepted);
   }
   EXPECT_EQ(st.poses_captured, 1);
+}
+
+// A participant who waits in the horizontal (longer than hold_s) before going vertical: the
+// horizontal must not be captured as the vertical pose (that would accept a wrong alignment, as
+// the two poses are still 90° apart); the vertical the forearm moved into is.
+TEST(AlignmentProcedure, APoseHeldBeforeAnyMotionIsNotTaken) {
+  const Quat q_sb = axis_angle(Vec3(1, 2, -1), 1.3);
+  SimulatedImuSettings s = two_pose_session(q_sb, true);
+  for (auto& k : s.motion.keyframes) k.t_s += 3.0;  // 3 s still in the horizontal first
+  s.motion.keyframes.insert(s.motion.keyframes.begin(), MotionKeyframe{0.0, 0, 0, 0});
+  SimulatedImu imu(s);
+  AlignmentProcedureState st;
+  AlignmentEvent last = AlignmentEvent::kNone;
+  for (int64_t k = 0; k < 1400 && last != AlignmentEvent::kAccepted && last != AlignmentEvent::kRefused; ++k) {
+    const ImuSample x = imu.sample(k);
+    last = alignment_step({}, st, x.gyro_rad_s, x.accel_m_s2, 0.01);
+    if (k == 290) EXPECT_EQ(st.poses_captured, 0) << "the horizontal held at the start was captured";
+  }
+  ASSERT_EQ(last, AlignmentEvent::kAccepted) << st.result.reason;
+  EXPECT_LT(rad_to_deg(angle_between(st.result.q_sb, q_sb)), 3.0);
 }
 
 }  // namespace
@@ -78,7 +100,7 @@ TEST(AlignmentProcedure, TheTrackerAppliesAnAcceptedAlignment) {
   tracker.activate("test");
   EXPECT_FALSE(tracker.control_active());  // not while aligning
   int64_t k = 1;
-  for (; k < 800 && tracker.aligning(); ++k) tracker.on_imu(imu.sample(k), k, k * 0.01);
+  for (; k < 1100 && tracker.aligning(); ++k) tracker.on_imu(imu.sample(k), k, k * 0.01);
   ASSERT_FALSE(tracker.aligning());
   ASSERT_TRUE(tracker.take_alignment_finished());
   ASSERT_TRUE(tracker.alignment_result().accepted) << tracker.alignment_result().reason;

@@ -44,7 +44,7 @@ AlignmentEvent alignment_step(const AlignmentProcedureSettings& s, AlignmentProc
 
 std::string alignment_guidance(const AlignmentProcedureState& st) {
   switch (st.poses_captured) {
-    case 0: return "alignment 1/2: hold the forearm vertical, hand down, still";
+    case 0: return "alignment 1/2: move the forearm vertical, hand down, and hold it still";
     case 1: return "alignment 2/2: now hold the forearm horizontal, elbow bent 90 degrees, still";
     default: return st.result.accepted ? "alignment done" : "alignment refused: " + st.result.reason;
   }

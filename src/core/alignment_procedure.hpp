@@ -1,8 +1,10 @@
 #pragma once
 // The guided sensor-to-forearm alignment (thesis §5.3.2, Fig. 5.6) as a per-sample state
-// machine: the participant holds the forearm vertical (hand down), then horizontal; each pose is
-// captured once the forearm has been still for hold_s, the second only after the forearm moved
-// and its gravity direction differs from the first by min_separation_deg. Then align_forearm()
+// machine: the participant moves the forearm vertical (hand down) and holds it, then horizontal;
+// each pose is captured once the forearm, having moved into it, has been still for hold_s, the
+// second only when its gravity direction differs from the first by min_separation_deg. Without
+// the motion a participant who waited a moment in the horizontal before going vertical would
+// have the horizontal taken as the vertical pose, and a wrong alignment accepted. Then align_forearm()
 // (eq. 5.15-5.16) builds A_SB or refuses with the reason. guidance() says what to do next.
 
 #include "core/forearm_alignment.hpp"
@@ -23,7 +25,9 @@ enum class AlignmentEvent { kNone, kPoseCaptured, kAccepted, kRefused };
 struct AlignmentProcedureState {
   int poses_captured = 0;        // 0: vertical next, 1: horizontal next, 2: finished
   AlignmentPose poses[2];
-  bool need_motion = false;      // after a capture, the forearm must move before the next one
+  // The forearm must move before a pose is captured: into the first pose (a forearm held
+  // horizontal when the procedure starts is not "vertical"), and between the two.
+  bool need_motion = true;
   // The current still window.
   double window_s = 0.0;
   Vec3 accel_sum = Vec3::Zero();
