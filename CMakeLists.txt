@@ -107,6 +107,14 @@ add_custom_command(OUTPUT ${protocol_presets_cpp}
   DEPENDS ${protocol_files} ${CMAKE_SOURCE_DIR}/cmake/embed_protocols.cmake
   COMMENT "embedding the protocol presets")
 target_sources(forearm_lab PRIVATE ${protocol_presets_cpp})
+# The source version each session's manifest names (make reconfigures on every build).
+execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} describe --always --dirty --abbrev=12
+                OUTPUT_VARIABLE FOREARM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT FOREARM_GIT_DESCRIBE)
+  set(FOREARM_GIT_DESCRIBE "unknown")
+endif()
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/lab/lab_session.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "FOREARM_GIT_DESCRIBE=\"${FOREARM_GIT_DESCRIBE}\"")
 
 # --- executables --------------------------------------------------------------------------------
 function(forearm_app name)

@@ -5,13 +5,14 @@
 # by one simulated participant of each group through the real processes (forearm-lab: recorder,
 # tracker, headless viz, task runner, simulated participant), then forearm-report over both
 # sessions with its summary table.
-# Usage: scripts/demo.sh BUILD_DIR SESSIONS_DIR [TRIALS_PER_BLOCK]
+# Usage: scripts/demo.sh BUILD_DIR SESSIONS_DIR [TRIALS_PER_BLOCK]; writes SESSIONS_DIR/demo-<time>/
 set -euo pipefail
 build=${1:-build}
-sessions=${2:-sessions}
 trials=${3:-6}
 bin="$build/bin"
 start=$(date +%s)
+# One folder per demo run, so that its report is of this run only (the sessions folder keeps them).
+sessions="${2:-sessions}/demo-$(date +%Y%m%d-%H%M%S)"
 
 step=0
 for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do

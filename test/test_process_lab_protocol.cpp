@@ -86,6 +86,16 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   const json m = read_json(dir / "manifest.json");
   EXPECT_EQ(m["outcome"], "completed") << m.dump(1);
   EXPECT_EQ(m["protocol"]["name"], "pilot");
+  // The manifest names the source the build came from: a commit of this repository (the build
+  // may be older than the checkout's HEAD, so only that it exists is checked).
+  if (fs::exists(fs::path(FOREARM_SOURCE_DIR) / ".git")) {
+    std::string version = m["source_version"].get<std::string>();
+    if (version.size() > 6 && version.compare(version.size() - 6, 6, "-dirty") == 0) version.resize(version.size() - 6);
+    const std::string commit = version.substr(version.rfind("-g") == std::string::npos ? 0 : version.rfind("-g") + 2);
+    EXPECT_GE(commit.size(), 12u) << version;
+    EXPECT_EQ(run_command({"/usr/bin/git", "-C", FOREARM_SOURCE_DIR, "cat-file", "-e", commit + "^{commit}"}).exit_code, 0)
+        << "source_version '" << m["source_version"] << "' is not a commit here";
+  }
   EXPECT_EQ(m["participant"]["info"]["age"], 30);
   EXPECT_EQ(m["participant"]["fields_missing"], json::array({"dominant_hand"}));
   ASSERT_EQ(m["blocks"].size(), 4u);

@@ -31,6 +31,12 @@ namespace {
 
 double now_s() { return double(bus::monotonic_ns()) * 1e-9; }
 
+#ifdef FOREARM_GIT_DESCRIBE
+constexpr const char* kSourceVersion = FOREARM_GIT_DESCRIBE;
+#else
+constexpr const char* kSourceVersion = "unknown";
+#endif
+
 // <root>/<stamp>-<label>, or for a participant <root>/<id>/<date>/<stamp>-<label>.
 fs::path make_session_folder(const LabSettings& s) {
   fs::path root = s.session_root;
@@ -681,6 +687,7 @@ class Session {
   void write_manifest(const std::string& outcome, const std::string& log_state = "recording") {
     nlohmann::json j;
     j["forearm_version"] = "0.1.0";
+    j["source_version"] = kSourceVersion;  // git describe of the build's source tree
     j["label"] = s_.label;
     j["outcome"] = outcome;
     j["log"] = {{"file", "session.lcmlog"}, {"state", log_state}};
