@@ -3,6 +3,7 @@
 #include "bus/cli.hpp"
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
+#include "core/calibration_file.hpp"
 #include "lab/lab_session.hpp"
 #include "lab/protocol.hpp"
 
@@ -57,6 +58,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration", s.motion_s, "length of the scripted motion in s")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
   app.add_option("--rest", s.rest_s, "rest at the start, during which control is activated, s")->capture_default_str()->check(CLI::Range(0.5, 60.0));
   app.add_option("--q-sb", s.q_sb, "sensor mounting and alignment, quaternion w,x,y,z (B to S)")->capture_default_str();
+  app.add_option("--calibration", s.calibration_file,
+                 "the IMU's calibration file (forearm-calibrate --out), used by every tracker of the session");
   app.add_option("--integrator", s.integrator, "euler | exact")->capture_default_str()->check(CLI::IsMember({"euler", "exact"}));
   app.add_flag("--headless", s.headless, "render offscreen even with a display (automatic without one)");
   app.add_flag("!--no-viz", s.viz, "run without the viz");
@@ -156,6 +159,10 @@ int main(int argc, char** argv) {
                                   "carries the sensor unturned; leave --q-sb at 1,0,0,0");
     if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
     bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
+    if (!s.calibration_file.empty()) {
+      load_calibration_file(s.calibration_file);  // names the file and the field if it is wrong
+      s.calibration_file = std::filesystem::absolute(s.calibration_file).string();
+    }
     if (demo && s.label.empty()) s.label = "demo";
     bus::install_shutdown_handler();
     return lab::run_lab_session(s);

@@ -4,6 +4,7 @@
 // that, and the protocol must still finish. The IMU block's tracker must use the alignment the
 // alignment block produced, and both cursor blocks must have had the same targets (§5.5.1).
 #include "bus/channels.hpp"
+#include "core/calibration_file.hpp"
 #include "core/tac_results.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"
@@ -58,6 +59,13 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   const fs::path info = fs::path(root.path()) / "info.json";
   std::ofstream(protocol) << kProtocol;
   std::ofstream(info) << R"({"age": 30})";
+  // The sensor's calibration, as forearm-calibrate would write it (here: a 0.1 % accelerometer
+  // scale, nothing else), for every tracker of the session.
+  const fs::path calibration = fs::path(root.path()) / "calibration-SIM.json";
+  ImuCalibration cal;
+  cal.device_serial = "SIM-TEST";
+  cal.accel.scale = Vec3(1.001, 1.0, 1.0);
+  save_calibration_file(calibration.string(), cal);
   CommandOptions options;
   options.timeout_s = 150;
   // The first block's trials take a few seconds; its viz dies in the middle of them.
@@ -66,7 +74,8 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
                              }});
   const CommandResult r = run_command(
       {bin("forearm-lab"), "--session-root", root.path(), "--protocol", protocol.string(), "--participant", "SIM07",
-       "--group", "able-bodied", "--participant-info", info.string(), "--simulated-participant",
+       "--group", "able-bodied", "--participant-info", info.string(), "--calibration", calibration.string(),
+       "--simulated-participant",
        "--participant-seed", "3", "--autostart", "--headless", "--frame-every-s", "2", "--rate", "200",
        "--lcm-url", isolated_lcm_url(), "--channel-prefix", prefix},
       options);
@@ -120,6 +129,13 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   EXPECT_EQ(q_sb_argument(m["blocks"][0]["nodes"]["track"]["command"].get<std::string>()),
             (std::vector<double>{1, 0, 0, 0}));
 
+  // Every block's tracker used the calibration, and said so on the bus (calibration.json is
+  // what the trackers published).
+  for (const auto& b : m["blocks"])
+    EXPECT_NE(b["nodes"]["track"]["command"].get<std::string>().find("--calibration " + calibration.string()),
+              std::string::npos) << b.dump(1);
+  EXPECT_EQ(read_json(dir / "calibration.json")["calibration_id"], calibration_id(load_calibration_file(calibration.string())));
+
   // Each task block has its own results, with its device, all trials, and the same targets.
   const TacSessionData mouse = read_tac_session((dir / "tac" / "01-cursor-mouse").string());
   const TacSessionData imu = read_tac_session((dir / "tac" / "03-cursor-imu").string());
@@ -163,6 +179,8 @@ TEST(LabProtocolProcess, BadProtocolOptionsGetOneClearLine) {
       {{bin("forearm-lab"), "--day", "3"}, "--day is a protocol option"},
       {{bin("forearm-lab"), "--protocol", "two-dof", "--participant-info", bad_info.string()}, "expected a JSON object"},
       {{bin("forearm-lab"), "--write-protocol", "nope"}, "no protocol preset 'nope'"},
+      {{bin("forearm-lab"), "--protocol", "two-dof", "--calibration", "/nonexistent/calibration.json"},
+       "/nonexistent/calibration.json"},
   };
   for (const Case& c : cases) {
     const CommandResult r = run_command(c.argv, CommandOptions{10.0, {}, {}});

@@ -221,9 +221,23 @@ class Session {
     return (plan.block.kind == BlockKind::task ? results_dir(plan) : frames_dir(plan)) / "latency.json";
   }
 
+  // A tracker's options: alignment, integrator, and the calibration in effect (a live one of
+  // this session, else the given file); a live calibration is saved in the session folder.
+  std::vector<std::string> tracker_args() const {
+    std::vector<std::string> track = {"--q-sb", q_sb_, "--integrator", s_.integrator};
+    const fs::path live = dir_ / "calibration-live.json";
+    std::error_code ec;
+    if (fs::exists(live, ec))
+      track.insert(track.end(), {"--calibration", live.string()});
+    else if (!s_.calibration_file.empty())
+      track.insert(track.end(), {"--calibration", s_.calibration_file});
+    track.insert(track.end(), {"--calibration-out", live.string()});
+    return track;
+  }
+
   // The scripted demo run: the source plays a fixed motion; the session ends when it does.
   int run_scripted() {
-    start("track", node_command("forearm-track", {"--q-sb", q_sb_, "--integrator", s_.integrator}));
+    start("track", node_command("forearm-track", tracker_args()));
     if (s_.viz) start_viz(nullptr, dir_ / "frames", dir_ / "latency.json");
     if (!wait_for_tracker()) return finish(3, outcome_);
     start("acquire", node_command("forearm-acquire",
@@ -276,7 +290,7 @@ class Session {
     }
     restarts_in_block_.clear();
 
-    std::vector<std::string> track = {"--q-sb", q_sb_, "--integrator", s_.integrator};
+    std::vector<std::string> track = tracker_args();
     if (device == "emg4") track.insert(track.end(), {"--scheme", "emg4"});
     watch_->reset();
     start("track", node_command("forearm-track", track));
@@ -712,6 +726,7 @@ class Session {
                   {"acquire_args", s_.acquire_args}, {"rate_hz", s_.rate_hz}, {"q_sb_wxyz", s_.q_sb},
                   {"integrator", s_.integrator}, {"headless", headless_}, {"results", "tac/"}};
     }
+    if (!s_.calibration_file.empty()) j["calibration_file"] = s_.calibration_file;
     if (!s_.participant_id.empty() || s_.protocol) {
       nlohmann::json p = {{"id", s_.participant_id}, {"group", s_.group}, {"simulated", s_.simulated_participant}};
       if (!s_.participant_info.empty()) p["info"] = s_.participant_info;

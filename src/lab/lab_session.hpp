@@ -41,6 +41,10 @@ struct LabSettings {
   double motion_s = 8.0;
   double rest_s = 1.5;
   std::string q_sb = "1,0,0,0";
+  // The sensor's calibration file (forearm-calibrate --out), given to every tracker. A live
+  // calibration during the session (CALIBRATE_START) is saved as calibration-live.json in the
+  // session folder, and the later blocks' trackers use that instead.
+  std::string calibration_file;
   std::string integrator = "euler";
   bool activate = true;              // send ACTIVATE once the tracker tracks (during the rest)
 
