@@ -9,6 +9,7 @@
 #include "bus/lcm_connection.hpp"
 #include "core/calibration_file.hpp"
 #include "core/forearm_motion.hpp"
+#include "support/background_bus.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/calibration_t.hpp"
@@ -74,34 +75,15 @@ Recording write_recording(const std::string& path) {
 
 class Bus {
  public:
-  Bus(const std::string& url, const std::string& prefix) : prefix_(prefix), lcm_(bus::open_lcm(url)) {
-    bus::subscribe(*lcm_, prefix + "CALIBRATION", &Bus::on_calibration, this);
-    bus::subscribe(*lcm_, prefix + "TRACKER_STATUS", &Bus::on_status, this);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_->handleTimeout(20);
-    });
+  Bus(const std::string& url, const std::string& prefix) : io_(url, prefix, mutex_) {
+    bus::subscribe(io_.lcm(), prefix + "CALIBRATION", &Bus::on_calibration, this);
+    bus::subscribe(io_.lcm(), prefix + "TRACKER_STATUS", &Bus::on_status, this);
+    io_.start();
   }
-  ~Bus() {
-    stop_ = true;
-    thread_.join();
-  }
-  void command(int8_t what) {
-    control_cmd_t m{};
-    m.command = what;
-    m.source = "test";
-    lcm_->publish(prefix_ + "CONTROL_CMD", &m);
-  }
+  void command(int8_t what) { io_.command(what, "test"); }
   template <class Pred>
   bool wait_for(Pred pred, double timeout_s) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < end) {
-      {
-        std::lock_guard<std::mutex> l(mutex_);
-        if (pred()) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
+    return io_.wait_for(pred, timeout_s);
   }
   void on_calibration(const lcm::ReceiveBuffer*, const std::string&, const calibration_t* m) {
     std::lock_guard<std::mutex> l(mutex_);
@@ -111,15 +93,12 @@ class Bus {
     std::lock_guard<std::mutex> l(mutex_);
     statuses.push_back(*m);
   }
+  std::mutex mutex_;
   std::vector<calibration_t> calibrations;
   std::vector<tracker_status_t> statuses;
-  std::mutex mutex_;
 
  private:
-  std::string prefix_;
-  std::unique_ptr<lcm::LCM> lcm_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
+  BackgroundBus io_;  // last: its thread stops before the data above goes
 };
 
 TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCalibration) {

@@ -9,6 +9,7 @@
 // before the alignment and on it after.
 #include "bus/lcm_connection.hpp"
 #include "core/quaternion.hpp"
+#include "support/background_bus.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/alignment_t.hpp"
@@ -37,36 +38,17 @@ double angle_deg(const Quat& a, const Quat& b) { return rad_to_deg(angle_between
 
 class Bus {
  public:
-  Bus(const std::string& url, const std::string& prefix) : prefix_(prefix), lcm_(bus::open_lcm(url)) {
-    bus::subscribe(*lcm_, prefix + "ALIGNMENT", &Bus::on_alignment, this);
-    bus::subscribe(*lcm_, prefix + "TRACKER_STATUS", &Bus::on_status, this);
-    bus::subscribe(*lcm_, prefix + "ORIENTATION", &Bus::on_orientation, this);
-    bus::subscribe(*lcm_, prefix + "IMU_TRUTH", &Bus::on_truth, this);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_->handleTimeout(20);
-    });
+  Bus(const std::string& url, const std::string& prefix) : io_(url, prefix, mutex) {
+    bus::subscribe(io_.lcm(), prefix + "ALIGNMENT", &Bus::on_alignment, this);
+    bus::subscribe(io_.lcm(), prefix + "TRACKER_STATUS", &Bus::on_status, this);
+    bus::subscribe(io_.lcm(), prefix + "ORIENTATION", &Bus::on_orientation, this);
+    bus::subscribe(io_.lcm(), prefix + "IMU_TRUTH", &Bus::on_truth, this);
+    io_.start();
   }
-  ~Bus() {
-    stop_ = true;
-    thread_.join();
-  }
-  void command(int8_t what) {
-    control_cmd_t m{};
-    m.command = what;
-    m.source = "test:operator";
-    lcm_->publish(prefix_ + "CONTROL_CMD", &m);
-  }
+  void command(int8_t what) { io_.command(what, "test:operator"); }
   template <class Pred>
   bool wait_for(Pred pred, double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (Clock::now() < end) {
-      {
-        std::lock_guard<std::mutex> l(mutex);
-        if (pred()) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return false;
+    return io_.wait_for(pred, timeout_s);
   }
   void on_alignment(const lcm::ReceiveBuffer*, const std::string&, const alignment_t* m) {
     std::lock_guard<std::mutex> l(mutex);
@@ -103,10 +85,7 @@ class Bus {
   double max_excursion_deg = 0.0;
 
  private:
-  std::string prefix_;
-  std::unique_ptr<lcm::LCM> lcm_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
+  BackgroundBus io_;  // last: its thread stops before the data above goes
 };
 
 // A real forearm-track and a real simulated participant with the IMU, stopped by SIGINT.
