@@ -162,6 +162,11 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   // One log for the session, with the accepted alignment in it.
   const SessionLog log = read_session_log((dir / "session.lcmlog").string(), bus::Channels{prefix});
   EXPECT_GT(log.imu.size(), 500u);
+  // The session's summary adds up its four sources and four trackers (each counts from zero):
+  // every IMU sample published in any block was logged and tracked.
+  const json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["imu_published"].get<int64_t>(), int64_t(log.imu.size()));
+  EXPECT_EQ(summary["tracker_received"].get<int64_t>(), int64_t(log.imu.size()));
   EXPECT_EQ(run_command({"/usr/bin/pgrep", "-f", "-c", "--", prefix}).out, "0\n") << "nothing left running";
 }
 
