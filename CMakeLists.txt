@@ -31,6 +31,17 @@ if(FOREARM_GUI)
   pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 endif()
 find_program(LCM_GEN lcm-gen REQUIRED)
+# liblsl comes in PyPI's pylsl wheel, installed by scripts/setup.sh into the project venv
+# (FOREARM_VENV, default .venv); the build tree's RPATH points at it.
+set(FOREARM_VENV "${CMAKE_SOURCE_DIR}/.venv" CACHE PATH "venv that holds pylsl (liblsl) and pyxdf")
+file(GLOB LSL_LIBRARY_CANDIDATES "${FOREARM_VENV}/lib/python3*/site-packages/pylsl/lib/liblsl.so.2")
+if(NOT LSL_LIBRARY_CANDIDATES)
+  message(FATAL_ERROR "liblsl not found in ${FOREARM_VENV}: run 'make setup' (scripts/setup.sh installs pylsl there), or set -DFOREARM_VENV=DIR")
+endif()
+list(GET LSL_LIBRARY_CANDIDATES 0 LSL_LIBRARY)
+add_library(forearm_liblsl SHARED IMPORTED)
+set_target_properties(forearm_liblsl PROPERTIES IMPORTED_LOCATION "${LSL_LIBRARY}" IMPORTED_NO_SONAME FALSE)
+set(FOREARM_PYTHON_VENV "${FOREARM_VENV}/bin/python")
 
 # --- message types: C++ and Python generated at build time -----------------------------------
 file(GLOB LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lcmtypes/*.lcm)
@@ -70,8 +81,12 @@ target_link_libraries(forearm_core PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_js
 forearm_library(forearm_bus bus)
 target_link_libraries(forearm_bus PUBLIC forearm_core forearm_lcmtypes fmt::fmt)
 
+# The Lab Streaming Layer: liblsl behind a small C++ face (no bus, no forearm types).
+forearm_library(forearm_lsl lsl)
+target_link_libraries(forearm_lsl PUBLIC forearm_liblsl)
+
 forearm_library(forearm_acquisition acquisition)
-target_link_libraries(forearm_acquisition PUBLIC forearm_core forearm_bus PkgConfig::HIDAPI)
+target_link_libraries(forearm_acquisition PUBLIC forearm_core forearm_bus forearm_lsl PkgConfig::HIDAPI)
 
 forearm_library(forearm_tracker tracker)
 target_link_libraries(forearm_tracker PUBLIC forearm_core forearm_bus)

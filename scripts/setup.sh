@@ -15,8 +15,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # plots of the offline tools (forearm-allan)
-  python3-numpy python3-matplotlib
+  # plots of the offline tools (forearm-allan); python3-venv for the LSL venv below
+  python3-numpy python3-matplotlib python3-venv
   # network namespaces and process tools used by integration tests
   iproute2 procps util-linux time
 )
@@ -28,7 +28,26 @@ for p in "${packages[@]}"; do
   fi
 done
 
+install_lsl_venv() {
+  # liblsl, the library every LSL app and LabRecorder use, comes in PyPI's pylsl wheel
+  # (pylsl/lib/liblsl.so, no headers: src/lsl/lsl_c_api.h declares what forearm calls); pyxdf is
+  # the maintained XDF reader the tests check forearm's own XDF reader against. Both live in a
+  # project venv (.venv, or FOREARM_VENV) so Debian's numpy/matplotlib stay as they are.
+  local venv="${FOREARM_VENV:-$(cd "$(dirname "$0")/.." && pwd)/.venv}"
+  if [ -x "$venv/bin/python" ] && "$venv/bin/python" -c 'import pylsl, pyxdf' >/dev/null 2>&1 \
+     && ls "$venv"/lib/python3*/site-packages/pylsl/lib/liblsl.so* >/dev/null 2>&1; then
+    return 0
+  fi
+  echo "forearm setup: creating the LSL venv in $venv (pylsl $PYLSL_VERSION, pyxdf $PYXDF_VERSION)"
+  /usr/bin/python3 -m venv "$venv"
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check \
+    "pylsl==$PYLSL_VERSION" "pyxdf==$PYXDF_VERSION"
+}
+PYLSL_VERSION=1.18.6   # liblsl 1.18
+PYXDF_VERSION=1.17.5
+
 if [ ${#missing[@]} -eq 0 ]; then
+  install_lsl_venv
   exit 0
 fi
 
@@ -46,3 +65,4 @@ if [ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -mtime -1 2>/d
   $SUDO apt-get update -q
 fi
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+install_lsl_venv

@@ -9,9 +9,10 @@ file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 add_library(forearm_test_support STATIC ${support_sources})
 target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(forearm_test_support PUBLIC forearm_lab forearm_viz forearm_tracker forearm_task forearm_participant
-                      forearm_acquisition forearm_bus forearm_core GTest::gtest Threads::Threads)
+                      forearm_acquisition forearm_lsl forearm_bus forearm_core GTest::gtest Threads::Threads)
 target_compile_definitions(forearm_test_support PUBLIC
-  FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FOREARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FOREARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FOREARM_VENV_PYTHON="${FOREARM_PYTHON_VENV}")
 
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
