@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -91,6 +92,18 @@ class JsonFields {
     const json& v = member(obj, path, key);
     if (!v.is_array()) fail(join(path, key), "expected an array");
     return v;
+  }
+
+  // A misspelt key would otherwise be ignored silently and the default used: every key of `obj`
+  // must be one of `known`.
+  template <typename Known>
+  void reject_unknown(const json& obj, const std::string& path, const Known& known) const {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      if (std::find(std::begin(known), std::end(known), it.key()) != std::end(known)) continue;
+      std::string names;
+      for (const auto& k : known) names += (names.empty() ? "" : ", ") + std::string(k);
+      fail(path.empty() ? it.key() : path + "." + it.key(), "unknown field (known: " + names + ")");
+    }
   }
 
   // Runs a parser that throws std::invalid_argument (e.g. an enum name) and names the field.

@@ -25,17 +25,6 @@ const std::set<std::string> kBlockKeys = {"name", "kind", "instructions", "task"
                                           "trials_per_run", "dwell_s", "timeout_s", "break_s", "seed",
                                           "long_term_list", "training"};
 
-// A misspelt key would otherwise be ignored silently and the session run with the default.
-void reject_unknown_keys(const JsonFields& f, const json& obj, const std::string& path,
-                         const std::set<std::string>& known) {
-  for (auto it = obj.begin(); it != obj.end(); ++it) {
-    if (known.count(it.key())) continue;
-    std::string names;
-    for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
-    f.fail(path.empty() ? it.key() : path + "." + it.key(), "unknown field (known: " + names + ")");
-  }
-}
-
 std::string optional_string(const JsonFields& f, const json& obj, const std::string& path, const char* key) {
   return obj.contains(key) ? f.string(obj, path, key) : std::string();
 }
@@ -70,7 +59,7 @@ std::string one_of(const JsonFields& f, const json& obj, const std::string& path
 
 ProtocolBlock parse_block(const JsonFields& f, const json& j, const std::string& path) {
   if (!j.is_object()) f.fail(path, "expected an object");
-  reject_unknown_keys(f, j, path, kBlockKeys);
+  f.reject_unknown(j, path, kBlockKeys);
   ProtocolBlock b;
   b.name = f.string(j, path, "name");
   if (b.name.empty() || b.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos)
@@ -111,7 +100,7 @@ Protocol parse_protocol(const json& doc, const std::string& where) {
     f.fail("format", std::string("expected \"") + kFormat + "\" (is this a forearm protocol file?)");
   if (f.integer(doc, "", "version") != kVersion)
     f.fail("version", fmt::format("this forearm-lab reads version {}, got {}", kVersion, doc["version"].dump()));
-  reject_unknown_keys(f, doc, "", kTopKeys);
+  f.reject_unknown(doc, "", kTopKeys);
   Protocol p;
   p.document = doc;
   p.name = f.string(doc, "", "name");
