@@ -6,7 +6,7 @@ JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 DEMO_DIR ?= sessions
 
-.PHONY: all setup configure build test demo bench clean
+.PHONY: all setup configure build test demo bench firmware clean
 
 all: build
 
@@ -29,6 +29,11 @@ bench: setup
 	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) -DFOREARM_BENCH=ON > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
 	@cmake --build $(BUILD) -j $(JOBS)
 	@bash bench/run.sh $(BUILD)
+
+# The IMU board's firmware (firmware/, avr-gcc; not part of the CMake build):
+# $(BUILD)/firmware/forearm-imu-32u4.hex, with its flash and RAM figures.
+firmware: setup
+	@$(MAKE) --no-print-directory -C firmware OUT=$(abspath $(BUILD))/firmware
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

@@ -13,6 +13,8 @@ packages=(
   libglfw3-dev libglm-dev libosmesa6-dev libgl-dev libhidapi-dev libstb-dev libimgui-dev
   # files, options, logging
   libcli11-dev nlohmann-json3-dev libfmt-dev
+  # the IMU board's firmware (make firmware): compiler, C library and the Arduino core's USB code
+  gcc-avr binutils-avr avr-libc arduino-core-avr
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots of the offline tools (forearm-allan); python3-venv for the LSL venv below

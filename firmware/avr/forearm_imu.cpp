@@ -1,0 +1,105 @@
+// The forearm IMU board's firmware for an ATmega32u4 with native USB (Arduino Leonardo, 5 V
+// SparkFun Pro Micro): wiring of the board logic (../board/imu_board.c) to the USB interface
+// (vendor_hid.*), the TWI (I2C at 400 kHz), the ADC (sEMG envelopes on A0, A1) and micros().
+// The Arduino core's main() calls setup() once and loop() forever.
+
+#include <Arduino.h>
+#include <avr/boot.h>
+
+#include "../board/imu_board.h"
+#include "board_config.h"
+#include "vendor_hid.h"
+
+extern "C" {
+#include "utility/twi.h"
+}
+
+namespace {
+
+// twi.c moves at most TWI_BUFFER_LENGTH (32) bytes per transfer; the driver reads at most 7.
+int i2c_read(void*, uint8_t addr, uint8_t reg, uint8_t* data, uint8_t len) {
+  if (twi_writeTo(addr, &reg, 1, 1, 0) != 0) return 1;  // register pointer, repeated start
+  return twi_readFrom(addr, data, len, 1) == len ? 0 : 1;
+}
+
+int i2c_write(void*, uint8_t addr, uint8_t reg, uint8_t value) {
+  uint8_t buf[2] = {reg, value};
+  return twi_writeTo(addr, buf, 2, 1, 1) == 0 ? 0 : 1;
+}
+
+void wait_ms(void*, uint16_t ms) { delay(ms); }
+
+uint16_t read_emg(void*, uint8_t channel) { return uint16_t(analogRead(channel == 0 ? A0 : A1)); }
+
+// "FA055-" and 8 hex digits of a hash of the chip's serial number bytes (signature row 0x0E to
+// 0x17 on the ATmega32u4), so two boards never share a serial and one board keeps it forever.
+char g_serial[16];
+
+void make_serial() {
+  uint32_t h = 2166136261ul;  // FNV-1a
+  for (uint8_t a = 0x0E; a <= 0x17; ++a) {
+    h ^= boot_signature_byte_get(a);
+    h *= 16777619ul;
+  }
+  static const char hex[] = "0123456789ABCDEF";
+  memcpy(g_serial, "FA055-", 6);
+  for (uint8_t i = 0; i < 8; ++i) g_serial[6 + i] = hex[(h >> (28 - 4 * i)) & 0xF];
+  g_serial[14] = '\0';
+}
+
+const bmx_i2c kBus = {nullptr, i2c_read, i2c_write, wait_ms};
+fa_board g_board;
+uint8_t g_feature[FA_REPORT_SIZE];
+uint8_t g_report[FA_REPORT_SIZE];
+uint32_t g_last_init_ms = 0;
+
+// Constructed before main(), so the interface is plugged in before USBDevice.attach().
+struct Serial {
+  Serial() { make_serial(); }
+} g_make_serial;
+VendorHid g_usb(g_feature, g_serial);
+
+void start_imu() {
+  fa_config c{};
+  c.gyro_range_dps = FA_GYRO_RANGE_DPS;
+  c.accel_range_g = FA_ACCEL_RANGE_G;
+  c.gyro_bits = 16;
+  c.accel_bits = 12;
+  c.samples_per_report = 2;
+  c.odr_hz = FA_ODR_HZ;
+  c.firmware_major = FA_FIRMWARE_MAJOR;
+  c.firmware_minor = FA_FIRMWARE_MINOR;
+  c.emg_channels = FA_EMG_CHANNELS;
+  // 10-bit ADC over the reference: nV per count, rounded.
+  c.emg_lsb_nv = FA_EMG_CHANNELS ? uint32_t((uint64_t(FA_ADC_VREF_MV) * 1000000ull + 512) / 1024) : 0;
+  strncpy(c.serial, g_serial, sizeof c.serial - 1);
+  fa_encode_feature_report(g_feature, &c);
+  g_board.read_emg = FA_EMG_CHANNELS ? read_emg : nullptr;
+  const bmx_status st = fa_board_init(&g_board, &kBus, &c, micros());
+  g_last_init_ms = millis();
+  digitalWrite(LED_BUILTIN, st == BMX_OK ? HIGH : LOW);
+}
+
+}  // namespace
+
+void setup() {
+  pinMode(LED_BUILTIN, OUTPUT);
+  twi_init();
+  twi_setFrequency(400000ul);
+  // A sensor that holds SDA low must not hang the board: give up a transfer after 2 ms.
+  twi_setTimeoutInMicros(2000ul, true);
+  start_imu();
+}
+
+void loop() {
+  // Without an IMU the board still enumerates and serves its feature report; it looks for the
+  // sensor again every second (the LED lights once it is found).
+  if (!g_board.imu_ok) {
+    if (millis() - g_last_init_ms >= 1000) start_imu();
+    return;
+  }
+  fa_board_poll(&g_board, micros());
+  // A report is made only when the endpoint has a free bank, so samples wait in the queue
+  // (and two go into one report) while the host is late.
+  if (g_usb.can_send() && fa_board_take_report(&g_board, g_report)) g_usb.send(g_report);
+}

@@ -1,0 +1,134 @@
+#include "vendor_hid.h"
+
+#include "../protocol/forearm_hid_report.h"
+
+#include <avr/interrupt.h>
+#include <avr/pgmspace.h>
+#include <string.h>
+
+namespace {
+
+// HID 1.11 class constants (Device Class Definition for HID 1.11, 7.1 and 7.2).
+constexpr uint8_t kHidDescriptorType = 0x21;
+constexpr uint8_t kReportDescriptorType = 0x22;
+constexpr uint8_t kGetReport = 0x01;
+constexpr uint8_t kGetIdle = 0x02;
+constexpr uint8_t kSetIdle = 0x0A;
+constexpr uint8_t kSetProtocol = 0x0B;
+constexpr uint8_t kReportTypeFeature = 0x03;
+
+// Vendor page, two numbered reports of 63 data bytes each (64 with the id).
+const uint8_t kReportDescriptor[] PROGMEM = {
+    0x06, 0x00, 0xFF,        // Usage Page (Vendor Defined 0xFF00)
+    0x09, 0x01,              // Usage (0x01)
+    0xA1, 0x01,              // Collection (Application)
+    0x15, 0x00,              //   Logical Minimum (0)
+    0x26, 0xFF, 0x00,        //   Logical Maximum (255)
+    0x75, 0x08,              //   Report Size (8)
+    0x85, FA_INPUT_REPORT_ID,//   Report ID (1)
+    0x95, 0x3F,              //   Report Count (63)
+    0x09, 0x02,              //   Usage (0x02)
+    0x81, 0x02,              //   Input (Data, Variable, Absolute)
+    0x85, FA_FEATURE_REPORT_ID, // Report ID (2)
+    0x95, 0x3F,              //   Report Count (63)
+    0x09, 0x03,              //   Usage (0x03)
+    0xB1, 0x02,              //   Feature (Data, Variable, Absolute)
+    0xC0,                    // End Collection
+};
+
+struct __attribute__((packed)) HidDescriptor {
+  uint8_t length, type;
+  uint16_t hid_version;
+  uint8_t country, descriptors, report_type;
+  uint16_t report_length;
+};
+
+struct __attribute__((packed)) InterfaceDescriptors {
+  InterfaceDescriptor interface;
+  HidDescriptor hid;
+  EndpointDescriptor in;
+};
+
+}  // namespace
+
+VendorHid::VendorHid(const uint8_t* feature, const char* serial)
+    : PluggableUSBModule(1, 1, endpoint_type_), feature_(feature), serial_(serial) {
+  endpoint_type_[0] = EP_TYPE_INTERRUPT_IN;
+  PluggableUSB().plug(this);
+}
+
+int VendorHid::getInterface(uint8_t* interface_count) {
+  *interface_count += 1;
+  // Class HID (3), subclass 0 and protocol 0: no boot protocol.
+  InterfaceDescriptors d = {
+      D_INTERFACE(pluggedInterface, 1, USB_DEVICE_CLASS_HUMAN_INTERFACE, 0, 0),
+      {9, kHidDescriptorType, 0x0111, 0, 1, kReportDescriptorType, sizeof kReportDescriptor},
+      D_ENDPOINT(USB_ENDPOINT_IN(pluggedEndpoint), USB_ENDPOINT_TYPE_INTERRUPT, FA_REPORT_SIZE, 1),
+  };
+  return USB_SendControl(0, &d, sizeof d);
+}
+
+int VendorHid::getDescriptor(USBSetup& setup) {
+  if (setup.bmRequestType != REQUEST_DEVICETOHOST_STANDARD_INTERFACE) return 0;
+  if (setup.wValueH != kReportDescriptorType || setup.wIndex != pluggedInterface) return 0;
+  return USB_SendControl(TRANSFER_PGM, kReportDescriptor, sizeof kReportDescriptor);
+}
+
+bool VendorHid::setup(USBSetup& setup) {
+  if (setup.wIndex != pluggedInterface) return false;
+  if (setup.bmRequestType == REQUEST_DEVICETOHOST_CLASS_INTERFACE) {
+    if (setup.bRequest == kGetReport && setup.wValueH == kReportTypeFeature &&
+        setup.wValueL == FA_FEATURE_REPORT_ID) {
+      // The report id leads the data because the device uses numbered reports (HID 1.11, 7.2.1).
+      USB_SendControl(0, feature_, FA_REPORT_SIZE);
+      return true;
+    }
+    if (setup.bRequest == kGetIdle) {
+      USB_SendControl(0, &idle_, 1);
+      return true;
+    }
+    return false;  // anything else, GET_REPORT of the input report included, is stalled
+  }
+  if (setup.bmRequestType == REQUEST_HOSTTODEVICE_CLASS_INTERFACE) {
+    if (setup.bRequest == kSetIdle) {
+      idle_ = setup.wValueH;  // reports are sent on new data only; the value is just kept
+      return true;
+    }
+    if (setup.bRequest == kSetProtocol) return true;  // report protocol is the only one
+  }
+  return false;
+}
+
+uint8_t VendorHid::getShortName(char* name) {
+  const uint8_t n = strnlen(serial_, ISERIAL_MAX_LEN);
+  memcpy(name, serial_, n);
+  return n;
+}
+
+bool VendorHid::can_send() {
+  if (!USBDevice.configured()) return false;
+  const uint8_t sreg = SREG;
+  cli();
+  UENUM = pluggedEndpoint;
+  // RWAL: a bank is free; byte count 0: nothing half written in it.
+  const bool free = (UEINTX & (1 << RWAL)) && UEBCLX == 0;
+  SREG = sreg;
+  return free;
+}
+
+bool VendorHid::send(const uint8_t* report) {
+  if (!USBDevice.configured()) return false;
+  const uint8_t sreg = SREG;
+  cli();
+  UENUM = pluggedEndpoint;
+  bool sent = false;
+  if ((UEINTX & (1 << RWAL)) && UEBCLX == 0) {
+    for (uint8_t i = 0; i < FA_REPORT_SIZE; ++i) UEDATX = report[i];
+    // Hand the bank to the USB controller (FIFOCON and TXINI cleared), as USBCore's ReleaseTX.
+    // A 64-byte packet ends an interrupt transfer of 64 bytes: no zero-length packet follows.
+    UEINTX = 0x3A;
+    sent = true;
+  }
+  SREG = sreg;
+  return sent;
+}

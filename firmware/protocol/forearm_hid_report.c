@@ -1,0 +1,63 @@
+/* Byte layout of docs/hid_protocol.md; little-endian, offsets from the report id. */
+#include "forearm_hid_report.h"
+
+#include <string.h>
+
+static void put_u16(uint8_t* p, uint16_t v) {
+  p[0] = (uint8_t)v;
+  p[1] = (uint8_t)(v >> 8);
+}
+
+static void put_u32(uint8_t* p, uint32_t v) {
+  p[0] = (uint8_t)v;
+  p[1] = (uint8_t)(v >> 8);
+  p[2] = (uint8_t)(v >> 16);
+  p[3] = (uint8_t)(v >> 24);
+}
+
+static void write_sample(uint8_t* p, const fa_sample* s) {
+  uint8_t i;
+  put_u16(p + 0, s->counter);
+  put_u32(p + 2, s->timestamp_us);
+  for (i = 0; i < 3; ++i) {
+    put_u16(p + 6 + 2 * i, (uint16_t)s->gyro[i]);
+    put_u16(p + 12 + 2 * i, (uint16_t)s->accel[i]);
+    put_u16(p + 18 + 2 * i, (uint16_t)s->mag[i]);
+  }
+  p[24] = (uint8_t)s->temperature;
+  p[25] = s->flags;
+  put_u16(p + 26, s->emg[0]);
+  put_u16(p + 28, s->emg[1]);
+}
+
+void fa_encode_input_report(uint8_t out[FA_REPORT_SIZE], const fa_sample* samples, uint8_t n,
+                            uint8_t report_flags) {
+  uint8_t i;
+  memset(out, 0, FA_REPORT_SIZE);
+  out[0] = FA_INPUT_REPORT_ID;
+  out[1] = FA_PROTOCOL_VERSION;
+  out[2] = n;
+  out[3] = report_flags;
+  for (i = 0; i < n && i < FA_MAX_SAMPLES_PER_REPORT; ++i) {
+    write_sample(out + FA_SAMPLE_OFFSET + (uint16_t)i * FA_SAMPLE_SIZE, &samples[i]);
+  }
+}
+
+void fa_encode_feature_report(uint8_t out[FA_REPORT_SIZE], const fa_config* c) {
+  uint8_t i;
+  memset(out, 0, FA_REPORT_SIZE);
+  out[0] = FA_FEATURE_REPORT_ID;
+  out[1] = FA_PROTOCOL_VERSION;
+  put_u16(out + 2, c->gyro_range_dps);
+  out[4] = c->accel_range_g;
+  out[5] = c->gyro_bits;
+  out[6] = c->accel_bits;
+  out[7] = c->samples_per_report;
+  put_u16(out + 8, c->odr_hz);
+  out[10] = c->firmware_major;
+  out[11] = c->firmware_minor;
+  put_u32(out + 12, c->emg_lsb_nv);
+  out[16] = c->emg_channels;
+  /* The last byte of the field stays 0, so the host always finds the terminating NUL. */
+  for (i = 0; i < FA_SERIAL_SIZE - 1 && c->serial[i] != '\0'; ++i) out[20 + i] = (uint8_t)c->serial[i];
+}
