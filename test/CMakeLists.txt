@@ -5,11 +5,21 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# The firmware's portable C (report encoder, BMX055 driver, board logic), compiled for the host
+# so test_firmware_* run it against the host's parser and the register model. The AVR build is
+# firmware/Makefile's, not CMake's.
+file(GLOB firmware_host_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/firmware/protocol/*.c
+     ${CMAKE_SOURCE_DIR}/firmware/driver/*.c ${CMAKE_SOURCE_DIR}/firmware/board/*.c)
+add_library(forearm_firmware_host STATIC ${firmware_host_sources})
+set_target_properties(forearm_firmware_host PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(forearm_firmware_host PRIVATE -pedantic)
+target_include_directories(forearm_firmware_host PUBLIC ${CMAKE_SOURCE_DIR}/firmware)
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(forearm_test_support STATIC ${support_sources})
 target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(forearm_test_support PUBLIC forearm_lab forearm_viz forearm_tracker forearm_task forearm_participant
-                      forearm_acquisition forearm_lsl forearm_bus forearm_core GTest::gtest Threads::Threads)
+                      forearm_acquisition forearm_lsl forearm_bus forearm_core forearm_firmware_host
+                      GTest::gtest Threads::Threads)
 target_compile_definitions(forearm_test_support PUBLIC
   FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FOREARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FOREARM_VENV_PYTHON="${FOREARM_PYTHON_VENV}")

@@ -52,6 +52,7 @@ void fa_board_poll(fa_board* b, uint32_t now_us) {
     ++b->counter;
     ++b->read_errors;
     ++b->samples_lost;
+    b->overflowed = 1;
     return;
   }
   memset(&s, 0, sizeof s);
