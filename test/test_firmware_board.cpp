@@ -123,14 +123,17 @@ TEST(FirmwareBoard, PacksTwoSamplesPerReportWhenTheHostIsLate) {
 
 TEST(FirmwareBoard, QueueOverflowIsFlaggedAndTheCounterSaysHowManyWereLost) {
   Rig rig(1000);
-  rig.run(20000, 50, 1000);       // streaming
-  rig.run(40000, 50, 0);          // the host stops polling for 40 ms: 40 samples, 16 fit
+  // Streaming, the host polls at 0, 1, ... 19 ms; it does not poll for 40 ms and comes back at
+  // 60 ms, after the sample of that instant: samples 20 ... 60 ms, 41 of them, wait for one poll
+  // and 16 fit in the queue.
+  rig.run(20000, 50, 1000);
+  rig.run(40000, 50, 0);
   const size_t before = rig.samples.size();
-  rig.run(50000, 50, 1000);       // and comes back
+  rig.run(50000, 50, 1000);
   ASSERT_GT(rig.samples.size(), before);
   EXPECT_EQ(rig.overflow_reports, 1);
-  EXPECT_EQ(rig.gaps(), 40 - int(FA_QUEUE_LENGTH));
-  EXPECT_EQ(rig.board.samples_lost, uint32_t(40 - FA_QUEUE_LENGTH));
+  EXPECT_EQ(rig.gaps(), 41 - int(FA_QUEUE_LENGTH));
+  EXPECT_EQ(rig.board.samples_lost, uint32_t(41 - FA_QUEUE_LENGTH));
   // The gap sits between the last sample sent before the stall and the oldest one kept.
   int gap_steps = 0;
   for (const auto& s : rig.steps) gap_steps += s.kind == hid::StepKind::kGap;
@@ -217,6 +220,26 @@ TEST(FirmwareBoard, AReadErrorSpendsItsSlotAndTheHostSeesTheGap) {
   EXPECT_EQ(rig.board.read_errors, 1u);
   EXPECT_EQ(rig.gaps(), 1);
   EXPECT_EQ(rig.overflow_reports, 1);
+}
+
+TEST(FirmwareBoard, ALostImuIsFoundAgainAndTheOutageCountedInTheCounter) {
+  Rig rig(1000);
+  rig.run(10000, 50, 1000);
+  rig.chip.fail_next_transfers(1000000);  // the wire comes loose
+  rig.run(200000, 50, 1000);
+  EXPECT_FALSE(rig.board.imu_ok);
+  EXPECT_EQ(rig.board.read_errors, FA_MAX_READ_ERRORS);
+  // Plugged back; the main loop re-initialises (firmware/avr: once a second).
+  rig.chip.fail_next_transfers(0);
+  ASSERT_EQ(fa_board_init(&rig.board, &rig.bus, &rig.config, rig.now_us), BMX_OK);
+  rig.run(10000, 50, 1000);
+  // Every millisecond slot of the outage is missing, no more, no less: the host's count of
+  // missing samples plus what it received covers the whole run.
+  const int64_t span_ms = rig.steps.back().counter - rig.steps.front().counter + 1;
+  EXPECT_EQ(span_ms, int64_t(rig.samples.size()) + rig.gaps());
+  const int64_t span_us = rig.steps.back().time_us - rig.steps.front().time_us;
+  EXPECT_NEAR(double(span_ms - 1), span_us / 1000.0, 1.5);
+  for (const auto& st : rig.steps) ASSERT_FALSE(st.restarted);
 }
 
 TEST(FirmwareBoard, WithoutAnImuNothingIsSent) {

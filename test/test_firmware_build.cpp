@@ -36,7 +36,7 @@ long hex_data_bytes(const std::string& path) {
 }
 
 test::CommandResult make_firmware(const std::string& out, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> argv = {"make", "--no-print-directory", "-C", firmware_dir(), "OUT=" + out};
+  std::vector<std::string> argv = {"/usr/bin/env", "make", "--no-print-directory", "-C", firmware_dir(), "OUT=" + out};
   argv.insert(argv.end(), extra.begin(), extra.end());
   test::CommandOptions options;
   options.timeout_s = 180;

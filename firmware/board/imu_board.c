@@ -5,7 +5,15 @@
 bmx_status fa_board_init(fa_board* b, const bmx_i2c* bus, const fa_config* config, uint32_t now_us) {
   bmx_settings s;
   bmx_status st;
+  if (b->period_us != 0) {
+    /* A restart of the sensor, not of the board: the slots since the last one are lost. */
+    const uint32_t lost = (now_us - b->next_due_us) / b->period_us;
+    b->counter = (uint16_t)(b->counter + lost);
+    b->samples_lost += lost;
+    b->overflowed = 1;
+  }
   b->config = *config;
+  b->errors_in_a_row = 0;
   s.odr_hz = config->odr_hz;
   s.gyro_range_dps = config->gyro_range_dps;
   s.accel_range_g = config->accel_range_g;
@@ -53,8 +61,10 @@ void fa_board_poll(fa_board* b, uint32_t now_us) {
     ++b->read_errors;
     ++b->samples_lost;
     b->overflowed = 1;
+    if (++b->errors_in_a_row >= FA_MAX_READ_ERRORS) b->imu_ok = 0;
     return;
   }
+  b->errors_in_a_row = 0;
   memset(&s, 0, sizeof s);
   s.counter = b->counter++;
   s.timestamp_us = now_us;

@@ -20,6 +20,9 @@ extern "C" {
 
 /* 16 samples: 16 ms at 1 kHz, on top of the two reports the USB endpoint holds itself. */
 #define FA_QUEUE_LENGTH 16u
+/* This many failed reads in a row take the IMU for lost (a loose wire): imu_ok drops to 0 and
+ * the main loop calls fa_board_init again until the sensor answers. */
+#define FA_MAX_READ_ERRORS 100u
 
 typedef struct {
   bmx_dev imu;
@@ -38,10 +41,13 @@ typedef struct {
   uint8_t overflowed; /* since the last report */
   uint32_t samples_lost;
   uint32_t read_errors;
+  uint8_t errors_in_a_row;
 } fa_board;
 
 /* Sets up the IMU with the configuration's rate and ranges. Answers the driver's status; the
- * board can serve its feature report either way, and fa_board_init can be called again. */
+ * board can serve its feature report either way. `board` starts zeroed; called again after the
+ * IMU was lost, it moves the counter on by the sample slots of the outage, so counter and clock
+ * keep stepping together and the host counts the missing samples. */
 bmx_status fa_board_init(fa_board* board, const bmx_i2c* bus, const fa_config* config, uint32_t now_us);
 
 /* Called as often as the main loop runs: takes the next sample once its time has come. A
