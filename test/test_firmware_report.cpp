@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <vector>
 
 namespace forearm {
 namespace {
@@ -252,6 +253,64 @@ TEST(FirmwareReport, NoEmgMeansNoEmgValues) {
   const auto parsed = hid::parse_input_report(bytes, sizeof bytes, config.value);
   ASSERT_TRUE(parsed.ok()) << parsed.reason;
   EXPECT_TRUE(hid::to_si(parsed.value.samples[0], config.value).emg_v.empty());
+}
+
+// The report descriptor, parsed item by item as a host's HID parser does (HID 1.11, 6.2.2):
+// what the kernel makes of it is what hidraw hands to hidapi.
+TEST(FirmwareReport, ReportDescriptorDeclaresTheProtocolsTwoReports) {
+  struct Report {
+    int id;
+    int bits;
+  };
+  std::vector<Report> inputs, features;
+  uint32_t usage_page = 0, report_size = 0, report_count = 0, report_id = 0;
+  std::vector<uint32_t> usages;
+  int depth = 0;
+  bool application_usage_ok = false;
+  size_t i = 0;
+  const uint8_t* d = fa_report_descriptor;
+  while (i < FA_REPORT_DESCRIPTOR_SIZE) {
+    const uint8_t prefix = d[i];
+    ASSERT_NE(prefix, 0xFE) << "long items are not used";
+    const int size = (prefix & 3) == 3 ? 4 : (prefix & 3);
+    ASSERT_LE(i + 1 + size, FA_REPORT_DESCRIPTOR_SIZE) << "item at " << i << " runs past the end";
+    uint32_t v = 0;
+    for (int k = 0; k < size; ++k) v |= uint32_t(d[i + 1 + k]) << (8 * k);
+    const int type = (prefix >> 2) & 3, tag = prefix >> 4;
+    if (type == 1) {  // global
+      if (tag == 0) usage_page = v;
+      if (tag == 7) report_size = v;
+      if (tag == 8) report_id = v;
+      if (tag == 9) report_count = v;
+    } else if (type == 2) {  // local
+      if (tag == 0) usages.push_back(v);
+    } else if (type == 0) {  // main
+      if (tag == 10) {
+        ++depth;
+        application_usage_ok = v == 1 && usage_page == 0xFF00 && usages == std::vector<uint32_t>{1};
+      } else if (tag == 12) {
+        --depth;
+      } else if (tag == 8 || tag == 11) {
+        (tag == 8 ? inputs : features).push_back({int(report_id), int(report_size * report_count)});
+      } else {
+        FAIL() << "unexpected main item tag " << tag << " at byte " << i;
+      }
+      usages.clear();
+    } else {
+      FAIL() << "reserved item type at byte " << i;
+    }
+    i += 1 + size;
+  }
+  EXPECT_EQ(i, size_t(FA_REPORT_DESCRIPTOR_SIZE));
+  EXPECT_EQ(depth, 0);
+  EXPECT_TRUE(application_usage_ok) << "application collection of usage page 0xFF00, usage 0x01";
+  ASSERT_EQ(inputs.size(), 1u);
+  ASSERT_EQ(features.size(), 1u);
+  // 63 data bytes after the id: 64 bytes per report, as hid_read and GET_REPORT return them.
+  EXPECT_EQ(inputs[0].id, hid::kInputReportId);
+  EXPECT_EQ(inputs[0].bits / 8 + 1, int(hid::kReportSize));
+  EXPECT_EQ(features[0].id, hid::kFeatureReportId);
+  EXPECT_EQ(features[0].bits / 8 + 1, int(hid::kReportSize));
 }
 
 }  // namespace

@@ -17,24 +17,6 @@ constexpr uint8_t kSetIdle = 0x0A;
 constexpr uint8_t kSetProtocol = 0x0B;
 constexpr uint8_t kReportTypeFeature = 0x03;
 
-// Vendor page, two numbered reports of 63 data bytes each (64 with the id).
-const uint8_t kReportDescriptor[] PROGMEM = {
-    0x06, 0x00, 0xFF,        // Usage Page (Vendor Defined 0xFF00)
-    0x09, 0x01,              // Usage (0x01)
-    0xA1, 0x01,              // Collection (Application)
-    0x15, 0x00,              //   Logical Minimum (0)
-    0x26, 0xFF, 0x00,        //   Logical Maximum (255)
-    0x75, 0x08,              //   Report Size (8)
-    0x85, FA_INPUT_REPORT_ID,//   Report ID (1)
-    0x95, 0x3F,              //   Report Count (63)
-    0x09, 0x02,              //   Usage (0x02)
-    0x81, 0x02,              //   Input (Data, Variable, Absolute)
-    0x85, FA_FEATURE_REPORT_ID, // Report ID (2)
-    0x95, 0x3F,              //   Report Count (63)
-    0x09, 0x03,              //   Usage (0x03)
-    0xB1, 0x02,              //   Feature (Data, Variable, Absolute)
-    0xC0,                    // End Collection
-};
 
 struct __attribute__((packed)) HidDescriptor {
   uint8_t length, type;
@@ -62,7 +44,7 @@ int VendorHid::getInterface(uint8_t* interface_count) {
   // Class HID (3), subclass 0 and protocol 0: no boot protocol.
   InterfaceDescriptors d = {
       D_INTERFACE(pluggedInterface, 1, USB_DEVICE_CLASS_HUMAN_INTERFACE, 0, 0),
-      {9, kHidDescriptorType, 0x0111, 0, 1, kReportDescriptorType, sizeof kReportDescriptor},
+      {9, kHidDescriptorType, 0x0111, 0, 1, kReportDescriptorType, FA_REPORT_DESCRIPTOR_SIZE},
       D_ENDPOINT(USB_ENDPOINT_IN(pluggedEndpoint), USB_ENDPOINT_TYPE_INTERRUPT, FA_REPORT_SIZE, 1),
   };
   return USB_SendControl(0, &d, sizeof d);
@@ -71,7 +53,7 @@ int VendorHid::getInterface(uint8_t* interface_count) {
 int VendorHid::getDescriptor(USBSetup& setup) {
   if (setup.bmRequestType != REQUEST_DEVICETOHOST_STANDARD_INTERFACE) return 0;
   if (setup.wValueH != kReportDescriptorType || setup.wIndex != pluggedInterface) return 0;
-  return USB_SendControl(TRANSFER_PGM, kReportDescriptor, sizeof kReportDescriptor);
+  return USB_SendControl(TRANSFER_PGM, fa_report_descriptor, FA_REPORT_DESCRIPTOR_SIZE);
 }
 
 bool VendorHid::setup(USBSetup& setup) {

@@ -3,6 +3,32 @@
 
 #include <string.h>
 
+#ifdef __AVR__
+#include <avr/pgmspace.h>
+#define FA_IN_FLASH PROGMEM
+#else
+#define FA_IN_FLASH
+#endif
+
+/* HID 1.11, 6.2.2: short items, tag/type/size byte then data. */
+const uint8_t fa_report_descriptor[FA_REPORT_DESCRIPTOR_SIZE] FA_IN_FLASH = {
+    0x06, 0x00, 0xFF,            /* Usage Page (Vendor Defined 0xFF00) */
+    0x09, 0x01,                  /* Usage (0x01) */
+    0xA1, 0x01,                  /* Collection (Application) */
+    0x15, 0x00,                  /*   Logical Minimum (0) */
+    0x26, 0xFF, 0x00,            /*   Logical Maximum (255) */
+    0x75, 0x08,                  /*   Report Size (8 bits) */
+    0x85, FA_INPUT_REPORT_ID,    /*   Report ID (1) */
+    0x95, 0x3F,                  /*   Report Count (63) */
+    0x09, 0x02,                  /*   Usage (0x02) */
+    0x81, 0x02,                  /*   Input (Data, Variable, Absolute) */
+    0x85, FA_FEATURE_REPORT_ID,  /*   Report ID (2) */
+    0x95, 0x3F,                  /*   Report Count (63) */
+    0x09, 0x03,                  /*   Usage (0x03) */
+    0xB1, 0x02,                  /*   Feature (Data, Variable, Absolute) */
+    0xC0                         /* End Collection */
+};
+
 static void put_u16(uint8_t* p, uint16_t v) {
   p[0] = (uint8_t)v;
   p[1] = (uint8_t)(v >> 8);

@@ -57,6 +57,12 @@ typedef struct {
   char serial[FA_SERIAL_SIZE]; /* NUL-terminated; bytes after the NUL are sent as 0 */
 } fa_config;
 
+/* The HID report descriptor: vendor usage page 0xFF00, usage 0x01, one application collection
+ * with input report 0x01 and feature report 0x02 of 63 bytes each (64 with the id). In flash
+ * (PROGMEM) on AVR, so read it there with pgm_read_byte. */
+#define FA_REPORT_DESCRIPTOR_SIZE 31u
+extern const uint8_t fa_report_descriptor[FA_REPORT_DESCRIPTOR_SIZE];
+
 /* Input report 0x01 with n samples (1 or 2; the slot of an absent second sample is all zero). */
 void fa_encode_input_report(uint8_t out[FA_REPORT_SIZE], const fa_sample* samples, uint8_t n,
                             uint8_t report_flags);
