@@ -82,7 +82,8 @@ bool VendorHid::setup(USBSetup& setup) {
 }
 
 uint8_t VendorHid::getShortName(char* name) {
-  const uint8_t n = strnlen(serial_, ISERIAL_MAX_LEN);
+  // USBCore's buffer holds ISERIAL_MAX_LEN bytes with the terminating NUL it appends.
+  const uint8_t n = strnlen(serial_, ISERIAL_MAX_LEN - 1);
   memcpy(name, serial_, n);
   return n;
 }

@@ -13,7 +13,7 @@
 class VendorHid : public PluggableUSBModule {
  public:
   // `feature` (64 bytes, report id first) is what GET_REPORT answers; `serial` is the USB
-  // iSerialNumber (at most ISERIAL_MAX_LEN characters). Both must outlive the module.
+  // iSerialNumber (at most ISERIAL_MAX_LEN - 1 = 19 characters). Both must outlive the module.
   VendorHid(const uint8_t* feature, const char* serial);
 
   // True when the host configured the device and the endpoint has a free bank.
