@@ -242,6 +242,12 @@ TEST(FirmwareBoard, ALostImuIsFoundAgainAndTheOutageCountedInTheCounter) {
   for (const auto& st : rig.steps) ASSERT_FALSE(st.restarted);
 }
 
+TEST(FirmwareBoard, EmgLsbOfTheFeatureReport) {
+  EXPECT_EQ(fa_adc_lsb_nv(3300, 12), 805664u);   // docs/hid_protocol.md's example
+  EXPECT_EQ(fa_adc_lsb_nv(5000, 10), 4882813u);  // the 32u4 on 5 V: 4.8828125 mV
+  EXPECT_EQ(fa_adc_lsb_nv(2560, 10), 2500000u);  // the internal 2.56 V reference
+}
+
 TEST(FirmwareBoard, WithoutAnImuNothingIsSent) {
   test::Bmx055Model chip(0, 0);
   const bmx_i2c bus = chip.bus();

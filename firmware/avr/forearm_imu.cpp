@@ -70,8 +70,7 @@ void start_imu() {
   c.firmware_major = FA_FIRMWARE_MAJOR;
   c.firmware_minor = FA_FIRMWARE_MINOR;
   c.emg_channels = FA_EMG_CHANNELS;
-  // 10-bit ADC over the reference: nV per count, rounded.
-  c.emg_lsb_nv = FA_EMG_CHANNELS ? uint32_t((uint64_t(FA_ADC_VREF_MV) * 1000000ull + 512) / 1024) : 0;
+  c.emg_lsb_nv = FA_EMG_CHANNELS ? fa_adc_lsb_nv(FA_ADC_VREF_MV, 10) : 0;  // the 32u4's 10-bit ADC
   strncpy(c.serial, g_serial, sizeof c.serial - 1);
   fa_encode_feature_report(g_feature, &c);
   g_board.read_emg = FA_EMG_CHANNELS ? read_emg : nullptr;

@@ -2,6 +2,13 @@
 
 #include <string.h>
 
+uint32_t fa_adc_lsb_nv(uint32_t vref_mv, uint8_t bits) {
+  const uint32_t counts = (uint32_t)1 << bits;
+  /* vref_mv * 1e6 would overflow 32 bits above 4294 mV: whole counts and the remainder apart. */
+  const uint32_t whole = vref_mv / counts, rest = vref_mv % counts;
+  return whole * 1000000ul + (rest * 1000000ul + counts / 2) / counts;
+}
+
 bmx_status fa_board_init(fa_board* b, const bmx_i2c* bus, const fa_config* config, uint32_t now_us) {
   bmx_settings s;
   bmx_status st;

@@ -44,6 +44,10 @@ typedef struct {
   uint8_t errors_in_a_row;
 } fa_board;
 
+/* The EMG LSB of feature report 0x02: nV per count of a `bits`-bit ADC (bits <= 12) over
+ * `vref_mv`, rounded. */
+uint32_t fa_adc_lsb_nv(uint32_t vref_mv, uint8_t bits);
+
 /* Sets up the IMU with the configuration's rate and ranges. Answers the driver's status; the
  * board can serve its feature report either way. `board` starts zeroed; called again after the
  * IMU was lost, it moves the counter on by the sample slots of the outage, so counter and clock
