@@ -16,8 +16,10 @@ FA_ACCEL_RANGE_G ?= 4
 FA_EMG_CHANNELS ?= 0
 
 # 32 KB flash less the 4 KB Caterina bootloader; of 2.5 KB RAM, .data + .bss may use 2048 bytes
-# so that at least 512 bytes stay for the stack (the deepest path, a USB control request inside
-# the USB interrupt over the sampling loop, needs well under that).
+# so that at least 512 bytes stay for the stack. The deepest path, a USB control request
+# (GET_DESCRIPTOR in the USB interrupt) arriving while the sampling loop waits in a TWI read,
+# adds up to about 300 bytes by avr-gcc -fstack-usage's frame sizes (poll 71, bmx_read 30,
+# twi_readFrom 18, USB_COM_vect 53, getInterface 29, and the calls between).
 FLASH_LIMIT ?= 28672
 RAM_LIMIT ?= 2048
 
