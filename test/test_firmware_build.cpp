@@ -40,6 +40,8 @@ test::CommandResult make_firmware(const std::string& out, const std::vector<std:
   argv.insert(argv.end(), extra.begin(), extra.end());
   test::CommandOptions options;
   options.timeout_s = 180;
+  // Under `make test` the parent make's flags and variables would leak into this one.
+  options.env = {{"MAKEFLAGS", std::nullopt}, {"MFLAGS", std::nullopt}, {"MAKELEVEL", std::nullopt}};
   return run_command(argv, options);
 }
 
