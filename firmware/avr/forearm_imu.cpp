@@ -48,33 +48,40 @@ void make_serial() {
 }
 
 const bmx_i2c kBus = {nullptr, i2c_read, i2c_write, wait_ms};
+fa_config g_config;
 fa_board g_board;
 uint8_t g_feature[FA_REPORT_SIZE];
 uint8_t g_report[FA_REPORT_SIZE];
 uint32_t g_last_init_ms = 0;
 
-// Constructed before main(), so the interface is plugged in before USBDevice.attach().
-struct Serial {
-  Serial() { make_serial(); }
-} g_make_serial;
+void make_config() {
+  g_config.gyro_range_dps = FA_GYRO_RANGE_DPS;
+  g_config.accel_range_g = FA_ACCEL_RANGE_G;
+  g_config.gyro_bits = 16;
+  g_config.accel_bits = 12;
+  g_config.samples_per_report = 2;
+  g_config.odr_hz = FA_ODR_HZ;
+  g_config.firmware_major = FA_FIRMWARE_MAJOR;
+  g_config.firmware_minor = FA_FIRMWARE_MINOR;
+  g_config.emg_channels = FA_EMG_CHANNELS;
+  g_config.emg_lsb_nv = FA_EMG_CHANNELS ? fa_adc_lsb_nv(FA_ADC_VREF_MV, 10) : 0;  // the 32u4's 10-bit ADC
+  strncpy(g_config.serial, g_serial, sizeof g_config.serial - 1);
+  fa_encode_feature_report(g_feature, &g_config);
+}
+
+// Serial number and feature report are made before main(), so both are ready before
+// USBDevice.attach() lets the host ask for them; the interface is plugged in before it too.
+struct Boot {
+  Boot() {
+    make_serial();
+    make_config();
+  }
+} g_boot;
 VendorHid g_usb(g_feature, g_serial);
 
 void start_imu() {
-  fa_config c{};
-  c.gyro_range_dps = FA_GYRO_RANGE_DPS;
-  c.accel_range_g = FA_ACCEL_RANGE_G;
-  c.gyro_bits = 16;
-  c.accel_bits = 12;
-  c.samples_per_report = 2;
-  c.odr_hz = FA_ODR_HZ;
-  c.firmware_major = FA_FIRMWARE_MAJOR;
-  c.firmware_minor = FA_FIRMWARE_MINOR;
-  c.emg_channels = FA_EMG_CHANNELS;
-  c.emg_lsb_nv = FA_EMG_CHANNELS ? fa_adc_lsb_nv(FA_ADC_VREF_MV, 10) : 0;  // the 32u4's 10-bit ADC
-  strncpy(c.serial, g_serial, sizeof c.serial - 1);
-  fa_encode_feature_report(g_feature, &c);
   g_board.read_emg = FA_EMG_CHANNELS ? read_emg : nullptr;
-  const bmx_status st = fa_board_init(&g_board, &kBus, &c, micros());
+  const bmx_status st = fa_board_init(&g_board, &kBus, &g_config, micros());
   g_last_init_ms = millis();
   digitalWrite(LED_BUILTIN, st == BMX_OK ? HIGH : LOW);
 }
