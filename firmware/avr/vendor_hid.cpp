@@ -3,7 +3,6 @@
 #include "../protocol/forearm_hid_report.h"
 
 #include <avr/interrupt.h>
-#include <avr/pgmspace.h>
 #include <string.h>
 
 namespace {
@@ -16,7 +15,7 @@ constexpr uint8_t kGetIdle = 0x02;
 constexpr uint8_t kSetIdle = 0x0A;
 constexpr uint8_t kSetProtocol = 0x0B;
 constexpr uint8_t kReportTypeFeature = 0x03;
-
+// The report descriptor is fa_report_descriptor (../protocol/), where the host tests parse it.
 
 struct __attribute__((packed)) HidDescriptor {
   uint8_t length, type;
