@@ -6,6 +6,7 @@
 #include "core/calibration_file.hpp"
 #include "lab/lab_session.hpp"
 #include "lab/protocol.hpp"
+#include "lab/session_source.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -33,20 +34,26 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  forearm-lab --demo --session-root sessions\n"
       "  lcm-logplayer sessions/<folder>/session.lcmlog   # replay it onto the bus\n"
-      "  forearm-lab --task cursor --device imu --participant P01 --group able-bodied\n"
-      "      a TAC session (Table 5.1's cursor schedule): window and operator panel; the panel's\n"
-      "      Start begins it; sessions/P01/<date>/<time>-cursor-imu/ holds log, tac/ results, manifest\n"
-      "  forearm-lab --task prosthesis --device mouse --runs 1 --trials-per-run 5 --autostart\n"
-      "  forearm-lab --task cursor --acquire-arg=--source=hid --acquire-arg=--device=/dev/hidraw3\n"
+      "  forearm-lab --task cursor --device imu --participant P01 --group able-bodied --source hid\n"
+      "      a TAC session (Table 5.1's cursor schedule) with the forearm IMU board: window and operator\n"
+      "      panel; the panel's Start begins it; sessions/P01/<date>/<time>-cursor-imu/ holds log, tac/\n"
+      "      results, manifest (with the source's kind and device ids)\n"
+      "  forearm-lab --task cursor --source lsl --acquire-arg=--lsl-imu=\"name='ArmIMU'\"\n"
+      "  forearm-lab --task cursor --source replay --acquire-arg=--replay=earlier/session.lcmlog\n"
+      "  forearm-lab --task prosthesis --device mouse --source sim --runs 1 --trials-per-run 5 --autostart\n"
+      "      a simulated sensor: the viz and the panel show a SIMULATED SENSOR banner\n"
       "  forearm-lab --task cursor --device emg4 --simulated-participant --runs 1 --trials-per-run 6 --autostart\n"
-      "  forearm-lab --protocol two-dof --participant P07 --group prosthesis-user --participant-info P07.json\n"
+      "  forearm-lab --protocol two-dof --participant P07 --group prosthesis-user --participant-info P07.json \\\n"
+      "      --source hid\n"
       "      the thesis' two-DoF user test (§6.3.1) block by block: sEMG cursor and repositioning,\n"
       "      alignment, IMU cursor and repositioning, mouse; the panel's Start begins each block\n"
       "  forearm-lab --protocol two-dof --simulated-participant --participant SIM01 --group able-bodied \\\n"
       "      --runs 1 --trials-per-run 6 --autostart      # a shortened in-silico pilot\n"
-      "  forearm-lab --protocol long-term --day 3 --participant P02   # day 3 of §5.5.3\n"
+      "  forearm-lab --protocol long-term --day 3 --participant P02 --source hid   # day 3 of §5.5.3\n"
       "  forearm-lab --write-protocol single-dof > my-protocol.json   # a preset to edit; then --protocol my-protocol.json\n"
-      "Protocol presets: two-dof (§5.5.1), single-dof (§5.5.2), long-term (§5.5.3).\n");
+      "Protocol presets: two-dof (§5.5.1), single-dof (§5.5.2), long-term (§5.5.3).\n"
+      "A task or protocol with a participant (no --simulated-participant) needs --source (or\n"
+      "--acquire-arg=--source=KIND): nothing runs on a simulated sensor by accident.\n");
   lab::LabSettings s;
   s.bin_dir = own_directory(argv[0]);
   bool demo = false;
@@ -101,6 +108,10 @@ int main(int argc, char** argv) {
                  "protocol: the participant's metadata (JSON object: age, sex, dominant_hand, …) for the manifest");
   app.add_option("--max-restarts", s.max_restarts, "restarts of a crashed viz, source or simulated participant "
                  "per block before the session stops")->capture_default_str()->check(CLI::Range(0, 100));
+  std::string source;
+  app.add_option("--source", source, "the IMU source, forearm-acquire's --source: sim | hid | lsl | replay; "
+                 "required for a task or protocol with a participant; its options go through --acquire-arg")
+      ->check(CLI::IsMember({"sim", "hid", "lsl", "replay"}));
   app.add_option("--acquire-arg", s.acquire_args,
                  "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
 
@@ -157,6 +168,16 @@ int main(int argc, char** argv) {
     if (s.simulated_participant && (s.device == "imu" || s.protocol) && s.q_sb != "1,0,0,0")
       throw std::invalid_argument("--simulated-participant with --device imu: the simulated forearm "
                                   "carries the sensor unturned; leave --q-sb at 1,0,0,0");
+    // Before anything starts: a participant's session names its source (session_source.hpp).
+    const lab::SourceChoice choice = lab::choose_session_source(source, s.acquire_args, tasks && !s.simulated_participant);
+    if (!tasks && choice.kind != "sim")
+      throw std::invalid_argument("--source " + choice.kind + ": the scripted run (--demo) is the simulator; "
+                                  "a source is for --task and --protocol sessions");
+    if (s.simulated_participant && (s.device == "imu" || s.protocol) && choice.kind != "sim")
+      throw std::invalid_argument("--source " + choice.kind + " with --simulated-participant: the simulated "
+                                  "participant's forearm is the (simulated) IMU");
+    if (choice.pass_on) s.acquire_args.push_back("--source=" + choice.kind);
+    s.source = choice.kind;
     if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
     bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
     if (!s.calibration_file.empty()) {

@@ -162,6 +162,14 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   // One log for the session, with the accepted alignment in it.
   const SessionLog log = read_session_log((dir / "session.lcmlog").string(), bus::Channels{prefix});
   EXPECT_GT(log.imu.size(), 500u);
+  // Simulated all through: the lab's simulator (mouse block) and the simulated participant's
+  // forearm (alignment, IMU blocks) flag every sample, and each block's record says so.
+  for (const imu_sample_t& s : log.imu) ASSERT_TRUE(s.flags & imu_sample_t::FLAG_SIMULATED) << s.device_id;
+  for (const auto& b : m["blocks"]) {
+    EXPECT_EQ(b["source"]["kind"], "sim") << b.dump(1);
+    EXPECT_EQ(b["source"]["simulated"], true) << b.dump(1);
+  }
+  EXPECT_EQ(m["source"]["requested"], "sim");
   // The session's summary adds up its four sources and four trackers (each counts from zero):
   // every IMU sample published in any block was logged and tracked.
   const json summary = read_json(dir / "summary.json");

@@ -1,9 +1,10 @@
 // A TAC session through forearm-lab with the real tracker: forearm-lab starts the recorder,
-// forearm-track, a headless forearm-viz, forearm-acquire (a static forearm) and forearm-task
-// (a two-trial prosthesis schedule). This test is the participant who clicks but never moves:
-// each trial must start from its configuration (the tracker obeyed SET_SETPOINT), time out, and
-// switch control off; the session ends when the task does, in <root>/<participant>/<date>/, with
-// the results in tac/, and the manifest naming the participant, the task and the latency.
+// forearm-track, a headless forearm-viz, forearm-acquire (--source sim: a static forearm) and
+// forearm-task (a two-trial prosthesis schedule). This test is the participant who clicks but
+// never moves: each trial must start from its configuration (the tracker obeyed SET_SETPOINT),
+// time out, and switch control off; the session ends when the task does, in
+// <root>/<participant>/<date>/, with the results in tac/, and the manifest naming the
+// participant, the task and the latency.
 #include "bus/channels.hpp"
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
@@ -80,7 +81,7 @@ TEST(LabTaskProcess, ProsthesisTrialsStartFromTheirConfigurationAndTimeOut) {
   std::thread listener([&] { participant.run_until(stop); });
   const CommandResult r = run_command(
       {bin("forearm-lab"), "--session-root", root.path(), "--task", "prosthesis", "--device", "imu",
-       "--participant", "P42", "--group", "able-bodied", "--runs", "1", "--trials-per-run", "2",
+       "--participant", "P42", "--group", "able-bodied", "--source", "sim", "--runs", "1", "--trials-per-run", "2",
        "--dwell-s", "0.5", "--timeout-s", "1.5", "--autostart", "--headless", "--frame-every-s", "1",
        "--rate", "200", "--lcm-url", url, "--channel-prefix", prefix},
       CommandOptions{90.0, {}, {}});

@@ -6,9 +6,11 @@
 // (§6.3.4: the mouse faster than IMU control, 1.6 s, faster than four-channel control, 4.5 s).
 #include "core/tac_results.hpp"
 #include "support/run_command.hpp"
+#include "support/session_log.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 using namespace forearm;
@@ -19,11 +21,12 @@ namespace {
 
 TacSessionData run_simulated(const std::string& device, int trials, const std::string& tag) {
   TempDir root("simpart-" + tag);
+  const std::string prefix = "SIMP" + std::to_string(getpid()) + tag + "_";
   const CommandResult r = run_command(
       {bin("forearm-lab"), "--session-root", root.path(), "--task", "cursor", "--device", device,
        "--simulated-participant", "--participant-seed", "3", "--runs", "1", "--trials-per-run",
        std::to_string(trials), "--autostart", "--headless", "--frame-every-s", "2", "--lcm-url",
-       isolated_lcm_url(), "--channel-prefix", "SIMP" + std::to_string(getpid()) + tag + "_"},
+       isolated_lcm_url(), "--channel-prefix", prefix},
       CommandOptions{120.0, {}, {}});
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("the task is done"), std::string::npos) << r.out;
@@ -34,6 +37,17 @@ TacSessionData run_simulated(const std::string& device, int trials, const std::s
     ADD_FAILURE() << "expected one results folder, found " << found.size() << "\n" << r.out;
     return {};
   }
+  // The person's sEMG and the IMU (the lab's simulator, or the person's forearm) are simulated,
+  // and every sample says so.
+  const SessionLog log = read_session_log((found[0].parent_path() / "session.lcmlog").string(), bus::Channels{prefix});
+  EXPECT_FALSE(log.imu.empty());
+  if (device == "emg4") EXPECT_FALSE(log.emg.empty());
+  EXPECT_EQ(std::count_if(log.imu.begin(), log.imu.end(),
+                          [](const imu_sample_t& m) { return !(m.flags & imu_sample_t::FLAG_SIMULATED); }), 0)
+      << device;
+  EXPECT_EQ(std::count_if(log.emg.begin(), log.emg.end(),
+                          [](const emg_sample_t& m) { return !(m.flags & emg_sample_t::FLAG_SIMULATED); }), 0)
+      << device;
   return read_tac_session(found[0].string());
 }
 

@@ -1,7 +1,9 @@
 // The node's new paths, in one process on memq:// with injected input (test/support/
 // scripted_surface.hpp): the scene follows TASK_STATE.task; the mouse publishes MODE_MOUSE
-// set-points; keyboard sEMG publishes EMG; the tracker's guidance becomes a banner; the operator
-// panel renders offscreen with text, counts TRIAL_RESULTs, and its buttons publish CONTROL_CMD.
+// set-points; keyboard sEMG publishes EMG; the tracker's guidance becomes a banner; simulated
+// samples (TRACKER_STATUS imu_simulated / emg_simulated) the SIMULATED SENSOR strip in both scenes
+// and on the panel; the operator panel renders offscreen with text, counts TRIAL_RESULTs, and its
+// buttons publish CONTROL_CMD.
 
 #include "viz/status_overlay.hpp"
 #include "viz/viz_node.hpp"
@@ -173,6 +175,79 @@ TEST_F(NodePaths, TrackerGuidanceIsABannerInTheParticipantView) {
   lcm_.publish("TRACKER_STATUS", &st);
   node.step();
   EXPECT_LT(banner_pixels(), 50);
+}
+
+// Pixels of the SIMULATED SENSOR colour in rows [y0, y1) of an image.
+int simulated_pixels(const RgbaImage& im, int y0, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const Rgba8 c = im.at_top_left(x, y);
+      n += std::abs(c.r - kSimulatedColour.r) < 12 && std::abs(c.g - kSimulatedColour.g) < 12 &&
+           std::abs(c.b - kSimulatedColour.b) < 12;
+    }
+  return n;
+}
+
+TEST_F(NodePaths, SimulatedSamplesShowTheSimulatedSensorStripInBothScenesAndOnThePanel) {
+  test::ScriptedSurface panel_surface(560, 440);
+  VizNode node(lcm_, bus::Channels{}, surface_, VizNodeOptions{}, &panel_surface);
+  const int strip_top = 480 - int(kSimulatedStripPx);
+  const int strip_area = 640 * int(kSimulatedStripPx);
+  auto participant = [&] {
+    RgbaImage im;
+    surface_.read_pixels(im);
+    return im;
+  };
+  auto panel = [&] {
+    RgbaImage im;
+    panel_surface.read_pixels(im);
+    return simulated_pixels(im, 0, im.height);
+  };
+  forearm::tracker_status_t st{};
+  st.state = forearm::tracker_status_t::STATE_TRACKING;
+  st.samples_received = 10;
+  lcm_.publish("TRACKER_STATUS", &st);
+  node.step();
+  EXPECT_EQ(simulated_pixels(participant(), 0, 480), 0) << "a real sensor: no strip";
+  EXPECT_EQ(panel(), 0);
+
+  for (const char* task : {"cursor", "prosthesis"}) {
+    SCOPED_TRACE(task);
+    publish_task(task);
+    st.imu_simulated = true;
+    lcm_.publish("TRACKER_STATUS", &st);
+    node.step();
+    const RgbaImage im = participant();
+    // Most of the strip is its colour (the rest is the white words); the frame's sides too.
+    EXPECT_GT(simulated_pixels(im, strip_top, 480), strip_area * 6 / 10);
+    EXPECT_LT(simulated_pixels(im, strip_top, 480), strip_area * 97 / 100) << "no words";
+    int sides = 0;
+    for (int y = 0; y < strip_top; ++y) {
+      sides += im.at_top_left(1, y).r == kSimulatedColour.r && im.at_top_left(1, y).b == kSimulatedColour.b;
+      sides += im.at_top_left(638, y).r == kSimulatedColour.r && im.at_top_left(638, y).b == kSimulatedColour.b;
+    }
+    EXPECT_GT(sides, 2 * strip_top * 9 / 10);
+    EXPECT_GT(panel(), 560 * 10) << "a strip across the panel";
+  }
+  // Simulated EMG alone shows it too; then a real sensor again: gone.
+  st.imu_simulated = false;
+  st.emg_simulated = true;
+  lcm_.publish("TRACKER_STATUS", &st);
+  node.step();
+  EXPECT_GT(simulated_pixels(participant(), strip_top, 480), strip_area * 6 / 10);
+  st.emg_simulated = false;
+  lcm_.publish("TRACKER_STATUS", &st);
+  node.step();
+  EXPECT_EQ(simulated_pixels(participant(), 0, 480), 0);
+  EXPECT_EQ(panel(), 0);
+}
+
+TEST(SimulatedSensorText, SaysWhichSensorIsSimulated) {
+  EXPECT_EQ(simulated_sensor_text(false, false), "");
+  EXPECT_EQ(simulated_sensor_text(true, false), "SIMULATED SENSOR (IMU)");
+  EXPECT_EQ(simulated_sensor_text(false, true), "SIMULATED SENSOR (EMG)");
+  EXPECT_EQ(simulated_sensor_text(true, true), "SIMULATED SENSOR (IMU, EMG)");
 }
 
 TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {

@@ -3,8 +3,10 @@
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
 #include "lab/child_process.hpp"
+#include "lab/session_source.hpp"
 #include "lab/session_summary.hpp"
 
+#include "forearm/acquire_status_t.hpp"
 #include "forearm/alignment_t.hpp"
 #include "forearm/calibration_t.hpp"
 #include "forearm/control_cmd_t.hpp"
@@ -128,6 +130,27 @@ class TrackerWatch {
   }
 };
 
+// What the sources (ACQUIRE_STATUS) and the tracker (TRACKER_STATUS: FLAG_SIMULATED of the
+// samples) say, for the whole session and for the current block, for the manifest.
+class SourceWatch {
+ public:
+  SourceWatch(lcm::LCM& lcm, const bus::Channels& ch) {
+    bus::subscribe(lcm, ch.acquire_status(), &SourceWatch::on_acquire, this);
+    bus::subscribe(lcm, ch.tracker_status(), &SourceWatch::on_tracker, this);
+  }
+  SessionSource session, block;
+
+ private:
+  void on_acquire(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m) {
+    session.on_acquire_status(*m);
+    block.on_acquire_status(*m);
+  }
+  void on_tracker(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m) {
+    session.on_tracker_status(*m);
+    block.on_tracker_status(*m);
+  }
+};
+
 // One block of the session as it runs: the protocol's block, its folder name ("" for a single
 // --task session, whose results stay in tac/ and frames/) and forearm-task's options.
 struct BlockPlan {
@@ -156,6 +179,7 @@ class Session {
     headless_ = s_.headless || std::getenv("DISPLAY") == nullptr;
     lcm_ = bus::open_lcm(s_.bus.lcm_url);
     watch_ = std::make_unique<TrackerWatch>(*lcm_, channels_.tracker_status());
+    sources_ = std::make_unique<SourceWatch>(*lcm_, channels_);
     dir_ = make_session_folder(s_);
     settled_ = std::make_unique<SettledWatch>(*lcm_, channels_, dir_);
     partial_log_ = dir_ / "session.lcmlog.partial";
@@ -289,6 +313,7 @@ class Session {
       write_manifest("running");
     }
     restarts_in_block_.clear();
+    sources_->block = SessionSource{};
 
     std::vector<std::string> track = tracker_args();
     if (device == "emg4") track.insert(track.end(), {"--scheme", "emg4"});
@@ -597,6 +622,7 @@ class Session {
     r["state"] = "done";
     r["outcome"] = outcome;
     r["ended"] = bus::local_time_text("%Y-%m-%dT%H:%M:%S");
+    r["source"] = sources_->block.json(s_.source);
     if (const nlohmann::json l = read_json(latency_file(plans_[i])); !l.is_null()) r["latency"] = l;
     if (plans_[i].block.kind == BlockKind::alignment && outcome == "accepted") r["alignment"] = settled_->alignment;
     if (const nlohmann::json t = read_json(results_dir(plans_[i]) / "summary.json"); t.contains("runs")) {
@@ -744,6 +770,11 @@ class Session {
       if (!settled_->calibration.is_null()) j["calibration"] = settled_->calibration;
     }
     if (const nlohmann::json l = read_json(dir_ / "latency.json"); !l.is_null()) j["latency"] = l;
+    if (sources_) {
+      j["source"] = sources_->session.json(s_.source);
+      if (s_.protocol && current_block_ >= 0 && block_records_[current_block_]["state"] == "running")
+        block_records_[current_block_]["source"] = sources_->block.json(s_.source);
+    }
     j["nodes"] = nodes_;
     for (const auto& c : children_) {
       if (s_.protocol && c->name() != "recorder") {
@@ -765,6 +796,7 @@ class Session {
   bool headless_ = false;
   std::unique_ptr<lcm::LCM> lcm_;
   std::unique_ptr<TrackerWatch> watch_;
+  std::unique_ptr<SourceWatch> sources_;
   std::unique_ptr<SettledWatch> settled_;
   fs::path dir_, partial_log_;
   std::mutex output_mutex_;

@@ -17,6 +17,10 @@
 // participant — up to max_restarts times per block, and the manifest records it; a crash of the
 // tracker (control state), the task runner (the results) or the recorder (the log) ends the
 // session.
+//
+// The manifest's "source" (and each protocol block's) records what the session asked for and
+// heard: the source kinds and device ids from ACQUIRE_STATUS, and whether the samples were
+// simulated (session_source.hpp).
 
 #include "bus/node_options.hpp"
 #include "lab/protocol.hpp"
@@ -55,7 +59,10 @@ struct LabSettings {
   std::string device = "imu";             // imu | emg4 | mouse (the viz's pointer)
   std::string participant_id, group;      // a participant's sessions go to <root>/<id>/<date>/
   std::vector<std::string> task_args;     // more forearm-task options, e.g. --runs 1 --autostart
-  std::vector<std::string> acquire_args;  // more forearm-acquire options, e.g. --source hid
+  std::vector<std::string> acquire_args;  // more forearm-acquire options, e.g. --source=hid
+  // The IMU source asked for (session_source.hpp: choose_session_source), for the manifest's
+  // "source" next to what the session heard; acquire_args carry it to forearm-acquire.
+  std::string source = "sim";
   // A simulated participant (forearm-participant) does the task with the device (mouse, emg4).
   bool simulated_participant = false;
   std::vector<std::string> participant_args;  // e.g. --day 2 --seed 7

@@ -100,6 +100,7 @@ class TrackerNode {
   void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
     last_sample_utime_ = m->utime;
     last_sample_seq_ = m->seq;
+    imu_simulated_ = (m->flags & imu_sample_t::FLAG_SIMULATED) != 0;
     if (m->device_id != device_id_) on_device(m->device_id);
     const TrackerOutput out = tracker_.on_imu(bus::from_message(*m), m->seq, host_seconds());
     orientation_.utime = bus::host_utime();
@@ -121,6 +122,7 @@ class TrackerNode {
   }
 
   void on_emg(const lcm::ReceiveBuffer*, const std::string&, const emg_sample_t* m) {
+    emg_simulated_ = (m->flags & emg_sample_t::FLAG_SIMULATED) != 0;
     if (m->num_channels < 2 || m->envelope_v.size() < 2) return;
     const Tracker::EmgOutput out =
         tracker_.on_emg(double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1]);
@@ -309,6 +311,8 @@ class TrackerNode {
     m.filter = integrator_name(tracker_.settings().integrator);
     m.alignment_id = alignment_id_;
     m.calibration_id = tracker_.calibration_id();
+    m.imu_simulated = imu_simulated_;
+    m.emg_simulated = emg_simulated_;
     if (!serial_warning_.empty() && !tracker_.calibrating()) m.reason = serial_warning_ + "; " + m.reason;
     if (tracker_.calibrating()) {
       const CalibrationCaptureState& p = tracker_.calibration_progress();
@@ -340,6 +344,7 @@ class TrackerNode {
   int8_t emg_joint_ = 0;
   double emg_velocity_ = 0.0;
   bool was_active_ = false;  // control on after the previous sample
+  bool imu_simulated_ = false, emg_simulated_ = false;  // FLAG_SIMULATED of the latest samples
   bool last_phase_ended_ = false;
   int64_t alignment_seq_ = 0;
   std::string alignment_id_;

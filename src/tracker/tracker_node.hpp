@@ -2,7 +2,9 @@
 // forearm-track's node: IMU in; ORIENTATION and SETPOINT out for every sample, TRACKER_STATUS a
 // few times per second; CONTROL_CMD handled; CALIBRATION once at start when a calibration is in
 // effect and whenever a live capture solves one (which it also saves). All logic is in Tracker;
-// this is the bus glue.
+// this is the bus glue. TRACKER_STATUS also says whether the latest IMU and EMG samples carried
+// FLAG_SIMULATED: the tracker is the one node that hears every sample, so the viz and the lab
+// learn it from the status they already read instead of subscribing to 1 kHz IMU themselves.
 
 #include "bus/node_options.hpp"
 #include "tracker/tracker.hpp"

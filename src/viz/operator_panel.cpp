@@ -2,10 +2,12 @@
 
 #include "bus/message_names.hpp"
 #include "bus/task_commands.hpp"
+#include "viz/status_overlay.hpp"
 
 #include <fmt/format.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,6 +19,23 @@ using bus::task_phase_name;
 using bus::tracker_state_name;
 
 const char* or_dash(const std::string& s) { return s.empty() ? "-" : s.c_str(); }
+
+// A filled strip the panel's width in the participant view's SIMULATED SENSOR colour, with the
+// text in white: the conductor sees at once that no real sensor is connected.
+void simulated_banner(const std::string& text) {
+  if (text.empty()) return;
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  const float w = ImGui::GetContentRegionAvail().x;
+  const float h = ImGui::GetTextLineHeight() + 8.0f;
+  const auto c = kSimulatedColour;
+  ImGui::GetWindowDrawList()->AddRectFilled(at, ImVec2(at.x + w, at.y + h), IM_COL32(c.r, c.g, c.b, c.a));
+  const std::string line = text + ": no real sensor; the samples carry FLAG_SIMULATED";
+  const float text_w = ImGui::CalcTextSize(line.c_str()).x;
+  ImGui::SetCursorScreenPos(ImVec2(at.x + std::max(4.0f, (w - text_w) / 2), at.y + 4.0f));
+  ImGui::TextColored(ImVec4(1, 1, 1, 1), "%s", line.c_str());
+  ImGui::SetCursorScreenPos(ImVec2(at.x, at.y + h + 4.0f));
+  ImGui::Dummy(ImVec2(0, 0));
+}
 
 }  // namespace
 
@@ -110,6 +129,7 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings);
   ImGui::Text("forearm operator panel");
+  if (info.tracker) simulated_banner(simulated_sensor_text(info.tracker->imu_simulated, info.tracker->emg_simulated));
   ImGui::Separator();
   ImGui::Text("participant %s   group %s", or_dash(info.participant_id), or_dash(info.group));
   if (info.task) {

@@ -4,7 +4,8 @@
 // run; buttons to start, pause, resume and abort the task and to start the tracker's guided
 // alignment and calibration; the live trial count and metrics from TRIAL_RESULT; the tracker's
 // status from TRACKER_STATUS (rates, gaps, active, reason, calibration and alignment ids,
-// guidance). The panel only shows and reports clicks; the node turns clicks into CONTROL_CMD.
+// guidance), and below the title a SIMULATED SENSOR strip while TRACKER_STATUS says the samples
+// are simulated. The panel only shows and reports clicks; the node turns clicks into CONTROL_CMD.
 //
 // Input comes as SurfaceEvents from the panel's surface (MouseMove, MousePress, MouseRelease),
 // so a test drives the buttons with synthetic events exactly as a GLFW window would.

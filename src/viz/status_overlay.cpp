@@ -13,6 +13,7 @@ namespace {
 constexpr float kStatusScale = 2.0f;
 constexpr float kBannerScale = 2.0f;
 constexpr float kBannerPaddingPx = 10.0f;
+constexpr float kSimulatedTextScale = 2.0f;  // capitals 14 px high in the 18-px strip
 constexpr Rgba8 kStatusActiveColour{20, 120, 20, 255};
 constexpr Rgba8 kStatusInactiveColour{90, 90, 90, 255};
 constexpr Rgba8 kStatusFrozenColour{200, 90, 0, 255};
@@ -89,6 +90,26 @@ void draw_banner(const std::string& text, int width_px, Batch2D& out) {
               style);
     y += line_h;
   }
+}
+
+std::string simulated_sensor_text(bool imu_simulated, bool emg_simulated) {
+  if (imu_simulated && emg_simulated) return "SIMULATED SENSOR (IMU, EMG)";
+  if (imu_simulated) return "SIMULATED SENSOR (IMU)";
+  if (emg_simulated) return "SIMULATED SENSOR (EMG)";
+  return "";
+}
+
+void draw_simulated_banner(const std::string& text, int width_px, int height_px, Batch2D& out) {
+  if (text.empty()) return;
+  const float w = float(width_px), h = float(height_px), f = kSimulatedFramePx;
+  out.rect(0, 0, w, f, kSimulatedColour);
+  out.rect(0, f, f, h, kSimulatedColour);
+  out.rect(w - f, f, w, h, kSimulatedColour);
+  out.rect(f, h - kSimulatedStripPx, w - f, h, kSimulatedColour);
+  const float cap_h = kFontCapHeight * kSimulatedTextScale;
+  draw_text(out, std::round((w - text_width(text, kSimulatedTextScale)) / 2),
+            std::round(h - kSimulatedStripPx + (kSimulatedStripPx - cap_h) / 2), text,
+            TextStyle{kSimulatedTextScale, kSimulatedTextColour, TextDirection::LeftToRight});
 }
 
 }  // namespace forearm::viz

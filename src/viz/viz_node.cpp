@@ -132,6 +132,7 @@ void VizNode::on_tracker_status(const lcm::ReceiveBuffer*, const std::string&,
                   ? fmt::format("{} {}/{}: {}", what, msg->step_done, msg->step_total, msg->guidance)
                   : fmt::format("{}: {}", what, msg->guidance);
   }
+  simulated_text_ = simulated_sensor_text(msg->imu_simulated, msg->emg_simulated);
   panel_info_.tracker = *msg;
   ++stats_.tracker_statuses_received;
 }
@@ -303,10 +304,12 @@ void VizNode::render_participant(int width, int height) {
     prosthesis_scene_.draw_3d(prosthesis_, width, height);
     build_prosthesis_overlay(prosthesis_, width, height, batch_);
     draw_banner(banner_, width, batch_);
+    draw_simulated_banner(simulated_text_, width, height, batch_);
     renderer_.draw_overlay(batch_, width, height);
   } else {
     build_cursor_scene(scene_, width, height, batch_);
     draw_banner(banner_, width, batch_);
+    draw_simulated_banner(simulated_text_, width, height, batch_);
     renderer_.draw_frame(batch_, width, height, kCursorBackgroundColour);
   }
 }

@@ -3,7 +3,9 @@
 // the prosthesis scene, anything else: the cursor scene; --scene forces one) for the set-points
 // on SETPOINT; turns a left click in the window into ACTIVATE/DEACTIVATE on CONTROL_CMD (thesis
 // §5.3.1: control starts with a click in the task window); shows the tracker's guidance
-// (TRACKER_STATUS, while aligning or calibrating) as a banner; writes frames as PNG when asked
+// (TRACKER_STATUS, while aligning or calibrating) as a banner, and a SIMULATED SENSOR strip
+// while TRACKER_STATUS says the samples carry FLAG_SIMULATED (the viz does not subscribe to the
+// 1 kHz IMU itself: the tracker hears every sample and reports it); writes frames as PNG when asked
 // (CAPTURE_FRAME) or periodically (headless runs and CI).
 //
 // Input devices (--input): "tracker" (the default: the tracker's set-points, clicks activate),
@@ -169,6 +171,7 @@ class VizNode {
   ProsthesisSceneState prosthesis_;
   std::string task_;     // TASK_STATE.task, "" until one arrives
   std::string banner_;   // the tracker's guidance while aligning or calibrating
+  std::string simulated_text_;  // "SIMULATED SENSOR (…)" while the tracker hears simulated samples
   PanelInfo panel_info_;
   KeyboardEmg keyboard_emg_;
   bool mouse_seen_ = false;          // the pointer has been in the window

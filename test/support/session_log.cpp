@@ -19,6 +19,7 @@ SessionLog read_session_log(const std::string& path, const bus::Channels& ch) {
   SessionLog log;
   log.events = bus::for_each_log_event(path, [&](const bus::LogEvent& e) {
     if (*e.channel == ch.imu()) decode_into(e, log.imu);
+    else if (*e.channel == ch.emg()) decode_into(e, log.emg);
     else if (*e.channel == ch.setpoint()) decode_into(e, log.setpoints);
     else if (*e.channel == ch.tracker_status()) decode_into(e, log.tracker_status);
     else if (*e.channel == ch.acquire_status()) decode_into(e, log.acquire_status);

@@ -4,6 +4,7 @@
 #include "bus/channels.hpp"
 
 #include "forearm/acquire_status_t.hpp"
+#include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
 #include "forearm/setpoint_t.hpp"
 #include "forearm/tracker_status_t.hpp"
@@ -16,6 +17,7 @@ namespace forearm::test {
 
 struct SessionLog {
   std::vector<imu_sample_t> imu;
+  std::vector<emg_sample_t> emg;
   std::vector<setpoint_t> setpoints;
   std::vector<tracker_status_t> tracker_status;
   std::vector<acquire_status_t> acquire_status;
