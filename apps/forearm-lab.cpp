@@ -168,6 +168,12 @@ int main(int argc, char** argv) {
     if (s.simulated_participant && (s.device == "imu" || s.protocol) && s.q_sb != "1,0,0,0")
       throw std::invalid_argument("--simulated-participant with --device imu: the simulated forearm "
                                   "carries the sensor unturned; leave --q-sb at 1,0,0,0");
+    if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
+    bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
+    if (!s.calibration_file.empty()) {
+      load_calibration_file(s.calibration_file);  // names the file and the field if it is wrong
+      s.calibration_file = std::filesystem::absolute(s.calibration_file).string();
+    }
     // Before anything starts: a participant's session names its source (session_source.hpp).
     const lab::SourceChoice choice = lab::choose_session_source(source, s.acquire_args, tasks && !s.simulated_participant);
     if (!tasks && choice.kind != "sim")
@@ -178,12 +184,6 @@ int main(int argc, char** argv) {
                                   "participant's forearm is the (simulated) IMU");
     if (choice.pass_on) s.acquire_args.push_back("--source=" + choice.kind);
     s.source = choice.kind;
-    if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
-    bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
-    if (!s.calibration_file.empty()) {
-      load_calibration_file(s.calibration_file);  // names the file and the field if it is wrong
-      s.calibration_file = std::filesystem::absolute(s.calibration_file).string();
-    }
     if (demo && s.label.empty()) s.label = "demo";
     bus::install_shutdown_handler();
     return lab::run_lab_session(s);
