@@ -85,6 +85,10 @@ target_link_libraries(forearm_bus PUBLIC forearm_core forearm_lcmtypes fmt::fmt)
 forearm_library(forearm_lsl lsl)
 target_link_libraries(forearm_lsl PUBLIC forearm_liblsl)
 
+# forearm's own signals on LSL (forearm-lsl-out): the mapping, and the node that pushes them.
+forearm_library(forearm_lsl_out lsl_out)
+target_link_libraries(forearm_lsl_out PUBLIC forearm_bus forearm_lsl)
+
 forearm_library(forearm_acquisition acquisition)
 target_link_libraries(forearm_acquisition PUBLIC forearm_core forearm_bus forearm_lsl PkgConfig::HIDAPI)
 
@@ -146,6 +150,7 @@ forearm_app(forearm-participant forearm_participant)
 forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
 forearm_app(forearm-record forearm_lab)
 forearm_app(forearm-calibrate forearm_bus)
+forearm_app(forearm-lsl-out forearm_lsl_out)
 # forearm-report is Python (matplotlib): copied next to the other executables.
 configure_file(${CMAKE_SOURCE_DIR}/scripts/forearm_report.py ${CMAKE_BINARY_DIR}/bin/forearm-report COPYONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -9,7 +9,7 @@ file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 add_library(forearm_test_support STATIC ${support_sources})
 target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(forearm_test_support PUBLIC forearm_lab forearm_viz forearm_tracker forearm_task forearm_participant
-                      forearm_acquisition forearm_lsl forearm_bus forearm_core GTest::gtest Threads::Threads)
+                      forearm_acquisition forearm_lsl_out forearm_lsl forearm_bus forearm_core GTest::gtest Threads::Threads)
 target_compile_definitions(forearm_test_support PUBLIC
   FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FOREARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FOREARM_VENV_PYTHON="${FOREARM_PYTHON_VENV}")
@@ -19,7 +19,7 @@ foreach(src ${test_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE forearm_test_support GTest::gtest_main)
   add_dependencies(${name} forearm-acquire forearm-track forearm-viz forearm-lab forearm-record forearm-allan
-                   forearm-calibrate forearm-task forearm-participant)
+                   forearm-calibrate forearm-task forearm-participant forearm-lsl-out)
   # Tests named *_process_* start real processes on a real bus: run them one at a time.
   if(name MATCHES "_process_")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)
