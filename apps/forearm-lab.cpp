@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
       "      --runs 1 --trials-per-run 6 --autostart      # a shortened in-silico pilot\n"
       "  forearm-lab --protocol long-term --day 3 --participant P02   # day 3 of §5.5.3\n"
       "  forearm-lab --write-protocol single-dof > my-protocol.json   # a preset to edit; then --protocol my-protocol.json\n"
+      "  forearm-lab --task cursor --participant P01 --lsl-out   # LabRecorder records forearm-setpoints,\n"
+      "      forearm-orientation and forearm-markers with the lab's other LSL streams (README)\n"
       "Protocol presets: two-dof (§5.5.1), single-dof (§5.5.2), long-term (§5.5.3).\n");
   lab::LabSettings s;
   s.bin_dir = own_directory(argv[0]);
@@ -101,6 +103,8 @@ int main(int argc, char** argv) {
                  "protocol: the participant's metadata (JSON object: age, sex, dominant_hand, …) for the manifest");
   app.add_option("--max-restarts", s.max_restarts, "restarts of a crashed viz, source or simulated participant "
                  "per block before the session stops")->capture_default_str()->check(CLI::Range(0, 100));
+  app.add_flag("--lsl-out", s.lsl_out,
+               "also run forearm-lsl-out: set-points, orientation and task events as LSL outlets for LabRecorder");
   app.add_option("--acquire-arg", s.acquire_args,
                  "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
 

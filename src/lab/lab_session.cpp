@@ -4,6 +4,7 @@
 #include "bus/shutdown.hpp"
 #include "lab/child_process.hpp"
 #include "lab/session_summary.hpp"
+#include "lsl_out/stream_names.hpp"
 
 #include "forearm/alignment_t.hpp"
 #include "forearm/calibration_t.hpp"
@@ -138,8 +139,11 @@ struct BlockPlan {
 
 // Nodes that may be restarted after a crash, and why that is safe (lab_session.hpp).
 bool restartable(const std::string& node) {
-  return node == "viz" || node == "acquire" || node == "participant";
+  return node == "viz" || node == "acquire" || node == "participant" || node == "lsl-out";
 }
+
+// Nodes that run for the whole session rather than for one block.
+bool session_node(const std::string& node) { return node == "recorder" || node == "lsl-out"; }
 
 class Session {
  public:
@@ -170,6 +174,7 @@ class Session {
     start("recorder", {(fs::path(s_.bin_dir) / "forearm-record").string(), url_arg,
                        "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
                        partial_log_.string()});
+    if (s_.lsl_out) start("lsl-out", node_command("forearm-lsl-out", {}));
     if (plans_.empty()) return run_scripted();
 
     for (size_t i = 0; i < plans_.size(); ++i) {
@@ -563,7 +568,7 @@ class Session {
 
   // The manifest's record of a node: the session's "nodes", or the current block's.
   nlohmann::json& node_record(const ChildProcess& c) {
-    nlohmann::json& nodes = (s_.protocol && c.name() != "recorder" && current_block_ >= 0)
+    nlohmann::json& nodes = (s_.protocol && !session_node(c.name()) && current_block_ >= 0)
                                 ? block_records_[current_block_]["nodes"]
                                 : nodes_;
     nlohmann::json& r = nodes[c.name()];
@@ -587,6 +592,7 @@ class Session {
 
   void stop_all() {
     stop_block_nodes();
+    stop_one("lsl-out", SIGTERM, 3.0);  // after the block's nodes: it pushes their last messages
     stop_one("recorder", SIGINT, 5.0);
   }
 
@@ -727,6 +733,13 @@ class Session {
                   {"integrator", s_.integrator}, {"headless", headless_}, {"results", "tac/"}};
     }
     if (!s_.calibration_file.empty()) j["calibration_file"] = s_.calibration_file;
+    if (s_.lsl_out) {
+      const lsl_out::StreamNames n = lsl_out::stream_names(s_.bus.channel_prefix, lsl_out::this_host());
+      nlohmann::json streams = nlohmann::json::array();
+      for (const lsl_out::StreamName* one : {&n.setpoints, &n.orientation, &n.markers})
+        streams.push_back({{"name", one->name}, {"type", one->type}, {"source_id", one->source_id}});
+      j["lsl_out"] = {{"streams", streams}, {"lslapicfg", std::getenv("LSLAPICFG") ? std::getenv("LSLAPICFG") : ""}};
+    }
     if (!s_.participant_id.empty() || s_.protocol) {
       nlohmann::json p = {{"id", s_.participant_id}, {"group", s_.group}, {"simulated", s_.simulated_participant}};
       if (!s_.participant_info.empty()) p["info"] = s_.participant_info;
@@ -746,7 +759,7 @@ class Session {
     if (const nlohmann::json l = read_json(dir_ / "latency.json"); !l.is_null()) j["latency"] = l;
     j["nodes"] = nodes_;
     for (const auto& c : children_) {
-      if (s_.protocol && c->name() != "recorder") {
+      if (s_.protocol && !session_node(c->name())) {
         if (current_block_ >= 0) block_records_[current_block_]["nodes"][c->name()]["command"] = c->command_line();
         continue;
       }

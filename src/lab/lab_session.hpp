@@ -16,7 +16,8 @@
 // tracker freezes the set-point across the gap and wants a new activation), a simulated
 // participant — up to max_restarts times per block, and the manifest records it; a crash of the
 // tracker (control state), the task runner (the results) or the recorder (the log) ends the
-// session.
+// session. forearm-lsl-out (--lsl-out) runs for the whole session, like the recorder, and is
+// restarted like the viz: its streams keep their source ids, so LabRecorder reconnects.
 
 #include "bus/node_options.hpp"
 #include "lab/protocol.hpp"
@@ -69,6 +70,10 @@ struct LabSettings {
   nlohmann::json participant_info = nlohmann::json::object();  // metadata (protocol's participant_fields)
   int max_restarts = 3;                        // per restartable node and block
   double alignment_timeout_s = 120.0;          // per attempt; 3 attempts
+
+  // forearm-lsl-out for the whole session: set-points, orientation and task events as LSL
+  // outlets for LabRecorder (README "Recording forearm with LabRecorder").
+  bool lsl_out = false;
 
   bool viz = true;
   bool headless = false;             // forced on when there is no display

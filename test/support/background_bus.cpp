@@ -1,5 +1,6 @@
 #include "support/background_bus.hpp"
 
+#include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
 
 #include "forearm/control_cmd_t.hpp"
@@ -20,11 +21,13 @@ void BackgroundBus::start() {
   });
 }
 
-void BackgroundBus::command(int8_t what, const std::string& source) {
+int64_t BackgroundBus::command(int8_t what, const std::string& source) {
   control_cmd_t m{};
+  m.utime = bus::host_utime();
   m.command = what;
   m.source = source;
   lcm_->publish(prefix_ + "CONTROL_CMD", &m);
+  return m.utime;
 }
 
 }  // namespace forearm::test

@@ -27,8 +27,8 @@ class BackgroundBus {
 
   lcm::LCM& lcm() { return *lcm_; }
   void start();
-  // A CONTROL_CMD with this command and source on <prefix>CONTROL_CMD.
-  void command(int8_t what, const std::string& source);
+  // A CONTROL_CMD with this command and source on <prefix>CONTROL_CMD; returns its utime.
+  int64_t command(int8_t what, const std::string& source);
 
   // Polls `pred` under the mutex every 10 ms until it holds (true) or timeout_s has passed.
   template <class Pred>

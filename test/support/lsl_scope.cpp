@@ -16,7 +16,8 @@ std::string use_machine_scope_lsl(const std::string& tag) {
        "[ports]\nIPv6 = disable\n"
        "[multicast]\nResolveScope = machine\n"
        // Quicker re-resolves: with machine scope only the newest outlet answers the first query fast.
-       "MulticastMinRTT = 0.05\n"
+       // (liblsl reads it from [tuning]: api_config.cpp, tuning.MulticastMinRTT.)
+       "[tuning]\nMulticastMinRTT = 0.05\n"
        "[lab]\nKnownPeers = {127.0.0.1}\nSessionID = " << session << "\n"
        "[log]\nlevel = -2\n";
   if (!f) throw std::runtime_error("cannot write the LSL config " + path);
