@@ -5,7 +5,7 @@
 // order, with the bus's values, stamped with the bus time moved to LSL's clock (within 2 ms);
 // the markers are the events the test caused, in order. forearm-lab --lsl-out does the same for
 // a demo session, checked against the session's log, and the manifest names the node and its
-// streams. Bad options are one-line errors.
+// streams; and for a real task runner's trials. Bad options are one-line errors.
 
 #include "lsl/lsl.hpp"
 #include "lsl_out/lsl_out_streams.hpp"
@@ -129,6 +129,8 @@ class Bus {
     bus::subscribe(io_.lcm(), prefix + "SETPOINT", &Bus::on_setpoint, this);
     bus::subscribe(io_.lcm(), prefix + "ORIENTATION", &Bus::on_orientation, this);
     bus::subscribe(io_.lcm(), prefix + "TRACKER_STATUS", &Bus::on_status, this);
+    bus::subscribe(io_.lcm(), prefix + "TASK_STATE", &Bus::on_task_state, this);
+    bus::subscribe(io_.lcm(), prefix + "TRIAL_RESULT", &Bus::on_trial_result, this);
     io_.start();
   }
   int64_t command(int8_t what) { return io_.command(what, "test"); }
@@ -152,7 +154,17 @@ class Bus {
     std::lock_guard<std::mutex> l(mutex_);
     statuses.push_back(*m);
   }
+  void on_task_state(const lcm::ReceiveBuffer*, const std::string&, const task_state_t* m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    task_states.push_back(*m);
+  }
+  void on_trial_result(const lcm::ReceiveBuffer*, const std::string&, const trial_result_t* m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    trial_results.push_back(*m);
+  }
   std::mutex mutex_;
+  std::vector<task_state_t> task_states;
+  std::vector<trial_result_t> trial_results;
   std::vector<setpoint_t> setpoints;
   std::vector<orientation_t> orientations;
   std::vector<tracker_status_t> statuses;
@@ -456,6 +468,90 @@ TEST_F(LslOutProcess, ForearmLabLslOutRecordsTheDemoSessionsSetpointsOnLsl) {
   EXPECT_LT(at("tracker_state state=frozen reason="), n);
   EXPECT_LT(at("command name=deactivate source=lab:script"), n);
   EXPECT_LT(at("control_off mode=imu"), at("command name=deactivate source=lab:script"));
+}
+
+// The value of `key` in a marker ("" when it has none).
+std::string field(const std::string& marker, const std::string& key) {
+  const size_t at = marker.find(" " + key + "=");
+  if (at == std::string::npos) return "";
+  const size_t from = at + key.size() + 2;
+  return marker.substr(from, marker.find(' ', from) - from);
+}
+
+// A real task runner's trials: forearm-lab --lsl-out with a simulated participant doing two
+// cursor trials with the mouse; the test is the operator who presses Start once its inlets are
+// open. Each trial's start (with the target the runner showed) and end (with its outcome) arrive
+// in order, stamped with the bus times of the TASK_STATE and TRIAL_RESULT that announced them.
+TEST_F(LslOutProcess, ARealTaskRunnersTrialsArriveAsMarkersInOrder) {
+  TempDir root("lab-lsl-task");
+  const std::string url = isolated_lcm_url();
+  const std::string prefix = "LSLTASK" + std::to_string(getpid()) + "_";
+  Bus bus(url, prefix);
+  std::map<std::string, std::unique_ptr<Reader>> readers;
+  std::thread open([&] {
+    try {
+      readers = open_readers(prefix);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+    }
+  });
+  CommandResult r;
+  std::thread lab([&] {
+    r = run_command({bin("forearm-lab"), "--task", "cursor", "--device", "mouse", "--simulated-participant",
+                     "--participant-seed", "3", "--runs", "1", "--trials-per-run", "2", "--timeout-s", "6",
+                     "--no-viz", "--lsl-out", "--session-root", root.path(), "--lcm-url", url, "--channel-prefix",
+                     prefix},
+                    CommandOptions{90.0, {}, {}});
+  });
+  open.join();
+  EXPECT_TRUE(bus.wait_for([&] { return !bus.task_states.empty(); }, 15.0)) << "no TASK_STATE";
+  control_cmd_t start{};
+  start.utime = bus::host_utime();
+  start.command = 0;  // bus/task_commands.hpp: the operator panel's task buttons
+  start.argument = "task:start";
+  start.source = "test:panel";
+  bus.publish("CONTROL_CMD", start);
+  lab.join();
+  const double offset = lsl::epoch_minus_local_clock_s();
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  Reader* markers = readers["markers"].get();
+  ASSERT_TRUE(markers);
+
+  std::lock_guard<std::mutex> l(bus.mutex_);
+  ASSERT_EQ(bus.trial_results.size(), 2u);
+  std::lock_guard<std::mutex> g(markers->mutex_);
+  std::vector<std::pair<std::string, double>> events;
+  for (size_t k = 0; k < markers->texts.size(); ++k) {
+    const std::string& t = markers->texts[k];
+    if (t.rfind("trial_", 0) == 0 || t.rfind("command name=task:", 0) == 0 || t == "task_phase phase=done run=1 trial=2")
+      events.push_back({t, markers->stamps[k]});
+  }
+  ASSERT_EQ(events.size(), 6u);
+  EXPECT_EQ(events[0].first, "command name=task:start source=test:panel");
+  EXPECT_LT(std::fabs(clock_error_s(events[0].second, start.utime, offset)), kTolerance_s);
+  for (int trial = 1; trial <= 2; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const std::string& shown = events[2 * trial - 1].first;
+    const std::string& ended = events[2 * trial].first;
+    EXPECT_EQ(shown.rfind("trial_start run=1 trial=" + std::to_string(trial) + " task=cursor device=mouse ", 0), 0u)
+        << shown;
+    // The first TASK_STATE that showed the trial: its target and time.
+    const auto state = std::find_if(bus.task_states.begin(), bus.task_states.end(), [&](const task_state_t& m) {
+      return m.trial == trial && m.run == 1 && m.phase >= task_state_t::PHASE_WAITING && m.phase <= task_state_t::PHASE_IN_TARGET;
+    });
+    ASSERT_NE(state, bus.task_states.end());
+    EXPECT_NEAR(std::stod(field(shown, "target_phi1_rad")), state->target_rad[0], 1e-8);
+    EXPECT_NEAR(std::stod(field(shown, "target_phi2_rad")), state->target_rad[1], 1e-8);
+    EXPECT_NEAR(std::stod(field(shown, "target_radius_rad")), state->target_radius_rad, 1e-8);
+    EXPECT_LT(std::fabs(clock_error_s(events[2 * trial - 1].second, state->utime, offset)), kTolerance_s);
+    const trial_result_t& result = bus.trial_results[trial - 1];
+    EXPECT_EQ(ended.rfind("trial_end run=1 trial=" + std::to_string(trial) + " success=" + (result.success ? "1" : "0"), 0),
+              0u) << ended;
+    if (std::isfinite(result.completion_time_s))
+      EXPECT_NEAR(std::stod(field(ended, "completion_time_s")), result.completion_time_s, 1e-6);
+    EXPECT_LT(std::fabs(clock_error_s(events[2 * trial].second, result.utime, offset)), kTolerance_s);
+  }
+  EXPECT_EQ(events[5].first, "task_phase phase=done run=1 trial=2");
 }
 
 TEST_F(LslOutProcess, BadOptionsGetOneClearLine) {
