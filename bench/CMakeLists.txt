@@ -32,3 +32,11 @@ set_target_properties(bench_filters bench_drift PROPERTIES RUNTIME_OUTPUT_DIRECT
 add_executable(bench_viz bench_viz.cpp)
 target_link_libraries(bench_viz PRIVATE forearm_viz CLI11::CLI11)
 set_target_properties(bench_viz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# forearm-lsl-out: SETPOINT on LCM -> LSL inlet (liblsl kept on the machine by the tests' config).
+add_executable(bench_lsl_out bench_lsl_out.cpp ${CMAKE_SOURCE_DIR}/test/support/lsl_scope.cpp)
+target_link_libraries(bench_lsl_out PRIVATE forearm_lab forearm_lsl_out CLI11::CLI11 Threads::Threads)
+target_include_directories(bench_lsl_out PRIVATE ${CMAKE_SOURCE_DIR}/test)
+target_compile_definitions(bench_lsl_out PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           FOREARM_VENV_PYTHON="${FOREARM_PYTHON_VENV}")
+set_target_properties(bench_lsl_out PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
