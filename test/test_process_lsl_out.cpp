@@ -434,6 +434,7 @@ TEST_F(LslOutProcess, ForearmLabLslOutRecordsTheDemoSessionsSetpointsOnLsl) {
   EXPECT_EQ(manifest["nodes"]["lsl-out"]["exit"], "exited with code 0");
   EXPECT_EQ(manifest["lsl_out"]["streams"][0]["name"], prefix + "forearm-setpoints");
   EXPECT_EQ(manifest["lsl_out"]["streams"][0]["source_id"].get<std::string>().rfind("forearm:", 0), 0u);
+  EXPECT_EQ(manifest["lsl_out"]["lslapicfg"], std::string(std::getenv("LSLAPICFG")));
 
   // The inlet joined while the tracker started; from its first set-point on, every one of the
   // log's arrived once, in order, with its value and time.
