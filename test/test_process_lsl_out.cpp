@@ -32,6 +32,7 @@
 #include <cmath>
 #include <csignal>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -53,8 +54,10 @@ class LslOutProcess : public ::testing::Test {
 // what it still holds.
 class Reader {
  public:
-  explicit Reader(const lsl::StreamInfo& info) {
-    inlet_ = std::make_unique<lsl::Inlet>(info);
+  // recover: liblsl's own recovery, which finds an outlet with the same source_id again (what
+  // LabRecorder's inlets do).
+  explicit Reader(const lsl::StreamInfo& info, bool recover = false) {
+    inlet_ = std::make_unique<lsl::Inlet>(info, 360.0, recover);
     inlet_->open(10.0);
     strings_ = info.describe().format == lsl::ChannelFormat::kString;
     thread_ = std::thread([this] { loop(); });
@@ -112,11 +115,11 @@ class Reader {
 
 // Readers of forearm-lsl-out's outlets (setpoints, orientation, markers), found by one resolve:
 // one query wave finds all three, where three resolves one after the other take a wave each.
-std::map<std::string, std::unique_ptr<Reader>> open_readers(const std::string& prefix) {
+std::map<std::string, std::unique_ptr<Reader>> open_readers(const std::string& prefix, bool recover = false) {
   std::map<std::string, std::unique_ptr<Reader>> readers;
   for (const lsl::StreamInfo& info : lsl::resolve("starts-with(name,'" + prefix + "forearm-')", 10.0, 3)) {
     const std::string name = info.describe().name.substr(prefix.size() + std::string("forearm-").size());
-    readers[name] = std::make_unique<Reader>(info);
+    readers[name] = std::make_unique<Reader>(info, recover);
   }
   if (readers.size() != 3) throw std::runtime_error("found " + std::to_string(readers.size()) + " of the 3 outlets");
   return readers;
@@ -471,6 +474,23 @@ TEST_F(LslOutProcess, ForearmLabLslOutRecordsTheDemoSessionsSetpointsOnLsl) {
   EXPECT_LT(at("control_off mode=imu"), at("command name=deactivate source=lab:script"));
 }
 
+// The pid of the child of `parent` whose executable is `comm` (as /proc/<pid>/stat names it), or 0.
+int child_pid(int parent, const std::string& comm) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream f(e.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const size_t open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    int ppid = 0;
+    char state = 0;
+    if (std::sscanf(stat.c_str() + close + 1, " %c %d", &state, &ppid) != 2) continue;
+    if (ppid == parent && stat.substr(open + 1, close - open - 1) == comm) return std::stoi(pid);
+  }
+  return 0;
+}
+
 // The value of `key` in a marker ("" when it has none).
 std::string field(const std::string& marker, const std::string& key) {
   const size_t at = marker.find(" " + key + "=");
@@ -481,8 +501,10 @@ std::string field(const std::string& marker, const std::string& key) {
 
 // A real task runner's trials: forearm-lab --lsl-out with a simulated participant doing two
 // cursor trials with the mouse; the test is the operator who presses Start once its inlets are
-// open. Each trial's start (with the target the runner showed) and end (with its outcome) arrive
-// in order, stamped with the bus times of the TASK_STATE and TRIAL_RESULT that announced them.
+// open. Before that, forearm-lsl-out is killed: the lab restarts it, and the test's inlets, with
+// liblsl's recovery like LabRecorder's, find the new outlets by their unchanged source ids. Each
+// trial's start (with the target the runner showed) and end (with its outcome) then arrive in
+// order, stamped with the bus times of the TASK_STATE and TRIAL_RESULT that announced them.
 TEST_F(LslOutProcess, ARealTaskRunnersTrialsArriveAsMarkersInOrder) {
   TempDir root("lab-lsl-task");
   const std::string url = isolated_lcm_url();
@@ -491,21 +513,36 @@ TEST_F(LslOutProcess, ARealTaskRunnersTrialsArriveAsMarkersInOrder) {
   std::map<std::string, std::unique_ptr<Reader>> readers;
   std::thread open([&] {
     try {
-      readers = open_readers(prefix);
+      readers = open_readers(prefix, true);
     } catch (const std::exception& e) {
       ADD_FAILURE() << e.what();
     }
   });
   CommandResult r;
+  std::atomic<int> lab_pid{0};
   std::thread lab([&] {
     r = run_command({bin("forearm-lab"), "--task", "cursor", "--device", "mouse", "--simulated-participant",
                      "--participant-seed", "3", "--runs", "1", "--trials-per-run", "2", "--timeout-s", "6",
                      "--no-viz", "--lsl-out", "--session-root", root.path(), "--lcm-url", url, "--channel-prefix",
                      prefix},
-                    CommandOptions{90.0, {}, {}});
+                    CommandOptions{90.0, {}, {{0.0, [&](int pid) { lab_pid = pid; }}}});
   });
   open.join();
   EXPECT_TRUE(bus.wait_for([&] { return !bus.task_states.empty(); }, 15.0)) << "no TASK_STATE";
+  // Kill forearm-lsl-out; the set-points (the tracker's and the simulated mouse's, ~200/s) come
+  // back through the same inlet once the restarted node's outlet is found.
+  const int killed = lab_pid > 0 ? child_pid(lab_pid, "forearm-lsl-out") : 0;
+  EXPECT_GT(killed, 0);
+  Reader* setpoints = readers["setpoints"].get();
+  if (killed > 0 && setpoints) {
+    kill(killed, SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const size_t before = setpoints->count();
+    for (int i = 0; i < 1000 && setpoints->count() < before + 50; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    EXPECT_GE(setpoints->count(), before + 50) << "the inlet did not find the restarted outlet";
+    EXPECT_NE(child_pid(lab_pid, "forearm-lsl-out"), killed);
+  }
   control_cmd_t start{};
   start.utime = bus::host_utime();
   start.command = 0;  // bus/task_commands.hpp: the operator panel's task buttons
@@ -515,6 +552,14 @@ TEST_F(LslOutProcess, ARealTaskRunnersTrialsArriveAsMarkersInOrder) {
   lab.join();
   const double offset = lsl::epoch_minus_local_clock_s();
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("node 'lsl-out' killed by signal 9"), std::string::npos) << r.err;
+  {
+    std::ifstream in(only_session_folder(root.path()) / "manifest.json");
+    const nlohmann::json manifest = nlohmann::json::parse(in);
+    ASSERT_TRUE(manifest.contains("restarts")) << manifest.dump(1);
+    EXPECT_EQ(manifest["restarts"][0]["node"], "lsl-out");
+    EXPECT_EQ(manifest["nodes"]["lsl-out"]["exit"], "exited with code 0");  // the restarted one
+  }
   Reader* markers = readers["markers"].get();
   ASSERT_TRUE(markers);
 
