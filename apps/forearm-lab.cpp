@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
       "      --runs 1 --trials-per-run 6 --autostart      # a shortened in-silico pilot\n"
       "  forearm-lab --protocol long-term --day 3 --participant P02 --source hid   # day 3 of §5.5.3\n"
       "  forearm-lab --write-protocol single-dof > my-protocol.json   # a preset to edit; then --protocol my-protocol.json\n"
+      "  forearm-lab --task cursor --participant P01 --source lsl --lsl-out   # LabRecorder records forearm-setpoints,\n"
+      "      forearm-orientation and forearm-markers with the lab's other LSL streams (README)\n"
       "Protocol presets: two-dof (§5.5.1), single-dof (§5.5.2), long-term (§5.5.3).\n"
       "A task or protocol with a participant (no --simulated-participant) needs --source (or\n"
       "--acquire-arg=--source=KIND): nothing runs on a simulated sensor by accident.\n");
@@ -112,6 +114,8 @@ int main(int argc, char** argv) {
   app.add_option("--source", source, "the IMU source, forearm-acquire's --source: sim | hid | lsl | replay; "
                  "required for a task or protocol with a participant; its options go through --acquire-arg")
       ->check(CLI::IsMember({"sim", "hid", "lsl", "replay"}));
+  app.add_flag("--lsl-out", s.lsl_out,
+               "also run forearm-lsl-out: set-points, orientation and task events as LSL outlets for LabRecorder");
   app.add_option("--acquire-arg", s.acquire_args,
                  "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
 
