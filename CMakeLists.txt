@@ -27,6 +27,7 @@ find_package(Ceres REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
+pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)  # the stream header XML of XDF files
 if(FOREARM_GUI)
   pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 endif()
@@ -75,7 +76,7 @@ endfunction()
 
 # Pure algorithms: no LCM, no GL, no device I/O.
 forearm_library(forearm_core core)
-target_link_libraries(forearm_core PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json)
+target_link_libraries(forearm_core PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json PkgConfig::EXPAT)
 
 # LCM glue shared by the nodes: channels, clocks, message conversion.
 forearm_library(forearm_bus bus)

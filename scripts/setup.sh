@@ -12,7 +12,7 @@ packages=(
   # rendering and devices
   libglfw3-dev libglm-dev libosmesa6-dev libgl-dev libhidapi-dev libstb-dev libimgui-dev
   # files, options, logging
-  libcli11-dev nlohmann-json3-dev libfmt-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libexpat1-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots of the offline tools (forearm-allan); python3-venv for the LSL venv below

@@ -2,7 +2,8 @@
 // A static IMU record as the noise analysis reads it: rows of time, specific force, rate and
 // temperature in a fixed canonical order (SI units), delivered chunk by chunk so that records of
 // 10⁸ samples and more never need to be held as read. The readers (noise_record_files.hpp for
-// CSV and raw float64, bus/imu_log_import.hpp for lcm-logger logs) all produce this form, and all
+// CSV and raw float64, bus/imu_log_import.hpp for lcm-logger logs, xdf_record.hpp for XDF
+// files) all produce this form, and all
 // reject what the analysis cannot use with the file and the line/row/field named: NaN or
 // infinite values, timestamps that go backwards or skip samples, unknown columns.
 
@@ -22,7 +23,7 @@ const char* record_column_name(int column);
 inline bool is_accel_column(int c) { return c >= kColAx && c <= kColAz; }
 inline bool is_gyro_column(int c) { return c >= kColGx && c <= kColGz; }
 
-enum class RecordFormat { kCsv, kRawF64, kLcmLog };
+enum class RecordFormat { kCsv, kRawF64, kLcmLog, kXdf };
 
 struct RecordInfo {
   std::string path;

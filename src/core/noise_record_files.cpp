@@ -115,15 +115,20 @@ int parse_record_column(const std::string& raw, const std::string& where) {
 RecordFormat detect_record_format(const std::string& path) {
   if (ends_with(path, ".csv")) return RecordFormat::kCsv;
   if (ends_with(path, ".f64") || ends_with(path, ".bin")) return RecordFormat::kRawF64;
+  if (ends_with(path, ".xdf")) return RecordFormat::kXdf;  // the reader says so if it is not
+  if (ends_with(path, ".xdfz") || ends_with(path, ".xdf.gz")) {
+    throw std::runtime_error("'" + path + "': a compressed XDF file: decompress it first (zcat FILE > FILE.xdf)");
+  }
   File f = open_file(path);
   unsigned char magic[4] = {};
   if (std::fread(magic, 1, 4, f.get()) == 4 && magic[0] == 0xED && magic[1] == 0xA1 && magic[2] == 0xDA &&
       magic[3] == 0x01) {
     return RecordFormat::kLcmLog;
   }
+  if (std::memcmp(magic, "XDF:", 4) == 0) return RecordFormat::kXdf;
   throw std::runtime_error("'" + path +
-                           "': not a .csv, a .f64/.bin raw float64 file, nor an lcm-logger log (no LCM log "
-                           "magic at the start)");
+                           "': not a .csv, a .f64/.bin raw float64 file, an lcm-logger log nor an XDF file (no "
+                           "LCM log or XDF magic at the start)");
 }
 
 namespace {
