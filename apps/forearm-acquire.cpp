@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       "  forearm-acquire --replay rec.csv --speed 0               # a CSV, as fast as possible\n"
       "  forearm-acquire --replay session.lcmlog --replay-channel RIG2_IMU --channel-prefix SIM_\n"
       "  forearm-acquire --replay session.lcmlog --export-csv imu.csv   # the IMU channel to CSV\n"
+      "  forearm-acquire --replay lab.xdf --xdf-stream name=ArmIMU       # a LabRecorder file's IMU\n"
       "  lcm-spy   # or forearm-track, to see the IMU channel\n");
   AcquireNodeSettings s;
   SimCliOptions sim;

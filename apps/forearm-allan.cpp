@@ -1,6 +1,6 @@
 // forearm-allan: offline noise analysis of a static IMU record (thesis §3.6, §6.1.1–6.1.2,
-// §6.2.2–6.2.3; IEEE Std 952; NIST SP 1065). Reads an lcm-logger log, a CSV or raw float64
-// rows; writes adev.csv, noise.json, drift.csv, drift_end.csv, position_paths.csv,
+// §6.2.2–6.2.3; IEEE Std 952; NIST SP 1065). Reads an lcm-logger log, a CSV, raw float64
+// rows or an XDF file's IMU stream; writes adev.csv, noise.json, drift.csv, drift_end.csv, position_paths.csv,
 // temperature.csv (when the record has temperature) and PNG plots into --out; prints a summary.
 
 #include "bus/cli.hpp"
@@ -8,6 +8,7 @@
 #include "core/drift_prediction.hpp"
 #include "core/noise_analysis.hpp"
 #include "core/noise_record_files.hpp"
+#include "core/xdf_record.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -35,6 +36,7 @@ struct Options {
   double confidence = 0.683;
   std::string names, channel = "IMU", bias_bin = "preceding", plots = "auto", plot_script;
   std::string arw_range, rrw_range, python;
+  std::string xdf_stream, device_profile;
   double max_memory_mb = 8192;
   bool quiet = false;
 };
@@ -291,6 +293,8 @@ int run(const Options& o) {
   rs.rate_hz = o.rate_hz;
   rs.raw_columns = o.columns;
   if (!o.names.empty()) rs.raw_names = split(o.names, ',');
+  rs.xdf_stream = o.xdf_stream;
+  rs.device_profile = o.device_profile;
   bus::ImuLogReadSettings ls;
   ls.channel = o.channel;
   ls.rate_hz = o.rate_hz;
@@ -298,6 +302,7 @@ int run(const Options& o) {
   const RecordFormat format = detect_record_format(o.input);
   RecordInfo info = format == RecordFormat::kCsv      ? probe_csv(o.input, rs)
                     : format == RecordFormat::kRawF64 ? probe_raw(o.input, rs)
+                    : format == RecordFormat::kXdf    ? probe_xdf_record(o.input, rs)
                                                       : bus::probe_imu_log(o.input, ls);
   const std::vector<int> columns = analysable_columns(info);
   if (columns.empty()) throw std::runtime_error("'" + o.input + "' has no accelerometer or gyro column");
@@ -325,6 +330,7 @@ int run(const Options& o) {
     };
     const int64_t rows = format == RecordFormat::kCsv      ? stream_csv(info, rs, sink)
                          : format == RecordFormat::kRawF64 ? stream_raw(info, rs, sink)
+                         : format == RecordFormat::kXdf    ? stream_xdf_record(info, rs, sink)
                                                            : bus::stream_imu_log(info, ls, sink);
     progress.update(info.rows);
     info.rows = rows;  // exact now (the CSV probe counts lines)
@@ -351,7 +357,10 @@ int run(const Options& o) {
 
   json j;
   j["input"] = {{"path", o.input},
-                {"format", format == RecordFormat::kCsv ? "csv" : format == RecordFormat::kRawF64 ? "f64" : "lcmlog"},
+                {"format", format == RecordFormat::kCsv      ? "csv"
+                           : format == RecordFormat::kRawF64 ? "f64"
+                           : format == RecordFormat::kXdf    ? "xdf"
+                                                             : "lcmlog"},
                 {"samples", info.rows},
                 {"rate_hz", info.rate_hz},
                 {"duration_s", info.rows / info.rate_hz}};
@@ -468,14 +477,17 @@ int main(int argc, char** argv) {
                "forearm-allan"};
   app.footer(
       "INPUT: an lcm-logger log (imu_sample_t on --channel), a CSV with a header\n"
-      "(t,ax,ay,az,gx,gy,gz[,temp_c]; SI units) or raw little-endian float64 rows (.f64/.bin,\n"
-      "with --columns and, without a t column, --rate).\n"
+      "(t,ax,ay,az,gx,gy,gz[,temp_c]; SI units), raw little-endian float64 rows (.f64/.bin,\n"
+      "with --columns and, without a t column, --rate) or an XDF file (LabRecorder; its IMU\n"
+      "stream's channels by label gx..az with units, or --device-profile; t = the clock-corrected\n"
+      "XDF timestamps).\n"
       "Examples:\n"
       "  forearm-allan static-12h.lcmlog --out results/allan\n"
+      "  forearm-allan lab.xdf --xdf-stream name=ArmIMU --out results/allan\n"
       "  forearm-allan record.csv --taus octave --out /tmp/allan\n"
       "  forearm-allan imu.f64 --columns 6 --rate 100 --taus log:92 --out /tmp/allan\n");
   Options o;
-  app.add_option("INPUT", o.input, "record: .lcmlog (or any lcm-logger file), .csv, .f64/.bin")->required();
+  app.add_option("INPUT", o.input, "record: .lcmlog (or any lcm-logger file), .csv, .f64/.bin, .xdf")->required();
   app.add_option("--out", o.out_dir, "output folder (created)")->required();
   app.add_option("--rate", o.rate_hz, "sample rate in Hz (raw files without t; checked against timestamps otherwise)")
       ->check(CLI::PositiveNumber);
@@ -501,5 +513,6 @@ int main(int argc, char** argv) {
   app.add_option("--plot-script", o.plot_script, "path of allan_plots.py");
   app.add_option("--python", o.python, "Python interpreter for the plots (default /usr/bin/python3, else python3)");
   app.add_flag("--quiet", o.quiet, "no progress output");
+  bus::add_xdf_options(app, o.xdf_stream, o.device_profile);
   return bus::run_main(app, argc, argv, [&] { return run(o); });
 }

@@ -1,6 +1,6 @@
 // forearm-calibrate: offline accelerometer and gyro calibration from one recording of static
-// poses joined by rotations (thesis §5.1, §6.2.1; Tedaldi et al. 2014). Reads an lcm-logger log
-// or a CSV (t,ax,ay,az,gx,gy,gz[,temp_c]; s, m/s², rad/s, °C); writes the calibration file
+// poses joined by rotations (thesis §5.1, §6.2.1; Tedaldi et al. 2014). Reads an lcm-logger log,
+// a CSV (t,ax,ay,az,gx,gy,gz[,temp_c]; s, m/s², rad/s, °C) or an XDF file's IMU stream; writes the calibration file
 // (core/calibration_file.hpp) and a JSON summary; prints progress and the result.
 
 #include "bus/cli.hpp"
@@ -8,6 +8,7 @@
 #include "core/calibration_file.hpp"
 #include "core/imu_calibration.hpp"
 #include "core/noise_record_files.hpp"
+#include "core/xdf_record.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,7 @@ namespace {
 
 struct Options {
   std::string input, out, summary, serial, channel = "IMU", sweep;
+  std::string xdf_stream, device_profile;
   double g = kStandardGravity;
   double reference_c = NAN;
   double min_pose_s = 1.0, window_s = 0.4;
@@ -37,7 +39,8 @@ struct Record {
 
 // Any supported file into samples. Gaps are let through: the calibration skips a rotation that
 // contains one, and a pose is a pose either way.
-Record read_record(const std::string& path, const std::string& channel) {
+Record read_record(const std::string& path, const Options& o) {
+  const std::string& channel = o.channel;
   Record r;
   const RecordFormat format = detect_record_format(path);
   auto sink = [&](const double* rows, int64_t n, int64_t) {
@@ -65,6 +68,15 @@ Record read_record(const std::string& path, const std::string& channel) {
     }
     r.samples.reserve(info.rows);
     stream_csv(info, rs, sink);
+  } else if (format == RecordFormat::kXdf) {
+    RecordReadSettings rs;
+    rs.gap_factor = INFINITY;
+    rs.reject_gaps = false;
+    rs.xdf_stream = o.xdf_stream;
+    rs.device_profile = o.device_profile;
+    info = probe_xdf_record(path, rs);
+    r.samples.reserve(info.rows);
+    stream_xdf_record(info, rs, sink);
   } else if (format == RecordFormat::kLcmLog) {
     bus::ImuLogReadSettings ls;
     ls.channel = channel;
@@ -75,7 +87,7 @@ Record read_record(const std::string& path, const std::string& channel) {
     bus::stream_imu_log(info, ls, sink);
   } else {
     throw std::runtime_error("'" + path + "': raw float64 input has no timestamps to integrate the gyro with; "
-                             "use a CSV with a t column or an LCM log");
+                             "use a CSV with a t column, an LCM log or an XDF file");
   }
   r.device_id = info.device_id;
   r.has_temperature = info.present[kColTemp];
@@ -192,13 +204,15 @@ int main(int argc, char** argv) {
       "Accelerometer and gyro calibration from a recording of static poses joined by rotations\n"
       "(thesis §5.1, eq. 5.1-5.3; Tedaldi et al. 2014). Hold the sensor still in 10 or more (better:\n"
       "~50) orientations for 2-4 s each, turning it about different axes in between.\n"
-      "INPUT is an lcm-logger log (imu_sample_t on --channel) or a CSV with columns\n"
-      "t,ax,ay,az,gx,gy,gz[,temp_c] in s, m/s^2, rad/s, degC.\n\n"
+      "INPUT is an lcm-logger log (imu_sample_t on --channel), a CSV with columns\n"
+      "t,ax,ay,az,gx,gy,gz[,temp_c] in s, m/s^2, rad/s, degC, or an XDF file (LabRecorder) with an\n"
+      "IMU stream (--xdf-stream; channels by label gx..az with units, or --device-profile).\n\n"
       "Example:\n"
-      "  forearm-calibrate session.lcmlog --g 9.8094 --out calib.json --summary summary.json",
+      "  forearm-calibrate session.lcmlog --g 9.8094 --out calib.json --summary summary.json\n"
+      "  forearm-calibrate poses.xdf --xdf-stream name=ArmIMU --out calib.json",
       "forearm-calibrate"};
   Options o;
-  app.add_option("INPUT", o.input, "lcm-logger log or CSV")->required();
+  app.add_option("INPUT", o.input, "lcm-logger log, CSV or XDF file")->required();
   app.add_option("--g", o.g, "local gravity, m/s^2 (default 9.80665; a wrong g ends up in the scale factors)")
       ->check(CLI::Range(9.0, 10.5));
   app.add_option("--out", o.out, "calibration file to write (JSON)");
@@ -215,13 +229,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 10.0))->capture_default_str();
   app.add_flag("--no-gyro-fit", o.no_gyro_fit, "gyro bias only (the record has no rotations between poses)");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
+  bus::add_xdf_options(app, o.xdf_stream, o.device_profile);
 
   return bus::run_main(app, argc, argv, [&] {
     auto progress = [&](const std::string& line) {
       if (!o.quiet) std::fprintf(stderr, "forearm-calibrate: %s\n", line.c_str());
     };
     progress("reading " + o.input);
-    const Record rec = read_record(o.input, o.channel);
+    const Record rec = read_record(o.input, o);
     progress(std::to_string(rec.samples.size()) + " samples");
 
     CalibrationSettings cs;
@@ -254,7 +269,7 @@ int main(int argc, char** argv) {
         ref = sum / n;
       }
       progress("reading the temperature sweep " + o.sweep);
-      const Record sweep = read_record(o.sweep, o.channel);
+      const Record sweep = read_record(o.sweep, o);
       if (!sweep.has_temperature) throw std::runtime_error("'" + o.sweep + "' has no temperature column (temp_c)");
       cal.temperature = temperature_model_from_sweep(sweep.samples, ref);
       progress("bias-temperature polynomial of order " + std::to_string(cal.temperature.order) + " over " +

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       "  forearm-acquire --duration 10 &\n"
       "  forearm-track --integrator exact --gain 5\n"
       "  forearm-track --filter ekf --replay session.lcmlog --out orientation.csv\n"
+      "  forearm-track --replay lab.xdf --xdf-stream name=ArmIMU --out orientation.csv\n"
       "  forearm-track --calibration calibration-FA055-0042.json\n"
       "  forearm-track --calibration-out today.json --calibration-poses 15   # then CALIBRATE_START\n"
       "Activate control with a CONTROL_CMD (forearm-viz: click in the window). A CONTROL_CMD\n"
@@ -43,9 +44,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-bias-estimation", no_bias_estimation,
                "do not estimate the gyro bias from still periods (the thesis' plain integration)");
   app.add_option("--replay", replay_input,
-                 "offline: run the tracker as fast as possible on an lcm-logger log or a CSV "
-                 "(t,ax,ay,az,gx,gy,gz) instead of the bus")
+                 "offline: run the tracker as fast as possible on an lcm-logger log, a CSV "
+                 "(t,ax,ay,az,gx,gy,gz) or an XDF file's IMU stream instead of the bus")
       ->check(CLI::ExistingFile);
+  std::string xdf_stream, device_profile;
+  bus::add_xdf_options(app, xdf_stream, device_profile, "XDF input (--replay)");
   app.add_option("--out", replay_output,
                  "with --replay: CSV of t,qw,qx,qy,qz, bias estimates, stillness and set-points");
   bool position = false, no_zupt = false;
@@ -144,6 +147,8 @@ int main(int argc, char** argv) {
       r.output = replay_output;
       r.tracker = s.tracker;
       r.channel = s.bus.channels().imu();
+      r.xdf_stream = xdf_stream;
+      r.device_profile = device_profile;
       r.activate_after_s = activate_after_s;
       r.position = position;
       r.position_tracking.zero_velocity_updates = !no_zupt;

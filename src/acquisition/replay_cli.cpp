@@ -1,6 +1,7 @@
 #include "acquisition/replay_cli.hpp"
 
 #include "acquisition/replay_source.hpp"
+#include "bus/cli.hpp"
 
 #include <stdexcept>
 
@@ -9,8 +10,9 @@ namespace forearm {
 void add_replay_options(CLI::App& app, ReplayCliOptions& o) {
   const char* group = "Replay (--source replay)";
   app.add_option("--replay", o.file,
-                 "recording to replay: an lcm-logger / forearm-record log, or a CSV with the header "
-                 "t,ax,ay,az,gx,gy,gz[,temp_c] (s, m/s^2, rad/s, degC; '#' comments); implies --source replay")
+                 "recording to replay: an lcm-logger / forearm-record log, a CSV with the header "
+                 "t,ax,ay,az,gx,gy,gz[,temp_c] (s, m/s^2, rad/s, degC; '#' comments) or an XDF file's IMU "
+                 "stream (LabRecorder); implies --source replay")
       ->check(CLI::ExistingFile)
       ->group(group);
   app.add_option("--speed", o.speed, "replay speed factor: 1 real time, 2 twice as fast, 0 as fast as possible")
@@ -25,6 +27,7 @@ void add_replay_options(CLI::App& app, ReplayCliOptions& o) {
                  "write the IMU samples of --replay to this CSV (the columns above) instead of publishing, "
                  "and exit")
       ->group(group);
+  bus::add_xdf_options(app, o.xdf.stream, o.xdf.device_profile, group);
 }
 
 std::string replay_imu_channel(const ReplayCliOptions& o, const bus::NodeOptions& node) {
@@ -46,17 +49,17 @@ void check_replay_options(const ReplayCliOptions& o, const std::string& source_k
 std::unique_ptr<SampleSource> make_replay_source(const ReplayCliOptions& o, const bus::NodeOptions& node,
                                                  std::string* motion_name) {
   if (o.file.empty()) throw std::invalid_argument("--source replay needs the recording: --replay FILE");
-  std::unique_ptr<ReplayReader> reader = open_replay(o.file, replay_imu_channel(o, node));
+  std::unique_ptr<ReplayReader> reader = open_replay(o.file, replay_imu_channel(o, node), o.xdf);
   if (motion_name) *motion_name = reader->motion();
   return std::make_unique<ReplaySource>(std::move(reader), o.speed);
 }
 
 int run_replay_export(const ReplayCliOptions& o, const bus::NodeOptions& node, std::FILE* out, std::FILE* err) {
   const std::string channel = replay_imu_channel(o, node);
-  const CsvExportReport r = export_replay_csv(o.file, channel, o.export_csv);
-  const bool csv_in = detect_replay_format(o.file) == ReplayFormat::kCsv;
+  const CsvExportReport r = export_replay_csv(o.file, channel, o.export_csv, o.xdf);
+  const bool log_in = detect_replay_format(o.file) == ReplayFormat::kLcmLog;
   std::fprintf(out, "forearm-acquire: exported %lld IMU samples from '%s'%s%s to %s (%lld gaps)\n",
-               (long long)r.rows, o.file.c_str(), csv_in ? "" : " channel ", csv_in ? "" : channel.c_str(),
+               (long long)r.rows, o.file.c_str(), log_in ? " channel " : "", log_in ? channel.c_str() : "",
                o.export_csv.c_str(), (long long)r.gaps);
   if (!r.damage.empty()) {
     std::fprintf(err, "forearm-acquire: warning: exported %lld IMU samples; %s\n", (long long)r.rows, r.damage.c_str());

@@ -1,8 +1,10 @@
 #pragma once
-// forearm-acquire's replay options (--replay FILE, --speed, --replay-channel, --export-csv) and
+// forearm-acquire's replay options (--replay FILE, --speed, --replay-channel, --export-csv,
+// --xdf-stream, --device-profile) and
 // what they build: the replay source, or an export of the recording's IMU samples to CSV. Kept
 // out of the app so the option handling and its error texts are tested directly.
 
+#include "acquisition/replay_source.hpp"
 #include "acquisition/sample_source.hpp"
 #include "bus/node_options.hpp"
 
@@ -15,10 +17,11 @@
 namespace forearm {
 
 struct ReplayCliOptions {
-  std::string file;        // --replay: an lcm-logger log or a CSV (told apart by content / .csv)
+  std::string file;        // --replay: an lcm-logger log, a CSV or an XDF file (told apart by content / extension)
   double speed = 1.0;      // --speed: 1 real time, 0 as fast as possible
   std::string channel;     // --replay-channel: IMU channel in the log; empty: <prefix>IMU
   std::string export_csv;  // --export-csv: write the IMU samples to this CSV instead of the bus
+  XdfReplayOptions xdf;    // --xdf-stream, --device-profile: an XDF recording's IMU stream
 };
 
 void add_replay_options(CLI::App& app, ReplayCliOptions& options);

@@ -4,6 +4,7 @@
 #include "bus/convert.hpp"
 #include "bus/log_reader.hpp"
 #include "core/noise_record_files.hpp"
+#include "core/xdf_record.hpp"
 
 #include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
@@ -282,10 +283,63 @@ class CsvReplayReader : public ReplayReader {
   double last_t_ = NAN;
 };
 
+// ---- XDF --------------------------------------------------------------------------------------
+
+class XdfReplayReader : public ReplayReader {
+ public:
+  XdfReplayReader(const std::string& path, const XdfReplayOptions& xdf) : path_(path) {
+    settings_.reject_gaps = false;  // as the CSV: the record as it is, gaps and all
+    settings_.xdf_stream = xdf.stream;
+    settings_.device_profile = xdf.device_profile;
+    info_ = probe_xdf_record(path, settings_);
+    // Every sample is checked before the first one goes out, as for a CSV.
+    stream_xdf_record(info_, settings_, [](const double*, int64_t, int64_t) {});
+    stream_ = std::make_unique<XdfRecordStream>(info_, settings_);
+    name_ = stream_->stream().name;
+    rows_.resize(kChunk * kRecordCols);
+  }
+
+  bool next(SourceReading& out) override {
+    if (at_ == in_buffer_) {
+      in_buffer_ = stream_->read(rows_.data(), kChunk);
+      at_ = 0;
+      if (in_buffer_ == 0) return false;
+    }
+    const double* row = rows_.data() + at_ * kRecordCols;
+    ++at_;
+    out = SourceReading{};
+    out.imu.device_time_us = std::llround(row[kColTime] * 1e6);
+    out.imu.counter = counter_++;
+    out.imu.accel_m_s2 = Vec3(row[kColAx], row[kColAy], row[kColAz]);
+    out.imu.gyro_rad_s = Vec3(row[kColGx], row[kColGy], row[kColGz]);
+    out.imu.temperature_c = info_.present[kColTemp] ? row[kColTemp] : NAN;
+    if (out.imu.counter > 0 && row[kColTime] - last_t_ > settings_.gap_factor / info_.rate_hz) {
+      out.flags |= imu_sample_t::FLAG_GAP_BEFORE;
+    }
+    last_t_ = row[kColTime];
+    return true;
+  }
+
+  std::string device_id() const override { return info_.device_id; }
+  double rate_hz() const override { return info_.rate_hz; }
+  std::string description() const override { return "'" + path_ + "' stream '" + name_ + "'"; }
+
+ private:
+  static constexpr int64_t kChunk = 256;
+  std::string path_, name_;
+  RecordReadSettings settings_;
+  RecordInfo info_;
+  std::unique_ptr<XdfRecordStream> stream_;
+  std::vector<double> rows_;
+  int64_t in_buffer_ = 0, at_ = 0, counter_ = 0;
+  double last_t_ = NAN;
+};
+
 }  // namespace
 
 ReplayFormat detect_replay_format(const std::string& path) {
   if (ends_with(path, ".csv")) return ReplayFormat::kCsv;
+  if (ends_with(path, ".xdf") || is_xdf_file(path)) return ReplayFormat::kXdf;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw std::runtime_error("cannot open '" + path + "': " + std::strerror(errno));
   unsigned char magic[4] = {};
@@ -294,8 +348,8 @@ ReplayFormat detect_replay_format(const std::string& path) {
   if (got == 4 && magic[0] == 0xED && magic[1] == 0xA1 && magic[2] == 0xDA && magic[3] == 0x01) {
     return ReplayFormat::kLcmLog;
   }
-  throw std::runtime_error("'" + path + "': neither a .csv (t,ax,ay,az,gx,gy,gz[,temp_c]) nor an lcm-logger log "
-                           "(no LCM log magic at the start)");
+  throw std::runtime_error("'" + path + "': neither a .csv (t,ax,ay,az,gx,gy,gz[,temp_c]), an lcm-logger log nor an "
+                           "XDF file (no LCM log or XDF magic at the start)");
 }
 
 std::unique_ptr<ReplayReader> open_log_replay(const std::string& path, const std::string& imu_channel) {
@@ -306,9 +360,18 @@ std::unique_ptr<ReplayReader> open_csv_replay(const std::string& path) {
   return std::make_unique<CsvReplayReader>(path);
 }
 
-std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel) {
-  return detect_replay_format(path) == ReplayFormat::kCsv ? open_csv_replay(path)
-                                                          : open_log_replay(path, imu_channel);
+std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path, const XdfReplayOptions& xdf) {
+  return std::make_unique<XdfReplayReader>(path, xdf);
+}
+
+std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel,
+                                          const XdfReplayOptions& xdf) {
+  switch (detect_replay_format(path)) {
+    case ReplayFormat::kCsv: return open_csv_replay(path);
+    case ReplayFormat::kXdf: return open_xdf_replay(path, xdf);
+    case ReplayFormat::kLcmLog: break;
+  }
+  return open_log_replay(path, imu_channel);
 }
 
 // ---- pacing -----------------------------------------------------------------------------------
@@ -390,15 +453,15 @@ std::string ReplaySource::message() const {
 // ---- export -----------------------------------------------------------------------------------
 
 CsvExportReport export_replay_csv(const std::string& input, const std::string& imu_channel,
-                                  const std::string& csv_path) {
+                                  const std::string& csv_path, const XdfReplayOptions& xdf) {
   // The header must say whether there is a temperature column before the first row is out.
   bool all_temperature = true;
   {
-    std::unique_ptr<ReplayReader> r = open_replay(input, imu_channel);
+    std::unique_ptr<ReplayReader> r = open_replay(input, imu_channel, xdf);
     SourceReading x;
     while (all_temperature && r->next(x)) all_temperature = std::isfinite(x.imu.temperature_c);
   }
-  std::unique_ptr<ReplayReader> r = open_replay(input, imu_channel);
+  std::unique_ptr<ReplayReader> r = open_replay(input, imu_channel, xdf);
   CsvRecordWriter w(csv_path, all_temperature,
                     {"forearm IMU samples from " + r->description() + ", device " + r->device_id(),
                      "t: device clock, s; ax ay az: m/s^2; gx gy gz: rad/s" +

@@ -6,7 +6,9 @@
 //    of the same device time when the log has them;
 //  - a CSV of t,ax,ay,az,gx,gy,gz[,temp_c] (s, m/s², rad/s, °C; header required; '#' comments;
 //    the reader of core/noise_record_files.hpp, with gaps allowed). t becomes device_time_us,
-//    the counter is the row index.
+//    the counter is the row index;
+//  - an XDF file's IMU stream (LabRecorder; core/xdf_record.hpp, with gaps allowed): the same,
+//    with t the clock-corrected XDF timestamp.
 // Device timestamps, counters and flags are kept; the node stamps utime and seq anew. Pacing
 // follows the original device timestamps on the monotonic clock, from absolute deadlines (no
 // cumulative drift), scaled by `speed`; speed 0 replays as fast as possible.
@@ -21,11 +23,19 @@
 
 namespace forearm {
 
-enum class ReplayFormat { kLcmLog, kCsv };
+enum class ReplayFormat { kLcmLog, kCsv, kXdf };
 
-// .csv → CSV; a file starting with the LCM log magic → log; anything else is an error naming
-// the file and what was expected.
+// .csv → CSV; .xdf or a file starting with "XDF:" → XDF; a file starting with the LCM log magic
+// → log; anything else is an error naming the file and what was expected.
 ReplayFormat detect_replay_format(const std::string& path);
+
+// Which stream of an XDF recording is the IMU (core/xdf_record.hpp): "name=…", "type=…",
+// "source_id=…", "id=N", or empty for the one stream of type IMU; and a device profile file for
+// a stream without channel metadata.
+struct XdfReplayOptions {
+  std::string stream;
+  std::string device_profile;
+};
 
 // A recording read in order, one reading at a time; ReplaySource paces it.
 class ReplayReader {
@@ -46,7 +56,9 @@ class ReplayReader {
 // half-replayed session behind.
 std::unique_ptr<ReplayReader> open_log_replay(const std::string& path, const std::string& imu_channel);
 std::unique_ptr<ReplayReader> open_csv_replay(const std::string& path);
-std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel);
+std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path, const XdfReplayOptions& xdf);
+std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel,
+                                          const XdfReplayOptions& xdf = {});
 
 class ReplaySource : public SampleSource {
  public:
@@ -79,7 +91,7 @@ class ReplaySource : public SampleSource {
   int64_t replayed_ = 0, gaps_ = 0, late_ = 0;
 };
 
-// Export of a log's IMU channel (or a CSV, normalised) to the CSV that open_csv_replay reads:
+// Export of a log's IMU channel (or an XDF file's IMU stream, or a CSV, normalised) to the CSV that open_csv_replay reads:
 // temp_c is written when every sample has a valid temperature. Returns the rows written and,
 // in `damage`, where a damaged log stopped (empty when it was whole).
 struct CsvExportReport {
@@ -87,6 +99,7 @@ struct CsvExportReport {
   int64_t gaps = 0;
   std::string damage;
 };
-CsvExportReport export_replay_csv(const std::string& input, const std::string& imu_channel, const std::string& csv_path);
+CsvExportReport export_replay_csv(const std::string& input, const std::string& imu_channel, const std::string& csv_path,
+                                  const XdfReplayOptions& xdf = {});
 
 }  // namespace forearm

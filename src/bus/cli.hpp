@@ -1,6 +1,7 @@
 #pragma once
 // How every executable turns bad input into one clear line and a non-zero exit: CLI11 parse
 // errors print CLI11's message; any std::exception from the body prints "<program>: error: …".
+// Also the options shared by the tools that read recordings.
 
 #include <CLI/CLI.hpp>
 
@@ -9,6 +10,20 @@
 #include <string>
 
 namespace forearm::bus {
+
+// The options of an XDF input (core/xdf_record.hpp), worded once for every tool that reads one.
+inline void add_xdf_options(CLI::App& app, std::string& stream, std::string& device_profile,
+                            const std::string& group = "XDF input") {
+  app.add_option("--xdf-stream", stream,
+                 "XDF input: the IMU stream, name=NAME, type=TYPE, source_id=ID or id=N (default: the one "
+                 "stream of type IMU)")
+      ->group(group);
+  app.add_option("--device-profile", device_profile,
+                 "XDF input: device profile (JSON) naming the IMU channels and units of a stream whose "
+                 "desc/channels metadata does not")
+      ->check(CLI::ExistingFile)
+      ->group(group);
+}
 
 template <typename Body>
 int run_main(CLI::App& app, int argc, char** argv, Body&& body) {

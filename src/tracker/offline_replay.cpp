@@ -2,6 +2,7 @@
 
 #include "bus/imu_log_import.hpp"
 #include "core/noise_record_files.hpp"
+#include "core/xdf_record.hpp"
 
 #include <chrono>
 #include <cerrno>
@@ -27,16 +28,20 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
   const auto wall_start = std::chrono::steady_clock::now();
   const RecordFormat format = detect_record_format(s.input);
   if (format == RecordFormat::kRawF64) {
-    throw std::runtime_error("'" + s.input + "': --replay reads an lcm-logger log or a CSV (t,ax,ay,az,gx,gy,gz)");
+    throw std::runtime_error("'" + s.input + "': --replay reads an lcm-logger log, a CSV (t,ax,ay,az,gx,gy,gz) or an XDF file");
   }
   // The tracker decides about gaps; the readers only refuse what cannot be used at all.
   RecordReadSettings csv;
   csv.gap_factor = INFINITY;
+  csv.xdf_stream = s.xdf_stream;
+  csv.device_profile = s.device_profile;
   bus::ImuLogReadSettings log;
   log.channel = s.channel;
   log.gap_factor = INFINITY;
   log.allow_gaps = true;
-  const RecordInfo info = format == RecordFormat::kCsv ? probe_csv(s.input, csv) : bus::probe_imu_log(s.input, log);
+  const RecordInfo info = format == RecordFormat::kCsv   ? probe_csv(s.input, csv)
+                          : format == RecordFormat::kXdf ? probe_xdf_record(s.input, csv)
+                                                         : bus::probe_imu_log(s.input, log);
   for (int c = kColTime; c <= kColGz; ++c) {
     if (!info.present[c]) {
       throw std::runtime_error("'" + s.input + "' has no column " + record_column_name(c) +
@@ -97,6 +102,8 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
   };
   if (format == RecordFormat::kCsv) {
     stream_csv(info, csv, sink);
+  } else if (format == RecordFormat::kXdf) {
+    stream_xdf_record(info, csv, sink);
   } else {
     bus::stream_imu_log(info, log, sink);
   }

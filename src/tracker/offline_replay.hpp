@@ -4,9 +4,10 @@
 // new filter or control law can be tried on recorded data (issue 6, DESIGN.md "developer of
 // control schemes").
 //
-// Input: an lcm-logger log (the IMU channel's imu_sample_t events) or a CSV with a header naming
-// t (s, device clock), ax ay az (m/s²), gx gy gz (rad/s) and optionally temp_c, read by the
-// existing readers (bus/imu_log_import.hpp, core/noise_record_files.hpp) with gaps allowed: the
+// Input: an lcm-logger log (the IMU channel's imu_sample_t events), a CSV with a header naming
+// t (s, device clock), ax ay az (m/s²), gx gy gz (rad/s) and optionally temp_c, or an XDF file's
+// IMU stream, read by the existing readers (bus/imu_log_import.hpp, core/noise_record_files.hpp,
+// core/xdf_record.hpp) with gaps allowed: the
 // tracker itself decides what a gap means (a step longer than max_step_s restarts integration).
 // Data may move: the readers do not ask for stillness.
 // Output CSV, one row per sample:
@@ -34,6 +35,8 @@ struct OfflineReplaySettings {
   std::string output;
   TrackerSettings tracker;
   std::string channel = "IMU";      // lcm-logger input only
+  std::string xdf_stream;           // XDF input only: the stream (core/xdf_record.hpp)
+  std::string device_profile;       // XDF input only: a device profile for its channels
   double activate_after_s = 2.0;    // < 0: never
   bool position = false;            // also write px_m,py_m,pz_m,zupt
   PositionTrackingSettings position_tracking;
