@@ -1,4 +1,4 @@
-# The HID report fuzzer: a project of its own, so the main build never depends on clang.
+# The fuzzers (HID reports, XDF files): a project of their own, so the main build never depends on clang.
 #   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++   # libFuzzer + ASan + UBSan
 #   cmake -S fuzz -B build-fuzz                                # any compiler: ASan + UBSan driver
 cmake_minimum_required(VERSION 3.18)
@@ -18,3 +18,19 @@ else()
 endif()
 target_include_directories(hid_report_fuzzer PRIVATE ${root}/src)
 target_link_libraries(hid_report_fuzzer PRIVATE Eigen3::Eigen)
+
+# The XDF reader fuzzer (src/core/xdf_file.*: needs only expat).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)
+set(xdf_srcs xdf_fuzzer.cpp ${root}/src/core/xdf_file.cpp)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_executable(xdf_fuzzer ${xdf_srcs})
+  target_compile_options(xdf_fuzzer PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
+  target_link_options(xdf_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+else()
+  add_executable(xdf_fuzzer ${xdf_srcs} standalone_main.cpp)
+  target_compile_options(xdf_fuzzer PRIVATE -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all)
+  target_link_options(xdf_fuzzer PRIVATE -fsanitize=address,undefined)
+endif()
+target_include_directories(xdf_fuzzer PRIVATE ${root}/src)
+target_link_libraries(xdf_fuzzer PRIVATE PkgConfig::EXPAT)
