@@ -1,8 +1,8 @@
 // XDF files (LabRecorder's format) through the offline tools as a user runs them: a file written
 // by test/support/xdf_writer with known samples — two IMU streams (float32 in deg/s and g, double
 // in SI), an EMG stream, a string marker stream, clock offsets — gives forearm-allan,
-// forearm-track --replay and forearm-acquire --replay --export-csv (and a calibration record
-// forearm-calibrate) the same results as the CSV of
+// forearm-track --replay, forearm-acquire --replay (onto the bus, and --export-csv) and, for a
+// calibration record, forearm-calibrate the same results as the CSV of
 // the same samples (the clock-corrected timestamps computed here from the true offset line);
 // a file that is not XDF, a truncated one, one without an IMU stream and one with two are
 // one-line errors naming the file and what to do, with a non-zero exit.
@@ -10,16 +10,20 @@
 #include "core/quaternion.hpp"
 #include "support/calibration_data.hpp"
 #include "support/run_command.hpp"
+#include "support/session_log.hpp"
 #include "support/xdf_writer.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 using namespace forearm;
 using forearm::test::bin;
@@ -242,6 +246,53 @@ TEST(ProcessXdf, AcquireExportsTheXdfStreamAsTheCsv) {
   ASSERT_EQ(rc.exit_code, 0) << rc.err;
   EXPECT_EQ(without_comments(read(ox)), without_comments(read(oc)));
   EXPECT_NE(read(ox).find("stream 'ArmIMU', device arm-0042"), std::string::npos);
+}
+
+TEST(ProcessXdf, AcquireReplaysTheXdfStreamOntoTheBus) {
+  TempDir dir("xdf-bus");
+  const Files f = make_files(dir.path());
+  const std::string url = forearm::test::isolated_lcm_url(), prefix = "X" + std::to_string(getpid()) + "_";
+  const std::string log = dir.path() + "/replayed.lcmlog";
+  forearm::test::CommandResult acquire;
+  forearm::test::CommandOptions options;
+  options.timeout_s = 60;
+  options.actions.push_back({0.5, [&](int pid) {
+    acquire = run_command({bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix, "--replay", f.xdf,
+                           "--xdf-stream", "name=RefIMU", "--speed", "0"},
+                          forearm::test::CommandOptions{40.0, {}, {}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    kill(pid, SIGINT);
+  }});
+  const auto rec = run_command({bin("forearm-record"), "--lcm-url", url, "--channel", prefix + ".*", log}, options);
+  ASSERT_EQ(acquire.exit_code, 0) << acquire.err;
+  ASSERT_EQ(rec.exit_code, 0) << rec.err;
+  const auto imu = forearm::test::read_session_log(log, bus::Channels{prefix}).imu;
+  // The CSV of the same samples: t (s, clock-corrected) and the SI values.
+  std::stringstream csv(read(f.ref_csv));
+  std::string line;
+  std::getline(csv, line);
+  size_t i = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream l(line);
+    std::string v;
+    double row[7];
+    for (double& x : row) {
+      std::getline(l, v, ',');
+      x = std::stod(v);
+    }
+    ASSERT_LT(i, imu.size());
+    const imu_sample_t& m = imu[i];
+    EXPECT_EQ(m.device_time_us, std::llround(row[0] * 1e6)) << i;
+    EXPECT_EQ(m.device_counter, int64_t(i));
+    EXPECT_EQ(m.device_id, "ref-7");
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(m.accel_m_s2[k], row[1 + k]) << i;
+      EXPECT_EQ(m.gyro_rad_s[k], row[4 + k]) << i;
+    }
+    ++i;
+  }
+  EXPECT_EQ(i, 3000u);
+  EXPECT_EQ(imu.size(), 3000u);
 }
 
 TEST(ProcessXdf, CalibrateFromTheXdfStreamEqualsTheCsv) {
