@@ -12,7 +12,7 @@ packages=(
   # rendering and devices
   libglfw3-dev libglm-dev libosmesa6-dev libgl-dev libhidapi-dev libstb-dev libimgui-dev
   # files, options, logging
-  libcli11-dev nlohmann-json3-dev libfmt-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libexpat1-dev
   # the IMU board's firmware (make firmware): compiler, C library and the Arduino core's USB code
   gcc-avr binutils-avr avr-libc arduino-core-avr
   # tests and benchmarks
