@@ -4,6 +4,7 @@
 #include "acquisition/acquire_node.hpp"
 #include "acquisition/hid_cli.hpp"
 #include "acquisition/replay_cli.hpp"
+#include "acquisition/serial_cli.hpp"
 #include "acquisition/sim_cli.hpp"
 #include "bus/cli.hpp"
 #include "bus/shutdown.hpp"
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
       "  forearm-acquire --list                                   # HID boards plugged in\n"
       "  forearm-acquire --source hid --device 1209:A055 --hid-capture raw.hidcap\n"
       "  forearm-acquire --source hid --hid-replay raw.hidcap     # the same reports again\n"
+      "  forearm-acquire --source serial --port /dev/ttyACM0      # docs/serial_protocol.md\n"
+      "  forearm-acquire --source serial --port /dev/ttyUSB0 --baud 460800 --serial-format csv --csv-units deg/s,g\n"
       "  forearm-acquire --replay session.lcmlog                  # a recorded session, in real time\n"
       "  forearm-acquire --replay rec.csv --speed 0               # a CSV, as fast as possible\n"
       "  forearm-acquire --replay session.lcmlog --replay-channel RIG2_IMU --channel-prefix SIM_\n"
@@ -33,21 +36,25 @@ int main(int argc, char** argv) {
   std::string source_kind = "sim";
   bool list = false;
   HidCliOptions hid;
-  app.add_option("--source", source_kind, "where samples come from: sim | hid (docs/hid_protocol.md) | replay (--replay FILE)")
+  app.add_option("--source", source_kind, "where samples come from: sim | hid (docs/hid_protocol.md) | serial (--port) | replay (--replay FILE)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"sim", "hid", "replay"}));
+      ->check(CLI::IsMember({"sim", "hid", "serial", "replay"}));
   app.add_flag("--list", list, "list the forearm HID boards plugged in, and exit");
   add_hid_options(app, hid);
   ReplayCliOptions replay;
   add_replay_options(app, replay);
+  SerialCliOptions serial;
+  add_serial_options(app, serial);
 
   return bus::run_main(app, argc, argv, [&] {
     if (list) return list_hid_devices(hid, stdout);
     if (!replay.file.empty() && app.count("--source") == 0) source_kind = "replay";
     check_replay_options(replay, source_kind);
+    check_serial_options(serial, source_kind);
     if (!replay.export_csv.empty()) return run_replay_export(replay, s.bus, stdout, stderr);
     std::unique_ptr<SampleSource> source =
         source_kind == "hid"      ? make_hid_source(hid)
+        : source_kind == "serial" ? make_serial_source(serial, hid.backoff_initial_s, hid.backoff_max_s)
         : source_kind == "replay" ? make_replay_source(replay, s.bus, &s.motion_name)
                                   : make_sim_source(sim, &s.motion_name);
     bus::install_shutdown_handler();

@@ -64,7 +64,9 @@ bool check_header(const uint8_t* data, size_t size, uint8_t id, const char* what
   return true;
 }
 
-RawSample read_sample(const uint8_t* p) {
+}  // namespace
+
+RawSample decode_sample(const uint8_t* p) {
   RawSample s;
   s.counter = get_u16(p + 0);
   s.timestamp_us = get_u32(p + 2);
@@ -80,7 +82,7 @@ RawSample read_sample(const uint8_t* p) {
   return s;
 }
 
-void write_sample(uint8_t* p, const RawSample& s) {
+void encode_sample(uint8_t* p, const RawSample& s) {
   put_u16(p + 0, s.counter);
   put_u32(p + 2, s.timestamp_us);
   for (int i = 0; i < 3; ++i) {
@@ -94,8 +96,7 @@ void write_sample(uint8_t* p, const RawSample& s) {
   put_u16(p + 28, s.emg[1]);
 }
 
-// The name of the first count outside [min, max] of its resolution, or empty.
-std::string out_of_range(const RawSample& s, const DeviceConfig& c) {
+std::string sample_out_of_range(const RawSample& s, const DeviceConfig& c) {
   const char* axes = "xyz";
   for (int i = 0; i < 3; ++i) {
     if (s.gyro[i] < min_count(c.gyro_bits) || s.gyro[i] > max_count(c.gyro_bits)) {
@@ -109,8 +110,6 @@ std::string out_of_range(const RawSample& s, const DeviceConfig& c) {
   }
   return {};
 }
-
-}  // namespace
 
 Parsed<DeviceConfig> parse_feature_report(const uint8_t* data, size_t size) {
   Parsed<DeviceConfig> out;
@@ -169,8 +168,8 @@ Parsed<InputReport> parse_input_report(const uint8_t* data, size_t size, const D
   out.value.report_flags = data[3];
   out.value.samples.reserve(size_t(n));
   for (int i = 0; i < n; ++i) {
-    RawSample s = read_sample(data + kSampleOffset + size_t(i) * kSampleSize);
-    const std::string why = out_of_range(s, config);
+    RawSample s = decode_sample(data + kSampleOffset + size_t(i) * kSampleSize);
+    const std::string why = sample_out_of_range(s, config);
     if (!why.empty()) {
       return fail<InputReport>(ParseError::kValueOutOfRange, "input report sample " + std::to_string(i) + ": " + why);
     }
@@ -204,7 +203,7 @@ Report encode_input_report(const InputReport& report) {
   r[2] = uint8_t(report.samples.size());
   r[3] = report.report_flags;
   for (size_t i = 0; i < report.samples.size() && i < size_t(kMaxSamplesPerReport); ++i) {
-    write_sample(&r[kSampleOffset + i * kSampleSize], report.samples[i]);
+    encode_sample(&r[kSampleOffset + i * kSampleSize], report.samples[i]);
   }
   return r;
 }

@@ -103,6 +103,14 @@ Parsed<InputReport> parse_input_report(const uint8_t* data, size_t size, const D
 Report encode_feature_report(const DeviceConfig& config);
 Report encode_input_report(const InputReport& report);
 
+// One sample's kSampleSize bytes, the same in an input report and in a serial sample frame
+// (docs/serial_protocol.md). decode_sample reads exactly kSampleSize bytes at `p`.
+RawSample decode_sample(const uint8_t* p);
+void encode_sample(uint8_t* p, const RawSample& sample);
+// The first count outside its resolution, named for people ("gyro x count … exceeds 12 bits"), or
+// empty when the sample fits the configuration.
+std::string sample_out_of_range(const RawSample& sample, const DeviceConfig& config);
+
 // One sample in SI units (docs/hid_protocol.md "Counts to SI").
 struct SiSample {
   Vec3 gyro_rad_s = Vec3::Zero();

@@ -2,8 +2,6 @@
 
 #include "bus/clock.hpp"
 
-#include "forearm/imu_sample_t.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -117,32 +115,7 @@ void HidSource::handle_report(const std::vector<uint8_t>& bytes, std::vector<Sou
     stats_.last_malformed = parsed.reason;
     return;
   }
-  for (const hid::RawSample& raw : parsed.value.samples) {
-    const hid::Step st = hid::step(clock_, raw.counter, raw.timestamp_us, config_.odr_hz);
-    if (st.kind == hid::StepKind::kDuplicate) {
-      ++stats_.duplicates;
-      continue;
-    }
-    SourceReading r;
-    if (st.kind == hid::StepKind::kGap) {
-      r.flags |= imu_sample_t::FLAG_GAP_BEFORE;
-      ++stats_.gaps;
-      stats_.missing += st.missing;
-    }
-    if (st.restarted) ++stats_.restarts;
-    const hid::SiSample si = hid::to_si(raw, config_);
-    r.imu.counter = st.counter;
-    r.imu.device_time_us = st.time_us;
-    r.imu.gyro_rad_s = si.gyro_rad_s;
-    r.imu.accel_m_s2 = si.accel_m_s2;
-    r.imu.temperature_c = si.temperature_c;  // NaN unless valid: the node sets the flag from that
-    if (si.gyro_saturated) r.flags |= imu_sample_t::FLAG_GYRO_SATURATED;
-    if (si.accel_saturated) r.flags |= imu_sample_t::FLAG_ACCEL_SATURATED;
-    if (si.mag_valid) r.mag_ut = si.mag_ut;
-    r.emg_v = si.emg_v;
-    out.push_back(std::move(r));
-    ++stats_.samples;
-  }
+  for (const hid::RawSample& raw : parsed.value.samples) append_board_sample(raw, config_, clock_, stats_, out);
 }
 
 std::string HidSource::message() const {
@@ -157,8 +130,7 @@ std::string HidSource::message() const {
     add(std::to_string(stats_.malformed) + " malformed report" + (stats_.malformed == 1 ? "" : "s") +
         " skipped (last: " + stats_.last_malformed + ")");
   }
-  if (stats_.duplicates > 0) add(std::to_string(stats_.duplicates) + " duplicate samples dropped");
-  if (stats_.missing > 0) add(std::to_string(stats_.missing) + " samples missing in " + std::to_string(stats_.gaps) + " gaps");
+  for (const std::string& part : describe(stats_)) add(part);
   if (stats_.reconnects > 0) {
     add("reconnected " + std::to_string(stats_.reconnects) + (stats_.reconnects == 1 ? " time" : " times"));
   }

@@ -9,6 +9,7 @@
 // The read() that notices the loss returns kDeviceLost together with any readings it got before
 // it; those are good and the node publishes them first.
 
+#include "acquisition/board_sample.hpp"
 #include "acquisition/hid_report.hpp"
 #include "acquisition/hid_sample_clock.hpp"
 #include "acquisition/hid_transport.hpp"
@@ -25,15 +26,10 @@ struct HidSourceSettings {
   double backoff_max_s = 2.0;      // the delay doubles up to this
 };
 
-struct HidSourceStats {
+struct HidSourceStats : BoardSampleStats {
   int64_t reports = 0;     // input reports received
-  int64_t samples = 0;     // samples yielded
   int64_t malformed = 0;   // reports skipped as malformed
   std::string last_malformed;
-  int64_t duplicates = 0;  // samples dropped for repeating the last counter
-  int64_t gaps = 0;        // places where samples were missing
-  int64_t missing = 0;     // samples missing in all (estimated across device restarts)
-  int64_t restarts = 0;    // device counter/clock restarts seen
   int64_t disconnects = 0;
   int64_t reconnects = 0;
 };
