@@ -16,6 +16,15 @@ uint16_t crc16_ccitt_false(const uint8_t* data, size_t size) {
   return crc;
 }
 
+size_t payload_size(uint8_t type) {
+  switch (type) {
+    case kSampleFrame: return kSampleFramePayload;
+    case kInfoFrame: return hid::kReportSize;
+    case kInfoRequest: return kInfoRequestPayload;
+    default: return 0;
+  }
+}
+
 std::vector<uint8_t> cobs_encode(const uint8_t* data, size_t size) {
   std::vector<uint8_t> out;
   out.reserve(size + size / 254 + 2);
@@ -143,6 +152,11 @@ void FrameDecoder::finish(std::vector<std::vector<uint8_t>>& payloads) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "CRC 0x%04X of a %zu-byte frame, computed 0x%04X", sent, n, crc);
       corrupt(buf);
+    } else if (payload_size(decoded_[0]) != 0 && payload_size(decoded_[0]) != n) {
+      // The CRC alone would pass a frame whose closing delimiter became 0x01 (COBS then adds a
+      // zero, and a CRC without final XOR carries over a trailing zero): the length rules it out.
+      corrupt("frame of type " + std::to_string(decoded_[0]) + " is " + std::to_string(n) + " bytes, expected " +
+              std::to_string(payload_size(decoded_[0])));
     } else {
       decoded_.resize(n);
       payloads.push_back(decoded_);

@@ -22,6 +22,9 @@ inline constexpr uint8_t kInfoFrame = hid::kFeatureReportId;  // the feature rep
 inline constexpr uint8_t kInfoRequest = 0x03;                 // host to board
 inline constexpr size_t kSampleFramePayload = 3 + hid::kSampleSize;  // type, version, report flags, sample
 inline constexpr size_t kInfoRequestPayload = 2;                     // type, version
+// The payload length of a frame type, CRC excluded; 0 for a type this host does not know (such
+// frames pass the decoder on their CRC alone, for the source to count).
+size_t payload_size(uint8_t type);
 // Longest COBS-encoded frame the decoder keeps; anything longer between two delimiters is garbage.
 inline constexpr size_t kMaxEncodedFrame = 128;
 

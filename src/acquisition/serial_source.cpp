@@ -57,7 +57,8 @@ bool SerialSource::read_info(std::string& error) {
     }
     payloads_.clear();
     decoder_.feed(bytes_.data(), bytes_.size(), payloads_);
-    for (const auto& p : payloads_) {
+    for (size_t i = 0; i < payloads_.size(); ++i) {
+      const auto& p = payloads_[i];
       if (p.empty() || p[0] != serial::kInfoFrame) continue;  // samples before the info cannot be read
       const auto parsed = hid::parse_feature_report(p.data(), p.size());
       if (!parsed.ok()) {
@@ -69,6 +70,7 @@ bool SerialSource::read_info(std::string& error) {
         return false;
       }
       config_ = parsed.value;
+      early_.assign(payloads_.begin() + long(i) + 1, payloads_.end());  // the samples right behind it
       return true;
     }
   }
@@ -122,8 +124,9 @@ SourceState SerialSource::read(std::vector<SourceReading>& out, int64_t deadline
     }
     ++stats_.reconnects;
     hid::mark_interruption(clock_, (now - last_data_ns_) / 1000);
-    return SourceState::kStreaming;
   }
+  for (const auto& p : early_) handle_payload(p, out);
+  early_.clear();
   const size_t before = out.size();
   for (int n = 0; n < kMaxReadsPerCall; ++n) {
     // Wait for data until the deadline; once a sample is in, only take what is already there.

@@ -90,6 +90,7 @@ class SerialSource : public SampleSource {
   uint32_t csv_last_t_ = 0;
   std::vector<uint8_t> bytes_;
   std::vector<std::vector<uint8_t>> payloads_;
+  std::vector<std::vector<uint8_t>> early_;  // frames that came with the device info
   std::vector<std::string> text_;
   std::vector<double> values_;
 
