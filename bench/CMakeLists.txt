@@ -32,3 +32,9 @@ set_target_properties(bench_filters bench_drift PROPERTIES RUNTIME_OUTPUT_DIRECT
 add_executable(bench_viz bench_viz.cpp)
 target_link_libraries(bench_viz PRIVATE forearm_viz CLI11::CLI11)
 set_target_properties(bench_viz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# Serial link (issue 14): throughput through a pty into forearm-acquire.
+add_executable(bench_serial bench_serial.cpp)
+target_link_libraries(bench_serial PRIVATE forearm_acquisition forearm_lab CLI11::CLI11 Threads::Threads)
+target_compile_definitions(bench_serial PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+set_target_properties(bench_serial PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -62,7 +62,9 @@ bool SerialSource::read_info(std::string& error) {
       if (p.empty() || p[0] != serial::kInfoFrame) continue;  // samples before the info cannot be read
       const auto parsed = hid::parse_feature_report(p.data(), p.size());
       if (!parsed.ok()) {
-        error = port_->name() + ": device info " + parsed.reason.substr(parsed.reason.find(':') + 1);
+        const std::string prefix = "feature report: ";  // the HID parser's words; here it is the device info
+        const bool has = parsed.reason.rfind(prefix, 0) == 0;
+        error = port_->name() + ": device info: " + (has ? parsed.reason.substr(prefix.size()) : parsed.reason);
         return false;
       }
       if (!serial_.empty() && parsed.value.serial != serial_) {
