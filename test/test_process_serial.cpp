@@ -8,6 +8,7 @@
 #include "acquisition/hid_report.hpp"
 #include "acquisition/serial_frame.hpp"
 #include "bus/lcm_connection.hpp"
+#include "support/pty_board.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/acquire_status_t.hpp"
@@ -20,11 +21,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fcntl.h>
 #include <mutex>
-#include <poll.h>
-#include <pty.h>
-#include <termios.h>
 #include <thread>
 #include <unistd.h>
 
@@ -36,63 +33,6 @@ namespace {
 using Bytes = std::vector<uint8_t>;
 using Clock = std::chrono::steady_clock;
 constexpr double kPiValue = 3.14159265358979323846;
-
-// One side of a pseudo-terminal, held by the "board"; `link` points at the side the host opens.
-class PtyBoard {
- public:
-  explicit PtyBoard(const std::string& link) {
-    char name[256];
-    if (openpty(&master_, &slave_, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
-    // Not inherited by forearm-acquire: a master held open there would never hang up.
-    ::fcntl(master_, F_SETFD, FD_CLOEXEC);
-    ::fcntl(slave_, F_SETFD, FD_CLOEXEC);
-    termios t{};
-    tcgetattr(slave_, &t);
-    cfmakeraw(&t);  // no echo, no line editing, no CR/LF translation: bytes as they are
-    tcsetattr(slave_, TCSANOW, &t);
-    const std::string tmp = link + ".new";
-    ::unlink(tmp.c_str());
-    if (::symlink(name, tmp.c_str()) != 0 || ::rename(tmp.c_str(), link.c_str()) != 0) {
-      throw std::runtime_error("cannot point " + link + " at " + name);
-    }
-  }
-  ~PtyBoard() { close(); }
-  void close() {
-    if (master_ >= 0) ::close(master_);
-    if (slave_ >= 0) ::close(slave_);
-    master_ = slave_ = -1;
-  }
-  void write(const Bytes& b) {
-    size_t done = 0;
-    while (done < b.size()) {
-      const ssize_t n = ::write(master_, b.data() + done, b.size() - done);
-      if (n <= 0) throw std::runtime_error("pty write failed");
-      done += size_t(n);
-    }
-  }
-  void write(const std::string& s) { write(Bytes(s.begin(), s.end())); }
-  // True when the host asked for the device info within the time.
-  bool wait_for_info_request(double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    std::vector<Bytes> frames;
-    while (Clock::now() < end) {
-      pollfd p{master_, POLLIN, 0};
-      if (::poll(&p, 1, 20) <= 0 || !(p.revents & POLLIN)) continue;
-      uint8_t buf[256];
-      const ssize_t n = ::read(master_, buf, sizeof buf);
-      if (n <= 0) continue;
-      decoder_.feed(buf, size_t(n), frames);
-      for (const Bytes& f : frames) {
-        if (f == serial::info_request_payload()) return true;
-      }
-    }
-    return false;
-  }
-
- private:
-  int master_ = -1, slave_ = -1;
-  serial::FrameDecoder decoder_;
-};
 
 hid::DeviceConfig board_config() {
   hid::DeviceConfig c;
