@@ -41,7 +41,8 @@ static void put_u32(uint8_t* p, uint32_t v) {
   p[3] = (uint8_t)(v >> 24);
 }
 
-static void write_sample(uint8_t* p, const fa_sample* s) {
+void fa_encode_sample(uint8_t out[FA_SAMPLE_SIZE], const fa_sample* s) {
+  uint8_t* p = out;
   uint8_t i;
   put_u16(p + 0, s->counter);
   put_u32(p + 2, s->timestamp_us);
@@ -65,7 +66,7 @@ void fa_encode_input_report(uint8_t out[FA_REPORT_SIZE], const fa_sample* sample
   out[2] = n;
   out[3] = report_flags;
   for (i = 0; i < n && i < FA_MAX_SAMPLES_PER_REPORT; ++i) {
-    write_sample(out + FA_SAMPLE_OFFSET + (uint16_t)i * FA_SAMPLE_SIZE, &samples[i]);
+    fa_encode_sample(out + FA_SAMPLE_OFFSET + (uint16_t)i * FA_SAMPLE_SIZE, &samples[i]);
   }
 }
 

@@ -66,6 +66,8 @@ extern const uint8_t fa_report_descriptor[FA_REPORT_DESCRIPTOR_SIZE];
 /* Input report 0x01 with n samples (1 or 2; the slot of an absent second sample is all zero). */
 void fa_encode_input_report(uint8_t out[FA_REPORT_SIZE], const fa_sample* samples, uint8_t n,
                             uint8_t report_flags);
+/* One sample's 30 bytes, as in an input report (and in a serial sample frame). */
+void fa_encode_sample(uint8_t out[FA_SAMPLE_SIZE], const fa_sample* sample);
 /* Feature report 0x02. */
 void fa_encode_feature_report(uint8_t out[FA_REPORT_SIZE], const fa_config* config);
 
