@@ -362,4 +362,13 @@ TEST(SerialProcess, BadPortIsOneLineNamingThePortAndWhatToCheck) {
                         {"no device-info frame from " + dir.path() + "/ttySILENT within 2 s", "--serial-format csv"});
 }
 
+TEST(SerialProcess, HelpShowsTheSerialOptionsWithAnExample) {
+  const CommandResult r = run_command({bin("forearm-acquire"), "--help"}, CommandOptions{20.0, {}, {}});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"--port", "--baud", "--serial-format", "--csv-units", "--csv-profile", "--csv-rate",
+                        "forearm-acquire --source serial --port /dev/ttyACM0"}) {
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+  }
+}
+
 }  // namespace
