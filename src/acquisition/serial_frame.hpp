@@ -77,8 +77,8 @@ class FrameDecoder {
   FrameStats stats_;
 };
 
-// Text mode: splits bytes into lines at '\n' (a '\r' before it is dropped). Lines longer than
-// kMaxLine are cut off and reported as such by parse_csv_line's caller through `overlong`.
+// Text mode: splits bytes into lines at '\n' (a '\r' before it is dropped). A line longer than
+// kMaxLine is dropped whole and counted in overlong().
 class LineSplitter {
  public:
   static constexpr size_t kMaxLine = 512;
