@@ -40,3 +40,8 @@ target_include_directories(bench_lsl_out PRIVATE ${CMAKE_SOURCE_DIR}/test)
 target_compile_definitions(bench_lsl_out PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            FOREARM_VENV_PYTHON="${FOREARM_PYTHON_VENV}")
 set_target_properties(bench_lsl_out PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# Serial link (issue 14): throughput through a pty into forearm-acquire.
+add_executable(bench_serial bench_serial.cpp)
+target_link_libraries(bench_serial PRIVATE forearm_acquisition forearm_lab CLI11::CLI11 Threads::Threads)
+target_compile_definitions(bench_serial PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+set_target_properties(bench_serial PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
