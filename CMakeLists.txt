@@ -87,6 +87,15 @@ target_link_libraries(forearm_lsl PUBLIC forearm_liblsl)
 
 forearm_library(forearm_acquisition acquisition)
 target_link_libraries(forearm_acquisition PUBLIC forearm_core forearm_bus forearm_lsl PkgConfig::HIDAPI)
+# The device profiles (data/devices/*.json) are compiled in for --device-profile NAME.
+file(GLOB device_profile_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/devices/*.json)
+set(device_profiles_cpp ${CMAKE_BINARY_DIR}/generated/device_profiles.cpp)
+add_custom_command(OUTPUT ${device_profiles_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${device_profiles_cpp} -DIN_DIR=${CMAKE_SOURCE_DIR}/data/devices
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_device_profiles.cmake
+  DEPENDS ${device_profile_files} ${CMAKE_SOURCE_DIR}/cmake/embed_device_profiles.cmake
+  COMMENT "embedding the device profiles")
+target_sources(forearm_acquisition PRIVATE ${device_profiles_cpp})
 
 forearm_library(forearm_tracker tracker)
 target_link_libraries(forearm_tracker PUBLIC forearm_core forearm_bus)
@@ -146,6 +155,7 @@ forearm_app(forearm-participant forearm_participant)
 forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
 forearm_app(forearm-record forearm_lab)
 forearm_app(forearm-calibrate forearm_bus)
+forearm_app(forearm-lsl-device forearm_acquisition)
 # forearm-report is Python (matplotlib): copied next to the other executables.
 configure_file(${CMAKE_SOURCE_DIR}/scripts/forearm_report.py ${CMAKE_BINARY_DIR}/bin/forearm-report COPYONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -3,6 +3,7 @@
 
 #include "acquisition/acquire_node.hpp"
 #include "acquisition/hid_cli.hpp"
+#include "acquisition/lsl_cli.hpp"
 #include "acquisition/replay_cli.hpp"
 #include "acquisition/sim_cli.hpp"
 #include "bus/cli.hpp"
@@ -13,7 +14,7 @@
 using namespace forearm;
 
 int main(int argc, char** argv) {
-  CLI::App app{"forearm-acquire: publish IMU samples from a simulated forearm IMU or a USB HID IMU board", "forearm-acquire"};
+  CLI::App app{"forearm-acquire: publish IMU samples from a simulated forearm IMU, a USB HID IMU board, an LSL stream or a recording", "forearm-acquire"};
   app.footer(
       "Example:\n"
       "  forearm-acquire --rate 1000 --motion demo --duration 8\n"
@@ -21,6 +22,9 @@ int main(int argc, char** argv) {
       "  forearm-acquire --list                                   # HID boards plugged in\n"
       "  forearm-acquire --source hid --device 1209:A055 --hid-capture raw.hidcap\n"
       "  forearm-acquire --source hid --hid-replay raw.hidcap     # the same reports again\n"
+      "  forearm-acquire --list --source lsl                      # LSL streams visible from here\n"
+      "  forearm-acquire --source lsl --lsl-imu \"name='ArmIMU'\"   # a device's LSL app\n"
+      "  forearm-acquire --source lsl --device-profile generic-imu --lsl-emg \"type='EMG'\"\n"
       "  forearm-acquire --replay session.lcmlog                  # a recorded session, in real time\n"
       "  forearm-acquire --replay rec.csv --speed 0               # a CSV, as fast as possible\n"
       "  forearm-acquire --replay session.lcmlog --replay-channel RIG2_IMU --channel-prefix SIM_\n"
@@ -33,21 +37,24 @@ int main(int argc, char** argv) {
   std::string source_kind = "sim";
   bool list = false;
   HidCliOptions hid;
-  app.add_option("--source", source_kind, "where samples come from: sim | hid (docs/hid_protocol.md) | replay (--replay FILE)")
+  app.add_option("--source", source_kind, "where samples come from: sim | hid (docs/hid_protocol.md) | lsl (Lab Streaming Layer) | replay (--replay FILE)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"sim", "hid", "replay"}));
-  app.add_flag("--list", list, "list the forearm HID boards plugged in, and exit");
+      ->check(CLI::IsMember({"sim", "hid", "lsl", "replay"}));
+  app.add_flag("--list", list, "list the forearm HID boards plugged in (with --source lsl: the LSL streams), and exit");
   add_hid_options(app, hid);
+  LslCliOptions lsl;
+  add_lsl_options(app, lsl);
   ReplayCliOptions replay;
   add_replay_options(app, replay);
 
   return bus::run_main(app, argc, argv, [&] {
-    if (list) return list_hid_devices(hid, stdout);
+    if (list) return source_kind == "lsl" ? list_lsl_streams(lsl, stdout) : list_hid_devices(hid, stdout);
     if (!replay.file.empty() && app.count("--source") == 0) source_kind = "replay";
     check_replay_options(replay, source_kind);
     if (!replay.export_csv.empty()) return run_replay_export(replay, s.bus, stdout, stderr);
     std::unique_ptr<SampleSource> source =
         source_kind == "hid"      ? make_hid_source(hid)
+        : source_kind == "lsl"    ? make_lsl_source(lsl, sim.duration_s)
         : source_kind == "replay" ? make_replay_source(replay, s.bus, &s.motion_name)
                                   : make_sim_source(sim, &s.motion_name);
     bus::install_shutdown_handler();

@@ -19,7 +19,7 @@ foreach(src ${test_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE forearm_test_support GTest::gtest_main)
   add_dependencies(${name} forearm-acquire forearm-track forearm-viz forearm-lab forearm-record forearm-allan
-                   forearm-calibrate forearm-task forearm-participant)
+                   forearm-calibrate forearm-task forearm-participant forearm-lsl-device)
   # Tests named *_process_* start real processes on a real bus: run them one at a time.
   if(name MATCHES "_process_")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)

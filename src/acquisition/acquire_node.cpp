@@ -54,8 +54,24 @@ class AcquireNode {
   }
 
  private:
+  // One publish path for every reading: its IMU sample (with truth) when it has one, its EMG
+  // envelopes when it has them; both on the reading's own device and host times.
   void publish(const SourceReading& r) {
-    imu_.utime = bus::host_utime();
+    const int64_t utime = r.host_utime ? *r.host_utime : bus::host_utime();
+    if (r.has_imu) publish_imu(r, utime);
+    if (!r.emg_v.empty()) {
+      emg_.utime = utime;
+      emg_.seq = emg_seq_++;
+      emg_.device_time_us = r.imu.device_time_us;
+      emg_.num_channels = int32_t(r.emg_v.size());
+      emg_.envelope_v = r.emg_v;
+      emg_.flags = (r.flags & imu_sample_t::FLAG_SIMULATED) ? emg_sample_t::FLAG_SIMULATED : 0;
+      lcm_->publish(ch_.emg(), &emg_);
+    }
+  }
+
+  void publish_imu(const SourceReading& r, int64_t utime) {
+    imu_.utime = utime;
     imu_.seq = imu_seq_;
     imu_.device_time_us = r.imu.device_time_us;
     imu_.device_counter = r.imu.counter;
@@ -82,15 +98,6 @@ class AcquireNode {
       bus::to_array(r.truth->accel_bias_m_s2, truth_.accel_bias_m_s2);
       truth_.temperature_c = r.truth->temperature_c;
       lcm_->publish(ch_.imu_truth(), &truth_);
-    }
-    if (!r.emg_v.empty()) {
-      emg_.utime = imu_.utime;
-      emg_.seq = emg_seq_++;
-      emg_.device_time_us = r.imu.device_time_us;
-      emg_.num_channels = int32_t(r.emg_v.size());
-      emg_.envelope_v = r.emg_v;
-      emg_.flags = (r.flags & imu_sample_t::FLAG_SIMULATED) ? emg_sample_t::FLAG_SIMULATED : 0;
-      lcm_->publish(ch_.emg(), &emg_);
     }
     ++imu_seq_;
     ++published_;

@@ -1,5 +1,5 @@
 #pragma once
-// Where samples come from: the simulator, a USB HID device, or a recording. forearm-acquire
+// Where samples come from: the simulator, a USB HID device, an LSL stream, or a recording. forearm-acquire
 // publishes whatever a SampleSource yields, the same way for each, so the rest of the system
 // cannot tell them apart (except by the device id and the FLAG_SIMULATED bit).
 //
@@ -18,11 +18,15 @@
 namespace forearm {
 
 struct SourceReading {
-  ImuSample imu;
+  ImuSample imu;                   // imu.device_time_us is the reading's device time in either case
+  bool has_imu = true;             // false: EMG only (a device whose EMG streams on its own clock)
   int32_t flags = 0;               // imu_sample_t::FLAG_* bits
   std::optional<ImuTruth> truth;   // simulated sources only
   std::vector<double> emg_v;       // EMG envelopes that came with this sample, if any
   std::optional<Vec3> mag_ut;      // magnetometer, when the device has a valid reading
+  // Host time of the reading (µs since the epoch), when the source knows it better than "now"
+  // (e.g. LSL's timestamps mapped to the host clock); unset: the node stamps the publish time.
+  std::optional<int64_t> host_utime;
 };
 
 enum class SourceState {
@@ -35,7 +39,7 @@ class SampleSource {
  public:
   virtual ~SampleSource() = default;
 
-  virtual std::string kind() const = 0;       // "sim", "hid", "replay"
+  virtual std::string kind() const = 0;       // "sim", "hid", "lsl", "replay"
   virtual std::string device_id() const = 0;  // serial, "sim:<seed>", or the log's device id
   virtual double rate_hz() const = 0;         // nominal output rate
 

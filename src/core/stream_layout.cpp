@@ -166,4 +166,8 @@ ImuSample imu_sample(const ImuLayout& l, const double* v) {
   return s;
 }
 
+std::array<double, 2> emg_values(const EmgLayout& l, const double* v) {
+  return {v[l.channels[0]] * l.scale[0], v[l.channels[1]] * l.scale[1]};
+}
+
 }  // namespace forearm

@@ -62,5 +62,8 @@ EmgLayout emg_layout(const StreamShape& stream, const EmgProfile* profile);
 
 // One stream sample (channel_count values) as an IMU sample; the caller sets time and counter.
 ImuSample imu_sample(const ImuLayout& layout, const double* values);
+// One stream sample as the two EMG values u1, u2 in V (raw sEMG when layout.raw: the caller
+// computes the envelope, core/emg_envelope.hpp).
+std::array<double, 2> emg_values(const EmgLayout& layout, const double* values);
 
 }  // namespace forearm

@@ -175,11 +175,22 @@ double Inlet::time_correction(double timeout_s, double* uncertainty_s) {
 
 PullStatus Inlet::pull_chunk(std::vector<double>& values, std::vector<double>& timestamps, double timeout_s) {
   constexpr size_t kSamples = 1024;
-  data_buf_.resize(kSamples * size_t(std::max(channels_, 1)));
+  const size_t channels = size_t(std::max(channels_, 1));
+  data_buf_.resize(kSamples * channels);
   stamp_buf_.resize(kSamples);
   int32_t ec = 0;
+  // Wait for the first sample alone: lsl_pull_chunk_d with a timeout waits until its whole buffer
+  // is full, which would hold every sample back by up to the timeout.
+  if (timeout_s > 0.0) {
+    const double t = lsl_pull_sample_d(handle_, data_buf_.data(), int32_t(channels_), timeout_s, &ec);
+    if (ec == lsl_lost_error) return PullStatus::kLost;
+    if (ec != 0) fail("cannot read the stream");
+    if (t == 0.0) return PullStatus::kOk;  // nothing in time
+    values.insert(values.end(), data_buf_.begin(), data_buf_.begin() + long(channels_));
+    timestamps.push_back(t);
+  }
   const unsigned long n = lsl_pull_chunk_d(handle_, data_buf_.data(), stamp_buf_.data(), data_buf_.size(),
-                                           stamp_buf_.size(), timeout_s, &ec);
+                                           stamp_buf_.size(), 0.0, &ec);
   const size_t samples = channels_ > 0 ? n / size_t(channels_) : 0;
   values.insert(values.end(), data_buf_.begin(), data_buf_.begin() + long(samples * size_t(channels_)));
   timestamps.insert(timestamps.end(), stamp_buf_.begin(), stamp_buf_.begin() + long(samples));

@@ -95,6 +95,7 @@ unsigned long lsl_pull_chunk_d(lsl_inlet in, double* data_buffer, double* timest
                                unsigned long data_buffer_elements, unsigned long timestamp_buffer_elements,
                                double timeout, int32_t* ec);
 double lsl_pull_sample_str(lsl_inlet in, char** buffer, int32_t buffer_elements, double timeout, int32_t* ec);
+double lsl_pull_sample_d(lsl_inlet in, double* buffer, int32_t buffer_elements, double timeout, int32_t* ec);
 uint32_t lsl_samples_available(lsl_inlet in);
 
 // resolver.h
