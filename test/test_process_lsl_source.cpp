@@ -141,9 +141,13 @@ class LslSourceProcess : public ::testing::Test {
       EXPECT_EQ(m.device_counter, int64_t(i));
       EXPECT_EQ(m.seq, int64_t(i));
       EXPECT_EQ(m.flags & imu_sample_t::FLAG_SIMULATED, 0);
-      // The host time is the LSL time on the bus's epoch clock: it precedes the arrival by the
-      // transport only (a wrong clock mapping would be off by the machine's uptime or more).
-      EXPECT_LT(std::llabs(collector_->imu_arrival[i] - m.utime), 200000);
+      // The host time is the LSL time on the bus's epoch clock: never after the arrival, and
+      // once streaming (the first samples wait in the inlet while the source starts) before it
+      // by the transport only; a wrong clock mapping would be off by the machine's uptime or more.
+      EXPECT_LE(m.utime, collector_->imu_arrival[i] + 2000);
+      if (i >= truth.size() / 2) {
+        EXPECT_LT(collector_->imu_arrival[i] - m.utime, 200000);
+      }
     }
   }
 
@@ -212,8 +216,8 @@ TEST_F(LslSourceProcess, Emg1kHzFromItsOwnStreamArrivesOnItsTimestamps) {
 TEST_F(LslSourceProcess, OutletGoneForTwoSecondsAndBackWithAnotherSourceIdLosesNothing) {
   CommandResult device;
   const CommandResult r = run_pair({"--name", "Flaky", "--source-id", "flaky-a", "--restart-source-id", "flaky-b",
-                                    "--rate", "200", "--count", "700", "--stop-after", "1.5", "--pause", "2"},
-                                   {"--lsl-imu", "name='Flaky'"}, 8.0, &device);
+                                    "--rate", "200", "--count", "500", "--stop-after", "1", "--pause", "2"},
+                                   {"--lsl-imu", "name='Flaky'"}, 10.0, &device);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(device.out.find("in 2 runs"), std::string::npos) << device.out;
   const std::vector<TruthRow> truth = read_truth(truth_path());

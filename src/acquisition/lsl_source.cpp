@@ -99,8 +99,11 @@ class LslStreamReader {
         }
       }
     }
-    inlet->open(5.0);
+    // The clock offset first (its first estimate takes a few round trips), the data last: a
+    // device's app may start pushing when the data connection opens, and those samples would
+    // wait in the inlet meanwhile.
     time_correction_s_ = inlet->time_correction(5.0);
+    inlet->open(5.0);
     epoch_offset_s_ = lsl::epoch_minus_local_clock_s();
     next_refresh_ns_ = bus::monotonic_ns() + kRefreshNs;
     inlet_ = std::move(inlet);
