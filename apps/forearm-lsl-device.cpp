@@ -43,6 +43,7 @@ struct Options {
   double wait_consumer_s = 10.0;
   std::string truth;
   uint64_t seed = 1;
+  bool until_unconsumed = false;
 };
 
 // One sample's values in SI (rad/s, m/s², V) and its time since the first sample.
@@ -154,8 +155,13 @@ class Device {
     int64_t k = 0;
     std::vector<double> chunk, stamps;
     std::uniform_real_distribution<double> jitter(0.6, 1.4);
+    bool had_consumer = false;
     while (!bus::shutdown_requested()) {
       if (o_.count > 0 && k >= o_.count) break;
+      if (o_.until_unconsumed && (k & 63) == 0) {  // the rig that read it has stopped
+        if (outlet->has_consumers()) had_consumer = true;
+        else if (had_consumer) break;
+      }
       if (!recorded_.empty() && size_t(k) >= recorded_.size()) break;
       const double elapsed = lsl::local_clock() - run_start;
       if (o_.duration_s > 0 && lsl::local_clock() - first_start >= o_.duration_s) break;
@@ -220,6 +226,10 @@ class Device {
                 spec.nominal_rate_hz > 0 ? (std::to_string(int(std::lround(spec.nominal_rate_hz))) + " Hz").c_str() : "irregular rate");
     std::fflush(stdout);
     if (o_.wait_consumer_s > 0 && !outlet->wait_for_consumers(o_.wait_consumer_s)) {
+      if (o_.until_unconsumed) {
+        throw std::runtime_error("no consumer of '" + spec.name + "' within " + std::to_string(o_.wait_consumer_s) +
+                                 " s (--until-unconsumed)");
+      }
       std::printf("forearm-lsl-device: no consumer within %.1f s; streaming anyway\n", o_.wait_consumer_s);
       std::fflush(stdout);
     }
@@ -283,6 +293,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--truth", o.truth, "write every sample pushed (run, k, LSL timestamp, values as sent) to this CSV");
   app.add_option("--seed", o.seed, "seed of the irregular spacing")->capture_default_str();
+  app.add_flag("--until-unconsumed", o.until_unconsumed, "stop when the last inlet that was reading goes away");
   return bus::run_main(app, argc, argv, [&] {
     bus::install_shutdown_handler();
     Device device(o);
