@@ -8,7 +8,12 @@ add_executable(bench_latency bench_latency.cpp)
 target_link_libraries(bench_latency PRIVATE forearm_lab forearm_bus CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bench_latency PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
-set_target_properties(bench_orientation_update bench_latency PROPERTIES
+# The LSL source (issue 13): LSL sample -> IMU message latency and CPU at 1 kHz.
+add_executable(bench_lsl_source bench_lsl_source.cpp)
+target_link_libraries(bench_lsl_source PRIVATE forearm_lab forearm_bus CLI11::CLI11 Threads::Threads)
+target_compile_definitions(bench_lsl_source PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+
+set_target_properties(bench_orientation_update bench_latency bench_lsl_source PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 add_executable(bench_allan bench_allan.cpp)

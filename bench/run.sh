@@ -21,6 +21,9 @@ echo "-- the same with the full control stack (EKF + bias estimation, second-ord
 "$build/bench/bench_latency" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --full-stack \
   --out "$out/latency_full_stack.json"
 echo
+echo "== LSL source: LSL sample -> IMU message at 1 kHz for ${FOREARM_BENCH_LATENCY_S:-60} s, 0 lost, next to the simulator; CPU of the source =="
+"$build/bench/bench_lsl_source" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --out "$out/lsl_source.json"
+echo
 echo "== overlapping ADEV, 12 h at 100 Hz x 6 axes, 92 log-spaced tau, with intervals =="
 "$build/bench/bench_allan" --write-raw "$out/imu_12h_100hz.f64" --out "$out/allan.json"
 echo "-- whole process: forearm-allan on the raw float64 file (207 MB) --"
