@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
 
   // LSL on this machine only, in a session of this run's own.
   const std::string cfg = "/tmp/forearm-bench-lsl-" + std::to_string(getpid()) + ".cfg";
-  std::ofstream(cfg) << "[ports]\nIPv6 = disable\n[multicast]\nResolveScope = machine\nMulticastMinRTT = 0.05\n"
+  std::ofstream(cfg) << "[ports]\nIPv6 = disable\n[multicast]\nResolveScope = machine\n[tuning]\nMulticastMinRTT = 0.05\n"
                         "[lab]\nKnownPeers = {127.0.0.1}\nSessionID = bench-lsl-" << getpid() << "\n[log]\nlevel = -2\n";
   setenv("LSLAPICFG", cfg.c_str(), 1);
   bus::install_shutdown_handler();
