@@ -272,7 +272,7 @@ TEST(HidProcess, BadInputIsOneClearLine) {
   {  // an option value CLI11 rejects: its own message (plus its "Run with --help" hint)
     const CommandResult r = run_command({bin("forearm-acquire"), "--source", "usb"}, CommandOptions{20.0, {}, {}});
     EXPECT_NE(r.exit_code, 0);
-    EXPECT_NE(r.err.find("--source: usb not in {sim,hid,replay}"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--source: usb not in {sim,hid,lsl,replay}"), std::string::npos) << r.err;
   }
   TempDir dir("hid-bad");
   const std::string bad = dir.path() + "/bad.hidcap";
