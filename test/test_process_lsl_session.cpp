@@ -1,5 +1,5 @@
 // Whole forearm-lab sessions driven by LSL devices in other processes (forearm-lsl-device):
-// a prosthesis TAC with the IMU control whose forearm IMU is an LSL outlet replaying a recording,
+// a cursor TAC with the IMU control whose forearm IMU is an LSL outlet replaying a recording,
 // and the four-channel sEMG control whose electrodes are an LSL EMG outlet (with an LSL IMU
 // beside it, which activation needs). The source is given as forearm-acquire options
 // (--acquire-arg=--source=lsl …); the recorded session must hold the LSL samples as they were
@@ -101,7 +101,7 @@ bool has_arg(const nlohmann::json& args, const std::string& want) {
   return false;
 }
 
-TEST_F(LslSessionProcess, ProsthesisTaskWithTheImuControlFromAnLslOutletReplayingARecording) {
+TEST_F(LslSessionProcess, CursorTaskWithTheImuControlFromAnLslOutletReplayingARecording) {
   TempDir dir("lslsession");
   const std::string url = isolated_lcm_url();
   const std::string prefix = "LSLSES" + std::to_string(getpid()) + "_";
@@ -109,11 +109,11 @@ TEST_F(LslSessionProcess, ProsthesisTaskWithTheImuControlFromAnLslOutletReplayin
   write_recording(recording, 60.0, 200.0);
   Device device({"--name", "LabIMU", "--replay", recording, "--format", "float32", "--chunk", "4", "--truth", truth});
 
-  ClickingParticipant participant(url, bus::Channels{prefix});
+  ClickingParticipant participant(url, bus::Channels{prefix}, true);
   std::atomic<bool> stop{false};
   std::thread clicker([&] { participant.run_until(stop); });
   const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", dir.path() + "/sessions", "--task", "prosthesis", "--device", "imu",
+      {bin("forearm-lab"), "--session-root", dir.path() + "/sessions", "--task", "cursor", "--device", "imu",
        "--participant", "P07", "--group", "able-bodied", "--runs", "1", "--trials-per-run", "2", "--timeout-s", "2",
        "--autostart", "--headless", "--frame-every-s", "1", "--acquire-arg=--source=lsl",
        "--acquire-arg=--lsl-imu=name='LabIMU'", "--lcm-url", url, "--channel-prefix", prefix},

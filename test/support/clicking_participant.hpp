@@ -1,7 +1,9 @@
 #pragma once
 // A test participant for TAC sessions who clicks (CONTROL_CMD ACTIVATE) once per trial, when the
-// runner reports the set-point at the trial's start, and again if nothing happened within 0.5 s,
-// but never moves; it counts its clicks, the switch-offs and the PHASE_DONE states it saw.
+// runner reports the set-point at the trial's start (prosthesis task) or, with when_asked, when
+// the runner asks for it ("click to start": the cursor task's targets have no start
+// configuration), and again if nothing happened within 0.5 s; it never moves. It counts its
+// clicks, the switch-offs and the PHASE_DONE states it saw.
 
 #include "bus/channels.hpp"
 #include "bus/clock.hpp"
@@ -20,7 +22,8 @@ namespace forearm::test {
 
 class ClickingParticipant {
  public:
-  ClickingParticipant(const std::string& url, const bus::Channels& ch) : lcm_(bus::open_lcm(url)), ch_(ch) {
+  ClickingParticipant(const std::string& url, const bus::Channels& ch, bool when_asked = false)
+      : lcm_(bus::open_lcm(url)), ch_(ch), when_asked_(when_asked) {
     bus::subscribe(*lcm_, ch_.task_state(), &ClickingParticipant::on_state, this);
     bus::subscribe(*lcm_, ch_.setpoint(), &ClickingParticipant::on_setpoint, this);
   }
@@ -34,7 +37,8 @@ class ClickingParticipant {
     if (m->phase == task_state_t::PHASE_DONE) ++done_states;
     const int key = m->run * 1000 + m->trial;
     const double off = std::hypot(m->cursor_rad[0] - m->start_rad[0], m->cursor_rad[1] - m->start_rad[1]);
-    if (m->phase != task_state_t::PHASE_WAITING || off > 1e-6) return;
+    if (m->phase != task_state_t::PHASE_WAITING) return;
+    if (when_asked_ ? m->message != "click to start" : off > 1e-6) return;
     // Like a person, click again if nothing happened (e.g. the tracker was not tracking yet).
     const int64_t now = bus::host_utime();
     if (key == clicked_key_ && now - clicked_utime_ < 500'000) return;
@@ -53,6 +57,7 @@ class ClickingParticipant {
   }
   std::unique_ptr<lcm::LCM> lcm_;
   bus::Channels ch_;
+  bool when_asked_ = false;
   int clicked_key_ = -1;
   int64_t clicked_utime_ = 0;
   bool was_active_ = false;
