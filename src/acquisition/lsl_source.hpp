@@ -61,7 +61,8 @@ class LslSource : public SampleSource {
   std::string message() const override;
   int64_t device_gaps() const override;
 
-  // For the node's reading thread and the stream threads: new readings (under the lock).
+  // Called by the stream threads: readings to hand to the next read(), and a state change
+  // (loss, error) that read() must report at once.
   void deliver(std::vector<SourceReading>& readings);
   void wake();
 
