@@ -513,6 +513,6 @@ int main(int argc, char** argv) {
   app.add_option("--plot-script", o.plot_script, "path of allan_plots.py");
   app.add_option("--python", o.python, "Python interpreter for the plots (default /usr/bin/python3, else python3)");
   app.add_flag("--quiet", o.quiet, "no progress output");
-  bus::add_xdf_options(app, o.xdf_stream, o.device_profile);
+  bus::add_xdf_options(app, o.xdf_stream, &o.device_profile);
   return bus::run_main(app, argc, argv, [&] { return run(o); });
 }

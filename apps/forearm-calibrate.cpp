@@ -229,7 +229,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 10.0))->capture_default_str();
   app.add_flag("--no-gyro-fit", o.no_gyro_fit, "gyro bias only (the record has no rotations between poses)");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
-  bus::add_xdf_options(app, o.xdf_stream, o.device_profile);
+  bus::add_xdf_options(app, o.xdf_stream, &o.device_profile);
 
   return bus::run_main(app, argc, argv, [&] {
     auto progress = [&](const std::string& line) {

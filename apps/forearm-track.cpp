@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
                  "(t,ax,ay,az,gx,gy,gz) or an XDF file's IMU stream instead of the bus")
       ->check(CLI::ExistingFile);
   std::string xdf_stream, device_profile;
-  bus::add_xdf_options(app, xdf_stream, device_profile, "XDF input (--replay)");
+  bus::add_xdf_options(app, xdf_stream, &device_profile, "XDF input (--replay)");
   app.add_option("--out", replay_output,
                  "with --replay: CSV of t,qw,qx,qy,qz, bias estimates, stillness and set-points");
   bool position = false, no_zupt = false;

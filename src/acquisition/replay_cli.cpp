@@ -27,7 +27,8 @@ void add_replay_options(CLI::App& app, ReplayCliOptions& o) {
                  "write the IMU samples of --replay to this CSV (the columns above) instead of publishing, "
                  "and exit")
       ->group(group);
-  bus::add_xdf_options(app, o.xdf.stream, o.xdf.device_profile, group);
+  // --device-profile is the LSL source's option (lsl_cli), which forearm-acquire copies here.
+  bus::add_xdf_options(app, o.xdf.stream, nullptr, group);
 }
 
 std::string replay_imu_channel(const ReplayCliOptions& o, const bus::NodeOptions& node) {

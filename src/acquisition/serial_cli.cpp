@@ -1,7 +1,7 @@
 #include "acquisition/serial_cli.hpp"
 
 #include "acquisition/serial_source.hpp"
-#include "core/device_profile.hpp"
+#include "core/device_profiles.hpp"
 
 #include <stdexcept>
 
@@ -15,7 +15,7 @@ void add_serial_options(CLI::App& app, SerialCliOptions& o) {
       ->capture_default_str()
       ->check(CLI::IsMember({"frames", "csv"}));
   app.add_option("--csv-units", o.csv_units, "units of the CSV's rate and acceleration columns, e.g. deg/s,g");
-  app.add_option("--csv-profile", o.csv_profile, "device profile (JSON) for the CSV columns: imu units and axes");
+  app.add_option("--csv-profile", o.csv_profile, "device profile for the CSV columns (imu units and axes): a JSON file or a shipped one (data/devices/)");
   app.add_option("--csv-rate", o.csv_rate_hz, "the CSV board's nominal rate in Hz, to count lost lines as gaps")
       ->check(CLI::Range(0.0, 100000.0));
 }
@@ -58,7 +58,7 @@ ImuLayout csv_layout(const SerialCliOptions& o) {
   const char* labels[7] = {"t_us", "gx", "gy", "gz", "ax", "ay", "az"};
   for (int i = 0; i < 7; ++i) shape.channels.push_back({labels[i], i == 0 ? "us" : i < 4 ? gyro_unit : accel_unit});
   if (o.csv_profile.empty()) return imu_layout(shape, nullptr);
-  const DeviceProfile profile = load_device_profile(o.csv_profile);
+  const DeviceProfile profile = find_device_profile(o.csv_profile);
   if (!profile.imu) throw std::runtime_error(o.csv_profile + ": imu: missing; the CSV columns need an imu section");
   return imu_layout(shape, &*profile.imu);
 }

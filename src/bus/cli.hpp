@@ -12,16 +12,18 @@
 namespace forearm::bus {
 
 // The options of an XDF input (core/xdf_record.hpp), worded once for every tool that reads one.
-inline void add_xdf_options(CLI::App& app, std::string& stream, std::string& device_profile,
+// device_profile may be null where the executable has a --device-profile of its own for every
+// input (forearm-acquire: the LSL source's), which then serves the XDF stream too.
+inline void add_xdf_options(CLI::App& app, std::string& stream, std::string* device_profile,
                             const std::string& group = "XDF input") {
   app.add_option("--xdf-stream", stream,
                  "XDF input: the IMU stream, name=NAME, type=TYPE, source_id=ID or id=N (default: the one "
                  "stream of type IMU)")
       ->group(group);
-  app.add_option("--device-profile", device_profile,
-                 "XDF input: device profile (JSON) naming the IMU channels and units of a stream whose "
-                 "desc/channels metadata does not")
-      ->check(CLI::ExistingFile)
+  if (!device_profile) return;
+  app.add_option("--device-profile", *device_profile,
+                 "XDF input: device profile naming the IMU channels and units of a stream whose "
+                 "desc/channels metadata does not: a JSON file, or a shipped one (data/devices/, e.g. generic-imu)")
       ->group(group);
 }
 

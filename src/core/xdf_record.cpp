@@ -1,6 +1,6 @@
 #include "core/xdf_record.hpp"
 
-#include "core/device_profile.hpp"
+#include "core/device_profiles.hpp"
 #include "core/stream_layout.hpp"
 
 #include <algorithm>
@@ -43,7 +43,7 @@ Opened open_imu(const std::string& path, const RecordReadSettings& s) {
   if (st.format == XdfFormat::kString) throw std::runtime_error(what + " holds strings (markers), not IMU samples; " + kPickHint);
   std::optional<ImuProfile> profile;
   if (!s.device_profile.empty()) {
-    const DeviceProfile p = load_device_profile(s.device_profile);
+    const DeviceProfile p = find_device_profile(s.device_profile);
     if (!p.imu) throw std::runtime_error(s.device_profile + ": imu: the device profile has no \"imu\" section");
     profile = p.imu;
   }
