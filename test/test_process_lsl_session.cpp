@@ -131,6 +131,11 @@ TEST_F(LslSessionProcess, CursorTaskWithTheImuControlFromAnLslOutletReplayingARe
   const nlohmann::json m = nlohmann::json::parse(std::ifstream(session / "manifest.json"));
   EXPECT_TRUE(has_arg(m["run"]["acquire_args"], "--source=lsl")) << m["run"].dump();
   EXPECT_EQ(m["outcome"], "completed");
+  // What the session heard, not only what it asked for: the source's kind and device id from
+  // ACQUIRE_STATUS, and samples without FLAG_SIMULATED.
+  EXPECT_EQ(m["source"]["kind"], "lsl") << m["source"].dump();
+  EXPECT_EQ(m["source"]["device_ids"], nlohmann::json::array({"lsl:LabIMU"})) << m["source"].dump();
+  EXPECT_EQ(m["source"]["simulated"], false) << m["source"].dump();
 
   const SessionLog log = read_session_log((session / "session.lcmlog").string(), bus::Channels{prefix});
   ASSERT_FALSE(log.acquire_status.empty());
@@ -183,6 +188,7 @@ TEST_F(LslSessionProcess, FourChannelControlFromAnLslEmgOutlet) {
   const nlohmann::json m = nlohmann::json::parse(std::ifstream(session / "manifest.json"));
   EXPECT_TRUE(has_arg(m["run"]["acquire_args"], "--source=lsl")) << m["run"].dump();
   EXPECT_TRUE(has_arg(m["run"]["acquire_args"], "--lsl-emg=name='LabEMG'")) << m["run"].dump();
+  EXPECT_EQ(m["source"]["kind"], "lsl") << m["source"].dump();
 
   const SessionLog log = read_session_log((session / "session.lcmlog").string(), bus::Channels{prefix});
   ASSERT_FALSE(log.acquire_status.empty());
