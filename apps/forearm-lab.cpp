@@ -111,9 +111,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-restarts", s.max_restarts, "restarts of a crashed viz, source or simulated participant "
                  "per block before the session stops")->capture_default_str()->check(CLI::Range(0, 100));
   std::string source;
-  app.add_option("--source", source, "the IMU source, forearm-acquire's --source: sim | hid | lsl | replay; "
+  app.add_option("--source", source, "the IMU source, forearm-acquire's --source: sim | hid | serial | lsl | replay; "
                  "required for a task or protocol with a participant; its options go through --acquire-arg")
-      ->check(CLI::IsMember({"sim", "hid", "lsl", "replay"}));
+      ->check(CLI::IsMember({"sim", "hid", "serial", "lsl", "replay"}));
   app.add_flag("--lsl-out", s.lsl_out,
                "also run forearm-lsl-out: set-points, orientation and task events as LSL outlets for LabRecorder");
   app.add_option("--acquire-arg", s.acquire_args,

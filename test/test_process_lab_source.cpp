@@ -110,7 +110,7 @@ TEST(LabSourceProcess, AParticipantsSessionWithoutASourceStopsBeforeAnythingStar
     const CommandResult r = run_command(argv, CommandOptions{30.0, {{"DISPLAY", std::nullopt}}, {}});
     EXPECT_NE(r.exit_code, 0) << r.out;
     EXPECT_EQ(r.err,
-              "forearm-lab: error: a session with a participant needs its IMU source: --source hid|lsl|replay "
+              "forearm-lab: error: a session with a participant needs its IMU source: --source hid|serial|lsl|replay "
               "(its options as --acquire-arg=...), or --source sim for a simulated sensor (then a SIMULATED "
               "SENSOR banner is shown)\n");
     EXPECT_EQ(r.out.find("started"), std::string::npos) << r.out;

@@ -24,7 +24,7 @@ std::string error_of(const std::string& source, const std::vector<std::string>& 
 
 TEST(SessionSourceChoice, AParticipantsSessionWithoutASourceIsAnErrorNamingTheOptions) {
   const std::string e = error_of("", {}, true);
-  for (const char* word : {"--source hid|lsl|replay", "--source sim", "SIMULATED SENSOR", "participant"})
+  for (const char* word : {"--source hid|serial|lsl|replay", "--source sim", "SIMULATED SENSOR", "participant"})
     EXPECT_NE(e.find(word), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << "one line";
   // Options of the simulator alone do not name a source.

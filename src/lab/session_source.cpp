@@ -53,7 +53,7 @@ SourceChoice choose_session_source(const std::string& source, const std::vector<
   }
   if (participant_present && !c.named)
     throw std::invalid_argument(
-        "a session with a participant needs its IMU source: --source hid|lsl|replay (its options as "
+        "a session with a participant needs its IMU source: --source hid|serial|lsl|replay (its options as "
         "--acquire-arg=...), or --source sim for a simulated sensor (then a SIMULATED SENSOR banner is shown)");
   if (c.kind == "replay" && !replay_file)
     throw std::invalid_argument("--source replay needs the recording: add --acquire-arg=--replay=FILE");

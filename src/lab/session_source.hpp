@@ -23,7 +23,7 @@
 namespace forearm::lab {
 
 // forearm-acquire's --source kinds forearm-lab passes on.
-inline constexpr const char* kSourceKinds[] = {"sim", "hid", "lsl", "replay"};
+inline constexpr const char* kSourceKinds[] = {"sim", "hid", "serial", "lsl", "replay"};
 
 struct SourceChoice {
   std::string kind;     // sim | hid | lsl | replay
