@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   AcquireNodeSettings s;
   SimCliOptions sim;
   bus::add_node_options(app, s.bus);
+  add_acquire_node_options(app, s);
   add_sim_options(app, sim);
   std::string source_kind = "sim";
   bool list = false;
@@ -60,10 +61,15 @@ int main(int argc, char** argv) {
     check_replay_options(replay, source_kind);
     check_serial_options(serial, source_kind);
     if (!replay.export_csv.empty()) return run_replay_export(replay, s.bus, stdout, stderr);
+    if (source_kind == "sim") {
+      // The simulator counts its samples (duration·rate + 1, in simulated time), so it ends itself.
+      sim.duration_s = s.duration_s;
+      s.duration_s = 0.0;
+    }
     std::unique_ptr<SampleSource> source =
         source_kind == "hid"      ? make_hid_source(hid)
         : source_kind == "serial" ? make_serial_source(serial, hid.backoff_initial_s, hid.backoff_max_s)
-        : source_kind == "lsl"    ? make_lsl_source(lsl, sim.duration_s)
+        : source_kind == "lsl"    ? make_lsl_source(lsl)
         : source_kind == "replay" ? make_replay_source(replay, s.bus, &s.motion_name)
                                   : make_sim_source(sim, &s.motion_name);
     bus::install_shutdown_handler();

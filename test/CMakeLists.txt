@@ -38,3 +38,15 @@ foreach(src ${test_sources})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
   endif()
 endforeach()
+
+# The hidapi test double (test/hidapi_double/hidapi_double.c): a shared library that
+# test_process_hid_double loads into the real forearm-acquire with LD_PRELOAD.
+add_library(forearm_hidapi_double SHARED ${CMAKE_CURRENT_SOURCE_DIR}/hidapi_double/hidapi_double.c
+            ${CMAKE_SOURCE_DIR}/firmware/protocol/forearm_hid_report.c)
+set_target_properties(forearm_hidapi_double PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_include_directories(forearm_hidapi_double PRIVATE ${CMAKE_SOURCE_DIR}/firmware ${HIDAPI_INCLUDE_DIRS})
+if(TARGET test_process_hid_double)
+  add_dependencies(test_process_hid_double forearm_hidapi_double)
+  target_compile_definitions(test_process_hid_double PRIVATE
+    FOREARM_HIDAPI_DOUBLE="$<TARGET_FILE:forearm_hidapi_double>")
+endif()

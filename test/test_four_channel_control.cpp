@@ -124,3 +124,22 @@ TEST(FourChannelControl, BadSettingsAreNamed) {
 }
 
 }  // namespace
+
+namespace {
+
+// A channel that was not measured (NaN on EMG, FLAG_CHANNEL_MISSING) drives nothing; the other
+// still drives with its own proportional speed, in its own direction.
+TEST(FourChannelControl, AMissingChannelDrivesNothingAndLeavesTheOtherAlone) {
+  const FourChannelSettings s = settings();
+  FourChannelState st;
+  // U2 = 0.3 V alone: -(0.3 - 0.1) / (0.5 - 0.1) * 2 rad/s = -1 rad/s, whatever U1 (missing) is.
+  auto out = run(s, st, 0, 0.5, [](double) { return std::pair{NAN, 0.3}; });
+  EXPECT_NEAR(out.velocity_rad_s, -1.0, 1e-12);
+  EXPECT_EQ(out.joint, 0);
+  FourChannelState st2;
+  out = run(s, st2, 0, 0.5, [](double) { return std::pair{NAN, NAN}; });
+  EXPECT_EQ(out.velocity_rad_s, 0.0);
+  EXPECT_TRUE(out.relaxed);
+}
+
+}  // namespace

@@ -152,8 +152,11 @@ TEST(HidReport, TemperatureMagnetometerAndEmgScales) {
   EXPECT_TRUE(std::isnan(si.temperature_c));
   EXPECT_FALSE(si.mag_valid);
   EXPECT_TRUE(si.emg_v.empty());
-  s.flags = kEmg0Valid;  // one of two channels: no EMG sample rather than a half one
-  EXPECT_TRUE(to_si(s, c).emg_v.empty());
+  s.flags = kEmg1Valid;  // one of two channels: that one, and NaN for the other
+  si = to_si(s, c);
+  ASSERT_EQ(si.emg_v.size(), 2u);
+  EXPECT_TRUE(std::isnan(si.emg_v[0]));
+  EXPECT_NEAR(si.emg_v[1], 3.3, 1e-3);
 }
 
 TEST(HidReport, SaturationFromTheDeviceFlagOrACountAtFullScale) {
@@ -254,6 +257,33 @@ TEST(HidReport, ReservedBitsAreIgnored) {
   b[3] = 0xFE;         // reserved report flags
   b[4 + 25] |= 0xC0;   // reserved sample flags
   EXPECT_TRUE(parse(b).ok());
+}
+
+// docs/hid_protocol.md host rule 8: with one sample the second slot is not read at all.
+TEST(HidReport, TheUnusedSecondSlotIsNotRead) {
+  InputReport in;
+  in.samples = {sample(1, 1000)};
+  Report r = encode_input_report(in);
+  for (size_t i = 4 + 30; i < r.size(); ++i) r[i] = 0xA5;  // an accelerometer count beyond 12 bits, too
+  const auto p = parse_input_report(r.data(), r.size(), config());
+  ASSERT_TRUE(p.ok()) << p.reason;
+  ASSERT_EQ(p.value.samples.size(), 1u);
+  EXPECT_EQ(p.value.samples[0].counter, 1);
+  EXPECT_EQ(p.value.samples[0].accel[1], -2000);
+}
+
+// Host rule 9: reserved feature bytes and the bytes after the serial's NUL change nothing.
+TEST(HidReport, ReservedFeatureBytesAreIgnored) {
+  Report r = encode_feature_report(config());
+  for (size_t i : {17, 18, 19}) r[i] = 0xFF;
+  for (size_t i = 52; i < 64; ++i) r[i] = 0xFF;
+  for (size_t i = 20 + 11; i < 52; ++i) r[i] = 0x07;  // after "FA055-0001" and its NUL
+  const auto p = parse_feature_report(r.data(), r.size());
+  ASSERT_TRUE(p.ok()) << p.reason;
+  EXPECT_EQ(p.value.serial, "FA055-0001");
+  EXPECT_EQ(p.value.odr_hz, 1000);
+  EXPECT_EQ(p.value.emg_channels, 2);
+  EXPECT_EQ(p.value.emg_lsb_nv, 805664u);
 }
 
 // --- malformed feature reports ---------------------------------------------------------------

@@ -142,6 +142,57 @@ TEST(HidSource, AGapIsFlaggedOnTheSampleAfterIt) {
   EXPECT_NE(run.last_message.find("2 samples missing in 1 gaps"), std::string::npos) << run.last_message;
 }
 
+// docs/hid_protocol.md host rule 6: the counter decides, not the FIFO-overflow bit.
+TEST(HidSource, TheFifoOverflowBitFlagsNothingTheCounterStepDoes) {
+  Rig rig;
+  const auto with_bit = [](const RawSample& s) {
+    InputReport in;
+    in.samples = {s};
+    in.report_flags = kFifoOverflow;
+    return encode_input_report(in);
+  };
+  rig.script->report(one(synthetic(0, 0, 0)));
+  rig.script->report(with_bit(synthetic(1, 1, 1000)));  // bit set, counter contiguous: no gap
+  rig.script->report(one(synthetic(4, 4, 4000)));       // bit clear, counter steps by 3: a gap
+  auto source = rig.source();
+  source->start();
+  const Drained run = drain(*source);
+  ASSERT_EQ(run.readings.size(), 3u);
+  EXPECT_EQ(run.readings[1].flags & imu_sample_t::FLAG_GAP_BEFORE, 0);
+  EXPECT_NE(run.readings[2].flags & imu_sample_t::FLAG_GAP_BEFORE, 0);
+  EXPECT_EQ(source->stats().missing, 2);
+}
+
+// Host rule 10: the feature serial names the board; the USB serial is what a reconnect matches.
+TEST(HidSource, TheFeatureSerialNamesTheBoardAndTheUsbSerialIsMatched) {
+  Rig rig;
+  rig.script->device.serial = "USB-7";  // the feature report says FA055-0001
+  rig.script->report(one(synthetic(0, 0, 0)));
+  rig.script->unplug();
+  rig.script->report(one(synthetic(1, 1, 1000)));
+  auto source = rig.source();
+  source->start();
+  EXPECT_EQ(source->device_id(), "FA055-0001");
+  const Drained run = drain(*source);
+  EXPECT_EQ(run.readings.size(), 2u);  // back after the unplug: the board with USB serial USB-7
+  EXPECT_EQ(source->stats().reconnects, 1);
+}
+
+// Host rule 11: an EMG channel whose valid bit is clear is NaN; the other one is kept.
+TEST(HidSource, AnInvalidEmgChannelIsNanAndTheOtherIsKept) {
+  Rig rig;
+  RawSample s = synthetic(3, 3, 3000);
+  s.flags &= uint8_t(~kEmg1Valid);
+  rig.script->report(one(s));
+  auto source = rig.source();
+  source->start();
+  const Drained run = drain(*source);
+  ASSERT_EQ(run.readings.size(), 1u);
+  ASSERT_EQ(run.readings[0].emg_v.size(), 2u);
+  EXPECT_NEAR(run.readings[0].emg_v[0], 3e-3, 1e-15);  // 3 counts at 1 mV
+  EXPECT_TRUE(std::isnan(run.readings[0].emg_v[1]));
+}
+
 TEST(HidSource, CounterAndClockWrapsAreContinuous) {
   Rig rig;
   const uint32_t t0 = 0xFFFFF830u;  // 2000 µs before the clock wraps

@@ -9,7 +9,7 @@ namespace forearm {
 namespace {
 
 TEST(LslCli, DefaultsReadTheImuStreamOnly) {
-  const LslSourceSettings s = lsl_source_settings(LslCliOptions{}, 0.0);
+  const LslSourceSettings s = lsl_source_settings(LslCliOptions{});
   EXPECT_EQ(s.imu_predicate, "type='IMU'");
   EXPECT_TRUE(s.emg_predicate.empty());
   EXPECT_FALSE(s.imu_profile);
@@ -19,32 +19,31 @@ TEST(LslCli, DefaultsReadTheImuStreamOnly) {
 TEST(LslCli, CommandLineWinsOverTheProfileWhichWinsOverTheDefault) {
   LslCliOptions o;
   o.device_profile = "psmove-imu";
-  EXPECT_EQ(lsl_source_settings(o, 0.0).imu_predicate, "name='PSMoveIMU'");
+  EXPECT_EQ(lsl_source_settings(o).imu_predicate, "name='PSMoveIMU'");
   o.imu_predicate = "name='Mine'";
-  const LslSourceSettings s = lsl_source_settings(o, 3.0);
+  const LslSourceSettings s = lsl_source_settings(o);
   EXPECT_EQ(s.imu_predicate, "name='Mine'");
   ASSERT_TRUE(s.imu_profile);
   EXPECT_EQ(s.imu_profile->gyro_unit, "rad/s");
-  EXPECT_DOUBLE_EQ(s.duration_s, 3.0);
 }
 
 TEST(LslCli, AnEmgProfileReadsItsEmgStreamAndNoImu) {
   LslCliOptions o;
   o.device_profile = "generic-emg";
-  const LslSourceSettings s = lsl_source_settings(o, 0.0);
+  const LslSourceSettings s = lsl_source_settings(o);
   EXPECT_TRUE(s.imu_predicate.empty());
   EXPECT_EQ(s.emg_predicate, "type='EMG'");
   ASSERT_TRUE(s.emg_profile);
   EXPECT_TRUE(s.emg_profile->raw);
   o.imu_predicate = "type='IMU'";  // both, when asked
-  EXPECT_EQ(lsl_source_settings(o, 0.0).imu_predicate, "type='IMU'");
+  EXPECT_EQ(lsl_source_settings(o).imu_predicate, "type='IMU'");
 }
 
 TEST(LslCli, NoStreamAtAllIsAnErrorNamingTheOptions) {
   LslCliOptions o;
   o.imu_predicate = "none";
   try {
-    lsl_source_settings(o, 0.0);
+    lsl_source_settings(o);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--lsl-imu none and no --lsl-emg"), std::string::npos) << e.what();

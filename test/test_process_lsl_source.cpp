@@ -232,7 +232,8 @@ TEST_F(LslSourceProcess, OutletGoneForTwoSecondsAndBackWithAnotherSourceIdLosesN
   }
   bool lost = false, streaming_after = false;
   for (const acquire_status_t& s : collector_->status) {
-    if (s.state == acquire_status_t::STATE_DEVICE_LOST) {
+    // Until the inlet notices, the node may already have said "no samples for 0.5 s".
+    if (s.state == acquire_status_t::STATE_DEVICE_LOST && s.message.rfind("no samples for ", 0) != 0) {
       lost = true;
       EXPECT_NE(s.message.find("LSL stream 'Flaky' lost; waiting for a stream matching name='Flaky'"), std::string::npos)
           << s.message;

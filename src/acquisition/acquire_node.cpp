@@ -9,7 +9,9 @@
 #include "forearm/imu_sample_t.hpp"
 #include "forearm/imu_truth_t.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -29,27 +31,53 @@ class AcquireNode {
     publish_status(acquire_status_t::STATE_STARTING, "starting");
     const int64_t start_ns = bus::monotonic_ns();
     const int64_t status_period_ns = int64_t(s_.status_period_s * 1e9);
+    const int64_t end_ns = s_.duration_s > 0 ? start_ns + int64_t(s_.duration_s * 1e9) : INT64_MAX;
+    const double rate = source_.rate_hz();
+    const int64_t silent_ns = int64_t(std::max(s_.silent_after_s, rate > 0 ? 5.0 / rate : 0.0) * 1e9);
     int64_t next_status_ns = start_ns;
+    int64_t last_reading_ns = start_ns;
     SourceState state = SourceState::kStreaming;
+    bool silent = false, reached_duration = false;
     std::vector<SourceReading> batch;
     while (!bus::shutdown_requested()) {
       batch.clear();
-      const SourceState now_state = source_.read(batch, std::min(next_status_ns, bus::monotonic_ns() + 100000000));
+      const int64_t deadline_ns = std::min({next_status_ns, bus::monotonic_ns() + 100000000, end_ns});
+      SourceState now_state = source_.read(batch, deadline_ns);
+      const int64_t now = bus::monotonic_ns();
       for (const SourceReading& r : batch) publish(r);
       if (now_state == SourceState::kFinished) break;
-      if (now_state != state || bus::monotonic_ns() >= next_status_ns) {
+      if (now >= end_ns) {
+        reached_duration = true;
+        break;
+      }
+      // A source that says it streams but yields nothing is as good as lost (a board that stopped
+      // without a read error): say so, generically, whatever the source.
+      if (!batch.empty() || now_state != SourceState::kStreaming) last_reading_ns = now;
+      const bool now_silent = now_state == SourceState::kStreaming && now - last_reading_ns >= silent_ns;
+      if (now_state != state || now_silent != silent || now >= next_status_ns) {
         state = now_state;
-        publish_status(state == SourceState::kDeviceLost ? acquire_status_t::STATE_DEVICE_LOST
-                                                         : acquire_status_t::STATE_STREAMING,
-                       source_.message().empty() ? "streaming" : source_.message());
+        silent = now_silent;
+        if (silent) {
+          char text[64];
+          std::snprintf(text, sizeof text, "no samples for %.2f s", double(now - last_reading_ns) * 1e-9);
+          publish_status(acquire_status_t::STATE_DEVICE_LOST, text);
+        } else {
+          publish_status(state == SourceState::kDeviceLost ? acquire_status_t::STATE_DEVICE_LOST
+                                                           : acquire_status_t::STATE_STREAMING,
+                         source_.message().empty() ? "streaming" : source_.message());
+        }
         next_status_ns = bus::monotonic_ns() + status_period_ns;
       }
     }
     AcquireNodeReport report{published_, source_.late_wakeups(), double(bus::monotonic_ns() - start_ns) * 1e-9};
     // The source's last word (e.g. where a damaged recording stopped) goes into the final status.
     const std::string last = source_.message();
-    publish_status(acquire_status_t::STATE_FINISHED,
-                   bus::shutdown_requested() ? "stopped by signal" : last.empty() ? "source finished" : last);
+    char reached[64];
+    std::snprintf(reached, sizeof reached, "--duration %g s reached", s_.duration_s);
+    publish_status(acquire_status_t::STATE_FINISHED, bus::shutdown_requested() ? "stopped by signal"
+                                                     : reached_duration       ? reached
+                                                     : last.empty()           ? "source finished"
+                                                                              : last);
     return report;
   }
 
@@ -66,6 +94,9 @@ class AcquireNode {
       emg_.num_channels = int32_t(r.emg_v.size());
       emg_.envelope_v = r.emg_v;
       emg_.flags = (r.flags & imu_sample_t::FLAG_SIMULATED) ? emg_sample_t::FLAG_SIMULATED : 0;
+      if (std::any_of(r.emg_v.begin(), r.emg_v.end(), [](double u) { return std::isnan(u); })) {
+        emg_.flags |= emg_sample_t::FLAG_CHANNEL_MISSING;
+      }
       lcm_->publish(ch_.emg(), &emg_);
     }
   }
@@ -130,6 +161,16 @@ class AcquireNode {
 };
 
 }  // namespace
+
+void add_acquire_node_options(CLI::App& app, AcquireNodeSettings& s) {
+  app.add_option("--duration", s.duration_s, "stop after this many seconds, whatever the source (0: run until stopped or the source ends)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--silent-after", s.silent_after_s,
+                 "report the device lost when a streaming source yields nothing this long (at least 5 sample periods), s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
 
 AcquireNodeReport run_acquire_node(const AcquireNodeSettings& settings, SampleSource& source) {
   AcquireNode node(settings, source);

@@ -231,11 +231,15 @@ SiSample to_si(const RawSample& raw, const DeviceConfig& c) {
   s.temperature_c = (raw.flags & kTemperatureValid) ? 23.0 + 0.5 * raw.temperature
                                                     : std::numeric_limits<double>::quiet_NaN();
   const uint8_t valid_bits[2] = {kEmg0Valid, kEmg1Valid};
-  bool all_valid = c.emg_channels > 0;
-  for (int i = 0; i < c.emg_channels && i < 2; ++i) all_valid &= (raw.flags & valid_bits[i]) != 0;
-  if (all_valid) {
-    for (int i = 0; i < c.emg_channels && i < 2; ++i) s.emg_v.push_back(double(raw.emg[i]) * double(c.emg_lsb_nv) * 1e-9);
+  // Per channel: an electrode that is off (its valid bit clear) must not take the other's
+  // reading with it; its value is NaN. Nothing when no channel was measured at all.
+  bool any_valid = false;
+  for (int i = 0; i < c.emg_channels && i < 2; ++i) {
+    const bool valid = (raw.flags & valid_bits[i]) != 0;
+    any_valid |= valid;
+    s.emg_v.push_back(valid ? double(raw.emg[i]) * double(c.emg_lsb_nv) * 1e-9 : std::numeric_limits<double>::quiet_NaN());
   }
+  if (!any_valid) s.emg_v.clear();
   return s;
 }
 

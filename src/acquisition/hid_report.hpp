@@ -120,7 +120,7 @@ struct SiSample {
   double temperature_c = 0.0;  // NaN when not valid
   bool gyro_saturated = false;
   bool accel_saturated = false;
-  std::vector<double> emg_v;   // one value per fitted channel, empty unless all are valid
+  std::vector<double> emg_v;   // one value per fitted channel, NaN where invalid; empty when none is valid
 };
 
 SiSample to_si(const RawSample& raw, const DeviceConfig& config);

@@ -26,7 +26,7 @@ void add_lsl_options(CLI::App& app, LslCliOptions& o) {
       ->check(CLI::Range(0.1, 60.0));
 }
 
-LslSourceSettings lsl_source_settings(const LslCliOptions& o, double duration_s) {
+LslSourceSettings lsl_source_settings(const LslCliOptions& o) {
   LslSourceSettings s;
   std::optional<DeviceProfile> profile;
   if (!o.device_profile.empty()) profile = find_device_profile(o.device_profile);
@@ -52,13 +52,12 @@ LslSourceSettings lsl_source_settings(const LslCliOptions& o, double duration_s)
   if (s.imu_predicate.empty() && s.emg_predicate.empty()) {
     throw std::invalid_argument("--source lsl: no stream to read: --lsl-imu none and no --lsl-emg");
   }
-  s.duration_s = duration_s;
   s.first_wait_s = o.wait_s;
   return s;
 }
 
-std::unique_ptr<SampleSource> make_lsl_source(const LslCliOptions& o, double duration_s) {
-  auto source = std::make_unique<LslSource>(lsl_source_settings(o, duration_s));
+std::unique_ptr<SampleSource> make_lsl_source(const LslCliOptions& o) {
+  auto source = std::make_unique<LslSource>(lsl_source_settings(o));
   source->start();
   return source;
 }

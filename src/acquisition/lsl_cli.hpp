@@ -26,10 +26,10 @@ void add_lsl_options(CLI::App& app, LslCliOptions& options);
 
 // The source settings the options describe; throws std::runtime_error naming the profile file
 // and field, or std::invalid_argument naming the option.
-LslSourceSettings lsl_source_settings(const LslCliOptions& options, double duration_s);
+LslSourceSettings lsl_source_settings(const LslCliOptions& options);
 
 // The LSL source, with its streams found; throws with a message a person can act on.
-std::unique_ptr<SampleSource> make_lsl_source(const LslCliOptions& options, double duration_s);
+std::unique_ptr<SampleSource> make_lsl_source(const LslCliOptions& options);
 
 // Prints every stream visible within --lsl-list-wait: name, type, rate, format, source id,
 // host, and each channel's label and unit. Returns the exit code.

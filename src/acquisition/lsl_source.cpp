@@ -240,7 +240,6 @@ void LslSource::start() {
   for (auto& r : readers_) r->start();
   device_id_ = "lsl:" + readers_.front()->name();
   rate_hz_ = readers_.front()->rate_hz();
-  start_ns_ = bus::monotonic_ns();
 }
 
 void LslSource::deliver(std::vector<SourceReading>& readings) {
@@ -254,8 +253,6 @@ void LslSource::deliver(std::vector<SourceReading>& readings) {
 void LslSource::wake() { cv_.notify_one(); }
 
 SourceState LslSource::read(std::vector<SourceReading>& out, int64_t deadline_ns) {
-  const int64_t end_ns = settings_.duration_s > 0 ? start_ns_ + int64_t(settings_.duration_s * 1e9) : INT64_MAX;
-  if (deadline_ns > end_ns) deadline_ns = end_ns;
   {
     std::unique_lock<std::mutex> l(mutex_);
     const int64_t wait_ns = deadline_ns - bus::monotonic_ns();
@@ -267,7 +264,6 @@ SourceState LslSource::read(std::vector<SourceReading>& out, int64_t deadline_ns
     const std::string e = r->error();
     if (!e.empty()) throw std::runtime_error(e);
   }
-  if (bus::monotonic_ns() >= end_ns) return SourceState::kFinished;
   for (const auto& r : readers_) {
     if (r->lost()) return SourceState::kDeviceLost;
   }

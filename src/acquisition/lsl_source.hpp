@@ -38,7 +38,6 @@ struct LslSourceSettings {
   std::string emg_predicate;                 // "": no EMG stream
   std::optional<ImuProfile> imu_profile;
   std::optional<EmgProfile> emg_profile;
-  double duration_s = 0.0;        // 0: until stopped
   double first_wait_s = 10.0;     // at start: how long to wait for each stream before giving up
   double resolve_period_s = 0.5;  // while lost: how often to look again
 };
@@ -71,7 +70,6 @@ class LslSource : public SampleSource {
   std::vector<std::unique_ptr<LslStreamReader>> readers_;
   std::string device_id_ = "lsl";
   double rate_hz_ = 0.0;
-  int64_t start_ns_ = 0;
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;

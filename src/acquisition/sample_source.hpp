@@ -22,7 +22,7 @@ struct SourceReading {
   bool has_imu = true;             // false: EMG only (a device whose EMG streams on its own clock)
   int32_t flags = 0;               // imu_sample_t::FLAG_* bits
   std::optional<ImuTruth> truth;   // simulated sources only
-  std::vector<double> emg_v;       // EMG envelopes that came with this sample, if any
+  std::vector<double> emg_v;       // EMG envelopes that came with this sample, if any; NaN: channel not measured
   std::optional<Vec3> mag_ut;      // magnetometer, when the device has a valid reading
   // Host time of the reading (µs since the epoch), when the source knows it better than "now"
   // (e.g. LSL's timestamps mapped to the host clock); unset: the node stamps the publish time.

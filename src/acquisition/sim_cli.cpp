@@ -9,8 +9,6 @@ void add_sim_options(CLI::App& app, SimCliOptions& o) {
   const char* group = "Simulated source";
   app.add_option("--rate", o.rate_hz, "output rate in Hz (100 to 1000)")
       ->capture_default_str()->check(CLI::Range(100.0, 1000.0))->group(group);
-  app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until stopped)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(group);
   app.add_option("--preset", o.preset, "sensor: ideal | bmx055 (datasheet) | thesis (Tables 6.1, 6.3)")
       ->capture_default_str()->check(CLI::IsMember({"ideal", "bmx055", "thesis"}))->group(group);
   app.add_option("--seed", o.seed, "seed of the sensor's parameters and noise")->capture_default_str()->group(group);

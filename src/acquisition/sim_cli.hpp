@@ -12,7 +12,7 @@ namespace forearm {
 
 struct SimCliOptions {
   double rate_hz = 100.0;
-  double duration_s = 0.0;
+  double duration_s = 0.0;  // forearm-acquire's --duration (AcquireNodeSettings), in simulated time
   std::string preset = "ideal";
   uint64_t seed = 1;
   double g = 9.80665;

@@ -7,6 +7,8 @@
 //  - a rise from U_on to U_high within t_s (typically 0.8 s) switches from rotation (joint 0) to
 //    flexion (joint 1), unless the second mode is disabled (single-DoF test, §5.5.2);
 //  - relaxing (both channels below U_on) returns to rotation.
+// A channel that is not finite (NaN: not measured, emg_sample_t FLAG_CHANNEL_MISSING) counts as
+// below U_on: it drives no velocity and never switches the mode; the other channel works as usual.
 // One step per EMG sample; the state is plain and the same inputs give the same outputs.
 
 #include "core/quaternion.hpp"
