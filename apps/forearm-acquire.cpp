@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       "  forearm-acquire --rate 1000 --motion demo --duration 8\n"
       "  forearm-acquire --preset bmx055 --motion calibration --poses 20 --tremor-deg-s 1.7\n"
       "  forearm-acquire --list                                   # HID boards plugged in\n"
+      "  forearm-acquire --source hid --duration 5 --silent-after 0.2   # any source ends at --duration\n"
       "  forearm-acquire --source hid --device 1209:A055 --hid-capture raw.hidcap\n"
       "  forearm-acquire --source hid --hid-replay raw.hidcap     # the same reports again\n"
       "  forearm-acquire --source serial --port /dev/ttyACM0      # docs/serial_protocol.md\n"
