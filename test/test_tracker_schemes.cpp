@@ -51,6 +51,32 @@ TEST(TrackerSchemes, FourChannelVelocityIntegratesIntoTheJoints) {
   EXPECT_NEAR(out.phi_rad.x() - held.x(), -0.095, 1e-9);
 }
 
+// An EMG channel that was not measured (NaN on EMG, FLAG_CHANNEL_MISSING) moves no joint; the
+// other one still does, by its own proportional law.
+TEST(TrackerSchemes, AMissingEmgChannelMovesNothingAndTheOtherStillDrives) {
+  TrackerSettings settings;
+  settings.scheme = ControlScheme::kFourChannelEmg;
+  settings.estimation.bias.enabled = false;
+  settings.four_channel.u_on_v = 0.1;
+  settings.four_channel.u_high_v = 0.5;
+  settings.four_channel.v_max_rad_s = 1.0;
+  Tracker tracker(settings);
+  tracker.on_imu(level_sample(0), 0, 0.0);
+  tracker.activate("test");
+  double t = 0;
+  Tracker::EmgOutput out;
+  for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, NAN, NAN);
+  EXPECT_EQ(out.phi_rad.x(), 0.0);
+  EXPECT_EQ(out.phi_rad.y(), 0.0);
+  // Channel 2 at 0.3 V after a slow ramp, channel 1 missing: φ1 falls at 0.5 rad/s.
+  for (int k = 0; k <= 100; ++k) out = tracker.on_emg(t += 0.01, NAN, std::min(0.3, 0.1 + 0.001 * k));
+  const double after_ramp = out.phi_rad.x();
+  for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, NAN, 0.3);
+  EXPECT_NEAR(out.phi_rad.x() - after_ramp, -0.5, 1e-9);
+  EXPECT_EQ(out.joint, 0);
+  EXPECT_TRUE(std::isfinite(out.phi_rad.x()));
+}
+
 TEST(TrackerSchemes, SingleDofDisablesTheModeSwitch) {
   TrackerSettings settings;
   settings.scheme = ControlScheme::kFourChannelEmg;
