@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       "  forearm-acquire --rate 1000 --motion demo --duration 8\n"
       "  forearm-acquire --preset bmx055 --motion calibration --poses 20 --tremor-deg-s 1.7\n"
       "  forearm-acquire --list                                   # HID boards plugged in\n"
+      "  forearm-acquire --source hid --duration 5 --silent-after 0.2   # any source ends at --duration\n"
       "  forearm-acquire --source hid --device 1209:A055 --hid-capture raw.hidcap\n"
       "  forearm-acquire --source hid --hid-replay raw.hidcap     # the same reports again\n"
       "  forearm-acquire --source serial --port /dev/ttyACM0      # docs/serial_protocol.md\n"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   AcquireNodeSettings s;
   SimCliOptions sim;
   bus::add_node_options(app, s.bus);
+  add_acquire_node_options(app, s);
   add_sim_options(app, sim);
   std::string source_kind = "sim";
   bool list = false;
@@ -60,10 +62,15 @@ int main(int argc, char** argv) {
     check_replay_options(replay, source_kind);
     check_serial_options(serial, source_kind);
     if (!replay.export_csv.empty()) return run_replay_export(replay, s.bus, stdout, stderr);
+    if (source_kind == "sim") {
+      // The simulator counts its samples (duration·rate + 1, in simulated time), so it ends itself.
+      sim.duration_s = s.duration_s;
+      s.duration_s = 0.0;
+    }
     std::unique_ptr<SampleSource> source =
         source_kind == "hid"      ? make_hid_source(hid)
         : source_kind == "serial" ? make_serial_source(serial, hid.backoff_initial_s, hid.backoff_max_s)
-        : source_kind == "lsl"    ? make_lsl_source(lsl, sim.duration_s)
+        : source_kind == "lsl"    ? make_lsl_source(lsl)
         : source_kind == "replay" ? make_replay_source(replay, s.bus, &s.motion_name)
                                   : make_sim_source(sim, &s.motion_name);
     bus::install_shutdown_handler();
