@@ -167,6 +167,10 @@ class Device {
       if (o_.duration_s > 0 && lsl::local_clock() - first_start >= o_.duration_s) break;
       if (o_.stop_after_s > 0 && !restarted && elapsed >= o_.stop_after_s) {
         flush(*outlet, chunk, stamps);
+        // liblsl sends from a thread of its own, and an inlet whose outlet is gone drops what it
+        // has not handed out yet: stay a moment so the last samples pushed are the last received
+        // (what is tested is the source's recovery, not liblsl's shutdown).
+        std::this_thread::sleep_for(std::chrono::milliseconds(250));
         outlet.reset();  // the device goes away…
         std::printf("forearm-lsl-device: stopped after %lld samples; back in %.1f s\n", (long long)k, o_.pause_s);
         std::fflush(stdout);
