@@ -70,7 +70,14 @@ Report valid_input(std::mt19937_64& rng, const DeviceConfig& c) {
       return ::testing::AssertionFailure() << "temperature " << s.temperature_c;
     }
     if (!s.emg_v.empty() && s.emg_v.size() != c.emg_channels) return ::testing::AssertionFailure() << "EMG channels";
-    for (double v : s.emg_v) {
+    const uint8_t valid_bits[2] = {kEmg0Valid, kEmg1Valid};
+    for (size_t i = 0; i < s.emg_v.size(); ++i) {
+      const double v = s.emg_v[i];
+      // A channel whose valid bit is clear is NaN (the electrode is off); a valid one is a reading.
+      if (!(raw.flags & valid_bits[i])) {
+        if (!std::isnan(v)) return ::testing::AssertionFailure() << "EMG channel " << i << " invalid but " << v;
+        continue;
+      }
       if (!std::isfinite(v) || v < 0 || v > 65535 * 4.295) return ::testing::AssertionFailure() << "EMG " << v;
     }
   }
