@@ -1,6 +1,7 @@
 // `make -C firmware` (what `make firmware` runs) with the installed avr-gcc: the hex is written,
 // its flash figure matches the bytes in the hex itself, both figures are within the limits, and
-// the size check and the configuration checks fail the build when they should. Skipped (with
+// the size check and the configuration checks fail the build when they should; the same for the
+// serial variant (FA_LINK=serial: the serial protocol over USB CDC). Skipped (with
 // the reason) only where avr-gcc is not installed.
 #include "support/run_command.hpp"
 
@@ -59,6 +60,43 @@ TEST(FirmwareBuild, BuildsAndFitsTheChipLeavingTheBootloader) {
   EXPECT_LE(flash, 28672);
   EXPECT_LE(ram, 2048);
   EXPECT_GT(flash, 4000);  // USB stack, driver and board logic are really in there
+}
+
+TEST(FirmwareBuild, SerialVariantBuildsAndFitsToo) {
+  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  TempDir dir("firmware-serial");
+  const auto r = make_firmware(dir.path(), {"FA_LINK=serial"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::smatch m;
+  const std::regex figures(R"(forearm-imu-32u4-serial: flash (\d+) of 28672 bytes, RAM (\d+) of 2048 bytes)");
+  ASSERT_TRUE(std::regex_search(r.out, m, figures)) << r.out;
+  const long flash = std::stol(m[1]), ram = std::stol(m[2]);
+  std::cout << "serial firmware: flash " << flash << " bytes, RAM " << ram << " bytes\n";
+  EXPECT_EQ(hex_data_bytes(dir.path() + "/forearm-imu-32u4-serial.hex"), flash);
+  EXPECT_LE(flash, 28672);
+  EXPECT_LE(ram, 2048);
+  EXPECT_GT(flash, 4000);
+  EXPECT_FALSE(std::ifstream(dir.path() + "/forearm-imu-32u4.hex").good());  // only the variant asked for
+  // Both variants from one OUT, one after the other: each keeps its own objects and hex.
+  const auto hid = make_firmware(dir.path());
+  ASSERT_EQ(hid.exit_code, 0) << hid.out << hid.err;
+  EXPECT_GT(hex_data_bytes(dir.path() + "/forearm-imu-32u4.hex"), 4000);
+  EXPECT_EQ(hex_data_bytes(dir.path() + "/forearm-imu-32u4-serial.hex"), flash);
+
+  const auto limit = make_firmware(dir.path(), {"FA_LINK=serial", "FLASH_LIMIT=2000"});
+  EXPECT_NE(limit.exit_code, 0);
+  EXPECT_NE(limit.err.find("forearm-imu-32u4-serial: flash " + std::to_string(flash) + " bytes exceeds 2000"),
+            std::string::npos)
+      << limit.err;
+  EXPECT_FALSE(std::ifstream(dir.path() + "/forearm-imu-32u4-serial.hex").good());
+}
+
+TEST(FirmwareBuild, UnknownLinkIsABuildError) {
+  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  TempDir dir("firmware-link");
+  const auto r = make_firmware(dir.path(), {"FA_LINK=usb"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("FA_LINK must be hid or serial, not 'usb'"), std::string::npos) << r.err;
 }
 
 TEST(FirmwareBuild, SizeCheckFailsTheBuildWhenALimitIsExceeded) {

@@ -22,6 +22,11 @@
 #ifndef FA_ADC_VREF_MV
 #define FA_ADC_VREF_MV 5000
 #endif
+/* The link to the host: 0 the vendor HID interface (docs/hid_protocol.md), 1 frames of
+ * docs/serial_protocol.md over USB CDC; the Makefile sets it from FA_LINK=hid|serial. */
+#ifndef FA_LINK_SERIAL
+#define FA_LINK_SERIAL 0
+#endif
 #define FA_FIRMWARE_MAJOR 1
 #define FA_FIRMWARE_MINOR 0
 

@@ -1,14 +1,22 @@
 // The forearm IMU board's firmware for an ATmega32u4 with native USB (Arduino Leonardo, 5 V
-// SparkFun Pro Micro): wiring of the board logic (../board/imu_board.c) to the USB interface
-// (vendor_hid.*), the TWI (I2C at 400 kHz), the ADC (sEMG envelopes on A0, A1) and micros().
-// The Arduino core's main() calls setup() once and loop() forever.
+// SparkFun Pro Micro): wiring of the board logic (../board/imu_board.c) to the link to the host,
+// the TWI (I2C at 400 kHz), the ADC (sEMG envelopes on A0, A1) and micros(). The link is the
+// build's choice (FA_LINK): the vendor HID interface (vendor_hid.*, docs/hid_protocol.md) or
+// frames of docs/serial_protocol.md over USB CDC (cdc_link.*, ../board/serial_link.c); sampling,
+// counter, clock and flags are the same in both. The Arduino core's main() calls setup() once
+// and loop() forever.
 
 #include <Arduino.h>
 #include <avr/boot.h>
 
 #include "../board/imu_board.h"
 #include "board_config.h"
+#if FA_LINK_SERIAL
+#include "../board/serial_link.h"
+#include "cdc_link.h"
+#else
 #include "vendor_hid.h"
+#endif
 
 extern "C" {
 #include "utility/twi.h"
@@ -50,8 +58,10 @@ void make_serial() {
 const bmx_i2c kBus = {nullptr, i2c_read, i2c_write, wait_ms};
 fa_config g_config;
 fa_board g_board;
+#if !FA_LINK_SERIAL
 uint8_t g_feature[FA_REPORT_SIZE];
 uint8_t g_report[FA_REPORT_SIZE];
+#endif
 uint32_t g_last_init_ms = 0;
 
 void make_config() {
@@ -59,25 +69,51 @@ void make_config() {
   g_config.accel_range_g = FA_ACCEL_RANGE_G;
   g_config.gyro_bits = 16;
   g_config.accel_bits = 12;
-  g_config.samples_per_report = 2;
+  g_config.samples_per_report = FA_LINK_SERIAL ? 1 : 2;  // a serial frame carries one sample
   g_config.odr_hz = FA_ODR_HZ;
   g_config.firmware_major = FA_FIRMWARE_MAJOR;
   g_config.firmware_minor = FA_FIRMWARE_MINOR;
   g_config.emg_channels = FA_EMG_CHANNELS;
   g_config.emg_lsb_nv = FA_EMG_CHANNELS ? fa_adc_lsb_nv(FA_ADC_VREF_MV, 10) : 0;  // the 32u4's 10-bit ADC
   strncpy(g_config.serial, g_serial, sizeof g_config.serial - 1);
+#if !FA_LINK_SERIAL
   fa_encode_feature_report(g_feature, &g_config);
+#endif
 }
 
 // Serial number and feature report are made before main(), so both are ready before
-// USBDevice.attach() lets the host ask for them; the interface is plugged in before it too.
+// USBDevice.attach() lets the host ask for them; the USB module is plugged in before it too.
 struct Boot {
   Boot() {
     make_serial();
     make_config();
   }
 } g_boot;
+#if FA_LINK_SERIAL
+CdcLink g_usb(g_serial);
+fa_serial_link g_link;
+
+// Requests answered, then as many whole frames as the endpoint takes now; the rest of a frame
+// waits in g_link for the next loop.
+void serve_link() {
+  for (int c; (c = g_usb.read()) >= 0;) fa_serial_link_receive(&g_link, uint8_t(c));
+  const uint8_t* bytes;
+  uint8_t n;
+  while ((n = fa_serial_link_next(&g_link, &g_board, &bytes)) != 0) {
+    const uint8_t written = g_usb.write_some(bytes, n);
+    fa_serial_link_wrote(&g_link, written);
+    if (written < n) break;
+  }
+}
+#else
 VendorHid g_usb(g_feature, g_serial);
+
+// A report is made only when the endpoint has a free bank, so samples wait in the queue (and
+// two go into one report) while the host is late.
+void serve_link() {
+  if (g_usb.can_send() && fa_board_take_report(&g_board, g_report)) g_usb.send(g_report);
+}
+#endif
 
 void start_imu() {
   g_board.read_emg = FA_EMG_CHANNELS ? read_emg : nullptr;
@@ -94,18 +130,19 @@ void setup() {
   twi_setFrequency(400000ul);
   // A sensor that holds SDA low must not hang the board: give up a transfer after 2 ms.
   twi_setTimeoutInMicros(2000ul, true);
+#if FA_LINK_SERIAL
+  fa_serial_link_init(&g_link);
+#endif
   start_imu();
 }
 
 void loop() {
-  // Without an IMU the board still enumerates and serves its feature report; it looks for the
-  // sensor again every second (the LED lights once it is found).
-  if (!g_board.imu_ok) {
-    if (millis() - g_last_init_ms >= 1000) start_imu();
-    return;
+  // Without an IMU the board still enumerates and serves its feature report (HID) or device-info
+  // frame (serial); it looks for the sensor again every second (the LED lights once it is found).
+  if (g_board.imu_ok) {
+    fa_board_poll(&g_board, micros());
+  } else if (millis() - g_last_init_ms >= 1000) {
+    start_imu();
   }
-  fa_board_poll(&g_board, micros());
-  // A report is made only when the endpoint has a free bank, so samples wait in the queue
-  // (and two go into one report) while the host is late.
-  if (g_usb.can_send() && fa_board_take_report(&g_board, g_report)) g_usb.send(g_report);
+  serve_link();
 }

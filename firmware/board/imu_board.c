@@ -108,3 +108,13 @@ uint8_t fa_board_take_report(fa_board* b, uint8_t out[FA_REPORT_SIZE]) {
   b->overflowed = 0;
   return n;
 }
+
+uint8_t fa_board_take_sample(fa_board* b, fa_sample* out, uint8_t* report_flags) {
+  if (b->count == 0) return 0;
+  *out = b->queue[b->head];
+  b->head = (uint8_t)((b->head + 1) % FA_QUEUE_LENGTH);
+  --b->count;
+  *report_flags = b->overflowed ? FA_FIFO_OVERFLOW : 0;
+  b->overflowed = 0;
+  return 1;
+}

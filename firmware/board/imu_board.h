@@ -62,6 +62,11 @@ void fa_board_poll(fa_board* board, uint32_t now_us);
  * leaves `out` alone) when nothing is queued. Call it only when USB can take the report. */
 uint8_t fa_board_take_report(fa_board* board, uint8_t out[FA_REPORT_SIZE]);
 
+/* The oldest queued sample into `out` and the report flags it goes with (FA_FIFO_OVERFLOW when
+ * samples were lost since the last one taken), for a link that sends one sample at a time (the
+ * serial protocol's sample frame); answers 0 when nothing is queued. */
+uint8_t fa_board_take_sample(fa_board* board, fa_sample* out, uint8_t* report_flags);
+
 #ifdef __cplusplus
 }
 #endif
