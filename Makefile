@@ -31,7 +31,8 @@ bench: setup
 	@bash bench/run.sh $(BUILD)
 
 # The IMU board's firmware (firmware/, avr-gcc; not part of the CMake build):
-# $(BUILD)/firmware/forearm-imu-32u4.hex, with its flash and RAM figures.
+# $(BUILD)/firmware/forearm-imu-32u4.hex, with its flash and RAM figures
+# (FA_LINK=serial: forearm-imu-32u4-serial.hex, the serial protocol over USB CDC).
 firmware: setup
 	@$(MAKE) --no-print-directory -C firmware OUT=$(abspath $(BUILD))/firmware
 
