@@ -23,7 +23,10 @@ constexpr int kMaxReportsPerRead = 64;
 }  // namespace
 
 HidSource::HidSource(std::unique_ptr<hid::Transport> transport, HidSourceSettings settings)
-    : transport_(std::move(transport)), settings_(std::move(settings)) {}
+    : transport_(std::move(transport)), settings_(std::move(settings)) {
+  backoff_.initial_s = settings_.backoff_initial_s;
+  backoff_.max_s = settings_.backoff_max_s;
+}
 
 bool HidSource::try_open(std::string& error) {
   auto info = transport_->open(settings_.device, error);
@@ -61,22 +64,17 @@ void HidSource::on_disconnect(int64_t now_ns) {
   transport_->close();
   connected_ = false;
   ++stats_.disconnects;
-  backoff_s_ = settings_.backoff_initial_s;
-  next_retry_ns_ = now_ns + int64_t(backoff_s_ * 1e9);
+  backoff_.lost(now_ns);
   last_open_error_.clear();
 }
 
 SourceState HidSource::read(std::vector<SourceReading>& out, int64_t deadline_ns) {
   if (!connected_) {
-    if (bus::monotonic_ns() < next_retry_ns_) {
-      bus::sleep_until_monotonic_ns(std::min(next_retry_ns_, deadline_ns));
-      if (bus::monotonic_ns() < next_retry_ns_) return SourceState::kDeviceLost;
-    }
+    if (!backoff_.wait_for_try(deadline_ns)) return SourceState::kDeviceLost;
     const int64_t now = bus::monotonic_ns();
     if (!try_open(last_open_error_)) {
       if (transport_->ended()) return SourceState::kFinished;
-      backoff_s_ = std::min(2.0 * backoff_s_, settings_.backoff_max_s);
-      next_retry_ns_ = now + int64_t(backoff_s_ * 1e9);
+      backoff_.try_failed(now);
       return SourceState::kDeviceLost;
     }
     ++stats_.reconnects;
@@ -120,7 +118,7 @@ void HidSource::handle_report(const std::vector<uint8_t>& bytes, std::vector<Sou
 
 std::string HidSource::message() const {
   if (!connected_) {
-    std::string m = "disconnected: retrying in " + seconds(backoff_s_);
+    std::string m = "disconnected: retrying in " + seconds(backoff_.current_s);
     if (!last_open_error_.empty()) m += "; last attempt: " + last_open_error_;
     return m;
   }

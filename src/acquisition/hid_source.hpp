@@ -13,6 +13,7 @@
 #include "acquisition/hid_report.hpp"
 #include "acquisition/hid_sample_clock.hpp"
 #include "acquisition/hid_transport.hpp"
+#include "acquisition/reconnect_backoff.hpp"
 #include "acquisition/sample_source.hpp"
 
 #include <memory>
@@ -68,8 +69,7 @@ class HidSource : public SampleSource {
   std::vector<uint8_t> buffer_;
 
   bool connected_ = false;
-  double backoff_s_ = 0.0;
-  int64_t next_retry_ns_ = 0;
+  ReconnectBackoff backoff_;
   int64_t last_data_ns_ = 0;  // host time of the last report, to size an outage
   std::string last_open_error_;
 };

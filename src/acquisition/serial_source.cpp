@@ -29,7 +29,10 @@ std::string plural(int64_t n, const std::string& what) { return std::to_string(n
 }  // namespace
 
 SerialSource::SerialSource(std::unique_ptr<serial::Port> port, SerialSourceSettings settings)
-    : port_(std::move(port)), settings_(std::move(settings)) {}
+    : port_(std::move(port)), settings_(std::move(settings)) {
+  backoff_.initial_s = settings_.backoff_initial_s;
+  backoff_.max_s = settings_.backoff_max_s;
+}
 
 double SerialSource::rate_hz() const {
   return settings_.format == SerialFormat::kCsv ? settings_.csv_rate_hz : double(config_.odr_hz);
@@ -107,21 +110,16 @@ void SerialSource::on_disconnect(int64_t now_ns) {
   port_->close();
   connected_ = false;
   ++stats_.disconnects;
-  backoff_s_ = settings_.backoff_initial_s;
-  next_retry_ns_ = now_ns + int64_t(backoff_s_ * 1e9);
+  backoff_.lost(now_ns);
   last_open_error_.clear();
 }
 
 SourceState SerialSource::read(std::vector<SourceReading>& out, int64_t deadline_ns) {
   if (!connected_) {
-    if (bus::monotonic_ns() < next_retry_ns_) {
-      bus::sleep_until_monotonic_ns(std::min(next_retry_ns_, deadline_ns));
-      if (bus::monotonic_ns() < next_retry_ns_) return SourceState::kDeviceLost;
-    }
+    if (!backoff_.wait_for_try(deadline_ns)) return SourceState::kDeviceLost;
     const int64_t now = bus::monotonic_ns();
     if (!try_open(last_open_error_)) {
-      backoff_s_ = std::min(2.0 * backoff_s_, settings_.backoff_max_s);
-      next_retry_ns_ = bus::monotonic_ns() + int64_t(backoff_s_ * 1e9);
+      backoff_.try_failed(bus::monotonic_ns());
       return SourceState::kDeviceLost;
     }
     ++stats_.reconnects;
@@ -226,7 +224,7 @@ void SerialSource::handle_line(const std::string& line, std::vector<SourceReadin
 
 std::string SerialSource::message() const {
   if (!connected_) {
-    std::string m = "disconnected: retrying in " + seconds(backoff_s_) + "; " + port_->name() +
+    std::string m = "disconnected: retrying in " + seconds(backoff_.current_s) + "; " + port_->name() +
                     " went away (end of file, read error or hang-up)";
     if (!last_open_error_.empty()) m += "; last attempt: " + last_open_error_;
     return m;

@@ -16,6 +16,7 @@
 #include "acquisition/board_sample.hpp"
 #include "acquisition/hid_report.hpp"
 #include "acquisition/hid_sample_clock.hpp"
+#include "acquisition/reconnect_backoff.hpp"
 #include "acquisition/sample_source.hpp"
 #include "acquisition/serial_frame.hpp"
 #include "acquisition/serial_port.hpp"
@@ -95,8 +96,7 @@ class SerialSource : public SampleSource {
   std::vector<double> values_;
 
   bool connected_ = false;
-  double backoff_s_ = 0.0;
-  int64_t next_retry_ns_ = 0;
+  ReconnectBackoff backoff_;
   int64_t last_data_ns_ = 0;
   std::string last_open_error_;
 };
