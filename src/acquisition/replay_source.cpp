@@ -227,6 +227,22 @@ class LogReplayReader : public ReplayReader {
 
 // ---- CSV --------------------------------------------------------------------------------------
 
+// One row of a record (core/noise_record.hpp's columns) as a reading. A CSV or an XDF stream has
+// no counter: a time step of more than gap_factor nominal periods is a gap, as the readers count it.
+SourceReading record_row_reading(const double* row, const RecordInfo& info, double gap_factor, int64_t counter,
+                                 double last_t) {
+  SourceReading out;
+  out.imu.device_time_us = std::llround(row[kColTime] * 1e6);
+  out.imu.counter = counter;
+  out.imu.accel_m_s2 = Vec3(row[kColAx], row[kColAy], row[kColAz]);
+  out.imu.gyro_rad_s = Vec3(row[kColGx], row[kColGy], row[kColGz]);
+  out.imu.temperature_c = info.present[kColTemp] ? row[kColTemp] : NAN;
+  if (counter > 0 && info.rate_hz > 0 && row[kColTime] - last_t > gap_factor / info.rate_hz) {
+    out.flags |= imu_sample_t::FLAG_GAP_BEFORE;
+  }
+  return out;
+}
+
 class CsvReplayReader : public ReplayReader {
  public:
   explicit CsvReplayReader(const std::string& path) : path_(path) {
@@ -253,17 +269,7 @@ class CsvReplayReader : public ReplayReader {
     }
     const double* row = rows_.data() + at_ * kRecordCols;
     ++at_;
-    out = SourceReading{};
-    out.imu.device_time_us = std::llround(row[kColTime] * 1e6);
-    out.imu.counter = counter_++;
-    out.imu.accel_m_s2 = Vec3(row[kColAx], row[kColAy], row[kColAz]);
-    out.imu.gyro_rad_s = Vec3(row[kColGx], row[kColGy], row[kColGz]);
-    out.imu.temperature_c = info_.present[kColTemp] ? row[kColTemp] : NAN;
-    // No counter in a CSV: a step of more than gap_factor periods is a gap, as the reader counts it.
-    if (out.imu.counter > 0 && info_.rate_hz > 0 &&
-        row[kColTime] - last_t_ > settings_.gap_factor / info_.rate_hz) {
-      out.flags |= imu_sample_t::FLAG_GAP_BEFORE;
-    }
+    out = record_row_reading(row, info_, settings_.gap_factor, counter_++, last_t_);
     last_t_ = row[kColTime];
     return true;
   }
@@ -307,15 +313,7 @@ class XdfReplayReader : public ReplayReader {
     }
     const double* row = rows_.data() + at_ * kRecordCols;
     ++at_;
-    out = SourceReading{};
-    out.imu.device_time_us = std::llround(row[kColTime] * 1e6);
-    out.imu.counter = counter_++;
-    out.imu.accel_m_s2 = Vec3(row[kColAx], row[kColAy], row[kColAz]);
-    out.imu.gyro_rad_s = Vec3(row[kColGx], row[kColGy], row[kColGz]);
-    out.imu.temperature_c = info_.present[kColTemp] ? row[kColTemp] : NAN;
-    if (out.imu.counter > 0 && row[kColTime] - last_t_ > settings_.gap_factor / info_.rate_hz) {
-      out.flags |= imu_sample_t::FLAG_GAP_BEFORE;
-    }
+    out = record_row_reading(row, info_, settings_.gap_factor, counter_++, last_t_);
     last_t_ = row[kColTime];
     return true;
   }
