@@ -6,6 +6,7 @@
 #include "acquisition/hid_capture.hpp"
 #include "acquisition/hid_report.hpp"
 #include "bus/lcm_connection.hpp"
+#include "support/acquire_listener.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/acquire_status_t.hpp"
@@ -100,38 +101,7 @@ hid::Capture make_capture(std::vector<Expected>& expected) {
   return cap;
 }
 
-// Collects what forearm-acquire publishes, from before it starts until after it exits.
-class Listener {
- public:
-  Listener(const std::string& url, const std::string& prefix) : lcm_(bus::open_lcm(url)) {
-    bus::subscribe(*lcm_, prefix + "IMU", &Listener::on_imu, this);
-    bus::subscribe(*lcm_, prefix + "EMG", &Listener::on_emg, this);
-    bus::subscribe(*lcm_, prefix + "ACQUIRE_STATUS", &Listener::on_status, this);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_->handleTimeout(20);
-    });
-  }
-  ~Listener() { finish(); }
-  void finish() {
-    if (thread_.joinable()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last messages in flight
-      stop_ = true;
-      thread_.join();
-    }
-  }
-  void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) { imu.push_back(*m); }
-  void on_emg(const lcm::ReceiveBuffer*, const std::string&, const emg_sample_t* m) { emg.push_back(*m); }
-  void on_status(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m) { status.push_back(*m); }
-
-  std::vector<imu_sample_t> imu;
-  std::vector<emg_sample_t> emg;
-  std::vector<acquire_status_t> status;
-
- private:
-  std::unique_ptr<lcm::LCM> lcm_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using Listener = test::AcquireListener;
 
 TEST(HidProcess, ReplaysACaptureWithAGapAndAnUnplugIntoSiSamplesOnTheBus) {
   TempDir dir("hid");

@@ -7,6 +7,7 @@
 // status must tell each of those stories once. Also: --duration for another source (a replay).
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
+#include "support/acquire_listener.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/acquire_status_t.hpp"
@@ -131,41 +132,7 @@ Scenario scenario() {
   return sc;
 }
 
-class Listener {
- public:
-  Listener(const std::string& url, const std::string& prefix) : lcm_(bus::open_lcm(url)) {
-    bus::subscribe(*lcm_, prefix + "IMU", &Listener::on_imu, this);
-    bus::subscribe(*lcm_, prefix + "EMG", &Listener::on_emg, this);
-    bus::subscribe(*lcm_, prefix + "ACQUIRE_STATUS", &Listener::on_status, this);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_->handleTimeout(20);
-    });
-  }
-  ~Listener() { finish(); }
-  void finish() {
-    if (thread_.joinable()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
-      stop_ = true;
-      thread_.join();
-    }
-  }
-  void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
-    imu.push_back(*m);
-    imu_received_us.push_back(bus::host_utime());
-  }
-  void on_emg(const lcm::ReceiveBuffer*, const std::string&, const emg_sample_t* m) { emg.push_back(*m); }
-  void on_status(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m) { status.push_back(*m); }
-
-  std::vector<imu_sample_t> imu;
-  std::vector<int64_t> imu_received_us;
-  std::vector<emg_sample_t> emg;
-  std::vector<acquire_status_t> status;
-
- private:
-  std::unique_ptr<lcm::LCM> lcm_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using Listener = test::AcquireListener;
 
 TEST(HidDouble, TheRealProcessStreamsThroughAGapAWrapASilenceAndAReplug) {
   TempDir dir("hid-double");

@@ -8,6 +8,7 @@
 #include "acquisition/hid_report.hpp"
 #include "acquisition/serial_frame.hpp"
 #include "bus/lcm_connection.hpp"
+#include "support/acquire_listener.hpp"
 #include "support/pty_board.hpp"
 #include "support/run_command.hpp"
 
@@ -59,53 +60,7 @@ hid::RawSample counts(int phase, int k, uint16_t counter, uint32_t time_us) {
   return s;
 }
 
-// Collects what forearm-acquire publishes; the board thread may look at it while it runs.
-class Listener {
- public:
-  Listener(const std::string& url, const std::string& prefix) : lcm_(bus::open_lcm(url)) {
-    bus::subscribe(*lcm_, prefix + "IMU", &Listener::on_imu, this);
-    bus::subscribe(*lcm_, prefix + "ACQUIRE_STATUS", &Listener::on_status, this);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_->handleTimeout(20);
-    });
-  }
-  ~Listener() { finish(); }
-  void finish() {
-    if (thread_.joinable()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last messages in flight
-      stop_ = true;
-      thread_.join();
-    }
-  }
-  bool wait_for_status(double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (Clock::now() < end) {
-      {
-        std::lock_guard<std::mutex> l(mutex);
-        if (!status.empty()) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return false;
-  }
-  void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
-    std::lock_guard<std::mutex> l(mutex);
-    imu.push_back(*m);
-  }
-  void on_status(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m) {
-    std::lock_guard<std::mutex> l(mutex);
-    status.push_back(*m);
-  }
-
-  std::mutex mutex;
-  std::vector<imu_sample_t> imu;
-  std::vector<acquire_status_t> status;
-
- private:
-  std::unique_ptr<lcm::LCM> lcm_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using Listener = test::AcquireListener;
 
 struct Expected {
   hid::RawSample raw;
