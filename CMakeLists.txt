@@ -68,15 +68,40 @@ target_include_directories(forearm_lcmtypes INTERFACE ${LCM_GEN_DIR}/cpp)
 target_link_libraries(forearm_lcmtypes INTERFACE PkgConfig::LCM)
 
 # --- libraries ----------------------------------------------------------------------------------
-function(forearm_library name dir)
+# One library per src/ folder, target forearm_<folder>. DEPENDS names the folders it may use
+# (their includes and their link): a folder must be declared before any folder that depends on it,
+# so the graph has no cycles, and the `layering` test (cmake/check_layering.cmake) fails when a
+# file includes from a folder its library did not declare. PURE libraries are the algorithms:
+# they may not include LCM, GL, device or LSL headers (DESIGN: algorithms never touch the bus).
+set(FOREARM_LAYERS "")
+function(forearm_library dir)
+  cmake_parse_arguments(arg "PURE" "" "DEPENDS;LINK" ${ARGN})
+  set(name forearm_${dir})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
   add_library(${name} STATIC ${srcs})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  foreach(dep ${arg_DEPENDS})
+    if(NOT TARGET forearm_${dep})
+      message(FATAL_ERROR "forearm_library(${dir}): DEPENDS ${dep} is not a library declared before it")
+    endif()
+    target_link_libraries(${name} PUBLIC forearm_${dep})
+  endforeach()
+  target_link_libraries(${name} PUBLIC ${arg_LINK})
+  set(kind "nodes")
+  if(arg_PURE)
+    set(kind "pure")
+  endif()
+  string(REPLACE ";" "," deps "${arg_DEPENDS}")
+  set(FOREARM_LAYERS "${FOREARM_LAYERS}${dir} ${kind} ${deps}\n" PARENT_SCOPE)
 endfunction()
 
-# Pure algorithms: no LCM, no GL, no device I/O.
-forearm_library(forearm_core core)
-target_link_libraries(forearm_core PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json PkgConfig::EXPAT)
+# The algorithms, by domain (each folder's README names its equations and its front door).
+forearm_library(common PURE LINK Eigen3::Eigen nlohmann_json::nlohmann_json)
+forearm_library(orientation PURE DEPENDS common)
+forearm_library(noise PURE DEPENDS common orientation)
+forearm_library(calibration PURE DEPENDS common orientation noise LINK Ceres::ceres)
+forearm_library(streams PURE DEPENDS common noise LINK PkgConfig::EXPAT)
+forearm_library(study PURE DEPENDS common orientation)
 # The device profiles (data/devices/*.json) are compiled in for --device-profile NAME.
 file(GLOB device_profile_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/devices/*.json)
 set(device_profiles_cpp ${CMAKE_BINARY_DIR}/generated/device_profiles.cpp)
@@ -85,28 +110,22 @@ add_custom_command(OUTPUT ${device_profiles_cpp}
           -P ${CMAKE_SOURCE_DIR}/cmake/embed_device_profiles.cmake
   DEPENDS ${device_profile_files} ${CMAKE_SOURCE_DIR}/cmake/embed_device_profiles.cmake
   COMMENT "embedding the device profiles")
-target_sources(forearm_core PRIVATE ${device_profiles_cpp})
-
-# LCM glue shared by the nodes: channels, clocks, message conversion.
-forearm_library(forearm_bus bus)
-target_link_libraries(forearm_bus PUBLIC forearm_core forearm_lcmtypes fmt::fmt)
+target_sources(forearm_streams PRIVATE ${device_profiles_cpp})
 
 # The Lab Streaming Layer: liblsl behind a small C++ face (no bus, no forearm types).
-forearm_library(forearm_lsl lsl)
-target_link_libraries(forearm_lsl PUBLIC forearm_liblsl)
+forearm_library(lsl LINK forearm_liblsl)
+
+# LCM glue shared by the nodes: channels, clocks, message conversion.
+forearm_library(bus DEPENDS common noise LINK forearm_lcmtypes fmt::fmt)
 
 # forearm's own signals on LSL (forearm-lsl-out): the mapping, and the node that pushes them.
-forearm_library(forearm_lsl_out lsl_out)
-target_link_libraries(forearm_lsl_out PUBLIC forearm_bus forearm_lsl)
+forearm_library(lsl_out DEPENDS bus lsl)
 
-forearm_library(forearm_acquisition acquisition)
-target_link_libraries(forearm_acquisition PUBLIC forearm_core forearm_bus forearm_lsl PkgConfig::HIDAPI)
+forearm_library(acquisition DEPENDS common orientation noise calibration streams bus lsl LINK PkgConfig::HIDAPI)
 
-forearm_library(forearm_tracker tracker)
-target_link_libraries(forearm_tracker PUBLIC forearm_core forearm_bus)
+forearm_library(tracker DEPENDS common orientation noise calibration streams bus)
 
-forearm_library(forearm_viz viz)
-target_link_libraries(forearm_viz PUBLIC forearm_core forearm_bus PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+forearm_library(viz DEPENDS common bus LINK PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 target_include_directories(forearm_viz PUBLIC /usr/include/stb)
 # The operator panel. Debian's libimgui is a static archive that also holds backends; only the
 # core is used (the panel draws through our GL table, see src/viz/imgui_renderer.hpp).
@@ -117,16 +136,13 @@ if(FOREARM_GUI)
   target_compile_definitions(forearm_viz PUBLIC FOREARM_HAVE_GLFW=1)
 endif()
 
-# The TAC task runner's bus glue (the runner itself is in core).
-forearm_library(forearm_task task)
-target_link_libraries(forearm_task PUBLIC forearm_core forearm_bus)
+# The TAC task runner's bus glue (the runner itself is in study/).
+forearm_library(task DEPENDS study bus)
 
-# The simulated participant's bus glue (the model itself is in core).
-forearm_library(forearm_participant participant)
-target_link_libraries(forearm_participant PUBLIC forearm_core forearm_bus forearm_tracker forearm_acquisition)
+# The simulated participant's bus glue (the model itself is in study/).
+forearm_library(participant DEPENDS orientation study bus acquisition)
 
-forearm_library(forearm_lab lab)
-target_link_libraries(forearm_lab PUBLIC forearm_core forearm_bus nlohmann_json::nlohmann_json)
+forearm_library(lab DEPENDS common bus lsl_out LINK nlohmann_json::nlohmann_json)
 # The study protocols (data/protocols/*.json) are compiled in as forearm-lab's presets.
 file(GLOB protocol_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/protocols/*.json)
 set(protocol_presets_cpp ${CMAKE_BINARY_DIR}/generated/protocol_presets.cpp)
@@ -145,6 +161,9 @@ endif()
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/lab/lab_session.cpp PROPERTIES
                             COMPILE_DEFINITIONS "FOREARM_GIT_DESCRIBE=\"${FOREARM_GIT_DESCRIBE}\"")
 
+# The declared graph, for the layering test.
+file(WRITE ${CMAKE_BINARY_DIR}/layers.txt "${FOREARM_LAYERS}")
+
 # --- executables --------------------------------------------------------------------------------
 function(forearm_app name)
   add_executable(${name} ${CMAKE_SOURCE_DIR}/apps/${name}.cpp)
@@ -152,14 +171,14 @@ function(forearm_app name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endfunction()
 forearm_app(forearm-acquire forearm_acquisition)
-forearm_app(forearm-track forearm_tracker)
+forearm_app(forearm-track forearm_tracker forearm_calibration)
 forearm_app(forearm-viz forearm_viz)
-forearm_app(forearm-lab forearm_lab)
+forearm_app(forearm-lab forearm_lab forearm_calibration)
 forearm_app(forearm-task forearm_task)
-forearm_app(forearm-participant forearm_participant)
-forearm_app(forearm-allan forearm_bus nlohmann_json::nlohmann_json)
+forearm_app(forearm-participant forearm_participant forearm_tracker)
+forearm_app(forearm-allan forearm_bus forearm_streams)
 forearm_app(forearm-record forearm_lab)
-forearm_app(forearm-calibrate forearm_bus)
+forearm_app(forearm-calibrate forearm_bus forearm_calibration forearm_streams)
 forearm_app(forearm-lsl-out forearm_lsl_out)
 forearm_app(forearm-lsl-device forearm_acquisition)
 # forearm-report is Python (matplotlib): copied next to the other executables.

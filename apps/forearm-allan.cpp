@@ -5,10 +5,10 @@
 
 #include "bus/cli.hpp"
 #include "bus/imu_log_import.hpp"
-#include "core/drift_prediction.hpp"
-#include "core/noise_analysis.hpp"
-#include "core/noise_record_files.hpp"
-#include "core/xdf_record.hpp"
+#include "noise/drift_prediction.hpp"
+#include "noise/noise_analysis.hpp"
+#include "noise/noise_record_files.hpp"
+#include "streams/xdf_record.hpp"
 
 #include <nlohmann/json.hpp>
 

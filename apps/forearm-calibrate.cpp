@@ -1,14 +1,14 @@
 // forearm-calibrate: offline accelerometer and gyro calibration from one recording of static
 // poses joined by rotations (thesis §5.1, §6.2.1; Tedaldi et al. 2014). Reads an lcm-logger log,
 // a CSV (t,ax,ay,az,gx,gy,gz[,temp_c]; s, m/s², rad/s, °C) or an XDF file's IMU stream; writes the calibration file
-// (core/calibration_file.hpp) and a JSON summary; prints progress and the result.
+// (calibration/calibration_file.hpp) and a JSON summary; prints progress and the result.
 
 #include "bus/cli.hpp"
 #include "bus/imu_log_import.hpp"
-#include "core/calibration_file.hpp"
-#include "core/imu_calibration.hpp"
-#include "core/noise_record_files.hpp"
-#include "core/xdf_record.hpp"
+#include "calibration/calibration_file.hpp"
+#include "calibration/imu_calibration.hpp"
+#include "noise/noise_record_files.hpp"
+#include "streams/xdf_record.hpp"
 
 #include <nlohmann/json.hpp>
 

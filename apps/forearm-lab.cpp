@@ -3,7 +3,7 @@
 #include "bus/cli.hpp"
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_file.hpp"
 #include "lab/lab_session.hpp"
 #include "lab/protocol.hpp"
 #include "lab/session_source.hpp"

@@ -3,8 +3,8 @@
 
 #include "bus/cli.hpp"
 #include "bus/shutdown.hpp"
-#include "core/participant_file.hpp"
-#include "core/participant_population.hpp"
+#include "study/participant_file.hpp"
+#include "study/participant_population.hpp"
 #include "participant/participant_node.hpp"
 #include "tracker/control_config.hpp"
 
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   bool population_mean = false;
   app.add_flag("--population-mean", population_mean,
                "be the population's mean person instead of the individual the seed draws "
-               "(core/participant_population.hpp: between-person spread of speed and precision)");
+               "(study/participant_population.hpp: between-person spread of speed and precision)");
   app.add_option("--rate-hz", s.rate_hz, "model steps per second (mouse set-points / EMG samples)")
       ->capture_default_str()
       ->check(CLI::Range(20.0, 2000.0));

@@ -4,7 +4,7 @@
 #include "bus/cli.hpp"
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
-#include "core/tac_schedule.hpp"
+#include "study/tac_schedule.hpp"
 #include "task/task_node.hpp"
 
 #include <fmt/format.h>

@@ -1,7 +1,7 @@
 // forearm-track: orientation tracking and the orientation-based control law (thesis §5.3).
 
 #include "bus/cli.hpp"
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_file.hpp"
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
 #include "tracker/offline_replay.hpp"

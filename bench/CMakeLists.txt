@@ -2,7 +2,7 @@
 find_package(benchmark REQUIRED)
 
 add_executable(bench_orientation_update bench_orientation_update.cpp)
-target_link_libraries(bench_orientation_update PRIVATE forearm_core benchmark::benchmark)
+target_link_libraries(bench_orientation_update PRIVATE forearm_orientation benchmark::benchmark)
 
 add_executable(bench_latency bench_latency.cpp)
 target_link_libraries(bench_latency PRIVATE forearm_lab forearm_bus CLI11::CLI11 Threads::Threads)
@@ -17,20 +17,20 @@ set_target_properties(bench_orientation_update bench_latency bench_lsl_source PR
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 add_executable(bench_allan bench_allan.cpp)
-target_link_libraries(bench_allan PRIVATE forearm_core CLI11::CLI11 Threads::Threads)
+target_link_libraries(bench_allan PRIVATE forearm_noise CLI11::CLI11 Threads::Threads)
 set_target_properties(bench_allan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 add_executable(bench_calibration bench_calibration.cpp)
-target_link_libraries(bench_calibration PRIVATE forearm_core forearm_acquisition CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_calibration PRIVATE forearm_calibration forearm_acquisition CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(bench_calibration PRIVATE ${CMAKE_SOURCE_DIR}/test)
 set_target_properties(bench_calibration PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 # Orientation filters (issue 6): throughput of each step, and the 5-s drift target.
 add_executable(bench_filters bench_filters.cpp)
-target_link_libraries(bench_filters PRIVATE forearm_core benchmark::benchmark)
+target_link_libraries(bench_filters PRIVATE forearm_orientation benchmark::benchmark)
 target_include_directories(bench_filters PRIVATE ${CMAKE_SOURCE_DIR}/test)
 add_executable(bench_drift bench_drift.cpp)
-target_link_libraries(bench_drift PRIVATE forearm_acquisition forearm_core CLI11::CLI11)
+target_link_libraries(bench_drift PRIVATE forearm_acquisition forearm_orientation CLI11::CLI11)
 target_include_directories(bench_drift PRIVATE ${CMAKE_SOURCE_DIR}/test)
 set_target_properties(bench_filters bench_drift PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 

@@ -6,11 +6,11 @@
 //    bench/run.sh takes with /usr/bin/time on forearm-allan (wall time and peak RSS).
 // Target (issue 5): ≤ 1.0 s of computation, ≤ 1.5 s whole process, peak memory ≤ 1.5 × input.
 
-#include "core/allan_confidence.hpp"
-#include "core/allan_deviation.hpp"
-#include "core/allan_tau_grid.hpp"
-#include "core/noise_processes.hpp"
-#include "core/quaternion.hpp"
+#include "noise/allan_confidence.hpp"
+#include "noise/allan_deviation.hpp"
+#include "noise/allan_tau_grid.hpp"
+#include "noise/noise_processes.hpp"
+#include "common/quaternion.hpp"
 
 #include <CLI/CLI.hpp>
 

@@ -14,7 +14,7 @@
 // filters' figures are the best case of accelerometer aiding, the gyro-only ones are not. The
 // gyro range is ±2000 °/s (the forearm-like submovements reach some 700 °/s).
 
-#include "core/orientation_estimator.hpp"
+#include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"  // test/support: the same synthetic data as the tests
 
 #include <CLI/CLI.hpp>

@@ -10,7 +10,7 @@
 // Euler step of bench_orientation_update (the way a small C AHRS library does it). Read the ratios.
 
 #include "reference_float_euler.hpp"
-#include "core/orientation_estimator.hpp"
+#include "orientation/orientation_estimator.hpp"
 #include "support/textbook_filters.hpp"
 
 #include <benchmark/benchmark.h>

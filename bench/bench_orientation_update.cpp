@@ -4,7 +4,7 @@
 // the way a small C AHRS library (x-io Fusion's gyro-only path) does it; read the ratios.
 
 #include "reference_float_euler.hpp"
-#include "core/orientation_integration.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -1,10 +1,10 @@
-# Every test/test_*.cpp is one GoogleTest binary linked against all forearm libraries, and each
+# Every test/<folder>/test_*.cpp is one GoogleTest binary linked against all forearm libraries, and each
 # of its tests is registered with ctest. Tests that start processes find the executables
 # through FOREARM_BIN_DIR.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # The firmware's portable C (report encoder, BMX055 driver, board logic), compiled for the host
 # so test_firmware_* run it against the host's parser and the register model. The AVR build is
 # firmware/Makefile's, not CMake's.
@@ -18,7 +18,8 @@ file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 add_library(forearm_test_support STATIC ${support_sources})
 target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(forearm_test_support PUBLIC forearm_lab forearm_viz forearm_tracker forearm_task forearm_participant
-                      forearm_acquisition forearm_lsl_out forearm_lsl forearm_bus forearm_core forearm_firmware_host
+                      forearm_acquisition forearm_lsl_out forearm_lsl forearm_bus forearm_calibration forearm_noise forearm_streams forearm_study
+                      forearm_orientation forearm_common forearm_firmware_host
                       GTest::gtest Threads::Threads)
 target_compile_definitions(forearm_test_support PUBLIC
   FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FOREARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -50,3 +51,14 @@ if(TARGET test_process_hid_double)
   target_compile_definitions(test_process_hid_double PRIVATE
     FOREARM_HIDAPI_DOUBLE="$<TARGET_FILE:forearm_hidapi_double>")
 endif()
+
+# The library layering (cmake/check_layering.cmake): src/ against the graph CMakeLists.txt
+# declares, and the checker itself against a fixture with known violations (test/layering/).
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/src
+         -DLAYERS=${CMAKE_BINARY_DIR}/layers.txt -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+add_test(NAME layering_finds_violations COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/layering/src
+         -DLAYERS=${CMAKE_CURRENT_SOURCE_DIR}/layering/layers.txt -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+# All three planted violations, in order, and a failing exit (the final count); high.hpp is clean.
+set_tests_properties(layering_finds_violations PROPERTIES
+  PASS_REGULAR_EXPRESSION "src/stray/: a folder that is no declared library.*src/low/other.hpp: includes #include \"high/high.hpp\", but low may use only: low.*src/low/other.hpp: includes #include <lcm/lcm-cpp.hpp>: bus, GL.*3 layering violation"
+  FAIL_REGULAR_EXPRESSION "src/high/")

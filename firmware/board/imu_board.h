@@ -4,7 +4,7 @@
  * room for pushes out the oldest, and the next report says so (FIFO-overflow flag; the counter
  * says how many). The flag means "samples were lost on the board since the last report", so a
  * sampling slot missed by a stalled loop or a failed I2C read sets it too. Plain C99: the AVR main (firmware/avr/) is thin wiring of USB, I2C, the ADC
- * and micros() around this, and test/test_firmware_board.cpp runs it on the host against the
+ * and micros() around this, and test/firmware/test_firmware_board.cpp runs it on the host against the
  * BMX055 register model and the host's own parser. */
 #ifndef FOREARM_IMU_BOARD_H
 #define FOREARM_IMU_BOARD_H

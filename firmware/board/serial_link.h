@@ -4,7 +4,7 @@
  * frame), and watches the received bytes for the host's device-info request. Frames never
  * interleave, so a port that takes a few bytes at a time (USB CDC, a UART's buffer) sends valid
  * frames. Plain C99: the AVR build's serial variant (firmware/avr/cdc_link.*) wires it to USB
- * CDC, and test/test_firmware_serial_frame.cpp runs it against the host's decoder. */
+ * CDC, and test/firmware/test_firmware_serial_frame.cpp runs it against the host's decoder. */
 #ifndef FOREARM_SERIAL_LINK_H
 #define FOREARM_SERIAL_LINK_H
 

@@ -4,7 +4,7 @@
  * driver serves both (the magnetometer is not read: the mag-valid flag stays clear).
  *
  * Plain C99 against a tiny I2C interface (read registers, write one register, wait), so the
- * same code runs on the ATmega32u4 and on the host, where test/test_firmware_bmx055.cpp drives
+ * same code runs on the ATmega32u4 and on the host, where test/firmware/test_firmware_bmx055.cpp drives
  * it against a register-level model of the chip (test/support/bmx055_model.*).
  *
  * Register addresses and values: Bosch BMX055 datasheet BST-BMX055-DS000; sections are cited by

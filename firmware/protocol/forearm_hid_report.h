@@ -1,7 +1,7 @@
 /* The forearm IMU board's HID reports (docs/hid_protocol.md, protocol version 1), encoded into
  * the exact bytes the host reads. Plain C99 with no Arduino or I/O, so the firmware sends what
  * the host tests encode: the host's parser (src/acquisition/hid_report.*) stays the reference
- * and test/test_firmware_report.cpp checks this encoder against it field by field. */
+ * and test/firmware/test_firmware_report.cpp checks this encoder against it field by field. */
 #ifndef FOREARM_HID_REPORT_H
 #define FOREARM_HID_REPORT_H
 

@@ -3,7 +3,7 @@
  * a 0x00 before and after), and a byte-at-a-time reader that spots the host's device-info
  * request. Plain C99 with no I/O, for any microcontroller with a UART or USB CDC; the host's
  * decoder (src/acquisition/serial_frame.*) stays the reference and
- * test/test_firmware_serial_frame.cpp checks this code against it. */
+ * test/firmware/test_firmware_serial_frame.cpp checks this code against it. */
 #ifndef FOREARM_SERIAL_FRAME_H
 #define FOREARM_SERIAL_FRAME_H
 

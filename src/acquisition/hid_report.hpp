@@ -7,7 +7,7 @@
 // value or an error with a reason; they never read past `size`, so a truncated or garbage report
 // from a flaky cable costs one counted, skipped report and nothing else.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <array>
 #include <cstddef>

@@ -1,6 +1,6 @@
 #include "acquisition/lsl_cli.hpp"
 
-#include "core/device_profiles.hpp"
+#include "streams/device_profiles.hpp"
 #include "lsl/lsl.hpp"
 
 #include <cmath>

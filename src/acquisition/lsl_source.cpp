@@ -1,8 +1,8 @@
 #include "acquisition/lsl_source.hpp"
 
 #include "bus/clock.hpp"
-#include "core/emg_envelope.hpp"
-#include "core/stream_layout.hpp"
+#include "streams/emg_envelope.hpp"
+#include "streams/stream_layout.hpp"
 #include "lsl/lsl.hpp"
 
 #include "forearm/imu_sample_t.hpp"

@@ -8,7 +8,7 @@
 // every other message on the bus. The counter runs on over reconnections; with a nominal rate, a
 // step of more than 1.5 periods flags FLAG_GAP_BEFORE (irregular streams: no gap detection).
 // EMG from its own stream gives EMG-only readings on the EMG stream's timestamps; raw sEMG
-// (a profile's "raw": true) goes through core/emg_envelope first.
+// (a profile's "raw": true) goes through streams/emg_envelope first.
 //
 // Each stream is read continuously on a thread of its own (an inlet that loses its outlet
 // discards what it still holds). When the outlet goes away the source reports kDeviceLost ("LSL
@@ -20,7 +20,7 @@
 // says why, which is more useful than a sample silently dropped here.
 
 #include "acquisition/sample_source.hpp"
-#include "core/device_profile.hpp"
+#include "streams/device_profile.hpp"
 
 #include <atomic>
 #include <condition_variable>

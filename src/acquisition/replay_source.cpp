@@ -3,8 +3,8 @@
 #include "bus/clock.hpp"
 #include "bus/convert.hpp"
 #include "bus/log_reader.hpp"
-#include "core/noise_record_files.hpp"
-#include "core/xdf_record.hpp"
+#include "noise/noise_record_files.hpp"
+#include "streams/xdf_record.hpp"
 
 #include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
@@ -227,7 +227,7 @@ class LogReplayReader : public ReplayReader {
 
 // ---- CSV --------------------------------------------------------------------------------------
 
-// One row of a record (core/noise_record.hpp's columns) as a reading. A CSV or an XDF stream has
+// One row of a record (noise/noise_record.hpp's columns) as a reading. A CSV or an XDF stream has
 // no counter: a time step of more than gap_factor nominal periods is a gap, as the readers count it.
 SourceReading record_row_reading(const double* row, const RecordInfo& info, double gap_factor, int64_t counter,
                                  double last_t) {

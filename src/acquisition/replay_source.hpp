@@ -5,9 +5,9 @@
 //    channel, with the IMU_TRUTH and EMG events beside it (same prefix) attached to the sample
 //    of the same device time when the log has them;
 //  - a CSV of t,ax,ay,az,gx,gy,gz[,temp_c] (s, m/s², rad/s, °C; header required; '#' comments;
-//    the reader of core/noise_record_files.hpp, with gaps allowed). t becomes device_time_us,
+//    the reader of noise/noise_record_files.hpp, with gaps allowed). t becomes device_time_us,
 //    the counter is the row index;
-//  - an XDF file's IMU stream (LabRecorder; core/xdf_record.hpp, with gaps allowed): the same,
+//  - an XDF file's IMU stream (LabRecorder; streams/xdf_record.hpp, with gaps allowed): the same,
 //    with t the clock-corrected XDF timestamp.
 // Device timestamps, counters and flags are kept; the node stamps utime and seq anew. Pacing
 // follows the original device timestamps on the monotonic clock, from absolute deadlines (no
@@ -29,7 +29,7 @@ enum class ReplayFormat { kLcmLog, kCsv, kXdf };
 // → log; anything else is an error naming the file and what was expected.
 ReplayFormat detect_replay_format(const std::string& path);
 
-// Which stream of an XDF recording is the IMU (core/xdf_record.hpp): "name=…", "type=…",
+// Which stream of an XDF recording is the IMU (streams/xdf_record.hpp): "name=…", "type=…",
 // "source_id=…", "id=N", or empty for the one stream of type IMU; and a device profile file for
 // a stream without channel metadata.
 struct XdfReplayOptions {

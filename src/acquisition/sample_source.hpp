@@ -8,7 +8,7 @@
 // node can publish its status and notice a stop request.
 
 #include "acquisition/simulated_imu.hpp"
-#include "core/imu_sample.hpp"
+#include "common/imu_sample.hpp"
 
 #include <cstdint>
 #include <optional>

@@ -1,7 +1,7 @@
 #include "acquisition/serial_cli.hpp"
 
 #include "acquisition/serial_source.hpp"
-#include "core/device_profiles.hpp"
+#include "streams/device_profiles.hpp"
 
 #include <stdexcept>
 

@@ -5,7 +5,7 @@
 // source's option pair (--reconnect-initial, --reconnect-max), passed in.
 
 #include "acquisition/sample_source.hpp"
-#include "core/stream_layout.hpp"
+#include "streams/stream_layout.hpp"
 
 #include <CLI/CLI.hpp>
 

@@ -20,7 +20,7 @@
 #include "acquisition/sample_source.hpp"
 #include "acquisition/serial_frame.hpp"
 #include "acquisition/serial_port.hpp"
-#include "core/stream_layout.hpp"
+#include "streams/stream_layout.hpp"
 
 #include <memory>
 #include <string>

@@ -15,10 +15,10 @@
 //  - the ADC: quantisation to the LSB of the configured range and bits, saturation at the range;
 //  - timing: jitter of the device timestamps (dropped samples are the source's business).
 
-#include "core/forearm_motion.hpp"
-#include "core/imu_sample.hpp"
-#include "core/noise_processes.hpp"
-#include "core/sensor_error_model.hpp"
+#include "orientation/forearm_motion.hpp"
+#include "common/imu_sample.hpp"
+#include "noise/noise_processes.hpp"
+#include "calibration/sensor_error_model.hpp"
 
 #include <array>
 #include <cstdint>

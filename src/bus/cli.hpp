@@ -11,7 +11,7 @@
 
 namespace forearm::bus {
 
-// The options of an XDF input (core/xdf_record.hpp), worded once for every tool that reads one.
+// The options of an XDF input (streams/xdf_record.hpp), worded once for every tool that reads one.
 // device_profile may be null where the executable has a --device-profile of its own for every
 // input (forearm-acquire: the LSL source's), which then serves the XDF stream too.
 inline void add_xdf_options(CLI::App& app, std::string& stream, std::string* device_profile,

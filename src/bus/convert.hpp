@@ -1,8 +1,8 @@
 #pragma once
 // Between the plain structs the algorithms use and the LCM messages on the bus.
 
-#include "core/imu_sample.hpp"
-#include "core/quaternion.hpp"
+#include "common/imu_sample.hpp"
+#include "common/quaternion.hpp"
 
 #include "forearm/imu_sample_t.hpp"
 

@@ -2,7 +2,7 @@
 // Parsing of the small comma-separated values that options take ("1,0,0,0", "30,20,6"), with
 // errors that name the option and say what was expected.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cmath>
 #include <sstream>

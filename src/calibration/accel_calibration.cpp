@@ -1,4 +1,4 @@
-#include "core/accel_calibration.hpp"
+#include "calibration/accel_calibration.hpp"
 
 #include <ceres/ceres.h>
 

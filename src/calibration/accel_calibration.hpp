@@ -17,8 +17,8 @@
 // Uncertainty: Ceres' covariance of the parameters scaled by the residual variance per degree of
 // freedom (a posteriori), i.e. the 1σ the pose scatter supports.
 
-#include "core/quaternion.hpp"
-#include "core/sensor_error_model.hpp"
+#include "common/quaternion.hpp"
+#include "calibration/sensor_error_model.hpp"
 
 #include <Eigen/Core>
 

@@ -1,4 +1,4 @@
-#include "core/calibration_capture.hpp"
+#include "calibration/calibration_capture.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_file.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -17,7 +17,7 @@
 //                           "accel_bias_m_s2_per_K^i": [[c1x,c1y,c1z],[c2…],[c3…]],
 //                           "gyro_bias_rad_s_per_K^i": [[…],[…],[…]]}}
 
-#include "core/imu_calibration.hpp"
+#include "calibration/imu_calibration.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

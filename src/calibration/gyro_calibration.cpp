@@ -1,6 +1,6 @@
-#include "core/gyro_calibration.hpp"
+#include "calibration/gyro_calibration.hpp"
 
-#include "core/orientation_integration.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <ceres/ceres.h>
 

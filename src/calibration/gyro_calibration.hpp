@@ -24,10 +24,10 @@
 //
 // A transition whose timestamps have a gap is skipped: the rotation during the gap is unknown.
 
-#include "core/accel_calibration.hpp"
-#include "core/imu_sample.hpp"
-#include "core/sensor_error_model.hpp"
-#include "core/static_detector.hpp"
+#include "calibration/accel_calibration.hpp"
+#include "common/imu_sample.hpp"
+#include "calibration/sensor_error_model.hpp"
+#include "calibration/static_detector.hpp"
 
 #include <array>
 #include <vector>

@@ -1,7 +1,7 @@
-#include "core/imu_calibration.hpp"
+#include "calibration/imu_calibration.hpp"
 
-#include "core/calibration_file.hpp"
-#include "core/temperature_bias.hpp"
+#include "calibration/calibration_file.hpp"
+#include "noise/temperature_bias.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -15,10 +15,10 @@
 // A live node uses the parts instead: StaticDetector per sample, calibrate_accel() on the pose
 // means, then gyro_transitions()/calibrate_gyro() on the samples it kept.
 
-#include "core/accel_calibration.hpp"
-#include "core/gyro_calibration.hpp"
-#include "core/imu_sample.hpp"
-#include "core/static_detector.hpp"
+#include "calibration/accel_calibration.hpp"
+#include "calibration/gyro_calibration.hpp"
+#include "common/imu_sample.hpp"
+#include "calibration/static_detector.hpp"
 
 #include <array>
 #include <functional>

@@ -1,4 +1,4 @@
-#include "core/sensor_error_model.hpp"
+#include "calibration/sensor_error_model.hpp"
 
 namespace forearm {
 

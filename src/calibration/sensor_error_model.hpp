@@ -10,7 +10,7 @@
 // correct() is what a calibration applies to readings; distort() is its inverse, what a
 // simulator applies to the truth.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <array>
 

@@ -1,4 +1,4 @@
-#include "core/static_detector.hpp"
+#include "calibration/static_detector.hpp"
 
 #include <algorithm>
 #include <stdexcept>

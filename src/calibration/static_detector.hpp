@@ -14,8 +14,8 @@
 // StaticDetector, stepped per sample, for live capture (a node feeds samples as they arrive and
 // receives each interval when it ends).
 
-#include "core/imu_sample.hpp"
-#include "core/quaternion.hpp"
+#include "common/imu_sample.hpp"
+#include "common/quaternion.hpp"
 
 #include <cmath>
 #include <cstdint>

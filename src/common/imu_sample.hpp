@@ -2,7 +2,7 @@
 // One IMU sample as plain data, the form every algorithm takes (the bus form is
 // forearm::imu_sample_t; bus/convert.hpp converts). SI units, sensor frame S.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cmath>
 #include <cstdint>

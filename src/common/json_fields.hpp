@@ -3,7 +3,7 @@
 // and results): every error is one std::runtime_error "<where>: <field path>: <what is wrong>",
 // e.g. "day1.json: runs[0].targets[3].radius_deg: must be > 0, got -2".
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-#include "core/latency_stats.hpp"
+#include "common/latency_stats.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "lab/protocol.hpp"
 
-#include "core/json_fields.hpp"
+#include "common/json_fields.hpp"
 #include "lab/protocol_presets.hpp"
 
 #include <fmt/format.h>

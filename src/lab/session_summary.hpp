@@ -3,7 +3,7 @@
 // range. Computed from the recorded log after the run, so the summary describes what was kept.
 
 #include "bus/channels.hpp"
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cstdint>
 #include <map>

@@ -1,4 +1,4 @@
-#include "core/allan_confidence.hpp"
+#include "noise/allan_confidence.hpp"
 
 #include <algorithm>
 #include <cmath>

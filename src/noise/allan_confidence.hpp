@@ -11,7 +11,7 @@
 // the same formulas apply with N → ⌊N/m⌋ and m → 1.
 // Also the simple percentage error of thesis eq. 3.19, I = 1/√(2(n−1)), n = ⌊N/m⌋ clusters.
 
-#include "core/allan_deviation.hpp"
+#include "noise/allan_deviation.hpp"
 
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "core/allan_deviation.hpp"
+#include "noise/allan_deviation.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "core/allan_tau_grid.hpp"
+#include "noise/allan_tau_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

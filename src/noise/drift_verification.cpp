@@ -1,6 +1,6 @@
-#include "core/drift_verification.hpp"
+#include "noise/drift_verification.hpp"
 
-#include "core/orientation_integration.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -11,7 +11,7 @@
 // stream: the bin right before each stream (`kPreceding`, each stream independent), or one bin
 // before the first stream shared by all (`kFirst`, the thesis' wording in §6.1.2).
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <array>
 #include <string>

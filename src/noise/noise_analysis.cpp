@@ -1,6 +1,6 @@
-#include "core/noise_analysis.hpp"
+#include "noise/noise_analysis.hpp"
 
-#include "core/drift_prediction.hpp"
+#include "noise/drift_prediction.hpp"
 
 #include <cmath>
 

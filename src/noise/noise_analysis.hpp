@@ -9,14 +9,14 @@
 // the samples of the first (bins+1) drift bins (2505 s × 6 axes at most), the temperature bins.
 // A caller short of memory runs several passes over the file, each with a subset of the axes.
 
-#include "core/allan_confidence.hpp"
-#include "core/allan_deviation.hpp"
-#include "core/allan_tau_grid.hpp"
-#include "core/drift_verification.hpp"
-#include "core/noise_identification.hpp"
-#include "core/noise_record.hpp"
-#include "core/position_tracking.hpp"
-#include "core/temperature_bias.hpp"
+#include "noise/allan_confidence.hpp"
+#include "noise/allan_deviation.hpp"
+#include "noise/allan_tau_grid.hpp"
+#include "noise/drift_verification.hpp"
+#include "noise/noise_identification.hpp"
+#include "noise/noise_record.hpp"
+#include "noise/position_tracking.hpp"
+#include "noise/temperature_bias.hpp"
 
 #include <optional>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "core/noise_identification.hpp"
+#include "noise/noise_identification.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -13,8 +13,8 @@
 // part (thesis §3.6: eq. 3.19 error below 25 %), so the last, one-difference points of the
 // curve cannot pose as its minimum.
 
-#include "core/allan_confidence.hpp"
-#include "core/allan_deviation.hpp"
+#include "noise/allan_confidence.hpp"
+#include "noise/allan_deviation.hpp"
 
 #include <optional>
 #include <string>

@@ -1,4 +1,4 @@
-#include "core/noise_processes.hpp"
+#include "noise/noise_processes.hpp"
 
 #include <stdexcept>
 #include <string>

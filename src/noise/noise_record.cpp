@@ -1,4 +1,4 @@
-#include "core/noise_record.hpp"
+#include "noise/noise_record.hpp"
 
 #include <algorithm>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "core/noise_record_files.hpp"
+#include "noise/noise_record_files.hpp"
 
 #include <charconv>
 #include <cerrno>

@@ -10,7 +10,7 @@
 // Both stream the file in chunks (one buffer of chunk_rows rows is all that is held) and name
 // the file and line (CSV) or row (raw) of any bad value.
 
-#include "core/noise_record.hpp"
+#include "noise/noise_record.hpp"
 
 #include <cstdio>
 #include <memory>
@@ -26,12 +26,12 @@ struct RecordReadSettings {
   int64_t chunk_rows = 1 << 16;
   double gap_factor = 1.5;             // a timestamp step longer than this many periods is a gap
   bool reject_gaps = true;             // false: gaps pass (replay); steps back are still errors
-  std::string xdf_stream;              // XDF: which stream (core/xdf_record.hpp); empty: the one of type IMU
+  std::string xdf_stream;              // XDF: which stream (streams/xdf_record.hpp); empty: the one of type IMU
   std::string device_profile;          // XDF: a device profile file for a stream without channel metadata
 };
 
 // By extension: .csv, .f64/.bin, otherwise an lcm-logger log when the file starts with the LCM
-// log magic, an XDF file (core/xdf_record.hpp) when it starts with "XDF:"; else an error naming
+// log magic, an XDF file (streams/xdf_record.hpp) when it starts with "XDF:"; else an error naming
 // the accepted kinds.
 RecordFormat detect_record_format(const std::string& path);
 

@@ -1,6 +1,6 @@
-#include "core/position_tracking.hpp"
+#include "noise/position_tracking.hpp"
 
-#include "core/noise_processes.hpp"
+#include "noise/noise_processes.hpp"
 
 #include <cmath>
 #include <stdexcept>

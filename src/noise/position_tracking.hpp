@@ -8,8 +8,8 @@
 // Sample convention (orientation_integration.hpp): sample k first moves q from t_{k−1} to t_k
 // with ω_k, then its specific force is rotated with that q.
 
-#include "core/orientation_integration.hpp"
-#include "core/quaternion.hpp"
+#include "orientation/orientation_integration.hpp"
+#include "common/quaternion.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "core/temperature_bias.hpp"
+#include "noise/temperature_bias.hpp"
 
 #include <Eigen/Dense>
 

@@ -11,7 +11,7 @@
 // reading whose |a| is far from g is ignored (weight 0), one close to g is used fully (weight 1),
 // with a linear fade in between so that the estimate does not jump.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cmath>
 

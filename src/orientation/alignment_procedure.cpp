@@ -1,4 +1,4 @@
-#include "core/alignment_procedure.hpp"
+#include "orientation/alignment_procedure.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 // have the horizontal taken as the vertical pose, and a wrong alignment accepted. Then align_forearm()
 // (eq. 5.15-5.16) builds A_SB or refuses with the reason. guidance() says what to do next.
 
-#include "core/forearm_alignment.hpp"
+#include "orientation/forearm_alignment.hpp"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "core/cocontraction.hpp"
+#include "orientation/cocontraction.hpp"
 
 namespace forearm {
 

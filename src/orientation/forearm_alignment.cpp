@@ -1,4 +1,4 @@
-#include "core/forearm_alignment.hpp"
+#include "orientation/forearm_alignment.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 // (it is what the control law tracks), y = normalise(z × x), z = x × y, A_SB = (x y z) (5.16).
 // The quality is reported, and a bad alignment is refused with the reason.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <string>
 

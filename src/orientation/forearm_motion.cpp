@@ -1,4 +1,4 @@
-#include "core/forearm_motion.hpp"
+#include "orientation/forearm_motion.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 // Between keyframes each angle follows a minimum-jerk profile, so rates and accelerations are
 // continuous and zero at every keyframe, like a person's point-to-point movement.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cstdint>
 #include <string>

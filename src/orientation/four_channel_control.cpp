@@ -1,4 +1,4 @@
-#include "core/four_channel_control.hpp"
+#include "orientation/four_channel_control.hpp"
 
 #include <cmath>
 #include <stdexcept>

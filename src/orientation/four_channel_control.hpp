@@ -11,7 +11,7 @@
 // below U_on: it drives no velocity and never switches the mode; the other channel works as usual.
 // One step per EMG sample; the state is plain and the same inputs give the same outputs.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 namespace forearm {
 

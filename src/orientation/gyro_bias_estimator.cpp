@@ -1,4 +1,4 @@
-#include "core/gyro_bias_estimator.hpp"
+#include "orientation/gyro_bias_estimator.hpp"
 
 #include <algorithm>
 #include <cmath>

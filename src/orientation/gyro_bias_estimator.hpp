@@ -30,7 +30,7 @@
 // Temperature: when temperature_bias is set (the calibration's b(T), thesis §6.1.4, ref. [31]),
 // the estimator learns the offset b − b(T) and reports b(T_now) + offset.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <array>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "core/joint_dynamics.hpp"
+#include "orientation/joint_dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // first- or second-order lag — the missing inertial behaviour the thesis names as its main
 // limitation (§7). Joint limits are always applied.
 
-#include "core/orientation_control.hpp"
+#include "orientation/orientation_control.hpp"
 
 namespace forearm {
 

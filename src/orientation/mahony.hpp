@@ -18,9 +18,9 @@
 // Convention: q = q_NS, dq/dt = ½ q ⊗ (0, ω_S); sample k moves q_{k-1} to q_k with
 // dt = t_k − t_{k-1} (orientation_integration.hpp).
 
-#include "core/accel_aiding.hpp"
-#include "core/quaternion.hpp"
-#include "core/rotation_step_estrin.hpp"
+#include "orientation/accel_aiding.hpp"
+#include "common/quaternion.hpp"
+#include "orientation/rotation_step_estrin.hpp"
 
 #include <cmath>
 

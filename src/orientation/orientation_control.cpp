@@ -1,4 +1,4 @@
-#include "core/orientation_control.hpp"
+#include "orientation/orientation_control.hpp"
 
 namespace forearm {
 

@@ -12,7 +12,7 @@
 // (rotation about y). With k = 5, 90° of wrist motion needs asin(π/10) = 18.3° of forearm
 // rotation and the sensitivity k·cos falls to 4.75 there (Fig. 5.8).
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 namespace forearm {
 

@@ -1,6 +1,6 @@
-#include "core/orientation_ekf.hpp"
+#include "orientation/orientation_ekf.hpp"
 
-#include "core/orientation_integration.hpp"
+#include "orientation/orientation_integration.hpp"
 
 namespace forearm {
 

@@ -27,8 +27,8 @@
 // Convention: q = q_NS, dq/dt = ½ q ⊗ (0, ω_S); sample k moves q_{k-1} to q_k
 // (orientation_integration.hpp).
 
-#include "core/accel_aiding.hpp"
-#include "core/quaternion.hpp"
+#include "orientation/accel_aiding.hpp"
+#include "common/quaternion.hpp"
 
 #include <Eigen/Core>
 

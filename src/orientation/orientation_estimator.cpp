@@ -1,4 +1,4 @@
-#include "core/orientation_estimator.hpp"
+#include "orientation/orientation_estimator.hpp"
 
 namespace forearm {
 

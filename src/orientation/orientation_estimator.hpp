@@ -23,12 +23,12 @@
 // Convention: q = q_NS, dq/dt = ½ q ⊗ (0, ω_S); sample k moves q_{k-1} to q_k with
 // dt = t_k − t_{k-1} (orientation_integration.hpp).
 
-#include "core/gyro_bias_estimator.hpp"
-#include "core/imu_sample.hpp"
-#include "core/madgwick.hpp"
-#include "core/mahony.hpp"
-#include "core/orientation_ekf.hpp"
-#include "core/orientation_integration.hpp"
+#include "orientation/gyro_bias_estimator.hpp"
+#include "common/imu_sample.hpp"
+#include "orientation/madgwick.hpp"
+#include "orientation/mahony.hpp"
+#include "orientation/orientation_ekf.hpp"
+#include "orientation/orientation_integration.hpp"
 
 namespace forearm {
 

@@ -1,4 +1,4 @@
-#include "core/orientation_integration.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <stdexcept>
 

@@ -6,7 +6,7 @@
 // The rate is held constant over that interval. Both steps are inline and allocation-free: the
 // tracker runs one per sample and the benchmark measures them directly.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cmath>
 #include <string>

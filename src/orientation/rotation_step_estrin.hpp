@@ -5,7 +5,7 @@
 // instead of six) and reciprocal constants instead of divisions, which would queue on the one
 // divider with the filters' own square roots and divisions. Equal to rotation_step up to rounding.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cmath>
 

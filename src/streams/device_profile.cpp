@@ -1,6 +1,6 @@
-#include "core/device_profile.hpp"
+#include "streams/device_profile.hpp"
 
-#include "core/json_fields.hpp"
+#include "common/json_fields.hpp"
 
 #include <fstream>
 #include <sstream>

@@ -17,7 +17,7 @@
 //    "emg": {"predicate": "type='EMG'", "channels": [0, 1], "unit": "mV",
 //            "raw": true, "highpass_hz": 20, "lowpass_hz": 3}}
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <array>
 #include <optional>

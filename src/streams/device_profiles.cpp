@@ -1,4 +1,4 @@
-#include "core/device_profiles.hpp"
+#include "streams/device_profiles.hpp"
 
 #include <filesystem>
 #include <stdexcept>

@@ -3,7 +3,7 @@
 // cmake/embed_device_profiles.cmake so they are found wherever the executable runs) and the
 // lookup of --device-profile FILE|NAME.
 
-#include "core/device_profile.hpp"
+#include "streams/device_profile.hpp"
 
 #include <string>
 #include <utility>

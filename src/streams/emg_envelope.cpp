@@ -1,4 +1,4 @@
-#include "core/emg_envelope.hpp"
+#include "streams/emg_envelope.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -7,7 +7,7 @@
 // Used when a device streams raw sEMG (a device profile's "emg": {"raw": true}); one step per
 // sample, the state is plain.
 
-#include "core/device_profile.hpp"
+#include "streams/device_profile.hpp"
 
 namespace forearm {
 

@@ -1,4 +1,4 @@
-#include "core/stream_layout.hpp"
+#include "streams/stream_layout.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -3,15 +3,15 @@
 // forearm's samples: which channel is which axis, in which unit, and how the device's axes map
 // to the sensor frame S. The answer comes from the stream's own channel metadata
 // (desc/channels/channel/{label,unit}, the XDF meta-data convention) and, where that is missing
-// or different, from a device profile (core/device_profile.hpp). Resolved once per stream; the
+// or different, from a device profile (streams/device_profile.hpp). Resolved once per stream; the
 // per-sample conversion is then a few multiplications.
 //
 // IMU channels are found by label, case-insensitive: gx gy gz (rate) ax ay az (specific force),
 // and optionally temp_c (°C). Units: rad/s, deg/s (dps); m/s^2, g (standard gravity, 9.80665).
 // EMG: the first two channels are the envelopes u1, u2, in V, mV or uV.
 
-#include "core/device_profile.hpp"
-#include "core/imu_sample.hpp"
+#include "streams/device_profile.hpp"
+#include "common/imu_sample.hpp"
 
 #include <array>
 #include <string>
@@ -63,7 +63,7 @@ EmgLayout emg_layout(const StreamShape& stream, const EmgProfile* profile);
 // One stream sample (channel_count values) as an IMU sample; the caller sets time and counter.
 ImuSample imu_sample(const ImuLayout& layout, const double* values);
 // One stream sample as the two EMG values u1, u2 in V (raw sEMG when layout.raw: the caller
-// computes the envelope, core/emg_envelope.hpp).
+// computes the envelope, streams/emg_envelope.hpp).
 std::array<double, 2> emg_values(const EmgLayout& layout, const double* values);
 
 }  // namespace forearm

@@ -1,4 +1,4 @@
-#include "core/xdf_file.hpp"
+#include "streams/xdf_file.hpp"
 
 #include <expat.h>
 

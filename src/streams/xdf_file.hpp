@@ -1,8 +1,8 @@
 #pragma once
 // A reader of XDF 1.0 files (the format LabRecorder writes the Lab Streaming Layer's streams to;
 // spec: github.com/sccn/xdf/wiki/Specifications), so that a lab's recordings are analysable with
-// forearm's offline tools. It lives in core/ next to the CSV and raw readers
-// (noise_record_files.hpp) because it is a plain file reader: no bus, no LSL, no devices; the
+// forearm's offline tools. It lives in streams/ beside the record readers
+// (noise/noise_record_files.hpp) because it is a plain file reader: no bus, no LSL, no devices; the
 // IMU mapping on top of it is xdf_record.hpp.
 //
 // Two passes, so that a 12-hour record is never held whole:

@@ -1,7 +1,7 @@
-#include "core/xdf_record.hpp"
+#include "streams/xdf_record.hpp"
 
-#include "core/device_profiles.hpp"
-#include "core/stream_layout.hpp"
+#include "streams/device_profiles.hpp"
+#include "streams/stream_layout.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,6 +1,6 @@
 #pragma once
 // An XDF file's IMU stream as the canonical record rows every offline tool reads
-// (core/noise_record.hpp), so that LabRecorder files go through the same code as CSVs and LCM
+// (noise/noise_record.hpp), so that LabRecorder files go through the same code as CSVs and LCM
 // logs: the container is read by xdf_file.hpp, the channels are mapped by stream_layout.hpp
 // (labels gx…az with units in the stream's desc/channels metadata, or a device profile).
 // t = the sample's XDF timestamp, clock-corrected as xdf_file.hpp says (the recorder's LSL
@@ -11,8 +11,8 @@
 // "source_id=…" or "id=N" (values compared case-insensitively); empty picks the one stream of
 // type IMU. None or several matching is an error listing the file's streams.
 
-#include "core/noise_record_files.hpp"
-#include "core/xdf_file.hpp"
+#include "noise/noise_record_files.hpp"
+#include "streams/xdf_file.hpp"
 
 #include <memory>
 #include <string>

@@ -1,6 +1,6 @@
-#include "core/participant_emg.hpp"
+#include "study/participant_emg.hpp"
 
-#include "core/participant_random.hpp"
+#include "study/participant_random.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -16,7 +16,7 @@
 // The sequence of these (rotation, relax, burst, flexion, relax) is the model's strategy
 // (participant_model.hpp); this file only shapes the envelopes, with multiplicative noise.
 
-#include "core/four_channel_control.hpp"
+#include "orientation/four_channel_control.hpp"
 
 #include <random>
 

@@ -1,6 +1,6 @@
-#include "core/participant_file.hpp"
+#include "study/participant_file.hpp"
 
-#include "core/json_fields.hpp"
+#include "common/json_fields.hpp"
 
 #include <fstream>
 #include <set>

@@ -16,7 +16,7 @@
 // (`_deg`, DESIGN.md: files for people) and rad in the struct. Errors are one
 // std::runtime_error "<file>: <field path>: <what is wrong>", including validate()'s range checks.
 
-#include "core/participant_settings.hpp"
+#include "study/participant_settings.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
-#include "core/participant_imu.hpp"
+#include "study/participant_imu.hpp"
 
-#include "core/participant_random.hpp"
+#include "study/participant_random.hpp"
 
 #include <algorithm>
 #include <cmath>

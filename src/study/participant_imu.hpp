@@ -13,7 +13,7 @@
 //    axis with frequencies and phases drawn once per block, scaled to the configured RMS. Through
 //    the gain k it is k times larger on the cursor, which is why it matters for small targets.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <random>
 

@@ -1,6 +1,6 @@
-#include "core/participant_model.hpp"
+#include "study/participant_model.hpp"
 
-#include "core/participant_random.hpp"
+#include "study/participant_random.hpp"
 
 #include <algorithm>
 #include <cmath>

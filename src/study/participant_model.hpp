@@ -28,8 +28,8 @@
 //   emg4:  emg_envelopes(settings.emg, control, output.emg) → four_channel_step.
 // The person only ever uses the seen set-point (view) to decide; the intent is their hand.
 
-#include "core/participant_settings.hpp"
-#include "core/tac_metrics.hpp"
+#include "study/participant_settings.hpp"
+#include "study/tac_metrics.hpp"
 
 #include <cstdint>
 #include <random>

@@ -1,6 +1,6 @@
-#include "core/participant_population.hpp"
+#include "study/participant_population.hpp"
 
-#include "core/participant_random.hpp"
+#include "study/participant_random.hpp"
 
 #include <cmath>
 #include <stdexcept>

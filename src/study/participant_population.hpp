@@ -12,7 +12,7 @@
 // all devices' Fitts' a and b together ("a quick mover"), one all end-point SDs, so that a
 // person fast with the mouse is fast with the IMU too.
 
-#include "core/participant_settings.hpp"
+#include "study/participant_settings.hpp"
 
 #include <cstdint>
 

@@ -1,4 +1,4 @@
-#include "core/participant_settings.hpp"
+#include "study/participant_settings.hpp"
 
 #include <cmath>
 #include <stdexcept>

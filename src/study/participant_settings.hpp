@@ -40,11 +40,11 @@
 //    thesis quotes no able-bodied two-DoF sEMG mean, so E is an assumption and the able-bodied
 //    two-DoF sEMG figures are the model's prediction; the file says which value is which.
 
-#include "core/participant_emg.hpp"
-#include "core/participant_imu.hpp"
-#include "core/participant_submovement.hpp"
-#include "core/tac_runner.hpp"
-#include "core/tac_schedule.hpp"
+#include "study/participant_emg.hpp"
+#include "study/participant_imu.hpp"
+#include "study/participant_submovement.hpp"
+#include "study/tac_runner.hpp"
+#include "study/tac_schedule.hpp"
 
 #include <string>
 

@@ -22,11 +22,11 @@
 // belong to one group each (§6.3.4): the two-DoF sEMG and IMU means to the prosthesis users, the
 // single-DoF means to able-bodied participants; the other cells are the model's prediction.
 
-#include "core/four_channel_control.hpp"
-#include "core/orientation_control.hpp"
-#include "core/participant_model.hpp"
-#include "core/participant_population.hpp"
-#include "core/tac_summary.hpp"
+#include "orientation/four_channel_control.hpp"
+#include "orientation/orientation_control.hpp"
+#include "study/participant_model.hpp"
+#include "study/participant_population.hpp"
+#include "study/tac_summary.hpp"
 
 #include <vector>
 

@@ -1,6 +1,6 @@
-#include "core/participant_submovement.hpp"
+#include "study/participant_submovement.hpp"
 
-#include "core/tac_metrics.hpp"
+#include "study/tac_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

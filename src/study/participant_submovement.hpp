@@ -13,7 +13,7 @@
 //    then follows from the closed loop: a primary submovement that lands outside is followed by
 //    a corrective one (participant_model.hpp).
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 namespace forearm {
 

@@ -1,4 +1,4 @@
-#include "core/tac_metrics.hpp"
+#include "study/tac_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -32,7 +32,7 @@
 // Undefined values are NaN. metrics_definition() states all of this, with a version, for
 // every results file.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
-#include "core/tac_results.hpp"
+#include "study/tac_results.hpp"
 
-#include "core/json_fields.hpp"
+#include "common/json_fields.hpp"
 
 #include <cinttypes>
 #include <cstdio>

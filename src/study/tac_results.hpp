@@ -18,7 +18,7 @@
 // written with 17 significant digits (JSON: shortest round-trip form), so reading gives the
 // exact values back. Only std::ofstream here: the algorithms live in tac_metrics / tac_trial.
 
-#include "core/tac_summary.hpp"
+#include "study/tac_summary.hpp"
 
 #include <fstream>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "core/tac_runner.hpp"
+#include "study/tac_runner.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -23,7 +23,7 @@
 // Time is host utime (µs) throughout: the set-points' utime and the node's clock for tick().
 // tick() lets a trial end by timeout while no set-points arrive (a frozen tracker, a mouse at
 // rest): after stall_s without one it steps the trial with the last set-point at the tick's time.
-#include "core/tac_summary.hpp"
+#include "study/tac_summary.hpp"
 
 #include <cstdint>
 #include <optional>

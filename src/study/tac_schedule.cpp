@@ -1,6 +1,6 @@
-#include "core/tac_schedule.hpp"
+#include "study/tac_schedule.hpp"
 
-#include "core/json_fields.hpp"
+#include "common/json_fields.hpp"
 
 #include <nlohmann/json.hpp>
 

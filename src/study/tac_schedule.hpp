@@ -26,7 +26,7 @@
 // (DESIGN.md), and keeping the struct in the file's units makes save/load exact. Conversion to
 // rad happens once, in tac_trial (trial_target()).
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-#include "core/tac_summary.hpp"
+#include "study/tac_summary.hpp"
 
 #include <map>
 #include <stdexcept>

@@ -3,9 +3,9 @@
 // a session: completion rate, overshoot rate, mean CT and PE, and ISO 9241-9 throughput (thesis
 // §3.7's metrics, tac_metrics.hpp's definitions). Plain values; tac_results does the files.
 
-#include "core/tac_metrics.hpp"
-#include "core/tac_schedule.hpp"
-#include "core/tac_trial.hpp"
+#include "study/tac_metrics.hpp"
+#include "study/tac_schedule.hpp"
+#include "study/tac_trial.hpp"
 
 #include <vector>
 

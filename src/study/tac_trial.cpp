@@ -1,4 +1,4 @@
-#include "core/tac_trial.hpp"
+#include "study/tac_trial.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -22,8 +22,8 @@
 // The node must have the set-point at its start position (e.g. the prosthesis start
 // configuration) before the first step: the first sample is the trial's home (tac_metrics.hpp).
 
-#include "core/tac_metrics.hpp"
-#include "core/tac_schedule.hpp"
+#include "study/tac_metrics.hpp"
+#include "study/tac_schedule.hpp"
 
 #include <cstdint>
 #include <vector>

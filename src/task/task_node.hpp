@@ -9,8 +9,8 @@
 // aborts the running trial (kept as aborted) and ends the session.
 
 #include "bus/node_options.hpp"
-#include "core/tac_results.hpp"
-#include "core/tac_runner.hpp"
+#include "study/tac_results.hpp"
+#include "study/tac_runner.hpp"
 
 #include <string>
 

@@ -4,7 +4,7 @@
 //   {"u_on_v": 0.1, "u_high_v": 0.6, "t_s": 0.8, "v_max_deg_s": 90, "second_mode": true}
 // Missing fields keep their defaults; a wrong one is an error naming the file and the field.
 
-#include "core/four_channel_control.hpp"
+#include "orientation/four_channel_control.hpp"
 
 #include <string>
 

@@ -1,8 +1,8 @@
 #include "tracker/offline_replay.hpp"
 
 #include "bus/imu_log_import.hpp"
-#include "core/noise_record_files.hpp"
-#include "core/xdf_record.hpp"
+#include "noise/noise_record_files.hpp"
+#include "streams/xdf_record.hpp"
 
 #include <chrono>
 #include <cerrno>

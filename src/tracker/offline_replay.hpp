@@ -6,8 +6,8 @@
 //
 // Input: an lcm-logger log (the IMU channel's imu_sample_t events), a CSV with a header naming
 // t (s, device clock), ax ay az (m/s²), gx gy gz (rad/s) and optionally temp_c, or an XDF file's
-// IMU stream, read by the existing readers (bus/imu_log_import.hpp, core/noise_record_files.hpp,
-// core/xdf_record.hpp) with gaps allowed: the
+// IMU stream, read by the existing readers (bus/imu_log_import.hpp, noise/noise_record_files.hpp,
+// streams/xdf_record.hpp) with gaps allowed: the
 // tracker itself decides what a gap means (a step longer than max_step_s restarts integration).
 // Data may move: the readers do not ask for stillness.
 // Output CSV, one row per sample:
@@ -22,7 +22,7 @@
 // §3.5, eq. 5.8-5.11; an analysis output, not used for control), and whether the sample's
 // zero-velocity update applied. NaN before the position starts (the first still sample).
 
-#include "core/position_tracking.hpp"
+#include "noise/position_tracking.hpp"
 #include "tracker/tracker.hpp"
 
 #include <cstdint>
@@ -35,7 +35,7 @@ struct OfflineReplaySettings {
   std::string output;
   TrackerSettings tracker;
   std::string channel = "IMU";      // lcm-logger input only
-  std::string xdf_stream;           // XDF input only: the stream (core/xdf_record.hpp)
+  std::string xdf_stream;           // XDF input only: the stream (streams/xdf_record.hpp)
   std::string device_profile;       // XDF input only: a device profile for its channels
   double activate_after_s = 2.0;    // < 0: never
   bool position = false;            // also write px_m,py_m,pz_m,zupt

@@ -1,6 +1,6 @@
 #include "tracker/tracker.hpp"
 
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_file.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -13,17 +13,17 @@
 // apply_calibration_except_gyro_temperature). The guided capture (calibration_capture.hpp) records
 // raw samples, solves, and puts its result in effect from the next sample on.
 
-#include "core/imu_sample.hpp"
-#include "core/orientation_control.hpp"
-#include "core/orientation_estimator.hpp"
-#include "core/orientation_integration.hpp"
-#include "core/alignment_procedure.hpp"
-#include "core/calibration_capture.hpp"
-#include "core/imu_calibration.hpp"
-#include "core/cocontraction.hpp"
-#include "core/four_channel_control.hpp"
-#include "core/joint_dynamics.hpp"
-#include "core/sequence_monitor.hpp"
+#include "common/imu_sample.hpp"
+#include "orientation/orientation_control.hpp"
+#include "orientation/orientation_estimator.hpp"
+#include "orientation/orientation_integration.hpp"
+#include "orientation/alignment_procedure.hpp"
+#include "calibration/calibration_capture.hpp"
+#include "calibration/imu_calibration.hpp"
+#include "orientation/cocontraction.hpp"
+#include "orientation/four_channel_control.hpp"
+#include "orientation/joint_dynamics.hpp"
+#include "common/sequence_monitor.hpp"
 
 #include <cstdint>
 #include <optional>

@@ -4,7 +4,7 @@
 #include "bus/convert.hpp"
 #include "bus/shutdown.hpp"
 
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_file.hpp"
 
 #include "forearm/alignment_t.hpp"
 #include "forearm/calibration_t.hpp"

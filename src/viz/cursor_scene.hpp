@@ -18,7 +18,7 @@
 // and a radius of r degrees is r · side / (2 kCursorPlotRangeDeg) pixels. At 640 × 480 this is
 // a 360-pixel square at (170, 50), 2 pixels per degree.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 #include "viz/batch2d.hpp"
 
 #include <string>

@@ -10,7 +10,7 @@
 // clamped to ±kCursorPlotRangeDeg (the joint limits the set-points must not leave). In the
 // cursor task the cursor therefore sits exactly under the pointer.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 namespace forearm::viz {
 

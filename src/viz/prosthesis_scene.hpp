@@ -20,7 +20,7 @@
 // The target shows the hand only: the socket never moves and the rotator is a cylinder about
 // its own axis, so translucent copies of them would only z-fight with the opaque ones.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 #include "viz/batch2d.hpp"
 #include "viz/hand_model.hpp"
 #include "viz/renderer3d.hpp"

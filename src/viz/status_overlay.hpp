@@ -8,7 +8,7 @@
 // scene's x title and the prosthesis scene's tolerance square, covering neither.
 // Triangles into a Batch2D, so both the cursor and the prosthesis scene draw them the same way.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 #include "viz/batch2d.hpp"
 
 #include <string>

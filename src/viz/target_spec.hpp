@@ -2,7 +2,7 @@
 // The "--target-deg X,Y,R" option: a cursor target given by a person, in degrees (DESIGN.md:
 // degrees only at the UI), converted to the rad the scene and the messages use.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 
 #include <optional>
 #include <string>

@@ -5,7 +5,7 @@
 
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
-#include "core/latency_stats.hpp"
+#include "common/latency_stats.hpp"
 #include "viz/mouse_input.hpp"
 #include "viz/png_writer.hpp"
 #include "viz/status_overlay.hpp"

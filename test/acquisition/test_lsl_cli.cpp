@@ -1,6 +1,6 @@
 // forearm-acquire's LSL options: which stream predicates and which profile they give the source
 // (the command line over the profile over the defaults), the shipped profiles, and the errors.
-#include "core/device_profiles.hpp"
+#include "streams/device_profiles.hpp"
 #include "acquisition/lsl_cli.hpp"
 
 #include <gtest/gtest.h>

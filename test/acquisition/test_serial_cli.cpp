@@ -1,5 +1,5 @@
 // forearm-acquire's serial options: the CSV columns' layout from --csv-units or a device profile
-// (the same resolution as any stream's, core/stream_layout), and the option checks' texts.
+// (the same resolution as any stream's, streams/stream_layout), and the option checks' texts.
 #include "acquisition/serial_cli.hpp"
 #include "support/run_command.hpp"
 

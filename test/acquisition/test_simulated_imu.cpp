@@ -1,7 +1,7 @@
 // The simulated IMU reads what physics says it must: gravity at rest, the mounted body rate,
 // white noise of the configured density, and the same stream for the same seed.
 #include "acquisition/simulated_imu.hpp"
-#include "core/orientation_integration.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 // calibration sequence; the covariance's 1σ in line with the actual errors; a wrong g shows in
 // K; too few and degenerate pose sets refused with directions to add.
 
-#include "core/accel_calibration.hpp"
-#include "core/static_detector.hpp"
+#include "calibration/accel_calibration.hpp"
+#include "calibration/static_detector.hpp"
 #include "support/calibration_data.hpp"
 
 #include <gtest/gtest.h>

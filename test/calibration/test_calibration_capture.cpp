@@ -4,8 +4,8 @@
 // parameters, and the tracker puts the result in effect for every later sample. Also the split
 // correction that hands the gyro's temperature model to the bias estimator.
 
-#include "core/calibration_capture.hpp"
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_capture.hpp"
+#include "calibration/calibration_file.hpp"
 #include "support/calibration_data.hpp"
 #include "tracker/tracker.hpp"
 

@@ -1,7 +1,7 @@
 // The calibration file: a full round trip keeps every value; unknown figures survive as null;
 // bad files fail with the file and the field named; a newer version is refused.
 
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_file.hpp"
 #include "support/run_command.hpp"
 
 #include <gtest/gtest.h>

@@ -5,9 +5,9 @@
 // the rates against the script's true rotation times, a rotation with a timestamp gap skipped,
 // rotations about one axis only refused.
 
-#include "core/accel_calibration.hpp"
-#include "core/gyro_calibration.hpp"
-#include "core/static_detector.hpp"
+#include "calibration/accel_calibration.hpp"
+#include "calibration/gyro_calibration.hpp"
+#include "calibration/static_detector.hpp"
 #include "support/calibration_data.hpp"
 
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 // without rests or with too few poses; the bias-temperature model from a chamber sweep; the
 // calibration applied per sample.
 
-#include "core/imu_calibration.hpp"
+#include "calibration/imu_calibration.hpp"
 #include "support/calibration_data.hpp"
 
 #include <gtest/gtest.h>

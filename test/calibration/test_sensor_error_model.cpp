@@ -1,6 +1,6 @@
 // The error model of eq. 3.2-3.5: correct() undoes distort(), T_a is upper triangular, T_g has
 // its six angles where eq. 3.4 puts them.
-#include "core/sensor_error_model.hpp"
+#include "calibration/sensor_error_model.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // poses and hand tremor; continuous motion gives nothing; the per-sample form agrees with the
 // batch form.
 
-#include "core/static_detector.hpp"
+#include "calibration/static_detector.hpp"
 #include "support/calibration_data.hpp"
 
 #include <gtest/gtest.h>

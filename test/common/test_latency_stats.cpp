@@ -1,5 +1,5 @@
-// Nearest-rank latency percentiles (core/latency_stats.hpp) against hand-counted sets.
-#include "core/latency_stats.hpp"
+// Nearest-rank latency percentiles (common/latency_stats.hpp) against hand-counted sets.
+#include "common/latency_stats.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,9 +3,9 @@
 // clusters, NIST SP 1065 eq. 14 (every start index) for overlapping ones. The fast path (blocked,
 // SIMD, threaded, from cumulative sums) must agree to 1e-9 relative at every τ.
 
-#include "core/allan_deviation.hpp"
-#include "core/allan_tau_grid.hpp"
-#include "core/noise_processes.hpp"
+#include "noise/allan_deviation.hpp"
+#include "noise/allan_tau_grid.hpp"
+#include "noise/noise_processes.hpp"
 
 #include <gtest/gtest.h>
 

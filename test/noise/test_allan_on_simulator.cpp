@@ -2,11 +2,11 @@
 // preset's ARW and VRW come back within 2 %, the thesis' bias-instability floor within 25 %, and
 // the bias-versus-temperature characteristic of a chamber run is recovered (thesis §6.1.4).
 #include "acquisition/simulated_imu.hpp"
-#include "core/allan_confidence.hpp"
-#include "core/allan_deviation.hpp"
-#include "core/allan_tau_grid.hpp"
-#include "core/noise_identification.hpp"
-#include "core/temperature_bias.hpp"
+#include "noise/allan_confidence.hpp"
+#include "noise/allan_deviation.hpp"
+#include "noise/allan_tau_grid.hpp"
+#include "noise/noise_identification.hpp"
+#include "noise/temperature_bias.hpp"
 
 #include <gtest/gtest.h>
 

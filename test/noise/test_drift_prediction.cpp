@@ -3,10 +3,10 @@
 // Pure white noise of known density: the 5-s-bin spread must match the prediction including
 // the bias-bin error (√2 × eq. 5.4 at the end of the bin), to the statistical error of 500 streams.
 
-#include "core/drift_prediction.hpp"
-#include "core/drift_verification.hpp"
-#include "core/noise_processes.hpp"
-#include "core/position_tracking.hpp"
+#include "noise/drift_prediction.hpp"
+#include "noise/drift_verification.hpp"
+#include "noise/noise_processes.hpp"
+#include "noise/position_tracking.hpp"
 
 #include <gtest/gtest.h>
 

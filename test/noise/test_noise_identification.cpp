@@ -3,12 +3,12 @@
 // the truth (raw minimum vs 0.664·B, and /0.664 vs B); RRW from the +1/2 line. Also the χ²
 // quantiles and SP 1065 edf that the intervals rest on, against tabulated values.
 
-#include "core/allan_confidence.hpp"
-#include "core/allan_deviation.hpp"
-#include "core/allan_tau_grid.hpp"
-#include "core/noise_identification.hpp"
-#include "core/noise_processes.hpp"
-#include "core/quaternion.hpp"
+#include "noise/allan_confidence.hpp"
+#include "noise/allan_deviation.hpp"
+#include "noise/allan_tau_grid.hpp"
+#include "noise/noise_identification.hpp"
+#include "noise/noise_processes.hpp"
+#include "common/quaternion.hpp"
 
 #include <gtest/gtest.h>
 

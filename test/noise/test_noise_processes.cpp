@@ -3,9 +3,9 @@
 // flicker approximation must be flat at 0.664·B over its band, and a seed must give the same
 // record every time.
 
-#include "core/allan_deviation.hpp"
-#include "core/allan_tau_grid.hpp"
-#include "core/noise_processes.hpp"
+#include "noise/allan_deviation.hpp"
+#include "noise/allan_tau_grid.hpp"
+#include "noise/noise_processes.hpp"
 
 #include <gtest/gtest.h>
 

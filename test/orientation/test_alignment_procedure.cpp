@@ -3,7 +3,7 @@
 // both poses and recovers the mounting; holding one pose only never completes it; a pose the
 // forearm was already in when the procedure started is not taken.
 #include "acquisition/simulated_imu.hpp"
-#include "core/alignment_procedure.hpp"
+#include "orientation/alignment_procedure.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // Co-contraction activation, the sensor-to-forearm alignment (eq. 5.15-5.16) and the joint
 // dynamics model, against hand-built inputs.
-#include "core/cocontraction.hpp"
-#include "core/forearm_alignment.hpp"
-#include "core/joint_dynamics.hpp"
+#include "orientation/cocontraction.hpp"
+#include "orientation/forearm_alignment.hpp"
+#include "orientation/joint_dynamics.hpp"
 
 #include <gtest/gtest.h>
 

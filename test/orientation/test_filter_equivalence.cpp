@@ -1,14 +1,14 @@
-// The optimised Madgwick and Mahony steps (src/core/madgwick.hpp, mahony.hpp, written for their
+// The optimised Madgwick and Mahony steps (src/orientation/madgwick.hpp, mahony.hpp, written for their
 // dependency chains) against their textbook form (test/support/textbook_filters.hpp, the code as
 // first written from the equations): the same results up to floating-point rounding, step by
 // step from random states and over long runs, including the paths a benchmark never takes (the
 // accelerometer weight's fade and zero, |a| = 0, NaN readings, fast rotations beyond the series,
 // large gains whose corrected norm needs the full renormalisation, the bias clamp).
-#include "core/accel_aiding.hpp"
-#include "core/madgwick.hpp"
-#include "core/mahony.hpp"
-#include "core/orientation_integration.hpp"
-#include "core/rotation_step_estrin.hpp"
+#include "orientation/accel_aiding.hpp"
+#include "orientation/madgwick.hpp"
+#include "orientation/mahony.hpp"
+#include "orientation/orientation_integration.hpp"
+#include "orientation/rotation_step_estrin.hpp"
 #include "support/textbook_filters.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // The scripted motion's rates are the derivative of its orientation (checked numerically), so
 // the simulator's gyro and its ground-truth orientation agree.
-#include "core/forearm_motion.hpp"
+#include "orientation/forearm_motion.hpp"
 
 #include <gtest/gtest.h>
 

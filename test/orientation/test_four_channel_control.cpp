@@ -1,6 +1,6 @@
 // One test per rule of the four-channel sEMG control (thesis §3.2, Fig. 3.2), with timed
 // synthetic envelopes.
-#include "core/four_channel_control.hpp"
+#include "orientation/four_channel_control.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // capture within the tolerance that white noise allows (σ_b = ARW/√T), refinement at rests,
 // stillness detection that adapts to the noise level (the same settings for the bmx055 and the
 // thesis' noise), no detection during motion or a slow steady rotation, and the temperature hook.
-#include "core/gyro_bias_estimator.hpp"
+#include "orientation/gyro_bias_estimator.hpp"
 #include "support/orientation_sim_data.hpp"
 
 #include <gtest/gtest.h>

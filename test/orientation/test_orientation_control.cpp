@@ -1,5 +1,5 @@
 // The orientation-based control law (thesis eq. 5.17-5.21, Fig. 5.8) against closed forms.
-#include "core/orientation_control.hpp"
+#include "orientation/orientation_control.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // ground truth: convergence of roll and pitch from a wrong start, static and moving; the bias
 // of Mahony and the EKF; the adaptive weight against a large linear acceleration; and the
 // selection point's names.
-#include "core/orientation_estimator.hpp"
+#include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Gyro integration against closed forms (thesis eq. 3.9-3.12, 5.13-5.14).
-#include "core/orientation_integration.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <gtest/gtest.h>
 

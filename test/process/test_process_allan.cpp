@@ -3,7 +3,7 @@
 // identified ARW/VRW match the generator; bad input fails with one line naming file, line and
 // field, and a non-zero exit.
 
-#include "core/noise_processes.hpp"
+#include "noise/noise_processes.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/imu_sample_t.hpp"

@@ -2,7 +2,7 @@
 // sequence in, a calibration file and a summary out, with the promised fields and values close
 // to the simulator's truth; progress on stderr; bad input fails with one line and a non-zero exit.
 
-#include "core/calibration_file.hpp"
+#include "calibration/calibration_file.hpp"
 #include "support/calibration_data.hpp"
 #include "support/run_command.hpp"
 

@@ -7,8 +7,8 @@
 // file is a one-line error naming the file and the field.
 #include "acquisition/simulated_imu.hpp"
 #include "bus/lcm_connection.hpp"
-#include "core/calibration_file.hpp"
-#include "core/forearm_motion.hpp"
+#include "calibration/calibration_file.hpp"
+#include "orientation/forearm_motion.hpp"
 #include "support/background_bus.hpp"
 #include "support/run_command.hpp"
 

@@ -4,8 +4,8 @@
 // that, and the protocol must still finish. The IMU block's tracker must use the alignment the
 // alignment block produced, and both cursor blocks must have had the same targets (§5.5.1).
 #include "bus/channels.hpp"
-#include "core/calibration_file.hpp"
-#include "core/tac_results.hpp"
+#include "calibration/calibration_file.hpp"
+#include "study/tac_results.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"
 

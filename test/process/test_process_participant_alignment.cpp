@@ -8,7 +8,7 @@
 // wrong mounting (--q-sb 30 deg off), the tracker's forearm orientation is 30 deg off the truth
 // before the alignment and on it after.
 #include "bus/lcm_connection.hpp"
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 #include "support/background_bus.hpp"
 #include "support/run_command.hpp"
 

@@ -4,8 +4,8 @@
 // Each trial is a straight, scripted movement whose CT and PE the state machine gives;
 // the report's participant means, device means and learning curve must equal the means computed
 // here from those records, and its HTML must name plots that exist.
-#include "core/tac_results.hpp"
-#include "core/tac_trial.hpp"
+#include "study/tac_results.hpp"
+#include "study/tac_trial.hpp"
 #include "support/run_command.hpp"
 
 #include <gtest/gtest.h>

@@ -7,7 +7,7 @@
 // a file that is not XDF, a truncated one, one without an IMU stream and one with two are
 // one-line errors naming the file and what to do, with a non-zero exit.
 
-#include "core/quaternion.hpp"
+#include "common/quaternion.hpp"
 #include "support/calibration_data.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"

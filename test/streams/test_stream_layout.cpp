@@ -1,8 +1,8 @@
 // Stream channels to samples: metadata by label and unit, device profiles, and the errors a
 // person sees when neither says enough.
 
-#include "core/device_profile.hpp"
-#include "core/stream_layout.hpp"
+#include "streams/device_profile.hpp"
+#include "streams/stream_layout.hpp"
 
 #include <gtest/gtest.h>
 

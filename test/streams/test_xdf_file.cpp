@@ -1,13 +1,13 @@
-// The XDF reader (core/xdf_file, core/xdf_record) on files that test/support/xdf_writer writes
+// The XDF reader (streams/xdf_file, streams/xdf_record) on files that test/support/xdf_writer writes
 // from known samples: every numeric format and string, every length-field width, timestamps
 // present and deduced, clock offsets, unknown chunks; the same file read by pyxdf (the
 // maintained reader) gives the same timestamps and values; a file cut at any byte is an error
 // naming the file and the byte (or, cut between chunks, a shorter whole file), never a crash;
 // stream selection, unit conversion and device profiles.
 
-#include "core/quaternion.hpp"
-#include "core/xdf_file.hpp"
-#include "core/xdf_record.hpp"
+#include "common/quaternion.hpp"
+#include "streams/xdf_file.hpp"
+#include "streams/xdf_record.hpp"
 #include "support/lsl_scope.hpp"
 #include "support/run_command.hpp"
 #include "support/xdf_writer.hpp"

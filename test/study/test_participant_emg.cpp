@@ -1,7 +1,7 @@
 // The simulated participant's sEMG: envelopes that invert the four-channel law, and the
 // sequential strategy (rotation, relax, fast contraction to switch, flexion, relax) driving the
 // real four_channel_step (thesis §3.2, Fig. 3.2).
-#include "core/participant_model.hpp"
+#include "study/participant_model.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // The simulated participant's parts against closed forms and their configured parameters:
 // minimum jerk (Flash & Hogan 1985), Fitts' law, signal-dependent end-point noise, the reaction
 // time, the IMU click, corrective submovements, learning, determinism, and the parameter file.
-#include "core/participant_file.hpp"
-#include "core/participant_model.hpp"
+#include "study/participant_file.hpp"
+#include "study/participant_model.hpp"
 
 #include <gtest/gtest.h>
 

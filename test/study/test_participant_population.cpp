@@ -1,6 +1,6 @@
-// Between-participant variability (core/participant_population.hpp): the population mean is
+// Between-participant variability (study/participant_population.hpp): the population mean is
 // kept, the spread is the configured coefficient of variation, a seed is always the same person.
-#include "core/participant_population.hpp"
+#include "study/participant_population.hpp"
 
 #include <gtest/gtest.h>
 

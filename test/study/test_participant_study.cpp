@@ -2,7 +2,7 @@
 // trial state machine and metrics, with a simple plant per device, on the Table 5.1 presets, per
 // participant group (§5.5.1). It checks the thesis' orderings and prints the simulated means next
 // to the thesis' ones, each thesis figure against the group it belongs to.
-#include "core/participant_study.hpp"
+#include "study/participant_study.hpp"
 
 #include <gtest/gtest.h>
 

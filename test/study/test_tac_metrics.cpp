@@ -1,6 +1,6 @@
 // TAC metrics (thesis eq. 5.22–5.23, Fig. 5.12; ISO 9241-9) on hand-built trajectories; every
 // expected value is worked out by hand in the comment next to it.
-#include "core/tac_metrics.hpp"
+#include "study/tac_metrics.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The TAC results folder: written as trials end, read back exactly, metrics recomputed from the
 // raw trajectories identical; a killed writer keeps every finished trial.
-#include "core/tac_results.hpp"
+#include "study/tac_results.hpp"
 
 #include "support/run_command.hpp"
 

@@ -2,7 +2,7 @@
 // prosthesis start configuration, per-device attempt starts, pause / resume / abort, and
 // timeouts while no set-points arrive (thesis §5.5). Driven by scripted set-points whose
 // completion times and path efficiencies are known in closed form.
-#include "core/tac_runner.hpp"
+#include "study/tac_runner.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // TAC target schedules (thesis §5.5, Table 5.1, Fig. 5.13): distributions, origin interleaving,
 // presets, determinism, the versioned file and its error messages.
-#include "core/tac_schedule.hpp"
+#include "study/tac_schedule.hpp"
 
 #include "support/run_command.hpp"
 

@@ -1,6 +1,6 @@
 // The TAC trial state machine: attempt start, dwell, overshoot, timeout, abort, event order and
 // the "control deactivates at the end of each trial" flag (thesis §5.5).
-#include "core/tac_trial.hpp"
+#include "study/tac_trial.hpp"
 
 #include <gtest/gtest.h>
 

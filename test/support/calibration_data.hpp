@@ -4,8 +4,8 @@
 // by a sensor with a preset's errors.
 
 #include "acquisition/simulated_imu.hpp"
-#include "core/forearm_motion.hpp"
-#include "core/imu_sample.hpp"
+#include "orientation/forearm_motion.hpp"
+#include "common/imu_sample.hpp"
 
 #include <string>
 #include <vector>

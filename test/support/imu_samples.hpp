@@ -2,7 +2,7 @@
 // Hand-built IMU samples for tracker tests: sample k at `rate_hz` on the device clock, reading
 // `gyro` and gravity (+g up, sensor z up).
 
-#include "core/imu_sample.hpp"
+#include "common/imu_sample.hpp"
 
 #include <cmath>
 

@@ -1,12 +1,12 @@
 #pragma once
 // The Madgwick and Mahony steps as first written (commit 09119d7), straight from their equations
 // with Eigen expressions: the reference the optimised steps of src/core must match to rounding
-// (test/test_filter_equivalence.cpp), and the "before" of the throughput benchmark
+// (test/orientation/test_filter_equivalence.cpp), and the "before" of the throughput benchmark
 // (bench/bench_filters.cpp). Not used by the product.
 
-#include "core/madgwick.hpp"
-#include "core/mahony.hpp"
-#include "core/orientation_integration.hpp"
+#include "orientation/madgwick.hpp"
+#include "orientation/mahony.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <cmath>
 

@@ -3,7 +3,7 @@
 // ramps (viz/keyboard_emg.hpp), also fed into the real four-channel control law to show that a
 // plain hold drives rotation and a Shift hold switches to flexion.
 
-#include "core/four_channel_control.hpp"
+#include "orientation/four_channel_control.hpp"
 #include "viz/keyboard_emg.hpp"
 #include "viz/mouse_input.hpp"
 

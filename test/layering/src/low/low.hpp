@@ -1,0 +1,3 @@
+#pragma once
+// Fixture for the layering test: a pure library that includes only itself.
+#include "low/other.hpp"
