@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ideal", "bmx055", "thesis"}));
   app.add_option("--participant-file", person_file, "the person's parameters (JSON with units and sources)");
   app.add_option("--emg-config", emg_config, "the four-channel parameters the tracker uses (forearm-track --emg-config)");
-  std::string group = to_string(ParticipantGroup::able_bodied);
+  std::string group = to_string(ParticipantGroup::kAbleBodied);
   app.add_option("--group", group,
                  "the participant group of §5.5.1: able-bodied (novices of both controls, the mouse in the dominant "
                  "hand) | prosthesis-user (prior four-channel practice, the mouse in the healthy left hand); the "

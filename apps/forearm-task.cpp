@@ -100,8 +100,8 @@ int main(int argc, char** argv) {
           if (trials_per_run < int(run.targets.size())) run.targets.resize(trials_per_run);
     } else {
       const TacTask task = parse_tac_task(task_name);
-      ScheduleSettings g = task == TacTask::cursor       ? cursor_preset(seed)
-                           : task == TacTask::prosthesis ? prosthesis_preset(seed)
+      ScheduleSettings g = task == TacTask::kCursor       ? cursor_preset(seed)
+                           : task == TacTask::kProsthesis ? prosthesis_preset(seed)
                                                          : single_dof_preset(seed);
       if (runs > 0) g.runs = runs;
       if (trials_per_run > 0) g.trials_per_run = trials_per_run;

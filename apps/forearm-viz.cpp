@@ -121,16 +121,16 @@ int main(int argc, char** argv) {
   return bus::run_main(app, argc, argv, [&] {
     std::string error;
     options.default_target = *viz::parse_target_deg(target_deg, error);  // validated above
-    options.scene = scene == "cursor"       ? viz::SceneChoice::Cursor
-                    : scene == "prosthesis" ? viz::SceneChoice::Prosthesis
-                                            : viz::SceneChoice::FromTask;
-    options.input = input == "mouse"          ? viz::InputDevice::Mouse
-                    : input == "keyboard-emg" ? viz::InputDevice::KeyboardEmg
-                                              : viz::InputDevice::Tracker;
+    options.scene = scene == "cursor"       ? viz::SceneChoice::kCursor
+                    : scene == "prosthesis" ? viz::SceneChoice::kProsthesis
+                                            : viz::SceneChoice::kFromTask;
+    options.input = input == "mouse"          ? viz::InputDevice::kMouse
+                    : input == "keyboard-emg" ? viz::InputDevice::kKeyboardEmg
+                                              : viz::InputDevice::kTracker;
 
-    options.show_setpoints = setpoints_from == "tracker" ? viz::SetpointSource::Tracker
-                             : setpoints_from == "mouse" ? viz::SetpointSource::Mouse
-                                                         : viz::SetpointSource::Any;
+    options.show_setpoints = setpoints_from == "tracker" ? viz::SetpointSource::kTracker
+                             : setpoints_from == "mouse" ? viz::SetpointSource::kMouse
+                                                         : viz::SetpointSource::kAny;
     // The surface first: without a display that is the error worth reporting, not the bus.
     std::unique_ptr<viz::RenderSurface> surface =
         headless ? viz::make_osmesa_surface(width, height)

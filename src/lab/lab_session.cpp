@@ -225,7 +225,7 @@ class Session {
       const Protocol& p = *s_.protocol;
       for (size_t i = 0; i < p.blocks.size(); ++i) {
         BlockPlan plan{p.blocks[i], fmt::format("{:02d}-{}", i + 1, p.blocks[i].name), {}};
-        if (plan.block.kind == BlockKind::task)
+        if (plan.block.kind == BlockKind::kTask)
           plan.task_args = task_block_arguments(p, plan.block, s_.day, s_.runs_override, s_.trials_override);
         plan.task_args.insert(plan.task_args.end(), s_.task_args.begin(), s_.task_args.end());
         plans.push_back(std::move(plan));
@@ -247,7 +247,7 @@ class Session {
   // Next to the block's results, where forearm-report looks; an alignment block has none.
   fs::path latency_file(const BlockPlan& plan) const {
     if (plan.folder.empty()) return dir_ / "latency.json";
-    return (plan.block.kind == BlockKind::task ? results_dir(plan) : frames_dir(plan)) / "latency.json";
+    return (plan.block.kind == BlockKind::kTask ? results_dir(plan) : frames_dir(plan)) / "latency.json";
   }
 
   // A tracker's options: alignment, integrator, and the calibration in effect (a live one of
@@ -305,7 +305,7 @@ class Session {
   int run_block(size_t i) {
     const BlockPlan& plan = plans_[i];
     const ProtocolBlock& b = plan.block;
-    const bool alignment = b.kind == BlockKind::alignment;
+    const bool alignment = b.kind == BlockKind::kAlignment;
     const std::string device = alignment ? "imu" : b.device;
     current_block_ = int(i);
     if (s_.protocol) {
@@ -446,7 +446,7 @@ class Session {
         "forearm-viz", {"--frames-dir", frames.string(), "--frame-every-s", fmt::format("{}", s_.frame_every_s),
                         "--latency-out", latency.string()});
     if (headless_) viz.push_back("--headless");
-    if (plan && plan->block.kind == BlockKind::task) {
+    if (plan && plan->block.kind == BlockKind::kTask) {
       // The participant's device: the pointer in the window, or a simulated participant's
       // mouse on the bus; the tracker's set-points otherwise.
       if (plan->block.device == "mouse" && s_.simulated_participant)
@@ -630,7 +630,7 @@ class Session {
     r["ended"] = bus::local_time_text("%Y-%m-%dT%H:%M:%S");
     r["source"] = sources_->block.json(s_.source);
     if (const nlohmann::json l = read_json(latency_file(plans_[i])); !l.is_null()) r["latency"] = l;
-    if (plans_[i].block.kind == BlockKind::alignment && outcome == "accepted") r["alignment"] = settled_->alignment;
+    if (plans_[i].block.kind == BlockKind::kAlignment && outcome == "accepted") r["alignment"] = settled_->alignment;
     if (const nlohmann::json t = read_json(results_dir(plans_[i]) / "summary.json"); t.contains("runs")) {
       for (const auto& run : t["runs"])
         if (run.value("run", -1) == 0) r["results_summary"] = run;  // run 0: all runs together
@@ -641,7 +641,7 @@ class Session {
   nlohmann::json block_record(const BlockPlan& plan, const std::string& state) const {
     const ProtocolBlock& b = plan.block;
     nlohmann::json r = {{"name", b.name}, {"folder", plan.folder}, {"state", state}};
-    if (b.kind == BlockKind::alignment) {
+    if (b.kind == BlockKind::kAlignment) {
       r["kind"] = "alignment";
     } else {
       r["kind"] = "task";

@@ -64,9 +64,9 @@ ProtocolBlock parse_block(const JsonFields& f, const json& j, const std::string&
   b.name = f.string(j, path, "name");
   if (b.name.empty() || b.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos)
     f.fail(path + ".name", "'" + b.name + "': use lower-case letters, digits, '-' and '_' (it names a folder)");
-  b.kind = one_of(f, j, path, "kind", {"task", "alignment"}) == "task" ? BlockKind::task : BlockKind::alignment;
+  b.kind = one_of(f, j, path, "kind", {"task", "alignment"}) == "task" ? BlockKind::kTask : BlockKind::kAlignment;
   b.instructions = optional_string(f, j, path, "instructions");
-  if (b.kind == BlockKind::alignment) {
+  if (b.kind == BlockKind::kAlignment) {
     for (const char* key : {"task", "device", "runs", "trials_per_run", "long_term_list", "training"})
       if (j.contains(key)) f.fail(path + "." + key, "an alignment block has no task options");
     return b;
@@ -131,7 +131,7 @@ Protocol parse_protocol(const json& doc, const std::string& where) {
     p.blocks.push_back(std::move(b));
   }
   const bool any_task = std::any_of(p.blocks.begin(), p.blocks.end(),
-                                    [](const ProtocolBlock& b) { return b.kind == BlockKind::task; });
+                                    [](const ProtocolBlock& b) { return b.kind == BlockKind::kTask; });
   if (!any_task) f.fail("blocks", "no task block: a protocol runs at least one TAC task");
   return p;
 }

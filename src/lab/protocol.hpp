@@ -26,13 +26,13 @@
 namespace forearm::lab {
 
 enum class BlockKind {
-  task,       // a TAC task with one device, run by forearm-task
-  alignment,  // the tracker's guided sensor-to-forearm alignment (§5.3.2)
+  kTask,       // a TAC task with one device, run by forearm-task
+  kAlignment,  // the tracker's guided sensor-to-forearm alignment (§5.3.2)
 };
 
 struct ProtocolBlock {
   std::string name;          // unique within the protocol; part of the block's folder name
-  BlockKind kind = BlockKind::task;
+  BlockKind kind = BlockKind::kTask;
   std::string instructions;  // for the operator (printed when the block starts)
 
   // kind == task

@@ -44,9 +44,9 @@ class ParticipantNode {
     bus::subscribe(*lcm_, ch_.task_state(), &ParticipantNode::on_task_state, this);
     bus::subscribe(*lcm_, ch_.setpoint(), &ParticipantNode::on_setpoint, this);
     bus::subscribe(*lcm_, ch_.control_cmd(), &ParticipantNode::on_command, this);
-    begin(TacTask::cursor);
+    begin(TacTask::kCursor);
     tremor_ = tremor_begin(s.person.tremor, rng_);
-    if (s.device == TacDevice::imu) {
+    if (s.device == TacDevice::kImu) {
       bus::subscribe(*lcm_, ch_.tracker_status(), &ParticipantNode::on_tracker_status, this);
       const double tremor = tremor_rate_rms(s.person.tremor, tremor_);
       const double still = AlignmentProcedureSettings{}.still_rms_rad_s;
@@ -123,7 +123,7 @@ class ParticipantNode {
       view_.target_key = key;
       reached_start_ = false;
     }
-    if (task != TacTask::prosthesis ||
+    if (task != TacTask::kProsthesis ||
         std::hypot(seen_.x() - m->start_rad[0], seen_.y() - m->start_rad[1]) < 1e-3)
       reached_start_ = true;
     view_.target_shown = shown && reached_start_;
@@ -132,21 +132,21 @@ class ParticipantNode {
       ++report_.targets_seen;
     }
     view_.target = TargetCircle{Vec2(m->target_rad[0], m->target_rad[1]), m->target_radius_rad};
-    single_dof_ = task == TacTask::single_dof;
+    single_dof_ = task == TacTask::kSingleDof;
   }
 
   void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const setpoint_t* m) {
     // The mouse sees its own cursor; the control schemes see the tracker's set-point.
     const bool mine = m->source == kMouseSource;
-    const int8_t mode = s_.device == TacDevice::emg4 ? int8_t(setpoint_t::MODE_FOUR_CHANNEL_EMG)
+    const int8_t mode = s_.device == TacDevice::kEmg4 ? int8_t(setpoint_t::MODE_FOUR_CHANNEL_EMG)
                                                      : int8_t(setpoint_t::MODE_IMU_ORIENTATION);
-    if (s_.device == TacDevice::mouse ? !mine : m->mode != mode) return;
+    if (s_.device == TacDevice::kMouse ? !mine : m->mode != mode) return;
     seen_ = Vec2(m->phi_rad[0], m->phi_rad[1]);
     control_active_ = m->active;
   }
 
   void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
-    if (m->command != control_cmd_t::SET_SETPOINT || s_.device != TacDevice::mouse) return;
+    if (m->command != control_cmd_t::SET_SETPOINT || s_.device != TacDevice::kMouse) return;
     const Vec2 start(m->setpoint_rad[0], m->setpoint_rad[1]);
     if (start.allFinite()) offset_ = start - person_.intent;  // like the viz's mouse (viz_node.cpp)
   }
@@ -194,7 +194,7 @@ class ParticipantNode {
     view_.control_active = control_active_;
     const ParticipantOutput out = participant_step(s_.person, person_, view_, t_s);
     ++report_.steps;
-    if (s_.device == TacDevice::mouse) publish_mouse(out);
+    if (s_.device == TacDevice::kMouse) publish_mouse(out);
     else publish_emg(out, now_ns);
   }
 
@@ -287,7 +287,7 @@ class ParticipantNode {
   std::mt19937_64 rng_;
   ParticipantState person_;
   ParticipantView view_;
-  TacTask task_ = TacTask::cursor;
+  TacTask task_ = TacTask::kCursor;
   int blocks_ = 0;
   bool single_dof_ = false;
   bool reached_start_ = false;  // the current trial's hand has been at its start
@@ -318,7 +318,7 @@ class ParticipantNode {
 
 ParticipantNodeReport run_participant_node(const ParticipantNodeSettings& settings) {
   ParticipantNode node(settings);
-  return settings.device == TacDevice::imu ? node.run_imu() : node.run();
+  return settings.device == TacDevice::kImu ? node.run_imu() : node.run();
 }
 
 }  // namespace forearm::participant

@@ -35,7 +35,7 @@ struct ParticipantNodeSettings {
   bus::NodeOptions bus;
   ParticipantSettings person;
   FourChannelSettings four_channel;  // the control the person is adjusted to (the tracker's)
-  TacDevice device = TacDevice::mouse;
+  TacDevice device = TacDevice::kMouse;
   double day = 1.0;                  // training day (learning law)
   uint64_t seed = 1;
   double rate_hz = 200.0;            // model steps (mouse set-points / EMG / IMU samples) per second

@@ -11,9 +11,9 @@ namespace forearm {
 
 const char* to_string(EmgMode mode) {
   switch (mode) {
-    case EmgMode::relax: return "relax";
-    case EmgMode::drive: return "drive";
-    case EmgMode::switch_burst: return "switch_burst";
+    case EmgMode::kRelax: return "relax";
+    case EmgMode::kDrive: return "drive";
+    case EmgMode::kSwitchBurst: return "switch_burst";
   }
   return "?";
 }
@@ -22,15 +22,15 @@ EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& s, const FourChannelSet
                            const EmgCommand& cmd) {
   double active = s.baseline_v;
   switch (cmd.mode) {
-    case EmgMode::relax:
+    case EmgMode::kRelax:
       return {s.baseline_v, s.baseline_v};
-    case EmgMode::drive: {
+    case EmgMode::kDrive: {
       const double span = c.u_high_v - c.u_on_v;
       const double level = span * std::max(0.0, cmd.speed_rad_s) / c.v_max_rad_s;
       active = c.u_on_v + std::max(s.hold_margin_v, level);
       break;
     }
-    case EmgMode::switch_burst: {
+    case EmgMode::kSwitchBurst: {
       const double peak = s.burst_peak_factor * c.u_high_v;
       const double x = std::clamp(cmd.elapsed_s / s.burst_rise_s, 0.0, 1.0);
       // Starts just above U_on so that the rise is timed from the first sample (§3.2).

@@ -30,12 +30,12 @@ struct ParticipantEmgSettings {
   double noise_fraction = 0.02;     // SD of the multiplicative envelope noise
 };
 
-enum class EmgMode { relax, drive, switch_burst };
+enum class EmgMode { kRelax, kDrive, kSwitchBurst };
 const char* to_string(EmgMode mode);
 
 // What the person does with their muscles now (from participant_step).
 struct EmgCommand {
-  EmgMode mode = EmgMode::relax;
+  EmgMode mode = EmgMode::kRelax;
   int joint = 0;           // drive: 0 rotation, 1 flexion (for the record; the control decides)
   int direction = 1;       // +1 (channel 1) or −1 (channel 2)
   double speed_rad_s = 0;  // drive: intended |v|

@@ -83,8 +83,8 @@ std::vector<Field> fields(ParticipantSettings& s) {
     f.push_back({name, "imu_prior_sessions", &gs.imu_prior_sessions, 1});
     f.push_back({name, "mouse_time_factor", &gs.mouse_time_factor, 1});
   };
-  group(ParticipantGroup::able_bodied, s.able_bodied);
-  group(ParticipantGroup::prosthesis_user, s.prosthesis_user);
+  group(ParticipantGroup::kAbleBodied, s.able_bodied);
+  group(ParticipantGroup::kProsthesisUser, s.prosthesis_user);
   return f;
 }
 

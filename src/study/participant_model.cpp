@@ -10,12 +10,12 @@ namespace forearm {
 
 const char* to_string(ParticipantPhase phase) {
   switch (phase) {
-    case ParticipantPhase::idle: return "idle";
-    case ParticipantPhase::reacting: return "reacting";
-    case ParticipantPhase::clicking: return "clicking";
-    case ParticipantPhase::moving: return "moving";
-    case ParticipantPhase::verifying: return "verifying";
-    case ParticipantPhase::holding: return "holding";
+    case ParticipantPhase::kIdle: return "idle";
+    case ParticipantPhase::kReacting: return "reacting";
+    case ParticipantPhase::kClicking: return "clicking";
+    case ParticipantPhase::kMoving: return "moving";
+    case ParticipantPhase::kVerifying: return "verifying";
+    case ParticipantPhase::kHolding: return "holding";
   }
   return "?";
 }
@@ -24,9 +24,9 @@ namespace {
 
 Vec2 mask(const Vec2& v, PlanAxis axis) {
   switch (axis) {
-    case PlanAxis::rotation: return Vec2(v.x(), 0.0);
-    case PlanAxis::flexion: return Vec2(0.0, v.y());
-    case PlanAxis::both: break;
+    case PlanAxis::kRotation: return Vec2(v.x(), 0.0);
+    case PlanAxis::kFlexion: return Vec2(0.0, v.y());
+    case PlanAxis::kBoth: break;
   }
   return v;
 }
@@ -41,28 +41,28 @@ void start_plan(const ParticipantSettings& s, ParticipantState& st, const Partic
   st.plan.clear();
   st.plan_index = 0;
   if (inside(v.target, v.setpoint_rad)) {
-    st.phase = ParticipantPhase::holding;
+    st.phase = ParticipantPhase::kHolding;
     return;
   }
   const Vec2 error = v.target.centre - v.setpoint_rad;
   if (!st.sequential) {
-    st.plan.push_back({PlanStepKind::move, PlanAxis::both, 0.0});
+    st.plan.push_back({PlanStepKind::kMove, PlanAxis::kBoth, 0.0});
   } else {
     // A joint whose error alone would not take the cursor out of the target is left alone;
     // outside the circle at least one error exceeds r/√2 > skip, so something always moves.
     const double skip = s.four_channel.skip_fraction * v.target.radius;
     const bool rotate = std::abs(error.x()) > skip;
     const bool flex = std::abs(error.y()) > skip;
-    const bool emg4 = st.block.device == TacDevice::emg4;
-    if (rotate) st.plan.push_back({PlanStepKind::move, PlanAxis::rotation, 0.0});
+    const bool emg4 = st.block.device == TacDevice::kEmg4;
+    if (rotate) st.plan.push_back({PlanStepKind::kMove, PlanAxis::kRotation, 0.0});
     if (rotate && flex)
-      st.plan.push_back(emg4 ? PlanStep{PlanStepKind::relax, PlanAxis::both, st.motor.relax_s}
-                             : PlanStep{PlanStepKind::pause, PlanAxis::both, st.motor.segment_pause_s});
+      st.plan.push_back(emg4 ? PlanStep{PlanStepKind::kRelax, PlanAxis::kBoth, st.motor.relax_s}
+                             : PlanStep{PlanStepKind::kPause, PlanAxis::kBoth, st.motor.segment_pause_s});
     if (flex) {
-      if (emg4) st.plan.push_back({PlanStepKind::switch_burst, PlanAxis::flexion, s.emg.burst_rise_s});
-      st.plan.push_back({PlanStepKind::move, PlanAxis::flexion, 0.0});
+      if (emg4) st.plan.push_back({PlanStepKind::kSwitchBurst, PlanAxis::kFlexion, s.emg.burst_rise_s});
+      st.plan.push_back({PlanStepKind::kMove, PlanAxis::kFlexion, 0.0});
     }
-    if (st.plan.empty()) st.plan.push_back({PlanStepKind::move, PlanAxis::both, 0.0});
+    if (st.plan.empty()) st.plan.push_back({PlanStepKind::kMove, PlanAxis::kBoth, 0.0});
   }
   begin_step(s, st, v, t);
 }
@@ -71,9 +71,9 @@ void begin_step(const ParticipantSettings& s, ParticipantState& st, const Partic
   while (st.plan_index < st.plan.size()) {
     const PlanStep& step = st.plan[st.plan_index];
     st.step_start_s = t;
-    st.phase = ParticipantPhase::moving;
-    if (step.kind != PlanStepKind::move) {
-      if (step.kind == PlanStepKind::switch_burst)
+    st.phase = ParticipantPhase::kMoving;
+    if (step.kind != PlanStepKind::kMove) {
+      if (step.kind == PlanStepKind::kSwitchBurst)
         st.direction = sign_of(v.target.centre.y() - v.setpoint_rad.y());
       st.phase_end_s = t + step.duration_s;
       return;
@@ -88,7 +88,7 @@ void begin_step(const ParticipantSettings& s, ParticipantState& st, const Partic
     const double n_t = participant_normal(st.rng);
     double duration = fitts_movement_time_s(m.fitts, distance, 2.0 * v.target.radius) * (1.0 + m.duration_sd * n_t);
     duration = std::max(duration, m.min_duration_s);
-    const bool emg4 = st.block.device == TacDevice::emg4;
+    const bool emg4 = st.block.device == TacDevice::kEmg4;
     if (emg4) {
       // Velocity control: the peak speed 1.875·D/T must stay below the fraction of v_max the
       // person allows themselves (above U_high the channel would switch the mode, §3.2).
@@ -98,25 +98,25 @@ void begin_step(const ParticipantSettings& s, ParticipantState& st, const Partic
     const double n_along = participant_normal(st.rng);
     const double n_across = participant_normal(st.rng);
     // One joint under velocity control cannot stray across: only the along noise applies.
-    const double across = emg4 && step.axis != PlanAxis::both ? 0.0 : m.endpoint_sd_across;
+    const double across = emg4 && step.axis != PlanAxis::kBoth ? 0.0 : m.endpoint_sd_across;
     Vec2 displacement = noisy_displacement(planned, m.endpoint_sd_along, across, n_along, n_across);
     if (emg4) displacement = mask(displacement, step.axis);
     st.movement = {t, duration, st.intent, st.intent + displacement};
-    st.direction = sign_of(step.axis == PlanAxis::flexion ? displacement.y() : displacement.x());
+    st.direction = sign_of(step.axis == PlanAxis::kFlexion ? displacement.y() : displacement.x());
     st.phase_end_s = t + duration;
     ++st.submovements;
     st.movement_durations_s.push_back(duration);
     st.movement_amplitudes.push_back(distance);
     return;
   }
-  st.phase = ParticipantPhase::verifying;
+  st.phase = ParticipantPhase::kVerifying;
   st.phase_end_s = t + s.verification_s;
 }
 
 void new_target(ParticipantState& st, const ParticipantSettings& s, const ParticipantView& v, double t) {
   st.have_target = true;
   st.target_key = v.target_key;
-  st.phase = ParticipantPhase::reacting;
+  st.phase = ParticipantPhase::kReacting;
   const double rt = s.reaction_time_mean_s + s.reaction_time_sd_s * participant_normal(st.rng);
   st.phase_end_s = t + std::max(s.reaction_time_min_s, rt);
   st.sequential = participant_uniform(st.rng) < st.motor.sequential_probability;
@@ -146,7 +146,7 @@ ParticipantOutput participant_step(const ParticipantSettings& s, ParticipantStat
                                    double t) {
   ParticipantOutput out;
   if (!v.target_shown) {
-    st.phase = ParticipantPhase::idle;
+    st.phase = ParticipantPhase::kIdle;
     st.have_target = false;
     st.plan.clear();
   } else if (!st.have_target || v.target_key != st.target_key) {
@@ -158,37 +158,37 @@ ParticipantOutput participant_step(const ParticipantSettings& s, ParticipantStat
     const ParticipantPhase before = st.phase;
     const size_t index_before = st.plan_index;
     switch (st.phase) {
-      case ParticipantPhase::idle:
+      case ParticipantPhase::kIdle:
         break;
-      case ParticipantPhase::reacting:
+      case ParticipantPhase::kReacting:
         if (t < st.phase_end_s) break;
-        if (st.block.device == TacDevice::imu && !v.control_active) {
+        if (st.block.device == TacDevice::kImu && !v.control_active) {
           out.click = true;
-          st.phase = ParticipantPhase::clicking;
+          st.phase = ParticipantPhase::kClicking;
           st.phase_end_s = t + s.click_to_move_s;
         } else {
           start_plan(s, st, v, t);
         }
         break;
-      case ParticipantPhase::clicking:
+      case ParticipantPhase::kClicking:
         if (t >= st.phase_end_s) start_plan(s, st, v, t);
         break;
-      case ParticipantPhase::moving:
+      case ParticipantPhase::kMoving:
         if (t < st.phase_end_s) break;
-        if (st.plan[st.plan_index].kind == PlanStepKind::move) st.intent = st.movement.to;
+        if (st.plan[st.plan_index].kind == PlanStepKind::kMove) st.intent = st.movement.to;
         ++st.plan_index;
         begin_step(s, st, v, t);
         break;
-      case ParticipantPhase::verifying:
+      case ParticipantPhase::kVerifying:
         if (t < st.phase_end_s) break;
         if (inside(v.target, v.setpoint_rad))
-          st.phase = ParticipantPhase::holding;
+          st.phase = ParticipantPhase::kHolding;
         else
           start_plan(s, st, v, t);  // a corrective submovement
         break;
-      case ParticipantPhase::holding:
+      case ParticipantPhase::kHolding:
         if (!inside(v.target, v.setpoint_rad)) {
-          st.phase = ParticipantPhase::verifying;
+          st.phase = ParticipantPhase::kVerifying;
           st.phase_end_s = t + s.verification_s;
         }
         break;
@@ -197,27 +197,27 @@ ParticipantOutput participant_step(const ParticipantSettings& s, ParticipantStat
   }
 
   out.phase = st.phase;
-  if (st.phase == ParticipantPhase::moving) {
+  if (st.phase == ParticipantPhase::kMoving) {
     const PlanStep& step = st.plan[st.plan_index];
     switch (step.kind) {
-      case PlanStepKind::move: {
+      case PlanStepKind::kMove: {
         st.intent = submovement_position(st.movement, t);
         out.intent_velocity_rad_s = submovement_velocity(st.movement, t);
-        out.emg.mode = EmgMode::drive;
-        out.emg.joint = step.axis == PlanAxis::flexion ? 1 : 0;
+        out.emg.mode = EmgMode::kDrive;
+        out.emg.joint = step.axis == PlanAxis::kFlexion ? 1 : 0;
         out.emg.direction = st.direction;
-        out.emg.speed_rad_s = std::abs(step.axis == PlanAxis::flexion ? out.intent_velocity_rad_s.y()
+        out.emg.speed_rad_s = std::abs(step.axis == PlanAxis::kFlexion ? out.intent_velocity_rad_s.y()
                                                                       : out.intent_velocity_rad_s.x());
         break;
       }
-      case PlanStepKind::switch_burst:
-        out.emg.mode = EmgMode::switch_burst;
+      case PlanStepKind::kSwitchBurst:
+        out.emg.mode = EmgMode::kSwitchBurst;
         out.emg.joint = 1;
         out.emg.direction = st.direction;
         out.emg.elapsed_s = t - st.step_start_s;
         break;
-      case PlanStepKind::pause:
-      case PlanStepKind::relax:
+      case PlanStepKind::kPause:
+      case PlanStepKind::kRelax:
         break;
     }
   }

@@ -39,8 +39,8 @@ namespace forearm {
 
 // The block the person is in (constant for a block of trials).
 struct ParticipantBlock {
-  TacDevice device = TacDevice::imu;
-  TacTask task = TacTask::cursor;
+  TacDevice device = TacDevice::kImu;
+  TacTask task = TacTask::kCursor;
   double day = 1.0;                          // training day, for the learning law (≥ 1)
   double v_max_rad_s = deg_to_rad(90.0);     // four-channel control's v_max the person is adjusted to
 };
@@ -54,14 +54,14 @@ struct ParticipantView {
   bool control_active = false;   // IMU: the control mode is on
 };
 
-enum class ParticipantPhase { idle, reacting, clicking, moving, verifying, holding };
+enum class ParticipantPhase { kIdle, kReacting, kClicking, kMoving, kVerifying, kHolding };
 const char* to_string(ParticipantPhase phase);
 
-enum class PlanStepKind { move, pause, relax, switch_burst };
-enum class PlanAxis { both, rotation, flexion };
+enum class PlanStepKind { kMove, kPause, kRelax, kSwitchBurst };
+enum class PlanAxis { kBoth, kRotation, kFlexion };
 struct PlanStep {
-  PlanStepKind kind = PlanStepKind::move;
-  PlanAxis axis = PlanAxis::both;
+  PlanStepKind kind = PlanStepKind::kMove;
+  PlanAxis axis = PlanAxis::kBoth;
   double duration_s = 0;  // pause, relax, burst; a move's duration is set when it starts
 };
 
@@ -69,7 +69,7 @@ struct ParticipantState {
   ParticipantBlock block;
   EffectiveMotor motor;          // settings on the block's day
   std::mt19937_64 rng;
-  ParticipantPhase phase = ParticipantPhase::idle;
+  ParticipantPhase phase = ParticipantPhase::kIdle;
   bool have_target = false;
   int64_t target_key = 0;
   double phase_end_s = 0;        // reacting, clicking, verifying; and the current step's end
@@ -90,7 +90,7 @@ struct ParticipantOutput {
   Vec2 intent_rad = Vec2::Zero();
   Vec2 intent_velocity_rad_s = Vec2::Zero();
   bool click = false;             // press the button now (IMU activation / attempt start)
-  ParticipantPhase phase = ParticipantPhase::idle;
+  ParticipantPhase phase = ParticipantPhase::kIdle;
   EmgCommand emg;                 // four-channel control
 };
 

@@ -39,20 +39,20 @@ void validate_group(const GroupSettings& g, const std::string& name) {
 
 const char* to_string(ParticipantGroup group) {
   switch (group) {
-    case ParticipantGroup::prosthesis_user: return "prosthesis-user";
-    case ParticipantGroup::able_bodied: break;
+    case ParticipantGroup::kProsthesisUser: return "prosthesis-user";
+    case ParticipantGroup::kAbleBodied: break;
   }
   return "able-bodied";
 }
 
 ParticipantGroup parse_participant_group(const std::string& name) {
-  for (ParticipantGroup g : {ParticipantGroup::able_bodied, ParticipantGroup::prosthesis_user})
+  for (ParticipantGroup g : {ParticipantGroup::kAbleBodied, ParticipantGroup::kProsthesisUser})
     if (name == to_string(g)) return g;
   throw std::invalid_argument("participant group '" + name + "': expected one of " + kParticipantGroupNames);
 }
 
 const GroupSettings& group_settings(const ParticipantSettings& s, ParticipantGroup group) {
-  return group == ParticipantGroup::prosthesis_user ? s.prosthesis_user : s.able_bodied;
+  return group == ParticipantGroup::kProsthesisUser ? s.prosthesis_user : s.able_bodied;
 }
 
 void validate(const ParticipantSettings& s) {
@@ -80,7 +80,7 @@ void validate(const ParticipantSettings& s) {
   need(s.tremor.freq_min_hz > 0.0 && s.tremor.freq_max_hz >= s.tremor.freq_min_hz, "tremor.freq_max_hz",
        "must be >= tremor.freq_min_hz > 0");
   validate(s.emg);  // names its fields "emg.…"
-  need(s.group == ParticipantGroup::able_bodied || s.group == ParticipantGroup::prosthesis_user, "group",
+  need(s.group == ParticipantGroup::kAbleBodied || s.group == ParticipantGroup::kProsthesisUser, "group",
        "must be able-bodied or prosthesis-user");
   validate_group(s.able_bodied, "groups.able-bodied");
   validate_group(s.prosthesis_user, "groups.prosthesis-user");
@@ -88,18 +88,18 @@ void validate(const ParticipantSettings& s) {
 
 const DeviceMotorSettings& device_motor(const ParticipantSettings& s, TacDevice d) {
   switch (d) {
-    case TacDevice::mouse: return s.mouse;
-    case TacDevice::emg4: return s.emg4;
-    case TacDevice::imu: break;
+    case TacDevice::kMouse: return s.mouse;
+    case TacDevice::kEmg4: return s.emg4;
+    case TacDevice::kImu: break;
   }
   return s.imu;
 }
 
 const TaskStrategySettings& task_strategy(const ParticipantSettings& s, TacTask t) {
   switch (t) {
-    case TacTask::prosthesis: return s.prosthesis;
-    case TacTask::single_dof: return s.single_dof;
-    case TacTask::cursor: break;
+    case TacTask::kProsthesis: return s.prosthesis;
+    case TacTask::kSingleDof: return s.single_dof;
+    case TacTask::kCursor: break;
   }
   return s.cursor;
 }
@@ -112,9 +112,9 @@ double power_law_of_practice(double value_day1, double exponent, double day) {
 double prior_sessions(const ParticipantSettings& s, TacDevice device) {
   const GroupSettings& g = group_settings(s);
   switch (device) {
-    case TacDevice::emg4: return g.emg4_prior_sessions;
-    case TacDevice::imu: return g.imu_prior_sessions;
-    case TacDevice::mouse: break;
+    case TacDevice::kEmg4: return g.emg4_prior_sessions;
+    case TacDevice::kImu: return g.imu_prior_sessions;
+    case TacDevice::kMouse: break;
   }
   return 0.0;
 }
@@ -126,7 +126,7 @@ EffectiveMotor effective_motor(const ParticipantSettings& s, TacDevice device, T
   const LearningSettings& l = s.learning;
   // Newell & Rosenbloom's N + E: the sessions of practice with this device so far.
   const double practice = day + prior_sessions(s, device);
-  const double time = t.time_factor * (device == TacDevice::mouse ? group_settings(s).mouse_time_factor : 1.0);
+  const double time = t.time_factor * (device == TacDevice::kMouse ? group_settings(s).mouse_time_factor : 1.0);
   EffectiveMotor e;
   e.fitts.a_s = time * power_law_of_practice(m.fitts.a_s, l.time_exponent, practice);
   e.fitts.b_s_per_bit = time * power_law_of_practice(m.fitts.b_s_per_bit, l.time_exponent, practice);
@@ -136,7 +136,7 @@ EffectiveMotor effective_motor(const ParticipantSettings& s, TacDevice device, T
   e.min_duration_s = m.min_duration_s;
   // Four-channel control moves one joint at a time by construction (§3.2), whatever the day.
   e.sequential_probability =
-      device == TacDevice::emg4 ? 1.0
+      device == TacDevice::kEmg4 ? 1.0
                                 : power_law_of_practice(t.sequential_probability, l.sequential_exponent, practice);
   e.segment_pause_s = t.segment_pause_s;
   e.relax_s = power_law_of_practice(s.four_channel.relax_s, l.time_exponent, practice);

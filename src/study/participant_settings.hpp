@@ -52,7 +52,7 @@ namespace forearm {
 
 // The thesis' two participant groups (§5.5.1). The names are what forearm-lab and forearm-task
 // record as the participant's group.
-enum class ParticipantGroup { able_bodied, prosthesis_user };
+enum class ParticipantGroup { kAbleBodied, kProsthesisUser };
 inline constexpr const char* kParticipantGroupNames = "able-bodied, prosthesis-user";
 const char* to_string(ParticipantGroup group);  // "able-bodied" | "prosthesis-user"
 // Throws std::invalid_argument naming the accepted names for anything else.
@@ -112,7 +112,7 @@ struct ParticipantSettings {
   ParticipantEmgSettings emg;
   ParticipantTremorSettings tremor;
   // The person's group (not in the file: forearm-participant --group), and both groups' settings.
-  ParticipantGroup group = ParticipantGroup::able_bodied;
+  ParticipantGroup group = ParticipantGroup::kAbleBodied;
   GroupSettings able_bodied{0.0, 0.0, 1.0};
   GroupSettings prosthesis_user{10.0, 0.0, 1.15};
 };

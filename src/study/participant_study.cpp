@@ -42,12 +42,12 @@ class Plant {
   // One sample at t with what the person does; returns the attempt-start condition.
   bool step(const ParticipantOutput& out, double t, double dt) {
     switch (device_) {
-      case TacDevice::mouse: {
+      case TacDevice::kMouse: {
         phi_ = clamp_to_limits(home_ + out.intent_rad - intent_at_show_, s_.orientation.limits);
         if (single_dof_) phi_.y() = 0.0;
         return false;  // the trial's first-movement rule starts the attempt
       }
-      case TacDevice::imu: {
+      case TacDevice::kImu: {
         const Quat q_now = forearm_now(out.intent_rad, t);
         if (out.click && !active_) {
           active_ = true;
@@ -56,7 +56,7 @@ class Plant {
         if (active_) phi_ = orientation_setpoint(s_.orientation, Quat::Identity(), activation_, q_now);
         return active_;
       }
-      case TacDevice::emg4: {
+      case TacDevice::kEmg4: {
         const EmgEnvelopes u = emg_envelopes(p_.emg, s_.four_channel, out.emg, rng_);
         const FourChannelOutput o = four_channel_step(s_.four_channel, fc_, t, u.u1_v, u.u2_v);
         if (o.velocity_rad_s != 0.0) started_ = true;
@@ -105,7 +105,7 @@ SimulatedBlock simulate_block(const ParticipantSettings& participant, const Stud
   validate(plant_settings.four_channel);
   if (!(participant.emg.baseline_v < plant_settings.four_channel.u_on_v))
     throw std::invalid_argument("study: participant emg.baseline_v must be below the control's u_on_v");
-  if (device == TacDevice::mouse && schedule.task == TacTask::prosthesis)
+  if (device == TacDevice::kMouse && schedule.task == TacTask::kProsthesis)
     throw std::invalid_argument("study: the prosthesis task has no mouse block (Table 5.1)");
 
   SimulatedBlock block;
@@ -118,9 +118,9 @@ SimulatedBlock simulate_block(const ParticipantSettings& participant, const Stud
   pb.day = day;
   pb.v_max_rad_s = plant_settings.four_channel.v_max_rad_s;
   ParticipantState person = participant_begin(participant, pb, participant_seed(seed, 0));
-  Plant plant(participant, plant_settings, device, schedule.task == TacTask::single_dof, participant_seed(seed, 1));
+  Plant plant(participant, plant_settings, device, schedule.task == TacTask::kSingleDof, participant_seed(seed, 1));
   const TrialConfig config =
-      trial_config(schedule, plant_settings.metrics, /*start_on_first_movement=*/device == TacDevice::mouse);
+      trial_config(schedule, plant_settings.metrics, /*start_on_first_movement=*/device == TacDevice::kMouse);
   const double dt = 1.0 / plant_settings.sample_rate_hz;
   // A hard stop well past the timeout, in case a trial never ends.
   const int max_samples = static_cast<int>(std::ceil((schedule.timeout_s + 5.0) / dt));
@@ -175,24 +175,24 @@ std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& popu
     TacTask task;
     TacDevice device;
   };
-  const Block two_dof[] = {{TacTask::cursor, TacDevice::mouse},
-                           {TacTask::cursor, TacDevice::imu},
-                           {TacTask::cursor, TacDevice::emg4},
-                           {TacTask::prosthesis, TacDevice::imu},
-                           {TacTask::prosthesis, TacDevice::emg4}};
-  const Block single[] = {{TacTask::single_dof, TacDevice::imu}, {TacTask::single_dof, TacDevice::emg4}};
+  const Block two_dof[] = {{TacTask::kCursor, TacDevice::kMouse},
+                           {TacTask::kCursor, TacDevice::kImu},
+                           {TacTask::kCursor, TacDevice::kEmg4},
+                           {TacTask::kProsthesis, TacDevice::kImu},
+                           {TacTask::kProsthesis, TacDevice::kEmg4}};
+  const Block single[] = {{TacTask::kSingleDof, TacDevice::kImu}, {TacTask::kSingleDof, TacDevice::kEmg4}};
   const TacSchedule cursor = generate_schedule(cursor_preset(d.schedule_seed));
   const TacSchedule prosthesis = generate_schedule(prosthesis_preset(d.schedule_seed + 1));
   const TacSchedule single_dof = generate_schedule(single_dof_preset(d.schedule_seed + 2));
   auto schedule_of = [&](TacTask t) -> const TacSchedule& {
-    return t == TacTask::prosthesis ? prosthesis : t == TacTask::single_dof ? single_dof : cursor;
+    return t == TacTask::kProsthesis ? prosthesis : t == TacTask::kSingleDof ? single_dof : cursor;
   };
 
   std::vector<GroupStudyCell> cells;
-  const ParticipantGroup groups[] = {ParticipantGroup::able_bodied, ParticipantGroup::prosthesis_user};
+  const ParticipantGroup groups[] = {ParticipantGroup::kAbleBodied, ParticipantGroup::kProsthesisUser};
   for (size_t gi = 0; gi < 2; ++gi) {
     const ParticipantGroup g = groups[gi];
-    const int size = g == ParticipantGroup::able_bodied ? d.able_bodied : d.prosthesis_users;
+    const int size = g == ParticipantGroup::kAbleBodied ? d.able_bodied : d.prosthesis_users;
     ParticipantSettings group_population = population;
     group_population.group = g;
     auto run = [&](const Block& b, int participants, double day) {

@@ -50,8 +50,8 @@ struct SubmovementRecord {
 };
 
 struct SimulatedBlock {
-  TacDevice device = TacDevice::imu;
-  TacTask task = TacTask::cursor;
+  TacDevice device = TacDevice::kImu;
+  TacTask task = TacTask::kCursor;
   double day = 1;
   std::vector<TacTrialRecord> records;
   std::vector<SubmovementRecord> submovements;
@@ -75,9 +75,9 @@ struct GroupStudyDesign {
 };
 
 struct GroupStudyCell {
-  TacTask task = TacTask::cursor;
-  TacDevice device = TacDevice::imu;
-  ParticipantGroup group = ParticipantGroup::able_bodied;
+  TacTask task = TacTask::kCursor;
+  TacDevice device = TacDevice::kImu;
+  ParticipantGroup group = ParticipantGroup::kAbleBodied;
   double day = 1;
   int participants = 0;
   double ct_mean_s = 0;      // mean of the participants' mean completion times

@@ -118,8 +118,8 @@ std::string trial_csv(const TacTrialRecord& r, const TacSessionInfo& info, TacTa
     << to_string(r.outcome) << ',' << fmt_double(r.metrics.completion_time_s) << ','
     << fmt_double(r.metrics.path_efficiency) << ',' << r.metrics.overshoots << ','
     << fmt_double(r.metrics.shortest) << ',' << fmt_double(r.metrics.travelled) << ','
-    << fmt_double(event_time_s(r, TrialEventType::start)) << ','
-    << fmt_double(event_time_s(r, TrialEventType::first_movement)) << ',' << fmt_double(final_entry_time_s(r)) << ','
+    << fmt_double(event_time_s(r, TrialEventType::kStart)) << ','
+    << fmt_double(event_time_s(r, TrialEventType::kFirstMovement)) << ',' << fmt_double(final_entry_time_s(r)) << ','
     << fmt_double(end_time_s(r)) << ',' << r.shown_utime << ',' << r.trajectory.size() << ','
     << trajectory_file_name(r.run, r.trial) << ',' << kTacMetricsVersion << '\n';
   return o.str();
@@ -191,9 +191,9 @@ TacTrialRecord read_trial(const JsonFields& r, const json& j) {
   t.target.radius_deg = r.positive(j, "", "radius_deg");
   t.target.start_deg = r.vec2(j, "", "start_deg");
   const std::string outcome = r.string(j, "", "outcome");
-  if (outcome == "success") t.outcome = TrialPhase::success;
-  else if (outcome == "timeout") t.outcome = TrialPhase::timeout;
-  else if (outcome == "aborted") t.outcome = TrialPhase::aborted;
+  if (outcome == "success") t.outcome = TrialPhase::kSuccess;
+  else if (outcome == "timeout") t.outcome = TrialPhase::kTimeout;
+  else if (outcome == "aborted") t.outcome = TrialPhase::kAborted;
   else r.fail("outcome", "\"" + outcome + "\" is not success, timeout or aborted");
   t.metrics.completion_time_s = r.number_or_nan(j, "", "completion_time_s");
   t.metrics.path_efficiency = r.number_or_nan(j, "", "path_efficiency");
@@ -373,7 +373,7 @@ std::vector<TacTrialRecord> recompute_tac_session(const TacSessionData& session)
       throw std::runtime_error(name + ": its target differs from the schedule's");
     const TrialTarget target = trial_target(scheduled);
 
-    const TrialEvent* start = find_event(rec, TrialEventType::start);
+    const TrialEvent* start = find_event(rec, TrialEventType::kStart);
     TrialState st = trial_begin(rec.shown_utime);
     for (size_t i = 0; i < rec.trajectory.size(); ++i) {
       TrialInput in;
@@ -382,7 +382,7 @@ std::vector<TacTrialRecord> recompute_tac_session(const TacSessionData& session)
       in.start = start && start->sample == static_cast<int64_t>(i);
       trial_step(st, target, config, in);
     }
-    if (const TrialEvent* abort = find_event(rec, TrialEventType::aborted)) trial_abort(st, abort->utime);
+    if (const TrialEvent* abort = find_event(rec, TrialEventType::kAborted)) trial_abort(st, abort->utime);
     if (!trial_finished(st)) throw std::runtime_error(name + ": its trajectory does not end the trial");
     out.push_back(make_trial_record(rec.run, rec.trial, scheduled, st, config));
   }

@@ -13,28 +13,28 @@ int64_t to_us(double s) { return std::llround(s * 1e6); }
 
 const char* to_string(TacDevice device) {
   switch (device) {
-    case TacDevice::imu: return "imu";
-    case TacDevice::emg4: return "emg4";
-    case TacDevice::mouse: return "mouse";
+    case TacDevice::kImu: return "imu";
+    case TacDevice::kEmg4: return "emg4";
+    case TacDevice::kMouse: return "mouse";
   }
   return "?";
 }
 
 TacDevice parse_tac_device(const std::string& name) {
-  for (TacDevice d : {TacDevice::imu, TacDevice::emg4, TacDevice::mouse})
+  for (TacDevice d : {TacDevice::kImu, TacDevice::kEmg4, TacDevice::kMouse})
     if (name == to_string(d)) return d;
   throw std::invalid_argument("unknown device \"" + name + "\" (known: imu, emg4, mouse)");
 }
 
 const char* to_string(RunnerPhase phase) {
   switch (phase) {
-    case RunnerPhase::idle: return "idle";
-    case RunnerPhase::preparing: return "preparing";
-    case RunnerPhase::trial: return "trial";
-    case RunnerPhase::interval: return "interval";
-    case RunnerPhase::break_between_runs: return "break";
-    case RunnerPhase::paused: return "paused";
-    case RunnerPhase::done: return "done";
+    case RunnerPhase::kIdle: return "idle";
+    case RunnerPhase::kPreparing: return "preparing";
+    case RunnerPhase::kTrial: return "trial";
+    case RunnerPhase::kInterval: return "interval";
+    case RunnerPhase::kBreakBetweenRuns: return "break";
+    case RunnerPhase::kPaused: return "paused";
+    case RunnerPhase::kDone: return "done";
   }
   return "?";
 }
@@ -70,7 +70,7 @@ TacRunner::TacRunner(TacSchedule schedule, TacRunnerSettings settings)
     if (schedule_.runs[r].targets.empty())
       throw std::invalid_argument("the schedule's run " + std::to_string(r + 1) + " has no targets");
   config_ = forearm::trial_config(schedule_, settings_.metrics,
-                                  settings_.device == TacDevice::mouse);
+                                  settings_.device == TacDevice::kMouse);
 }
 
 const ScheduledTarget& TacRunner::current_target() const {
@@ -87,9 +87,9 @@ RunnerActions TacRunner::command(const std::string& name, int64_t utime) {
 }
 
 RunnerActions TacRunner::start(int64_t utime) {
-  if (phase_ != RunnerPhase::idle) return {};
+  if (phase_ != RunnerPhase::kIdle) return {};
   RunnerActions out;
-  out.rotation_only = schedule_.task == TacTask::single_dof;
+  out.rotation_only = schedule_.task == TacTask::kSingleDof;
   out.merge(begin_target(utime));
   return out;
 }
@@ -97,42 +97,42 @@ RunnerActions TacRunner::start(int64_t utime) {
 RunnerActions TacRunner::pause(int64_t utime) {
   RunnerActions out;
   switch (phase_) {
-    case RunnerPhase::trial:
+    case RunnerPhase::kTrial:
       out = abort_trial(utime);
       if (!advance()) {
-        phase_ = RunnerPhase::done;
+        phase_ = RunnerPhase::kDone;
         return out;
       }
       break;
-    case RunnerPhase::interval:
+    case RunnerPhase::kInterval:
       if (!advance()) {
-        phase_ = RunnerPhase::done;
+        phase_ = RunnerPhase::kDone;
         out.changed = true;
         return out;
       }
       break;
-    case RunnerPhase::preparing:
-    case RunnerPhase::break_between_runs: break;  // the same target comes on resume
+    case RunnerPhase::kPreparing:
+    case RunnerPhase::kBreakBetweenRuns: break;  // the same target comes on resume
     default: return {};
   }
-  phase_ = RunnerPhase::paused;
+  phase_ = RunnerPhase::kPaused;
   phase_since_utime_ = utime;
   out.changed = true;
   return out;
 }
 
 RunnerActions TacRunner::resume(int64_t utime) {
-  if (phase_ == RunnerPhase::idle) return start(utime);
-  if (phase_ == RunnerPhase::paused || phase_ == RunnerPhase::break_between_runs)
+  if (phase_ == RunnerPhase::kIdle) return start(utime);
+  if (phase_ == RunnerPhase::kPaused || phase_ == RunnerPhase::kBreakBetweenRuns)
     return begin_target(utime);
   return {};
 }
 
 RunnerActions TacRunner::abort(int64_t utime) {
-  if (phase_ == RunnerPhase::done) return {};
+  if (phase_ == RunnerPhase::kDone) return {};
   RunnerActions out;
-  if (phase_ == RunnerPhase::trial) out = abort_trial(utime);
-  phase_ = RunnerPhase::done;
+  if (phase_ == RunnerPhase::kTrial) out = abort_trial(utime);
+  phase_ = RunnerPhase::kDone;
   phase_since_utime_ = utime;
   out.changed = true;
   return out;
@@ -142,7 +142,7 @@ RunnerActions TacRunner::begin_target(int64_t utime) {
   target_ = trial_target(current_target());
   phase_since_utime_ = utime;
   if (!target_.has_start) return show_target(utime);
-  phase_ = RunnerPhase::preparing;
+  phase_ = RunnerPhase::kPreparing;
   RunnerActions out;
   out.move_setpoint = target_.start_rad;
   out.changed = true;
@@ -150,22 +150,22 @@ RunnerActions TacRunner::begin_target(int64_t utime) {
 }
 
 RunnerActions TacRunner::show_target(int64_t utime) {
-  phase_ = RunnerPhase::trial;
+  phase_ = RunnerPhase::kTrial;
   phase_since_utime_ = utime;
   trial_ = trial_begin(utime);
   last_step_ = TrialStep{};
   last_step_utime_ = utime;
   RunnerActions out;
-  out.activate_control = settings_.device == TacDevice::emg4;
+  out.activate_control = settings_.device == TacDevice::kEmg4;
   out.changed = true;
   return out;
 }
 
 bool TacRunner::attempt_started(const RunnerSetpoint& sp) const {
   switch (settings_.device) {
-    case TacDevice::imu: return sp.active;
-    case TacDevice::emg4: return sp.active && sp.velocity_rad_s.squaredNorm() > 0.0;
-    case TacDevice::mouse: return false;  // the first movement, by the trial's own rule
+    case TacDevice::kImu: return sp.active;
+    case TacDevice::kEmg4: return sp.active && sp.velocity_rad_s.squaredNorm() > 0.0;
+    case TacDevice::kMouse: return false;  // the first movement, by the trial's own rule
   }
   return false;
 }
@@ -174,14 +174,14 @@ RunnerActions TacRunner::on_setpoint(const RunnerSetpoint& sp) {
   if (!sp.phi_rad.allFinite()) return {};  // the tracker never sends these; a bad peer must not count
   have_setpoint_ = true;
   last_setpoint_ = sp;
-  if (phase_ == RunnerPhase::preparing) {
+  if (phase_ == RunnerPhase::kPreparing) {
     const double tol = deg_to_rad(settings_.start_tolerance_deg);
     if ((sp.phi_rad - target_.start_rad).norm() > tol) return {};
     RunnerActions out = show_target(sp.utime);
     out.merge(step_trial({sp.utime, sp.phi_rad, attempt_started(sp)}));
     return out;
   }
-  if (phase_ != RunnerPhase::trial) return {};
+  if (phase_ != RunnerPhase::kTrial) return {};
   return step_trial({sp.utime, sp.phi_rad, attempt_started(sp)});
 }
 
@@ -200,9 +200,9 @@ RunnerActions TacRunner::end_trial(int64_t utime) {
   out.finished.push_back(make_trial_record(int(run_index_) + 1, int(trial_index_) + 1,
                                            current_target(), trial_, config_));
   ++trials_done_;
-  out.deactivate_control = settings_.device != TacDevice::mouse;
+  out.deactivate_control = settings_.device != TacDevice::kMouse;
   out.changed = true;
-  phase_ = RunnerPhase::interval;
+  phase_ = RunnerPhase::kInterval;
   phase_since_utime_ = utime;
   return out;
 }
@@ -230,12 +230,12 @@ RunnerActions TacRunner::after_interval(int64_t utime) {
   RunnerActions out;
   out.changed = true;
   if (!advance()) {
-    phase_ = RunnerPhase::done;
+    phase_ = RunnerPhase::kDone;
     phase_since_utime_ = utime;
     return out;
   }
   if (new_run_) {
-    phase_ = RunnerPhase::break_between_runs;
+    phase_ = RunnerPhase::kBreakBetweenRuns;
     phase_since_utime_ = utime;
     return out;
   }
@@ -245,13 +245,13 @@ RunnerActions TacRunner::after_interval(int64_t utime) {
 RunnerActions TacRunner::tick(int64_t utime) {
   const int64_t since = utime - phase_since_utime_;
   switch (phase_) {
-    case RunnerPhase::trial:
+    case RunnerPhase::kTrial:
       // Only a running attempt has a clock to run out; a waiting one waits for its start.
-      if (have_setpoint_ && !trial_.trajectory.empty() && trial_.phase != TrialPhase::waiting &&
+      if (have_setpoint_ && !trial_.trajectory.empty() && trial_.phase != TrialPhase::kWaiting &&
           utime - last_step_utime_ >= to_us(settings_.stall_s))
         return step_trial({utime, last_setpoint_.phi_rad, false});
       return {};
-    case RunnerPhase::preparing:
+    case RunnerPhase::kPreparing:
       if (since >= to_us(settings_.start_retry_s)) {
         RunnerActions out;
         out.move_setpoint = target_.start_rad;
@@ -259,10 +259,10 @@ RunnerActions TacRunner::tick(int64_t utime) {
         return out;
       }
       return {};
-    case RunnerPhase::interval:
+    case RunnerPhase::kInterval:
       if (since >= to_us(settings_.interval_s)) return after_interval(utime);
       return {};
-    case RunnerPhase::break_between_runs:
+    case RunnerPhase::kBreakBetweenRuns:
       if (settings_.break_s >= 0 && since >= to_us(settings_.break_s)) return begin_target(utime);
       return {};
     default: return {};
@@ -276,35 +276,35 @@ RunnerView TacRunner::view(int64_t utime) const {
   v.control_active = have_setpoint_ && last_setpoint_.active;
   v.cursor_rad = have_setpoint_ ? last_setpoint_.phi_rad : Vec2::Zero();
   v.trials_done = trials_done_;
-  if (phase_ != RunnerPhase::idle) {
+  if (phase_ != RunnerPhase::kIdle) {
     v.run = int(run_index_) + 1;
     v.trial = int(trial_index_) + 1;
     v.trials_in_run = int(schedule_.runs[run_index_].targets.size());
     v.target = current_target();
   }
-  if (phase_ == RunnerPhase::trial || phase_ == RunnerPhase::interval) {
+  if (phase_ == RunnerPhase::kTrial || phase_ == RunnerPhase::kInterval) {
     v.elapsed_s = last_step_.elapsed_s;
     v.dwell_s = last_step_.dwell_s;
   }
   const double since_s = double(utime - phase_since_utime_) * 1e-6;
   switch (phase_) {
-    case RunnerPhase::idle: v.message = "waiting for the operator to start"; break;
-    case RunnerPhase::preparing: v.message = "moving to the start configuration"; break;
-    case RunnerPhase::trial:
-      v.message = trial_.phase == TrialPhase::waiting
-                      ? (settings_.device == TacDevice::imu ? "click to start" : "start when ready")
+    case RunnerPhase::kIdle: v.message = "waiting for the operator to start"; break;
+    case RunnerPhase::kPreparing: v.message = "moving to the start configuration"; break;
+    case RunnerPhase::kTrial:
+      v.message = trial_.phase == TrialPhase::kWaiting
+                      ? (settings_.device == TacDevice::kImu ? "click to start" : "start when ready")
                       : "";
       break;
-    case RunnerPhase::interval: v.message = to_string(trial_.phase); break;
-    case RunnerPhase::break_between_runs:
+    case RunnerPhase::kInterval: v.message = to_string(trial_.phase); break;
+    case RunnerPhase::kBreakBetweenRuns:
       v.message = settings_.break_s < 0
                       ? "break: resume when ready"
                       : "break: next run in " +
                             std::to_string(int(std::ceil(std::max(0.0, settings_.break_s - since_s)))) +
                             " s";
       break;
-    case RunnerPhase::paused: v.message = "paused: resume when ready"; break;
-    case RunnerPhase::done: v.message = "done"; break;
+    case RunnerPhase::kPaused: v.message = "paused: resume when ready"; break;
+    case RunnerPhase::kDone: v.message = "done"; break;
   }
   return v;
 }

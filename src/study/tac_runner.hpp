@@ -32,13 +32,13 @@
 
 namespace forearm {
 
-enum class TacDevice { imu, emg4, mouse };
+enum class TacDevice { kImu, kEmg4, kMouse };
 const char* to_string(TacDevice device);
 // Throws std::invalid_argument listing the accepted names.
 TacDevice parse_tac_device(const std::string& name);
 
 struct TacRunnerSettings {
-  TacDevice device = TacDevice::imu;
+  TacDevice device = TacDevice::kImu;
   MetricsSettings metrics;
   double interval_s = 0.5;   // from a trial's end to the next target
   // Between runs: < 0 waits for the operator's "resume"; otherwise continues after this long.
@@ -51,7 +51,7 @@ struct TacRunnerSettings {
 // Throws std::invalid_argument naming the bad field.
 void validate(const TacRunnerSettings& settings);
 
-enum class RunnerPhase { idle, preparing, trial, interval, break_between_runs, paused, done };
+enum class RunnerPhase { kIdle, kPreparing, kTrial, kInterval, kBreakBetweenRuns, kPaused, kDone };
 const char* to_string(RunnerPhase phase);
 
 // One set-point as the runner sees it.
@@ -75,8 +75,8 @@ struct RunnerActions {
 
 // What the participant and the operator see (TASK_STATE).
 struct RunnerView {
-  RunnerPhase phase = RunnerPhase::idle;
-  TrialPhase trial_phase = TrialPhase::waiting;  // during phase trial; the last outcome during interval
+  RunnerPhase phase = RunnerPhase::kIdle;
+  TrialPhase trial_phase = TrialPhase::kWaiting;  // during phase trial; the last outcome during interval
   int run = 0;            // from 1; 0 before the start
   int trial = 0;          // from 1 within the run
   int trials_in_run = 0;
@@ -107,7 +107,7 @@ class TacRunner {
   RunnerActions tick(int64_t utime);
 
   RunnerView view(int64_t utime) const;
-  bool done() const { return phase_ == RunnerPhase::done; }
+  bool done() const { return phase_ == RunnerPhase::kDone; }
   const TacSchedule& schedule() const { return schedule_; }
   const TacRunnerSettings& settings() const { return settings_; }
   const TrialConfig& trial_config() const { return config_; }
@@ -127,8 +127,8 @@ class TacRunner {
   TacSchedule schedule_;
   TacRunnerSettings settings_;
   TrialConfig config_;
-  RunnerPhase phase_ = RunnerPhase::idle;
-  RunnerPhase paused_from_ = RunnerPhase::idle;
+  RunnerPhase phase_ = RunnerPhase::kIdle;
+  RunnerPhase paused_from_ = RunnerPhase::kIdle;
   size_t run_index_ = 0;
   size_t trial_index_ = 0;
   TrialTarget target_;

@@ -41,10 +41,10 @@ uint64_t splitmix64(uint64_t x) {
 
 ScheduledTarget peripheral_target(const ScheduleSettings& s, Uniform& uniform) {
   ScheduledTarget t;
-  t.kind = TargetKind::peripheral;
+  t.kind = TargetKind::kPeripheral;
   t.radius_deg = uniform(s.radius_min_deg, s.radius_max_deg);
   const double distance = uniform(s.distance_min_deg, s.distance_max_deg);
-  if (s.task == TacTask::single_dof) {
+  if (s.task == TacTask::kSingleDof) {
     const double side = uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
     t.centre_deg = Vec2(side * distance, 0.0);
   } else {
@@ -56,14 +56,14 @@ ScheduledTarget peripheral_target(const ScheduleSettings& s, Uniform& uniform) {
 
 ScheduledTarget origin_target(const ScheduleSettings& s, Uniform& uniform) {
   ScheduledTarget t;
-  t.kind = TargetKind::origin;
+  t.kind = TargetKind::kOrigin;
   t.radius_deg = uniform(s.radius_min_deg, s.radius_max_deg);
   return t;
 }
 
 ScheduledTarget start_configuration(const ScheduleSettings& s, Uniform& uniform) {
   ScheduledTarget t;
-  t.kind = TargetKind::start_configuration;
+  t.kind = TargetKind::kStartConfiguration;
   t.radius_deg = s.tolerance_deg;
   const double distance = uniform(s.distance_min_deg, s.distance_max_deg);
   const double angle = uniform(0.0, 2.0 * kPi);
@@ -76,7 +76,7 @@ json vec_json(const Vec2& v) { return json::array({v.x(), v.y()}); }
 json target_json(const ScheduledTarget& t) {
   json j = {{"kind", to_string(t.kind)}, {"centre_deg", vec_json(t.centre_deg)},
             {"radius_deg", t.radius_deg}};
-  if (t.kind == TargetKind::start_configuration) j["start_deg"] = vec_json(t.start_deg);
+  if (t.kind == TargetKind::kStartConfiguration) j["start_deg"] = vec_json(t.start_deg);
   return j;
 }
 
@@ -109,12 +109,12 @@ ScheduledTarget read_target(const JsonFields& r, const json& j, const std::strin
   t.kind = r.parsed(kind_path, [&] { return parse_target_kind(r.string(j, path, "kind")); });
   t.centre_deg = r.vec2(j, path, "centre_deg");
   t.radius_deg = r.positive(j, path, "radius_deg");
-  const bool prosthesis = task == TacTask::prosthesis;
-  if (prosthesis != (t.kind == TargetKind::start_configuration))
+  const bool prosthesis = task == TacTask::kProsthesis;
+  if (prosthesis != (t.kind == TargetKind::kStartConfiguration))
     r.fail(kind_path, std::string("\"") + to_string(t.kind) + "\" does not belong to a " +
                           to_string(task) + " schedule");
   if (prosthesis) t.start_deg = r.vec2(j, path, "start_deg");
-  if (t.kind == TargetKind::origin && t.centre_deg != Vec2::Zero())
+  if (t.kind == TargetKind::kOrigin && t.centre_deg != Vec2::Zero())
     r.fail(JsonFields::join(path, "centre_deg"), "an origin target must be at [0, 0]");
   return t;
 }
@@ -144,30 +144,30 @@ ScheduleSettings read_generator(const JsonFields& r, const json& j, const std::s
 
 const char* to_string(TacTask task) {
   switch (task) {
-    case TacTask::cursor: return "cursor";
-    case TacTask::prosthesis: return "prosthesis";
-    case TacTask::single_dof: return "single_dof";
+    case TacTask::kCursor: return "cursor";
+    case TacTask::kProsthesis: return "prosthesis";
+    case TacTask::kSingleDof: return "single_dof";
   }
   return "?";
 }
 
 const char* to_string(TargetKind kind) {
   switch (kind) {
-    case TargetKind::peripheral: return "peripheral";
-    case TargetKind::origin: return "origin";
-    case TargetKind::start_configuration: return "start_configuration";
+    case TargetKind::kPeripheral: return "peripheral";
+    case TargetKind::kOrigin: return "origin";
+    case TargetKind::kStartConfiguration: return "start_configuration";
   }
   return "?";
 }
 
 TacTask parse_tac_task(const std::string& name) {
-  for (TacTask t : {TacTask::cursor, TacTask::prosthesis, TacTask::single_dof})
+  for (TacTask t : {TacTask::kCursor, TacTask::kProsthesis, TacTask::kSingleDof})
     if (name == to_string(t)) return t;
   throw std::invalid_argument("unknown task \"" + name + "\" (known: cursor, prosthesis, single_dof)");
 }
 
 TargetKind parse_target_kind(const std::string& name) {
-  for (TargetKind k : {TargetKind::peripheral, TargetKind::origin, TargetKind::start_configuration})
+  for (TargetKind k : {TargetKind::kPeripheral, TargetKind::kOrigin, TargetKind::kStartConfiguration})
     if (name == to_string(k)) return k;
   throw std::invalid_argument("unknown target kind \"" + name +
                               "\" (known: peripheral, origin, start_configuration)");
@@ -175,7 +175,7 @@ TargetKind parse_target_kind(const std::string& name) {
 
 ScheduleSettings cursor_preset(uint64_t seed) {
   ScheduleSettings s;
-  s.task = TacTask::cursor;
+  s.task = TacTask::kCursor;
   s.name = "cursor-table5.1";
   s.seed = seed;
   return s;
@@ -183,7 +183,7 @@ ScheduleSettings cursor_preset(uint64_t seed) {
 
 ScheduleSettings prosthesis_preset(uint64_t seed) {
   ScheduleSettings s;
-  s.task = TacTask::prosthesis;
+  s.task = TacTask::kProsthesis;
   s.name = "prosthesis-table5.1";
   s.seed = seed;
   s.trials_per_run = 20;
@@ -193,7 +193,7 @@ ScheduleSettings prosthesis_preset(uint64_t seed) {
 
 ScheduleSettings single_dof_preset(uint64_t seed) {
   ScheduleSettings s = cursor_preset(seed);
-  s.task = TacTask::single_dof;
+  s.task = TacTask::kSingleDof;
   s.name = "single-dof-5.5.2";
   return s;
 }
@@ -204,7 +204,7 @@ void validate(const ScheduleSettings& s) {
   };
   if (s.runs < 1) bad("runs", "must be ≥ 1");
   if (s.trials_per_run < 1) bad("trials_per_run", "must be ≥ 1");
-  const bool interleaved = s.origin_after_each && s.task != TacTask::prosthesis;
+  const bool interleaved = s.origin_after_each && s.task != TacTask::kProsthesis;
   if (interleaved && s.trials_per_run % 2 != 0)
     bad("trials_per_run", "must be even when every target is followed by an origin target");
   if (!(s.radius_min_deg > 0 && s.radius_min_deg <= s.radius_max_deg))
@@ -229,7 +229,7 @@ TacSchedule generate_schedule(const ScheduleSettings& s) {
   for (int r = 0; r < s.runs; ++r) {
     TacRun run;
     for (int i = 0; i < s.trials_per_run; ++i) {
-      if (s.task == TacTask::prosthesis)
+      if (s.task == TacTask::kProsthesis)
         run.targets.push_back(start_configuration(s, uniform));
       else if (s.origin_after_each && i % 2 == 1)
         run.targets.push_back(origin_target(s, uniform));

@@ -34,11 +34,11 @@
 
 namespace forearm {
 
-enum class TacTask { cursor, prosthesis, single_dof };
+enum class TacTask { kCursor, kProsthesis, kSingleDof };
 enum class TargetKind {
-  peripheral,           // cursor / single-DoF target away from the origin
-  origin,               // the target at the origin after each peripheral one
-  start_configuration,  // prosthesis: start at start_deg, reach neutral (centre_deg = 0)
+  kPeripheral,           // cursor / single-DoF target away from the origin
+  kOrigin,               // the target at the origin after each peripheral one
+  kStartConfiguration,  // prosthesis: start at start_deg, reach neutral (centre_deg = 0)
 };
 
 const char* to_string(TacTask task);
@@ -48,7 +48,7 @@ TacTask parse_tac_task(const std::string& name);
 TargetKind parse_target_kind(const std::string& name);
 
 struct ScheduledTarget {
-  TargetKind kind = TargetKind::peripheral;
+  TargetKind kind = TargetKind::kPeripheral;
   Vec2 centre_deg = Vec2::Zero();  // circle centre (cursor) or neutral (prosthesis)
   double radius_deg = 0;           // circle radius (cursor) or tolerance radius (prosthesis)
   Vec2 start_deg = Vec2::Zero();   // prosthesis start configuration; unused (0) otherwise
@@ -60,7 +60,7 @@ struct TacRun {
 
 // How a schedule is generated. The presets below reproduce Table 5.1.
 struct ScheduleSettings {
-  TacTask task = TacTask::cursor;
+  TacTask task = TacTask::kCursor;
   std::string name;               // free text for people, e.g. "cursor-table5.1"
   uint64_t seed = 1;
   int runs = 3;
@@ -75,7 +75,7 @@ struct ScheduleSettings {
 
 struct TacSchedule {
   static constexpr int kFormatVersion = 1;
-  TacTask task = TacTask::cursor;
+  TacTask task = TacTask::kCursor;
   std::string name;
   double dwell_s = 1.0;
   double timeout_s = 15.0;

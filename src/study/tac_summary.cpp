@@ -50,13 +50,13 @@ RunSummary summarize(int run, const std::vector<const TacTrialRecord*>& records)
   int pe_count = 0;
   std::vector<ThroughputTrial> tp;
   for (const TacTrialRecord* r : records) {
-    if (r->outcome == TrialPhase::aborted) {
+    if (r->outcome == TrialPhase::kAborted) {
       ++s.aborted;
       continue;
     }
     ++s.trials;
     s.overshoots += r->metrics.overshoots;
-    if (r->outcome != TrialPhase::success) {
+    if (r->outcome != TrialPhase::kSuccess) {
       ++s.timeouts;
       continue;
     }

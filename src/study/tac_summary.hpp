@@ -15,7 +15,7 @@ struct TacTrialRecord {
   int run = 0;                 // from 1
   int trial = 0;               // from 1, within the run
   ScheduledTarget target;      // as in the schedule (deg)
-  TrialPhase outcome = TrialPhase::aborted;  // success, timeout or aborted
+  TrialPhase outcome = TrialPhase::kAborted;  // success, timeout or aborted
   int64_t shown_utime = 0;
   std::vector<TrialEvent> events;
   Trajectory trajectory;

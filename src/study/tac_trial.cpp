@@ -27,7 +27,7 @@ TrialStep report(const TrialState& st, int64_t utime, bool inside_now) {
   out.phase = st.phase;
   out.inside = inside_now;
   if (st.start_index >= 0) out.elapsed_s = to_s(utime - st.start_utime);
-  if (st.phase == TrialPhase::in_target || st.phase == TrialPhase::success)
+  if (st.phase == TrialPhase::kInTarget || st.phase == TrialPhase::kSuccess)
     out.dwell_s = to_s(utime - st.entry_utime);
   return out;
 }
@@ -45,32 +45,32 @@ TrialStep finish(TrialState& st, TrialPhase phase, TrialEventType type, int64_t 
 
 const char* to_string(TrialPhase phase) {
   switch (phase) {
-    case TrialPhase::waiting: return "waiting";
-    case TrialPhase::running: return "running";
-    case TrialPhase::in_target: return "in_target";
-    case TrialPhase::success: return "success";
-    case TrialPhase::timeout: return "timeout";
-    case TrialPhase::aborted: return "aborted";
+    case TrialPhase::kWaiting: return "waiting";
+    case TrialPhase::kRunning: return "running";
+    case TrialPhase::kInTarget: return "in_target";
+    case TrialPhase::kSuccess: return "success";
+    case TrialPhase::kTimeout: return "timeout";
+    case TrialPhase::kAborted: return "aborted";
   }
   return "?";
 }
 
 const char* to_string(TrialEventType type) {
   switch (type) {
-    case TrialEventType::shown: return "shown";
-    case TrialEventType::start: return "start";
-    case TrialEventType::first_movement: return "first_movement";
-    case TrialEventType::enter: return "enter";
-    case TrialEventType::exit: return "exit";
-    case TrialEventType::success: return "success";
-    case TrialEventType::timeout: return "timeout";
-    case TrialEventType::aborted: return "aborted";
+    case TrialEventType::kShown: return "shown";
+    case TrialEventType::kStart: return "start";
+    case TrialEventType::kFirstMovement: return "first_movement";
+    case TrialEventType::kEnter: return "enter";
+    case TrialEventType::kExit: return "exit";
+    case TrialEventType::kSuccess: return "success";
+    case TrialEventType::kTimeout: return "timeout";
+    case TrialEventType::kAborted: return "aborted";
   }
   return "?";
 }
 
 TrialEventType parse_trial_event_type(const std::string& name) {
-  for (int i = 0; i <= static_cast<int>(TrialEventType::aborted); ++i)
+  for (int i = 0; i <= static_cast<int>(TrialEventType::kAborted); ++i)
     if (name == to_string(static_cast<TrialEventType>(i))) return static_cast<TrialEventType>(i);
   throw std::invalid_argument("unknown event \"" + name +
                               "\" (known: shown, start, first_movement, enter, exit, success, timeout, aborted)");
@@ -81,7 +81,7 @@ TrialTarget trial_target(const ScheduledTarget& t) {
   out.kind = t.kind;
   out.circle.centre = t.centre_deg * kRadPerDeg;
   out.circle.radius = deg_to_rad(t.radius_deg);
-  out.has_start = t.kind == TargetKind::start_configuration;
+  out.has_start = t.kind == TargetKind::kStartConfiguration;
   if (out.has_start) out.start_rad = t.start_deg * kRadPerDeg;
   return out;
 }
@@ -99,13 +99,13 @@ TrialConfig trial_config(const TacSchedule& schedule, const MetricsSettings& met
 TrialState trial_begin(int64_t shown_utime) {
   TrialState st;
   st.shown_utime = shown_utime;
-  record(st, TrialEventType::shown, shown_utime);
+  record(st, TrialEventType::kShown, shown_utime);
   return st;
 }
 
 bool trial_finished(const TrialState& st) {
-  return st.phase == TrialPhase::success || st.phase == TrialPhase::timeout ||
-         st.phase == TrialPhase::aborted;
+  return st.phase == TrialPhase::kSuccess || st.phase == TrialPhase::kTimeout ||
+         st.phase == TrialPhase::kAborted;
 }
 
 TrialStep trial_step(TrialState& st, const TrialTarget& target, const TrialConfig& config,
@@ -115,36 +115,36 @@ TrialStep trial_step(TrialState& st, const TrialTarget& target, const TrialConfi
   st.trajectory.push_back({in.utime, in.phi_rad});
   const Vec2& home = st.trajectory.front().phi_rad;
 
-  if (st.phase == TrialPhase::waiting) {
+  if (st.phase == TrialPhase::kWaiting) {
     const bool start = in.start || (config.start_on_first_movement && moved(config.metrics, home, in.phi_rad));
     if (!start) return report(st, in.utime, inside_now);
-    st.phase = TrialPhase::running;
+    st.phase = TrialPhase::kRunning;
     st.start_index = static_cast<int64_t>(st.trajectory.size()) - 1;
     st.start_utime = in.utime;
-    record(st, TrialEventType::start, in.utime);
+    record(st, TrialEventType::kStart, in.utime);
   }
 
   // The same rule as first_movement_index(), so the event and the metric's s0 agree.
   if (!st.first_movement_seen && (moved(config.metrics, home, in.phi_rad) || inside_now)) {
     st.first_movement_seen = true;
-    record(st, TrialEventType::first_movement, in.utime);
+    record(st, TrialEventType::kFirstMovement, in.utime);
   }
 
-  if (inside_now && st.phase == TrialPhase::running) {
-    st.phase = TrialPhase::in_target;
+  if (inside_now && st.phase == TrialPhase::kRunning) {
+    st.phase = TrialPhase::kInTarget;
     st.entry_utime = in.utime;
-    record(st, TrialEventType::enter, in.utime);
-  } else if (!inside_now && st.phase == TrialPhase::in_target) {
+    record(st, TrialEventType::kEnter, in.utime);
+  } else if (!inside_now && st.phase == TrialPhase::kInTarget) {
     // Leaving before the dwell completed: an overshoot; the dwell starts again at the next entry.
-    st.phase = TrialPhase::running;
-    record(st, TrialEventType::exit, in.utime);
+    st.phase = TrialPhase::kRunning;
+    record(st, TrialEventType::kExit, in.utime);
   }
 
   // Success is checked first: completing the dwell on the timeout's sample still counts.
-  if (st.phase == TrialPhase::in_target && in.utime - st.entry_utime >= to_us(config.dwell_s))
-    return finish(st, TrialPhase::success, TrialEventType::success, in.utime, inside_now);
+  if (st.phase == TrialPhase::kInTarget && in.utime - st.entry_utime >= to_us(config.dwell_s))
+    return finish(st, TrialPhase::kSuccess, TrialEventType::kSuccess, in.utime, inside_now);
   if (in.utime - st.start_utime >= to_us(config.timeout_s))
-    return finish(st, TrialPhase::timeout, TrialEventType::timeout, in.utime, inside_now);
+    return finish(st, TrialPhase::kTimeout, TrialEventType::kTimeout, in.utime, inside_now);
   return report(st, in.utime, inside_now);
 }
 
@@ -154,12 +154,12 @@ TrialStep trial_abort(TrialState& st, int64_t utime) {
     out.phase = st.phase;
     return out;
   }
-  const bool inside_now = st.phase == TrialPhase::in_target;
-  return finish(st, TrialPhase::aborted, TrialEventType::aborted, utime, inside_now);
+  const bool inside_now = st.phase == TrialPhase::kInTarget;
+  return finish(st, TrialPhase::kAborted, TrialEventType::kAborted, utime, inside_now);
 }
 
 TrialMetrics trial_metrics(const TrialState& st, const TrialTarget& target, const TrialConfig& config) {
-  return trial_metrics(st.trajectory, st.start_index, target.circle, st.phase == TrialPhase::success,
+  return trial_metrics(st.trajectory, st.start_index, target.circle, st.phase == TrialPhase::kSuccess,
                        config.metrics);
 }
 

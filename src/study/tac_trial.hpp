@@ -30,15 +30,15 @@
 
 namespace forearm {
 
-enum class TrialPhase { waiting, running, in_target, success, timeout, aborted };
-enum class TrialEventType { shown, start, first_movement, enter, exit, success, timeout, aborted };
+enum class TrialPhase { kWaiting, kRunning, kInTarget, kSuccess, kTimeout, kAborted };
+enum class TrialEventType { kShown, kStart, kFirstMovement, kEnter, kExit, kSuccess, kTimeout, kAborted };
 const char* to_string(TrialPhase phase);
 const char* to_string(TrialEventType type);
 // Throws std::invalid_argument listing the known names.
 TrialEventType parse_trial_event_type(const std::string& name);
 
 struct TrialEvent {
-  TrialEventType type = TrialEventType::shown;
+  TrialEventType type = TrialEventType::kShown;
   int64_t utime = 0;
   int64_t sample = -1;          // index into the trajectory (−1 for "shown": before any sample)
   Vec2 phi_rad = Vec2::Zero();  // set-point at that sample
@@ -46,7 +46,7 @@ struct TrialEvent {
 
 // A scheduled target in set-point units (rad): the circle to reach, and the prosthesis start.
 struct TrialTarget {
-  TargetKind kind = TargetKind::peripheral;
+  TargetKind kind = TargetKind::kPeripheral;
   TargetCircle circle;
   bool has_start = false;
   Vec2 start_rad = Vec2::Zero();
@@ -69,7 +69,7 @@ struct TrialInput {
 };
 
 struct TrialState {
-  TrialPhase phase = TrialPhase::waiting;
+  TrialPhase phase = TrialPhase::kWaiting;
   int64_t shown_utime = 0;
   int64_t start_index = -1;        // trajectory index of the attempt start
   int64_t start_utime = 0;
@@ -80,7 +80,7 @@ struct TrialState {
 };
 
 struct TrialStep {
-  TrialPhase phase = TrialPhase::waiting;
+  TrialPhase phase = TrialPhase::kWaiting;
   bool finished = false;            // this step ended the trial
   bool deactivate_control = false;  // switch control off now (end of trial, §5.5)
   bool inside = false;

@@ -21,22 +21,22 @@ void set_target(Message& m, const ScheduledTarget& target) {
 
 int8_t task_phase(const RunnerView& v) {
   switch (v.phase) {
-    case RunnerPhase::idle: return task_state_t::PHASE_IDLE;
-    case RunnerPhase::preparing: return task_state_t::PHASE_WAITING;
-    case RunnerPhase::trial:
-    case RunnerPhase::interval:
+    case RunnerPhase::kIdle: return task_state_t::PHASE_IDLE;
+    case RunnerPhase::kPreparing: return task_state_t::PHASE_WAITING;
+    case RunnerPhase::kTrial:
+    case RunnerPhase::kInterval:
       switch (v.trial_phase) {
-        case TrialPhase::waiting: return task_state_t::PHASE_WAITING;
-        case TrialPhase::running: return task_state_t::PHASE_RUNNING;
-        case TrialPhase::in_target: return task_state_t::PHASE_IN_TARGET;
-        case TrialPhase::success: return task_state_t::PHASE_SUCCESS;
-        case TrialPhase::timeout: return task_state_t::PHASE_TIMEOUT;
-        case TrialPhase::aborted: return task_state_t::PHASE_WAITING;
+        case TrialPhase::kWaiting: return task_state_t::PHASE_WAITING;
+        case TrialPhase::kRunning: return task_state_t::PHASE_RUNNING;
+        case TrialPhase::kInTarget: return task_state_t::PHASE_IN_TARGET;
+        case TrialPhase::kSuccess: return task_state_t::PHASE_SUCCESS;
+        case TrialPhase::kTimeout: return task_state_t::PHASE_TIMEOUT;
+        case TrialPhase::kAborted: return task_state_t::PHASE_WAITING;
       }
       return task_state_t::PHASE_WAITING;
-    case RunnerPhase::break_between_runs:
-    case RunnerPhase::paused: return task_state_t::PHASE_BREAK;
-    case RunnerPhase::done: return task_state_t::PHASE_DONE;
+    case RunnerPhase::kBreakBetweenRuns:
+    case RunnerPhase::kPaused: return task_state_t::PHASE_BREAK;
+    case RunnerPhase::kDone: return task_state_t::PHASE_DONE;
   }
   return task_state_t::PHASE_IDLE;
 }
@@ -54,7 +54,7 @@ task_state_t task_state_message(const RunnerView& v, const TacRunner& runner,
   set_target(m, v.target);
   m.cursor_rad[0] = v.cursor_rad.x();
   m.cursor_rad[1] = v.cursor_rad.y();
-  m.is_origin_target = v.target.kind == TargetKind::origin;
+  m.is_origin_target = v.target.kind == TargetKind::kOrigin;
   m.elapsed_s = v.elapsed_s;
   m.dwell_s = v.dwell_s;
   m.dwell_required_s = runner.trial_config().dwell_s;
@@ -73,11 +73,11 @@ trial_result_t trial_result_message(const TacTrialRecord& r, const TacSessionInf
   m.schedule_id = schedule_id;
   m.run = r.run;
   m.trial = r.trial;
-  m.is_origin_target = r.target.kind == TargetKind::origin;
-  m.success = r.outcome == TrialPhase::success;
+  m.is_origin_target = r.target.kind == TargetKind::kOrigin;
+  m.success = r.outcome == TrialPhase::kSuccess;
   set_target(m, r.target);
-  m.t_start_s = event_time_s(r, TrialEventType::start);
-  m.t_first_move_s = event_time_s(r, TrialEventType::first_movement);
+  m.t_start_s = event_time_s(r, TrialEventType::kStart);
+  m.t_first_move_s = event_time_s(r, TrialEventType::kFirstMovement);
   m.t_final_entry_s = final_entry_time_s(r);
   m.t_end_s = end_time_s(r);
   m.completion_time_s = r.metrics.completion_time_s;

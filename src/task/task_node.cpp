@@ -64,7 +64,7 @@ class TaskNode {
   void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const setpoint_t* m) {
     // One device at a time: the mouse's set-points when it is the device, else the tracker's.
     const bool from_mouse = m->mode == setpoint_t::MODE_MOUSE;
-    if (from_mouse != (settings_.runner.device == TacDevice::mouse)) return;
+    if (from_mouse != (settings_.runner.device == TacDevice::kMouse)) return;
     RunnerSetpoint sp;
     sp.utime = m->utime;
     sp.phi_rad = Vec2(m->phi_rad[0], m->phi_rad[1]);
@@ -132,9 +132,9 @@ class TaskNode {
 
   void count(const TacTrialRecord& r) {
     ++report_.trials;
-    report_.successes += r.outcome == TrialPhase::success;
-    report_.timeouts += r.outcome == TrialPhase::timeout;
-    report_.aborted += r.outcome == TrialPhase::aborted;
+    report_.successes += r.outcome == TrialPhase::kSuccess;
+    report_.timeouts += r.outcome == TrialPhase::kTimeout;
+    report_.aborted += r.outcome == TrialPhase::kAborted;
   }
 
   TaskNodeSettings settings_;

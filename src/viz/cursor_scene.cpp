@@ -70,7 +70,7 @@ void build_cursor_scene(const CursorSceneState& state, int width_px, int height_
   out.rect(right - 1, top - 1, right + 1, bottom + 1, kCursorFrameColour);
 
   // Ticks and labels; x labels centred under the tick, y labels right-aligned to the left.
-  TextStyle tick_style{kTickLabelScale, kCursorTextColour, TextDirection::LeftToRight};
+  TextStyle tick_style{kTickLabelScale, kCursorTextColour, TextDirection::kLeftToRight};
   const float label_h = kFontCapHeight * kTickLabelScale;
   float widest_y_label = 0;
   for (int i = 0; i < kTickCount; ++i) {
@@ -88,11 +88,11 @@ void build_cursor_scene(const CursorSceneState& state, int width_px, int height_
   // Axis titles: x centred below the x labels, y rotated and centred left of the y labels.
   constexpr const char* kXTitle = "rotation φ1 [deg]";  // UTF-8; text2d draws φ itself
   constexpr const char* kYTitle = "flexion φ2 [deg]";
-  TextStyle title_style{kTitleScale, kCursorTextColour, TextDirection::LeftToRight};
+  TextStyle title_style{kTitleScale, kCursorTextColour, TextDirection::kLeftToRight};
   const float x_title_w = text_width(kXTitle, kTitleScale);
   draw_text(out, snap(left + side / 2 - x_title_w / 2),
             bottom + kTickLabelGapPx + label_h + kTitleGapPx, kXTitle, title_style);
-  title_style.direction = TextDirection::BottomToTop;
+  title_style.direction = TextDirection::kBottomToTop;
   const float y_title_w = text_width(kYTitle, kTitleScale);
   const float y_title_x = left - kTickLabelGapPx - widest_y_label - kTitleGapPx -
                           kFontLineHeight * kTitleScale;

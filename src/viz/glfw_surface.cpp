@@ -132,8 +132,8 @@ class GlfwSurface final : public RenderSurface {
   static void on_mouse_button(GLFWwindow* window, int button, int action, int /*mods*/) {
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
     SurfaceEvent event;
-    event.kind = action == GLFW_PRESS ? SurfaceEvent::Kind::MousePress
-                                      : SurfaceEvent::Kind::MouseRelease;
+    event.kind = action == GLFW_PRESS ? SurfaceEvent::Kind::kMousePress
+                                      : SurfaceEvent::Kind::kMouseRelease;
     event.button = button;
     self->cursor_px(event.x_px, event.y_px);
     self->pending_.push_back(event);
@@ -146,7 +146,7 @@ class GlfwSurface final : public RenderSurface {
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
     SurfaceEvent event;
     event.kind =
-        action == GLFW_PRESS ? SurfaceEvent::Kind::KeyPress : SurfaceEvent::Kind::KeyRelease;
+        action == GLFW_PRESS ? SurfaceEvent::Kind::kKeyPress : SurfaceEvent::Kind::kKeyRelease;
     event.key = key;
     self->cursor_px(event.x_px, event.y_px);
     self->pending_.push_back(event);
@@ -156,7 +156,7 @@ class GlfwSurface final : public RenderSurface {
   static void on_cursor_pos(GLFWwindow* window, double /*x*/, double /*y*/) {
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
     SurfaceEvent event;
-    event.kind = SurfaceEvent::Kind::MouseMove;
+    event.kind = SurfaceEvent::Kind::kMouseMove;
     self->cursor_px(event.x_px, event.y_px);
     self->pending_.push_back(event);
   }

@@ -41,10 +41,10 @@ void simulated_banner(const std::string& text) {
 
 const char* panel_action_argument(PanelAction action) {
   switch (action) {
-    case PanelAction::TaskStart: return bus::kTaskStart;
-    case PanelAction::TaskPause: return bus::kTaskPause;
-    case PanelAction::TaskResume: return bus::kTaskResume;
-    case PanelAction::TaskAbort: return bus::kTaskAbort;
+    case PanelAction::kTaskStart: return bus::kTaskStart;
+    case PanelAction::kTaskPause: return bus::kTaskPause;
+    case PanelAction::kTaskResume: return bus::kTaskResume;
+    case PanelAction::kTaskAbort: return bus::kTaskAbort;
     default: return "";
   }
 }
@@ -102,10 +102,10 @@ void OperatorPanel::feed_input() {
   for (const SurfaceEvent& e : events_) {
     io.MousePos = ImVec2(float(e.x_px), float(e.y_px));
     if (e.button < 0 || e.button > 2) continue;
-    if (e.kind == SurfaceEvent::Kind::MousePress) {
+    if (e.kind == SurfaceEvent::Kind::kMousePress) {
       io.MouseDown[e.button] = true;
       pressed_now[e.button] = true;
-    } else if (e.kind == SurfaceEvent::Kind::MouseRelease) {
+    } else if (e.kind == SurfaceEvent::Kind::kMouseRelease) {
       if (pressed_now[e.button])
         release_next_frame_[e.button] = true;
       else
@@ -145,10 +145,10 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
 
   // Task buttons: the task runner acts on them (CONTROL_CMD, argument task:*).
   const std::pair<const char*, PanelAction> task_buttons[] = {
-      {"Start", PanelAction::TaskStart}, {"Pause", PanelAction::TaskPause},
-      {"Resume", PanelAction::TaskResume}, {"Abort", PanelAction::TaskAbort}};
+      {"Start", PanelAction::kTaskStart}, {"Pause", PanelAction::kTaskPause},
+      {"Resume", PanelAction::kTaskResume}, {"Abort", PanelAction::kTaskAbort}};
   for (const auto& [label, action] : task_buttons) {
-    if (action != PanelAction::TaskStart) ImGui::SameLine();
+    if (action != PanelAction::kTaskStart) ImGui::SameLine();
     if (button(label, action)) clicked.push_back(action);
   }
 
@@ -181,10 +181,10 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
   } else {
     ImGui::TextDisabled("no tracker heard yet (TRACKER_STATUS)");
   }
-  if (button("Align sensor", PanelAction::AlignStart)) clicked.push_back(PanelAction::AlignStart);
+  if (button("Align sensor", PanelAction::kAlignStart)) clicked.push_back(PanelAction::kAlignStart);
   ImGui::SameLine();
-  if (button("Calibrate", PanelAction::CalibrateStart))
-    clicked.push_back(PanelAction::CalibrateStart);
+  if (button("Calibrate", PanelAction::kCalibrateStart))
+    clicked.push_back(PanelAction::kCalibrateStart);
   ImGui::End();
 }
 

@@ -27,12 +27,12 @@ struct ImGuiContext;
 namespace forearm::viz {
 
 enum class PanelAction {
-  TaskStart,
-  TaskPause,
-  TaskResume,
-  TaskAbort,
-  AlignStart,
-  CalibrateStart,
+  kTaskStart,
+  kTaskPause,
+  kTaskResume,
+  kTaskAbort,
+  kAlignStart,
+  kCalibrateStart,
 };
 inline constexpr int kPanelActionCount = 6;
 

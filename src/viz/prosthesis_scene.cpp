@@ -39,7 +39,7 @@ void build_prosthesis_overlay(const ProsthesisSceneState& state, int width_px, i
   char label[48];
   std::snprintf(label, sizeof(label), "tolerance +/-%.0f°", rad_to_deg(state.tolerance_rad));
   draw_text(out, x1 + kLabelGapPx, std::round(y1 - kFontLineHeight * kLabelScale), label,
-            TextStyle{kLabelScale, kLabelColour, TextDirection::LeftToRight});
+            TextStyle{kLabelScale, kLabelColour, TextDirection::kLeftToRight});
 
   StatusLines status;
   status.control_active = state.control_active;

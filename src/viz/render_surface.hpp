@@ -18,13 +18,13 @@ namespace forearm::viz {
 // surface: the node and the operator panel read them the same way from a window.
 struct SurfaceEvent {
   enum class Kind {
-    MousePress,
-    MouseRelease,
-    MouseMove,   // the pointer moved within the window (mouse input, the panel's hover)
-    KeyPress,    // first press only; key repeats are not reported
-    KeyRelease,
+    kMousePress,
+    kMouseRelease,
+    kMouseMove,   // the pointer moved within the window (mouse input, the panel's hover)
+    kKeyPress,    // first press only; key repeats are not reported
+    kKeyRelease,
   };
-  Kind kind = Kind::MousePress;
+  Kind kind = Kind::kMousePress;
   int button = 0;  // for MousePress/MouseRelease: 0 left, 1 right, 2 middle (GLFW numbering)
   int key = 0;     // for KeyPress/KeyRelease: the GLFW key code
   double x_px = 0;

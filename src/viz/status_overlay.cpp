@@ -59,7 +59,7 @@ const char* status_text(const StatusLines& s) {
 }
 
 void draw_status_lines(const StatusLines& s, int width_px, Batch2D& out) {
-  TextStyle style{kStatusScale, kStatusInactiveColour, TextDirection::LeftToRight};
+  TextStyle style{kStatusScale, kStatusInactiveColour, TextDirection::kLeftToRight};
   if (s.frozen)
     style.colour = kStatusFrozenColour;
   else if (s.control_active || s.mouse_input)
@@ -83,7 +83,7 @@ void draw_banner(const std::string& text, int width_px, Batch2D& out) {
   const float bottom = kBannerTopPx + 2 * kBannerPaddingPx + line_h * float(lines.size());
   out.rect(kStatusInsetPx, kBannerTopPx, float(width_px) - kStatusInsetPx, bottom,
            kBannerFillColour);
-  const TextStyle style{kBannerScale, kBannerTextColour, TextDirection::LeftToRight};
+  const TextStyle style{kBannerScale, kBannerTextColour, TextDirection::kLeftToRight};
   float y = kBannerTopPx + kBannerPaddingPx;
   for (const std::string& line : lines) {
     draw_text(out, std::round((float(width_px) - text_width(line, kBannerScale)) / 2), y, line,
@@ -109,7 +109,7 @@ void draw_simulated_banner(const std::string& text, int width_px, int height_px,
   const float cap_h = kFontCapHeight * kSimulatedTextScale;
   draw_text(out, std::round((w - text_width(text, kSimulatedTextScale)) / 2),
             std::round(h - kSimulatedStripPx + (kSimulatedStripPx - cap_h) / 2), text,
-            TextStyle{kSimulatedTextScale, kSimulatedTextColour, TextDirection::LeftToRight});
+            TextStyle{kSimulatedTextScale, kSimulatedTextColour, TextDirection::kLeftToRight});
 }
 
 }  // namespace forearm::viz

@@ -23,12 +23,12 @@ constexpr float kPhiAdvance = 6;
 constexpr Segment kDegreeGlyph[] = {{0, 0, 3, 1}, {0, 2, 3, 1}, {0, 0, 1, 3}, {2, 0, 1, 3}};
 constexpr float kDegreeAdvance = 4;
 
-enum class Special { None, Phi, Degree, Unknown };
+enum class Special { kNone, kPhi, kDegree, kUnknown };
 
 // Decodes the character at utf8[i]; returns its byte length. ASCII printable → `ascii`.
 std::size_t next_char(std::string_view s, std::size_t i, char& ascii, Special& special) {
   const auto c = static_cast<unsigned char>(s[i]);
-  special = Special::None;
+  special = Special::kNone;
   if (c < 0x80) {
     ascii = (c >= 32 && c < 127) ? char(c) : ' ';
     return 1;
@@ -37,11 +37,11 @@ std::size_t next_char(std::string_view s, std::size_t i, char& ascii, Special& s
   if (i + len > s.size()) len = s.size() - i;
   const auto c1 = len > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
   if (c == 0xCF && c1 == 0x86)
-    special = Special::Phi;  // U+03C6
+    special = Special::kPhi;  // U+03C6
   else if (c == 0xC2 && c1 == 0xB0)
-    special = Special::Degree;  // U+00B0
+    special = Special::kDegree;  // U+00B0
   else
-    special = Special::Unknown;
+    special = Special::kUnknown;
   return len;
 }
 
@@ -112,17 +112,17 @@ float text_width(std::string_view utf8, float scale) {
     Special special;
     i += next_char(utf8, i, ascii, special);
     switch (special) {
-      case Special::None: units += ascii_advance(ascii); break;
-      case Special::Phi: units += kPhiAdvance; break;
-      case Special::Degree: units += kDegreeAdvance; break;
-      case Special::Unknown: units += ascii_advance('?'); break;
+      case Special::kNone: units += ascii_advance(ascii); break;
+      case Special::kPhi: units += kPhiAdvance; break;
+      case Special::kDegree: units += kDegreeAdvance; break;
+      case Special::kUnknown: units += ascii_advance('?'); break;
     }
   }
   return units * scale;
 }
 
 void draw_text(Batch2D& batch, float x, float y, std::string_view utf8, const TextStyle& style) {
-  const Placement at{x, y, style.scale, style.direction == TextDirection::BottomToTop};
+  const Placement at{x, y, style.scale, style.direction == TextDirection::kBottomToTop};
   char run[kRunMax + 1];
   std::size_t n = 0;
   float pen_u = 0;
@@ -130,13 +130,13 @@ void draw_text(Batch2D& batch, float x, float y, std::string_view utf8, const Te
     char ascii = ' ';
     Special special;
     i += next_char(utf8, i, ascii, special);
-    if (special == Special::None || special == Special::Unknown) {
-      run[n++] = special == Special::None ? ascii : '?';
+    if (special == Special::kNone || special == Special::kUnknown) {
+      run[n++] = special == Special::kNone ? ascii : '?';
       if (n == kRunMax) flush_run(batch, at, pen_u, run, n, style.colour);
       continue;
     }
     flush_run(batch, at, pen_u, run, n, style.colour);
-    if (special == Special::Phi) {
+    if (special == Special::kPhi) {
       for (const Segment& s : kPhiGlyph) at.rect(batch, pen_u + s.x, s.y, s.w, s.h, style.colour);
       pen_u += kPhiAdvance;
     } else {

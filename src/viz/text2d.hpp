@@ -17,14 +17,14 @@ inline constexpr float kFontCapHeight = 7.0f;
 inline constexpr float kFontLineHeight = 12.0f;
 
 enum class TextDirection {
-  LeftToRight,
-  BottomToTop,  // rotated 90° counter-clockwise, for vertical axis titles
+  kLeftToRight,
+  kBottomToTop,  // rotated 90° counter-clockwise, for vertical axis titles
 };
 
 struct TextStyle {
   float scale = 2.0f;
   Rgba8 colour{30, 30, 30, 255};
-  TextDirection direction = TextDirection::LeftToRight;
+  TextDirection direction = TextDirection::kLeftToRight;
 };
 
 // Advance width of a single line of UTF-8 text, in pixels at `scale`.

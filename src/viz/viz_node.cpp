@@ -62,7 +62,7 @@ VizNode::VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
   }
   scene_.target_rad = options_.default_target.centre_rad;
   scene_.target_radius_rad = options_.default_target.radius_rad;
-  scene_.mouse_input = prosthesis_.mouse_input = options_.input == InputDevice::Mouse;
+  scene_.mouse_input = prosthesis_.mouse_input = options_.input == InputDevice::kMouse;
   panel_info_.participant_id = options_.participant_id;
   panel_info_.group = options_.group;
   if (panel_surface != nullptr) {
@@ -95,10 +95,10 @@ void VizNode::on_setpoint(const lcm::ReceiveBuffer*, const std::string&,
   ++stats_.setpoints_received;
   // With the mouse as the device the display shows the mouse (already, this frame); a tracker
   // still publishing must not make the cursor jump between the two.
-  if (options_.input == InputDevice::Mouse) return;
+  if (options_.input == InputDevice::kMouse) return;
   const bool mouse = msg->mode == forearm::setpoint_t::MODE_MOUSE;
-  if ((options_.show_setpoints == SetpointSource::Tracker && mouse) ||
-      (options_.show_setpoints == SetpointSource::Mouse && !mouse))
+  if ((options_.show_setpoints == SetpointSource::kTracker && mouse) ||
+      (options_.show_setpoints == SetpointSource::kMouse && !mouse))
     return;
   set_phi(Vec2(msg->phi_rad[0], msg->phi_rad[1]), msg->active, msg->frozen);
   setpoint_unshown_ = true;
@@ -144,7 +144,7 @@ void VizNode::on_trial_result(const lcm::ReceiveBuffer*, const std::string&,
 }
 
 bool VizNode::showing_prosthesis() const {
-  if (options_.scene != SceneChoice::FromTask) return options_.scene == SceneChoice::Prosthesis;
+  if (options_.scene != SceneChoice::kFromTask) return options_.scene == SceneChoice::kProsthesis;
   return task_ == "prosthesis";
 }
 
@@ -152,7 +152,7 @@ void VizNode::on_control_cmd(const lcm::ReceiveBuffer*, const std::string&,
                              const forearm::control_cmd_t* msg) {
   // With the mouse as the device, the task runner's SET_SETPOINT (a prosthesis trial's start)
   // is for us: the pointer keeps moving the hand from there, by the offset this sets.
-  if (msg->command == forearm::control_cmd_t::SET_SETPOINT && options_.input == InputDevice::Mouse) {
+  if (msg->command == forearm::control_cmd_t::SET_SETPOINT && options_.input == InputDevice::kMouse) {
     const Vec2 start(msg->setpoint_rad[0], msg->setpoint_rad[1]);
     if (start.allFinite()) {
       mouse_offset_rad_ = start - mouse_phi_rad_;
@@ -206,20 +206,20 @@ void VizNode::publish_command(int8_t command, const char* source, const std::str
 
 void VizNode::handle_input() {
   surface_.poll_events(events_);
-  const bool mouse = options_.input == InputDevice::Mouse;
+  const bool mouse = options_.input == InputDevice::kMouse;
   for (const SurfaceEvent& e : events_) {
-    if (mouse && e.kind != SurfaceEvent::Kind::KeyPress && e.kind != SurfaceEvent::Kind::KeyRelease) {
+    if (mouse && e.kind != SurfaceEvent::Kind::kKeyPress && e.kind != SurfaceEvent::Kind::kKeyRelease) {
       // Every pointer event carries the position, so a click without a move counts too.
       mouse_phi_rad_ = mouse_to_phi(e.x_px, e.y_px, surface_.width_px(), surface_.height_px());
       mouse_utime_ = bus::host_utime();
       mouse_seen_ = true;
       continue;  // with the mouse as the device there is nothing to activate
     }
-    if (options_.input == InputDevice::KeyboardEmg) {
-      if (e.kind == SurfaceEvent::Kind::KeyPress) keyboard_emg_.key_pressed(e.key);
-      if (e.kind == SurfaceEvent::Kind::KeyRelease) keyboard_emg_.key_released(e.key);
+    if (options_.input == InputDevice::kKeyboardEmg) {
+      if (e.kind == SurfaceEvent::Kind::kKeyPress) keyboard_emg_.key_pressed(e.key);
+      if (e.kind == SurfaceEvent::Kind::kKeyRelease) keyboard_emg_.key_released(e.key);
     }
-    if (e.kind == SurfaceEvent::Kind::MousePress && e.button == kLeftMouseButton) {
+    if (e.kind == SurfaceEvent::Kind::kMousePress && e.button == kLeftMouseButton) {
       // Toggle from what the tracker last said, not from a local guess: the set-point's flag
       // is the truth (the tracker may have refused or deactivated on its own).
       // (The int8_t() copies: lcm-gen's constants are declared, never defined, so they must
@@ -329,10 +329,10 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
   surface_.make_current();
   for (PanelAction action : clicked) {
     switch (action) {
-      case PanelAction::AlignStart:
+      case PanelAction::kAlignStart:
         publish_command(forearm::control_cmd_t::ALIGN_START, kPanelSource);
         break;
-      case PanelAction::CalibrateStart:
+      case PanelAction::kCalibrateStart:
         publish_command(forearm::control_cmd_t::CALIBRATE_START, kPanelSource);
         break;
       default:
@@ -345,8 +345,8 @@ void VizNode::step() {
   drain_bus();
   surface_.make_current();
   handle_input();
-  if (options_.input == InputDevice::Mouse) publish_mouse_setpoint();
-  if (options_.input == InputDevice::KeyboardEmg) publish_keyboard_emg(bus::monotonic_ns());
+  if (options_.input == InputDevice::kMouse) publish_mouse_setpoint();
+  if (options_.input == InputDevice::kKeyboardEmg) publish_keyboard_emg(bus::monotonic_ns());
 
   const int64_t start_ns = bus::monotonic_ns();
   const int width = surface_.width_px(), height = surface_.height_px();

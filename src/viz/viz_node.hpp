@@ -49,11 +49,11 @@
 
 namespace forearm::viz {
 
-enum class SceneChoice { FromTask, Cursor, Prosthesis };
-enum class InputDevice { Tracker, Mouse, KeyboardEmg };
+enum class SceneChoice { kFromTask, kCursor, kProsthesis };
+enum class InputDevice { kTracker, kMouse, kKeyboardEmg };
 // Whose set-points the display shows (with --input tracker): any, only the tracker's, or only
 // mouse set-points from the bus (a simulated participant's mouse, forearm-participant).
-enum class SetpointSource { Any, Tracker, Mouse };
+enum class SetpointSource { kAny, kTracker, kMouse };
 
 inline constexpr const char* kMouseSetpointSource = "forearm-viz:mouse";
 inline constexpr const char* kKeyboardEmgDeviceId = "forearm-viz:keyboard";
@@ -61,9 +61,9 @@ inline constexpr const char* kPanelSource = "forearm-viz:panel";
 using bus::kTaskCommand;  // bus/task_commands.hpp
 
 struct VizNodeOptions {
-  SceneChoice scene = SceneChoice::FromTask;
-  InputDevice input = InputDevice::Tracker;
-  SetpointSource show_setpoints = SetpointSource::Any;
+  SceneChoice scene = SceneChoice::kFromTask;
+  InputDevice input = InputDevice::kTracker;
+  SetpointSource show_setpoints = SetpointSource::kAny;
   std::string participant_id;  // shown on the operator panel
   std::string group;
   double fps = 30.0;

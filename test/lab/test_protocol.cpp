@@ -37,12 +37,12 @@ TEST(Protocol, TwoDofPresetIsTable51InTheOrderOfSection631) {
   const Protocol p = load_protocol("two-dof");
   std::vector<std::string> sequence;
   for (const auto& b : p.blocks)
-    sequence.push_back(b.kind == BlockKind::alignment ? "alignment" : b.task + "/" + b.device);
+    sequence.push_back(b.kind == BlockKind::kAlignment ? "alignment" : b.task + "/" + b.device);
   EXPECT_EQ(sequence, (std::vector<std::string>{"cursor/emg4", "prosthesis/emg4", "alignment", "cursor/imu",
                                                 "prosthesis/imu", "cursor/mouse"}));
   // Table 5.1: 3 runs per device, 30 cursor targets or 20 start configurations per run.
   for (const auto& b : p.blocks) {
-    if (b.kind != BlockKind::task) continue;
+    if (b.kind != BlockKind::kTask) continue;
     EXPECT_EQ(b.runs.value_or(0), 3) << b.name;
     EXPECT_EQ(b.trials_per_run.value_or(0), b.task == "cursor" ? 30 : 20) << b.name;
   }
@@ -54,7 +54,7 @@ TEST(Protocol, SameTaskSameTargetsWhateverTheDevice) {
   const Protocol p = load_protocol("two-dof");
   std::map<std::string, std::string> seed_of_task;
   for (const auto& b : p.blocks) {
-    if (b.kind != BlockKind::task) continue;
+    if (b.kind != BlockKind::kTask) continue;
     const auto args = task_block_arguments(p, b, 0, 0, 0);
     EXPECT_EQ(value_after(args, "--task"), b.task);
     const std::string seed = value_after(args, "--seed");
@@ -79,7 +79,7 @@ TEST(Protocol, OverridesShortenEveryTaskBlock) {
 TEST(Protocol, LongTermBlocksUseTheDaysTwoListsAndNeedTheDay) {
   const Protocol p = load_protocol("long-term");
   ASSERT_EQ(p.blocks.size(), 3u);
-  EXPECT_EQ(p.blocks[0].kind, BlockKind::alignment);
+  EXPECT_EQ(p.blocks[0].kind, BlockKind::kAlignment);
   EXPECT_TRUE(p.blocks[1].training);
   EXPECT_FALSE(p.blocks[2].training);
   const auto training = task_block_arguments(p, p.blocks[1], 4, 0, 0);
@@ -94,7 +94,7 @@ TEST(Protocol, SingleDofPresetHasBothDevicesOnTheSameTargets) {
   const Protocol p = load_protocol("single-dof");
   std::vector<std::string> devices;
   for (const auto& b : p.blocks)
-    if (b.kind == BlockKind::task) {
+    if (b.kind == BlockKind::kTask) {
       EXPECT_EQ(b.task, "single_dof");
       devices.push_back(b.device);
     }

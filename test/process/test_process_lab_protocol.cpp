@@ -155,7 +155,7 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   // to neutral through the real tracker (a timeout here means the person never saw the trial).
   const TacSessionData prosthesis = read_tac_session((dir / "tac" / "04-prosthesis-imu").string());
   ASSERT_EQ(prosthesis.trials.size(), 2u);
-  for (const TacTrialRecord& t : prosthesis.trials) EXPECT_EQ(t.outcome, TrialPhase::success) << "trial " << t.trial;
+  for (const TacTrialRecord& t : prosthesis.trials) EXPECT_EQ(t.outcome, TrialPhase::kSuccess) << "trial " << t.trial;
   EXPECT_TRUE(fs::exists(dir / "tac" / "03-cursor-imu" / "latency.json"));
   EXPECT_TRUE(m["blocks"][2].contains("latency"));
 

@@ -66,13 +66,13 @@ TEST(LabTaskProcess, ProsthesisTrialsStartFromTheirConfigurationAndTimeOut) {
   EXPECT_EQ(session.info.group, "able-bodied");
   for (const TacTrialRecord& t : session.trials) {
     SCOPED_TRACE("trial " + std::to_string(t.trial));
-    EXPECT_EQ(t.outcome, TrialPhase::timeout);
+    EXPECT_EQ(t.outcome, TrialPhase::kTimeout);
     ASSERT_FALSE(t.trajectory.empty());
     // The real tracker moved the set-point to the start before the trial was shown.
     EXPECT_NEAR(t.trajectory.front().phi_rad.x(), deg_to_rad(t.target.start_deg.x()), 1e-9);
     EXPECT_NEAR(t.trajectory.front().phi_rad.y(), deg_to_rad(t.target.start_deg.y()), 1e-9);
     // Clicked, never moved: the timeout counts from the click.
-    EXPECT_NEAR(end_time_s(t) - event_time_s(t, TrialEventType::start), 1.5, 0.05);
+    EXPECT_NEAR(end_time_s(t) - event_time_s(t, TrialEventType::kStart), 1.5, 0.05);
   }
   EXPECT_GE(participant.clicks, 2);
   EXPECT_GE(participant.switched_off, 2) << "control must switch off at the end of every trial";

@@ -92,12 +92,12 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& path) {
 TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
   TempDir root("report");
   TacSchedule cursor;
-  cursor.task = TacTask::cursor;
+  cursor.task = TacTask::kCursor;
   cursor.name = "report-test";
-  cursor.runs = {TacRun{{ScheduledTarget{TargetKind::peripheral, Vec2(40, 0), 5, Vec2::Zero()},
-                         ScheduledTarget{TargetKind::origin, Vec2(0, 0), 5, Vec2::Zero()},
-                         ScheduledTarget{TargetKind::peripheral, Vec2(0, 30), 4, Vec2::Zero()},
-                         ScheduledTarget{TargetKind::origin, Vec2(0, 0), 4, Vec2::Zero()}}}};
+  cursor.runs = {TacRun{{ScheduledTarget{TargetKind::kPeripheral, Vec2(40, 0), 5, Vec2::Zero()},
+                         ScheduledTarget{TargetKind::kOrigin, Vec2(0, 0), 5, Vec2::Zero()},
+                         ScheduledTarget{TargetKind::kPeripheral, Vec2(0, 30), 4, Vec2::Zero()},
+                         ScheduledTarget{TargetKind::kOrigin, Vec2(0, 0), 4, Vec2::Zero()}}}};
   const TrialConfig config = trial_config(cursor, MetricsSettings{});
   // participant -> (group, device -> speed). Straight movements; P2 detours on its first trial.
   struct Who {
@@ -117,10 +117,10 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
         const Vec2 via = (p.id == "P2" && i == 0) ? Vec2(20, 15) : Vec2::Zero();
         // The start configuration carries the cursor's home into the trial (trial_target).
         ScheduledTarget scripted = target;
-        scripted.kind = TargetKind::start_configuration;
+        scripted.kind = TargetKind::kStartConfiguration;
         TacTrialRecord r = scripted_trial(1, int(i) + 1, scripted, via, v * (p.id == "P2" ? 0.8 : 1.0), config);
         r.target = cursor.runs[0].targets[i];  // stored as the schedule has it
-        ASSERT_EQ(r.outcome, TrialPhase::success);
+        ASSERT_EQ(r.outcome, TrialPhase::kSuccess);
         w.append(r);
         expected[p.id + "|" + device].ct.push_back(r.metrics.completion_time_s);
         expected[p.id + "|" + device].pe.push_back(r.metrics.path_efficiency);
@@ -141,7 +141,7 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
       const ScheduledTarget& t = s.runs[0].targets[i];
       const Vec2 via = day == 1 ? Vec2(t.start_deg.x() * 0.5 + 15, t.start_deg.y() * 0.5 - 15) : Vec2::Zero();
       const TacTrialRecord r = scripted_trial(1, int(i) + 1, t, via, 50.0, trial_config(s, {}));
-      ASSERT_EQ(r.outcome, TrialPhase::success);
+      ASSERT_EQ(r.outcome, TrialPhase::kSuccess);
       w.append(r);
       days[day].ct.push_back(r.metrics.completion_time_s);
       days[day].pe.push_back(r.metrics.path_efficiency);

@@ -66,7 +66,7 @@ TEST(SimulatedParticipantProcess, MouseImuAndFourChannelCursorSessionsRunToTheEn
   ASSERT_EQ(emg.trials.size(), 2u);
   for (const auto* s : {&mouse, &imu, &emg})
     for (const TacTrialRecord& t : s->trials) {
-      EXPECT_EQ(t.outcome, TrialPhase::success) << s->info.device << " trial " << t.trial;
+      EXPECT_EQ(t.outcome, TrialPhase::kSuccess) << s->info.device << " trial " << t.trial;
       EXPECT_GT(t.metrics.path_efficiency, 0.3);
       EXPECT_LE(t.metrics.path_efficiency, 1.0 + 1e-9);
     }

@@ -266,7 +266,7 @@ void expect_matches_script(const Outcome& o, size_t n) {
     SCOPED_TRACE("trial " + std::to_string(i + 1));
     const TacTrialRecord& r = o.session.trials[i];
     const ScriptMetrics s = script_metrics(o.script[i]);
-    ASSERT_EQ(r.outcome, TrialPhase::success);
+    ASSERT_EQ(r.outcome, TrialPhase::kSuccess);
     ASSERT_GE(s.s0, 0);
     ASSERT_GT(s.s1, s.s0);
     EXPECT_NEAR(r.metrics.completion_time_s, s.completion_time_s, 1e-9);
@@ -287,12 +287,12 @@ void expect_matches_script(const Outcome& o, size_t n) {
 
 TEST(TaskProcess, CursorScheduleMetricsMatchTheScript) {
   TacSchedule s;
-  s.task = TacTask::cursor;
+  s.task = TacTask::kCursor;
   s.name = "process-test";
   s.dwell_s = 0.5;
   s.timeout_s = 10.0;
-  s.runs = {TacRun{{target(TargetKind::peripheral, Vec2(30, 10), 5.0),
-                    target(TargetKind::origin, Vec2(0, 0), 4.0)}}};
+  s.runs = {TacRun{{target(TargetKind::kPeripheral, Vec2(30, 10), 5.0),
+                    target(TargetKind::kOrigin, Vec2(0, 0), 4.0)}}};
   const Outcome o = run_session(s, {false, true}, "cursor");
   expect_matches_script(o, 2);
   if (o.session.trials.size() == 2) {
@@ -306,12 +306,12 @@ TEST(TaskProcess, CursorScheduleMetricsMatchTheScript) {
 
 TEST(TaskProcess, ProsthesisScheduleStartsEachTrialFromItsConfiguration) {
   TacSchedule s;
-  s.task = TacTask::prosthesis;
+  s.task = TacTask::kProsthesis;
   s.name = "process-test";
   s.dwell_s = 0.5;
   s.timeout_s = 10.0;
-  s.runs = {TacRun{{target(TargetKind::start_configuration, Vec2::Zero(), 9.0, Vec2(-35, 20)),
-                    target(TargetKind::start_configuration, Vec2::Zero(), 9.0, Vec2(20, -40))}}};
+  s.runs = {TacRun{{target(TargetKind::kStartConfiguration, Vec2::Zero(), 9.0, Vec2(-35, 20)),
+                    target(TargetKind::kStartConfiguration, Vec2::Zero(), 9.0, Vec2(20, -40))}}};
   const Outcome o = run_session(s, {false, false}, "prosthesis");
   expect_matches_script(o, 2);
   ASSERT_EQ(o.session.trials.size(), 2u);

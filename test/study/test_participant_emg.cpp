@@ -13,7 +13,7 @@ TEST(ParticipantEmg, DriveInvertsTheProportionalLaw) {
   const ParticipantEmgSettings e;
   const FourChannelSettings c;  // U_on 0.1, U_high 0.6, v_max 90°/s
   EmgCommand cmd;
-  cmd.mode = EmgMode::drive;
+  cmd.mode = EmgMode::kDrive;
   cmd.direction = 1;
   cmd.speed_rad_s = 0.5 * c.v_max_rad_s;
   EmgEnvelopes u = emg_envelopes(e, c, cmd);
@@ -28,7 +28,7 @@ TEST(ParticipantEmg, DriveInvertsTheProportionalLaw) {
   // At zero intended speed a driving channel stays above U_on (the control must not relax).
   cmd.speed_rad_s = 0.0;
   EXPECT_DOUBLE_EQ(emg_envelopes(e, c, cmd).u2_v, c.u_on_v + e.hold_margin_v);
-  cmd.mode = EmgMode::relax;
+  cmd.mode = EmgMode::kRelax;
   u = emg_envelopes(e, c, cmd);
   EXPECT_LT(u.u1_v, c.u_on_v);
   EXPECT_LT(u.u2_v, c.u_on_v);
@@ -39,7 +39,7 @@ TEST(ParticipantEmg, BurstSwitchesTheRealControlToFlexion) {
   const FourChannelSettings c;
   FourChannelState st;
   EmgCommand cmd;
-  cmd.mode = EmgMode::switch_burst;
+  cmd.mode = EmgMode::kSwitchBurst;
   cmd.direction = -1;
   bool switched = false;
   double t_switch = -1;
@@ -60,7 +60,7 @@ TEST(ParticipantEmg, SequentialStrategyDrivesFourChannelControlRotationThenFlexi
   ParticipantSettings s;
   s.emg.noise_fraction = 0.0;
   const FourChannelSettings c;
-  ParticipantBlock block{TacDevice::emg4, TacTask::cursor, 1.0, c.v_max_rad_s};
+  ParticipantBlock block{TacDevice::kEmg4, TacTask::kCursor, 1.0, c.v_max_rad_s};
   ParticipantState person = participant_begin(s, block, 21);
   FourChannelState fc;
   Vec2 phi = Vec2::Zero();
@@ -84,7 +84,7 @@ TEST(ParticipantEmg, SequentialStrategyDrivesFourChannelControlRotationThenFlexi
     phi[o.joint] += o.velocity_rad_s * dt;
     if (std::abs(o.velocity_rad_s) > deg_to_rad(10) && (joints.empty() || joints.back() != o.joint))
       joints.push_back(o.joint);
-    if ((phi - v.target.centre).norm() <= v.target.radius && person.phase == ParticipantPhase::holding) entered = t;
+    if ((phi - v.target.centre).norm() <= v.target.radius && person.phase == ParticipantPhase::kHolding) entered = t;
   }
   ASSERT_GE(joints.size(), 2u);
   EXPECT_EQ(joints[0], 0);  // rotation first
@@ -100,7 +100,7 @@ TEST(ParticipantEmg, RotationSegmentsNeverSwitchByAccident) {
   ParticipantSettings s;
   s.emg.noise_fraction = 0.0;
   const FourChannelSettings c;
-  ParticipantBlock block{TacDevice::emg4, TacTask::single_dof, 1.0, c.v_max_rad_s};
+  ParticipantBlock block{TacDevice::kEmg4, TacTask::kSingleDof, 1.0, c.v_max_rad_s};
   ParticipantState person = participant_begin(s, block, 4);
   FourChannelState fc;
   Vec2 phi = Vec2::Zero();

@@ -112,13 +112,13 @@ TEST(EndPointNoise, AlongAndAcrossScaleWithAmplitude) {
 
 TEST(ParticipantModel, NoMovementBeforeTheReactionTime) {
   const ParticipantSettings s = exact_person();
-  ParticipantState st = participant_begin(s, {TacDevice::mouse, TacTask::cursor}, 1);
+  ParticipantState st = participant_begin(s, {TacDevice::kMouse, TacTask::kCursor}, 1);
   double first_motion = -1;
   for (int k = 0; k <= 100; ++k) {
     const double t = k / 100.0;
     const ParticipantOutput out = participant_step(s, st, view_of(Vec2(0.6, 0.2), 0.05, st.intent), t);
     EXPECT_FALSE(out.click);  // the mouse needs no activation
-    if (first_motion < 0 && (out.intent_rad.norm() > 0 || out.phase == ParticipantPhase::moving)) first_motion = t;
+    if (first_motion < 0 && (out.intent_rad.norm() > 0 || out.phase == ParticipantPhase::kMoving)) first_motion = t;
   }
   // Shown at 0, reaction 0.3 s: the plan (and the movement) starts at the first sample at 0.3 s.
   EXPECT_NEAR(first_motion, 0.3, 1e-9);
@@ -127,7 +127,7 @@ TEST(ParticipantModel, NoMovementBeforeTheReactionTime) {
 TEST(ParticipantModel, ImuClicksOnceAfterTheReactionTimeThenMoves) {
   ParticipantSettings s = exact_person();
   s.click_to_move_s = 0.1;
-  ParticipantState st = participant_begin(s, {TacDevice::imu, TacTask::cursor}, 1);
+  ParticipantState st = participant_begin(s, {TacDevice::kImu, TacTask::kCursor}, 1);
   std::vector<double> clicks;
   double first_motion = -1;
   bool active = false;
@@ -137,7 +137,7 @@ TEST(ParticipantModel, ImuClicksOnceAfterTheReactionTimeThenMoves) {
     v.control_active = active;
     const ParticipantOutput out = participant_step(s, st, v, t);
     if (out.click) clicks.push_back(t), active = true;
-    if (first_motion < 0 && out.phase == ParticipantPhase::moving) first_motion = t;
+    if (first_motion < 0 && out.phase == ParticipantPhase::kMoving) first_motion = t;
   }
   ASSERT_EQ(clicks.size(), 1u);
   EXPECT_NEAR(clicks[0], 0.3, 1e-9);
@@ -150,7 +150,7 @@ TEST(ParticipantModel, PrimaryMovementTimesFollowTheConfiguredFittsLaw) {
   s.mouse.duration_sd = 0.1;
   s.mouse.min_duration_s = 0.01;
   s.cursor.sequential_probability = 0.0;
-  ParticipantState st = participant_begin(s, {TacDevice::mouse, TacTask::cursor}, 7);
+  ParticipantState st = participant_begin(s, {TacDevice::kMouse, TacTask::kCursor}, 7);
   std::vector<double> id, mt;
   int64_t key = 0;
   for (double d : {0.2, 0.4, 0.8, 1.2})
@@ -171,7 +171,7 @@ TEST(ParticipantModel, EndPointSdIsProportionalToAmplitude) {
   s.mouse.endpoint_sd_across = 0.05;
   s.cursor.sequential_probability = 0.0;
   s.cursor.noise_factor = 1.0;
-  ParticipantState st = participant_begin(s, {TacDevice::mouse, TacTask::cursor}, 11);
+  ParticipantState st = participant_begin(s, {TacDevice::kMouse, TacTask::kCursor}, 11);
   int64_t key = 0;
   for (double d : {0.2, 0.8}) {
     std::vector<double> along, across;
@@ -192,7 +192,7 @@ TEST(ParticipantModel, AMissTriggersACorrectionAndAHitDoesNot) {
   const Vec2 centre(0.5, 0.0);
   const double r = 0.02;
   for (bool miss : {true, false}) {
-    ParticipantState st = participant_begin(s, {TacDevice::mouse, TacTask::cursor}, 3);
+    ParticipantState st = participant_begin(s, {TacDevice::kMouse, TacTask::kCursor}, 3);
     double primary_end = -1, second_start = -1;
     for (int k = 0; k <= 400; ++k) {
       const double t = k * 0.01;
@@ -212,25 +212,25 @@ TEST(ParticipantModel, AMissTriggersACorrectionAndAHitDoesNot) {
     } else {
       EXPECT_EQ(st.plans, 1);
       EXPECT_EQ(st.submovements, 1);
-      EXPECT_EQ(st.phase, ParticipantPhase::holding);
+      EXPECT_EQ(st.phase, ParticipantPhase::kHolding);
     }
   }
 }
 
 TEST(ParticipantModel, TrialEndReturnsToIdleAndTheNextTargetStartsAnew) {
   const ParticipantSettings s = exact_person();
-  ParticipantState st = participant_begin(s, {TacDevice::mouse, TacTask::cursor}, 1);
+  ParticipantState st = participant_begin(s, {TacDevice::kMouse, TacTask::kCursor}, 1);
   participant_step(s, st, view_of(Vec2(0.5, 0), 0.05, Vec2::Zero(), 1), 0.0);
   ParticipantView none;
-  EXPECT_EQ(participant_step(s, st, none, 0.5).phase, ParticipantPhase::idle);
+  EXPECT_EQ(participant_step(s, st, none, 0.5).phase, ParticipantPhase::kIdle);
   EXPECT_EQ(participant_step(s, st, view_of(Vec2(0, 0), 0.05, st.intent, 2), 1.0).phase,
-            ParticipantPhase::reacting);
+            ParticipantPhase::kReacting);
 }
 
 TEST(ParticipantModel, SameSeedSamePersonOtherSeedOtherPerson) {
   const ParticipantSettings s;
   auto trace = [&](uint64_t seed) {
-    ParticipantState st = participant_begin(s, {TacDevice::mouse, TacTask::cursor}, seed);
+    ParticipantState st = participant_begin(s, {TacDevice::kMouse, TacTask::kCursor}, seed);
     std::vector<double> xs;
     for (int k = 0; k < 200; ++k) xs.push_back(participant_step(s, st, view_of(Vec2(0.6, 0.3), 0.05, st.intent), k * 0.01).intent_rad.x());
     return xs;
@@ -242,15 +242,15 @@ TEST(ParticipantModel, SameSeedSamePersonOtherSeedOtherPerson) {
 TEST(Learning, PowerLawOfPractice) {
   ParticipantSettings s;
   s.learning = {0.2, 0.5, 1.0};
-  const EffectiveMotor day1 = effective_motor(s, TacDevice::imu, TacTask::prosthesis, 1);
-  const EffectiveMotor day4 = effective_motor(s, TacDevice::imu, TacTask::prosthesis, 4);
+  const EffectiveMotor day1 = effective_motor(s, TacDevice::kImu, TacTask::kProsthesis, 1);
+  const EffectiveMotor day4 = effective_motor(s, TacDevice::kImu, TacTask::kProsthesis, 4);
   EXPECT_DOUBLE_EQ(day1.fitts.a_s, s.prosthesis.time_factor * s.imu.fitts.a_s);
   EXPECT_NEAR(day4.fitts.b_s_per_bit, day1.fitts.b_s_per_bit * std::pow(4.0, -0.2), 1e-12);
   EXPECT_NEAR(day4.endpoint_sd_along, day1.endpoint_sd_along * 0.5, 1e-12);
   EXPECT_NEAR(day4.sequential_probability, s.prosthesis.sequential_probability / 4.0, 1e-12);
   // Four-channel control stays sequential: the control allows nothing else (§3.2).
-  EXPECT_EQ(effective_motor(s, TacDevice::emg4, TacTask::prosthesis, 9).sequential_probability, 1.0);
-  EXPECT_THROW(effective_motor(s, TacDevice::imu, TacTask::cursor, 0.5), std::invalid_argument);
+  EXPECT_EQ(effective_motor(s, TacDevice::kEmg4, TacTask::kProsthesis, 9).sequential_probability, 1.0);
+  EXPECT_THROW(effective_motor(s, TacDevice::kImu, TacTask::kCursor, 0.5), std::invalid_argument);
 }
 
 TEST(ParticipantSettingsValidation, NamesTheBadField) {
@@ -289,9 +289,9 @@ TEST(ParticipantFile, DefaultFileIsTheCompiledDefaults) {
   EXPECT_EQ(participant_settings_values(loaded).dump(), participant_settings_values(ParticipantSettings{}).dump());
   EXPECT_NEAR(loaded.tremor.rms_rad, deg_to_rad(0.02), 1e-15);  // degrees in the file
   // The file describes both groups; the person's group is not a file field (default able-bodied).
-  EXPECT_EQ(loaded.group, ParticipantGroup::able_bodied);
+  EXPECT_EQ(loaded.group, ParticipantGroup::kAbleBodied);
   ParticipantSettings pu = loaded;
-  pu.group = ParticipantGroup::prosthesis_user;
+  pu.group = ParticipantGroup::kProsthesisUser;
   EXPECT_EQ(participant_settings_values(pu)["group"], "prosthesis-user");
   EXPECT_EQ(participant_settings_values(pu)["groups"]["prosthesis-user"]["emg4_prior_sessions"],
             loaded.prosthesis_user.emg4_prior_sessions);

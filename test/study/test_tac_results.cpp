@@ -105,10 +105,10 @@ TEST(TacResults, TheSimulatedSessionCoversEveryOutcome) {
   ASSERT_EQ(s.records.size(), 8u);
   int success = 0, timeout = 0, overshoots = 0;
   for (const TacTrialRecord& r : s.records) {
-    success += r.outcome == TrialPhase::success;
-    timeout += r.outcome == TrialPhase::timeout;
+    success += r.outcome == TrialPhase::kSuccess;
+    timeout += r.outcome == TrialPhase::kTimeout;
     overshoots += r.metrics.overshoots;
-    if (r.outcome == TrialPhase::success) {
+    if (r.outcome == TrialPhase::kSuccess) {
       // The trial ends with the first sample ≥ 1 s after the final entry (samples ~10 ms apart).
       const double dwell = end_time_s(r) - final_entry_time_s(r);
       EXPECT_GE(dwell, 1.0);

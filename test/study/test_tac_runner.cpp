@@ -17,22 +17,22 @@ constexpr int64_t kStep = 10'000;    // 100 Hz set-points
 // Two runs of two cursor targets: (30°, 0) r 5°, then the origin r 4°; then (0, −40°) r 6°, origin r 3°.
 TacSchedule cursor_schedule() {
   TacSchedule s;
-  s.task = TacTask::cursor;
+  s.task = TacTask::kCursor;
   s.name = "test";
   s.dwell_s = 1.0;
   s.timeout_s = 15.0;
-  s.runs = {TacRun{{ScheduledTarget{TargetKind::peripheral, Vec2(30, 0), 5.0, Vec2::Zero()},
-                    ScheduledTarget{TargetKind::origin, Vec2(0, 0), 4.0, Vec2::Zero()}}},
-            TacRun{{ScheduledTarget{TargetKind::peripheral, Vec2(0, -40), 6.0, Vec2::Zero()},
-                    ScheduledTarget{TargetKind::origin, Vec2(0, 0), 3.0, Vec2::Zero()}}}};
+  s.runs = {TacRun{{ScheduledTarget{TargetKind::kPeripheral, Vec2(30, 0), 5.0, Vec2::Zero()},
+                    ScheduledTarget{TargetKind::kOrigin, Vec2(0, 0), 4.0, Vec2::Zero()}}},
+            TacRun{{ScheduledTarget{TargetKind::kPeripheral, Vec2(0, -40), 6.0, Vec2::Zero()},
+                    ScheduledTarget{TargetKind::kOrigin, Vec2(0, 0), 3.0, Vec2::Zero()}}}};
   return s;
 }
 
 TacSchedule prosthesis_schedule() {
   TacSchedule s;
-  s.task = TacTask::prosthesis;
+  s.task = TacTask::kProsthesis;
   s.name = "test";
-  s.runs = {TacRun{{ScheduledTarget{TargetKind::start_configuration, Vec2::Zero(), 9.0, Vec2(40, 30)}}}};
+  s.runs = {TacRun{{ScheduledTarget{TargetKind::kStartConfiguration, Vec2::Zero(), 9.0, Vec2(40, 30)}}}};
   return s;
 }
 
@@ -80,7 +80,7 @@ struct Driver {
 
 TacRunnerSettings imu_settings() {
   TacRunnerSettings s;
-  s.device = TacDevice::imu;
+  s.device = TacDevice::kImu;
   s.interval_s = 0.5;
   s.break_s = -1.0;
   return s;
@@ -89,10 +89,10 @@ TacRunnerSettings imu_settings() {
 TEST(TacRunner, IdleUntilTheOperatorStarts) {
   Driver d(cursor_schedule(), imu_settings());
   d.wait(1.0);
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::idle);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kIdle);
   d.command("task:start");
   const RunnerView v = d.runner.view(d.now);
-  EXPECT_EQ(v.phase, RunnerPhase::trial);
+  EXPECT_EQ(v.phase, RunnerPhase::kTrial);
   EXPECT_EQ(v.run, 1);
   EXPECT_EQ(v.trial, 1);
   EXPECT_EQ(v.trials_in_run, 2);
@@ -105,10 +105,10 @@ TEST(TacRunner, ImuTrialStartsWithActivationAndEndsWithDeactivation) {
   Driver d(cursor_schedule(), imu_settings());
   d.command("task:start");
   d.wait(2.0);  // shown, not started: no timeout however long
-  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::waiting);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kWaiting);
   d.active = true;  // the click
   d.wait(0.3);
-  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::running);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kRunning);
   // Straight to the centre in 1 s: enters the 5° circle at 25°, i.e. after 25/30 of the move.
   d.move_to(deg(30, 0), 1.0);
   d.wait(1.2);
@@ -116,14 +116,14 @@ TEST(TacRunner, ImuTrialStartsWithActivationAndEndsWithDeactivation) {
   const TacTrialRecord& r = d.all.finished[0];
   EXPECT_EQ(r.run, 1);
   EXPECT_EQ(r.trial, 1);
-  EXPECT_EQ(r.outcome, TrialPhase::success);
+  EXPECT_EQ(r.outcome, TrialPhase::kSuccess);
   // s0: the first sample ≥ 1° from home, 0.04 s into the move (1.2°); s1: the first ≥ 25°
   // (k = 84 of 100, 25.2°). CT = 0.80 s; a straight path gives PE = 1.
   EXPECT_NEAR(r.metrics.completion_time_s, 0.80, 1e-9);
   EXPECT_NEAR(r.metrics.path_efficiency, 1.0, 1e-9);
   EXPECT_EQ(r.metrics.overshoots, 0);
   EXPECT_EQ(d.deactivations, 1);
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::interval);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kInterval);
 }
 
 TEST(TacRunner, IntervalThenNextTargetThenBreakBetweenRunsThenDone) {
@@ -133,11 +133,11 @@ TEST(TacRunner, IntervalThenNextTargetThenBreakBetweenRunsThenDone) {
   for (int i = 0; i < 4; ++i) {
     if (i == 2) {
       d.wait(3.0);  // break_s < 0: waits for the operator however long
-      EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::break_between_runs);
+      EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kBreakBetweenRuns);
       EXPECT_EQ(d.runner.view(d.now).run, 2);
       d.command("task:resume");
     }
-    ASSERT_EQ(d.runner.view(d.now).phase, RunnerPhase::trial) << "trial " << i;
+    ASSERT_EQ(d.runner.view(d.now).phase, RunnerPhase::kTrial) << "trial " << i;
     d.active = true;
     d.step();
     d.move_to(targets[i], 0.5);
@@ -145,15 +145,15 @@ TEST(TacRunner, IntervalThenNextTargetThenBreakBetweenRunsThenDone) {
     d.active = false;  // the tracker obeyed the deactivation
     EXPECT_EQ(d.all.finished.size(), size_t(i + 1));
     // Success came 1.0 s after the entry (at 0.42 s of 0.5): 0.18 s into the 0.5-s interval.
-    EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::interval);
+    EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kInterval);
     d.wait(0.25);
-    EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::interval);
+    EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kInterval);
     d.wait(0.2);
   }
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::done);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kDone);
   EXPECT_TRUE(d.runner.done());
   for (size_t i = 0; i < 4; ++i) {
-    EXPECT_EQ(d.all.finished[i].outcome, TrialPhase::success);
+    EXPECT_EQ(d.all.finished[i].outcome, TrialPhase::kSuccess);
     EXPECT_EQ(d.all.finished[i].run, int(i / 2) + 1);
     EXPECT_EQ(d.all.finished[i].trial, int(i % 2) + 1);
   }
@@ -173,11 +173,11 @@ TEST(TacRunner, TimedBreakContinuesByItself) {
     d.active = false;
   }
   d.wait(0.05);
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::break_between_runs);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kBreakBetweenRuns);
   d.wait(1.5);
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::break_between_runs);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kBreakBetweenRuns);
   d.wait(0.7);
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::trial);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kTrial);
   EXPECT_EQ(d.runner.view(d.now).run, 2);
 }
 
@@ -193,8 +193,8 @@ TEST(TacRunner, TimeoutFiresWhileSetpointsStop) {
   }
   ASSERT_EQ(d.all.finished.size(), 1u);
   const TacTrialRecord& r = d.all.finished[0];
-  EXPECT_EQ(r.outcome, TrialPhase::timeout);
-  EXPECT_NEAR(end_time_s(r) - event_time_s(r, TrialEventType::start), 15.0, 0.11);
+  EXPECT_EQ(r.outcome, TrialPhase::kTimeout);
+  EXPECT_NEAR(end_time_s(r) - event_time_s(r, TrialEventType::kStart), 15.0, 0.11);
   EXPECT_TRUE(std::isnan(r.metrics.completion_time_s));
   EXPECT_EQ(d.deactivations, 1);
 }
@@ -214,50 +214,50 @@ TEST(TacRunner, ProsthesisTrialIsShownOnlyOnceTheSetpointIsAtTheStart) {
     const RunnerActions a = d.runner.tick(d.now);
     d.moves += a.move_setpoint.has_value();
   }
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::preparing);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kPreparing);
   EXPECT_EQ(d.moves, 3);  // at 0, 0.5 and 1.0 s
   // Now it obeys: the trial is shown with the start as its first sample.
   d.phi = deg(40, 30);
   d.step();
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::trial);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kTrial);
   d.active = true;
   d.step();
   d.move_to(Vec2::Zero(), 1.0);
   d.wait(1.1);
   ASSERT_EQ(d.all.finished.size(), 1u);
   const TacTrialRecord& r = d.all.finished[0];
-  EXPECT_EQ(r.outcome, TrialPhase::success);
+  EXPECT_EQ(r.outcome, TrialPhase::kSuccess);
   EXPECT_NEAR((r.trajectory.front().phi_rad - deg(40, 30)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(r.metrics.path_efficiency, 1.0, 1e-9);
-  EXPECT_TRUE(d.runner.done() || d.runner.view(d.now).phase == RunnerPhase::interval);
+  EXPECT_TRUE(d.runner.done() || d.runner.view(d.now).phase == RunnerPhase::kInterval);
 }
 
 TEST(TacRunner, FourChannelControlIsSwitchedOnAtShowAndStartsWithVelocity) {
   TacRunnerSettings s = imu_settings();
-  s.device = TacDevice::emg4;
+  s.device = TacDevice::kEmg4;
   Driver d(cursor_schedule(), s);
   d.command("task:start");
   EXPECT_EQ(d.activations, 1);
   d.active = true;  // the tracker obeyed
   d.wait(1.0);
-  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::waiting);  // active, but no EMG yet
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kWaiting);  // active, but no EMG yet
   d.velocity = Vec2(0.5, 0);
   d.step();
-  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::running);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kRunning);
 }
 
 TEST(TacRunner, MouseStartsWithTheFirstMovementAndHasNoControlToSwitch) {
   TacRunnerSettings s = imu_settings();
-  s.device = TacDevice::mouse;
+  s.device = TacDevice::kMouse;
   Driver d(cursor_schedule(), s);
   d.command("task:start");
   d.active = true;  // the mouse's set-points are always active
   d.wait(1.0);
-  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::waiting);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kWaiting);
   d.move_to(deg(30, 0), 0.5);
   d.wait(1.1);
   ASSERT_EQ(d.all.finished.size(), 1u);
-  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::success);
+  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::kSuccess);
   EXPECT_EQ(d.activations + d.deactivations, 0);
 }
 
@@ -269,16 +269,16 @@ TEST(TacRunner, PauseAbortsTheRunningTrialAndResumesWithTheNextTarget) {
   d.move_to(deg(10, 0), 0.3);
   d.command("task:pause");
   ASSERT_EQ(d.all.finished.size(), 1u);
-  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::aborted);
+  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::kAborted);
   EXPECT_EQ(d.deactivations, 1);
   d.active = false;
   d.wait(5.0);
-  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::paused);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kPaused);
   d.command("task:resume");
   const RunnerView v = d.runner.view(d.now);
-  EXPECT_EQ(v.phase, RunnerPhase::trial);
+  EXPECT_EQ(v.phase, RunnerPhase::kTrial);
   EXPECT_EQ(v.trial, 2);
-  EXPECT_EQ(v.target.kind, TargetKind::origin);
+  EXPECT_EQ(v.target.kind, TargetKind::kOrigin);
 }
 
 TEST(TacRunner, AbortEndsTheSessionKeepingTheTrial) {
@@ -289,7 +289,7 @@ TEST(TacRunner, AbortEndsTheSessionKeepingTheTrial) {
   d.move_to(deg(10, 0), 0.3);
   d.command("task:abort");
   ASSERT_EQ(d.all.finished.size(), 1u);
-  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::aborted);
+  EXPECT_EQ(d.all.finished[0].outcome, TrialPhase::kAborted);
   EXPECT_TRUE(d.runner.done());
   d.command("task:resume");  // nothing more after the end
   d.wait(1.0);
@@ -310,7 +310,7 @@ TEST(TacRunner, NonFiniteSetpointsAreIgnored) {
 
 TEST(TacRunner, SingleDofSessionsAskForRotationOnly) {
   TacSchedule s = cursor_schedule();
-  s.task = TacTask::single_dof;
+  s.task = TacTask::kSingleDof;
   Driver d(s, imu_settings());
   d.command("task:start");
   ASSERT_TRUE(d.all.rotation_only.has_value());
@@ -331,7 +331,7 @@ TEST(TacRunner, BadInputIsRefusedWithTheName) {
   TacSchedule empty = cursor_schedule();
   empty.runs.clear();
   EXPECT_THROW(TacRunner(empty, imu_settings()), std::invalid_argument);
-  EXPECT_EQ(parse_tac_device("emg4"), TacDevice::emg4);
+  EXPECT_EQ(parse_tac_device("emg4"), TacDevice::kEmg4);
   EXPECT_THROW(parse_tac_device("joystick"), std::invalid_argument);
 }
 

@@ -44,9 +44,9 @@ TEST(TacSchedule, PresetsReproduceTable51) {
   for (const TacRun& r : cursor.runs) EXPECT_EQ(r.targets.size(), 30u);
   for (const TacRun& r : prosthesis.runs) EXPECT_EQ(r.targets.size(), 20u);
   for (const TacRun& r : single.runs) EXPECT_EQ(r.targets.size(), 30u);
-  EXPECT_EQ(cursor.task, TacTask::cursor);
-  EXPECT_EQ(prosthesis.task, TacTask::prosthesis);
-  EXPECT_EQ(single.task, TacTask::single_dof);
+  EXPECT_EQ(cursor.task, TacTask::kCursor);
+  EXPECT_EQ(prosthesis.task, TacTask::kProsthesis);
+  EXPECT_EQ(single.task, TacTask::kSingleDof);
 }
 
 TEST(TacSchedule, CursorTargetsWithinTheDistributionsAndOriginAfterEach) {
@@ -58,12 +58,12 @@ TEST(TacSchedule, CursorTargetsWithinTheDistributionsAndOriginAfterEach) {
       EXPECT_GE(t.radius_deg, 1.8);
       EXPECT_LE(t.radius_deg, 9.0);
       if (i % 2 == 0) {
-        ASSERT_EQ(t.kind, TargetKind::peripheral) << i;
+        ASSERT_EQ(t.kind, TargetKind::kPeripheral) << i;
         ++peripheral;
         EXPECT_GE(t.centre_deg.norm(), 22.5 - 1e-9);
         EXPECT_LE(t.centre_deg.norm(), 72.0 + 1e-9);
       } else {
-        ASSERT_EQ(t.kind, TargetKind::origin) << i;
+        ASSERT_EQ(t.kind, TargetKind::kOrigin) << i;
         EXPECT_EQ(t.centre_deg, Vec2::Zero());
       }
     }
@@ -81,7 +81,7 @@ TEST(TacSchedule, DistributionsAreUniformOverTheirRanges) {
   double r_sum = 0, d_sum = 0, a_sum = 0;
   int n = 0, quadrant[4] = {0, 0, 0, 0};
   for (const ScheduledTarget& t : s.runs[0].targets) {
-    if (t.kind != TargetKind::peripheral) continue;
+    if (t.kind != TargetKind::kPeripheral) continue;
     ++n;
     r_sum += t.radius_deg;
     d_sum += t.centre_deg.norm();
@@ -101,7 +101,7 @@ TEST(TacSchedule, DistributionsAreUniformOverTheirRanges) {
 TEST(TacSchedule, ProsthesisStartConfigurationsAndTolerance) {
   const TacSchedule s = generate_schedule(prosthesis_preset(5));
   for (const ScheduledTarget& t : all_targets(s)) {
-    EXPECT_EQ(t.kind, TargetKind::start_configuration);
+    EXPECT_EQ(t.kind, TargetKind::kStartConfiguration);
     EXPECT_EQ(t.centre_deg, Vec2::Zero());  // neutral
     EXPECT_EQ(t.radius_deg, 9.0);           // ±9° as a radius
     EXPECT_GE(t.start_deg.norm(), 22.5 - 1e-9);
@@ -114,7 +114,7 @@ TEST(TacSchedule, SingleDofTargetsOnTheHorizontalAxisBothSides) {
   int left = 0, right = 0;
   for (const ScheduledTarget& t : all_targets(s)) {
     EXPECT_EQ(t.centre_deg.y(), 0.0);
-    if (t.kind == TargetKind::origin) continue;
+    if (t.kind == TargetKind::kOrigin) continue;
     EXPECT_GE(std::abs(t.centre_deg.x()), 22.5);
     EXPECT_LE(std::abs(t.centre_deg.x()), 72.0);
     (t.centre_deg.x() < 0 ? left : right)++;
@@ -131,7 +131,7 @@ TEST(TacSchedule, LongTermDaysHaveIndependentTrainingAndTestLists) {
     for (const TacSchedule* s : {&d.training, &d.test}) {
       ASSERT_EQ(s->runs.size(), 3u);
       for (const TacRun& r : s->runs) EXPECT_EQ(r.targets.size(), 15u);
-      EXPECT_EQ(s->task, TacTask::prosthesis);
+      EXPECT_EQ(s->task, TacTask::kProsthesis);
     }
     EXPECT_NE(schedule_id(d.training), schedule_id(d.test));
   }

@@ -56,14 +56,14 @@ using E = TrialEventType;
 TEST(TacTrial, DwellCompletesAfterOneSecondInside) {
   // Start at k = 0, inside from k = 20 (0.2 s): success at the first sample 1 s after entering.
   const Driven r = drive([](int k) { return k < 20 ? kOut : kIn; }, 0, 1000);
-  EXPECT_EQ(r.state.phase, TrialPhase::success);
-  EXPECT_EQ(types(r.state), (std::vector<E>{E::shown, E::start, E::first_movement, E::enter, E::success}));
-  EXPECT_EQ(utime_of(r.state, E::enter), kShown + 200'000);
-  EXPECT_EQ(utime_of(r.state, E::success), kShown + 1'200'000);
+  EXPECT_EQ(r.state.phase, TrialPhase::kSuccess);
+  EXPECT_EQ(types(r.state), (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kSuccess}));
+  EXPECT_EQ(utime_of(r.state, E::kEnter), kShown + 200'000);
+  EXPECT_EQ(utime_of(r.state, E::kSuccess), kShown + 1'200'000);
   EXPECT_EQ(r.state.trajectory.size(), 121u);  // k = 0 … 120
   // One sample before the dwell completes it is still dwelling, 0.99 s in.
   const TrialStep& before = r.steps[119];
-  EXPECT_EQ(before.phase, TrialPhase::in_target);
+  EXPECT_EQ(before.phase, TrialPhase::kInTarget);
   EXPECT_NEAR(before.dwell_s, 0.99, 1e-12);
   EXPECT_TRUE(r.steps.back().finished);
   EXPECT_EQ(r.deactivations, 1);  // only on the last step
@@ -73,12 +73,12 @@ TEST(TacTrial, DwellCompletesAfterOneSecondInside) {
 TEST(TacTrial, LeavingBeforeTheDwellIsAnOvershootAndRestartsTheDwell) {
   // Inside 0.2 – 0.9 s, out 0.9 – 1.0 s, inside again from 1.0 s: success at 2.0 s, not 1.2 s.
   const Driven r = drive([](int k) { return (k >= 20 && k < 90) || k >= 100 ? kIn : kOut; }, 0, 1000);
-  EXPECT_EQ(r.state.phase, TrialPhase::success);
+  EXPECT_EQ(r.state.phase, TrialPhase::kSuccess);
   EXPECT_EQ(types(r.state),
-            (std::vector<E>{E::shown, E::start, E::first_movement, E::enter, E::exit, E::enter, E::success}));
-  EXPECT_EQ(utime_of(r.state, E::exit), kShown + 900'000);
-  EXPECT_EQ(utime_of(r.state, E::enter, 1), kShown + 1'000'000);
-  EXPECT_EQ(utime_of(r.state, E::success), kShown + 2'000'000);
+            (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kExit, E::kEnter, E::kSuccess}));
+  EXPECT_EQ(utime_of(r.state, E::kExit), kShown + 900'000);
+  EXPECT_EQ(utime_of(r.state, E::kEnter, 1), kShown + 1'000'000);
+  EXPECT_EQ(utime_of(r.state, E::kSuccess), kShown + 2'000'000);
   const TrialConfig config;
   const TrialMetrics m = trial_metrics(r.state, target(), config);
   EXPECT_EQ(m.overshoots, 1);
@@ -89,10 +89,10 @@ TEST(TacTrial, LeavingBeforeTheDwellIsAnOvershootAndRestartsTheDwell) {
 TEST(TacTrial, TimeoutFifteenSecondsAfterTheStart) {
   // Start at k = 50 (0.5 s after shown); never inside: timeout at 15.5 s after shown.
   const Driven r = drive([](int k) { return Vec2(0.001 * k, 0.3); }, 50, 5000);
-  EXPECT_EQ(r.state.phase, TrialPhase::timeout);
-  EXPECT_EQ(utime_of(r.state, E::start), kShown + 500'000);
-  EXPECT_EQ(utime_of(r.state, E::timeout), kShown + 15'500'000);
-  EXPECT_EQ(r.steps[r.steps.size() - 2].phase, TrialPhase::running);
+  EXPECT_EQ(r.state.phase, TrialPhase::kTimeout);
+  EXPECT_EQ(utime_of(r.state, E::kStart), kShown + 500'000);
+  EXPECT_EQ(utime_of(r.state, E::kTimeout), kShown + 15'500'000);
+  EXPECT_EQ(r.steps[r.steps.size() - 2].phase, TrialPhase::kRunning);
   EXPECT_NEAR(r.steps[r.steps.size() - 2].elapsed_s, 14.99, 1e-9);
   EXPECT_EQ(r.deactivations, 1);
   EXPECT_TRUE(std::isnan(trial_metrics(r.state, target(), TrialConfig{}).completion_time_s));
@@ -103,25 +103,25 @@ TEST(TacTrial, DwellAndTimeoutAreConfigurable) {
   config.dwell_s = 0.5;
   config.timeout_s = 2.0;
   const Driven ok = drive([](int k) { return k < 20 ? kOut : kIn; }, 0, 1000, config);
-  EXPECT_EQ(utime_of(ok.state, E::success), kShown + 700'000);
+  EXPECT_EQ(utime_of(ok.state, E::kSuccess), kShown + 700'000);
   const Driven late = drive([](int) { return kOut; }, 0, 1000, config);
-  EXPECT_EQ(utime_of(late.state, E::timeout), kShown + 2'000'000);
+  EXPECT_EQ(utime_of(late.state, E::kTimeout), kShown + 2'000'000);
 }
 
 TEST(TacTrial, NoTimeoutAndNoEventsBeforeTheAttemptStarts) {
   // 30 s shown without a start (the participant takes a break): still waiting, samples kept.
   const Driven r = drive([](int) { return kIn; }, -1, 3000);
-  EXPECT_EQ(r.state.phase, TrialPhase::waiting);
-  EXPECT_EQ(types(r.state), (std::vector<E>{E::shown}));
+  EXPECT_EQ(r.state.phase, TrialPhase::kWaiting);
+  EXPECT_EQ(types(r.state), (std::vector<E>{E::kShown}));
   EXPECT_EQ(r.deactivations, 0);
   EXPECT_EQ(r.state.trajectory.size(), 3001u);
 }
 
 TEST(TacTrial, InsideAtTheStartIsAnEntryAtTheStart) {
   const Driven r = drive([](int) { return kIn; }, 10, 1000);
-  EXPECT_EQ(types(r.state), (std::vector<E>{E::shown, E::start, E::first_movement, E::enter, E::success}));
-  EXPECT_EQ(utime_of(r.state, E::enter), kShown + 100'000);
-  EXPECT_EQ(utime_of(r.state, E::success), kShown + 1'100'000);
+  EXPECT_EQ(types(r.state), (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kSuccess}));
+  EXPECT_EQ(utime_of(r.state, E::kEnter), kShown + 100'000);
+  EXPECT_EQ(utime_of(r.state, E::kSuccess), kShown + 1'100'000);
 }
 
 TEST(TacTrial, MouseAttemptStartsWithTheFirstMovement) {
@@ -130,17 +130,17 @@ TEST(TacTrial, MouseAttemptStartsWithTheFirstMovement) {
   // Rests at 0 for 0.3 s, then moves 0.01 rad per sample: 0.01 < 1° (0.01745), 0.02 ≥ 1°.
   const Driven r = drive([](int k) { return k < 30 ? kOut : Vec2(std::min(0.01 * (k - 29), 0.5), 0); }, -1, 2000,
                       config);
-  EXPECT_EQ(utime_of(r.state, E::start), kShown + 310'000);
-  EXPECT_EQ(utime_of(r.state, E::first_movement), kShown + 310'000);
-  EXPECT_EQ(r.state.phase, TrialPhase::success);
+  EXPECT_EQ(utime_of(r.state, E::kStart), kShown + 310'000);
+  EXPECT_EQ(utime_of(r.state, E::kFirstMovement), kShown + 310'000);
+  EXPECT_EQ(r.state.phase, TrialPhase::kSuccess);
 }
 
 TEST(TacTrial, FirstMovementEventIsTheMetricsS0) {
   const Driven r = drive([](int k) { return Vec2(std::min(0.004 * k, 0.5), 0.0); }, 3, 2000);
   const TrialMetrics m = trial_metrics(r.state, target(), TrialConfig{});
   ASSERT_GE(m.s0, 0);
-  EXPECT_EQ(utime_of(r.state, E::first_movement), r.state.trajectory[m.s0].utime);
-  EXPECT_EQ(utime_of(r.state, E::enter), r.state.trajectory[m.s1].utime);
+  EXPECT_EQ(utime_of(r.state, E::kFirstMovement), r.state.trajectory[m.s0].utime);
+  EXPECT_EQ(utime_of(r.state, E::kEnter), r.state.trajectory[m.s1].utime);
   // 0.004 k ≥ 0.0174533 first at k = 5.
   EXPECT_EQ(m.s0, 5);
 }
@@ -151,7 +151,7 @@ TEST(TacTrial, EventsAreInTimeOrderAndCarryTheirSample) {
   for (const TrialEvent& e : r.state.events) {
     EXPECT_GE(e.utime, last) << to_string(e.type);
     last = e.utime;
-    if (e.type == E::shown) continue;
+    if (e.type == E::kShown) continue;
     ASSERT_GE(e.sample, 0);
     EXPECT_EQ(r.state.trajectory[e.sample].utime, e.utime);
     EXPECT_EQ(r.state.trajectory[e.sample].phi_rad, e.phi_rad);
@@ -165,8 +165,8 @@ TEST(TacTrial, AbortEndsTheTrialAndDeactivates) {
   const TrialStep a = trial_abort(s, kShown + 25'000);
   EXPECT_TRUE(a.finished);
   EXPECT_TRUE(a.deactivate_control);
-  EXPECT_EQ(s.phase, TrialPhase::aborted);
-  EXPECT_EQ(s.events.back().type, E::aborted);
+  EXPECT_EQ(s.phase, TrialPhase::kAborted);
+  EXPECT_EQ(s.events.back().type, E::kAborted);
   EXPECT_EQ(s.events.back().utime, kShown + 25'000);
   EXPECT_FALSE(trial_abort(s, kShown + 30'000).deactivate_control);  // already ended
 }
@@ -183,7 +183,7 @@ TEST(TacTrial, StepsAfterTheEndChangeNothing) {
 
 TEST(TacTrial, TargetInRadAndConfigFromTheSchedule) {
   ScheduledTarget st;
-  st.kind = TargetKind::start_configuration;
+  st.kind = TargetKind::kStartConfiguration;
   st.radius_deg = 9.0;
   st.start_deg = Vec2(30.0, -45.0);
   const TrialTarget t = trial_target(st);

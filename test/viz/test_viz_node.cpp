@@ -27,7 +27,7 @@ class ClickableSurface final : public RenderSurface {
   ClickableSurface(int w, int h) : inner_(make_osmesa_surface(w, h)) {}
   void click(int button, double x, double y) {
     SurfaceEvent e;
-    e.kind = SurfaceEvent::Kind::MousePress;
+    e.kind = SurfaceEvent::Kind::kMousePress;
     e.button = button;
     e.x_px = x;
     e.y_px = y;

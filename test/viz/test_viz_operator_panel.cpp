@@ -59,7 +59,7 @@ TEST_F(NodePaths, SceneFollowsTheTaskUnlessForced) {
   EXPECT_FALSE(node.showing_prosthesis());
 
   VizNodeOptions forced;
-  forced.scene = SceneChoice::Prosthesis;
+  forced.scene = SceneChoice::kProsthesis;
   VizNode forced_node(lcm_, bus::Channels{}, surface_, forced);
   forced_node.step();
   EXPECT_TRUE(forced_node.showing_prosthesis());
@@ -69,13 +69,13 @@ TEST_F(NodePaths, MouseMotionPublishesMouseSetPointsAndIgnoresOthers) {
   Log<forearm::setpoint_t> log;
   lcm_.subscribe("SETPOINT", &Log<forearm::setpoint_t>::on, &log);
   VizNodeOptions options;
-  options.input = InputDevice::Mouse;
+  options.input = InputDevice::kMouse;
   VizNode node(lcm_, bus::Channels{}, surface_, options);
   node.step();
   lcm_.handleTimeout(0);
   EXPECT_TRUE(log.messages.empty()) << "no set-point before the pointer is seen";
 
-  surface_.inject(Kind::MouseMove, 350 + 60, 230 - 40);  // (30°, 20°)
+  surface_.inject(Kind::kMouseMove, 350 + 60, 230 - 40);  // (30°, 20°)
   node.step();
   while (lcm_.handleTimeout(0) > 0) {
   }
@@ -102,9 +102,9 @@ TEST_F(NodePaths, MouseMovesTheHandOnFromTheStartTheTaskRunnerSets) {
   Log<forearm::setpoint_t> log;
   lcm_.subscribe("SETPOINT", &Log<forearm::setpoint_t>::on, &log);
   VizNodeOptions options;
-  options.input = InputDevice::Mouse;
+  options.input = InputDevice::kMouse;
   VizNode node(lcm_, bus::Channels{}, surface_, options);
-  surface_.inject(Kind::MouseMove, 350 + 60, 230 - 40);  // (30°, 20°)
+  surface_.inject(Kind::kMouseMove, 350 + 60, 230 - 40);  // (30°, 20°)
   node.step();
   // The runner's SET_SETPOINT for a prosthesis trial starting at (−40°, 10°).
   forearm::control_cmd_t cmd{};
@@ -120,7 +120,7 @@ TEST_F(NodePaths, MouseMovesTheHandOnFromTheStartTheTaskRunnerSets) {
   EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[0]), -40, 1e-9);
   EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[1]), 10, 1e-9);
   // 10 px right and 6 px up (5°, 3°) moves it on from there.
-  surface_.inject(Kind::MouseMove, 350 + 70, 230 - 46);
+  surface_.inject(Kind::kMouseMove, 350 + 70, 230 - 46);
   node.step();
   while (lcm_.handleTimeout(0) > 0) {
   }
@@ -132,10 +132,10 @@ TEST_F(NodePaths, KeyboardEmgPublishesRisingEnvelopes) {
   Log<forearm::emg_sample_t> log;
   lcm_.subscribe("EMG", &Log<forearm::emg_sample_t>::on, &log);
   VizNodeOptions options;
-  options.input = InputDevice::KeyboardEmg;
+  options.input = InputDevice::kKeyboardEmg;
   VizNode node(lcm_, bus::Channels{}, surface_, options);
   node.step();
-  surface_.inject(Kind::KeyPress, 0, 0, 75);  // K: channel 2
+  surface_.inject(Kind::kKeyPress, 0, 0, 75);  // K: channel 2
   for (int i = 0; i < 5; ++i) node.step();
   while (lcm_.handleTimeout(0) > 0) {
   }
@@ -277,14 +277,14 @@ TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {
   EXPECT_GT(light, 300);
 
   // Click Start: move over it, press, release, one frame each (ImGui reads the state per frame).
-  const auto rect = node.panel()->button_rect(PanelAction::TaskStart);
+  const auto rect = node.panel()->button_rect(PanelAction::kTaskStart);
   ASSERT_TRUE(rect);
   const double cx = ((*rect)[0] + (*rect)[2]) / 2, cy = ((*rect)[1] + (*rect)[3]) / 2;
-  panel_surface.inject(Kind::MouseMove, cx, cy);
+  panel_surface.inject(Kind::kMouseMove, cx, cy);
   node.step();
-  panel_surface.inject(Kind::MousePress, cx, cy, 0);
+  panel_surface.inject(Kind::kMousePress, cx, cy, 0);
   node.step();
-  panel_surface.inject(Kind::MouseRelease, cx, cy, 0);
+  panel_surface.inject(Kind::kMouseRelease, cx, cy, 0);
   node.step();
   while (lcm_.handleTimeout(0) > 0) {
   }
@@ -294,13 +294,13 @@ TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {
   EXPECT_EQ(commands.messages[0].source, kPanelSource);
 
   // A press and release in the same poll still clicks (Calibrate → CALIBRATE_START).
-  const auto cal = node.panel()->button_rect(PanelAction::CalibrateStart);
+  const auto cal = node.panel()->button_rect(PanelAction::kCalibrateStart);
   ASSERT_TRUE(cal);
   const double kx = ((*cal)[0] + (*cal)[2]) / 2, ky = ((*cal)[1] + (*cal)[3]) / 2;
-  panel_surface.inject(Kind::MouseMove, kx, ky);
+  panel_surface.inject(Kind::kMouseMove, kx, ky);
   node.step();
-  panel_surface.inject(Kind::MousePress, kx, ky, 0);
-  panel_surface.inject(Kind::MouseRelease, kx, ky, 0);
+  panel_surface.inject(Kind::kMousePress, kx, ky, 0);
+  panel_surface.inject(Kind::kMouseRelease, kx, ky, 0);
   node.step();
   node.step();
   while (lcm_.handleTimeout(0) > 0) {
