@@ -86,7 +86,8 @@ Record read_record(const std::string& path, const Options& o) {
     r.samples.reserve(info.rows);
     bus::stream_imu_log(info, ls, sink);
   } else {
-    throw std::runtime_error("'" + path + "': raw float64 input has no timestamps to integrate the gyro with; "
+    throw std::runtime_error("'" + path +
+                             "': raw float64 input has no timestamps to integrate the gyro with; "
                              "use a CSV with a t column, an LCM log or an XDF file");
   }
   r.device_id = info.device_id;
@@ -105,24 +106,31 @@ json num(double v) { return json_number(v); }
 json vec(const Vec3& v) { return json_vec3(v); }
 json rows(const Mat3& m) { return json_rows(m); }
 
-json summary_json(const Options& o, const Record& rec, const CalibrationResult& r, const ImuCalibration& cal) {
+json summary_json(const Options& o, const Record& rec, const CalibrationResult& r,
+                  const ImuCalibration& cal) {
   json j;
   j["input"] = o.input;
   j["device_serial"] = cal.device_serial;
   j["g_m_s2"] = o.g;
-  j["g_note"] = "local gravity used for the fit; a wrong g is absorbed into the accelerometer scale factors";
+  j["g_note"] =
+      "local gravity used for the fit; a wrong g is absorbed into the accelerometer scale factors";
   j["samples"] = r.samples;
   j["rate_hz"] = r.rate_hz;
   json ivs = json::array();
   for (const auto& iv : r.detection.intervals) {
-    ivs.push_back({{"start_s", iv.start_s}, {"end_s", iv.end_s}, {"samples", iv.samples},
-                   {"mean_accel_m_s2", vec(iv.mean_accel_m_s2)}, {"mean_gyro_rad_s", vec(iv.mean_gyro_rad_s)},
+    ivs.push_back({{"start_s", iv.start_s},
+                   {"end_s", iv.end_s},
+                   {"samples", iv.samples},
+                   {"mean_accel_m_s2", vec(iv.mean_accel_m_s2)},
+                   {"mean_gyro_rad_s", vec(iv.mean_gyro_rad_s)},
                    {"stillness", iv.stillness}});
   }
   json trials = json::array();
   for (const auto& t : r.trials) {
-    trials.push_back({{"threshold_factor", t.factor}, {"intervals", t.intervals},
-                      {"accel_residual_var_per_dof_m2_s4", num(t.residual_var_per_dof < 1e299 ? t.residual_var_per_dof : NAN)},
+    trials.push_back({{"threshold_factor", t.factor},
+                      {"intervals", t.intervals},
+                      {"accel_residual_var_per_dof_m2_s4",
+                       num(t.residual_var_per_dof < 1e299 ? t.residual_var_per_dof : NAN)},
                       {"why_not", t.why_not}});
   }
   j["static_detection"] = {{"window_s", o.window_s},
@@ -135,64 +143,72 @@ json summary_json(const Options& o, const Record& rec, const CalibrationResult& 
                            {"intervals", ivs}};
   const auto& a = r.accel;
   const auto& h = r.held_out;
-  j["accel"] = {
-      {"T", rows(a.model.misalignment)},
-      {"K", vec(a.model.scale)},
-      {"b", vec(a.model.bias)},
-      {"b_unit", "m/s^2"},
-      {"misalignment_deg", {{"alpha_yz", rad_to_deg(a.misalignment_rad[0])},
-                            {"alpha_zy", rad_to_deg(a.misalignment_rad[1])},
-                            {"alpha_zx", rad_to_deg(a.misalignment_rad[2])}}},
-      {"uncertainty_1sigma", {{"misalignment_deg", vec(a.misalignment_sigma_rad * kDegPerRad)},
-                              {"K", vec(a.scale_sigma)},
-                              {"b_m_s2", vec(a.bias_sigma_m_s2)}}},
-      {"poses", a.poses},
-      {"cost_J_m2_s4", a.cost},
-      {"residual_rms_m_s2", a.residual_rms_m_s2},
-      {"residuals_m_s2", a.residuals_m_s2},
-      {"conditioning", a.conditioning},
-      {"iterations", a.iterations},
-      {"converged", a.converged},
-      {"held_out", {{"folds", h.folds},
-                    {"test_poses", h.test_poses},
-                    {"mae_before_m_s2", num(h.accel_mae_before_m_s2)},
-                    {"mae_after_m_s2", num(h.accel_mae_after_m_s2)},
-                    {"mae_before_g", num(h.accel_mae_before_m_s2 / o.g)},
-                    {"mae_after_g", num(h.accel_mae_after_m_s2 / o.g)},
-                    {"definition", "mean over held-out poses of | |a0| - g | of the pose mean (thesis eq. 6.1), "
-                                   "each fold predicted by a fit to the other poses"},
-                    {"note", h.note}}}};
+  j["accel"] = {{"T", rows(a.model.misalignment)},
+                {"K", vec(a.model.scale)},
+                {"b", vec(a.model.bias)},
+                {"b_unit", "m/s^2"},
+                {"misalignment_deg",
+                 {{"alpha_yz", rad_to_deg(a.misalignment_rad[0])},
+                  {"alpha_zy", rad_to_deg(a.misalignment_rad[1])},
+                  {"alpha_zx", rad_to_deg(a.misalignment_rad[2])}}},
+                {"uncertainty_1sigma",
+                 {{"misalignment_deg", vec(a.misalignment_sigma_rad * kDegPerRad)},
+                  {"K", vec(a.scale_sigma)},
+                  {"b_m_s2", vec(a.bias_sigma_m_s2)}}},
+                {"poses", a.poses},
+                {"cost_J_m2_s4", a.cost},
+                {"residual_rms_m_s2", a.residual_rms_m_s2},
+                {"residuals_m_s2", a.residuals_m_s2},
+                {"conditioning", a.conditioning},
+                {"iterations", a.iterations},
+                {"converged", a.converged},
+                {"held_out",
+                 {{"folds", h.folds},
+                  {"test_poses", h.test_poses},
+                  {"mae_before_m_s2", num(h.accel_mae_before_m_s2)},
+                  {"mae_after_m_s2", num(h.accel_mae_after_m_s2)},
+                  {"mae_before_g", num(h.accel_mae_before_m_s2 / o.g)},
+                  {"mae_after_g", num(h.accel_mae_after_m_s2 / o.g)},
+                  {"definition",
+                   "mean over held-out poses of | |a0| - g | of the pose mean (thesis eq. 6.1), "
+                   "each fold predicted by a fit to the other poses"},
+                  {"note", h.note}}}};
   const auto& g = r.gyro;
   json gm = json::array(), gs = json::array();
   for (int i = 0; i < 6; ++i) {
     gm.push_back(rad_to_deg(g.misalignment_rad[i]));
     gs.push_back(num(rad_to_deg(g.misalignment_sigma_rad[i])));
   }
-  j["gyro"] = {
-      {"T", rows(g.model.misalignment)},
-      {"K", vec(g.model.scale)},
-      {"b", vec(g.model.bias)},
-      {"b_unit", "rad/s"},
-      {"fitted", r.gyro_fitted},
-      {"misalignment_deg", gm},
-      {"misalignment_order", "beta_yz, beta_zy, beta_xz, beta_zx, beta_xy, beta_yx"},
-      {"uncertainty_1sigma", {{"misalignment_deg", gs}, {"K", vec(g.scale_sigma)}, {"b_rad_s", vec(r.gyro_bias_sigma_rad_s)}}},
-      {"bias_intervals", g.bias_intervals},
-      {"transitions", g.transitions},
-      {"skipped_transitions", r.gyro_skipped_transitions},
-      {"cost", g.cost},
-      {"residual_rms_deg", rad_to_deg(g.residual_rms_rad)},
-      {"conditioning", g.conditioning},
-      {"iterations", g.iterations},
-      {"converged", g.converged},
-      {"held_out", {{"test_transitions", h.test_transitions},
-                    {"direction_rms_raw_deg", num(rad_to_deg(h.gyro_rms_raw_rad))},
-                    {"direction_rms_bias_only_deg", num(rad_to_deg(h.gyro_rms_bias_only_rad))},
-                    {"direction_rms_after_deg", num(rad_to_deg(h.gyro_rms_after_rad))},
-                    {"definition", "RMS angle between the gravity direction predicted by integrating the rates "
-                                   "across a rotation and the one measured after it"}}}};
+  j["gyro"] = {{"T", rows(g.model.misalignment)},
+               {"K", vec(g.model.scale)},
+               {"b", vec(g.model.bias)},
+               {"b_unit", "rad/s"},
+               {"fitted", r.gyro_fitted},
+               {"misalignment_deg", gm},
+               {"misalignment_order", "beta_yz, beta_zy, beta_xz, beta_zx, beta_xy, beta_yx"},
+               {"uncertainty_1sigma",
+                {{"misalignment_deg", gs},
+                 {"K", vec(g.scale_sigma)},
+                 {"b_rad_s", vec(r.gyro_bias_sigma_rad_s)}}},
+               {"bias_intervals", g.bias_intervals},
+               {"transitions", g.transitions},
+               {"skipped_transitions", r.gyro_skipped_transitions},
+               {"cost", g.cost},
+               {"residual_rms_deg", rad_to_deg(g.residual_rms_rad)},
+               {"conditioning", g.conditioning},
+               {"iterations", g.iterations},
+               {"converged", g.converged},
+               {"held_out",
+                {{"test_transitions", h.test_transitions},
+                 {"direction_rms_raw_deg", num(rad_to_deg(h.gyro_rms_raw_rad))},
+                 {"direction_rms_bias_only_deg", num(rad_to_deg(h.gyro_rms_bias_only_rad))},
+                 {"direction_rms_after_deg", num(rad_to_deg(h.gyro_rms_after_rad))},
+                 {"definition",
+                  "RMS angle between the gravity direction predicted by integrating the rates "
+                  "across a rotation and the one measured after it"}}}};
   j["solve_time_s"] = r.solve_time_s;
-  j["temperature"] = cal.temperature.present ? calibration_to_json(cal)["temperature"] : json(nullptr);
+  j["temperature"] =
+      cal.temperature.present ? calibration_to_json(cal)["temperature"] : json(nullptr);
   j["has_temperature"] = rec.has_temperature;
   return j;
 }
@@ -202,10 +218,12 @@ json summary_json(const Options& o, const Record& rec, const CalibrationResult& 
 int main(int argc, char** argv) {
   CLI::App app{
       "Accelerometer and gyro calibration from a recording of static poses joined by rotations\n"
-      "(thesis §5.1, eq. 5.1-5.3; Tedaldi et al. 2014). Hold the sensor still in 10 or more (better:\n"
+      "(thesis §5.1, eq. 5.1-5.3; Tedaldi et al. 2014). Hold the sensor still in 10 or more "
+      "(better:\n"
       "~50) orientations for 2-4 s each, turning it about different axes in between.\n"
       "INPUT is an lcm-logger log (imu_sample_t on --channel), a CSV with columns\n"
-      "t,ax,ay,az,gx,gy,gz[,temp_c] in s, m/s^2, rad/s, degC, or an XDF file (LabRecorder) with an\n"
+      "t,ax,ay,az,gx,gy,gz[,temp_c] in s, m/s^2, rad/s, degC, or an XDF file (LabRecorder) with "
+      "an\n"
       "IMU stream (--xdf-stream; channels by label gx..az with units, or --device-profile).\n\n"
       "Example:\n"
       "  forearm-calibrate session.lcmlog --g 9.8094 --out calib.json --summary summary.json\n"
@@ -213,21 +231,27 @@ int main(int argc, char** argv) {
       "forearm-calibrate"};
   Options o;
   app.add_option("INPUT", o.input, "lcm-logger log, CSV or XDF file")->required();
-  app.add_option("--g", o.g, "local gravity, m/s^2 (default 9.80665; a wrong g ends up in the scale factors)")
+  app.add_option("--g", o.g,
+                 "local gravity, m/s^2 (default 9.80665; a wrong g ends up in the scale factors)")
       ->check(CLI::Range(9.0, 10.5));
   app.add_option("--out", o.out, "calibration file to write (JSON)");
   app.add_option("--summary", o.summary, "JSON summary to write");
-  app.add_option("--serial", o.serial, "device serial for the file (default: the log's device_id, else 'unknown')");
+  app.add_option("--serial", o.serial,
+                 "device serial for the file (default: the log's device_id, else 'unknown')");
   app.add_option("--channel", o.channel, "IMU channel in an LCM log")->capture_default_str();
   app.add_option("--temperature-sweep", o.sweep,
-                 "static record under a temperature sweep (with temp_c): fits the bias-temperature polynomial");
+                 "static record under a temperature sweep (with temp_c): fits the bias-temperature "
+                 "polynomial");
   app.add_option("--reference-temp", o.reference_c,
                  "temperature of the calibration, degC (default: the mean of INPUT's temperature)");
   app.add_option("--min-pose", o.min_pose_s, "shortest still period that counts as a pose, s")
-      ->check(CLI::Range(0.2, 60.0))->capture_default_str();
+      ->check(CLI::Range(0.2, 60.0))
+      ->capture_default_str();
   app.add_option("--window", o.window_s, "variance window of the static detector, s")
-      ->check(CLI::Range(0.05, 10.0))->capture_default_str();
-  app.add_flag("--no-gyro-fit", o.no_gyro_fit, "gyro bias only (the record has no rotations between poses)");
+      ->check(CLI::Range(0.05, 10.0))
+      ->capture_default_str();
+  app.add_flag("--no-gyro-fit", o.no_gyro_fit,
+               "gyro bias only (the record has no rotations between poses)");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
   bus::add_xdf_options(app, o.xdf_stream, &o.device_profile);
 
@@ -248,7 +272,9 @@ int main(int argc, char** argv) {
     const CalibrationResult r = calibrate_imu(rec.samples, cs);
 
     ImuCalibration cal = r.calibration();
-    cal.device_serial = !o.serial.empty() ? o.serial : !rec.device_id.empty() ? rec.device_id : "unknown";
+    cal.device_serial = !o.serial.empty()        ? o.serial
+                        : !rec.device_id.empty() ? rec.device_id
+                                                 : "unknown";
     cal.created_utc = utc_now();
     cal.source = o.input;
     if (!o.sweep.empty()) {
@@ -264,16 +290,19 @@ int main(int argc, char** argv) {
         }
         if (n == 0) {
           throw std::runtime_error("--temperature-sweep: '" + o.input +
-                                   "' has no temperature column: give the calibration's temperature with --reference-temp");
+                                   "' has no temperature column: give the calibration's "
+                                   "temperature with --reference-temp");
         }
         ref = sum / n;
       }
       progress("reading the temperature sweep " + o.sweep);
       const Record sweep = read_record(o.sweep, o);
-      if (!sweep.has_temperature) throw std::runtime_error("'" + o.sweep + "' has no temperature column (temp_c)");
+      if (!sweep.has_temperature)
+        throw std::runtime_error("'" + o.sweep + "' has no temperature column (temp_c)");
       cal.temperature = temperature_model_from_sweep(sweep.samples, ref);
-      progress("bias-temperature polynomial of order " + std::to_string(cal.temperature.order) + " over " +
-               std::to_string(cal.temperature.span_c) + " degC, about " + std::to_string(ref) + " degC");
+      progress("bias-temperature polynomial of order " + std::to_string(cal.temperature.order) +
+               " over " + std::to_string(cal.temperature.span_c) + " degC, about " +
+               std::to_string(ref) + " degC");
     }
     if (!o.out.empty()) {
       save_calibration_file(o.out, cal);
@@ -291,12 +320,15 @@ int main(int argc, char** argv) {
     std::printf("g used: %.6f m/s^2\n", o.g);
     std::printf("static poses: %zu (threshold %.3g x noise floor)\n", r.detection.intervals.size(),
                 r.detection.threshold_factor);
-    std::printf("accel  K = [%.6f %.6f %.6f]  b = [%.5f %.5f %.5f] m/s^2  misalignment = [%.4f %.4f %.4f] deg\n",
-                a.scale[0], a.scale[1], a.scale[2], a.bias[0], a.bias[1], a.bias[2],
-                rad_to_deg(r.accel.misalignment_rad[0]), rad_to_deg(r.accel.misalignment_rad[1]),
-                rad_to_deg(r.accel.misalignment_rad[2]));
-    std::printf("gyro   K = [%.6f %.6f %.6f]  b = [%.6f %.6f %.6f] rad/s%s\n", g.scale[0], g.scale[1], g.scale[2],
-                g.bias[0], g.bias[1], g.bias[2], r.gyro_fitted ? "" : "  (bias only)");
+    std::printf(
+        "accel  K = [%.6f %.6f %.6f]  b = [%.5f %.5f %.5f] m/s^2  misalignment = [%.4f %.4f %.4f] "
+        "deg\n",
+        a.scale[0], a.scale[1], a.scale[2], a.bias[0], a.bias[1], a.bias[2],
+        rad_to_deg(r.accel.misalignment_rad[0]), rad_to_deg(r.accel.misalignment_rad[1]),
+        rad_to_deg(r.accel.misalignment_rad[2]));
+    std::printf("gyro   K = [%.6f %.6f %.6f]  b = [%.6f %.6f %.6f] rad/s%s\n", g.scale[0],
+                g.scale[1], g.scale[2], g.bias[0], g.bias[1], g.bias[2],
+                r.gyro_fitted ? "" : "  (bias only)");
     std::printf("held-out |a0|-g MAE: %.3g g before, %.3g g after calibration\n",
                 r.held_out.accel_mae_before_m_s2 / o.g, r.held_out.accel_mae_after_m_s2 / o.g);
     return 0;

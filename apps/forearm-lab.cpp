@@ -27,31 +27,43 @@ std::string own_directory(const char* argv0) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"forearm-lab: run one session (a study protocol, one TAC task, or the scripted demo) with "
-               "recorder, tracker, viz and source into one session folder",
-               "forearm-lab"};
+  CLI::App app{
+      "forearm-lab: run one session (a study protocol, one TAC task, or the scripted demo) with "
+      "recorder, tracker, viz and source into one session folder",
+      "forearm-lab"};
   app.footer(
       "Examples:\n"
       "  forearm-lab --demo --session-root sessions\n"
       "  lcm-logplayer sessions/<folder>/session.lcmlog   # replay it onto the bus\n"
-      "  forearm-lab --task cursor --device imu --participant P01 --group able-bodied --source hid\n"
-      "      a TAC session (Table 5.1's cursor schedule) with the forearm IMU board: window and operator\n"
-      "      panel; the panel's Start begins it; sessions/P01/<date>/<time>-cursor-imu/ holds log, tac/\n"
+      "  forearm-lab --task cursor --device imu --participant P01 --group able-bodied --source "
+      "hid\n"
+      "      a TAC session (Table 5.1's cursor schedule) with the forearm IMU board: window and "
+      "operator\n"
+      "      panel; the panel's Start begins it; sessions/P01/<date>/<time>-cursor-imu/ holds log, "
+      "tac/\n"
       "      results, manifest (with the source's kind and device ids)\n"
       "  forearm-lab --task cursor --source lsl --acquire-arg=--lsl-imu=\"name='ArmIMU'\"\n"
       "  forearm-lab --task cursor --source replay --acquire-arg=--replay=earlier/session.lcmlog\n"
-      "  forearm-lab --task prosthesis --device mouse --source sim --runs 1 --trials-per-run 5 --autostart\n"
+      "  forearm-lab --task prosthesis --device mouse --source sim --runs 1 --trials-per-run 5 "
+      "--autostart\n"
       "      a simulated sensor: the viz and the panel show a SIMULATED SENSOR banner\n"
-      "  forearm-lab --task cursor --device emg4 --simulated-participant --runs 1 --trials-per-run 6 --autostart\n"
-      "  forearm-lab --protocol two-dof --participant P07 --group prosthesis-user --participant-info P07.json \\\n"
+      "  forearm-lab --task cursor --device emg4 --simulated-participant --runs 1 --trials-per-run "
+      "6 --autostart\n"
+      "  forearm-lab --protocol two-dof --participant P07 --group prosthesis-user "
+      "--participant-info P07.json \\\n"
       "      --source hid\n"
-      "      the thesis' two-DoF user test (§6.3.1) block by block: sEMG cursor and repositioning,\n"
+      "      the thesis' two-DoF user test (§6.3.1) block by block: sEMG cursor and "
+      "repositioning,\n"
       "      alignment, IMU cursor and repositioning, mouse; the panel's Start begins each block\n"
-      "  forearm-lab --protocol two-dof --simulated-participant --participant SIM01 --group able-bodied \\\n"
+      "  forearm-lab --protocol two-dof --simulated-participant --participant SIM01 --group "
+      "able-bodied \\\n"
       "      --runs 1 --trials-per-run 6 --autostart      # a shortened in-silico pilot\n"
-      "  forearm-lab --protocol long-term --day 3 --participant P02 --source hid   # day 3 of §5.5.3\n"
-      "  forearm-lab --write-protocol single-dof > my-protocol.json   # a preset to edit; then --protocol my-protocol.json\n"
-      "  forearm-lab --task cursor --participant P01 --source lsl --lsl-out   # LabRecorder records forearm-setpoints,\n"
+      "  forearm-lab --protocol long-term --day 3 --participant P02 --source hid   # day 3 of "
+      "§5.5.3\n"
+      "  forearm-lab --write-protocol single-dof > my-protocol.json   # a preset to edit; then "
+      "--protocol my-protocol.json\n"
+      "  forearm-lab --task cursor --participant P01 --source lsl --lsl-out   # LabRecorder "
+      "records forearm-setpoints,\n"
       "      forearm-orientation and forearm-markers with the lab's other LSL streams (README)\n"
       "Protocol presets: two-dof (§5.5.1), single-dof (§5.5.2), long-term (§5.5.3).\n"
       "A task or protocol with a participant (no --simulated-participant) needs --source (or\n"
@@ -61,30 +73,51 @@ int main(int argc, char** argv) {
   bool demo = false;
   bus::add_node_options(app, s.bus);
   app.add_flag("--demo", demo, "the scripted in-silico demo session (label 'demo')");
-  app.add_option("--session-root", s.session_root, "folder that receives the session folder")->capture_default_str();
-  app.add_option("--label", s.label, "session label, part of the folder name")->capture_default_str();
-  app.add_option("--rate", s.rate_hz, "IMU rate in Hz (100 to 1000)")->capture_default_str()->check(CLI::Range(100.0, 1000.0));
-  app.add_option("--duration", s.motion_s, "length of the scripted motion in s")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
-  app.add_option("--rest", s.rest_s, "rest at the start, during which control is activated, s")->capture_default_str()->check(CLI::Range(0.5, 60.0));
-  app.add_option("--q-sb", s.q_sb, "sensor mounting and alignment, quaternion w,x,y,z (B to S)")->capture_default_str();
-  app.add_option("--calibration", s.calibration_file,
-                 "the IMU's calibration file (forearm-calibrate --out), used by every tracker of the session");
-  app.add_option("--integrator", s.integrator, "euler | exact")->capture_default_str()->check(CLI::IsMember({"euler", "exact"}));
-  app.add_flag("--headless", s.headless, "render offscreen even with a display (automatic without one)");
+  app.add_option("--session-root", s.session_root, "folder that receives the session folder")
+      ->capture_default_str();
+  app.add_option("--label", s.label, "session label, part of the folder name")
+      ->capture_default_str();
+  app.add_option("--rate", s.rate_hz, "IMU rate in Hz (100 to 1000)")
+      ->capture_default_str()
+      ->check(CLI::Range(100.0, 1000.0));
+  app.add_option("--duration", s.motion_s, "length of the scripted motion in s")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 3600.0));
+  app.add_option("--rest", s.rest_s, "rest at the start, during which control is activated, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 60.0));
+  app.add_option("--q-sb", s.q_sb, "sensor mounting and alignment, quaternion w,x,y,z (B to S)")
+      ->capture_default_str();
+  app.add_option(
+      "--calibration", s.calibration_file,
+      "the IMU's calibration file (forearm-calibrate --out), used by every tracker of the session");
+  app.add_option("--integrator", s.integrator, "euler | exact")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"euler", "exact"}));
+  app.add_flag("--headless", s.headless,
+               "render offscreen even with a display (automatic without one)");
   app.add_flag("!--no-viz", s.viz, "run without the viz");
   app.add_flag("!--no-activate", s.activate, "do not switch control on");
-  app.add_option("--frame-every-s", s.frame_every_s, "headless: write a PNG frame this often")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--bin-dir", s.bin_dir, "where the forearm-* executables are")->capture_default_str();
-  app.add_option("--startup-timeout", s.startup_timeout_s, "seconds to wait for the nodes to come up")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--frame-every-s", s.frame_every_s, "headless: write a PNG frame this often")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--bin-dir", s.bin_dir, "where the forearm-* executables are")
+      ->capture_default_str();
+  app.add_option("--startup-timeout", s.startup_timeout_s,
+                 "seconds to wait for the nodes to come up")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   std::string schedule, seed, runs, trials, dwell, timeout, break_s;
   bool autostart = false;
-  app.add_option("--task", s.task, "run a TAC task with forearm-task instead of the scripted motion")
+  app.add_option("--task", s.task,
+                 "run a TAC task with forearm-task instead of the scripted motion")
       ->check(CLI::IsMember({"cursor", "prosthesis", "single_dof"}));
   app.add_option("--device", s.device, "task input device: imu | emg4 | mouse")
       ->capture_default_str()
       ->check(CLI::IsMember({"imu", "emg4", "mouse"}));
-  app.add_option("--participant", s.participant_id, "participant id: the session goes to <root>/<id>/<date>/");
+  app.add_option("--participant", s.participant_id,
+                 "participant id: the session goes to <root>/<id>/<date>/");
   app.add_option("--group", s.group, "participant group, e.g. able-bodied, prosthesis-user");
   app.add_option("--schedule", schedule, "task: a saved schedule instead of the preset");
   app.add_option("--seed", seed, "task: seed of the preset schedule");
@@ -101,21 +134,32 @@ int main(int argc, char** argv) {
   app.add_option("--participant-seed", person_seed, "simulated participant: seed");
   app.add_option("--participant-file", person_file, "simulated participant: parameters (JSON)");
   std::string protocol, write_protocol, participant_info;
-  app.add_option("--protocol", protocol, "run a study protocol: a preset (two-dof, single-dof, long-term) or a "
+  app.add_option("--protocol", protocol,
+                 "run a study protocol: a preset (two-dof, single-dof, long-term) or a "
                  "protocol file; --runs/--trials-per-run then shorten every task block");
-  app.add_option("--write-protocol", write_protocol, "print a protocol preset (JSON) to edit, and exit");
-  app.add_option("--day", s.day, "protocol: the long-term protocol's day (§5.5.3), also the simulated "
-                 "participant's training day")->check(CLI::Range(1, 1000));
+  app.add_option("--write-protocol", write_protocol,
+                 "print a protocol preset (JSON) to edit, and exit");
+  app.add_option("--day", s.day,
+                 "protocol: the long-term protocol's day (§5.5.3), also the simulated "
+                 "participant's training day")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--participant-info", participant_info,
-                 "protocol: the participant's metadata (JSON object: age, sex, dominant_hand, …) for the manifest");
-  app.add_option("--max-restarts", s.max_restarts, "restarts of a crashed viz, source or simulated participant "
-                 "per block before the session stops")->capture_default_str()->check(CLI::Range(0, 100));
+                 "protocol: the participant's metadata (JSON object: age, sex, dominant_hand, …) "
+                 "for the manifest");
+  app.add_option("--max-restarts", s.max_restarts,
+                 "restarts of a crashed viz, source or simulated participant "
+                 "per block before the session stops")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   std::string source;
-  app.add_option("--source", source, "the IMU source, forearm-acquire's --source: sim | hid | serial | lsl | replay; "
-                 "required for a task or protocol with a participant; its options go through --acquire-arg")
+  app.add_option(
+         "--source", source,
+         "the IMU source, forearm-acquire's --source: sim | hid | serial | lsl | replay; "
+         "required for a task or protocol with a participant; its options go through --acquire-arg")
       ->check(CLI::IsMember({"sim", "hid", "serial", "lsl", "replay"}));
   app.add_flag("--lsl-out", s.lsl_out,
-               "also run forearm-lsl-out: set-points, orientation and task events as LSL outlets for LabRecorder");
+               "also run forearm-lsl-out: set-points, orientation and task events as LSL outlets "
+               "for LabRecorder");
   app.add_option("--acquire-arg", s.acquire_args,
                  "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
 
@@ -125,38 +169,49 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!protocol.empty()) {
-      if (!s.task.empty()) throw std::invalid_argument("--protocol and --task: a protocol names its own tasks; give one");
+      if (!s.task.empty())
+        throw std::invalid_argument(
+            "--protocol and --task: a protocol names its own tasks; give one");
       s.protocol = lab::load_protocol(protocol);
       s.label = s.protocol->name;
       // The protocol's blocks set the schedule; --runs/--trials-per-run shorten them all.
       for (const auto& [flag, value] : {std::pair{"--schedule", &schedule}, {"--seed", &seed}})
-        if (!value->empty()) throw std::invalid_argument(std::string(flag) + " with --protocol: set it in the protocol file");
+        if (!value->empty())
+          throw std::invalid_argument(std::string(flag) +
+                                      " with --protocol: set it in the protocol file");
       if (!runs.empty()) s.runs_override = std::stoi(runs);
       if (!trials.empty()) s.trials_override = std::stoi(trials);
       runs.clear();
       trials.clear();
       s.device = "imu";
     }
-    if (s.day > 0 && !s.protocol) throw std::invalid_argument("--day is a protocol option: add --protocol long-term");
+    if (s.day > 0 && !s.protocol)
+      throw std::invalid_argument("--day is a protocol option: add --protocol long-term");
     if (!participant_info.empty()) {
       std::ifstream in(participant_info);
-      if (!in) throw std::invalid_argument("--participant-info " + participant_info + ": cannot open");
+      if (!in)
+        throw std::invalid_argument("--participant-info " + participant_info + ": cannot open");
       try {
         s.participant_info = nlohmann::json::parse(in);
       } catch (const std::exception& e) {
-        throw std::invalid_argument("--participant-info " + participant_info + ": not valid JSON (" + e.what() + ")");
+        throw std::invalid_argument("--participant-info " + participant_info +
+                                    ": not valid JSON (" + e.what() + ")");
       }
       if (!s.participant_info.is_object())
-        throw std::invalid_argument("--participant-info " + participant_info +
-                                    ": expected a JSON object such as {\"age\": 27, \"dominant_hand\": \"right\"}");
+        throw std::invalid_argument(
+            "--participant-info " + participant_info +
+            ": expected a JSON object such as {\"age\": 27, \"dominant_hand\": \"right\"}");
     }
     const bool tasks = !s.task.empty() || s.protocol.has_value();
     const std::pair<const char*, const std::string*> pass[] = {
-        {"--schedule", &schedule}, {"--seed", &seed}, {"--runs", &runs}, {"--trials-per-run", &trials},
-        {"--dwell-s", &dwell}, {"--timeout-s", &timeout}, {"--break-s", &break_s}};
+        {"--schedule", &schedule},     {"--seed", &seed},     {"--runs", &runs},
+        {"--trials-per-run", &trials}, {"--dwell-s", &dwell}, {"--timeout-s", &timeout},
+        {"--break-s", &break_s}};
     for (const auto& [flag, value] : pass) {
       if (value->empty()) continue;
-      if (!tasks) throw std::invalid_argument(std::string(flag) + " is a task option: add --task or --protocol");
+      if (!tasks)
+        throw std::invalid_argument(std::string(flag) +
+                                    " is a task option: add --task or --protocol");
       s.task_args.insert(s.task_args.end(), {flag, *value});
     }
     if (autostart) s.task_args.push_back("--autostart");
@@ -164,14 +219,16 @@ int main(int argc, char** argv) {
         {"--day", &person_day}, {"--seed", &person_seed}, {"--participant-file", &person_file}};
     for (const auto& [flag, value] : person) {
       if (value->empty()) continue;
-      if (!s.simulated_participant) throw std::invalid_argument("--participant-* options need --simulated-participant");
+      if (!s.simulated_participant)
+        throw std::invalid_argument("--participant-* options need --simulated-participant");
       s.participant_args.insert(s.participant_args.end(), {flag, *value});
     }
     if (s.simulated_participant && !tasks)
       throw std::invalid_argument("--simulated-participant needs --task or --protocol");
     if (s.simulated_participant && (s.device == "imu" || s.protocol) && s.q_sb != "1,0,0,0")
-      throw std::invalid_argument("--simulated-participant with --device imu: the simulated forearm "
-                                  "carries the sensor unturned; leave --q-sb at 1,0,0,0");
+      throw std::invalid_argument(
+          "--simulated-participant with --device imu: the simulated forearm "
+          "carries the sensor unturned; leave --q-sb at 1,0,0,0");
     if (!s.task.empty() && s.label == "demo") s.label = s.task + "-" + s.device;
     bus::parse_quaternion(s.q_sb, "--q-sb");  // fail here, not in a child
     if (!s.calibration_file.empty()) {
@@ -179,12 +236,15 @@ int main(int argc, char** argv) {
       s.calibration_file = std::filesystem::absolute(s.calibration_file).string();
     }
     // Before anything starts: a participant's session names its source (session_source.hpp).
-    const lab::SourceChoice choice = lab::choose_session_source(source, s.acquire_args, tasks && !s.simulated_participant);
+    const lab::SourceChoice choice =
+        lab::choose_session_source(source, s.acquire_args, tasks && !s.simulated_participant);
     if (!tasks && choice.kind != "sim")
-      throw std::invalid_argument("--source " + choice.kind + ": the scripted run (--demo) is the simulator; "
+      throw std::invalid_argument("--source " + choice.kind +
+                                  ": the scripted run (--demo) is the simulator; "
                                   "a source is for --task and --protocol sessions");
     if (s.simulated_participant && (s.device == "imu" || s.protocol) && choice.kind != "sim")
-      throw std::invalid_argument("--source " + choice.kind + " with --simulated-participant: the simulated "
+      throw std::invalid_argument("--source " + choice.kind +
+                                  " with --simulated-participant: the simulated "
                                   "participant's forearm is the (simulated) IMU");
     if (choice.pass_on) s.acquire_args.push_back("--source=" + choice.kind);
     s.source = choice.kind;

@@ -54,17 +54,24 @@ struct Frame {
 
 // The synthetic IMU: every axis moves, distinct per axis, within a wearable IMU's range.
 std::vector<double> synthetic_imu(double t) {
-  return {1.2 * std::sin(2 * kPi * 0.7 * t), -0.8 * std::sin(2 * kPi * 1.3 * t + 0.4), 0.5 * std::cos(2 * kPi * 0.3 * t),
-          0.9 * std::sin(2 * kPi * 0.5 * t), -1.7 + 0.6 * std::cos(2 * kPi * 0.9 * t), kStandardGravity + 0.3 * std::sin(2 * kPi * 1.1 * t)};
+  return {1.2 * std::sin(2 * kPi * 0.7 * t),
+          -0.8 * std::sin(2 * kPi * 1.3 * t + 0.4),
+          0.5 * std::cos(2 * kPi * 0.3 * t),
+          0.9 * std::sin(2 * kPi * 0.5 * t),
+          -1.7 + 0.6 * std::cos(2 * kPi * 0.9 * t),
+          kStandardGravity + 0.3 * std::sin(2 * kPi * 1.1 * t)};
 }
 
 // Envelopes: electrode 1 contracts in the first half of every 4 s, electrode 2 in the second
 // half of every other cycle, smoothly (raised cosine), over a 20 mV rest level.
 std::vector<double> synthetic_envelope(double t) {
   const double cycle = std::fmod(t, 4.0);
-  const auto bump = [](double x) { return x > 0 && x < 1 ? 0.5 - 0.5 * std::cos(2 * kPi * x) : 0.0; };
+  const auto bump = [](double x) {
+    return x > 0 && x < 1 ? 0.5 - 0.5 * std::cos(2 * kPi * x) : 0.0;
+  };
   const bool second = int(std::floor(t / 4.0)) % 2 == 1;
-  return {0.02 + 0.5 * bump((cycle - 0.5) / 1.5), 0.02 + (second ? 0.5 * bump((cycle - 2.2) / 1.5) : 0.0)};
+  return {0.02 + 0.5 * bump((cycle - 0.5) / 1.5),
+          0.02 + (second ? 0.5 * bump((cycle - 2.2) / 1.5) : 0.0)};
 }
 
 // Raw sEMG: a 150 Hz carrier whose amplitude is the envelope times π/2 (so a rectify-and-smooth
@@ -81,7 +88,8 @@ double unit_scale(const std::string& unit, const char* what) {
   if (unit == "g") return kStandardGravity;
   if (unit == "mV") return 1e-3;
   if (unit == "uV") return 1e-6;
-  throw std::invalid_argument(std::string(what) + ": unit '" + unit + "' is not one of rad/s deg/s m/s^2 g V mV uV");
+  throw std::invalid_argument(std::string(what) + ": unit '" + unit +
+                              "' is not one of rad/s deg/s m/s^2 g V mV uV");
 }
 
 std::vector<Frame> recorded_frames(const Options& o) {
@@ -93,7 +101,8 @@ std::vector<Frame> recorded_frames(const Options& o) {
     if (frames.empty()) t0 = r.imu.device_time_us;
     Frame f{double(r.imu.device_time_us - t0) * 1e-6, {}};
     if (o.type == "EMG") {
-      if (r.emg_v.size() < 2) throw std::runtime_error(o.replay + ": --type EMG needs EMG envelopes in the recording");
+      if (r.emg_v.size() < 2)
+        throw std::runtime_error(o.replay + ": --type EMG needs EMG envelopes in the recording");
       f.si = {r.emg_v[0], r.emg_v[1]};
     } else {
       const Vec3& g = r.imu.gyro_rad_s;
@@ -111,8 +120,9 @@ class Device {
   explicit Device(const Options& o) : o_(o), rng_(o.seed) {
     const bool imu = o.type == "IMU";
     if (imu) {
-      scale_ = {unit_scale(o.gyro_unit, "--gyro-unit"), unit_scale(o.gyro_unit, "--gyro-unit"), unit_scale(o.gyro_unit, "--gyro-unit"),
-                unit_scale(o.accel_unit, "--accel-unit"), unit_scale(o.accel_unit, "--accel-unit"), unit_scale(o.accel_unit, "--accel-unit")};
+      scale_ = {unit_scale(o.gyro_unit, "--gyro-unit"),   unit_scale(o.gyro_unit, "--gyro-unit"),
+                unit_scale(o.gyro_unit, "--gyro-unit"),   unit_scale(o.accel_unit, "--accel-unit"),
+                unit_scale(o.accel_unit, "--accel-unit"), unit_scale(o.accel_unit, "--accel-unit")};
     } else {
       scale_ = {unit_scale(o.emg_unit, "--emg-unit"), unit_scale(o.emg_unit, "--emg-unit")};
     }
@@ -120,12 +130,15 @@ class Device {
     spec_.type = o.type;
     spec_.source_id = o.source_id.empty() ? spec_.name + "-1" : o.source_id;
     spec_.nominal_rate_hz = o.irregular ? 0.0 : o.rate_hz;
-    spec_.format = o.format == "float32" ? lsl::ChannelFormat::kFloat32 : lsl::ChannelFormat::kDouble64;
+    spec_.format =
+        o.format == "float32" ? lsl::ChannelFormat::kFloat32 : lsl::ChannelFormat::kDouble64;
     spec_.manufacturer = "forearm (forearm-lsl-device)";
     if (!o.no_metadata) {
       if (imu) {
-        for (const char* l : {"gx", "gy", "gz"}) spec_.channels.push_back({l, o.gyro_unit, "AngularVelocity"});
-        for (const char* l : {"ax", "ay", "az"}) spec_.channels.push_back({l, o.accel_unit, "Acceleration"});
+        for (const char* l : {"gx", "gy", "gz"})
+          spec_.channels.push_back({l, o.gyro_unit, "AngularVelocity"});
+        for (const char* l : {"ax", "ay", "az"})
+          spec_.channels.push_back({l, o.accel_unit, "Acceleration"});
       } else {
         const std::string type = o.emg_signal == "raw" ? "EMG" : "EMGEnvelope";
         spec_.channels = {{"u1", o.emg_unit, type}, {"u2", o.emg_unit, type}};
@@ -159,8 +172,10 @@ class Device {
     while (!bus::shutdown_requested()) {
       if (o_.count > 0 && k >= o_.count) break;
       if (o_.until_unconsumed && (k & 63) == 0) {  // the rig that read it has stopped
-        if (outlet->has_consumers()) had_consumer = true;
-        else if (had_consumer) break;
+        if (outlet->has_consumers())
+          had_consumer = true;
+        else if (had_consumer)
+          break;
       }
       if (!recorded_.empty() && size_t(k) >= recorded_.size()) break;
       const double elapsed = lsl::local_clock() - run_start;
@@ -172,11 +187,13 @@ class Device {
         // (what is tested is the source's recovery, not liblsl's shutdown).
         std::this_thread::sleep_for(std::chrono::milliseconds(250));
         outlet.reset();  // the device goes away…
-        std::printf("forearm-lsl-device: stopped after %lld samples; back in %.1f s\n", (long long)k, o_.pause_s);
+        std::printf("forearm-lsl-device: stopped after %lld samples; back in %.1f s\n",
+                    (long long)k, o_.pause_s);
         std::fflush(stdout);
         std::this_thread::sleep_for(std::chrono::duration<double>(o_.pause_s));
         lsl::OutletSpec again = spec_;
-        again.source_id = o_.restart_source_id.empty() ? spec_.source_id + "-restarted" : o_.restart_source_id;
+        again.source_id =
+            o_.restart_source_id.empty() ? spec_.source_id + "-restarted" : o_.restart_source_id;
         outlet = open(again);  // …and comes back as a new outlet
         restarted = true;
         ++run_index;
@@ -194,7 +211,9 @@ class Device {
       } else {
         t_rel = next_t;
         const double t_signal = double(k) * period;
-        si = o_.type == "IMU" ? synthetic_imu(t_signal) : o_.emg_signal == "raw" ? synthetic_raw(t_signal) : synthetic_envelope(t_signal);
+        si = o_.type == "IMU"         ? synthetic_imu(t_signal)
+             : o_.emg_signal == "raw" ? synthetic_raw(t_signal)
+                                      : synthetic_envelope(t_signal);
         next_t += o_.irregular ? period * jitter(rng_) : period;
       }
       const double stamp = run_start + t_rel;
@@ -203,7 +222,8 @@ class Device {
       std::vector<double> v(si.size());
       for (size_t c = 0; c < si.size(); ++c) {
         v[c] = si[c] / scale_[c];
-        if (spec_.format == lsl::ChannelFormat::kFloat32) v[c] = double(float(v[c]));  // what goes on the wire
+        if (spec_.format == lsl::ChannelFormat::kFloat32)
+          v[c] = double(float(v[c]));  // what goes on the wire
       }
       chunk.insert(chunk.end(), v.begin(), v.end());
       stamps.push_back(stamp);
@@ -218,23 +238,28 @@ class Device {
     flush(*outlet, chunk, stamps);
     // Let the last chunk leave before the outlet goes (a consumer reads it within milliseconds).
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    std::printf("forearm-lsl-device: streamed %lld samples in %d run%s\n", (long long)k, run_index, run_index > 1 ? "s" : "");
+    std::printf("forearm-lsl-device: streamed %lld samples in %d run%s\n", (long long)k, run_index,
+                run_index > 1 ? "s" : "");
     return 0;
   }
 
  private:
   std::unique_ptr<lsl::Outlet> open(const lsl::OutletSpec& spec) {
     auto outlet = std::make_unique<lsl::Outlet>(spec, o_.chunk > 1 ? o_.chunk : 0);
-    std::printf("forearm-lsl-device: streaming '%s' (type %s, source_id %s, %d channels, %s, %s)\n", spec.name.c_str(),
-                spec.type.c_str(), spec.source_id.c_str(), outlet->channel_count(), lsl::to_string(spec.format).c_str(),
-                spec.nominal_rate_hz > 0 ? (std::to_string(int(std::lround(spec.nominal_rate_hz))) + " Hz").c_str() : "irregular rate");
+    std::printf("forearm-lsl-device: streaming '%s' (type %s, source_id %s, %d channels, %s, %s)\n",
+                spec.name.c_str(), spec.type.c_str(), spec.source_id.c_str(),
+                outlet->channel_count(), lsl::to_string(spec.format).c_str(),
+                spec.nominal_rate_hz > 0
+                    ? (std::to_string(int(std::lround(spec.nominal_rate_hz))) + " Hz").c_str()
+                    : "irregular rate");
     std::fflush(stdout);
     if (o_.wait_consumer_s > 0 && !outlet->wait_for_consumers(o_.wait_consumer_s)) {
       if (o_.until_unconsumed) {
-        throw std::runtime_error("no consumer of '" + spec.name + "' within " + std::to_string(o_.wait_consumer_s) +
-                                 " s (--until-unconsumed)");
+        throw std::runtime_error("no consumer of '" + spec.name + "' within " +
+                                 std::to_string(o_.wait_consumer_s) + " s (--until-unconsumed)");
       }
-      std::printf("forearm-lsl-device: no consumer within %.1f s; streaming anyway\n", o_.wait_consumer_s);
+      std::printf("forearm-lsl-device: no consumer within %.1f s; streaming anyway\n",
+                  o_.wait_consumer_s);
       std::fflush(stdout);
     }
     return outlet;
@@ -258,46 +283,80 @@ class Device {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"forearm-lsl-device: stream IMU or sEMG samples as an LSL outlet (a device without the instrument)",
-               "forearm-lsl-device"};
+  CLI::App app{
+      "forearm-lsl-device: stream IMU or sEMG samples as an LSL outlet (a device without the "
+      "instrument)",
+      "forearm-lsl-device"};
   app.footer(
       "The LSL config (LSLAPICFG) decides who sees the stream; for one machine see docs/lsl.md.\n"
       "Examples:\n"
-      "  forearm-lsl-device --rate 1000 --duration 30                      # IMU, deg/s and g, double\n"
+      "  forearm-lsl-device --rate 1000 --duration 30                      # IMU, deg/s and g, "
+      "double\n"
       "  forearm-lsl-device --format float32 --chunk 32 --gyro-unit rad/s --accel-unit m/s^2\n"
-      "  forearm-lsl-device --replay rec.csv --name ArmIMU                 # a recording, at its own pace\n"
-      "  forearm-lsl-device --type EMG --rate 1000 --emg-signal raw        # raw sEMG (profile generic-emg)\n"
-      "  forearm-lsl-device --no-metadata                                  # needs --device-profile generic-imu\n"
-      "  forearm-lsl-device --stop-after 3 --pause 2                       # goes away, returns as a new outlet\n"
+      "  forearm-lsl-device --replay rec.csv --name ArmIMU                 # a recording, at its "
+      "own pace\n"
+      "  forearm-lsl-device --type EMG --rate 1000 --emg-signal raw        # raw sEMG (profile "
+      "generic-emg)\n"
+      "  forearm-lsl-device --no-metadata                                  # needs "
+      "--device-profile generic-imu\n"
+      "  forearm-lsl-device --stop-after 3 --pause 2                       # goes away, returns as "
+      "a new outlet\n"
       "  forearm-acquire --source lsl --lsl-imu \"name='ForearmLslIMU'\"     # and read it\n");
   Options o;
-  app.add_option("--type", o.type, "IMU (gx gy gz ax ay az) or EMG (u1 u2)")->capture_default_str()->check(CLI::IsMember({"IMU", "EMG"}));
+  app.add_option("--type", o.type, "IMU (gx gy gz ax ay az) or EMG (u1 u2)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"IMU", "EMG"}));
   app.add_option("--name", o.name, "stream name (default ForearmLslIMU / ForearmLslEMG)");
   app.add_option("--source-id", o.source_id, "stream source_id (default <name>-1)");
-  app.add_option("--rate", o.rate_hz, "sampling rate, Hz")->capture_default_str()->check(CLI::Range(1.0, 20000.0));
-  app.add_flag("--irregular", o.irregular, "announce an irregular rate and space the samples unevenly (around --rate)");
-  app.add_option("--format", o.format, "channel format")->capture_default_str()->check(CLI::IsMember({"double", "float32"}));
-  app.add_option("--chunk", o.chunk, "samples per push")->capture_default_str()->check(CLI::Range(1, 4096));
-  app.add_option("--gyro-unit", o.gyro_unit, "rad/s or deg/s")->capture_default_str()->check(CLI::IsMember({"rad/s", "deg/s"}));
-  app.add_option("--accel-unit", o.accel_unit, "m/s^2 or g")->capture_default_str()->check(CLI::IsMember({"m/s^2", "g"}));
-  app.add_option("--emg-unit", o.emg_unit, "V, mV or uV")->capture_default_str()->check(CLI::IsMember({"V", "mV", "uV"}));
-  app.add_flag("--no-metadata", o.no_metadata, "announce no channel labels or units (as many device apps do)");
-  app.add_option("--emg-signal", o.emg_signal, "envelope (smoothed amplitudes) or raw (sEMG: carrier times envelope)")
+  app.add_option("--rate", o.rate_hz, "sampling rate, Hz")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 20000.0));
+  app.add_flag("--irregular", o.irregular,
+               "announce an irregular rate and space the samples unevenly (around --rate)");
+  app.add_option("--format", o.format, "channel format")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"double", "float32"}));
+  app.add_option("--chunk", o.chunk, "samples per push")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--gyro-unit", o.gyro_unit, "rad/s or deg/s")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rad/s", "deg/s"}));
+  app.add_option("--accel-unit", o.accel_unit, "m/s^2 or g")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"m/s^2", "g"}));
+  app.add_option("--emg-unit", o.emg_unit, "V, mV or uV")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"V", "mV", "uV"}));
+  app.add_flag("--no-metadata", o.no_metadata,
+               "announce no channel labels or units (as many device apps do)");
+  app.add_option("--emg-signal", o.emg_signal,
+                 "envelope (smoothed amplitudes) or raw (sEMG: carrier times envelope)")
       ->capture_default_str()
       ->check(CLI::IsMember({"envelope", "raw"}));
-  app.add_option("--replay", o.replay, "stream a recording instead (CSV or LCM log, as forearm-acquire --replay reads)");
-  app.add_option("--count", o.count, "stop after this many samples (0: no limit)")->check(CLI::NonNegativeNumber);
-  app.add_option("--duration", o.duration_s, "stop after this many seconds (0: no limit)")->check(CLI::NonNegativeNumber);
-  app.add_option("--stop-after", o.stop_after_s, "close the outlet after this many seconds, once, then restart (0: never)")
+  app.add_option("--replay", o.replay,
+                 "stream a recording instead (CSV or LCM log, as forearm-acquire --replay reads)");
+  app.add_option("--count", o.count, "stop after this many samples (0: no limit)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--pause", o.pause_s, "with --stop-after: seconds without an outlet")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--restart-source-id", o.restart_source_id, "source_id of the restarted outlet (default <source_id>-restarted)");
-  app.add_option("--wait-consumer", o.wait_consumer_s, "before streaming (and after a restart), wait this long for an inlet (0: don't)")
+  app.add_option("--duration", o.duration_s, "stop after this many seconds (0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stop-after", o.stop_after_s,
+                 "close the outlet after this many seconds, once, then restart (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--pause", o.pause_s, "with --stop-after: seconds without an outlet")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--truth", o.truth, "write every sample pushed (run, k, LSL timestamp, values as sent) to this CSV");
+  app.add_option("--restart-source-id", o.restart_source_id,
+                 "source_id of the restarted outlet (default <source_id>-restarted)");
+  app.add_option("--wait-consumer", o.wait_consumer_s,
+                 "before streaming (and after a restart), wait this long for an inlet (0: don't)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--truth", o.truth,
+                 "write every sample pushed (run, k, LSL timestamp, values as sent) to this CSV");
   app.add_option("--seed", o.seed, "seed of the irregular spacing")->capture_default_str();
-  app.add_flag("--until-unconsumed", o.until_unconsumed, "stop when the last inlet that was reading goes away");
+  app.add_flag("--until-unconsumed", o.until_unconsumed,
+               "stop when the last inlet that was reading goes away");
   return bus::run_main(app, argc, argv, [&] {
     bus::install_shutdown_handler();
     Device device(o);

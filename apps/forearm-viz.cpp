@@ -22,11 +22,12 @@
 
 int main(int argc, char** argv) {
   using namespace forearm;
-  CLI::App app{"Participant display of the TAC tasks: the cursor task or the virtual prosthesis "
-               "for the wrist set-points (φ1 rotation, φ2 flexion); a left click in the window "
-               "activates or deactivates control. Optionally the mouse or the keyboard as input "
-               "device and an operator panel for the test conductor.",
-               "forearm-viz"};
+  CLI::App app{
+      "Participant display of the TAC tasks: the cursor task or the virtual prosthesis "
+      "for the wrist set-points (φ1 rotation, φ2 flexion); a left click in the window "
+      "activates or deactivates control. Optionally the mouse or the keyboard as input "
+      "device and an operator panel for the test conductor.",
+      "forearm-viz"};
   bus::NodeOptions node;
   viz::VizNodeOptions options;
   bool headless = false;
@@ -53,7 +54,8 @@ int main(int argc, char** argv) {
                  "seconds between written frames; 0 writes every frame")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
-  app.add_option("--duration-s", options.duration_s, "stop after this many seconds (default: "
+  app.add_option("--duration-s", options.duration_s,
+                 "stop after this many seconds (default: "
                  "run until SIGINT/SIGTERM or the window is closed)")
       ->check(CLI::PositiveNumber);
   app.add_option("--target-deg", target_deg,

@@ -25,7 +25,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Thesis-like parameters: gyro ARW 0.005 °/√s, BI floor ~0.001 °/s; accel VRW 1e-4 m/s/√s.
 std::vector<double> make_rows(int64_t n, double rate_hz) {
@@ -68,7 +70,8 @@ int main(int argc, char** argv) {
   const int64_t n = static_cast<int64_t>(hours * 3600 * rate);
   auto t0 = Clock::now();
   const std::vector<double> rows = make_rows(n, rate);
-  std::printf("generated %lld samples x 6 axes (%.0f MB) in %.2f s\n", (long long)n, n * 48.0 / 1e6, seconds_since(t0));
+  std::printf("generated %lld samples x 6 axes (%.0f MB) in %.2f s\n", (long long)n, n * 48.0 / 1e6,
+              seconds_since(t0));
   if (!raw_out.empty()) {
     std::ofstream f(raw_out, std::ios::binary);
     f.write(reinterpret_cast<const char*>(rows.data()), rows.size() * sizeof(double));
@@ -107,24 +110,28 @@ int main(int argc, char** argv) {
       double worst = 0;
       for (int a = 0; a < 6; ++a) {
         const auto ref = allan_variance_reference(cs[a].s, rate, m, AllanMode::kOverlapping);
-        for (size_t t = 0; t < m.size(); ++t) worst = std::max(worst, std::abs(ref[t].avar / fast[a][t].avar - 1));
+        for (size_t t = 0; t < m.size(); ++t)
+          worst = std::max(worst, std::abs(ref[t].avar / fast[a][t].avar - 1));
       }
       best_ref = seconds_since(t0);
       std::printf("reference vs fast: max relative difference %.2e\n", worst);
     }
   }
   const double compute = best_cumsum + best_fast + best_ci;
-  std::printf("tau points: %zu (log:%d after rounding to integer m), threads %u, AVX2 %s\n", m.size(), points,
-              std::thread::hardware_concurrency(), allan_simd_available() ? "yes" : "no");
+  std::printf("tau points: %zu (log:%d after rounding to integer m), threads %u, AVX2 %s\n",
+              m.size(), points, std::thread::hardware_concurrency(),
+              allan_simd_available() ? "yes" : "no");
   std::printf("cumulative sums      %.3f s\n", best_cumsum);
-  std::printf("overlapping ADEV     %.3f s   (reference single-threaded loop %.3f s, ratio %.2fx)\n", best_fast,
-              best_ref, best_ref / best_fast);
+  std::printf(
+      "overlapping ADEV     %.3f s   (reference single-threaded loop %.3f s, ratio %.2fx)\n",
+      best_fast, best_ref, best_ref / best_fast);
   std::printf("confidence intervals %.3f s\n", best_ci);
   std::printf("computation total    %.3f s   (target <= 1.0 s)\n", compute);
   if (!json_out.empty()) {
     std::ofstream f(json_out);
-    f << "{\"samples\": " << n << ", \"axes\": 6, \"tau_points\": " << m.size() << ", \"cumsum_s\": " << best_cumsum
-      << ", \"adev_s\": " << best_fast << ", \"ci_s\": " << best_ci << ", \"compute_s\": " << compute
+    f << "{\"samples\": " << n << ", \"axes\": 6, \"tau_points\": " << m.size()
+      << ", \"cumsum_s\": " << best_cumsum << ", \"adev_s\": " << best_fast
+      << ", \"ci_s\": " << best_ci << ", \"compute_s\": " << compute
       << ", \"reference_adev_s\": " << best_ref << ", \"ratio\": " << best_ref / best_fast << "}\n";
   }
   return 0;

@@ -75,45 +75,60 @@ Figures run(const test::CalibrationRecordSettings& rs) {
   f.gyro_bias_deg_s = rms(gb);
   f.mae_before_g = r.held_out.accel_mae_before_m_s2 / rs.g;
   f.mae_after_g = r.held_out.accel_mae_after_m_s2 / rs.g;
-  f.mae_truth_g = accel_magnitude_mae(ta, [&] {
-                    std::vector<Vec3> m;
-                    for (const auto& iv : r.detection.intervals) m.push_back(iv.mean_accel_m_s2);
-                    return m;
-                  }(), rs.g) / rs.g;
+  f.mae_truth_g = accel_magnitude_mae(
+                      ta,
+                      [&] {
+                        std::vector<Vec3> m;
+                        for (const auto& iv : r.detection.intervals)
+                          m.push_back(iv.mean_accel_m_s2);
+                        return m;
+                      }(),
+                      rs.g) /
+                  rs.g;
   f.gyro_dir_before_deg = rad_to_deg(r.held_out.gyro_rms_bias_only_rad);
   f.gyro_dir_after_deg = rad_to_deg(r.held_out.gyro_rms_after_rad);
   return f;
 }
 
 json to_json(const Figures& f) {
-  return {{"accel_misalignment_err_rms_deg", f.accel_mis_deg}, {"accel_scale_err_rms_ppm", f.accel_scale_ppm},
-          {"accel_bias_err_rms_mg", f.accel_bias_mg},         {"gyro_misalignment_err_rms_deg", f.gyro_mis_deg},
-          {"gyro_scale_err_rms_ppm", f.gyro_scale_ppm},       {"gyro_bias_err_rms_deg_s", f.gyro_bias_deg_s},
-          {"held_out_mae_before_g", f.mae_before_g},          {"held_out_mae_after_g", f.mae_after_g},
-          {"mae_true_parameters_g", f.mae_truth_g},           {"gyro_direction_rms_bias_only_deg", f.gyro_dir_before_deg},
-          {"gyro_direction_rms_after_deg", f.gyro_dir_after_deg}, {"solve_time_s", f.solve_s},
-          {"total_time_s", f.total_s},                       {"poses_found", f.poses},
+  return {{"accel_misalignment_err_rms_deg", f.accel_mis_deg},
+          {"accel_scale_err_rms_ppm", f.accel_scale_ppm},
+          {"accel_bias_err_rms_mg", f.accel_bias_mg},
+          {"gyro_misalignment_err_rms_deg", f.gyro_mis_deg},
+          {"gyro_scale_err_rms_ppm", f.gyro_scale_ppm},
+          {"gyro_bias_err_rms_deg_s", f.gyro_bias_deg_s},
+          {"held_out_mae_before_g", f.mae_before_g},
+          {"held_out_mae_after_g", f.mae_after_g},
+          {"mae_true_parameters_g", f.mae_truth_g},
+          {"gyro_direction_rms_bias_only_deg", f.gyro_dir_before_deg},
+          {"gyro_direction_rms_after_deg", f.gyro_dir_after_deg},
+          {"solve_time_s", f.solve_s},
+          {"total_time_s", f.total_s},
+          {"poses_found", f.poses},
           {"poses_true", f.intervals_true}};
 }
 
 void print_row(const char* name, const Figures& f) {
-  std::printf("%-14s %4d/%-3d %8.4f %7.1f %7.4f | %8.4f %7.1f %8.5f | %8.2e %8.2e %8.2e | %6.3f %6.3f | %6.3f %6.2f\n",
-              name, f.poses, f.intervals_true, f.accel_mis_deg, f.accel_scale_ppm, f.accel_bias_mg, f.gyro_mis_deg,
-              f.gyro_scale_ppm, f.gyro_bias_deg_s, f.mae_before_g, f.mae_after_g, f.mae_truth_g,
-              f.gyro_dir_before_deg, f.gyro_dir_after_deg, f.solve_s, f.total_s);
+  std::printf(
+      "%-14s %4d/%-3d %8.4f %7.1f %7.4f | %8.4f %7.1f %8.5f | %8.2e %8.2e %8.2e | %6.3f %6.3f | "
+      "%6.3f %6.2f\n",
+      name, f.poses, f.intervals_true, f.accel_mis_deg, f.accel_scale_ppm, f.accel_bias_mg,
+      f.gyro_mis_deg, f.gyro_scale_ppm, f.gyro_bias_deg_s, f.mae_before_g, f.mae_after_g,
+      f.mae_truth_g, f.gyro_dir_before_deg, f.gyro_dir_after_deg, f.solve_s, f.total_s);
 }
 
 void header() {
-  std::printf("%-14s %8s %8s %7s %7s | %8s %7s %8s | %8s %8s %8s | %6s %6s | %6s %6s\n", "case", "poses", "a_mis°",
-              "a_ppm", "a_b_mg", "g_mis°", "g_ppm", "g_b°/s", "MAE0 g", "MAE g", "MAEtrue", "dir0°", "dir°",
-              "solve", "total");
+  std::printf("%-14s %8s %8s %7s %7s | %8s %7s %8s | %8s %8s %8s | %6s %6s | %6s %6s\n", "case",
+              "poses", "a_mis°", "a_ppm", "a_b_mg", "g_mis°", "g_ppm", "g_b°/s", "MAE0 g", "MAE g",
+              "MAEtrue", "dir0°", "dir°", "solve", "total");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Calibration accuracy and speed on synthetic data with known truth (issue 4 targets)\n"
-               "Example: bench_calibration --seeds 5 --out calibration.json"};
+  CLI::App app{
+      "Calibration accuracy and speed on synthetic data with known truth (issue 4 targets)\n"
+      "Example: bench_calibration --seeds 5 --out calibration.json"};
   int seeds = 5;
   std::string out;
   app.add_option("--seeds", seeds, "recordings per case (seeds 1..N)")->check(CLI::Range(1, 100));
@@ -159,9 +174,10 @@ int main(int argc, char** argv) {
       for (const auto& f : all) v.push_back(f.*m);
       agg.*m = rms(v);
     };
-    for (auto m : {&Figures::accel_mis_deg, &Figures::accel_scale_ppm, &Figures::accel_bias_mg, &Figures::gyro_mis_deg,
-                   &Figures::gyro_scale_ppm, &Figures::gyro_bias_deg_s, &Figures::mae_before_g, &Figures::mae_after_g,
-                   &Figures::mae_truth_g, &Figures::gyro_dir_before_deg, &Figures::gyro_dir_after_deg}) {
+    for (auto m : {&Figures::accel_mis_deg, &Figures::accel_scale_ppm, &Figures::accel_bias_mg,
+                   &Figures::gyro_mis_deg, &Figures::gyro_scale_ppm, &Figures::gyro_bias_deg_s,
+                   &Figures::mae_before_g, &Figures::mae_after_g, &Figures::mae_truth_g,
+                   &Figures::gyro_dir_before_deg, &Figures::gyro_dir_after_deg}) {
       agg_rms(m);
     }
     for (const auto& f : all) {
@@ -175,12 +191,20 @@ int main(int argc, char** argv) {
     j["seeds"] = seeds;
     results[c.name] = j;
   }
-  std::printf("\ntargets (50 poses): accel misalignment <= 0.006 deg, scale <= 60 ppm, bias <= 0.04 mg; gyro "
-              "misalignment <= 0.006 deg, scale <= 80 ppm, bias <= 0.003 deg/s; held-out MAE <= 1.1e-4 g "
-              "(tremor: <= 2e-4 g); solve <= 0.1 s\n");
-  results["targets"] = {{"accel_misalignment_deg", 0.006}, {"accel_scale_ppm", 60},      {"accel_bias_mg", 0.04},
-                        {"gyro_misalignment_deg", 0.006},  {"gyro_scale_ppm", 80},       {"gyro_bias_deg_s", 0.003},
-                        {"held_out_mae_g", 1.1e-4},        {"held_out_mae_tremor_g", 2e-4}, {"solve_time_s", 0.1}};
+  std::printf(
+      "\ntargets (50 poses): accel misalignment <= 0.006 deg, scale <= 60 ppm, bias <= 0.04 mg; "
+      "gyro "
+      "misalignment <= 0.006 deg, scale <= 80 ppm, bias <= 0.003 deg/s; held-out MAE <= 1.1e-4 g "
+      "(tremor: <= 2e-4 g); solve <= 0.1 s\n");
+  results["targets"] = {{"accel_misalignment_deg", 0.006},
+                        {"accel_scale_ppm", 60},
+                        {"accel_bias_mg", 0.04},
+                        {"gyro_misalignment_deg", 0.006},
+                        {"gyro_scale_ppm", 80},
+                        {"gyro_bias_deg_s", 0.003},
+                        {"held_out_mae_g", 1.1e-4},
+                        {"held_out_mae_tremor_g", 2e-4},
+                        {"solve_time_s", 0.1}};
   if (!out.empty()) {
     std::ofstream f(out);
     f << results.dump(2) << "\n";

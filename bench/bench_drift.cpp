@@ -37,8 +37,8 @@ struct Run {
 };
 
 Run simulate(const std::string& preset, uint64_t seed, double duration_s, double rate_hz) {
-  const SimulatedImuSettings sim =
-      test::calibrated_sim(preset, seed, test::human_forearm_motion(duration_s, seed), true, rate_hz);
+  const SimulatedImuSettings sim = test::calibrated_sim(
+      preset, seed, test::human_forearm_motion(duration_s, seed), true, rate_hz);
   const test::SimRecord rec = test::record(sim, duration_s);
   Run r;
   r.rate_hz = rate_hz;
@@ -62,7 +62,8 @@ std::vector<Quat> track(const Run& r, Step step) {
   return q;
 }
 
-std::vector<Quat> track_estimator(const Run& r, Integrator kind, const OrientationEstimatorSettings& s) {
+std::vector<Quat> track_estimator(const Run& r, Integrator kind,
+                                  const OrientationEstimatorSettings& s) {
   OrientationEstimatorState st;
   std::vector<Quat> q(r.samples.size());
   q[0] = orientation_restart(kind, s, st, r.samples[0]);
@@ -78,7 +79,8 @@ struct WindowStats {
   int windows = 0;
 };
 
-WindowStats windows(const Run& r, const std::vector<Quat>& q, double start_s, double window_s, double every_s) {
+WindowStats windows(const Run& r, const std::vector<Quat>& q, double start_s, double window_s,
+                    double every_s) {
   const int64_t w = std::llround(window_s * r.rate_hz), step = std::llround(every_s * r.rate_hz);
   WindowStats s;
   double sum2 = 0;
@@ -97,18 +99,22 @@ WindowStats windows(const Run& r, const std::vector<Quat>& q, double start_s, do
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bench_drift: 5-s relative-orientation drift on a 10-min forearm-like motion (issue 6)"};
+  CLI::App app{
+      "bench_drift: 5-s relative-orientation drift on a 10-min forearm-like motion (issue 6)"};
   double duration_s = 600.0, rate_hz = 100.0, target = 1.15;
   int seeds = 3;
   app.add_option("--duration", duration_s, "seconds of motion")->capture_default_str();
   app.add_option("--rate", rate_hz, "sample rate, Hz")->capture_default_str();
   app.add_option("--seeds", seeds, "independent runs per preset")->capture_default_str();
-  app.add_option("--target", target, "RMS / floor target of the selected methods")->capture_default_str();
+  app.add_option("--target", target, "RMS / floor target of the selected methods")
+      ->capture_default_str();
   OrientationEstimatorSettings defaults;
   double bias_rw_deg = rad_to_deg(defaults.bias.bias_random_walk);
-  app.add_option("--bias-random-walk", bias_rw_deg, "K of the bias estimator and the EKF, deg/s/sqrt(s)")
+  app.add_option("--bias-random-walk", bias_rw_deg,
+                 "K of the bias estimator and the EKF, deg/s/sqrt(s)")
       ->capture_default_str();
-  app.add_option("--madgwick-beta", defaults.madgwick.beta, "Madgwick's beta, rad/s")->capture_default_str();
+  app.add_option("--madgwick-beta", defaults.madgwick.beta, "Madgwick's beta, rad/s")
+      ->capture_default_str();
   app.add_option("--mahony-kp", defaults.mahony.kp, "Mahony's k_P")->capture_default_str();
   app.add_option("--mahony-ki", defaults.mahony.ki, "Mahony's k_I")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -129,28 +135,36 @@ int main(int argc, char** argv) {
       {"ekf alone", Integrator::kEkf, false, false},
   };
   bool pass = true;
-  std::printf("5-s windows every 1 s from t = 2 s; error = angle of q_est(ta)^-1 q_est(ta+5) vs truth\n");
+  std::printf(
+      "5-s windows every 1 s from t = 2 s; error = angle of q_est(ta)^-1 q_est(ta+5) vs truth\n");
   for (const std::string preset : {"bmx055", "thesis"}) {
     for (int seed = 1; seed <= seeds; ++seed) {
       const Run r = simulate(preset, uint64_t(seed), duration_s, rate_hz);
       const Vec3 b0 = r.bias_true[0];
       std::printf("\n%s seed %d: turn-on bias (%.3f, %.3f, %.3f) deg/s\n", preset.c_str(), seed,
                   rad_to_deg(b0.x()), rad_to_deg(b0.y()), rad_to_deg(b0.z()));
-      const WindowStats floor = windows(
-          r, track(r, [&](size_t k, const Quat& q, double dt) {
-            return integrate_exact(q, r.samples[k].gyro_rad_s - r.bias_true[k], dt);
-          }), 2.0, 5.0, 1.0);
-      std::printf("  %-28s RMS %.4f deg  max %.4f deg  (%d windows)\n", "floor (true bias removed)", floor.rms_deg,
-                  floor.max_deg, floor.windows);
+      const WindowStats floor =
+          windows(r,
+                  track(r,
+                        [&](size_t k, const Quat& q, double dt) {
+                          return integrate_exact(q, r.samples[k].gyro_rad_s - r.bias_true[k], dt);
+                        }),
+                  2.0, 5.0, 1.0);
+      std::printf("  %-28s RMS %.4f deg  max %.4f deg  (%d windows)\n", "floor (true bias removed)",
+                  floor.rms_deg, floor.max_deg, floor.windows);
       Vec3 first2 = Vec3::Zero();
       const int64_t n2 = std::llround(2.0 * r.rate_hz);
       for (int64_t k = 1; k <= n2; ++k) first2 += r.samples[k].gyro_rad_s;
       first2 /= double(n2);
-      const WindowStats fs = windows(r, track(r, [&](size_t k, const Quat& q, double dt) {
-                                       return integrate_exact(q, r.samples[k].gyro_rad_s - first2, dt);
-                                     }), 2.0, 5.0, 1.0);
-      std::printf("  %-28s RMS %.4f deg  max %.4f deg  ratio %.3f\n", "exact, bias of first 2 s", fs.rms_deg,
-                  fs.max_deg, fs.rms_deg / floor.rms_deg);
+      const WindowStats fs =
+          windows(r,
+                  track(r,
+                        [&](size_t k, const Quat& q, double dt) {
+                          return integrate_exact(q, r.samples[k].gyro_rad_s - first2, dt);
+                        }),
+                  2.0, 5.0, 1.0);
+      std::printf("  %-28s RMS %.4f deg  max %.4f deg  ratio %.3f\n", "exact, bias of first 2 s",
+                  fs.rms_deg, fs.max_deg, fs.rms_deg / floor.rms_deg);
       for (const Method& m : methods) {
         OrientationEstimatorSettings s = defaults;
         s.bias.enabled = m.bias_estimator;
@@ -158,11 +172,13 @@ int main(int argc, char** argv) {
         const double ratio = w.rms_deg / floor.rms_deg;
         const bool ok = !m.checked || ratio <= target;
         pass = pass && ok;
-        std::printf("  %-28s RMS %.4f deg  max %.4f deg  ratio %.3f%s\n", m.name, w.rms_deg, w.max_deg, ratio,
+        std::printf("  %-28s RMS %.4f deg  max %.4f deg  ratio %.3f%s\n", m.name, w.rms_deg,
+                    w.max_deg, ratio,
                     m.checked ? (ok ? "  (target met)" : "  (TARGET MISSED)") : "");
       }
     }
   }
-  std::printf("\n%s: RMS <= %.2f x floor for the checked methods\n", pass ? "PASS" : "FAIL", target);
+  std::printf("\n%s: RMS <= %.2f x floor for the checked methods\n", pass ? "PASS" : "FAIL",
+              target);
   return pass ? 0 : 1;
 }

@@ -35,7 +35,8 @@ const Inputs& inputs() {
     Inputs r;
     for (int i = 0; i < 1024; ++i) {
       r.gyro.emplace_back(1.5 * n(rng), 1.5 * n(rng), 1.5 * n(rng));
-      r.accel.push_back(Vec3(0.3 * n(rng), 0.3 * n(rng), 1.0).normalized() * (kStandardGravity + 0.05 * n(rng)));
+      r.accel.push_back(Vec3(0.3 * n(rng), 0.3 * n(rng), 1.0).normalized() *
+                        (kStandardGravity + 0.05 * n(rng)));
     }
     return r;
   }();
@@ -56,10 +57,12 @@ void BM_FilterStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, madgwick_step)->Name("filter_step/madgwick");
+BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, madgwick_step)
+    ->Name("filter_step/madgwick");
 BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, test::textbook_madgwick_step)
     ->Name("reference/madgwick_textbook");
-BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step)->Name("filter_step/mahony");
+BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step)
+    ->Name("filter_step/mahony");
 BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, test::textbook_mahony_step)
     ->Name("reference/mahony_textbook");
 
@@ -95,7 +98,8 @@ void BM_Estimator(benchmark::State& state, Integrator kind) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK_CAPTURE(BM_Estimator, exact, Integrator::kExact)->Name("estimator_step/exact+bias");
-BENCHMARK_CAPTURE(BM_Estimator, madgwick, Integrator::kMadgwick)->Name("estimator_step/madgwick+bias");
+BENCHMARK_CAPTURE(BM_Estimator, madgwick, Integrator::kMadgwick)
+    ->Name("estimator_step/madgwick+bias");
 BENCHMARK_CAPTURE(BM_Estimator, mahony, Integrator::kMahony)->Name("estimator_step/mahony+bias");
 BENCHMARK_CAPTURE(BM_Estimator, ekf, Integrator::kEkf)->Name("estimator_step/ekf+bias");
 
@@ -103,7 +107,8 @@ BENCHMARK_CAPTURE(BM_Estimator, ekf, Integrator::kEkf)->Name("estimator_step/ekf
 void BM_ReferenceFloatEuler(benchmark::State& state) {
   const Inputs& in = inputs();
   std::vector<std::array<float, 3>> omega(in.gyro.size());
-  for (size_t k = 0; k < omega.size(); ++k) omega[k] = {float(in.gyro[k].x()), float(in.gyro[k].y()), float(in.gyro[k].z())};
+  for (size_t k = 0; k < omega.size(); ++k)
+    omega[k] = {float(in.gyro[k].x()), float(in.gyro[k].y()), float(in.gyro[k].z())};
   bench::QuatF q{1, 0, 0, 0};
   size_t i = 0;
   for (auto _ : state) {

@@ -73,26 +73,31 @@ double percentile(std::vector<int64_t> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bench_latency: IMU sample → SETPOINT latency of forearm-acquire + forearm-track", "bench_latency"};
+  CLI::App app{"bench_latency: IMU sample → SETPOINT latency of forearm-acquire + forearm-track",
+               "bench_latency"};
   app.footer("Example:\n  bench_latency --duration 60 --rate 1000 --out latency.json\n");
   double duration = 60, rate = 1000;
   std::string out_path, bin_dir = FOREARM_BIN_DIR;
   app.add_option("--duration", duration, "seconds of streaming")->capture_default_str();
   app.add_option("--rate", rate, "IMU rate, Hz")->capture_default_str();
   app.add_option("--out", out_path, "write the figures as JSON here");
-  app.add_option("--bin-dir", bin_dir, "where forearm-acquire and forearm-track are")->capture_default_str();
+  app.add_option("--bin-dir", bin_dir, "where forearm-acquire and forearm-track are")
+      ->capture_default_str();
   int nice = -5;
-  app.add_option("--nice", nice, "priority of the two nodes (forearm-lab uses -5)")->capture_default_str();
+  app.add_option("--nice", nice, "priority of the two nodes (forearm-lab uses -5)")
+      ->capture_default_str();
   bool full_stack = false;
   std::string filter = "ekf";
   app.add_flag("--full-stack", full_stack,
-               "the tracker as in a study: aided filter + bias estimation, second-order prosthesis, control active");
+               "the tracker as in a study: aided filter + bias estimation, second-order "
+               "prosthesis, control active");
   app.add_option("--filter", filter, "with --full-stack: madgwick | mahony | ekf")
       ->capture_default_str()
       ->check(CLI::IsMember({"madgwick", "mahony", "ekf"}));
   CLI11_PARSE(app, argc, argv);
 
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(9000 + getpid() % 500) + "?ttl=0";
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(9000 + getpid() % 500) + "?ttl=0";
   const std::string prefix = "BENCH" + std::to_string(getpid()) + "_";
   auto lcm = bus::open_lcm(url);
   Collector c;
@@ -104,25 +109,29 @@ int main(int argc, char** argv) {
   bus::install_shutdown_handler();
   // The nodes run at the priority forearm-lab gives them (nice −5 where permitted), so the figures
   // describe a lab session; --nice 0 measures them as plain processes.
-  std::vector<std::string> track_argv = {bin_dir + "/forearm-track", "--lcm-url=" + url, "--channel-prefix=" + prefix};
+  std::vector<std::string> track_argv = {bin_dir + "/forearm-track", "--lcm-url=" + url,
+                                         "--channel-prefix=" + prefix};
   if (full_stack) {
     // Bias estimation is on unless --no-bias-estimation; the joint model is the physical wrist's
     // of §7: a 3-Hz second-order lag with a 300 °/s speed limit.
-    for (const char* a : {"--filter", filter.c_str(), "--prosthesis", "second-order", "--prosthesis-hz", "3",
-                          "--prosthesis-max-speed-deg-s", "300"})
+    for (const char* a : {"--filter", filter.c_str(), "--prosthesis", "second-order",
+                          "--prosthesis-hz", "3", "--prosthesis-max-speed-deg-s", "300"})
       track_argv.push_back(a);
   }
   lab::ChildProcess track("track", track_argv, out_mutex, nice);
   usleep(500000);  // the tracker subscribes before the first sample
   std::printf("bench_latency: %.0f s at %.0f Hz, tracker %s ...\n", duration, rate,
-              full_stack ? ("full stack (" + filter + " + bias estimation, second-order prosthesis, control active)").c_str()
+              full_stack ? ("full stack (" + filter +
+                            " + bias estimation, second-order prosthesis, control active)")
+                               .c_str()
                          : "defaults (euler, control off)");
   std::fflush(stdout);
-  lab::ChildProcess acquire("acquire",
-                            {bin_dir + "/forearm-acquire", "--lcm-url=" + url, "--channel-prefix=" + prefix,
-                             "--rate", fmt::format("{}", rate), "--duration", fmt::format("{}", duration),
-                             "--motion-duration", fmt::format("{}", duration), "--rest", "0.5"},
-                            out_mutex, nice);
+  lab::ChildProcess acquire(
+      "acquire",
+      {bin_dir + "/forearm-acquire", "--lcm-url=" + url, "--channel-prefix=" + prefix, "--rate",
+       fmt::format("{}", rate), "--duration", fmt::format("{}", duration), "--motion-duration",
+       fmt::format("{}", duration), "--rest", "0.5"},
+      out_mutex, nice);
   const int64_t deadline = bus::monotonic_ns() + int64_t((duration + 10) * 1e9);
   int64_t next_activate = bus::monotonic_ns();
   while (!c.finished && !bus::shutdown_requested() && bus::monotonic_ns() < deadline) {
@@ -142,30 +151,43 @@ int main(int argc, char** argv) {
 
   const int64_t drops = c.published >= 0 ? c.published - int64_t(c.seen.size()) : -1;
   const double p50 = percentile(c.loop_us, 50), p99 = percentile(c.loop_us, 99);
-  const double mx = c.loop_us.empty() ? NAN : double(*std::max_element(c.loop_us.begin(), c.loop_us.end()));
+  const double mx =
+      c.loop_us.empty() ? NAN : double(*std::max_element(c.loop_us.begin(), c.loop_us.end()));
   const double hop50 = percentile(c.hop_us, 50), hop99 = percentile(c.hop_us, 99);
-  std::printf("IMU publish -> SETPOINT received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, %lld dropped\n",
-              p50, p99, mx, (long long)c.seen.size(), (long long)drops);
-  std::printf("reference, one LCM hop (IMU publish -> received): p50 %.0f us, p99 %.0f us\n", hop50, hop99);
+  std::printf(
+      "IMU publish -> SETPOINT received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, %lld "
+      "dropped\n",
+      p50, p99, mx, (long long)c.seen.size(), (long long)drops);
+  std::printf("reference, one LCM hop (IMU publish -> received): p50 %.0f us, p99 %.0f us\n", hop50,
+              hop99);
   const double active_share = c.seen.empty() ? 0.0 : double(c.active) / double(c.seen.size());
-  if (full_stack) std::printf("control active in %.1f %% of the set-points\n", 100.0 * active_share);
+  if (full_stack)
+    std::printf("control active in %.1f %% of the set-points\n", 100.0 * active_share);
   // Publish-time jitter against the schedule, anchored at the earliest-published sample so that
   // only lateness counts (the pacing never publishes early).
   std::vector<int64_t> jitter_us;
   const double period_us = 1e6 / rate;
   double offset = INFINITY;
-  for (size_t k = 0; k < c.publish_utime.size(); ++k) offset = std::min(offset, c.publish_utime[k] - k * period_us);
-  for (size_t k = 0; k < c.publish_utime.size(); ++k) jitter_us.push_back(int64_t(c.publish_utime[k] - k * period_us - offset));
+  for (size_t k = 0; k < c.publish_utime.size(); ++k)
+    offset = std::min(offset, c.publish_utime[k] - k * period_us);
+  for (size_t k = 0; k < c.publish_utime.size(); ++k)
+    jitter_us.push_back(int64_t(c.publish_utime[k] - k * period_us - offset));
   const double j50 = percentile(jitter_us, 50), j99 = percentile(jitter_us, 99);
-  const double jmax = jitter_us.empty() ? NAN : double(*std::max_element(jitter_us.begin(), jitter_us.end()));
-  std::printf("source soak: %lld IMU samples, %lld gaps seen by a subscriber; publish-time jitter p50 %.0f us, p99 %.0f us, max %.0f us\n",
-              (long long)c.publish_utime.size(), (long long)c.imu_gaps, j50, j99, jmax);
+  const double jmax =
+      jitter_us.empty() ? NAN : double(*std::max_element(jitter_us.begin(), jitter_us.end()));
+  std::printf(
+      "source soak: %lld IMU samples, %lld gaps seen by a subscriber; publish-time jitter p50 %.0f "
+      "us, p99 %.0f us, max %.0f us\n",
+      (long long)c.publish_utime.size(), (long long)c.imu_gaps, j50, j99, jmax);
   if (!out_path.empty()) {
     std::ofstream(out_path) << fmt::format(
-        "{{\"full_stack\": {}, \"filter\": \"{}\", \"active_share\": {}, \"rate_hz\": {}, \"duration_s\": {}, \"samples\": {}, \"dropped\": {}, \"loop_p50_us\": {}, "
+        "{{\"full_stack\": {}, \"filter\": \"{}\", \"active_share\": {}, \"rate_hz\": {}, "
+        "\"duration_s\": {}, \"samples\": {}, \"dropped\": {}, \"loop_p50_us\": {}, "
         "\"loop_p99_us\": {}, \"loop_max_us\": {}, \"hop_p50_us\": {}, \"hop_p99_us\": {}, "
-        "\"imu_gaps\": {}, \"publish_jitter_p50_us\": {}, \"publish_jitter_p99_us\": {}, \"publish_jitter_max_us\": {}}}\n",
-        full_stack, full_stack ? filter : "euler", active_share, rate, duration, c.seen.size(), drops, p50, p99, mx, hop50, hop99, c.imu_gaps, j50, j99, jmax);
+        "\"imu_gaps\": {}, \"publish_jitter_p50_us\": {}, \"publish_jitter_p99_us\": {}, "
+        "\"publish_jitter_max_us\": {}}}\n",
+        full_stack, full_stack ? filter : "euler", active_share, rate, duration, c.seen.size(),
+        drops, p50, p99, mx, hop50, hop99, c.imu_gaps, j50, j99, jmax);
   }
   return drops == 0 && c.imu_gaps == 0 ? 0 : 1;
 }

@@ -41,27 +41,35 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bench_lsl_out: SETPOINT on LCM -> LSL inlet latency through forearm-lsl-out", "bench_lsl_out"};
+  CLI::App app{"bench_lsl_out: SETPOINT on LCM -> LSL inlet latency through forearm-lsl-out",
+               "bench_lsl_out"};
   app.footer("Example:\n  bench_lsl_out --duration 60 --rate 1000 --out lsl_out.json\n");
   double duration = 60, rate = 1000;
   std::string out_path, bin_dir = FOREARM_BIN_DIR;
-  app.add_option("--duration", duration, "seconds of set-points")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
-  app.add_option("--rate", rate, "set-points per second")->capture_default_str()->check(CLI::Range(1.0, 5000.0));
+  app.add_option("--duration", duration, "seconds of set-points")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 3600.0));
+  app.add_option("--rate", rate, "set-points per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 5000.0));
   app.add_option("--out", out_path, "write the figures as JSON here");
   app.add_option("--bin-dir", bin_dir, "where forearm-lsl-out is")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   test::use_machine_scope_lsl("bench_lsl_out");
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(9500 + getpid() % 400) + "?ttl=0";
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(9500 + getpid() % 400) + "?ttl=0";
   const std::string prefix = "BENCHLSL" + std::to_string(getpid()) + "_";
   auto lcm = bus::open_lcm(url);
   std::mutex out_mutex;
-  lab::ChildProcess node("lsl-out", {bin_dir + "/forearm-lsl-out", "--lcm-url=" + url, "--channel-prefix=" + prefix,
-                                     "--no-orientation"},
+  lab::ChildProcess node("lsl-out",
+                         {bin_dir + "/forearm-lsl-out", "--lcm-url=" + url,
+                          "--channel-prefix=" + prefix, "--no-orientation"},
                          out_mutex);
   const auto found = lsl::resolve("name='" + prefix + "forearm-setpoints'", 10.0);
   if (found.size() != 1) {
-    std::fprintf(stderr, "bench_lsl_out: error: forearm-lsl-out's set-point outlet did not appear\n");
+    std::fprintf(stderr,
+                 "bench_lsl_out: error: forearm-lsl-out's set-point outlet did not appear\n");
     return 1;
   }
   lsl::Inlet inlet(found[0]);
@@ -89,7 +97,8 @@ int main(int argc, char** argv) {
   });
 
   std::vector<setpoint_t> sent;
-  const int64_t n = int64_t(duration * rate), period_ns = int64_t(1e9 / rate), start = bus::monotonic_ns();
+  const int64_t n = int64_t(duration * rate), period_ns = int64_t(1e9 / rate),
+                start = bus::monotonic_ns();
   sent.reserve(size_t(n));
   for (int64_t k = 0; k < n; ++k) {
     bus::sleep_until_monotonic_ns(start + k * period_ns);
@@ -131,13 +140,18 @@ int main(int argc, char** argv) {
   }
   const int64_t lost = int64_t(sent.size()) - int64_t(stamps.size());
   const double p50 = percentile(latency_ms, 50), p99 = percentile(latency_ms, 99);
-  const double mx = latency_ms.empty() ? NAN : *std::max_element(latency_ms.begin(), latency_ms.end());
-  std::printf("SETPOINT (LCM) -> LSL inlet through forearm-lsl-out, %.0f Hz for %.0f s: %zu set-points, %lld lost, "
-              "%lld exact (values, stamp within 10 us); latency p50 %.2f ms, p99 %.2f ms, max %.2f ms (0.1 ms polls)\n",
-              rate, duration, sent.size(), (long long)lost, (long long)exact, p50, p99, mx);
+  const double mx =
+      latency_ms.empty() ? NAN : *std::max_element(latency_ms.begin(), latency_ms.end());
+  std::printf(
+      "SETPOINT (LCM) -> LSL inlet through forearm-lsl-out, %.0f Hz for %.0f s: %zu set-points, "
+      "%lld lost, "
+      "%lld exact (values, stamp within 10 us); latency p50 %.2f ms, p99 %.2f ms, max %.2f ms (0.1 "
+      "ms polls)\n",
+      rate, duration, sent.size(), (long long)lost, (long long)exact, p50, p99, mx);
   if (!out_path.empty()) {
     std::ofstream(out_path) << fmt::format(
-        "{{\"rate_hz\": {}, \"duration_s\": {}, \"setpoints\": {}, \"lost\": {}, \"exact\": {}, \"latency_p50_ms\": {}, "
+        "{{\"rate_hz\": {}, \"duration_s\": {}, \"setpoints\": {}, \"lost\": {}, \"exact\": {}, "
+        "\"latency_p50_ms\": {}, "
         "\"latency_p99_ms\": {}, \"latency_max_ms\": {}}}\n",
         rate, duration, sent.size(), lost, exact, p50, p99, mx);
   }

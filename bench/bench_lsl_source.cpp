@@ -74,8 +74,11 @@ struct Figures {
   int64_t received = 0, lost = 0;
 };
 
-Figures run(const std::string& kind, double duration, double rate, const std::string& bin_dir, int nice) {
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(9500 + getpid() % 400 + (kind == "lsl" ? 0 : 1)) + "?ttl=0";
+Figures run(const std::string& kind, double duration, double rate, const std::string& bin_dir,
+            int nice) {
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(9500 + getpid() % 400 + (kind == "lsl" ? 0 : 1)) +
+      "?ttl=0";
   const std::string prefix = "BENCHLSL" + std::to_string(getpid()) + "_" + kind + "_";
   auto lcm = bus::open_lcm(url);
   Collector c;
@@ -83,20 +86,24 @@ Figures run(const std::string& kind, double duration, double rate, const std::st
   bus::subscribe(*lcm, prefix + "ACQUIRE_STATUS", &Collector::on_status, &c);
   std::mutex out_mutex;
   std::unique_ptr<lab::ChildProcess> device;
-  std::vector<std::string> acquire_argv = {bin_dir + "/forearm-acquire", "--lcm-url=" + url, "--channel-prefix=" + prefix};
+  std::vector<std::string> acquire_argv = {bin_dir + "/forearm-acquire", "--lcm-url=" + url,
+                                           "--channel-prefix=" + prefix};
   const int64_t count = int64_t(std::llround(duration * rate));
   if (kind == "lsl") {
     device = std::make_unique<lab::ChildProcess>(
         "device",
-        std::vector<std::string>{bin_dir + "/forearm-lsl-device", "--name", "BenchIMU", "--rate", fmt::format("{}", rate),
-                                 "--count", std::to_string(count), "--wait-consumer", "20"},
+        std::vector<std::string>{bin_dir + "/forearm-lsl-device", "--name", "BenchIMU", "--rate",
+                                 fmt::format("{}", rate), "--count", std::to_string(count),
+                                 "--wait-consumer", "20"},
         out_mutex, nice);
-    for (const char* a : {"--source", "lsl", "--lsl-imu", "name='BenchIMU'"}) acquire_argv.push_back(a);
+    for (const char* a : {"--source", "lsl", "--lsl-imu", "name='BenchIMU'"})
+      acquire_argv.push_back(a);
     acquire_argv.push_back("--duration");
     acquire_argv.push_back(fmt::format("{}", duration + 4));
   } else {
-    for (const std::string& a : {std::string("--rate"), fmt::format("{}", rate), std::string("--duration"),
-                                 fmt::format("{}", duration), std::string("--motion-duration"), fmt::format("{}", duration)})
+    for (const std::string& a : {std::string("--rate"), fmt::format("{}", rate),
+                                 std::string("--duration"), fmt::format("{}", duration),
+                                 std::string("--motion-duration"), fmt::format("{}", duration)})
       acquire_argv.push_back(a);
   }
   lab::ChildProcess acquire("acquire", acquire_argv, out_mutex, nice);
@@ -124,7 +131,9 @@ Figures run(const std::string& kind, double duration, double rate, const std::st
   Figures f;
   f.p50 = percentile(c.latency_us, 50);
   f.p99 = percentile(c.latency_us, 99);
-  f.max = c.latency_us.empty() ? NAN : double(*std::max_element(c.latency_us.begin(), c.latency_us.end()));
+  f.max = c.latency_us.empty()
+              ? NAN
+              : double(*std::max_element(c.latency_us.begin(), c.latency_us.end()));
   f.received = int64_t(c.counters.size());
   const int64_t expected = kind == "lsl" ? count : c.published;
   f.lost = expected - f.received;
@@ -135,7 +144,9 @@ Figures run(const std::string& kind, double duration, double rate, const std::st
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bench_lsl_source: LSL sample -> IMU message latency and CPU of forearm-acquire --source lsl", "bench_lsl_source"};
+  CLI::App app{
+      "bench_lsl_source: LSL sample -> IMU message latency and CPU of forearm-acquire --source lsl",
+      "bench_lsl_source"};
   app.footer("Example:\n  bench_lsl_source --duration 60 --rate 1000 --out lsl_source.json\n");
   double duration = 60, rate = 1000;
   std::string out_path, bin_dir = FOREARM_BIN_DIR;
@@ -143,35 +154,46 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "seconds of streaming")->capture_default_str();
   app.add_option("--rate", rate, "IMU rate, Hz")->capture_default_str();
   app.add_option("--out", out_path, "write the figures as JSON here");
-  app.add_option("--bin-dir", bin_dir, "where forearm-acquire and forearm-lsl-device are")->capture_default_str();
-  app.add_option("--nice", nice, "priority of the nodes (forearm-lab uses -5)")->capture_default_str();
+  app.add_option("--bin-dir", bin_dir, "where forearm-acquire and forearm-lsl-device are")
+      ->capture_default_str();
+  app.add_option("--nice", nice, "priority of the nodes (forearm-lab uses -5)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   // LSL on this machine only, in a session of this run's own.
   const std::string cfg = "/tmp/forearm-bench-lsl-" + std::to_string(getpid()) + ".cfg";
-  std::ofstream(cfg) << "[ports]\nIPv6 = disable\n[multicast]\nResolveScope = machine\n[tuning]\nMulticastMinRTT = 0.05\n"
-                        "[lab]\nKnownPeers = {127.0.0.1}\nSessionID = bench-lsl-" << getpid() << "\n[log]\nlevel = -2\n";
+  std::ofstream(cfg) << "[ports]\nIPv6 = disable\n[multicast]\nResolveScope = "
+                        "machine\n[tuning]\nMulticastMinRTT = 0.05\n"
+                        "[lab]\nKnownPeers = {127.0.0.1}\nSessionID = bench-lsl-"
+                     << getpid() << "\n[log]\nlevel = -2\n";
   setenv("LSLAPICFG", cfg.c_str(), 1);
   bus::install_shutdown_handler();
 
-  std::printf("bench_lsl_source: %.0f s at %.0f Hz, LSL source then simulator ...\n", duration, rate);
+  std::printf("bench_lsl_source: %.0f s at %.0f Hz, LSL source then simulator ...\n", duration,
+              rate);
   std::fflush(stdout);
   const Figures lsl = run("lsl", duration, rate, bin_dir, nice);
   const Figures sim = run("sim", duration, rate, bin_dir, nice);
   std::remove(cfg.c_str());
-  std::printf("LSL sample -> IMU message received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, %lld lost; "
-              "forearm-acquire CPU %.1f %% of a core\n",
-              lsl.p50, lsl.p99, lsl.max, (long long)lsl.received, (long long)lsl.lost, 100 * lsl.cpu_share);
-  std::printf("simulator: IMU publish -> received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, %lld lost; "
-              "forearm-acquire CPU %.1f %% of a core\n",
-              sim.p50, sim.p99, sim.max, (long long)sim.received, (long long)sim.lost, 100 * sim.cpu_share);
+  std::printf(
+      "LSL sample -> IMU message received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, "
+      "%lld lost; "
+      "forearm-acquire CPU %.1f %% of a core\n",
+      lsl.p50, lsl.p99, lsl.max, (long long)lsl.received, (long long)lsl.lost, 100 * lsl.cpu_share);
+  std::printf(
+      "simulator: IMU publish -> received: p50 %.0f us, p99 %.0f us, max %.0f us; %lld samples, "
+      "%lld lost; "
+      "forearm-acquire CPU %.1f %% of a core\n",
+      sim.p50, sim.p99, sim.max, (long long)sim.received, (long long)sim.lost, 100 * sim.cpu_share);
   if (!out_path.empty()) {
     std::ofstream(out_path) << fmt::format(
-        "{{\"rate_hz\": {}, \"duration_s\": {}, \"lsl\": {{\"p50_us\": {}, \"p99_us\": {}, \"max_us\": {}, \"samples\": {}, "
-        "\"lost\": {}, \"cpu_share\": {}}}, \"sim\": {{\"p50_us\": {}, \"p99_us\": {}, \"max_us\": {}, \"samples\": {}, "
+        "{{\"rate_hz\": {}, \"duration_s\": {}, \"lsl\": {{\"p50_us\": {}, \"p99_us\": {}, "
+        "\"max_us\": {}, \"samples\": {}, "
+        "\"lost\": {}, \"cpu_share\": {}}}, \"sim\": {{\"p50_us\": {}, \"p99_us\": {}, \"max_us\": "
+        "{}, \"samples\": {}, "
         "\"lost\": {}, \"cpu_share\": {}}}}}\n",
-        rate, duration, lsl.p50, lsl.p99, lsl.max, lsl.received, lsl.lost, lsl.cpu_share, sim.p50, sim.p99, sim.max,
-        sim.received, sim.lost, sim.cpu_share);
+        rate, duration, lsl.p50, lsl.p99, lsl.max, lsl.received, lsl.lost, lsl.cpu_share, sim.p50,
+        sim.p99, sim.max, sim.received, sim.lost, sim.cpu_share);
   }
   return lsl.lost == 0 && sim.lost == 0 ? 0 : 1;
 }

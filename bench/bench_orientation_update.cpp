@@ -42,7 +42,8 @@ BENCHMARK_TEMPLATE(BM_OrientationUpdate, Integrator::kExact)->Name("orientation_
 void BM_ReferenceFloatEuler(benchmark::State& state) {
   const std::vector<Vec3> omega64 = rates();
   std::vector<std::array<float, 3>> omega(omega64.size());
-  for (size_t k = 0; k < omega.size(); ++k) omega[k] = {float(omega64[k].x()), float(omega64[k].y()), float(omega64[k].z())};
+  for (size_t k = 0; k < omega.size(); ++k)
+    omega[k] = {float(omega64[k].x()), float(omega64[k].y()), float(omega64[k].z())};
   bench::QuatF q{1, 0, 0, 0};
   size_t i = 0;
   for (auto _ : state) {

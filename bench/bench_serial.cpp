@@ -65,11 +65,16 @@ bool wait_for_request(int master, double timeout_s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bench_serial: serial link throughput through a pty into forearm-acquire", "bench_serial"};
+  CLI::App app{"bench_serial: serial link throughput through a pty into forearm-acquire",
+               "bench_serial"};
   app.footer("Example:\n  build/bench/bench_serial --rate 1000 --duration 10\n");
   double rate = 1000, duration = 10;
-  app.add_option("--rate", rate, "sample frames per second")->capture_default_str()->check(CLI::Range(1.0, 20000.0));
-  app.add_option("--duration", duration, "seconds of streaming")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
+  app.add_option("--rate", rate, "sample frames per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 20000.0));
+  app.add_option("--duration", duration, "seconds of streaming")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 3600.0));
   CLI11_PARSE(app, argc, argv);
 
   int master = -1, slave = -1;
@@ -85,7 +90,8 @@ int main(int argc, char** argv) {
   cfmakeraw(&t);
   tcsetattr(slave, TCSANOW, &t);
 
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(9500 + getpid() % 400) + "?ttl=0";
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(9500 + getpid() % 400) + "?ttl=0";
   const std::string prefix = "BENCHSER_";
   auto lcm = bus::open_lcm(url);
   std::atomic<long long> received{0};
@@ -100,16 +106,18 @@ int main(int argc, char** argv) {
   });
 
   std::mutex output;
-  lab::ChildProcess acquire("acquire",
-                            {std::string(FOREARM_BIN_DIR) + "/forearm-acquire", "--source", "serial", "--port", name,
-                             "--lcm-url", url, "--channel-prefix", prefix},
-                            output);
+  lab::ChildProcess acquire(
+      "acquire",
+      {std::string(FOREARM_BIN_DIR) + "/forearm-acquire", "--source", "serial", "--port", name,
+       "--lcm-url", url, "--channel-prefix", prefix},
+      output);
   if (!wait_for_request(master, 10.0)) {
     std::fprintf(stderr, "bench_serial: error: forearm-acquire did not ask for the device info\n");
     return 1;
   }
   hid::DeviceConfig config;
-  config.odr_hz = uint16_t(std::min(rate, 2000.0));  // the protocol's largest; frames may come faster
+  config.odr_hz =
+      uint16_t(std::min(rate, 2000.0));  // the protocol's largest; frames may come faster
   config.serial = "BENCH-SERIAL";
   const std::vector<uint8_t> info = serial::encode_frame(serial::info_payload(config));
   if (::write(master, info.data(), info.size()) != ssize_t(info.size())) return 1;
@@ -126,7 +134,8 @@ int main(int argc, char** argv) {
   const double cpu0 = cpu_seconds(acquire.pid());
   const auto start = Clock::now();
   for (long long k = 0; k < n; ++k) {
-    std::this_thread::sleep_until(start + std::chrono::nanoseconds((long long)(1e9 * double(k) / rate)));
+    std::this_thread::sleep_until(start +
+                                  std::chrono::nanoseconds((long long)(1e9 * double(k) / rate)));
     hid::RawSample s;
     s.counter = uint16_t(k);
     s.timestamp_us = uint32_t(double(k) * 1e6 / rate);
@@ -148,10 +157,12 @@ int main(int argc, char** argv) {
   listener.join();
   drain.join();
   std::printf("serial link through a pty, %.0f Hz for %.1f s:\n", rate, wall);
-  std::printf("  sent      %lld samples (%.0f samples/s), %lld bytes (%.0f bytes/s, %.1f bytes/frame)\n", n,
-              double(n) / wall, bytes, double(bytes) / wall, double(bytes) / double(n));
-  std::printf("  received  %lld IMU messages on LCM (%.0f samples/s, %lld lost)\n", (long long)received,
-              double(received) / wall, n - (long long)received);
-  std::printf("  forearm-acquire CPU %.2f s user+system = %.1f %% of one core\n", cpu, 100.0 * cpu / wall);
+  std::printf(
+      "  sent      %lld samples (%.0f samples/s), %lld bytes (%.0f bytes/s, %.1f bytes/frame)\n", n,
+      double(n) / wall, bytes, double(bytes) / wall, double(bytes) / double(n));
+  std::printf("  received  %lld IMU messages on LCM (%.0f samples/s, %lld lost)\n",
+              (long long)received, double(received) / wall, n - (long long)received);
+  std::printf("  forearm-acquire CPU %.2f s user+system = %.1f %% of one core\n", cpu,
+              100.0 * cpu / wall);
   return received == n ? 0 : 1;
 }

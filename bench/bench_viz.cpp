@@ -37,7 +37,8 @@ Figures time_frames(int frames, const std::function<void(int)>& frame, const GlF
     const auto t0 = std::chrono::steady_clock::now();
     frame(i);
     gl.Finish();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(ms.begin(), ms.end());
   return {ms[ms.size() / 2], ms[ms.size() * 9 / 10], ms.back()};
@@ -70,29 +71,36 @@ int main(int argc, char** argv) {
 
   ProsthesisSceneState ps;
   ps.status_detail = "prosthesis run 1 trial 3/20: running 3.2 s";
-  const Figures p = time_frames(frames, [&](int i) {
-    ps.phi_rad = moving_phi(i);
-    prosthesis.draw_3d(ps, width, height);
-    batch.clear();
-    build_prosthesis_overlay(ps, width, height, batch);
-    renderer.draw_overlay(batch, width, height);
-  }, gl);
+  const Figures p = time_frames(
+      frames,
+      [&](int i) {
+        ps.phi_rad = moving_phi(i);
+        prosthesis.draw_3d(ps, width, height);
+        batch.clear();
+        build_prosthesis_overlay(ps, width, height, batch);
+        renderer.draw_overlay(batch, width, height);
+      },
+      gl);
   const std::size_t triangles = prosthesis.model().socket.triangle_count() +
                                 prosthesis.model().rotator.triangle_count() +
                                 2 * prosthesis.model().hand.triangle_count();
 
   CursorSceneState cs;
   cs.status_detail = "cursor run 1 trial 3/30: running 3.2 s";
-  const Figures c = time_frames(frames, [&](int i) {
-    cs.cursor_rad = moving_phi(i);
-    batch.clear();
-    build_cursor_scene(cs, width, height, batch);
-    renderer.draw_frame(batch, width, height, kCursorBackgroundColour);
-  }, gl);
+  const Figures c = time_frames(
+      frames,
+      [&](int i) {
+        cs.cursor_rad = moving_phi(i);
+        batch.clear();
+        build_cursor_scene(cs, width, height, batch);
+        renderer.draw_frame(batch, width, height, kCursorBackgroundColour);
+      },
+      gl);
 
-  std::printf("prosthesis %dx%d (%zu triangles incl. target): median %.2f ms, p90 %.2f ms, max "
-              "%.2f ms (target <= 8 ms)\n",
-              width, height, triangles, p.median_ms, p.p90_ms, p.max_ms);
+  std::printf(
+      "prosthesis %dx%d (%zu triangles incl. target): median %.2f ms, p90 %.2f ms, max "
+      "%.2f ms (target <= 8 ms)\n",
+      width, height, triangles, p.median_ms, p.p90_ms, p.max_ms);
   std::printf("cursor     %dx%d: median %.2f ms, p90 %.2f ms, max %.2f ms\n", width, height,
               c.median_ms, c.p90_ms, c.max_ms);
   if (!out.empty()) {

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   }
   for (int i = 1; i < argc; ++i) {
     std::ifstream in(argv[i], std::ios::binary);
-    const std::vector<uint8_t> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::vector<uint8_t> buf((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
     LLVMFuzzerTestOneInput(buf.data(), buf.size());
   }
   return 0;

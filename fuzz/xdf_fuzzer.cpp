@@ -30,17 +30,23 @@ std::string chunk(uint16_t tag, const std::string& content) {
   return out + content;
 }
 
-std::string id(uint32_t v) { return std::string{char(v), char(v >> 8), char(v >> 16), char(v >> 24)}; }
+std::string id(uint32_t v) {
+  return std::string{char(v), char(v >> 8), char(v >> 16), char(v >> 24)};
+}
 
 const std::string& prologue() {
   static const std::string p =
       "XDF:" + chunk(1, "<?xml version=\"1.0\"?><info><version>1.0</version></info>") +
-      chunk(2, id(1) + "<info><name>ArmIMU</name><type>IMU</type><channel_count>6</channel_count>"
-                       "<nominal_srate>100</nominal_srate><channel_format>float32</channel_format>"
-                       "<desc><channels><channel><label>gx</label><unit>rad/s</unit></channel></channels>"
-                       "</desc></info>") +
-      chunk(2, id(2) + "<info><name>M</name><type>Markers</type><channel_count>1</channel_count>"
-                       "<nominal_srate>0</nominal_srate><channel_format>string</channel_format></info>");
+      chunk(2,
+            id(1) +
+                "<info><name>ArmIMU</name><type>IMU</type><channel_count>6</channel_count>"
+                "<nominal_srate>100</nominal_srate><channel_format>float32</channel_format>"
+                "<desc><channels><channel><label>gx</label><unit>rad/s</unit></channel></channels>"
+                "</desc></info>") +
+      chunk(2,
+            id(2) +
+                "<info><name>M</name><type>Markers</type><channel_count>1</channel_count>"
+                "<nominal_srate>0</nominal_srate><channel_format>string</channel_format></info>");
   return p;
 }
 

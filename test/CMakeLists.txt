@@ -62,3 +62,12 @@ add_test(NAME layering_finds_violations COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_C
 set_tests_properties(layering_finds_violations PROPERTIES
   PASS_REGULAR_EXPRESSION "src/stray/: a folder that is no declared library.*src/low/other.hpp: includes #include \"high/high.hpp\", but low may use only: low.*src/low/other.hpp: includes #include <lcm/lcm-cpp.hpp>: bus, GL.*3 layering violation"
   FAIL_REGULAR_EXPRESSION "src/high/")
+
+# The code style (.clang-format): every C/C++ file as clang-format writes it (make format fixes).
+find_program(CLANG_FORMAT clang-format)
+add_test(NAME format COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DCLANG_FORMAT=${CLANG_FORMAT}
+         -P ${CMAKE_SOURCE_DIR}/cmake/check_format.cmake)
+add_test(NAME format_finds_unformatted COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/format
+         -DCLANG_FORMAT=${CLANG_FORMAT} -P ${CMAKE_SOURCE_DIR}/cmake/check_format.cmake)
+set_tests_properties(format_finds_unformatted PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 of 1 files are not in the project's style.*src/unformatted.cpp")

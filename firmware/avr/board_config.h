@@ -37,7 +37,8 @@
     FA_GYRO_RANGE_DPS != 1000 && FA_GYRO_RANGE_DPS != 2000
 #error "FA_GYRO_RANGE_DPS must be 125, 250, 500, 1000 or 2000"
 #endif
-#if FA_ACCEL_RANGE_G != 2 && FA_ACCEL_RANGE_G != 4 && FA_ACCEL_RANGE_G != 8 && FA_ACCEL_RANGE_G != 16
+#if FA_ACCEL_RANGE_G != 2 && FA_ACCEL_RANGE_G != 4 && FA_ACCEL_RANGE_G != 8 && \
+    FA_ACCEL_RANGE_G != 16
 #error "FA_ACCEL_RANGE_G must be 2, 4, 8 or 16"
 #endif
 #if FA_EMG_CHANNELS < 0 || FA_EMG_CHANNELS > 2

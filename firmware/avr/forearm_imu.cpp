@@ -74,7 +74,8 @@ void make_config() {
   g_config.firmware_major = FA_FIRMWARE_MAJOR;
   g_config.firmware_minor = FA_FIRMWARE_MINOR;
   g_config.emg_channels = FA_EMG_CHANNELS;
-  g_config.emg_lsb_nv = FA_EMG_CHANNELS ? fa_adc_lsb_nv(FA_ADC_VREF_MV, 10) : 0;  // the 32u4's 10-bit ADC
+  g_config.emg_lsb_nv =
+      FA_EMG_CHANNELS ? fa_adc_lsb_nv(FA_ADC_VREF_MV, 10) : 0;  // the 32u4's 10-bit ADC
   strncpy(g_config.serial, g_serial, sizeof g_config.serial - 1);
 #if !FA_LINK_SERIAL
   fa_encode_feature_report(g_feature, &g_config);

@@ -9,7 +9,8 @@ uint32_t fa_adc_lsb_nv(uint32_t vref_mv, uint8_t bits) {
   return whole * 1000000ul + (rest * 1000000ul + counts / 2) / counts;
 }
 
-bmx_status fa_board_init(fa_board* b, const bmx_i2c* bus, const fa_config* config, uint32_t now_us) {
+bmx_status fa_board_init(fa_board* b, const bmx_i2c* bus, const fa_config* config,
+                         uint32_t now_us) {
   bmx_settings s;
   bmx_status st;
   if (b->period_us != 0) {

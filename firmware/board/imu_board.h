@@ -36,7 +36,7 @@ typedef struct {
   uint32_t next_due_us;
   uint16_t counter; /* of the next sample */
   fa_sample queue[FA_QUEUE_LENGTH];
-  uint8_t head;  /* oldest queued sample */
+  uint8_t head; /* oldest queued sample */
   uint8_t count;
   uint8_t overflowed; /* since the last report */
   uint32_t samples_lost;
@@ -52,7 +52,8 @@ uint32_t fa_adc_lsb_nv(uint32_t vref_mv, uint8_t bits);
  * board can serve its feature report either way. `board` starts zeroed; called again after the
  * IMU was lost, it moves the counter on by the sample slots of the outage, so counter and clock
  * keep stepping together and the host counts the missing samples. */
-bmx_status fa_board_init(fa_board* board, const bmx_i2c* bus, const fa_config* config, uint32_t now_us);
+bmx_status fa_board_init(fa_board* board, const bmx_i2c* bus, const fa_config* config,
+                         uint32_t now_us);
 
 /* Called as often as the main loop runs: takes the next sample once its time has come. A
  * loop that stalled for whole periods skips their counter values (the host sees the gap). */

@@ -64,11 +64,11 @@ typedef struct {
 
 typedef enum {
   BMX_OK = 0,
-  BMX_BAD_SETTING,     /* a rate or range the chip does not have */
-  BMX_NO_ACCEL,        /* nothing with the accelerometer's chip id at 0x18 or 0x19 */
-  BMX_NO_GYRO,         /* nothing with the gyroscope's chip id at 0x68 or 0x69 */
-  BMX_BUS_ERROR,       /* a transfer was not acknowledged */
-  BMX_VERIFY_FAILED    /* a configuration register did not read back as written */
+  BMX_BAD_SETTING,  /* a rate or range the chip does not have */
+  BMX_NO_ACCEL,     /* nothing with the accelerometer's chip id at 0x18 or 0x19 */
+  BMX_NO_GYRO,      /* nothing with the gyroscope's chip id at 0x68 or 0x69 */
+  BMX_BUS_ERROR,    /* a transfer was not acknowledged */
+  BMX_VERIFY_FAILED /* a configuration register did not read back as written */
 } bmx_status;
 
 typedef struct {

@@ -12,21 +12,23 @@
 
 /* HID 1.11, 6.2.2: short items, tag/type/size byte then data. */
 const uint8_t fa_report_descriptor[FA_REPORT_DESCRIPTOR_SIZE] FA_IN_FLASH = {
-    0x06, 0x00, 0xFF,            /* Usage Page (Vendor Defined 0xFF00) */
-    0x09, 0x01,                  /* Usage (0x01) */
-    0xA1, 0x01,                  /* Collection (Application) */
-    0x15, 0x00,                  /*   Logical Minimum (0) */
-    0x26, 0xFF, 0x00,            /*   Logical Maximum (255) */
-    0x75, 0x08,                  /*   Report Size (8 bits) */
-    0x85, FA_INPUT_REPORT_ID,    /*   Report ID (1) */
-    0x95, 0x3F,                  /*   Report Count (63) */
-    0x09, 0x02,                  /*   Usage (0x02) */
-    0x81, 0x02,                  /*   Input (Data, Variable, Absolute) */
-    0x85, FA_FEATURE_REPORT_ID,  /*   Report ID (2) */
-    0x95, 0x3F,                  /*   Report Count (63) */
-    0x09, 0x03,                  /*   Usage (0x03) */
-    0xB1, 0x02,                  /*   Feature (Data, Variable, Absolute) */
-    0xC0                         /* End Collection */
+    0x06, 0x00,
+    0xFF,       /* Usage Page (Vendor Defined 0xFF00) */
+    0x09, 0x01, /* Usage (0x01) */
+    0xA1, 0x01, /* Collection (Application) */
+    0x15, 0x00, /*   Logical Minimum (0) */
+    0x26, 0xFF,
+    0x00,                       /*   Logical Maximum (255) */
+    0x75, 0x08,                 /*   Report Size (8 bits) */
+    0x85, FA_INPUT_REPORT_ID,   /*   Report ID (1) */
+    0x95, 0x3F,                 /*   Report Count (63) */
+    0x09, 0x02,                 /*   Usage (0x02) */
+    0x81, 0x02,                 /*   Input (Data, Variable, Absolute) */
+    0x85, FA_FEATURE_REPORT_ID, /*   Report ID (2) */
+    0x95, 0x3F,                 /*   Report Count (63) */
+    0x09, 0x03,                 /*   Usage (0x03) */
+    0xB1, 0x02,                 /*   Feature (Data, Variable, Absolute) */
+    0xC0                        /* End Collection */
 };
 
 static void put_u16(uint8_t* p, uint16_t v) {
@@ -86,5 +88,6 @@ void fa_encode_feature_report(uint8_t out[FA_REPORT_SIZE], const fa_config* c) {
   put_u32(out + 12, c->emg_lsb_nv);
   out[16] = c->emg_channels;
   /* The last byte of the field stays 0, so the host always finds the terminating NUL. */
-  for (i = 0; i < FA_SERIAL_SIZE - 1 && c->serial[i] != '\0'; ++i) out[20 + i] = (uint8_t)c->serial[i];
+  for (i = 0; i < FA_SERIAL_SIZE - 1 && c->serial[i] != '\0'; ++i)
+    out[20 + i] = (uint8_t)c->serial[i];
 }

@@ -9,7 +9,8 @@ uint16_t fa_crc16_ccitt_false(const uint8_t* data, uint16_t size) {
   uint8_t b;
   for (i = 0; i < size; ++i) {
     crc ^= (uint16_t)((uint16_t)data[i] << 8);
-    for (b = 0; b < 8; ++b) crc = (crc & 0x8000u) ? (uint16_t)((crc << 1) ^ 0x1021u) : (uint16_t)(crc << 1);
+    for (b = 0; b < 8; ++b)
+      crc = (crc & 0x8000u) ? (uint16_t)((crc << 1) ^ 0x1021u) : (uint16_t)(crc << 1);
   }
   return crc;
 }
@@ -55,7 +56,8 @@ void fa_request_reader_init(fa_request_reader* r) { r->n = 0; }
 
 uint8_t fa_request_reader_feed(fa_request_reader* r, uint8_t byte) {
   /* COBS is one-to-one, so the request (payload 03 01, CRC 0x587D) has one encoding. */
-  static const uint8_t kRequest[5] = {0x05, FA_SERIAL_INFO_REQUEST, FA_PROTOCOL_VERSION, 0x58, 0x7D};
+  static const uint8_t kRequest[5] = {0x05, FA_SERIAL_INFO_REQUEST, FA_PROTOCOL_VERSION, 0x58,
+                                      0x7D};
   uint8_t match;
   if (byte != 0) {
     if (r->n < sizeof r->chunk) r->chunk[r->n] = byte;

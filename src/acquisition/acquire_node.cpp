@@ -33,7 +33,8 @@ class AcquireNode {
     const int64_t status_period_ns = int64_t(s_.status_period_s * 1e9);
     const int64_t end_ns = s_.duration_s > 0 ? start_ns + int64_t(s_.duration_s * 1e9) : INT64_MAX;
     const double rate = source_.rate_hz();
-    const int64_t silent_ns = int64_t(std::max(s_.silent_after_s, rate > 0 ? 5.0 / rate : 0.0) * 1e9);
+    const int64_t silent_ns =
+        int64_t(std::max(s_.silent_after_s, rate > 0 ? 5.0 / rate : 0.0) * 1e9);
     int64_t next_status_ns = start_ns;
     int64_t last_reading_ns = start_ns;
     SourceState state = SourceState::kStreaming;
@@ -41,7 +42,8 @@ class AcquireNode {
     std::vector<SourceReading> batch;
     while (!bus::shutdown_requested()) {
       batch.clear();
-      const int64_t deadline_ns = std::min({next_status_ns, bus::monotonic_ns() + 100000000, end_ns});
+      const int64_t deadline_ns =
+          std::min({next_status_ns, bus::monotonic_ns() + 100000000, end_ns});
       SourceState now_state = source_.read(batch, deadline_ns);
       const int64_t now = bus::monotonic_ns();
       for (const SourceReading& r : batch) publish(r);
@@ -53,13 +55,15 @@ class AcquireNode {
       // A source that says it streams but yields nothing is as good as lost (a board that stopped
       // without a read error): say so, generically, whatever the source.
       if (!batch.empty() || now_state != SourceState::kStreaming) last_reading_ns = now;
-      const bool now_silent = now_state == SourceState::kStreaming && now - last_reading_ns >= silent_ns;
+      const bool now_silent =
+          now_state == SourceState::kStreaming && now - last_reading_ns >= silent_ns;
       if (now_state != state || now_silent != silent || now >= next_status_ns) {
         state = now_state;
         silent = now_silent;
         if (silent) {
           char text[64];
-          std::snprintf(text, sizeof text, "no samples for %.2f s", double(now - last_reading_ns) * 1e-9);
+          std::snprintf(text, sizeof text, "no samples for %.2f s",
+                        double(now - last_reading_ns) * 1e-9);
           publish_status(acquire_status_t::STATE_DEVICE_LOST, text);
         } else {
           publish_status(state == SourceState::kDeviceLost ? acquire_status_t::STATE_DEVICE_LOST
@@ -69,15 +73,16 @@ class AcquireNode {
         next_status_ns = bus::monotonic_ns() + status_period_ns;
       }
     }
-    AcquireNodeReport report{published_, source_.late_wakeups(), double(bus::monotonic_ns() - start_ns) * 1e-9};
+    AcquireNodeReport report{published_, source_.late_wakeups(),
+                             double(bus::monotonic_ns() - start_ns) * 1e-9};
     // The source's last word (e.g. where a damaged recording stopped) goes into the final status.
     const std::string last = source_.message();
     char reached[64];
     std::snprintf(reached, sizeof reached, "--duration %g s reached", s_.duration_s);
     publish_status(acquire_status_t::STATE_FINISHED, bus::shutdown_requested() ? "stopped by signal"
-                                                     : reached_duration       ? reached
-                                                     : last.empty()           ? "source finished"
-                                                                              : last);
+                                                     : reached_duration        ? reached
+                                                     : last.empty()            ? "source finished"
+                                                                               : last);
     return report;
   }
 
@@ -109,7 +114,8 @@ class AcquireNode {
     bus::to_array(r.imu.gyro_rad_s, imu_.gyro_rad_s);
     bus::to_array(r.imu.accel_m_s2, imu_.accel_m_s2);
     imu_.temperature_c = r.imu.temperature_c;
-    imu_.flags = r.flags | (std::isfinite(r.imu.temperature_c) ? imu_sample_t::FLAG_TEMPERATURE_VALID : 0);
+    imu_.flags =
+        r.flags | (std::isfinite(r.imu.temperature_c) ? imu_sample_t::FLAG_TEMPERATURE_VALID : 0);
     if (r.mag_ut) {
       bus::to_array(*r.mag_ut, imu_.mag_ut);
       imu_.flags |= imu_sample_t::FLAG_MAG_VALID;
@@ -163,11 +169,14 @@ class AcquireNode {
 }  // namespace
 
 void add_acquire_node_options(CLI::App& app, AcquireNodeSettings& s) {
-  app.add_option("--duration", s.duration_s, "stop after this many seconds, whatever the source (0: run until stopped or the source ends)")
+  app.add_option("--duration", s.duration_s,
+                 "stop after this many seconds, whatever the source (0: run until stopped or the "
+                 "source ends)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--silent-after", s.silent_after_s,
-                 "report the device lost when a streaming source yields nothing this long (at least 5 sample periods), s")
+                 "report the device lost when a streaming source yields nothing this long (at "
+                 "least 5 sample periods), s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 }

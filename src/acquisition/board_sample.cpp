@@ -4,8 +4,9 @@
 
 namespace forearm {
 
-void append_board_sample(const hid::RawSample& raw, const hid::DeviceConfig& config, hid::SampleClock& clock,
-                         BoardSampleStats& stats, std::vector<SourceReading>& out) {
+void append_board_sample(const hid::RawSample& raw, const hid::DeviceConfig& config,
+                         hid::SampleClock& clock, BoardSampleStats& stats,
+                         std::vector<SourceReading>& out) {
   const hid::Step st = hid::step(clock, raw.counter, raw.timestamp_us, config.odr_hz);
   if (st.kind == hid::StepKind::kDuplicate) {
     ++stats.duplicates;
@@ -34,8 +35,11 @@ void append_board_sample(const hid::RawSample& raw, const hid::DeviceConfig& con
 
 std::vector<std::string> describe(const BoardSampleStats& s) {
   std::vector<std::string> parts;
-  if (s.duplicates > 0) parts.push_back(std::to_string(s.duplicates) + " duplicate samples dropped");
-  if (s.missing > 0) parts.push_back(std::to_string(s.missing) + " samples missing in " + std::to_string(s.gaps) + " gaps");
+  if (s.duplicates > 0)
+    parts.push_back(std::to_string(s.duplicates) + " duplicate samples dropped");
+  if (s.missing > 0)
+    parts.push_back(std::to_string(s.missing) + " samples missing in " + std::to_string(s.gaps) +
+                    " gaps");
   return parts;
 }
 

@@ -23,8 +23,9 @@ struct BoardSampleStats {
 };
 
 // Accounts for one sample and appends its reading to `out`, unless it is a duplicate.
-void append_board_sample(const hid::RawSample& raw, const hid::DeviceConfig& config, hid::SampleClock& clock,
-                         BoardSampleStats& stats, std::vector<SourceReading>& out);
+void append_board_sample(const hid::RawSample& raw, const hid::DeviceConfig& config,
+                         hid::SampleClock& clock, BoardSampleStats& stats,
+                         std::vector<SourceReading>& out);
 
 // The parts of a status message these counts call for ("12 samples missing in 2 gaps"), in order;
 // empty when nothing is worth saying.

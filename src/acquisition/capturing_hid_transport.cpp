@@ -9,7 +9,8 @@ CapturingTransport::CapturingTransport(std::unique_ptr<Transport> inner, const s
 
 int64_t CapturingTransport::now_us() const { return (bus::monotonic_ns() - start_ns_) / 1000; }
 
-std::optional<DeviceInfo> CapturingTransport::open(const DeviceSelector& selector, std::string& error) {
+std::optional<DeviceInfo> CapturingTransport::open(const DeviceSelector& selector,
+                                                   std::string& error) {
   auto d = inner_->open(selector, error);
   if (d && !wrote_device_) {
     writer_.write_device(*d);  // the first device opened; a reconnect reopens the same serial
@@ -26,7 +27,8 @@ ReadStatus CapturingTransport::read(std::vector<uint8_t>& report, int timeout_ms
   return s;
 }
 
-bool CapturingTransport::get_feature_report(uint8_t report_id, std::vector<uint8_t>& report, std::string& error) {
+bool CapturingTransport::get_feature_report(uint8_t report_id, std::vector<uint8_t>& report,
+                                            std::string& error) {
   const bool ok = inner_->get_feature_report(report_id, report, error);
   if (ok && wrote_device_) writer_.write({'F', now_us(), report});
   return ok;

@@ -20,7 +20,8 @@ class CapturingTransport : public Transport {
   }
   std::optional<DeviceInfo> open(const DeviceSelector& selector, std::string& error) override;
   ReadStatus read(std::vector<uint8_t>& report, int timeout_ms) override;
-  bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report, std::string& error) override;
+  bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report,
+                          std::string& error) override;
   void close() override { inner_->close(); }
   bool ended() const override { return inner_->ended(); }
 

@@ -30,7 +30,10 @@ bool parse_hex_id(const std::string& text, uint16_t& out) {
   if (text.empty() || text.size() > 4) return false;
   unsigned v = 0;
   for (char c : text) {
-    int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : (c >= 'A' && c <= 'F') ? c - 'A' + 10 : -1;
+    int d = (c >= '0' && c <= '9')   ? c - '0'
+            : (c >= 'a' && c <= 'f') ? c - 'a' + 10
+            : (c >= 'A' && c <= 'F') ? c - 'A' + 10
+                                     : -1;
     if (d < 0) return false;
     v = v * 16 + unsigned(d);
   }
@@ -42,14 +45,16 @@ bool parse_hex_id(const std::string& text, uint16_t& out) {
 
 Capture read_capture(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open the HID capture '" + path + "': " + std::strerror(errno));
+  if (!in)
+    throw std::runtime_error("cannot open the HID capture '" + path + "': " + std::strerror(errno));
   Capture capture;
   std::string line;
   int line_no = 0;
   bool have_magic = false, have_device = false;
   int64_t last_us = 0;
   const auto bad = [&](const std::string& why) {
-    return std::runtime_error("HID capture '" + path + "' line " + std::to_string(line_no) + ": " + why);
+    return std::runtime_error("HID capture '" + path + "' line " + std::to_string(line_no) + ": " +
+                              why);
   };
   while (std::getline(in, line)) {
     ++line_no;
@@ -59,8 +64,10 @@ Capture read_capture(const std::string& path) {
     if (!(words >> first)) continue;
     if (!have_magic) {
       int version = 0;
-      if (first != "forearm-hid-capture" || !(words >> version)) throw bad("not a forearm HID capture (expected 'forearm-hid-capture 1')");
-      if (version != kCaptureVersion) throw bad("capture version " + std::to_string(version) + " is not supported (expected 1)");
+      if (first != "forearm-hid-capture" || !(words >> version))
+        throw bad("not a forearm HID capture (expected 'forearm-hid-capture 1')");
+      if (version != kCaptureVersion)
+        throw bad("capture version " + std::to_string(version) + " is not supported (expected 1)");
       have_magic = true;
       continue;
     }
@@ -68,14 +75,16 @@ Capture read_capture(const std::string& path) {
       std::string ids, serial;
       if (!(words >> ids >> serial)) throw bad("expected 'device VID:PID SERIAL [PRODUCT]'");
       const size_t colon = ids.find(':');
-      if (colon == std::string::npos || !parse_hex_id(ids.substr(0, colon), capture.device.vendor_id) ||
+      if (colon == std::string::npos ||
+          !parse_hex_id(ids.substr(0, colon), capture.device.vendor_id) ||
           !parse_hex_id(ids.substr(colon + 1), capture.device.product_id)) {
         throw bad("'" + ids + "' is not VID:PID in hex");
       }
       capture.device.serial = serial == "-" ? "" : serial;
       std::string product;
       std::getline(words >> std::ws, product);
-      while (!product.empty() && (product.back() == ' ' || product.back() == '\r')) product.pop_back();
+      while (!product.empty() && (product.back() == ' ' || product.back() == '\r'))
+        product.pop_back();
       capture.device.product = product;
       capture.device.path = path;
       have_device = true;
@@ -87,8 +96,11 @@ Capture read_capture(const std::string& path) {
     if (!have_device) throw bad("a record before the 'device' line");
     CaptureRecord r;
     r.kind = first[0];
-    if (!(words >> r.host_us) || r.host_us < 0) throw bad("expected a host time in µs after '" + first + "'");
-    if (r.host_us < last_us) throw bad("host time " + std::to_string(r.host_us) + " goes back (previous " + std::to_string(last_us) + ")");
+    if (!(words >> r.host_us) || r.host_us < 0)
+      throw bad("expected a host time in µs after '" + first + "'");
+    if (r.host_us < last_us)
+      throw bad("host time " + std::to_string(r.host_us) + " goes back (previous " +
+                std::to_string(last_us) + ")");
     last_us = r.host_us;
     std::string byte;
     while (words >> byte) {
@@ -111,8 +123,11 @@ void write_capture(const std::string& path, const Capture& capture) {
   for (const CaptureRecord& r : capture.records) w.write(r);
 }
 
-CaptureWriter::CaptureWriter(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
-  if (file_ == nullptr) throw std::runtime_error("cannot write the HID capture '" + path + "': " + std::strerror(errno));
+CaptureWriter::CaptureWriter(const std::string& path)
+    : path_(path), file_(std::fopen(path.c_str(), "w")) {
+  if (file_ == nullptr)
+    throw std::runtime_error("cannot write the HID capture '" + path +
+                             "': " + std::strerror(errno));
   std::fprintf(file_, "forearm-hid-capture %d\n", kCaptureVersion);
 }
 

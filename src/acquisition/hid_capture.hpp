@@ -16,8 +16,8 @@ namespace forearm::hid {
 inline constexpr int kCaptureVersion = 1;
 
 struct CaptureRecord {
-  char kind = 'I';          // 'F' feature report read at open, 'I' input report, 'D' disconnected
-  int64_t host_us = 0;      // since the capture began
+  char kind = 'I';      // 'F' feature report read at open, 'I' input report, 'D' disconnected
+  int64_t host_us = 0;  // since the capture began
   std::vector<uint8_t> bytes;
 };
 

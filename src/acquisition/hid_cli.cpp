@@ -13,7 +13,10 @@ bool parse_hex16(const std::string& text, uint16_t& out) {
   if (text.empty() || text.size() > 4) return false;
   unsigned v = 0;
   for (char c : text) {
-    const int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : (c >= 'A' && c <= 'F') ? c - 'A' + 10 : -1;
+    const int d = (c >= '0' && c <= '9')   ? c - '0'
+                  : (c >= 'a' && c <= 'f') ? c - 'a' + 10
+                  : (c >= 'A' && c <= 'F') ? c - 'A' + 10
+                                           : -1;
     if (d < 0) return false;
     v = v * 16 + unsigned(d);
   }
@@ -24,17 +27,23 @@ bool parse_hex16(const std::string& text, uint16_t& out) {
 }  // namespace
 
 void add_hid_options(CLI::App& app, HidCliOptions& o) {
-  app.add_option("--device", o.device, "HID board to open: VID:PID[:SERIAL], hex (with --source hid)")
+  app.add_option("--device", o.device,
+                 "HID board to open: VID:PID[:SERIAL], hex (with --source hid)")
       ->capture_default_str();
-  app.add_option("--hid-capture", o.capture_path, "also write every raw HID report to this capture file");
-  app.add_option("--hid-replay", o.replay_path, "play a HID capture file instead of a plugged-in board");
-  app.add_option("--hid-replay-speed", o.replay_speed, "replay speed factor (0: as fast as possible)")
+  app.add_option("--hid-capture", o.capture_path,
+                 "also write every raw HID report to this capture file");
+  app.add_option("--hid-replay", o.replay_path,
+                 "play a HID capture file instead of a plugged-in board");
+  app.add_option("--hid-replay-speed", o.replay_speed,
+                 "replay speed factor (0: as fast as possible)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--reconnect-initial", o.backoff_initial_s, "first retry after the board is unplugged, s")
+  app.add_option("--reconnect-initial", o.backoff_initial_s,
+                 "first retry after the board is unplugged, s")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 60.0));
-  app.add_option("--reconnect-max", o.backoff_max_s, "longest retry interval (the back-off doubles), s")
+  app.add_option("--reconnect-max", o.backoff_max_s,
+                 "longest retry interval (the back-off doubles), s")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 600.0));
 }
@@ -44,29 +53,38 @@ hid::DeviceSelector parse_device_selector(const std::string& text) {
   const size_t c1 = text.find(':');
   const size_t c2 = c1 == std::string::npos ? std::string::npos : text.find(':', c1 + 1);
   const std::string vid = text.substr(0, c1);
-  const std::string pid = c1 == std::string::npos ? "" : text.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1);
+  const std::string pid =
+      c1 == std::string::npos
+          ? ""
+          : text.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1);
   if (c2 != std::string::npos) s.serial = text.substr(c2 + 1);
   if (!parse_hex16(vid, s.vendor_id) || !parse_hex16(pid, s.product_id) ||
       (c2 != std::string::npos && s.serial.empty())) {
-    throw std::invalid_argument("--device: '" + text + "' is not VID:PID[:SERIAL] with hex ids (e.g. 1209:A055 or 1209:A055:FA055-0001)");
+    throw std::invalid_argument(
+        "--device: '" + text +
+        "' is not VID:PID[:SERIAL] with hex ids (e.g. 1209:A055 or 1209:A055:FA055-0001)");
   }
   return s;
 }
 
 std::string no_device_message(const hid::DeviceSelector& selector) {
-  return "no forearm IMU found (looked for " + to_string(selector) + "); is it plugged in? see docs/hid_protocol.md";
+  return "no forearm IMU found (looked for " + to_string(selector) +
+         "); is it plugged in? see docs/hid_protocol.md";
 }
 
 std::unique_ptr<hid::Transport> make_hid_transport(const HidCliOptions& o) {
   std::unique_ptr<hid::Transport> t =
-      o.replay_path.empty() ? hid::make_hidapi_transport() : hid::make_recorded_transport(o.replay_path, o.replay_speed);
-  if (!o.capture_path.empty()) t = std::make_unique<hid::CapturingTransport>(std::move(t), o.capture_path);
+      o.replay_path.empty() ? hid::make_hidapi_transport()
+                            : hid::make_recorded_transport(o.replay_path, o.replay_speed);
+  if (!o.capture_path.empty())
+    t = std::make_unique<hid::CapturingTransport>(std::move(t), o.capture_path);
   return t;
 }
 
 std::unique_ptr<SampleSource> make_hid_source(const HidCliOptions& o) {
   if (o.backoff_max_s < o.backoff_initial_s) {
-    throw std::invalid_argument("--reconnect-max " + std::to_string(o.backoff_max_s) + " is below --reconnect-initial " +
+    throw std::invalid_argument("--reconnect-max " + std::to_string(o.backoff_max_s) +
+                                " is below --reconnect-initial " +
                                 std::to_string(o.backoff_initial_s));
   }
   HidSourceSettings s;
@@ -75,7 +93,8 @@ std::unique_ptr<SampleSource> make_hid_source(const HidCliOptions& o) {
   s.backoff_max_s = o.backoff_max_s;
   auto transport = make_hid_transport(o);
   bool present = false;
-  for (const auto& d : transport->enumerate(s.device.vendor_id, s.device.product_id)) present |= s.device.matches(d);
+  for (const auto& d : transport->enumerate(s.device.vendor_id, s.device.product_id))
+    present |= s.device.matches(d);
   if (!present) throw std::runtime_error(no_device_message(s.device));
   auto source = std::make_unique<HidSource>(std::move(transport), s);
   source->start();
@@ -97,8 +116,10 @@ int list_hid_devices(const HidCliOptions& o, std::FILE* out) {
   }
   std::fprintf(out, "%-10s %-20s %-24s %s\n", "VID:PID", "serial", "product", "path");
   for (const auto& d : matching) {
-    std::fprintf(out, "%-10s %-20s %-24s %s\n", to_string(hid::DeviceSelector{d.vendor_id, d.product_id, ""}).c_str(),
-                 d.serial.empty() ? "-" : d.serial.c_str(), d.product.empty() ? "-" : d.product.c_str(), d.path.c_str());
+    std::fprintf(out, "%-10s %-20s %-24s %s\n",
+                 to_string(hid::DeviceSelector{d.vendor_id, d.product_id, ""}).c_str(),
+                 d.serial.empty() ? "-" : d.serial.c_str(),
+                 d.product.empty() ? "-" : d.product.c_str(), d.path.c_str());
   }
   return 0;
 }

@@ -17,9 +17,9 @@ namespace forearm {
 
 struct HidCliOptions {
   std::string device = "1209:A055";
-  std::string capture_path;  // --hid-capture
-  std::string replay_path;   // --hid-replay
-  double replay_speed = 1.0; // 0: as fast as possible
+  std::string capture_path;   // --hid-capture
+  std::string replay_path;    // --hid-replay
+  double replay_speed = 1.0;  // 0: as fast as possible
   double backoff_initial_s = 0.1;
   double backoff_max_s = 2.0;
 };

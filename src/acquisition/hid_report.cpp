@@ -39,26 +39,29 @@ Parsed<T> fail(ParseError error, std::string reason) {
 int32_t min_count(int bits) { return -(int32_t(1) << (bits - 1)); }
 int32_t max_count(int bits) { return (int32_t(1) << (bits - 1)) - 1; }
 
-bool is_gyro_range(unsigned r) { return r == 125 || r == 250 || r == 500 || r == 1000 || r == 2000; }
+bool is_gyro_range(unsigned r) {
+  return r == 125 || r == 250 || r == 500 || r == 1000 || r == 2000;
+}
 bool is_accel_range(unsigned r) { return r == 2 || r == 4 || r == 8 || r == 16; }
 
 // Both reports start with id and version; one check, one wording.
 template <typename T>
 bool check_header(const uint8_t* data, size_t size, uint8_t id, const char* what, Parsed<T>& out) {
   if (data == nullptr || size != kReportSize) {
-    out = fail<T>(ParseError::kWrongLength, std::string(what) + " is " + std::to_string(data ? size : 0) +
+    out = fail<T>(ParseError::kWrongLength, std::string(what) + " is " +
+                                                std::to_string(data ? size : 0) +
                                                 " bytes, expected " + std::to_string(kReportSize));
     return false;
   }
   if (data[0] != id) {
-    out = fail<T>(ParseError::kWrongReportId,
-                  std::string(what) + " has report id " + hex_byte(data[0]) + ", expected " + hex_byte(id));
+    out = fail<T>(ParseError::kWrongReportId, std::string(what) + " has report id " +
+                                                  hex_byte(data[0]) + ", expected " + hex_byte(id));
     return false;
   }
   if (data[1] != kProtocolVersion) {
-    out = fail<T>(ParseError::kWrongVersion, std::string(what) + " has protocol version " + std::to_string(data[1]) +
-                                                 "; this driver speaks version " +
-                                                 std::to_string(kProtocolVersion));
+    out = fail<T>(ParseError::kWrongVersion,
+                  std::string(what) + " has protocol version " + std::to_string(data[1]) +
+                      "; this driver speaks version " + std::to_string(kProtocolVersion));
     return false;
   }
   return true;
@@ -104,8 +107,8 @@ std::string sample_out_of_range(const RawSample& s, const DeviceConfig& c) {
              std::to_string(c.gyro_bits) + " bits";
     }
     if (s.accel[i] < min_count(c.accel_bits) || s.accel[i] > max_count(c.accel_bits)) {
-      return std::string("accelerometer ") + axes[i] + " count " + std::to_string(s.accel[i]) + " exceeds " +
-             std::to_string(c.accel_bits) + " bits";
+      return std::string("accelerometer ") + axes[i] + " count " + std::to_string(s.accel[i]) +
+             " exceeds " + std::to_string(c.accel_bits) + " bits";
     }
   }
   return {};
@@ -126,28 +129,36 @@ Parsed<DeviceConfig> parse_feature_report(const uint8_t* data, size_t size) {
   c.firmware_minor = data[11];
   c.emg_lsb_nv = get_u32(data + 12);
   c.emg_channels = data[16];
-  const auto bad = [](const std::string& what) { return fail<DeviceConfig>(ParseError::kBadConfig, "feature report: " + what); };
+  const auto bad = [](const std::string& what) {
+    return fail<DeviceConfig>(ParseError::kBadConfig, "feature report: " + what);
+  };
   if (!is_gyro_range(c.gyro_range_dps)) {
-    return bad("gyro range " + std::to_string(c.gyro_range_dps) + " deg/s is not one of 125, 250, 500, 1000, 2000");
+    return bad("gyro range " + std::to_string(c.gyro_range_dps) +
+               " deg/s is not one of 125, 250, 500, 1000, 2000");
   }
   if (!is_accel_range(c.accel_range_g)) {
-    return bad("accelerometer range " + std::to_string(c.accel_range_g) + " g is not one of 2, 4, 8, 16");
+    return bad("accelerometer range " + std::to_string(c.accel_range_g) +
+               " g is not one of 2, 4, 8, 16");
   }
-  if (c.gyro_bits < 8 || c.gyro_bits > 16) return bad("gyro resolution " + std::to_string(c.gyro_bits) + " bits is not 8..16");
+  if (c.gyro_bits < 8 || c.gyro_bits > 16)
+    return bad("gyro resolution " + std::to_string(c.gyro_bits) + " bits is not 8..16");
   if (c.accel_bits < 8 || c.accel_bits > 16) {
     return bad("accelerometer resolution " + std::to_string(c.accel_bits) + " bits is not 8..16");
   }
   if (c.samples_per_report < 1 || c.samples_per_report > kMaxSamplesPerReport) {
     return bad("samples per report " + std::to_string(c.samples_per_report) + " is not 1..2");
   }
-  if (c.odr_hz < 1 || c.odr_hz > 2000) return bad("output data rate " + std::to_string(c.odr_hz) + " Hz is not 1..2000");
-  if (c.emg_channels > 2) return bad("EMG channels " + std::to_string(c.emg_channels) + " is not 0..2");
+  if (c.odr_hz < 1 || c.odr_hz > 2000)
+    return bad("output data rate " + std::to_string(c.odr_hz) + " Hz is not 1..2000");
+  if (c.emg_channels > 2)
+    return bad("EMG channels " + std::to_string(c.emg_channels) + " is not 0..2");
   // Serial: printable ASCII up to the first NUL, which must come within the field.
   const uint8_t* serial = data + 20;
   size_t n = 0;
   while (n < kSerialSize && serial[n] != 0) {
     if (serial[n] < 0x20 || serial[n] > 0x7E) {
-      return bad("serial number byte " + std::to_string(n) + " is " + hex_byte(serial[n]) + ", not printable ASCII");
+      return bad("serial number byte " + std::to_string(n) + " is " + hex_byte(serial[n]) +
+                 ", not printable ASCII");
     }
     ++n;
   }
@@ -156,7 +167,8 @@ Parsed<DeviceConfig> parse_feature_report(const uint8_t* data, size_t size) {
   return out;
 }
 
-Parsed<InputReport> parse_input_report(const uint8_t* data, size_t size, const DeviceConfig& config) {
+Parsed<InputReport> parse_input_report(const uint8_t* data, size_t size,
+                                       const DeviceConfig& config) {
   Parsed<InputReport> out;
   if (!check_header(data, size, kInputReportId, "input report", out)) return out;
   const int n = data[2];
@@ -171,7 +183,8 @@ Parsed<InputReport> parse_input_report(const uint8_t* data, size_t size, const D
     RawSample s = decode_sample(data + kSampleOffset + size_t(i) * kSampleSize);
     const std::string why = sample_out_of_range(s, config);
     if (!why.empty()) {
-      return fail<InputReport>(ParseError::kValueOutOfRange, "input report sample " + std::to_string(i) + ": " + why);
+      return fail<InputReport>(ParseError::kValueOutOfRange,
+                               "input report sample " + std::to_string(i) + ": " + why);
     }
     out.value.samples.push_back(s);
   }
@@ -208,21 +221,27 @@ Report encode_input_report(const InputReport& report) {
   return r;
 }
 
-double gyro_full_scale_rad_s(const DeviceConfig& c) { return double(c.gyro_range_dps) * kPi / 180.0; }
-double accel_full_scale_m_s2(const DeviceConfig& c) { return double(c.accel_range_g) * kStandardGravity; }
+double gyro_full_scale_rad_s(const DeviceConfig& c) {
+  return double(c.gyro_range_dps) * kPi / 180.0;
+}
+double accel_full_scale_m_s2(const DeviceConfig& c) {
+  return double(c.accel_range_g) * kStandardGravity;
+}
 
 SiSample to_si(const RawSample& raw, const DeviceConfig& c) {
   SiSample s;
   // Datasheet scaling: full range over half the count span (e.g. 2000 deg/s / 32768 per count).
   const double gyro_per_count = gyro_full_scale_rad_s(c) / double(int32_t(1) << (c.gyro_bits - 1));
-  const double accel_per_count = accel_full_scale_m_s2(c) / double(int32_t(1) << (c.accel_bits - 1));
+  const double accel_per_count =
+      accel_full_scale_m_s2(c) / double(int32_t(1) << (c.accel_bits - 1));
   bool gyro_at_limit = false, accel_at_limit = false;
   for (int i = 0; i < 3; ++i) {
     s.gyro_rad_s[i] = raw.gyro[i] * gyro_per_count;
     s.accel_m_s2[i] = raw.accel[i] * accel_per_count;
     s.mag_ut[i] = raw.mag[i] / 16.0;
     gyro_at_limit |= raw.gyro[i] <= min_count(c.gyro_bits) || raw.gyro[i] >= max_count(c.gyro_bits);
-    accel_at_limit |= raw.accel[i] <= min_count(c.accel_bits) || raw.accel[i] >= max_count(c.accel_bits);
+    accel_at_limit |=
+        raw.accel[i] <= min_count(c.accel_bits) || raw.accel[i] >= max_count(c.accel_bits);
   }
   // A count at the end of the range is clipped whether or not the firmware noticed.
   s.gyro_saturated = (raw.flags & kGyroSaturated) || gyro_at_limit;
@@ -237,7 +256,8 @@ SiSample to_si(const RawSample& raw, const DeviceConfig& c) {
   for (int i = 0; i < c.emg_channels && i < 2; ++i) {
     const bool valid = (raw.flags & valid_bits[i]) != 0;
     any_valid |= valid;
-    s.emg_v.push_back(valid ? double(raw.emg[i]) * double(c.emg_lsb_nv) * 1e-9 : std::numeric_limits<double>::quiet_NaN());
+    s.emg_v.push_back(valid ? double(raw.emg[i]) * double(c.emg_lsb_nv) * 1e-9
+                            : std::numeric_limits<double>::quiet_NaN());
   }
   if (!any_valid) s.emg_v.clear();
   return s;

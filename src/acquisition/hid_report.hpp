@@ -17,16 +17,16 @@
 
 namespace forearm::hid {
 
-inline constexpr uint16_t kVendorId = 0x1209;   // pid.codes test VID
+inline constexpr uint16_t kVendorId = 0x1209;  // pid.codes test VID
 inline constexpr uint16_t kProductId = 0xA055;
 inline constexpr uint8_t kProtocolVersion = 1;
 inline constexpr uint8_t kInputReportId = 0x01;
 inline constexpr uint8_t kFeatureReportId = 0x02;
-inline constexpr size_t kReportSize = 64;        // both reports, report id included
+inline constexpr size_t kReportSize = 64;  // both reports, report id included
 inline constexpr size_t kSampleSize = 30;
-inline constexpr size_t kSampleOffset = 4;       // first sample; the second follows at 34
+inline constexpr size_t kSampleOffset = 4;  // first sample; the second follows at 34
 inline constexpr int kMaxSamplesPerReport = 2;
-inline constexpr size_t kSerialSize = 32;        // NUL-padded, so at most 31 characters
+inline constexpr size_t kSerialSize = 32;            // NUL-padded, so at most 31 characters
 inline constexpr double kStandardGravity = 9.80665;  // the unit "g" of the accelerometer ranges
 
 // Sample flag bits (byte 25 of a sample).
@@ -96,7 +96,8 @@ struct Parsed {
 // Feature report: any bytes in, a validated configuration or the reason it is unusable.
 Parsed<DeviceConfig> parse_feature_report(const uint8_t* data, size_t size);
 // Input report, checked against the configuration's resolutions.
-Parsed<InputReport> parse_input_report(const uint8_t* data, size_t size, const DeviceConfig& config);
+Parsed<InputReport> parse_input_report(const uint8_t* data, size_t size,
+                                       const DeviceConfig& config);
 
 // What the firmware sends. No validation: tests encode bad values on purpose. Samples beyond
 // kMaxSamplesPerReport are not written, but the count byte says how many there were.
@@ -120,7 +121,8 @@ struct SiSample {
   double temperature_c = 0.0;  // NaN when not valid
   bool gyro_saturated = false;
   bool accel_saturated = false;
-  std::vector<double> emg_v;   // one value per fitted channel, NaN where invalid; empty when none is valid
+  std::vector<double>
+      emg_v;  // one value per fitted channel, NaN where invalid; empty when none is valid
 };
 
 SiSample to_si(const RawSample& raw, const DeviceConfig& config);

@@ -50,9 +50,11 @@ Step step(SampleClock& clock, uint16_t counter_raw, uint32_t time_raw, double od
     // keep increasing, and estimate the loss from the outage (one period without one).
     const double period_us = odr_hz > 0 ? 1e6 / odr_hz : 1000.0;
     const int64_t periods =
-        clock.interrupted ? std::max<int64_t>(1, std::llround(double(clock.outage_us) / period_us)) : 1;
+        clock.interrupted ? std::max<int64_t>(1, std::llround(double(clock.outage_us) / period_us))
+                          : 1;
     clock.counter += periods;
-    clock.time_us += std::max<int64_t>(std::llround(period_us), clock.interrupted ? clock.outage_us : 0);
+    clock.time_us +=
+        std::max<int64_t>(std::llround(period_us), clock.interrupted ? clock.outage_us : 0);
     s.missing = periods - 1;
     s.kind = StepKind::kGap;
     s.restarted = true;

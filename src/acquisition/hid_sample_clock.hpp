@@ -16,7 +16,7 @@ struct SampleClock {
   bool started = false;
   uint16_t last_counter_raw = 0;
   uint32_t last_time_raw = 0;
-  int64_t counter = 0;   // unwrapped value of the last accepted sample
+  int64_t counter = 0;  // unwrapped value of the last accepted sample
   int64_t time_us = 0;
   // Set by mark_interruption(): the next sample follows an outage of this many host µs.
   bool interrupted = false;
@@ -32,9 +32,9 @@ enum class StepKind {
 
 struct Step {
   StepKind kind = StepKind::kFirst;
-  int64_t counter = 0;   // unwrapped
-  int64_t time_us = 0;   // unwrapped device time
-  int64_t missing = 0;   // samples lost before this one (an estimate when restarted)
+  int64_t counter = 0;     // unwrapped
+  int64_t time_us = 0;     // unwrapped device time
+  int64_t missing = 0;     // samples lost before this one (an estimate when restarted)
   bool restarted = false;  // the device's counter or clock went back: it rebooted
 };
 

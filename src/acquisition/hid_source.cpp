@@ -55,7 +55,8 @@ void HidSource::start() {
   if (!try_open(error)) throw std::runtime_error(error);
   // From now on only this board: a reconnect must not silently switch to another one.
   const std::string serial = !config_.serial.empty() ? config_.serial : device_.serial;
-  if (settings_.device.serial.empty() && !device_.serial.empty()) settings_.device.serial = device_.serial;
+  if (settings_.device.serial.empty() && !device_.serial.empty())
+    settings_.device.serial = device_.serial;
   device_id_ = !serial.empty() ? serial : "hid:" + to_string(settings_.device);
   last_data_ns_ = bus::monotonic_ns();
 }
@@ -84,7 +85,8 @@ SourceState HidSource::read(std::vector<SourceReading>& out, int64_t deadline_ns
   const size_t before = out.size();
   for (int n = 0; n < kMaxReportsPerRead; ++n) {
     // Wait for the first report until the deadline; then only take what is already there.
-    const int64_t left_ns = out.size() > before ? 0 : std::max<int64_t>(0, deadline_ns - bus::monotonic_ns());
+    const int64_t left_ns =
+        out.size() > before ? 0 : std::max<int64_t>(0, deadline_ns - bus::monotonic_ns());
     const int timeout_ms = int((left_ns + 999999) / 1000000);
     switch (transport_->read(buffer_, timeout_ms)) {
       case hid::ReadStatus::kData:
@@ -113,7 +115,8 @@ void HidSource::handle_report(const std::vector<uint8_t>& bytes, std::vector<Sou
     stats_.last_malformed = parsed.reason;
     return;
   }
-  for (const hid::RawSample& raw : parsed.value.samples) append_board_sample(raw, config_, clock_, stats_, out);
+  for (const hid::RawSample& raw : parsed.value.samples)
+    append_board_sample(raw, config_, clock_, stats_, out);
 }
 
 std::string HidSource::message() const {
@@ -123,14 +126,17 @@ std::string HidSource::message() const {
     return m;
   }
   std::string m;
-  const auto add = [&m](const std::string& part) { m += (m.empty() ? "streaming; " : "; ") + part; };
+  const auto add = [&m](const std::string& part) {
+    m += (m.empty() ? "streaming; " : "; ") + part;
+  };
   if (stats_.malformed > 0) {
-    add(std::to_string(stats_.malformed) + " malformed report" + (stats_.malformed == 1 ? "" : "s") +
-        " skipped (last: " + stats_.last_malformed + ")");
+    add(std::to_string(stats_.malformed) + " malformed report" +
+        (stats_.malformed == 1 ? "" : "s") + " skipped (last: " + stats_.last_malformed + ")");
   }
   for (const std::string& part : describe(stats_)) add(part);
   if (stats_.reconnects > 0) {
-    add("reconnected " + std::to_string(stats_.reconnects) + (stats_.reconnects == 1 ? " time" : " times"));
+    add("reconnected " + std::to_string(stats_.reconnects) +
+        (stats_.reconnects == 1 ? " time" : " times"));
   }
   return m;
 }

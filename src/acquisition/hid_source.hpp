@@ -28,8 +28,8 @@ struct HidSourceSettings {
 };
 
 struct HidSourceStats : BoardSampleStats {
-  int64_t reports = 0;     // input reports received
-  int64_t malformed = 0;   // reports skipped as malformed
+  int64_t reports = 0;    // input reports received
+  int64_t malformed = 0;  // reports skipped as malformed
   std::string last_malformed;
   int64_t disconnects = 0;
   int64_t reconnects = 0;

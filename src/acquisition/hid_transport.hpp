@@ -29,7 +29,8 @@ struct DeviceSelector {
   uint16_t product_id = 0;
   std::string serial;
   bool matches(const DeviceInfo& d) const {
-    return d.vendor_id == vendor_id && d.product_id == product_id && (serial.empty() || d.serial == serial);
+    return d.vendor_id == vendor_id && d.product_id == product_id &&
+           (serial.empty() || d.serial == serial);
   }
 };
 
@@ -58,7 +59,8 @@ class Transport {
   // Waits at most timeout_ms (0: do not wait) for one input report.
   virtual ReadStatus read(std::vector<uint8_t>& report, int timeout_ms) = 0;
   // The feature report `report_id` (report id first); false with `error` set when it cannot be read.
-  virtual bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report, std::string& error) = 0;
+  virtual bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report,
+                                  std::string& error) = 0;
   virtual void close() = 0;
   // True once no device can ever appear again (a replayed capture that ran out); a real bus
   // never ends.

@@ -98,7 +98,8 @@ class HidapiTransport : public Transport {
     return n == 0 ? ReadStatus::kTimeout : ReadStatus::kData;
   }
 
-  bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report, std::string& error) override {
+  bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report,
+                          std::string& error) override {
     if (dev_ == nullptr) {
       error = "device not open";
       return false;

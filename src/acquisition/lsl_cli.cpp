@@ -9,19 +9,23 @@
 namespace forearm {
 
 void add_lsl_options(CLI::App& app, LslCliOptions& o) {
-  app.add_option("--lsl-imu", o.imu_predicate,
-                 "LSL resolve predicate of the IMU stream (with --source lsl), e.g. \"name='ArmIMU'\"; "
-                 "default: the device profile's, else type='IMU'; none: no IMU stream");
+  app.add_option(
+      "--lsl-imu", o.imu_predicate,
+      "LSL resolve predicate of the IMU stream (with --source lsl), e.g. \"name='ArmIMU'\"; "
+      "default: the device profile's, else type='IMU'; none: no IMU stream");
   app.add_option("--lsl-emg", o.emg_predicate,
-                 "LSL resolve predicate of an sEMG stream, e.g. \"type='EMG'\" (EMG only when given, or when the "
+                 "LSL resolve predicate of an sEMG stream, e.g. \"type='EMG'\" (EMG only when "
+                 "given, or when the "
                  "device profile has an emg part)");
   app.add_option("--device-profile", o.device_profile,
-                 "how a stream's channels become IMU/EMG samples (an LSL stream, or --replay FILE.xdf): a JSON "
+                 "how a stream's channels become IMU/EMG samples (an LSL stream, or --replay "
+                 "FILE.xdf): a JSON "
                  "file, or a shipped profile (data/devices/: generic-imu, generic-emg, …)");
   app.add_option("--lsl-wait", o.wait_s, "at start, how long to wait for each LSL stream, s")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--lsl-list-wait", o.list_wait_s, "with --list --source lsl, how long to listen for streams, s")
+  app.add_option("--lsl-list-wait", o.list_wait_s,
+                 "with --list --source lsl, how long to listen for streams, s")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 60.0));
 }
@@ -65,8 +69,11 @@ std::unique_ptr<SampleSource> make_lsl_source(const LslCliOptions& o) {
 int list_lsl_streams(const LslCliOptions& o, std::FILE* out) {
   const std::vector<lsl::StreamInfo> found = lsl::resolve_all(o.list_wait_s);
   if (found.empty()) {
-    std::fprintf(out, "no LSL streams seen within %.1f s (is the device's LSL app streaming? is the LSL config's "
-                      "ResolveScope wide enough? see docs/lsl.md)\n", o.list_wait_s);
+    std::fprintf(
+        out,
+        "no LSL streams seen within %.1f s (is the device's LSL app streaming? is the LSL config's "
+        "ResolveScope wide enough? see docs/lsl.md)\n",
+        o.list_wait_s);
     return 0;
   }
   for (const lsl::StreamInfo& info : found) {
@@ -79,11 +86,12 @@ int list_lsl_streams(const LslCliOptions& o, std::FILE* out) {
     }
     char rate[32] = "irregular rate";
     if (d.nominal_rate_hz > 0) std::snprintf(rate, sizeof rate, "%g Hz", d.nominal_rate_hz);
-    std::fprintf(out, "stream '%s'  type '%s'  %d channels  %s  %s  source_id '%s'  host '%s'\n", d.name.c_str(),
-                 d.type.c_str(), d.channel_count, rate, lsl::to_string(d.format).c_str(), d.source_id.c_str(),
-                 d.hostname.c_str());
+    std::fprintf(out, "stream '%s'  type '%s'  %d channels  %s  %s  source_id '%s'  host '%s'\n",
+                 d.name.c_str(), d.type.c_str(), d.channel_count, rate,
+                 lsl::to_string(d.format).c_str(), d.source_id.c_str(), d.hostname.c_str());
     if (d.channels.empty()) {
-      std::fprintf(out, "  (no channel metadata: use it through a device profile, --device-profile)\n");
+      std::fprintf(out,
+                   "  (no channel metadata: use it through a device profile, --device-profile)\n");
     }
     for (size_t i = 0; i < d.channels.size(); ++i) {
       const lsl::ChannelInfo& c = d.channels[i];

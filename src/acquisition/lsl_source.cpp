@@ -30,7 +30,8 @@ class LslStreamReader {
  public:
   enum class Kind { kImu, kEmg };
 
-  LslStreamReader(Kind kind, std::string predicate, const LslSourceSettings& settings, LslSource& sink)
+  LslStreamReader(Kind kind, std::string predicate, const LslSourceSettings& settings,
+                  LslSource& sink)
       : kind_(kind), predicate_(std::move(predicate)), settings_(settings), sink_(sink) {}
 
   ~LslStreamReader() {
@@ -69,9 +70,10 @@ class LslStreamReader {
       const lsl::StreamDescription d = i.describe();
       seen += (seen.empty() ? "" : ", ") + ("name='" + d.name + "' type='" + d.type + "'");
     }
-    return std::string("no LSL stream matching ") + predicate_ + " (the " + what() + " stream) within " +
-           std::to_string(int(std::lround(settings_.first_wait_s))) + " s; streams seen: " +
-           (seen.empty() ? std::string("none") : seen) + " (forearm-acquire --list --source lsl lists them)";
+    return std::string("no LSL stream matching ") + predicate_ + " (the " + what() +
+           " stream) within " + std::to_string(int(std::lround(settings_.first_wait_s))) +
+           " s; streams seen: " + (seen.empty() ? std::string("none") : seen) +
+           " (forearm-acquire --list --source lsl lists them)";
   }
 
   void set_message(const std::string& m) {
@@ -83,7 +85,8 @@ class LslStreamReader {
     auto inlet = std::make_unique<lsl::Inlet>(info, 360.0, false);
     const lsl::StreamDescription d = inlet->full_info(5.0).describe();
     if (d.format == lsl::ChannelFormat::kString || d.format == lsl::ChannelFormat::kUndefined) {
-      throw std::runtime_error("LSL stream '" + d.name + "': channel format " + lsl::to_string(d.format) +
+      throw std::runtime_error("LSL stream '" + d.name + "': channel format " +
+                               lsl::to_string(d.format) +
                                " is not numeric (expected float32, double64 or an integer format)");
     }
     const StreamShape shape = stream_shape(d);
@@ -110,9 +113,10 @@ class LslStreamReader {
     name_ = d.name;
     rate_hz_ = d.nominal_rate_hz;
     lost_ = false;
-    set_message(std::string("streaming ") + what() + " from LSL stream '" + d.name + "' (source_id '" + d.source_id +
-                "', " + lsl::to_string(d.format) + ", " +
-                (d.nominal_rate_hz > 0 ? std::to_string(int(std::lround(d.nominal_rate_hz))) + " Hz" : std::string("irregular rate")) +
+    set_message(std::string("streaming ") + what() + " from LSL stream '" + d.name +
+                "' (source_id '" + d.source_id + "', " + lsl::to_string(d.format) + ", " +
+                (d.nominal_rate_hz > 0 ? std::to_string(int(std::lround(d.nominal_rate_hz))) + " Hz"
+                                       : std::string("irregular rate")) +
                 ")");
   }
 
@@ -122,7 +126,8 @@ class LslStreamReader {
     while (!stop_) {
       try {
         if (!inlet_) {
-          const std::vector<lsl::StreamInfo> found = lsl::resolve(predicate_, settings_.resolve_period_s);
+          const std::vector<lsl::StreamInfo> found =
+              lsl::resolve(predicate_, settings_.resolve_period_s);
           if (!found.empty()) connect(found[0]);
           continue;
         }
@@ -135,7 +140,8 @@ class LslStreamReader {
         if (status == lsl::PullStatus::kLost) {
           inlet_.reset();
           lost_ = true;
-          set_message("LSL stream '" + name_ + "' lost; waiting for a stream matching " + predicate_);
+          set_message("LSL stream '" + name_ + "' lost; waiting for a stream matching " +
+                      predicate_);
           sink_.wake();
           continue;
         }
@@ -163,7 +169,8 @@ class LslStreamReader {
     epoch_offset_s_ = lsl::epoch_minus_local_clock_s();
   }
 
-  void convert(const std::vector<double>& values, const std::vector<double>& stamps, std::vector<SourceReading>& out) {
+  void convert(const std::vector<double>& values, const std::vector<double>& stamps,
+               std::vector<SourceReading>& out) {
     const size_t channels = size_t(inlet_->channel_count());
     for (size_t k = 0; k < stamps.size(); ++k) {
       const double* v = values.data() + k * channels;
@@ -222,7 +229,8 @@ class LslStreamReader {
 
 LslSource::LslSource(LslSourceSettings settings) : settings_(std::move(settings)) {
   if (settings_.imu_predicate.empty() && settings_.emg_predicate.empty()) {
-    throw std::invalid_argument("--source lsl needs an IMU or an EMG stream (--lsl-imu or --lsl-emg)");
+    throw std::invalid_argument(
+        "--source lsl needs an IMU or an EMG stream (--lsl-imu or --lsl-emg)");
   }
 }
 
@@ -232,10 +240,12 @@ LslSource::~LslSource() {
 
 void LslSource::start() {
   if (!settings_.imu_predicate.empty()) {
-    readers_.push_back(std::make_unique<LslStreamReader>(LslStreamReader::Kind::kImu, settings_.imu_predicate, settings_, *this));
+    readers_.push_back(std::make_unique<LslStreamReader>(
+        LslStreamReader::Kind::kImu, settings_.imu_predicate, settings_, *this));
   }
   if (!settings_.emg_predicate.empty()) {
-    readers_.push_back(std::make_unique<LslStreamReader>(LslStreamReader::Kind::kEmg, settings_.emg_predicate, settings_, *this));
+    readers_.push_back(std::make_unique<LslStreamReader>(
+        LslStreamReader::Kind::kEmg, settings_.emg_predicate, settings_, *this));
   }
   for (auto& r : readers_) r->start();
   device_id_ = "lsl:" + readers_.front()->name();

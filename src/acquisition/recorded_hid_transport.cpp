@@ -7,7 +7,8 @@
 
 namespace forearm::hid {
 
-RecordedTransport::RecordedTransport(Capture capture, double speed) : capture_(std::move(capture)), speed_(speed) {}
+RecordedTransport::RecordedTransport(Capture capture, double speed)
+    : capture_(std::move(capture)), speed_(speed) {}
 
 int64_t RecordedTransport::due_ns(const CaptureRecord& r) const {
   if (speed_ <= 0) return 0;
@@ -16,21 +17,26 @@ int64_t RecordedTransport::due_ns(const CaptureRecord& r) const {
 
 std::vector<DeviceInfo> RecordedTransport::enumerate(uint16_t vendor_id, uint16_t product_id) {
   const DeviceInfo& d = capture_.device;
-  if ((vendor_id == 0 || vendor_id == d.vendor_id) && (product_id == 0 || product_id == d.product_id)) return {d};
+  if ((vendor_id == 0 || vendor_id == d.vendor_id) &&
+      (product_id == 0 || product_id == d.product_id))
+    return {d};
   return {};
 }
 
-std::optional<DeviceInfo> RecordedTransport::open(const DeviceSelector& selector, std::string& error) {
+std::optional<DeviceInfo> RecordedTransport::open(const DeviceSelector& selector,
+                                                  std::string& error) {
   if (start_ns_ < 0) {
     start_ns_ = bus::monotonic_ns();
     if (!capture_.records.empty() && speed_ > 0) {
       // The capture's first record plays now, whatever its host time.
-      start_ns_ -= int64_t(std::llround(double(capture_.records.front().host_us) * 1000.0 / speed_));
+      start_ns_ -=
+          int64_t(std::llround(double(capture_.records.front().host_us) * 1000.0 / speed_));
     }
   }
   if (!selector.matches(capture_.device)) {
     error = "the capture " + capture_.device.path + " holds device " +
-            to_string(DeviceSelector{capture_.device.vendor_id, capture_.device.product_id, capture_.device.serial}) +
+            to_string(DeviceSelector{capture_.device.vendor_id, capture_.device.product_id,
+                                     capture_.device.serial}) +
             ", not " + to_string(selector);
     return std::nullopt;
   }
@@ -75,13 +81,15 @@ ReadStatus RecordedTransport::read(std::vector<uint8_t>& report, int timeout_ms)
   return ReadStatus::kEnded;
 }
 
-bool RecordedTransport::get_feature_report(uint8_t report_id, std::vector<uint8_t>& report, std::string& error) {
+bool RecordedTransport::get_feature_report(uint8_t report_id, std::vector<uint8_t>& report,
+                                           std::string& error) {
   if (!open_) {
     error = "device not open";
     return false;
   }
   if (feature_.empty() || feature_[0] != report_id) {
-    error = "the capture holds no feature report " + std::to_string(report_id) + " for this connection";
+    error =
+        "the capture holds no feature report " + std::to_string(report_id) + " for this connection";
     return false;
   }
   report = feature_;

@@ -18,7 +18,8 @@ class RecordedTransport : public Transport {
   std::vector<DeviceInfo> enumerate(uint16_t vendor_id, uint16_t product_id) override;
   std::optional<DeviceInfo> open(const DeviceSelector& selector, std::string& error) override;
   ReadStatus read(std::vector<uint8_t>& report, int timeout_ms) override;
-  bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report, std::string& error) override;
+  bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report,
+                          std::string& error) override;
   void close() override { open_ = false; }
   bool ended() const override { return next_ >= capture_.records.size(); }
 
@@ -29,7 +30,7 @@ class RecordedTransport : public Transport {
   double speed_;
   size_t next_ = 0;
   bool open_ = false;
-  int64_t start_ns_ = -1;   // monotonic time of host_us = 0, set by the first open()
+  int64_t start_ns_ = -1;         // monotonic time of host_us = 0, set by the first open()
   std::vector<uint8_t> feature_;  // the feature report of the current connection
 };
 

@@ -17,7 +17,8 @@
 namespace forearm {
 
 struct ReplayCliOptions {
-  std::string file;        // --replay: an lcm-logger log, a CSV or an XDF file (told apart by content / extension)
+  std::string
+      file;  // --replay: an lcm-logger log, a CSV or an XDF file (told apart by content / extension)
   double speed = 1.0;      // --speed: 1 real time, 0 as fast as possible
   std::string channel;     // --replay-channel: IMU channel in the log; empty: <prefix>IMU
   std::string export_csv;  // --export-csv: write the IMU samples to this CSV instead of the bus
@@ -35,12 +36,14 @@ void check_replay_options(const ReplayCliOptions& options, const std::string& so
 
 // The replay source; sets *motion_name from the log's IMU_TRUTH, if it has one. Throws with the
 // file (and line or event) named when the recording cannot be replayed.
-std::unique_ptr<SampleSource> make_replay_source(const ReplayCliOptions& options, const bus::NodeOptions& node,
+std::unique_ptr<SampleSource> make_replay_source(const ReplayCliOptions& options,
+                                                 const bus::NodeOptions& node,
                                                  std::string* motion_name);
 
 // --export-csv: writes the CSV, prints what was written to `out` and any damage of the log to
 // `err` as a warning; returns the exit code (0, also for a damaged log that was partly exported).
-int run_replay_export(const ReplayCliOptions& options, const bus::NodeOptions& node, std::FILE* out, std::FILE* err);
+int run_replay_export(const ReplayCliOptions& options, const bus::NodeOptions& node, std::FILE* out,
+                      std::FILE* err);
 
 // After a replay: where a damaged log stopped, as a warning on `err` (nothing when it was whole
 // or when `source` is not a replay).

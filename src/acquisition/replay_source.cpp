@@ -25,7 +25,8 @@ namespace forearm {
 namespace {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string format_double(double v) {
@@ -52,7 +53,8 @@ ImuTruth truth_from_message(const imu_truth_t& m, int32_t imu_flags) {
 
 class LogReplayReader : public ReplayReader {
  public:
-  LogReplayReader(const std::string& path, const std::string& channel) : path_(path), imu_(channel), reader_(path) {
+  LogReplayReader(const std::string& path, const std::string& channel)
+      : path_(path), imu_(channel), reader_(path) {
     // IMU_TRUTH and EMG travel beside IMU under the same prefix (bus/channels.hpp).
     if (ends_with(channel, "IMU")) {
       const std::string prefix = channel.substr(0, channel.size() - 3);
@@ -101,8 +103,8 @@ class LogReplayReader : public ReplayReader {
         if (!bus::decode(*e, m)) {
           // Damage after the first samples is the replay's to report, where it stops.
           if (!times.empty()) break;
-          throw std::runtime_error("'" + path_ + "': event " + std::to_string(r.end().events) + " on channel " + imu_ +
-                                   " is not an imu_sample_t");
+          throw std::runtime_error("'" + path_ + "': event " + std::to_string(r.end().events) +
+                                   " on channel " + imu_ + " is not an imu_sample_t");
         }
         if (times.empty()) device_id_ = m.device_id;
         times.push_back(double(m.device_time_us) * 1e-6);
@@ -155,8 +157,10 @@ class LogReplayReader : public ReplayReader {
       Pending p;
       p.reading.imu = bus::from_message(imu_msg_);
       // The node sets FLAG_TEMPERATURE_VALID and FLAG_MAG_VALID again from the values themselves.
-      p.reading.flags = imu_msg_.flags & ~(imu_sample_t::FLAG_TEMPERATURE_VALID | imu_sample_t::FLAG_MAG_VALID);
-      if (imu_msg_.flags & imu_sample_t::FLAG_MAG_VALID) p.reading.mag_ut = bus::to_vec3(imu_msg_.mag_ut);
+      p.reading.flags =
+          imu_msg_.flags & ~(imu_sample_t::FLAG_TEMPERATURE_VALID | imu_sample_t::FLAG_MAG_VALID);
+      if (imu_msg_.flags & imu_sample_t::FLAG_MAG_VALID)
+        p.reading.mag_ut = bus::to_vec3(imu_msg_.mag_ut);
       pending_.push_back(std::move(p));
       attach_early();
     } else if (ch == truth_) {
@@ -229,8 +233,8 @@ class LogReplayReader : public ReplayReader {
 
 // One row of a record (noise/noise_record.hpp's columns) as a reading. A CSV or an XDF stream has
 // no counter: a time step of more than gap_factor nominal periods is a gap, as the readers count it.
-SourceReading record_row_reading(const double* row, const RecordInfo& info, double gap_factor, int64_t counter,
-                                 double last_t) {
+SourceReading record_row_reading(const double* row, const RecordInfo& info, double gap_factor,
+                                 int64_t counter, double last_t) {
   SourceReading out;
   out.imu.device_time_us = std::llround(row[kColTime] * 1e6);
   out.imu.counter = counter;
@@ -251,8 +255,9 @@ class CsvReplayReader : public ReplayReader {
     static const char* kNames[] = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
     for (int c = kColTime; c <= kColGz; ++c) {
       if (!info_.present[c]) {
-        throw std::runtime_error("'" + path + "': the header has no column '" + kNames[c] +
-                                 "'; replay needs t,ax,ay,az,gx,gy,gz[,temp_c] (s, m/s^2, rad/s, degC)");
+        throw std::runtime_error(
+            "'" + path + "': the header has no column '" + kNames[c] +
+            "'; replay needs t,ax,ay,az,gx,gy,gz[,temp_c] (s, m/s^2, rad/s, degC)");
       }
     }
     // Every line is checked before the first sample goes out.
@@ -274,7 +279,9 @@ class CsvReplayReader : public ReplayReader {
     return true;
   }
 
-  std::string device_id() const override { return "csv:" + std::filesystem::path(path_).filename().string(); }
+  std::string device_id() const override {
+    return "csv:" + std::filesystem::path(path_).filename().string();
+  }
   double rate_hz() const override { return info_.rate_hz; }
   std::string description() const override { return "'" + path_ + "'"; }
 
@@ -346,11 +353,14 @@ ReplayFormat detect_replay_format(const std::string& path) {
   if (got == 4 && magic[0] == 0xED && magic[1] == 0xA1 && magic[2] == 0xDA && magic[3] == 0x01) {
     return ReplayFormat::kLcmLog;
   }
-  throw std::runtime_error("'" + path + "': neither a .csv (t,ax,ay,az,gx,gy,gz[,temp_c]), an lcm-logger log nor an "
-                           "XDF file (no LCM log or XDF magic at the start)");
+  throw std::runtime_error(
+      "'" + path +
+      "': neither a .csv (t,ax,ay,az,gx,gy,gz[,temp_c]), an lcm-logger log nor an "
+      "XDF file (no LCM log or XDF magic at the start)");
 }
 
-std::unique_ptr<ReplayReader> open_log_replay(const std::string& path, const std::string& imu_channel) {
+std::unique_ptr<ReplayReader> open_log_replay(const std::string& path,
+                                              const std::string& imu_channel) {
   return std::make_unique<LogReplayReader>(path, imu_channel);
 }
 
@@ -358,16 +368,20 @@ std::unique_ptr<ReplayReader> open_csv_replay(const std::string& path) {
   return std::make_unique<CsvReplayReader>(path);
 }
 
-std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path, const XdfReplayOptions& xdf) {
+std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path,
+                                              const XdfReplayOptions& xdf) {
   return std::make_unique<XdfReplayReader>(path, xdf);
 }
 
 std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel,
                                           const XdfReplayOptions& xdf) {
   switch (detect_replay_format(path)) {
-    case ReplayFormat::kCsv: return open_csv_replay(path);
-    case ReplayFormat::kXdf: return open_xdf_replay(path, xdf);
-    case ReplayFormat::kLcmLog: break;
+    case ReplayFormat::kCsv:
+      return open_csv_replay(path);
+    case ReplayFormat::kXdf:
+      return open_xdf_replay(path, xdf);
+    case ReplayFormat::kLcmLog:
+      break;
   }
   return open_log_replay(path, imu_channel);
 }
@@ -377,8 +391,9 @@ std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::st
 ReplaySource::ReplaySource(std::unique_ptr<ReplayReader> reader, double speed)
     : reader_(std::move(reader)), speed_(speed) {
   if (!(speed >= 0) || !std::isfinite(speed)) {
-    throw std::invalid_argument("--speed must be 0 (as fast as possible) or a positive factor, not " +
-                                format_double(speed));
+    throw std::invalid_argument(
+        "--speed must be 0 (as fast as possible) or a positive factor, not " +
+        format_double(speed));
   }
 }
 
@@ -421,7 +436,8 @@ SourceState ReplaySource::read(std::vector<SourceReading>& out, int64_t deadline
         if (out.size() == before) bus::sleep_until_monotonic_ns(deadline_ns);
         return SourceState::kStreaming;
       }
-      if (out.size() > before && due > bus::monotonic_ns()) return SourceState::kStreaming;  // publish what is due first
+      if (out.size() > before && due > bus::monotonic_ns())
+        return SourceState::kStreaming;  // publish what is due first
       bus::sleep_until_monotonic_ns(due);
       if (bus::monotonic_ns() - due > int64_t(period_ns)) ++late_;
     }
@@ -442,7 +458,9 @@ std::string ReplaySource::warning() const {
 std::string ReplaySource::message() const {
   if (finished_) {
     const std::string w = warning();
-    return w.empty() ? "replayed " + std::to_string(replayed_) + " IMU samples from " + reader_->description() : w;
+    return w.empty() ? "replayed " + std::to_string(replayed_) + " IMU samples from " +
+                           reader_->description()
+                     : w;
   }
   return "replaying " + reader_->description() +
          (speed_ > 0 ? " at speed " + format_double(speed_) : std::string(" as fast as possible"));

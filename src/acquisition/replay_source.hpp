@@ -43,7 +43,7 @@ class ReplayReader {
   virtual ~ReplayReader() = default;
   virtual bool next(SourceReading& out) = 0;  // false at the end (or at damage)
   virtual std::string device_id() const = 0;
-  virtual double rate_hz() const = 0;         // nominal, from the first device timestamps
+  virtual double rate_hz() const = 0;                // nominal, from the first device timestamps
   virtual std::string motion() const { return {}; }  // the simulator's motion name, if any
   // Empty while all is well; at the end of a damaged log, one line saying where it stopped.
   virtual std::string damage() const { return {}; }
@@ -54,7 +54,8 @@ class ReplayReader {
 // message lists the IMU-like channels the log does have), a bad CSV line (file:line, field).
 // The CSV is checked whole before the first sample is replayed, so a bad line never leaves a
 // half-replayed session behind.
-std::unique_ptr<ReplayReader> open_log_replay(const std::string& path, const std::string& imu_channel);
+std::unique_ptr<ReplayReader> open_log_replay(const std::string& path,
+                                              const std::string& imu_channel);
 std::unique_ptr<ReplayReader> open_csv_replay(const std::string& path);
 std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path, const XdfReplayOptions& xdf);
 std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel,
@@ -86,7 +87,7 @@ class ReplaySource : public SampleSource {
   std::optional<SourceReading> next_;
   bool finished_ = false;
   int64_t start_ns_ = -1;
-  int64_t t0_us_ = 0;       // device time that start_ns_ stands for
+  int64_t t0_us_ = 0;  // device time that start_ns_ stands for
   int64_t last_t_us_ = 0;
   int64_t replayed_ = 0, gaps_ = 0, late_ = 0;
 };
@@ -99,7 +100,7 @@ struct CsvExportReport {
   int64_t gaps = 0;
   std::string damage;
 };
-CsvExportReport export_replay_csv(const std::string& input, const std::string& imu_channel, const std::string& csv_path,
-                                  const XdfReplayOptions& xdf = {});
+CsvExportReport export_replay_csv(const std::string& input, const std::string& imu_channel,
+                                  const std::string& csv_path, const XdfReplayOptions& xdf = {});
 
 }  // namespace forearm

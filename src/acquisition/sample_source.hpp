@@ -18,12 +18,13 @@
 namespace forearm {
 
 struct SourceReading {
-  ImuSample imu;                   // imu.device_time_us is the reading's device time in either case
-  bool has_imu = true;             // false: EMG only (a device whose EMG streams on its own clock)
-  int32_t flags = 0;               // imu_sample_t::FLAG_* bits
-  std::optional<ImuTruth> truth;   // simulated sources only
-  std::vector<double> emg_v;       // EMG envelopes that came with this sample, if any; NaN: channel not measured
-  std::optional<Vec3> mag_ut;      // magnetometer, when the device has a valid reading
+  ImuSample imu;                  // imu.device_time_us is the reading's device time in either case
+  bool has_imu = true;            // false: EMG only (a device whose EMG streams on its own clock)
+  int32_t flags = 0;              // imu_sample_t::FLAG_* bits
+  std::optional<ImuTruth> truth;  // simulated sources only
+  std::vector<double>
+      emg_v;  // EMG envelopes that came with this sample, if any; NaN: channel not measured
+  std::optional<Vec3> mag_ut;  // magnetometer, when the device has a valid reading
   // Host time of the reading (µs since the epoch), when the source knows it better than "now"
   // (e.g. LSL's timestamps mapped to the host clock); unset: the node stamps the publish time.
   std::optional<int64_t> host_utime;

@@ -15,12 +15,12 @@
 namespace forearm {
 
 struct SerialCliOptions {
-  std::string port;             // --port /dev/ttyACM0
-  int baud = 115200;            // --baud; ignored by USB CDC boards and pseudo-terminals
+  std::string port;               // --port /dev/ttyACM0
+  int baud = 115200;              // --baud; ignored by USB CDC boards and pseudo-terminals
   std::string format = "frames";  // --serial-format frames | csv
-  std::string csv_units;        // --csv-units GYRO,ACCEL, e.g. deg/s,g
-  std::string csv_profile;      // --csv-profile FILE: a device profile's imu section
-  double csv_rate_hz = 0.0;     // --csv-rate: the board's nominal rate, to spot lost lines
+  std::string csv_units;          // --csv-units GYRO,ACCEL, e.g. deg/s,g
+  std::string csv_profile;        // --csv-profile FILE: a device profile's imu section
+  double csv_rate_hz = 0.0;       // --csv-rate: the board's nominal rate, to spot lost lines
 };
 
 void add_serial_options(CLI::App& app, SerialCliOptions& options);
@@ -35,7 +35,7 @@ ImuLayout csv_layout(const SerialCliOptions& options);
 
 // The serial source, opened (and in frame mode with the device info read); throws with a
 // message a person can act on (the port, and what to check).
-std::unique_ptr<SampleSource> make_serial_source(const SerialCliOptions& options, double backoff_initial_s,
-                                                 double backoff_max_s);
+std::unique_ptr<SampleSource> make_serial_source(const SerialCliOptions& options,
+                                                 double backoff_initial_s, double backoff_max_s);
 
 }  // namespace forearm

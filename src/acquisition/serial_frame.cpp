@@ -11,17 +11,22 @@ uint16_t crc16_ccitt_false(const uint8_t* data, size_t size) {
   uint16_t crc = 0xFFFF;
   for (size_t i = 0; i < size; ++i) {
     crc ^= uint16_t(data[i] << 8);
-    for (int b = 0; b < 8; ++b) crc = (crc & 0x8000) ? uint16_t((crc << 1) ^ 0x1021) : uint16_t(crc << 1);
+    for (int b = 0; b < 8; ++b)
+      crc = (crc & 0x8000) ? uint16_t((crc << 1) ^ 0x1021) : uint16_t(crc << 1);
   }
   return crc;
 }
 
 size_t payload_size(uint8_t type) {
   switch (type) {
-    case kSampleFrame: return kSampleFramePayload;
-    case kInfoFrame: return hid::kReportSize;
-    case kInfoRequest: return kInfoRequestPayload;
-    default: return 0;
+    case kSampleFrame:
+      return kSampleFramePayload;
+    case kInfoFrame:
+      return hid::kReportSize;
+    case kInfoRequest:
+      return kInfoRequestPayload;
+    default:
+      return 0;
   }
 }
 
@@ -95,7 +100,8 @@ std::vector<uint8_t> info_payload(const hid::DeviceConfig& config) {
 
 std::vector<uint8_t> info_request_payload() { return {kInfoRequest, hid::kProtocolVersion}; }
 
-hid::Parsed<SampleFrame> parse_sample_payload(const std::vector<uint8_t>& p, const hid::DeviceConfig& config) {
+hid::Parsed<SampleFrame> parse_sample_payload(const std::vector<uint8_t>& p,
+                                              const hid::DeviceConfig& config) {
   hid::Parsed<SampleFrame> out;
   const auto fail = [&out](hid::ParseError e, std::string why) {
     out.error = e;
@@ -103,14 +109,17 @@ hid::Parsed<SampleFrame> parse_sample_payload(const std::vector<uint8_t>& p, con
     return out;
   };
   if (p.size() != kSampleFramePayload) {
-    return fail(hid::ParseError::kWrongLength, "sample frame is " + std::to_string(p.size()) + " bytes, expected " +
+    return fail(hid::ParseError::kWrongLength, "sample frame is " + std::to_string(p.size()) +
+                                                   " bytes, expected " +
                                                    std::to_string(kSampleFramePayload));
   }
-  if (p[0] != kSampleFrame) return fail(hid::ParseError::kWrongReportId, "frame type " + std::to_string(p[0]) + " is not a sample frame");
+  if (p[0] != kSampleFrame)
+    return fail(hid::ParseError::kWrongReportId,
+                "frame type " + std::to_string(p[0]) + " is not a sample frame");
   if (p[1] != hid::kProtocolVersion) {
-    return fail(hid::ParseError::kWrongVersion, "sample frame has protocol version " + std::to_string(p[1]) +
-                                                    "; this driver speaks version " +
-                                                    std::to_string(hid::kProtocolVersion));
+    return fail(hid::ParseError::kWrongVersion,
+                "sample frame has protocol version " + std::to_string(p[1]) +
+                    "; this driver speaks version " + std::to_string(hid::kProtocolVersion));
   }
   out.value.report_flags = p[2];
   out.value.sample = hid::decode_sample(&p[3]);
@@ -119,7 +128,8 @@ hid::Parsed<SampleFrame> parse_sample_payload(const std::vector<uint8_t>& p, con
   return out;
 }
 
-void FrameDecoder::feed(const uint8_t* data, size_t size, std::vector<std::vector<uint8_t>>& payloads) {
+void FrameDecoder::feed(const uint8_t* data, size_t size,
+                        std::vector<std::vector<uint8_t>>& payloads) {
   for (size_t i = 0; i < size; ++i) {
     if (data[i] == 0) {
       finish(payloads);
@@ -143,20 +153,22 @@ void FrameDecoder::finish(std::vector<std::vector<uint8_t>>& payloads) {
   } else if (!cobs_decode(chunk_.data(), chunk_.size(), decoded_)) {
     corrupt("bad COBS encoding in " + std::to_string(chunk_.size()) + " bytes");
   } else if (decoded_.size() < 3) {
-    corrupt("frame of " + std::to_string(decoded_.size()) + " bytes is too short for a type and a CRC");
+    corrupt("frame of " + std::to_string(decoded_.size()) +
+            " bytes is too short for a type and a CRC");
   } else {
     const size_t n = decoded_.size() - 2;
     const uint16_t sent = uint16_t((decoded_[n] << 8) | decoded_[n + 1]);
     const uint16_t crc = crc16_ccitt_false(decoded_.data(), n);
     if (sent != crc) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, "CRC 0x%04X of a %zu-byte frame, computed 0x%04X", sent, n, crc);
+      std::snprintf(buf, sizeof buf, "CRC 0x%04X of a %zu-byte frame, computed 0x%04X", sent, n,
+                    crc);
       corrupt(buf);
     } else if (payload_size(decoded_[0]) != 0 && payload_size(decoded_[0]) != n) {
       // The CRC alone would pass a frame whose closing delimiter became 0x01 (COBS then adds a
       // zero, and a CRC without final XOR carries over a trailing zero): the length rules it out.
-      corrupt("frame of type " + std::to_string(decoded_[0]) + " is " + std::to_string(n) + " bytes, expected " +
-              std::to_string(payload_size(decoded_[0])));
+      corrupt("frame of type " + std::to_string(decoded_[0]) + " is " + std::to_string(n) +
+              " bytes, expected " + std::to_string(payload_size(decoded_[0])));
     } else {
       decoded_.resize(n);
       payloads.push_back(decoded_);
@@ -197,7 +209,8 @@ void LineSplitter::reset() {
   too_long_ = false;
 }
 
-bool parse_csv_line(const std::string& line, size_t fields, std::vector<double>& values, std::string& why) {
+bool parse_csv_line(const std::string& line, size_t fields, std::vector<double>& values,
+                    std::string& why) {
   values.clear();
   const char* p = line.c_str();
   for (size_t f = 0; f < fields; ++f) {

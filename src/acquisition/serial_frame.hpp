@@ -20,8 +20,9 @@ namespace forearm::serial {
 inline constexpr uint8_t kSampleFrame = 0x01;
 inline constexpr uint8_t kInfoFrame = hid::kFeatureReportId;  // the feature report itself, 64 bytes
 inline constexpr uint8_t kInfoRequest = 0x03;                 // host to board
-inline constexpr size_t kSampleFramePayload = 3 + hid::kSampleSize;  // type, version, report flags, sample
-inline constexpr size_t kInfoRequestPayload = 2;                     // type, version
+inline constexpr size_t kSampleFramePayload =
+    3 + hid::kSampleSize;                         // type, version, report flags, sample
+inline constexpr size_t kInfoRequestPayload = 2;  // type, version
 // The payload length of a frame type, CRC excluded; 0 for a type this host does not know (such
 // frames pass the decoder on their CRC alone, for the source to count).
 size_t payload_size(uint8_t type);
@@ -51,7 +52,8 @@ struct SampleFrame {
   hid::RawSample sample;
 };
 // A sample frame's payload, checked as an input report's sample is (hid_report's rules).
-hid::Parsed<SampleFrame> parse_sample_payload(const std::vector<uint8_t>& payload, const hid::DeviceConfig& config);
+hid::Parsed<SampleFrame> parse_sample_payload(const std::vector<uint8_t>& payload,
+                                              const hid::DeviceConfig& config);
 // An info frame's payload is a feature report: hid::parse_feature_report reads it.
 
 struct FrameStats {
@@ -94,6 +96,7 @@ class LineSplitter {
 
 // One CSV line of `fields` numbers separated by commas (spaces around them allowed); false with
 // the reason otherwise. `values` gets the numbers.
-bool parse_csv_line(const std::string& line, size_t fields, std::vector<double>& values, std::string& why);
+bool parse_csv_line(const std::string& line, size_t fields, std::vector<double>& values,
+                    std::string& why);
 
 }  // namespace forearm::serial

@@ -13,37 +13,68 @@ namespace {
 
 speed_t speed_of(int baud) {
   switch (baud) {
-    case 50: return B50;
-    case 75: return B75;
-    case 110: return B110;
-    case 134: return B134;
-    case 150: return B150;
-    case 200: return B200;
-    case 300: return B300;
-    case 600: return B600;
-    case 1200: return B1200;
-    case 1800: return B1800;
-    case 2400: return B2400;
-    case 4800: return B4800;
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 576000: return B576000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 1152000: return B1152000;
-    case 1500000: return B1500000;
-    case 2000000: return B2000000;
-    case 2500000: return B2500000;
-    case 3000000: return B3000000;
-    case 3500000: return B3500000;
-    case 4000000: return B4000000;
-    default: return B0;
+    case 50:
+      return B50;
+    case 75:
+      return B75;
+    case 110:
+      return B110;
+    case 134:
+      return B134;
+    case 150:
+      return B150;
+    case 200:
+      return B200;
+    case 300:
+      return B300;
+    case 600:
+      return B600;
+    case 1200:
+      return B1200;
+    case 1800:
+      return B1800;
+    case 2400:
+      return B2400;
+    case 4800:
+      return B4800;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 500000:
+      return B500000;
+    case 576000:
+      return B576000;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 1152000:
+      return B1152000;
+    case 1500000:
+      return B1500000;
+    case 2000000:
+      return B2000000;
+    case 2500000:
+      return B2500000;
+    case 3000000:
+      return B3000000;
+    case 3500000:
+      return B3500000;
+    case 4000000:
+      return B4000000;
+    default:
+      return B0;
   }
 }
 
@@ -56,7 +87,8 @@ class TermiosPort : public Port {
     close();
     const auto fail = [&](const std::string& what, int err) {
       error = "cannot open serial port " + path_ + ": " + what + std::strerror(err) +
-              "; check that the board is plugged in and the path is right (ls /dev/ttyACM* /dev/ttyUSB*), and that "
+              "; check that the board is plugged in and the path is right (ls /dev/ttyACM* "
+              "/dev/ttyUSB*), and that "
               "you may use it (group dialout: sudo usermod -aG dialout $USER, then log in again)";
       if (fd_ >= 0) ::close(fd_);
       fd_ = -1;
@@ -75,7 +107,8 @@ class TermiosPort : public Port {
     cfsetispeed(&t, speed_of(baud_));
     cfsetospeed(&t, speed_of(baud_));
     if (tcsetattr(fd_, TCSANOW, &t) != 0) return fail("cannot configure it: ", errno);
-    tcflush(fd_, TCIFLUSH);  // whatever waited in the buffer is from before; frames resynchronise anyway
+    tcflush(fd_,
+            TCIFLUSH);  // whatever waited in the buffer is from before; frames resynchronise anyway
     return true;
   }
 
@@ -130,8 +163,9 @@ class TermiosPort : public Port {
 
 void check_baud(int baud) {
   if (speed_of(baud) == B0) {
-    throw std::invalid_argument("--baud " + std::to_string(baud) +
-                                " is not a standard rate (e.g. 115200, 230400, 460800, 921600, 1000000, 2000000)");
+    throw std::invalid_argument(
+        "--baud " + std::to_string(baud) +
+        " is not a standard rate (e.g. 115200, 230400, 460800, 921600, 1000000, 2000000)");
   }
 }
 

@@ -24,7 +24,9 @@ constexpr int kMaxReadsPerCall = 16;
 // Between two requests for the device info while waiting for it.
 constexpr int64_t kInfoRequestPeriodNs = 250000000;
 
-std::string plural(int64_t n, const std::string& what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); }
+std::string plural(int64_t n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
 
 }  // namespace
 
@@ -52,7 +54,8 @@ bool SerialSource::read_info(std::string& error) {
       next_request_ns = bus::monotonic_ns() + kInfoRequestPeriodNs;
     }
     bytes_.clear();
-    const int64_t wait_ns = std::max<int64_t>(0, std::min(next_request_ns, end_ns) - bus::monotonic_ns());
+    const int64_t wait_ns =
+        std::max<int64_t>(0, std::min(next_request_ns, end_ns) - bus::monotonic_ns());
     const serial::ReadStatus st = port_->read(bytes_, int((wait_ns + 999999) / 1000000));
     if (st == serial::ReadStatus::kClosed) {
       error = port_->name() + " closed while waiting for the device info";
@@ -62,25 +65,32 @@ bool SerialSource::read_info(std::string& error) {
     decoder_.feed(bytes_.data(), bytes_.size(), payloads_);
     for (size_t i = 0; i < payloads_.size(); ++i) {
       const auto& p = payloads_[i];
-      if (p.empty() || p[0] != serial::kInfoFrame) continue;  // samples before the info cannot be read
+      if (p.empty() || p[0] != serial::kInfoFrame)
+        continue;  // samples before the info cannot be read
       const auto parsed = hid::parse_feature_report(p.data(), p.size());
       if (!parsed.ok()) {
-        const std::string prefix = "feature report: ";  // the HID parser's words; here it is the device info
+        const std::string prefix =
+            "feature report: ";  // the HID parser's words; here it is the device info
         const bool has = parsed.reason.rfind(prefix, 0) == 0;
-        error = port_->name() + ": device info: " + (has ? parsed.reason.substr(prefix.size()) : parsed.reason);
+        error = port_->name() +
+                ": device info: " + (has ? parsed.reason.substr(prefix.size()) : parsed.reason);
         return false;
       }
       if (!serial_.empty() && parsed.value.serial != serial_) {
-        error = port_->name() + " has board '" + parsed.value.serial + "', not '" + serial_ + "' seen first";
+        error = port_->name() + " has board '" + parsed.value.serial + "', not '" + serial_ +
+                "' seen first";
         return false;
       }
       config_ = parsed.value;
-      early_.assign(payloads_.begin() + long(i) + 1, payloads_.end());  // the samples right behind it
+      early_.assign(payloads_.begin() + long(i) + 1,
+                    payloads_.end());  // the samples right behind it
       return true;
     }
   }
-  error = "no device-info frame from " + port_->name() + " within " + seconds(settings_.info_timeout_s) +
-          "; is it a forearm board speaking docs/serial_protocol.md (for a board printing CSV lines use "
+  error = "no device-info frame from " + port_->name() + " within " +
+          seconds(settings_.info_timeout_s) +
+          "; is it a forearm board speaking docs/serial_protocol.md (for a board printing CSV "
+          "lines use "
           "--serial-format csv), and is --baud right?";
   return false;
 }
@@ -130,7 +140,8 @@ SourceState SerialSource::read(std::vector<SourceReading>& out, int64_t deadline
   const size_t before = out.size();
   for (int n = 0; n < kMaxReadsPerCall; ++n) {
     // Wait for data until the deadline; once a sample is in, only take what is already there.
-    const int64_t left_ns = out.size() > before ? 0 : std::max<int64_t>(0, deadline_ns - bus::monotonic_ns());
+    const int64_t left_ns =
+        out.size() > before ? 0 : std::max<int64_t>(0, deadline_ns - bus::monotonic_ns());
     bytes_.clear();
     switch (port_->read(bytes_, int((left_ns + 999999) / 1000000))) {
       case serial::ReadStatus::kData:
@@ -185,12 +196,14 @@ void SerialSource::handle_line(const std::string& line, std::vector<SourceReadin
     skip_line_ = false;
     return;
   }
-  if (line.empty() || line.rfind("t_us", 0) == 0 || line[0] == '#') return;  // blank, header, comment
+  if (line.empty() || line.rfind("t_us", 0) == 0 || line[0] == '#')
+    return;  // blank, header, comment
   ++stats_.lines;
   std::string why;
   if (!serial::parse_csv_line(line, 7, values_, why) || values_[0] < 0) {
     ++stats_.bad_lines;
-    stats_.last_bad_line = "'" + line.substr(0, 60) + "' " + (why.empty() ? "has a negative t_us" : why);
+    stats_.last_bad_line =
+        "'" + line.substr(0, 60) + "' " + (why.empty() ? "has a negative t_us" : why);
     return;
   }
   const uint32_t t = uint32_t(uint64_t(std::llround(values_[0])));
@@ -224,20 +237,27 @@ void SerialSource::handle_line(const std::string& line, std::vector<SourceReadin
 
 std::string SerialSource::message() const {
   if (!connected_) {
-    std::string m = "disconnected: retrying in " + seconds(backoff_.current_s) + "; " + port_->name() +
-                    " went away (end of file, read error or hang-up)";
+    std::string m = "disconnected: retrying in " + seconds(backoff_.current_s) + "; " +
+                    port_->name() + " went away (end of file, read error or hang-up)";
     if (!last_open_error_.empty()) m += "; last attempt: " + last_open_error_;
     return m;
   }
   std::string m;
-  const auto add = [&m](const std::string& part) { m += (m.empty() ? "streaming; " : "; ") + part; };
+  const auto add = [&m](const std::string& part) {
+    m += (m.empty() ? "streaming; " : "; ") + part;
+  };
   const serial::FrameStats& f = decoder_.stats();
-  if (f.corrupt > 0) add(plural(f.corrupt, "corrupt frame") + " dropped (last: " + f.last_corrupt + ")");
+  if (f.corrupt > 0)
+    add(plural(f.corrupt, "corrupt frame") + " dropped (last: " + f.last_corrupt + ")");
   if (stats_.bad_samples > 0) {
-    add(plural(stats_.bad_samples, "malformed sample frame") + " skipped (last: " + stats_.last_bad_sample + ")");
+    add(plural(stats_.bad_samples, "malformed sample frame") +
+        " skipped (last: " + stats_.last_bad_sample + ")");
   }
-  if (stats_.unknown_frames > 0) add(plural(stats_.unknown_frames, "frame") + " of unknown type ignored");
-  if (stats_.bad_lines > 0) add(plural(stats_.bad_lines, "unreadable line") + " skipped (last: " + stats_.last_bad_line + ")");
+  if (stats_.unknown_frames > 0)
+    add(plural(stats_.unknown_frames, "frame") + " of unknown type ignored");
+  if (stats_.bad_lines > 0)
+    add(plural(stats_.bad_lines, "unreadable line") + " skipped (last: " + stats_.last_bad_line +
+        ")");
   if (lines_.overlong() > 0) add(plural(lines_.overlong(), "overlong line") + " skipped");
   for (const std::string& part : describe(stats_)) add(part);
   if (stats_.reconnects > 0) add("reconnected " + plural(stats_.reconnects, "time"));

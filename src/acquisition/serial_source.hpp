@@ -31,15 +31,16 @@ enum class SerialFormat { kFrames, kCsv };
 
 struct SerialSourceSettings {
   SerialFormat format = SerialFormat::kFrames;
-  double info_timeout_s = 2.0;  // for the device-info frame after opening (a board may reset on open)
+  double info_timeout_s =
+      2.0;  // for the device-info frame after opening (a board may reset on open)
   double backoff_initial_s = 0.1;
   double backoff_max_s = 2.0;
-  ImuLayout csv_layout;         // CSV: which column is which axis, scales to SI; column 0 is t_us
-  double csv_rate_hz = 0.0;     // CSV: nominal rate; 0: unknown, every line counts as the next sample
+  ImuLayout csv_layout;      // CSV: which column is which axis, scales to SI; column 0 is t_us
+  double csv_rate_hz = 0.0;  // CSV: nominal rate; 0: unknown, every line counts as the next sample
 };
 
 struct SerialSourceStats : BoardSampleStats {
-  int64_t bad_samples = 0;     // sample frames with a good CRC but unusable content
+  int64_t bad_samples = 0;  // sample frames with a good CRC but unusable content
   std::string last_bad_sample;
   int64_t unknown_frames = 0;  // good CRC, a type this host does not know
   int64_t lines = 0;           // CSV lines read

@@ -35,6 +35,7 @@ struct SimCliOptions {
 void add_sim_options(CLI::App& app, SimCliOptions& options);
 
 // Throws std::invalid_argument naming the option for values CLI11 cannot check.
-std::unique_ptr<SampleSource> make_sim_source(const SimCliOptions& options, std::string* motion_name);
+std::unique_ptr<SampleSource> make_sim_source(const SimCliOptions& options,
+                                              std::string* motion_name);
 
 }  // namespace forearm

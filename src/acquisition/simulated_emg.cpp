@@ -33,16 +33,26 @@ EmgScript load_emg_script(const std::string& path) {
     }
     script.keyframes.push_back(k);
   }
-  if (script.keyframes.empty()) throw std::runtime_error("the EMG script '" + path + "' has no keyframes");
+  if (script.keyframes.empty())
+    throw std::runtime_error("the EMG script '" + path + "' has no keyframes");
   return script;
 }
 
 EmgScript demo_emg_script() {
   EmgScript s;
-  s.keyframes = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {1.6, 0.5, 0.0}, {2.6, 0.5, 0.0}, {3.0, 0.0, 0.0},
-                 {3.6, 0.0, 0.4}, {4.4, 0.0, 0.4}, {4.8, 0.0, 0.0},
+  s.keyframes = {{0.0, 0.0, 0.0},
+                 {1.0, 0.0, 0.0},
+                 {1.6, 0.5, 0.0},
+                 {2.6, 0.5, 0.0},
+                 {3.0, 0.0, 0.0},
+                 {3.6, 0.0, 0.4},
+                 {4.4, 0.0, 0.4},
+                 {4.8, 0.0, 0.0},
                  // a fast contraction (0.3 s from rest to high) switches to flexion
-                 {5.5, 0.0, 0.0}, {5.8, 1.0, 0.0}, {6.8, 0.6, 0.0}, {7.2, 0.0, 0.0}};
+                 {5.5, 0.0, 0.0},
+                 {5.8, 1.0, 0.0},
+                 {6.8, 0.6, 0.0},
+                 {7.2, 0.0, 0.0}};
   return s;
 }
 
@@ -51,7 +61,8 @@ std::vector<double> emg_envelope_at(const EmgScript& script, double t) {
   if (k.empty()) return {0.0, 0.0};
   if (t <= k.front().t_s) return {k.front().u1_v, k.front().u2_v};
   if (t >= k.back().t_s) return {k.back().u1_v, k.back().u2_v};
-  const auto next = std::upper_bound(k.begin(), k.end(), t, [](double v, const EmgKeyframe& e) { return v < e.t_s; });
+  const auto next = std::upper_bound(k.begin(), k.end(), t,
+                                     [](double v, const EmgKeyframe& e) { return v < e.t_s; });
   const EmgKeyframe &b = *next, &a = *(next - 1);
   const double f = (t - a.t_s) / (b.t_s - a.t_s);
   return {a.u1_v + f * (b.u1_v - a.u1_v), a.u2_v + f * (b.u2_v - a.u2_v)};
@@ -59,7 +70,8 @@ std::vector<double> emg_envelope_at(const EmgScript& script, double t) {
 
 std::vector<double> SimulatedEmg::sample(double t) {
   std::vector<double> u = emg_envelope_at(script_, t);
-  for (double& v : u) v = std::max(0.0, (script_.baseline_v + v) * (1.0 + script_.noise_fraction * normal_(rng_)));
+  for (double& v : u)
+    v = std::max(0.0, (script_.baseline_v + v) * (1.0 + script_.noise_fraction * normal_(rng_)));
   return u;
 }
 

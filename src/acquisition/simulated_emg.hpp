@@ -36,7 +36,8 @@ std::vector<double> emg_envelope_at(const EmgScript& script, double t_s);
 
 class SimulatedEmg {
  public:
-  SimulatedEmg(EmgScript script, unsigned long long seed) : script_(std::move(script)), rng_(seed) {}
+  SimulatedEmg(EmgScript script, unsigned long long seed)
+      : script_(std::move(script)), rng_(seed) {}
   std::vector<double> sample(double t_s);
 
  private:

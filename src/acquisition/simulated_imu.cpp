@@ -40,7 +40,8 @@ ImuErrorSettings imu_preset(const std::string& name, uint64_t seed) {
   ImuErrorSettings e;
   if (name == "ideal") return e;
   if (name != "bmx055" && name != "thesis") {
-    throw std::invalid_argument("unknown IMU preset '" + name + "': expected ideal, bmx055 or thesis");
+    throw std::invalid_argument("unknown IMU preset '" + name +
+                                "': expected ideal, bmx055 or thesis");
   }
   std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 17);
   std::uniform_real_distribution<double> scale(0.97, 1.03);
@@ -69,17 +70,17 @@ ImuErrorSettings imu_preset(const std::string& name, uint64_t seed) {
   }
   if (name == "bmx055") {
     for (int i = 0; i < 3; ++i) {
-      e.gyro_noise[i] = white(0.014 * d);                      // 0.014 °/s/√Hz
+      e.gyro_noise[i] = white(0.014 * d);  // 0.014 °/s/√Hz
       e.gyro_noise[i].bias_instability = 0.002 * d;
-      e.accel_noise[i] = white(150e-6 * kStandardGravity);      // 150 µg/√Hz
+      e.accel_noise[i] = white(150e-6 * kStandardGravity);  // 150 µg/√Hz
       e.accel_noise[i].bias_instability = 20e-6 * kStandardGravity;
     }
   } else {
-    const double arw_deg[3] = {0.005, 0.007, 0.0037};           // °/√s (Table 6.1)
-    const double vrw[3] = {8.5e-5, 1.3e-4, 4.9e-4};              // m/s/√s (Table 6.3)
+    const double arw_deg[3] = {0.005, 0.007, 0.0037};  // °/√s (Table 6.1)
+    const double vrw[3] = {8.5e-5, 1.3e-4, 4.9e-4};    // m/s/√s (Table 6.3)
     for (int i = 0; i < 3; ++i) {
       e.gyro_noise[i] = white(arw_deg[i] * d);
-      e.gyro_noise[i].bias_instability = 0.001 * d / 0.664;     // ADEV floor ~0.001 °/s
+      e.gyro_noise[i].bias_instability = 0.001 * d / 0.664;  // ADEV floor ~0.001 °/s
       e.accel_noise[i] = white(vrw[i]);
       e.accel_noise[i].bias_instability = 4e-5;
     }
@@ -103,7 +104,8 @@ void apply_imu_preset(SimulatedImuSettings& s, const std::string& name) {
 SimulatedImu::SimulatedImu(SimulatedImuSettings settings)
     : settings_(std::move(settings)), rng_(make_noise_rng(settings_.seed)) {
   if (!(settings_.rate_hz > 0.0)) {
-    throw std::invalid_argument("simulated IMU: rate must be positive, got " + std::to_string(settings_.rate_hz));
+    throw std::invalid_argument("simulated IMU: rate must be positive, got " +
+                                std::to_string(settings_.rate_hz));
   }
   settings_.q_sb.normalize();
   for (int i = 0; i < 3; ++i) {
@@ -129,8 +131,9 @@ SimulatedImu::SimulatedImu(SimulatedImuSettings settings)
     }
   }
   const auto& temp = settings_.errors.temperature;
-  chip_temperature_c_ =
-      temp.profile == TemperatureSettings::Profile::kChamber ? chamber_temperature_c(0.0) : temp.constant_c;
+  chip_temperature_c_ = temp.profile == TemperatureSettings::Profile::kChamber
+                            ? chamber_temperature_c(0.0)
+                            : temp.constant_c;
 }
 
 int64_t SimulatedImu::device_time_us(int64_t k) const {
@@ -173,7 +176,8 @@ double clamp_reading(double v, const SensorRange& r, bool& saturated) {
 }  // namespace
 
 ImuSample SimulatedImu::sample(int64_t k, ImuTruth* truth) {
-  if (k <= last_k_) throw std::logic_error("SimulatedImu::sample: samples must be asked for in order");
+  if (k <= last_k_)
+    throw std::logic_error("SimulatedImu::sample: samples must be asked for in order");
   const double dt = 1.0 / settings_.rate_hz;
   const double t = double(k) * dt;
   // Skipped indices (dropped by the source) still advance the sequential processes.
@@ -183,7 +187,8 @@ ImuSample SimulatedImu::sample(int64_t k, ImuTruth* truth) {
   ImuSample s;
   s.counter = k;
   double device_t_us = double(k) * 1e6 / settings_.rate_hz;
-  if (settings_.timestamp_jitter_us > 0) device_t_us += settings_.timestamp_jitter_us * next_normal(rng_);
+  if (settings_.timestamp_jitter_us > 0)
+    device_t_us += settings_.timestamp_jitter_us * next_normal(rng_);
   s.device_time_us = static_cast<int64_t>(std::llround(device_t_us));
 
   const Pose now = pose_at(t), before = pose_at(t - dt);
@@ -196,7 +201,8 @@ ImuSample SimulatedImu::sample(int64_t k, ImuTruth* truth) {
   // Temperature and the biases it sets.
   const TemperatureSettings& temp = settings_.errors.temperature;
   if (temp.profile == TemperatureSettings::Profile::kChamber) {
-    chip_temperature_c_ += (chamber_temperature_c(t) - chip_temperature_c_) * (1.0 - std::exp(-dt / temp.lag_s));
+    chip_temperature_c_ +=
+        (chamber_temperature_c(t) - chip_temperature_c_) * (1.0 - std::exp(-dt / temp.lag_s));
   }
   const double dT = chip_temperature_c_ - temp.reference_c;
   TriadErrorModel gyro = settings_.errors.gyro, accel = settings_.errors.accel;
@@ -228,7 +234,8 @@ ImuSample SimulatedImu::sample(int64_t k, ImuTruth* truth) {
       s.accel_m_s2[i] = quantize(s.accel_m_s2[i], settings_.accel_range.lsb());
     }
   }
-  s.temperature_c = temp.quantum_c > 0 ? quantize(chip_temperature_c_, temp.quantum_c) : chip_temperature_c_;
+  s.temperature_c =
+      temp.quantum_c > 0 ? quantize(chip_temperature_c_, temp.quantum_c) : chip_temperature_c_;
 
   if (truth) {
     truth->q_ns = q_ns;
@@ -240,8 +247,10 @@ ImuSample SimulatedImu::sample(int64_t k, ImuTruth* truth) {
       rotation += c.angle_amplitude * std::sin(c.omega * t + c.phase) * c.axis;
       rotation_rate += c.angle_amplitude * c.omega * std::cos(c.omega * t + c.phase) * c.axis;
     }
-    const Quat tremor = rotation.norm() > 0 ? axis_angle(rotation, rotation.norm()) : Quat::Identity();
-    truth->omega_s_rad_s = settings_.q_sb * (tremor.conjugate() * script.omega_b_rad_s + rotation_rate);
+    const Quat tremor =
+        rotation.norm() > 0 ? axis_angle(rotation, rotation.norm()) : Quat::Identity();
+    truth->omega_s_rad_s =
+        settings_.q_sb * (tremor.conjugate() * script.omega_b_rad_s + rotation_rate);
     truth->specific_force_s_m_s2 = f_s;
     truth->temperature_c = chip_temperature_c_;
     truth->gyro_saturated = gyro_sat;

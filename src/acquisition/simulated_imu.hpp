@@ -68,12 +68,12 @@ struct ImuErrorSettings {
 };
 
 struct SimulatedImuSettings {
-  double rate_hz = 100.0;                 // the thesis' rate
+  double rate_hz = 100.0;  // the thesis' rate
   double g = kStandardGravity;
-  Quat q_sb = Quat::Identity();           // mounting: maps forearm frame B to sensor frame S
+  Quat q_sb = Quat::Identity();  // mounting: maps forearm frame B to sensor frame S
   uint64_t seed = 1;
   MotionScript motion;
-  ImuErrorSettings errors;                // default: an ideal sensor
+  ImuErrorSettings errors;  // default: an ideal sensor
   bool quantize = false;
   bool saturate = false;
   SensorRange gyro_range{deg_to_rad(500.0), 16};
@@ -100,9 +100,9 @@ void apply_imu_preset(SimulatedImuSettings& settings, const std::string& name);
 struct ImuTruth {
   Quat q_ns = Quat::Identity();
   Quat q_sb = Quat::Identity();
-  Vec3 omega_s_rad_s = Vec3::Zero();         // instantaneous, at the sample time
-  Vec3 specific_force_s_m_s2 = Vec3::Zero(); // before any sensor error
-  Vec3 gyro_bias_rad_s = Vec3::Zero();       // all slowly varying offsets in effect
+  Vec3 omega_s_rad_s = Vec3::Zero();          // instantaneous, at the sample time
+  Vec3 specific_force_s_m_s2 = Vec3::Zero();  // before any sensor error
+  Vec3 gyro_bias_rad_s = Vec3::Zero();        // all slowly varying offsets in effect
   Vec3 accel_bias_m_s2 = Vec3::Zero();
   double temperature_c = std::numeric_limits<double>::quiet_NaN();
   bool gyro_saturated = false;
@@ -122,7 +122,9 @@ class SimulatedImu {
 
   // Appends a keyframe to the motion while it runs (a live motion, e.g. the simulated
   // participant's forearm): keyframes must come in time order and ahead of the samples read.
-  void extend_motion(const MotionKeyframe& keyframe) { settings_.motion.keyframes.push_back(keyframe); }
+  void extend_motion(const MotionKeyframe& keyframe) {
+    settings_.motion.keyframes.push_back(keyframe);
+  }
 
  private:
   struct Pose {

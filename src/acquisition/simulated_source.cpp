@@ -12,13 +12,16 @@ namespace forearm {
 SimulatedSource::SimulatedSource(SimulatedImuSettings imu, SimulatedSourceSettings settings)
     : imu_(std::move(imu)),
       settings_(std::move(settings)),
-      total_(settings_.duration_s > 0 ? int64_t(std::floor(settings_.duration_s * imu_.settings().rate_hz + 1e-9)) + 1
-                                      : std::numeric_limits<int64_t>::max()),
+      total_(settings_.duration_s > 0
+                 ? int64_t(std::floor(settings_.duration_s * imu_.settings().rate_hz + 1e-9)) + 1
+                 : std::numeric_limits<int64_t>::max()),
       drop_rng_(imu_.settings().seed + 7) {
   if (settings_.emg) emg_.emplace(*settings_.emg, imu_.settings().seed + 3);
 }
 
-std::string SimulatedSource::device_id() const { return "sim:" + std::to_string(imu_.settings().seed); }
+std::string SimulatedSource::device_id() const {
+  return "sim:" + std::to_string(imu_.settings().seed);
+}
 
 SourceState SimulatedSource::read(std::vector<SourceReading>& out, int64_t deadline_ns) {
   if (next_ >= total_) return SourceState::kFinished;

@@ -16,14 +16,16 @@ namespace forearm::bus {
 // input (forearm-acquire: the LSL source's), which then serves the XDF stream too.
 inline void add_xdf_options(CLI::App& app, std::string& stream, std::string* device_profile,
                             const std::string& group = "XDF input") {
-  app.add_option("--xdf-stream", stream,
-                 "XDF input: the IMU stream, name=NAME, type=TYPE, source_id=ID or id=N (default: the one "
-                 "stream of type IMU)")
+  app.add_option(
+         "--xdf-stream", stream,
+         "XDF input: the IMU stream, name=NAME, type=TYPE, source_id=ID or id=N (default: the one "
+         "stream of type IMU)")
       ->group(group);
   if (!device_profile) return;
   app.add_option("--device-profile", *device_profile,
                  "XDF input: device profile naming the IMU channels and units of a stream whose "
-                 "desc/channels metadata does not: a JSON file, or a shipped one (data/devices/, e.g. generic-imu)")
+                 "desc/channels metadata does not: a JSON file, or a shipped one (data/devices/, "
+                 "e.g. generic-imu)")
       ->group(group);
 }
 

@@ -26,8 +26,7 @@ inline void sleep_until_monotonic_ns(int64_t deadline_ns) {
   timespec ts{};
   ts.tv_sec = deadline_ns / 1000000000;
   ts.tv_nsec = deadline_ns % 1000000000;
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {}
 }
 
 // The local wall time now as strftime(format) gives it, e.g. "%Y-%m-%d" for folder names.

@@ -14,8 +14,9 @@ inline ImuSample from_message(const imu_sample_t& m) {
   s.counter = m.device_counter;
   s.gyro_rad_s = Vec3(m.gyro_rad_s[0], m.gyro_rad_s[1], m.gyro_rad_s[2]);
   s.accel_m_s2 = Vec3(m.accel_m_s2[0], m.accel_m_s2[1], m.accel_m_s2[2]);
-  s.temperature_c = (m.flags & imu_sample_t::FLAG_TEMPERATURE_VALID) ? m.temperature_c
-                                                                      : std::numeric_limits<double>::quiet_NaN();
+  s.temperature_c = (m.flags & imu_sample_t::FLAG_TEMPERATURE_VALID)
+                        ? m.temperature_c
+                        : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
 

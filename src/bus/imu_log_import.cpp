@@ -18,7 +18,8 @@ std::string event_where(const std::string& path, int64_t event) {
 
 void decode_or_throw(const LogEvent& e, imu_sample_t& m, const std::string& path, int64_t event) {
   if (!decode(e, m)) {
-    throw std::runtime_error(event_where(path, event) + " on channel " + *e.channel + " is not an imu_sample_t");
+    throw std::runtime_error(event_where(path, event) + " on channel " + *e.channel +
+                             " is not an imu_sample_t");
   }
 }
 
@@ -41,7 +42,8 @@ RecordInfo probe_imu_log(const std::string& path, const ImuLogReadSettings& s) {
     ++samples;
   });
   if (samples == 0) {
-    throw std::runtime_error("'" + path + "': no events on channel '" + s.channel + "' (" + std::to_string(event) +
+    throw std::runtime_error("'" + path + "': no events on channel '" + s.channel + "' (" +
+                             std::to_string(event) +
                              " events on other channels); pick the channel with --channel");
   }
   info.rows = samples;
@@ -50,14 +52,16 @@ RecordInfo probe_imu_log(const std::string& path, const ImuLogReadSettings& s) {
   const double from_t = rate_from_timestamps(times, "'" + path + "' channel " + s.channel);
   if (s.rate_hz > 0 && std::fabs(from_t - s.rate_hz) > 0.01 * s.rate_hz) {
     std::ostringstream o;
-    o << "'" << path << "': --rate " << s.rate_hz << " Hz disagrees with the device clock (" << from_t << " Hz)";
+    o << "'" << path << "': --rate " << s.rate_hz << " Hz disagrees with the device clock ("
+      << from_t << " Hz)";
     throw std::runtime_error(o.str());
   }
   info.rate_hz = from_t;
   return info;
 }
 
-int64_t stream_imu_log(const RecordInfo& info, const ImuLogReadSettings& s, const RecordSink& sink) {
+int64_t stream_imu_log(const RecordInfo& info, const ImuLogReadSettings& s,
+                       const RecordSink& sink) {
   const int64_t chunk = std::max<int64_t>(1, s.chunk_rows);
   std::vector<double> rows(chunk * kRecordCols, NAN);
   int64_t in_chunk = 0, row = 0, first_row = 0, event = 0;
@@ -71,7 +75,8 @@ int64_t stream_imu_log(const RecordInfo& info, const ImuLogReadSettings& s, cons
     decode_or_throw(e, m, info.path, event);
     const std::string where = event_where(info.path, event);
     if (row > 0 && !s.allow_gaps && (m.flags & imu_sample_t::FLAG_GAP_BEFORE)) {
-      throw std::runtime_error(where + ": the device counter skipped before this sample (FLAG_GAP_BEFORE); "
+      throw std::runtime_error(where +
+                               ": the device counter skipped before this sample (FLAG_GAP_BEFORE); "
                                "the Allan deviation needs an unbroken record");
     }
     double* out = rows.data() + in_chunk * kRecordCols;

@@ -15,7 +15,7 @@ namespace forearm::bus {
 
 struct ImuLogReadSettings {
   std::string channel = "IMU";
-  double rate_hz = 0.0;     // 0: from the device clock
+  double rate_hz = 0.0;  // 0: from the device clock
   int64_t chunk_rows = 1 << 16;
   double gap_factor = 1.5;
   // Accept samples flagged FLAG_GAP_BEFORE (calibration copes with gaps: it skips the rotation
@@ -24,6 +24,7 @@ struct ImuLogReadSettings {
 };
 
 RecordInfo probe_imu_log(const std::string& path, const ImuLogReadSettings& settings);
-int64_t stream_imu_log(const RecordInfo& info, const ImuLogReadSettings& settings, const RecordSink& sink);
+int64_t stream_imu_log(const RecordInfo& info, const ImuLogReadSettings& settings,
+                       const RecordSink& sink);
 
 }  // namespace forearm::bus

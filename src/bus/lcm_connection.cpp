@@ -11,7 +11,8 @@ namespace forearm::bus {
 
 std::string with_receive_buffer(const std::string& url) {
   const std::string base = url.empty() ? kDefaultLcmUrl : url;
-  if (base.rfind("udpm://", 0) != 0 || base.find("recv_buf_size=") != std::string::npos) return base;
+  if (base.rfind("udpm://", 0) != 0 || base.find("recv_buf_size=") != std::string::npos)
+    return base;
   return base + (base.find('?') == std::string::npos ? "?" : "&") +
          "recv_buf_size=" + std::to_string(kReceiveBufferBytes);
 }

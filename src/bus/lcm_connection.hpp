@@ -28,7 +28,8 @@ inline constexpr int kSubscriptionQueueCapacity = 10000;
 // lcm.subscribe() with kSubscriptionQueueCapacity; use it for every subscription.
 template <class Message, class Handler>
 lcm::Subscription* subscribe(lcm::LCM& lcm, const std::string& channel,
-                             void (Handler::*method)(const lcm::ReceiveBuffer*, const std::string&, const Message*),
+                             void (Handler::*method)(const lcm::ReceiveBuffer*, const std::string&,
+                                                     const Message*),
                              Handler* handler) {
   lcm::Subscription* subscription = lcm.subscribe(channel, method, handler);
   if (subscription) subscription->setQueueCapacity(kSubscriptionQueueCapacity);
@@ -38,7 +39,8 @@ lcm::Subscription* subscribe(lcm::LCM& lcm, const std::string& channel,
 // The same for an undecoded subscription (a channel regex, for recording).
 template <class Handler>
 lcm::Subscription* subscribe_raw(lcm::LCM& lcm, const std::string& channel_regex,
-                                 void (Handler::*method)(const lcm::ReceiveBuffer*, const std::string&),
+                                 void (Handler::*method)(const lcm::ReceiveBuffer*,
+                                                         const std::string&),
                                  Handler* handler) {
   lcm::Subscription* subscription = lcm.subscribe(channel_regex, method, handler);
   if (subscription) subscription->setQueueCapacity(kSubscriptionQueueCapacity);

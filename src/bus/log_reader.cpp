@@ -22,7 +22,8 @@ uint64_t be(const unsigned char* p, int n) {
 
 LogReader::LogReader(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "rb");
-  if (!file_) throw std::runtime_error("cannot open LCM log '" + path + "': " + std::strerror(errno));
+  if (!file_)
+    throw std::runtime_error("cannot open LCM log '" + path + "': " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fileno(file_), &st) == 0) end_.file_bytes = int64_t(st.st_size);
 }
@@ -35,11 +36,12 @@ const LogEvent* LogReader::next() {
   if (done_) return nullptr;
   const int64_t start = end_.intact_bytes;
   const int64_t left = end_.file_bytes - start;
-  const std::string where = "after byte " + std::to_string(start) + " (event " + std::to_string(end_.events + 1);
+  const std::string where =
+      "after byte " + std::to_string(start) + " (event " + std::to_string(end_.events + 1);
   auto damaged = [&](const std::string& what) {
     done_ = true;
-    end_.damage = "the log ends in a damaged event " + where + ": " + what + "; " + std::to_string(left) +
-                  " bytes to the end of the file unread)";
+    end_.damage = "the log ends in a damaged event " + where + ": " + what + "; " +
+                  std::to_string(left) + " bytes to the end of the file unread)";
     return nullptr;
   };
   if (left <= 0) {
@@ -56,7 +58,8 @@ const LogEvent* LogReader::next() {
   const int32_t data_len = int32_t(uint32_t(be(h + 24, 4)));
   // LCM's own limits on the channel name; a length past the end of the file is a cut-off event
   // (checked before allocating, so a corrupt length cannot ask for gigabytes).
-  if (channel_len <= 0 || channel_len >= 1000) return damaged("channel length " + std::to_string(channel_len));
+  if (channel_len <= 0 || channel_len >= 1000)
+    return damaged("channel length " + std::to_string(channel_len));
   if (data_len < 0) return damaged("data length " + std::to_string(data_len));
   if (kHeaderBytes + int64_t(channel_len) + int64_t(data_len) > left) return damaged("cut off");
   channel_.resize(size_t(channel_len));
@@ -77,9 +80,10 @@ void LogReader::stop_at_bad_event(const std::string& why) {
   done_ = true;
   --end_.events;
   end_.intact_bytes = last_start_;
-  end_.damage = "the log ends in a damaged event after byte " + std::to_string(last_start_) + " (event " +
-                std::to_string(end_.events + 1) + ": " + why + "; " +
-                std::to_string(end_.file_bytes - last_start_) + " bytes to the end of the file unread)";
+  end_.damage = "the log ends in a damaged event after byte " + std::to_string(last_start_) +
+                " (event " + std::to_string(end_.events + 1) + ": " + why + "; " +
+                std::to_string(end_.file_bytes - last_start_) +
+                " bytes to the end of the file unread)";
 }
 
 }  // namespace forearm::bus

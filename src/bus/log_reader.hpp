@@ -28,7 +28,7 @@ struct LogEnd {
   int64_t events = 0;        // intact events read
   int64_t intact_bytes = 0;  // offset just past the last intact event
   int64_t file_bytes = 0;
-  std::string damage;        // empty when the log ended cleanly; otherwise what and where, one line
+  std::string damage;  // empty when the log ended cleanly; otherwise what and where, one line
   bool damaged() const { return !damage.empty(); }
 };
 

@@ -11,27 +11,43 @@ namespace forearm::bus {
 
 inline const char* task_phase_name(int8_t phase) {
   switch (phase) {
-    case task_state_t::PHASE_IDLE: return "idle";
-    case task_state_t::PHASE_WAITING: return "waiting";
-    case task_state_t::PHASE_RUNNING: return "running";
-    case task_state_t::PHASE_IN_TARGET: return "in target";
-    case task_state_t::PHASE_SUCCESS: return "success";
-    case task_state_t::PHASE_TIMEOUT: return "timeout";
-    case task_state_t::PHASE_BREAK: return "break";
-    case task_state_t::PHASE_DONE: return "done";
-    default: return "?";
+    case task_state_t::PHASE_IDLE:
+      return "idle";
+    case task_state_t::PHASE_WAITING:
+      return "waiting";
+    case task_state_t::PHASE_RUNNING:
+      return "running";
+    case task_state_t::PHASE_IN_TARGET:
+      return "in target";
+    case task_state_t::PHASE_SUCCESS:
+      return "success";
+    case task_state_t::PHASE_TIMEOUT:
+      return "timeout";
+    case task_state_t::PHASE_BREAK:
+      return "break";
+    case task_state_t::PHASE_DONE:
+      return "done";
+    default:
+      return "?";
   }
 }
 
 inline const char* tracker_state_name(int8_t state) {
   switch (state) {
-    case tracker_status_t::STATE_WAITING_FOR_IMU: return "waiting for IMU";
-    case tracker_status_t::STATE_TRACKING: return "tracking";
-    case tracker_status_t::STATE_ACTIVE: return "ACTIVE";
-    case tracker_status_t::STATE_FROZEN: return "FROZEN";
-    case tracker_status_t::STATE_ALIGNING: return "aligning";
-    case tracker_status_t::STATE_CALIBRATING: return "calibrating";
-    default: return "?";
+    case tracker_status_t::STATE_WAITING_FOR_IMU:
+      return "waiting for IMU";
+    case tracker_status_t::STATE_TRACKING:
+      return "tracking";
+    case tracker_status_t::STATE_ACTIVE:
+      return "ACTIVE";
+    case tracker_status_t::STATE_FROZEN:
+      return "FROZEN";
+    case tracker_status_t::STATE_ALIGNING:
+      return "aligning";
+    case tracker_status_t::STATE_CALIBRATING:
+      return "calibrating";
+    default:
+      return "?";
   }
 }
 

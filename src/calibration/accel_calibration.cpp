@@ -63,8 +63,8 @@ const std::vector<Reference>& reference_directions() {
 // (α_yz, α_zy, α_zx, k, b/g): all dimensionless, so singular values compare across columns.
 Eigen::Matrix<double, 1, 9> jacobian_row(const Vec3& u) {
   Eigen::Matrix<double, 1, 9> r;
-  r << -u.x() * u.y(), u.x() * u.z(), -u.y() * u.z(), u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), -u.x(), -u.y(),
-      -u.z();
+  r << -u.x() * u.y(), u.x() * u.z(), -u.y() * u.z(), u.x() * u.x(), u.y() * u.y(), u.z() * u.z(),
+      -u.x(), -u.y(), -u.z();
   return r;
 }
 
@@ -99,7 +99,8 @@ TriadErrorModel accel_model_from_parameters(const double p[9]) {
   return m;
 }
 
-PoseSetCheck check_accel_poses(const std::vector<Vec3>& means, const AccelCalibrationSettings& s, int suggestions) {
+PoseSetCheck check_accel_poses(const std::vector<Vec3>& means, const AccelCalibrationSettings& s,
+                               int suggestions) {
   PoseSetCheck c;
   c.poses = static_cast<int>(means.size());
   std::vector<Vec3> ups;
@@ -144,10 +145,13 @@ PoseSetCheck check_accel_poses(const std::vector<Vec3>& means, const AccelCalibr
   std::ostringstream o;
   if (c.poses < 9) {
     o << "too few poses: " << c.poses << " static pose" << (c.poses == 1 ? "" : "s")
-      << ", the 9 accelerometer parameters need at least 9 in different orientations (the thesis used 50): " << add;
+      << ", the 9 accelerometer parameters need at least 9 in different orientations (the thesis "
+         "used 50): "
+      << add;
   } else if (!(c.conditioning >= s.min_conditioning)) {
     o.precision(2);
-    o << "poses too similar: " << c.poses << " poses but their gravity directions do not separate the 9 "
+    o << "poses too similar: " << c.poses
+      << " poses but their gravity directions do not separate the 9 "
       << "parameters (conditioning " << c.conditioning << " < " << s.min_conditioning << ", "
       << std::lround(100 * c.coverage) << "% of directions covered): " << add;
   }
@@ -156,12 +160,15 @@ PoseSetCheck check_accel_poses(const std::vector<Vec3>& means, const AccelCalibr
   return c;
 }
 
-AccelCalibration calibrate_accel(const std::vector<Vec3>& means, const AccelCalibrationSettings& s) {
+AccelCalibration calibrate_accel(const std::vector<Vec3>& means,
+                                 const AccelCalibrationSettings& s) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!(s.g > 0) || !std::isfinite(s.g)) throw CalibrationError("accelerometer calibration: g must be positive");
+  if (!(s.g > 0) || !std::isfinite(s.g))
+    throw CalibrationError("accelerometer calibration: g must be positive");
   for (size_t i = 0; i < means.size(); ++i) {
     if (!means[i].allFinite()) {
-      throw CalibrationError("accelerometer calibration: pose " + std::to_string(i + 1) + " has a non-finite mean");
+      throw CalibrationError("accelerometer calibration: pose " + std::to_string(i + 1) +
+                             " has a non-finite mean");
     }
   }
   const PoseSetCheck check = check_accel_poses(means, s);

@@ -35,14 +35,14 @@ class CalibrationError : public std::runtime_error {
 };
 
 struct AccelCalibrationSettings {
-  double g = kStandardGravity;   // local gravity, m/s²; a wrong g ends up in the scale factors
-  bool squared_residual = false; // e_i = ‖a0‖² − g² (eq. 5.2) instead of ‖a0‖ − g
-  double min_conditioning = 0.02; // smallest/largest singular value ratio of the scaled Jacobian
+  double g = kStandardGravity;     // local gravity, m/s²; a wrong g ends up in the scale factors
+  bool squared_residual = false;   // e_i = ‖a0‖² − g² (eq. 5.2) instead of ‖a0‖ − g
+  double min_conditioning = 0.02;  // smallest/largest singular value ratio of the scaled Jacobian
   int max_iterations = 100;
 };
 
 struct AccelCalibration {
-  TriadErrorModel model;       // T_a (upper triangular), K_a, b_a (m/s²)
+  TriadErrorModel model;                 // T_a (upper triangular), K_a, b_a (m/s²)
   Vec3 misalignment_rad = Vec3::Zero();  // α_yz, α_zy, α_zx
   // 1σ, a posteriori; NaN when there is no redundancy (N = 9).
   Vec3 misalignment_sigma_rad = Vec3::Constant(NAN);
@@ -51,9 +51,10 @@ struct AccelCalibration {
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Constant(NAN);
   int poses = 0;
   double g = kStandardGravity;
-  double cost = 0.0;                 // J of eq. 5.1 in the residual's unit squared
-  double residual_rms_m_s2 = 0.0;    // RMS of ‖a0_i‖ − g
-  double residual_var_per_dof = 0.0; // Σ e_i² / (N − 9), (m/s²)²; the threshold search compares these
+  double cost = 0.0;               // J of eq. 5.1 in the residual's unit squared
+  double residual_rms_m_s2 = 0.0;  // RMS of ‖a0_i‖ − g
+  double residual_var_per_dof =
+      0.0;  // Σ e_i² / (N − 9), (m/s²)²; the threshold search compares these
   std::vector<double> residuals_m_s2;  // ‖a0_i‖ − g per pose
   double conditioning = 0.0;
   int iterations = 0;
@@ -64,12 +65,12 @@ struct AccelCalibration {
 // The conditioning of a pose set and what would improve it.
 struct PoseSetCheck {
   int poses = 0;
-  double conditioning = 0.0;      // smallest / largest singular value of the scaled Jacobian
-  double coverage = 0.0;          // share of 26 reference directions within 45° of a pose
+  double conditioning = 0.0;       // smallest / largest singular value of the scaled Jacobian
+  double coverage = 0.0;           // share of 26 reference directions within 45° of a pose
   std::vector<Vec3> suggested_up;  // unit directions in S that should point up next, best first
   std::vector<std::string> suggested_names;  // the same as "+x", "-y+z", …
   bool ok = false;
-  std::string message;            // empty when ok
+  std::string message;  // empty when ok
 };
 
 // a0 for the parameter vector order of this file (α_yz, α_zy, α_zx, k, b).
@@ -77,14 +78,16 @@ TriadErrorModel accel_model_from_parameters(const double p[9]);
 
 // Conditioning, coverage and suggestions (up to `suggestions` directions, greedily, each the
 // one that raises the conditioning most) for pose means in m/s².
-PoseSetCheck check_accel_poses(const std::vector<Vec3>& pose_means_m_s2, const AccelCalibrationSettings& settings,
-                               int suggestions = 3);
+PoseSetCheck check_accel_poses(const std::vector<Vec3>& pose_means_m_s2,
+                               const AccelCalibrationSettings& settings, int suggestions = 3);
 
 // Solves for T_a, K_a, b_a. Throws CalibrationError when N < 9 or the set is degenerate
 // ("… poses too similar: add poses pointing +z, -x …"), or on non-finite input.
-AccelCalibration calibrate_accel(const std::vector<Vec3>& pose_means_m_s2, const AccelCalibrationSettings& settings);
+AccelCalibration calibrate_accel(const std::vector<Vec3>& pose_means_m_s2,
+                                 const AccelCalibrationSettings& settings);
 
 // Mean absolute error of ‖correct(model, a_i)‖ − g over pose means (eq. 6.1), m/s².
-double accel_magnitude_mae(const TriadErrorModel& model, const std::vector<Vec3>& pose_means_m_s2, double g);
+double accel_magnitude_mae(const TriadErrorModel& model, const std::vector<Vec3>& pose_means_m_s2,
+                           double g);
 
 }  // namespace forearm

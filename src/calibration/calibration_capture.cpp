@@ -20,7 +20,8 @@ CaptureEvent fail(CalibrationCaptureState& st, const std::string& why) {
   return CaptureEvent::kFailed;
 }
 
-CaptureEvent on_pose(const CalibrationCaptureSettings& s, CalibrationCaptureState& st, const StaticInterval& iv) {
+CaptureEvent on_pose(const CalibrationCaptureSettings& s, CalibrationCaptureState& st,
+                     const StaticInterval& iv) {
   const Vec3 up = iv.mean_accel_m_s2.normalized();
   double closest = 180.0;
   for (const auto& p : st.poses) {
@@ -39,7 +40,8 @@ CaptureEvent on_pose(const CalibrationCaptureSettings& s, CalibrationCaptureStat
   // count (unit vectors: the scale of the means does not matter for the directions).
   st.check = check_accel_poses(ups(st.poses), s.solve.accel);
   st.note.clear();
-  if (static_cast<int>(st.poses.size()) < st.target || !st.check.ok) return CaptureEvent::kPoseAccepted;
+  if (static_cast<int>(st.poses.size()) < st.target || !st.check.ok)
+    return CaptureEvent::kPoseAccepted;
 
   try {
     st.result = calibrate_imu(st.samples, s.solve);
@@ -48,7 +50,8 @@ CaptureEvent on_pose(const CalibrationCaptureSettings& s, CalibrationCaptureStat
     return CaptureEvent::kSolved;
   } catch (const CalibrationError& e) {
     if (static_cast<int>(st.poses.size()) >= s.max_poses) {
-      return fail(st, "calibration failed with " + std::to_string(st.poses.size()) + " poses: " + e.what());
+      return fail(
+          st, "calibration failed with " + std::to_string(st.poses.size()) + " poses: " + e.what());
     }
     st.target = std::min(s.max_poses, static_cast<int>(st.poses.size()) + s.extra_poses_on_failure);
     st.note = std::string("not solvable yet (") + e.what() + ")";
@@ -64,15 +67,16 @@ void calibration_capture_start(const CalibrationCaptureSettings& s, CalibrationC
   st.check = check_accel_poses({}, s.solve.accel);
 }
 
-CaptureEvent calibration_capture_step(const CalibrationCaptureSettings& s, CalibrationCaptureState& st,
-                                      const ImuSample& raw) {
+CaptureEvent calibration_capture_step(const CalibrationCaptureSettings& s,
+                                      CalibrationCaptureState& st, const ImuSample& raw) {
   if (st.finished) return CaptureEvent::kNone;
   st.samples.push_back(raw);
-  const double span_s = (st.samples.back().device_time_us - st.samples.front().device_time_us) * 1e-6;
+  const double span_s =
+      (st.samples.back().device_time_us - st.samples.front().device_time_us) * 1e-6;
   if (span_s > s.max_duration_s) {
     std::ostringstream o;
-    o << "calibration abandoned after " << std::lround(s.max_duration_s) << " s with " << st.poses.size() << " of "
-      << st.target << " poses";
+    o << "calibration abandoned after " << std::lround(s.max_duration_s) << " s with "
+      << st.poses.size() << " of " << st.target << " poses";
     return fail(st, o.str());
   }
   if (!st.detector) {
@@ -103,7 +107,8 @@ CaptureEvent calibration_capture_step(const CalibrationCaptureSettings& s, Calib
   return event;
 }
 
-std::string calibration_capture_guidance(const CalibrationCaptureSettings& s, const CalibrationCaptureState& st) {
+std::string calibration_capture_guidance(const CalibrationCaptureSettings& s,
+                                         const CalibrationCaptureState& st) {
   std::ostringstream o;
   if (st.finished) {
     if (st.solved) {
@@ -116,11 +121,13 @@ std::string calibration_capture_guidance(const CalibrationCaptureSettings& s, co
     return o.str();
   }
   if (!st.detector || !st.detector->floor().valid()) {
-    o << "hold the sensor still in a first pose, then turn it to new poses and hold each still for 2 s";
+    o << "hold the sensor still in a first pose, then turn it to new poses and hold each still for "
+         "2 s";
   } else if (st.detector->is_static() && st.detector->current_run_s() > 0.2) {
     o << "holding... keep still";
   } else if (!st.check.suggested_names.empty()) {
-    o << "turn the sensor so that " << st.check.suggested_names.front() << " points up, hold still for 2 s";
+    o << "turn the sensor so that " << st.check.suggested_names.front()
+      << " points up, hold still for 2 s";
   } else {
     o << "turn the sensor to a new pose and hold still for 2 s";
   }

@@ -25,14 +25,14 @@
 namespace forearm {
 
 struct CalibrationCaptureSettings {
-  int target_poses = 12;            // distinct poses before the first solve (≥ 9, eq. 5.1)
-  int max_poses = 24;               // give up when solving still fails with this many
+  int target_poses = 12;  // distinct poses before the first solve (≥ 9, eq. 5.1)
+  int max_poses = 24;     // give up when solving still fails with this many
   int extra_poses_on_failure = 3;
-  double min_separation_deg = 30.0; // closer to a captured pose than this: rejected
-  double max_duration_s = 600.0;    // a capture running longer is abandoned
-  int rate_samples = 50;            // samples buffered to measure the rate before detecting
+  double min_separation_deg = 30.0;  // closer to a captured pose than this: rejected
+  double max_duration_s = 600.0;     // a capture running longer is abandoned
+  int rate_samples = 50;             // samples buffered to measure the rate before detecting
   StaticDetectorSettings detector = live_detector();
-  CalibrationSettings solve;        // the offline pipeline's settings (g, thresholds, folds)
+  CalibrationSettings solve;  // the offline pipeline's settings (g, thresholds, folds)
 
   // Streaming needs its floor early: 10 windows (4 s) instead of the offline 20.
   static StaticDetectorSettings live_detector() {
@@ -45,33 +45,34 @@ struct CalibrationCaptureSettings {
 enum class CaptureEvent { kNone, kPoseAccepted, kPoseRejected, kSolved, kFailed };
 
 struct CapturedPose {
-  Vec3 up_s = Vec3::UnitZ();        // unit direction of the raw mean specific force
+  Vec3 up_s = Vec3::UnitZ();  // unit direction of the raw mean specific force
   double start_s = 0.0, duration_s = 0.0;
 };
 
 struct CalibrationCaptureState {
-  std::vector<ImuSample> samples;   // raw, from the start of the capture
+  std::vector<ImuSample> samples;  // raw, from the start of the capture
   std::optional<StaticDetector> detector;
-  int64_t fed = 0;                  // samples given to the detector
-  bool floor_fixed = false;         // the detector runs on the floor learnt from the first windows
+  int64_t fed = 0;           // samples given to the detector
+  bool floor_fixed = false;  // the detector runs on the floor learnt from the first windows
   double rate_hz = 0.0;
   std::vector<CapturedPose> poses;  // accepted
   int rejected = 0;
-  int target = 0;                   // target_poses, raised after a failed solve
-  PoseSetCheck check;               // of the accepted poses, after the last one
-  std::string note;                 // the last thing worth telling (rejection, failed solve)
+  int target = 0;      // target_poses, raised after a failed solve
+  PoseSetCheck check;  // of the accepted poses, after the last one
+  std::string note;    // the last thing worth telling (rejection, failed solve)
   bool finished = false;
   bool solved = false;
-  CalibrationResult result;         // when solved
+  CalibrationResult result;  // when solved
 };
 
 // Starts a capture (clears everything).
-void calibration_capture_start(const CalibrationCaptureSettings& settings, CalibrationCaptureState& state);
+void calibration_capture_start(const CalibrationCaptureSettings& settings,
+                               CalibrationCaptureState& state);
 
 // Feeds one raw, finite sample. Returns kSolved once (state.result holds the calibration) or
 // kFailed once (state.note says why); kNone after the capture finished.
-CaptureEvent calibration_capture_step(const CalibrationCaptureSettings& settings, CalibrationCaptureState& state,
-                                      const ImuSample& raw);
+CaptureEvent calibration_capture_step(const CalibrationCaptureSettings& settings,
+                                      CalibrationCaptureState& state, const ImuSample& raw);
 
 // What to do next, for TRACKER_STATUS.guidance ("hold +z up, still for 2 s; 35 % of directions
 // covered"), and the direction in S worth pointing up next (zero when none).

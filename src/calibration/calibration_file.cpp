@@ -16,7 +16,9 @@ using json = nlohmann::json;
 
 // NaN is not JSON: unknown figures are written as null and read back as NaN.
 json json_number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json json_vec3(const Vec3& v) { return json::array({json_number(v[0]), json_number(v[1]), json_number(v[2])}); }
+json json_vec3(const Vec3& v) {
+  return json::array({json_number(v[0]), json_number(v[1]), json_number(v[2])});
+}
 json json_rows(const Mat3& m) {
   json r = json::array();
   for (int i = 0; i < 3; ++i) r.push_back(json::array({m(i, 0), m(i, 1), m(i, 2)}));
@@ -42,7 +44,8 @@ struct Reader {
   }
   double number(const json& v, const std::string& field, bool allow_null = false) const {
     if (allow_null && v.is_null()) return NAN;
-    if (!v.is_number()) fail(field, "expected a number" + std::string(allow_null ? " or null" : ""));
+    if (!v.is_number())
+      fail(field, "expected a number" + std::string(allow_null ? " or null" : ""));
     const double d = v.get<double>();
     if (!std::isfinite(d)) fail(field, "not finite");
     return d;
@@ -50,7 +53,8 @@ struct Reader {
   Vec3 vec3(const json& v, const std::string& field, bool allow_null = false) const {
     if (!v.is_array() || v.size() != 3) fail(field, "expected an array of 3 numbers");
     Vec3 r;
-    for (int i = 0; i < 3; ++i) r[i] = number(v[i], field + "[" + std::to_string(i) + "]", allow_null);
+    for (int i = 0; i < 3; ++i)
+      r[i] = number(v[i], field + "[" + std::to_string(i) + "]", allow_null);
     return r;
   }
   Mat3 mat3(const json& v, const std::string& field) const {
@@ -58,7 +62,8 @@ struct Reader {
     Mat3 m;
     for (int i = 0; i < 3; ++i) {
       if (!v[i].is_array() || v[i].size() != 3) fail(field, "expected 3 rows of 3 numbers");
-      for (int j = 0; j < 3; ++j) m(i, j) = number(v[i][j], field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+      for (int j = 0; j < 3; ++j)
+        m(i, j) = number(v[i][j], field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
     }
     return m;
   }
@@ -76,7 +81,8 @@ json triad(const TriadErrorModel& m, const char* bias_key, double bias_scale) {
   return {{"T", rows(m.misalignment)}, {"K", vec(m.scale)}, {bias_key, vec(m.bias * bias_scale)}};
 }
 
-TriadErrorModel read_triad(const Reader& r, const json& obj, const std::string& name, const char* bias_key) {
+TriadErrorModel read_triad(const Reader& r, const json& obj, const std::string& name,
+                           const char* bias_key) {
   TriadErrorModel m;
   m.misalignment = r.mat3(r.get(obj, "T", name), name + ".T");
   for (int i = 0; i < 3; ++i) {
@@ -84,8 +90,10 @@ TriadErrorModel read_triad(const Reader& r, const json& obj, const std::string& 
       r.fail(name + ".T", "the diagonal must be 1 (the scale factors are in K)");
     }
   }
-  if (name == "accel" && (m.misalignment(1, 0) != 0 || m.misalignment(2, 0) != 0 || m.misalignment(2, 1) != 0)) {
-    r.fail(name + ".T", "must be upper triangular (eq. 3.4: the accelerometer defines the orthogonal frame)");
+  if (name == "accel" &&
+      (m.misalignment(1, 0) != 0 || m.misalignment(2, 0) != 0 || m.misalignment(2, 1) != 0)) {
+    r.fail(name + ".T",
+           "must be upper triangular (eq. 3.4: the accelerometer defines the orthogonal frame)");
   }
   m.scale = r.vec3(r.get(obj, "K", name), name + ".K");
   for (int i = 0; i < 3; ++i) {
@@ -126,7 +134,9 @@ json calibration_to_json(const ImuCalibration& c) {
                            {"beta_xy", rad_to_deg(-t(2, 0))}, {"beta_yx", rad_to_deg(t(2, 1))}};
   json ms = json::array();
   for (double s : c.gyro_misalignment_sigma_rad) ms.push_back(num(rad_to_deg(s)));
-  g["sigma"] = {{"misalignment_deg", ms}, {"K", vec(c.gyro_scale_sigma)}, {"b_rad_s", vec(c.gyro_bias_sigma_rad_s)}};
+  g["sigma"] = {{"misalignment_deg", ms},
+                {"K", vec(c.gyro_scale_sigma)},
+                {"b_rad_s", vec(c.gyro_bias_sigma_rad_s)}};
   g["transitions"] = c.transitions;
   g["held_out_direction_rms_before_deg"] = num(rad_to_deg(c.gyro_rms_before_rad));
   g["held_out_direction_rms_after_deg"] = num(rad_to_deg(c.gyro_rms_after_rad));
@@ -181,11 +191,13 @@ ImuCalibration calibration_from_json(const json& j, const std::string& where) {
   const json& a = r.get(j, "accel", "");
   c.accel = read_triad(r, a, "accel", "b_m_s2");
   if (auto it = a.find("sigma"); it != a.end() && it->is_object()) {
-    c.accel_misalignment_sigma_rad = r.optional_vec3(*it, "misalignment_deg", "accel.sigma") * kRadPerDeg;
+    c.accel_misalignment_sigma_rad =
+        r.optional_vec3(*it, "misalignment_deg", "accel.sigma") * kRadPerDeg;
     c.accel_scale_sigma = r.optional_vec3(*it, "K", "accel.sigma");
     c.accel_bias_sigma_m_s2 = r.optional_vec3(*it, "b_m_s2", "accel.sigma");
   }
-  if (auto it = a.find("poses"); it != a.end()) c.poses = static_cast<int>(r.number(*it, "accel.poses"));
+  if (auto it = a.find("poses"); it != a.end())
+    c.poses = static_cast<int>(r.number(*it, "accel.poses"));
   c.accel_mae_before_m_s2 = r.optional_number(a, "held_out_mae_before_m_s2", "accel");
   c.accel_mae_after_m_s2 = r.optional_number(a, "held_out_mae_after_m_s2", "accel");
 
@@ -193,18 +205,23 @@ ImuCalibration calibration_from_json(const json& j, const std::string& where) {
   c.gyro = read_triad(r, g, "gyro", "b_rad_s");
   if (auto it = g.find("sigma"); it != g.end() && it->is_object()) {
     if (auto m = it->find("misalignment_deg"); m != it->end()) {
-      if (!m->is_array() || m->size() != 6) r.fail("gyro.sigma.misalignment_deg", "expected an array of 6 numbers");
+      if (!m->is_array() || m->size() != 6)
+        r.fail("gyro.sigma.misalignment_deg", "expected an array of 6 numbers");
       for (int i = 0; i < 6; ++i) {
         c.gyro_misalignment_sigma_rad[i] =
-            r.number((*m)[i], "gyro.sigma.misalignment_deg[" + std::to_string(i) + "]", true) * kRadPerDeg;
+            r.number((*m)[i], "gyro.sigma.misalignment_deg[" + std::to_string(i) + "]", true) *
+            kRadPerDeg;
       }
     }
     c.gyro_scale_sigma = r.optional_vec3(*it, "K", "gyro.sigma");
     c.gyro_bias_sigma_rad_s = r.optional_vec3(*it, "b_rad_s", "gyro.sigma");
   }
-  if (auto it = g.find("transitions"); it != g.end()) c.transitions = static_cast<int>(r.number(*it, "gyro.transitions"));
-  c.gyro_rms_before_rad = r.optional_number(g, "held_out_direction_rms_before_deg", "gyro") * kRadPerDeg;
-  c.gyro_rms_after_rad = r.optional_number(g, "held_out_direction_rms_after_deg", "gyro") * kRadPerDeg;
+  if (auto it = g.find("transitions"); it != g.end())
+    c.transitions = static_cast<int>(r.number(*it, "gyro.transitions"));
+  c.gyro_rms_before_rad =
+      r.optional_number(g, "held_out_direction_rms_before_deg", "gyro") * kRadPerDeg;
+  c.gyro_rms_after_rad =
+      r.optional_number(g, "held_out_direction_rms_after_deg", "gyro") * kRadPerDeg;
 
   auto t = j.find("temperature");
   if (t != j.end() && !t->is_null()) {
@@ -217,7 +234,8 @@ ImuCalibration calibration_from_json(const json& j, const std::string& where) {
     for (const char* key : {"accel_bias_m_s2_per_K^i", "gyro_bias_rad_s_per_K^i"}) {
       const std::string field = std::string("temperature.") + key;
       const json& arr = r.get(*t, key, "temperature");
-      if (!arr.is_array() || arr.size() != 3) r.fail(field, "expected 3 rows (orders 1, 2, 3) of 3 axes");
+      if (!arr.is_array() || arr.size() != 3)
+        r.fail(field, "expected 3 rows (orders 1, 2, 3) of 3 axes");
       auto& dst = key[0] == 'a' ? tm.accel_m_s2 : tm.gyro_rad_s;
       for (int i = 0; i < 3; ++i) dst[i] = r.vec3(arr[i], field + "[" + std::to_string(i) + "]");
     }
@@ -254,7 +272,9 @@ void save_calibration_file(const std::string& path, const ImuCalibration& c) {
 
 ImuCalibration load_calibration_file(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw CalibrationFileError("cannot open calibration file '" + path + "': " + std::strerror(errno));
+  if (!f)
+    throw CalibrationFileError("cannot open calibration file '" + path +
+                               "': " + std::strerror(errno));
   std::stringstream text;
   text << f.rdbuf();
   json j;

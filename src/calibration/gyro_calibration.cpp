@@ -27,7 +27,8 @@ struct BetaEntry {
   int row, col;
   double sign;
 };
-constexpr BetaEntry kBeta[6] = {{0, 1, -1}, {0, 2, 1}, {1, 0, 1}, {1, 2, -1}, {2, 0, -1}, {2, 1, 1}};
+constexpr BetaEntry kBeta[6] = {{0, 1, -1}, {0, 2, 1},  {1, 0, 1},
+                                {1, 2, -1}, {2, 0, -1}, {2, 1, 1}};
 
 TriadErrorModel model_from(const double* p, const Vec3& bias) {
   TriadErrorModel m;
@@ -73,7 +74,8 @@ Vec3 integrate_transition(const GyroTransition& tr, const Mat3& t, const Vec3& k
 
 class TransitionCost : public ceres::SizedCostFunction<3, 9> {
  public:
-  TransitionCost(const GyroTransition* tr, const Vec3& bias, double weight) : tr_(tr), bias_(bias), weight_(weight) {}
+  TransitionCost(const GyroTransition* tr, const Vec3& bias, double weight)
+      : tr_(tr), bias_(bias), weight_(weight) {}
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
     const double* p = params[0];
     const Mat3 t = gyro_misalignment({p[0], p[1], p[2], p[3], p[4], p[5]});
@@ -96,7 +98,9 @@ class TransitionCost : public ceres::SizedCostFunction<3, 9> {
   double weight_;
 };
 
-double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+double angle_between(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 }  // namespace
 
@@ -133,19 +137,24 @@ struct Window {
 
 // The rotation between intervals a and b found in the rates (see gyro_transitions()); false
 // when no window is surely motion or the two ends found do not enclose a rotation.
-bool motion_window(const std::vector<ImuSample>& samples, const StaticInterval& a, const StaticInterval& b,
-                   int64_t reach, const GyroCalibrationSettings& s, Window* w) {
+bool motion_window(const std::vector<ImuSample>& samples, const StaticInterval& a,
+                   const StaticInterval& b, int64_t reach, const GyroCalibrationSettings& s,
+                   Window* w) {
   const int h = std::max(1, s.motion_window_samples / 2);
   const int64_t lo = std::max(a.first, a.last - reach);
-  const int64_t hi = std::min(std::min(b.last, b.first + reach), static_cast<int64_t>(samples.size()) - 1);
+  const int64_t hi =
+      std::min(std::min(b.last, b.first + reach), static_cast<int64_t>(samples.size()) - 1);
   if (hi - lo < 4 * h + 2) return false;
   // Per-axis variance of the pose's readings; the floor keeps noise-free records (zero
   // variance) testable: any rotation at all is then far above it.
-  auto rest_var = [](const StaticInterval& iv) { return std::max(1e-12, iv.std_gyro_rad_s.squaredNorm() / 3.0); };
+  auto rest_var = [](const StaticInterval& iv) {
+    return std::max(1e-12, iv.std_gyro_rad_s.squaredNorm() / 3.0);
+  };
   const double var_a = rest_var(a), var_b = rest_var(b);
   auto energy = [&](int64_t centre, const Vec3& mean, double var) {
     double e = 0;
-    for (int64_t j = centre - h; j <= centre + h; ++j) e += (samples[j].gyro_rad_s - mean).squaredNorm();
+    for (int64_t j = centre - h; j <= centre + h; ++j)
+      e += (samples[j].gyro_rad_s - mean).squaredNorm();
     return e / (2 * h + 1) / (3.0 * var);
   };
   auto energy_a = [&](int64_t c) { return energy(c, a.mean_gyro_rad_s, var_a); };
@@ -178,8 +187,8 @@ bool motion_window(const std::vector<ImuSample>& samples, const StaticInterval& 
 
 std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& samples,
                                              const std::vector<StaticInterval>& intervals,
-                                             const TriadErrorModel& accel, const GyroCalibrationSettings& s,
-                                             int* skipped) {
+                                             const TriadErrorModel& accel,
+                                             const GyroCalibrationSettings& s, int* skipped) {
   std::vector<GyroTransition> out;
   int skip = 0;
   const int64_t n_samples = static_cast<int64_t>(samples.size());
@@ -212,7 +221,8 @@ std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& sampl
     const StaticInterval& a = intervals[i];
     const StaticInterval& b = intervals[i + 1];
     Window& w = windows[i];
-    if (!(s.trim_to_motion && motion_window(samples, a, b, samples_for(s.motion_search_s), s, &w))) {
+    if (!(s.trim_to_motion &&
+          motion_window(samples, a, b, samples_for(s.motion_search_s), s, &w))) {
       const int64_t margin = samples_for(s.margin_s);
       w.k0 = std::max(a.first, a.last - margin);
       w.k1 = std::min(b.last, b.first + margin);
@@ -262,7 +272,9 @@ std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& sampl
     // Samples k0+1 … k1 move the state from sample k0 (still in pose a) to k1 (already in b).
     for (int64_t k = k0 + 1; !gap && k <= k1; ++k) {
       const double dt = (samples[k].device_time_us - samples[k - 1].device_time_us) * 1e-6;
-      if (!(dt > 0) || (median > 0 && dt > s.gap_factor * median) || !samples[k].gyro_rad_s.allFinite()) gap = true;
+      if (!(dt > 0) || (median > 0 && dt > s.gap_factor * median) ||
+          !samples[k].gyro_rad_s.allFinite())
+        gap = true;
       tr.rates_rad_s.push_back(samples[k].gyro_rad_s);
       tr.dt_s.push_back(dt);
     }
@@ -285,7 +297,8 @@ Vec3 predict_up(const GyroTransition& tr, const TriadErrorModel& m) {
   return integrate_transition(tr, m.misalignment, m.scale, m.bias, nullptr);
 }
 
-std::vector<double> gyro_angle_errors(const std::vector<GyroTransition>& trs, const TriadErrorModel& m) {
+std::vector<double> gyro_angle_errors(const std::vector<GyroTransition>& trs,
+                                      const TriadErrorModel& m) {
   std::vector<double> e;
   e.reserve(trs.size());
   for (const auto& tr : trs) e.push_back(angle_between(predict_up(tr, m), tr.up_to));
@@ -297,8 +310,9 @@ GyroCalibration calibrate_gyro(const std::vector<GyroTransition>& trs, const Vec
   const auto t0 = std::chrono::steady_clock::now();
   const int m = static_cast<int>(trs.size());
   if (m < 3) {
-    throw CalibrationError("gyro calibration: " + std::to_string(m) +
-                           " usable rotations between static poses, at least 3 needed (about different axes)");
+    throw CalibrationError(
+        "gyro calibration: " + std::to_string(m) +
+        " usable rotations between static poses, at least 3 needed (about different axes)");
   }
   if (!bias.allFinite()) throw CalibrationError("gyro calibration: the bias is not finite");
   double p[9] = {0, 0, 0, 0, 0, 0, 1, 1, 1};
@@ -318,7 +332,8 @@ GyroCalibration calibrate_gyro(const std::vector<GyroTransition>& trs, const Vec
     if (!(cond >= s.min_conditioning)) {
       std::ostringstream o;
       o.precision(2);
-      o << "gyro calibration: the " << m << " rotations between poses do not separate the 9 scale and "
+      o << "gyro calibration: the " << m
+        << " rotations between poses do not separate the 9 scale and "
         << "misalignment parameters (conditioning " << cond << " < " << s.min_conditioning
         << "): turn the sensor about all three of its axes between poses";
       throw CalibrationError(o.str());
@@ -343,7 +358,8 @@ GyroCalibration calibrate_gyro(const std::vector<GyroTransition>& trs, const Vec
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  if (!summary.IsSolutionUsable()) throw CalibrationError("gyro calibration: the solver failed: " + summary.message);
+  if (!summary.IsSolutionUsable())
+    throw CalibrationError("gyro calibration: the solver failed: " + summary.message);
 
   GyroCalibration c;
   c.model = model_from(p, bias);
@@ -372,10 +388,12 @@ GyroCalibration calibrate_gyro(const std::vector<GyroTransition>& trs, const Vec
   const int dof = 2 * m - 9;
   if (dof > 0 && sv[8] > 0) {
     double r2 = 0;
-    for (const auto& tr : trs) r2 += (predict_up(tr, c.model) - tr.up_to).squaredNorm() / (tr.sigma_rad * tr.sigma_rad);
+    for (const auto& tr : trs)
+      r2 += (predict_up(tr, c.model) - tr.up_to).squaredNorm() / (tr.sigma_rad * tr.sigma_rad);
     const double var = r2 / dof;
     const Eigen::MatrixXd v = svd.matrixV();
-    const Eigen::MatrixXd cov = v * sv.cwiseInverse().cwiseAbs2().asDiagonal() * v.transpose() * var;
+    const Eigen::MatrixXd cov =
+        v * sv.cwiseInverse().cwiseAbs2().asDiagonal() * v.transpose() * var;
     for (int i = 0; i < 6; ++i) c.misalignment_sigma_rad[i] = std::sqrt(cov(i, i));
     for (int i = 0; i < 3; ++i) c.scale_sigma[i] = std::sqrt(cov(6 + i, 6 + i));
   }

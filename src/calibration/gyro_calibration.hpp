@@ -36,15 +36,15 @@ namespace forearm {
 
 // The data of one rotation between consecutive static poses.
 struct GyroTransition {
-  int from = 0, to = 0;            // interval indices
-  Vec3 up_from = Vec3::UnitZ();    // unit gravity direction in S (calibrated accelerometer)
+  int from = 0, to = 0;          // interval indices
+  Vec3 up_from = Vec3::UnitZ();  // unit gravity direction in S (calibrated accelerometer)
   Vec3 up_to = Vec3::UnitZ();
-  std::vector<Vec3> rates_rad_s;   // raw readings of the samples that move the state across
-  std::vector<double> dt_s;        // their periods
+  std::vector<Vec3> rates_rad_s;  // raw readings of the samples that move the state across
+  std::vector<double> dt_s;       // their periods
   // The state moves from sample first_sample (at rest in `from`) to last_sample (at rest in `to`).
   int64_t first_sample = 0, last_sample = 0;
-  bool motion_found = false;       // the window is the motion found in the rates, not the margin
-  double rotation_rad = 0.0;       // angle between up_from and up_to
+  bool motion_found = false;  // the window is the motion found in the rates, not the margin
+  double rotation_rad = 0.0;  // angle between up_from and up_to
   // Expected error of the predicted direction, rad: the two poses' accelerometer noise and the
   // gyro's angle random walk over the transition's duration. Weights the fit (1/σ), so long,
   // noisy rotations count less than short, clean ones.
@@ -52,30 +52,30 @@ struct GyroTransition {
 };
 
 struct GyroCalibrationSettings {
-  double gap_factor = 1.5;            // a period longer than this × the median is a gap
+  double gap_factor = 1.5;  // a period longer than this × the median is a gap
   // The integration window of each rotation (gyro_transitions()).
-  bool trim_to_motion = true;         // false: the detected intervals ± margin_s
-  double motion_search_s = 0.3;       // how far into each interval to look for the motion's ends
-  int motion_window_samples = 5;      // the rate-energy window (odd)
-  double motion_enter = 2.5;          // window energy, × the pose's rest level, that is surely motion
-  double motion_leave = 4.0 / 3.0;    // ... and at or below which a window is rest again
-  double margin_s = 0.1;              // without trimming, or where no motion is found
-  double min_conditioning = 0.02;     // smallest/largest singular value ratio of the Jacobian
+  bool trim_to_motion = true;     // false: the detected intervals ± margin_s
+  double motion_search_s = 0.3;   // how far into each interval to look for the motion's ends
+  int motion_window_samples = 5;  // the rate-energy window (odd)
+  double motion_enter = 2.5;      // window energy, × the pose's rest level, that is surely motion
+  double motion_leave = 4.0 / 3.0;  // ... and at or below which a window is rest again
+  double margin_s = 0.1;            // without trimming, or where no motion is found
+  double min_conditioning = 0.02;   // smallest/largest singular value ratio of the Jacobian
   int max_iterations = 100;
 };
 
 struct GyroCalibration {
-  TriadErrorModel model;                    // T_g (6 angles), K_g, b_g (rad/s)
+  TriadErrorModel model;                     // T_g (6 angles), K_g, b_g (rad/s)
   std::array<double, 6> misalignment_rad{};  // β in gyro_misalignment() order
   std::array<double, 6> misalignment_sigma_rad{NAN, NAN, NAN, NAN, NAN, NAN};
   Vec3 scale_sigma = Vec3::Constant(NAN);
   Vec3 bias_sigma_rad_s = Vec3::Constant(NAN);  // standard error of the static mean
   int transitions = 0;
-  int skipped_transitions = 0;             // with a gap, or joining poses more than one interval apart
+  int skipped_transitions = 0;  // with a gap, or joining poses more than one interval apart
   int bias_intervals = 0;
-  double cost = 0.0;                       // mean squared direction residual (dimensionless)
-  double residual_rms_rad = 0.0;           // RMS angle between predicted and measured gravity
-  std::vector<double> angle_errors_rad;    // per transition, after
+  double cost = 0.0;                     // mean squared direction residual (dimensionless)
+  double residual_rms_rad = 0.0;         // RMS angle between predicted and measured gravity
+  std::vector<double> angle_errors_rad;  // per transition, after
   double conditioning = 0.0;
   int iterations = 0;
   bool converged = false;
@@ -83,7 +83,8 @@ struct GyroCalibration {
 };
 
 // Sample-weighted mean gyro reading over the intervals, and its standard error per axis.
-Vec3 gyro_bias_from_static(const std::vector<StaticInterval>& intervals, Vec3* standard_error = nullptr);
+Vec3 gyro_bias_from_static(const std::vector<StaticInterval>& intervals,
+                           Vec3* standard_error = nullptr);
 
 // The transitions between consecutive intervals of `samples` (indices as in the intervals),
 // gravity directions from the calibrated accelerometer `accel`. `skipped` counts those dropped
@@ -113,16 +114,18 @@ Vec3 gyro_bias_from_static(const std::vector<StaticInterval>& intervals, Vec3* s
 std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& samples,
                                              const std::vector<StaticInterval>& intervals,
                                              const TriadErrorModel& accel,
-                                             const GyroCalibrationSettings& settings = {}, int* skipped = nullptr);
+                                             const GyroCalibrationSettings& settings = {},
+                                             int* skipped = nullptr);
 
 // T_g and K_g from the transitions with b_g fixed. Throws CalibrationError with too few
 // transitions (< 3) or rotations that do not separate the parameters (all about one axis).
-GyroCalibration calibrate_gyro(const std::vector<GyroTransition>& transitions, const Vec3& bias_rad_s,
-                               const GyroCalibrationSettings& settings);
+GyroCalibration calibrate_gyro(const std::vector<GyroTransition>& transitions,
+                               const Vec3& bias_rad_s, const GyroCalibrationSettings& settings);
 
 // The gravity direction after the transition predicted with `model` (Rᵀ u_from).
 Vec3 predict_up(const GyroTransition& transition, const TriadErrorModel& model);
 // Angle between predicted and measured gravity direction, rad, per transition.
-std::vector<double> gyro_angle_errors(const std::vector<GyroTransition>& transitions, const TriadErrorModel& model);
+std::vector<double> gyro_angle_errors(const std::vector<GyroTransition>& transitions,
+                                      const TriadErrorModel& model);
 
 }  // namespace forearm

@@ -41,10 +41,11 @@ std::string fmt(double v, int precision = 3) {
 
 }  // namespace
 
-TemperatureBiasModel temperature_model_from_sweep(const std::vector<ImuSample>& samples, double reference_c,
-                                                  double bin_c) {
+TemperatureBiasModel temperature_model_from_sweep(const std::vector<ImuSample>& samples,
+                                                  double reference_c, double bin_c) {
   if (!std::isfinite(reference_c)) {
-    throw CalibrationError("temperature model: no reference temperature (the calibration record has no temperature)");
+    throw CalibrationError(
+        "temperature model: no reference temperature (the calibration record has no temperature)");
   }
   TemperatureBiasAccumulator acc;
   acc.bin_c = bin_c;
@@ -56,7 +57,8 @@ TemperatureBiasModel temperature_model_from_sweep(const std::vector<ImuSample>& 
   }
   if (acc.bins.size() < 2) {
     throw CalibrationError("temperature model: the sweep has " + std::to_string(acc.bins.size()) +
-                           " temperature bin(s) of " + fmt(bin_c) + " °C; a bias–temperature fit needs a sweep");
+                           " temperature bin(s) of " + fmt(bin_c) +
+                           " °C; a bias–temperature fit needs a sweep");
   }
   const TemperatureBiasCurve curve = temperature_bias_finish(acc);
   TemperatureBiasModel m;
@@ -99,7 +101,8 @@ ImuSample apply_calibration_except_gyro_temperature(const ImuCalibration& c, con
   ImuSample out = raw;
   TriadErrorModel accel = c.accel;
   if (c.temperature.present && std::isfinite(raw.temperature_c)) {
-    accel.bias += temperature_offset(c.temperature.accel_m_s2, raw.temperature_c - c.temperature.reference_c);
+    accel.bias +=
+        temperature_offset(c.temperature.accel_m_s2, raw.temperature_c - c.temperature.reference_c);
   }
   out.accel_m_s2 = correct(accel, raw.accel_m_s2);
   out.gyro_rad_s = correct(c.gyro, raw.gyro_rad_s);
@@ -108,7 +111,8 @@ ImuSample apply_calibration_except_gyro_temperature(const ImuCalibration& c, con
 
 Vec3 gyro_temperature_bias(const ImuCalibration& c, double temperature_c) {
   if (!c.temperature.present || !std::isfinite(temperature_c)) return Vec3::Zero();
-  const Vec3 offset = temperature_offset(c.temperature.gyro_rad_s, temperature_c - c.temperature.reference_c);
+  const Vec3 offset =
+      temperature_offset(c.temperature.gyro_rad_s, temperature_c - c.temperature.reference_c);
   return c.gyro.misalignment * c.gyro.scale.asDiagonal() * offset;
 }
 
@@ -120,7 +124,8 @@ double rate_from_samples(const std::vector<ImuSample>& samples) {
   }
   std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
   const double med = dt[dt.size() / 2];
-  if (!(med > 0)) throw CalibrationError("the timestamps do not increase: cannot tell the sample rate");
+  if (!(med > 0))
+    throw CalibrationError("the timestamps do not increase: cannot tell the sample rate");
   return 1.0 / med;
 }
 
@@ -152,12 +157,14 @@ ImuCalibration CalibrationResult::calibration() const {
   }
 }
 
-CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const CalibrationSettings& s) {
+CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples,
+                                const CalibrationSettings& s) {
   CalibrationResult res;
   res.samples = static_cast<int64_t>(samples.size());
   for (size_t i = 0; i < samples.size(); ++i) {
     if (!is_finite(samples[i])) {
-      throw CalibrationError("sample " + std::to_string(i + 1) + " (t = " + fmt(samples[i].device_time_us * 1e-6, 9) +
+      throw CalibrationError("sample " + std::to_string(i + 1) +
+                             " (t = " + fmt(samples[i].device_time_us * 1e-6, 9) +
                              " s) has a non-finite reading");
     }
   }
@@ -187,7 +194,8 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
         const AccelCalibration a = calibrate_accel(pose_means(d.intervals), as);
         // With exactly 9 poses the fit is exact and says nothing about the threshold: rank it
         // last but keep it usable.
-        t.residual_var_per_dof = std::isfinite(a.residual_var_per_dof) ? a.residual_var_per_dof : 1e300;
+        t.residual_var_per_dof =
+            std::isfinite(a.residual_var_per_dof) ? a.residual_var_per_dof : 1e300;
       } catch (const CalibrationError& e) {
         t.why_not = e.what();
       }
@@ -201,8 +209,10 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
       best = t.residual_var_per_dof;
       res.detection = std::move(d);
     }
-    say(s, "threshold " + fmt(factor) + " x noise floor: " + std::to_string(t.intervals) + " static intervals" +
-               (t.why_not.empty() ? ", accelerometer residual " + fmt(std::sqrt(t.residual_var_per_dof)) + " m/s^2"
+    say(s, "threshold " + fmt(factor) + " x noise floor: " + std::to_string(t.intervals) +
+               " static intervals" +
+               (t.why_not.empty() ? ", accelerometer residual " +
+                                        fmt(std::sqrt(t.residual_var_per_dof)) + " m/s^2"
                                   : ""));
     res.trials.push_back(t);
   }
@@ -210,15 +220,16 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
     if (most_intervals <= 0) {
       std::ostringstream o;
       o << "no static intervals found: no still period of at least " << s.detector.min_interval_s
-        << " s in " << fmt(samples.size() / res.rate_hz) << " s of data (hold each pose still for 2-4 s)";
+        << " s in " << fmt(samples.size() / res.rate_hz)
+        << " s of data (hold each pose still for 2-4 s)";
       throw CalibrationError(o.str());
     }
     throw CalibrationError(most_why);
   }
   const auto& intervals = res.detection.intervals;
   const std::vector<Vec3> means = pose_means(intervals);
-  say(s, "using threshold " + fmt(res.detection.threshold_factor) + " x noise floor: " +
-             std::to_string(intervals.size()) + " static poses");
+  say(s, "using threshold " + fmt(res.detection.threshold_factor) +
+             " x noise floor: " + std::to_string(intervals.size()) + " static poses");
 
   // 2. Final fits on all poses, timed together.
   const auto t0 = std::chrono::steady_clock::now();
@@ -226,7 +237,8 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
   res.gyro_bias_rad_s = gyro_bias_from_static(intervals, &res.gyro_bias_sigma_rad_s);
   std::vector<GyroTransition> transitions;
   if (s.gyro_fit) {
-    transitions = gyro_transitions(samples, intervals, res.accel.model, s.gyro, &res.gyro_skipped_transitions);
+    transitions = gyro_transitions(samples, intervals, res.accel.model, s.gyro,
+                                   &res.gyro_skipped_transitions);
     res.gyro = calibrate_gyro(transitions, res.gyro_bias_rad_s, s.gyro);
     res.gyro_fitted = true;
   } else {
@@ -237,9 +249,10 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
   res.gyro.skipped_transitions = res.gyro_skipped_transitions;
   res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   say(s, "accelerometer: " + std::to_string(res.accel.poses) + " poses, residual RMS " +
-             fmt(res.accel.residual_rms_m_s2) + " m/s^2; gyro: " + std::to_string(res.gyro.transitions) +
-             " rotations, direction RMS " + fmt(rad_to_deg(res.gyro.residual_rms_rad)) + " deg; solved in " +
-             fmt(res.solve_time_s) + " s");
+             fmt(res.accel.residual_rms_m_s2) +
+             " m/s^2; gyro: " + std::to_string(res.gyro.transitions) +
+             " rotations, direction RMS " + fmt(rad_to_deg(res.gyro.residual_rms_rad)) +
+             " deg; solved in " + fmt(res.solve_time_s) + " s");
 
   // 3. Held-out evaluation by folds: each pose predicted by a fit to the others. Folds as small
   // as it takes to leave ≥ 9 calibration poses (leave-one-out for 10 poses).
@@ -307,8 +320,9 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const Cal
       h.gyro_rms_after_rad = rms(fitted);
       if (folds < 2 && h.note.empty()) h.note = "too few rotations for a held-out gyro evaluation";
     }
-    say(s, "held out (" + std::to_string(h.folds) + " folds): |a0|-g MAE " + fmt(h.accel_mae_before_m_s2 / s.g) +
-               " g before, " + fmt(h.accel_mae_after_m_s2 / s.g) + " g after; gyro direction RMS " +
+    say(s, "held out (" + std::to_string(h.folds) + " folds): |a0|-g MAE " +
+               fmt(h.accel_mae_before_m_s2 / s.g) + " g before, " +
+               fmt(h.accel_mae_after_m_s2 / s.g) + " g after; gyro direction RMS " +
                fmt(rad_to_deg(h.gyro_rms_bias_only_rad)) + " deg (bias only), " +
                fmt(rad_to_deg(h.gyro_rms_after_rad)) + " deg after");
   } else {

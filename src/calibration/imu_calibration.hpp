@@ -45,8 +45,8 @@ inline Vec3 temperature_offset(const std::array<Vec3, 3>& c, double dT) {
 // The temperature model of a static record under a temperature sweep (samples with
 // temperature_c), as offsets from `reference_c` (the temperature of the calibration record).
 // Throws CalibrationError when the samples have no temperature or span less than 2 bins.
-TemperatureBiasModel temperature_model_from_sweep(const std::vector<ImuSample>& samples, double reference_c,
-                                                  double bin_c = 1.0);
+TemperatureBiasModel temperature_model_from_sweep(const std::vector<ImuSample>& samples,
+                                                  double reference_c, double bin_c = 1.0);
 
 struct ImuCalibration {
   std::string device_serial = "unknown";
@@ -75,7 +75,8 @@ ImuSample apply_calibration(const ImuCalibration& calibration, const ImuSample& 
 // removed. Since T K is linear, subtracting gyro_temperature_bias() of the same sample from that
 // rate gives exactly apply_calibration()'s ω0; the estimator then learns only what the file does
 // not know (turn-on bias change), in corrected units.
-ImuSample apply_calibration_except_gyro_temperature(const ImuCalibration& calibration, const ImuSample& raw);
+ImuSample apply_calibration_except_gyro_temperature(const ImuCalibration& calibration,
+                                                    const ImuSample& raw);
 // T_g K_g Σ c_i (T − T_ref)^i: the temperature part of the bias, corrected units (zero without a
 // model or a finite temperature).
 Vec3 gyro_temperature_bias(const ImuCalibration& calibration, double temperature_c);
@@ -87,8 +88,8 @@ struct CalibrationSettings {
   std::vector<double> threshold_factors = {3, 4, 6, 8, 12, 16};
   AccelCalibrationSettings accel;  // its g is overwritten by `g`
   GyroCalibrationSettings gyro;
-  bool gyro_fit = true;            // false: gyro bias only (no rotations in the record)
-  int max_folds = 5;               // held-out evaluation (0: none)
+  bool gyro_fit = true;  // false: gyro bias only (no rotations in the record)
+  int max_folds = 5;     // held-out evaluation (0: none)
   std::function<void(const std::string&)> progress;  // one line per step, or empty
 };
 
@@ -104,10 +105,10 @@ struct HeldOutEvaluation {
   int test_poses = 0, test_transitions = 0;
   double accel_mae_before_m_s2 = NAN, accel_mae_after_m_s2 = NAN;
   std::vector<double> accel_errors_after_m_s2;  // ‖a0‖ − g per test pose, pose order
-  double gyro_rms_raw_rad = NAN;        // no correction at all
-  double gyro_rms_bias_only_rad = NAN;  // bias removed, T_g = K_g = I
+  double gyro_rms_raw_rad = NAN;                // no correction at all
+  double gyro_rms_bias_only_rad = NAN;          // bias removed, T_g = K_g = I
   double gyro_rms_after_rad = NAN;
-  std::string note;                     // why something is missing
+  std::string note;  // why something is missing
 };
 
 struct CalibrationResult {
@@ -117,11 +118,11 @@ struct CalibrationResult {
   StaticDetection detection;  // the chosen one
   AccelCalibration accel;
   Vec3 gyro_bias_rad_s = Vec3::Zero(), gyro_bias_sigma_rad_s = Vec3::Constant(NAN);
-  GyroCalibration gyro;        // model holds the bias too; identity T, K without gyro_fit
+  GyroCalibration gyro;  // model holds the bias too; identity T, K without gyro_fit
   bool gyro_fitted = false;
   int gyro_skipped_transitions = 0;
   HeldOutEvaluation held_out;
-  double solve_time_s = 0.0;   // the final accelerometer and gyro solves together
+  double solve_time_s = 0.0;           // the final accelerometer and gyro solves together
   ImuCalibration calibration() const;  // the result as a file holds it (serial etc. left default)
 };
 
@@ -130,6 +131,7 @@ double rate_from_samples(const std::vector<ImuSample>& samples);
 
 // Throws CalibrationError (no static intervals, too few poses, degenerate set, non-finite
 // samples) with a message that says what to record instead.
-CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples, const CalibrationSettings& settings);
+CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples,
+                                const CalibrationSettings& settings);
 
 }  // namespace forearm

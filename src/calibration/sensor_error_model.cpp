@@ -4,18 +4,14 @@ namespace forearm {
 
 Mat3 accel_misalignment(double alpha_yz, double alpha_zy, double alpha_zx) {
   Mat3 t;
-  t << 1.0, -alpha_yz, alpha_zy,
-       0.0, 1.0, -alpha_zx,
-       0.0, 0.0, 1.0;
+  t << 1.0, -alpha_yz, alpha_zy, 0.0, 1.0, -alpha_zx, 0.0, 0.0, 1.0;
   return t;
 }
 
 Mat3 gyro_misalignment(const std::array<double, 6>& b) {
   const double yz = b[0], zy = b[1], xz = b[2], zx = b[3], xy = b[4], yx = b[5];
   Mat3 t;
-  t << 1.0, -yz, zy,
-       xz, 1.0, -zx,
-       -xy, yx, 1.0;
+  t << 1.0, -yz, zy, xz, 1.0, -zx, -xy, yx, 1.0;
   return t;
 }
 

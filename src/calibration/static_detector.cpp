@@ -17,7 +17,8 @@ double quantile(std::vector<double> v, double q) {
 }  // namespace
 
 int static_window_samples(const StaticDetectorSettings& s, double rate_hz) {
-  if (!(rate_hz > 0)) throw std::invalid_argument("static detector: the sample rate must be positive");
+  if (!(rate_hz > 0))
+    throw std::invalid_argument("static detector: the sample rate must be positive");
   if (!(s.window_s > 0)) throw std::invalid_argument("static detector: window_s must be positive");
   int n = static_cast<int>(std::lround(s.window_s * rate_hz));
   if (n % 2 == 0) ++n;
@@ -41,8 +42,8 @@ void window_variance(const ImuSample* w, int n, double& accel_var, double& gyro_
   gyro_var = ((sg2 * inv) - (sg * inv).cwiseProduct(sg * inv)).sum() * bessel;
 }
 
-StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, const StaticDetectorSettings& s,
-                                double rate_hz) {
+StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples,
+                                      const StaticDetectorSettings& s, double rate_hz) {
   const int w = static_window_samples(s, rate_hz);
   StaticNoiseFloor f;
   if (static_cast<int64_t>(samples.size()) < w) return f;
@@ -67,8 +68,9 @@ StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, con
   return f;
 }
 
-StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, const StaticDetectorSettings& s,
-                                        double rate_hz, StaticNoiseFloor floor) {
+StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples,
+                                        const StaticDetectorSettings& s, double rate_hz,
+                                        StaticNoiseFloor floor) {
   StaticDetection d;
   d.threshold_factor = s.threshold_factor;
   d.floor = floor.valid() ? floor : estimate_noise_floor(samples, s, rate_hz);
@@ -81,9 +83,14 @@ StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, c
   return d;
 }
 
-StaticDetector::StaticDetector(const StaticDetectorSettings& s, double rate_hz, StaticNoiseFloor floor)
-    : settings_(s), rate_hz_(rate_hz), window_(static_window_samples(s, rate_hz)), given_floor_(floor) {
-  if (!(s.threshold_factor > 0)) throw std::invalid_argument("static detector: threshold_factor must be positive");
+StaticDetector::StaticDetector(const StaticDetectorSettings& s, double rate_hz,
+                               StaticNoiseFloor floor)
+    : settings_(s),
+      rate_hz_(rate_hz),
+      window_(static_window_samples(s, rate_hz)),
+      given_floor_(floor) {
+  if (!(s.threshold_factor > 0))
+    throw std::invalid_argument("static detector: threshold_factor must be positive");
 }
 
 StaticNoiseFloor StaticDetector::floor() const {
@@ -124,7 +131,8 @@ std::optional<StaticInterval> StaticDetector::push(const ImuSample& x) {
 
 void StaticDetector::judge(const ImuSample& c, int64_t index, double va, double vg) {
   const StaticNoiseFloor f = floor();
-  const double ra = f.valid() ? va / f.accel_var : INFINITY, rg = f.valid() ? vg / f.gyro_var : INFINITY;
+  const double ra = f.valid() ? va / f.accel_var : INFINITY,
+               rg = f.valid() ? vg / f.gyro_var : INFINITY;
   const bool quiet = ra <= settings_.threshold_factor && rg <= settings_.threshold_factor &&
                      va <= 3 * settings_.max_accel_std_m_s2 * settings_.max_accel_std_m_s2 &&
                      vg <= 3 * settings_.max_gyro_std_rad_s * settings_.max_gyro_std_rad_s &&

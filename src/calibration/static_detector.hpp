@@ -48,8 +48,8 @@ struct StaticNoiseFloor {
 };
 
 struct StaticInterval {
-  int64_t first = 0, last = 0;         // sample indices, inclusive
-  double start_s = 0.0, end_s = 0.0;   // device times of the first and last sample
+  int64_t first = 0, last = 0;        // sample indices, inclusive
+  double start_s = 0.0, end_s = 0.0;  // device times of the first and last sample
   int64_t samples = 0;
   Vec3 mean_accel_m_s2 = Vec3::Zero();
   Vec3 mean_gyro_rad_s = Vec3::Zero();
@@ -65,8 +65,8 @@ struct StaticInterval {
 int static_window_samples(const StaticDetectorSettings& settings, double rate_hz);
 
 // The noise floor of a record: the floor_quantile of its centred-window variances.
-StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples, const StaticDetectorSettings& settings,
-                                double rate_hz);
+StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples,
+                                      const StaticDetectorSettings& settings, double rate_hz);
 
 struct StaticDetection {
   std::vector<StaticInterval> intervals;
@@ -76,8 +76,9 @@ struct StaticDetection {
 
 // The static intervals of a whole record. The floor is estimated from the record unless one is
 // given. Samples are in time order; intervals carry indices into `samples`.
-StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, const StaticDetectorSettings& settings,
-                                        double rate_hz, StaticNoiseFloor floor = {});
+StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples,
+                                        const StaticDetectorSettings& settings, double rate_hz,
+                                        StaticNoiseFloor floor = {});
 
 // The same classifier stepped per sample. Without a given floor it estimates one as it goes
 // (a quantile of the variances of non-overlapping windows seen so far) and calls nothing static
@@ -85,7 +86,8 @@ StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples, c
 // A sample's verdict is known half a window after it arrives.
 class StaticDetector {
  public:
-  StaticDetector(const StaticDetectorSettings& settings, double rate_hz, StaticNoiseFloor floor = {});
+  StaticDetector(const StaticDetectorSettings& settings, double rate_hz,
+                 StaticNoiseFloor floor = {});
 
   // Feeds the next sample (index = number of samples pushed before). Returns an interval when
   // one has just ended.

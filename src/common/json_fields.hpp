@@ -22,7 +22,8 @@ class JsonFields {
   explicit JsonFields(std::string where) : where_(std::move(where)) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw std::runtime_error(where_ + ": " + (path.empty() ? std::string("(top level)") : path) + ": " + what);
+    throw std::runtime_error(where_ + ": " + (path.empty() ? std::string("(top level)") : path) +
+                             ": " + what);
   }
 
   const json& member(const json& obj, const std::string& path, const char* key) const {
@@ -34,7 +35,8 @@ class JsonFields {
 
   double number(const json& obj, const std::string& path, const char* key) const {
     const json& v = member(obj, path, key);
-    if (!v.is_number()) fail(join(path, key), std::string("expected a number, got ") + v.type_name());
+    if (!v.is_number())
+      fail(join(path, key), std::string("expected a number, got ") + v.type_name());
     const double x = v.get<double>();
     if (!std::isfinite(x)) fail(join(path, key), "not finite");
     return x;
@@ -44,7 +46,8 @@ class JsonFields {
   double number_or_nan(const json& obj, const std::string& path, const char* key) const {
     const json& v = member(obj, path, key);
     if (v.is_null()) return NAN;
-    if (!v.is_number()) fail(join(path, key), std::string("expected a number or null, got ") + v.type_name());
+    if (!v.is_number())
+      fail(join(path, key), std::string("expected a number or null, got ") + v.type_name());
     return v.get<double>();
   }
 
@@ -119,7 +122,9 @@ class JsonFields {
   static std::string join(const std::string& path, const char* key) {
     return path.empty() ? std::string(key) : path + "." + key;
   }
-  static std::string index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
+  static std::string index(const std::string& path, size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
 
  private:
   std::string where_;

@@ -8,9 +8,9 @@ namespace forearm {
 
 struct SequenceStats {
   int64_t received = 0;
-  int64_t gaps = 0;            // number of forward jumps
-  int64_t missing = 0;         // messages skipped by those jumps
-  int64_t out_of_order = 0;    // seq not greater than the last one
+  int64_t gaps = 0;          // number of forward jumps
+  int64_t missing = 0;       // messages skipped by those jumps
+  int64_t out_of_order = 0;  // seq not greater than the last one
   int64_t last_seq = -1;
 };
 

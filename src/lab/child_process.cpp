@@ -15,17 +15,21 @@
 namespace forearm::lab {
 
 std::string ExitStatus::describe() const {
-  if (signal != 0) return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
+  if (signal != 0)
+    return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
   return "exited with code " + std::to_string(code);
 }
 
-ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, std::mutex& output_mutex, int nice)
+ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv,
+                           std::mutex& output_mutex, int nice)
     : name_(std::move(name)), argv_(std::move(argv)), output_mutex_(output_mutex) {
   int out_pipe[2], err_pipe[2];
-  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe: " + std::string(strerror(errno)));
+  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0)
+    throw std::runtime_error("pipe: " + std::string(strerror(errno)));
   // The exec error pipe closes on a successful exec; a message on it means exec failed.
   int exec_pipe[2];
-  if (pipe2(exec_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(strerror(errno)));
+  if (pipe2(exec_pipe, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe: " + std::string(strerror(errno)));
   const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("fork: " + std::string(strerror(errno)));
@@ -58,7 +62,8 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, std:
   if (n == sizeof exec_errno) {
     waitpid(pid_, nullptr, 0);
     exit_ = ExitStatus{127, 0};
-    throw std::runtime_error("cannot start " + name_ + " (" + argv_[0] + "): " + strerror(exec_errno) +
+    throw std::runtime_error("cannot start " + name_ + " (" + argv_[0] +
+                             "): " + strerror(exec_errno) +
                              "; build it first ('make build') or pass --bin-dir");
   }
 }

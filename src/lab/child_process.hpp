@@ -26,7 +26,8 @@ class ChildProcess {
   // lab, which then stops the children in order. Throws std::runtime_error if it cannot start.
   // `nice` < 0 raises its priority where that is permitted (root, or CAP_SYS_NICE); elsewhere
   // it runs at the lab's own priority. nice_value() says what it got.
-  ChildProcess(std::string name, std::vector<std::string> argv, std::mutex& output_mutex, int nice = 0);
+  ChildProcess(std::string name, std::vector<std::string> argv, std::mutex& output_mutex,
+               int nice = 0);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

@@ -49,7 +49,9 @@ fs::path make_session_folder(const LabSettings& s) {
   for (int i = 2; fs::exists(dir); ++i) dir = base.string() + "-" + std::to_string(i);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create session folder '" + dir.string() + "': " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create session folder '" + dir.string() +
+                             "': " + ec.message());
   return dir;
 }
 
@@ -103,10 +105,14 @@ class SettledWatch {
                    {"device_id", m->device_id},
                    {"calibration_id", m->calibration_id},
                    {"file_path", m->file_path},
-                   {"accel", {{"T", arr(m->accel_misalignment, 9)}, {"K", arr(m->accel_scale, 3)},
-                              {"b_m_s2", arr(m->accel_bias_m_s2, 3)}}},
-                   {"gyro", {{"T", arr(m->gyro_misalignment, 9)}, {"K", arr(m->gyro_scale, 3)},
-                             {"b_rad_s", arr(m->gyro_bias_rad_s, 3)}}},
+                   {"accel",
+                    {{"T", arr(m->accel_misalignment, 9)},
+                     {"K", arr(m->accel_scale, 3)},
+                     {"b_m_s2", arr(m->accel_bias_m_s2, 3)}}},
+                   {"gyro",
+                    {{"T", arr(m->gyro_misalignment, 9)},
+                     {"K", arr(m->gyro_scale, 3)},
+                     {"b_rad_s", arr(m->gyro_bias_rad_s, 3)}}},
                    {"num_poses", m->num_poses},
                    {"note", "T row-major; the calibration file named here is the full record"}};
     write_json_file(dir_ / "calibration.json", calibration);
@@ -127,7 +133,8 @@ class TrackerWatch {
  private:
   void on_status(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m) {
     heard = true;
-    if (m->state == tracker_status_t::STATE_TRACKING || m->state == tracker_status_t::STATE_ACTIVE) tracking = true;
+    if (m->state == tracker_status_t::STATE_TRACKING || m->state == tracker_status_t::STATE_ACTIVE)
+      tracking = true;
   }
 };
 
@@ -190,14 +197,17 @@ class Session {
     say(fmt::format("session folder {}", dir_.string()));
     if (s_.protocol) {
       write_json_file(dir_ / "protocol.json", s_.protocol->document);
-      for (size_t i = 0; i < plans_.size(); ++i) block_records_.push_back(block_record(plans_[i], "to do"));
+      for (size_t i = 0; i < plans_.size(); ++i)
+        block_records_.push_back(block_record(plans_[i], "to do"));
     }
     write_manifest("running");
 
     const std::string url_arg = "--lcm-url=" + bus::with_receive_buffer(s_.bus.lcm_url);
-    start("recorder", {(fs::path(s_.bin_dir) / "forearm-record").string(), url_arg,
-                       "--channel=" + (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
-                       partial_log_.string()});
+    start("recorder",
+          {(fs::path(s_.bin_dir) / "forearm-record").string(), url_arg,
+           "--channel=" +
+               (s_.bus.channel_prefix.empty() ? std::string(".*") : s_.bus.channel_prefix + ".*"),
+           partial_log_.string()});
     if (s_.lsl_out) start("lsl-out", node_command("forearm-lsl-out", {}));
     if (plans_.empty()) return run_scripted();
 
@@ -226,7 +236,8 @@ class Session {
       for (size_t i = 0; i < p.blocks.size(); ++i) {
         BlockPlan plan{p.blocks[i], fmt::format("{:02d}-{}", i + 1, p.blocks[i].name), {}};
         if (plan.block.kind == BlockKind::kTask)
-          plan.task_args = task_block_arguments(p, plan.block, s_.day, s_.runs_override, s_.trials_override);
+          plan.task_args =
+              task_block_arguments(p, plan.block, s_.day, s_.runs_override, s_.trials_override);
         plan.task_args.insert(plan.task_args.end(), s_.task_args.begin(), s_.task_args.end());
         plans.push_back(std::move(plan));
       }
@@ -247,7 +258,8 @@ class Session {
   // Next to the block's results, where forearm-report looks; an alignment block has none.
   fs::path latency_file(const BlockPlan& plan) const {
     if (plan.folder.empty()) return dir_ / "latency.json";
-    return (plan.block.kind == BlockKind::kTask ? results_dir(plan) : frames_dir(plan)) / "latency.json";
+    return (plan.block.kind == BlockKind::kTask ? results_dir(plan) : frames_dir(plan)) /
+           "latency.json";
   }
 
   // A tracker's options: alignment, integrator, and the calibration in effect (a live one of
@@ -269,10 +281,11 @@ class Session {
     start("track", node_command("forearm-track", tracker_args()));
     if (s_.viz) start_viz(nullptr, dir_ / "frames", dir_ / "latency.json");
     if (!wait_for_tracker()) return finish(3, outcome_);
-    start("acquire", node_command("forearm-acquire",
-                                  {"--rate", fmt::format("{}", s_.rate_hz), "--duration", fmt::format("{}", s_.motion_s),
-                                   "--motion-duration", fmt::format("{}", s_.motion_s), "--rest",
-                                   fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb}));
+    start("acquire",
+          node_command("forearm-acquire", {"--rate", fmt::format("{}", s_.rate_hz), "--duration",
+                                           fmt::format("{}", s_.motion_s), "--motion-duration",
+                                           fmt::format("{}", s_.motion_s), "--rest",
+                                           fmt::format("{}", s_.rest_s), "--q-sb", s_.q_sb}));
     bool activated = !s_.activate;
     while (true) {
       lcm_->handleTimeout(20);
@@ -310,8 +323,9 @@ class Session {
     current_block_ = int(i);
     if (s_.protocol) {
       say(fmt::format("block {}/{} '{}': {}", i + 1, plans_.size(), b.name,
-                      alignment ? "sensor-to-forearm alignment (§5.3.2)" : b.task + " task with " + device +
-                                  (b.training ? " (training)" : "")));
+                      alignment
+                          ? "sensor-to-forearm alignment (§5.3.2)"
+                          : b.task + " task with " + device + (b.training ? " (training)" : "")));
       if (!b.instructions.empty()) say("  " + b.instructions);
       block_records_[i]["state"] = "running";
       block_records_[i]["started"] = bus::local_time_text("%Y-%m-%dT%H:%M:%S");
@@ -329,19 +343,22 @@ class Session {
       fs::create_directories(latency_file(plan).parent_path(), ec);  // forearm-task adds to it
       start_viz(&plan, frames_dir(plan), latency_file(plan));
     }
-    if (headless_ && s_.viz && i == 0) say("no display: the viz renders offscreen (OSMesa) and writes PNG frames");
+    if (headless_ && s_.viz && i == 0)
+      say("no display: the viz renders offscreen (OSMesa) and writes PNG frames");
     if (!wait_for_tracker()) return 3;
 
     // A simulated participant with the IMU is the IMU itself: its forearm moves the simulator.
     const bool person_is_imu = s_.simulated_participant && device == "imu";
     if (!person_is_imu) {
       std::vector<std::string> args = {"--rate", fmt::format("{}", s_.rate_hz), "--q-sb", s_.q_sb};
-      if (std::find(s_.acquire_args.begin(), s_.acquire_args.end(), "--motion") == s_.acquire_args.end())
+      if (std::find(s_.acquire_args.begin(), s_.acquire_args.end(), "--motion") ==
+          s_.acquire_args.end())
         args.insert(args.end(), {"--motion", "static"});
       args.insert(args.end(), s_.acquire_args.begin(), s_.acquire_args.end());
       start("acquire", node_command("forearm-acquire", args));
     }
-    if (s_.simulated_participant) start("participant", node_command("forearm-participant", participant_args(device)));
+    if (s_.simulated_participant)
+      start("participant", node_command("forearm-participant", participant_args(device)));
     if (!alignment) {
       std::vector<std::string> task = {"--device", device, "--results", results_dir(plan).string()};
       if (!s_.participant_id.empty()) task.insert(task.end(), {"--participant", s_.participant_id});
@@ -371,7 +388,8 @@ class Session {
         const bool clean = status->code == 0 && status->signal == 0;
         if (child->name() == "participant" && clean) continue;  // it leaves when the task is done
         if (child->name() == "task" && clean) {
-          say(s_.protocol ? "block '" + b.name + "' is done" : "the task is done: stopping the nodes");
+          say(s_.protocol ? "block '" + b.name + "' is done"
+                          : "the task is done: stopping the nodes");
           end_block(i, "completed");
           return 0;
         }
@@ -398,14 +416,19 @@ class Session {
     constexpr int kAttempts = 3;
     if (a.attempts == 0 || (now_s() > a.deadline_s) || settled_->refused_count > a.refused_before) {
       if (a.attempts > 0) {
-        const std::string why = settled_->refused_count > a.refused_before
-                                    ? "refused: " + settled_->last_refusal
-                                    : fmt::format("not finished within {:.0f} s", s_.alignment_timeout_s);
+        const std::string why =
+            settled_->refused_count > a.refused_before
+                ? "refused: " + settled_->last_refusal
+                : fmt::format("not finished within {:.0f} s", s_.alignment_timeout_s);
         say(fmt::format("alignment attempt {} {}", a.attempts, why));
         if (a.attempts >= kAttempts) {
-          std::fprintf(stderr, "forearm-lab: warning: the alignment was not accepted in %d attempts; the next "
-                       "blocks use the previous one (q_sb %s). Run the protocol again from this block, or align "
-                       "with the operator panel.\n", kAttempts, q_sb_.c_str());
+          std::fprintf(
+              stderr,
+              "forearm-lab: warning: the alignment was not accepted in %d attempts; the next "
+              "blocks use the previous one (q_sb %s). Run the protocol again from this block, or "
+              "align "
+              "with the operator panel.\n",
+              kAttempts, q_sb_.c_str());
           return "not accepted (" + why + ")";
         }
       }
@@ -415,15 +438,19 @@ class Session {
       a.refused_before = settled_->refused_count;
       a.deadline_s = now_s() + s_.alignment_timeout_s;
       send_command(control_cmd_t::ALIGN_START);
-      say(fmt::format("sent ALIGN_START (attempt {} of {}): hold the forearm vertical, hand down, then horizontal",
+      say(
+          fmt::format("sent ALIGN_START (attempt {} of {}): hold the forearm vertical, hand down, "
+                      "then horizontal",
                       a.attempts, kAttempts));
       return std::nullopt;
     }
     if (settled_->accepted_count > a.accepted_before) {
       const auto& q = settled_->alignment["q_sb_wxyz"];
-      q_sb_ = fmt::format("{:.9f},{:.9f},{:.9f},{:.9f}", q[0].get<double>(), q[1].get<double>(), q[2].get<double>(),
-                          q[3].get<double>());
-      say(fmt::format("alignment accepted (measured axes {:.1f}° apart, ideal 90°); the next blocks use q_sb {}",
+      q_sb_ = fmt::format("{:.9f},{:.9f},{:.9f},{:.9f}", q[0].get<double>(), q[1].get<double>(),
+                          q[2].get<double>(), q[3].get<double>());
+      say(
+          fmt::format("alignment accepted (measured axes {:.1f}° apart, ideal 90°); the next "
+                      "blocks use q_sb {}",
                       settled_->alignment.value("axis_angle_deg", 0.0), q_sb_));
       return std::string("accepted");
     }
@@ -434,8 +461,8 @@ class Session {
     std::vector<std::string> person = {"--device", device};
     if (device == "imu") person.insert(person.end(), {"--rate-hz", fmt::format("{}", s_.rate_hz)});
     if (!s_.group.empty()) person.insert(person.end(), {"--group", s_.group});
-    const bool has_day = std::find(s_.participant_args.begin(), s_.participant_args.end(), "--day") !=
-                         s_.participant_args.end();
+    const bool has_day = std::find(s_.participant_args.begin(), s_.participant_args.end(),
+                                   "--day") != s_.participant_args.end();
     if (s_.day > 0 && !has_day) person.insert(person.end(), {"--day", std::to_string(s_.day)});
     person.insert(person.end(), s_.participant_args.begin(), s_.participant_args.end());
     return person;
@@ -443,8 +470,8 @@ class Session {
 
   void start_viz(const BlockPlan* plan, const fs::path& frames, const fs::path& latency) {
     std::vector<std::string> viz = node_command(
-        "forearm-viz", {"--frames-dir", frames.string(), "--frame-every-s", fmt::format("{}", s_.frame_every_s),
-                        "--latency-out", latency.string()});
+        "forearm-viz", {"--frames-dir", frames.string(), "--frame-every-s",
+                        fmt::format("{}", s_.frame_every_s), "--latency-out", latency.string()});
     if (headless_) viz.push_back("--headless");
     if (plan && plan->block.kind == BlockKind::kTask) {
       // The participant's device: the pointer in the window, or a simulated participant's
@@ -460,7 +487,8 @@ class Session {
       viz.insert(viz.end(), {"--setpoints-from", "tracker"});
       if (!headless_) viz.push_back("--operator-panel");  // shows the alignment's guidance
     }
-    if (plan && !s_.participant_id.empty()) viz.insert(viz.end(), {"--participant", s_.participant_id});
+    if (plan && !s_.participant_id.empty())
+      viz.insert(viz.end(), {"--participant", s_.participant_id});
     if (plan && !s_.group.empty()) viz.insert(viz.end(), {"--group", s_.group});
     start("viz", viz);
   }
@@ -468,12 +496,15 @@ class Session {
   // The source starts only once the tracker is listening and the recorder is recording, so
   // that the first sample is both tracked and logged.
   bool wait_for_tracker() {
-    return wait_until([&] { return watch_->heard && log_has_data(); }, "the tracker and the recorder to start");
+    return wait_until([&] { return watch_->heard && log_has_data(); },
+                      "the tracker and the recorder to start");
   }
 
   // A node's command line: the executable, the bus options, then its own arguments.
-  std::vector<std::string> node_command(const std::string& name, std::vector<std::string> args) const {
-    std::vector<std::string> argv = {(fs::path(s_.bin_dir) / name).string(), "--lcm-url=" + s_.bus.lcm_url};
+  std::vector<std::string> node_command(const std::string& name,
+                                        std::vector<std::string> args) const {
+    std::vector<std::string> argv = {(fs::path(s_.bin_dir) / name).string(),
+                                     "--lcm-url=" + s_.bus.lcm_url};
     // An empty "--channel-prefix=" would make CLI11 take the next argument as the value.
     if (!s_.bus.channel_prefix.empty()) argv.push_back("--channel-prefix=" + s_.bus.channel_prefix);
     argv.insert(argv.end(), args.begin(), args.end());
@@ -495,22 +526,27 @@ class Session {
   }
 
   void start(const std::string& name, std::vector<std::string> argv) {
-    children_.push_back(std::make_unique<ChildProcess>(name, argv, output_mutex_, priority_for(name)));
+    children_.push_back(
+        std::make_unique<ChildProcess>(name, argv, output_mutex_, priority_for(name)));
     commands_[name] = std::move(argv);
-    say(fmt::format("started {} (pid {}): {}", name, children_.back()->pid(), children_.back()->command_line()));
+    say(fmt::format("started {} (pid {}): {}", name, children_.back()->pid(),
+                    children_.back()->command_line()));
   }
 
   void restart(ChildProcess& crashed, const ExitStatus& status) {
     const std::string name = crashed.name();
     const int n = ++restarts_in_block_[name];
     const std::string what = status.describe();
-    std::fprintf(stderr, "forearm-lab: warning: node '%s' %s; restarting it (%d of at most %d in this block)\n",
-                 name.c_str(), what.c_str(), n, s_.max_restarts);
+    std::fprintf(
+        stderr,
+        "forearm-lab: warning: node '%s' %s; restarting it (%d of at most %d in this block)\n",
+        name.c_str(), what.c_str(), n, s_.max_restarts);
     restarts_.push_back({{"node", name},
                          {"status", what},
                          {"time", bus::local_time_text("%Y-%m-%dT%H:%M:%S")},
                          {"block", current_block_ >= 0 && current_block_ < int(plans_.size())
-                                       ? plans_[current_block_].block.name : ""},
+                                       ? plans_[current_block_].block.name
+                                       : ""},
                          {"restart", n}});
     children_.erase(std::remove_if(children_.begin(), children_.end(),
                                    [&](const auto& c) { return c.get() == &crashed; }),
@@ -544,8 +580,8 @@ class Session {
       lcm_->handleTimeout(20);
       for (auto& c : children_) {
         if (const auto status = c->poll()) {
-          std::fprintf(stderr, "forearm-lab: error: node '%s' %s while waiting for %s\n", c->name().c_str(),
-                       status->describe().c_str(), what.c_str());
+          std::fprintf(stderr, "forearm-lab: error: node '%s' %s while waiting for %s\n",
+                       c->name().c_str(), status->describe().c_str(), what.c_str());
           failed_node_ = c->name();
           outcome_ = "node '" + c->name() + "' " + status->describe() + " at start";
           stop_all();
@@ -612,7 +648,8 @@ class Session {
     pause(0.1);
     stop_one("track", SIGTERM, 3.0);
     stop_one("viz", SIGTERM, 5.0);
-    pause(0.3);  // the recorder receives the final statuses, and nothing of this block is left queued
+    pause(
+        0.3);  // the recorder receives the final statuses, and nothing of this block is left queued
   }
 
   void stop_all() {
@@ -630,8 +667,10 @@ class Session {
     r["ended"] = bus::local_time_text("%Y-%m-%dT%H:%M:%S");
     r["source"] = sources_->block.json(s_.source);
     if (const nlohmann::json l = read_json(latency_file(plans_[i])); !l.is_null()) r["latency"] = l;
-    if (plans_[i].block.kind == BlockKind::kAlignment && outcome == "accepted") r["alignment"] = settled_->alignment;
-    if (const nlohmann::json t = read_json(results_dir(plans_[i]) / "summary.json"); t.contains("runs")) {
+    if (plans_[i].block.kind == BlockKind::kAlignment && outcome == "accepted")
+      r["alignment"] = settled_->alignment;
+    if (const nlohmann::json t = read_json(results_dir(plans_[i]) / "summary.json");
+        t.contains("runs")) {
       for (const auto& run : t["runs"])
         if (run.value("run", -1) == 0) r["results_summary"] = run;  // run 0: all runs together
     }
@@ -667,17 +706,20 @@ class Session {
         std::ofstream(dir_ / "summary.json") << summary_json(summary);
         std::lock_guard<std::mutex> lock(output_mutex_);
         std::printf("[lab] summary\n%s", format_summary(summary).c_str());
-        std::printf("  frames                 %d PNG in %s\n", count_frames(), (dir_ / "frames").c_str());
+        std::printf("  frames                 %d PNG in %s\n", count_frames(),
+                    (dir_ / "frames").c_str());
         print_latency("set-point -> frame    ", read_json(dir_ / "latency.json"));
         for (const auto& r : block_records_) print_block(r);
         if (!s_.protocol && !s_.task.empty() && fs::exists(dir_ / "tac" / "trials.jsonl"))
           std::printf("  task results           %s\n", (dir_ / "tac").c_str());
-        if (!restarts_.empty()) std::printf("  restarts               %zu (see the manifest)\n", restarts_.size());
+        if (!restarts_.empty())
+          std::printf("  restarts               %zu (see the manifest)\n", restarts_.size());
         std::printf("  session folder         %s\n", dir_.c_str());
         std::fflush(stdout);
         if (code == 0 && summary.imu_published < 0) exit_code = 4;
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "forearm-lab: error: the log %s cannot be read back (%s); left as .partial\n",
+        std::fprintf(stderr,
+                     "forearm-lab: error: the log %s cannot be read back (%s); left as .partial\n",
                      partial_log_.c_str(), e.what());
         log_state = "unreadable";
         exit_code = code ? code : 4;
@@ -693,19 +735,22 @@ class Session {
   static void print_latency(const char* label, const nlohmann::json& l) {
     if (l.is_null() || !l.contains("setpoint_to_frame")) return;
     std::printf("  %s  p50 %.1f ms, p99 %.1f ms, max %.1f ms (frame period %.1f ms)\n", label,
-                l["setpoint_to_frame"].value("p50_ms", 0.0), l["setpoint_to_frame"].value("p99_ms", 0.0),
+                l["setpoint_to_frame"].value("p50_ms", 0.0),
+                l["setpoint_to_frame"].value("p99_ms", 0.0),
                 l["setpoint_to_frame"].value("max_ms", 0.0), l.value("frame_period_ms", 0.0));
   }
 
   static void print_block(const nlohmann::json& r) {
-    std::string line = fmt::format("  block {:<20} {}", r.value("name", ""), r.value("outcome", r.value("state", "")));
+    std::string line = fmt::format("  block {:<20} {}", r.value("name", ""),
+                                   r.value("outcome", r.value("state", "")));
     if (r.contains("results_summary")) {
       const auto& t = r["results_summary"];
       const auto num = [&](const char* key) {
         return t.contains(key) && t[key].is_number() ? t[key].get<double>() : NAN;
       };
       line += fmt::format(": {} trials, {} successes, CT {:.2f} s, PE {:.2f}", t.value("trials", 0),
-                          t.value("successes", 0), num("mean_completion_time_s"), num("mean_path_efficiency"));
+                          t.value("successes", 0), num("mean_completion_time_s"),
+                          num("mean_path_efficiency"));
     }
     std::printf("%s\n", line.c_str());
     if (r.contains("latency")) print_latency("  set-point -> frame", r["latency"]);
@@ -740,34 +785,61 @@ class Session {
     j["lcm_url"] = s_.bus.lcm_url;
     j["channel_prefix"] = s_.bus.channel_prefix;
     if (s_.protocol) {
-      j["protocol"] = {{"name", s_.protocol->name}, {"title", s_.protocol->title}, {"source", s_.protocol->source},
-                       {"file", "protocol.json"}, {"day", s_.day}, {"seed", s_.protocol->seed},
-                       {"runs_override", s_.runs_override}, {"trials_per_run_override", s_.trials_override},
+      j["protocol"] = {{"name", s_.protocol->name},
+                       {"title", s_.protocol->title},
+                       {"source", s_.protocol->source},
+                       {"file", "protocol.json"},
+                       {"day", s_.day},
+                       {"seed", s_.protocol->seed},
+                       {"runs_override", s_.runs_override},
+                       {"trials_per_run_override", s_.trials_override},
                        {"shortened", s_.runs_override > 0 || s_.trials_override > 0}};
       j["blocks"] = block_records_;
-      j["run"] = {{"simulated_participant", s_.simulated_participant}, {"participant_args", s_.participant_args},
-                  {"acquire_args", s_.acquire_args}, {"rate_hz", s_.rate_hz}, {"q_sb_wxyz", s_.q_sb},
-                  {"integrator", s_.integrator}, {"headless", headless_}, {"results", "tac/"}};
+      j["run"] = {{"simulated_participant", s_.simulated_participant},
+                  {"participant_args", s_.participant_args},
+                  {"acquire_args", s_.acquire_args},
+                  {"rate_hz", s_.rate_hz},
+                  {"q_sb_wxyz", s_.q_sb},
+                  {"integrator", s_.integrator},
+                  {"headless", headless_},
+                  {"results", "tac/"}};
     } else if (s_.task.empty()) {
-      j["run"] = {{"source", "sim"}, {"motion", "demo"}, {"rate_hz", s_.rate_hz}, {"motion_s", s_.motion_s},
-                  {"rest_s", s_.rest_s}, {"q_sb_wxyz", s_.q_sb}, {"integrator", s_.integrator},
-                  {"activate", s_.activate}, {"headless", headless_}};
+      j["run"] = {{"source", "sim"},
+                  {"motion", "demo"},
+                  {"rate_hz", s_.rate_hz},
+                  {"motion_s", s_.motion_s},
+                  {"rest_s", s_.rest_s},
+                  {"q_sb_wxyz", s_.q_sb},
+                  {"integrator", s_.integrator},
+                  {"activate", s_.activate},
+                  {"headless", headless_}};
     } else {
-      j["run"] = {{"task", s_.task}, {"device", s_.device}, {"task_args", s_.task_args},
-                  {"simulated_participant", s_.simulated_participant}, {"participant_args", s_.participant_args},
-                  {"acquire_args", s_.acquire_args}, {"rate_hz", s_.rate_hz}, {"q_sb_wxyz", s_.q_sb},
-                  {"integrator", s_.integrator}, {"headless", headless_}, {"results", "tac/"}};
+      j["run"] = {{"task", s_.task},
+                  {"device", s_.device},
+                  {"task_args", s_.task_args},
+                  {"simulated_participant", s_.simulated_participant},
+                  {"participant_args", s_.participant_args},
+                  {"acquire_args", s_.acquire_args},
+                  {"rate_hz", s_.rate_hz},
+                  {"q_sb_wxyz", s_.q_sb},
+                  {"integrator", s_.integrator},
+                  {"headless", headless_},
+                  {"results", "tac/"}};
     }
     if (!s_.calibration_file.empty()) j["calibration_file"] = s_.calibration_file;
     if (s_.lsl_out) {
-      const lsl_out::StreamNames n = lsl_out::stream_names(s_.bus.channel_prefix, lsl_out::this_host());
+      const lsl_out::StreamNames n =
+          lsl_out::stream_names(s_.bus.channel_prefix, lsl_out::this_host());
       nlohmann::json streams = nlohmann::json::array();
       for (const lsl_out::StreamName* one : {&n.setpoints, &n.orientation, &n.markers})
-        streams.push_back({{"name", one->name}, {"type", one->type}, {"source_id", one->source_id}});
-      j["lsl_out"] = {{"streams", streams}, {"lslapicfg", std::getenv("LSLAPICFG") ? std::getenv("LSLAPICFG") : ""}};
+        streams.push_back(
+            {{"name", one->name}, {"type", one->type}, {"source_id", one->source_id}});
+      j["lsl_out"] = {{"streams", streams},
+                      {"lslapicfg", std::getenv("LSLAPICFG") ? std::getenv("LSLAPICFG") : ""}};
     }
     if (!s_.participant_id.empty() || s_.protocol) {
-      nlohmann::json p = {{"id", s_.participant_id}, {"group", s_.group}, {"simulated", s_.simulated_participant}};
+      nlohmann::json p = {
+          {"id", s_.participant_id}, {"group", s_.group}, {"simulated", s_.simulated_participant}};
       if (!s_.participant_info.empty()) p["info"] = s_.participant_info;
       if (s_.protocol) {
         std::vector<std::string> missing;
@@ -779,19 +851,22 @@ class Session {
     }
     if (settled_) {
       if (!settled_->alignment.is_null()) j["alignment"] = settled_->alignment;
-      if (!settled_->refused_alignments.empty()) j["refused_alignments"] = settled_->refused_alignments;
+      if (!settled_->refused_alignments.empty())
+        j["refused_alignments"] = settled_->refused_alignments;
       if (!settled_->calibration.is_null()) j["calibration"] = settled_->calibration;
     }
     if (const nlohmann::json l = read_json(dir_ / "latency.json"); !l.is_null()) j["latency"] = l;
     if (sources_) {
       j["source"] = sources_->session.json(s_.source);
-      if (s_.protocol && current_block_ >= 0 && block_records_[current_block_]["state"] == "running")
+      if (s_.protocol && current_block_ >= 0 &&
+          block_records_[current_block_]["state"] == "running")
         block_records_[current_block_]["source"] = sources_->block.json(s_.source);
     }
     j["nodes"] = nodes_;
     for (const auto& c : children_) {
       if (s_.protocol && !session_node(c->name())) {
-        if (current_block_ >= 0) block_records_[current_block_]["nodes"][c->name()]["command"] = c->command_line();
+        if (current_block_ >= 0)
+          block_records_[current_block_]["nodes"][c->name()]["command"] = c->command_line();
         continue;
       }
       j["nodes"][c->name()]["command"] = c->command_line();

@@ -39,7 +39,7 @@ struct LabSettings {
   bus::NodeOptions bus;
   std::string session_root = "sessions";
   std::string label = "demo";
-  std::string bin_dir;               // where the forearm-* executables are
+  std::string bin_dir;  // where the forearm-* executables are
 
   // The scripted run (forwarded to the nodes).
   double rate_hz = 100.0;
@@ -51,7 +51,7 @@ struct LabSettings {
   // session folder, and the later blocks' trackers use that instead.
   std::string calibration_file;
   std::string integrator = "euler";
-  bool activate = true;              // send ACTIVATE once the tracker tracks (during the rest)
+  bool activate = true;  // send ACTIVATE once the tracker tracks (during the rest)
 
   // A TAC task run by forearm-task instead of the scripted motion (the source then streams until
   // the task is done, a static forearm unless acquire_args say otherwise); the session ends when
@@ -74,16 +74,17 @@ struct LabSettings {
   std::optional<Protocol> protocol;
   int day = 0;
   int runs_override = 0, trials_override = 0;  // > 0: shorten every task block (pilot, CI)
-  nlohmann::json participant_info = nlohmann::json::object();  // metadata (protocol's participant_fields)
-  int max_restarts = 3;                        // per restartable node and block
-  double alignment_timeout_s = 120.0;          // per attempt; 3 attempts
+  nlohmann::json participant_info =
+      nlohmann::json::object();        // metadata (protocol's participant_fields)
+  int max_restarts = 3;                // per restartable node and block
+  double alignment_timeout_s = 120.0;  // per attempt; 3 attempts
 
   // forearm-lsl-out for the whole session: set-points, orientation and task events as LSL
   // outlets for LabRecorder (README "Recording forearm with LabRecorder").
   bool lsl_out = false;
 
   bool viz = true;
-  bool headless = false;             // forced on when there is no display
+  bool headless = false;  // forced on when there is no display
   double frame_every_s = 0.5;
 
   double startup_timeout_s = 10.0;

@@ -18,14 +18,15 @@ using json = nlohmann::json;
 constexpr const char* kFormat = "forearm-protocol";
 constexpr int kVersion = 1;
 
-const std::set<std::string> kTopKeys = {"format", "version", "name", "title", "source", "description",
-                                        "participant_fields", "seed", "dwell_s", "timeout_s", "break_s",
-                                        "blocks"};
-const std::set<std::string> kBlockKeys = {"name", "kind", "instructions", "task", "device", "runs",
-                                          "trials_per_run", "dwell_s", "timeout_s", "break_s", "seed",
-                                          "long_term_list", "training"};
+const std::set<std::string> kTopKeys = {
+    "format", "version", "name",      "title",   "source", "description", "participant_fields",
+    "seed",   "dwell_s", "timeout_s", "break_s", "blocks"};
+const std::set<std::string> kBlockKeys = {
+    "name",    "kind",      "instructions", "task", "device",         "runs",    "trials_per_run",
+    "dwell_s", "timeout_s", "break_s",      "seed", "long_term_list", "training"};
 
-std::string optional_string(const JsonFields& f, const json& obj, const std::string& path, const char* key) {
+std::string optional_string(const JsonFields& f, const json& obj, const std::string& path,
+                            const char* key) {
   return obj.contains(key) ? f.string(obj, path, key) : std::string();
 }
 
@@ -35,7 +36,8 @@ std::optional<double> optional_number(const JsonFields& f, const json& obj, cons
   return f.number(obj, path, key);
 }
 
-std::optional<int> optional_count(const JsonFields& f, const json& obj, const std::string& path, const char* key) {
+std::optional<int> optional_count(const JsonFields& f, const json& obj, const std::string& path,
+                                  const char* key) {
   if (!obj.contains(key)) return std::nullopt;
   const int64_t n = f.integer(obj, path, key);
   if (n < 1 || n > 1000) f.fail(path + "." + key, "must be 1 to 1000, got " + std::to_string(n));
@@ -62,12 +64,16 @@ ProtocolBlock parse_block(const JsonFields& f, const json& j, const std::string&
   f.reject_unknown(j, path, kBlockKeys);
   ProtocolBlock b;
   b.name = f.string(j, path, "name");
-  if (b.name.empty() || b.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos)
-    f.fail(path + ".name", "'" + b.name + "': use lower-case letters, digits, '-' and '_' (it names a folder)");
-  b.kind = one_of(f, j, path, "kind", {"task", "alignment"}) == "task" ? BlockKind::kTask : BlockKind::kAlignment;
+  if (b.name.empty() ||
+      b.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos)
+    f.fail(path + ".name",
+           "'" + b.name + "': use lower-case letters, digits, '-' and '_' (it names a folder)");
+  b.kind = one_of(f, j, path, "kind", {"task", "alignment"}) == "task" ? BlockKind::kTask
+                                                                       : BlockKind::kAlignment;
   b.instructions = optional_string(f, j, path, "instructions");
   if (b.kind == BlockKind::kAlignment) {
-    for (const char* key : {"task", "device", "runs", "trials_per_run", "long_term_list", "training"})
+    for (const char* key :
+         {"task", "device", "runs", "trials_per_run", "long_term_list", "training"})
       if (j.contains(key)) f.fail(path + "." + key, "an alignment block has no task options");
     return b;
   }
@@ -83,9 +89,11 @@ ProtocolBlock parse_block(const JsonFields& f, const json& j, const std::string&
   if (j.contains("seed")) b.seed = f.unsigned_integer(j, path, "seed");
   if (j.contains("long_term_list")) {
     b.long_term_list = one_of(f, j, path, "long_term_list", {"training", "test"});
-    if (b.task != "prosthesis") f.fail(path + ".long_term_list", "the long-term lists are prosthesis tasks (§5.5.3)");
+    if (b.task != "prosthesis")
+      f.fail(path + ".long_term_list", "the long-term lists are prosthesis tasks (§5.5.3)");
     if (b.runs || b.trials_per_run)
-      f.fail(path + ".runs", "a long-term list has its own runs (3 x 15, §5.5.3); shorten with forearm-lab --runs");
+      f.fail(path + ".runs",
+             "a long-term list has its own runs (3 x 15, §5.5.3); shorten with forearm-lab --runs");
   }
   if (j.contains("training")) b.training = f.boolean(j, path, "training");
   return b;
@@ -97,9 +105,11 @@ Protocol parse_protocol(const json& doc, const std::string& where) {
   const JsonFields f(where);
   if (!doc.is_object()) f.fail("", "expected a JSON object (a forearm protocol)");
   if (!doc.contains("format") || !doc["format"].is_string() || doc["format"] != kFormat)
-    f.fail("format", std::string("expected \"") + kFormat + "\" (is this a forearm protocol file?)");
+    f.fail("format",
+           std::string("expected \"") + kFormat + "\" (is this a forearm protocol file?)");
   if (f.integer(doc, "", "version") != kVersion)
-    f.fail("version", fmt::format("this forearm-lab reads version {}, got {}", kVersion, doc["version"].dump()));
+    f.fail("version", fmt::format("this forearm-lab reads version {}, got {}", kVersion,
+                                  doc["version"].dump()));
   f.reject_unknown(doc, "", kTopKeys);
   Protocol p;
   p.document = doc;
@@ -111,7 +121,8 @@ Protocol parse_protocol(const json& doc, const std::string& where) {
     const json& fields = doc["participant_fields"];
     if (!fields.is_array()) f.fail("participant_fields", "expected a list of names");
     for (size_t i = 0; i < fields.size(); ++i) {
-      if (!fields[i].is_string()) f.fail(fmt::format("participant_fields[{}]", i), "expected a string");
+      if (!fields[i].is_string())
+        f.fail(fmt::format("participant_fields[{}]", i), "expected a string");
       p.participant_fields.push_back(fields[i].get<std::string>());
     }
   }
@@ -127,11 +138,13 @@ Protocol parse_protocol(const json& doc, const std::string& where) {
   for (size_t i = 0; i < blocks.size(); ++i) {
     const std::string path = fmt::format("blocks[{}]", i);
     ProtocolBlock b = parse_block(f, blocks[i], path);
-    if (!names.insert(b.name).second) f.fail(path + ".name", "'" + b.name + "' is used by an earlier block");
+    if (!names.insert(b.name).second)
+      f.fail(path + ".name", "'" + b.name + "' is used by an earlier block");
     p.blocks.push_back(std::move(b));
   }
-  const bool any_task = std::any_of(p.blocks.begin(), p.blocks.end(),
-                                    [](const ProtocolBlock& b) { return b.kind == BlockKind::kTask; });
+  const bool any_task = std::any_of(p.blocks.begin(), p.blocks.end(), [](const ProtocolBlock& b) {
+    return b.kind == BlockKind::kTask;
+  });
   if (!any_task) f.fail("blocks", "no task block: a protocol runs at least one TAC task");
   return p;
 }
@@ -154,13 +167,15 @@ std::string protocol_preset_text(const std::string& name) {
 Protocol load_protocol(const std::string& name_or_path) {
   const auto names = protocol_preset_names();
   if (std::find(names.begin(), names.end(), name_or_path) != names.end()) {
-    return parse_protocol(json::parse(protocol_preset_text(name_or_path)), "protocol preset " + name_or_path);
+    return parse_protocol(json::parse(protocol_preset_text(name_or_path)),
+                          "protocol preset " + name_or_path);
   }
   std::ifstream in(name_or_path);
   if (!in) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw std::runtime_error("protocol '" + name_or_path + "': no such file, and not a preset (" + list + ")");
+    throw std::runtime_error("protocol '" + name_or_path + "': no such file, and not a preset (" +
+                             list + ")");
   }
   json doc;
   try {
@@ -171,12 +186,14 @@ Protocol load_protocol(const std::string& name_or_path) {
   return parse_protocol(doc, name_or_path);
 }
 
-std::vector<std::string> task_block_arguments(const Protocol& protocol, const ProtocolBlock& block, int day,
-                                              int runs_override, int trials_override) {
+std::vector<std::string> task_block_arguments(const Protocol& protocol, const ProtocolBlock& block,
+                                              int day, int runs_override, int trials_override) {
   std::vector<std::string> args;
   const uint64_t seed = block.seed.value_or(protocol.seed);
   if (!block.long_term_list.empty()) {
-    if (day < 1) throw std::invalid_argument("block '" + block.name + "' runs a long-term list: give the day (--day N)");
+    if (day < 1)
+      throw std::invalid_argument("block '" + block.name +
+                                  "' runs a long-term list: give the day (--day N)");
     args = {"--long-term-day", std::to_string(day), "--long-term-list", block.long_term_list};
   } else {
     args = {"--task", block.task};
@@ -187,10 +204,12 @@ std::vector<std::string> task_block_arguments(const Protocol& protocol, const Pr
   if (runs > 0) args.insert(args.end(), {"--runs", std::to_string(runs)});
   if (trials > 0) args.insert(args.end(), {"--trials-per-run", std::to_string(trials)});
   const auto number = [](double v) { return fmt::format("{}", v); };
-  if (const auto d = block.dwell_s ? block.dwell_s : protocol.dwell_s) args.insert(args.end(), {"--dwell-s", number(*d)});
+  if (const auto d = block.dwell_s ? block.dwell_s : protocol.dwell_s)
+    args.insert(args.end(), {"--dwell-s", number(*d)});
   if (const auto t = block.timeout_s ? block.timeout_s : protocol.timeout_s)
     args.insert(args.end(), {"--timeout-s", number(*t)});
-  if (const auto b = block.break_s ? block.break_s : protocol.break_s) args.insert(args.end(), {"--break-s", number(*b)});
+  if (const auto b = block.break_s ? block.break_s : protocol.break_s)
+    args.insert(args.end(), {"--break-s", number(*b)});
   return args;
 }
 

@@ -31,18 +31,18 @@ enum class BlockKind {
 };
 
 struct ProtocolBlock {
-  std::string name;          // unique within the protocol; part of the block's folder name
+  std::string name;  // unique within the protocol; part of the block's folder name
   BlockKind kind = BlockKind::kTask;
   std::string instructions;  // for the operator (printed when the block starts)
 
   // kind == task
-  std::string task;                    // cursor | prosthesis | single_dof
-  std::string device;                  // imu | emg4 | mouse
+  std::string task;    // cursor | prosthesis | single_dof
+  std::string device;  // imu | emg4 | mouse
   std::optional<int> runs, trials_per_run;
   std::optional<double> dwell_s, timeout_s, break_s;
   std::optional<uint64_t> seed;
-  std::string long_term_list;          // "" | training | test: that list of the session's day
-  bool training = false;               // recorded, but not part of the evaluation (§6.3.3)
+  std::string long_term_list;  // "" | training | test: that list of the session's day
+  bool training = false;       // recorded, but not part of the evaluation (§6.3.3)
 };
 
 struct Protocol {
@@ -67,7 +67,7 @@ std::string protocol_preset_text(const std::string& name);
 
 // forearm-task's options for a task block: the schedule (seed, runs, trials, long-term list of
 // `day`), dwell, timeout and break. `runs_override`/`trials_override` > 0 shorten the block.
-std::vector<std::string> task_block_arguments(const Protocol& protocol, const ProtocolBlock& block, int day,
-                                              int runs_override, int trials_override);
+std::vector<std::string> task_block_arguments(const Protocol& protocol, const ProtocolBlock& block,
+                                              int day, int runs_override, int trials_override);
 
 }  // namespace forearm::lab

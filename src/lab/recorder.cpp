@@ -35,8 +35,7 @@ class Recorder {
     std::thread writer(&Recorder::write_loop, this);
     while (!bus::shutdown_requested()) lcm_->handleTimeout(50);
     // Take what has already arrived, then let the writer finish.
-    while (lcm_->handleTimeout(0) > 0) {
-    }
+    while (lcm_->handleTimeout(0) > 0) {}
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stopping_ = true;
@@ -56,7 +55,8 @@ class Recorder {
       ++report_.dropped;
       return;
     }
-    queue_.push_back({rbuf->recv_utime, channel, std::vector<uint8_t>(bytes, bytes + rbuf->data_size)});
+    queue_.push_back(
+        {rbuf->recv_utime, channel, std::vector<uint8_t>(bytes, bytes + rbuf->data_size)});
     unwritten_bytes_ += rbuf->data_size;
     wake_.notify_one();
   }
@@ -80,7 +80,8 @@ class Recorder {
         event.channel = e.channel;
         event.datalen = int32_t(e.data.size());
         event.data = e.data.data();
-        if (log_.writeEvent(&event) != 0) throw std::runtime_error("cannot write to the log '" + s_.path + "'");
+        if (log_.writeEvent(&event) != 0)
+          throw std::runtime_error("cannot write to the log '" + s_.path + "'");
         ++report_.events;
         report_.bytes += int64_t(e.data.size());
       }

@@ -16,8 +16,8 @@ namespace forearm::lab {
 struct RecorderSettings {
   std::string lcm_url;
   std::string channel_regex = ".*";
-  std::string path;              // the log file to write (overwritten)
-  double flush_period_s = 0.1;   // how much a crash can cost
+  std::string path;             // the log file to write (overwritten)
+  double flush_period_s = 0.1;  // how much a crash can cost
   double max_unwritten_mb = 200;
 };
 

@@ -8,12 +8,14 @@ namespace forearm::lab {
 namespace {
 
 bool known_kind(const std::string& kind) {
-  return std::find(std::begin(kSourceKinds), std::end(kSourceKinds), kind) != std::end(kSourceKinds);
+  return std::find(std::begin(kSourceKinds), std::end(kSourceKinds), kind) !=
+         std::end(kSourceKinds);
 }
 
 // The value of option `name` in an argument list: "--name=V" or "--name" "V" (the last one
 // wins, as in forearm-acquire's parser); nullopt when it is not there.
-std::optional<std::string> option_value(const std::vector<std::string>& args, const std::string& name) {
+std::optional<std::string> option_value(const std::vector<std::string>& args,
+                                        const std::string& name) {
   std::optional<std::string> value;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i].rfind(name + "=", 0) == 0)
@@ -25,18 +27,21 @@ std::optional<std::string> option_value(const std::vector<std::string>& args, co
 }
 
 void add_once(std::vector<std::string>& list, const std::string& value) {
-  if (!value.empty() && std::find(list.begin(), list.end(), value) == list.end()) list.push_back(value);
+  if (!value.empty() && std::find(list.begin(), list.end(), value) == list.end())
+    list.push_back(value);
 }
 
 }  // namespace
 
-SourceChoice choose_session_source(const std::string& source, const std::vector<std::string>& acquire_args,
+SourceChoice choose_session_source(const std::string& source,
+                                   const std::vector<std::string>& acquire_args,
                                    bool participant_present) {
   if (!source.empty() && !known_kind(source))
     throw std::invalid_argument("--source '" + source + "': expected sim, hid, lsl or replay");
   const std::optional<std::string> passed = option_value(acquire_args, "--source");
   if (passed && !known_kind(*passed))
-    throw std::invalid_argument("--acquire-arg --source '" + *passed + "': expected sim, hid, lsl or replay");
+    throw std::invalid_argument("--acquire-arg --source '" + *passed +
+                                "': expected sim, hid, lsl or replay");
   if (passed && !source.empty() && *passed != source)
     throw std::invalid_argument("--source " + source + " and --acquire-arg --source=" + *passed +
                                 ": two different sources; give one");
@@ -53,10 +58,13 @@ SourceChoice choose_session_source(const std::string& source, const std::vector<
   }
   if (participant_present && !c.named)
     throw std::invalid_argument(
-        "a session with a participant needs its IMU source: --source hid|serial|lsl|replay (its options as "
-        "--acquire-arg=...), or --source sim for a simulated sensor (then a SIMULATED SENSOR banner is shown)");
+        "a session with a participant needs its IMU source: --source hid|serial|lsl|replay (its "
+        "options as "
+        "--acquire-arg=...), or --source sim for a simulated sensor (then a SIMULATED SENSOR "
+        "banner is shown)");
   if (c.kind == "replay" && !replay_file)
-    throw std::invalid_argument("--source replay needs the recording: add --acquire-arg=--replay=FILE");
+    throw std::invalid_argument(
+        "--source replay needs the recording: add --acquire-arg=--replay=FILE");
   return c;
 }
 
@@ -79,8 +87,9 @@ nlohmann::json SessionSource::json(const std::string& requested) const {
                       {"device_ids", device_ids_},
                       {"imu_simulated", imu_simulated_},
                       {"emg_simulated", emg_simulated_}};
-  j["simulated"] = samples_heard_ || imu_simulated_ || emg_simulated_ ? nlohmann::json(imu_simulated_ || emg_simulated_)
-                                                                       : nlohmann::json(nullptr);
+  j["simulated"] = samples_heard_ || imu_simulated_ || emg_simulated_
+                       ? nlohmann::json(imu_simulated_ || emg_simulated_)
+                       : nlohmann::json(nullptr);
   return j;
 }
 

@@ -26,16 +26,17 @@ namespace forearm::lab {
 inline constexpr const char* kSourceKinds[] = {"sim", "hid", "serial", "lsl", "replay"};
 
 struct SourceChoice {
-  std::string kind;     // sim | hid | lsl | replay
-  bool named = false;   // said by --source or --acquire-arg (else the simulator by default)
-  bool pass_on = false; // --source=kind must be added to forearm-acquire's arguments
+  std::string kind;      // sim | hid | lsl | replay
+  bool named = false;    // said by --source or --acquire-arg (else the simulator by default)
+  bool pass_on = false;  // --source=kind must be added to forearm-acquire's arguments
 };
 
 // `source`: forearm-lab's --source ("" when not given); `acquire_args`: the --acquire-arg values
 // in order; `participant_present`: a task or protocol session without a simulated participant.
 // Throws std::invalid_argument with one line naming the options when the source is missing,
 // unknown, given twice differently, or a replay without its recording.
-SourceChoice choose_session_source(const std::string& source, const std::vector<std::string>& acquire_args,
+SourceChoice choose_session_source(const std::string& source,
+                                   const std::vector<std::string>& acquire_args,
                                    bool participant_present);
 
 // What the sources and the tracker of a session (or of one block) said.

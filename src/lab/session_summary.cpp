@@ -13,7 +13,8 @@ namespace forearm::lab {
 
 SessionSummary summarize_session_log(const std::string& log_path, const bus::Channels& ch) {
   SessionSummary s;
-  const std::string imu = ch.imu(), acq = ch.acquire_status(), trk = ch.tracker_status(), sp = ch.setpoint();
+  const std::string imu = ch.imu(), acq = ch.acquire_status(), trk = ch.tracker_status(),
+                    sp = ch.setpoint();
   acquire_status_t a;
   tracker_status_t t;
   setpoint_t p;
@@ -32,10 +33,16 @@ SessionSummary summarize_session_log(const std::string& log_path, const bus::Cha
     if (*e.channel == imu) {
       ++s.imu_logged;
     } else if (*e.channel == acq) {
-      if (!bus::decode(e, a)) { ++s.undecodable; return; }
+      if (!bus::decode(e, a)) {
+        ++s.undecodable;
+        return;
+      }
       published.see(a.imu_published);
     } else if (*e.channel == trk) {
-      if (!bus::decode(e, t)) { ++s.undecodable; return; }
+      if (!bus::decode(e, t)) {
+        ++s.undecodable;
+        return;
+      }
       // A new tracker's first count is below the last one's: gaps and losses restart with it.
       const bool new_tracker = received.last >= 0 && t.samples_received < received.last;
       received.see(t.samples_received);
@@ -47,7 +54,10 @@ SessionSummary summarize_session_log(const std::string& log_path, const bus::Cha
       gaps.see(t.gaps);
       missing.see(t.samples_missing);
     } else if (*e.channel == sp) {
-      if (!bus::decode(e, p)) { ++s.undecodable; return; }
+      if (!bus::decode(e, p)) {
+        ++s.undecodable;
+        return;
+      }
       ++s.setpoints;
       if (p.active) ++s.active_setpoints;
       const Vec2 phi(p.phi_rad[0], p.phi_rad[1]);
@@ -68,12 +78,13 @@ std::string format_summary(const SessionSummary& s) {
   out += fmt::format("  IMU samples logged     {}\n", s.imu_logged);
   out += fmt::format("  received by tracker    {}  (dropped {}, gaps {}, missing {})\n",
                      s.tracker_received, s.dropped(), s.tracker_gaps, s.tracker_missing);
-  out += fmt::format("  set-points             {}  ({} with control active)\n", s.setpoints, s.active_setpoints);
+  out += fmt::format("  set-points             {}  ({} with control active)\n", s.setpoints,
+                     s.active_setpoints);
   if (s.setpoints > 0) {
-    out += fmt::format("  phi1 range             {:.1f} .. {:.1f} deg\n", rad_to_deg(s.phi_min_rad.x()),
-                       rad_to_deg(s.phi_max_rad.x()));
-    out += fmt::format("  phi2 range             {:.1f} .. {:.1f} deg\n", rad_to_deg(s.phi_min_rad.y()),
-                       rad_to_deg(s.phi_max_rad.y()));
+    out += fmt::format("  phi1 range             {:.1f} .. {:.1f} deg\n",
+                       rad_to_deg(s.phi_min_rad.x()), rad_to_deg(s.phi_max_rad.x()));
+    out += fmt::format("  phi2 range             {:.1f} .. {:.1f} deg\n",
+                       rad_to_deg(s.phi_min_rad.y()), rad_to_deg(s.phi_max_rad.y()));
   }
   out += fmt::format("  log events             {}", s.events);
   if (s.undecodable) out += fmt::format("  ({} undecodable)", s.undecodable);

@@ -25,8 +25,10 @@ struct SessionSummary {
   int64_t active_setpoints = 0;
   Vec2 phi_min_rad = Vec2::Constant(INFINITY);
   Vec2 phi_max_rad = Vec2::Constant(-INFINITY);
-  int64_t undecodable = 0;           // events on our channels that did not decode
-  int64_t dropped() const { return imu_published >= 0 && tracker_received >= 0 ? imu_published - tracker_received : -1; }
+  int64_t undecodable = 0;  // events on our channels that did not decode
+  int64_t dropped() const {
+    return imu_published >= 0 && tracker_received >= 0 ? imu_published - tracker_received : -1;
+  }
 };
 
 SessionSummary summarize_session_log(const std::string& log_path, const bus::Channels& channels);

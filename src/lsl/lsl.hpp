@@ -21,7 +21,16 @@ struct lsl_outlet_struct_;
 
 namespace forearm::lsl {
 
-enum class ChannelFormat { kUndefined, kFloat32, kDouble64, kString, kInt32, kInt16, kInt8, kInt64 };
+enum class ChannelFormat {
+  kUndefined,
+  kFloat32,
+  kDouble64,
+  kString,
+  kInt32,
+  kInt16,
+  kInt8,
+  kInt64
+};
 std::string to_string(ChannelFormat format);
 
 struct ChannelInfo {
@@ -93,9 +102,11 @@ class Inlet {
 
   // Appends whole samples (channel_count values each, as double) and their timestamps; waits
   // up to timeout_s for the first. kLost when the outlet went away.
-  PullStatus pull_chunk(std::vector<double>& values, std::vector<double>& timestamps, double timeout_s);
+  PullStatus pull_chunk(std::vector<double>& values, std::vector<double>& timestamps,
+                        double timeout_s);
   // One string-format sample (a marker); false when none arrived in time.
-  bool pull_string(std::vector<std::string>& sample, double& timestamp, double timeout_s, PullStatus& status);
+  bool pull_string(std::vector<std::string>& sample, double& timestamp, double timeout_s,
+                   PullStatus& status);
 
   int channel_count() const { return channels_; }
 
@@ -123,7 +134,8 @@ class Outlet {
 
   void push(const double* sample, double timestamp, bool pushthrough = true);
   // n samples, channel-interleaved, one timestamp each.
-  void push_chunk(const double* samples, const double* timestamps, size_t n, bool pushthrough = true);
+  void push_chunk(const double* samples, const double* timestamps, size_t n,
+                  bool pushthrough = true);
   void push_strings(const std::vector<std::string>& sample, double timestamp);
   bool wait_for_consumers(double timeout_s);
   bool has_consumers();

@@ -48,8 +48,9 @@ double lsl_local_clock(void);
 void lsl_destroy_string(char* s);
 
 // streaminfo.h
-lsl_streaminfo lsl_create_streaminfo(const char* name, const char* type, int32_t channel_count, double nominal_srate,
-                                     lsl_channel_format_t channel_format, const char* source_id);
+lsl_streaminfo lsl_create_streaminfo(const char* name, const char* type, int32_t channel_count,
+                                     double nominal_srate, lsl_channel_format_t channel_format,
+                                     const char* source_id);
 void lsl_destroy_streaminfo(lsl_streaminfo info);
 lsl_streaminfo lsl_copy_streaminfo(lsl_streaminfo info);
 const char* lsl_get_name(lsl_streaminfo info);
@@ -77,31 +78,38 @@ lsl_xml_ptr lsl_append_child_value(lsl_xml_ptr e, const char* name, const char* 
 // outlet.h
 lsl_outlet lsl_create_outlet(lsl_streaminfo info, int32_t chunk_size, int32_t max_buffered);
 void lsl_destroy_outlet(lsl_outlet out);
-int32_t lsl_push_sample_dtp(lsl_outlet out, const double* data, double timestamp, int32_t pushthrough);
-int32_t lsl_push_sample_strtp(lsl_outlet out, const char** data, double timestamp, int32_t pushthrough);
-int32_t lsl_push_chunk_dtnp(lsl_outlet out, const double* data, unsigned long data_elements, const double* timestamps,
+int32_t lsl_push_sample_dtp(lsl_outlet out, const double* data, double timestamp,
                             int32_t pushthrough);
+int32_t lsl_push_sample_strtp(lsl_outlet out, const char** data, double timestamp,
+                              int32_t pushthrough);
+int32_t lsl_push_chunk_dtnp(lsl_outlet out, const double* data, unsigned long data_elements,
+                            const double* timestamps, int32_t pushthrough);
 int32_t lsl_have_consumers(lsl_outlet out);
 int32_t lsl_wait_for_consumers(lsl_outlet out, double timeout);
 
 // inlet.h
-lsl_inlet lsl_create_inlet(lsl_streaminfo info, int32_t max_buflen, int32_t max_chunklen, int32_t recover);
+lsl_inlet lsl_create_inlet(lsl_streaminfo info, int32_t max_buflen, int32_t max_chunklen,
+                           int32_t recover);
 void lsl_destroy_inlet(lsl_inlet in);
 lsl_streaminfo lsl_get_fullinfo(lsl_inlet in, double timeout, int32_t* ec);
 void lsl_open_stream(lsl_inlet in, double timeout, int32_t* ec);
 double lsl_time_correction(lsl_inlet in, double timeout, int32_t* ec);
-double lsl_time_correction_ex(lsl_inlet in, double* remote_time, double* uncertainty, double timeout, int32_t* ec);
+double lsl_time_correction_ex(lsl_inlet in, double* remote_time, double* uncertainty,
+                              double timeout, int32_t* ec);
 unsigned long lsl_pull_chunk_d(lsl_inlet in, double* data_buffer, double* timestamp_buffer,
-                               unsigned long data_buffer_elements, unsigned long timestamp_buffer_elements,
-                               double timeout, int32_t* ec);
-double lsl_pull_sample_str(lsl_inlet in, char** buffer, int32_t buffer_elements, double timeout, int32_t* ec);
-double lsl_pull_sample_d(lsl_inlet in, double* buffer, int32_t buffer_elements, double timeout, int32_t* ec);
+                               unsigned long data_buffer_elements,
+                               unsigned long timestamp_buffer_elements, double timeout,
+                               int32_t* ec);
+double lsl_pull_sample_str(lsl_inlet in, char** buffer, int32_t buffer_elements, double timeout,
+                           int32_t* ec);
+double lsl_pull_sample_d(lsl_inlet in, double* buffer, int32_t buffer_elements, double timeout,
+                         int32_t* ec);
 uint32_t lsl_samples_available(lsl_inlet in);
 
 // resolver.h
 int32_t lsl_resolve_all(lsl_streaminfo* buffer, uint32_t buffer_elements, double wait_time);
-int32_t lsl_resolve_bypred(lsl_streaminfo* buffer, uint32_t buffer_elements, const char* pred, int32_t minimum,
-                           double timeout);
+int32_t lsl_resolve_bypred(lsl_streaminfo* buffer, uint32_t buffer_elements, const char* pred,
+                           int32_t minimum, double timeout);
 
 #ifdef __cplusplus
 }

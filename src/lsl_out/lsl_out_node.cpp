@@ -24,14 +24,17 @@ class LslOutNode {
     if (s.orientation) orientation_ = std::make_unique<lsl::Outlet>(orientation_spec(names_));
     offset_s_ = lsl::epoch_minus_local_clock_s();
     bus::subscribe(*lcm_, channels_.setpoint(), &LslOutNode::on_setpoint, this);
-    if (s.orientation) bus::subscribe(*lcm_, channels_.orientation(), &LslOutNode::on_orientation, this);
+    if (s.orientation)
+      bus::subscribe(*lcm_, channels_.orientation(), &LslOutNode::on_orientation, this);
     bus::subscribe(*lcm_, channels_.task_state(), &LslOutNode::on_task_state, this);
     bus::subscribe(*lcm_, channels_.trial_result(), &LslOutNode::on_trial_result, this);
     bus::subscribe(*lcm_, channels_.control_cmd(), &LslOutNode::on_control_cmd, this);
     bus::subscribe(*lcm_, channels_.tracker_status(), &LslOutNode::on_tracker_status, this);
-    for (const StreamName* n : {&names_.setpoints, s.orientation ? &names_.orientation : nullptr, &names_.markers})
-      if (n) std::fprintf(stderr, "forearm-lsl-out: outlet '%s' (type %s, source_id %s)\n", n->name.c_str(),
-                          n->type.c_str(), n->source_id.c_str());
+    for (const StreamName* n :
+         {&names_.setpoints, s.orientation ? &names_.orientation : nullptr, &names_.markers})
+      if (n)
+        std::fprintf(stderr, "forearm-lsl-out: outlet '%s' (type %s, source_id %s)\n",
+                     n->name.c_str(), n->type.c_str(), n->source_id.c_str());
   }
 
   LslOutReport run() {
@@ -47,8 +50,7 @@ class LslOutNode {
       if (settings_.duration_s > 0 && double(now - start_ns) * 1e-9 >= settings_.duration_s) break;
     }
     // What is already queued still goes out, so the last messages of a session are not lost.
-    while (lcm_->handleTimeout(20) > 0) {
-    }
+    while (lcm_->handleTimeout(20) > 0) {}
     return report_;
   }
 

@@ -15,9 +15,9 @@ namespace forearm::lsl_out {
 
 struct LslOutSettings {
   bus::NodeOptions bus;
-  std::string rig_id;         // part of every source id; "": the hostname
-  bool orientation = true;    // the orientation outlet (1 kHz of 8 doubles at most)
-  double duration_s = 0.0;    // 0: until SIGINT/SIGTERM
+  std::string rig_id;       // part of every source id; "": the hostname
+  bool orientation = true;  // the orientation outlet (1 kHz of 8 doubles at most)
+  double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
 };
 
 struct LslOutReport {

@@ -104,7 +104,7 @@ class EventMarkers {
  private:
   std::optional<int8_t> phase_;
   std::optional<std::pair<int32_t, int32_t>> trial_;  // (run, trial) last shown
-  std::map<int8_t, bool> active_;                      // per set-point mode
+  std::map<int8_t, bool> active_;                     // per set-point mode
   std::optional<int8_t> tracker_state_;
 };
 

@@ -9,9 +9,12 @@ namespace forearm {
 
 std::string noise_type_name(AllanNoiseType t) {
   switch (t) {
-    case AllanNoiseType::kWhite: return "white";
-    case AllanNoiseType::kFlicker: return "flicker";
-    case AllanNoiseType::kRandomWalk: return "random_walk";
+    case AllanNoiseType::kWhite:
+      return "white";
+    case AllanNoiseType::kFlicker:
+      return "flicker";
+    case AllanNoiseType::kRandomWalk:
+      return "random_walk";
   }
   return "?";
 }
@@ -80,12 +83,12 @@ double gamma_p(double a, double x) {
 
 // Inverse standard normal CDF (Acklam's rational approximation, ~1e-9), for the start value.
 double normal_quantile(double p) {
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                             1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
                              6.680131188771972e+01, -1.328068155288572e+01};
   static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                             -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
                              3.754408661907416e+00};
   const double pl = 0.02425;
@@ -105,7 +108,8 @@ double normal_quantile(double p) {
 double chi2_cdf(double x, double k) { return gamma_p(0.5 * k, 0.5 * x); }
 
 double chi2_quantile(double p, double k) {
-  if (!(p > 0 && p < 1) || !(k > 0)) throw std::invalid_argument("chi2_quantile: need 0 < p < 1 and k > 0");
+  if (!(p > 0 && p < 1) || !(k > 0))
+    throw std::invalid_argument("chi2_quantile: need 0 < p < 1 and k > 0");
   // Wilson–Hilferty start, then bisection-safeguarded Newton on the CDF.
   const double z = normal_quantile(p);
   const double h = 2.0 / (9.0 * k);
@@ -116,9 +120,13 @@ double chi2_quantile(double p, double k) {
   if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
   for (int it = 0; it < 200; ++it) {
     const double f = chi2_cdf(x, k) - p;
-    if (f < 0) lo = x; else hi = x;
+    if (f < 0)
+      lo = x;
+    else
+      hi = x;
     // density of χ²_k at x, in logs
-    const double log_pdf = (0.5 * k - 1.0) * std::log(x) - 0.5 * x - 0.5 * k * std::log(2.0) - std::lgamma(0.5 * k);
+    const double log_pdf =
+        (0.5 * k - 1.0) * std::log(x) - 0.5 * x - 0.5 * k * std::log(2.0) - std::lgamma(0.5 * k);
     const double pdf = std::exp(log_pdf);
     double next = pdf > 0 ? x - f / pdf : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
@@ -136,7 +144,8 @@ double allan_percentage_error(int64_t n_clusters) {
 
 std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve, int64_t n_samples,
                                            AllanMode mode, double confidence) {
-  if (!(confidence > 0 && confidence < 1)) throw std::invalid_argument("confidence must be in (0, 1)");
+  if (!(confidence > 0 && confidence < 1))
+    throw std::invalid_argument("confidence must be in (0, 1)");
   std::vector<AllanInterval> out(curve.size());
   const double p_lo = 0.5 * (1.0 - confidence), p_hi = 0.5 * (1.0 + confidence);
   for (size_t t = 0; t < curve.size(); ++t) {
@@ -151,7 +160,8 @@ std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve,
       const size_t b = t + 1 < curve.size() ? t + 1 : t;
       const size_t aa = a == b ? a - 1 : a;
       if (curve[b].avar > 0 && curve[aa].avar > 0) {
-        slope = 0.5 * std::log(curve[b].avar / curve[aa].avar) / std::log(curve[b].tau_s / curve[aa].tau_s);
+        slope = 0.5 * std::log(curve[b].avar / curve[aa].avar) /
+                std::log(curve[b].tau_s / curve[aa].tau_s);
       }
     }
     iv.noise = noise_type_from_slope(slope);

@@ -38,7 +38,7 @@ double allan_percentage_error(int64_t n_clusters);
 
 struct AllanInterval {
   double adev = 0.0;
-  double lo = 0.0, hi = 0.0;   // ADEV bounds
+  double lo = 0.0, hi = 0.0;  // ADEV bounds
   double edf = 0.0;
   AllanNoiseType noise = AllanNoiseType::kWhite;
   double percentage_error = 0.0;  // eq. 3.19

@@ -69,17 +69,25 @@ __attribute__((target("avx2,fma"))) double second_difference_ssd_avx2(const doub
   __m256d acc2 = _mm256_setzero_pd(), acc3 = _mm256_setzero_pd();
   int64_t k = 0;
   for (; k + 16 <= n; k += 16) {
-    __m256d d0 = _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k), _mm256_add_pd(_mm256_loadu_pd(a + k), _mm256_loadu_pd(c + k)));
-    __m256d d1 = _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k + 4), _mm256_add_pd(_mm256_loadu_pd(a + k + 4), _mm256_loadu_pd(c + k + 4)));
-    __m256d d2 = _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k + 8), _mm256_add_pd(_mm256_loadu_pd(a + k + 8), _mm256_loadu_pd(c + k + 8)));
-    __m256d d3 = _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k + 12), _mm256_add_pd(_mm256_loadu_pd(a + k + 12), _mm256_loadu_pd(c + k + 12)));
+    __m256d d0 = _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k),
+                                  _mm256_add_pd(_mm256_loadu_pd(a + k), _mm256_loadu_pd(c + k)));
+    __m256d d1 =
+        _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k + 4),
+                         _mm256_add_pd(_mm256_loadu_pd(a + k + 4), _mm256_loadu_pd(c + k + 4)));
+    __m256d d2 =
+        _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k + 8),
+                         _mm256_add_pd(_mm256_loadu_pd(a + k + 8), _mm256_loadu_pd(c + k + 8)));
+    __m256d d3 =
+        _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k + 12),
+                         _mm256_add_pd(_mm256_loadu_pd(a + k + 12), _mm256_loadu_pd(c + k + 12)));
     acc0 = _mm256_fmadd_pd(d0, d0, acc0);
     acc1 = _mm256_fmadd_pd(d1, d1, acc1);
     acc2 = _mm256_fmadd_pd(d2, d2, acc2);
     acc3 = _mm256_fmadd_pd(d3, d3, acc3);
   }
   for (; k + 4 <= n; k += 4) {
-    __m256d d0 = _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k), _mm256_add_pd(_mm256_loadu_pd(a + k), _mm256_loadu_pd(c + k)));
+    __m256d d0 = _mm256_fnmadd_pd(two, _mm256_loadu_pd(b + k),
+                                  _mm256_add_pd(_mm256_loadu_pd(a + k), _mm256_loadu_pd(c + k)));
     acc0 = _mm256_fmadd_pd(d0, d0, acc0);
   }
   const __m256d acc = _mm256_add_pd(_mm256_add_pd(acc0, acc1), _mm256_add_pd(acc2, acc3));
@@ -110,7 +118,8 @@ void check_grid(int64_t n, const std::vector<int64_t>& m) {
                                   " out of range 1.." + std::to_string(n / 2) + " for " +
                                   std::to_string(n) + " samples");
     }
-    if (t > 0 && m[t] <= m[t - 1]) throw std::invalid_argument("Allan variance: m must be ascending and unique");
+    if (t > 0 && m[t] <= m[t - 1])
+      throw std::invalid_argument("Allan variance: m must be ascending and unique");
   }
 }
 
@@ -146,9 +155,9 @@ bool allan_simd_available() {
 #endif
 }
 
-std::vector<std::vector<AllanPoint>> allan_variance_axes(const std::vector<const std::vector<double>*>& axes,
-                                                         double rate_hz, const std::vector<int64_t>& m,
-                                                         const AllanSettings& settings) {
+std::vector<std::vector<AllanPoint>> allan_variance_axes(
+    const std::vector<const std::vector<double>*>& axes, double rate_hz,
+    const std::vector<int64_t>& m, const AllanSettings& settings) {
   if (!(rate_hz > 0)) throw std::invalid_argument("Allan variance: rate must be positive");
   const size_t n_axes = axes.size();
   const size_t n_tau = m.size();
@@ -161,7 +170,8 @@ std::vector<std::vector<AllanPoint>> allan_variance_axes(const std::vector<const
 
   if (settings.mode == AllanMode::kNonOverlapping) {
     for (size_t a = 0; a < n_axes; ++a) {
-      for (size_t t = 0; t < n_tau; ++t) ssd[a][t] = non_overlapping_ssd(axes[a]->data(), n[a], m[t]);
+      for (size_t t = 0; t < n_tau; ++t)
+        ssd[a][t] = non_overlapping_ssd(axes[a]->data(), n[a], m[t]);
     }
   } else if (n_tau > 0) {
     // Work items: (axis, block of i). Each thread takes a contiguous run of items and keeps its
@@ -173,7 +183,8 @@ std::vector<std::vector<AllanPoint>> allan_variance_axes(const std::vector<const
       first_item[a + 1] = first_item[a] + (i_count + block - 1) / block;
     }
     const int64_t items = first_item[n_axes];
-    int threads = settings.threads > 0 ? settings.threads : static_cast<int>(std::thread::hardware_concurrency());
+    int threads = settings.threads > 0 ? settings.threads
+                                       : static_cast<int>(std::thread::hardware_concurrency());
     threads = static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, items)));
     const Kernel kernel = pick_kernel(settings.allow_simd);
     std::vector<std::vector<std::vector<double>>> partial(
@@ -211,13 +222,15 @@ std::vector<std::vector<AllanPoint>> allan_variance_axes(const std::vector<const
   std::vector<std::vector<AllanPoint>> result(n_axes);
   for (size_t a = 0; a < n_axes; ++a) {
     result[a].reserve(n_tau);
-    for (size_t t = 0; t < n_tau; ++t) result[a].push_back(finish(n[a], rate_hz, m[t], ssd[a][t], settings.mode));
+    for (size_t t = 0; t < n_tau; ++t)
+      result[a].push_back(finish(n[a], rate_hz, m[t], ssd[a][t], settings.mode));
   }
   return result;
 }
 
 std::vector<AllanPoint> allan_variance(const std::vector<double>& s, double rate_hz,
-                                       const std::vector<int64_t>& m, const AllanSettings& settings) {
+                                       const std::vector<int64_t>& m,
+                                       const AllanSettings& settings) {
   return allan_variance_axes({&s}, rate_hz, m, settings).front();
 }
 

@@ -47,7 +47,9 @@ inline void cumsum_push(CumulativeSum& c, double y) {
 // Appends n values read at data[0], data[stride], … (one column of row-major rows).
 void cumsum_append(CumulativeSum& c, const double* data, int64_t n, int64_t stride);
 
-inline int64_t cumsum_samples(const CumulativeSum& c) { return static_cast<int64_t>(c.s.size()) - 1; }
+inline int64_t cumsum_samples(const CumulativeSum& c) {
+  return static_cast<int64_t>(c.s.size()) - 1;
+}
 
 enum class AllanMode { kOverlapping, kNonOverlapping };
 
@@ -61,20 +63,21 @@ struct AllanPoint {
 
 struct AllanSettings {
   AllanMode mode = AllanMode::kOverlapping;
-  int threads = 0;             // 0: std::thread::hardware_concurrency()
-  int64_t block = 8192;        // i-block length of the cache-blocked overlapping sum
-  bool allow_simd = true;      // false: the portable scalar kernel (tests compare both)
+  int threads = 0;         // 0: std::thread::hardware_concurrency()
+  int64_t block = 8192;    // i-block length of the cache-blocked overlapping sum
+  bool allow_simd = true;  // false: the portable scalar kernel (tests compare both)
 };
 
 // Allan variance at each averaging factor in m (ascending, 1 ≤ m ≤ N/2) for the cumulative sum
 // `s` of N = s.size() − 1 samples at rate_hz. Throws std::invalid_argument for an m out of range.
 std::vector<AllanPoint> allan_variance(const std::vector<double>& s, double rate_hz,
-                                       const std::vector<int64_t>& m, const AllanSettings& settings = {});
+                                       const std::vector<int64_t>& m,
+                                       const AllanSettings& settings = {});
 
 // Several axes at once, the threads shared over all of them (one result per axis).
-std::vector<std::vector<AllanPoint>> allan_variance_axes(const std::vector<const std::vector<double>*>& axes,
-                                                         double rate_hz, const std::vector<int64_t>& m,
-                                                         const AllanSettings& settings = {});
+std::vector<std::vector<AllanPoint>> allan_variance_axes(
+    const std::vector<const std::vector<double>*>& axes, double rate_hz,
+    const std::vector<int64_t>& m, const AllanSettings& settings = {});
 
 // The reference: the plain single-threaded cumulative-sum loop, one τ after another, no
 // blocking, no SIMD. The benchmark's in-process baseline; also a test oracle of the fast path.

@@ -43,7 +43,8 @@ TauGridSpec parse_tau_grid(const std::string& text) {
       } catch (...) {
         throw bad("'" + item + "' is not a number");
       }
-      if (used != item.size() || !(v > 0) || !std::isfinite(v)) throw bad("'" + item + "' is not a positive number");
+      if (used != item.size() || !(v > 0) || !std::isfinite(v))
+        throw bad("'" + item + "' is not a positive number");
       spec.taus_s.push_back(v);
     }
     if (spec.taus_s.empty()) throw bad("empty list");
@@ -55,10 +56,14 @@ TauGridSpec parse_tau_grid(const std::string& text) {
 
 std::string tau_grid_name(const TauGridSpec& spec) {
   switch (spec.kind) {
-    case TauGridKind::kOctave: return "octave";
-    case TauGridKind::kDecade: return "decade";
-    case TauGridKind::kAll: return "all";
-    case TauGridKind::kLog: return "log:" + std::to_string(spec.log_points);
+    case TauGridKind::kOctave:
+      return "octave";
+    case TauGridKind::kDecade:
+      return "decade";
+    case TauGridKind::kAll:
+      return "all";
+    case TauGridKind::kLog:
+      return "log:" + std::to_string(spec.log_points);
     case TauGridKind::kList: {
       std::ostringstream o;
       o << "list:";
@@ -119,9 +124,8 @@ std::vector<int64_t> tau_grid(const TauGridSpec& spec, int64_t n, double rate_hz
         }
         if (v > m_max) {
           std::ostringstream o;
-          o << "record too short for tau " << tau << " s: " << n << " samples = " << T
-            << " s at " << rate_hz << " Hz allow tau up to " << m_max / rate_hz
-            << " s (two clusters)";
+          o << "record too short for tau " << tau << " s: " << n << " samples = " << T << " s at "
+            << rate_hz << " Hz allow tau up to " << m_max / rate_hz << " s (two clusters)";
           throw std::invalid_argument(o.str());
         }
         m.push_back(v);

@@ -16,8 +16,8 @@ enum class TauGridKind { kOctave, kDecade, kLog, kAll, kList };
 
 struct TauGridSpec {
   TauGridKind kind = TauGridKind::kOctave;
-  int log_points = 100;          // for kLog
-  std::vector<double> taus_s;    // for kList
+  int log_points = 100;        // for kLog
+  std::vector<double> taus_s;  // for kList
 };
 
 // "octave" | "decade" | "log:N" | "all" | "list:0.01,1,100"; std::invalid_argument otherwise.

@@ -13,7 +13,9 @@ namespace forearm {
 
 inline double predicted_angle_std(double arw, double t_s) { return arw * std::sqrt(t_s); }
 inline double predicted_velocity_std(double vrw, double t_s) { return vrw * std::sqrt(t_s); }
-inline double predicted_position_std(double vrw, double t_s) { return vrw * std::pow(t_s, 1.5) / std::sqrt(3.0); }
+inline double predicted_position_std(double vrw, double t_s) {
+  return vrw * std::pow(t_s, 1.5) / std::sqrt(3.0);
+}
 
 inline double predicted_rw_std_with_bias_bin(double rw, double t_s, double bias_bin_s) {
   return rw * std::sqrt(t_s + t_s * t_s / bias_bin_s);

@@ -52,7 +52,9 @@ struct SpreadAccumulator {
         const double mean = sum[k][a] / streams;
         const double ms = sumsq[k][a] / streams;
         out.rms[a][k] = std::sqrt(ms);
-        out.std[a][k] = streams > 1 ? std::sqrt(std::max(0.0, (ms - mean * mean) * streams / (streams - 1))) : 0.0;
+        out.std[a][k] = streams > 1
+                            ? std::sqrt(std::max(0.0, (ms - mean * mean) * streams / (streams - 1)))
+                            : 0.0;
       }
     }
   }
@@ -64,19 +66,22 @@ Vec3 bin_mean(const std::vector<Vec3>& x, int64_t begin, int64_t L) {
   return m / static_cast<double>(L);
 }
 
-int64_t check_input(const std::vector<Vec3>& x, double rate_hz, const DriftVerificationSettings& s, int& streams) {
+int64_t check_input(const std::vector<Vec3>& x, double rate_hz, const DriftVerificationSettings& s,
+                    int& streams) {
   const int64_t L = std::llround(s.bin_s * rate_hz);
   streams = drift_streams_available(static_cast<int64_t>(x.size()), rate_hz, s);
   if (streams < 2) {
-    throw std::invalid_argument("drift verification: " + std::to_string(x.size()) + " samples give fewer than 2 bins of " +
-                                std::to_string(s.bin_s) + " s after the bias bin");
+    throw std::invalid_argument("drift verification: " + std::to_string(x.size()) +
+                                " samples give fewer than 2 bins of " + std::to_string(s.bin_s) +
+                                " s after the bias bin");
   }
   return L;
 }
 
 }  // namespace
 
-DriftSpread verify_angle_drift(const std::vector<Vec3>& gyro, double rate_hz, const DriftVerificationSettings& s) {
+DriftSpread verify_angle_drift(const std::vector<Vec3>& gyro, double rate_hz,
+                               const DriftVerificationSettings& s) {
   int streams = 0;
   const int64_t L = check_input(gyro, rate_hz, s, streams);
   const double dt = 1.0 / rate_hz;
@@ -98,7 +103,8 @@ DriftSpread verify_angle_drift(const std::vector<Vec3>& gyro, double rate_hz, co
   return out;
 }
 
-VelocityPositionSpread verify_velocity_position_drift(const std::vector<Vec3>& accel, double rate_hz,
+VelocityPositionSpread verify_velocity_position_drift(const std::vector<Vec3>& accel,
+                                                      double rate_hz,
                                                       const DriftVerificationSettings& s) {
   int streams = 0;
   const int64_t L = check_input(accel, rate_hz, s, streams);
@@ -108,7 +114,8 @@ VelocityPositionSpread verify_velocity_position_drift(const std::vector<Vec3>& a
   const Vec3 first_offset = bin_mean(accel, 0, L);
   for (int b = 1; b <= streams; ++b) {
     const int64_t start = b * L;
-    const Vec3 offset = s.bias == BiasBin::kPreceding ? bin_mean(accel, start - L, L) : first_offset;
+    const Vec3 offset =
+        s.bias == BiasBin::kPreceding ? bin_mean(accel, start - L, L) : first_offset;
     Vec3 v = Vec3::Zero(), p = Vec3::Zero();
     for (int64_t k = 0; k < L; ++k) {
       const Vec3 a = accel[start + k] - offset;

@@ -20,12 +20,12 @@
 namespace forearm {
 
 enum class BiasBin { kPreceding, kFirst };
-std::string bias_bin_name(BiasBin b);      // "preceding" | "first"
+std::string bias_bin_name(BiasBin b);  // "preceding" | "first"
 BiasBin parse_bias_bin(const std::string& text);
 
 struct DriftVerificationSettings {
   double bin_s = 5.0;
-  int bins = 500;          // streams wanted; fewer when the record is shorter (reported)
+  int bins = 500;  // streams wanted; fewer when the record is shorter (reported)
   BiasBin bias = BiasBin::kPreceding;
 };
 
@@ -48,7 +48,8 @@ struct VelocityPositionSpread {
   DriftSpread velocity_m_s;
   DriftSpread position_m;
 };
-VelocityPositionSpread verify_velocity_position_drift(const std::vector<Vec3>& accel_m_s2, double rate_hz,
+VelocityPositionSpread verify_velocity_position_drift(const std::vector<Vec3>& accel_m_s2,
+                                                      double rate_hz,
                                                       const DriftVerificationSettings& s);
 
 // Rotation vector (axis·angle, rad) of a unit quaternion, angle in [0, π].

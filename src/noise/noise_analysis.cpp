@@ -14,8 +14,8 @@ std::vector<int> analysable_columns(const RecordInfo& info) {
   return c;
 }
 
-NoiseAccumulator make_noise_accumulator(const RecordInfo& info, const std::vector<int>& columns, bool first_pass,
-                                        const NoiseAnalysisSettings& s) {
+NoiseAccumulator make_noise_accumulator(const RecordInfo& info, const std::vector<int>& columns,
+                                        bool first_pass, const NoiseAnalysisSettings& s) {
   NoiseAccumulator acc;
   acc.rate_hz = info.rate_hz;
   acc.columns = columns;
@@ -30,7 +30,8 @@ NoiseAccumulator make_noise_accumulator(const RecordInfo& info, const std::vecto
 }
 
 void noise_accumulate(NoiseAccumulator& acc, const double* rows, int64_t n) {
-  for (size_t i = 0; i < acc.columns.size(); ++i) cumsum_append(acc.cumsum[i], rows + acc.columns[i], n, kRecordCols);
+  for (size_t i = 0; i < acc.columns.size(); ++i)
+    cumsum_append(acc.cumsum[i], rows + acc.columns[i], n, kRecordCols);
   if (acc.first_pass) {
     const bool gyro = acc.present[kColGx] && acc.present[kColGy] && acc.present[kColGz];
     const bool accel = acc.present[kColAx] && acc.present[kColAy] && acc.present[kColAz];
@@ -92,29 +93,34 @@ bool random_walks(const std::vector<AxisNoise>& axes, int first_column, std::arr
 
 }  // namespace
 
-std::optional<DriftReport> finish_drift(const NoiseAccumulator& first, const std::vector<AxisNoise>& axes,
+std::optional<DriftReport> finish_drift(const NoiseAccumulator& first,
+                                        const std::vector<AxisNoise>& axes,
                                         const NoiseAnalysisSettings& s, std::string* why_not) {
   DriftReport r;
   const int64_t have = std::max(first.gyro_prefix.size(), first.accel_prefix.size());
   r.streams = drift_streams_available(have, first.rate_hz, s.drift);
   r.bin_samples = std::llround(s.drift.bin_s * first.rate_hz);
   if (r.streams < 2) {
-    if (why_not) *why_not = "record shorter than three drift bins of " + std::to_string(s.drift.bin_s) + " s";
+    if (why_not)
+      *why_not = "record shorter than three drift bins of " + std::to_string(s.drift.bin_s) + " s";
     return std::nullopt;
   }
   const double T = r.bin_samples / first.rate_hz;
   std::string missing;
   if (!first.gyro_prefix.empty() && random_walks(axes, kColGx, r.arw)) {
     r.angle_rad = verify_angle_drift(first.gyro_prefix, first.rate_hz, s.drift);
-    for (int i = 0; i < 3; ++i) r.angle_ratio_at_end[i] = r.angle_rad->std[i].back() / predicted_angle_std(r.arw[i], T);
+    for (int i = 0; i < 3; ++i)
+      r.angle_ratio_at_end[i] = r.angle_rad->std[i].back() / predicted_angle_std(r.arw[i], T);
   } else {
     missing += "gyro (three axes with an identified ARW) ";
   }
   if (!first.accel_prefix.empty() && random_walks(axes, kColAx, r.vrw)) {
     r.accel = verify_velocity_position_drift(first.accel_prefix, first.rate_hz, s.drift);
     for (int i = 0; i < 3; ++i) {
-      r.velocity_ratio_at_end[i] = r.accel->velocity_m_s.std[i].back() / predicted_velocity_std(r.vrw[i], T);
-      r.position_ratio_at_end[i] = r.accel->position_m.std[i].back() / predicted_position_std(r.vrw[i], T);
+      r.velocity_ratio_at_end[i] =
+          r.accel->velocity_m_s.std[i].back() / predicted_velocity_std(r.vrw[i], T);
+      r.position_ratio_at_end[i] =
+          r.accel->position_m.std[i].back() / predicted_position_std(r.vrw[i], T);
     }
   } else {
     missing += "accelerometer (three axes with an identified VRW) ";
@@ -127,8 +133,10 @@ std::optional<DriftReport> finish_drift(const NoiseAccumulator& first, const std
   return r;
 }
 
-std::optional<PositionErrorResult> finish_position_error(const std::vector<AxisNoise>& axes, double rate_hz,
-                                                         const NoiseAnalysisSettings& s, std::string* why_not) {
+std::optional<PositionErrorResult> finish_position_error(const std::vector<AxisNoise>& axes,
+                                                         double rate_hz,
+                                                         const NoiseAnalysisSettings& s,
+                                                         std::string* why_not) {
   std::array<double, 3> arw{}, vrw{};
   if (!random_walks(axes, kColGx, arw) || !random_walks(axes, kColAx, vrw)) {
     if (why_not) *why_not = "needs an identified ARW on gx, gy, gz and VRW on ax, ay, az";

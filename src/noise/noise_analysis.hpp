@@ -35,9 +35,9 @@ struct NoiseAnalysisSettings {
 
 struct NoiseAccumulator {
   double rate_hz = 0.0;
-  std::vector<int> columns;            // canonical columns whose ADEV this pass computes
-  std::vector<CumulativeSum> cumsum;   // one per column
-  bool first_pass = true;              // collects the drift prefix and the temperature bins
+  std::vector<int> columns;           // canonical columns whose ADEV this pass computes
+  std::vector<CumulativeSum> cumsum;  // one per column
+  bool first_pass = true;             // collects the drift prefix and the temperature bins
   bool present[kRecordCols] = {};
   int64_t prefix_rows = 0;
   std::vector<Vec3> gyro_prefix, accel_prefix;
@@ -48,8 +48,8 @@ struct NoiseAccumulator {
 // The canonical columns to analyse: the accelerometer and gyro axes the record has.
 std::vector<int> analysable_columns(const RecordInfo& info);
 
-NoiseAccumulator make_noise_accumulator(const RecordInfo& info, const std::vector<int>& columns, bool first_pass,
-                                        const NoiseAnalysisSettings& settings);
+NoiseAccumulator make_noise_accumulator(const RecordInfo& info, const std::vector<int>& columns,
+                                        bool first_pass, const NoiseAnalysisSettings& settings);
 void noise_accumulate(NoiseAccumulator& acc, const double* rows, int64_t n);
 
 struct AxisNoise {
@@ -65,17 +65,22 @@ std::vector<AxisNoise> finish_axes(NoiseAccumulator& acc, const NoiseAnalysisSet
 struct DriftReport {
   int streams = 0;
   int64_t bin_samples = 0;
-  std::optional<DriftSpread> angle_rad;          // gyro present
-  std::optional<VelocityPositionSpread> accel;   // accelerometer present
-  std::array<double, 3> arw{}, vrw{};            // used for the predictions
-  std::array<double, 3> angle_ratio_at_end{}, velocity_ratio_at_end{}, position_ratio_at_end{};  // observed/predicted
+  std::optional<DriftSpread> angle_rad;         // gyro present
+  std::optional<VelocityPositionSpread> accel;  // accelerometer present
+  std::array<double, 3> arw{}, vrw{};           // used for the predictions
+  std::array<double, 3> angle_ratio_at_end{}, velocity_ratio_at_end{},
+      position_ratio_at_end{};  // observed/predicted
 };
 
 // From the first-pass prefix and the identified terms (axes: all of them, any order).
-std::optional<DriftReport> finish_drift(const NoiseAccumulator& first, const std::vector<AxisNoise>& axes,
-                                        const NoiseAnalysisSettings& settings, std::string* why_not);
+std::optional<DriftReport> finish_drift(const NoiseAccumulator& first,
+                                        const std::vector<AxisNoise>& axes,
+                                        const NoiseAnalysisSettings& settings,
+                                        std::string* why_not);
 
-std::optional<PositionErrorResult> finish_position_error(const std::vector<AxisNoise>& axes, double rate_hz,
-                                                         const NoiseAnalysisSettings& settings, std::string* why_not);
+std::optional<PositionErrorResult> finish_position_error(const std::vector<AxisNoise>& axes,
+                                                         double rate_hz,
+                                                         const NoiseAnalysisSettings& settings,
+                                                         std::string* why_not);
 
 }  // namespace forearm

@@ -19,8 +19,8 @@ std::vector<double> adev_local_slopes(const std::vector<AllanPoint>& c) {
 namespace {
 
 // Weighted fixed-slope fit of log σ = log(v) + slope·log(τ / τ_read) over points [i0, i1].
-SlopeFit fit_fixed_slope(const std::vector<AllanPoint>& c, const std::vector<AllanInterval>& iv, size_t i0,
-                         size_t i1, double slope, double tau_read) {
+SlopeFit fit_fixed_slope(const std::vector<AllanPoint>& c, const std::vector<AllanInterval>& iv,
+                         size_t i0, size_t i1, double slope, double tau_read) {
   SlopeFit f;
   double sw = 0.0, swy = 0.0;
   for (size_t t = i0; t <= i1; ++t) {
@@ -72,7 +72,8 @@ SlopeFit find_and_fit(const std::vector<AllanPoint>& c, const std::vector<AllanI
     }
     if (!any) {
       SlopeFit f;
-      note << "no tau of the grid in the given " << what << " range " << given->lo_s << ".." << given->hi_s << " s";
+      note << "no tau of the grid in the given " << what << " range " << given->lo_s << ".."
+           << given->hi_s << " s";
       f.note = note.str();
       return f;
     }
@@ -83,13 +84,14 @@ SlopeFit find_and_fit(const std::vector<AllanPoint>& c, const std::vector<AllanI
   if (hi <= lo || !longest_run(slope, lo, hi, target, s.slope_tolerance, i0, i1) ||
       int(i1 - i0 + 1) < s.min_points) {
     SlopeFit f;
-    note << "no region of slope " << (target > 0 ? "+" : "") << target << " +- " << s.slope_tolerance
-         << " with at least " << s.min_points << " points";
+    note << "no region of slope " << (target > 0 ? "+" : "") << target << " +- "
+         << s.slope_tolerance << " with at least " << s.min_points << " points";
     f.note = note.str();
     return f;
   }
   SlopeFit f = fit_fixed_slope(c, iv, i0, i1, target, tau_read);
-  note << "longest run of local slope " << (target > 0 ? "+" : "") << target << " +- " << s.slope_tolerance;
+  note << "longest run of local slope " << (target > 0 ? "+" : "") << target << " +- "
+       << s.slope_tolerance;
   f.note = note.str();
   return f;
 }
@@ -114,8 +116,10 @@ NoiseTerms identify_noise(const std::vector<AllanPoint>& c, const std::vector<Al
   r.minimum_found = t_min + 1 < usable && t_min > 0;
   const std::vector<double> slope = adev_local_slopes(c);
   // The random walk lives left of the minimum, the rate random walk right of it.
-  r.random_walk = find_and_fit(c, iv, slope, 0, t_min, -0.5, s.white_range, s, s.white_read_tau_s, "white");
-  r.rate_random_walk = find_and_fit(c, iv, slope, t_min + 1, usable, +0.5, s.rrw_range, s, s.rrw_read_tau_s, "rrw");
+  r.random_walk =
+      find_and_fit(c, iv, slope, 0, t_min, -0.5, s.white_range, s, s.white_read_tau_s, "white");
+  r.rate_random_walk =
+      find_and_fit(c, iv, slope, t_min + 1, usable, +0.5, s.rrw_range, s, s.rrw_read_tau_s, "rrw");
   return r;
 }
 

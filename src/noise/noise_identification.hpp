@@ -30,34 +30,35 @@ struct TauRange {
 };
 
 struct NoiseIdentificationSettings {
-  double slope_tolerance = 0.1;     // accept points whose local slope is within this of ±1/2
-  int min_points = 3;               // a fit needs at least this many points
-  int64_t min_clusters = 9;         // use only τ with ≥ 9 clusters: eq. 3.19 error ≤ 25 % (§3.6)
-  double white_read_tau_s = 1.0;    // thesis §3.6: read the −1/2 line at τ = 1 s
-  double rrw_read_tau_s = 3.0;      // IEEE 952: read the +1/2 line at τ = 3 s
+  double slope_tolerance = 0.1;  // accept points whose local slope is within this of ±1/2
+  int min_points = 3;            // a fit needs at least this many points
+  int64_t min_clusters = 9;      // use only τ with ≥ 9 clusters: eq. 3.19 error ≤ 25 % (§3.6)
+  double white_read_tau_s = 1.0;        // thesis §3.6: read the −1/2 line at τ = 1 s
+  double rrw_read_tau_s = 3.0;          // IEEE 952: read the +1/2 line at τ = 3 s
   std::optional<TauRange> white_range;  // fit these τ instead of searching
   std::optional<TauRange> rrw_range;
 };
 
 struct SlopeFit {
   bool found = false;
-  double value = 0.0;          // the line read at its τ: N or K (unit·√s or unit/√s)
-  TauRange range;              // τ of the first and last point used
+  double value = 0.0;  // the line read at its τ: N or K (unit·√s or unit/√s)
+  TauRange range;      // τ of the first and last point used
   int points = 0;
-  std::string note;            // why not found, or how the range was chosen
+  std::string note;  // why not found, or how the range was chosen
 };
 
 struct NoiseTerms {
-  SlopeFit random_walk;        // ARW (gyro, rad/√s) or VRW (accelerometer, m/s/√s)
-  double adev_min = 0.0;       // the curve minimum (thesis "bias instability"), unit
+  SlopeFit random_walk;   // ARW (gyro, rad/√s) or VRW (accelerometer, m/s/√s)
+  double adev_min = 0.0;  // the curve minimum (thesis "bias instability"), unit
   double adev_min_ci_lo = 0.0, adev_min_ci_hi = 0.0;
   double tau_at_min_s = 0.0;
-  double bias_instability = 0.0;   // adev_min / 0.664 (IEEE 952 B), unit
-  bool minimum_found = false;      // false when the minimum is at the longest τ (still falling)
-  SlopeFit rate_random_walk;   // RRW (rad/s/√s or m/s²/√s)
+  double bias_instability = 0.0;  // adev_min / 0.664 (IEEE 952 B), unit
+  bool minimum_found = false;     // false when the minimum is at the longest τ (still falling)
+  SlopeFit rate_random_walk;      // RRW (rad/s/√s or m/s²/√s)
 };
 
-NoiseTerms identify_noise(const std::vector<AllanPoint>& curve, const std::vector<AllanInterval>& intervals,
+NoiseTerms identify_noise(const std::vector<AllanPoint>& curve,
+                          const std::vector<AllanInterval>& intervals,
                           const NoiseIdentificationSettings& settings = {});
 
 // Local log-log slope at each point (central difference, one-sided at the ends).

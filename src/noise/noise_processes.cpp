@@ -87,7 +87,8 @@ NoiseModel make_noise_model(const NoiseSettings& s, double rate_hz) {
 
 NoiseState make_noise_state(const NoiseModel& model, NoiseRng& rng) {
   NoiseState st;
-  for (int i = 0; i < model.markov_terms; ++i) st.markov[i] = model.markov_sigma[i] * next_normal(rng);
+  for (int i = 0; i < model.markov_terms; ++i)
+    st.markov[i] = model.markov_sigma[i] * next_normal(rng);
   if (model.quant_lsb > 0.0) st.quant_residual = model.quant_lsb * (next_uniform(rng) - 0.5);
   return st;
 }

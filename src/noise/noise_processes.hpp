@@ -78,18 +78,18 @@ struct NoiseSettings {
   double flicker_tau_min_s = 1.0;  // band of the flicker approximation: Gauss–Markov correlation
   double flicker_tau_max_s = 1e4;  //   times from here to there; the ADEV is flat in ~[2, 0.5]× it
   int flicker_terms_per_decade = 2;
-  double rate_random_walk = 0.0;   // K (rad/s/√s or m/s²/√s)
-  double quantization = 0.0;       // Q (rad or m/s): angle/velocity quantisation coefficient
-  double initial_bias = 0.0;       // constant offset (turn-on bias)
+  double rate_random_walk = 0.0;  // K (rad/s/√s or m/s²/√s)
+  double quantization = 0.0;      // Q (rad or m/s): angle/velocity quantisation coefficient
+  double initial_bias = 0.0;      // constant offset (turn-on bias)
 };
 
 // Discrete coefficients of NoiseSettings at one sample period; compute once, share by axes.
 struct NoiseModel {
   static constexpr int kMaxMarkovTerms = 32;
   double dt_s = 0.01;
-  double white_sigma = 0.0;       // per-sample σ of the white term, N / √dt
-  double rrw_step_sigma = 0.0;    // per-sample σ of the random-walk increment, K·√dt
-  double quant_lsb = 0.0;         // LSB of the quantised integral, 2√3·Q
+  double white_sigma = 0.0;     // per-sample σ of the white term, N / √dt
+  double rrw_step_sigma = 0.0;  // per-sample σ of the random-walk increment, K·√dt
+  double quant_lsb = 0.0;       // LSB of the quantised integral, 2√3·Q
   double initial_bias = 0.0;
   int markov_terms = 0;
   std::array<double, kMaxMarkovTerms> markov_phi{};    // exp(−dt / T_i)

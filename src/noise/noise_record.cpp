@@ -7,7 +7,7 @@
 namespace forearm {
 
 const char* record_column_name(int c) {
-  static const char* names[kRecordCols] = {"t_s", "ax_m_s2", "ay_m_s2", "az_m_s2",
+  static const char* names[kRecordCols] = {"t_s",      "ax_m_s2",  "ay_m_s2",  "az_m_s2",
                                            "gx_rad_s", "gy_rad_s", "gz_rad_s", "temp_c"};
   return c >= 0 && c < kRecordCols ? names[c] : "?";
 }
@@ -25,7 +25,8 @@ void check_timestamp(TimestampCheck& c, double t, const std::string& where) {
       std::ostringstream o;
       o.precision(12);
       o << where << ": gap in timestamps: " << c.last_t << " s -> " << t << " s, a step of " << dt
-        << " s where the period is " << c.period_s << " s (about " << std::llround(dt / c.period_s) - 1
+        << " s where the period is " << c.period_s << " s (about "
+        << std::llround(dt / c.period_s) - 1
         << " samples missing); the Allan deviation needs an unbroken record";
       throw std::runtime_error(o.str());
     }
@@ -39,7 +40,8 @@ double rate_from_timestamps(const std::vector<double>& t, const std::string& wha
   for (size_t i = 1; i < t.size(); ++i) dt.push_back(t[i] - t[i - 1]);
   std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
   const double med = dt[dt.size() / 2];
-  if (!(med > 0)) throw std::runtime_error(what + ": timestamps do not increase, cannot tell the rate");
+  if (!(med > 0))
+    throw std::runtime_error(what + ": timestamps do not increase, cannot tell the rate");
   return 1.0 / med;
 }
 

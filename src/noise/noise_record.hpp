@@ -16,7 +16,17 @@
 namespace forearm {
 
 // Canonical column order of a row.
-enum RecordColumn : int { kColTime = 0, kColAx, kColAy, kColAz, kColGx, kColGy, kColGz, kColTemp, kRecordCols };
+enum RecordColumn : int {
+  kColTime = 0,
+  kColAx,
+  kColAy,
+  kColAz,
+  kColGx,
+  kColGy,
+  kColGz,
+  kColTemp,
+  kRecordCols
+};
 
 // "t_s", "ax_m_s2", … "temp_c": the names used in messages and output files.
 const char* record_column_name(int column);
@@ -29,7 +39,7 @@ struct RecordInfo {
   std::string path;
   RecordFormat format = RecordFormat::kCsv;
   int64_t rows = 0;
-  double rate_hz = 0.0;          // given, or from the timestamps
+  double rate_hz = 0.0;            // given, or from the timestamps
   bool present[kRecordCols] = {};  // which canonical columns the file has
   std::string device_id;           // when the format carries one (LCM logs)
 };

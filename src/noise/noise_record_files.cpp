@@ -34,7 +34,8 @@ std::string trim(const std::string& s) {
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // One line without its newline; false at end of file.
@@ -57,14 +58,15 @@ void set_rate(RecordInfo& info, const RecordReadSettings& s, const std::vector<d
     const double from_t = rate_from_timestamps(times, "'" + info.path + "'");
     if (s.rate_hz > 0 && std::fabs(from_t - s.rate_hz) > 0.01 * s.rate_hz) {
       std::ostringstream o;
-      o << "'" << info.path << "': --rate " << s.rate_hz << " Hz disagrees with the timestamps (" << from_t
-        << " Hz); leave --rate out to use the timestamps";
+      o << "'" << info.path << "': --rate " << s.rate_hz << " Hz disagrees with the timestamps ("
+        << from_t << " Hz); leave --rate out to use the timestamps";
       throw std::runtime_error(o.str());
     }
     info.rate_hz = from_t;
   } else {
     if (!(s.rate_hz > 0)) {
-      throw std::runtime_error("'" + info.path + "' has no time column: give the sample rate (--rate HZ)");
+      throw std::runtime_error("'" + info.path +
+                               "' has no time column: give the sample rate (--rate HZ)");
     }
     info.rate_hz = s.rate_hz;
   }
@@ -72,14 +74,19 @@ void set_rate(RecordInfo& info, const RecordReadSettings& s, const std::vector<d
 
 std::vector<int> raw_layout(const RecordReadSettings& s, const std::string& path) {
   std::vector<std::string> names = s.raw_names;
-  if (s.raw_columns < 1) throw std::runtime_error("'" + path + "': raw float64 input needs --columns N");
+  if (s.raw_columns < 1)
+    throw std::runtime_error("'" + path + "': raw float64 input needs --columns N");
   if (names.empty()) {
-    if (s.raw_columns == 6) names = {"ax", "ay", "az", "gx", "gy", "gz"};
-    else if (s.raw_columns == 7) names = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
-    else if (s.raw_columns == 8) names = {"t", "ax", "ay", "az", "gx", "gy", "gz", "temp_c"};
+    if (s.raw_columns == 6)
+      names = {"ax", "ay", "az", "gx", "gy", "gz"};
+    else if (s.raw_columns == 7)
+      names = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
+    else if (s.raw_columns == 8)
+      names = {"t", "ax", "ay", "az", "gx", "gy", "gz", "temp_c"};
     else {
-      throw std::runtime_error("'" + path + "': " + std::to_string(s.raw_columns) +
-                               " raw columns have no default names: give --names (e.g. t,gx,gy,gz)");
+      throw std::runtime_error(
+          "'" + path + "': " + std::to_string(s.raw_columns) +
+          " raw columns have no default names: give --names (e.g. t,gx,gy,gz)");
     }
   }
   if (static_cast<int>(names.size()) != s.raw_columns) {
@@ -99,17 +106,32 @@ int parse_record_column(const std::string& raw, const std::string& where) {
   static const struct {
     const char* name;
     int col;
-  } known[] = {{"t", kColTime},        {"t_s", kColTime},     {"time_s", kColTime},  {"ax", kColAx},
-               {"ay", kColAy},         {"az", kColAz},        {"ax_m_s2", kColAx},   {"ay_m_s2", kColAy},
-               {"az_m_s2", kColAz},    {"gx", kColGx},        {"gy", kColGy},        {"gz", kColGz},
-               {"gx_rad_s", kColGx},   {"gy_rad_s", kColGy},  {"gz_rad_s", kColGz},  {"temp_c", kColTemp},
-               {"temperature_c", kColTemp}, {"temperature", kColTemp}, {"temp", kColTemp}};
+  } known[] = {{"t", kColTime},
+               {"t_s", kColTime},
+               {"time_s", kColTime},
+               {"ax", kColAx},
+               {"ay", kColAy},
+               {"az", kColAz},
+               {"ax_m_s2", kColAx},
+               {"ay_m_s2", kColAy},
+               {"az_m_s2", kColAz},
+               {"gx", kColGx},
+               {"gy", kColGy},
+               {"gz", kColGz},
+               {"gx_rad_s", kColGx},
+               {"gy_rad_s", kColGy},
+               {"gz_rad_s", kColGz},
+               {"temp_c", kColTemp},
+               {"temperature_c", kColTemp},
+               {"temperature", kColTemp},
+               {"temp", kColTemp}};
   for (const auto& k : known) {
     if (n == k.name) return k.col;
   }
-  throw std::invalid_argument(where + ": unknown column '" + n +
-                              "' (known: t, ax, ay, az, gx, gy, gz, temp_c; also t_s, ax_m_s2, gx_rad_s, "
-                              "temp, temperature_c; '-' skips a raw column)");
+  throw std::invalid_argument(
+      where + ": unknown column '" + n +
+      "' (known: t, ax, ay, az, gx, gy, gz, temp_c; also t_s, ax_m_s2, gx_rad_s, "
+      "temp, temperature_c; '-' skips a raw column)");
 }
 
 RecordFormat detect_record_format(const std::string& path) {
@@ -117,18 +139,20 @@ RecordFormat detect_record_format(const std::string& path) {
   if (ends_with(path, ".f64") || ends_with(path, ".bin")) return RecordFormat::kRawF64;
   if (ends_with(path, ".xdf")) return RecordFormat::kXdf;  // the reader says so if it is not
   if (ends_with(path, ".xdfz") || ends_with(path, ".xdf.gz")) {
-    throw std::runtime_error("'" + path + "': a compressed XDF file: decompress it first (zcat FILE > FILE.xdf)");
+    throw std::runtime_error(
+        "'" + path + "': a compressed XDF file: decompress it first (zcat FILE > FILE.xdf)");
   }
   File f = open_file(path);
   unsigned char magic[4] = {};
-  if (std::fread(magic, 1, 4, f.get()) == 4 && magic[0] == 0xED && magic[1] == 0xA1 && magic[2] == 0xDA &&
-      magic[3] == 0x01) {
+  if (std::fread(magic, 1, 4, f.get()) == 4 && magic[0] == 0xED && magic[1] == 0xA1 &&
+      magic[2] == 0xDA && magic[3] == 0x01) {
     return RecordFormat::kLcmLog;
   }
   if (std::memcmp(magic, "XDF:", 4) == 0) return RecordFormat::kXdf;
-  throw std::runtime_error("'" + path +
-                           "': not a .csv, a .f64/.bin raw float64 file, an lcm-logger log nor an XDF file (no "
-                           "LCM log or XDF magic at the start)");
+  throw std::runtime_error(
+      "'" + path +
+      "': not a .csv, a .f64/.bin raw float64 file, an lcm-logger log nor an XDF file (no "
+      "LCM log or XDF magic at the start)");
 }
 
 namespace {
@@ -178,7 +202,8 @@ RecordInfo probe_csv(const std::string& path, const RecordReadSettings& s) {
     const std::string col = "column " + std::to_string(i + 1);
     const int c = parse_record_column(names[i], here + ": " + col);
     if (c < 0) throw std::runtime_error(here + ": " + col + ": '-' is for raw files only");
-    if (info.present[c]) throw std::runtime_error(here + ": column '" + names[i] + "' appears twice");
+    if (info.present[c])
+      throw std::runtime_error(here + ": column '" + names[i] + "' appears twice");
     info.present[c] = true;
     if (c == kColTime) t_index = int(i);
   }
@@ -228,7 +253,8 @@ CsvRecordStream::CsvRecordStream(const RecordInfo& info, const RecordReadSetting
   std::string line;
   st.line_no = read_header(st.file.get(), info.path, line);
   st.names = split_header(line);
-  for (const auto& n : st.names) st.layout.push_back(parse_record_column(n, info.path + ":" + std::to_string(st.line_no)));
+  for (const auto& n : st.names)
+    st.layout.push_back(parse_record_column(n, info.path + ":" + std::to_string(st.line_no)));
   st.tc.period_s = 1.0 / info.rate_hz;
   st.tc.gap_factor = s.gap_factor;
   st.tc.reject_gaps = s.reject_gaps;
@@ -252,7 +278,8 @@ int64_t CsvRecordStream::read(double* rows, int64_t max_rows) {
       while (read_line(st.file.get(), rest)) {
         ++st.line_no;
         if (!is_comment_or_blank(rest)) {
-          throw std::runtime_error(path + ":" + std::to_string(st.line_no) + ": data after a blank line");
+          throw std::runtime_error(path + ":" + std::to_string(st.line_no) +
+                                   ": data after a blank line");
         }
       }
       st.done = true;
@@ -290,7 +317,8 @@ int64_t CsvRecordStream::read(double* rows, int64_t max_rows) {
         ++p;
       } else if (*p != '\0') {
         if (*p == ',') {
-          throw std::runtime_error(here + ": more fields than the " + std::to_string(fields) + " of the header");
+          throw std::runtime_error(here + ": more fields than the " + std::to_string(fields) +
+                                   " of the header");
         }
         throw bad("is not a number: has '" + std::string(p) + "' after it");
       }
@@ -346,7 +374,8 @@ void CsvRecordWriter::close() {
   const bool failed = std::ferror(file_) != 0;
   const int rc = std::fclose(file_);
   file_ = nullptr;
-  if (failed || rc != 0) throw std::runtime_error("writing '" + path_ + "' failed: " + std::strerror(errno));
+  if (failed || rc != 0)
+    throw std::runtime_error("writing '" + path_ + "' failed: " + std::strerror(errno));
 }
 
 RecordInfo probe_raw(const std::string& path, const RecordReadSettings& s) {
@@ -356,7 +385,9 @@ RecordInfo probe_raw(const std::string& path, const RecordReadSettings& s) {
   const std::vector<int> layout = raw_layout(s, path);
   for (int c : layout) {
     if (c >= 0) {
-      if (info.present[c]) throw std::runtime_error("--names: column '" + std::string(record_column_name(c)) + "' twice");
+      if (info.present[c])
+        throw std::runtime_error("--names: column '" + std::string(record_column_name(c)) +
+                                 "' twice");
       info.present[c] = true;
     }
   }
@@ -365,7 +396,8 @@ RecordInfo probe_raw(const std::string& path, const RecordReadSettings& s) {
   const long long bytes = std::ftell(f.get());
   const long long row_bytes = 8LL * s.raw_columns;
   if (bytes % row_bytes != 0) {
-    throw std::runtime_error("'" + path + "': " + std::to_string(bytes) + " bytes is not a whole number of rows of " +
+    throw std::runtime_error("'" + path + "': " + std::to_string(bytes) +
+                             " bytes is not a whole number of rows of " +
                              std::to_string(s.raw_columns) + " float64 values (row " +
                              std::to_string(bytes / row_bytes) + " is cut off after " +
                              std::to_string(bytes % row_bytes) + " bytes)");
@@ -404,7 +436,8 @@ int64_t stream_raw(const RecordInfo& info, const RecordReadSettings& s, const Re
     const int64_t want = std::min<int64_t>(chunk, info.rows - row);
     const size_t got = std::fread(in.data(), sizeof(double) * cols, want, f.get());
     if (static_cast<int64_t>(got) != want) {
-      throw std::runtime_error("'" + info.path + "': read failed at row " + std::to_string(row + got));
+      throw std::runtime_error("'" + info.path + "': read failed at row " +
+                               std::to_string(row + got));
     }
     for (int64_t r = 0; r < want; ++r) {
       const double* src = in.data() + r * cols;
@@ -414,14 +447,16 @@ int64_t stream_raw(const RecordInfo& info, const RecordReadSettings& s, const Re
         if (dst < 0) continue;
         const double v = src[c];
         if (!std::isfinite(v)) {
-          throw std::runtime_error("'" + info.path + "': row " + std::to_string(row + r + 1) + ", column " +
-                                   std::to_string(c + 1) + " (" + record_column_name(dst) + ") is " +
+          throw std::runtime_error("'" + info.path + "': row " + std::to_string(row + r + 1) +
+                                   ", column " + std::to_string(c + 1) + " (" +
+                                   record_column_name(dst) + ") is " +
                                    (std::isnan(v) ? "NaN" : "infinite"));
         }
         out[dst] = v;
       }
       if (info.present[kColTime]) {
-        check_timestamp(tc, out[kColTime], "'" + info.path + "': row " + std::to_string(row + r + 1));
+        check_timestamp(tc, out[kColTime],
+                        "'" + info.path + "': row " + std::to_string(row + r + 1));
       }
     }
     sink(rows.data(), want, row);

@@ -24,10 +24,10 @@ struct RecordReadSettings {
   int raw_columns = 0;                 // raw: values per row
   std::vector<std::string> raw_names;  // raw: column names; empty: the default for raw_columns
   int64_t chunk_rows = 1 << 16;
-  double gap_factor = 1.5;             // a timestamp step longer than this many periods is a gap
-  bool reject_gaps = true;             // false: gaps pass (replay); steps back are still errors
-  std::string xdf_stream;              // XDF: which stream (streams/xdf_record.hpp); empty: the one of type IMU
-  std::string device_profile;          // XDF: a device profile file for a stream without channel metadata
+  double gap_factor = 1.5;  // a timestamp step longer than this many periods is a gap
+  bool reject_gaps = true;  // false: gaps pass (replay); steps back are still errors
+  std::string xdf_stream;  // XDF: which stream (streams/xdf_record.hpp); empty: the one of type IMU
+  std::string device_profile;  // XDF: a device profile file for a stream without channel metadata
 };
 
 // By extension: .csv, .f64/.bin, otherwise an lcm-logger log when the file starts with the LCM
@@ -42,7 +42,8 @@ int parse_record_column(const std::string& name, const std::string& where);
 // Header, rate and (an upper bound of) the row count, without reading the whole file.
 RecordInfo probe_csv(const std::string& path, const RecordReadSettings& settings);
 // All rows in order; returns the number of rows. Throws std::runtime_error naming file:line.
-int64_t stream_csv(const RecordInfo& info, const RecordReadSettings& settings, const RecordSink& sink);
+int64_t stream_csv(const RecordInfo& info, const RecordReadSettings& settings,
+                   const RecordSink& sink);
 
 // The same reader, pulled a few rows at a time (replay takes rows as their time comes).
 class CsvRecordStream {
@@ -69,7 +70,8 @@ class CsvRecordStream {
 class CsvRecordWriter {
  public:
   // Throws std::runtime_error naming the file when it cannot be created.
-  CsvRecordWriter(const std::string& path, bool with_temperature, const std::vector<std::string>& comments);
+  CsvRecordWriter(const std::string& path, bool with_temperature,
+                  const std::vector<std::string>& comments);
   ~CsvRecordWriter();
   CsvRecordWriter(const CsvRecordWriter&) = delete;
   CsvRecordWriter& operator=(const CsvRecordWriter&) = delete;
@@ -86,6 +88,7 @@ class CsvRecordWriter {
 };
 
 RecordInfo probe_raw(const std::string& path, const RecordReadSettings& settings);
-int64_t stream_raw(const RecordInfo& info, const RecordReadSettings& settings, const RecordSink& sink);
+int64_t stream_raw(const RecordInfo& info, const RecordReadSettings& settings,
+                   const RecordSink& sink);
 
 }  // namespace forearm

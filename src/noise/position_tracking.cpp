@@ -16,7 +16,8 @@ Vec3 predicted_position_error_std(const Vec3& arw, const Vec3& vrw, double g, do
 
 PositionErrorResult simulate_position_error(const PositionErrorSettings& s) {
   if (!(s.rate_hz > 0) || !(s.duration_s > 0) || s.runs < 2) {
-    throw std::invalid_argument("position error simulation: need rate > 0, duration > 0 and at least 2 runs");
+    throw std::invalid_argument(
+        "position error simulation: need rate > 0, duration > 0 and at least 2 runs");
   }
   const double dt = 1.0 / s.rate_hz;
   const int64_t L = std::llround(s.duration_s * s.rate_hz);
@@ -33,7 +34,7 @@ PositionErrorResult simulate_position_error(const PositionErrorSettings& s) {
     for (int64_t k = 0; k < L; ++k) {
       Vec3 w, a;
       for (int i = 0; i < 3; ++i) {
-        w[i] = white_noise_step(sigma_g[i], rng);                                     // eq. 6.4
+        w[i] = white_noise_step(sigma_g[i], rng);  // eq. 6.4
         a[i] = (i == 2 ? s.g : 0.0) + white_noise_step(sigma_a[i], rng);
       }
       position_step(st, w, a, dt, s.g);
@@ -49,7 +50,8 @@ PositionErrorResult simulate_position_error(const PositionErrorSettings& s) {
     r.std_end_m[i] = std::sqrt(std::max(0.0, (sumsq[i] / n - mean * mean) * n / (n - 1)));
   }
   r.two_sigma_end_m = 2.0 * r.std_end_m;
-  r.predicted_std_end_m = predicted_position_error_std(s.arw_rad_per_sqrt_s, s.vrw_m_s_per_sqrt_s, s.g, L * dt);
+  r.predicted_std_end_m =
+      predicted_position_error_std(s.arw_rad_per_sqrt_s, s.vrw_m_s_per_sqrt_s, s.g, L * dt);
   for (int64_t k = 0; k < L; ++k) r.t_s.push_back((k + 1) * dt);
   return r;
 }

@@ -22,7 +22,8 @@ struct PositionState {
   Vec3 s_m = Vec3::Zero();
 };
 
-inline void position_step(PositionState& st, const Vec3& gyro, const Vec3& accel, double dt, double g) {
+inline void position_step(PositionState& st, const Vec3& gyro, const Vec3& accel, double dt,
+                          double g) {
   st.q_ls = integrate_euler(st.q_ls, gyro, dt);
   const Vec3 a = rotate(st.q_ls, accel) - Vec3(0.0, 0.0, g);  // eq. 5.9
   st.s_m += st.v_m_s * dt;                                    // eq. 5.11
@@ -63,13 +64,15 @@ struct PositionTrackingState {
 // Sample k: specific force a_k and rate ω_k with the bias removed, dt = t_k − t_{k−1} (0 for a
 // sample the tracker did not integrate: the first, or after a gap; position and velocity are
 // held over it), `still` the bias estimator's decision for it.
-inline void position_tracking_step(const PositionTrackingSettings& s, PositionTrackingState& st, const Vec3& accel,
-                                   const Vec3& rate_rad_s, double dt, bool still) {
+inline void position_tracking_step(const PositionTrackingSettings& s, PositionTrackingState& st,
+                                   const Vec3& accel, const Vec3& rate_rad_s, double dt,
+                                   bool still) {
   const Quat level = Quat::FromTwoVectors(accel, Vec3::UnitZ()).normalized();
   if (st.started && dt > 0.0) st.q_ls = integrate_exact(st.q_ls, rate_rad_s, dt);
   const Quat q = st.started ? st.q_ls : level;
   const Vec3 a = rotate(q, accel) - Vec3(0.0, 0.0, s.g);  // eq. 5.9
-  const bool at_rest = still && rate_rad_s.norm() <= s.zupt_max_rate_rad_s && a.norm() <= s.zupt_max_accel_m_s2;
+  const bool at_rest =
+      still && rate_rad_s.norm() <= s.zupt_max_rate_rad_s && a.norm() <= s.zupt_max_accel_m_s2;
   st.zero_velocity = false;
   if (!st.started) {
     if (s.zero_velocity_updates && !at_rest) return;
@@ -103,10 +106,10 @@ struct PositionErrorSettings {
 };
 
 struct PositionErrorResult {
-  Vec3 std_end_m = Vec3::Zero();        // across runs, at duration_s
-  Vec3 two_sigma_end_m = Vec3::Zero();  // 2σ per axis (the thesis' figure)
+  Vec3 std_end_m = Vec3::Zero();            // across runs, at duration_s
+  Vec3 two_sigma_end_m = Vec3::Zero();      // 2σ per axis (the thesis' figure)
   Vec3 predicted_std_end_m = Vec3::Zero();  // closed form below
-  std::vector<double> t_s;                   // sample times of the example paths
+  std::vector<double> t_s;                  // sample times of the example paths
   std::vector<std::vector<Vec3>> example_paths_m;
 };
 

@@ -22,7 +22,8 @@ struct TemperatureBiasAccumulator {
   std::map<int64_t, Bin> bins;
 };
 
-inline void temperature_bias_add(TemperatureBiasAccumulator& acc, double temp_c, const double values[6]) {
+inline void temperature_bias_add(TemperatureBiasAccumulator& acc, double temp_c,
+                                 const double values[6]) {
   auto& b = acc.bins[static_cast<int64_t>(std::floor(temp_c / acc.bin_c))];
   ++b.n;
   b.temp_sum += temp_c;
@@ -30,11 +31,11 @@ inline void temperature_bias_add(TemperatureBiasAccumulator& acc, double temp_c,
 }
 
 struct TemperatureBiasCurve {
-  std::vector<double> temp_c;                  // mean temperature of each bin
+  std::vector<double> temp_c;  // mean temperature of each bin
   std::vector<int64_t> n;
-  std::array<std::vector<double>, 6> mean;     // per axis, SI units
-  std::array<std::array<double, 4>, 6> poly{}; // c0 + c1·T + c2·T² + c3·T³ (T in °C), per axis
-  int poly_order = 0;                          // 3, or less when there are fewer bins
+  std::array<std::vector<double>, 6> mean;      // per axis, SI units
+  std::array<std::array<double, 4>, 6> poly{};  // c0 + c1·T + c2·T² + c3·T³ (T in °C), per axis
+  int poly_order = 0;                           // 3, or less when there are fewer bins
   double span_c = 0.0;
 };
 

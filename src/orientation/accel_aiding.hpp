@@ -19,7 +19,8 @@ namespace forearm {
 
 struct AccelWeightSettings {
   double g = kStandardGravity;
-  double full_within = 0.03;  // | |a| − g | ≤ full_within·g: full weight (1.5 mg noise is far inside)
+  double full_within =
+      0.03;  // | |a| − g | ≤ full_within·g: full weight (1.5 mg noise is far inside)
   double zero_beyond = 0.10;  // | |a| − g | ≥ zero_beyond·g: the reading is ignored
 };
 

@@ -23,7 +23,7 @@ struct AlignmentProcedureSettings {
 enum class AlignmentEvent { kNone, kPoseCaptured, kAccepted, kRefused };
 
 struct AlignmentProcedureState {
-  int poses_captured = 0;        // 0: vertical next, 1: horizontal next, 2: finished
+  int poses_captured = 0;  // 0: vertical next, 1: horizontal next, 2: finished
   AlignmentPose poses[2];
   // The forearm must move before a pose is captured: into the first pose (a forearm held
   // horizontal when the procedure starts is not "vertical"), and between the two.
@@ -36,8 +36,9 @@ struct AlignmentProcedureState {
   AlignmentResult result;
 };
 
-AlignmentEvent alignment_step(const AlignmentProcedureSettings& settings, AlignmentProcedureState& state,
-                              const Vec3& gyro_rad_s, const Vec3& accel_m_s2, double dt_s);
+AlignmentEvent alignment_step(const AlignmentProcedureSettings& settings,
+                              AlignmentProcedureState& state, const Vec3& gyro_rad_s,
+                              const Vec3& accel_m_s2, double dt_s);
 
 std::string alignment_guidance(const AlignmentProcedureState& state);
 

@@ -2,7 +2,8 @@
 
 namespace forearm {
 
-bool cocontraction_step(const CoContractionSettings& s, CoContractionState& st, double t, double u1, double u2) {
+bool cocontraction_step(const CoContractionSettings& s, CoContractionState& st, double t, double u1,
+                        double u2) {
   const double u[2] = {u1, u2};
   bool both_low = true;
   for (int c = 0; c < 2; ++c) {

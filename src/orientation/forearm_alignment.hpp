@@ -17,16 +17,16 @@ namespace forearm {
 
 struct AlignmentPose {
   Vec3 mean_accel_m_s2 = Vec3::Zero();
-  double rms_gyro_rad_s = 0.0;   // stillness over the pose
+  double rms_gyro_rad_s = 0.0;  // stillness over the pose
   double duration_s = 0.0;
 };
 
 struct AlignmentSettings {
-  double max_axis_error_deg = 20.0;        // |angle(x, z) − 90°| allowed
+  double max_axis_error_deg = 20.0;  // |angle(x, z) − 90°| allowed
   double max_rms_gyro_rad_s = deg_to_rad(3.0);
   double min_duration_s = 1.0;
   double g = kStandardGravity;
-  double max_gravity_error = 0.1;          // |‖ā‖ − g| / g allowed: the pose was not static
+  double max_gravity_error = 0.1;  // |‖ā‖ − g| / g allowed: the pose was not static
 };
 
 struct AlignmentResult {
@@ -34,10 +34,11 @@ struct AlignmentResult {
   std::string reason;            // "ok" or why it was refused
   Quat q_sb = Quat::Identity();  // A_SB as a quaternion (maps B to S)
   Mat3 a_sb = Mat3::Identity();
-  double axis_angle_deg = 0.0;   // between the measured x and z (ideal 90)
+  double axis_angle_deg = 0.0;  // between the measured x and z (ideal 90)
 };
 
-AlignmentResult align_forearm(const AlignmentPose& vertical_hand_down, const AlignmentPose& horizontal,
+AlignmentResult align_forearm(const AlignmentPose& vertical_hand_down,
+                              const AlignmentPose& horizontal,
                               const AlignmentSettings& settings = {});
 
 }  // namespace forearm

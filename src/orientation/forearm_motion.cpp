@@ -29,8 +29,8 @@ ForearmState forearm_motion_at(const MotionScript& script, double t_s) {
     } else if (t_s >= kf.back().t_s) {
       angles = {kf.back().yaw_rad, kf.back().pitch_rad, kf.back().roll_rad};
     } else {
-      const auto next = std::upper_bound(kf.begin(), kf.end(), t_s,
-                                         [](double t, const MotionKeyframe& k) { return t < k.t_s; });
+      const auto next = std::upper_bound(
+          kf.begin(), kf.end(), t_s, [](double t, const MotionKeyframe& k) { return t < k.t_s; });
       const MotionKeyframe& b = *next;
       const MotionKeyframe& a = *(next - 1);
       const double span = b.t_s - a.t_s;
@@ -48,22 +48,22 @@ ForearmState forearm_motion_at(const MotionScript& script, double t_s) {
   const Quat qz = rot_z(angles.x()), qy = rot_y(angles.y()), qx = rot_x(angles.z());
   out.q_nb = (script.q_nb0 * qz * qy * qx).normalized();
   // Body rate of the z-y-x sequence: each angle rate seen through the rotations after it.
-  out.omega_b_rad_s = qx.conjugate() * (qy.conjugate() * Vec3(0, 0, rates.x()) +
-                                        Vec3(0, rates.y(), 0)) +
-                      Vec3(rates.z(), 0, 0);
+  out.omega_b_rad_s =
+      qx.conjugate() * (qy.conjugate() * Vec3(0, 0, rates.x()) + Vec3(0, rates.y(), 0)) +
+      Vec3(rates.z(), 0, 0);
   return out;
 }
 
 MotionScript demo_motion_script(double duration_s, double rest_s) {
-  if (duration_s <= rest_s) throw std::invalid_argument("demo motion: duration must exceed the rest");
+  if (duration_s <= rest_s)
+    throw std::invalid_argument("demo motion: duration must exceed the rest");
   MotionScript script;
   script.name = "demo";
   const double d = deg_to_rad(1.0);
   // (fraction of the moving time, ψ, θ, ρ) in degrees.
   const double moves[][4] = {
-      {0.00, 0, 0, 0},     {0.14, 12, 0, 0},   {0.22, 12, 0, 0},  {0.36, -10, 0, 0},
-      {0.44, -10, -9, 0},  {0.56, 0, 9, 0},    {0.64, 0, 0, 30},  {0.74, 0, 0, -20},
-      {0.86, 8, 6, 10},    {1.00, 0, 0, 0},
+      {0.00, 0, 0, 0}, {0.14, 12, 0, 0}, {0.22, 12, 0, 0},  {0.36, -10, 0, 0}, {0.44, -10, -9, 0},
+      {0.56, 0, 9, 0}, {0.64, 0, 0, 30}, {0.74, 0, 0, -20}, {0.86, 8, 6, 10},  {1.00, 0, 0, 0},
   };
   const double moving = duration_s - rest_s;
   for (const auto& m : moves) {
@@ -86,12 +86,14 @@ MotionScript static_motion(const Quat& q_nb, double duration_s) {
 
 MotionScript calibration_sequence(const CalibrationSequenceSettings& s) {
   if (s.poses < 1 || !(s.hold_s > 0) || !(s.rotation_rate_rad_s > 0)) {
-    throw std::invalid_argument("calibration sequence: need poses >= 1, hold_s > 0 and a positive rotation rate");
+    throw std::invalid_argument(
+        "calibration sequence: need poses >= 1, hold_s > 0 and a positive rotation rate");
   }
   std::mt19937_64 rng(s.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   // Gravity ("up") directions in B on a Fibonacci lattice, turned at random.
-  const Quat turn = axis_angle(Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5), 2 * kPi * unit(rng));
+  const Quat turn =
+      axis_angle(Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5), 2 * kPi * unit(rng));
   std::vector<Vec3> up(s.poses);
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < s.poses; ++i) {
@@ -137,7 +139,9 @@ std::vector<std::pair<double, double>> static_intervals(const MotionScript& scri
 
 MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
   std::mt19937_64 rng(s.seed);
-  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   MotionScript script;
   script.name = "forearm";
   Vec3 at(0, 0, 0);
@@ -146,10 +150,12 @@ MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
   t = s.initial_rest_s;
   script.keyframes.push_back({t, 0, 0, 0});
   while (t < s.duration_s) {
-    const double movement_end = std::min(s.duration_s, t + uniform(s.movement_min_s, s.movement_max_s));
+    const double movement_end =
+        std::min(s.duration_s, t + uniform(s.movement_min_s, s.movement_max_s));
     bool moved = false;
     while (t < movement_end) {
-      const Vec3 next(uniform(-s.yaw_range_rad, s.yaw_range_rad), uniform(s.pitch_min_rad, s.pitch_max_rad),
+      const Vec3 next(uniform(-s.yaw_range_rad, s.yaw_range_rad),
+                      uniform(s.pitch_min_rad, s.pitch_max_rad),
                       uniform(-s.roll_range_rad, s.roll_range_rad));
       // Long enough that the minimum-jerk peak (1.875 × the mean rate) stays within max_rate.
       const double needed = 1.875 * (next - at).cwiseAbs().maxCoeff() / s.max_rate_rad_s;
@@ -166,7 +172,8 @@ MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
     t = std::min(s.duration_s, t + uniform(s.rest_min_s, s.rest_max_s));
     script.keyframes.push_back({t, at.x(), at.y(), at.z()});
   }
-  if (script.keyframes.back().t_s < s.duration_s) script.keyframes.push_back({s.duration_s, at.x(), at.y(), at.z()});
+  if (script.keyframes.back().t_s < s.duration_s)
+    script.keyframes.push_back({s.duration_s, at.x(), at.y(), at.z()});
   return script;
 }
 

@@ -25,14 +25,14 @@ struct MotionKeyframe {
 
 struct MotionScript {
   std::string name = "static";
-  Quat q_nb0 = Quat::Identity();        // forearm orientation for zero angles
+  Quat q_nb0 = Quat::Identity();          // forearm orientation for zero angles
   std::vector<MotionKeyframe> keyframes;  // sorted by time; held before the first, after the last
   double duration_s() const { return keyframes.empty() ? 0.0 : keyframes.back().t_s; }
 };
 
 struct ForearmState {
-  Quat q_nb = Quat::Identity();     // maps B to N
-  Vec3 omega_b_rad_s = Vec3::Zero(); // angular rate in B
+  Quat q_nb = Quat::Identity();       // maps B to N
+  Vec3 omega_b_rad_s = Vec3::Zero();  // angular rate in B
   double yaw_rad = 0, pitch_rad = 0, roll_rad = 0;
 };
 

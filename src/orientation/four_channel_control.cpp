@@ -8,9 +8,11 @@ namespace forearm {
 
 void validate(const FourChannelSettings& s) {
   if (!(s.u_on_v >= 0.0)) throw std::invalid_argument("four-channel control: u_on_v must be >= 0");
-  if (!(s.u_high_v > s.u_on_v)) throw std::invalid_argument("four-channel control: u_high_v must exceed u_on_v");
+  if (!(s.u_high_v > s.u_on_v))
+    throw std::invalid_argument("four-channel control: u_high_v must exceed u_on_v");
   if (!(s.t_s > 0.0)) throw std::invalid_argument("four-channel control: t_s must be positive");
-  if (!(s.v_max_rad_s > 0.0)) throw std::invalid_argument("four-channel control: v_max_rad_s must be positive");
+  if (!(s.v_max_rad_s > 0.0))
+    throw std::invalid_argument("four-channel control: v_max_rad_s must be positive");
 }
 
 double four_channel_speed(const FourChannelSettings& s, double u) {
@@ -19,8 +21,8 @@ double four_channel_speed(const FourChannelSettings& s, double u) {
   return s.v_max_rad_s * (u - s.u_on_v) / (s.u_high_v - s.u_on_v);
 }
 
-FourChannelOutput four_channel_step(const FourChannelSettings& s, FourChannelState& st, double t, double u1,
-                                    double u2) {
+FourChannelOutput four_channel_step(const FourChannelSettings& s, FourChannelState& st, double t,
+                                    double u1, double u2) {
   FourChannelOutput out;
   const double u[2] = {std::isfinite(u1) ? u1 : 0.0, std::isfinite(u2) ? u2 : 0.0};
   for (int c = 0; c < 2; ++c) {

@@ -18,22 +18,22 @@ namespace forearm {
 struct FourChannelSettings {
   double u_on_v = 0.1;
   double u_high_v = 0.6;
-  double t_s = 0.8;                          // fast-rise window of the mode switch
+  double t_s = 0.8;  // fast-rise window of the mode switch
   double v_max_rad_s = deg_to_rad(90.0);
   bool second_mode_enabled = true;
 };
 
 struct FourChannelState {
-  int joint = 0;                 // 0 rotation (φ1), 1 flexion (φ2)
+  int joint = 0;                        // 0 rotation (φ1), 1 flexion (φ2)
   double rise_start_s[2] = {NAN, NAN};  // when each channel last crossed U_on upwards
   bool high_reached[2] = {false, false};
 };
 
 struct FourChannelOutput {
   int joint = 0;
-  double velocity_rad_s = 0.0;   // of that joint
-  bool switched = false;         // this sample switched to flexion
-  bool relaxed = false;          // both channels below U_on
+  double velocity_rad_s = 0.0;  // of that joint
+  bool switched = false;        // this sample switched to flexion
+  bool relaxed = false;         // both channels below U_on
 };
 
 // One EMG sample (u1, u2 in V) at time t_s. Throws std::invalid_argument for settings with

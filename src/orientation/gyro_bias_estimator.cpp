@@ -56,8 +56,8 @@ void gyro_bias_break(GyroBiasState& st) {
   st.still = false;
 }
 
-GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& s, GyroBiasState& st, const Vec3& gyro, const Vec3& accel,
-                              double temperature_c, double dt) {
+GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& s, GyroBiasState& st, const Vec3& gyro,
+                              const Vec3& accel, double temperature_c, double dt) {
   GyroBiasUpdate out;
   if (!s.enabled) return out;
   st.time_s += dt;
@@ -107,7 +107,9 @@ GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& s, GyroBiasState& st, cons
     if (st.have_estimate) {
       const double k2 = s.bias_random_walk * s.bias_random_walk;
       const Vec3 allowed = (st.gyro_floor.floor / n + st.variance +
-                            Vec3::Constant(k2 * (st.time_s - st.last_update_s))).cwiseSqrt() * s.gate_sigma;
+                            Vec3::Constant(k2 * (st.time_s - st.last_update_s)))
+                               .cwiseSqrt() *
+                           s.gate_sigma;
       b.still = ((m - st.offset_rad_s).cwiseAbs().array() <= allowed.array()).all();
     } else {
       b.still = m.cwiseAbs().maxCoeff() <= s.max_bias_rad_s;
@@ -125,7 +127,7 @@ GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& s, GyroBiasState& st, cons
     // Each block mean's direction has a per-axis SD of sqrt(var / n) / g, var the noise floor
     // (the block's own variance until there is one); the difference of two.
     const double var = st.accel_floor.floor.minCoeff() >= 0 ? st.accel_floor.floor.maxCoeff()
-                                                             : st.pending.accel_var.maxCoeff();
+                                                            : st.pending.accel_var.maxCoeff();
     const double sd = std::sqrt(2.0 * var / n) / s.g;
     gravity_steady = turned <= std::max(s.gate_sigma * sd, 1e-6);
   }

@@ -41,15 +41,15 @@ namespace forearm {
 struct GyroBiasSettings {
   bool enabled = true;
   double block_s = 0.1;
-  int floor_blocks = 20;       // the noise floor is pooled over this many quiet blocks (≤ 64)
-  double still_factor = 3.0;   // still: block variance ≤ still_factor × floor (gyro and accel)
+  int floor_blocks = 20;      // the noise floor is pooled over this many quiet blocks (≤ 64)
+  double still_factor = 3.0;  // still: block variance ≤ still_factor × floor (gyro and accel)
   double max_gyro_std_rad_s = deg_to_rad(1.0);  // a per-sample σ above this is never still
   double max_accel_std_m_s2 = 0.2;
-  double max_bias_rad_s = deg_to_rad(3.0);      // before the first estimate: larger means rotate
-  double gravity_tolerance = 0.05;              // still: | |ā| − g | ≤ this · g
+  double max_bias_rad_s = deg_to_rad(3.0);  // before the first estimate: larger means rotate
+  double gravity_tolerance = 0.05;          // still: | |ā| − g | ≤ this · g
   double g = kStandardGravity;
   double gate_sigma = 4.0;
-  double bias_random_walk = deg_to_rad(2e-4);   // K, rad/s/√s
+  double bias_random_walk = deg_to_rad(2e-4);                  // K, rad/s/√s
   std::function<Vec3(double temperature_c)> temperature_bias;  // optional calibration model b(T)
 };
 
@@ -91,7 +91,7 @@ struct GyroBiasState {
   bool before_pending_still = true;  // at start-up there is no motion before the first block
   Vec3 before_pending_accel = Vec3::Zero();  // mean specific force of the block before `pending`
   bool have_before_pending = false;
-  bool still = false;                // the last decided block was still
+  bool still = false;  // the last decided block was still
   int64_t blocks_used = 0;
   double still_time_used_s = 0.0;
 };
@@ -106,8 +106,9 @@ struct GyroBiasUpdate {
 
 // One sample (rate, specific force, temperature or NaN) of duration dt (the sample convention of
 // orientation_integration.hpp). Non-finite input must not reach here.
-GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& settings, GyroBiasState& state, const Vec3& gyro_rad_s,
-                              const Vec3& accel_m_s2, double temperature_c, double dt);
+GyroBiasUpdate gyro_bias_step(const GyroBiasSettings& settings, GyroBiasState& state,
+                              const Vec3& gyro_rad_s, const Vec3& accel_m_s2, double temperature_c,
+                              double dt);
 
 // A break in the samples (gap, device restart): the current block is dropped and the next still
 // interval is treated as starting after motion. The estimate and the floor are kept.

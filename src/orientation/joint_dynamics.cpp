@@ -5,7 +5,8 @@
 
 namespace forearm {
 
-Vec2 joint_dynamics_step(const JointDynamicsSettings& s, JointDynamicsState& st, const Vec2& target_in, double dt) {
+Vec2 joint_dynamics_step(const JointDynamicsSettings& s, JointDynamicsState& st,
+                         const Vec2& target_in, double dt) {
   const Vec2 target = clamp_to_limits(target_in, s.limits);
   if (!(dt > 0.0)) return st.angle_rad;
   if (s.model == JointDynamicsSettings::Model::kInstantaneous && std::isinf(s.max_speed_rad_s) &&
@@ -28,7 +29,8 @@ Vec2 joint_dynamics_step(const JointDynamicsSettings& s, JointDynamicsState& st,
       }
       case JointDynamicsSettings::Model::kSecondOrder: {
         const double wn = 2 * kPi * s.natural_frequency_hz;
-        const double accel = wn * wn * (target[j] - st.angle_rad[j]) - 2 * s.damping_ratio * wn * st.speed_rad_s[j];
+        const double accel =
+            wn * wn * (target[j] - st.angle_rad[j]) - 2 * s.damping_ratio * wn * st.speed_rad_s[j];
         speed = st.speed_rad_s[j] + accel * dt;  // semi-implicit Euler: stable for wn·dt < 2
         break;
       }

@@ -11,10 +11,10 @@ namespace forearm {
 struct JointDynamicsSettings {
   enum class Model { kInstantaneous, kFirstOrder, kSecondOrder };
   Model model = Model::kInstantaneous;
-  double time_constant_s = 0.1;        // first order
-  double natural_frequency_hz = 3.0;   // second order
+  double time_constant_s = 0.1;       // first order
+  double natural_frequency_hz = 3.0;  // second order
   double damping_ratio = 0.8;
-  double max_speed_rad_s = INFINITY;   // applied after the lag
+  double max_speed_rad_s = INFINITY;  // applied after the lag
   double max_accel_rad_s2 = INFINITY;
   JointLimits limits;
 };
@@ -25,7 +25,7 @@ struct JointDynamicsState {
 };
 
 // Advances both joints by dt towards the set-point; returns the new angles.
-Vec2 joint_dynamics_step(const JointDynamicsSettings& settings, JointDynamicsState& state, const Vec2& setpoint_rad,
-                         double dt_s);
+Vec2 joint_dynamics_step(const JointDynamicsSettings& settings, JointDynamicsState& state,
+                         const Vec2& setpoint_rad, double dt_s);
 
 }  // namespace forearm

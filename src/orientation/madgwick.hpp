@@ -38,8 +38,8 @@ struct MadgwickState {
 // closed form, one √ and one ÷ side by side, and a renormalisation whose norm is known without
 // waiting for the corrected quaternion. Equal to the equations above up to rounding
 // (test_filter_equivalence.cpp checks it against their textbook form).
-inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Vec3& gyro, const Vec3& accel,
-                          double dt) {
+inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Vec3& gyro,
+                          const Vec3& accel, double dt) {
   // --- From the sample alone. ---
   const Quat d = rotation_step_estrin(gyro.x(), gyro.y(), gyro.z(), dt);
   const double a2 = accel.squaredNorm();
@@ -50,7 +50,7 @@ inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Ve
   // on it would be mispredicted. The measured up is zeroed too, so that a NaN reading cannot leak
   // into the gradient (0 · NaN).
   const bool use = w > 0.0;
-  const double inv_a = a_norm * (1.0 / a2);  // 1/|a|, the √ and the ÷ side by side
+  const double inv_a = a_norm * (1.0 / a2);                // 1/|a|, the √ and the ÷ side by side
   const double hv1 = use ? 0.5 * accel.x() * inv_a : 0.0;  // v/2, v_z: J^T v/4 is linear in these
   const double hv2 = use ? 0.5 * accel.y() * inv_a : 0.0;
   const double v3 = use ? accel.z() * inv_a : 0.0;

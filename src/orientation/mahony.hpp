@@ -49,14 +49,16 @@ struct MahonyState {
 // the gyro step's series is evaluated with a short chain (rotation_step_estrin.hpp), and the
 // renormalisation knows the corrected quaternion's norm from its factors'. Equal to the
 // equations above up to rounding (test_filter_equivalence.cpp checks it against their textbook form).
-inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro, const Vec3& accel, double dt) {
+inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
+                        const Vec3& accel, double dt) {
   // --- From the sample alone: u = (w/|a|) a, so that e = u × v̂. A weight of zero (also for
   // |a| = 0 or a non-finite a) gives u = 0 and e = 0: no correction and nothing integrated. ---
   const double a_norm = accel.norm();
   const double w = accel_weight(s.accel, a_norm);
   const bool use = w > 0.0;
   const double wa = w / a_norm;
-  const double ux = use ? wa * accel.x() : 0.0, uy = use ? wa * accel.y() : 0.0, uz = use ? wa * accel.z() : 0.0;
+  const double ux = use ? wa * accel.x() : 0.0, uy = use ? wa * accel.y() : 0.0,
+               uz = use ? wa * accel.z() : 0.0;
 
   // --- The chains: predict with the gyro, compare a_k with the prediction at t_k, correct. ---
   const Vec3 b = st.bias_rad_s;
@@ -67,14 +69,16 @@ inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gy
   const double py = (q0 * d.y() + q2 * d.w()) + (q3 * d.x() - q1 * d.z());
   const double pz = (q0 * d.z() + q3 * d.w()) + (q1 * d.y() - q2 * d.x());
   // v̂ = up_in_sensor(q⁻) (accel_aiding.hpp), e = u × v̂.
-  const double vx = 2.0 * (px * pz - pw * py), vy = 2.0 * (py * pz + pw * px), vz = 1.0 - 2.0 * (px * px + py * py);
+  const double vx = 2.0 * (px * pz - pw * py), vy = 2.0 * (py * pz + pw * px),
+               vz = 1.0 - 2.0 * (px * px + py * py);
   const double ex = uy * vz - uz * vy, ey = uz * vx - ux * vz, ez = ux * vy - uy * vx;
   if ((ex * ex + ey * ey) + ez * ez <= s.integral_error_limit * s.integral_error_limit) {
     const double kid = s.ki * dt;
     Vec3 nb(b.x() - kid * ex, b.y() - kid * ey, b.z() - kid * ez);
     // The clamp (anti-windup) rarely acts: testing first keeps it off the chain. (With e = 0 the
     // bias is unchanged, as it stays inside the clamp once there.)
-    if (nb.cwiseAbs().maxCoeff() > s.max_bias_rad_s) nb = nb.cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
+    if (nb.cwiseAbs().maxCoeff() > s.max_bias_rad_s)
+      nb = nb.cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
     st.bias_rad_s = nb;
   }
   // The correction turns q by k_P·|e|·dt (≤ 0.005 rad at 100 Hz): the first-order step
@@ -83,10 +87,12 @@ inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gy
   // known without waiting for the product.
   const double kh = 0.5 * s.kp * dt;
   const double hx = kh * ex, hy = kh * ey, hz = kh * ez;
-  const double n = ((pw * pw + px * px) + (py * py + pz * pz)) * (1.0 + ((hx * hx + hy * hy) + hz * hz));
+  const double n =
+      ((pw * pw + px * px) + (py * py + pz * pz)) * (1.0 + ((hx * hx + hy * hy) + hz * hz));
   const double f = std::fabs(n - 1.0) < 1e-3 ? 0.5 * (3.0 - n) : 1.0 / std::sqrt(n);
-  st.q = Quat(f * ((pw - px * hx) - (py * hy + pz * hz)), f * ((px + pw * hx) + (py * hz - pz * hy)),
-              f * ((py + pw * hy) + (pz * hx - px * hz)), f * ((pz + pw * hz) + (px * hy - py * hx)));
+  st.q =
+      Quat(f * ((pw - px * hx) - (py * hy + pz * hz)), f * ((px + pw * hx) + (py * hz - pz * hy)),
+           f * ((py + pw * hy) + (pz * hx - px * hz)), f * ((pz + pw * hz) + (px * hy - py * hx)));
 }
 
 }  // namespace forearm

@@ -5,9 +5,9 @@ namespace forearm {
 Vec3 forearm_axis_in_activation_frame(const Quat& q_sb, const Quat& q_ns_at_activation,
                                       const Quat& q_ns_now) {
   const Quat q_sa_s = q_ns_at_activation.conjugate() * q_ns_now;  // (5.17)
-  const Vec3 e_x_s = q_sb * Vec3::UnitX();                          // (5.18)
-  const Vec3 e_x_sa = q_sa_s * e_x_s;                               // (5.19)
-  return q_sb.conjugate() * e_x_sa;                                 // (5.20)
+  const Vec3 e_x_s = q_sb * Vec3::UnitX();                        // (5.18)
+  const Vec3 e_x_sa = q_sa_s * e_x_s;                             // (5.19)
+  return q_sb.conjugate() * e_x_sa;                               // (5.20)
 }
 
 Vec2 orientation_setpoint(const OrientationControlSettings& settings, const Quat& q_sb,

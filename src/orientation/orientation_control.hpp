@@ -22,8 +22,8 @@ struct JointLimits {
 };
 
 struct OrientationControlSettings {
-  double gain = 5.0;             // k of eq. 5.21
-  bool rotation_only = false;    // single-DoF task: φ2 held at zero (§5.5.2)
+  double gain = 5.0;           // k of eq. 5.21
+  bool rotation_only = false;  // single-DoF task: φ2 held at zero (§5.5.2)
   JointLimits limits;
 };
 

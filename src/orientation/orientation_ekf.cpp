@@ -39,8 +39,10 @@ void ekf_reset(const EkfSettings& s, EkfState& st, const Quat& q) {
   const Vec3 u = up_in_sensor(st.q);
   const double tilt2 = s.initial_attitude_sigma_rad * s.initial_attitude_sigma_rad;
   const double heading2 = s.heading_sigma_rad * s.heading_sigma_rad;
-  st.P.topLeftCorner<3, 3>() = tilt2 * (Mat3::Identity() - u * u.transpose()) + heading2 * (u * u.transpose());
-  st.P.bottomRightCorner<3, 3>().diagonal().setConstant(s.initial_bias_sigma_rad_s * s.initial_bias_sigma_rad_s);
+  st.P.topLeftCorner<3, 3>() =
+      tilt2 * (Mat3::Identity() - u * u.transpose()) + heading2 * (u * u.transpose());
+  st.P.bottomRightCorner<3, 3>().diagonal().setConstant(s.initial_bias_sigma_rad_s *
+                                                        s.initial_bias_sigma_rad_s);
 }
 
 void ekf_step(const EkfSettings& s, EkfState& st, const Vec3& gyro, const Vec3& accel, double dt) {
@@ -68,7 +70,8 @@ void ekf_step(const EkfSettings& s, EkfState& st, const Vec3& gyro, const Vec3& 
   const Vec3 up = up_in_sensor(st.q);
   const Mat3 H = s.accel.g * skew(up);
   const double r_var = (s.accel_noise_density * s.accel_noise_density / dt +
-                        s.linear_accel_sigma * s.linear_accel_sigma) / (w * w);
+                        s.linear_accel_sigma * s.linear_accel_sigma) /
+                       (w * w);
   const Eigen::Matrix<double, 6, 3> PHt = st.P.leftCols<3>() * H.transpose();
   Mat3 S = H * PHt.topRows<3>();
   S.diagonal().array() += r_var;

@@ -37,12 +37,12 @@ namespace forearm {
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 struct EkfSettings {
-  double gyro_noise_density = deg_to_rad(0.014);    // N_g, rad/√s (ARW; BMX055 datasheet)
-  double bias_random_walk = deg_to_rad(2e-4);        // K_b, rad/s/√s: how fast the bias may wander
+  double gyro_noise_density = deg_to_rad(0.014);  // N_g, rad/√s (ARW; BMX055 datasheet)
+  double bias_random_walk = deg_to_rad(2e-4);     // K_b, rad/s/√s: how fast the bias may wander
   double accel_noise_density = 150e-6 * kStandardGravity;  // N_a, m/s²/√Hz (VRW)
-  double linear_accel_sigma = 0.05;                  // σ_lin, m/s²: unmodelled motion within |a| ≈ g
-  double initial_attitude_sigma_rad = 1.0;         // roll and pitch
-  double heading_sigma_rad = deg_to_rad(0.1);       // see "Heading" above
+  double linear_accel_sigma = 0.05;            // σ_lin, m/s²: unmodelled motion within |a| ≈ g
+  double initial_attitude_sigma_rad = 1.0;     // roll and pitch
+  double heading_sigma_rad = deg_to_rad(0.1);  // see "Heading" above
   double initial_bias_sigma_rad_s = deg_to_rad(1.0);
   AccelWeightSettings accel;
 };
@@ -56,8 +56,8 @@ struct EkfState {
 // Sets q, b̂ = 0 and the initial covariance of the settings.
 void ekf_reset(const EkfSettings& settings, EkfState& state, const Quat& q = Quat::Identity());
 
-void ekf_step(const EkfSettings& settings, EkfState& state, const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
-              double dt);
+void ekf_step(const EkfSettings& settings, EkfState& state, const Vec3& gyro_rad_s,
+              const Vec3& accel_m_s2, double dt);
 
 // A measurement of the bias itself: mean rate of a still interval and the variance of that mean
 // per axis.

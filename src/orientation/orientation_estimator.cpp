@@ -2,7 +2,8 @@
 
 namespace forearm {
 
-void set_orientation(const OrientationEstimatorSettings& s, OrientationEstimatorState& st, const Quat& q) {
+void set_orientation(const OrientationEstimatorSettings& s, OrientationEstimatorState& st,
+                     const Quat& q) {
   st.q = q.normalized();
   st.madgwick.q = st.q;
   st.mahony.q = st.q;
@@ -18,7 +19,8 @@ void set_orientation(const OrientationEstimatorSettings& s, OrientationEstimator
 
 const Quat& orientation_restart(Integrator kind, const OrientationEstimatorSettings& s,
                                 OrientationEstimatorState& st, const ImuSample& sample) {
-  const bool from_accel = is_aided(kind) && s.init_tilt_from_accel && sample.accel_m_s2.norm() > 0.0;
+  const bool from_accel =
+      is_aided(kind) && s.init_tilt_from_accel && sample.accel_m_s2.norm() > 0.0;
   if (!st.started) {
     set_orientation(s, st, from_accel ? tilt_from_accel(sample.accel_m_s2) : st.q);
     st.started = true;
@@ -35,11 +37,11 @@ const Quat& orientation_restart(Integrator kind, const OrientationEstimatorSetti
   return st.q;
 }
 
-const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings& s, OrientationEstimatorState& st,
-                             const ImuSample& sample, double dt) {
+const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings& s,
+                             OrientationEstimatorState& st, const ImuSample& sample, double dt) {
   if (!st.started) orientation_restart(kind, s, st, sample);
-  const GyroBiasUpdate u =
-      gyro_bias_step(s.bias, st.bias, sample.gyro_rad_s, sample.accel_m_s2, sample.temperature_c, dt);
+  const GyroBiasUpdate u = gyro_bias_step(s.bias, st.bias, sample.gyro_rad_s, sample.accel_m_s2,
+                                          sample.temperature_c, dt);
   st.still = st.bias.still;
   const Vec3 b = gyro_bias(s.bias, st.bias, sample.temperature_c);
   const Vec3 gyro = sample.gyro_rad_s - b;

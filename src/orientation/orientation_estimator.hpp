@@ -47,7 +47,7 @@ struct OrientationEstimatorState {
   MahonyState mahony;
   EkfState ekf;
   bool started = false;
-  bool still = false;  // the bias estimator's last decision
+  bool still = false;              // the bias estimator's last decision
   Vec3 bias_rad_s = Vec3::Zero();  // total bias removed from the last sample
 };
 
@@ -65,6 +65,7 @@ const Quat& orientation_restart(Integrator kind, const OrientationEstimatorSetti
 
 // Sets the orientation of every filter (tests: a deliberately wrong start); the EKF's attitude
 // covariance returns to its initial value.
-void set_orientation(const OrientationEstimatorSettings& settings, OrientationEstimatorState& state, const Quat& q);
+void set_orientation(const OrientationEstimatorSettings& settings, OrientationEstimatorState& state,
+                     const Quat& q);
 
 }  // namespace forearm

@@ -47,8 +47,11 @@ inline Quat rotation_step(const Vec3& omega, double dt) {
   const double a2 = half_angle.squaredNorm();
   double c, s_over_a;
   if (a2 < 0.0625) {
-    c = 1.0 + a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320 - a2 / 3628800))));
-    s_over_a = 1.0 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880 - a2 / 39916800))));
+    c = 1.0 +
+        a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320 - a2 / 3628800))));
+    s_over_a =
+        1.0 + a2 * (-1.0 / 6 +
+                    a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880 - a2 / 39916800))));
   } else {
     const double a = std::sqrt(a2);
     c = std::cos(a);

@@ -18,7 +18,8 @@ inline Quat rotation_step_estrin(double wx, double wy, double wz, double dt) {
   double c, s_over_a;
   if (a2 < 0.0625) {
     const double a4 = a2 * a2, a8 = a4 * a4;
-    c = ((1.0 - 0.5 * a2) + a4 * (1.0 / 24 - a2 * (1.0 / 720))) + a8 * (1.0 / 40320 - a2 * (1.0 / 3628800));
+    c = ((1.0 - 0.5 * a2) + a4 * (1.0 / 24 - a2 * (1.0 / 720))) +
+        a8 * (1.0 / 40320 - a2 * (1.0 / 3628800));
     s_over_a = ((1.0 - a2 * (1.0 / 6)) + a4 * (1.0 / 120 - a2 * (1.0 / 5040))) +
                a8 * (1.0 / 362880 - a2 * (1.0 / 39916800));
   } else {

@@ -32,14 +32,18 @@ constexpr double kRelaxTimeConstantS = 0.4;  // the arm's drift back to neutral 
 constexpr double kAlignMoveS = 1.0;
 // The tracker's status comes 5 times a second: without one for this long it has stopped asking.
 constexpr double kStatusLostS = 1.5;
-constexpr int kAlignNone = -1;     // not aligning
-constexpr int kAlignNeutral = 2;   // done: back to neutral, then the tasks again
+constexpr int kAlignNone = -1;    // not aligning
+constexpr int kAlignNeutral = 2;  // done: back to neutral, then the tasks again
 
 class ParticipantNode {
  public:
   explicit ParticipantNode(const ParticipantNodeSettings& s)
-      : s_(s), ch_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), rng_(s.seed ^ 0x9e3779b97f4a7c15ull) {
-    if (!(s.rate_hz >= 20 && s.rate_hz <= 2000)) throw std::invalid_argument("--rate-hz must be in [20, 2000]");
+      : s_(s),
+        ch_(s.bus.channels()),
+        lcm_(bus::open_lcm(s.bus.lcm_url)),
+        rng_(s.seed ^ 0x9e3779b97f4a7c15ull) {
+    if (!(s.rate_hz >= 20 && s.rate_hz <= 2000))
+      throw std::invalid_argument("--rate-hz must be in [20, 2000]");
     validate(s.person);
     bus::subscribe(*lcm_, ch_.task_state(), &ParticipantNode::on_task_state, this);
     bus::subscribe(*lcm_, ch_.setpoint(), &ParticipantNode::on_setpoint, this);
@@ -52,8 +56,10 @@ class ParticipantNode {
       const double still = AlignmentProcedureSettings{}.still_rms_rad_s;
       if (tremor > 0.8 * still)
         std::fprintf(stderr,
-                     "forearm-participant: warning: this person's tremor (%.1f deg/s RMS) is near or above the "
-                     "guided alignment's stillness limit (%.1f deg/s): the tracker may never capture a pose\n",
+                     "forearm-participant: warning: this person's tremor (%.1f deg/s RMS) is near "
+                     "or above the "
+                     "guided alignment's stillness limit (%.1f deg/s): the tracker may never "
+                     "capture a pose\n",
                      rad_to_deg(tremor), rad_to_deg(still));
     }
   }
@@ -113,7 +119,8 @@ class ParticipantNode {
     if (m->task == "none") return;
     const TacTask task = parse_tac_task(m->task);
     if (task != task_) begin(task);
-    const bool shown = m->phase == task_state_t::PHASE_WAITING || m->phase == task_state_t::PHASE_RUNNING ||
+    const bool shown = m->phase == task_state_t::PHASE_WAITING ||
+                       m->phase == task_state_t::PHASE_RUNNING ||
                        m->phase == task_state_t::PHASE_IN_TARGET;
     // A prosthesis trial is shown only once the hand is at its start: before that the person
     // waits. Once there, the trial stays shown while the hand moves away from the start (the
@@ -139,7 +146,7 @@ class ParticipantNode {
     // The mouse sees its own cursor; the control schemes see the tracker's set-point.
     const bool mine = m->source == kMouseSource;
     const int8_t mode = s_.device == TacDevice::kEmg4 ? int8_t(setpoint_t::MODE_FOUR_CHANNEL_EMG)
-                                                     : int8_t(setpoint_t::MODE_IMU_ORIENTATION);
+                                                      : int8_t(setpoint_t::MODE_IMU_ORIENTATION);
     if (s_.device == TacDevice::kMouse ? !mine : m->mode != mode) return;
     seen_ = Vec2(m->phi_rad[0], m->phi_rad[1]);
     control_active_ = m->active;
@@ -160,7 +167,8 @@ class ParticipantNode {
 
   double reaction_time() {
     const ParticipantSettings& p = s_.person;
-    return std::max(p.reaction_time_min_s, p.reaction_time_mean_s + p.reaction_time_sd_s * participant_normal(rng_));
+    return std::max(p.reaction_time_min_s,
+                    p.reaction_time_mean_s + p.reaction_time_sd_s * participant_normal(rng_));
   }
 
   // The guided alignment as a person does it (participant_imu.hpp, alignment_pose): on seeing the
@@ -171,7 +179,9 @@ class ParticipantNode {
   // Returns whether the alignment has the forearm (the tasks wait meanwhile).
   bool step_alignment(double t_s) {
     const bool asking = tracker_aligning_ && t_s - status_t_s_ < kStatusLostS;
-    const int want = asking ? tracker_align_step_ : align_goal_ == kAlignNone ? kAlignNone : kAlignNeutral;
+    const int want = asking                      ? tracker_align_step_
+                     : align_goal_ == kAlignNone ? kAlignNone
+                                                 : kAlignNeutral;
     if (want != align_goal_) {
       align_goal_ = want;
       align_react_at_s_ = t_s + reaction_time();
@@ -183,7 +193,8 @@ class ParticipantNode {
       align_moving_ = true;
     }
     if (align_moving_) arm_ = forearm_move_at(align_move_, t_s);
-    if (align_goal_ == kAlignNeutral && align_moving_ && t_s >= align_move_.start_s + align_move_.duration_s)
+    if (align_goal_ == kAlignNeutral && align_moving_ &&
+        t_s >= align_move_.start_s + align_move_.duration_s)
       align_goal_ = kAlignNone;  // back at neutral: the tasks may have the forearm again
     driving_ = false;
     return true;
@@ -194,14 +205,15 @@ class ParticipantNode {
     view_.control_active = control_active_;
     const ParticipantOutput out = participant_step(s_.person, person_, view_, t_s);
     ++report_.steps;
-    if (s_.device == TacDevice::kMouse) publish_mouse(out);
-    else publish_emg(out, now_ns);
+    if (s_.device == TacDevice::kMouse)
+      publish_mouse(out);
+    else
+      publish_emg(out, now_ns);
   }
 
   void step_forearm(double t_s, SimulatedImu& sim) {
     now_s_ = t_s;
-    while (lcm_->handleTimeout(0) > 0) {
-    }
+    while (lcm_->handleTimeout(0) > 0) {}
     if (s_.exit_when_done && done_) bus::shutdown_flag().store(true);  // ends run_acquire_node
     view_.setpoint_rad = seen_;
     view_.control_active = control_active_;
@@ -221,7 +233,8 @@ class ParticipantNode {
         arm_at_activation_ = arm_;
         intent_at_activation_ = out.intent_rad;
       }
-      const ForearmAngles d = forearm_angles_for_intent(out.intent_rad - intent_at_activation_, s_.gain);
+      const ForearmAngles d =
+          forearm_angles_for_intent(out.intent_rad - intent_at_activation_, s_.gain);
       arm_ = {arm_at_activation_.yaw_rad + d.yaw_rad, arm_at_activation_.pitch_rad + d.pitch_rad};
     } else {
       // Control off (between trials): the arm drifts back towards neutral, as people do,

@@ -36,10 +36,10 @@ struct ParticipantNodeSettings {
   ParticipantSettings person;
   FourChannelSettings four_channel;  // the control the person is adjusted to (the tracker's)
   TacDevice device = TacDevice::kMouse;
-  double day = 1.0;                  // training day (learning law)
+  double day = 1.0;  // training day (learning law)
   uint64_t seed = 1;
-  double rate_hz = 200.0;            // model steps (mouse set-points / EMG / IMU samples) per second
-  double gain = 5.0;                 // imu: the control law's k the person is used to (eq. 5.21)
+  double rate_hz = 200.0;  // model steps (mouse set-points / EMG / IMU samples) per second
+  double gain = 5.0;       // imu: the control law's k the person is used to (eq. 5.21)
   std::string imu_preset = "ideal";  // imu: the simulated sensor (forearm-acquire --preset)
   double duration_s = 0.0;           // 0: until SIGINT/SIGTERM or the task runner says done
   bool exit_when_done = true;

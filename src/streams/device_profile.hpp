@@ -30,11 +30,11 @@ namespace forearm {
 using ChannelRef = std::variant<int, std::string>;
 
 struct ImuProfile {
-  std::string predicate;                              // "" : the command line's default
+  std::string predicate;                                 // "" : the command line's default
   std::array<std::optional<ChannelRef>, 3> gyro, accel;  // x, y, z; unset: found by label gx…az
   std::optional<ChannelRef> temperature;
-  std::string gyro_unit, accel_unit;                  // "": from the stream's metadata
-  Mat3 s_from_device = Mat3::Identity();              // from "axes"
+  std::string gyro_unit, accel_unit;      // "": from the stream's metadata
+  Mat3 s_from_device = Mat3::Identity();  // from "axes"
 };
 
 // Raw sEMG to an envelope: high-pass (removes offset and motion artefact), full-wave rectify,

@@ -19,7 +19,8 @@ DeviceProfile find_device_profile(const std::string& file_or_name);
 std::vector<std::string> builtin_device_profile_names();
 
 namespace detail {
-const std::vector<std::pair<std::string, std::string>>& builtin_device_profiles();  // name, JSON text
+const std::vector<std::pair<std::string, std::string>>&
+builtin_device_profiles();  // name, JSON text
 }
 
 }  // namespace forearm

@@ -34,11 +34,13 @@ Biquad butterworth(double corner_hz, double rate_hz, bool highpass) {
 EmgEnvelopeState make_emg_envelope(const EmgEnvelopeSettings& s, double rate_hz) {
   const auto check = [&](double hz, const char* name) {
     if (!(hz > 0.0) || !(hz < 0.5 * rate_hz)) {
-      throw std::invalid_argument(std::string(name) + " " + std::to_string(hz) + " Hz must lie between 0 and half the " +
-                                  "sampling rate (" + std::to_string(0.5 * rate_hz) + " Hz)");
+      throw std::invalid_argument(std::string(name) + " " + std::to_string(hz) +
+                                  " Hz must lie between 0 and half the " + "sampling rate (" +
+                                  std::to_string(0.5 * rate_hz) + " Hz)");
     }
   };
-  if (!(rate_hz > 0.0)) throw std::invalid_argument("raw sEMG needs a stream with a nominal sampling rate");
+  if (!(rate_hz > 0.0))
+    throw std::invalid_argument("raw sEMG needs a stream with a nominal sampling rate");
   check(s.highpass_hz, "highpass_hz");
   check(s.lowpass_hz, "lowpass_hz");
   EmgEnvelopeState st;

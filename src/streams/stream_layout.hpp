@@ -32,13 +32,13 @@ struct StreamShape {
 };
 
 struct ImuLayout {
-  std::array<int, 3> gyro{};   // channel indices of the device's x, y, z rate
+  std::array<int, 3> gyro{};  // channel indices of the device's x, y, z rate
   std::array<int, 3> accel{};
-  int temperature = -1;        // -1: none
+  int temperature = -1;                        // -1: none
   std::array<double, 3> gyro_scale{1, 1, 1};   // to rad/s
   std::array<double, 3> accel_scale{1, 1, 1};  // to m/s²
   Mat3 s_from_device = Mat3::Identity();       // v_S = s_from_device · v_device
-  std::string summary;                          // "gx=0 deg/s, …" for people
+  std::string summary;                         // "gx=0 deg/s, …" for people
 };
 
 struct EmgLayout {

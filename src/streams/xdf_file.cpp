@@ -14,16 +14,29 @@ namespace forearm {
 
 namespace {
 
-enum Tag : uint16_t { kFileHeader = 1, kStreamHeader = 2, kSamples = 3, kClockOffset = 4, kBoundary = 5, kStreamFooter = 6 };
+enum Tag : uint16_t {
+  kFileHeader = 1,
+  kStreamHeader = 2,
+  kSamples = 3,
+  kClockOffset = 4,
+  kBoundary = 5,
+  kStreamFooter = 6
+};
 
 const char* tag_name(uint16_t tag) {
   switch (tag) {
-    case kFileHeader: return "FileHeader";
-    case kStreamHeader: return "StreamHeader";
-    case kSamples: return "Samples";
-    case kClockOffset: return "ClockOffset";
-    case kBoundary: return "Boundary";
-    case kStreamFooter: return "StreamFooter";
+    case kFileHeader:
+      return "FileHeader";
+    case kStreamHeader:
+      return "StreamHeader";
+    case kSamples:
+      return "Samples";
+    case kClockOffset:
+      return "ClockOffset";
+    case kBoundary:
+      return "Boundary";
+    case kStreamFooter:
+      return "StreamFooter";
   }
   return "unknown tag";
 }
@@ -49,7 +62,8 @@ class ByteFile {
   bool read(void* out, size_t n) {
     if (pos_ + int64_t(n) > size_) return false;
     if (std::fread(out, 1, n, f_) != n) {
-      throw std::runtime_error("'" + path_ + "': read error at byte " + std::to_string(pos_) + ": " + std::strerror(errno));
+      throw std::runtime_error("'" + path_ + "': read error at byte " + std::to_string(pos_) +
+                               ": " + std::strerror(errno));
     }
     pos_ += int64_t(n);
     return true;
@@ -83,25 +97,29 @@ double le_double(const unsigned char* b) {
 // The chunk being read: errors name it.
 struct ChunkPlace {
   const std::string* path;
-  int64_t index = 0;      // 1-based
-  int64_t start = 0;      // byte offset of its length field
-  int64_t end = 0;        // first byte after it
+  int64_t index = 0;  // 1-based
+  int64_t start = 0;  // byte offset of its length field
+  int64_t end = 0;    // first byte after it
   uint16_t tag = 0;
   int64_t stream = -1;
 
   std::string where() const {
     std::string w = "'" + *path + "': chunk " + std::to_string(index);
-    if (tag) w += std::string(" (") + tag_name(tag) + (stream >= 0 ? ", stream " + std::to_string(stream) : "") + ")";
+    if (tag)
+      w += std::string(" (") + tag_name(tag) +
+           (stream >= 0 ? ", stream " + std::to_string(stream) : "") + ")";
     return w + " at byte " + std::to_string(start);
   }
-  [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(where() + ": " + what); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error(where() + ": " + what);
+  }
 };
 
 // Bytes inside the chunk, never past its end.
 void read_in(ByteFile& f, const ChunkPlace& c, void* out, size_t n, const char* what) {
   if (f.pos() + int64_t(n) > c.end) {
-    c.fail(std::string(what) + " at byte " + std::to_string(f.pos()) + " runs past the chunk's end (byte " +
-           std::to_string(c.end) + ")");
+    c.fail(std::string(what) + " at byte " + std::to_string(f.pos()) +
+           " runs past the chunk's end (byte " + std::to_string(c.end) + ")");
   }
   f.read(out, n);
 }
@@ -111,16 +129,18 @@ uint64_t read_varlen(ByteFile& f, const ChunkPlace& c, int64_t limit, const char
   const int64_t at = f.pos();
   unsigned char nb;
   if (at + 1 > limit || !f.read(&nb, 1)) {
-    c.fail(std::string(what) + ": the " + (limit == f.size() ? "file" : "chunk") + " ends at byte " + std::to_string(at));
+    c.fail(std::string(what) + ": the " + (limit == f.size() ? "file" : "chunk") +
+           " ends at byte " + std::to_string(at));
   }
   if (nb != 1 && nb != 4 && nb != 8) {
-    c.fail(std::string(what) + " at byte " + std::to_string(at) + " has a length field of " + std::to_string(nb) +
-           " bytes (expected 1, 4 or 8)");
+    c.fail(std::string(what) + " at byte " + std::to_string(at) + " has a length field of " +
+           std::to_string(nb) + " bytes (expected 1, 4 or 8)");
   }
   unsigned char b[8];
   if (f.pos() + nb > limit || !f.read(b, nb)) {
     c.fail(std::string(what) + " at byte " + std::to_string(at) + ": the " + std::to_string(nb) +
-           "-byte value runs past " + (limit == f.size() ? "the end of the file" : "the chunk's end"));
+           "-byte value runs past " +
+           (limit == f.size() ? "the end of the file" : "the chunk's end"));
   }
   return le(b, nb);
 }
@@ -203,7 +223,8 @@ XmlNode parse_xml(const std::string& text, const ChunkPlace& c) {
   std::string err;
   if (!ok) {
     err = std::string(XML_ErrorString(XML_GetErrorCode(p))) + " at XML line " +
-          std::to_string(XML_GetCurrentLineNumber(p)) + ", column " + std::to_string(XML_GetCurrentColumnNumber(p));
+          std::to_string(XML_GetCurrentLineNumber(p)) + ", column " +
+          std::to_string(XML_GetCurrentColumnNumber(p));
   }
   XML_ParserFree(p);
   if (!ok) c.fail("the header XML is not well-formed: " + err);
@@ -229,12 +250,14 @@ double parse_number(const std::string& raw, const std::string& field, const Chun
 
 XdfFormat parse_format(const std::string& raw, const ChunkPlace& c) {
   const std::string s = trim(raw);
-  static const XdfFormat all[] = {XdfFormat::kFloat32, XdfFormat::kDouble64, XdfFormat::kInt8, XdfFormat::kInt16,
-                                  XdfFormat::kInt32,   XdfFormat::kInt64,    XdfFormat::kString};
+  static const XdfFormat all[] = {XdfFormat::kFloat32, XdfFormat::kDouble64, XdfFormat::kInt8,
+                                  XdfFormat::kInt16,   XdfFormat::kInt32,    XdfFormat::kInt64,
+                                  XdfFormat::kString};
   for (XdfFormat f : all) {
     if (s == xdf_format_name(f)) return f;
   }
-  c.fail("info/channel_format '" + raw + "' is not one of float32, double64, int8, int16, int32, int64, string");
+  c.fail("info/channel_format '" + raw +
+         "' is not one of float32, double64, int8, int16, int32, int64, string");
 }
 
 void parse_stream_header(XdfStream& s, const std::string& xml, const ChunkPlace& c) {
@@ -245,7 +268,8 @@ void parse_stream_header(XdfStream& s, const std::string& xml, const ChunkPlace&
   s.source_id = trim(root.text_of("source_id"));
   const double count = parse_number(root.text_of("channel_count"), "channel_count", c);
   if (!(count >= 1 && count <= 1e6) || count != std::floor(count)) {
-    c.fail("info/channel_count '" + root.text_of("channel_count") + "' is not a positive whole number");
+    c.fail("info/channel_count '" + root.text_of("channel_count") +
+           "' is not a positive whole number");
   }
   s.channel_count = int(count);
   s.nominal_srate = parse_number(root.text_of("nominal_srate"), "nominal_srate", c);
@@ -256,7 +280,8 @@ void parse_stream_header(XdfStream& s, const std::string& xml, const ChunkPlace&
   if (chans) {
     for (const auto& ch : chans->children) {
       if (ch.name != "channel") continue;
-      s.channels.push_back({trim(ch.text_of("label")), trim(ch.text_of("unit")), trim(ch.text_of("type"))});
+      s.channels.push_back(
+          {trim(ch.text_of("label")), trim(ch.text_of("unit")), trim(ch.text_of("type"))});
     }
     // Metadata that does not describe every channel describes none usefully.
     if (int(s.channels.size()) != s.channel_count) s.channels.clear();
@@ -265,13 +290,20 @@ void parse_stream_header(XdfStream& s, const std::string& xml, const ChunkPlace&
 
 int value_size(XdfFormat f) {
   switch (f) {
-    case XdfFormat::kFloat32: return 4;
-    case XdfFormat::kDouble64: return 8;
-    case XdfFormat::kInt8: return 1;
-    case XdfFormat::kInt16: return 2;
-    case XdfFormat::kInt32: return 4;
-    case XdfFormat::kInt64: return 8;
-    case XdfFormat::kString: return 0;
+    case XdfFormat::kFloat32:
+      return 4;
+    case XdfFormat::kDouble64:
+      return 8;
+    case XdfFormat::kInt8:
+      return 1;
+    case XdfFormat::kInt16:
+      return 2;
+    case XdfFormat::kInt32:
+      return 4;
+    case XdfFormat::kInt64:
+      return 8;
+    case XdfFormat::kString:
+      return 0;
   }
   return 0;
 }
@@ -284,12 +316,18 @@ double decode_value(XdfFormat f, const unsigned char* b) {
       std::memcpy(&v, &bits, 4);
       return double(v);
     }
-    case XdfFormat::kDouble64: return le_double(b);
-    case XdfFormat::kInt8: return double(int8_t(b[0]));
-    case XdfFormat::kInt16: return double(int16_t(uint16_t(le(b, 2))));
-    case XdfFormat::kInt32: return double(int32_t(uint32_t(le(b, 4))));
-    case XdfFormat::kInt64: return double(int64_t(le(b, 8)));
-    case XdfFormat::kString: break;
+    case XdfFormat::kDouble64:
+      return le_double(b);
+    case XdfFormat::kInt8:
+      return double(int8_t(b[0]));
+    case XdfFormat::kInt16:
+      return double(int16_t(uint16_t(le(b, 2))));
+    case XdfFormat::kInt32:
+      return double(int32_t(uint32_t(le(b, 4))));
+    case XdfFormat::kInt64:
+      return double(int64_t(le(b, 8)));
+    case XdfFormat::kString:
+      break;
   }
   return NAN;
 }
@@ -304,22 +342,29 @@ std::string format_rate(double hz) {
 
 const char* xdf_format_name(XdfFormat f) {
   switch (f) {
-    case XdfFormat::kFloat32: return "float32";
-    case XdfFormat::kDouble64: return "double64";
-    case XdfFormat::kInt8: return "int8";
-    case XdfFormat::kInt16: return "int16";
-    case XdfFormat::kInt32: return "int32";
-    case XdfFormat::kInt64: return "int64";
-    case XdfFormat::kString: return "string";
+    case XdfFormat::kFloat32:
+      return "float32";
+    case XdfFormat::kDouble64:
+      return "double64";
+    case XdfFormat::kInt8:
+      return "int8";
+    case XdfFormat::kInt16:
+      return "int16";
+    case XdfFormat::kInt32:
+      return "int32";
+    case XdfFormat::kInt64:
+      return "int64";
+    case XdfFormat::kString:
+      return "string";
   }
   return "?";
 }
 
 std::string XdfStream::describe() const {
-  return "id " + std::to_string(id) + " '" + name + "' (type " + (type.empty() ? "none" : type) + ", " +
-         std::to_string(channel_count) + " x " + xdf_format_name(format) + ", " +
-         (nominal_srate > 0 ? format_rate(nominal_srate) + " Hz" : std::string("irregular")) + ", " +
-         std::to_string(samples) + " samples)";
+  return "id " + std::to_string(id) + " '" + name + "' (type " + (type.empty() ? "none" : type) +
+         ", " + std::to_string(channel_count) + " x " + xdf_format_name(format) + ", " +
+         (nominal_srate > 0 ? format_rate(nominal_srate) + " Hz" : std::string("irregular")) +
+         ", " + std::to_string(samples) + " samples)";
 }
 
 const XdfStream* XdfFile::find(uint32_t id) const {
@@ -386,13 +431,15 @@ double median(std::vector<double> v) {
 }
 
 // pyxdf's _segment_clock_diff: steps further from the median than thresh_stds MADs and thresh_secs.
-std::vector<bool> clock_glitches(const std::vector<double>& diff, double thresh_stds, double thresh_secs) {
+std::vector<bool> clock_glitches(const std::vector<double>& diff, double thresh_stds,
+                                 double thresh_secs) {
   const double med = median(diff);
   std::vector<double> dev(diff.size());
   for (size_t i = 0; i < diff.size(); ++i) dev[i] = std::fabs(diff[i] - med);
   const double mad = median(dev) + std::numeric_limits<double>::epsilon();
   std::vector<bool> out(diff.size());
-  for (size_t i = 0; i < diff.size(); ++i) out[i] = std::fabs((diff[i] - med) / mad) > thresh_stds && dev[i] > thresh_secs;
+  for (size_t i = 0; i < diff.size(); ++i)
+    out[i] = std::fabs((diff[i] - med) / mad) > thresh_stds && dev[i] > thresh_secs;
   return out;
 }
 
@@ -405,7 +452,8 @@ std::vector<std::pair<size_t, size_t>> xdf_clock_segments(const std::vector<XdfC
     dt.push_back(o[i].collection_time_s - o[i - 1].collection_time_s);
     dv.push_back(o[i].offset_s - o[i - 1].offset_s);
   }
-  const std::vector<bool> time_glitch = clock_glitches(dt, 5, 5), value_glitch = clock_glitches(dv, 10, 1);
+  const std::vector<bool> time_glitch = clock_glitches(dt, 5, 5),
+                          value_glitch = clock_glitches(dv, 10, 1);
   std::vector<std::pair<size_t, size_t>> segments;
   size_t start = 0;
   for (size_t i = 0; i < dt.size(); ++i) {
@@ -452,24 +500,29 @@ XdfFile probe_xdf(const std::string& path) {
       case kClockOffset:
       case kStreamFooter: {
         const uint32_t id = read_stream_id(f, c);
-        auto it = std::find_if(file.streams.begin(), file.streams.end(), [&](const XdfStream& s) { return s.id == id; });
-        if (it == file.streams.end()) c.fail("stream " + std::to_string(id) + " has no StreamHeader before it");
+        auto it = std::find_if(file.streams.begin(), file.streams.end(),
+                               [&](const XdfStream& s) { return s.id == id; });
+        if (it == file.streams.end())
+          c.fail("stream " + std::to_string(id) + " has no StreamHeader before it");
         if (c.tag == kSamples) {
           const uint64_t n = read_varlen(f, c, c.end, "sample count");
           // Each sample takes at least its timestamp byte (and a byte per string channel).
           if (n > uint64_t(c.end - f.pos())) {
-            c.fail("claims " + std::to_string(n) + " samples in " + std::to_string(c.end - f.pos()) + " bytes");
+            c.fail("claims " + std::to_string(n) + " samples in " +
+                   std::to_string(c.end - f.pos()) + " bytes");
           }
           it->samples += int64_t(n);
           ++it->chunks;
         } else if (c.tag == kClockOffset) {
           if (c.end - f.pos() != 16) {
-            c.fail("has " + std::to_string(c.end - f.pos()) + " bytes after the stream id, expected 16 (two doubles)");
+            c.fail("has " + std::to_string(c.end - f.pos()) +
+                   " bytes after the stream id, expected 16 (two doubles)");
           }
           unsigned char b[16];
           read_in(f, c, b, 16, "clock offset");
           XdfClockOffset o{le_double(b), le_double(b + 8)};
-          if (!std::isfinite(o.collection_time_s) || !std::isfinite(o.offset_s)) c.fail("clock offset is not finite");
+          if (!std::isfinite(o.collection_time_s) || !std::isfinite(o.offset_s))
+            c.fail("clock offset is not finite");
           it->clock_offsets.push_back(o);
         } else {
           it->footer = true;
@@ -489,8 +542,9 @@ XdfFile probe_xdf(const std::string& path) {
     for (size_t i = 0; i < ranges.size(); ++i) {
       const auto [first, last] = ranges[i];
       XdfStream::ClockSegment seg;
-      const auto ab = first == last ? std::make_pair(o[first].offset_s, 0.0)
-                                    : xdf_clock_fit({o.begin() + long(first), o.begin() + long(last) + 1});
+      const auto ab = first == last
+                          ? std::make_pair(o[first].offset_s, 0.0)
+                          : xdf_clock_fit({o.begin() + long(first), o.begin() + long(last) + 1});
       seg.a = ab.first;
       seg.b = ab.second;
       seg.end_time_s = o[last].collection_time_s;
@@ -510,17 +564,18 @@ struct XdfSampleReader::State {
   XdfStream stream;
   ChunkPlace chunk;
   int64_t chunk_index = 0;
-  uint64_t left = 0;          // samples still to decode in the current chunk
+  uint64_t left = 0;  // samples still to decode in the current chunk
   bool started = false, done = false;
-  double last_raw_t = 0.0;    // pyxdf's last_timestamp: raw, before the clock correction
-  size_t segment = 0;         // the clock segment of the last sample
+  double last_raw_t = 0.0;  // pyxdf's last_timestamp: raw, before the clock correction
+  size_t segment = 0;       // the clock segment of the last sample
   std::vector<unsigned char> buf;
 
   // To the next Samples chunk of this stream; false at the end of the file.
   bool next_samples_chunk() {
     if (started) {
       if (file.pos() != chunk.end) {
-        chunk.fail(std::to_string(chunk.end - file.pos()) + " bytes left over after its samples (corrupt?)");
+        chunk.fail(std::to_string(chunk.end - file.pos()) +
+                   " bytes left over after its samples (corrupt?)");
       }
     } else {
       file.seek(4);
@@ -540,9 +595,11 @@ struct XdfSampleReader::State {
   }
 };
 
-XdfSampleReader::XdfSampleReader(const XdfFile& file, uint32_t stream_id) : state_(std::make_unique<State>(file.path)) {
+XdfSampleReader::XdfSampleReader(const XdfFile& file, uint32_t stream_id)
+    : state_(std::make_unique<State>(file.path)) {
   const XdfStream* s = file.find(stream_id);
-  if (!s) throw std::invalid_argument("'" + file.path + "' has no stream " + std::to_string(stream_id));
+  if (!s)
+    throw std::invalid_argument("'" + file.path + "' has no stream " + std::to_string(stream_id));
   state_->stream = *s;
   state_->chunk.path = &state_->path;
   state_->buf.resize(size_t(std::max(1, value_size(s->format))) * size_t(s->channel_count));
@@ -570,12 +627,13 @@ int64_t XdfSampleReader::read(XdfSamples& out, int64_t max_samples) {
       unsigned char b[8];
       read_in(f, st.chunk, b, 8, "timestamp");
       t = le_double(b);
-      if (!std::isfinite(t)) st.chunk.fail("timestamp at byte " + std::to_string(f.pos() - 8) + " is not finite");
+      if (!std::isfinite(t))
+        st.chunk.fail("timestamp at byte " + std::to_string(f.pos() - 8) + " is not finite");
     } else if (ts_bytes == 0) {
       t = st.last_raw_t + tdiff;
     } else {
-      st.chunk.fail("timestamp length " + std::to_string(ts_bytes) + " at byte " + std::to_string(f.pos() - 1) +
-                    " (expected 0 or 8)");
+      st.chunk.fail("timestamp length " + std::to_string(ts_bytes) + " at byte " +
+                    std::to_string(f.pos() - 1) + " (expected 0 or 8)");
     }
     st.last_raw_t = t;
     if (s.clock_segments.empty()) {
@@ -595,8 +653,8 @@ int64_t XdfSampleReader::read(XdfSamples& out, int64_t max_samples) {
       for (int ch = 0; ch < s.channel_count; ++ch) {
         const uint64_t len = read_varlen(f, st.chunk, st.chunk.end, "string length");
         if (len > uint64_t(st.chunk.end - f.pos())) {
-          st.chunk.fail("a string of " + std::to_string(len) + " bytes at byte " + std::to_string(f.pos()) +
-                        " runs past the chunk's end");
+          st.chunk.fail("a string of " + std::to_string(len) + " bytes at byte " +
+                        std::to_string(f.pos()) + " runs past the chunk's end");
         }
         std::string v(size_t(len), '\0');
         read_in(f, st.chunk, v.data(), v.size(), "string");
@@ -605,7 +663,8 @@ int64_t XdfSampleReader::read(XdfSamples& out, int64_t max_samples) {
     } else {
       const int size = value_size(s.format);
       read_in(f, st.chunk, st.buf.data(), st.buf.size(), "sample values");
-      for (int ch = 0; ch < s.channel_count; ++ch) out.values.push_back(decode_value(s.format, st.buf.data() + ch * size));
+      for (int ch = 0; ch < s.channel_count; ++ch)
+        out.values.push_back(decode_value(s.format, st.buf.data() + ch * size));
     }
     --st.left;
     ++n;

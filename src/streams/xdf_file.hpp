@@ -79,7 +79,8 @@ XdfFile probe_xdf(const std::string& path);
 // (1e-4 s): returns {a, b} with offset ≈ a + b·t. Exposed for its test.
 std::pair<double, double> xdf_clock_fit(const std::vector<XdfClockOffset>& offsets);
 // pyxdf's _detect_clock_resets with its defaults: [first, last] offset indices of each segment.
-std::vector<std::pair<size_t, size_t>> xdf_clock_segments(const std::vector<XdfClockOffset>& offsets);
+std::vector<std::pair<size_t, size_t>> xdf_clock_segments(
+    const std::vector<XdfClockOffset>& offsets);
 
 // "t_s": decoded, clock-corrected times; "values": channel_count per sample, numbers as double
 // (string streams leave it empty and fill "strings").

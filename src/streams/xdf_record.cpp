@@ -15,7 +15,8 @@ namespace forearm {
 namespace {
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return s;
 }
 
@@ -25,7 +26,8 @@ std::string list_streams(const std::vector<const XdfStream*>& streams) {
   return out.empty() ? std::string("no streams") : out;
 }
 
-constexpr const char* kPickHint = "pick one with --xdf-stream name=NAME (or type=, source_id=, id=)";
+constexpr const char* kPickHint =
+    "pick one with --xdf-stream name=NAME (or type=, source_id=, id=)";
 
 // The stream, its layout and its rate: what the probe finds and the stream needs again.
 struct Opened {
@@ -40,11 +42,14 @@ Opened open_imu(const std::string& path, const RecordReadSettings& s) {
   o.stream = &select_xdf_stream(o.file, s.xdf_stream);
   const XdfStream& st = *o.stream;
   const std::string what = "'" + path + "': stream " + st.describe();
-  if (st.format == XdfFormat::kString) throw std::runtime_error(what + " holds strings (markers), not IMU samples; " + kPickHint);
+  if (st.format == XdfFormat::kString)
+    throw std::runtime_error(what + " holds strings (markers), not IMU samples; " + kPickHint);
   std::optional<ImuProfile> profile;
   if (!s.device_profile.empty()) {
     const DeviceProfile p = find_device_profile(s.device_profile);
-    if (!p.imu) throw std::runtime_error(s.device_profile + ": imu: the device profile has no \"imu\" section");
+    if (!p.imu)
+      throw std::runtime_error(s.device_profile +
+                               ": imu: the device profile has no \"imu\" section");
     profile = p.imu;
   }
   StreamShape shape;
@@ -54,7 +59,8 @@ Opened open_imu(const std::string& path, const RecordReadSettings& s) {
   try {
     o.layout = imu_layout(shape, profile ? &*profile : nullptr);
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error("'" + path + "': " + e.what() + (profile ? "" : " (--device-profile FILE)"));
+    throw std::runtime_error("'" + path + "': " + e.what() +
+                             (profile ? "" : " (--device-profile FILE)"));
   }
   return o;
 }
@@ -77,25 +83,29 @@ const XdfStream& select_xdf_stream(const XdfFile& file, const std::string& selec
     key = eq == std::string::npos ? "" : lower(selection.substr(0, eq));
     value = eq == std::string::npos ? "" : selection.substr(eq + 1);
     if ((key != "name" && key != "type" && key != "source_id" && key != "id") || value.empty()) {
-      throw std::invalid_argument("--xdf-stream '" + selection +
-                                  "': expected name=NAME, type=TYPE, source_id=ID or id=N (the stream id in the file)");
+      throw std::invalid_argument(
+          "--xdf-stream '" + selection +
+          "': expected name=NAME, type=TYPE, source_id=ID or id=N (the stream id in the file)");
     }
   }
   std::vector<const XdfStream*> all, match;
   for (const auto& s : file.streams) {
     all.push_back(&s);
-    const std::string have = key == "name" ? s.name : key == "type" ? s.type : key == "source_id" ? s.source_id
-                                                                                               : std::to_string(s.id);
+    const std::string have = key == "name"        ? s.name
+                             : key == "type"      ? s.type
+                             : key == "source_id" ? s.source_id
+                                                  : std::to_string(s.id);
     if (lower(have) == lower(value)) match.push_back(&s);
   }
   const std::string criterion = key + "=" + value + (selection.empty() ? " (the default)" : "");
   if (match.empty()) {
-    throw std::runtime_error("'" + file.path + "': no stream matches " + criterion + "; the file has " +
-                             list_streams(all) + "; " + kPickHint);
+    throw std::runtime_error("'" + file.path + "': no stream matches " + criterion +
+                             "; the file has " + list_streams(all) + "; " + kPickHint);
   }
   if (match.size() > 1) {
-    throw std::runtime_error("'" + file.path + "': " + std::to_string(match.size()) + " streams match " + criterion +
-                             ": " + list_streams(match) + "; " + kPickHint);
+    throw std::runtime_error("'" + file.path + "': " + std::to_string(match.size()) +
+                             " streams match " + criterion + ": " + list_streams(match) + "; " +
+                             kPickHint);
   }
   return *match.front();
 }
@@ -109,7 +119,8 @@ struct XdfRecordStream::State {
   int64_t row = 0;
 };
 
-XdfRecordStream::XdfRecordStream(const RecordInfo& info, const RecordReadSettings& s) : state_(std::make_unique<State>()) {
+XdfRecordStream::XdfRecordStream(const RecordInfo& info, const RecordReadSettings& s)
+    : state_(std::make_unique<State>()) {
   State& st = *state_;
   st.opened = open_imu(info.path, s);
   st.reader = std::make_unique<XdfSampleReader>(st.opened.file, st.opened.stream->id);
@@ -146,10 +157,13 @@ int64_t XdfRecordStream::read(double* rows, int64_t max_rows) {
     }
     r[kColTemp] = layout.temperature >= 0 ? x.temperature_c : NAN;
     // The place is spelled out only for a message.
-    const auto where = [&] { return st.reader->where() + ", sample " + std::to_string(st.row + 1) + " of the stream"; };
+    const auto where = [&] {
+      return st.reader->where() + ", sample " + std::to_string(st.row + 1) + " of the stream";
+    };
     for (int c = kColAx; c <= (layout.temperature >= 0 ? kColTemp : kColGz); ++c) {
       if (!std::isfinite(r[c])) {
-        throw std::runtime_error(where() + ": " + record_column_name(c) + " is " + (std::isnan(r[c]) ? "NaN" : "infinite"));
+        throw std::runtime_error(where() + ": " + record_column_name(c) + " is " +
+                                 (std::isnan(r[c]) ? "NaN" : "infinite"));
       }
     }
     try {
@@ -175,24 +189,26 @@ RecordInfo probe_xdf_record(const std::string& path, const RecordReadSettings& s
   for (int c = kColTime; c <= kColGz; ++c) info.present[c] = true;
   info.present[kColTemp] = o.layout.temperature >= 0;
   if (st.samples < 2) {
-    throw std::runtime_error("'" + path + "': stream " + st.describe() + " has fewer than 2 samples");
+    throw std::runtime_error("'" + path + "': stream " + st.describe() +
+                             " has fewer than 2 samples");
   }
   XdfSampleReader reader(o.file, st.id);
   XdfSamples first;
-  while (first.t_s.size() < 2000 && reader.read(first, 2000 - int64_t(first.t_s.size())) > 0) {
-  }
+  while (first.t_s.size() < 2000 && reader.read(first, 2000 - int64_t(first.t_s.size())) > 0) {}
   const std::string what = "'" + path + "' stream '" + st.name + "'";
   const double from_t = rate_from_timestamps(first.t_s, what);
   if (s.rate_hz > 0 && std::fabs(from_t - s.rate_hz) > 0.01 * s.rate_hz) {
     std::ostringstream m;
-    m << what << ": --rate " << s.rate_hz << " Hz disagrees with the timestamps (" << from_t << " Hz)";
+    m << what << ": --rate " << s.rate_hz << " Hz disagrees with the timestamps (" << from_t
+      << " Hz)";
     throw std::runtime_error(m.str());
   }
   info.rate_hz = from_t;
   return info;
 }
 
-int64_t stream_xdf_record(const RecordInfo& info, const RecordReadSettings& s, const RecordSink& sink) {
+int64_t stream_xdf_record(const RecordInfo& info, const RecordReadSettings& s,
+                          const RecordSink& sink) {
   XdfRecordStream stream(info, s);
   const int64_t chunk = std::max<int64_t>(1, s.chunk_rows);
   std::vector<double> rows(size_t(chunk) * kRecordCols, NAN);

@@ -30,7 +30,8 @@ const XdfStream& select_xdf_stream(const XdfFile& file, const std::string& selec
 // exact row count and the device id (the stream's source_id, else "xdf:" + its name), from one pass
 // over the chunk headers and the first samples.
 RecordInfo probe_xdf_record(const std::string& path, const RecordReadSettings& settings);
-int64_t stream_xdf_record(const RecordInfo& info, const RecordReadSettings& settings, const RecordSink& sink);
+int64_t stream_xdf_record(const RecordInfo& info, const RecordReadSettings& settings,
+                          const RecordSink& sink);
 
 // The same reader, pulled a few rows at a time (replay).
 class XdfRecordStream {

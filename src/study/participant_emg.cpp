@@ -11,9 +11,12 @@ namespace forearm {
 
 const char* to_string(EmgMode mode) {
   switch (mode) {
-    case EmgMode::kRelax: return "relax";
-    case EmgMode::kDrive: return "drive";
-    case EmgMode::kSwitchBurst: return "switch_burst";
+    case EmgMode::kRelax:
+      return "relax";
+    case EmgMode::kDrive:
+      return "drive";
+    case EmgMode::kSwitchBurst:
+      return "switch_burst";
   }
   return "?";
 }
@@ -38,11 +41,12 @@ EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& s, const FourChannelSet
       break;
     }
   }
-  return cmd.direction >= 0 ? EmgEnvelopes{active, s.baseline_v} : EmgEnvelopes{s.baseline_v, active};
+  return cmd.direction >= 0 ? EmgEnvelopes{active, s.baseline_v}
+                            : EmgEnvelopes{s.baseline_v, active};
 }
 
-EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& s, const FourChannelSettings& c, const EmgCommand& cmd,
-                           std::mt19937_64& rng) {
+EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& s, const FourChannelSettings& c,
+                           const EmgCommand& cmd, std::mt19937_64& rng) {
   EmgEnvelopes e = emg_envelopes(s, c, cmd);
   e.u1_v = std::max(0.0, e.u1_v * (1.0 + s.noise_fraction * participant_normal(rng)));
   e.u2_v = std::max(0.0, e.u2_v * (1.0 + s.noise_fraction * participant_normal(rng)));

@@ -23,11 +23,11 @@
 namespace forearm {
 
 struct ParticipantEmgSettings {
-  double baseline_v = 0.02;         // relaxed muscles
-  double hold_margin_v = 0.01;      // above U_on while a segment drives
-  double burst_rise_s = 0.08;       // U_on → peak
-  double burst_peak_factor = 1.3;   // peak = factor · U_high
-  double noise_fraction = 0.02;     // SD of the multiplicative envelope noise
+  double baseline_v = 0.02;        // relaxed muscles
+  double hold_margin_v = 0.01;     // above U_on while a segment drives
+  double burst_rise_s = 0.08;      // U_on → peak
+  double burst_peak_factor = 1.3;  // peak = factor · U_high
+  double noise_fraction = 0.02;    // SD of the multiplicative envelope noise
 };
 
 enum class EmgMode { kRelax, kDrive, kSwitchBurst };
@@ -48,11 +48,12 @@ struct EmgEnvelopes {
 };
 
 // Envelopes before noise.
-EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& settings, const FourChannelSettings& control,
-                           const EmgCommand& command);
+EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& settings,
+                           const FourChannelSettings& control, const EmgCommand& command);
 // With the multiplicative noise, from the caller's generator.
-EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& settings, const FourChannelSettings& control,
-                           const EmgCommand& command, std::mt19937_64& rng);
+EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& settings,
+                           const FourChannelSettings& control, const EmgCommand& command,
+                           std::mt19937_64& rng);
 
 // Throws std::invalid_argument naming the bad field.
 void validate(const ParticipantEmgSettings& settings);

@@ -90,8 +90,8 @@ std::vector<Field> fields(ParticipantSettings& s) {
 
 // Every object member of the document must be a known parameter, a known section, or one of the
 // top level's descriptive fields; a section must be an object.
-void check_known(const JsonFields& in, const json& obj, const std::string& path, const std::set<std::string>& leaves,
-                 const std::set<std::string>& sections) {
+void check_known(const JsonFields& in, const json& obj, const std::string& path,
+                 const std::set<std::string>& leaves, const std::set<std::string>& sections) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     const std::string full = JsonFields::join(path, it.key().c_str());
     if (leaves.count(full)) continue;  // read and checked field by field
@@ -109,7 +109,8 @@ std::string file_path_of(const std::string& field) {
 
 }  // namespace
 
-ParticipantSettings participant_settings_from_json_text(const std::string& text, const std::string& source) {
+ParticipantSettings participant_settings_from_json_text(const std::string& text,
+                                                        const std::string& source) {
   const JsonFields in(source);
   json doc;
   try {
@@ -122,8 +123,9 @@ ParticipantSettings participant_settings_from_json_text(const std::string& text,
     in.fail("format", std::string("expected \"") + kParticipantFileFormat + "\"");
   const int64_t version = in.integer(doc, "", "version");
   if (version == 1)
-    in.fail("version", "version 1 has no \"groups\" and calibrated emg4 to one population; this build reads " +
-                           std::to_string(kParticipantFileVersion) + " (see data/participant/default.json)");
+    in.fail("version",
+            "version 1 has no \"groups\" and calibrated emg4 to one population; this build reads " +
+                std::to_string(kParticipantFileVersion) + " (see data/participant/default.json)");
   if (version < 1 || version > kParticipantFileVersion)
     in.fail("version", "unsupported version " + std::to_string(version) + " (this build reads " +
                            std::to_string(kParticipantFileVersion) + ")");
@@ -161,7 +163,8 @@ ParticipantSettings participant_settings_from_json_text(const std::string& text,
     const std::string prefix = "participant: ";
     if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
     const auto space = what.find(' ');
-    in.fail(file_path_of(what.substr(0, space)), space == std::string::npos ? "invalid" : what.substr(space + 1));
+    in.fail(file_path_of(what.substr(0, space)),
+            space == std::string::npos ? "invalid" : what.substr(space + 1));
   }
   return s;
 }

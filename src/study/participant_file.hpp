@@ -28,7 +28,8 @@ inline constexpr const char* kParticipantFileFormat = "forearm-participant";
 inline constexpr int kParticipantFileVersion = 2;  // 2: the "groups" section
 
 ParticipantSettings load_participant_settings(const std::string& path);
-ParticipantSettings participant_settings_from_json_text(const std::string& text, const std::string& source_name);
+ParticipantSettings participant_settings_from_json_text(const std::string& text,
+                                                        const std::string& source_name);
 
 // The values alone, in the file's layout and units ({"imu": {"fitts_a_s": 0.55, ...}, ...,
 // "groups": {...}, "group": "able-bodied"}), for session manifests and for comparing settings.

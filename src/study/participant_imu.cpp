@@ -17,7 +17,8 @@ TremorState tremor_begin(const ParticipantTremorSettings& s, std::mt19937_64& rn
   TremorState st;
   for (int axis = 0; axis < 2; ++axis)
     for (int i = 0; i < kTremorComponents; ++i) {
-      st.freq_hz[axis][i] = s.freq_min_hz + (s.freq_max_hz - s.freq_min_hz) * participant_uniform(rng);
+      st.freq_hz[axis][i] =
+          s.freq_min_hz + (s.freq_max_hz - s.freq_min_hz) * participant_uniform(rng);
       st.phase_rad[axis][i] = 2.0 * kPi * participant_uniform(rng);
     }
   return st;
@@ -46,7 +47,7 @@ double tremor_rate_rms(const ParticipantTremorSettings& s, const TremorState& st
 
 ForearmAngles alignment_pose(int step_done) {
   if (step_done == 0) return {0.0, 0.5 * kPi};  // vertical, hand down
-  return {0.0, 0.0};                           // horizontal, pointing forward (neutral)
+  return {0.0, 0.0};                            // horizontal, pointing forward (neutral)
 }
 
 ForearmAngles forearm_move_at(const ForearmMove& m, double t_s) {

@@ -42,7 +42,8 @@ struct TremorState {
 };
 TremorState tremor_begin(const ParticipantTremorSettings& settings, std::mt19937_64& rng);
 // The tremor's (yaw, pitch) at time t; a pure function of t once drawn.
-ForearmAngles tremor_at(const ParticipantTremorSettings& settings, const TremorState& state, double t_s);
+ForearmAngles tremor_at(const ParticipantTremorSettings& settings, const TremorState& state,
+                        double t_s);
 // The RMS of the tremor's angular rate, both axes together (what a gyro sees of it): each
 // sinusoid A·sin(ωt) contributes (A·ω)²/2. 1.4-2.1 deg/s for the default 0.02 deg at 8-12 Hz,
 // under the guided alignment's stillness limit of 3 deg/s.

@@ -10,12 +10,18 @@ namespace forearm {
 
 const char* to_string(ParticipantPhase phase) {
   switch (phase) {
-    case ParticipantPhase::kIdle: return "idle";
-    case ParticipantPhase::kReacting: return "reacting";
-    case ParticipantPhase::kClicking: return "clicking";
-    case ParticipantPhase::kMoving: return "moving";
-    case ParticipantPhase::kVerifying: return "verifying";
-    case ParticipantPhase::kHolding: return "holding";
+    case ParticipantPhase::kIdle:
+      return "idle";
+    case ParticipantPhase::kReacting:
+      return "reacting";
+    case ParticipantPhase::kClicking:
+      return "clicking";
+    case ParticipantPhase::kMoving:
+      return "moving";
+    case ParticipantPhase::kVerifying:
+      return "verifying";
+    case ParticipantPhase::kHolding:
+      return "holding";
   }
   return "?";
 }
@@ -24,19 +30,24 @@ namespace {
 
 Vec2 mask(const Vec2& v, PlanAxis axis) {
   switch (axis) {
-    case PlanAxis::kRotation: return Vec2(v.x(), 0.0);
-    case PlanAxis::kFlexion: return Vec2(0.0, v.y());
-    case PlanAxis::kBoth: break;
+    case PlanAxis::kRotation:
+      return Vec2(v.x(), 0.0);
+    case PlanAxis::kFlexion:
+      return Vec2(0.0, v.y());
+    case PlanAxis::kBoth:
+      break;
   }
   return v;
 }
 
 int sign_of(double x) { return x < 0.0 ? -1 : 1; }
 
-void begin_step(const ParticipantSettings& s, ParticipantState& st, const ParticipantView& v, double t);
+void begin_step(const ParticipantSettings& s, ParticipantState& st, const ParticipantView& v,
+                double t);
 
 // Aim at the centre from the cursor as seen, and lay out the steps (see header).
-void start_plan(const ParticipantSettings& s, ParticipantState& st, const ParticipantView& v, double t) {
+void start_plan(const ParticipantSettings& s, ParticipantState& st, const ParticipantView& v,
+                double t) {
   ++st.plans;
   st.plan.clear();
   st.plan_index = 0;
@@ -56,10 +67,12 @@ void start_plan(const ParticipantSettings& s, ParticipantState& st, const Partic
     const bool emg4 = st.block.device == TacDevice::kEmg4;
     if (rotate) st.plan.push_back({PlanStepKind::kMove, PlanAxis::kRotation, 0.0});
     if (rotate && flex)
-      st.plan.push_back(emg4 ? PlanStep{PlanStepKind::kRelax, PlanAxis::kBoth, st.motor.relax_s}
-                             : PlanStep{PlanStepKind::kPause, PlanAxis::kBoth, st.motor.segment_pause_s});
+      st.plan.push_back(
+          emg4 ? PlanStep{PlanStepKind::kRelax, PlanAxis::kBoth, st.motor.relax_s}
+               : PlanStep{PlanStepKind::kPause, PlanAxis::kBoth, st.motor.segment_pause_s});
     if (flex) {
-      if (emg4) st.plan.push_back({PlanStepKind::kSwitchBurst, PlanAxis::kFlexion, s.emg.burst_rise_s});
+      if (emg4)
+        st.plan.push_back({PlanStepKind::kSwitchBurst, PlanAxis::kFlexion, s.emg.burst_rise_s});
       st.plan.push_back({PlanStepKind::kMove, PlanAxis::kFlexion, 0.0});
     }
     if (st.plan.empty()) st.plan.push_back({PlanStepKind::kMove, PlanAxis::kBoth, 0.0});
@@ -67,7 +80,8 @@ void start_plan(const ParticipantSettings& s, ParticipantState& st, const Partic
   begin_step(s, st, v, t);
 }
 
-void begin_step(const ParticipantSettings& s, ParticipantState& st, const ParticipantView& v, double t) {
+void begin_step(const ParticipantSettings& s, ParticipantState& st, const ParticipantView& v,
+                double t) {
   while (st.plan_index < st.plan.size()) {
     const PlanStep& step = st.plan[st.plan_index];
     st.step_start_s = t;
@@ -86,14 +100,16 @@ void begin_step(const ParticipantSettings& s, ParticipantState& st, const Partic
     }
     const EffectiveMotor& m = st.motor;
     const double n_t = participant_normal(st.rng);
-    double duration = fitts_movement_time_s(m.fitts, distance, 2.0 * v.target.radius) * (1.0 + m.duration_sd * n_t);
+    double duration = fitts_movement_time_s(m.fitts, distance, 2.0 * v.target.radius) *
+                      (1.0 + m.duration_sd * n_t);
     duration = std::max(duration, m.min_duration_s);
     const bool emg4 = st.block.device == TacDevice::kEmg4;
     if (emg4) {
       // Velocity control: the peak speed 1.875·D/T must stay below the fraction of v_max the
       // person allows themselves (above U_high the channel would switch the mode, §3.2).
-      duration = std::max(duration, kMinimumJerkPeakSpeedFactor * distance /
-                                        (s.four_channel.peak_speed_fraction * st.block.v_max_rad_s));
+      duration =
+          std::max(duration, kMinimumJerkPeakSpeedFactor * distance /
+                                 (s.four_channel.peak_speed_fraction * st.block.v_max_rad_s));
     }
     const double n_along = participant_normal(st.rng);
     const double n_across = participant_normal(st.rng);
@@ -113,7 +129,8 @@ void begin_step(const ParticipantSettings& s, ParticipantState& st, const Partic
   st.phase_end_s = t + s.verification_s;
 }
 
-void new_target(ParticipantState& st, const ParticipantSettings& s, const ParticipantView& v, double t) {
+void new_target(ParticipantState& st, const ParticipantSettings& s, const ParticipantView& v,
+                double t) {
   st.have_target = true;
   st.target_key = v.target_key;
   st.phase = ParticipantPhase::kReacting;
@@ -130,10 +147,12 @@ void new_target(ParticipantState& st, const ParticipantSettings& s, const Partic
 
 }  // namespace
 
-ParticipantState participant_begin(const ParticipantSettings& settings, const ParticipantBlock& block,
-                                   uint64_t seed, const Vec2& intent0) {
+ParticipantState participant_begin(const ParticipantSettings& settings,
+                                   const ParticipantBlock& block, uint64_t seed,
+                                   const Vec2& intent0) {
   validate(settings);
-  if (!(block.v_max_rad_s > 0.0)) throw std::invalid_argument("participant: block.v_max_rad_s must be > 0");
+  if (!(block.v_max_rad_s > 0.0))
+    throw std::invalid_argument("participant: block.v_max_rad_s must be > 0");
   ParticipantState st;
   st.block = block;
   st.motor = effective_motor(settings, block.device, block.task, block.day);  // checks the day
@@ -142,8 +161,8 @@ ParticipantState participant_begin(const ParticipantSettings& settings, const Pa
   return st;
 }
 
-ParticipantOutput participant_step(const ParticipantSettings& s, ParticipantState& st, const ParticipantView& v,
-                                   double t) {
+ParticipantOutput participant_step(const ParticipantSettings& s, ParticipantState& st,
+                                   const ParticipantView& v, double t) {
   ParticipantOutput out;
   if (!v.target_shown) {
     st.phase = ParticipantPhase::kIdle;
@@ -206,8 +225,9 @@ ParticipantOutput participant_step(const ParticipantSettings& s, ParticipantStat
         out.emg.mode = EmgMode::kDrive;
         out.emg.joint = step.axis == PlanAxis::kFlexion ? 1 : 0;
         out.emg.direction = st.direction;
-        out.emg.speed_rad_s = std::abs(step.axis == PlanAxis::kFlexion ? out.intent_velocity_rad_s.y()
-                                                                      : out.intent_velocity_rad_s.x());
+        out.emg.speed_rad_s =
+            std::abs(step.axis == PlanAxis::kFlexion ? out.intent_velocity_rad_s.y()
+                                                     : out.intent_velocity_rad_s.x());
         break;
       }
       case PlanStepKind::kSwitchBurst:

@@ -41,17 +41,17 @@ namespace forearm {
 struct ParticipantBlock {
   TacDevice device = TacDevice::kImu;
   TacTask task = TacTask::kCursor;
-  double day = 1.0;                          // training day, for the learning law (≥ 1)
-  double v_max_rad_s = deg_to_rad(90.0);     // four-channel control's v_max the person is adjusted to
+  double day = 1.0;                       // training day, for the learning law (≥ 1)
+  double v_max_rad_s = deg_to_rad(90.0);  // four-channel control's v_max the person is adjusted to
 };
 
 // What the person sees (TASK_STATE and the screen).
 struct ParticipantView {
-  bool target_shown = false;     // a trial is waiting or running
-  int64_t target_key = 0;        // changes with every new target (e.g. its shown utime)
-  TargetCircle target;           // rad
+  bool target_shown = false;         // a trial is waiting or running
+  int64_t target_key = 0;            // changes with every new target (e.g. its shown utime)
+  TargetCircle target;               // rad
   Vec2 setpoint_rad = Vec2::Zero();  // the cursor / the hand as shown
-  bool control_active = false;   // IMU: the control mode is on
+  bool control_active = false;       // IMU: the control mode is on
 };
 
 enum class ParticipantPhase { kIdle, kReacting, kClicking, kMoving, kVerifying, kHolding };
@@ -67,21 +67,21 @@ struct PlanStep {
 
 struct ParticipantState {
   ParticipantBlock block;
-  EffectiveMotor motor;          // settings on the block's day
+  EffectiveMotor motor;  // settings on the block's day
   std::mt19937_64 rng;
   ParticipantPhase phase = ParticipantPhase::kIdle;
   bool have_target = false;
   int64_t target_key = 0;
-  double phase_end_s = 0;        // reacting, clicking, verifying; and the current step's end
-  bool sequential = false;       // this trial's strategy
-  Vec2 intent = Vec2::Zero();    // the hand, in set-point space
+  double phase_end_s = 0;      // reacting, clicking, verifying; and the current step's end
+  bool sequential = false;     // this trial's strategy
+  Vec2 intent = Vec2::Zero();  // the hand, in set-point space
   std::vector<PlanStep> plan;
   size_t plan_index = 0;
   double step_start_s = 0;
-  Submovement movement;          // of the current move step
-  int direction = 1;             // of the current four-channel step
-  int submovements = 0;          // in this trial: primary + corrective
-  int plans = 0;                 // in this trial: 1 + corrections
+  Submovement movement;                      // of the current move step
+  int direction = 1;                         // of the current four-channel step
+  int submovements = 0;                      // in this trial: primary + corrective
+  int plans = 0;                             // in this trial: 1 + corrections
   std::vector<double> movement_durations_s;  // this trial's submovements, for analysis
   std::vector<double> movement_amplitudes;   // the planned (noise-free) amplitudes
 };
@@ -89,14 +89,15 @@ struct ParticipantState {
 struct ParticipantOutput {
   Vec2 intent_rad = Vec2::Zero();
   Vec2 intent_velocity_rad_s = Vec2::Zero();
-  bool click = false;             // press the button now (IMU activation / attempt start)
+  bool click = false;  // press the button now (IMU activation / attempt start)
   ParticipantPhase phase = ParticipantPhase::kIdle;
-  EmgCommand emg;                 // four-channel control
+  EmgCommand emg;  // four-channel control
 };
 
 // Throws std::invalid_argument for bad settings (validate) or day < 1.
-ParticipantState participant_begin(const ParticipantSettings& settings, const ParticipantBlock& block,
-                                   uint64_t seed, const Vec2& intent0 = Vec2::Zero());
+ParticipantState participant_begin(const ParticipantSettings& settings,
+                                   const ParticipantBlock& block, uint64_t seed,
+                                   const Vec2& intent0 = Vec2::Zero());
 
 ParticipantOutput participant_step(const ParticipantSettings& settings, ParticipantState& state,
                                    const ParticipantView& view, double t_s);

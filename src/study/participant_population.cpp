@@ -25,15 +25,17 @@ void scale(DeviceMotorSettings& d, double time, double endpoint) {
 }  // namespace
 
 void validate(const PopulationSpread& s) {
-  for (const auto& [name, v] : {std::pair<const char*, double>{"reaction_time_cv", s.reaction_time_cv},
-                                {"movement_time_cv", s.movement_time_cv},
-                                {"endpoint_cv", s.endpoint_cv}})
+  for (const auto& [name, v] :
+       {std::pair<const char*, double>{"reaction_time_cv", s.reaction_time_cv},
+        {"movement_time_cv", s.movement_time_cv},
+        {"endpoint_cv", s.endpoint_cv}})
     if (!(std::isfinite(v) && v >= 0))
-      throw std::invalid_argument(std::string("population spread: ") + name + " must be finite and >= 0");
+      throw std::invalid_argument(std::string("population spread: ") + name +
+                                  " must be finite and >= 0");
 }
 
-ParticipantSettings individual_participant(const ParticipantSettings& population, const PopulationSpread& spread,
-                                           uint64_t seed) {
+ParticipantSettings individual_participant(const ParticipantSettings& population,
+                                           const PopulationSpread& spread, uint64_t seed) {
   validate(spread);
   std::mt19937_64 rng(participant_seed(seed, 7));
   const double reaction = mean_one_factor(spread.reaction_time_cv, rng);

@@ -99,8 +99,8 @@ struct ParticipantSettings {
   double reaction_time_mean_s = 0.25;
   double reaction_time_sd_s = 0.05;
   double reaction_time_min_s = 0.15;
-  double click_to_move_s = 0.1;      // IMU: from the activation click to the forearm moving
-  double verification_s = 0.2;       // judging the end point before a correction
+  double click_to_move_s = 0.1;  // IMU: from the activation click to the forearm moving
+  double verification_s = 0.2;   // judging the end point before a correction
   DeviceMotorSettings mouse{{0.25, 0.20}, 0.06, 0.04, 0.1, 0.12};
   DeviceMotorSettings imu{{0.55, 0.50}, 0.08, 0.05, 0.1, 0.15};
   DeviceMotorSettings emg4{{0.70, 0.50}, 0.24, 0.0, 0.1, 0.2};
@@ -137,7 +137,7 @@ struct EffectiveMotor {
   double min_duration_s = 0;
   double sequential_probability = 0;  // 1 for four-channel control
   double segment_pause_s = 0;
-  double relax_s = 0;                 // four-channel: relaxing between the joints
+  double relax_s = 0;  // four-channel: relaxing between the joints
 };
 // p(day) = p(1)·day^(−α) (power law of practice). Throws std::invalid_argument for day < 1.
 double power_law_of_practice(double value_day1, double exponent, double day);
@@ -147,6 +147,7 @@ double prior_sessions(const ParticipantSettings& settings, TacDevice device);
 // On `day` of the study the person has day + E sessions of practice with the device: a, b, the
 // end-point SDs and the four-channel relax time follow p(1)·(day + E)^(−α) (relax with the time
 // exponent: it is a motor time like a and b), the mouse's a, b also the group's mouse_time_factor.
-EffectiveMotor effective_motor(const ParticipantSettings& settings, TacDevice device, TacTask task, double day);
+EffectiveMotor effective_motor(const ParticipantSettings& settings, TacDevice device, TacTask task,
+                               double day);
 
 }  // namespace forearm

@@ -53,7 +53,8 @@ class Plant {
           active_ = true;
           activation_ = {q_now, phi_};
         }
-        if (active_) phi_ = orientation_setpoint(s_.orientation, Quat::Identity(), activation_, q_now);
+        if (active_)
+          phi_ = orientation_setpoint(s_.orientation, Quat::Identity(), activation_, q_now);
         return active_;
       }
       case TacDevice::kEmg4: {
@@ -98,13 +99,17 @@ class Plant {
 
 }  // namespace
 
-SimulatedBlock simulate_block(const ParticipantSettings& participant, const StudyPlantSettings& plant_settings,
-                              const TacSchedule& schedule, TacDevice device, double day, uint64_t seed) {
-  if (!(plant_settings.sample_rate_hz > 0.0)) throw std::invalid_argument("study: sample_rate_hz must be > 0");
-  if (!(plant_settings.interval_s >= 0.0)) throw std::invalid_argument("study: interval_s must be >= 0");
+SimulatedBlock simulate_block(const ParticipantSettings& participant,
+                              const StudyPlantSettings& plant_settings, const TacSchedule& schedule,
+                              TacDevice device, double day, uint64_t seed) {
+  if (!(plant_settings.sample_rate_hz > 0.0))
+    throw std::invalid_argument("study: sample_rate_hz must be > 0");
+  if (!(plant_settings.interval_s >= 0.0))
+    throw std::invalid_argument("study: interval_s must be >= 0");
   validate(plant_settings.four_channel);
   if (!(participant.emg.baseline_v < plant_settings.four_channel.u_on_v))
-    throw std::invalid_argument("study: participant emg.baseline_v must be below the control's u_on_v");
+    throw std::invalid_argument(
+        "study: participant emg.baseline_v must be below the control's u_on_v");
   if (device == TacDevice::kMouse && schedule.task == TacTask::kProsthesis)
     throw std::invalid_argument("study: the prosthesis task has no mouse block (Table 5.1)");
 
@@ -118,9 +123,10 @@ SimulatedBlock simulate_block(const ParticipantSettings& participant, const Stud
   pb.day = day;
   pb.v_max_rad_s = plant_settings.four_channel.v_max_rad_s;
   ParticipantState person = participant_begin(participant, pb, participant_seed(seed, 0));
-  Plant plant(participant, plant_settings, device, schedule.task == TacTask::kSingleDof, participant_seed(seed, 1));
-  const TrialConfig config =
-      trial_config(schedule, plant_settings.metrics, /*start_on_first_movement=*/device == TacDevice::kMouse);
+  Plant plant(participant, plant_settings, device, schedule.task == TacTask::kSingleDof,
+              participant_seed(seed, 1));
+  const TrialConfig config = trial_config(schedule, plant_settings.metrics,
+                                          /*start_on_first_movement=*/device == TacDevice::kMouse);
   const double dt = 1.0 / plant_settings.sample_rate_hz;
   // A hard stop well past the timeout, in case a trial never ends.
   const int max_samples = static_cast<int>(std::ceil((schedule.timeout_s + 5.0) / dt));
@@ -151,10 +157,10 @@ SimulatedBlock simulate_block(const ParticipantSettings& participant, const Stud
       if (!trial_finished(trial)) trial_abort(trial, to_utime(t));
       const int index = static_cast<int>(block.records.size());
       for (size_t m = 0; m < person.movement_durations_s.size(); ++m)
-        block.submovements.push_back({index, m == 0, person.movement_amplitudes[m], 2.0 * target.circle.radius,
-                                      person.movement_durations_s[m]});
-      block.records.push_back(
-          make_trial_record(static_cast<int>(r) + 1, static_cast<int>(i) + 1, scheduled, trial, config));
+        block.submovements.push_back({index, m == 0, person.movement_amplitudes[m],
+                                      2.0 * target.circle.radius, person.movement_durations_s[m]});
+      block.records.push_back(make_trial_record(static_cast<int>(r) + 1, static_cast<int>(i) + 1,
+                                                scheduled, trial, config));
       // The interval: no target; the person relaxes and waits.
       ParticipantView idle;
       idle.setpoint_rad = plant.setpoint();
@@ -167,7 +173,8 @@ SimulatedBlock simulate_block(const ParticipantSettings& participant, const Stud
 }
 
 std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& population,
-                                                 const StudyPlantSettings& plant, const GroupStudyDesign& d) {
+                                                 const StudyPlantSettings& plant,
+                                                 const GroupStudyDesign& d) {
   if (d.able_bodied < 0 || d.prosthesis_users < 0 || d.single_dof < 0)
     throw std::invalid_argument("study: group sizes must be >= 0");
   validate(d.spread);
@@ -180,7 +187,8 @@ std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& popu
                            {TacTask::kCursor, TacDevice::kEmg4},
                            {TacTask::kProsthesis, TacDevice::kImu},
                            {TacTask::kProsthesis, TacDevice::kEmg4}};
-  const Block single[] = {{TacTask::kSingleDof, TacDevice::kImu}, {TacTask::kSingleDof, TacDevice::kEmg4}};
+  const Block single[] = {{TacTask::kSingleDof, TacDevice::kImu},
+                          {TacTask::kSingleDof, TacDevice::kEmg4}};
   const TacSchedule cursor = generate_schedule(cursor_preset(d.schedule_seed));
   const TacSchedule prosthesis = generate_schedule(prosthesis_preset(d.schedule_seed + 1));
   const TacSchedule single_dof = generate_schedule(single_dof_preset(d.schedule_seed + 2));
@@ -189,7 +197,8 @@ std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& popu
   };
 
   std::vector<GroupStudyCell> cells;
-  const ParticipantGroup groups[] = {ParticipantGroup::kAbleBodied, ParticipantGroup::kProsthesisUser};
+  const ParticipantGroup groups[] = {ParticipantGroup::kAbleBodied,
+                                     ParticipantGroup::kProsthesisUser};
   for (size_t gi = 0; gi < 2; ++gi) {
     const ParticipantGroup g = groups[gi];
     const int size = g == ParticipantGroup::kAbleBodied ? d.able_bodied : d.prosthesis_users;
@@ -206,9 +215,12 @@ std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& popu
       std::vector<double> means;
       for (int i = 0; i < participants; ++i) {
         const uint64_t person_seed = participant_seed(d.seed, 1000 * gi + uint64_t(i));
-        const ParticipantSettings person = individual_participant(group_population, d.spread, person_seed);
-        const uint64_t block_seed = participant_seed(person_seed, 10 * uint64_t(b.task) + uint64_t(b.device));
-        const SimulatedBlock sb = simulate_block(person, plant, schedule_of(b.task), b.device, day, block_seed);
+        const ParticipantSettings person =
+            individual_participant(group_population, d.spread, person_seed);
+        const uint64_t block_seed =
+            participant_seed(person_seed, 10 * uint64_t(b.task) + uint64_t(b.device));
+        const SimulatedBlock sb =
+            simulate_block(person, plant, schedule_of(b.task), b.device, day, block_seed);
         means.push_back(sb.summary.mean_completion_time_s);
         c.pe_mean += sb.summary.mean_path_efficiency / participants;
         c.completion += sb.summary.completion_rate / participants;
@@ -227,8 +239,8 @@ std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& popu
   return cells;
 }
 
-const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTask task, TacDevice device,
-                                ParticipantGroup group) {
+const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTask task,
+                                TacDevice device, ParticipantGroup group) {
   for (const GroupStudyCell& c : cells)
     if (c.task == task && c.device == device && c.group == group) return &c;
   return nullptr;

@@ -33,8 +33,8 @@
 namespace forearm {
 
 struct StudyPlantSettings {
-  double sample_rate_hz = 100.0;   // set-points (and the person's steps) per second
-  double interval_s = 0.5;         // between trials, as TacRunnerSettings::interval_s
+  double sample_rate_hz = 100.0;  // set-points (and the person's steps) per second
+  double interval_s = 0.5;        // between trials, as TacRunnerSettings::interval_s
   FourChannelSettings four_channel;
   OrientationControlSettings orientation;  // gain k = 5, joint limits
   MetricsSettings metrics;
@@ -60,18 +60,20 @@ struct SimulatedBlock {
 
 // Throws std::invalid_argument for bad settings or a mouse block of the prosthesis task (not a
 // device of that task, Table 5.1).
-SimulatedBlock simulate_block(const ParticipantSettings& participant, const StudyPlantSettings& plant,
-                              const TacSchedule& schedule, TacDevice device, double day, uint64_t seed);
+SimulatedBlock simulate_block(const ParticipantSettings& participant,
+                              const StudyPlantSettings& plant, const TacSchedule& schedule,
+                              TacDevice device, double day, uint64_t seed);
 
 struct GroupStudyDesign {
-  int able_bodied = 12;       // §5.5.1
-  int prosthesis_users = 5;   // §5.5.1
-  int single_dof = 4;         // §5.5.2 (able-bodied only in the thesis); per group here, 0 to skip
+  int able_bodied = 12;      // §5.5.1
+  int prosthesis_users = 5;  // §5.5.1
+  int single_dof = 4;        // §5.5.2 (able-bodied only in the thesis); per group here, 0 to skip
   double two_dof_day = 1.0;
   double single_dof_day = 2.0;
-  uint64_t schedule_seed = 1; // the target lists (the same for every device and participant)
-  uint64_t seed = 1000;       // the participants: group g's person i is participant_seed(seed, 1000·g + i)
-  PopulationSpread spread;    // between participants (all zero: everyone the population mean)
+  uint64_t schedule_seed = 1;  // the target lists (the same for every device and participant)
+  uint64_t seed =
+      1000;  // the participants: group g's person i is participant_seed(seed, 1000·g + i)
+  PopulationSpread spread;  // between participants (all zero: everyone the population mean)
 };
 
 struct GroupStudyCell {
@@ -80,17 +82,18 @@ struct GroupStudyCell {
   ParticipantGroup group = ParticipantGroup::kAbleBodied;
   double day = 1;
   int participants = 0;
-  double ct_mean_s = 0;      // mean of the participants' mean completion times
-  double ct_sd_s = 0;        // SD of those means (between participants)
-  double pe_mean = 0;        // mean of the participants' mean path efficiencies
-  double completion = 0;     // mean completion rate
+  double ct_mean_s = 0;   // mean of the participants' mean completion times
+  double ct_sd_s = 0;     // SD of those means (between participants)
+  double pe_mean = 0;     // mean of the participants' mean path efficiencies
+  double completion = 0;  // mean completion rate
 };
 
 // Throws std::invalid_argument for a negative group size (and what simulate_block throws).
 std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& population,
-                                                 const StudyPlantSettings& plant, const GroupStudyDesign& design);
+                                                 const StudyPlantSettings& plant,
+                                                 const GroupStudyDesign& design);
 // The cell, or nullptr.
-const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTask task, TacDevice device,
-                                ParticipantGroup group);
+const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTask task,
+                                TacDevice device, ParticipantGroup group);
 
 }  // namespace forearm

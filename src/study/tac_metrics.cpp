@@ -30,7 +30,8 @@ double entry_crossing(const Vec2& a, const Vec2& b, const TargetCircle& target) 
   const double dd = d.squaredNorm();
   if (dd == 0) return 0;
   const double fd = f.dot(d);
-  const double disc = std::max(0.0, fd * fd - dd * (f.squaredNorm() - target.radius * target.radius));
+  const double disc =
+      std::max(0.0, fd * fd - dd * (f.squaredNorm() - target.radius * target.radius));
   return std::clamp((-fd - std::sqrt(disc)) / dd, 0.0, 1.0);
 }
 
@@ -115,7 +116,8 @@ TrialMetrics trial_metrics(const Trajectory& t, int64_t start_index, const Targe
   return m;
 }
 
-ThroughputTrial throughput_trial(const Trajectory& t, const TargetCircle& target, const TrialMetrics& m) {
+ThroughputTrial throughput_trial(const Trajectory& t, const TargetCircle& target,
+                                 const TrialMetrics& m) {
   ThroughputTrial out;
   out.target = target;
   out.movement_time_s = m.completion_time_s;
@@ -169,29 +171,38 @@ json metrics_definition(const MetricsSettings& settings) {
   return {
       {"version", kTacMetricsVersion},
       {"units", "angles in rad in trajectories, deg where the name says _deg; times in s"},
-      {"inside", "|phi - centre| <= radius (Euclidean in (phi1, phi2); the prosthesis tolerance is a radius)"},
+      {"inside",
+       "|phi - centre| <= radius (Euclidean in (phi1, phi2); the prosthesis tolerance is a "
+       "radius)"},
       {"first_movement",
-       {{"rule", "first sample from the attempt start whose distance from home (the first trajectory "
-                 "sample: the set-point when the target was shown) is >= threshold_deg, or the first "
-                 "sample inside the target if earlier"},
+       {{"rule",
+         "first sample from the attempt start whose distance from home (the first trajectory "
+         "sample: the set-point when the target was shown) is >= threshold_deg, or the first "
+         "sample inside the target if earlier"},
         {"threshold_deg", settings.first_movement_deg}}},
-      {"final_entry", "last sample inside the target whose previous sample was outside (or the "
-                      "attempt-start sample if inside)"},
-      {"completion_time_s", "eq. 5.23: t(final entry s1) - t(first movement s0), sample times; dwell excluded; "
-                            "successful trials only"},
-      {"path_efficiency", "eq. 5.22: shortest / travelled; shortest = max(0, |phi(s0) - centre| - radius) "
-                          "(ends at the target edge); travelled = polyline from s0 to the edge crossing of "
-                          "the segment entering s1; successful trials only"},
-      {"overshoots", "exits (inside -> outside) after the attempt start, i.e. exits before the dwell completed"},
+      {"final_entry",
+       "last sample inside the target whose previous sample was outside (or the "
+       "attempt-start sample if inside)"},
+      {"completion_time_s",
+       "eq. 5.23: t(final entry s1) - t(first movement s0), sample times; dwell excluded; "
+       "successful trials only"},
+      {"path_efficiency",
+       "eq. 5.22: shortest / travelled; shortest = max(0, |phi(s0) - centre| - radius) "
+       "(ends at the target edge); travelled = polyline from s0 to the edge crossing of "
+       "the segment entering s1; successful trials only"},
+      {"overshoots",
+       "exits (inside -> outside) after the attempt start, i.e. exits before the dwell completed"},
       {"overshoot_rate", "total overshoots / trials (aborted trials not counted)"},
       {"completion_rate", "successful trials / trials (aborted trials not counted)"},
       {"throughput",
        {{"standard", "ISO 9241-9, per run, over its successful trials; MT = completion_time_s"},
-        {"nominal", "ID_i = log2(D_i / W_i + 1), D_i = |centre - phi(home)|, W_i = 2 radius; "
-                    "TP = mean(ID) / mean(MT)"},
-        {"effective", "axis u_i = (centre - phi(home)) / D_i; dx_i = (phi(dwell end) - centre) . u_i; "
-                      "We = 4.133 * SD(dx) (n - 1); De = mean((phi(dwell end) - phi(home)) . u_i); "
-                      "IDe = log2(De / We + 1); TPe = IDe / mean(MT); needs >= 2 trials"},
+        {"nominal",
+         "ID_i = log2(D_i / W_i + 1), D_i = |centre - phi(home)|, W_i = 2 radius; "
+         "TP = mean(ID) / mean(MT)"},
+        {"effective",
+         "axis u_i = (centre - phi(home)) / D_i; dx_i = (phi(dwell end) - centre) . u_i; "
+         "We = 4.133 * SD(dx) (n - 1); De = mean((phi(dwell end) - phi(home)) . u_i); "
+         "IDe = log2(De / We + 1); TPe = IDe / mean(MT); needs >= 2 trials"},
         {"effective_width_factor", kEffectiveWidthFactor}}},
       {"undefined", "NaN in memory, null in JSON, empty in CSV"},
   };

@@ -47,7 +47,7 @@ inline constexpr const char* kTacMetricsVersion = "forearm-tac-metrics/1";
 inline constexpr double kEffectiveWidthFactor = 4.133;
 
 struct TrajectorySample {
-  int64_t utime = 0;           // host µs of the set-point
+  int64_t utime = 0;            // host µs of the set-point
   Vec2 phi_rad = Vec2::Zero();  // (φ1, φ2)
 };
 using Trajectory = std::vector<TrajectorySample>;
@@ -68,7 +68,8 @@ bool moved(const MetricsSettings& settings, const Vec2& home, const Vec2& phi);
 // Indices into the trajectory, from start_index (the attempt-start sample) on; -1 when absent.
 int64_t first_movement_index(const Trajectory& trajectory, int64_t start_index,
                              const TargetCircle& target, const MetricsSettings& settings);
-int64_t final_entry_index(const Trajectory& trajectory, int64_t start_index, const TargetCircle& target);
+int64_t final_entry_index(const Trajectory& trajectory, int64_t start_index,
+                          const TargetCircle& target);
 int overshoot_count(const Trajectory& trajectory, int64_t start_index, const TargetCircle& target);
 
 // CT in s between samples s0 and s1 (eq. 5.23); NaN if either is −1.
@@ -76,9 +77,11 @@ double completion_time_s(const Trajectory& trajectory, int64_t s0, int64_t s1);
 // max(0, |φ(s0) − c| − r).
 double shortest_path(const Trajectory& trajectory, int64_t s0, const TargetCircle& target);
 // Polyline s0 → edge crossing into s1 (see above); 0 when s0 == s1.
-double travelled_path(const Trajectory& trajectory, int64_t s0, int64_t s1, const TargetCircle& target);
+double travelled_path(const Trajectory& trajectory, int64_t s0, int64_t s1,
+                      const TargetCircle& target);
 // shortest / travelled (eq. 5.22); NaN when the travelled path is 0 or an index is −1.
-double path_efficiency(const Trajectory& trajectory, int64_t s0, int64_t s1, const TargetCircle& target);
+double path_efficiency(const Trajectory& trajectory, int64_t s0, int64_t s1,
+                       const TargetCircle& target);
 
 // Everything one trial gives. CT, PE, s1 only for a successful trial (NaN / −1 otherwise).
 struct TrialMetrics {
@@ -90,24 +93,25 @@ struct TrialMetrics {
   double travelled = NAN;
   int overshoots = 0;
 };
-TrialMetrics trial_metrics(const Trajectory& trajectory, int64_t start_index, const TargetCircle& target,
-                           bool success, const MetricsSettings& settings);
+TrialMetrics trial_metrics(const Trajectory& trajectory, int64_t start_index,
+                           const TargetCircle& target, bool success,
+                           const MetricsSettings& settings);
 
 // One successful trial as throughput sees it.
 struct ThroughputTrial {
-  Vec2 home = Vec2::Zero();   // set-point when the target was shown
-  Vec2 end = Vec2::Zero();    // set-point at dwell completion
+  Vec2 home = Vec2::Zero();  // set-point when the target was shown
+  Vec2 end = Vec2::Zero();   // set-point at dwell completion
   TargetCircle target;
   double movement_time_s = NAN;  // CT
 };
 struct Throughput {
   int trials = 0;
-  double id_nominal_bits = NAN;      // mean ID_i
-  double throughput_nominal = NAN;   // bit/s
-  double we = NAN;                   // effective width
-  double de = NAN;                   // effective distance
+  double id_nominal_bits = NAN;     // mean ID_i
+  double throughput_nominal = NAN;  // bit/s
+  double we = NAN;                  // effective width
+  double de = NAN;                  // effective distance
   double id_effective_bits = NAN;
-  double throughput_effective = NAN; // bit/s; needs ≥ 2 trials
+  double throughput_effective = NAN;  // bit/s; needs ≥ 2 trials
   double mean_movement_time_s = NAN;
 };
 // A successful trial's entry: home = first sample, end = last sample (the dwell-completing one).

@@ -110,18 +110,19 @@ const char* kCsvHeader =
 std::string trial_csv(const TacTrialRecord& r, const TacSessionInfo& info, TacTask task,
                       const std::string& schedule_id) {
   std::ostringstream o;
-  o << csv_field(info.session_id) << ',' << csv_field(info.participant_id) << ',' << csv_field(info.group)
-    << ',' << csv_field(info.device) << ',' << to_string(task) << ',' << schedule_id << ',' << r.run << ','
-    << r.trial << ',' << to_string(r.target.kind) << ',' << fmt_double(r.target.centre_deg.x()) << ','
-    << fmt_double(r.target.centre_deg.y()) << ',' << fmt_double(r.target.radius_deg) << ','
-    << fmt_double(r.target.start_deg.x()) << ',' << fmt_double(r.target.start_deg.y()) << ','
-    << to_string(r.outcome) << ',' << fmt_double(r.metrics.completion_time_s) << ','
-    << fmt_double(r.metrics.path_efficiency) << ',' << r.metrics.overshoots << ','
-    << fmt_double(r.metrics.shortest) << ',' << fmt_double(r.metrics.travelled) << ','
-    << fmt_double(event_time_s(r, TrialEventType::kStart)) << ','
-    << fmt_double(event_time_s(r, TrialEventType::kFirstMovement)) << ',' << fmt_double(final_entry_time_s(r)) << ','
-    << fmt_double(end_time_s(r)) << ',' << r.shown_utime << ',' << r.trajectory.size() << ','
-    << trajectory_file_name(r.run, r.trial) << ',' << kTacMetricsVersion << '\n';
+  o << csv_field(info.session_id) << ',' << csv_field(info.participant_id) << ','
+    << csv_field(info.group) << ',' << csv_field(info.device) << ',' << to_string(task) << ','
+    << schedule_id << ',' << r.run << ',' << r.trial << ',' << to_string(r.target.kind) << ','
+    << fmt_double(r.target.centre_deg.x()) << ',' << fmt_double(r.target.centre_deg.y()) << ','
+    << fmt_double(r.target.radius_deg) << ',' << fmt_double(r.target.start_deg.x()) << ','
+    << fmt_double(r.target.start_deg.y()) << ',' << to_string(r.outcome) << ','
+    << fmt_double(r.metrics.completion_time_s) << ',' << fmt_double(r.metrics.path_efficiency)
+    << ',' << r.metrics.overshoots << ',' << fmt_double(r.metrics.shortest) << ','
+    << fmt_double(r.metrics.travelled) << ',' << fmt_double(event_time_s(r, TrialEventType::kStart))
+    << ',' << fmt_double(event_time_s(r, TrialEventType::kFirstMovement)) << ','
+    << fmt_double(final_entry_time_s(r)) << ',' << fmt_double(end_time_s(r)) << ',' << r.shown_utime
+    << ',' << r.trajectory.size() << ',' << trajectory_file_name(r.run, r.trial) << ','
+    << kTacMetricsVersion << '\n';
   return o.str();
 }
 
@@ -155,7 +156,8 @@ void write_trajectory(const std::string& path, const Trajectory& t) {
   out << "utime,phi1_rad,phi2_rad\n";
   char buf[96];
   for (const TrajectorySample& s : t) {
-    std::snprintf(buf, sizeof buf, "%" PRId64 ",%.17g,%.17g\n", s.utime, s.phi_rad.x(), s.phi_rad.y());
+    std::snprintf(buf, sizeof buf, "%" PRId64 ",%.17g,%.17g\n", s.utime, s.phi_rad.x(),
+                  s.phi_rad.y());
     out << buf;
   }
   flush_or_throw(out, path);
@@ -174,8 +176,8 @@ Trajectory read_trajectory(const std::string& path) {
     int consumed = 0;
     if (std::sscanf(line.c_str(), "%" SCNd64 ",%lf,%lf%n", &s.utime, &x, &y, &consumed) != 3 ||
         consumed != static_cast<int>(line.size()))
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected utime,phi1_rad,phi2_rad, got \"" +
-                               line + "\"");
+      throw std::runtime_error(path + ":" + std::to_string(n) +
+                               ": expected utime,phi1_rad,phi2_rad, got \"" + line + "\"");
     s.phi_rad = Vec2(x, y);
     t.push_back(s);
   }
@@ -191,10 +193,14 @@ TacTrialRecord read_trial(const JsonFields& r, const json& j) {
   t.target.radius_deg = r.positive(j, "", "radius_deg");
   t.target.start_deg = r.vec2(j, "", "start_deg");
   const std::string outcome = r.string(j, "", "outcome");
-  if (outcome == "success") t.outcome = TrialPhase::kSuccess;
-  else if (outcome == "timeout") t.outcome = TrialPhase::kTimeout;
-  else if (outcome == "aborted") t.outcome = TrialPhase::kAborted;
-  else r.fail("outcome", "\"" + outcome + "\" is not success, timeout or aborted");
+  if (outcome == "success")
+    t.outcome = TrialPhase::kSuccess;
+  else if (outcome == "timeout")
+    t.outcome = TrialPhase::kTimeout;
+  else if (outcome == "aborted")
+    t.outcome = TrialPhase::kAborted;
+  else
+    r.fail("outcome", "\"" + outcome + "\" is not success, timeout or aborted");
   t.metrics.completion_time_s = r.number_or_nan(j, "", "completion_time_s");
   t.metrics.path_efficiency = r.number_or_nan(j, "", "path_efficiency");
   t.metrics.overshoots = static_cast<int>(r.integer(j, "", "overshoots"));
@@ -207,7 +213,8 @@ TacTrialRecord read_trial(const JsonFields& r, const json& j) {
   for (size_t i = 0; i < events.size(); ++i) {
     const std::string p = JsonFields::index("events", i);
     TrialEvent e;
-    e.type = r.parsed(p + ".type", [&] { return parse_trial_event_type(r.string(events[i], p, "type")); });
+    e.type = r.parsed(p + ".type",
+                      [&] { return parse_trial_event_type(r.string(events[i], p, "type")); });
     e.utime = r.integer(events[i], p, "utime");
     e.sample = r.integer(events[i], p, "sample");
     e.phi_rad = r.vec2(events[i], p, "phi_rad");
@@ -222,7 +229,9 @@ const TrialEvent* find_event(const TacTrialRecord& r, TrialEventType type) {
   return nullptr;
 }
 
-bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0; }
+bool same(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 }  // namespace
 
@@ -234,13 +243,18 @@ std::string trajectory_file_name(int run, int trial) {
 
 TacResultsWriter::TacResultsWriter(const std::string& dir, const TacSessionInfo& info,
                                    const TacSchedule& schedule, const MetricsSettings& metrics)
-    : dir_(dir), info_(info), schedule_id_(schedule_id(schedule)), task_(schedule.task), metrics_(metrics) {
+    : dir_(dir),
+      info_(info),
+      schedule_id_(schedule_id(schedule)),
+      task_(schedule.task),
+      metrics_(metrics) {
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "trajectories", ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the session folder: " + ec.message());
   const std::string jsonl_path = dir + "/trials.jsonl";
   if (fs::exists(jsonl_path))
-    throw std::runtime_error(jsonl_path + ": already exists; results are never overwritten (use a new folder)");
+    throw std::runtime_error(jsonl_path +
+                             ": already exists; results are never overwritten (use a new folder)");
 
   save_schedule(schedule, dir + "/schedule.json");
   const json definition = metrics_definition(metrics);
@@ -260,7 +274,8 @@ TacResultsWriter::TacResultsWriter(const std::string& dir, const TacSessionInfo&
 
   const std::string csv_path = dir + "/trials.csv";
   csv_ = open_or_throw(csv_path);
-  csv_ << "# " << kFormatName << ' ' << kTacResultsVersion << "; metrics: " << definition.dump() << '\n'
+  csv_ << "# " << kFormatName << ' ' << kTacResultsVersion << "; metrics: " << definition.dump()
+       << '\n'
        << kCsvHeader << '\n';
   flush_or_throw(csv_, csv_path);
   write_summary();
@@ -281,14 +296,10 @@ void TacResultsWriter::append(const TacTrialRecord& record) {
 void TacResultsWriter::write_summary() {
   json runs = json::array();
   for (const RunSummary& s : summarize_runs(records_)) runs.push_back(summary_json(s));
-  const json j = {{"format", "forearm-tac-summary"},
-                  {"version", kTacResultsVersion},
-                  {"session", session_json(info_)},
-                  {"task", to_string(task_)},
-                  {"schedule_id", schedule_id_},
-                  {"metrics_version", kTacMetricsVersion},
-                  {"note", "run 0 is all runs together"},
-                  {"runs", runs}};
+  const json j = {{"format", "forearm-tac-summary"},      {"version", kTacResultsVersion},
+                  {"session", session_json(info_)},       {"task", to_string(task_)},
+                  {"schedule_id", schedule_id_},          {"metrics_version", kTacMetricsVersion},
+                  {"note", "run 0 is all runs together"}, {"runs", runs}};
   // Write-then-rename: a crash leaves the previous summary, never half of one.
   const std::string path = dir_ + "/summary.json";
   write_file(path + ".tmp", j.dump(1) + "\n");
@@ -313,7 +324,8 @@ TacSessionData read_tac_session(const std::string& dir) {
     const std::string where = path + ":" + std::to_string(n);
     if (nl == std::string::npos) {
       // A line without its newline is one the writer did not finish (killed mid-write).
-      out.warnings.push_back(where + ": incomplete last line skipped (the session ended while writing it)");
+      out.warnings.push_back(where +
+                             ": incomplete last line skipped (the session ended while writing it)");
       break;
     }
     const std::string line = all.substr(pos, nl - pos);
@@ -327,8 +339,10 @@ TacSessionData read_tac_session(const std::string& dir) {
     }
     const std::string type = r.string(j, "", "type");
     if (n == 1) {
-      if (type != "session") r.fail("type", "the first line must be the session header, got \"" + type + "\"");
-      if (r.string(j, "", "format") != kFormatName) r.fail("format", std::string("expected ") + kFormatName);
+      if (type != "session")
+        r.fail("type", "the first line must be the session header, got \"" + type + "\"");
+      if (r.string(j, "", "format") != kFormatName)
+        r.fail("format", std::string("expected ") + kFormatName);
       const int64_t version = r.integer(j, "", "version");
       if (version < 1 || version > kTacResultsVersion)
         r.fail("version", std::to_string(version) + " is not supported (this build reads 1.." +
@@ -340,7 +354,8 @@ TacSessionData read_tac_session(const std::string& dir) {
       out.info.device = r.string(s, "session", "device");
       const std::string id = r.string(j, "", "schedule_id");
       if (id != schedule_id(out.schedule))
-        r.fail("schedule_id", id + " is not the id of schedule.json (" + schedule_id(out.schedule) + ")");
+        r.fail("schedule_id",
+               id + " is not the id of schedule.json (" + schedule_id(out.schedule) + ")");
       const json& m = r.member(j, "", "metrics");
       out.metrics_version = r.string(m, "metrics", "version");
       out.metrics.first_movement_deg = r.number(r.member(m, "metrics", "first_movement"),
@@ -352,7 +367,8 @@ TacSessionData read_tac_session(const std::string& dir) {
     t.trajectory = read_trajectory(dir + "/" + trajectory_file_name(t.run, t.trial));
     if (static_cast<int64_t>(t.trajectory.size()) != r.integer(j, "", "samples"))
       r.fail("samples", "the line says " + std::to_string(r.integer(j, "", "samples")) + " but " +
-                            trajectory_file_name(t.run, t.trial) + " has " + std::to_string(t.trajectory.size()));
+                            trajectory_file_name(t.run, t.trial) + " has " +
+                            std::to_string(t.trajectory.size()));
     out.trials.push_back(std::move(t));
   }
   if (out.metrics_version.empty()) throw std::runtime_error(path + ": no session header");
@@ -363,13 +379,15 @@ std::vector<TacTrialRecord> recompute_tac_session(const TacSessionData& session)
   std::vector<TacTrialRecord> out;
   const TrialConfig config = trial_config(session.schedule, session.metrics);
   for (const TacTrialRecord& rec : session.trials) {
-    const std::string name = "run " + std::to_string(rec.run) + " trial " + std::to_string(rec.trial);
+    const std::string name =
+        "run " + std::to_string(rec.run) + " trial " + std::to_string(rec.trial);
     if (rec.run < 1 || rec.run > static_cast<int>(session.schedule.runs.size()) || rec.trial < 1 ||
         rec.trial > static_cast<int>(session.schedule.runs[rec.run - 1].targets.size()))
       throw std::runtime_error(name + ": not in the schedule");
     const ScheduledTarget& scheduled = session.schedule.runs[rec.run - 1].targets[rec.trial - 1];
     if (scheduled.kind != rec.target.kind || scheduled.centre_deg != rec.target.centre_deg ||
-        scheduled.radius_deg != rec.target.radius_deg || scheduled.start_deg != rec.target.start_deg)
+        scheduled.radius_deg != rec.target.radius_deg ||
+        scheduled.start_deg != rec.target.start_deg)
       throw std::runtime_error(name + ": its target differs from the schedule's");
     const TrialTarget target = trial_target(scheduled);
 
@@ -382,8 +400,10 @@ std::vector<TacTrialRecord> recompute_tac_session(const TacSessionData& session)
       in.start = start && start->sample == static_cast<int64_t>(i);
       trial_step(st, target, config, in);
     }
-    if (const TrialEvent* abort = find_event(rec, TrialEventType::kAborted)) trial_abort(st, abort->utime);
-    if (!trial_finished(st)) throw std::runtime_error(name + ": its trajectory does not end the trial");
+    if (const TrialEvent* abort = find_event(rec, TrialEventType::kAborted))
+      trial_abort(st, abort->utime);
+    if (!trial_finished(st))
+      throw std::runtime_error(name + ": its trajectory does not end the trial");
     out.push_back(make_trial_record(rec.run, rec.trial, scheduled, st, config));
   }
   return out;
@@ -391,7 +411,8 @@ std::vector<TacTrialRecord> recompute_tac_session(const TacSessionData& session)
 
 std::vector<std::string> compare_trial_records(const TacTrialRecord& a, const TacTrialRecord& b) {
   std::vector<std::string> d;
-  const std::string name = "run " + std::to_string(a.run) + " trial " + std::to_string(a.trial) + ": ";
+  const std::string name =
+      "run " + std::to_string(a.run) + " trial " + std::to_string(a.trial) + ": ";
   auto num = [&](const char* field, double x, double y) {
     if (!same(x, y)) d.push_back(name + field + " " + fmt_double(x) + " != " + fmt_double(y));
   };
@@ -410,13 +431,14 @@ std::vector<std::string> compare_trial_records(const TacTrialRecord& a, const Ta
   integer("overshoots", a.metrics.overshoots, b.metrics.overshoots);
   integer("s0", a.metrics.s0, b.metrics.s0);
   integer("s1", a.metrics.s1, b.metrics.s1);
-  integer("samples", static_cast<int64_t>(a.trajectory.size()), static_cast<int64_t>(b.trajectory.size()));
+  integer("samples", static_cast<int64_t>(a.trajectory.size()),
+          static_cast<int64_t>(b.trajectory.size()));
   integer("events", static_cast<int64_t>(a.events.size()), static_cast<int64_t>(b.events.size()));
   for (size_t i = 0; i < std::min(a.events.size(), b.events.size()); ++i) {
     const TrialEvent& x = a.events[i];
     const TrialEvent& y = b.events[i];
-    if (x.type != y.type || x.utime != y.utime || x.sample != y.sample || !same(x.phi_rad.x(), y.phi_rad.x()) ||
-        !same(x.phi_rad.y(), y.phi_rad.y()))
+    if (x.type != y.type || x.utime != y.utime || x.sample != y.sample ||
+        !same(x.phi_rad.x(), y.phi_rad.x()) || !same(x.phi_rad.y(), y.phi_rad.y()))
       d.push_back(name + "event " + std::to_string(i) + " (" + to_string(x.type) + ") differs");
   }
   return d;

@@ -32,8 +32,8 @@ inline constexpr int kTacResultsVersion = 1;
 struct TacSessionInfo {
   std::string session_id;
   std::string participant_id;
-  std::string group;     // e.g. "able-bodied", "prosthesis user"
-  std::string device;    // "imu", "emg4", "mouse"
+  std::string group;   // e.g. "able-bodied", "prosthesis user"
+  std::string device;  // "imu", "emg4", "mouse"
 };
 
 // "trajectories/run1_trial03.csv"
@@ -74,8 +74,8 @@ struct TacSessionData {
   TacSchedule schedule;
   MetricsSettings metrics;
   std::string metrics_version;
-  std::vector<TacTrialRecord> trials;   // as written (metrics as stored, not recomputed)
-  std::vector<std::string> warnings;    // e.g. a torn last line
+  std::vector<TacTrialRecord> trials;  // as written (metrics as stored, not recomputed)
+  std::vector<std::string> warnings;   // e.g. a torn last line
 };
 
 // Reads a session folder. Throws std::runtime_error "<file>:<line>: <field>: <what>" for

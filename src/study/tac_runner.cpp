@@ -13,9 +13,12 @@ int64_t to_us(double s) { return std::llround(s * 1e6); }
 
 const char* to_string(TacDevice device) {
   switch (device) {
-    case TacDevice::kImu: return "imu";
-    case TacDevice::kEmg4: return "emg4";
-    case TacDevice::kMouse: return "mouse";
+    case TacDevice::kImu:
+      return "imu";
+    case TacDevice::kEmg4:
+      return "emg4";
+    case TacDevice::kMouse:
+      return "mouse";
   }
   return "?";
 }
@@ -28,13 +31,20 @@ TacDevice parse_tac_device(const std::string& name) {
 
 const char* to_string(RunnerPhase phase) {
   switch (phase) {
-    case RunnerPhase::kIdle: return "idle";
-    case RunnerPhase::kPreparing: return "preparing";
-    case RunnerPhase::kTrial: return "trial";
-    case RunnerPhase::kInterval: return "interval";
-    case RunnerPhase::kBreakBetweenRuns: return "break";
-    case RunnerPhase::kPaused: return "paused";
-    case RunnerPhase::kDone: return "done";
+    case RunnerPhase::kIdle:
+      return "idle";
+    case RunnerPhase::kPreparing:
+      return "preparing";
+    case RunnerPhase::kTrial:
+      return "trial";
+    case RunnerPhase::kInterval:
+      return "interval";
+    case RunnerPhase::kBreakBetweenRuns:
+      return "break";
+    case RunnerPhase::kPaused:
+      return "paused";
+    case RunnerPhase::kDone:
+      return "done";
   }
   return "?";
 }
@@ -68,9 +78,10 @@ TacRunner::TacRunner(TacSchedule schedule, TacRunnerSettings settings)
   if (schedule_.runs.empty()) throw std::invalid_argument("the schedule has no runs");
   for (size_t r = 0; r < schedule_.runs.size(); ++r)
     if (schedule_.runs[r].targets.empty())
-      throw std::invalid_argument("the schedule's run " + std::to_string(r + 1) + " has no targets");
-  config_ = forearm::trial_config(schedule_, settings_.metrics,
-                                  settings_.device == TacDevice::kMouse);
+      throw std::invalid_argument("the schedule's run " + std::to_string(r + 1) +
+                                  " has no targets");
+  config_ =
+      forearm::trial_config(schedule_, settings_.metrics, settings_.device == TacDevice::kMouse);
 }
 
 const ScheduledTarget& TacRunner::current_target() const {
@@ -112,8 +123,10 @@ RunnerActions TacRunner::pause(int64_t utime) {
       }
       break;
     case RunnerPhase::kPreparing:
-    case RunnerPhase::kBreakBetweenRuns: break;  // the same target comes on resume
-    default: return {};
+    case RunnerPhase::kBreakBetweenRuns:
+      break;  // the same target comes on resume
+    default:
+      return {};
   }
   phase_ = RunnerPhase::kPaused;
   phase_since_utime_ = utime;
@@ -163,15 +176,19 @@ RunnerActions TacRunner::show_target(int64_t utime) {
 
 bool TacRunner::attempt_started(const RunnerSetpoint& sp) const {
   switch (settings_.device) {
-    case TacDevice::kImu: return sp.active;
-    case TacDevice::kEmg4: return sp.active && sp.velocity_rad_s.squaredNorm() > 0.0;
-    case TacDevice::kMouse: return false;  // the first movement, by the trial's own rule
+    case TacDevice::kImu:
+      return sp.active;
+    case TacDevice::kEmg4:
+      return sp.active && sp.velocity_rad_s.squaredNorm() > 0.0;
+    case TacDevice::kMouse:
+      return false;  // the first movement, by the trial's own rule
   }
   return false;
 }
 
 RunnerActions TacRunner::on_setpoint(const RunnerSetpoint& sp) {
-  if (!sp.phi_rad.allFinite()) return {};  // the tracker never sends these; a bad peer must not count
+  if (!sp.phi_rad.allFinite())
+    return {};  // the tracker never sends these; a bad peer must not count
   have_setpoint_ = true;
   last_setpoint_ = sp;
   if (phase_ == RunnerPhase::kPreparing) {
@@ -265,7 +282,8 @@ RunnerActions TacRunner::tick(int64_t utime) {
     case RunnerPhase::kBreakBetweenRuns:
       if (settings_.break_s >= 0 && since >= to_us(settings_.break_s)) return begin_target(utime);
       return {};
-    default: return {};
+    default:
+      return {};
   }
 }
 
@@ -288,23 +306,35 @@ RunnerView TacRunner::view(int64_t utime) const {
   }
   const double since_s = double(utime - phase_since_utime_) * 1e-6;
   switch (phase_) {
-    case RunnerPhase::kIdle: v.message = "waiting for the operator to start"; break;
-    case RunnerPhase::kPreparing: v.message = "moving to the start configuration"; break;
+    case RunnerPhase::kIdle:
+      v.message = "waiting for the operator to start";
+      break;
+    case RunnerPhase::kPreparing:
+      v.message = "moving to the start configuration";
+      break;
     case RunnerPhase::kTrial:
-      v.message = trial_.phase == TrialPhase::kWaiting
-                      ? (settings_.device == TacDevice::kImu ? "click to start" : "start when ready")
-                      : "";
+      v.message =
+          trial_.phase == TrialPhase::kWaiting
+              ? (settings_.device == TacDevice::kImu ? "click to start" : "start when ready")
+              : "";
       break;
-    case RunnerPhase::kInterval: v.message = to_string(trial_.phase); break;
+    case RunnerPhase::kInterval:
+      v.message = to_string(trial_.phase);
+      break;
     case RunnerPhase::kBreakBetweenRuns:
-      v.message = settings_.break_s < 0
-                      ? "break: resume when ready"
-                      : "break: next run in " +
-                            std::to_string(int(std::ceil(std::max(0.0, settings_.break_s - since_s)))) +
-                            " s";
+      v.message =
+          settings_.break_s < 0
+              ? "break: resume when ready"
+              : "break: next run in " +
+                    std::to_string(int(std::ceil(std::max(0.0, settings_.break_s - since_s)))) +
+                    " s";
       break;
-    case RunnerPhase::kPaused: v.message = "paused: resume when ready"; break;
-    case RunnerPhase::kDone: v.message = "done"; break;
+    case RunnerPhase::kPaused:
+      v.message = "paused: resume when ready";
+      break;
+    case RunnerPhase::kDone:
+      v.message = "done";
+      break;
   }
   return v;
 }

@@ -40,10 +40,10 @@ TacDevice parse_tac_device(const std::string& name);
 struct TacRunnerSettings {
   TacDevice device = TacDevice::kImu;
   MetricsSettings metrics;
-  double interval_s = 0.5;   // from a trial's end to the next target
+  double interval_s = 0.5;  // from a trial's end to the next target
   // Between runs: < 0 waits for the operator's "resume"; otherwise continues after this long.
   double break_s = -1.0;
-  double stall_s = 0.1;      // see tick()
+  double stall_s = 0.1;               // see tick()
   double start_tolerance_deg = 0.05;  // a set-point this close to the start configuration is there
   double start_retry_s = 0.5;         // repeat an unanswered move_setpoint after this long
 };
@@ -58,35 +58,36 @@ const char* to_string(RunnerPhase phase);
 struct RunnerSetpoint {
   int64_t utime = 0;
   Vec2 phi_rad = Vec2::Zero();
-  bool active = false;                  // control mode on
-  Vec2 velocity_rad_s = Vec2::Zero();   // commanded velocity (four-channel control)
+  bool active = false;                 // control mode on
+  Vec2 velocity_rad_s = Vec2::Zero();  // commanded velocity (four-channel control)
 };
 
 // What the node must do after a call, in this order.
 struct RunnerActions {
   bool activate_control = false;
   bool deactivate_control = false;
-  std::optional<bool> rotation_only;      // single-DoF task (§5.5.2): hold φ2 at zero, or not
-  std::optional<Vec2> move_setpoint;      // rad
-  std::vector<TacTrialRecord> finished;   // trials that ended (to write and publish)
-  bool changed = false;                   // the view changed (publish TASK_STATE now)
+  std::optional<bool> rotation_only;     // single-DoF task (§5.5.2): hold φ2 at zero, or not
+  std::optional<Vec2> move_setpoint;     // rad
+  std::vector<TacTrialRecord> finished;  // trials that ended (to write and publish)
+  bool changed = false;                  // the view changed (publish TASK_STATE now)
   void merge(RunnerActions other);
 };
 
 // What the participant and the operator see (TASK_STATE).
 struct RunnerView {
   RunnerPhase phase = RunnerPhase::kIdle;
-  TrialPhase trial_phase = TrialPhase::kWaiting;  // during phase trial; the last outcome during interval
-  int run = 0;            // from 1; 0 before the start
-  int trial = 0;          // from 1 within the run
+  TrialPhase trial_phase =
+      TrialPhase::kWaiting;  // during phase trial; the last outcome during interval
+  int run = 0;               // from 1; 0 before the start
+  int trial = 0;             // from 1 within the run
   int trials_in_run = 0;
   ScheduledTarget target;  // the current (or next) target, deg
   Vec2 cursor_rad = Vec2::Zero();
-  double elapsed_s = 0;    // since the attempt start
+  double elapsed_s = 0;  // since the attempt start
   double dwell_s = 0;
   bool control_active = false;
-  int trials_done = 0;     // finished trials in the session, aborted ones included
-  std::string message;     // for people: "break: resume when ready", "done", …
+  int trials_done = 0;  // finished trials in the session, aborted ones included
+  std::string message;  // for people: "break: resume when ready", "done", …
 };
 
 class TacRunner {
@@ -134,11 +135,12 @@ class TacRunner {
   TrialTarget target_;
   TrialState trial_;
   TrialStep last_step_;
-  bool new_run_ = false;            // advance() crossed into the next run
-  int64_t phase_since_utime_ = 0;  // when the current phase (interval, break, preparing request) began
+  bool new_run_ = false;  // advance() crossed into the next run
+  int64_t phase_since_utime_ =
+      0;  // when the current phase (interval, break, preparing request) began
   bool have_setpoint_ = false;
   RunnerSetpoint last_setpoint_;
-  int64_t last_step_utime_ = 0;     // of the last trial step (set-point or stall)
+  int64_t last_step_utime_ = 0;  // of the last trial step (set-point or stall)
   int trials_done_ = 0;
 };
 

@@ -74,7 +74,8 @@ ScheduledTarget start_configuration(const ScheduleSettings& s, Uniform& uniform)
 json vec_json(const Vec2& v) { return json::array({v.x(), v.y()}); }
 
 json target_json(const ScheduledTarget& t) {
-  json j = {{"kind", to_string(t.kind)}, {"centre_deg", vec_json(t.centre_deg)},
+  json j = {{"kind", to_string(t.kind)},
+            {"centre_deg", vec_json(t.centre_deg)},
             {"radius_deg", t.radius_deg}};
   if (t.kind == TargetKind::kStartConfiguration) j["start_deg"] = vec_json(t.start_deg);
   return j;
@@ -88,7 +89,9 @@ json content_json(const TacSchedule& s) {
     for (const ScheduledTarget& t : run.targets) targets.push_back(target_json(t));
     runs.push_back({{"targets", targets}});
   }
-  return {{"task", to_string(s.task)}, {"dwell_s", s.dwell_s}, {"timeout_s", s.timeout_s},
+  return {{"task", to_string(s.task)},
+          {"dwell_s", s.dwell_s},
+          {"timeout_s", s.timeout_s},
           {"runs", runs}};
 }
 
@@ -144,18 +147,24 @@ ScheduleSettings read_generator(const JsonFields& r, const json& j, const std::s
 
 const char* to_string(TacTask task) {
   switch (task) {
-    case TacTask::kCursor: return "cursor";
-    case TacTask::kProsthesis: return "prosthesis";
-    case TacTask::kSingleDof: return "single_dof";
+    case TacTask::kCursor:
+      return "cursor";
+    case TacTask::kProsthesis:
+      return "prosthesis";
+    case TacTask::kSingleDof:
+      return "single_dof";
   }
   return "?";
 }
 
 const char* to_string(TargetKind kind) {
   switch (kind) {
-    case TargetKind::kPeripheral: return "peripheral";
-    case TargetKind::kOrigin: return "origin";
-    case TargetKind::kStartConfiguration: return "start_configuration";
+    case TargetKind::kPeripheral:
+      return "peripheral";
+    case TargetKind::kOrigin:
+      return "origin";
+    case TargetKind::kStartConfiguration:
+      return "start_configuration";
   }
   return "?";
 }
@@ -163,11 +172,13 @@ const char* to_string(TargetKind kind) {
 TacTask parse_tac_task(const std::string& name) {
   for (TacTask t : {TacTask::kCursor, TacTask::kProsthesis, TacTask::kSingleDof})
     if (name == to_string(t)) return t;
-  throw std::invalid_argument("unknown task \"" + name + "\" (known: cursor, prosthesis, single_dof)");
+  throw std::invalid_argument("unknown task \"" + name +
+                              "\" (known: cursor, prosthesis, single_dof)");
 }
 
 TargetKind parse_target_kind(const std::string& name) {
-  for (TargetKind k : {TargetKind::kPeripheral, TargetKind::kOrigin, TargetKind::kStartConfiguration})
+  for (TargetKind k :
+       {TargetKind::kPeripheral, TargetKind::kOrigin, TargetKind::kStartConfiguration})
     if (name == to_string(k)) return k;
   throw std::invalid_argument("unknown target kind \"" + name +
                               "\" (known: peripheral, origin, start_configuration)");
@@ -242,11 +253,13 @@ TacSchedule generate_schedule(const ScheduleSettings& s) {
 }
 
 LongTermDay long_term_day(uint64_t seed, int day) {
-  if (day < 1) throw std::invalid_argument("long-term day: must be ≥ 1, got " + std::to_string(day));
+  if (day < 1)
+    throw std::invalid_argument("long-term day: must be ≥ 1, got " + std::to_string(day));
   LongTermDay out;
   out.day = day;
   auto list = [&](int which, const char* label) {
-    ScheduleSettings s = prosthesis_preset(splitmix64(seed ^ splitmix64(uint64_t(day) * 2 + which)));
+    ScheduleSettings s =
+        prosthesis_preset(splitmix64(seed ^ splitmix64(uint64_t(day) * 2 + which)));
     s.trials_per_run = 15;
     s.name = "long-term-day" + std::to_string(day) + "-" + label;
     return generate_schedule(s);

@@ -36,8 +36,8 @@ namespace forearm {
 
 enum class TacTask { kCursor, kProsthesis, kSingleDof };
 enum class TargetKind {
-  kPeripheral,           // cursor / single-DoF target away from the origin
-  kOrigin,               // the target at the origin after each peripheral one
+  kPeripheral,          // cursor / single-DoF target away from the origin
+  kOrigin,              // the target at the origin after each peripheral one
   kStartConfiguration,  // prosthesis: start at start_deg, reach neutral (centre_deg = 0)
 };
 
@@ -61,14 +61,14 @@ struct TacRun {
 // How a schedule is generated. The presets below reproduce Table 5.1.
 struct ScheduleSettings {
   TacTask task = TacTask::kCursor;
-  std::string name;               // free text for people, e.g. "cursor-table5.1"
+  std::string name;  // free text for people, e.g. "cursor-table5.1"
   uint64_t seed = 1;
   int runs = 3;
   int trials_per_run = 30;        // trials, including the origin targets
   bool origin_after_each = true;  // cursor, single-DoF: interleave origin targets
   double radius_min_deg = 1.8, radius_max_deg = 9.0;
   double distance_min_deg = 22.5, distance_max_deg = 72.0;
-  double tolerance_deg = 9.0;     // prosthesis: radius about neutral
+  double tolerance_deg = 9.0;  // prosthesis: radius about neutral
   double dwell_s = 1.0;
   double timeout_s = 15.0;
 };

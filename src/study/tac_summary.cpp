@@ -9,7 +9,8 @@ TacTrialRecord make_trial_record(int run, int trial, const ScheduledTarget& targ
                                  const TrialState& state, const TrialConfig& config) {
   if (!trial_finished(state))
     throw std::invalid_argument("make_trial_record: run " + std::to_string(run) + " trial " +
-                                std::to_string(trial) + " has not ended (" + to_string(state.phase) + ")");
+                                std::to_string(trial) + " has not ended (" +
+                                to_string(state.phase) + ")");
   TacTrialRecord r;
   r.run = run;
   r.trial = trial;

@@ -12,9 +12,9 @@
 namespace forearm {
 
 struct TacTrialRecord {
-  int run = 0;                 // from 1
-  int trial = 0;               // from 1, within the run
-  ScheduledTarget target;      // as in the schedule (deg)
+  int run = 0;                                // from 1
+  int trial = 0;                              // from 1, within the run
+  ScheduledTarget target;                     // as in the schedule (deg)
   TrialPhase outcome = TrialPhase::kAborted;  // success, timeout or aborted
   int64_t shown_utime = 0;
   std::vector<TrialEvent> events;
@@ -33,8 +33,8 @@ double final_entry_time_s(const TacTrialRecord& record);
 double end_time_s(const TacTrialRecord& record);
 
 struct RunSummary {
-  int run = 0;                  // 0: all runs together
-  int trials = 0;               // counted: success + timeout (aborted are not)
+  int run = 0;     // 0: all runs together
+  int trials = 0;  // counted: success + timeout (aborted are not)
   int successes = 0;
   int timeouts = 0;
   int aborted = 0;

@@ -32,7 +32,8 @@ TrialStep report(const TrialState& st, int64_t utime, bool inside_now) {
   return out;
 }
 
-TrialStep finish(TrialState& st, TrialPhase phase, TrialEventType type, int64_t utime, bool inside_now) {
+TrialStep finish(TrialState& st, TrialPhase phase, TrialEventType type, int64_t utime,
+                 bool inside_now) {
   st.phase = phase;
   record(st, type, utime);
   TrialStep out = report(st, utime, inside_now);
@@ -45,26 +46,40 @@ TrialStep finish(TrialState& st, TrialPhase phase, TrialEventType type, int64_t 
 
 const char* to_string(TrialPhase phase) {
   switch (phase) {
-    case TrialPhase::kWaiting: return "waiting";
-    case TrialPhase::kRunning: return "running";
-    case TrialPhase::kInTarget: return "in_target";
-    case TrialPhase::kSuccess: return "success";
-    case TrialPhase::kTimeout: return "timeout";
-    case TrialPhase::kAborted: return "aborted";
+    case TrialPhase::kWaiting:
+      return "waiting";
+    case TrialPhase::kRunning:
+      return "running";
+    case TrialPhase::kInTarget:
+      return "in_target";
+    case TrialPhase::kSuccess:
+      return "success";
+    case TrialPhase::kTimeout:
+      return "timeout";
+    case TrialPhase::kAborted:
+      return "aborted";
   }
   return "?";
 }
 
 const char* to_string(TrialEventType type) {
   switch (type) {
-    case TrialEventType::kShown: return "shown";
-    case TrialEventType::kStart: return "start";
-    case TrialEventType::kFirstMovement: return "first_movement";
-    case TrialEventType::kEnter: return "enter";
-    case TrialEventType::kExit: return "exit";
-    case TrialEventType::kSuccess: return "success";
-    case TrialEventType::kTimeout: return "timeout";
-    case TrialEventType::kAborted: return "aborted";
+    case TrialEventType::kShown:
+      return "shown";
+    case TrialEventType::kStart:
+      return "start";
+    case TrialEventType::kFirstMovement:
+      return "first_movement";
+    case TrialEventType::kEnter:
+      return "enter";
+    case TrialEventType::kExit:
+      return "exit";
+    case TrialEventType::kSuccess:
+      return "success";
+    case TrialEventType::kTimeout:
+      return "timeout";
+    case TrialEventType::kAborted:
+      return "aborted";
   }
   return "?";
 }
@@ -72,8 +87,9 @@ const char* to_string(TrialEventType type) {
 TrialEventType parse_trial_event_type(const std::string& name) {
   for (int i = 0; i <= static_cast<int>(TrialEventType::kAborted); ++i)
     if (name == to_string(static_cast<TrialEventType>(i))) return static_cast<TrialEventType>(i);
-  throw std::invalid_argument("unknown event \"" + name +
-                              "\" (known: shown, start, first_movement, enter, exit, success, timeout, aborted)");
+  throw std::invalid_argument(
+      "unknown event \"" + name +
+      "\" (known: shown, start, first_movement, enter, exit, success, timeout, aborted)");
 }
 
 TrialTarget trial_target(const ScheduledTarget& t) {
@@ -116,7 +132,8 @@ TrialStep trial_step(TrialState& st, const TrialTarget& target, const TrialConfi
   const Vec2& home = st.trajectory.front().phi_rad;
 
   if (st.phase == TrialPhase::kWaiting) {
-    const bool start = in.start || (config.start_on_first_movement && moved(config.metrics, home, in.phi_rad));
+    const bool start =
+        in.start || (config.start_on_first_movement && moved(config.metrics, home, in.phi_rad));
     if (!start) return report(st, in.utime, inside_now);
     st.phase = TrialPhase::kRunning;
     st.start_index = static_cast<int64_t>(st.trajectory.size()) - 1;
@@ -158,9 +175,10 @@ TrialStep trial_abort(TrialState& st, int64_t utime) {
   return finish(st, TrialPhase::kAborted, TrialEventType::kAborted, utime, inside_now);
 }
 
-TrialMetrics trial_metrics(const TrialState& st, const TrialTarget& target, const TrialConfig& config) {
-  return trial_metrics(st.trajectory, st.start_index, target.circle, st.phase == TrialPhase::kSuccess,
-                       config.metrics);
+TrialMetrics trial_metrics(const TrialState& st, const TrialTarget& target,
+                           const TrialConfig& config) {
+  return trial_metrics(st.trajectory, st.start_index, target.circle,
+                       st.phase == TrialPhase::kSuccess, config.metrics);
 }
 
 }  // namespace forearm

@@ -31,7 +31,16 @@
 namespace forearm {
 
 enum class TrialPhase { kWaiting, kRunning, kInTarget, kSuccess, kTimeout, kAborted };
-enum class TrialEventType { kShown, kStart, kFirstMovement, kEnter, kExit, kSuccess, kTimeout, kAborted };
+enum class TrialEventType {
+  kShown,
+  kStart,
+  kFirstMovement,
+  kEnter,
+  kExit,
+  kSuccess,
+  kTimeout,
+  kAborted
+};
 const char* to_string(TrialPhase phase);
 const char* to_string(TrialEventType type);
 // Throws std::invalid_argument listing the known names.
@@ -71,9 +80,9 @@ struct TrialInput {
 struct TrialState {
   TrialPhase phase = TrialPhase::kWaiting;
   int64_t shown_utime = 0;
-  int64_t start_index = -1;        // trajectory index of the attempt start
+  int64_t start_index = -1;  // trajectory index of the attempt start
   int64_t start_utime = 0;
-  int64_t entry_utime = 0;         // of the current stay inside (phase in_target)
+  int64_t entry_utime = 0;  // of the current stay inside (phase in_target)
   bool first_movement_seen = false;
   Trajectory trajectory;           // every sample stepped, from the first after "shown"
   std::vector<TrialEvent> events;  // in order
@@ -84,8 +93,8 @@ struct TrialStep {
   bool finished = false;            // this step ended the trial
   bool deactivate_control = false;  // switch control off now (end of trial, §5.5)
   bool inside = false;
-  double elapsed_s = 0;             // since the attempt start; 0 while waiting
-  double dwell_s = 0;               // time inside so far; 0 outside
+  double elapsed_s = 0;  // since the attempt start; 0 while waiting
+  double dwell_s = 0;    // time inside so far; 0 outside
 };
 
 TrialState trial_begin(int64_t shown_utime);
@@ -98,6 +107,7 @@ bool trial_finished(const TrialState& state);
 
 // The metrics of a finished trial, from its trajectory (not from the events: the recompute of
 // a results folder has only the raw trajectory and gets the same numbers).
-TrialMetrics trial_metrics(const TrialState& state, const TrialTarget& target, const TrialConfig& config);
+TrialMetrics trial_metrics(const TrialState& state, const TrialTarget& target,
+                           const TrialConfig& config);
 
 }  // namespace forearm

@@ -21,22 +21,32 @@ void set_target(Message& m, const ScheduledTarget& target) {
 
 int8_t task_phase(const RunnerView& v) {
   switch (v.phase) {
-    case RunnerPhase::kIdle: return task_state_t::PHASE_IDLE;
-    case RunnerPhase::kPreparing: return task_state_t::PHASE_WAITING;
+    case RunnerPhase::kIdle:
+      return task_state_t::PHASE_IDLE;
+    case RunnerPhase::kPreparing:
+      return task_state_t::PHASE_WAITING;
     case RunnerPhase::kTrial:
     case RunnerPhase::kInterval:
       switch (v.trial_phase) {
-        case TrialPhase::kWaiting: return task_state_t::PHASE_WAITING;
-        case TrialPhase::kRunning: return task_state_t::PHASE_RUNNING;
-        case TrialPhase::kInTarget: return task_state_t::PHASE_IN_TARGET;
-        case TrialPhase::kSuccess: return task_state_t::PHASE_SUCCESS;
-        case TrialPhase::kTimeout: return task_state_t::PHASE_TIMEOUT;
-        case TrialPhase::kAborted: return task_state_t::PHASE_WAITING;
+        case TrialPhase::kWaiting:
+          return task_state_t::PHASE_WAITING;
+        case TrialPhase::kRunning:
+          return task_state_t::PHASE_RUNNING;
+        case TrialPhase::kInTarget:
+          return task_state_t::PHASE_IN_TARGET;
+        case TrialPhase::kSuccess:
+          return task_state_t::PHASE_SUCCESS;
+        case TrialPhase::kTimeout:
+          return task_state_t::PHASE_TIMEOUT;
+        case TrialPhase::kAborted:
+          return task_state_t::PHASE_WAITING;
       }
       return task_state_t::PHASE_WAITING;
     case RunnerPhase::kBreakBetweenRuns:
-    case RunnerPhase::kPaused: return task_state_t::PHASE_BREAK;
-    case RunnerPhase::kDone: return task_state_t::PHASE_DONE;
+    case RunnerPhase::kPaused:
+      return task_state_t::PHASE_BREAK;
+    case RunnerPhase::kDone:
+      return task_state_t::PHASE_DONE;
   }
   return task_state_t::PHASE_IDLE;
 }

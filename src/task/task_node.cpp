@@ -98,7 +98,8 @@ class TaskNode {
     }
     if (a.rotation_only) {
       control_cmd_t c = command(control_cmd_t::SET_DOF);
-      c.dof = *a.rotation_only ? int8_t(setpoint_t::DOF_ROTATION_ONLY) : int8_t(setpoint_t::DOF_BOTH);
+      c.dof =
+          *a.rotation_only ? int8_t(setpoint_t::DOF_ROTATION_ONLY) : int8_t(setpoint_t::DOF_BOTH);
       lcm_->publish(channels_.control_cmd(), &c);
     }
     if (a.deactivate_control) publish(command(control_cmd_t::DEACTIVATE));

@@ -19,7 +19,8 @@ FourChannelSettings load_four_channel_config(const std::string& path, FourChanne
   if (!j.is_object()) throw std::runtime_error(path + ": expected a JSON object");
   auto number = [&](const char* field, double& out) {
     if (!j.contains(field)) return;
-    if (!j[field].is_number()) throw std::runtime_error(path + ": " + field + ": expected a number");
+    if (!j[field].is_number())
+      throw std::runtime_error(path + ": " + field + ": expected a number");
     out = j[field].get<double>();
   };
   double v_max_deg_s = rad_to_deg(s.v_max_rad_s);
@@ -29,7 +30,8 @@ FourChannelSettings load_four_channel_config(const std::string& path, FourChanne
   number("v_max_deg_s", v_max_deg_s);
   s.v_max_rad_s = deg_to_rad(v_max_deg_s);
   if (j.contains("second_mode")) {
-    if (!j["second_mode"].is_boolean()) throw std::runtime_error(path + ": second_mode: expected true or false");
+    if (!j["second_mode"].is_boolean())
+      throw std::runtime_error(path + ": second_mode: expected true or false");
     s.second_mode_enabled = j["second_mode"].get<bool>();
   }
   try {

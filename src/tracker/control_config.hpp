@@ -10,6 +10,7 @@
 
 namespace forearm {
 
-FourChannelSettings load_four_channel_config(const std::string& path, FourChannelSettings defaults = {});
+FourChannelSettings load_four_channel_config(const std::string& path,
+                                             FourChannelSettings defaults = {});
 
 }  // namespace forearm

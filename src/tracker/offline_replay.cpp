@@ -28,7 +28,9 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
   const auto wall_start = std::chrono::steady_clock::now();
   const RecordFormat format = detect_record_format(s.input);
   if (format == RecordFormat::kRawF64) {
-    throw std::runtime_error("'" + s.input + "': --replay reads an lcm-logger log, a CSV (t,ax,ay,az,gx,gy,gz) or an XDF file");
+    throw std::runtime_error(
+        "'" + s.input +
+        "': --replay reads an lcm-logger log, a CSV (t,ax,ay,az,gx,gy,gz) or an XDF file");
   }
   // The tracker decides about gaps; the readers only refuse what cannot be used at all.
   RecordReadSettings csv;
@@ -51,8 +53,10 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
 
   std::unique_ptr<std::FILE, FileCloser> out(std::fopen(s.output.c_str(), "w"));
   if (!out) throw std::runtime_error("cannot write '" + s.output + "': " + std::strerror(errno));
-  std::fprintf(out.get(), "t,qw,qx,qy,qz,bias_gx_rad_s,bias_gy_rad_s,bias_gz_rad_s,still,phi1_rad,phi2_rad,active%s\n",
-               s.position ? ",px_m,py_m,pz_m,zupt" : "");
+  std::fprintf(
+      out.get(),
+      "t,qw,qx,qy,qz,bias_gx_rad_s,bias_gy_rad_s,bias_gz_rad_s,still,phi1_rad,phi2_rad,active%s\n",
+      s.position ? ",px_m,py_m,pz_m,zupt" : "");
   PositionTrackingSettings pts = s.position_tracking;
   pts.g = s.tracker.estimation.bias.g;  // one gravity for the tracker and the position
   PositionTrackingState position;
@@ -83,18 +87,21 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
       t_last = t;
       const OrientationEstimatorState& e = tracker.estimation();
       const Vec2& phi = tracker.setpoint();
-      std::fprintf(out.get(), "%.6f,%.12g,%.12g,%.12g,%.12g,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%d", t, o.q_ns.w(),
-                   o.q_ns.x(), o.q_ns.y(), o.q_ns.z(), e.bias_rad_s.x(), e.bias_rad_s.y(), e.bias_rad_s.z(),
-                   e.still ? 1 : 0, phi.x(), phi.y(), tracker.control_active() ? 1 : 0);
+      std::fprintf(out.get(), "%.6f,%.12g,%.12g,%.12g,%.12g,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%d", t,
+                   o.q_ns.w(), o.q_ns.x(), o.q_ns.y(), o.q_ns.z(), e.bias_rad_s.x(),
+                   e.bias_rad_s.y(), e.bias_rad_s.z(), e.still ? 1 : 0, phi.x(), phi.y(),
+                   tracker.control_active() ? 1 : 0);
       if (s.position) {
         // The tracker's own sample (calibrated, if a calibration is in effect) would be better
         // still; the raw one differs only by the calibration.
         const double dt = o.integrated && !std::isnan(t_prev) ? t - t_prev : 0.0;
         if (is_finite(sample)) {
-          position_tracking_step(pts, position, sample.accel_m_s2, sample.gyro_rad_s - e.bias_rad_s, dt, e.still);
+          position_tracking_step(pts, position, sample.accel_m_s2, sample.gyro_rad_s - e.bias_rad_s,
+                                 dt, e.still);
         }
         const Vec3 p = position.started ? position.s_m : Vec3::Constant(NAN);
-        std::fprintf(out.get(), ",%.9g,%.9g,%.9g,%d", p.x(), p.y(), p.z(), position.zero_velocity ? 1 : 0);
+        std::fprintf(out.get(), ",%.9g,%.9g,%.9g,%d", p.x(), p.y(), p.z(),
+                     position.zero_velocity ? 1 : 0);
       }
       std::fputc('\n', out.get());
       t_prev = t;
@@ -112,7 +119,8 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
   }
   report.duration_s = report.samples > 0 ? t_last - t0 : 0.0;
   report.zero_velocity_updates = position.zero_velocity_updates;
-  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  report.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return report;
 }
 

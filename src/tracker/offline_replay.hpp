@@ -34,18 +34,18 @@ struct OfflineReplaySettings {
   std::string input;
   std::string output;
   TrackerSettings tracker;
-  std::string channel = "IMU";      // lcm-logger input only
-  std::string xdf_stream;           // XDF input only: the stream (streams/xdf_record.hpp)
-  std::string device_profile;       // XDF input only: a device profile for its channels
-  double activate_after_s = 2.0;    // < 0: never
-  bool position = false;            // also write px_m,py_m,pz_m,zupt
+  std::string channel = "IMU";    // lcm-logger input only
+  std::string xdf_stream;         // XDF input only: the stream (streams/xdf_record.hpp)
+  std::string device_profile;     // XDF input only: a device profile for its channels
+  double activate_after_s = 2.0;  // < 0: never
+  bool position = false;          // also write px_m,py_m,pz_m,zupt
   PositionTrackingSettings position_tracking;
 };
 
 struct OfflineReplayReport {
   int64_t samples = 0;
   int64_t integrated = 0;
-  int64_t restarts = 0;  // samples not integrated: the first and those after a gap
+  int64_t restarts = 0;     // samples not integrated: the first and those after a gap
   double duration_s = 0.0;  // device time covered
   double wall_s = 0.0;
   int64_t zero_velocity_updates = 0;  // with position

@@ -37,14 +37,16 @@ void Tracker::step_calibration(const ImuSample& raw) {
     calibration_finished_ = true;
     const std::string id = forearm::calibration_id(c);
     set_calibration(std::move(c), id);
-    reason_ = "calibration solved from " + std::to_string(capture_.result.accel.poses) + " poses and in effect";
+    reason_ = "calibration solved from " + std::to_string(capture_.result.accel.poses) +
+              " poses and in effect";
   } else if (e == CaptureEvent::kFailed) {
     calibrating_ = false;
     calibration_finished_ = true;
     reason_ = "calibration refused: " + capture_.note;
   } else if (e != CaptureEvent::kNone) {
-    reason_ = "calibration: " + std::to_string(capture_.poses.size()) + " of " + std::to_string(capture_.target) +
-              " poses" + (capture_.note.empty() ? "" : "; " + capture_.note);
+    reason_ = "calibration: " + std::to_string(capture_.poses.size()) + " of " +
+              std::to_string(capture_.target) + " poses" +
+              (capture_.note.empty() ? "" : "; " + capture_.note);
   }
 }
 
@@ -67,8 +69,8 @@ void Tracker::cancel_calibration(const std::string& why) {
 std::string Tracker::implausibility(const ImuSample& s) const {
   char text[96];
   if (s.gyro_rad_s.norm() > settings_.max_rate_rad_s) {
-    std::snprintf(text, sizeof text, "implausible (|gyro| %.0f deg/s > %.0f)", rad_to_deg(s.gyro_rad_s.norm()),
-                  rad_to_deg(settings_.max_rate_rad_s));
+    std::snprintf(text, sizeof text, "implausible (|gyro| %.0f deg/s > %.0f)",
+                  rad_to_deg(s.gyro_rad_s.norm()), rad_to_deg(settings_.max_rate_rad_s));
     return text;
   }
   if (s.accel_m_s2.norm() > settings_.max_accel_m_s2) {
@@ -84,8 +86,9 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
   TrackerOutput out;
   if (is_finite(raw) && calibrating_) step_calibration(raw);  // the capture needs raw readings
   const ImuSample sample =
-      settings_.calibration && is_finite(raw) ? apply_calibration_except_gyro_temperature(*settings_.calibration, raw)
-                                              : raw;
+      settings_.calibration && is_finite(raw)
+          ? apply_calibration_except_gyro_temperature(*settings_.calibration, raw)
+          : raw;
   const std::string implausible = is_finite(sample) ? implausibility(sample) : "non-finite";
   if (!implausible.empty()) {
     ++rejected_;
@@ -100,16 +103,19 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
       out.integrated = true;
     } else if (have_sample_) {
       // A jump in device time (device restart, long gap) cannot be integrated honestly.
-      if (active_) deactivate("IMU device time jumped by " + std::to_string(dt) + " s: control off");
+      if (active_)
+        deactivate("IMU device time jumped by " + std::to_string(dt) + " s: control off");
       reason_ = "IMU device time jumped by " + std::to_string(dt) + " s";
     }
     if (aligning_ && out.integrated) {
-      const AlignmentEvent e = alignment_step(settings_.alignment, alignment_, sample.gyro_rad_s, sample.accel_m_s2, dt);
+      const AlignmentEvent e =
+          alignment_step(settings_.alignment, alignment_, sample.gyro_rad_s, sample.accel_m_s2, dt);
       if (e == AlignmentEvent::kAccepted) {
         settings_.q_sb = alignment_.result.q_sb;
         aligning_ = false;
         alignment_finished_ = true;
-        reason_ = "alignment accepted (axes " + std::to_string(int(std::lround(alignment_.result.axis_angle_deg))) +
+        reason_ = "alignment accepted (axes " +
+                  std::to_string(int(std::lround(alignment_.result.axis_angle_deg))) +
                   " deg apart)";
       } else if (e == AlignmentEvent::kRefused) {
         aligning_ = false;
@@ -119,10 +125,12 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
         reason_ = alignment_guidance(alignment_);
       }
     }
-    if (!out.integrated) q_ns_ = orientation_restart(settings_.integrator, settings_.estimation, estimator_, sample);
+    if (!out.integrated)
+      q_ns_ = orientation_restart(settings_.integrator, settings_.estimation, estimator_, sample);
     if (!have_sample_ || frozen_) {
       // Keep the cause: the next sample comes within milliseconds, before any status is sent.
-      if (!active_) reason_ = frozen_ ? "IMU samples resumed; control is off (" + reason_ + ")" : "tracking";
+      if (!active_)
+        reason_ = frozen_ ? "IMU samples resumed; control is off (" + reason_ + ")" : "tracking";
       frozen_ = false;
     }
     have_sample_ = true;
@@ -131,7 +139,8 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
     if (active_ && settings_.scheme == ControlScheme::kImuOrientation) {
       command_ = orientation_setpoint(settings_.control, settings_.q_sb, activation_, q_ns_);
     }
-    if (settings_.scheme == ControlScheme::kImuOrientation) apply_command(double(sample.device_time_us) * 1e-6);
+    if (settings_.scheme == ControlScheme::kImuOrientation)
+      apply_command(double(sample.device_time_us) * 1e-6);
   }
   out.q_ns = q_ns_;
   out.phi_rad = phi_;
@@ -145,8 +154,10 @@ void Tracker::apply_command(double t_s) {
   last_dynamics_t_s_ = t_s;
   JointDynamicsSettings prosthesis = settings_.prosthesis;
   prosthesis.limits = settings_.control.limits;  // one set of joint limits for law and joint
-  if (dt > 0.0 && dt <= settings_.max_step_s) phi_ = joint_dynamics_step(prosthesis, joints_, command_, dt);
-  else if (prosthesis.model == JointDynamicsSettings::Model::kInstantaneous) phi_ = clamp_to_limits(command_, prosthesis.limits);
+  if (dt > 0.0 && dt <= settings_.max_step_s)
+    phi_ = joint_dynamics_step(prosthesis, joints_, command_, dt);
+  else if (prosthesis.model == JointDynamicsSettings::Model::kInstantaneous)
+    phi_ = clamp_to_limits(command_, prosthesis.limits);
   if (settings_.control.rotation_only) phi_.y() = 0.0;
 }
 
@@ -156,7 +167,8 @@ Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2) {
   last_emg_t_s_ = t_s;
   if (settings_.scheme == ControlScheme::kFourChannelEmg) {
     FourChannelSettings fc = settings_.four_channel;
-    if (settings_.control.rotation_only) fc.second_mode_enabled = false;  // single-DoF test (§5.5.2)
+    if (settings_.control.rotation_only)
+      fc.second_mode_enabled = false;  // single-DoF test (§5.5.2)
     const FourChannelOutput f = four_channel_step(fc, four_channel_, t_s, u1, u2);
     out.joint = f.joint;
     out.velocity_rad_s = active_ ? f.velocity_rad_s : 0.0;
@@ -167,8 +179,10 @@ Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2) {
     apply_command(t_s);
   } else if (settings_.emg_cocontraction_activation &&
              cocontraction_step(settings_.cocontraction, cocontraction_, t_s, u1, u2)) {
-    if (active_) deactivate("co-contraction");
-    else activate("co-contraction");
+    if (active_)
+      deactivate("co-contraction");
+    else
+      activate("co-contraction");
     out.activation_changed = true;
   }
   out.phi_rad = phi_;
@@ -201,12 +215,13 @@ void Tracker::set_scheme(ControlScheme scheme) {
 
 void Tracker::activate(const std::string& why) {
   if (aligning_ || calibrating_) {
-    reason_ = "activation refused (" + why + "): the " + (aligning_ ? "alignment" : "calibration") + " is running";
+    reason_ = "activation refused (" + why + "): the " + (aligning_ ? "alignment" : "calibration") +
+              " is running";
     return;
   }
   if (!have_sample_ || frozen_) {
-    reason_ = "activation refused (" + why + "): " +
-              (have_sample_ ? "IMU samples are stale or bad" : "no IMU samples yet");
+    reason_ = "activation refused (" + why +
+              "): " + (have_sample_ ? "IMU samples are stale or bad" : "no IMU samples yet");
     return;
   }
   activation_.q_ns_at_activation = q_ns_;
@@ -241,9 +256,9 @@ bool Tracker::check_stale(double now_s) {
   if (!have_sample_ || frozen_) return false;
   if (now_s - last_sample_host_s_ <= settings_.stale_after_s) return false;
   frozen_ = true;
-  const std::string why = "no IMU sample for " +
-                          std::to_string(int(std::lround((now_s - last_sample_host_s_) * 1e3))) +
-                          " ms (limit " + std::to_string(int(std::lround(settings_.stale_after_s * 1e3))) + " ms)";
+  const std::string why =
+      "no IMU sample for " + std::to_string(int(std::lround((now_s - last_sample_host_s_) * 1e3))) +
+      " ms (limit " + std::to_string(int(std::lround(settings_.stale_after_s * 1e3))) + " ms)";
   if (active_) {
     active_ = false;
     reason_ = why + ": set-point frozen, control off";

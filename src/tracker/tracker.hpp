@@ -33,26 +33,26 @@ namespace forearm {
 
 // Which control law drives the set-points while control is active.
 enum class ControlScheme {
-  kImuOrientation,   // the orientation-based 2-DoF control (§5.3, eq. 5.17-5.21)
-  kFourChannelEmg,   // the clinical reference: four-channel sEMG velocity control (§3.2)
+  kImuOrientation,  // the orientation-based 2-DoF control (§5.3, eq. 5.17-5.21)
+  kFourChannelEmg,  // the clinical reference: four-channel sEMG velocity control (§3.2)
 };
 
 struct TrackerSettings {
   ControlScheme scheme = ControlScheme::kImuOrientation;
   FourChannelSettings four_channel;
-  bool emg_cocontraction_activation = false;   // a co-contraction toggles the IMU control
+  bool emg_cocontraction_activation = false;  // a co-contraction toggles the IMU control
   CoContractionSettings cocontraction;
-  JointDynamicsSettings prosthesis;            // instantaneous by default, as in the thesis
+  JointDynamicsSettings prosthesis;  // instantaneous by default, as in the thesis
   AlignmentProcedureSettings alignment;
   CalibrationCaptureSettings calibration_capture;
   std::optional<ImuCalibration> calibration;   // in effect from the first sample; none: raw
   std::string calibration_id;                  // its name for TRACKER_STATUS ("" with none)
   Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
-  OrientationEstimatorSettings estimation;     // gyro bias estimator and the aided filters' settings
+  OrientationEstimatorSettings estimation;  // gyro bias estimator and the aided filters' settings
   OrientationControlSettings control;
-  Quat q_sb = Quat::Identity();                // sensor-to-forearm alignment A_SB
-  double stale_after_s = 0.05;                 // no sample for this long: freeze
-  double max_step_s = 0.1;                     // a device-time step longer than this is a break
+  Quat q_sb = Quat::Identity();  // sensor-to-forearm alignment A_SB
+  double stale_after_s = 0.05;   // no sample for this long: freeze
+  double max_step_s = 0.1;       // a device-time step longer than this is a break
   // Readings no forearm makes and no wearable IMU can report (BMX055-class ranges are ±2000 °/s
   // and ±16 g): a glitch or a corrupt frame, rejected like a non-finite one.
   double max_rate_rad_s = 2500.0 * M_PI / 180.0;
@@ -83,7 +83,7 @@ class Tracker {
     Vec2 phi_rad = Vec2::Zero();
     bool active = false;
     bool activation_changed = false;
-    int joint = 0;                 // four-channel control: the joint it drives now
+    int joint = 0;  // four-channel control: the joint it drives now
     double velocity_rad_s = 0.0;
   };
   EmgOutput on_emg(double t_s, double u1_v, double u2_v);
@@ -152,11 +152,11 @@ class Tracker {
 
  private:
   TrackerSettings settings_;
-  Quat q_ns_ = Quat::Identity();   // q(t0) = identity: the start orientation is irrelevant (§5.3.2)
+  Quat q_ns_ = Quat::Identity();  // q(t0) = identity: the start orientation is irrelevant (§5.3.2)
   OrientationEstimatorState estimator_;
   Activation activation_;
-  Vec2 phi_ = Vec2::Zero();          // the prosthesis' joints (after the dynamics model)
-  Vec2 command_ = Vec2::Zero();      // what the control law asks for
+  Vec2 phi_ = Vec2::Zero();      // the prosthesis' joints (after the dynamics model)
+  Vec2 command_ = Vec2::Zero();  // what the control law asks for
   JointDynamicsState joints_;
   FourChannelState four_channel_;
   CoContractionState cocontraction_;

@@ -44,12 +44,18 @@ std::string default_calibration_path(const std::string& serial) {
 
 int8_t status_state(TrackerState s) {
   switch (s) {
-    case TrackerState::kWaitingForImu: return tracker_status_t::STATE_WAITING_FOR_IMU;
-    case TrackerState::kTracking: return tracker_status_t::STATE_TRACKING;
-    case TrackerState::kActive: return tracker_status_t::STATE_ACTIVE;
-    case TrackerState::kFrozen: return tracker_status_t::STATE_FROZEN;
-    case TrackerState::kAligning: return tracker_status_t::STATE_ALIGNING;
-    case TrackerState::kCalibrating: return tracker_status_t::STATE_CALIBRATING;
+    case TrackerState::kWaitingForImu:
+      return tracker_status_t::STATE_WAITING_FOR_IMU;
+    case TrackerState::kTracking:
+      return tracker_status_t::STATE_TRACKING;
+    case TrackerState::kActive:
+      return tracker_status_t::STATE_ACTIVE;
+    case TrackerState::kFrozen:
+      return tracker_status_t::STATE_FROZEN;
+    case TrackerState::kAligning:
+      return tracker_status_t::STATE_ALIGNING;
+    case TrackerState::kCalibrating:
+      return tracker_status_t::STATE_CALIBRATING;
   }
   return tracker_status_t::STATE_WAITING_FOR_IMU;
 }
@@ -57,8 +63,12 @@ int8_t status_state(TrackerState s) {
 class TrackerNode {
  public:
   explicit TrackerNode(const TrackerNodeSettings& s)
-      : settings_(s), channels_(s.bus.channels()), lcm_(bus::open_lcm(s.bus.lcm_url)), tracker_(s.tracker) {
-    if (!s.startup_note.empty()) std::fprintf(stderr, "forearm-track: %s\n", s.startup_note.c_str());
+      : settings_(s),
+        channels_(s.bus.channels()),
+        lcm_(bus::open_lcm(s.bus.lcm_url)),
+        tracker_(s.tracker) {
+    if (!s.startup_note.empty())
+      std::fprintf(stderr, "forearm-track: %s\n", s.startup_note.c_str());
     bus::subscribe(*lcm_, channels_.imu(), &TrackerNode::on_imu, this);
     bus::subscribe(*lcm_, channels_.control_cmd(), &TrackerNode::on_command, this);
     bus::subscribe(*lcm_, channels_.emg(), &TrackerNode::on_emg, this);
@@ -89,8 +99,7 @@ class TrackerNode {
       }
     }
     // Drain what is already queued so the last samples of a run are not lost at shutdown.
-    while (lcm_->handleTimeout(20) > 0) {
-    }
+    while (lcm_->handleTimeout(20) > 0) {}
     publish_status(host_seconds());
     const auto& seq = tracker_.sequence();
     return {seq.received, seq.gaps, seq.missing, tracker_.rejected()};
@@ -114,7 +123,8 @@ class TrackerNode {
     if (tracker_.take_alignment_finished()) publish_alignment();
     if (tracker_.take_calibration_finished()) finish_calibration();
     // Under the four-channel control the set-point moves with the EMG samples instead.
-    if (tracker_.settings().scheme == ControlScheme::kImuOrientation) publish_setpoint(host_seconds());
+    if (tracker_.settings().scheme == ControlScheme::kImuOrientation)
+      publish_setpoint(host_seconds());
     // Control switched off by the safety logic (a bad sample, a clock jump): say why at once,
     // not with the next periodic status.
     if (was_active_ && !tracker_.control_active()) publish_status(host_seconds());
@@ -138,7 +148,8 @@ class TrackerNode {
 
   // The end of a trial ends the control mode (§5.5: control deactivates after every trial).
   void on_task_state(const lcm::ReceiveBuffer*, const std::string&, const task_state_t* m) {
-    const bool ended = m->phase == task_state_t::PHASE_SUCCESS || m->phase == task_state_t::PHASE_TIMEOUT;
+    const bool ended =
+        m->phase == task_state_t::PHASE_SUCCESS || m->phase == task_state_t::PHASE_TIMEOUT;
     if (ended && !last_phase_ended_ && tracker_.control_active()) {
       tracker_.deactivate("trial " + std::to_string(m->trial) + " ended");
       publish_setpoint(host_seconds());
@@ -150,29 +161,48 @@ class TrackerNode {
   void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
     const std::string who = m->source.empty() ? "CONTROL_CMD" : m->source;
     switch (m->command) {
-      case control_cmd_t::ACTIVATE: tracker_.activate(who); break;
-      case control_cmd_t::DEACTIVATE: tracker_.deactivate("requested by " + who); break;
+      case control_cmd_t::ACTIVATE:
+        tracker_.activate(who);
+        break;
+      case control_cmd_t::DEACTIVATE:
+        tracker_.deactivate("requested by " + who);
+        break;
       case control_cmd_t::TOGGLE:
-        if (tracker_.control_active()) tracker_.deactivate("toggled by " + who);
-        else tracker_.activate(who);
+        if (tracker_.control_active())
+          tracker_.deactivate("toggled by " + who);
+        else
+          tracker_.activate(who);
         break;
       case control_cmd_t::SET_DOF:
         tracker_.set_rotation_only(m->dof == setpoint_t::DOF_ROTATION_ONLY);
         break;
-      case control_cmd_t::RESET_SETPOINT: tracker_.reset_setpoint(); break;
+      case control_cmd_t::RESET_SETPOINT:
+        tracker_.reset_setpoint();
+        break;
       case control_cmd_t::SET_SETPOINT:
         tracker_.set_setpoint(Vec2(m->setpoint_rad[0], m->setpoint_rad[1]));
         publish_setpoint(host_seconds());  // the task waits for the start to show
         break;
-      case control_cmd_t::ALIGN_START: tracker_.start_alignment(); break;
-      case control_cmd_t::ALIGN_CANCEL: tracker_.cancel_alignment("requested by " + who); break;
-      case control_cmd_t::CALIBRATE_START: tracker_.start_calibration(); break;
-      case control_cmd_t::CALIBRATE_CANCEL: tracker_.cancel_calibration("requested by " + who); break;
-      case control_cmd_t::SET_MODE:
-        if (m->mode == setpoint_t::MODE_FOUR_CHANNEL_EMG) tracker_.set_scheme(ControlScheme::kFourChannelEmg);
-        else if (m->mode == setpoint_t::MODE_IMU_ORIENTATION) tracker_.set_scheme(ControlScheme::kImuOrientation);
+      case control_cmd_t::ALIGN_START:
+        tracker_.start_alignment();
         break;
-      default: return;  // commands for other nodes (e.g. the viz's CAPTURE_FRAME)
+      case control_cmd_t::ALIGN_CANCEL:
+        tracker_.cancel_alignment("requested by " + who);
+        break;
+      case control_cmd_t::CALIBRATE_START:
+        tracker_.start_calibration();
+        break;
+      case control_cmd_t::CALIBRATE_CANCEL:
+        tracker_.cancel_calibration("requested by " + who);
+        break;
+      case control_cmd_t::SET_MODE:
+        if (m->mode == setpoint_t::MODE_FOUR_CHANNEL_EMG)
+          tracker_.set_scheme(ControlScheme::kFourChannelEmg);
+        else if (m->mode == setpoint_t::MODE_IMU_ORIENTATION)
+          tracker_.set_scheme(ControlScheme::kImuOrientation);
+        break;
+      default:
+        return;  // commands for other nodes (e.g. the viz's CAPTURE_FRAME)
     }
     publish_status(host_seconds());
   }
@@ -224,8 +254,8 @@ class TrackerNode {
       serial_warning_.clear();
       return;
     }
-    serial_warning_ = "calibration " + tracker_.calibration_id() + " is for device '" + c->device_serial +
-                      "' but samples come from '" + id + "'";
+    serial_warning_ = "calibration " + tracker_.calibration_id() + " is for device '" +
+                      c->device_serial + "' but samples come from '" + id + "'";
     std::fprintf(stderr, "forearm-track: warning: %s\n", serial_warning_.c_str());
   }
 
@@ -240,20 +270,22 @@ class TrackerNode {
     ImuCalibration saved = *c;
     saved.device_serial = device_id_.empty() ? "unknown" : device_id_;
     saved.created_utc = utc_now();
-    const std::string path =
-        settings_.calibration_out.empty() ? default_calibration_path(saved.device_serial) : settings_.calibration_out;
+    const std::string path = settings_.calibration_out.empty()
+                                 ? default_calibration_path(saved.device_serial)
+                                 : settings_.calibration_out;
     const std::string id = calibration_id(saved);
     tracker_.set_calibration(saved, id);
     serial_warning_.clear();
     try {
       save_calibration_file(path, saved);
       calibration_file_ = path;
-      std::fprintf(stderr, "forearm-track: calibration %s solved from %d poses, saved to %s\n", id.c_str(),
-                   saved.poses, path.c_str());
+      std::fprintf(stderr, "forearm-track: calibration %s solved from %d poses, saved to %s\n",
+                   id.c_str(), saved.poses, path.c_str());
     } catch (const std::exception& e) {
       // In effect all the same; the operator must know it will not survive a restart.
       calibration_file_.clear();
-      std::fprintf(stderr, "forearm-track: error: calibration %s not saved: %s\n", id.c_str(), e.what());
+      std::fprintf(stderr, "forearm-track: error: calibration %s not saved: %s\n", id.c_str(),
+                   e.what());
     }
     publish_calibration();
     publish_status(host_seconds());
@@ -296,8 +328,9 @@ class TrackerNode {
     m.seq = status_seq_++;
     m.state = status_state(tracker_.state());
     m.control_active = tracker_.control_active();
-    m.mode = tracker_.settings().scheme == ControlScheme::kFourChannelEmg ? setpoint_t::MODE_FOUR_CHANNEL_EMG
-                                                                          : setpoint_t::MODE_IMU_ORIENTATION;
+    m.mode = tracker_.settings().scheme == ControlScheme::kFourChannelEmg
+                 ? setpoint_t::MODE_FOUR_CHANNEL_EMG
+                 : setpoint_t::MODE_IMU_ORIENTATION;
     m.reason = tracker_.reason();
     m.imu_rate_hz = tracker_.rate_hz();
     const double age = tracker_.sample_age_s(now);
@@ -313,7 +346,8 @@ class TrackerNode {
     m.calibration_id = tracker_.calibration_id();
     m.imu_simulated = imu_simulated_;
     m.emg_simulated = emg_simulated_;
-    if (!serial_warning_.empty() && !tracker_.calibrating()) m.reason = serial_warning_ + "; " + m.reason;
+    if (!serial_warning_.empty() && !tracker_.calibrating())
+      m.reason = serial_warning_ + "; " + m.reason;
     if (tracker_.calibrating()) {
       const CalibrationCaptureState& p = tracker_.calibration_progress();
       const CalibrationCaptureSettings& cs = tracker_.settings().calibration_capture;
@@ -343,7 +377,7 @@ class TrackerNode {
   int64_t last_sample_utime_ = 0, last_sample_seq_ = -1;
   int8_t emg_joint_ = 0;
   double emg_velocity_ = 0.0;
-  bool was_active_ = false;  // control on after the previous sample
+  bool was_active_ = false;                             // control on after the previous sample
   bool imu_simulated_ = false, emg_simulated_ = false;  // FLAG_SIMULATED of the latest samples
   bool last_phase_ended_ = false;
   int64_t alignment_seq_ = 0;

@@ -5,15 +5,14 @@
 
 namespace forearm::viz {
 
-void Batch2D::triangle(float x0, float y0, float x1, float y1, float x2, float y2,
-                       Rgba8 colour) {
+void Batch2D::triangle(float x0, float y0, float x1, float y1, float x2, float y2, Rgba8 colour) {
   vertices_.push_back({x0, y0, colour});
   vertices_.push_back({x1, y1, colour});
   vertices_.push_back({x2, y2, colour});
 }
 
-void Batch2D::quad(float ax, float ay, float bx, float by, float cx, float cy, float dx,
-                   float dy, Rgba8 colour) {
+void Batch2D::quad(float ax, float ay, float bx, float by, float cx, float cy, float dx, float dy,
+                   Rgba8 colour) {
   triangle(ax, ay, bx, by, cx, cy, colour);
   triangle(ax, ay, cx, cy, dx, dy, colour);
 }

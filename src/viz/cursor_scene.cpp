@@ -12,8 +12,8 @@ namespace {
 
 constexpr float kTickLabelScale = 2.0f;
 constexpr float kTitleScale = 2.0f;
-constexpr float kTickLabelGapPx = 8.0f;   // plot edge to tick label
-constexpr float kTitleGapPx = 10.0f;      // tick labels to axis title
+constexpr float kTickLabelGapPx = 8.0f;  // plot edge to tick label
+constexpr float kTitleGapPx = 10.0f;     // tick labels to axis title
 constexpr float kTickLengthPx = 5.0f;
 constexpr Rgba8 kTargetEdgeDarken{0, 0, 0, 70};  // a faint edge keeps small targets visible
 
@@ -47,8 +47,7 @@ void CursorLayout::to_pixel(const Vec2& phi_rad, float& x_px, float& y_px) const
   y_px = float(top_px + (kCursorPlotRangeDeg - rad_to_deg(phi_rad.y())) / range * side_px);
 }
 
-void build_cursor_scene(const CursorSceneState& state, int width_px, int height_px,
-                        Batch2D& out) {
+void build_cursor_scene(const CursorSceneState& state, int width_px, int height_px, Batch2D& out) {
   const CursorLayout layout = CursorLayout::for_frame(width_px, height_px);
   const float left = float(layout.left_px), top = float(layout.top_px);
   const float side = float(layout.side_px);
@@ -94,8 +93,8 @@ void build_cursor_scene(const CursorSceneState& state, int width_px, int height_
             bottom + kTickLabelGapPx + label_h + kTitleGapPx, kXTitle, title_style);
   title_style.direction = TextDirection::kBottomToTop;
   const float y_title_w = text_width(kYTitle, kTitleScale);
-  const float y_title_x = left - kTickLabelGapPx - widest_y_label - kTitleGapPx -
-                          kFontLineHeight * kTitleScale;
+  const float y_title_x =
+      left - kTickLabelGapPx - widest_y_label - kTitleGapPx - kFontLineHeight * kTitleScale;
   draw_text(out, snap(y_title_x), snap(top + side / 2 + y_title_w / 2), kYTitle, title_style);
 
   // Target, then the cursor over it. Non-finite input is not drawn (the readout shows it).

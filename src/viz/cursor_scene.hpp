@@ -27,24 +27,24 @@ namespace forearm::viz {
 
 inline constexpr double kCursorPlotRangeDeg = 90.0;  // the axes span ±this
 inline constexpr double kCursorGridStepDeg = 30.0;
-inline constexpr int kCursorMarginLeftPx = 90;    // y tick labels and the y title
+inline constexpr int kCursorMarginLeftPx = 90;  // y tick labels and the y title
 inline constexpr int kCursorMarginRightPx = 30;
 inline constexpr int kCursorMarginTopPx = 50;     // two status lines
 inline constexpr int kCursorMarginBottomPx = 70;  // x tick labels and the x title
 
 inline constexpr float kCursorDotRadiusPx = 4.0f;
-inline constexpr float kCursorArmPx = 10.0f;      // half-length of the cross
+inline constexpr float kCursorArmPx = 10.0f;  // half-length of the cross
 inline constexpr float kCursorStrokePx = 2.0f;
 
 inline constexpr Rgba8 kCursorBackgroundColour{232, 232, 232, 255};  // outside the plot
 inline constexpr Rgba8 kCursorPlotColour{255, 255, 255, 255};        // inside the plot
 inline constexpr Rgba8 kCursorGridColour{205, 205, 205, 255};
-inline constexpr Rgba8 kCursorAxisColour{120, 120, 120, 255};        // φ = 0 lines
+inline constexpr Rgba8 kCursorAxisColour{120, 120, 120, 255};  // φ = 0 lines
 inline constexpr Rgba8 kCursorFrameColour{60, 60, 60, 255};
 inline constexpr Rgba8 kCursorTextColour{30, 30, 30, 255};
-inline constexpr Rgba8 kCursorTargetOutColour{214, 39, 40, 255};     // red
-inline constexpr Rgba8 kCursorTargetInColour{44, 160, 44, 255};      // green
-inline constexpr Rgba8 kCursorColour{20, 40, 170, 255};              // dark blue
+inline constexpr Rgba8 kCursorTargetOutColour{214, 39, 40, 255};  // red
+inline constexpr Rgba8 kCursorTargetInColour{44, 160, 44, 255};   // green
+inline constexpr Rgba8 kCursorColour{20, 40, 170, 255};           // dark blue
 
 struct CursorSceneState {
   Vec2 cursor_rad = Vec2::Zero();  // (φ1, φ2), the last set-point
@@ -52,9 +52,9 @@ struct CursorSceneState {
   double target_radius_rad = deg_to_rad(6.0);
   bool show_target = true;
   bool control_active = false;
-  bool frozen = false;           // the set-point is held by the tracker's safety logic
-  bool mouse_input = false;      // the viz's mouse drives the set-point (status says so)
-  std::string status_detail;     // an optional second status line (e.g. the task's progress)
+  bool frozen = false;        // the set-point is held by the tracker's safety logic
+  bool mouse_input = false;   // the viz's mouse drives the set-point (status says so)
+  std::string status_detail;  // an optional second status line (e.g. the task's progress)
 };
 
 // Whether the cursor is inside the target circle (boundary counts as inside), in φ space.
@@ -75,7 +75,6 @@ struct CursorLayout {
 // Appends the scene for a W × H frame to `out` (clear it first for a new frame). The cursor is
 // clamped to the plot border so a set-point beyond ±90° stays visible. The frame behind the
 // batch is to be cleared to kCursorBackgroundColour.
-void build_cursor_scene(const CursorSceneState& state, int width_px, int height_px,
-                        Batch2D& out);
+void build_cursor_scene(const CursorSceneState& state, int width_px, int height_px, Batch2D& out);
 
 }  // namespace forearm::viz

@@ -19,12 +19,13 @@ bool parse_gl_version(const char* version, int& major, int& minor) {
 GlFunctions load_gl_functions(GetProcAddress get, const std::string& provider) {
   if (get == nullptr) throw std::runtime_error("no get-proc-address function to load OpenGL");
   GlFunctions gl;
-#define FOREARM_GL_LOAD(type, name)                                                          \
-  gl.name = reinterpret_cast<type>(get("gl" #name));                                        \
-  if (gl.name == nullptr)                                                                   \
-    throw std::runtime_error(fmt::format("OpenGL function gl{} not available from {} "     \
-                                         "(needs an OpenGL 3.3 core context)",              \
-                                         #name, provider));
+#define FOREARM_GL_LOAD(type, name)                               \
+  gl.name = reinterpret_cast<type>(get("gl" #name));              \
+  if (gl.name == nullptr)                                         \
+    throw std::runtime_error(                                     \
+        fmt::format("OpenGL function gl{} not available from {} " \
+                    "(needs an OpenGL 3.3 core context)",         \
+                    #name, provider));
   FOREARM_GL_FUNCTIONS(FOREARM_GL_LOAD)
 #undef FOREARM_GL_LOAD
 
@@ -51,8 +52,7 @@ std::string gl_description(const GlFunctions& gl) {
 void check_gl_error(const GlFunctions& gl, const char* what) {
   GLenum first = gl.GetError();
   if (first == GL_NO_ERROR) return;
-  for (int i = 0; i < 16 && gl.GetError() != GL_NO_ERROR; ++i) {
-  }
+  for (int i = 0; i < 16 && gl.GetError() != GL_NO_ERROR; ++i) {}
   throw std::runtime_error(fmt::format("OpenGL error 0x{:04x} in {}", first, what));
 }
 

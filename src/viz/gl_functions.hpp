@@ -20,67 +20,67 @@ namespace forearm::viz {
 using GetProcAddress = void* (*)(const char* name);
 
 // X(type, name): `name` is the GL function without its "gl" prefix.
-#define FOREARM_GL_FUNCTIONS(X)                                    \
-  X(PFNGLGETERRORPROC, GetError)                                   \
-  X(PFNGLGETSTRINGPROC, GetString)                                 \
-  X(PFNGLGETINTEGERVPROC, GetIntegerv)                             \
-  X(PFNGLVIEWPORTPROC, Viewport)                                   \
-  X(PFNGLCLEARCOLORPROC, ClearColor)                               \
-  X(PFNGLCLEARPROC, Clear)                                         \
-  X(PFNGLENABLEPROC, Enable)                                       \
-  X(PFNGLDISABLEPROC, Disable)                                     \
-  X(PFNGLBLENDFUNCPROC, BlendFunc)                                 \
-  X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                 \
-  X(PFNGLFINISHPROC, Finish)                                       \
-  X(PFNGLPIXELSTOREIPROC, PixelStorei)                             \
-  X(PFNGLREADPIXELSPROC, ReadPixels)                               \
-  X(PFNGLREADBUFFERPROC, ReadBuffer)                               \
-  X(PFNGLCREATESHADERPROC, CreateShader)                           \
-  X(PFNGLSHADERSOURCEPROC, ShaderSource)                           \
-  X(PFNGLCOMPILESHADERPROC, CompileShader)                         \
-  X(PFNGLGETSHADERIVPROC, GetShaderiv)                             \
-  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                   \
-  X(PFNGLDELETESHADERPROC, DeleteShader)                           \
-  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                         \
-  X(PFNGLATTACHSHADERPROC, AttachShader)                           \
-  X(PFNGLBINDATTRIBLOCATIONPROC, BindAttribLocation)               \
-  X(PFNGLLINKPROGRAMPROC, LinkProgram)                             \
-  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                           \
-  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                 \
-  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                         \
-  X(PFNGLUSEPROGRAMPROC, UseProgram)                               \
-  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)               \
-  X(PFNGLUNIFORM2FPROC, Uniform2f)                                 \
-  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                     \
-  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                     \
-  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)               \
-  X(PFNGLGENBUFFERSPROC, GenBuffers)                               \
-  X(PFNGLBINDBUFFERPROC, BindBuffer)                               \
-  X(PFNGLBUFFERDATAPROC, BufferData)                               \
-  X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                         \
-  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                         \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)             \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)     \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)                               \
-  /* 3-D scenes: depth, culling, matrices, a depth-only pre-pass */ \
-  X(PFNGLDEPTHMASKPROC, DepthMask)                                 \
-  X(PFNGLDEPTHFUNCPROC, DepthFunc)                                 \
-  X(PFNGLCULLFACEPROC, CullFace)                                   \
-  X(PFNGLCOLORMASKPROC, ColorMask)                                 \
-  X(PFNGLUNIFORM1FPROC, Uniform1f)                                 \
-  X(PFNGLUNIFORM1IPROC, Uniform1i)                                 \
-  X(PFNGLUNIFORM3FPROC, Uniform3f)                                 \
-  X(PFNGLUNIFORM4FPROC, Uniform4f)                                 \
-  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                   \
-  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                   \
+#define FOREARM_GL_FUNCTIONS(X)                                                  \
+  X(PFNGLGETERRORPROC, GetError)                                                 \
+  X(PFNGLGETSTRINGPROC, GetString)                                               \
+  X(PFNGLGETINTEGERVPROC, GetIntegerv)                                           \
+  X(PFNGLVIEWPORTPROC, Viewport)                                                 \
+  X(PFNGLCLEARCOLORPROC, ClearColor)                                             \
+  X(PFNGLCLEARPROC, Clear)                                                       \
+  X(PFNGLENABLEPROC, Enable)                                                     \
+  X(PFNGLDISABLEPROC, Disable)                                                   \
+  X(PFNGLBLENDFUNCPROC, BlendFunc)                                               \
+  X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                               \
+  X(PFNGLFINISHPROC, Finish)                                                     \
+  X(PFNGLPIXELSTOREIPROC, PixelStorei)                                           \
+  X(PFNGLREADPIXELSPROC, ReadPixels)                                             \
+  X(PFNGLREADBUFFERPROC, ReadBuffer)                                             \
+  X(PFNGLCREATESHADERPROC, CreateShader)                                         \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                                         \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                                       \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                           \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                                 \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                                         \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                       \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                                         \
+  X(PFNGLBINDATTRIBLOCATIONPROC, BindAttribLocation)                             \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                           \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                         \
+  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                               \
+  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                       \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                                             \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                             \
+  X(PFNGLUNIFORM2FPROC, Uniform2f)                                               \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                   \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                   \
+  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                             \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                                             \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                                             \
+  X(PFNGLBUFFERDATAPROC, BufferData)                                             \
+  X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                                       \
+  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                       \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                           \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)                   \
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                             \
+  /* 3-D scenes: depth, culling, matrices, a depth-only pre-pass */              \
+  X(PFNGLDEPTHMASKPROC, DepthMask)                                               \
+  X(PFNGLDEPTHFUNCPROC, DepthFunc)                                               \
+  X(PFNGLCULLFACEPROC, CullFace)                                                 \
+  X(PFNGLCOLORMASKPROC, ColorMask)                                               \
+  X(PFNGLUNIFORM1FPROC, Uniform1f)                                               \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                               \
+  X(PFNGLUNIFORM3FPROC, Uniform3f)                                               \
+  X(PFNGLUNIFORM4FPROC, Uniform4f)                                               \
+  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                                 \
+  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                 \
   /* the operator panel (Dear ImGui): a font texture, scissored indexed draws */ \
-  X(PFNGLGENTEXTURESPROC, GenTextures)                             \
-  X(PFNGLDELETETEXTURESPROC, DeleteTextures)                       \
-  X(PFNGLBINDTEXTUREPROC, BindTexture)                             \
-  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                         \
-  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                               \
-  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                         \
-  X(PFNGLSCISSORPROC, Scissor)                                     \
+  X(PFNGLGENTEXTURESPROC, GenTextures)                                           \
+  X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                     \
+  X(PFNGLBINDTEXTUREPROC, BindTexture)                                           \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                       \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                             \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                       \
+  X(PFNGLSCISSORPROC, Scissor)                                                   \
   X(PFNGLDRAWELEMENTSPROC, DrawElements)
 
 struct GlFunctions {

@@ -64,8 +64,8 @@ class GlfwSurface final : public RenderSurface {
       std::string why = last_glfw_error();
       if (open_windows() == 0) glfwTerminate();
       throw std::runtime_error(fmt::format(
-          "cannot open a {}x{} window with an OpenGL 3.3 core context on DISPLAY={}: {}; {}",
-          width, height, display, why, kHeadlessHint));
+          "cannot open a {}x{} window with an OpenGL 3.3 core context on DISPLAY={}: {}; {}", width,
+          height, display, why, kHeadlessHint));
     }
     glfwSetWindowUserPointer(window_, this);
     glfwSetMouseButtonCallback(window_, &GlfwSurface::on_mouse_button);
@@ -132,8 +132,8 @@ class GlfwSurface final : public RenderSurface {
   static void on_mouse_button(GLFWwindow* window, int button, int action, int /*mods*/) {
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
     SurfaceEvent event;
-    event.kind = action == GLFW_PRESS ? SurfaceEvent::Kind::kMousePress
-                                      : SurfaceEvent::Kind::kMouseRelease;
+    event.kind =
+        action == GLFW_PRESS ? SurfaceEvent::Kind::kMousePress : SurfaceEvent::Kind::kMouseRelease;
     event.button = button;
     self->cursor_px(event.x_px, event.y_px);
     self->pending_.push_back(event);
@@ -141,8 +141,7 @@ class GlfwSurface final : public RenderSurface {
 
   static void on_key(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
     if (action == GLFW_REPEAT) return;
-    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS)
-      glfwSetWindowShouldClose(window, GLFW_TRUE);
+    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) glfwSetWindowShouldClose(window, GLFW_TRUE);
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
     SurfaceEvent event;
     event.kind =

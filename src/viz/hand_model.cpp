@@ -10,16 +10,16 @@ struct Finger {
   float y;       // lateral position; the index finger is next to the thumb (+y)
   float length;  // from the knuckle to the start of the tip cap
 };
-constexpr Finger kFingers[] = {{0.031f, 0.074f}, {0.0105f, kHandMiddleFingerLength}, {-0.0105f, 0.076f},
-                               {-0.031f, 0.060f}};
+constexpr Finger kFingers[] = {
+    {0.031f, 0.074f}, {0.0105f, kHandMiddleFingerLength}, {-0.0105f, 0.076f}, {-0.031f, 0.060f}};
 
 }  // namespace
 
 HandModel make_hand_model() {
   HandModel model;
   // A socket tapering towards the wrist, like a forearm.
-  add_cylinder(model.socket, Vector3f(kHandSocketStartX, 0, 0),
-               Vector3f(kHandRotatorStartX, 0, 0), 0.047f, 0.039f, kSocketColour, 40);
+  add_cylinder(model.socket, Vector3f(kHandSocketStartX, 0, 0), Vector3f(kHandRotatorStartX, 0, 0),
+               0.047f, 0.039f, kSocketColour, 40);
   add_cylinder(model.rotator, Vector3f(kHandRotatorStartX, 0, 0), Vector3f(-0.004f, 0, 0), 0.035f,
                0.033f, kRotatorColour, 40);
   // A nub on the rotator so a pure rotation (φ1) is visible even where the hand is hidden.

@@ -99,8 +99,9 @@ void ImGuiRenderer::render(const ImDrawData& data, int width_px, int height_px) 
   // Orthographic: ImGui's display rectangle (pixels, y down) to clip space.
   const float l = data.DisplayPos.x, r = l + data.DisplaySize.x;
   const float t = data.DisplayPos.y, b = t + data.DisplaySize.y;
-  const float projection[16] = {2 / (r - l), 0, 0, 0, 0, 2 / (t - b), 0, 0, 0, 0, -1, 0,
-                                (r + l) / (l - r), (t + b) / (b - t), 0, 1};
+  const float projection[16] = {2 / (r - l), 0, 0, 0,  0, 2 / (t - b),       0,
+                                0,           0, 0, -1, 0, (r + l) / (l - r), (t + b) / (b - t),
+                                0,           1};
   gl_.UniformMatrix4fv(u_projection_, 1, GL_FALSE, projection);
   gl_.BindVertexArray(vao_);
   const float sx = data.DisplaySize.x > 0 ? float(width_px) / data.DisplaySize.x : 1.0f;

@@ -98,14 +98,17 @@ void add_cylinder(Mesh3D& mesh, const Vector3f& a, const Vector3f& b, float radi
   const Vector3f axis = (b - a).normalized();
   const float length = (b - a).norm();
   // The rim points appear twice, with the cap's and with the side's normal: sharp edges.
-  const std::vector<ProfilePoint> profile = {
-      {0, 0, -1, 0},      {0, radius_a, -1, 0}, {0, radius_a, 0, 1},
-      {length, radius_b, 0, 1}, {length, radius_b, 1, 0}, {length, 0, 1, 0}};
+  const std::vector<ProfilePoint> profile = {{0, 0, -1, 0},
+                                             {0, radius_a, -1, 0},
+                                             {0, radius_a, 0, 1},
+                                             {length, radius_b, 0, 1},
+                                             {length, radius_b, 1, 0},
+                                             {length, 0, 1, 0}};
   add_lathe(mesh, a, axis, profile, colour, segments);
 }
 
-void transformed_bounds(const Mesh3D& mesh, const Eigen::Isometry3f& transform,
-                        Vector3f& min_out, Vector3f& max_out) {
+void transformed_bounds(const Mesh3D& mesh, const Eigen::Isometry3f& transform, Vector3f& min_out,
+                        Vector3f& max_out) {
   min_out = Vector3f::Constant(std::numeric_limits<float>::infinity());
   max_out = -min_out;
   for (const Vertex3D& v : mesh.vertices) {

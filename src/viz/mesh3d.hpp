@@ -34,8 +34,8 @@ void add_capsule(Mesh3D& mesh, const Eigen::Vector3f& a, const Eigen::Vector3f& 
                  Rgba8 colour, int segments = 20, int rings = 5);
 
 // A closed (flat-capped) cylinder from a (radius_a) to b (radius_b); a taper gives a cone frustum.
-void add_cylinder(Mesh3D& mesh, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                  float radius_a, float radius_b, Rgba8 colour, int segments = 32);
+void add_cylinder(Mesh3D& mesh, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius_a,
+                  float radius_b, Rgba8 colour, int segments = 32);
 
 // Axis-aligned bounds of `mesh` after `transform` (min, max).
 void transformed_bounds(const Mesh3D& mesh, const Eigen::Isometry3f& transform,

@@ -28,7 +28,8 @@ void simulated_banner(const std::string& text) {
   const float w = ImGui::GetContentRegionAvail().x;
   const float h = ImGui::GetTextLineHeight() + 8.0f;
   const auto c = kSimulatedColour;
-  ImGui::GetWindowDrawList()->AddRectFilled(at, ImVec2(at.x + w, at.y + h), IM_COL32(c.r, c.g, c.b, c.a));
+  ImGui::GetWindowDrawList()->AddRectFilled(at, ImVec2(at.x + w, at.y + h),
+                                            IM_COL32(c.r, c.g, c.b, c.a));
   const std::string line = text + ": no real sensor; the samples carry FLAG_SIMULATED";
   const float text_w = ImGui::CalcTextSize(line.c_str()).x;
   ImGui::SetCursorScreenPos(ImVec2(at.x + std::max(4.0f, (w - text_w) / 2), at.y + 4.0f));
@@ -41,11 +42,16 @@ void simulated_banner(const std::string& text) {
 
 const char* panel_action_argument(PanelAction action) {
   switch (action) {
-    case PanelAction::kTaskStart: return bus::kTaskStart;
-    case PanelAction::kTaskPause: return bus::kTaskPause;
-    case PanelAction::kTaskResume: return bus::kTaskResume;
-    case PanelAction::kTaskAbort: return bus::kTaskAbort;
-    default: return "";
+    case PanelAction::kTaskStart:
+      return bus::kTaskStart;
+    case PanelAction::kTaskPause:
+      return bus::kTaskPause;
+    case PanelAction::kTaskResume:
+      return bus::kTaskResume;
+    case PanelAction::kTaskAbort:
+      return bus::kTaskAbort;
+    default:
+      return "";
   }
 }
 
@@ -129,7 +135,9 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings);
   ImGui::Text("forearm operator panel");
-  if (info.tracker) simulated_banner(simulated_sensor_text(info.tracker->imu_simulated, info.tracker->emg_simulated));
+  if (info.tracker)
+    simulated_banner(
+        simulated_sensor_text(info.tracker->imu_simulated, info.tracker->emg_simulated));
   ImGui::Separator();
   ImGui::Text("participant %s   group %s", or_dash(info.participant_id), or_dash(info.group));
   if (info.task) {
@@ -144,9 +152,10 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
   }
 
   // Task buttons: the task runner acts on them (CONTROL_CMD, argument task:*).
-  const std::pair<const char*, PanelAction> task_buttons[] = {
-      {"Start", PanelAction::kTaskStart}, {"Pause", PanelAction::kTaskPause},
-      {"Resume", PanelAction::kTaskResume}, {"Abort", PanelAction::kTaskAbort}};
+  const std::pair<const char*, PanelAction> task_buttons[] = {{"Start", PanelAction::kTaskStart},
+                                                              {"Pause", PanelAction::kTaskPause},
+                                                              {"Resume", PanelAction::kTaskResume},
+                                                              {"Abort", PanelAction::kTaskAbort}};
   for (const auto& [label, action] : task_buttons) {
     if (action != PanelAction::kTaskStart) ImGui::SameLine();
     if (button(label, action)) clicked.push_back(action);
@@ -157,10 +166,9 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
   ImGui::Text("trials finished %d   successes %d (%.0f %%)   overshoots %d", s.trials, s.successes,
               100.0 * s.completion_rate(), s.overshoots);
   if (s.successes > 0)
-    ImGui::Text("mean CT %.2f s   mean PE %.2f (successful trials)",
-                s.completion_time_sum_s / s.successes,
-                s.path_efficiency_count > 0 ? s.path_efficiency_sum / s.path_efficiency_count
-                                            : NAN);
+    ImGui::Text(
+        "mean CT %.2f s   mean PE %.2f (successful trials)", s.completion_time_sum_s / s.successes,
+        s.path_efficiency_count > 0 ? s.path_efficiency_sum / s.path_efficiency_count : NAN);
   if (!s.last.empty()) ImGui::TextWrapped("last: %s", s.last.c_str());
 
   ImGui::Separator();

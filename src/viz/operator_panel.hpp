@@ -48,7 +48,7 @@ struct TrialTally {
   double completion_time_sum_s = 0;  // over successful trials
   double path_efficiency_sum = 0;    // over successful trials with a finite PE
   int path_efficiency_count = 0;
-  std::string last;                  // one line about the latest trial
+  std::string last;  // one line about the latest trial
 
   void add(const forearm::trial_result_t& result);
   double completion_rate() const { return trials > 0 ? double(successes) / trials : 0.0; }

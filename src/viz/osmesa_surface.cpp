@@ -21,13 +21,20 @@ class OsmesaSurface final : public RenderSurface {
       throw std::runtime_error(
           fmt::format("offscreen surface size {}x{} out of range (1..16384)", width, height));
     // Core profile, so the shaders and VAOs are checked the same way a window's are.
-    const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS,    24,
-                           OSMESA_STENCIL_BITS,  0,
-                           OSMESA_ACCUM_BITS,    0,
-                           OSMESA_PROFILE,       OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                           OSMESA_CONTEXT_MINOR_VERSION, 3,
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_ACCUM_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
                            0};
     context_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (context_ == nullptr)

@@ -48,15 +48,15 @@ void write_png(const std::string& path, const RgbaImage& image) {
   // without copying the image.
   const int stride = image.width * 4;
   const unsigned char* top_row = image.rgba.data() + std::size_t(image.height - 1) * stride;
-  const int encoded = stbi_write_png_to_func(&write_to_file, &sink, image.width, image.height, 4,
-                                             top_row, -stride);
+  const int encoded =
+      stbi_write_png_to_func(&write_to_file, &sink, image.width, image.height, 4, top_row, -stride);
   const int saved_errno = errno;
   const bool closed = std::fclose(file) == 0;
   if (!encoded || !sink.ok || !closed) {
     std::remove(path.c_str());  // no truncated PNGs left behind
-    throw std::runtime_error(fmt::format("cannot write PNG '{}': {}", path,
-                                         encoded ? std::strerror(saved_errno ? saved_errno : EIO)
-                                                 : "PNG encoding failed"));
+    throw std::runtime_error(fmt::format(
+        "cannot write PNG '{}': {}", path,
+        encoded ? std::strerror(saved_errno ? saved_errno : EIO) : "PNG encoding failed"));
   }
 }
 

@@ -50,8 +50,7 @@ void build_prosthesis_overlay(const ProsthesisSceneState& state, int width_px, i
   draw_status_lines(status, width_px, out);
 }
 
-ProsthesisScene::ProsthesisScene(const GlFunctions& gl)
-    : model_(make_hand_model()), renderer_(gl) {
+ProsthesisScene::ProsthesisScene(const GlFunctions& gl) : model_(make_hand_model()), renderer_(gl) {
   socket_ = renderer_.upload(model_.socket);
   rotator_ = renderer_.upload(model_.rotator);
   hand_ = renderer_.upload(model_.hand);

@@ -53,7 +53,7 @@ struct ProsthesisSceneState {
   bool control_active = false;
   bool frozen = false;
   bool mouse_input = false;
-  std::string status_detail;      // the task's progress (run, trial, time)
+  std::string status_detail;  // the task's progress (run, trial, time)
 };
 
 bool prosthesis_in_tolerance(const ProsthesisSceneState& state);

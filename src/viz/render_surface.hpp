@@ -20,8 +20,8 @@ struct SurfaceEvent {
   enum class Kind {
     kMousePress,
     kMouseRelease,
-    kMouseMove,   // the pointer moved within the window (mouse input, the panel's hover)
-    kKeyPress,    // first press only; key repeats are not reported
+    kMouseMove,  // the pointer moved within the window (mouse input, the panel's hover)
+    kKeyPress,   // first press only; key repeats are not reported
     kKeyRelease,
   };
   Kind kind = Kind::kMousePress;

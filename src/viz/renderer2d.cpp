@@ -56,8 +56,7 @@ Renderer2D::~Renderer2D() {
   gl_.DeleteProgram(program_);
 }
 
-void Renderer2D::draw_frame(const Batch2D& batch, int width_px, int height_px,
-                            Rgba8 background) {
+void Renderer2D::draw_frame(const Batch2D& batch, int width_px, int height_px, Rgba8 background) {
   gl_.Viewport(0, 0, width_px, height_px);
   gl_.ClearColor(background.r / 255.0f, background.g / 255.0f, background.b / 255.0f,
                  background.a / 255.0f);

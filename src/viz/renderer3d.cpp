@@ -155,8 +155,7 @@ void Renderer3D::draw_mesh(const GpuMesh& mesh, const Eigen::Isometry3f& model,
   gl_.DrawArrays(GL_TRIANGLES, 0, mesh.vertex_count);
 }
 
-void Renderer3D::draw_opaque(MeshId mesh, const Eigen::Isometry3f& model,
-                             const PartStyle& style) {
+void Renderer3D::draw_opaque(MeshId mesh, const Eigen::Isometry3f& model, const PartStyle& style) {
   draw_mesh(meshes_.at(mesh), model, style);
 }
 

@@ -15,14 +15,14 @@
 
 namespace forearm::viz {
 
-inline constexpr float kStatusInsetPx = 10.0f;     // from the frame's left/right edge
+inline constexpr float kStatusInsetPx = 10.0f;  // from the frame's left/right edge
 inline constexpr float kStatusTopPx = 6.0f;
 inline constexpr float kStatusLineStepPx = 18.0f;  // two lines fit in a 50-pixel top margin
 inline constexpr float kBannerTopPx = 56.0f;       // below the status lines
 inline constexpr Rgba8 kBannerFillColour{25, 25, 35, 225};
 inline constexpr Rgba8 kBannerTextColour{255, 235, 120, 255};
-inline constexpr float kSimulatedStripPx = 18.0f;   // height of the strip at the bottom edge
-inline constexpr float kSimulatedFramePx = 3.0f;    // width of the frame around the view
+inline constexpr float kSimulatedStripPx = 18.0f;  // height of the strip at the bottom edge
+inline constexpr float kSimulatedFramePx = 3.0f;   // width of the frame around the view
 inline constexpr Rgba8 kSimulatedColour{200, 0, 160, 255};  // magenta: no scene uses it
 inline constexpr Rgba8 kSimulatedTextColour{255, 255, 255, 255};
 
@@ -31,7 +31,7 @@ struct StatusLines {
   bool frozen = false;
   bool mouse_input = false;  // the viz's own mouse drives the set-point: clicks do nothing
   Vec2 phi_rad = Vec2::Zero();
-  std::string detail;        // the task's progress; "" for none
+  std::string detail;  // the task's progress; "" for none
 };
 
 // The first line's words for a state ("control ACTIVE: click to stop", …).

@@ -39,8 +39,7 @@ std::optional<TargetSpec> parse_target_deg(const std::string& text, std::string&
   for (std::size_t i = 0; ok && i < 3; ++i) ok = parse_number(fields[i], values[i]);
   if (!ok) {
     error = fmt::format(
-        "expected X,Y,R in degrees (target centre φ1,φ2 and radius, e.g. 30,20,6), got '{}'",
-        text);
+        "expected X,Y,R in degrees (target centre φ1,φ2 and radius, e.g. 30,20,6), got '{}'", text);
     return std::nullopt;
   }
   const double x = values[0], y = values[1], r = values[2];

@@ -16,9 +16,11 @@ namespace {
 struct Segment {
   float x, y, w, h;
 };
-constexpr Segment kPhiGlyph[] = {
-    {2, 0, 1, 10},                                            // stem, ascender to descender
-    {1, 2, 3, 1}, {1, 6, 3, 1}, {0, 3, 1, 3}, {4, 3, 1, 3}};  // round bowl at x-height
+constexpr Segment kPhiGlyph[] = {{2, 0, 1, 10},  // stem, ascender to descender
+                                 {1, 2, 3, 1},
+                                 {1, 6, 3, 1},
+                                 {0, 3, 1, 3},
+                                 {4, 3, 1, 3}};  // round bowl at x-height
 constexpr float kPhiAdvance = 6;
 constexpr Segment kDegreeGlyph[] = {{0, 0, 3, 1}, {0, 2, 3, 1}, {0, 0, 1, 3}, {2, 0, 1, 3}};
 constexpr float kDegreeAdvance = 4;
@@ -112,10 +114,18 @@ float text_width(std::string_view utf8, float scale) {
     Special special;
     i += next_char(utf8, i, ascii, special);
     switch (special) {
-      case Special::kNone: units += ascii_advance(ascii); break;
-      case Special::kPhi: units += kPhiAdvance; break;
-      case Special::kDegree: units += kDegreeAdvance; break;
-      case Special::kUnknown: units += ascii_advance('?'); break;
+      case Special::kNone:
+        units += ascii_advance(ascii);
+        break;
+      case Special::kPhi:
+        units += kPhiAdvance;
+        break;
+      case Special::kDegree:
+        units += kDegreeAdvance;
+        break;
+      case Special::kUnknown:
+        units += ascii_advance('?');
+        break;
     }
   }
   return units * scale;

@@ -71,7 +71,8 @@ VizNode::VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
   }
   events_.reserve(16);
   subscriptions_.push_back(bus::subscribe(lcm_, channels_.setpoint(), &VizNode::on_setpoint, this));
-  subscriptions_.push_back(bus::subscribe(lcm_, channels_.task_state(), &VizNode::on_task_state, this));
+  subscriptions_.push_back(
+      bus::subscribe(lcm_, channels_.task_state(), &VizNode::on_task_state, this));
   subscriptions_.push_back(
       bus::subscribe(lcm_, channels_.control_cmd(), &VizNode::on_control_cmd, this));
   subscriptions_.push_back(
@@ -128,9 +129,9 @@ void VizNode::on_tracker_status(const lcm::ReceiveBuffer*, const std::string&,
   if (guided) {
     const char* what =
         msg->state == forearm::tracker_status_t::STATE_ALIGNING ? "alignment" : "calibration";
-    banner_ = msg->step_total > 0
-                  ? fmt::format("{} {}/{}: {}", what, msg->step_done, msg->step_total, msg->guidance)
-                  : fmt::format("{}: {}", what, msg->guidance);
+    banner_ = msg->step_total > 0 ? fmt::format("{} {}/{}: {}", what, msg->step_done,
+                                                msg->step_total, msg->guidance)
+                                  : fmt::format("{}: {}", what, msg->guidance);
   }
   simulated_text_ = simulated_sensor_text(msg->imu_simulated, msg->emg_simulated);
   panel_info_.tracker = *msg;
@@ -152,7 +153,8 @@ void VizNode::on_control_cmd(const lcm::ReceiveBuffer*, const std::string&,
                              const forearm::control_cmd_t* msg) {
   // With the mouse as the device, the task runner's SET_SETPOINT (a prosthesis trial's start)
   // is for us: the pointer keeps moving the hand from there, by the offset this sets.
-  if (msg->command == forearm::control_cmd_t::SET_SETPOINT && options_.input == InputDevice::kMouse) {
+  if (msg->command == forearm::control_cmd_t::SET_SETPOINT &&
+      options_.input == InputDevice::kMouse) {
     const Vec2 start(msg->setpoint_rad[0], msg->setpoint_rad[1]);
     if (start.allFinite()) {
       mouse_offset_rad_ = start - mouse_phi_rad_;
@@ -168,8 +170,8 @@ void VizNode::on_control_cmd(const lcm::ReceiveBuffer*, const std::string&,
   }
   const std::string dir = options_.frames_dir.empty() ? "." : options_.frames_dir;
   pending_captures_.push_back(fmt::format(
-      "{}/capture_{:06d}.png", dir, stats_.captures_written + stats_.capture_failures +
-                                        int64_t(pending_captures_.size())));
+      "{}/capture_{:06d}.png", dir,
+      stats_.captures_written + stats_.capture_failures + int64_t(pending_captures_.size())));
 }
 
 void VizNode::drain_bus() {
@@ -208,7 +210,8 @@ void VizNode::handle_input() {
   surface_.poll_events(events_);
   const bool mouse = options_.input == InputDevice::kMouse;
   for (const SurfaceEvent& e : events_) {
-    if (mouse && e.kind != SurfaceEvent::Kind::kKeyPress && e.kind != SurfaceEvent::Kind::kKeyRelease) {
+    if (mouse && e.kind != SurfaceEvent::Kind::kKeyPress &&
+        e.kind != SurfaceEvent::Kind::kKeyRelease) {
       // Every pointer event carries the position, so a click without a move counts too.
       mouse_phi_rad_ = mouse_to_phi(e.x_px, e.y_px, surface_.width_px(), surface_.height_px());
       mouse_utime_ = bus::host_utime();
@@ -402,8 +405,8 @@ std::string VizNode::summary() const {
   if (!options_.frames_dir.empty())
     text += fmt::format(", wrote {} PNG frames to {}", stats_.frames_written, options_.frames_dir);
   if (stats_.captures_written + stats_.capture_failures > 0)
-    text += fmt::format(", {} captures ({} failed)", stats_.captures_written,
-                        stats_.capture_failures);
+    text +=
+        fmt::format(", {} captures ({} failed)", stats_.captures_written, stats_.capture_failures);
   text += fmt::format(", received {} set-points and {} task states, published {} commands",
                       stats_.setpoints_received, stats_.task_states_received,
                       stats_.commands_published);
@@ -416,25 +419,29 @@ std::string VizNode::summary() const {
                         stats_.panel_frames_written);
   const LatencySummary l = summarize_latencies(stats_.setpoint_to_frame_ms);
   if (l.count > 0)
-    text += fmt::format("; set-point to frame p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms "
-                        "(frame period {:.1f} ms)",
-                        l.p50, l.p99, l.max, 1e3 / options_.fps);
+    text += fmt::format(
+        "; set-point to frame p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms "
+        "(frame period {:.1f} ms)",
+        l.p50, l.p99, l.max, 1e3 / options_.fps);
   return text;
 }
 
 std::string VizNode::latency_json() const {
   const auto series = [](const std::vector<double>& v) {
     const LatencySummary l = summarize_latencies(v);
-    return fmt::format("{{\"count\": {}, \"p50_ms\": {:.3f}, \"p99_ms\": {:.3f}, \"max_ms\": {:.3f}}}",
-                       l.count, l.p50, l.p99, l.max);
+    return fmt::format(
+        "{{\"count\": {}, \"p50_ms\": {:.3f}, \"p99_ms\": {:.3f}, \"max_ms\": {:.3f}}}", l.count,
+        l.p50, l.p99, l.max);
   };
   return fmt::format(
-      "{{\"format\": \"forearm-viz-latency\", \"version\": 1, \"fps\": {}, \"frame_period_ms\": {:.3f}, "
+      "{{\"format\": \"forearm-viz-latency\", \"version\": 1, \"fps\": {}, \"frame_period_ms\": "
+      "{:.3f}, "
       "\"backend\": \"{}\",\n \"setpoint_to_frame\": {},\n \"sample_to_frame\": {},\n "
-      "\"definition\": \"host ms from the newest tracker set-point's publication (setpoint_t.utime) or "
+      "\"definition\": \"host ms from the newest tracker set-point's publication "
+      "(setpoint_t.utime) or "
       "its input sample's (sample_utime) to present() of the first frame that shows it\"}}\n",
-      options_.fps, 1e3 / options_.fps, surface_.backend_name(), series(stats_.setpoint_to_frame_ms),
-      series(stats_.sample_to_frame_ms));
+      options_.fps, 1e3 / options_.fps, surface_.backend_name(),
+      series(stats_.setpoint_to_frame_ms), series(stats_.sample_to_frame_ms));
 }
 
 }  // namespace forearm::viz

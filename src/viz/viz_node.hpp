@@ -87,9 +87,9 @@ struct VizStats {
   int64_t emg_samples_published = 0;
   int64_t panel_frames_rendered = 0;
   int64_t panel_frames_written = 0;
-  double render_ms_total = 0;    // scene build + draw + glFinish, per frame, summed
+  double render_ms_total = 0;  // scene build + draw + glFinish, per frame, summed
   double render_ms_max = 0;
-  double elapsed_s = 0;          // wall time of run()
+  double elapsed_s = 0;  // wall time of run()
   // Per frame that showed a new tracker set-point, host ms from that set-point's publication
   // (setpoint_t.utime), and from its input sample's (sample_utime: IMU or EMG, end to end), to
   // the frame's present() returning (with vsync, the buffer swap). The set-point shown is the
@@ -107,8 +107,8 @@ class VizNode {
   // Subscribes on `lcm`; `lcm`, `surface` and `panel_surface` must outlive the node. Creates
   // frames_dir if it is given and missing; throws std::runtime_error naming it if that fails.
   // `panel_surface`: where the operator panel goes (a second window or offscreen); none if null.
-  VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
-          VizNodeOptions options, RenderSurface* panel_surface = nullptr);
+  VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface, VizNodeOptions options,
+          RenderSurface* panel_surface = nullptr);
   ~VizNode();
   VizNode(const VizNode&) = delete;
   VizNode& operator=(const VizNode&) = delete;
@@ -169,19 +169,19 @@ class VizNode {
 
   CursorSceneState scene_;
   ProsthesisSceneState prosthesis_;
-  std::string task_;     // TASK_STATE.task, "" until one arrives
-  std::string banner_;   // the tracker's guidance while aligning or calibrating
+  std::string task_;            // TASK_STATE.task, "" until one arrives
+  std::string banner_;          // the tracker's guidance while aligning or calibrating
   std::string simulated_text_;  // "SIMULATED SENSOR (…)" while the tracker hears simulated samples
   PanelInfo panel_info_;
   KeyboardEmg keyboard_emg_;
-  bool mouse_seen_ = false;          // the pointer has been in the window
+  bool mouse_seen_ = false;               // the pointer has been in the window
   Vec2 mouse_phi_rad_ = Vec2::Zero();     // the pointer's mapping (mouse_input.hpp)
   Vec2 mouse_offset_rad_ = Vec2::Zero();  // added to it since the last SET_SETPOINT
-  int64_t mouse_utime_ = 0;          // host time of the last pointer event
+  int64_t mouse_utime_ = 0;               // host time of the last pointer event
   int64_t last_emg_ns_ = 0;
   int64_t last_panel_ns_ = 0;
   int64_t setpoint_seq_ = 0;
-  bool setpoint_unshown_ = false;    // a tracker set-point arrived since the last frame
+  bool setpoint_unshown_ = false;  // a tracker set-point arrived since the last frame
   int64_t unshown_setpoint_utime_ = 0;
   int64_t unshown_sample_utime_ = 0;
   int64_t emg_seq_ = 0;

@@ -64,21 +64,27 @@ Report valid_input(std::mt19937_64& rng, const DeviceConfig& c) {
     if (!s.gyro_rad_s.allFinite() || !s.accel_m_s2.allFinite() || !s.mag_ut.allFinite()) {
       return ::testing::AssertionFailure() << "non-finite value";
     }
-    if (s.gyro_rad_s.cwiseAbs().maxCoeff() > g_fs) return ::testing::AssertionFailure() << "gyro beyond full scale";
-    if (s.accel_m_s2.cwiseAbs().maxCoeff() > a_fs) return ::testing::AssertionFailure() << "accel beyond full scale";
-    if (!std::isnan(s.temperature_c) && (s.temperature_c < 23.0 - 64.0 || s.temperature_c > 23.0 + 63.5)) {
+    if (s.gyro_rad_s.cwiseAbs().maxCoeff() > g_fs)
+      return ::testing::AssertionFailure() << "gyro beyond full scale";
+    if (s.accel_m_s2.cwiseAbs().maxCoeff() > a_fs)
+      return ::testing::AssertionFailure() << "accel beyond full scale";
+    if (!std::isnan(s.temperature_c) &&
+        (s.temperature_c < 23.0 - 64.0 || s.temperature_c > 23.0 + 63.5)) {
       return ::testing::AssertionFailure() << "temperature " << s.temperature_c;
     }
-    if (!s.emg_v.empty() && s.emg_v.size() != c.emg_channels) return ::testing::AssertionFailure() << "EMG channels";
+    if (!s.emg_v.empty() && s.emg_v.size() != c.emg_channels)
+      return ::testing::AssertionFailure() << "EMG channels";
     const uint8_t valid_bits[2] = {kEmg0Valid, kEmg1Valid};
     for (size_t i = 0; i < s.emg_v.size(); ++i) {
       const double v = s.emg_v[i];
       // A channel whose valid bit is clear is NaN (the electrode is off); a valid one is a reading.
       if (!(raw.flags & valid_bits[i])) {
-        if (!std::isnan(v)) return ::testing::AssertionFailure() << "EMG channel " << i << " invalid but " << v;
+        if (!std::isnan(v))
+          return ::testing::AssertionFailure() << "EMG channel " << i << " invalid but " << v;
         continue;
       }
-      if (!std::isfinite(v) || v < 0 || v > 65535 * 4.295) return ::testing::AssertionFailure() << "EMG " << v;
+      if (!std::isfinite(v) || v < 0 || v > 65535 * 4.295)
+        return ::testing::AssertionFailure() << "EMG " << v;
     }
   }
   return ::testing::AssertionSuccess();
@@ -136,8 +142,10 @@ TEST(HidFuzz, RandomAndMutatedInputReportsNeverCrashAndParseOnlyToPossibleValues
       }
     }
   }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("%lld reports parsed, %lld rejected in %.2f s\n", (long long)parsed, (long long)rejected, elapsed);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%lld reports parsed, %lld rejected in %.2f s\n", (long long)parsed,
+              (long long)rejected, elapsed);
   // Both paths were exercised in earnest.
   EXPECT_GT(parsed, 40000);
   EXPECT_GT(rejected, 40000);
@@ -162,7 +170,8 @@ TEST(HidFuzz, RandomAndMutatedFeatureReportsParseOnlyToProtocolValues) {
     const DeviceConfig& c = p.value;
     ASSERT_TRUE(c.gyro_range_dps == 125 || c.gyro_range_dps == 250 || c.gyro_range_dps == 500 ||
                 c.gyro_range_dps == 1000 || c.gyro_range_dps == 2000);
-    ASSERT_TRUE(c.accel_range_g == 2 || c.accel_range_g == 4 || c.accel_range_g == 8 || c.accel_range_g == 16);
+    ASSERT_TRUE(c.accel_range_g == 2 || c.accel_range_g == 4 || c.accel_range_g == 8 ||
+                c.accel_range_g == 16);
     ASSERT_TRUE(c.gyro_bits >= 8 && c.gyro_bits <= 16 && c.accel_bits >= 8 && c.accel_bits <= 16);
     ASSERT_TRUE(c.odr_hz >= 1 && c.odr_hz <= 2000 && c.emg_channels <= 2);
     ASSERT_LT(c.serial.size(), kSerialSize);

@@ -76,7 +76,7 @@ TEST(HidReport, InputReportRoundTripsAtTheDocumentedOffsets) {
   EXPECT_EQ(bytes[3], kFifoOverflow);
   EXPECT_EQ(bytes[4], 0xFF);  // counter 65535
   EXPECT_EQ(bytes[5], 0xFF);
-  EXPECT_EQ(bytes[4 + 6], 164);  // gyro x low byte
+  EXPECT_EQ(bytes[4 + 6], 164);    // gyro x low byte
   EXPECT_EQ(bytes[34 + 2], 0x10);  // sample 1 timestamp, low byte
   EXPECT_EQ(int8_t(bytes[4 + 24]), -46);
   const auto p = parse_input_report(bytes.data(), bytes.size(), config());
@@ -99,7 +99,8 @@ TEST(HidReport, InputReportRoundTripsAtTheDocumentedOffsets) {
 
 TEST(HidReport, GyroCountsMatchTheDatasheetSensitivityAtEveryRange) {
   // BMX055 gyro sensitivity, LSB per deg/s (datasheet, typical): 16.4 … 262.4.
-  const std::pair<uint16_t, double> table[] = {{2000, 16.4}, {1000, 32.8}, {500, 65.6}, {250, 131.2}, {125, 262.4}};
+  const std::pair<uint16_t, double> table[] = {
+      {2000, 16.4}, {1000, 32.8}, {500, 65.6}, {250, 131.2}, {125, 262.4}};
   for (const auto& [range, lsb_per_dps] : table) {
     RawSample s;
     s.gyro = {10000, -10000, 0};
@@ -184,7 +185,9 @@ TEST(HidReport, SaturationFromTheDeviceFlagOrACountAtFullScale) {
 
 // --- malformed input reports: each an error with a reason, never a crash ---------------------
 
-Parsed<InputReport> parse(const std::vector<uint8_t>& b) { return parse_input_report(b.data(), b.size(), config()); }
+Parsed<InputReport> parse(const std::vector<uint8_t>& b) {
+  return parse_input_report(b.data(), b.size(), config());
+}
 
 std::vector<uint8_t> good_input() {
   InputReport in;
@@ -195,12 +198,14 @@ std::vector<uint8_t> good_input() {
 
 TEST(HidReport, WrongLengthIsRejected) {
   EXPECT_EQ(parse_input_report(nullptr, 0, config()).error, ParseError::kWrongLength);
-  for (size_t n : {size_t(0), size_t(1), size_t(4), size_t(33), size_t(63), size_t(65), size_t(128)}) {
+  for (size_t n :
+       {size_t(0), size_t(1), size_t(4), size_t(33), size_t(63), size_t(65), size_t(128)}) {
     std::vector<uint8_t> b = good_input();
     b.resize(n, 0);
     const auto p = parse(b);
     EXPECT_EQ(p.error, ParseError::kWrongLength) << n;
-    EXPECT_NE(p.reason.find(std::to_string(n) + " bytes, expected 64"), std::string::npos) << p.reason;
+    EXPECT_NE(p.reason.find(std::to_string(n) + " bytes, expected 64"), std::string::npos)
+        << p.reason;
   }
 }
 
@@ -218,7 +223,8 @@ TEST(HidReport, WrongVersionIsRejected) {
     b[1] = v;
     const auto p = parse(b);
     EXPECT_EQ(p.error, ParseError::kWrongVersion);
-    EXPECT_NE(p.reason.find("protocol version " + std::to_string(v)), std::string::npos) << p.reason;
+    EXPECT_NE(p.reason.find("protocol version " + std::to_string(v)), std::string::npos)
+        << p.reason;
   }
 }
 
@@ -228,7 +234,8 @@ TEST(HidReport, SampleCountOutsideOneToTwoIsRejected) {
     b[2] = n;
     const auto p = parse(b);
     EXPECT_EQ(p.error, ParseError::kBadSampleCount) << int(n);
-    EXPECT_NE(p.reason.find("says " + std::to_string(n) + " samples"), std::string::npos) << p.reason;
+    EXPECT_NE(p.reason.find("says " + std::to_string(n) + " samples"), std::string::npos)
+        << p.reason;
   }
   std::vector<uint8_t> b = good_input();
   b[2] = 2;  // the second sample slot is zeros: a valid sample
@@ -242,7 +249,9 @@ TEST(HidReport, AccelCountBeyondItsResolutionRejectsTheWholeReport) {
   const Report r = encode_input_report(in);
   const auto p = parse_input_report(r.data(), r.size(), config());
   EXPECT_EQ(p.error, ParseError::kValueOutOfRange);
-  EXPECT_NE(p.reason.find("sample 1: accelerometer z count 2048 exceeds 12 bits"), std::string::npos) << p.reason;
+  EXPECT_NE(p.reason.find("sample 1: accelerometer z count 2048 exceeds 12 bits"),
+            std::string::npos)
+      << p.reason;
   in.samples[1].accel[2] = -2049;
   const Report r2 = encode_input_report(in);
   EXPECT_EQ(parse_input_report(r2.data(), r2.size(), config()).error, ParseError::kValueOutOfRange);
@@ -254,8 +263,8 @@ TEST(HidReport, AccelCountBeyondItsResolutionRejectsTheWholeReport) {
 
 TEST(HidReport, ReservedBitsAreIgnored) {
   std::vector<uint8_t> b = good_input();
-  b[3] = 0xFE;         // reserved report flags
-  b[4 + 25] |= 0xC0;   // reserved sample flags
+  b[3] = 0xFE;        // reserved report flags
+  b[4 + 25] |= 0xC0;  // reserved sample flags
   EXPECT_TRUE(parse(b).ok());
 }
 
@@ -264,7 +273,8 @@ TEST(HidReport, TheUnusedSecondSlotIsNotRead) {
   InputReport in;
   in.samples = {sample(1, 1000)};
   Report r = encode_input_report(in);
-  for (size_t i = 4 + 30; i < r.size(); ++i) r[i] = 0xA5;  // an accelerometer count beyond 12 bits, too
+  for (size_t i = 4 + 30; i < r.size(); ++i)
+    r[i] = 0xA5;  // an accelerometer count beyond 12 bits, too
   const auto p = parse_input_report(r.data(), r.size(), config());
   ASSERT_TRUE(p.ok()) << p.reason;
   ASSERT_EQ(p.value.samples.size(), 1u);
@@ -298,21 +308,57 @@ std::string feature_error(const std::function<void(Report&)>& mutate, ParseError
 
 TEST(HidReport, FeatureReportFieldsOutsideTheProtocolAreRejectedByName) {
   const auto K = ParseError::kBadConfig;
-  EXPECT_NE(feature_error([](Report& r) { r[2] = 44; r[3] = 1; }, K).find("gyro range 300 deg/s"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[4] = 3; }, K).find("accelerometer range 3 g"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[5] = 17; }, K).find("gyro resolution 17 bits"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[6] = 7; }, K).find("accelerometer resolution 7 bits"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[7] = 0; }, K).find("samples per report 0"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[7] = 3; }, K).find("samples per report 3"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[8] = 0; r[9] = 0; }, K).find("output data rate 0 Hz"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[8] = 0xD1; r[9] = 0x07; }, K).find("output data rate 2001 Hz"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[16] = 3; }, K).find("EMG channels 3"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[22] = 0x07; }, K).find("serial number byte 2 is 0x07"), std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { for (int i = 20; i < 52; ++i) r[i] = 'A'; }, K).find("not NUL-terminated"),
+  EXPECT_NE(feature_error(
+                [](Report& r) {
+                  r[2] = 44;
+                  r[3] = 1;
+                },
+                K)
+                .find("gyro range 300 deg/s"),
             std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[0] = 0x01; }, ParseError::kWrongReportId).find("report id 0x01, expected 0x02"),
+  EXPECT_NE(feature_error([](Report& r) { r[4] = 3; }, K).find("accelerometer range 3 g"),
             std::string::npos);
-  EXPECT_NE(feature_error([](Report& r) { r[1] = 2; }, ParseError::kWrongVersion).find("protocol version 2"), std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[5] = 17; }, K).find("gyro resolution 17 bits"),
+            std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[6] = 7; }, K).find("accelerometer resolution 7 bits"),
+            std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[7] = 0; }, K).find("samples per report 0"),
+            std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[7] = 3; }, K).find("samples per report 3"),
+            std::string::npos);
+  EXPECT_NE(feature_error(
+                [](Report& r) {
+                  r[8] = 0;
+                  r[9] = 0;
+                },
+                K)
+                .find("output data rate 0 Hz"),
+            std::string::npos);
+  EXPECT_NE(feature_error(
+                [](Report& r) {
+                  r[8] = 0xD1;
+                  r[9] = 0x07;
+                },
+                K)
+                .find("output data rate 2001 Hz"),
+            std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[16] = 3; }, K).find("EMG channels 3"),
+            std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[22] = 0x07; }, K).find("serial number byte 2 is 0x07"),
+            std::string::npos);
+  EXPECT_NE(feature_error(
+                [](Report& r) {
+                  for (int i = 20; i < 52; ++i) r[i] = 'A';
+                },
+                K)
+                .find("not NUL-terminated"),
+            std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[0] = 0x01; }, ParseError::kWrongReportId)
+                .find("report id 0x01, expected 0x02"),
+            std::string::npos);
+  EXPECT_NE(feature_error([](Report& r) { r[1] = 2; }, ParseError::kWrongVersion)
+                .find("protocol version 2"),
+            std::string::npos);
   const Report r = encode_feature_report(config());
   EXPECT_EQ(parse_feature_report(r.data(), 63).error, ParseError::kWrongLength);
   EXPECT_EQ(parse_feature_report(nullptr, 64).error, ParseError::kWrongLength);
@@ -400,7 +446,7 @@ TEST(HidSampleClock, ABackwardCounterIsARestartAndTimeStillMovesForward) {
 TEST(HidSampleClock, AfterAnOutageARebootedDeviceIsRebasedByTheOutageLength) {
   SampleClock c;
   step(c, 40000, 40000000, 1000);
-  mark_interruption(c, 500000);     // away 0.5 s at 1 kHz: about 500 periods
+  mark_interruption(c, 500000);           // away 0.5 s at 1 kHz: about 500 periods
   const Step s = step(c, 3, 3000, 1000);  // booted again, a few samples in
   EXPECT_EQ(s.kind, StepKind::kGap);
   EXPECT_TRUE(s.restarted);

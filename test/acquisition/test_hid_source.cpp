@@ -95,7 +95,8 @@ TEST(HidSource, StreamsSiSamplesOnTheDeviceClock) {
   Rig rig;
   for (int k = 0; k < 20; k += 2) {
     InputReport in;
-    in.samples = {synthetic(k, uint16_t(k), uint32_t(5000 + 1000 * k)), synthetic(k + 1, uint16_t(k + 1), uint32_t(6000 + 1000 * k))};
+    in.samples = {synthetic(k, uint16_t(k), uint32_t(5000 + 1000 * k)),
+                  synthetic(k + 1, uint16_t(k + 1), uint32_t(6000 + 1000 * k))};
     rig.script->report(encode_input_report(in));
     if (k == 8) rig.script->timeout();
   }
@@ -128,7 +129,8 @@ TEST(HidSource, StreamsSiSamplesOnTheDeviceClock) {
 
 TEST(HidSource, AGapIsFlaggedOnTheSampleAfterIt) {
   Rig rig;
-  for (int c : {0, 1, 2, 5, 6}) rig.script->report(one(synthetic(c, uint16_t(c), uint32_t(1000 * c))));
+  for (int c : {0, 1, 2, 5, 6})
+    rig.script->report(one(synthetic(c, uint16_t(c), uint32_t(1000 * c))));
   auto source = rig.source();
   source->start();
   const Drained run = drain(*source);
@@ -139,7 +141,8 @@ TEST(HidSource, AGapIsFlaggedOnTheSampleAfterIt) {
   EXPECT_EQ(run.readings[3].imu.counter, 5);
   EXPECT_EQ(source->device_gaps(), 1);
   EXPECT_EQ(source->stats().missing, 2);
-  EXPECT_NE(run.last_message.find("2 samples missing in 1 gaps"), std::string::npos) << run.last_message;
+  EXPECT_NE(run.last_message.find("2 samples missing in 1 gaps"), std::string::npos)
+      << run.last_message;
 }
 
 // docs/hid_protocol.md host rule 6: the counter decides, not the FIFO-overflow bit.
@@ -213,10 +216,12 @@ TEST(HidSource, CounterAndClockWrapsAreContinuous) {
 
 TEST(HidSource, UnplugMidStreamBacksOffReconnectsAndResumes) {
   Rig rig;
-  for (int c = 0; c < 5; ++c) rig.script->report(one(synthetic(c, uint16_t(1000 + c), uint32_t(1000000 + 1000 * c))));
+  for (int c = 0; c < 5; ++c)
+    rig.script->report(one(synthetic(c, uint16_t(1000 + c), uint32_t(1000000 + 1000 * c))));
   rig.script->unplug();
   // A USB-powered board restarts when replugged: counter and clock begin again at 0.
-  for (int c = 0; c < 5; ++c) rig.script->report(one(synthetic(c, uint16_t(c), uint32_t(1000 * c))));
+  for (int c = 0; c < 5; ++c)
+    rig.script->report(one(synthetic(c, uint16_t(c), uint32_t(1000 * c))));
   auto source = rig.source();
   source->start();
   rig.script->failing_opens = 3;  // absent for three retries: back-off 0.01, 0.02, 0.04, 0.04
@@ -225,16 +230,19 @@ TEST(HidSource, UnplugMidStreamBacksOffReconnectsAndResumes) {
   const double elapsed_s = double(bus::monotonic_ns() - t_start) * 1e-9;
   ASSERT_EQ(run.readings.size(), 10u);
   ASSERT_GE(run.lost_messages.size(), 4u);
-  EXPECT_EQ(run.lost_messages.front().rfind("disconnected: retrying in 0.01 s", 0), 0u) << run.lost_messages.front();
+  EXPECT_EQ(run.lost_messages.front().rfind("disconnected: retrying in 0.01 s", 0), 0u)
+      << run.lost_messages.front();
   // Each failed attempt doubles the delay up to the cap, and the status says so.
   std::vector<std::string> delays;
   for (const std::string& m : run.lost_messages) {
     const std::string d = m.substr(0, m.find(';'));
     if (delays.empty() || delays.back() != d) delays.push_back(d);
   }
-  EXPECT_EQ(delays, (std::vector<std::string>{"disconnected: retrying in 0.01 s", "disconnected: retrying in 0.02 s",
+  EXPECT_EQ(delays, (std::vector<std::string>{"disconnected: retrying in 0.01 s",
+                                              "disconnected: retrying in 0.02 s",
                                               "disconnected: retrying in 0.04 s"}));
-  EXPECT_NE(run.lost_messages.back().find("last attempt: no device 1209:A055:FA055-0001 present"), std::string::npos)
+  EXPECT_NE(run.lost_messages.back().find("last attempt: no device 1209:A055:FA055-0001 present"),
+            std::string::npos)
       << run.lost_messages.back();
   EXPECT_GE(elapsed_s, 0.01 + 0.02 + 0.04 + 0.04 - 0.005);
   EXPECT_EQ(rig.script->opens, 1 + 3 + 1);
@@ -263,7 +271,8 @@ TEST(HidSource, UnplugMidStreamBacksOffReconnectsAndResumes) {
 
 TEST(HidSource, ABoardThatKeptRunningThroughAGlitchKeepsItsExactCount) {
   Rig rig;
-  for (int c = 0; c < 3; ++c) rig.script->report(one(synthetic(c, uint16_t(c), uint32_t(1000 * c))));
+  for (int c = 0; c < 3; ++c)
+    rig.script->report(one(synthetic(c, uint16_t(c), uint32_t(1000 * c))));
   rig.script->unplug();
   // Counter and clock ran on by 100 ms; the outage (one 10 ms back-off) is shorter than that
   // but of the same order, so this is the same run and exactly 99 samples are missing.
@@ -311,10 +320,12 @@ TEST(HidSource, GarbageReportsAreSkippedAndCountedWithoutAGap) {
   EXPECT_EQ(source->stats().malformed, 6);
   EXPECT_EQ(source->stats().duplicates, 1);
   EXPECT_EQ(source->device_gaps(), 0);
-  EXPECT_NE(run.last_message.find("6 malformed reports skipped (last: input report is 0 bytes, expected 64)"),
+  EXPECT_NE(run.last_message.find(
+                "6 malformed reports skipped (last: input report is 0 bytes, expected 64)"),
             std::string::npos)
       << run.last_message;
-  EXPECT_NE(run.last_message.find("1 duplicate samples dropped"), std::string::npos) << run.last_message;
+  EXPECT_NE(run.last_message.find("1 duplicate samples dropped"), std::string::npos)
+      << run.last_message;
 }
 
 TEST(HidSource, SaturationIsFlagged) {
@@ -356,7 +367,9 @@ TEST(HidSource, AGarbledFeatureReportIsAClearError) {
         try {
           rig.source()->start();
         } catch (const std::runtime_error& e) {
-          EXPECT_NE(std::string(e.what()).find("gyro range 300 deg/s is not one of"), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("gyro range 300 deg/s is not one of"),
+                    std::string::npos)
+              << e.what();
           throw;
         }
       },
@@ -366,7 +379,9 @@ TEST(HidSource, AGarbledFeatureReportIsAClearError) {
     rig.source()->start();
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("feature report is 10 bytes, expected 64"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("feature report is 10 bytes, expected 64"),
+              std::string::npos)
+        << e.what();
   }
   c = board_config();
   c.version = 2;
@@ -375,7 +390,9 @@ TEST(HidSource, AGarbledFeatureReportIsAClearError) {
     rig.source()->start();
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("protocol version 2; this driver speaks version 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("protocol version 2; this driver speaks version 1"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -426,8 +443,10 @@ TEST(HidSource, ReconnectsOnlyToTheSameBoard) {
   std::vector<SourceReading> out;
   source->read(out, bus::monotonic_ns() + 50000000);
   rig.script->device.serial = "OTHER-BOARD";  // another board with the same VID:PID
-  for (int i = 0; i < 5; ++i) EXPECT_EQ(source->read(out, bus::monotonic_ns() + 50000000), SourceState::kDeviceLost);
-  EXPECT_NE(source->message().find("no device 1209:A055:FA055-0001 present"), std::string::npos) << source->message();
+  for (int i = 0; i < 5; ++i)
+    EXPECT_EQ(source->read(out, bus::monotonic_ns() + 50000000), SourceState::kDeviceLost);
+  EXPECT_NE(source->message().find("no device 1209:A055:FA055-0001 present"), std::string::npos)
+      << source->message();
   EXPECT_EQ(out.size(), 1u);
 }
 

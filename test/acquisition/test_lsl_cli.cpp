@@ -46,7 +46,8 @@ TEST(LslCli, NoStreamAtAllIsAnErrorNamingTheOptions) {
     lsl_source_settings(o);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--lsl-imu none and no --lsl-emg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--lsl-imu none and no --lsl-emg"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -39,7 +39,8 @@ std::vector<SourceReading> replay_all(ReplaySource& source) {
   return all;
 }
 
-std::vector<SourceReading> replay_file(const std::string& path, const std::string& channel = "IMU") {
+std::vector<SourceReading> replay_file(const std::string& path,
+                                       const std::string& channel = "IMU") {
   ReplaySource source(open_replay(path, channel), 0.0);
   return replay_all(source);
 }
@@ -98,7 +99,9 @@ TEST(ReplayCsv, WithoutTemperatureColumnTheTemperatureIsInvalid) {
 TEST(ReplayCsv, GapsAreReplayedAndFlagged) {
   TempDir dir("replay-csv");
   const std::string path = dir.path() + "/gap.csv";
-  write_file(path, "t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0\n0.02,0,0,0,0,0,0\n0.05,0,0,0,0,0,0\n0.06,0,0,0,0,0,0\n");
+  write_file(path,
+             "t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0\n0.02,0,0,0,0,0,0\n0.05,0,0,0,0,"
+             "0,0\n0.06,0,0,0,0,0,0\n");
   ReplaySource source(open_replay(path, "IMU"), 0.0);
   const auto all = replay_all(source);
   ASSERT_EQ(all.size(), 5u);
@@ -115,10 +118,14 @@ struct BadCsv {
 
 TEST(ReplayCsv, ABadLineIsNamedByFileLineAndField) {
   const BadCsv cases[] = {
-      {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,0,0,0,x,0\n", ":3: field 'gy' is not a number: 'x'"},
-      {"# c\nt,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n# c\n0.01,0,0,0,0,0\n", ":5: 6 fields, expected 7 as in the header"},
-      {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0,7\n", ":3: more fields than the 7 of the header"},
-      {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,,0,0,0,0\n", ":3: field 'ay' is empty, expected a number"},
+      {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,0,0,0,x,0\n",
+       ":3: field 'gy' is not a number: 'x'"},
+      {"# c\nt,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n# c\n0.01,0,0,0,0,0\n",
+       ":5: 6 fields, expected 7 as in the header"},
+      {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0,7\n",
+       ":3: more fields than the 7 of the header"},
+      {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,,0,0,0,0\n",
+       ":3: field 'ay' is empty, expected a number"},
       {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,nan,0,0,0,0,0\n", ":3: field 'ax' is NaN"},
       {"t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0\n0.005,0,0,0,0,0,0\n",
        ":4: timestamp 0.005 s does not increase"},
@@ -205,7 +212,8 @@ TEST(ReplayPacing, RealTimeFollowsTheDeviceClockAndSpeedZeroDoesNotWait) {
 TEST(ReplayPacing, ANegativeSpeedIsRejected) {
   TempDir dir("replay-pace");
   const std::string path = write_csv_record(dir.path(), 0.01, 1000.0);
-  EXPECT_NE(error_of([&] { ReplaySource(open_replay(path, "IMU"), -1.0); }).find("--speed"), std::string::npos);
+  EXPECT_NE(error_of([&] { ReplaySource(open_replay(path, "IMU"), -1.0); }).find("--speed"),
+            std::string::npos);
 }
 
 // ---- logs -------------------------------------------------------------------------------------
@@ -300,8 +308,7 @@ TEST(ReplayLog, KeepsDeviceTimesCountersValuesTruthAndEmg) {
   EXPECT_EQ(motion, "demo");
   EXPECT_NEAR(source->rate_hz(), 500.0, 1e-6);
   std::vector<SourceReading> all;
-  while (source->read(all, bus::monotonic_ns() + 50000000) != SourceState::kFinished) {
-  }
+  while (source->read(all, bus::monotonic_ns() + 50000000) != SourceState::kFinished) {}
   ASSERT_EQ(all.size(), 40u);
   for (int k = 0; k < 40; ++k) {
     const imu_sample_t m = imu_message(k, k < 5 ? k : k + 3);
@@ -362,10 +369,12 @@ TEST(ReplayLog, ATruncatedLogReplaysTheIntactPartAndSaysWhereItStopped) {
   EXPECT_EQ(all.back().imu.counter, 30 + 3);
   EXPECT_FALSE(all.back().truth);  // its truth was cut off
   EXPECT_TRUE(all[29].truth);
-  const std::string expected = "replayed 31 IMU samples; the log ends in a damaged event after byte " +
-                               std::to_string(intact) + " (event " + std::to_string(imu30 + 2) +
-                               ": cut off in its header; 7 bytes to the end of the file unread)";
-  EXPECT_NE(source.warning().find(expected), std::string::npos) << source.warning() << "\nexpected: " << expected;
+  const std::string expected =
+      "replayed 31 IMU samples; the log ends in a damaged event after byte " +
+      std::to_string(intact) + " (event " + std::to_string(imu30 + 2) +
+      ": cut off in its header; 7 bytes to the end of the file unread)";
+  EXPECT_NE(source.warning().find(expected), std::string::npos)
+      << source.warning() << "\nexpected: " << expected;
   EXPECT_EQ(source.message(), source.warning());
 }
 
@@ -385,7 +394,8 @@ TEST(ReplayLog, GarbageInsideTheLogStopsTheReplayThere) {
   // Events 0..11 intact: samples 0, 1, 2 whole, then sample 3's IMU and truth.
   ASSERT_EQ(imu_event_index(3), 10u);
   EXPECT_EQ(all.size(), 4u);
-  EXPECT_NE(source.warning().find("after byte " + std::to_string(ends[11]) + " (event 13: no event marker"),
+  EXPECT_NE(source.warning().find("after byte " + std::to_string(ends[11]) +
+                                  " (event 13: no event marker"),
             std::string::npos)
       << source.warning();
 }
@@ -405,7 +415,8 @@ TEST(ReplayLog, AnEventThatDoesNotDecodeEndsTheReplayWithAWarning) {
   ReplaySource source(open_replay(path, "P_IMU"), 0.0);
   const auto all = replay_all(source);
   EXPECT_EQ(all.size(), 2u);
-  EXPECT_NE(source.warning().find("after byte " + std::to_string(ends[6]) + " (event 8: not an imu_sample_t"),
+  EXPECT_NE(source.warning().find("after byte " + std::to_string(ends[6]) +
+                                  " (event 8: not an imu_sample_t"),
             std::string::npos)
       << source.warning();
 }
@@ -427,7 +438,7 @@ TEST(ReplayExport, LogToCsvAndBackGivesTheSameValues) {
   for (size_t k = 0; k < from_log.size(); ++k) {
     EXPECT_EQ(from_csv[k].imu.device_time_us, from_log[k].imu.device_time_us) << k;
     EXPECT_EQ(from_csv[k].imu.counter, int64_t(k));
-    EXPECT_EQ(from_csv[k].imu.gyro_rad_s, from_log[k].imu.gyro_rad_s) << k;    // exact, not near
+    EXPECT_EQ(from_csv[k].imu.gyro_rad_s, from_log[k].imu.gyro_rad_s) << k;  // exact, not near
     EXPECT_EQ(from_csv[k].imu.accel_m_s2, from_log[k].imu.accel_m_s2) << k;
     EXPECT_EQ(from_csv[k].imu.temperature_c, from_log[k].imu.temperature_c) << k;
   }

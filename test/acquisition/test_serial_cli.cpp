@@ -30,7 +30,8 @@ TEST(SerialCli, CsvUnitsScaleTheColumnsToSi) {
 TEST(SerialCli, ADeviceProfileGivesUnitsAndAxes) {
   test::TempDir dir("serial-cli");
   const std::string path = dir.path() + "/board.json";
-  std::ofstream(path) << R"({"format": "forearm-device-profile", "version": 1, "name": "upside-down",
+  std::ofstream(path)
+      << R"({"format": "forearm-device-profile", "version": 1, "name": "upside-down",
     "imu": {"gyro_unit": "rad/s", "accel_unit": "m/s^2", "axes": ["x", "-y", "-z"]}})";
   SerialCliOptions o;
   o.format = "csv";
@@ -60,12 +61,15 @@ TEST(SerialCli, BadOptionsSayWhatIsExpected) {
     csv_layout(o);
     ADD_FAILURE() << "rpm accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--csv-units: unit 'rpm' is not an angular rate"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--csv-units: unit 'rpm' is not an angular rate"),
+              std::string::npos)
+        << e.what();
   }
   SerialCliOptions frames;
   frames.port = "/dev/ttyACM0";
   frames.csv_rate_hz = 100;
-  EXPECT_THROW(check_serial_options(frames, "serial"), std::invalid_argument);  // CSV option without csv
+  EXPECT_THROW(check_serial_options(frames, "serial"),
+               std::invalid_argument);  // CSV option without csv
   frames.csv_rate_hz = 0;
   EXPECT_NO_THROW(check_serial_options(frames, "serial"));
   EXPECT_THROW(check_serial_options(frames, "hid"), std::invalid_argument);

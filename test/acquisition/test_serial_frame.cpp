@@ -46,7 +46,8 @@ Bytes cat(std::initializer_list<Bytes> parts) {
 
 TEST(SerialFrame, CrcIsCcittFalseWithItsCheckValue) {
   const std::string check = "123456789";
-  EXPECT_EQ(crc16_ccitt_false(reinterpret_cast<const uint8_t*>(check.data()), check.size()), 0x29B1);
+  EXPECT_EQ(crc16_ccitt_false(reinterpret_cast<const uint8_t*>(check.data()), check.size()),
+            0x29B1);
   EXPECT_EQ(crc16_ccitt_false(nullptr, 0), 0xFFFF);  // the initial value, nothing shifted in
 }
 
@@ -133,7 +134,8 @@ TEST(SerialFrame, InfoFrameIsTheFeatureReport) {
   EXPECT_EQ(parsed.value.gyro_range_dps, 250);
   EXPECT_EQ(parsed.value.odr_hz, 400);
   EXPECT_EQ(parsed.value.serial, "FA-SERIAL-7");
-  EXPECT_EQ(decode_all(encode_frame(info_request_payload())), std::vector<Bytes>{Bytes({kInfoRequest, 1})});
+  EXPECT_EQ(decode_all(encode_frame(info_request_payload())),
+            std::vector<Bytes>{Bytes({kInfoRequest, 1})});
 }
 
 TEST(SerialFrame, ABadSampleFrameSaysWhy) {
@@ -141,17 +143,20 @@ TEST(SerialFrame, ABadSampleFrameSaysWhy) {
   Bytes p = sample_payload(sample(1));
   p[1] = 2;
   EXPECT_EQ(parse_sample_payload(p, c).error, hid::ParseError::kWrongVersion);
-  EXPECT_EQ(parse_sample_payload(Bytes(p.begin(), p.end() - 1), c).error, hid::ParseError::kWrongLength);
+  EXPECT_EQ(parse_sample_payload(Bytes(p.begin(), p.end() - 1), c).error,
+            hid::ParseError::kWrongLength);
   hid::RawSample big = sample(1);
   big.accel[0] = 2048;  // beyond 12 bits
   const auto r = parse_sample_payload(sample_payload(big), c);
   EXPECT_EQ(r.error, hid::ParseError::kValueOutOfRange);
-  EXPECT_NE(r.reason.find("accelerometer x count 2048 exceeds 12 bits"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("accelerometer x count 2048 exceeds 12 bits"), std::string::npos)
+      << r.reason;
 }
 
 // Three frames in a row; the middle one is damaged in every way one byte can be.
 void check_every_corruption(const std::vector<Bytes>& payloads) {
-  const Bytes a = encode_frame(payloads[0]), b = encode_frame(payloads[1]), c = encode_frame(payloads[2]);
+  const Bytes a = encode_frame(payloads[0]), b = encode_frame(payloads[1]),
+              c = encode_frame(payloads[2]);
   const std::vector<Bytes> expected_ac = {payloads[0], payloads[2]};
   int cases = 0;
   for (size_t i = 0; i < b.size(); ++i) {
@@ -178,7 +183,8 @@ void check_every_corruption(const std::vector<Bytes>& payloads) {
 }
 
 TEST(SerialFrame, EverySingleByteCorruptionLosesOnlyThatFrame) {
-  check_every_corruption({sample_payload(sample(0)), sample_payload(sample(1)), sample_payload(sample(2))});
+  check_every_corruption(
+      {sample_payload(sample(0)), sample_payload(sample(1)), sample_payload(sample(2))});
   hid::DeviceConfig c;
   c.serial = "FA055-0001";
   c.emg_channels = 2;
@@ -194,8 +200,10 @@ TEST(SerialFrame, EveryTruncationLosesOnlyThatFrame) {
   for (size_t k = 0; k < b.size() - 1; ++k) {  // b cut after k bytes, without its closing delimiter
     FrameStats stats;
     const auto frames = decode_all(cat({a, Bytes(b.begin(), b.begin() + long(k)), c}), &stats);
-    ASSERT_EQ(frames, (std::vector<Bytes>{sample_payload(sample(0)), sample_payload(sample(2))})) << k;
-    EXPECT_EQ(stats.corrupt, k <= 1 ? 0 : 1) << k;  // nothing or only b's opening delimiter: nothing to drop
+    ASSERT_EQ(frames, (std::vector<Bytes>{sample_payload(sample(0)), sample_payload(sample(2))}))
+        << k;
+    EXPECT_EQ(stats.corrupt, k <= 1 ? 0 : 1)
+        << k;  // nothing or only b's opening delimiter: nothing to drop
   }
 }
 
@@ -209,7 +217,8 @@ TEST(SerialFrame, GarbageBetweenFramesCostsNoFrame) {
   auto frames = decode_all(cat({a, noise, c}), &stats);
   EXPECT_EQ(frames, (std::vector<Bytes>{sample_payload(sample(0)), sample_payload(sample(2))}));
   EXPECT_EQ(stats.corrupt, 1);
-  EXPECT_NE(stats.last_corrupt.find("1000 bytes without a frame delimiter"), std::string::npos) << stats.last_corrupt;
+  EXPECT_NE(stats.last_corrupt.find("1000 bytes without a frame delimiter"), std::string::npos)
+      << stats.last_corrupt;
   // Noise with zeros in it: several stretches, each rejected.
   for (auto& x : noise) x = uint8_t(rng());
   frames = decode_all(cat({a, noise, c}), &stats);
@@ -267,7 +276,8 @@ TEST(SerialCsv, ParsesSevenNumbersOrSaysWhatIsWrong) {
 // The bytes docs/serial_protocol.md gives as test vectors, computed from the definitions by an
 // independent implementation (a few lines of Python), not by this code.
 TEST(SerialFrame, TheDocumentsTestVectors) {
-  EXPECT_EQ(encode_frame(info_request_payload()), (Bytes{0x00, 0x05, 0x03, 0x01, 0x58, 0x7D, 0x00}));
+  EXPECT_EQ(encode_frame(info_request_payload()),
+            (Bytes{0x00, 0x05, 0x03, 0x01, 0x58, 0x7D, 0x00}));
   hid::RawSample s;
   s.counter = 1;
   s.timestamp_us = 1000;
@@ -276,12 +286,12 @@ TEST(SerialFrame, TheDocumentsTestVectors) {
   s.temperature = 4;
   s.flags = hid::kTemperatureValid;
   const Bytes payload = sample_payload(s);
-  EXPECT_EQ(payload, (Bytes{0x01, 0x01, 0x00, 0x01, 0x00, 0xE8, 0x03, 0x00, 0x00, 0x10, 0x00, 0xF0, 0xFF,
-                            0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x04, 0x00, 0x00, 0x00, 0x00, 0x00,
-                            0x00, 0x04, 0x08, 0x00, 0x00, 0x00, 0x00}));
+  EXPECT_EQ(payload, (Bytes{0x01, 0x01, 0x00, 0x01, 0x00, 0xE8, 0x03, 0x00, 0x00, 0x10, 0x00,
+                            0xF0, 0xFF, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x04, 0x00,
+                            0x00, 0x00, 0x00, 0x00, 0x00, 0x04, 0x08, 0x00, 0x00, 0x00, 0x00}));
   EXPECT_EQ(crc16_ccitt_false(payload.data(), payload.size()), 0xEA82);
   EXPECT_EQ(encode_frame(payload),
-            (Bytes{0x00, 0x03, 0x01, 0x01, 0x02, 0x01, 0x03, 0xE8, 0x03, 0x01, 0x02, 0x10, 0x03, 0xF0, 0xFF, 0x01,
-                   0x01, 0x01, 0x01, 0x01, 0x01, 0x02, 0x04, 0x01, 0x01, 0x01, 0x01, 0x01, 0x03, 0x04, 0x08, 0x01,
-                   0x01, 0x01, 0x03, 0xEA, 0x82, 0x00}));
+            (Bytes{0x00, 0x03, 0x01, 0x01, 0x02, 0x01, 0x03, 0xE8, 0x03, 0x01, 0x02, 0x10, 0x03,
+                   0xF0, 0xFF, 0x01, 0x01, 0x01, 0x01, 0x01, 0x01, 0x02, 0x04, 0x01, 0x01, 0x01,
+                   0x01, 0x01, 0x03, 0x04, 0x08, 0x01, 0x01, 0x01, 0x03, 0xEA, 0x82, 0x00}));
 }

@@ -30,8 +30,8 @@ std::vector<uint8_t> sample_frame(uint16_t counter, uint32_t time_us) {
 }
 
 // Reads until `n` samples have come or the source reports `until`, for at most timeout_s.
-SourceState read_for(SerialSource& source, std::vector<SourceReading>& out, size_t n, SourceState until,
-                     double timeout_s) {
+SourceState read_for(SerialSource& source, std::vector<SourceReading>& out, size_t n,
+                     SourceState until, double timeout_s) {
   const int64_t end = bus::monotonic_ns() + int64_t(timeout_s * 1e9);
   SourceState st = SourceState::kStreaming;
   while (bus::monotonic_ns() < end && out.size() < n) {
@@ -46,7 +46,8 @@ TEST(SerialSource, TakesBackOnlyTheBoardItFirstSaw) {
   const std::string link = dir.path() + "/tty";
   auto pty = std::make_unique<PtyBoard>(link);
   std::thread answer([&] {
-    if (pty->wait_for_info_request(5.0)) pty->write(serial::encode_frame(serial::info_payload(board("BOARD-A"))));
+    if (pty->wait_for_info_request(5.0))
+      pty->write(serial::encode_frame(serial::info_payload(board("BOARD-A"))));
   });
   SerialSourceSettings settings;
   settings.backoff_initial_s = 0.02;
@@ -66,18 +67,21 @@ TEST(SerialSource, TakesBackOnlyTheBoardItFirstSaw) {
 
   pty->close();
   EXPECT_EQ(read_for(source, out, 99, SourceState::kDeviceLost, 5.0), SourceState::kDeviceLost);
-  EXPECT_EQ(source.message().rfind("disconnected: retrying in 0.02 s; " + link + " went away", 0), 0u)
+  EXPECT_EQ(source.message().rfind("disconnected: retrying in 0.02 s; " + link + " went away", 0),
+            0u)
       << source.message();
 
   // Another board on the same path: asked, refused, still lost.
   pty = std::make_unique<PtyBoard>(link);
   std::thread other([&] {
-    if (pty->wait_for_info_request(5.0)) pty->write(serial::encode_frame(serial::info_payload(board("BOARD-B"))));
+    if (pty->wait_for_info_request(5.0))
+      pty->write(serial::encode_frame(serial::info_payload(board("BOARD-B"))));
   });
   bool refused = false;
   for (int i = 0; i < 100 && !refused; ++i) {
     EXPECT_EQ(source.read(out, bus::monotonic_ns() + 50000000), SourceState::kDeviceLost);
-    refused = source.message().find(link + " has board 'BOARD-B', not 'BOARD-A' seen first") != std::string::npos;
+    refused = source.message().find(link + " has board 'BOARD-B', not 'BOARD-A' seen first") !=
+              std::string::npos;
   }
   other.join();
   EXPECT_TRUE(refused) << source.message();
@@ -90,7 +94,8 @@ TEST(SerialSource, TakesBackOnlyTheBoardItFirstSaw) {
     pty->write(serial::encode_frame(serial::info_payload(board("BOARD-A"))));
   });
   SourceState st = SourceState::kDeviceLost;
-  for (int i = 0; i < 200 && st != SourceState::kStreaming; ++i) st = source.read(out, bus::monotonic_ns() + 50000000);
+  for (int i = 0; i < 200 && st != SourceState::kStreaming; ++i)
+    st = source.read(out, bus::monotonic_ns() + 50000000);
   back.join();
   ASSERT_EQ(st, SourceState::kStreaming) << source.message();
   EXPECT_EQ(source.stats().reconnects, 1);
@@ -118,7 +123,8 @@ TEST(SerialSource, AnUnusableDeviceInfoSaysWhichField) {
     source.start();
     ADD_FAILURE() << "a range of 3 g accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), link + ": device info: accelerometer range 3 g is not one of 2, 4, 8, 16");
+    EXPECT_EQ(std::string(e.what()),
+              link + ": device info: accelerometer range 3 g is not one of 2, 4, 8, 16");
   }
   answer.join();
 }

@@ -31,7 +31,8 @@ TEST(SimulatedImuErrors, StaticAccelerometerMeanIsTheInverseModelOfGravity) {
   const Vec3 g_s = r_ns.transpose() * Vec3(0, 0, s.g);
   const Mat3 tk = s.errors.accel.misalignment * s.errors.accel.scale.asDiagonal();
   const Vec3 expected = tk.inverse() * g_s + s.errors.accel.bias;
-  EXPECT_LT((mean - expected).cwiseAbs().maxCoeff(), 6e-4) << mean.transpose() << " vs " << expected.transpose();
+  EXPECT_LT((mean - expected).cwiseAbs().maxCoeff(), 6e-4)
+      << mean.transpose() << " vs " << expected.transpose();
   // …and it is far from the ideal reading, so the check has teeth.
   EXPECT_GT((expected - g_s).norm(), 0.05);
 }

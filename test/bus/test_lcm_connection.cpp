@@ -8,7 +8,8 @@ using forearm::bus::with_receive_buffer;
 TEST(LcmConnection, AddsTheReceiveBufferToUdpmUrls) {
   EXPECT_EQ(with_receive_buffer("udpm://239.255.76.67:7667?ttl=0"),
             "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=2097152");
-  EXPECT_EQ(with_receive_buffer("udpm://239.255.76.67:7700"), "udpm://239.255.76.67:7700?recv_buf_size=2097152");
+  EXPECT_EQ(with_receive_buffer("udpm://239.255.76.67:7700"),
+            "udpm://239.255.76.67:7700?recv_buf_size=2097152");
   EXPECT_EQ(with_receive_buffer(""), "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=2097152");
 }
 

@@ -24,7 +24,8 @@ TriadErrorModel some_accel_errors() {
 }
 
 // Pose means a sensor with `m` reads with gravity along each unit direction (true frame).
-std::vector<Vec3> readings(const TriadErrorModel& m, const std::vector<Vec3>& ups, double g = kStandardGravity) {
+std::vector<Vec3> readings(const TriadErrorModel& m, const std::vector<Vec3>& ups,
+                           double g = kStandardGravity) {
   std::vector<Vec3> r;
   for (const Vec3& u : ups) r.push_back(distort(m, g * u.normalized()));
   return r;
@@ -80,7 +81,8 @@ TEST(AccelCalibration, SimulatedBmx055SequenceWithinTargetsAndHonestUncertainty)
   const TriadErrorModel& t = rec.truth.accel;
   // Issue 4's targets with some room for a single seed: misalignment 0.006°, scale 60 ppm,
   // bias 0.04 mg (RMS over the bench's seeds).
-  const Vec3 mis(c.model.misalignment(0, 1) - t.misalignment(0, 1), c.model.misalignment(0, 2) - t.misalignment(0, 2),
+  const Vec3 mis(c.model.misalignment(0, 1) - t.misalignment(0, 1),
+                 c.model.misalignment(0, 2) - t.misalignment(0, 2),
                  c.model.misalignment(1, 2) - t.misalignment(1, 2));
   const Vec3 scale = c.model.scale.cwiseQuotient(t.scale) - Vec3::Ones();
   const Vec3 bias = c.model.bias - rec.mean_accel_bias_m_s2;
@@ -141,14 +143,16 @@ TEST(AccelCalibration, DegenerateSetsAreDetectedWithTheMissingDirections) {
 
   // All poses within 25° of +z (a sensor only ever tilted a little).
   std::vector<Vec3> cap;
-  for (const Vec3& d : random_directions(40, 9)) cap.push_back((Vec3::UnitZ() + 0.4 * d).normalized());
+  for (const Vec3& d : random_directions(40, 9))
+    cap.push_back((Vec3::UnitZ() + 0.4 * d).normalized());
   const PoseSetCheck k = check_accel_poses(readings(some_accel_errors(), cap), {});
   EXPECT_FALSE(k.ok) << k.conditioning;
   ASSERT_FALSE(k.suggested_up.empty());
   EXPECT_LT(k.suggested_up[0].z(), 0.5) << k.suggested_names[0];  // not more of the same
 
   // A good set passes; its coverage is high.
-  const PoseSetCheck good = check_accel_poses(readings(some_accel_errors(), random_directions(50, 2)), {});
+  const PoseSetCheck good =
+      check_accel_poses(readings(some_accel_errors(), random_directions(50, 2)), {});
   EXPECT_TRUE(good.ok) << good.message;
   EXPECT_GT(good.conditioning, 0.05);
   EXPECT_GT(good.coverage, 0.9);

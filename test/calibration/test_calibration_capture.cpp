@@ -20,7 +20,9 @@ namespace {
 double max_rel_error(const Vec3& fit, const Vec3& truth) {
   return (fit.cwiseQuotient(truth) - Vec3::Ones()).cwiseAbs().maxCoeff();
 }
-double max_abs_error(const Mat3& fit, const Mat3& truth) { return (fit - truth).cwiseAbs().maxCoeff(); }
+double max_abs_error(const Mat3& fit, const Mat3& truth) {
+  return (fit - truth).cwiseAbs().maxCoeff();
+}
 
 struct CaptureRun {
   CalibrationCaptureState state;
@@ -64,11 +66,14 @@ TEST(CalibrationCapture, SolvesFromPosesAsTheyEndAndRecoversTheSimulatorsErrors)
   EXPECT_GE(res.accel.poses, 14);
   // Uncalibrated: scale 0.97-1.03, misalignment 0.5-2 deg, accel bias ~0.3 m/s², gyro bias ~0.5 deg/s.
   EXPECT_LT(max_rel_error(res.accel.model.scale, rec.truth.accel.scale), 300e-6);
-  EXPECT_LT(max_abs_error(res.accel.model.misalignment, rec.truth.accel.misalignment), deg_to_rad(0.02));
+  EXPECT_LT(max_abs_error(res.accel.model.misalignment, rec.truth.accel.misalignment),
+            deg_to_rad(0.02));
   EXPECT_LT((res.accel.model.bias - rec.mean_accel_bias_m_s2).cwiseAbs().maxCoeff(), 3e-3);
   EXPECT_LT(max_rel_error(res.gyro.model.scale, rec.truth.gyro.scale), 3e-3);
-  EXPECT_LT(max_abs_error(res.gyro.model.misalignment, rec.truth.gyro.misalignment), deg_to_rad(0.2));
-  EXPECT_LT((res.gyro.model.bias - rec.mean_gyro_bias_rad_s).cwiseAbs().maxCoeff(), deg_to_rad(0.01));
+  EXPECT_LT(max_abs_error(res.gyro.model.misalignment, rec.truth.gyro.misalignment),
+            deg_to_rad(0.2));
+  EXPECT_LT((res.gyro.model.bias - rec.mean_gyro_bias_rad_s).cwiseAbs().maxCoeff(),
+            deg_to_rad(0.01));
   EXPECT_LT(res.held_out.accel_mae_after_m_s2 / kStandardGravity, 3e-4);
   EXPECT_NE(calibration_capture_guidance(s, r.state).find("calibration done"), std::string::npos);
 }
@@ -81,7 +86,7 @@ TEST(CalibrationCapture, RejectsAPoseTooCloseToOneItHasAndSuggestsANewDirection)
   const double q = deg_to_rad(90.0);
   rs.motion.keyframes = {{0.0, 0, 0, 0},  {3.0, 0, 0, 0},  {4.5, 0, q, 0},  {7.5, 0, q, 0},
                          {9.0, 0, 0, 0},  {12.0, 0, 0, 0}, {13.5, 0, 0, q}, {16.5, 0, 0, q},
-                         {17.5, 0, 0, q},  {18.5, q, 0, q}};  // a turn about the vertical ends C
+                         {17.5, 0, 0, q}, {18.5, q, 0, q}};  // a turn about the vertical ends C
   const auto rec = simulate_calibration(rs);
   CalibrationCaptureSettings s;
   const CaptureRun r = capture(rec.samples, s);
@@ -105,19 +110,25 @@ TEST(CalibrationCapture, SplitCorrectionEqualsTheFullOneWithTheTemperatureModel)
   c.accel.bias = Vec3(0.2, -0.1, 0.3);
   c.temperature.present = true;
   c.temperature.reference_c = 25.0;
-  c.temperature.gyro_rad_s = {Vec3(1e-4, -2e-4, 3e-4), Vec3(1e-6, 2e-6, -1e-6), Vec3(1e-8, 0, -1e-8)};
+  c.temperature.gyro_rad_s = {Vec3(1e-4, -2e-4, 3e-4), Vec3(1e-6, 2e-6, -1e-6),
+                              Vec3(1e-8, 0, -1e-8)};
   c.temperature.accel_m_s2 = {Vec3(1e-3, 0, -1e-3), Vec3::Zero(), Vec3::Zero()};
   ImuSample raw;
   raw.gyro_rad_s = Vec3(0.3, -1.2, 0.7);
   raw.accel_m_s2 = Vec3(1.0, 2.0, 9.0);
   raw.temperature_c = 41.0;
-  const ImuSample full = apply_calibration(c, raw), split = apply_calibration_except_gyro_temperature(c, raw);
-  EXPECT_LT((split.gyro_rad_s - gyro_temperature_bias(c, raw.temperature_c) - full.gyro_rad_s).norm(), 1e-15);
+  const ImuSample full = apply_calibration(c, raw),
+                  split = apply_calibration_except_gyro_temperature(c, raw);
+  EXPECT_LT(
+      (split.gyro_rad_s - gyro_temperature_bias(c, raw.temperature_c) - full.gyro_rad_s).norm(),
+      1e-15);
   EXPECT_GT(gyro_temperature_bias(c, raw.temperature_c).norm(), 1e-3);  // the model matters here
   EXPECT_EQ(split.accel_m_s2, full.accel_m_s2);
   raw.temperature_c = NAN;  // no temperature: the bias at the reference temperature only
   EXPECT_EQ(gyro_temperature_bias(c, raw.temperature_c), Vec3::Zero());
-  EXPECT_LT((apply_calibration_except_gyro_temperature(c, raw).gyro_rad_s - apply_calibration(c, raw).gyro_rad_s).norm(),
+  EXPECT_LT((apply_calibration_except_gyro_temperature(c, raw).gyro_rad_s -
+             apply_calibration(c, raw).gyro_rad_s)
+                .norm(),
             1e-15);
 }
 
@@ -212,7 +223,8 @@ TEST(CalibrationCapture, ALoadedCalibrationCorrectsEverySampleBeforeTheFilter) {
     raw.on_imu(rec.samples[k], int64_t(k), k * 0.01);
   }
   EXPECT_LT(angle_between(a.orientation(), b.orientation()), 1e-9);
-  EXPECT_GT(rad_to_deg(angle_between(a.orientation(), raw.orientation())), 1.0);  // the correction matters
+  EXPECT_GT(rad_to_deg(angle_between(a.orientation(), raw.orientation())),
+            1.0);  // the correction matters
 }
 
 }  // namespace

@@ -35,8 +35,10 @@ ImuCalibration example() {
   c.temperature.reference_c = 24.5;
   c.temperature.order = 3;
   c.temperature.span_c = 70;
-  c.temperature.accel_m_s2 = {Vec3(1e-3, 2e-3, 3e-3), Vec3(1e-5, 2e-5, 3e-5), Vec3(1e-7, 2e-7, 3e-7)};
-  c.temperature.gyro_rad_s = {Vec3(1e-4, 2e-4, 3e-4), Vec3(1e-6, 2e-6, 3e-6), Vec3(1e-8, 2e-8, 3e-8)};
+  c.temperature.accel_m_s2 = {Vec3(1e-3, 2e-3, 3e-3), Vec3(1e-5, 2e-5, 3e-5),
+                              Vec3(1e-7, 2e-7, 3e-7)};
+  c.temperature.gyro_rad_s = {Vec3(1e-4, 2e-4, 3e-4), Vec3(1e-6, 2e-6, 3e-6),
+                              Vec3(1e-8, 2e-8, 3e-8)};
   return c;
 }
 
@@ -126,7 +128,8 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheField) {
     load_calibration_file(dir.path() + "/nope.json");
     FAIL();
   } catch (const CalibrationFileError& x) {
-    EXPECT_NE(std::string(x.what()).find("cannot open calibration file '" + dir.path() + "/nope.json'"),
-              std::string::npos);
+    EXPECT_NE(
+        std::string(x.what()).find("cannot open calibration file '" + dir.path() + "/nope.json'"),
+        std::string::npos);
   }
 }

@@ -61,7 +61,8 @@ TEST(GyroCalibration, RecoversScaleAndMisalignmentExactlyWithoutNoise) {
   TriadErrorModel bias_only;
   bias_only.bias = f.gyro.model.bias;
   double worst = 0;
-  for (double e : gyro_angle_errors(f.transitions, bias_only)) worst = std::max(worst, rad_to_deg(e));
+  for (double e : gyro_angle_errors(f.transitions, bias_only))
+    worst = std::max(worst, rad_to_deg(e));
   EXPECT_GT(worst, 1.0);
 }
 
@@ -77,8 +78,11 @@ TEST(GyroCalibration, SimulatedBmx055WithinTargets) {
   const Fitted f = fit(rec, a.model);
   // Targets are RMS over seeds: 0.006°, 80 ppm, 0.003 °/s; a single seed gets room.
   EXPECT_LT(max_offdiag_error_deg(f.gyro.model.misalignment, rec.truth.gyro.misalignment), 0.015);
-  EXPECT_LT((f.gyro.model.scale.cwiseQuotient(rec.truth.gyro.scale) - Vec3::Ones()).cwiseAbs().maxCoeff(), 200e-6);
-  EXPECT_LT(rad_to_deg((f.gyro.model.bias - rec.mean_gyro_bias_rad_s).cwiseAbs().maxCoeff()), 0.005);
+  EXPECT_LT(
+      (f.gyro.model.scale.cwiseQuotient(rec.truth.gyro.scale) - Vec3::Ones()).cwiseAbs().maxCoeff(),
+      200e-6);
+  EXPECT_LT(rad_to_deg((f.gyro.model.bias - rec.mean_gyro_bias_rad_s).cwiseAbs().maxCoeff()),
+            0.005);
   for (int i = 0; i < 3; ++i) {
     EXPECT_GT(f.gyro.scale_sigma[i], 5e-6);
     EXPECT_LT(f.gyro.scale_sigma[i], 300e-6);
@@ -102,7 +106,9 @@ TEST(GyroCalibration, IntegrationWindowIsTheRotation) {
   const auto margin = gyro_transitions(rec.samples, d.intervals, rec.truth.accel, fixed);
   ASSERT_EQ(found.size(), truth.size() - 1);
   ASSERT_EQ(margin.size(), found.size());
-  auto attitude = [&](int64_t k) { return forearm_motion_at(rec.motion, rec.samples[k].device_time_us * 1e-6).q_nb; };
+  auto attitude = [&](int64_t k) {
+    return forearm_motion_at(rec.motion, rec.samples[k].device_time_us * 1e-6).q_nb;
+  };
   double worst_missed = 0, missed_sum = 0, rest_found = 0, rest_fixed = 0;
   for (size_t i = 0; i < found.size(); ++i) {
     const GyroTransition& t = found[i];
@@ -137,8 +143,9 @@ TEST(GyroCalibration, ARotationWithAGapIsSkipped) {
   const auto truth = static_intervals(rec.motion);
   // Drop 10 samples from the middle of the third rotation.
   const double t_mid = 0.5 * (truth[2].second + truth[3].first);
-  const auto at = std::find_if(rec.samples.begin(), rec.samples.end(),
-                               [&](const ImuSample& x) { return x.device_time_us * 1e-6 >= t_mid; });
+  const auto at = std::find_if(rec.samples.begin(), rec.samples.end(), [&](const ImuSample& x) {
+    return x.device_time_us * 1e-6 >= t_mid;
+  });
   rec.samples.erase(at, at + 10);
   const Fitted f = fit(rec, rec.truth.accel);
   EXPECT_EQ(f.skipped, 1);

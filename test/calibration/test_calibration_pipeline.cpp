@@ -16,7 +16,9 @@ using forearm::test::simulate_calibration;
 namespace {
 
 double scale_error(const CalibrationResult& r, const forearm::test::CalibrationRecord& rec) {
-  return (r.accel.model.scale.cwiseQuotient(rec.truth.accel.scale) - Vec3::Ones()).cwiseAbs().maxCoeff();
+  return (r.accel.model.scale.cwiseQuotient(rec.truth.accel.scale) - Vec3::Ones())
+      .cwiseAbs()
+      .maxCoeff();
 }
 
 }  // namespace
@@ -92,7 +94,8 @@ TEST(CalibrationPipeline, ClearErrors) {
     calibrate_imu(simulate_calibration(moving).samples, {});
     FAIL();
   } catch (const CalibrationError& e) {
-    EXPECT_NE(std::string(e.what()).find("no static intervals found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no static intervals found"), std::string::npos)
+        << e.what();
   }
   // Five poses.
   CalibrationRecordSettings few;
@@ -131,11 +134,13 @@ TEST(CalibrationPipeline, TemperatureModelFromAChamberSweep) {
     const Vec3 g_true = temperature_offset(t.gyro_bias_poly, dT);
     const Vec3 g_fit = temperature_offset(m.gyro_rad_s, dT);
     // The gyro offset through T_g K_g ≈ I (±3 %) and the bias instability on top.
-    EXPECT_LT((g_fit - g_true).cwiseAbs().maxCoeff(), 0.05 * g_true.cwiseAbs().maxCoeff() + deg_to_rad(0.003))
+    EXPECT_LT((g_fit - g_true).cwiseAbs().maxCoeff(),
+              0.05 * g_true.cwiseAbs().maxCoeff() + deg_to_rad(0.003))
         << temp;
     const Vec3 a_true = temperature_offset(t.accel_bias_poly, dT);
     const Vec3 a_fit = temperature_offset(m.accel_m_s2, dT);
-    EXPECT_LT((a_fit - a_true).cwiseAbs().maxCoeff(), 0.05 * a_true.cwiseAbs().maxCoeff() + 1e-3) << temp;
+    EXPECT_LT((a_fit - a_true).cwiseAbs().maxCoeff(), 0.05 * a_true.cwiseAbs().maxCoeff() + 1e-3)
+        << temp;
   }
   // Applied per sample: the offset follows the sample's temperature.
   ImuCalibration cal;
@@ -147,8 +152,9 @@ TEST(CalibrationPipeline, TemperatureModelFromAChamberSweep) {
   x.temperature_c = NAN;  // no temperature: the plain bias
   EXPECT_NEAR((apply_calibration(cal, x).gyro_rad_s - x.gyro_rad_s).norm(), 0.0, 1e-15);
   // A record without a sweep is refused.
-  EXPECT_THROW(temperature_model_from_sweep(std::vector<ImuSample>(sweep.begin(), sweep.begin() + 10), ref),
-               CalibrationError);
+  EXPECT_THROW(
+      temperature_model_from_sweep(std::vector<ImuSample>(sweep.begin(), sweep.begin() + 10), ref),
+      CalibrationError);
 }
 
 TEST(CalibrationPipeline, AppliedCalibrationRestoresTheTruth) {
@@ -163,6 +169,6 @@ TEST(CalibrationPipeline, AppliedCalibrationRestoresTheTruth) {
   gyro.bias = rec.mean_gyro_bias_rad_s;
   raw.gyro_rad_s = distort(gyro, w_true);
   const ImuSample c = apply_calibration(cal, raw);
-  EXPECT_LT((c.accel_m_s2 - f_true).norm(), 2e-3);       // ~0.2 mg
+  EXPECT_LT((c.accel_m_s2 - f_true).norm(), 2e-3);        // ~0.2 mg
   EXPECT_LT((c.gyro_rad_s - w_true).norm(), 2.5 * 3e-4);  // ~100 ppm of 2.3 rad/s
 }

@@ -67,7 +67,8 @@ TEST(StaticDetector, FindsEveryPoseOfACalibrationSequenceWithoutAnInitialRest) {
   // Half a window is lost at each end, and the gentle start and end of each minimum-jerk move.
   EXPECT_GT(m.min_coverage, 0.75);
   for (const auto& iv : d.intervals) {
-    EXPECT_NEAR(iv.mean_accel_m_s2.norm(), kStandardGravity, 0.15 * kStandardGravity);  // 3 % scale, 0.03 g bias (1σ)
+    EXPECT_NEAR(iv.mean_accel_m_s2.norm(), kStandardGravity,
+                0.15 * kStandardGravity);  // 3 % scale, 0.03 g bias (1σ)
     EXPECT_LT(iv.stillness, 6.0);
     EXPECT_GT(iv.stillness, 0.3);
   }
@@ -90,9 +91,11 @@ TEST(StaticDetector, ShortPosesAndTremor) {
   // The floor is the tremor's, not the sensor's noise: the threshold adapted.
   const StaticDetection still = detect_static_intervals(simulate_calibration([&] {
                                                           auto q = s;
-                                                          q.tremor_rate_rad_s = q.tremor_accel_m_s2 = 0;
+                                                          q.tremor_rate_rad_s =
+                                                              q.tremor_accel_m_s2 = 0;
                                                           return q;
-                                                        }()).samples,
+                                                        }())
+                                                            .samples,
                                                         {}, 100.0);
   EXPECT_GT(d.floor.gyro_var, 3 * still.floor.gyro_var);
 }
@@ -127,7 +130,8 @@ TEST(StaticDetector, StreamingMatchesBatchAndLearnsItsFloor) {
   for (size_t i = 0; i < streamed.size(); ++i) {
     EXPECT_EQ(streamed[i].first, batch.intervals[i].first);
     EXPECT_EQ(streamed[i].last, batch.intervals[i].last);
-    EXPECT_NEAR((streamed[i].mean_accel_m_s2 - batch.intervals[i].mean_accel_m_s2).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((streamed[i].mean_accel_m_s2 - batch.intervals[i].mean_accel_m_s2).norm(), 0.0,
+                1e-12);
   }
   // Without a floor it learns one from the first windows (8 s here) and then finds the rest.
   StaticDetector adaptive({}, 100.0);

@@ -55,12 +55,21 @@ TEST(FirmwareBmx055, InitResetsBothPartsWaitsAndConfiguresThemInDatasheetOrder) 
 }
 
 TEST(FirmwareBmx055, EveryRangeAndRateLandsInItsRegister) {
-  struct { uint16_t dps; uint8_t code; } gyro[] = {{2000, 0}, {1000, 1}, {500, 2}, {250, 3}, {125, 4}};
-  struct { uint8_t g; uint8_t code; } accel[] = {{2, 0x03}, {4, 0x05}, {8, 0x08}, {16, 0x0C}};
+  struct {
+    uint16_t dps;
+    uint8_t code;
+  } gyro[] = {{2000, 0}, {1000, 1}, {500, 2}, {250, 3}, {125, 4}};
+  struct {
+    uint8_t g;
+    uint8_t code;
+  } accel[] = {{2, 0x03}, {4, 0x05}, {8, 0x08}, {16, 0x0C}};
   // Rate: accelerometer bandwidth = output rate (data at twice that), gyroscope internal rate at
   // least twice the output rate with its filter below half of the output rate.
-  struct { uint16_t odr; uint8_t acc_bw; uint8_t gyr_bw; } rate[] = {
-      {100, 0x0C, 0x04}, {200, 0x0D, 0x03}, {400, 0x0E, 0x02}, {1000, 0x0F, 0x01}};
+  struct {
+    uint16_t odr;
+    uint8_t acc_bw;
+    uint8_t gyr_bw;
+  } rate[] = {{100, 0x0C, 0x04}, {200, 0x0D, 0x03}, {400, 0x0E, 0x02}, {1000, 0x0F, 0x01}};
   for (const auto& g : gyro) {
     for (const auto& a : accel) {
       for (const auto& r : rate) {
@@ -79,8 +88,8 @@ TEST(FirmwareBmx055, EveryRangeAndRateLandsInItsRegister) {
 }
 
 TEST(FirmwareBmx055, UnsupportedSettingsAreRefusedBeforeTouchingTheChip) {
-  for (const bmx_settings& s : {settings(500, 2000, 4), settings(1000, 300, 4), settings(1000, 2000, 3),
-                                settings(2000, 2000, 4)}) {
+  for (const bmx_settings& s : {settings(500, 2000, 4), settings(1000, 300, 4),
+                                settings(1000, 2000, 3), settings(2000, 2000, 4)}) {
     Bmx055Model chip;
     const bmx_i2c bus = chip.bus();
     bmx_dev dev;
@@ -245,7 +254,8 @@ TEST(FirmwareBmx055, ScalingPerRangeThroughTheHostsConversion) {
         const double w_tol = 0.0015 * std::abs(w[i]) * kDeg + 1.0 / chip.gyro_lsb_per_dps() * kDeg;
         EXPECT_NEAR(si.gyro_rad_s[i], w[i] * kDeg, w_tol) << dps << " deg/s axis " << i;
         const double a_tol = 0.6 / chip.accel_lsb_per_g() * hid::kStandardGravity;
-        EXPECT_NEAR(si.accel_m_s2[i], a[i] * hid::kStandardGravity, a_tol) << int(g) << " g axis " << i;
+        EXPECT_NEAR(si.accel_m_s2[i], a[i] * hid::kStandardGravity, a_tol)
+            << int(g) << " g axis " << i;
       }
       EXPECT_DOUBLE_EQ(si.temperature_c, 31.5);
       EXPECT_FALSE(si.gyro_saturated);
@@ -261,7 +271,8 @@ TEST(FirmwareBmx055, TemperatureCountsAsTheDatasheetScalesThem) {
   const bmx_settings s = settings(100, 2000, 4);
   ASSERT_EQ(bmx_init(&dev, &bus, &s), BMX_OK);
   // 0.5 K per count around 23 degC: -46 is 0 degC, 127 is 86.5 degC, -128 is -41 degC.
-  for (auto [count, celsius] : std::vector<std::pair<int, double>>{{0, 23.0}, {-46, 0.0}, {127, 86.5}, {-128, -41.0}}) {
+  for (auto [count, celsius] :
+       std::vector<std::pair<int, double>>{{0, 23.0}, {-46, 0.0}, {127, 86.5}, {-128, -41.0}}) {
     chip.set_temperature_count(count);
     bmx_reading r;
     ASSERT_EQ(bmx_read(&dev, &r), BMX_OK);

@@ -24,7 +24,7 @@ struct Rig {
   fa_config config{};
   hid::DeviceConfig host_config;
   hid::SampleClock clock;
-  uint32_t now_us = 5000;  // the device clock; starts anywhere
+  uint32_t now_us = 5000;               // the device clock; starts anywhere
   std::vector<hid::RawSample> samples;  // as the host parsed them
   std::vector<hid::Step> steps;
   std::vector<int> samples_per_report;
@@ -68,7 +68,8 @@ struct Rig {
 
   // Runs the main loop for `us` microseconds, the loop taking `loop_us` per pass, the host polling
   // every `poll_us` (0: never).
-  void run(uint32_t us, uint32_t loop_us, uint32_t poll_us, const std::function<void(uint32_t)>& each = {}) {
+  void run(uint32_t us, uint32_t loop_us, uint32_t poll_us,
+           const std::function<void(uint32_t)>& each = {}) {
     uint32_t next_poll = now_us;
     for (uint32_t end = now_us + us; int32_t(end - now_us) > 0; now_us += loop_us) {
       if (each) each(now_us);

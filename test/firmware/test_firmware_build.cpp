@@ -36,18 +36,22 @@ long hex_data_bytes(const std::string& path) {
   return total;
 }
 
-test::CommandResult make_firmware(const std::string& out, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> argv = {"/usr/bin/env", "make", "--no-print-directory", "-C", firmware_dir(), "OUT=" + out};
+test::CommandResult make_firmware(const std::string& out,
+                                  const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv = {"/usr/bin/env", "make",         "--no-print-directory",
+                                   "-C",           firmware_dir(), "OUT=" + out};
   argv.insert(argv.end(), extra.begin(), extra.end());
   test::CommandOptions options;
   options.timeout_s = 180;
   // Under `make test` the parent make's flags and variables would leak into this one.
-  options.env = {{"MAKEFLAGS", std::nullopt}, {"MFLAGS", std::nullopt}, {"MAKELEVEL", std::nullopt}};
+  options.env = {
+      {"MAKEFLAGS", std::nullopt}, {"MFLAGS", std::nullopt}, {"MAKELEVEL", std::nullopt}};
   return run_command(argv, options);
 }
 
 TEST(FirmwareBuild, BuildsAndFitsTheChipLeavingTheBootloader) {
-  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  if (!have_avr_gcc())
+    GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
   TempDir dir("firmware-build");
   const auto r = make_firmware(dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -63,12 +67,14 @@ TEST(FirmwareBuild, BuildsAndFitsTheChipLeavingTheBootloader) {
 }
 
 TEST(FirmwareBuild, SerialVariantBuildsAndFitsToo) {
-  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  if (!have_avr_gcc())
+    GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
   TempDir dir("firmware-serial");
   const auto r = make_firmware(dir.path(), {"FA_LINK=serial"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   std::smatch m;
-  const std::regex figures(R"(forearm-imu-32u4-serial: flash (\d+) of 28672 bytes, RAM (\d+) of 2048 bytes)");
+  const std::regex figures(
+      R"(forearm-imu-32u4-serial: flash (\d+) of 28672 bytes, RAM (\d+) of 2048 bytes)");
   ASSERT_TRUE(std::regex_search(r.out, m, figures)) << r.out;
   const long flash = std::stol(m[1]), ram = std::stol(m[2]);
   std::cout << "serial firmware: flash " << flash << " bytes, RAM " << ram << " bytes\n";
@@ -76,7 +82,8 @@ TEST(FirmwareBuild, SerialVariantBuildsAndFitsToo) {
   EXPECT_LE(flash, 28672);
   EXPECT_LE(ram, 2048);
   EXPECT_GT(flash, 4000);
-  EXPECT_FALSE(std::ifstream(dir.path() + "/forearm-imu-32u4.hex").good());  // only the variant asked for
+  EXPECT_FALSE(
+      std::ifstream(dir.path() + "/forearm-imu-32u4.hex").good());  // only the variant asked for
   // Both variants from one OUT, one after the other: each keeps its own objects and hex.
   const auto hid = make_firmware(dir.path());
   ASSERT_EQ(hid.exit_code, 0) << hid.out << hid.err;
@@ -85,14 +92,16 @@ TEST(FirmwareBuild, SerialVariantBuildsAndFitsToo) {
 
   const auto limit = make_firmware(dir.path(), {"FA_LINK=serial", "FLASH_LIMIT=2000"});
   EXPECT_NE(limit.exit_code, 0);
-  EXPECT_NE(limit.err.find("forearm-imu-32u4-serial: flash " + std::to_string(flash) + " bytes exceeds 2000"),
+  EXPECT_NE(limit.err.find("forearm-imu-32u4-serial: flash " + std::to_string(flash) +
+                           " bytes exceeds 2000"),
             std::string::npos)
       << limit.err;
   EXPECT_FALSE(std::ifstream(dir.path() + "/forearm-imu-32u4-serial.hex").good());
 }
 
 TEST(FirmwareBuild, UnknownLinkIsABuildError) {
-  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  if (!have_avr_gcc())
+    GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
   TempDir dir("firmware-link");
   const auto r = make_firmware(dir.path(), {"FA_LINK=usb"});
   EXPECT_NE(r.exit_code, 0);
@@ -100,7 +109,8 @@ TEST(FirmwareBuild, UnknownLinkIsABuildError) {
 }
 
 TEST(FirmwareBuild, SizeCheckFailsTheBuildWhenALimitIsExceeded) {
-  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  if (!have_avr_gcc())
+    GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
   TempDir dir("firmware-limit");
   const auto flash = make_firmware(dir.path(), {"FLASH_LIMIT=2000"});
   EXPECT_NE(flash.exit_code, 0);
@@ -112,7 +122,8 @@ TEST(FirmwareBuild, SizeCheckFailsTheBuildWhenALimitIsExceeded) {
 }
 
 TEST(FirmwareBuild, UnsupportedRateIsABuildError) {
-  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  if (!have_avr_gcc())
+    GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
   TempDir dir("firmware-rate");
   const auto r = make_firmware(dir.path(), {"FA_ODR_HZ=500"});
   EXPECT_NE(r.exit_code, 0);
@@ -120,9 +131,11 @@ TEST(FirmwareBuild, UnsupportedRateIsABuildError) {
 }
 
 TEST(FirmwareBuild, EmgAndOtherRangesBuildToo) {
-  if (!have_avr_gcc()) GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
+  if (!have_avr_gcc())
+    GTEST_SKIP() << "avr-gcc is not installed (scripts/setup.sh installs gcc-avr)";
   TempDir dir("firmware-emg");
-  const auto r = make_firmware(dir.path(), {"FA_EMG_CHANNELS=2", "FA_ODR_HZ=400", "FA_ACCEL_RANGE_G=8"});
+  const auto r =
+      make_firmware(dir.path(), {"FA_EMG_CHANNELS=2", "FA_ODR_HZ=400", "FA_ACCEL_RANGE_G=8"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("flash "), std::string::npos);
 }

@@ -122,23 +122,24 @@ TEST(FirmwareReport, EveryFlagReachesTheHostOnItsOwn) {
     EXPECT_EQ(si.accel_saturated, bit == 1) << bit;
     EXPECT_EQ(si.mag_valid, bit == 2) << bit;
     EXPECT_EQ(!std::isnan(si.temperature_c), bit == 3) << bit;
-    const uint8_t host_bits[6] = {hid::kGyroSaturated, hid::kAccelSaturated, hid::kMagValid,
-                                  hid::kTemperatureValid, hid::kEmg0Valid, hid::kEmg1Valid};
+    const uint8_t host_bits[6] = {hid::kGyroSaturated,    hid::kAccelSaturated, hid::kMagValid,
+                                  hid::kTemperatureValid, hid::kEmg0Valid,      hid::kEmg1Valid};
     EXPECT_EQ(parsed.value.samples[0].flags, host_bits[bit]);
   }
   // The report flag on its own.
   fa_sample s = sample_with(1, 1, 10, 10, 0);
   uint8_t bytes[FA_REPORT_SIZE];
   fa_encode_input_report(bytes, &s, 1, FA_FIFO_OVERFLOW);
-  EXPECT_EQ(hid::parse_input_report(bytes, sizeof bytes, config).value.report_flags, hid::kFifoOverflow);
+  EXPECT_EQ(hid::parse_input_report(bytes, sizeof bytes, config).value.report_flags,
+            hid::kFifoOverflow);
   fa_encode_input_report(bytes, &s, 1, 0);
   EXPECT_EQ(hid::parse_input_report(bytes, sizeof bytes, config).value.report_flags, 0);
 }
 
 TEST(FirmwareReport, RandomSamplesEncodeToTheHostEncodersBytes) {
   std::mt19937 rng(14);
-  std::uniform_int_distribution<int> i16(-32768, 32767), i12(-2048, 2047), i8(-128, 127), u16(0, 65535),
-      u8(0, 255), n(1, 2);
+  std::uniform_int_distribution<int> i16(-32768, 32767), i12(-2048, 2047), i8(-128, 127),
+      u16(0, 65535), u8(0, 255), n(1, 2);
   std::uniform_int_distribution<uint32_t> u32;
   for (int trial = 0; trial < 2000; ++trial) {
     fa_sample s[2];

@@ -32,7 +32,8 @@ TEST(FirmwareSerialFrame, SampleFramesAreTheHostsBytes) {
     fa_sample fs{};
     hid::RawSample hs;
     hs.counter = fs.counter = uint16_t(rng());
-    hs.timestamp_us = fs.timestamp_us = uint32_t(rng()) & (k % 2 ? 0xFFFFFFFFu : 0x0000FF00u);  // many zero bytes too
+    hs.timestamp_us = fs.timestamp_us =
+        uint32_t(rng()) & (k % 2 ? 0xFFFFFFFFu : 0x0000FF00u);  // many zero bytes too
     for (int i = 0; i < 3; ++i) {
       hs.gyro[i] = fs.gyro[i] = int16_t(k % 3 ? rng() : 0);
       hs.accel[i] = fs.accel[i] = int16_t(rng() % 4096 - 2048);
@@ -140,7 +141,8 @@ struct LinkRig {
     ++board.count;
   }
   void request() {
-    for (uint8_t b : serial::encode_frame(serial::info_request_payload())) fa_serial_link_receive(&link, b);
+    for (uint8_t b : serial::encode_frame(serial::info_request_payload()))
+      fa_serial_link_receive(&link, b);
   }
   void serve(unsigned room) {
     const uint8_t* bytes;
@@ -181,11 +183,14 @@ TEST(FirmwareSerialLink, EverySampleArrivesOnceInWholeFramesThroughANarrowPort) 
   const int kSamples = 200;
   std::vector<size_t> request_at;  // wire bytes written when each request arrived
   int next = 0, flagged = -1;
-  for (int loop = 0; next < kSamples || rig.board.count > 0 || rig.link.sent != rig.link.length || rig.link.info_asked;
+  for (int loop = 0; next < kSamples || rig.board.count > 0 || rig.link.sent != rig.link.length ||
+                     rig.link.info_asked;
        ++loop) {
-    for (int k = int(rng() % 3); k > 0 && next < kSamples && rig.board.count < FA_QUEUE_LENGTH; --k) {
+    for (int k = int(rng() % 3); k > 0 && next < kSamples && rig.board.count < FA_QUEUE_LENGTH;
+         --k) {
       if (next == 77) {
-        rig.board.overflowed = 1;  // as fa_board_poll does after lost samples: the next one taken says so
+        rig.board.overflowed =
+            1;  // as fa_board_poll does after lost samples: the next one taken says so
         flagged = next - rig.board.count;
       }
       rig.queue(link_sample(next++));
@@ -214,8 +219,10 @@ TEST(FirmwareSerialLink, EverySampleArrivesOnceInWholeFramesThroughANarrowPort) 
       const fa_sample want = link_sample(samples);
       EXPECT_EQ(parsed.value.sample.counter, want.counter) << samples;
       EXPECT_EQ(parsed.value.sample.timestamp_us, want.timestamp_us) << samples;
-      EXPECT_EQ(parsed.value.sample.gyro, (std::array<int16_t, 3>{want.gyro[0], want.gyro[1], want.gyro[2]}));
-      EXPECT_EQ(parsed.value.sample.accel, (std::array<int16_t, 3>{want.accel[0], want.accel[1], want.accel[2]}));
+      EXPECT_EQ(parsed.value.sample.gyro,
+                (std::array<int16_t, 3>{want.gyro[0], want.gyro[1], want.gyro[2]}));
+      EXPECT_EQ(parsed.value.sample.accel,
+                (std::array<int16_t, 3>{want.accel[0], want.accel[1], want.accel[2]}));
       EXPECT_EQ(parsed.value.sample.temperature, want.temperature);
       EXPECT_EQ(parsed.value.report_flags, samples == flagged ? 1 : 0) << samples;
       ++samples;

@@ -49,8 +49,8 @@ static struct {
   struct event* events;
   size_t n_events, next;
   int started;
-  double t_next;        /* monotonic time the next event is due */
-  double unplug_until;  /* monotonic; 0 when plugged in */
+  double t_next;       /* monotonic time the next event is due */
+  double unplug_until; /* monotonic; 0 when plugged in */
   FILE* log;
   const wchar_t* error;
 } g;
@@ -73,8 +73,7 @@ static void sleep_until(double t) {
   struct timespec ts;
   ts.tv_sec = (time_t)d;
   ts.tv_nsec = (long)((d - (double)ts.tv_sec) * 1e9);
-  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
-  }
+  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {}
 }
 
 static void die(const char* path, int line, const char* what) {
@@ -196,7 +195,9 @@ static wchar_t* widen(const char* s) {
 struct hid_device_info HID_API_EXPORT* HID_API_CALL hid_enumerate(unsigned short vendor_id,
                                                                   unsigned short product_id) {
   if (!plugged()) return NULL;
-  if ((vendor_id != 0 && vendor_id != FA_VENDOR_ID) || (product_id != 0 && product_id != FA_PRODUCT_ID)) return NULL;
+  if ((vendor_id != 0 && vendor_id != FA_VENDOR_ID) ||
+      (product_id != 0 && product_id != FA_PRODUCT_ID))
+    return NULL;
   struct hid_device_info* d = calloc(1, sizeof *d);
   d->path = strdup("/dev/hidraw-double");
   d->vendor_id = FA_VENDOR_ID;
@@ -240,7 +241,8 @@ HID_API_EXPORT hid_device* HID_API_CALL hid_open_path(const char* path) {
 
 void HID_API_EXPORT HID_API_CALL hid_close(hid_device* dev) { free(dev); }
 
-int HID_API_EXPORT HID_API_CALL hid_get_feature_report(hid_device* dev, unsigned char* data, size_t length) {
+int HID_API_EXPORT HID_API_CALL hid_get_feature_report(hid_device* dev, unsigned char* data,
+                                                       size_t length) {
   if (dev->unplugged || !plugged()) {
     g.error = L"No such device";
     return -1;
@@ -255,8 +257,8 @@ int HID_API_EXPORT HID_API_CALL hid_get_feature_report(hid_device* dev, unsigned
   return (int)n;
 }
 
-int HID_API_EXPORT HID_API_CALL hid_read_timeout(hid_device* dev, unsigned char* data, size_t length,
-                                                 int milliseconds) {
+int HID_API_EXPORT HID_API_CALL hid_read_timeout(hid_device* dev, unsigned char* data,
+                                                 size_t length, int milliseconds) {
   if (dev->unplugged) {
     g.error = L"No such device";
     return -1;

@@ -38,8 +38,8 @@ TEST(Protocol, TwoDofPresetIsTable51InTheOrderOfSection631) {
   std::vector<std::string> sequence;
   for (const auto& b : p.blocks)
     sequence.push_back(b.kind == BlockKind::kAlignment ? "alignment" : b.task + "/" + b.device);
-  EXPECT_EQ(sequence, (std::vector<std::string>{"cursor/emg4", "prosthesis/emg4", "alignment", "cursor/imu",
-                                                "prosthesis/imu", "cursor/mouse"}));
+  EXPECT_EQ(sequence, (std::vector<std::string>{"cursor/emg4", "prosthesis/emg4", "alignment",
+                                                "cursor/imu", "prosthesis/imu", "cursor/mouse"}));
   // Table 5.1: 3 runs per device, 30 cursor targets or 20 start configurations per run.
   for (const auto& b : p.blocks) {
     if (b.kind != BlockKind::kTask) continue;
@@ -115,23 +115,34 @@ TEST(Protocol, MistakesAreNamedByField) {
     std::string expected;
   };
   const std::vector<Case> cases = {
-      {[](json& j) { j["format"] = "forearm-schedule"; }, "p.json: format: expected \"forearm-protocol\""},
-      {[](json& j) { j["version"] = 2; }, "p.json: version: this forearm-lab reads version 1, got 2"},
-      {[](json& j) { j["blocks"][0]["device"] = "joystick"; }, "blocks[0].device: 'joystick' is not one of imu | emg4 | mouse"},
+      {[](json& j) { j["format"] = "forearm-schedule"; },
+       "p.json: format: expected \"forearm-protocol\""},
+      {[](json& j) { j["version"] = 2; },
+       "p.json: version: this forearm-lab reads version 1, got 2"},
+      {[](json& j) { j["blocks"][0]["device"] = "joystick"; },
+       "blocks[0].device: 'joystick' is not one of imu | emg4 | mouse"},
       {[](json& j) { j["blocks"][0]["runs"] = 0; }, "blocks[0].runs: must be 1 to 1000, got 0"},
-      {[](json& j) { j["blocks"][0]["trails_per_run"] = 4; }, "blocks[0].trails_per_run: unknown field"},
-      {[](json& j) { j["blocks"].push_back(j["blocks"][0]); }, "blocks[1].name: 'cursor-imu' is used by an earlier block"},
-      {[](json& j) { j["blocks"][0]["name"] = "Cursor IMU"; }, "blocks[0].name: 'Cursor IMU': use lower-case"},
+      {[](json& j) { j["blocks"][0]["trails_per_run"] = 4; },
+       "blocks[0].trails_per_run: unknown field"},
+      {[](json& j) { j["blocks"].push_back(j["blocks"][0]); },
+       "blocks[1].name: 'cursor-imu' is used by an earlier block"},
+      {[](json& j) { j["blocks"][0]["name"] = "Cursor IMU"; },
+       "blocks[0].name: 'Cursor IMU': use lower-case"},
       {[](json& j) { j["blocks"] = json::array(); }, "blocks: expected a non-empty list"},
-      {[](json& j) { j["blocks"][0] = {{"name", "align"}, {"kind", "alignment"}}; }, "blocks: no task block"},
-      {[](json& j) { j["blocks"][0]["long_term_list"] = "test"; }, "blocks[0].long_term_list: the long-term lists are prosthesis tasks"},
+      {[](json& j) {
+         j["blocks"][0] = {{"name", "align"}, {"kind", "alignment"}};
+       },
+       "blocks: no task block"},
+      {[](json& j) { j["blocks"][0]["long_term_list"] = "test"; },
+       "blocks[0].long_term_list: the long-term lists are prosthesis tasks"},
       {[](json& j) { j["dwell_s"] = -1; }, "dwell_s: must be > 0, got -1"},
   };
   for (const Case& c : cases) {
     json j = minimal();
     c.edit(j);
     const std::string e = error_of(j);
-    EXPECT_NE(e.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in '" << e << "'";
+    EXPECT_NE(e.find(c.expected), std::string::npos)
+        << "expected '" << c.expected << "' in '" << e << "'";
   }
 }
 

@@ -13,7 +13,8 @@ using namespace forearm::lab;
 
 namespace {
 
-std::string error_of(const std::string& source, const std::vector<std::string>& acquire_args, bool participant) {
+std::string error_of(const std::string& source, const std::vector<std::string>& acquire_args,
+                     bool participant) {
   try {
     choose_session_source(source, acquire_args, participant);
   } catch (const std::invalid_argument& e) {
@@ -24,7 +25,8 @@ std::string error_of(const std::string& source, const std::vector<std::string>& 
 
 TEST(SessionSourceChoice, AParticipantsSessionWithoutASourceIsAnErrorNamingTheOptions) {
   const std::string e = error_of("", {}, true);
-  for (const char* word : {"--source hid|serial|lsl|replay", "--source sim", "SIMULATED SENSOR", "participant"})
+  for (const char* word :
+       {"--source hid|serial|lsl|replay", "--source sim", "SIMULATED SENSOR", "participant"})
     EXPECT_NE(e.find(word), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << "one line";
   // Options of the simulator alone do not name a source.
@@ -63,9 +65,11 @@ TEST(SessionSourceChoice, WithoutAParticipantTheSimulatorIsTheDefault) {
 }
 
 TEST(SessionSourceChoice, BadOrConflictingSourcesAreOneLineErrors) {
-  EXPECT_NE(error_of("", {"--source=usb"}, true).find("'usb': expected sim, hid, lsl or replay"), std::string::npos);
+  EXPECT_NE(error_of("", {"--source=usb"}, true).find("'usb': expected sim, hid, lsl or replay"),
+            std::string::npos);
   EXPECT_NE(error_of("bogus", {}, false).find("--source 'bogus'"), std::string::npos);
-  EXPECT_NE(error_of("hid", {"--source=sim"}, true).find("two different sources"), std::string::npos);
+  EXPECT_NE(error_of("hid", {"--source=sim"}, true).find("two different sources"),
+            std::string::npos);
   EXPECT_NE(error_of("replay", {}, true).find("--acquire-arg=--replay=FILE"), std::string::npos);
   EXPECT_EQ(error_of("replay", {"--replay", "x.csv"}, true), "");
 }

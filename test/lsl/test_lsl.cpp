@@ -84,7 +84,8 @@ TEST_F(LslTest, LosingTheOutletIsReportedNotThrown) {
   out.reset();
   std::vector<double> v, t;
   lsl::PullStatus s = lsl::PullStatus::kOk;
-  for (int tries = 0; tries < 100 && s == lsl::PullStatus::kOk; ++tries) s = in.pull_chunk(v, t, 0.05);
+  for (int tries = 0; tries < 100 && s == lsl::PullStatus::kOk; ++tries)
+    s = in.pull_chunk(v, t, 0.05);
   EXPECT_EQ(s, lsl::PullStatus::kLost);
 }
 

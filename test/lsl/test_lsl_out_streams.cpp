@@ -36,7 +36,8 @@ TEST(LslOutStreams, NamesCarryThePrefixAndSourceIdsStayTheSameAcrossRestarts) {
 TEST(LslOutStreams, AnInletReadsTheChannelMetadataBack) {
   test::use_machine_scope_lsl("test_lsl_out_streams");
   const lsl_out::StreamNames n = lsl_out::stream_names("META_", "test-rig");
-  lsl::Outlet sp(lsl_out::setpoint_spec(n)), ori(lsl_out::orientation_spec(n)), mk(lsl_out::marker_spec(n));
+  lsl::Outlet sp(lsl_out::setpoint_spec(n)), ori(lsl_out::orientation_spec(n)),
+      mk(lsl_out::marker_spec(n));
   const auto describe = [](const std::string& name) {
     const auto found = lsl::resolve("name='" + name + "'", 5.0);
     EXPECT_EQ(found.size(), 1u) << name;
@@ -50,14 +51,16 @@ TEST(LslOutStreams, AnInletReadsTheChannelMetadataBack) {
   EXPECT_EQ(s.format, lsl::ChannelFormat::kDouble64);
   ASSERT_EQ(s.channels.size(), size_t(lsl_out::kSetpointChannels));
   const std::vector<std::pair<std::string, std::string>> sp_expected = {
-      {"phi1", "rad"}, {"phi2", "rad"}, {"active", ""}, {"frozen", ""}, {"mode", ""}, {"input_age", "s"}};
+      {"phi1", "rad"}, {"phi2", "rad"}, {"active", ""},
+      {"frozen", ""},  {"mode", ""},    {"input_age", "s"}};
   for (size_t i = 0; i < sp_expected.size(); ++i) {
     EXPECT_EQ(s.channels[i].label, sp_expected[i].first);
     EXPECT_EQ(s.channels[i].unit, sp_expected[i].second);
   }
   const lsl::StreamDescription o = describe("META_forearm-orientation");
   ASSERT_EQ(o.channels.size(), 8u);
-  const char* labels[] = {"q_nb_w", "q_nb_x", "q_nb_y", "q_nb_z", "q_ns_w", "q_ns_x", "q_ns_y", "q_ns_z"};
+  const char* labels[] = {"q_nb_w", "q_nb_x", "q_nb_y", "q_nb_z",
+                          "q_ns_w", "q_ns_x", "q_ns_y", "q_ns_z"};
   const char* types[] = {"OrientationA", "OrientationB", "OrientationC", "OrientationD"};
   for (int i = 0; i < 8; ++i) {
     EXPECT_EQ(o.channels[i].label, labels[i]);
@@ -93,7 +96,8 @@ TEST(LslOutStreams, OneSamplePerMessageStampedAsDocumented) {
   std::copy(q_nb, q_nb + 4, o.q_nb);
   std::copy(q_ns, q_ns + 4, o.q_ns);
   const auto q = lsl_out::orientation_sample(o);
-  EXPECT_EQ(std::vector<double>(q.begin(), q.end()), (std::vector<double>{0.5, 0.5, -0.5, 0.5, 1, 0, 0, 0}));
+  EXPECT_EQ(std::vector<double>(q.begin(), q.end()),
+            (std::vector<double>{0.5, 0.5, -0.5, 0.5, 1, 0, 0, 0}));
   EXPECT_EQ(lsl_out::orientation_stamp_utime(o), o.sample_utime);  // the estimate of that sample
   o.sample_utime = 0;
   EXPECT_EQ(lsl_out::orientation_stamp_utime(o), o.utime);
@@ -169,7 +173,8 @@ TEST(LslOutStreams, TaskStatesGiveOneMarkerPerChangeAndOnePerNewTrial) {
                             "task_phase phase=done run=1 trial=2",
                         }));
   const std::vector<int64_t> stamps = {100, 200, 200, 300, 400, 500, 500, 600, 700, 800};
-  for (size_t i = 0; i < all.size() && i < stamps.size(); ++i) EXPECT_EQ(all[i].utime, stamps[i]) << i;
+  for (size_t i = 0; i < all.size() && i < stamps.size(); ++i)
+    EXPECT_EQ(all[i].utime, stamps[i]) << i;
 }
 
 TEST(LslOutStreams, ResultsCommandsSetpointsAndTrackerStatesAsMarkers) {
@@ -186,8 +191,10 @@ TEST(LslOutStreams, ResultsCommandsSetpointsAndTrackerStatesAsMarkers) {
   r.t_end_s = 3.0;
   const Marker m = e.on_trial_result(r);
   EXPECT_EQ(m.utime, 42);
-  EXPECT_EQ(m.text, "trial_end run=2 trial=5 success=1 completion_time_s=1.5 path_efficiency=0.75 overshoots=1 "
-                    "t_first_move_s=0.5 t_end_s=3");
+  EXPECT_EQ(
+      m.text,
+      "trial_end run=2 trial=5 success=1 completion_time_s=1.5 path_efficiency=0.75 overshoots=1 "
+      "t_first_move_s=0.5 t_end_s=3");
 
   control_cmd_t c{};
   c.utime = 7;
@@ -198,7 +205,8 @@ TEST(LslOutStreams, ResultsCommandsSetpointsAndTrackerStatesAsMarkers) {
   c.setpoint_rad[0] = 0.5;
   c.setpoint_rad[1] = -0.25;
   c.source = "forearm-task";
-  EXPECT_EQ(e.on_control_cmd(c).text, "command name=set_setpoint source=forearm-task phi1_rad=0.5 phi2_rad=-0.25");
+  EXPECT_EQ(e.on_control_cmd(c).text,
+            "command name=set_setpoint source=forearm-task phi1_rad=0.5 phi2_rad=-0.25");
   control_cmd_t t{};
   t.command = 0;
   t.argument = "task:start";

@@ -120,7 +120,8 @@ TEST(AllanDeviation, ScalarSimdThreadsAndReferenceAgree) {
       s.block = 1000;
       const auto r = allan_variance(c.s, 100.0, m, s);
       for (size_t t = 0; t < m.size(); ++t) {
-        ASSERT_NEAR(r[t].avar / ref[t].avar, 1.0, 1e-12) << "m=" << m[t] << " simd=" << simd << " threads=" << threads;
+        ASSERT_NEAR(r[t].avar / ref[t].avar, 1.0, 1e-12)
+            << "m=" << m[t] << " simd=" << simd << " threads=" << threads;
       }
     }
   }
@@ -145,7 +146,8 @@ TEST(AllanDeviation, LargeOffsetDoesNotCostPrecision) {
   std::vector<double> shifted(y);
   for (auto& v : shifted) v += 10.0;
   const auto m = tau_grid(parse_tau_grid("octave"), y.size(), 100.0);
-  const auto a = allan_variance(cumsum_of(y).s, 100.0, m), b = allan_variance(cumsum_of(shifted).s, 100.0, m);
+  const auto a = allan_variance(cumsum_of(y).s, 100.0, m),
+             b = allan_variance(cumsum_of(shifted).s, 100.0, m);
   for (size_t t = 0; t < m.size(); ++t) EXPECT_NEAR(b[t].avar / a[t].avar, 1.0, 1e-9) << m[t];
 }
 
@@ -157,7 +159,8 @@ TEST(AllanDeviation, RejectsAveragingFactorsOutOfRange) {
 }
 
 TEST(AllanTauGrid, GridsAndLimits) {
-  EXPECT_EQ(tau_grid(parse_tau_grid("octave"), 100, 10.0), (std::vector<int64_t>{1, 2, 4, 8, 16, 32}));
+  EXPECT_EQ(tau_grid(parse_tau_grid("octave"), 100, 10.0),
+            (std::vector<int64_t>{1, 2, 4, 8, 16, 32}));
   EXPECT_EQ(tau_grid(parse_tau_grid("decade"), 1000, 10.0),
             (std::vector<int64_t>{1, 2, 4, 10, 20, 40, 100, 200, 400}));
   const auto log = tau_grid(parse_tau_grid("log:10"), 2000, 100.0);
@@ -166,12 +169,14 @@ TEST(AllanTauGrid, GridsAndLimits) {
   EXPECT_EQ(log.size(), 10u);
   for (size_t i = 1; i < log.size(); ++i) EXPECT_GT(log[i], log[i - 1]);
   EXPECT_EQ(tau_grid(parse_tau_grid("log:92"), 4320000, 100.0).size(), 92u);
-  EXPECT_EQ(tau_grid(parse_tau_grid("list:0.5,0.01,2"), 1000, 100.0), (std::vector<int64_t>{1, 50, 200}));
+  EXPECT_EQ(tau_grid(parse_tau_grid("list:0.5,0.01,2"), 1000, 100.0),
+            (std::vector<int64_t>{1, 50, 200}));
   try {
     tau_grid(parse_tau_grid("list:10"), 1000, 100.0);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("record too short for tau 10 s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("record too short for tau 10 s"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(tau_grid(parse_tau_grid("octave"), 1, 100.0), std::invalid_argument);
   EXPECT_THROW(parse_tau_grid("log:x"), std::invalid_argument);

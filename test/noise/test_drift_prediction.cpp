@@ -16,11 +16,14 @@ using namespace forearm;
 
 namespace {
 
-std::vector<Vec3> white_record(double density, double offset_z, int64_t n, double rate, uint64_t seed) {
+std::vector<Vec3> white_record(double density, double offset_z, int64_t n, double rate,
+                               uint64_t seed) {
   NoiseRng rng = make_noise_rng(seed);
   const double sigma = density * std::sqrt(rate);
   std::vector<Vec3> x(n);
-  for (auto& v : x) v = Vec3(sigma * next_normal(rng), sigma * next_normal(rng), offset_z + sigma * next_normal(rng));
+  for (auto& v : x)
+    v = Vec3(sigma * next_normal(rng), sigma * next_normal(rng),
+             offset_z + sigma * next_normal(rng));
   return x;
 }
 
@@ -29,7 +32,8 @@ std::vector<Vec3> white_record(double density, double offset_z, int64_t n, doubl
 TEST(DriftPrediction, ClosedForms) {
   EXPECT_DOUBLE_EQ(predicted_angle_std(2.0, 4.0), 4.0);
   EXPECT_DOUBLE_EQ(predicted_position_std(3.0, 4.0), 3.0 * 8.0 / std::sqrt(3.0));
-  EXPECT_NEAR(predicted_rw_std_with_bias_bin(1.0, 5.0, 5.0) / predicted_angle_std(1.0, 5.0), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(predicted_rw_std_with_bias_bin(1.0, 5.0, 5.0) / predicted_angle_std(1.0, 5.0),
+              std::sqrt(2.0), 1e-12);
 }
 
 TEST(DriftVerification, GyroWhiteNoiseMatchesPredictionWithBiasBin) {
@@ -53,7 +57,8 @@ TEST(DriftVerification, SharedFirstBinLeavesOnlyTheRandomWalkSpread) {
   s.bias = BiasBin::kFirst;
   const auto gyro = white_record(arw, 0.0, 501 * 500, rate, 2);
   const DriftSpread d = verify_angle_drift(gyro, rate, s);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(d.std[a].back() / predicted_angle_std(arw, 5.0), 1.0, 0.1) << a;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(d.std[a].back() / predicted_angle_std(arw, 5.0), 1.0, 0.1) << a;
 }
 
 TEST(DriftVerification, AccelerometerVelocityAndPositionIncludingGravityOffset) {
@@ -63,23 +68,30 @@ TEST(DriftVerification, AccelerometerVelocityAndPositionIncludingGravityOffset) 
   const auto accel = white_record(vrw, kStandardGravity, 401 * 500, rate, 3);
   const auto d = verify_velocity_position_drift(accel, rate, s);
   for (int a = 0; a < 3; ++a) {
-    EXPECT_NEAR(d.velocity_m_s.std[a].back() / predicted_rw_std_with_bias_bin(vrw, 5.0, 5.0), 1.0, 0.1) << a;
-    EXPECT_NEAR(d.position_m.std[a].back() / predicted_position_std_with_bias_bin(vrw, 5.0, 5.0), 1.0, 0.12) << a;
+    EXPECT_NEAR(d.velocity_m_s.std[a].back() / predicted_rw_std_with_bias_bin(vrw, 5.0, 5.0), 1.0,
+                0.1)
+        << a;
+    EXPECT_NEAR(d.position_m.std[a].back() / predicted_position_std_with_bias_bin(vrw, 5.0, 5.0),
+                1.0, 0.12)
+        << a;
   }
 }
 
 TEST(DriftVerification, TooShortRecordIsAnError) {
   DriftVerificationSettings s;
-  EXPECT_THROW(verify_angle_drift(white_record(1e-3, 0, 1000, 100, 1), 100, s), std::invalid_argument);
+  EXPECT_THROW(verify_angle_drift(white_record(1e-3, 0, 1000, 100, 1), 100, s),
+               std::invalid_argument);
 }
 
 TEST(PositionTracking, StaticNoiselessSensorStaysPut) {
   PositionState st;
-  for (int k = 0; k < 500; ++k) position_step(st, Vec3::Zero(), Vec3(0, 0, kStandardGravity), 0.01, kStandardGravity);
+  for (int k = 0; k < 500; ++k)
+    position_step(st, Vec3::Zero(), Vec3(0, 0, kStandardGravity), 0.01, kStandardGravity);
   EXPECT_LT(st.s_m.norm(), 1e-12);
   // a constant 0.1 m/s² along x: s = a·t²/2 up to the forward-Euler offset of eq. 5.11
   PositionState p;
-  for (int k = 0; k < 500; ++k) position_step(p, Vec3::Zero(), Vec3(0.1, 0, kStandardGravity), 0.01, kStandardGravity);
+  for (int k = 0; k < 500; ++k)
+    position_step(p, Vec3::Zero(), Vec3(0.1, 0, kStandardGravity), 0.01, kStandardGravity);
   EXPECT_NEAR(p.s_m.x(), 0.1 * 499 * 500 / 2 * 1e-4, 1e-12);
 }
 

@@ -57,11 +57,13 @@ TEST(NoiseIdentification, GyroLikeThesisTable61) {
   EXPECT_LT(r.terms.random_walk.range.lo_s, 0.05);
   const double raw_err = r.terms.adev_min / (kBiasInstabilityFactor * s.bias_instability) - 1.0;
   const double b_err = r.terms.bias_instability / s.bias_instability - 1.0;
-  std::printf("ARW error %+.2f %%; bias instability: minimum %.3g rad/s at %.0f s vs floor %.3g (%+.1f %%), "
-              "/0.664 %.3g vs B %.3g (%+.1f %%)\n",
-              100 * (r.terms.random_walk.value / s.white_density - 1), r.terms.adev_min, r.terms.tau_at_min_s,
-              kBiasInstabilityFactor * s.bias_instability, 100 * raw_err, r.terms.bias_instability, s.bias_instability,
-              100 * b_err);
+  std::printf(
+      "ARW error %+.2f %%; bias instability: minimum %.3g rad/s at %.0f s vs floor %.3g (%+.1f "
+      "%%), "
+      "/0.664 %.3g vs B %.3g (%+.1f %%)\n",
+      100 * (r.terms.random_walk.value / s.white_density - 1), r.terms.adev_min,
+      r.terms.tau_at_min_s, kBiasInstabilityFactor * s.bias_instability, 100 * raw_err,
+      r.terms.bias_instability, s.bias_instability, 100 * b_err);
   // The minimum of a noisy curve sits a little below the floor; both read-outs within 15 %.
   EXPECT_LT(std::fabs(raw_err), 0.15);
   EXPECT_LT(std::fabs(b_err), 0.15);
@@ -70,8 +72,8 @@ TEST(NoiseIdentification, GyroLikeThesisTable61) {
 
 TEST(NoiseIdentification, AccelerometerVrwAndRateRandomWalk) {
   NoiseSettings s;
-  s.white_density = 1.3e-4;        // m/s/√s (Table 6.3 y axis)
-  s.rate_random_walk = 3e-6;       // m/s²/√s, crossing the white line near 40 s
+  s.white_density = 1.3e-4;   // m/s/√s (Table 6.3 y axis)
+  s.rate_random_walk = 3e-6;  // m/s²/√s, crossing the white line near 40 s
   s.initial_bias = kStandardGravity;
   const auto r = identify(s, 100, 2, 7);
   ASSERT_TRUE(r.terms.random_walk.found);
@@ -119,7 +121,8 @@ TEST(AllanConfidence, ChiSquaredQuantilesMatchTables) {
 TEST(AllanConfidence, EdfOfWhiteNoiseAtM1AndIntervalsCoverTruth) {
   // SP 1065 Table 5 white FM: m = 1, N phase points → (3(N−1)/2 − 2(N−2)/N)·4/9.
   const double N = 1001;
-  EXPECT_NEAR(allan_edf(AllanNoiseType::kWhite, 1000, 1), (1.5 * (N - 1) - 2 * (N - 2) / N) * 4 / 9, 1e-9);
+  EXPECT_NEAR(allan_edf(AllanNoiseType::kWhite, 1000, 1), (1.5 * (N - 1) - 2 * (N - 2) / N) * 4 / 9,
+              1e-9);
   // Coverage: 1σ intervals of white noise records contain the true ADEV about 68 % of the time.
   int inside = 0, total = 0;
   for (uint64_t seed = 1; seed <= 60; ++seed) {

@@ -15,7 +15,8 @@ using namespace forearm;
 
 namespace {
 
-std::vector<AllanPoint> adev_of(const NoiseSettings& s, double rate, int64_t n, uint64_t seed, const std::string& grid) {
+std::vector<AllanPoint> adev_of(const NoiseSettings& s, double rate, int64_t n, uint64_t seed,
+                                const std::string& grid) {
   const NoiseModel m = make_noise_model(s, rate);
   NoiseRng rng = make_noise_rng(seed);
   NoiseState st = make_noise_state(m, rng);
@@ -87,7 +88,8 @@ TEST(NoiseProcesses, GeneratedRecordFollowsTheModelAdev) {
   for (const auto& p : r) {
     if (p.n_clusters < 30) continue;
     const double tol = 4.0 / std::sqrt(2.0 * (p.n_clusters - 1));
-    EXPECT_NEAR(std::sqrt(p.avar) / model_adev(s, p.tau_s), 1.0, std::max(0.03, tol)) << "tau " << p.tau_s;
+    EXPECT_NEAR(std::sqrt(p.avar) / model_adev(s, p.tau_s), 1.0, std::max(0.03, tol))
+        << "tau " << p.tau_s;
     ++checked;
   }
   EXPECT_GE(checked, 8);

@@ -22,7 +22,8 @@ SimulatedImuSettings two_pose_session(const Quat& q_sb, bool second_pose) {
   // From the horizontal (where the procedure starts) down, hold, then back to the horizontal.
   const double down = deg_to_rad(90.0);
   s.motion.keyframes = {{0.0, 0, 0, 0}, {0.5, 0, 0, 0}, {1.7, 0, down, 0}, {4.5, 0, down, 0}};
-  if (second_pose) s.motion.keyframes.insert(s.motion.keyframes.end(), {{6.0, 0, 0, 0}, {9.5, 0, 0, 0}});
+  if (second_pose)
+    s.motion.keyframes.insert(s.motion.keyframes.end(), {{6.0, 0, 0, 0}, {9.5, 0, 0, 0}});
   return s;
 }
 
@@ -38,7 +39,8 @@ TEST(AlignmentProcedure, RecoversTheMountingFromTheTwoHeldPoses) {
     const ImuSample x = imu.sample(k);
     last = alignment_step(settings, st, x.gyro_rad_s, x.accel_m_s2, 0.01);
     captured += last == AlignmentEvent::kPoseCaptured;
-    if (captured == 1 && st.poses_captured == 1) EXPECT_NE(alignment_guidance(st).find("horizontal"), std::string::npos);
+    if (captured == 1 && st.poses_captured == 1)
+      EXPECT_NE(alignment_guidance(st).find("horizontal"), std::string::npos);
   }
   ASSERT_EQ(last, AlignmentEvent::kAccepted) << st.result.reason;
   EXPECT_EQ(captured, 1);
@@ -68,10 +70,12 @@ TEST(AlignmentProcedure, APoseHeldBeforeAnyMotionIsNotTaken) {
   SimulatedImu imu(s);
   AlignmentProcedureState st;
   AlignmentEvent last = AlignmentEvent::kNone;
-  for (int64_t k = 0; k < 1400 && last != AlignmentEvent::kAccepted && last != AlignmentEvent::kRefused; ++k) {
+  for (int64_t k = 0;
+       k < 1400 && last != AlignmentEvent::kAccepted && last != AlignmentEvent::kRefused; ++k) {
     const ImuSample x = imu.sample(k);
     last = alignment_step({}, st, x.gyro_rad_s, x.accel_m_s2, 0.01);
-    if (k == 290) EXPECT_EQ(st.poses_captured, 0) << "the horizontal held at the start was captured";
+    if (k == 290)
+      EXPECT_EQ(st.poses_captured, 0) << "the horizontal held at the start was captured";
   }
   ASSERT_EQ(last, AlignmentEvent::kAccepted) << st.result.reason;
   EXPECT_LT(rad_to_deg(angle_between(st.result.q_sb, q_sb)), 3.0);

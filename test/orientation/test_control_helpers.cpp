@@ -40,7 +40,8 @@ TEST(ForearmAlignment, RecoversTheMountingFromTwoPoses) {
   const double g = 9.81;
   // Vertical, hand down: forearm x points down in N, so up (N z) is −x in B.
   const Vec3 up_b_vertical(-1, 0, 0), up_b_horizontal(0, 0, 1);
-  AlignmentPose v{q_sb * (g * up_b_vertical), 0.001, 3.0}, h{q_sb * (g * up_b_horizontal), 0.001, 3.0};
+  AlignmentPose v{q_sb * (g * up_b_vertical), 0.001, 3.0},
+      h{q_sb * (g * up_b_horizontal), 0.001, 3.0};
   AlignmentSettings settings;
   settings.g = g;
   const AlignmentResult r = align_forearm(v, h, settings);
@@ -51,12 +52,14 @@ TEST(ForearmAlignment, RecoversTheMountingFromTwoPoses) {
 
 TEST(ForearmAlignment, ResultIsAProperRotationWhenThePosesAreNotOrthogonal) {
   const Quat q_sb = axis_angle(Vec3(0, 1, 0), 0.3);
-  AlignmentPose v{q_sb * Vec3(-9.8, 0, 0), 0, 2}, h{q_sb * (9.8 * Vec3(0.17, 0, 0.985).normalized()), 0, 2};
+  AlignmentPose v{q_sb * Vec3(-9.8, 0, 0), 0, 2},
+      h{q_sb * (9.8 * Vec3(0.17, 0, 0.985).normalized()), 0, 2};
   const AlignmentResult r = align_forearm(v, h, {});
   ASSERT_TRUE(r.accepted) << r.reason;
   EXPECT_NEAR((r.a_sb.transpose() * r.a_sb - Mat3::Identity()).norm(), 0.0, 1e-12);
   EXPECT_NEAR(r.a_sb.determinant(), 1.0, 1e-12);
-  EXPECT_NEAR(r.axis_angle_deg, 90.0 - rad_to_deg(std::asin(0.17 / Vec3(0.17, 0, 0.985).norm())), 1e-6);
+  EXPECT_NEAR(r.axis_angle_deg, 90.0 - rad_to_deg(std::asin(0.17 / Vec3(0.17, 0, 0.985).norm())),
+              1e-6);
   // x, the forearm axis, is kept as measured.
   EXPECT_LT((r.a_sb.col(0) - q_sb * Vec3(1, 0, 0)).norm(), 1e-12);
 }
@@ -114,7 +117,8 @@ TEST(JointDynamics, SecondOrderSettlesOnTheTarget) {
   s.damping_ratio = 0.7;
   JointDynamicsState st;
   double peak = 0;
-  for (int k = 0; k < 300; ++k) peak = std::max(peak, joint_dynamics_step(s, st, Vec2(0.5, 0), 0.005).x());
+  for (int k = 0; k < 300; ++k)
+    peak = std::max(peak, joint_dynamics_step(s, st, Vec2(0.5, 0), 0.005).x());
   EXPECT_NEAR(st.angle_rad.x(), 0.5, 1e-3);
   // Overshoot of a ζ = 0.7 second-order step: exp(−πζ/√(1−ζ²)) ≈ 4.6 %.
   EXPECT_NEAR(peak / 0.5 - 1.0, std::exp(-kPi * 0.7 / std::sqrt(1 - 0.49)), 0.01);

@@ -37,11 +37,16 @@ Input random_input(std::mt19937& rng, bool long_steps) {
   const Vec3 dir = Vec3(0.4 * n(rng), 0.4 * n(rng), 1.0 + 0.2 * n(rng)).normalized();
   const double kind = u(rng);
   double magnitude = kStandardGravity * (1.0 + 0.02 * n(rng));  // mostly full weight
-  if (kind < 0.15) magnitude = kStandardGravity * (1.0 + (u(rng) < 0.5 ? -1 : 1) * (0.03 + 0.07 * u(rng)));  // fade
-  else if (kind < 0.22) magnitude = kStandardGravity * (1.2 + u(rng));  // ignored
+  if (kind < 0.15)
+    magnitude =
+        kStandardGravity * (1.0 + (u(rng) < 0.5 ? -1 : 1) * (0.03 + 0.07 * u(rng)));  // fade
+  else if (kind < 0.22)
+    magnitude = kStandardGravity * (1.2 + u(rng));  // ignored
   in.accel = dir * magnitude;
-  if (kind > 0.98) in.accel = Vec3::Zero();
-  else if (kind > 0.96) in.accel = Vec3(std::numeric_limits<double>::quiet_NaN(), 0.0, kStandardGravity);
+  if (kind > 0.98)
+    in.accel = Vec3::Zero();
+  else if (kind > 0.96)
+    in.accel = Vec3(std::numeric_limits<double>::quiet_NaN(), 0.0, kStandardGravity);
   return in;
 }
 
@@ -51,7 +56,9 @@ Quat random_unit(std::mt19937& rng) {
 }
 
 // Same rotation (q and −q alike): the angle between them.
-double angle(const Quat& a, const Quat& b) { return std::fabs(2.0 * std::asin(std::min(1.0, (a.inverse() * b).vec().norm()))); }
+double angle(const Quat& a, const Quat& b) {
+  return std::fabs(2.0 * std::asin(std::min(1.0, (a.inverse() * b).vec().norm())));
+}
 
 TEST(FilterEquivalence, AccelWeightIsTheBranchingOneExactly) {
   const AccelWeightSettings s;
@@ -61,7 +68,8 @@ TEST(FilterEquivalence, AccelWeightIsTheBranchingOneExactly) {
   }
   AccelWeightSettings step;  // no fade: a step at full_within
   step.full_within = step.zero_beyond = 0.05;
-  for (double r : {0.9, 0.96, 1.0, 1.04, 1.06}) EXPECT_EQ(accel_weight(step, r * 9.8), test::textbook_accel_weight(step, r * 9.8));
+  for (double r : {0.9, 0.96, 1.0, 1.04, 1.06})
+    EXPECT_EQ(accel_weight(step, r * 9.8), test::textbook_accel_weight(step, r * 9.8));
   EXPECT_EQ(accel_weight(s, 0.0), 0.0);
   EXPECT_TRUE(std::isnan(accel_weight(s, std::numeric_limits<double>::quiet_NaN())));
 }
@@ -71,7 +79,8 @@ TEST(FilterEquivalence, EstrinRotationStepIsTheHornerOneToRounding) {
   double worst = 0;
   for (int k = 0; k < 100000; ++k) {
     const Input in = random_input(rng, true);
-    const Quat a = rotation_step(in.gyro, in.dt), b = rotation_step_estrin(in.gyro.x(), in.gyro.y(), in.gyro.z(), in.dt);
+    const Quat a = rotation_step(in.gyro, in.dt),
+               b = rotation_step_estrin(in.gyro.x(), in.gyro.y(), in.gyro.z(), in.dt);
     worst = std::max(worst, (a.coeffs() - b.coeffs()).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 4e-16);
@@ -98,18 +107,20 @@ TEST(FilterEquivalence, OneStepMatchesTheTextbookFormToRounding) {
     if (u(rng) < 0.5) hs.kp = 20.0 * u(rng), hs.ki = u(rng);
     MahonyState c, d;
     c.q = d.q = random_unit(rng);
-    c.bias_rad_s = d.bias_rad_s = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 2.0 * hs.max_bias_rad_s;
+    c.bias_rad_s = d.bias_rad_s =
+        Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 2.0 * hs.max_bias_rad_s;
     if (u(rng) < 0.3) hs.integral_error_limit = 1.0;  // the integral acts on large errors too
     if (u(rng) < 0.3) hs.max_bias_rad_s *= 0.99;      // and the clamp acts
-    c.bias_rad_s = d.bias_rad_s = c.bias_rad_s.cwiseMax(-hs.max_bias_rad_s).cwiseMin(hs.max_bias_rad_s);
+    c.bias_rad_s = d.bias_rad_s =
+        c.bias_rad_s.cwiseMax(-hs.max_bias_rad_s).cwiseMin(hs.max_bias_rad_s);
     mahony_step(hs, c, in.gyro, in.accel, in.dt);
     test::textbook_mahony_step(hs, d, in.gyro, in.accel, in.dt);
     ASSERT_TRUE(c.q.coeffs().allFinite());
     worst_mahony = std::max(worst_mahony, angle(c.q, d.q));
     worst_bias = std::max(worst_bias, (c.bias_rad_s - d.bias_rad_s).cwiseAbs().maxCoeff());
   }
-  std::printf("one step: madgwick %.2e rad, mahony %.2e rad, mahony bias %.2e rad/s\n", worst_madgwick, worst_mahony,
-              worst_bias);
+  std::printf("one step: madgwick %.2e rad, mahony %.2e rad, mahony bias %.2e rad/s\n",
+              worst_madgwick, worst_mahony, worst_bias);
   EXPECT_LT(worst_madgwick, 1e-14);
   EXPECT_LT(worst_mahony, 1e-14);
   EXPECT_LT(worst_bias, 1e-16);  // a few units in the last place of |b̂| ≤ 0.09 rad/s
@@ -133,8 +144,8 @@ TEST(FilterEquivalence, LongRunsStayTogether) {
     worst_mahony = std::max(worst_mahony, angle(c.q, d.q));
     worst_bias = std::max(worst_bias, (c.bias_rad_s - d.bias_rad_s).cwiseAbs().maxCoeff());
   }
-  std::printf("1e6 steps: madgwick %.2e rad, mahony %.2e rad, mahony bias %.2e rad/s\n", worst_madgwick, worst_mahony,
-              worst_bias);
+  std::printf("1e6 steps: madgwick %.2e rad, mahony %.2e rad, mahony bias %.2e rad/s\n",
+              worst_madgwick, worst_mahony, worst_bias);
   EXPECT_LT(worst_madgwick, 1e-12);
   EXPECT_LT(worst_mahony, 1e-12);
   EXPECT_LT(worst_bias, 1e-14);

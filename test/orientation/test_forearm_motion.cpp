@@ -14,7 +14,8 @@ TEST(ForearmMotion, BodyRateIsTheDerivativeOfTheOrientation) {
   const double h = 1e-6;
   for (double t = 0.0; t < 8.5; t += 0.0371) {
     const ForearmState s = forearm_motion_at(script, t);
-    const Quat dq = forearm_motion_at(script, t - h).q_nb.conjugate() * forearm_motion_at(script, t + h).q_nb;
+    const Quat dq =
+        forearm_motion_at(script, t - h).q_nb.conjugate() * forearm_motion_at(script, t + h).q_nb;
     // q(t+h) = q(t-h) ⊗ exp(½ ω 2h) for a body rate ω.
     const Eigen::AngleAxisd aa(dq);
     const Vec3 numeric = aa.axis() * aa.angle() / (2 * h);

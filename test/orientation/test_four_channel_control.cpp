@@ -42,7 +42,9 @@ TEST(FourChannelControl, VelocityIsProportionalBetweenTheThresholds) {
   const FourChannelSettings s = settings();
   for (double u : {0.15, 0.3, 0.45}) {
     FourChannelState st;
-    const auto out = run(s, st, 0, 2, [&](double t) { return std::pair{std::min(u, 0.1 + t * 0.5), 0.0}; });
+    const auto out = run(s, st, 0, 2, [&](double t) {
+      return std::pair{std::min(u, 0.1 + t * 0.5), 0.0};
+    });
     EXPECT_NEAR(out.velocity_rad_s, 2.0 * (u - 0.1) / (0.5 - 0.1), 1e-12) << u;
   }
   FourChannelState st;
@@ -52,8 +54,12 @@ TEST(FourChannelControl, VelocityIsProportionalBetweenTheThresholds) {
 TEST(FourChannelControl, ChannelOneTurnsOneWayChannelTwoTheOther) {
   const FourChannelSettings s = settings();
   FourChannelState a, b;
-  const auto one = run(s, a, 0, 2, [](double t) { return std::pair{std::min(0.3, 0.1 + 0.1 * t), 0.0}; });
-  const auto two = run(s, b, 0, 2, [](double t) { return std::pair{0.0, std::min(0.3, 0.1 + 0.1 * t)}; });
+  const auto one = run(s, a, 0, 2, [](double t) {
+    return std::pair{std::min(0.3, 0.1 + 0.1 * t), 0.0};
+  });
+  const auto two = run(s, b, 0, 2, [](double t) {
+    return std::pair{0.0, std::min(0.3, 0.1 + 0.1 * t)};
+  });
   EXPECT_GT(one.velocity_rad_s, 0.0);
   EXPECT_LT(two.velocity_rad_s, 0.0);
   EXPECT_NEAR(one.velocity_rad_s, -two.velocity_rad_s, 1e-12);
@@ -70,7 +76,9 @@ TEST(FourChannelControl, TheStrongerChannelSetsTheDirection) {
 TEST(FourChannelControl, ASlowRiseStaysInRotation) {
   FourChannelState st;
   // U_on to U_high in 1.2 s (> t_s = 0.8 s).
-  const auto out = run(settings(), st, 0, 2, [](double t) { return std::pair{std::min(0.6, 0.1 + t / 3.0), 0.0}; });
+  const auto out = run(settings(), st, 0, 2, [](double t) {
+    return std::pair{std::min(0.6, 0.1 + t / 3.0), 0.0};
+  });
   EXPECT_EQ(out.joint, 0);
   EXPECT_NEAR(out.velocity_rad_s, 2.0, 1e-12);
 }
@@ -92,7 +100,8 @@ TEST(FourChannelControl, AFastRiseSwitchesToFlexion) {
 
 TEST(FourChannelControl, RelaxingReturnsToRotation) {
   FourChannelState st;
-  for (double t = 0; t <= 1.0; t += 0.01) four_channel_step(settings(), st, t, t < 0.5 ? 0.1 + t : 0.3, 0.0);
+  for (double t = 0; t <= 1.0; t += 0.01)
+    four_channel_step(settings(), st, t, t < 0.5 ? 0.1 + t : 0.3, 0.0);
   ASSERT_EQ(st.joint, 1);
   auto out = four_channel_step(settings(), st, 1.01, 0.05, 0.02);
   EXPECT_TRUE(out.relaxed);
@@ -107,7 +116,8 @@ TEST(FourChannelControl, TheSecondModeCanBeDisabled) {
   s.second_mode_enabled = false;
   FourChannelState st;
   FourChannelOutput out;
-  for (double t = 0; t <= 1.0; t += 0.01) out = four_channel_step(s, st, t, t < 0.5 ? 0.1 + t : 0.3, 0.0);
+  for (double t = 0; t <= 1.0; t += 0.01)
+    out = four_channel_step(s, st, t, t < 0.5 ? 0.1 + t : 0.3, 0.0);
   EXPECT_EQ(out.joint, 0);
   EXPECT_FALSE(out.switched);
 }

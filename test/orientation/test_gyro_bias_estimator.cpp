@@ -17,18 +17,20 @@ struct BiasRun {
   GyroBiasState st;
   int64_t used_in_motion = 0;  // used blocks that overlapped any true motion
   int64_t used = 0;
-  double rest_s = 0.0;        // true rest time, for the detection rate
+  double rest_s = 0.0;  // true rest time, for the detection rate
 };
 
 // Steps the estimator over the record; checks every used block (the one ending a block before
 // the current sample) against the true rate.
-BiasRun run_estimator(const GyroBiasSettings& s, const test::SimRecord& r, double moving_rad_s = 1e-9) {
+BiasRun run_estimator(const GyroBiasSettings& s, const test::SimRecord& r,
+                      double moving_rad_s = 1e-9) {
   BiasRun out;
   const double dt = 1.0 / r.rate_hz;
   const int64_t block = std::llround(s.block_s / dt);
   for (size_t k = 1; k < r.samples.size(); ++k) {
     const ImuSample& x = r.samples[k];
-    const GyroBiasUpdate u = gyro_bias_step(s, out.st, x.gyro_rad_s, x.accel_m_s2, x.temperature_c, dt);
+    const GyroBiasUpdate u =
+        gyro_bias_step(s, out.st, x.gyro_rad_s, x.accel_m_s2, x.temperature_c, dt);
     if (r.truth[k].omega_s_rad_s.norm() < 1e-9) out.rest_s += dt;
     if (!u.used) continue;
     ++out.used;
@@ -41,12 +43,15 @@ BiasRun run_estimator(const GyroBiasSettings& s, const test::SimRecord& r, doubl
   return out;
 }
 
-double arw(const SimulatedImuSettings& sim, int axis) { return sim.errors.gyro_noise[axis].white_density; }
+double arw(const SimulatedImuSettings& sim, int axis) {
+  return sim.errors.gyro_noise[axis].white_density;
+}
 
 TEST(GyroBiasEstimator, StartUpCaptureIsAsGoodAsTheNoiseAllows) {
   for (const char* preset : {"bmx055", "thesis"}) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
-      const SimulatedImuSettings sim = test::calibrated_sim(preset, seed, static_motion(rot_x(0.2), 10.0), false);
+      const SimulatedImuSettings sim =
+          test::calibrated_sim(preset, seed, static_motion(rot_x(0.2), 10.0), false);
       const test::SimRecord r = test::record(sim, 10.0);
       const BiasRun x = run_estimator({}, r);
       ASSERT_TRUE(x.st.have_estimate) << preset;
@@ -68,17 +73,22 @@ TEST(GyroBiasEstimator, StartUpCaptureIsAsGoodAsTheNoiseAllows) {
 // for a noise level 3× apart.
 TEST(GyroBiasEstimator, RefinesAtRestsAndNeverDuringMotionForBothNoiseLevels) {
   for (const char* preset : {"bmx055", "thesis"}) {
-    const SimulatedImuSettings sim = test::calibrated_sim(preset, 7, test::human_forearm_motion(300.0, 7), false);
+    const SimulatedImuSettings sim =
+        test::calibrated_sim(preset, 7, test::human_forearm_motion(300.0, 7), false);
     const test::SimRecord r = test::record(sim, 300.0);
     const BiasRun x = run_estimator({}, r);
     const double T = x.st.still_time_used_s;
-    std::printf("%s: %lld blocks used, %.1f s of %.1f s of rest, floor sigma %.4f deg/s (ARW*sqrt(rate) %.4f)\n",
-                preset, (long long)x.used, T, x.rest_s, rad_to_deg(std::sqrt(gyro_noise_floor(x.st).x())),
-                rad_to_deg(arw(sim, 0) * std::sqrt(r.rate_hz)));
+    std::printf(
+        "%s: %lld blocks used, %.1f s of %.1f s of rest, floor sigma %.4f deg/s (ARW*sqrt(rate) "
+        "%.4f)\n",
+        preset, (long long)x.used, T, x.rest_s, rad_to_deg(std::sqrt(gyro_noise_floor(x.st).x())),
+        rad_to_deg(arw(sim, 0) * std::sqrt(r.rate_hz)));
     EXPECT_EQ(x.used_in_motion, 0) << preset;
     EXPECT_GT(T, 0.4 * x.rest_s) << preset;
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(std::sqrt(gyro_noise_floor(x.st)[i]) / (arw(sim, i) * std::sqrt(r.rate_hz)), 1.0, 0.15) << preset;
+      EXPECT_NEAR(std::sqrt(gyro_noise_floor(x.st)[i]) / (arw(sim, i) * std::sqrt(r.rate_hz)), 1.0,
+                  0.15)
+          << preset;
       const double err = x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
       EXPECT_LT(std::fabs(err), 4.0 * arw(sim, i) / std::sqrt(T)) << preset << " axis " << i;
     }
@@ -166,7 +176,8 @@ TEST(GyroBiasEstimator, AppliesTheTemperatureModelAndLearnsTheOffset) {
   NoiseRng rng2(3);
   for (int k = 0; k < 6000; ++k) {
     const double t = 25.0 + 10.0 * k / 6000.0;
-    const Vec3 g = offset + slope * (t - 25.0) + sigma * Vec3(next_normal(rng2), next_normal(rng2), next_normal(rng2));
+    const Vec3 g = offset + slope * (t - 25.0) +
+                   sigma * Vec3(next_normal(rng2), next_normal(rng2), next_normal(rng2));
     gyro_bias_step(plain, st2, g, Vec3(0, 0, kStandardGravity), t, 0.01);
   }
   EXPECT_GT(rad_to_deg((gyro_bias(plain, st2, temp) - truth).cwiseAbs().maxCoeff()), 0.02);
@@ -176,7 +187,8 @@ TEST(GyroBiasEstimator, DisabledLeavesTheModelOnly) {
   GyroBiasSettings s;
   s.enabled = false;
   GyroBiasState st;
-  for (int k = 0; k < 500; ++k) gyro_bias_step(s, st, Vec3(0.01, 0, 0), Vec3(0, 0, kStandardGravity), NAN, 0.01);
+  for (int k = 0; k < 500; ++k)
+    gyro_bias_step(s, st, Vec3(0.01, 0, 0), Vec3(0, 0, kStandardGravity), NAN, 0.01);
   EXPECT_EQ(gyro_bias(s, st, NAN), Vec3::Zero());
 }
 

@@ -70,7 +70,8 @@ TEST(OrientationControl, OnlyMotionSinceActivationCounts) {
   // The same forearm rotation from two different activation orientations gives one set-point.
   const Quat motion = rot_z(0.1) * rot_y(-0.05);
   const Vec2 a = setpoint_after_forearm_rotation(motion, kMounts[1], Quat::Identity());
-  const Vec2 b = setpoint_after_forearm_rotation(motion, kMounts[1], axis_angle(Vec3(2, -1, 5), 2.7));
+  const Vec2 b =
+      setpoint_after_forearm_rotation(motion, kMounts[1], axis_angle(Vec3(2, -1, 5), 2.7));
   EXPECT_NEAR((a - b).norm(), 0.0, 1e-12);
 }
 
@@ -82,8 +83,9 @@ TEST(OrientationControl, GainFiveMapsEighteenPointThreeDegreesToNinety) {
   wide.limits.min_rad = Vec2::Constant(-10.0);
   wide.limits.max_rad = Vec2::Constant(10.0);
   auto phi1_deg = [&](double psi_deg) {
-    return rad_to_deg(setpoint_after_forearm_rotation(rot_z(deg_to_rad(psi_deg)), mount,
-                                                      Quat::Identity(), wide).x());
+    return rad_to_deg(
+        setpoint_after_forearm_rotation(rot_z(deg_to_rad(psi_deg)), mount, Quat::Identity(), wide)
+            .x());
   };
   // Bisection for the forearm angle that gives 90°.
   double lo = 0, hi = 30;
@@ -108,7 +110,8 @@ TEST(OrientationControl, SetpointsNeverLeaveTheJointLimits) {
     EXPECT_GE(phi.y(), settings.limits.min_rad.y() - 1e-15);
     EXPECT_LE(phi.y(), settings.limits.max_rad.y() + 1e-15);
   }
-  const Vec2 big = setpoint_after_forearm_rotation(rot_z(1.0), Quat::Identity(), Quat::Identity(), settings);
+  const Vec2 big =
+      setpoint_after_forearm_rotation(rot_z(1.0), Quat::Identity(), Quat::Identity(), settings);
   EXPECT_DOUBLE_EQ(big.x(), deg_to_rad(70));
 }
 

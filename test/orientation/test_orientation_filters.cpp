@@ -17,7 +17,8 @@ namespace {
 // Angle between the estimated and the true up direction in S: the roll/pitch error, blind to
 // heading (which a gravity reference cannot observe).
 double tilt_error_deg(const Quat& q_est, const Quat& q_true) {
-  return rad_to_deg(std::acos(std::clamp(up_in_sensor(q_est).dot(up_in_sensor(q_true)), -1.0, 1.0)));
+  return rad_to_deg(
+      std::acos(std::clamp(up_in_sensor(q_est).dot(up_in_sensor(q_true)), -1.0, 1.0)));
 }
 
 const Integrator kAided[] = {Integrator::kMadgwick, Integrator::kMahony, Integrator::kEkf};
@@ -25,7 +26,8 @@ const Integrator kAided[] = {Integrator::kMadgwick, Integrator::kMahony, Integra
 // Runs `kind` over the record from a start `wrong` away from the truth (rotated about a
 // horizontal axis of N); returns the worst tilt error over the last `last_s` seconds.
 double worst_tilt_after(Integrator kind, OrientationEstimatorSettings s, const test::SimRecord& r,
-                        const Quat& wrong, double last_s, OrientationEstimatorState* out = nullptr) {
+                        const Quat& wrong, double last_s,
+                        OrientationEstimatorState* out = nullptr) {
   OrientationEstimatorState st;
   orientation_restart(kind, s, st, r.samples[0]);
   set_orientation(s, st, wrong * r.truth[0].q_ns);
@@ -46,7 +48,8 @@ TEST(OrientationFilters, RollAndPitchConvergeFromAWrongStartAtRest) {
   for (Integrator kind : kAided) {
     OrientationEstimatorSettings s;
     const double worst = worst_tilt_after(kind, s, r, wrong, 10.0);
-    std::printf("%s: tilt error in the last 10 s %.4f deg (start 60 deg)\n", integrator_name(kind).c_str(), worst);
+    std::printf("%s: tilt error in the last 10 s %.4f deg (start 60 deg)\n",
+                integrator_name(kind).c_str(), worst);
     EXPECT_LT(worst, 0.3) << integrator_name(kind);
   }
   // The gyro alone keeps the wrong start: the convergence is the accelerometer's doing.
@@ -60,8 +63,8 @@ TEST(OrientationFilters, RollAndPitchConvergeFromAWrongStartWhileMoving) {
   for (Integrator kind : kAided) {
     OrientationEstimatorSettings s;
     const double worst = worst_tilt_after(kind, s, r, wrong, 30.0);
-    std::printf("%s: moving, tilt error in the last 30 s %.4f deg (start 45 deg)\n", integrator_name(kind).c_str(),
-                worst);
+    std::printf("%s: moving, tilt error in the last 30 s %.4f deg (start 45 deg)\n",
+                integrator_name(kind).c_str(), worst);
     EXPECT_LT(worst, 0.5) << integrator_name(kind);
   }
 }
@@ -69,7 +72,8 @@ TEST(OrientationFilters, RollAndPitchConvergeFromAWrongStartWhileMoving) {
 // A constant bias, no bias estimator: the filters' own bias terms must find it. Moving, so that
 // every sensor axis is sometimes horizontal and its bias observable (ref. [33]).
 TEST(OrientationFilters, MahonyAndEkfEstimateAConstantGyroBias) {
-  SimulatedImuSettings sim = test::calibrated_sim("bmx055", 5, test::human_forearm_motion(600.0, 5), false);
+  SimulatedImuSettings sim =
+      test::calibrated_sim("bmx055", 5, test::human_forearm_motion(600.0, 5), false);
   sim.errors.gyro.bias = Vec3(deg_to_rad(0.3), deg_to_rad(-0.4), deg_to_rad(0.5));
   const test::SimRecord r = test::record(sim, 600.0);
   for (Integrator kind : {Integrator::kMahony, Integrator::kEkf}) {
@@ -78,8 +82,8 @@ TEST(OrientationFilters, MahonyAndEkfEstimateAConstantGyroBias) {
     OrientationEstimatorState st;
     worst_tilt_after(kind, s, r, Quat::Identity(), 1.0, &st);
     const Vec3 err = st.bias_rad_s - sim.errors.gyro.bias;
-    std::printf("%s: bias error (%.4f, %.4f, %.4f) deg/s\n", integrator_name(kind).c_str(), rad_to_deg(err.x()),
-                rad_to_deg(err.y()), rad_to_deg(err.z()));
+    std::printf("%s: bias error (%.4f, %.4f, %.4f) deg/s\n", integrator_name(kind).c_str(),
+                rad_to_deg(err.x()), rad_to_deg(err.y()), rad_to_deg(err.z()));
     // Mahony's bias converges with k_I / k_P (tens of seconds per observable direction): after
     // 10 min within 0.02 °/s, 4 % of the bias; the EKF's is well inside that.
     EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.02) << integrator_name(kind);
@@ -112,8 +116,8 @@ TEST(OrientationFilters, AdaptiveWeightIgnoresALargeLinearAcceleration) {
   always.full_within = always.zero_beyond = 1e9;
   for (Integrator kind : kAided) {
     const double adaptive = run(kind, AccelWeightSettings{}), trusting = run(kind, always);
-    std::printf("%s: worst tilt error %.5f deg adaptive, %.3f deg always trusting\n", integrator_name(kind).c_str(),
-                adaptive, trusting);
+    std::printf("%s: worst tilt error %.5f deg adaptive, %.3f deg always trusting\n",
+                integrator_name(kind).c_str(), adaptive, trusting);
     EXPECT_LT(adaptive, 1e-6) << integrator_name(kind);
     EXPECT_GT(trusting, 1.0) << integrator_name(kind);
   }
@@ -125,7 +129,8 @@ TEST(OrientationFilters, AdaptiveWeightIgnoresALargeLinearAcceleration) {
 // At rest and with the sensor's own noise the EKF's heading must not wander (an EKF whose
 // heading variance grows takes spurious heading information from the accelerometer).
 TEST(OrientationFilters, EkfHeadingStaysPutAtRest) {
-  const test::SimRecord r = test::record(test::calibrated_sim("bmx055", 6, static_motion(rot_x(0.5), 30.0)), 30.0);
+  const test::SimRecord r =
+      test::record(test::calibrated_sim("bmx055", 6, static_motion(rot_x(0.5), 30.0)), 30.0);
   OrientationEstimatorSettings s;
   OrientationEstimatorState st;
   const Quat q0 = orientation_restart(Integrator::kEkf, s, st, r.samples[0]);

@@ -21,16 +21,18 @@ namespace fs = std::filesystem;
 namespace {
 
 // Records `prefix`.* into `log` while `producer` runs.
-CommandResult record_while(const std::string& url, const std::string& prefix, const std::string& log,
-                           const std::vector<std::string>& producer, CommandResult& produced) {
+CommandResult record_while(const std::string& url, const std::string& prefix,
+                           const std::string& log, const std::vector<std::string>& producer,
+                           CommandResult& produced) {
   CommandOptions options;
   options.timeout_s = 60;
   options.actions.push_back({0.5, [&](int pid) {
-    produced = run_command(producer, CommandOptions{40.0, {}, {}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    kill(pid, SIGINT);
-  }});
-  return run_command({bin("forearm-record"), "--lcm-url", url, "--channel", prefix + ".*", log}, options);
+                               produced = run_command(producer, CommandOptions{40.0, {}, {}});
+                               std::this_thread::sleep_for(std::chrono::milliseconds(400));
+                               kill(pid, SIGINT);
+                             }});
+  return run_command({bin("forearm-record"), "--lcm-url", url, "--channel", prefix + ".*", log},
+                     options);
 }
 
 std::vector<imu_sample_t> imu_of(const std::string& log, const std::string& prefix) {
@@ -42,8 +44,8 @@ class AcquireReplay : public ::testing::Test {
   void SetUp() override {
     const CommandResult rec = record_while(
         url_, "A" + tag_, original_,
-        {bin("forearm-acquire"), "--lcm-url", url_, "--channel-prefix", "A" + tag_, "--duration", "1", "--rate",
-         "500", "--preset", "bmx055", "--drop-probability", "0.01", "--emg", "demo"},
+        {bin("forearm-acquire"), "--lcm-url", url_, "--channel-prefix", "A" + tag_, "--duration",
+         "1", "--rate", "500", "--preset", "bmx055", "--drop-probability", "0.01", "--emg", "demo"},
         produced_);
     ASSERT_EQ(produced_.exit_code, 0) << produced_.err;
     ASSERT_EQ(rec.exit_code, 0) << rec.err;
@@ -62,11 +64,11 @@ class AcquireReplay : public ::testing::Test {
 TEST_F(AcquireReplay, AsFastAsPossibleOntoAnotherPrefixGivesTheSameSamples) {
   const std::string replayed = dir_.path() + "/replayed.lcmlog";
   CommandResult acquire;
-  const CommandResult rec = record_while(
-      url_, "B" + tag_, replayed,
-      {bin("forearm-acquire"), "--lcm-url", url_, "--channel-prefix", "B" + tag_, "--replay", original_,
-       "--replay-channel", "A" + tag_ + "IMU", "--speed", "0"},
-      acquire);
+  const CommandResult rec =
+      record_while(url_, "B" + tag_, replayed,
+                   {bin("forearm-acquire"), "--lcm-url", url_, "--channel-prefix", "B" + tag_,
+                    "--replay", original_, "--replay-channel", "A" + tag_ + "IMU", "--speed", "0"},
+                   acquire);
   ASSERT_EQ(acquire.exit_code, 0) << acquire.err;
   ASSERT_EQ(rec.exit_code, 0);
   const auto again = imu_of(replayed, "B" + tag_);
@@ -88,8 +90,8 @@ TEST_F(AcquireReplay, AsFastAsPossibleOntoAnotherPrefixGivesTheSameSamples) {
 
 TEST_F(AcquireReplay, ExportedCsvReadsBackExactly) {
   const std::string csv = dir_.path() + "/imu.csv";
-  const CommandResult r = run_command({bin("forearm-acquire"), "--replay", original_, "--replay-channel",
-                                       "A" + tag_ + "IMU", "--export-csv", csv},
+  const CommandResult r = run_command({bin("forearm-acquire"), "--replay", original_,
+                                       "--replay-channel", "A" + tag_ + "IMU", "--export-csv", csv},
                                       CommandOptions{30.0, {}, {}});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(csv);
@@ -126,24 +128,25 @@ TEST_F(AcquireReplay, ATruncatedLogReplaysItsIntactPartAndSaysWhereItStopped) {
   const std::string replayed = dir_.path() + "/cut-replayed.lcmlog";
   CommandResult acquire;
   record_while(url_, "C" + tag_, replayed,
-               {bin("forearm-acquire"), "--lcm-url", url_, "--channel-prefix", "C" + tag_, "--replay", cut,
-                "--replay-channel", "A" + tag_ + "IMU", "--speed", "0"},
+               {bin("forearm-acquire"), "--lcm-url", url_, "--channel-prefix", "C" + tag_,
+                "--replay", cut, "--replay-channel", "A" + tag_ + "IMU", "--speed", "0"},
                acquire);
   EXPECT_EQ(acquire.exit_code, 0) << acquire.err;
   EXPECT_NE(acquire.err.find("damaged event after byte"), std::string::npos) << acquire.err;
   const auto again = imu_of(replayed, "C" + tag_);
   EXPECT_GT(again.size(), original_imu_.size() / 4);
   EXPECT_LT(again.size(), original_imu_.size());
-  for (size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].device_time_us, original_imu_[i].device_time_us);
+  for (size_t i = 0; i < again.size(); ++i)
+    EXPECT_EQ(again[i].device_time_us, original_imu_[i].device_time_us);
 }
 
 TEST(AcquireReplayFiles, ABadCsvLineIsNamed) {
   TempDir dir("acquire-replay-csv");
   const std::string csv = dir.path() + "/bad.csv";
   std::ofstream(csv) << "t,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n0.01,0,0,9.8,x,0,0\n";
-  const CommandResult r =
-      run_command({bin("forearm-acquire"), "--replay", csv, "--speed", "0", "--lcm-url", isolated_lcm_url()},
-                  CommandOptions{10.0, {}, {}});
+  const CommandResult r = run_command(
+      {bin("forearm-acquire"), "--replay", csv, "--speed", "0", "--lcm-url", isolated_lcm_url()},
+      CommandOptions{10.0, {}, {}});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("bad.csv:3"), std::string::npos) << r.err;
 }

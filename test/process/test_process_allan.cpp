@@ -44,7 +44,9 @@ void write_csv(const std::string& path, const std::vector<std::array<double, 7>>
   std::ofstream f(path);
   f << "t,ax,ay,az,gx,gy,gz\n";
   f.precision(17);
-  for (const auto& r : rows) f << r[0] << ',' << r[1] << ',' << r[2] << ',' << r[3] << ',' << r[4] << ',' << r[5] << ',' << r[6] << '\n';
+  for (const auto& r : rows)
+    f << r[0] << ',' << r[1] << ',' << r[2] << ',' << r[3] << ',' << r[4] << ',' << r[5] << ','
+      << r[6] << '\n';
 }
 
 std::string read(const std::string& path) {
@@ -95,7 +97,14 @@ TEST(ProcessAllan, CsvRawAndLcmLogGiveTheSameResult) {
   const char* inputs[] = {"/r.csv", "/r.f64", "/r.lcmlog"};
   for (int k = 0; k < 3; ++k) {
     const std::string out = dir.path() + "/out" + std::to_string(k);
-    std::vector<std::string> argv = {bin("forearm-allan"), dir.path() + inputs[k], "--out", out, "--taus", "octave", "--plots", "off"};
+    std::vector<std::string> argv = {bin("forearm-allan"),
+                                     dir.path() + inputs[k],
+                                     "--out",
+                                     out,
+                                     "--taus",
+                                     "octave",
+                                     "--plots",
+                                     "off"};
     if (k == 1) argv.insert(argv.end(), {"--columns", "7"});
     const auto r = run_command(argv);
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -106,11 +115,13 @@ TEST(ProcessAllan, CsvRawAndLcmLogGiveTheSameResult) {
     ASSERT_EQ(j["axes"].size(), 6u);
     for (const auto& a : j["axes"]) {
       if (a["sensor"] == "gyro") {
-        EXPECT_NEAR(a["angular_random_walk"]["arw_rad_per_sqrt_s"].get<double>() / kArw, 1.0, 0.03) << a["axis"];
+        EXPECT_NEAR(a["angular_random_walk"]["arw_rad_per_sqrt_s"].get<double>() / kArw, 1.0, 0.03)
+            << a["axis"];
         EXPECT_TRUE(a["bias_instability"].contains("b_ieee952_rad_s"));
         EXPECT_TRUE(a["bias_instability"].contains("adev_min_rad_s"));
       } else {
-        EXPECT_NEAR(a["velocity_random_walk"]["vrw_m_s_per_sqrt_s"].get<double>() / kVrw, 1.0, 0.03) << a["axis"];
+        EXPECT_NEAR(a["velocity_random_walk"]["vrw_m_s_per_sqrt_s"].get<double>() / kVrw, 1.0, 0.03)
+            << a["axis"];
       }
     }
     EXPECT_EQ(j["drift_verification"]["streams"], 119);
@@ -129,7 +140,8 @@ TEST(ProcessAllan, BadInputNamesFileLineAndField) {
   TempDir dir("allan_bad");
   auto rows = make_rows(3000);
   auto run_err = [&](std::vector<std::string> extra, const std::string& input) {
-    std::vector<std::string> argv = {bin("forearm-allan"), input, "--out", dir.path() + "/o", "--plots", "off"};
+    std::vector<std::string> argv = {bin("forearm-allan"), input,     "--out",
+                                     dir.path() + "/o",    "--plots", "off"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     const auto r = run_command(argv);
     EXPECT_NE(r.exit_code, 0) << input;

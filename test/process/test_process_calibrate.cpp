@@ -27,12 +27,14 @@ void write_csv(const std::string& path, const std::vector<ImuSample>& samples) {
   f << "t,ax,ay,az,gx,gy,gz\n";
   f.precision(17);
   for (const auto& s : samples) {
-    f << s.device_time_us * 1e-6 << ',' << s.accel_m_s2.x() << ',' << s.accel_m_s2.y() << ',' << s.accel_m_s2.z()
-      << ',' << s.gyro_rad_s.x() << ',' << s.gyro_rad_s.y() << ',' << s.gyro_rad_s.z() << '\n';
+    f << s.device_time_us * 1e-6 << ',' << s.accel_m_s2.x() << ',' << s.accel_m_s2.y() << ','
+      << s.accel_m_s2.z() << ',' << s.gyro_rad_s.x() << ',' << s.gyro_rad_s.y() << ','
+      << s.gyro_rad_s.z() << '\n';
   }
 }
 
-void write_lcm_log(const std::string& path, const std::vector<ImuSample>& samples, const std::string& serial) {
+void write_lcm_log(const std::string& path, const std::vector<ImuSample>& samples,
+                   const std::string& serial) {
   lcm::LogFile log(path, "w");
   ASSERT_TRUE(log.good());
   for (size_t i = 0; i < samples.size(); ++i) {
@@ -73,10 +75,11 @@ TEST(ProcessCalibrate, CsvToCalibrationFileAndSummary) {
   s.poses = 30;
   s.seed = 21;
   const auto rec = forearm::test::simulate_calibration(s);
-  const std::string csv = dir.path() + "/cal.csv", out = dir.path() + "/calib.json", sum = dir.path() + "/summary.json";
+  const std::string csv = dir.path() + "/cal.csv", out = dir.path() + "/calib.json",
+                    sum = dir.path() + "/summary.json";
   write_csv(csv, rec.samples);
-  const auto r = run_command({bin("forearm-calibrate"), csv, "--g", "9.80665", "--out", out, "--summary", sum,
-                              "--serial", "SIM-21"});
+  const auto r = run_command({bin("forearm-calibrate"), csv, "--g", "9.80665", "--out", out,
+                              "--summary", sum, "--serial", "SIM-21"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("forearm-calibrate: reading"), std::string::npos);  // progress
   EXPECT_NE(r.err.find("static poses"), std::string::npos);
@@ -102,8 +105,10 @@ TEST(ProcessCalibrate, CsvToCalibrationFileAndSummary) {
     EXPECT_NEAR(j["gyro"]["K"][i].get<double>(), rec.truth.gyro.scale[i], 5e-4);
     EXPECT_NEAR(j["gyro"]["b"][i].get<double>(), rec.mean_gyro_bias_rad_s[i], deg_to_rad(0.01));
     for (int k = 0; k < 3; ++k) {
-      EXPECT_NEAR(j["accel"]["T"][i][k].get<double>(), rec.truth.accel.misalignment(i, k), deg_to_rad(0.02));
-      EXPECT_NEAR(j["gyro"]["T"][i][k].get<double>(), rec.truth.gyro.misalignment(i, k), deg_to_rad(0.03));
+      EXPECT_NEAR(j["accel"]["T"][i][k].get<double>(), rec.truth.accel.misalignment(i, k),
+                  deg_to_rad(0.02));
+      EXPECT_NEAR(j["gyro"]["T"][i][k].get<double>(), rec.truth.gyro.misalignment(i, k),
+                  deg_to_rad(0.03));
     }
   }
   EXPECT_LT(j["accel"]["held_out"]["mae_after_g"].get<double>(), 2e-4);
@@ -147,7 +152,9 @@ TEST(ProcessCalibrate, ClearErrors) {
   write_csv(csv, rec.samples);
   auto r = run_command({bin("forearm-calibrate"), csv});
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("forearm-calibrate: error: too few poses: 5 static poses"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("forearm-calibrate: error: too few poses: 5 static poses"),
+            std::string::npos)
+      << r.err;
 
   rec.samples[7].accel_m_s2.x() = NAN;
   const std::string nan_csv = dir.path() + "/nan.csv";

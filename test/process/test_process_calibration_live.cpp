@@ -31,7 +31,7 @@ using namespace forearm::test;
 
 namespace {
 
-constexpr int kPoses = 14;       // in the recording; the tracker solves after 11 distinct ones
+constexpr int kPoses = 14;  // in the recording; the tracker solves after 11 distinct ones
 constexpr double kHold = 2.0;
 constexpr uint64_t kSeed = 17;
 constexpr double kRate = 100.0;
@@ -66,9 +66,9 @@ Recording write_recording(const std::string& path) {
     const ImuSample x = imu.sample(k, &truth);
     r.mean_gyro_bias += truth.gyro_bias_rad_s / double(n);
     r.mean_accel_bias += truth.accel_bias_m_s2 / double(n);
-    f << x.device_time_us * 1e-6 << ',' << x.accel_m_s2.x() << ',' << x.accel_m_s2.y() << ',' << x.accel_m_s2.z()
-      << ',' << x.gyro_rad_s.x() << ',' << x.gyro_rad_s.y() << ',' << x.gyro_rad_s.z() << ',' << x.temperature_c
-      << '\n';
+    f << x.device_time_us * 1e-6 << ',' << x.accel_m_s2.x() << ',' << x.accel_m_s2.y() << ','
+      << x.accel_m_s2.z() << ',' << x.gyro_rad_s.x() << ',' << x.gyro_rad_s.y() << ','
+      << x.gyro_rad_s.z() << ',' << x.temperature_c << '\n';
   }
   return r;
 }
@@ -114,17 +114,19 @@ TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCali
   const double speed = 4.0, budget_s = rec.duration_s / speed + 20.0;
   std::thread tracker([&] {
     CommandOptions o{budget_s, {}, {{0.0, [&](int pid) { track_pid = pid; }}}};
-    track = run_command({bin("forearm-track"), "--lcm-url", url, "--channel-prefix", prefix, "--calibration-out", out,
-                         "--calibration-poses", "11", "--stale-ms", "2000"},
-                        o);
+    track =
+        run_command({bin("forearm-track"), "--lcm-url", url, "--channel-prefix", prefix,
+                     "--calibration-out", out, "--calibration-poses", "11", "--stale-ms", "2000"},
+                    o);
   });
   ASSERT_TRUE(bus.wait_for([&] { return !bus.statuses.empty(); }, 10.0)) << "no TRACKER_STATUS";
   bus.command(control_cmd_t::CALIBRATE_START);
-  ASSERT_TRUE(bus.wait_for([&] { return bus.statuses.back().reason == "calibration started"; }, 5.0));
+  ASSERT_TRUE(
+      bus.wait_for([&] { return bus.statuses.back().reason == "calibration started"; }, 5.0));
 
   const CommandResult acquire =
-      run_command({bin("forearm-acquire"), "--source", "replay", "--replay", csv, "--speed", std::to_string(speed),
-                   "--lcm-url", url, "--channel-prefix", prefix},
+      run_command({bin("forearm-acquire"), "--source", "replay", "--replay", csv, "--speed",
+                   std::to_string(speed), "--lcm-url", url, "--channel-prefix", prefix},
                   CommandOptions{budget_s, {}, {}});
   EXPECT_EQ(acquire.exit_code, 0) << acquire.out << acquire.err;
   const bool got = bus.wait_for([&] { return !bus.calibrations.empty(); }, 5.0);
@@ -141,8 +143,10 @@ TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCali
     if (s.state != tracker_status_t::STATE_CALIBRATING) continue;
     most_poses = std::max(most_poses, s.step_done);
     guided = guided || (s.guidance.find("points up") != std::string::npos &&
-                        std::abs(Vec3(s.guidance_direction_s[0], s.guidance_direction_s[1], s.guidance_direction_s[2])
-                                     .norm() - 1.0) < 1e-9);
+                        std::abs(Vec3(s.guidance_direction_s[0], s.guidance_direction_s[1],
+                                      s.guidance_direction_s[2])
+                                     .norm() -
+                                 1.0) < 1e-9);
     coverage_seen = coverage_seen || s.direction_coverage > 0.2;
     EXPECT_EQ(s.step_total, 11);
   }
@@ -183,11 +187,12 @@ TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCali
 
   // Loaded at start: the tracker says which calibration it uses.
   const CommandResult again =
-      run_command({bin("forearm-track"), "--calibration", out, "--duration", "0.5", "--lcm-url", url,
-                   "--channel-prefix", prefix + "B_"},
+      run_command({bin("forearm-track"), "--calibration", out, "--duration", "0.5", "--lcm-url",
+                   url, "--channel-prefix", prefix + "B_"},
                   CommandOptions{10.0, {}, {}});
   EXPECT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.err.find("calibration " + m.calibration_id + " from " + out), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("calibration " + m.calibration_id + " from " + out), std::string::npos)
+      << again.err;
 }
 
 TEST(CalibrationLiveProcess, AnUnreadableCalibrationFileIsAOneLineErrorNamingFileAndField) {
@@ -196,10 +201,14 @@ TEST(CalibrationLiveProcess, AnUnreadableCalibrationFileIsAOneLineErrorNamingFil
   std::ofstream(path) << R"({"format": "forearm-calibration", "version": 1, "g_m_s2": 9.81,
     "accel": {"T": [[1,0,0],[0,1,0],[0,0,1]], "K": [1, -1, 1], "b_m_s2": [0,0,0]},
     "gyro": {"T": [[1,0,0],[0,1,0],[0,0,1]], "K": [1, 1, 1], "b_rad_s": [0,0,0]}})";
-  const CommandResult r = run_command({bin("forearm-track"), "--calibration", path, "--duration", "0.2"});
+  const CommandResult r =
+      run_command({bin("forearm-track"), "--calibration", path, "--duration", "0.2"});
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("error: " + path + ": accel.K: scale factors must be positive"), std::string::npos) << r.err;
-  const CommandResult missing = run_command({bin("forearm-track"), "--calibration", dir.path() + "/none.json"});
+  EXPECT_NE(r.err.find("error: " + path + ": accel.K: scale factors must be positive"),
+            std::string::npos)
+      << r.err;
+  const CommandResult missing =
+      run_command({bin("forearm-track"), "--calibration", dir.path() + "/none.json"});
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.err.find("none.json"), std::string::npos) << missing.err;
 }

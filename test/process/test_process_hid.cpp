@@ -73,11 +73,13 @@ hid::Capture make_capture(std::vector<Expected>& expected) {
   const auto add_reports = [&](std::vector<hid::RawSample> samples) {
     for (size_t i = 0; i < samples.size(); i += 2) {
       hid::InputReport in;
-      in.samples.assign(samples.begin() + long(i), samples.begin() + long(std::min(i + 2, samples.size())));
+      in.samples.assign(samples.begin() + long(i),
+                        samples.begin() + long(std::min(i + 2, samples.size())));
       const hid::Report r = hid::encode_input_report(in);
       t += 10000;  // two samples at 200 Hz
       cap.records.push_back({'I', t, {r.begin(), r.end()}});
-      if (i == 20) cap.records.push_back({'I', t, std::vector<uint8_t>(20, 0x01)});  // truncated garbage
+      if (i == 20)
+        cap.records.push_back({'I', t, std::vector<uint8_t>(20, 0x01)});  // truncated garbage
     }
   };
   cap.records.push_back({'F', 0, {feature.begin(), feature.end()}});
@@ -114,13 +116,15 @@ TEST(HidProcess, ReplaysACaptureWithAGapAndAnUnplugIntoSiSamplesOnTheBus) {
   const std::string prefix = "HID" + std::to_string(getpid()) + "_";
 
   Listener listener(url, prefix);
-  const CommandResult r =
-      run_command({bin("forearm-acquire"), "--source", "hid", "--hid-replay", cap_path, "--hid-capture", recapture_path,
-                   "--reconnect-initial", "0.05", "--lcm-url", url, "--channel-prefix", prefix},
-                  CommandOptions{30.0, {}, {}});
+  const CommandResult r = run_command(
+      {bin("forearm-acquire"), "--source", "hid", "--hid-replay", cap_path, "--hid-capture",
+       recapture_path, "--reconnect-initial", "0.05", "--lcm-url", url, "--channel-prefix", prefix},
+      CommandOptions{30.0, {}, {}});
   listener.finish();
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("published " + std::to_string(expected.size()) + " IMU samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("published " + std::to_string(expected.size()) + " IMU samples"),
+            std::string::npos)
+      << r.out;
 
   // Every sample, in order, in SI from the datasheet scaling of its counts.
   ASSERT_EQ(listener.imu.size(), expected.size());
@@ -143,7 +147,8 @@ TEST(HidProcess, ReplaysACaptureWithAGapAndAnUnplugIntoSiSamplesOnTheBus) {
     const bool mag = e.raw.flags & hid::kMagValid;
     EXPECT_EQ((m.flags & imu_sample_t::FLAG_MAG_VALID) != 0, mag);
     if (mag) {
-      for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(m.mag_ut[a], e.raw.mag[a] / 16.0);  // 1/16 µT per count
+      for (int a = 0; a < 3; ++a)
+        EXPECT_DOUBLE_EQ(m.mag_ut[a], e.raw.mag[a] / 16.0);  // 1/16 µT per count
     } else {
       EXPECT_TRUE(std::isnan(m.mag_ut[0]));
     }
@@ -164,7 +169,8 @@ TEST(HidProcess, ReplaysACaptureWithAGapAndAnUnplugIntoSiSamplesOnTheBus) {
   }
   EXPECT_EQ(gaps, 2);
   // The gap's size is known exactly from the counter.
-  EXPECT_EQ(listener.imu[kGapFirst].device_counter - listener.imu[kGapFirst - 1].device_counter, kGapLen + 1);
+  EXPECT_EQ(listener.imu[kGapFirst].device_counter - listener.imu[kGapFirst - 1].device_counter,
+            kGapLen + 1);
   ASSERT_EQ(listener.emg.size(), expected.size());
   EXPECT_NEAR(listener.emg[5].envelope_v[1], (100 + 5) * 1e-3, 1e-12);
 
@@ -181,7 +187,8 @@ TEST(HidProcess, ReplaysACaptureWithAGapAndAnUnplugIntoSiSamplesOnTheBus) {
     }
     if (lost && s.state == acquire_status_t::STATE_STREAMING) {
       streaming_after = true;
-      EXPECT_NE(s.message.find("1 malformed report skipped (last: input report is 20 bytes, expected 64)"),
+      EXPECT_NE(s.message.find(
+                    "1 malformed report skipped (last: input report is 20 bytes, expected 64)"),
                 std::string::npos)
           << s.message;
       EXPECT_NE(s.message.find("reconnected 1 time"), std::string::npos) << s.message;
@@ -206,17 +213,21 @@ TEST(HidProcess, ReplaysACaptureWithAGapAndAnUnplugIntoSiSamplesOnTheBus) {
 }
 
 TEST(HidProcess, ListSaysWhenNoBoardIsPluggedIn) {
-  const CommandResult r = run_command({bin("forearm-acquire"), "--list"}, CommandOptions{20.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--list"}, CommandOptions{20.0, {}, {}});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out, "no forearm IMU found (looked for 1209:A055); is it plugged in? see docs/hid_protocol.md\n");
+  EXPECT_EQ(
+      r.out,
+      "no forearm IMU found (looked for 1209:A055); is it plugged in? see docs/hid_protocol.md\n");
 }
 
 TEST(HidProcess, ListShowsTheBoardOfACapture) {
   TempDir dir("hid-list");
   std::vector<Expected> expected;
   hid::write_capture(dir.path() + "/c.hidcap", make_capture(expected));
-  const CommandResult r = run_command({bin("forearm-acquire"), "--list", "--hid-replay", dir.path() + "/c.hidcap"},
-                                      CommandOptions{20.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--list", "--hid-replay", dir.path() + "/c.hidcap"},
+                  CommandOptions{20.0, {}, {}});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("1209:A055  FA055-PROC"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("forearm IMU"), std::string::npos) << r.out;
@@ -233,21 +244,27 @@ void expect_one_line_error(const std::vector<std::string>& args, const std::stri
 }
 
 TEST(HidProcess, BadInputIsOneClearLine) {
-  expect_one_line_error({"--source", "hid"},
-                        "forearm-acquire: error: no forearm IMU found (looked for 1209:A055); is it plugged in?");
-  expect_one_line_error({"--source", "hid", "--device", "12:zz"}, "--device: '12:zz' is not VID:PID[:SERIAL]");
-  expect_one_line_error({"--source", "hid", "--device", "1209A055"}, "--device: '1209A055' is not VID:PID[:SERIAL]");
+  expect_one_line_error(
+      {"--source", "hid"},
+      "forearm-acquire: error: no forearm IMU found (looked for 1209:A055); is it plugged in?");
+  expect_one_line_error({"--source", "hid", "--device", "12:zz"},
+                        "--device: '12:zz' is not VID:PID[:SERIAL]");
+  expect_one_line_error({"--source", "hid", "--device", "1209A055"},
+                        "--device: '1209A055' is not VID:PID[:SERIAL]");
   expect_one_line_error({"--source", "hid", "--hid-replay", "/nonexistent/x.hidcap"},
                         "cannot open the HID capture '/nonexistent/x.hidcap'");
   {  // an option value CLI11 rejects: its own message (plus its "Run with --help" hint)
-    const CommandResult r = run_command({bin("forearm-acquire"), "--source", "usb"}, CommandOptions{20.0, {}, {}});
+    const CommandResult r =
+        run_command({bin("forearm-acquire"), "--source", "usb"}, CommandOptions{20.0, {}, {}});
     EXPECT_NE(r.exit_code, 0);
-    EXPECT_NE(r.err.find("--source: usb not in {sim,hid,serial,lsl,replay}"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--source: usb not in {sim,hid,serial,lsl,replay}"), std::string::npos)
+        << r.err;
   }
   TempDir dir("hid-bad");
   const std::string bad = dir.path() + "/bad.hidcap";
   std::ofstream(bad) << "forearm-hid-capture 1\ndevice 1209:A055 X\nF 0 02 zz\n";
-  expect_one_line_error({"--source", "hid", "--hid-replay", bad}, "HID capture '" + bad + "' line 3: 'zz' is not a hex byte");
+  expect_one_line_error({"--source", "hid", "--hid-replay", bad},
+                        "HID capture '" + bad + "' line 3: 'zz' is not a hex byte");
   // The capture holds another board than the one asked for.
   std::vector<Expected> expected;
   const std::string good = dir.path() + "/good.hidcap";
@@ -257,10 +274,11 @@ TEST(HidProcess, BadInputIsOneClearLine) {
 }
 
 TEST(HidProcess, HelpShowsTheHidOptionsWithAnExample) {
-  const CommandResult r = run_command({bin("forearm-acquire"), "--help"}, CommandOptions{20.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--help"}, CommandOptions{20.0, {}, {}});
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* s : {"--source", "--list", "--device", "--hid-capture", "--hid-replay", "--reconnect-initial",
-                        "forearm-acquire --source hid --device 1209:A055"}) {
+  for (const char* s : {"--source", "--list", "--device", "--hid-capture", "--hid-replay",
+                        "--reconnect-initial", "forearm-acquire --source hid --device 1209:A055"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
   }
 }

@@ -33,7 +33,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // The board: ±2000 °/s in 16 bits, ±8 g in 12 bits, 2 samples a report at 1 kHz, EMG 1 µV/count.
-constexpr int kGyroDps = 2000, kAccelG = 8, kGyroBits = 16, kAccelBits = 12, kOdr = 1000, kEmgLsbNv = 1000;
+constexpr int kGyroDps = 2000, kAccelG = 8, kGyroBits = 16, kAccelBits = 12, kOdr = 1000,
+              kEmgLsbNv = 1000;
 const char* kSerial = "FA055-DBL7";
 
 struct Sample {
@@ -58,8 +59,9 @@ Sample make(int k, uint16_t counter, uint32_t t_us, bool gap_before) {
   s.mag[1] = -100;
   s.mag[2] = 7;
   s.temperature = k % 20 - 5;
-  s.flags = 0x08 | 0x10 | 0x20 | (k % 3 == 0 ? 0x04 : 0);  // temperature, EMG 0 and 1; mag every third
-  if (k % 50 == 7) s.flags &= ~0x10;        // EMG 0's electrode is off: EMG 1 must still arrive
+  s.flags =
+      0x08 | 0x10 | 0x20 | (k % 3 == 0 ? 0x04 : 0);  // temperature, EMG 0 and 1; mag every third
+  if (k % 50 == 7) s.flags &= ~0x10;           // EMG 0's electrode is off: EMG 1 must still arrive
   if (k % 50 == 8) s.flags &= ~(0x10 | 0x20);  // no EMG measured at all: no EMG message
   s.emg[0] = 10 * k;
   s.emg[1] = 5000 + k;
@@ -87,8 +89,8 @@ Scenario scenario() {
   Scenario sc;
   std::ostringstream o;
   o << "device " << kSerial << "\n";
-  o << "feature " << kGyroDps << ' ' << kAccelG << ' ' << kGyroBits << ' ' << kAccelBits << " 2 " << kOdr << " 1 0 "
-    << kEmgLsbNv << " 2 " << kSerial << "\n";
+  o << "feature " << kGyroDps << ' ' << kAccelG << ' ' << kGyroBits << ' ' << kAccelBits << " 2 "
+    << kOdr << " 1 0 " << kEmgLsbNv << " 2 " << kSerial << "\n";
   // The counter wraps (65535 -> 0) at k = 136, the µs clock (2^32 -> 0) at k = 150.
   uint16_t counter = 65400;
   uint32_t t = uint32_t(4294967296ull - 150000);
@@ -147,14 +149,17 @@ TEST(HidDouble, TheRealProcessStreamsThroughAGapAWrapASilenceAndAReplug) {
   opts.env["LD_PRELOAD"] = std::string(FOREARM_HIDAPI_DOUBLE);
   opts.env["FOREARM_HIDAPI_DOUBLE_SCRIPT"] = script;
   opts.env["FOREARM_HIDAPI_DOUBLE_LOG"] = log;
-  const CommandResult r = run_command({bin("forearm-acquire"), "--source", "hid", "--duration", "4", "--silent-after",
-                                       "0.5", "--reconnect-initial", "0.05", "--reconnect-max", "0.05", "--lcm-url",
-                                       url, "--channel-prefix", prefix},
-                                      opts);
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--source", "hid", "--duration", "4", "--silent-after",
+                   "0.5", "--reconnect-initial", "0.05", "--reconnect-max", "0.05", "--lcm-url",
+                   url, "--channel-prefix", prefix},
+                  opts);
   listener.finish();
   ASSERT_FALSE(r.timed_out) << "--duration 4 did not end the process";
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("published " + std::to_string(sc.samples.size()) + " IMU samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("published " + std::to_string(sc.samples.size()) + " IMU samples"),
+            std::string::npos)
+      << r.out;
 
   // Every sample once, in order, in SI from the datasheet scaling of its counts.
   const double gyro_lsb = kGyroDps / 32768.0 * kPi / 180.0, accel_lsb = kAccelG * 9.80665 / 2048.0;
@@ -184,10 +189,13 @@ TEST(HidDouble, TheRealProcessStreamsThroughAGapAWrapASilenceAndAReplug) {
     gaps += e.gap_before;
     EXPECT_EQ(uint16_t(m.device_counter), e.counter);  // unwrapped, it is the raw counter mod 2^16
     EXPECT_EQ(uint32_t(m.device_time_us), e.t_us);
-    if (i > 0) {  // unwrapped: the counter and clock step by what the raw values step, mod 2^16/2^32
+    if (i >
+        0) {  // unwrapped: the counter and clock step by what the raw values step, mod 2^16/2^32
       const Sample& p = sc.samples[i - 1];
-      EXPECT_EQ(m.device_counter - listener.imu[i - 1].device_counter, int64_t(uint16_t(e.counter - p.counter)));
-      EXPECT_EQ(m.device_time_us - listener.imu[i - 1].device_time_us, int64_t(uint32_t(e.t_us - p.t_us)));
+      EXPECT_EQ(m.device_counter - listener.imu[i - 1].device_counter,
+                int64_t(uint16_t(e.counter - p.counter)));
+      EXPECT_EQ(m.device_time_us - listener.imu[i - 1].device_time_us,
+                int64_t(uint32_t(e.t_us - p.t_us)));
     }
   }
   // EMG per channel: a channel whose valid bit is clear is NaN and flagged; the other is exact.
@@ -210,7 +218,7 @@ TEST(HidDouble, TheRealProcessStreamsThroughAGapAWrapASilenceAndAReplug) {
     missing += one_off;
   }
   EXPECT_EQ(missing, 14);  // k = 7, 57, ..., 657
-  EXPECT_EQ(gaps, 2);  // the counter gap, and the samples lost while unplugged
+  EXPECT_EQ(gaps, 2);      // the counter gap, and the samples lost while unplugged
   EXPECT_GT(listener.imu.back().device_counter, 65536);  // it wrapped and went on
   EXPECT_GT(listener.imu.back().device_time_us, int64_t(1) << 32);
 
@@ -220,12 +228,13 @@ TEST(HidDouble, TheRealProcessStreamsThroughAGapAWrapASilenceAndAReplug) {
   for (const acquire_status_t& s : listener.status) {
     EXPECT_EQ(s.source, "hid");
     if (s.state != acquire_status_t::STATE_STARTING) EXPECT_EQ(s.device_id, kSerial);
-    std::string what = s.state == acquire_status_t::STATE_STARTING  ? "starting"
-                       : s.state == acquire_status_t::STATE_FINISHED ? "finished: " + s.message
+    std::string what = s.state == acquire_status_t::STATE_STARTING    ? "starting"
+                       : s.state == acquire_status_t::STATE_FINISHED  ? "finished: " + s.message
                        : s.state == acquire_status_t::STATE_STREAMING ? "streaming"
                        : s.message.rfind("no samples for ", 0) == 0   ? "silent"
-                       : s.message.rfind("disconnected: retrying in 0.05 s", 0) == 0 ? "disconnected"
-                                                                                     : "lost: " + s.message;
+                       : s.message.rfind("disconnected: retrying in 0.05 s", 0) == 0
+                           ? "disconnected"
+                           : "lost: " + s.message;
     if (what == "silent") {
       const double quiet_s = std::stod(s.message.substr(15));
       EXPECT_GE(quiet_s, 0.5) << s.message;  // never before --silent-after
@@ -236,8 +245,9 @@ TEST(HidDouble, TheRealProcessStreamsThroughAGapAWrapASilenceAndAReplug) {
     }
     if (story.empty() || story.back() != what) story.push_back(what);
   }
-  const std::vector<std::string> told = {"starting",     "streaming", "silent", "streaming", "disconnected",
-                                         "streaming",    "silent",    "finished: --duration 4 s reached"};
+  const std::vector<std::string> told = {
+      "starting",     "streaming", "silent", "streaming",
+      "disconnected", "streaming", "silent", "finished: --duration 4 s reached"};
   EXPECT_EQ(story, told);
   EXPECT_EQ(listener.status.back().imu_published, int64_t(sc.samples.size()));
   EXPECT_EQ(listener.status.back().device_gaps, 2);
@@ -253,13 +263,16 @@ TEST(HidDouble, TheRealProcessStreamsThroughAGapAWrapASilenceAndAReplug) {
   std::vector<double> latency_us;
   for (size_t i = 0; i < listener.imu.size(); ++i) {
     const auto it = released.find(unsigned(uint16_t(listener.imu[i].device_counter)));
-    if (it != released.end()) latency_us.push_back(double(listener.imu_received_us[i] - it->second));
+    if (it != released.end())
+      latency_us.push_back(double(listener.imu_received_us[i] - it->second));
   }
   ASSERT_EQ(latency_us.size(), released.size());
   std::sort(latency_us.begin(), latency_us.end());
-  std::printf("hidapi double -> IMU on LCM latency over %zu reports: median %.0f us, p99 %.0f us, max %.0f us\n",
-              latency_us.size(), latency_us[latency_us.size() / 2], latency_us[latency_us.size() * 99 / 100],
-              latency_us.back());
+  std::printf(
+      "hidapi double -> IMU on LCM latency over %zu reports: median %.0f us, p99 %.0f us, max %.0f "
+      "us\n",
+      latency_us.size(), latency_us[latency_us.size() / 2],
+      latency_us[latency_us.size() * 99 / 100], latency_us.back());
 }
 
 TEST(HidDouble, DurationEndsAReplayToo) {
@@ -273,8 +286,8 @@ TEST(HidDouble, DurationEndsAReplayToo) {
   const std::string url = isolated_lcm_url();
   const std::string prefix = "DUR" + std::to_string(getpid()) + "_";
   Listener listener(url, prefix);
-  const CommandResult r = run_command({bin("forearm-acquire"), "--replay", csv, "--duration", "1", "--lcm-url", url,
-                                       "--channel-prefix", prefix},
+  const CommandResult r = run_command({bin("forearm-acquire"), "--replay", csv, "--duration", "1",
+                                       "--lcm-url", url, "--channel-prefix", prefix},
                                       CommandOptions{30.0, {}, {}});
   listener.finish();
   ASSERT_FALSE(r.timed_out) << "--duration 1 did not end the replay";

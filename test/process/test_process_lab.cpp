@@ -25,9 +25,18 @@ void kill_processes_with(const std::string& text, const char* sig) {
   run_command({"/usr/bin/pkill", sig, "-f", "--", text});
 }
 
-std::vector<std::string> lab_command(const std::string& root, const std::string& prefix, const std::string& duration) {
-  return {bin("forearm-lab"), "--session-root", root, "--duration", duration, "--no-viz",
-          "--lcm-url", isolated_lcm_url(), "--channel-prefix", prefix};
+std::vector<std::string> lab_command(const std::string& root, const std::string& prefix,
+                                     const std::string& duration) {
+  return {bin("forearm-lab"),
+          "--session-root",
+          root,
+          "--duration",
+          duration,
+          "--no-viz",
+          "--lcm-url",
+          isolated_lcm_url(),
+          "--channel-prefix",
+          prefix};
 }
 
 TEST(LabProcess, ANodeThatDiesIsNamedAndTheRestAreStopped) {
@@ -35,7 +44,8 @@ TEST(LabProcess, ANodeThatDiesIsNamedAndTheRestAreStopped) {
   const std::string prefix = "DEATH" + std::to_string(getpid()) + "_";
   CommandOptions options;
   options.timeout_s = 40;
-  options.actions.push_back({3.0, [&](int) { kill_processes_with("forearm-track.*" + prefix, "-KILL"); }});
+  options.actions.push_back(
+      {3.0, [&](int) { kill_processes_with("forearm-track.*" + prefix, "-KILL"); }});
   const CommandResult r = run_command(lab_command(root.path(), prefix, "30"), options);
   EXPECT_FALSE(r.timed_out);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
@@ -94,7 +104,8 @@ TEST(LabProcess, BadInputGetsOneClearLine) {
 // says so in one line and names the fix.
 TEST(LabProcess, NoMulticastRouteIsReportedWithTheFix) {
   for (const char* node : {"forearm-acquire", "forearm-track"}) {
-    const CommandResult r = run_command({"/usr/bin/unshare", "-n", bin(node), "--duration", "1"}, CommandOptions{10.0, {}, {}});
+    const CommandResult r = run_command({"/usr/bin/unshare", "-n", bin(node), "--duration", "1"},
+                                        CommandOptions{10.0, {}, {}});
     ASSERT_NE(r.exit_code, 127) << "unshare failed: " << r.err;
     EXPECT_EQ(r.exit_code, 1) << node << r.err;
     EXPECT_NE(r.err.find("no multicast route"), std::string::npos) << r.err;

@@ -69,16 +69,37 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   CommandOptions options;
   options.timeout_s = 150;
   // The first block's trials take a few seconds; its viz dies in the middle of them.
-  options.actions.push_back({4.0, [&](int) {
-                               run_command({"/usr/bin/pkill", "-KILL", "-f", "--", "forearm-viz.*" + prefix});
-                             }});
-  const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", root.path(), "--protocol", protocol.string(), "--participant", "SIM07",
-       "--group", "able-bodied", "--participant-info", info.string(), "--calibration", calibration.string(),
-       "--simulated-participant",
-       "--participant-seed", "3", "--autostart", "--headless", "--frame-every-s", "2", "--rate", "200",
-       "--lcm-url", isolated_lcm_url(), "--channel-prefix", prefix},
-      options);
+  options.actions.push_back(
+      {4.0, [&](int) {
+         run_command({"/usr/bin/pkill", "-KILL", "-f", "--", "forearm-viz.*" + prefix});
+       }});
+  const CommandResult r = run_command({bin("forearm-lab"),
+                                       "--session-root",
+                                       root.path(),
+                                       "--protocol",
+                                       protocol.string(),
+                                       "--participant",
+                                       "SIM07",
+                                       "--group",
+                                       "able-bodied",
+                                       "--participant-info",
+                                       info.string(),
+                                       "--calibration",
+                                       calibration.string(),
+                                       "--simulated-participant",
+                                       "--participant-seed",
+                                       "3",
+                                       "--autostart",
+                                       "--headless",
+                                       "--frame-every-s",
+                                       "2",
+                                       "--rate",
+                                       "200",
+                                       "--lcm-url",
+                                       isolated_lcm_url(),
+                                       "--channel-prefix",
+                                       prefix},
+                                      options);
   ASSERT_FALSE(r.timed_out) << r.out << r.err;
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
 
@@ -99,10 +120,15 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   // may be older than the checkout's HEAD, so only that it exists is checked).
   if (fs::exists(fs::path(FOREARM_SOURCE_DIR) / ".git")) {
     std::string version = m["source_version"].get<std::string>();
-    if (version.size() > 6 && version.compare(version.size() - 6, 6, "-dirty") == 0) version.resize(version.size() - 6);
-    const std::string commit = version.substr(version.rfind("-g") == std::string::npos ? 0 : version.rfind("-g") + 2);
+    if (version.size() > 6 && version.compare(version.size() - 6, 6, "-dirty") == 0)
+      version.resize(version.size() - 6);
+    const std::string commit =
+        version.substr(version.rfind("-g") == std::string::npos ? 0 : version.rfind("-g") + 2);
     EXPECT_GE(commit.size(), 12u) << version;
-    EXPECT_EQ(run_command({"/usr/bin/git", "-C", FOREARM_SOURCE_DIR, "cat-file", "-e", commit + "^{commit}"}).exit_code, 0)
+    EXPECT_EQ(run_command({"/usr/bin/git", "-C", FOREARM_SOURCE_DIR, "cat-file", "-e",
+                           commit + "^{commit}"})
+                  .exit_code,
+              0)
         << "source_version '" << m["source_version"] << "' is not a commit here";
   }
   EXPECT_EQ(m["participant"]["info"]["age"], 30);
@@ -122,7 +148,8 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
 
   // The IMU block's tracker started with the alignment that the alignment block accepted.
   const json alignment = read_json(dir / "alignment.json");
-  const std::vector<double> used = q_sb_argument(m["blocks"][2]["nodes"]["track"]["command"].get<std::string>());
+  const std::vector<double> used =
+      q_sb_argument(m["blocks"][2]["nodes"]["track"]["command"].get<std::string>());
   ASSERT_EQ(used.size(), 4u) << m["blocks"][2].dump(1);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(used[i], alignment["q_sb_wxyz"][i].get<double>(), 1e-8);
   // Before it, the tracker assumed the default mounting.
@@ -132,9 +159,12 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   // Every block's tracker used the calibration, and said so on the bus (calibration.json is
   // what the trackers published).
   for (const auto& b : m["blocks"])
-    EXPECT_NE(b["nodes"]["track"]["command"].get<std::string>().find("--calibration " + calibration.string()),
-              std::string::npos) << b.dump(1);
-  EXPECT_EQ(read_json(dir / "calibration.json")["calibration_id"], calibration_id(load_calibration_file(calibration.string())));
+    EXPECT_NE(b["nodes"]["track"]["command"].get<std::string>().find("--calibration " +
+                                                                     calibration.string()),
+              std::string::npos)
+        << b.dump(1);
+  EXPECT_EQ(read_json(dir / "calibration.json")["calibration_id"],
+            calibration_id(load_calibration_file(calibration.string())));
 
   // Each task block has its own results, with its device, all trials, and the same targets.
   const TacSessionData mouse = read_tac_session((dir / "tac" / "01-cursor-mouse").string());
@@ -147,15 +177,18 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   ASSERT_EQ(mouse.schedule.runs.size(), 1u);
   ASSERT_EQ(imu.schedule.runs.size(), 1u);
   for (size_t k = 0; k < 2; ++k) {
-    EXPECT_EQ(mouse.schedule.runs[0].targets[k].centre_deg, imu.schedule.runs[0].targets[k].centre_deg);
-    EXPECT_EQ(mouse.schedule.runs[0].targets[k].radius_deg, imu.schedule.runs[0].targets[k].radius_deg);
+    EXPECT_EQ(mouse.schedule.runs[0].targets[k].centre_deg,
+              imu.schedule.runs[0].targets[k].centre_deg);
+    EXPECT_EQ(mouse.schedule.runs[0].targets[k].radius_deg,
+              imu.schedule.runs[0].targets[k].radius_deg);
   }
   EXPECT_EQ(m["blocks"][0]["results_summary"]["trials"], 2);
   // The prosthesis trials start from their configurations; the simulated person brings the hand
   // to neutral through the real tracker (a timeout here means the person never saw the trial).
   const TacSessionData prosthesis = read_tac_session((dir / "tac" / "04-prosthesis-imu").string());
   ASSERT_EQ(prosthesis.trials.size(), 2u);
-  for (const TacTrialRecord& t : prosthesis.trials) EXPECT_EQ(t.outcome, TrialPhase::kSuccess) << "trial " << t.trial;
+  for (const TacTrialRecord& t : prosthesis.trials)
+    EXPECT_EQ(t.outcome, TrialPhase::kSuccess) << "trial " << t.trial;
   EXPECT_TRUE(fs::exists(dir / "tac" / "03-cursor-imu" / "latency.json"));
   EXPECT_TRUE(m["blocks"][2].contains("latency"));
 
@@ -164,7 +197,8 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   EXPECT_GT(log.imu.size(), 500u);
   // Simulated all through: the lab's simulator (mouse block) and the simulated participant's
   // forearm (alignment, IMU blocks) flag every sample, and each block's record says so.
-  for (const imu_sample_t& s : log.imu) ASSERT_TRUE(s.flags & imu_sample_t::FLAG_SIMULATED) << s.device_id;
+  for (const imu_sample_t& s : log.imu)
+    ASSERT_TRUE(s.flags & imu_sample_t::FLAG_SIMULATED) << s.device_id;
   for (const auto& b : m["blocks"]) {
     EXPECT_EQ(b["source"]["kind"], "sim") << b.dump(1);
     EXPECT_EQ(b["source"]["simulated"], true) << b.dump(1);
@@ -175,7 +209,8 @@ TEST(LabProtocolProcess, BlocksRunInOneSessionAndACrashedVizIsRestarted) {
   const json summary = read_json(dir / "summary.json");
   EXPECT_EQ(summary["imu_published"].get<int64_t>(), int64_t(log.imu.size()));
   EXPECT_EQ(summary["tracker_received"].get<int64_t>(), int64_t(log.imu.size()));
-  EXPECT_EQ(run_command({"/usr/bin/pgrep", "-f", "-c", "--", prefix}).out, "0\n") << "nothing left running";
+  EXPECT_EQ(run_command({"/usr/bin/pgrep", "-f", "-c", "--", prefix}).out, "0\n")
+      << "nothing left running";
 }
 
 TEST(LabProtocolProcess, BadProtocolOptionsGetOneClearLine) {
@@ -187,12 +222,15 @@ TEST(LabProtocolProcess, BadProtocolOptionsGetOneClearLine) {
     std::string expected;
   };
   const std::vector<Case> cases = {
-      {{bin("forearm-lab"), "--protocol", "three-dof"}, "not a preset (long-term, single-dof, two-dof)"},
+      {{bin("forearm-lab"), "--protocol", "three-dof"},
+       "not a preset (long-term, single-dof, two-dof)"},
       {{bin("forearm-lab"), "--protocol", "two-dof", "--task", "cursor"}, "--protocol and --task"},
       {{bin("forearm-lab"), "--day", "3"}, "--day is a protocol option"},
-      {{bin("forearm-lab"), "--protocol", "two-dof", "--participant-info", bad_info.string()}, "expected a JSON object"},
+      {{bin("forearm-lab"), "--protocol", "two-dof", "--participant-info", bad_info.string()},
+       "expected a JSON object"},
       {{bin("forearm-lab"), "--write-protocol", "nope"}, "no protocol preset 'nope'"},
-      {{bin("forearm-lab"), "--protocol", "two-dof", "--calibration", "/nonexistent/calibration.json"},
+      {{bin("forearm-lab"), "--protocol", "two-dof", "--calibration",
+        "/nonexistent/calibration.json"},
        "/nonexistent/calibration.json"},
   };
   for (const Case& c : cases) {

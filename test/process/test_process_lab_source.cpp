@@ -50,7 +50,8 @@ StripCount count_strip(const PngImage& im) {
       n.strip += simulated_colour(im, x, y);
       n.text += p[0] > 230 && p[1] > 230 && p[2] > 230;
     }
-  for (int y = 0; y < top; ++y) n.frame += simulated_colour(im, 1, y) + simulated_colour(im, im.width - 2, y);
+  for (int y = 0; y < top; ++y)
+    n.frame += simulated_colour(im, 1, y) + simulated_colour(im, im.width - 2, y);
   return n;
 }
 
@@ -63,12 +64,31 @@ struct Session {
 };
 
 // forearm-lab --task cursor with a participant and `source_args`, stopped after `run_s`.
-Session run_session(const TempDir& root, const std::string& tag, const std::vector<std::string>& source_args) {
+Session run_session(const TempDir& root, const std::string& tag,
+                    const std::vector<std::string>& source_args) {
   const std::string prefix = "LABSRC" + std::to_string(getpid()) + tag + "_";
-  std::vector<std::string> argv = {bin("forearm-lab"), "--session-root", root.path(), "--task", "cursor",
-                                   "--device", "imu", "--participant", "P01", "--runs", "1", "--trials-per-run", "2",
-                                   "--headless", "--frame-every-s", "0.5", "--rate", "200",
-                                   "--lcm-url", isolated_lcm_url(), "--channel-prefix", prefix};
+  std::vector<std::string> argv = {bin("forearm-lab"),
+                                   "--session-root",
+                                   root.path(),
+                                   "--task",
+                                   "cursor",
+                                   "--device",
+                                   "imu",
+                                   "--participant",
+                                   "P01",
+                                   "--runs",
+                                   "1",
+                                   "--trials-per-run",
+                                   "2",
+                                   "--headless",
+                                   "--frame-every-s",
+                                   "0.5",
+                                   "--rate",
+                                   "200",
+                                   "--lcm-url",
+                                   isolated_lcm_url(),
+                                   "--channel-prefix",
+                                   prefix};
   argv.insert(argv.end(), source_args.begin(), source_args.end());
   CommandOptions options;
   options.timeout_s = 60;
@@ -80,7 +100,8 @@ Session run_session(const TempDir& root, const std::string& tag, const std::vect
   for (const auto& e : fs::recursive_directory_iterator(root.path()))
     if (e.path().filename() == "manifest.json") found.push_back(e.path().parent_path());
   if (found.size() != 1) {
-    ADD_FAILURE() << "expected one session folder, found " << found.size() << "\n" << s.result.out << s.result.err;
+    ADD_FAILURE() << "expected one session folder, found " << found.size() << "\n"
+                  << s.result.out << s.result.err;
     return s;
   }
   s.dir = found[0];
@@ -104,14 +125,17 @@ TEST(LabSourceProcess, AParticipantsSessionWithoutASourceStopsBeforeAnythingStar
        {std::vector<std::string>{"--task", "cursor", "--device", "imu", "--participant", "P01"},
         {"--protocol", "two-dof", "--participant", "P01", "--group", "able-bodied"},
         {"--task", "cursor", "--acquire-arg=--motion=forearm"}}) {
-    std::vector<std::string> argv = {bin("forearm-lab"), "--session-root", root.path(), "--headless",
-                                     "--lcm-url", isolated_lcm_url()};
+    std::vector<std::string> argv = {bin("forearm-lab"), "--session-root", root.path(),
+                                     "--headless",       "--lcm-url",      isolated_lcm_url()};
     argv.insert(argv.end(), args.begin(), args.end());
-    const CommandResult r = run_command(argv, CommandOptions{30.0, {{"DISPLAY", std::nullopt}}, {}});
+    const CommandResult r =
+        run_command(argv, CommandOptions{30.0, {{"DISPLAY", std::nullopt}}, {}});
     EXPECT_NE(r.exit_code, 0) << r.out;
     EXPECT_EQ(r.err,
-              "forearm-lab: error: a session with a participant needs its IMU source: --source hid|serial|lsl|replay "
-              "(its options as --acquire-arg=...), or --source sim for a simulated sensor (then a SIMULATED "
+              "forearm-lab: error: a session with a participant needs its IMU source: --source "
+              "hid|serial|lsl|replay "
+              "(its options as --acquire-arg=...), or --source sim for a simulated sensor (then a "
+              "SIMULATED "
               "SENSOR banner is shown)\n");
     EXPECT_EQ(r.out.find("started"), std::string::npos) << r.out;
   }
@@ -119,11 +143,12 @@ TEST(LabSourceProcess, AParticipantsSessionWithoutASourceStopsBeforeAnythingStar
 
   // --acquire-arg --source=KIND (two arguments) says the source too: here a replay without its
   // file, the next error, still before anything starts.
-  const CommandResult r = run_command({bin("forearm-lab"), "--session-root", root.path(), "--task", "cursor",
-                                       "--participant", "P01", "--acquire-arg", "--source=replay",
-                                       "--lcm-url", isolated_lcm_url()});
+  const CommandResult r = run_command({bin("forearm-lab"), "--session-root", root.path(), "--task",
+                                       "cursor", "--participant", "P01", "--acquire-arg",
+                                       "--source=replay", "--lcm-url", isolated_lcm_url()});
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("--source replay needs the recording: add --acquire-arg=--replay=FILE"), std::string::npos)
+  EXPECT_NE(r.err.find("--source replay needs the recording: add --acquire-arg=--replay=FILE"),
+            std::string::npos)
       << r.err;
   EXPECT_TRUE(fs::is_empty(root.path()));
 }
@@ -133,7 +158,8 @@ TEST(LabSourceProcess, SimulatedSourceIsFlaggedInTheLogShownAndRecorded) {
   const Session s = run_session(root, "s", {"--source", "sim"});
   ASSERT_EQ(s.result.exit_code, 0) << s.result.out << s.result.err;
   ASSERT_FALSE(s.log.imu.empty());
-  for (const imu_sample_t& m : s.log.imu) ASSERT_TRUE(m.flags & imu_sample_t::FLAG_SIMULATED) << "seq " << m.seq;
+  for (const imu_sample_t& m : s.log.imu)
+    ASSERT_TRUE(m.flags & imu_sample_t::FLAG_SIMULATED) << "seq " << m.seq;
   const bool reported = std::any_of(s.log.tracker_status.begin(), s.log.tracker_status.end(),
                                     [](const tracker_status_t& t) { return t.imu_simulated; });
   EXPECT_TRUE(reported) << "TRACKER_STATUS.imu_simulated";
@@ -143,13 +169,15 @@ TEST(LabSourceProcess, SimulatedSourceIsFlaggedInTheLogShownAndRecorded) {
   EXPECT_EQ(src["kind"], "sim");
   EXPECT_EQ(src["device_ids"], nlohmann::json::array({s.log.imu.front().device_id}));
   EXPECT_EQ(src["simulated"], true);
-  EXPECT_NE(s.manifest["nodes"]["acquire"]["command"].get<std::string>().find("--source=sim"), std::string::npos);
+  EXPECT_NE(s.manifest["nodes"]["acquire"]["command"].get<std::string>().find("--source=sim"),
+            std::string::npos);
 
   const StripCount n = count_strip(s.last_frame);
   const int strip_area = s.last_frame.width * int(viz::kSimulatedStripPx);
   EXPECT_GT(n.strip, strip_area * 6 / 10) << "the strip along the bottom edge";
   EXPECT_GT(n.text, 150) << "its words in white";
-  EXPECT_GT(n.frame, 2 * (s.last_frame.height - int(viz::kSimulatedStripPx)) * 9 / 10) << "the frame's sides";
+  EXPECT_GT(n.frame, 2 * (s.last_frame.height - int(viz::kSimulatedStripPx)) * 9 / 10)
+      << "the frame's sides";
 }
 
 TEST(LabSourceProcess, ReplayOfARecordingWithoutTheFlagShowsNoBanner) {
@@ -162,10 +190,12 @@ TEST(LabSourceProcess, ReplayOfARecordingWithoutTheFlagShowsNoBanner) {
     for (int k = 0; k < 200 * 40; ++k) out << k * 0.005 << ",0,0,9.81,0.001,-0.002,0.0005\n";
   }
   TempDir sessions("labsrc-replay-sessions");
-  const Session s = run_session(sessions, "r", {"--source", "replay", "--acquire-arg=--replay=" + csv});
+  const Session s =
+      run_session(sessions, "r", {"--source", "replay", "--acquire-arg=--replay=" + csv});
   ASSERT_EQ(s.result.exit_code, 0) << s.result.out << s.result.err;
   ASSERT_FALSE(s.log.imu.empty());
-  for (const imu_sample_t& m : s.log.imu) ASSERT_FALSE(m.flags & imu_sample_t::FLAG_SIMULATED) << "seq " << m.seq;
+  for (const imu_sample_t& m : s.log.imu)
+    ASSERT_FALSE(m.flags & imu_sample_t::FLAG_SIMULATED) << "seq " << m.seq;
   const nlohmann::json& src = s.manifest["source"];
   EXPECT_EQ(src["kind"], "replay");
   EXPECT_EQ(src["device_ids"], nlohmann::json::array({"csv:rest.csv"}));

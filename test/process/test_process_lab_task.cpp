@@ -39,12 +39,38 @@ TEST(LabTaskProcess, ProsthesisTrialsStartFromTheirConfigurationAndTimeOut) {
   ClickingParticipant participant(url, bus::Channels{prefix});
   std::atomic<bool> stop{false};
   std::thread listener([&] { participant.run_until(stop); });
-  const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", root.path(), "--task", "prosthesis", "--device", "imu",
-       "--participant", "P42", "--group", "able-bodied", "--source", "sim", "--runs", "1", "--trials-per-run", "2",
-       "--dwell-s", "0.5", "--timeout-s", "1.5", "--autostart", "--headless", "--frame-every-s", "1",
-       "--rate", "200", "--lcm-url", url, "--channel-prefix", prefix},
-      CommandOptions{90.0, {}, {}});
+  const CommandResult r = run_command({bin("forearm-lab"),
+                                       "--session-root",
+                                       root.path(),
+                                       "--task",
+                                       "prosthesis",
+                                       "--device",
+                                       "imu",
+                                       "--participant",
+                                       "P42",
+                                       "--group",
+                                       "able-bodied",
+                                       "--source",
+                                       "sim",
+                                       "--runs",
+                                       "1",
+                                       "--trials-per-run",
+                                       "2",
+                                       "--dwell-s",
+                                       "0.5",
+                                       "--timeout-s",
+                                       "1.5",
+                                       "--autostart",
+                                       "--headless",
+                                       "--frame-every-s",
+                                       "1",
+                                       "--rate",
+                                       "200",
+                                       "--lcm-url",
+                                       url,
+                                       "--channel-prefix",
+                                       prefix},
+                                      CommandOptions{90.0, {}, {}});
   stop = true;
   listener.join();
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -127,10 +153,10 @@ TEST(LabTaskProcess, AlignmentAndCalibrationAreKeptInTheSessionFolder) {
     c.num_poses = 12;
     lcm->publish(ch.calibration(), &c);
   });
-  const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", root.path(), "--duration", "3", "--rest", "1", "--no-viz",
-       "--lcm-url", url, "--channel-prefix", prefix},
-      CommandOptions{60.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-lab"), "--session-root", root.path(), "--duration", "3", "--rest",
+                   "1", "--no-viz", "--lcm-url", url, "--channel-prefix", prefix},
+                  CommandOptions{60.0, {}, {}});
   announcer.join();
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   std::vector<fs::path> found;

@@ -115,20 +115,25 @@ class Reader {
 
 // Readers of forearm-lsl-out's outlets (setpoints, orientation, markers), found by one resolve:
 // one query wave finds all three, where three resolves one after the other take a wave each.
-std::map<std::string, std::unique_ptr<Reader>> open_readers(const std::string& prefix, bool recover = false) {
+std::map<std::string, std::unique_ptr<Reader>> open_readers(const std::string& prefix,
+                                                            bool recover = false) {
   std::map<std::string, std::unique_ptr<Reader>> readers;
-  for (const lsl::StreamInfo& info : lsl::resolve("starts-with(name,'" + prefix + "forearm-')", 10.0, 3)) {
-    const std::string name = info.describe().name.substr(prefix.size() + std::string("forearm-").size());
+  for (const lsl::StreamInfo& info :
+       lsl::resolve("starts-with(name,'" + prefix + "forearm-')", 10.0, 3)) {
+    const std::string name =
+        info.describe().name.substr(prefix.size() + std::string("forearm-").size());
     readers[name] = std::make_unique<Reader>(info, recover);
   }
-  if (readers.size() != 3) throw std::runtime_error("found " + std::to_string(readers.size()) + " of the 3 outlets");
+  if (readers.size() != 3)
+    throw std::runtime_error("found " + std::to_string(readers.size()) + " of the 3 outlets");
   return readers;
 }
 
 // What the test hears on the bus: the truth the LSL side is checked against.
 class Bus {
  public:
-  Bus(const std::string& url, const std::string& prefix) : prefix_(prefix), io_(url, prefix, mutex_) {
+  Bus(const std::string& url, const std::string& prefix)
+      : prefix_(prefix), io_(url, prefix, mutex_) {
     bus::subscribe(io_.lcm(), prefix + "SETPOINT", &Bus::on_setpoint, this);
     bus::subscribe(io_.lcm(), prefix + "ORIENTATION", &Bus::on_orientation, this);
     bus::subscribe(io_.lcm(), prefix + "TRACKER_STATUS", &Bus::on_status, this);
@@ -245,26 +250,31 @@ TEST_F(LslOutProcess, ASessionsSetpointsOrientationsAndEventsArriveOnLslOnTheBus
   // The source, and while it streams: control on and off, then one trial of a task.
   CommandResult acquire;
   std::thread acquire_thread([&] {
-    std::vector<std::string> argv = {bin("forearm-acquire"), "--rate", "200", "--duration", "3", "--motion", "demo",
-                                     "--motion-duration", "3", "--rest", "0.5"};
+    std::vector<std::string> argv = {
+        bin("forearm-acquire"), "--rate", "200",    "--duration", "3", "--motion", "demo",
+        "--motion-duration",    "3",      "--rest", "0.5"};
     argv.insert(argv.end(), node.begin(), node.end());
     acquire = run_command(argv, CommandOptions{30.0, {}, {}});
   });
   const auto tracking = [&] {
     return !bus.statuses.empty() && bus.statuses.back().state == tracker_status_t::STATE_TRACKING;
   };
-  const auto last_active = [&](bool active) { return !bus.setpoints.empty() && bus.setpoints.back().active == active; };
+  const auto last_active = [&](bool active) {
+    return !bus.setpoints.empty() && bus.setpoints.back().active == active;
+  };
   EXPECT_TRUE(bus.wait_for(tracking, 10.0));
   std::vector<std::pair<std::string, int64_t>> expected;  // marker text and bus time
   expected.push_back({"command name=activate source=test", bus.command(control_cmd_t::ACTIVATE)});
   EXPECT_TRUE(bus.wait_for([&] { return last_active(true); }, 5.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  expected.push_back({"command name=deactivate source=test", bus.command(control_cmd_t::DEACTIVATE)});
+  expected.push_back(
+      {"command name=deactivate source=test", bus.command(control_cmd_t::DEACTIVATE)});
   EXPECT_TRUE(bus.wait_for([&] { return last_active(false); }, 5.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
 
-  const std::string target = " task=cursor device=imu target_phi1_rad=0.25 target_phi2_rad=-0.5 "
-                             "target_radius_rad=0.0625 start_phi1_rad=0 start_phi2_rad=0 origin_target=0 timeout_s=15";
+  const std::string target =
+      " task=cursor device=imu target_phi1_rad=0.25 target_phi2_rad=-0.5 "
+      "target_radius_rad=0.0625 start_phi1_rad=0 start_phi2_rad=0 origin_target=0 timeout_s=15";
   const auto state = [&](int run, int trial, int8_t phase, std::vector<std::string> texts) {
     for (int repeat = 0; repeat < 3; ++repeat) {  // TASK_STATE repeats; markers only on changes
       const task_state_t m = task_state(run, trial, phase);
@@ -289,9 +299,10 @@ TEST_F(LslOutProcess, ASessionsSetpointsOrientationsAndEventsArriveOnLslOnTheBus
   r.t_first_move_s = 0.375;
   r.t_end_s = NAN;
   bus.publish("TRIAL_RESULT", r);
-  expected.push_back({"trial_end run=1 trial=1 success=1 completion_time_s=1.25 path_efficiency=0.5 overshoots=0 "
-                      "t_first_move_s=0.375 t_end_s=nan",
-                      r.utime});
+  expected.push_back(
+      {"trial_end run=1 trial=1 success=1 completion_time_s=1.25 path_efficiency=0.5 overshoots=0 "
+       "t_first_move_s=0.375 t_end_s=nan",
+       r.utime});
   state(1, 1, task_state_t::PHASE_SUCCESS, {"task_phase phase=success run=1 trial=1"});
   state(1, 1, task_state_t::PHASE_BREAK, {"task_phase phase=break run=1 trial=1"});
   state(1, 1, task_state_t::PHASE_DONE, {"task_phase phase=done run=1 trial=1"});
@@ -302,12 +313,16 @@ TEST_F(LslOutProcess, ASessionsSetpointsOrientationsAndEventsArriveOnLslOnTheBus
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   // Everything the bus carried has reached the inlets (or 5 s have passed).
   size_t bus_setpoints = 0, bus_orientations = 0;
-  bus.wait_for([&] {
-    bus_setpoints = bus.setpoints.size();
-    bus_orientations = bus.orientations.size();
-    return true;
-  }, 1.0);
-  for (int i = 0; i < 500 && (setpoints->count() < bus_setpoints || orientation->count() < bus_orientations); ++i)
+  bus.wait_for(
+      [&] {
+        bus_setpoints = bus.setpoints.size();
+        bus_orientations = bus.orientations.size();
+        return true;
+      },
+      1.0);
+  for (int i = 0;
+       i < 500 && (setpoints->count() < bus_setpoints || orientation->count() < bus_orientations);
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const double offset = lsl::epoch_minus_local_clock_s();
@@ -342,10 +357,12 @@ TEST_F(LslOutProcess, ASessionsSetpointsOrientationsAndEventsArriveOnLslOnTheBus
     for (size_t k = 0; k < bus.setpoints.size(); ++k)
       latency_ms.push_back((setpoints->arrivals[k] - setpoints->stamps[k]) * 1e3);
     std::sort(latency_ms.begin(), latency_ms.end());
-    std::printf("set-points: %zu on the bus and on LSL, largest stamp error %.1f us; bus -> LSL inlet latency "
-                "p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
-                bus.setpoints.size(), worst_s * 1e6, latency_ms[latency_ms.size() / 2],
-                latency_ms[latency_ms.size() * 99 / 100], latency_ms.back());
+    std::printf(
+        "set-points: %zu on the bus and on LSL, largest stamp error %.1f us; bus -> LSL inlet "
+        "latency "
+        "p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
+        bus.setpoints.size(), worst_s * 1e6, latency_ms[latency_ms.size() / 2],
+        latency_ms[latency_ms.size() * 99 / 100], latency_ms.back());
   }
   // Orientations: the same, stamped with their IMU sample's utime.
   {
@@ -359,7 +376,8 @@ TEST_F(LslOutProcess, ASessionsSetpointsOrientationsAndEventsArriveOnLslOnTheBus
         ASSERT_EQ(x[i], m.q_nb[i]) << k;
         ASSERT_EQ(x[4 + i], m.q_ns[i]) << k;
       }
-      worst_s = std::max(worst_s, std::fabs(clock_error_s(orientation->stamps[k], m.sample_utime, offset)));
+      worst_s = std::max(worst_s,
+                         std::fabs(clock_error_s(orientation->stamps[k], m.sample_utime, offset)));
     }
     EXPECT_LT(worst_s, kTolerance_s);
   }
@@ -367,13 +385,15 @@ TEST_F(LslOutProcess, ASessionsSetpointsOrientationsAndEventsArriveOnLslOnTheBus
   for (size_t k = 0; k < bus.setpoints.size(); ++k) {
     const bool was = k > 0 && bus.setpoints[k - 1].active;
     if (bus.setpoints[k].active == was) continue;
-    const std::string text = bus.setpoints[k].active ? "control_on mode=imu" : "control_off mode=imu";
+    const std::string text =
+        bus.setpoints[k].active ? "control_on mode=imu" : "control_off mode=imu";
     // After its command, before the next command or the task's first state.
     const auto at = std::find_if(expected.begin(), expected.end(),
                                  [&](const auto& e) { return e.second > bus.setpoints[k].utime; });
     expected.insert(at, {text, bus.setpoints[k].utime});
   }
-  const char* state_names[] = {"waiting_for_imu", "tracking", "active", "frozen", "aligning", "calibrating"};
+  const char* state_names[] = {"waiting_for_imu", "tracking", "active",
+                               "frozen",          "aligning", "calibrating"};
   std::vector<std::pair<std::string, int64_t>> tracker_changes;
   for (size_t k = 0; k < bus.statuses.size(); ++k) {
     const tracker_status_t& m = bus.statuses[k];
@@ -385,17 +405,20 @@ TEST_F(LslOutProcess, ASessionsSetpointsOrientationsAndEventsArriveOnLslOnTheBus
   std::lock_guard<std::mutex> g(markers->mutex_);
   std::vector<std::pair<std::string, double>> events, tracker;
   for (size_t k = 0; k < markers->texts.size(); ++k)
-    (markers->texts[k].rfind("tracker_state ", 0) == 0 ? tracker : events).push_back({markers->texts[k], markers->stamps[k]});
+    (markers->texts[k].rfind("tracker_state ", 0) == 0 ? tracker : events)
+        .push_back({markers->texts[k], markers->stamps[k]});
   ASSERT_EQ(events.size(), expected.size());
   for (size_t k = 0; k < expected.size(); ++k) {
     EXPECT_EQ(events[k].first, expected[k].first) << k;
-    EXPECT_LT(std::fabs(clock_error_s(events[k].second, expected[k].second, offset)), kTolerance_s) << events[k].first;
+    EXPECT_LT(std::fabs(clock_error_s(events[k].second, expected[k].second, offset)), kTolerance_s)
+        << events[k].first;
   }
   // The tracker's changes of state, each once, at its status's time.
   ASSERT_EQ(tracker.size(), tracker_changes.size());
   for (size_t k = 0; k < tracker.size(); ++k) {
     EXPECT_EQ(tracker[k].first, tracker_changes[k].first);
-    EXPECT_LT(std::fabs(clock_error_s(tracker[k].second, tracker_changes[k].second, offset)), kTolerance_s);
+    EXPECT_LT(std::fabs(clock_error_s(tracker[k].second, tracker_changes[k].second, offset)),
+              kTolerance_s);
   }
   EXPECT_NE(out.out.find("pushed " + std::to_string(bus.setpoints.size()) + " set-points, " +
                          std::to_string(bus.orientations.size()) + " orientations, " +
@@ -415,10 +438,10 @@ TEST_F(LslOutProcess, ForearmLabLslOutRecordsTheDemoSessionsSetpointsOnLsl) {
       ADD_FAILURE() << e.what();
     }
   });
-  const CommandResult r = run_command({bin("forearm-lab"), "--demo", "--lsl-out", "--session-root", root.path(),
-                                       "--duration", "3", "--no-viz", "--lcm-url", isolated_lcm_url(),
-                                       "--channel-prefix", prefix},
-                                      CommandOptions{60.0, {}, {}});
+  const CommandResult r = run_command(
+      {bin("forearm-lab"), "--demo", "--lsl-out", "--session-root", root.path(), "--duration", "3",
+       "--no-viz", "--lcm-url", isolated_lcm_url(), "--channel-prefix", prefix},
+      CommandOptions{60.0, {}, {}});
   open.join();
   const double offset = lsl::epoch_minus_local_clock_s();
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -433,10 +456,12 @@ TEST_F(LslOutProcess, ForearmLabLslOutRecordsTheDemoSessionsSetpointsOnLsl) {
   std::ifstream in(dir / "manifest.json");
   const nlohmann::json manifest = nlohmann::json::parse(in);
   ASSERT_TRUE(manifest["nodes"].contains("lsl-out")) << manifest.dump(2);
-  EXPECT_NE(manifest["nodes"]["lsl-out"]["command"].get<std::string>().find("forearm-lsl-out"), std::string::npos);
+  EXPECT_NE(manifest["nodes"]["lsl-out"]["command"].get<std::string>().find("forearm-lsl-out"),
+            std::string::npos);
   EXPECT_EQ(manifest["nodes"]["lsl-out"]["exit"], "exited with code 0");
   EXPECT_EQ(manifest["lsl_out"]["streams"][0]["name"], prefix + "forearm-setpoints");
-  EXPECT_EQ(manifest["lsl_out"]["streams"][0]["source_id"].get<std::string>().rfind("forearm:", 0), 0u);
+  EXPECT_EQ(manifest["lsl_out"]["streams"][0]["source_id"].get<std::string>().rfind("forearm:", 0),
+            0u);
   EXPECT_EQ(manifest["lsl_out"]["lslapicfg"], std::string(std::getenv("LSLAPICFG")));
 
   // The inlet joined while the tracker started; from its first set-point on, every one of the
@@ -457,14 +482,17 @@ TEST_F(LslOutProcess, ForearmLabLslOutRecordsTheDemoSessionsSetpointsOnLsl) {
     const size_t j = k - k0;
     ASSERT_EQ(setpoints->values[j * 6], log.setpoints[k].phi_rad[0]) << k;
     ASSERT_EQ(setpoints->values[j * 6 + 1], log.setpoints[k].phi_rad[1]) << k;
-    ASSERT_LT(std::fabs(clock_error_s(setpoints->stamps[j], log.setpoints[k].utime, offset)), kTolerance_s) << k;
+    ASSERT_LT(std::fabs(clock_error_s(setpoints->stamps[j], log.setpoints[k].utime, offset)),
+              kTolerance_s)
+        << k;
   }
   // The end of the session: the source stops (the tracker freezes the set-point and switches
   // control off), then the lab's DEACTIVATE. (Its ACTIVATE comes as soon as the tracker tracks,
   // before an inlet opened while the lab started can be there.)
   std::lock_guard<std::mutex> m(markers->mutex_);
   const auto at = [&](const std::string& t) {
-    return std::find_if(markers->texts.begin(), markers->texts.end(), [&](const std::string& x) { return x.rfind(t, 0) == 0; }) -
+    return std::find_if(markers->texts.begin(), markers->texts.end(),
+                        [&](const std::string& x) { return x.rfind(t, 0) == 0; }) -
            markers->texts.begin();
   };
   const long n = long(markers->texts.size());
@@ -521,9 +549,27 @@ TEST_F(LslOutProcess, ARealTaskRunnersTrialsArriveAsMarkersInOrder) {
   CommandResult r;
   std::atomic<int> lab_pid{0};
   std::thread lab([&] {
-    r = run_command({bin("forearm-lab"), "--task", "cursor", "--device", "mouse", "--simulated-participant",
-                     "--participant-seed", "3", "--runs", "1", "--trials-per-run", "2", "--timeout-s", "6",
-                     "--no-viz", "--lsl-out", "--session-root", root.path(), "--lcm-url", url, "--channel-prefix",
+    r = run_command({bin("forearm-lab"),
+                     "--task",
+                     "cursor",
+                     "--device",
+                     "mouse",
+                     "--simulated-participant",
+                     "--participant-seed",
+                     "3",
+                     "--runs",
+                     "1",
+                     "--trials-per-run",
+                     "2",
+                     "--timeout-s",
+                     "6",
+                     "--no-viz",
+                     "--lsl-out",
+                     "--session-root",
+                     root.path(),
+                     "--lcm-url",
+                     url,
+                     "--channel-prefix",
                      prefix},
                     CommandOptions{90.0, {}, {{0.0, [&](int pid) { lab_pid = pid; }}}});
   });
@@ -569,7 +615,8 @@ TEST_F(LslOutProcess, ARealTaskRunnersTrialsArriveAsMarkersInOrder) {
   std::vector<std::pair<std::string, double>> events;
   for (size_t k = 0; k < markers->texts.size(); ++k) {
     const std::string& t = markers->texts[k];
-    if (t.rfind("trial_", 0) == 0 || t.rfind("command name=task:", 0) == 0 || t == "task_phase phase=done run=1 trial=2")
+    if (t.rfind("trial_", 0) == 0 || t.rfind("command name=task:", 0) == 0 ||
+        t == "task_phase phase=done run=1 trial=2")
       events.push_back({t, markers->stamps[k]});
   }
   ASSERT_EQ(events.size(), 6u);
@@ -579,23 +626,33 @@ TEST_F(LslOutProcess, ARealTaskRunnersTrialsArriveAsMarkersInOrder) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const std::string& shown = events[2 * trial - 1].first;
     const std::string& ended = events[2 * trial].first;
-    EXPECT_EQ(shown.rfind("trial_start run=1 trial=" + std::to_string(trial) + " task=cursor device=mouse ", 0), 0u)
+    EXPECT_EQ(
+        shown.rfind(
+            "trial_start run=1 trial=" + std::to_string(trial) + " task=cursor device=mouse ", 0),
+        0u)
         << shown;
     // The first TASK_STATE that showed the trial: its target and time.
-    const auto state = std::find_if(bus.task_states.begin(), bus.task_states.end(), [&](const task_state_t& m) {
-      return m.trial == trial && m.run == 1 && m.phase >= task_state_t::PHASE_WAITING && m.phase <= task_state_t::PHASE_IN_TARGET;
-    });
+    const auto state =
+        std::find_if(bus.task_states.begin(), bus.task_states.end(), [&](const task_state_t& m) {
+          return m.trial == trial && m.run == 1 && m.phase >= task_state_t::PHASE_WAITING &&
+                 m.phase <= task_state_t::PHASE_IN_TARGET;
+        });
     ASSERT_NE(state, bus.task_states.end());
     EXPECT_NEAR(std::stod(field(shown, "target_phi1_rad")), state->target_rad[0], 1e-8);
     EXPECT_NEAR(std::stod(field(shown, "target_phi2_rad")), state->target_rad[1], 1e-8);
     EXPECT_NEAR(std::stod(field(shown, "target_radius_rad")), state->target_radius_rad, 1e-8);
-    EXPECT_LT(std::fabs(clock_error_s(events[2 * trial - 1].second, state->utime, offset)), kTolerance_s);
+    EXPECT_LT(std::fabs(clock_error_s(events[2 * trial - 1].second, state->utime, offset)),
+              kTolerance_s);
     const trial_result_t& result = bus.trial_results[trial - 1];
-    EXPECT_EQ(ended.rfind("trial_end run=1 trial=" + std::to_string(trial) + " success=" + (result.success ? "1" : "0"), 0),
-              0u) << ended;
+    EXPECT_EQ(ended.rfind("trial_end run=1 trial=" + std::to_string(trial) +
+                              " success=" + (result.success ? "1" : "0"),
+                          0),
+              0u)
+        << ended;
     if (std::isfinite(result.completion_time_s))
       EXPECT_NEAR(std::stod(field(ended, "completion_time_s")), result.completion_time_s, 1e-6);
-    EXPECT_LT(std::fabs(clock_error_s(events[2 * trial].second, result.utime, offset)), kTolerance_s);
+    EXPECT_LT(std::fabs(clock_error_s(events[2 * trial].second, result.utime, offset)),
+              kTolerance_s);
   }
   EXPECT_EQ(events[5].first, "task_phase phase=done run=1 trial=2");
 }
@@ -608,7 +665,8 @@ TEST_F(LslOutProcess, BadOptionsGetOneClearLine) {
     EXPECT_EQ(r.signal, 0);
     EXPECT_NE(r.err.find(argv[1]), std::string::npos) << r.err;
   }
-  const CommandResult help = run_command({bin("forearm-lsl-out"), "--help"}, CommandOptions{10.0, {}, {}});
+  const CommandResult help =
+      run_command({bin("forearm-lsl-out"), "--help"}, CommandOptions{10.0, {}, {}});
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("Examples:"), std::string::npos);
   EXPECT_NE(help.out.find("--channel-prefix"), std::string::npos);

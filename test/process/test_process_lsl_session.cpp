@@ -39,8 +39,9 @@ void write_recording(const std::string& path, double seconds, double rate_hz) {
   f << "t,ax,ay,az,gx,gy,gz\n";
   for (int k = 0; k < int(seconds * rate_hz); ++k) {
     const double t = k / rate_hz;
-    f << t << ",0,0,9.80665," << 0.06 * std::sin(2 * kPiValue * 0.2 * t) << "," << 0.05 * std::sin(2 * kPiValue * 0.3 * t)
-      << "," << 0.04 * std::sin(2 * kPiValue * 0.25 * t) << "\n";
+    f << t << ",0,0,9.80665," << 0.06 * std::sin(2 * kPiValue * 0.2 * t) << ","
+      << 0.05 * std::sin(2 * kPiValue * 0.3 * t) << "," << 0.04 * std::sin(2 * kPiValue * 0.25 * t)
+      << "\n";
   }
 }
 
@@ -64,7 +65,8 @@ std::vector<std::vector<double>> truth_values(const std::string& path) {
 struct Device {
   Device(std::vector<std::string> args) {
     thread = std::thread([this, args] {
-      std::vector<std::string> argv = {bin("forearm-lsl-device"), "--wait-consumer", "30", "--until-unconsumed"};
+      std::vector<std::string> argv = {bin("forearm-lsl-device"), "--wait-consumer", "30",
+                                       "--until-unconsumed"};
       argv.insert(argv.end(), args.begin(), args.end());
       result = run_command(argv, CommandOptions{120.0, {}, {}});
     });
@@ -107,17 +109,40 @@ TEST_F(LslSessionProcess, CursorTaskWithTheImuControlFromAnLslOutletReplayingARe
   const std::string prefix = "LSLSES" + std::to_string(getpid()) + "_";
   const std::string recording = dir.path() + "/forearm.csv", truth = dir.path() + "/sent.csv";
   write_recording(recording, 60.0, 200.0);
-  Device device({"--name", "LabIMU", "--replay", recording, "--format", "float32", "--chunk", "4", "--truth", truth});
+  Device device({"--name", "LabIMU", "--replay", recording, "--format", "float32", "--chunk", "4",
+                 "--truth", truth});
 
   ClickingParticipant participant(url, bus::Channels{prefix}, true);
   std::atomic<bool> stop{false};
   std::thread clicker([&] { participant.run_until(stop); });
-  const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", dir.path() + "/sessions", "--task", "cursor", "--device", "imu",
-       "--participant", "P07", "--group", "able-bodied", "--runs", "1", "--trials-per-run", "2", "--timeout-s", "2",
-       "--autostart", "--headless", "--frame-every-s", "1", "--acquire-arg=--source=lsl",
-       "--acquire-arg=--lsl-imu=name='LabIMU'", "--lcm-url", url, "--channel-prefix", prefix},
-      CommandOptions{90.0, {}, {}});
+  const CommandResult r = run_command({bin("forearm-lab"),
+                                       "--session-root",
+                                       dir.path() + "/sessions",
+                                       "--task",
+                                       "cursor",
+                                       "--device",
+                                       "imu",
+                                       "--participant",
+                                       "P07",
+                                       "--group",
+                                       "able-bodied",
+                                       "--runs",
+                                       "1",
+                                       "--trials-per-run",
+                                       "2",
+                                       "--timeout-s",
+                                       "2",
+                                       "--autostart",
+                                       "--headless",
+                                       "--frame-every-s",
+                                       "1",
+                                       "--acquire-arg=--source=lsl",
+                                       "--acquire-arg=--lsl-imu=name='LabIMU'",
+                                       "--lcm-url",
+                                       url,
+                                       "--channel-prefix",
+                                       prefix},
+                                      CommandOptions{90.0, {}, {}});
   stop = true;
   clicker.join();
   device.join();
@@ -137,7 +162,8 @@ TEST_F(LslSessionProcess, CursorTaskWithTheImuControlFromAnLslOutletReplayingARe
   EXPECT_EQ(m["source"]["device_ids"], nlohmann::json::array({"lsl:LabIMU"})) << m["source"].dump();
   EXPECT_EQ(m["source"]["simulated"], false) << m["source"].dump();
 
-  const SessionLog log = read_session_log((session / "session.lcmlog").string(), bus::Channels{prefix});
+  const SessionLog log =
+      read_session_log((session / "session.lcmlog").string(), bus::Channels{prefix});
   ASSERT_FALSE(log.acquire_status.empty());
   EXPECT_EQ(log.acquire_status.back().source, "lsl");
   EXPECT_EQ(log.acquire_status.back().device_id, "lsl:LabIMU");
@@ -162,20 +188,43 @@ TEST_F(LslSessionProcess, FourChannelControlFromAnLslEmgOutlet) {
   TempDir dir("lslemg4");
   const std::string url = isolated_lcm_url();
   const std::string prefix = "LSLEMG" + std::to_string(getpid()) + "_";
-  Device imu({"--name", "LabIMU4", "--rate", "200", "--truth", dir.path() + "/imu.csv", "--gyro-unit", "rad/s"});
-  Device emg({"--type", "EMG", "--name", "LabEMG", "--rate", "1000", "--chunk", "10", "--emg-unit", "mV",
-              "--truth", dir.path() + "/emg.csv"});
+  Device imu({"--name", "LabIMU4", "--rate", "200", "--truth", dir.path() + "/imu.csv",
+              "--gyro-unit", "rad/s"});
+  Device emg({"--type", "EMG", "--name", "LabEMG", "--rate", "1000", "--chunk", "10", "--emg-unit",
+              "mV", "--truth", dir.path() + "/emg.csv"});
 
   ClickingParticipant participant(url, bus::Channels{prefix});
   std::atomic<bool> stop{false};
   std::thread clicker([&] { participant.run_until(stop); });
-  const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", dir.path() + "/sessions", "--task", "cursor", "--device", "emg4",
-       "--participant", "P08", "--group", "able-bodied", "--runs", "1", "--trials-per-run", "2", "--timeout-s", "3",
-       "--autostart", "--headless", "--frame-every-s", "1", "--acquire-arg=--source=lsl",
-       "--acquire-arg=--lsl-imu=name='LabIMU4'", "--acquire-arg=--lsl-emg=name='LabEMG'", "--lcm-url", url,
-       "--channel-prefix", prefix},
-      CommandOptions{90.0, {}, {}});
+  const CommandResult r = run_command({bin("forearm-lab"),
+                                       "--session-root",
+                                       dir.path() + "/sessions",
+                                       "--task",
+                                       "cursor",
+                                       "--device",
+                                       "emg4",
+                                       "--participant",
+                                       "P08",
+                                       "--group",
+                                       "able-bodied",
+                                       "--runs",
+                                       "1",
+                                       "--trials-per-run",
+                                       "2",
+                                       "--timeout-s",
+                                       "3",
+                                       "--autostart",
+                                       "--headless",
+                                       "--frame-every-s",
+                                       "1",
+                                       "--acquire-arg=--source=lsl",
+                                       "--acquire-arg=--lsl-imu=name='LabIMU4'",
+                                       "--acquire-arg=--lsl-emg=name='LabEMG'",
+                                       "--lcm-url",
+                                       url,
+                                       "--channel-prefix",
+                                       prefix},
+                                      CommandOptions{90.0, {}, {}});
   stop = true;
   clicker.join();
   imu.join();
@@ -190,7 +239,8 @@ TEST_F(LslSessionProcess, FourChannelControlFromAnLslEmgOutlet) {
   EXPECT_TRUE(has_arg(m["run"]["acquire_args"], "--lsl-emg=name='LabEMG'")) << m["run"].dump();
   EXPECT_EQ(m["source"]["kind"], "lsl") << m["source"].dump();
 
-  const SessionLog log = read_session_log((session / "session.lcmlog").string(), bus::Channels{prefix});
+  const SessionLog log =
+      read_session_log((session / "session.lcmlog").string(), bus::Channels{prefix});
   ASSERT_FALSE(log.acquire_status.empty());
   EXPECT_EQ(log.acquire_status.back().source, "lsl");
   EXPECT_GT(log.acquire_status.back().emg_published, 1000);

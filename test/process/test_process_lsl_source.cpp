@@ -100,16 +100,25 @@ class LslSourceProcess : public ::testing::Test {
   }
 
   // The device in the background (it waits for the acquire's inlet), forearm-acquire in front.
-  CommandResult run_pair(const std::vector<std::string>& device_args, const std::vector<std::string>& acquire_args,
-                         double acquire_duration_s, CommandResult* device_result = nullptr) {
+  CommandResult run_pair(const std::vector<std::string>& device_args,
+                         const std::vector<std::string>& acquire_args, double acquire_duration_s,
+                         CommandResult* device_result = nullptr) {
     CommandResult device;
     std::thread dev([&] {
-      std::vector<std::string> argv = {bin("forearm-lsl-device"), "--truth", truth_path(), "--wait-consumer", "8"};
+      std::vector<std::string> argv = {bin("forearm-lsl-device"), "--truth", truth_path(),
+                                       "--wait-consumer", "8"};
       argv.insert(argv.end(), device_args.begin(), device_args.end());
       device = run_command(argv, CommandOptions{40.0, {}, {}});
     });
-    std::vector<std::string> argv = {bin("forearm-acquire"), "--source", "lsl", "--duration",
-                                     std::to_string(acquire_duration_s), "--lcm-url", url_, "--channel-prefix", prefix_};
+    std::vector<std::string> argv = {bin("forearm-acquire"),
+                                     "--source",
+                                     "lsl",
+                                     "--duration",
+                                     std::to_string(acquire_duration_s),
+                                     "--lcm-url",
+                                     url_,
+                                     "--channel-prefix",
+                                     prefix_};
     argv.insert(argv.end(), acquire_args.begin(), acquire_args.end());
     const CommandResult acquire = run_command(argv, CommandOptions{40.0, {}, {}});
     dev.join();
@@ -134,8 +143,10 @@ class LslSourceProcess : public ::testing::Test {
       const imu_sample_t& m = imu[i];
       const TruthRow& t = truth[i];
       for (int a = 0; a < 3; ++a) {
-        EXPECT_NEAR(m.gyro_rad_s[a], t.v[size_t(a)] * gyro_si, rel_tol * std::fabs(t.v[size_t(a)] * gyro_si) + 1e-15);
-        EXPECT_NEAR(m.accel_m_s2[a], t.v[size_t(3 + a)] * accel_si, rel_tol * std::fabs(t.v[size_t(3 + a)] * accel_si) + 1e-15);
+        EXPECT_NEAR(m.gyro_rad_s[a], t.v[size_t(a)] * gyro_si,
+                    rel_tol * std::fabs(t.v[size_t(a)] * gyro_si) + 1e-15);
+        EXPECT_NEAR(m.accel_m_s2[a], t.v[size_t(3 + a)] * accel_si,
+                    rel_tol * std::fabs(t.v[size_t(3 + a)] * accel_si) + 1e-15);
       }
       EXPECT_NEAR(double(m.device_time_us), t.t * 1e6, 1.0);
       EXPECT_EQ(m.device_counter, int64_t(i));
@@ -158,9 +169,10 @@ class LslSourceProcess : public ::testing::Test {
 };
 
 TEST_F(LslSourceProcess, Imu100HzDoubleInDegPerSecondAndGArrivesExactlyOnceInSi) {
-  const CommandResult r = run_pair({"--name", "Imu100", "--rate", "100", "--count", "200", "--format", "double",
-                                    "--gyro-unit", "deg/s", "--accel-unit", "g"},
-                                   {"--lsl-imu", "name='Imu100'"}, 4.0);
+  const CommandResult r =
+      run_pair({"--name", "Imu100", "--rate", "100", "--count", "200", "--format", "double",
+                "--gyro-unit", "deg/s", "--accel-unit", "g"},
+               {"--lsl-imu", "name='Imu100'"}, 4.0);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   expect_imu_matches_truth(kDeg, kG, 1e-9);
   std::lock_guard<std::mutex> l(collector_->mutex);
@@ -173,8 +185,8 @@ TEST_F(LslSourceProcess, Imu100HzDoubleInDegPerSecondAndGArrivesExactlyOnceInSi)
 }
 
 TEST_F(LslSourceProcess, Imu1kHzFloat32InChunksArrivesExactlyOnce) {
-  const CommandResult r = run_pair({"--name", "Imu1k", "--rate", "1000", "--count", "2000", "--format", "float32",
-                                    "--chunk", "32"},
+  const CommandResult r = run_pair({"--name", "Imu1k", "--rate", "1000", "--count", "2000",
+                                    "--format", "float32", "--chunk", "32"},
                                    {"--lsl-imu", "name='Imu1k'"}, 4.5);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   // The truth holds the float32 values that went on the wire; converted in double they are exact.
@@ -184,8 +196,9 @@ TEST_F(LslSourceProcess, Imu1kHzFloat32InChunksArrivesExactlyOnce) {
 }
 
 TEST_F(LslSourceProcess, IrregularRateStreamHasNoGapDetection) {
-  const CommandResult r = run_pair({"--name", "Irr", "--rate", "200", "--irregular", "--count", "300"},
-                                   {"--lsl-imu", "name='Irr'"}, 3.5);
+  const CommandResult r =
+      run_pair({"--name", "Irr", "--rate", "200", "--irregular", "--count", "300"},
+               {"--lsl-imu", "name='Irr'"}, 3.5);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   expect_imu_matches_truth(kDeg, kG, 1e-9);
   std::lock_guard<std::mutex> l(collector_->mutex);
@@ -193,8 +206,8 @@ TEST_F(LslSourceProcess, IrregularRateStreamHasNoGapDetection) {
 }
 
 TEST_F(LslSourceProcess, Emg1kHzFromItsOwnStreamArrivesOnItsTimestamps) {
-  const CommandResult r = run_pair({"--type", "EMG", "--name", "Emg1k", "--rate", "1000", "--count", "2000",
-                                    "--emg-unit", "mV", "--chunk", "10"},
+  const CommandResult r = run_pair({"--type", "EMG", "--name", "Emg1k", "--rate", "1000", "--count",
+                                    "2000", "--emg-unit", "mV", "--chunk", "10"},
                                    {"--lsl-imu", "none", "--lsl-emg", "name='Emg1k'"}, 4.5);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::vector<TruthRow> truth = read_truth(truth_path());
@@ -215,9 +228,10 @@ TEST_F(LslSourceProcess, Emg1kHzFromItsOwnStreamArrivesOnItsTimestamps) {
 
 TEST_F(LslSourceProcess, OutletGoneForTwoSecondsAndBackWithAnotherSourceIdLosesNothing) {
   CommandResult device;
-  const CommandResult r = run_pair({"--name", "Flaky", "--source-id", "flaky-a", "--restart-source-id", "flaky-b",
-                                    "--rate", "200", "--count", "500", "--stop-after", "1", "--pause", "2"},
-                                   {"--lsl-imu", "name='Flaky'"}, 10.0, &device);
+  const CommandResult r =
+      run_pair({"--name", "Flaky", "--source-id", "flaky-a", "--restart-source-id", "flaky-b",
+                "--rate", "200", "--count", "500", "--stop-after", "1", "--pause", "2"},
+               {"--lsl-imu", "name='Flaky'"}, 10.0, &device);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(device.out.find("in 2 runs"), std::string::npos) << device.out;
   const std::vector<TruthRow> truth = read_truth(truth_path());
@@ -228,14 +242,18 @@ TEST_F(LslSourceProcess, OutletGoneForTwoSecondsAndBackWithAnotherSourceIdLosesN
   while (truth[first_of_run2].run == 1) ++first_of_run2;
   for (size_t i = 0; i < collector_->imu.size(); ++i) {
     // The outage is a gap on the device clock, flagged on the first sample after it.
-    EXPECT_EQ((collector_->imu[i].flags & imu_sample_t::FLAG_GAP_BEFORE) != 0, i == first_of_run2) << i;
+    EXPECT_EQ((collector_->imu[i].flags & imu_sample_t::FLAG_GAP_BEFORE) != 0, i == first_of_run2)
+        << i;
   }
   bool lost = false, streaming_after = false;
   for (const acquire_status_t& s : collector_->status) {
     // Until the inlet notices, the node may already have said "no samples for 0.5 s".
-    if (s.state == acquire_status_t::STATE_DEVICE_LOST && s.message.rfind("no samples for ", 0) != 0) {
+    if (s.state == acquire_status_t::STATE_DEVICE_LOST &&
+        s.message.rfind("no samples for ", 0) != 0) {
       lost = true;
-      EXPECT_NE(s.message.find("LSL stream 'Flaky' lost; waiting for a stream matching name='Flaky'"), std::string::npos)
+      EXPECT_NE(
+          s.message.find("LSL stream 'Flaky' lost; waiting for a stream matching name='Flaky'"),
+          std::string::npos)
           << s.message;
     }
     if (lost && s.state == acquire_status_t::STATE_STREAMING) {
@@ -249,8 +267,9 @@ TEST_F(LslSourceProcess, OutletGoneForTwoSecondsAndBackWithAnotherSourceIdLosesN
 }
 
 TEST_F(LslSourceProcess, StreamWithoutMetadataIsReadThroughAShippedProfile) {
-  const CommandResult r = run_pair({"--name", "Bare", "--type", "IMU", "--no-metadata", "--count", "150"},
-                                   {"--device-profile", "generic-imu", "--lsl-imu", "name='Bare'"}, 3.5);
+  const CommandResult r =
+      run_pair({"--name", "Bare", "--type", "IMU", "--no-metadata", "--count", "150"},
+               {"--device-profile", "generic-imu", "--lsl-imu", "name='Bare'"}, 3.5);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   expect_imu_matches_truth(kDeg, kG, 1e-9);  // generic-imu: deg/s and g, channels in order
 }
@@ -260,9 +279,10 @@ TEST_F(LslSourceProcess, ProfileFileMapsUnitsAndAxesOfABareStream) {
   std::ofstream(profile) << R"({"format": "forearm-device-profile", "version": 1, "name": "rig",
     "imu": {"predicate": "name='Rig'", "channels": {"gx": 0, "gy": 1, "gz": 2, "ax": 3, "ay": 4, "az": 5},
             "gyro_unit": "rad/s", "accel_unit": "m/s^2", "axes": ["y", "-x", "z"]}})";
-  const CommandResult r = run_pair({"--name", "Rig", "--no-metadata", "--gyro-unit", "rad/s", "--accel-unit", "m/s^2",
-                                    "--count", "150"},
-                                   {"--device-profile", profile}, 3.5);  // the predicate comes from the profile
+  const CommandResult r =
+      run_pair({"--name", "Rig", "--no-metadata", "--gyro-unit", "rad/s", "--accel-unit", "m/s^2",
+                "--count", "150"},
+               {"--device-profile", profile}, 3.5);  // the predicate comes from the profile
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::vector<TruthRow> truth = read_truth(truth_path());
   std::lock_guard<std::mutex> l(collector_->mutex);
@@ -281,8 +301,8 @@ TEST_F(LslSourceProcess, ProfileFileMapsUnitsAndAxesOfABareStream) {
 }
 
 TEST_F(LslSourceProcess, RawSemgThroughTheGenericEmgProfileBecomesItsEnvelope) {
-  const CommandResult r = run_pair({"--type", "EMG", "--name", "RawEmg", "--emg-signal", "raw", "--rate", "1000",
-                                    "--count", "2600", "--chunk", "20"},
+  const CommandResult r = run_pair({"--type", "EMG", "--name", "RawEmg", "--emg-signal", "raw",
+                                    "--rate", "1000", "--count", "2600", "--chunk", "20"},
                                    {"--lsl-imu", "none", "--device-profile", "generic-emg"}, 5.0);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   std::lock_guard<std::mutex> l(collector_->mutex);
@@ -294,7 +314,8 @@ TEST_F(LslSourceProcess, RawSemgThroughTheGenericEmgProfileBecomesItsEnvelope) {
   for (size_t i = 300; i < collector_->emg.size(); ++i) {
     peak1 = std::max(peak1, collector_->emg[i].envelope_v[0]);
     peak2 = std::max(peak2, collector_->emg[i].envelope_v[1]);
-    low = std::min(low, std::min(collector_->emg[i].envelope_v[0], collector_->emg[i].envelope_v[1]));
+    low =
+        std::min(low, std::min(collector_->emg[i].envelope_v[0], collector_->emg[i].envelope_v[1]));
   }
   EXPECT_GT(peak1, 0.40);
   EXPECT_LT(peak1, 0.56);
@@ -306,25 +327,28 @@ TEST_F(LslSourceProcess, ProfileWithAWrongFieldIsOneLineNamingFileAndField) {
   const std::string profile = dir_.path() + "/bad.json";
   std::ofstream(profile) << R"({"format": "forearm-device-profile", "version": 1, "name": "bad",
     "imu": {"gyro_units": "deg/s"}})";
-  const CommandResult r = run_command({bin("forearm-acquire"), "--source", "lsl", "--device-profile", profile,
-                                       "--lcm-url", url_, "--channel-prefix", prefix_},
-                                      CommandOptions{20.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--source", "lsl", "--device-profile", profile,
+                   "--lcm-url", url_, "--channel-prefix", prefix_},
+                  CommandOptions{20.0, {}, {}});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find(profile), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("gyro_units"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 
-  const CommandResult none = run_command({bin("forearm-acquire"), "--source", "lsl", "--device-profile", "no-such-device",
-                                          "--lcm-url", url_, "--channel-prefix", prefix_},
-                                         CommandOptions{20.0, {}, {}});
+  const CommandResult none =
+      run_command({bin("forearm-acquire"), "--source", "lsl", "--device-profile", "no-such-device",
+                   "--lcm-url", url_, "--channel-prefix", prefix_},
+                  CommandOptions{20.0, {}, {}});
   EXPECT_NE(none.exit_code, 0);
   EXPECT_NE(none.err.find("generic-imu"), std::string::npos) << none.err;  // lists the shipped ones
 }
 
 TEST_F(LslSourceProcess, MissingStreamIsAnErrorNamingThePredicate) {
-  const CommandResult r = run_command({bin("forearm-acquire"), "--source", "lsl", "--lsl-imu", "name='Nobody'",
-                                       "--lsl-wait", "0.5", "--lcm-url", url_, "--channel-prefix", prefix_},
-                                      CommandOptions{20.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--source", "lsl", "--lsl-imu", "name='Nobody'",
+                   "--lsl-wait", "0.5", "--lcm-url", url_, "--channel-prefix", prefix_},
+                  CommandOptions{20.0, {}, {}});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("no LSL stream matching name='Nobody'"), std::string::npos) << r.err;
 }
@@ -332,17 +356,19 @@ TEST_F(LslSourceProcess, MissingStreamIsAnErrorNamingThePredicate) {
 TEST_F(LslSourceProcess, ListShowsTheStreamWithItsChannels) {
   CommandResult device;
   std::thread dev([&] {
-    device = run_command({bin("forearm-lsl-device"), "--name", "Listed", "--source-id", "listed-1", "--rate", "250",
-                          "--format", "float32", "--wait-consumer", "0", "--duration", "4"},
-                         CommandOptions{20.0, {}, {}});
+    device = run_command(
+        {bin("forearm-lsl-device"), "--name", "Listed", "--source-id", "listed-1", "--rate", "250",
+         "--format", "float32", "--wait-consumer", "0", "--duration", "4"},
+        CommandOptions{20.0, {}, {}});
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const CommandResult r = run_command({bin("forearm-acquire"), "--list", "--source", "lsl", "--lsl-list-wait", "1.5"},
-                                      CommandOptions{20.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--list", "--source", "lsl", "--lsl-list-wait", "1.5"},
+                  CommandOptions{20.0, {}, {}});
   dev.join();
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* want : {"stream 'Listed'", "type 'IMU'", "6 channels", "250 Hz", "float32", "source_id 'listed-1'", "gx",
-                           "deg/s", "az", " g "}) {
+  for (const char* want : {"stream 'Listed'", "type 'IMU'", "6 channels", "250 Hz", "float32",
+                           "source_id 'listed-1'", "gx", "deg/s", "az", " g "}) {
     EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
   }
 }

@@ -34,7 +34,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double angle_deg(const Quat& a, const Quat& b) { return rad_to_deg(angle_between(a.normalized(), b.normalized())); }
+double angle_deg(const Quat& a, const Quat& b) {
+  return rad_to_deg(angle_between(a.normalized(), b.normalized()));
+}
 
 class Bus {
  public:
@@ -92,16 +94,18 @@ class Bus {
 class Rig {
  public:
   Rig(const std::string& url, const std::string& prefix, std::vector<std::string> track_extra) {
-    std::vector<std::string> track_argv{bin("forearm-track"), "--lcm-url", url, "--channel-prefix", prefix,
-                                        "--stale-ms", "500"};
+    std::vector<std::string> track_argv{
+        bin("forearm-track"), "--lcm-url", url, "--channel-prefix", prefix, "--stale-ms", "500"};
     track_argv.insert(track_argv.end(), track_extra.begin(), track_extra.end());
     track_thread_ = std::thread([this, track_argv] {
-      track_ = run_command(track_argv, CommandOptions{60.0, {}, {{0.0, [this](int pid) { track_pid_ = pid; }}}});
+      track_ = run_command(
+          track_argv, CommandOptions{60.0, {}, {{0.0, [this](int pid) { track_pid_ = pid; }}}});
     });
     participant_thread_ = std::thread([this, url, prefix] {
-      participant_ = run_command({bin("forearm-participant"), "--device", "imu", "--seed", "5", "--lcm-url", url,
-                                  "--channel-prefix", prefix, "--duration-s", "50"},
-                                 CommandOptions{60.0, {}, {{0.0, [this](int pid) { participant_pid_ = pid; }}}});
+      participant_ = run_command(
+          {bin("forearm-participant"), "--device", "imu", "--seed", "5", "--lcm-url", url,
+           "--channel-prefix", prefix, "--duration-s", "50"},
+          CommandOptions{60.0, {}, {{0.0, [this](int pid) { participant_pid_ = pid; }}}});
     });
   }
   ~Rig() { stop(); }
@@ -128,15 +132,16 @@ class Rig {
 
 struct AlignmentRun {
   bool accepted = false;
-  double q_sb_deg = 180.0;      // angle of the published q_sb from the identity
-  double seconds = 0.0;         // from ALIGN_START to the ALIGNMENT message
+  double q_sb_deg = 180.0;  // angle of the published q_sb from the identity
+  double seconds = 0.0;     // from ALIGN_START to the ALIGNMENT message
   alignment_t message{};
 };
 
 // Waits for the tracker to see the participant's IMU, sends ALIGN_START, waits for ALIGNMENT.
 AlignmentRun align(Bus& bus) {
   AlignmentRun run;
-  EXPECT_TRUE(bus.wait_for([&] { return !bus.statuses.empty() && bus.statuses.back().samples_received > 200; }, 15.0))
+  EXPECT_TRUE(bus.wait_for(
+      [&] { return !bus.statuses.empty() && bus.statuses.back().samples_received > 200; }, 15.0))
       << "the tracker never received the participant's IMU samples";
   const auto start = Clock::now();
   bus.command(control_cmd_t::ALIGN_START);
@@ -144,9 +149,10 @@ AlignmentRun align(Bus& bus) {
     std::lock_guard<std::mutex> l(bus.mutex);
     std::string seen;
     for (const auto& s : bus.statuses)
-      if (s.state == tracker_status_t::STATE_ALIGNING) seen = s.guidance + " (" + std::to_string(s.step_done) + "/2)";
-    ADD_FAILURE() << "no ALIGNMENT within 15 s; last guidance: " << seen
-                  << "; forearm excursion " << bus.max_excursion_deg << " deg";
+      if (s.state == tracker_status_t::STATE_ALIGNING)
+        seen = s.guidance + " (" + std::to_string(s.step_done) + "/2)";
+    ADD_FAILURE() << "no ALIGNMENT within 15 s; last guidance: " << seen << "; forearm excursion "
+                  << bus.max_excursion_deg << " deg";
     return run;
   }
   std::lock_guard<std::mutex> l(bus.mutex);
@@ -154,15 +160,18 @@ AlignmentRun align(Bus& bus) {
   run.accepted = run.message.accepted;
   run.q_sb_deg = angle_deg(from_wxyz(run.message.q_sb), Quat::Identity());
   run.seconds = std::chrono::duration<double>(bus.alignment_at.front() - start).count();
-  std::printf("alignment: %s (%s), q_sb %.3f deg from identity, axes %.2f deg apart, stillness %.2f / %.2f deg/s, "
-              "%.2f s after ALIGN_START\n",
-              run.accepted ? "accepted" : "refused", run.message.reason.c_str(), run.q_sb_deg,
-              run.message.axis_angle_deg, rad_to_deg(run.message.stillness_vertical_rad_s),
-              rad_to_deg(run.message.stillness_horizontal_rad_s), run.seconds);
+  std::printf(
+      "alignment: %s (%s), q_sb %.3f deg from identity, axes %.2f deg apart, stillness %.2f / %.2f "
+      "deg/s, "
+      "%.2f s after ALIGN_START\n",
+      run.accepted ? "accepted" : "refused", run.message.reason.c_str(), run.q_sb_deg,
+      run.message.axis_angle_deg, rad_to_deg(run.message.stillness_vertical_rad_s),
+      rad_to_deg(run.message.stillness_horizontal_rad_s), run.seconds);
   return run;
 }
 
-TEST(ParticipantAlignmentProcess, TheParticipantHoldsTheAskedPosesAndTheAlignmentIsAcceptedNearIdentity) {
+TEST(ParticipantAlignmentProcess,
+     TheParticipantHoldsTheAskedPosesAndTheAlignmentIsAcceptedNearIdentity) {
   const std::string url = isolated_lcm_url();
   const std::string prefix = "PALIGN" + std::to_string(getpid()) + "A_";
   Bus bus(url, prefix);
@@ -170,7 +179,8 @@ TEST(ParticipantAlignmentProcess, TheParticipantHoldsTheAskedPosesAndTheAlignmen
   const AlignmentRun run = align(bus);
   EXPECT_TRUE(run.accepted) << run.message.reason;
   EXPECT_EQ(run.message.reason, "ok");
-  EXPECT_LT(run.q_sb_deg, 2.0) << "the sensor is carried unturned: the alignment should be near identity";
+  EXPECT_LT(run.q_sb_deg, 2.0)
+      << "the sensor is carried unturned: the alignment should be near identity";
   EXPECT_NEAR(run.message.axis_angle_deg, 90.0, 2.0);
   // Held still (the procedure wants < 3 deg/s RMS), with the tremor: not a frozen forearm either.
   EXPECT_LT(run.message.stillness_vertical_rad_s, deg_to_rad(3.0));
@@ -181,7 +191,8 @@ TEST(ParticipantAlignmentProcess, TheParticipantHoldsTheAskedPosesAndTheAlignmen
   // Back at neutral, and the tracker says it uses the new alignment.
   const bool settled = bus.wait_for(
       [&] {
-        return bus.truths > 0 && angle_deg(bus.truth_q_nb(), Quat::Identity()) < 1.0 && !bus.statuses.empty() &&
+        return bus.truths > 0 && angle_deg(bus.truth_q_nb(), Quat::Identity()) < 1.0 &&
+               !bus.statuses.empty() &&
                bus.statuses.back().state == tracker_status_t::STATE_TRACKING &&
                !bus.statuses.back().alignment_id.empty();
       },
@@ -190,8 +201,8 @@ TEST(ParticipantAlignmentProcess, TheParticipantHoldsTheAskedPosesAndTheAlignmen
   std::lock_guard<std::mutex> l(bus.mutex);
   ASSERT_FALSE(bus.statuses.empty());
   EXPECT_TRUE(settled) << "forearm " << angle_deg(bus.truth_q_nb(), Quat::Identity())
-                       << " deg from neutral; tracker state " << int(bus.statuses.back().state) << " alignment id '"
-                       << bus.statuses.back().alignment_id << "'";
+                       << " deg from neutral; tracker state " << int(bus.statuses.back().state)
+                       << " alignment id '" << bus.statuses.back().alignment_id << "'";
   // The forearm really went vertical (90 deg from the horizontal neutral) on the way.
   EXPECT_GT(bus.max_excursion_deg, 85.0);
   EXPECT_LT(bus.max_excursion_deg, 95.0);
@@ -211,13 +222,15 @@ TEST(ParticipantAlignmentProcess, TheParticipantHoldsTheAskedPosesAndTheAlignmen
   EXPECT_EQ(rig.participant().exit_code, 0) << rig.participant().err;
 }
 
-TEST(ParticipantAlignmentProcess, AWrongStartingMountingIsReplacedAndTheTrackedForearmMatchesTheTruth) {
+TEST(ParticipantAlignmentProcess,
+     AWrongStartingMountingIsReplacedAndTheTrackedForearmMatchesTheTruth) {
   const std::string url = isolated_lcm_url();
   const std::string prefix = "PALIGN" + std::to_string(getpid()) + "B_";
   Bus bus(url, prefix);
   const Quat wrong = rot_x(deg_to_rad(30.0));  // a sensor believed turned about the forearm's axis
   char q_sb[128];
-  std::snprintf(q_sb, sizeof q_sb, "%.17g,%.17g,%.17g,%.17g", wrong.w(), wrong.x(), wrong.y(), wrong.z());
+  std::snprintf(q_sb, sizeof q_sb, "%.17g,%.17g,%.17g,%.17g", wrong.w(), wrong.x(), wrong.y(),
+                wrong.z());
   Rig rig(url, prefix, {"--q-sb", q_sb});
 
   // Before: the tracker's forearm (q_NS·q_SB with the wrong q_SB) is 30 deg off the truth.
@@ -237,7 +250,8 @@ TEST(ParticipantAlignmentProcess, AWrongStartingMountingIsReplacedAndTheTrackedF
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // ORIENTATION from after the return
   rig.stop();
   std::lock_guard<std::mutex> l(bus.mutex);
-  EXPECT_TRUE(settled) << "forearm " << angle_deg(bus.truth_q_nb(), Quat::Identity()) << " deg from neutral";
+  EXPECT_TRUE(settled) << "forearm " << angle_deg(bus.truth_q_nb(), Quat::Identity())
+                       << " deg from neutral";
   EXPECT_LT(angle_deg(bus.tracker_q_nb(), bus.truth_q_nb()), 2.0);
   EXPECT_LT(angle_deg(bus.tracker_q_nb(), Quat::Identity()), 2.0);
 }

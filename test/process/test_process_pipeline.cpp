@@ -25,9 +25,9 @@ TEST(PipelineProcess, EverySampleIsTrackedAndSetpointsFollowTheControlLaw) {
   TempDir root("pipeline");
   const std::string prefix = "PIPE" + std::to_string(getpid()) + "_";
   const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", root.path(), "--rate", "1000", "--duration", "4", "--rest", "1.5",
-       "--q-sb", kMount, "--headless", "--frame-every-s", "1", "--lcm-url", isolated_lcm_url(),
-       "--channel-prefix", prefix},
+      {bin("forearm-lab"), "--session-root", root.path(), "--rate", "1000", "--duration", "4",
+       "--rest", "1.5", "--q-sb", kMount, "--headless", "--frame-every-s", "1", "--lcm-url",
+       isolated_lcm_url(), "--channel-prefix", prefix},
       CommandOptions{60.0, {}, {}});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const fs::path dir = only_session_folder(root.path());
@@ -56,7 +56,8 @@ TEST(PipelineProcess, EverySampleIsTrackedAndSetpointsFollowTheControlLaw) {
   // device clock over the whole run (no cumulative drift), whatever single wake-ups cost.
   ASSERT_EQ(int64_t(log.imu.size()), published);
   const double host_span_s = double(log.imu.back().utime - log.imu.front().utime) * 1e-6;
-  const double device_span_s = double(log.imu.back().device_time_us - log.imu.front().device_time_us) * 1e-6;
+  const double device_span_s =
+      double(log.imu.back().device_time_us - log.imu.front().device_time_us) * 1e-6;
   EXPECT_NEAR(device_span_s, (published - 1) / kRate, 1e-9);
   EXPECT_NEAR(host_span_s, device_span_s, 0.02);
 
@@ -82,7 +83,8 @@ TEST(PipelineProcess, EverySampleIsTrackedAndSetpointsFollowTheControlLaw) {
   // The simulated gyro reads the mean rate over each period, so Euler's own error at 1 kHz is
   // about 1e-5°; 0.01° is the stated tolerance (a wrong sign, axis or mount is degrees off).
   // Lost samples are checked above, by sequence number: the device-time step hides them here.
-  std::printf("worst set-point error against the closed form: %.6f deg over %lld set-points\n", worst_deg, (long long)compared);
+  std::printf("worst set-point error against the closed form: %.6f deg over %lld set-points\n",
+              worst_deg, (long long)compared);
   EXPECT_LT(worst_deg, 0.01);
 
   // The headless viz wrote frames.

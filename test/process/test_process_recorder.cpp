@@ -29,25 +29,26 @@ TEST(RecorderProcess, KeepsEveryMessageOfABurstAndStopsCleanly) {
 
   CommandOptions options;
   options.timeout_s = 30;
-  options.actions.push_back({0.2, [&](int pid) {
-    auto lcm = bus::open_lcm(url);
-    imu_sample_t m{};
-    m.device_id = "test";
-    // Until the recorder has written something it may not be subscribed yet.
-    for (int i = 0; i < 100 && !warmed_up; ++i) {
-      lcm->publish(prefix + "WARMUP", &m);
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      std::error_code ec;
-      warmed_up = fs::exists(log_path, ec) && fs::file_size(log_path, ec) > 0;
-    }
-    for (int i = 0; i < kBurst; ++i) {  // as fast as the sender can: no pacing at all
-      m.seq = i;
-      m.gyro_rad_s[0] = 0.001 * i;
-      lcm->publish(prefix + "IMU", &m);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    kill(pid, SIGINT);
-  }});
+  options.actions.push_back(
+      {0.2, [&](int pid) {
+         auto lcm = bus::open_lcm(url);
+         imu_sample_t m{};
+         m.device_id = "test";
+         // Until the recorder has written something it may not be subscribed yet.
+         for (int i = 0; i < 100 && !warmed_up; ++i) {
+           lcm->publish(prefix + "WARMUP", &m);
+           std::this_thread::sleep_for(std::chrono::milliseconds(50));
+           std::error_code ec;
+           warmed_up = fs::exists(log_path, ec) && fs::file_size(log_path, ec) > 0;
+         }
+         for (int i = 0; i < kBurst; ++i) {  // as fast as the sender can: no pacing at all
+           m.seq = i;
+           m.gyro_rad_s[0] = 0.001 * i;
+           lcm->publish(prefix + "IMU", &m);
+         }
+         std::this_thread::sleep_for(std::chrono::milliseconds(500));
+         kill(pid, SIGINT);
+       }});
   const CommandResult r = run_command(
       {bin("forearm-record"), "--lcm-url", url, "--channel", prefix + ".*", log_path}, options);
   ASSERT_TRUE(warmed_up) << r.out << r.err;
@@ -67,9 +68,11 @@ TEST(RecorderProcess, KeepsEveryMessageOfABurstAndStopsCleanly) {
 }
 
 TEST(RecorderProcess, AnUnwritableLogIsAClearError) {
-  const CommandResult r = run_command({bin("forearm-record"), "/nonexistent-dir/x.lcmlog"}, CommandOptions{10.0, {}, {}});
+  const CommandResult r = run_command({bin("forearm-record"), "/nonexistent-dir/x.lcmlog"},
+                                      CommandOptions{10.0, {}, {}});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("cannot write the log '/nonexistent-dir/x.lcmlog'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot write the log '/nonexistent-dir/x.lcmlog'"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

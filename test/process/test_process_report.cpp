@@ -26,8 +26,8 @@ constexpr int64_t kStepUs = 10'000;
 
 // A trial that starts at once and moves from home to `via`, then to the target centre, at
 // `speed_deg_s`: CT and PE follow from the geometry (PE < 1 when via is off the line).
-TacTrialRecord scripted_trial(int run, int trial, const ScheduledTarget& target, const Vec2& via_deg,
-                              double speed_deg_s, const TrialConfig& config) {
+TacTrialRecord scripted_trial(int run, int trial, const ScheduledTarget& target,
+                              const Vec2& via_deg, double speed_deg_s, const TrialConfig& config) {
   const TrialTarget tt = trial_target(target);
   TrialState st = trial_begin(1'000'000);
   Vec2 phi = tt.start_rad;
@@ -108,8 +108,10 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
   std::map<std::string, Expected> expected;  // key participant|device
   for (const Who& p : people) {
     for (const auto& [device, v] : speed) {
-      const std::string dir = (fs::path(root.path()) / p.id / (std::string("cursor-") + device)).string();
-      TacResultsWriter w(dir, TacSessionInfo{p.id + "-" + device, p.id, p.group, device}, cursor, {});
+      const std::string dir =
+          (fs::path(root.path()) / p.id / (std::string("cursor-") + device)).string();
+      TacResultsWriter w(dir, TacSessionInfo{p.id + "-" + device, p.id, p.group, device}, cursor,
+                         {});
       Vec2 home = Vec2::Zero();
       for (size_t i = 0; i < cursor.runs[0].targets.size(); ++i) {
         ScheduledTarget target = cursor.runs[0].targets[i];
@@ -118,7 +120,8 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
         // The start configuration carries the cursor's home into the trial (trial_target).
         ScheduledTarget scripted = target;
         scripted.kind = TargetKind::kStartConfiguration;
-        TacTrialRecord r = scripted_trial(1, int(i) + 1, scripted, via, v * (p.id == "P2" ? 0.8 : 1.0), config);
+        TacTrialRecord r =
+            scripted_trial(1, int(i) + 1, scripted, via, v * (p.id == "P2" ? 0.8 : 1.0), config);
         r.target = cursor.runs[0].targets[i];  // stored as the schedule has it
         ASSERT_EQ(r.outcome, TrialPhase::kSuccess);
         w.append(r);
@@ -135,11 +138,14 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
     TacSchedule s = d.test;
     s.runs.resize(1);
     s.runs[0].targets.resize(3);
-    const std::string dir = (fs::path(root.path()) / "P1" / ("long-term-" + std::to_string(day))).string();
-    TacResultsWriter w(dir, TacSessionInfo{"P1-lt" + std::to_string(day), "P1", "able-bodied", "imu"}, s, {});
+    const std::string dir =
+        (fs::path(root.path()) / "P1" / ("long-term-" + std::to_string(day))).string();
+    TacResultsWriter w(
+        dir, TacSessionInfo{"P1-lt" + std::to_string(day), "P1", "able-bodied", "imu"}, s, {});
     for (size_t i = 0; i < 3; ++i) {
       const ScheduledTarget& t = s.runs[0].targets[i];
-      const Vec2 via = day == 1 ? Vec2(t.start_deg.x() * 0.5 + 15, t.start_deg.y() * 0.5 - 15) : Vec2::Zero();
+      const Vec2 via =
+          day == 1 ? Vec2(t.start_deg.x() * 0.5 + 15, t.start_deg.y() * 0.5 - 15) : Vec2::Zero();
       const TacTrialRecord r = scripted_trial(1, int(i) + 1, t, via, 50.0, trial_config(s, {}));
       ASSERT_EQ(r.outcome, TrialPhase::kSuccess);
       w.append(r);
@@ -157,7 +163,8 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
     TacResultsWriter w(dir, TacSessionInfo{"P1-lt1-training", "P1", "able-bodied", "imu"}, s, {});
     for (size_t i = 0; i < 2; ++i) {
       const ScheduledTarget& t = s.runs[0].targets[i];
-      const TacTrialRecord r = scripted_trial(1, int(i) + 1, t, Vec2(60, -60), 30.0, trial_config(s, {}));
+      const TacTrialRecord r =
+          scripted_trial(1, int(i) + 1, t, Vec2(60, -60), 30.0, trial_config(s, {}));
       w.append(r);
     }
   }
@@ -167,7 +174,8 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
             "sample_to_frame": {"count": 10, "p50_ms": 5.0, "p99_ms": 10.0, "max_ms": 13.0}})";
 
   const std::string out = root.path() + "/report";
-  const CommandResult r = run_command({bin("forearm-report"), root.path(), "--out", out}, CommandOptions{120.0, {}, {}});
+  const CommandResult r = run_command({bin("forearm-report"), root.path(), "--out", out},
+                                      CommandOptions{120.0, {}, {}});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("reading 7 results folder(s)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("1 training folder(s)"), std::string::npos) << r.err;
@@ -187,7 +195,8 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
   // Device rows are per group here (one participant each): the mouse faster than the IMU.
   std::map<std::string, double> device_ct;
   for (const auto& row : read_csv(fs::path(out) / "devices.csv"))
-    if (row.at("task") == "cursor") device_ct[row.at("device") + "|" + row.at("group")] = std::stod(row.at("mean_ct_s"));
+    if (row.at("task") == "cursor")
+      device_ct[row.at("device") + "|" + row.at("group")] = std::stod(row.at("mean_ct_s"));
   ASSERT_EQ(device_ct.size(), 4u);
   EXPECT_NEAR(device_ct["mouse|able-bodied"], expected["P1|mouse"].mean_ct(), 1e-9);
   EXPECT_LT(device_ct["mouse|able-bodied"], device_ct["imu|able-bodied"]);
@@ -209,7 +218,8 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
   std::ifstream in(fs::path(out) / "index.html");
   const std::string page((std::istreambuf_iterator<char>(in)), {});
   int images = 0;
-  for (size_t pos = page.find("<img src='"); pos != std::string::npos; pos = page.find("<img src='", pos + 1)) {
+  for (size_t pos = page.find("<img src='"); pos != std::string::npos;
+       pos = page.find("<img src='", pos + 1)) {
     const size_t start = pos + 10, end = page.find('\'', start);
     const fs::path png = fs::path(out) / page.substr(start, end - start);
     std::ifstream f(png, std::ios::binary);
@@ -224,11 +234,14 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
 
 TEST(ReportProcess, NoResultsIsAClearError) {
   TempDir root("report-empty");
-  const CommandResult r = run_command({bin("forearm-report"), root.path(), "--out", root.path() + "/out"});
+  const CommandResult r =
+      run_command({bin("forearm-report"), root.path(), "--out", root.path() + "/out"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no TAC results"), std::string::npos) << r.err;
-  std::ofstream(fs::path(root.path()) / "trials.jsonl") << "{\"type\": \"trial\"}\n{\"type\": \"trial\"}\n";
-  const CommandResult bad = run_command({bin("forearm-report"), root.path(), "--out", root.path() + "/out"});
+  std::ofstream(fs::path(root.path()) / "trials.jsonl")
+      << "{\"type\": \"trial\"}\n{\"type\": \"trial\"}\n";
+  const CommandResult bad =
+      run_command({bin("forearm-report"), root.path(), "--out", root.path() + "/out"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("trials.jsonl"), std::string::npos) << bad.err;
 }

@@ -41,7 +41,8 @@ class Background {
   }
   ~Background() { join(); }
   int pid() const {
-    for (int i = 0; i < 500 && pid_ == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int i = 0; i < 500 && pid_ == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return pid_;
   }
   const CommandResult& join() {
@@ -58,7 +59,8 @@ class Background {
 // The test's end of the bus: what the tracker publishes, and commands and samples to it.
 class Probe {
  public:
-  Probe(const std::string& url, const std::string& prefix) : channels_{prefix}, lcm_(bus::open_lcm(url)) {
+  Probe(const std::string& url, const std::string& prefix)
+      : channels_{prefix}, lcm_(bus::open_lcm(url)) {
     bus::subscribe(*lcm_, channels_.setpoint(), &Probe::on_setpoint, this);
     bus::subscribe(*lcm_, channels_.tracker_status(), &Probe::on_status, this);
   }
@@ -98,8 +100,12 @@ class Probe {
   std::vector<tracker_status_t> statuses;
 
  private:
-  void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const setpoint_t* m) { setpoints.push_back(*m); }
-  void on_status(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m) { statuses.push_back(*m); }
+  void on_setpoint(const lcm::ReceiveBuffer*, const std::string&, const setpoint_t* m) {
+    setpoints.push_back(*m);
+  }
+  void on_status(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m) {
+    statuses.push_back(*m);
+  }
   bus::Channels channels_;
   std::unique_ptr<lcm::LCM> lcm_;
 };
@@ -116,7 +122,9 @@ long find_from(const std::vector<setpoint_t>& v, size_t from, Pred pred) {
   return -1;
 }
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 TEST(SafetyProcess, KillingAcquireFreezesTheSetpointAndOnlyANewActivationResumesControl) {
   const std::string url = isolated_lcm_url();
@@ -124,16 +132,20 @@ TEST(SafetyProcess, KillingAcquireFreezesTheSetpointAndOnlyANewActivationResumes
   Probe probe(url, prefix);
   Background tracker(tracker_argv(url, prefix), 60.0);
   // The demo motion turns the forearm, so an active set-point moves and a held one is visible.
-  Background acquire({bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix, "--rate", "200",
-                      "--motion", "demo", "--motion-duration", "60", "--rest", "0.3"},
-                     60.0);
-  ASSERT_TRUE(probe.wait_for([&] { return !probe.setpoints.empty(); }, 20.0)) << "no set-point from the tracker";
+  Background acquire(
+      {bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix, "--rate", "200",
+       "--motion", "demo", "--motion-duration", "60", "--rest", "0.3"},
+      60.0);
+  ASSERT_TRUE(probe.wait_for([&] { return !probe.setpoints.empty(); }, 20.0))
+      << "no set-point from the tracker";
   ASSERT_TRUE(probe.activate(10.0)) << "control never became active";
   probe.pump(1.0);  // active, following the motion
 
   ASSERT_EQ(kill(acquire.pid(), SIGKILL), 0);
   const size_t after_kill = probe.setpoints.size();
-  ASSERT_TRUE(probe.wait_for([&] { return find_from(probe.setpoints, after_kill, [](auto& s) { return s.frozen; }) >= 0; }, 5.0))
+  ASSERT_TRUE(probe.wait_for(
+      [&] { return find_from(probe.setpoints, after_kill, [](auto& s) { return s.frozen; }) >= 0; },
+      5.0))
       << "no frozen set-point after the IMU source died";
   const long frozen = find_from(probe.setpoints, 0, [](auto& s) { return s.frozen; });
   ASSERT_GT(frozen, 0);
@@ -154,11 +166,15 @@ TEST(SafetyProcess, KillingAcquireFreezesTheSetpointAndOnlyANewActivationResumes
   std::printf("frozen %.1f ms after the last sample's publication (limit 50 ms)\n", waited_s * 1e3);
 
   // The status says why.
-  ASSERT_TRUE(probe.wait_for([&] {
-    return !probe.statuses.empty() && probe.statuses.back().state == tracker_status_t::STATE_FROZEN;
-  }, 3.0));
+  ASSERT_TRUE(probe.wait_for(
+      [&] {
+        return !probe.statuses.empty() &&
+               probe.statuses.back().state == tracker_status_t::STATE_FROZEN;
+      },
+      3.0));
   EXPECT_FALSE(probe.statuses.back().control_active);
-  EXPECT_TRUE(has(probe.statuses.back().reason, "no IMU sample for")) << probe.statuses.back().reason;
+  EXPECT_TRUE(has(probe.statuses.back().reason, "no IMU sample for"))
+      << probe.statuses.back().reason;
   EXPECT_TRUE(has(probe.statuses.back().reason, "limit 50 ms")) << probe.statuses.back().reason;
   // Frozen stays frozen and inactive while nothing comes.
   probe.pump(0.5);
@@ -169,25 +185,28 @@ TEST(SafetyProcess, KillingAcquireFreezesTheSetpointAndOnlyANewActivationResumes
 
   // Samples come back (a new acquire, its device clock from zero): tracking, not control.
   const size_t before_resume = probe.setpoints.size();
-  Background again({bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix, "--rate", "200",
-                    "--motion", "demo", "--motion-duration", "60", "--rest", "0.3", "--duration", "4"},
-                   60.0);
+  Background again(
+      {bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix, "--rate", "200",
+       "--motion", "demo", "--motion-duration", "60", "--rest", "0.3", "--duration", "4"},
+      60.0);
   ASSERT_TRUE(probe.wait_for([&] { return probe.setpoints.size() > before_resume + 200; }, 10.0))
       << "the tracker did not follow the new source";
-  const size_t resumed = size_t(find_from(probe.setpoints, before_resume, [](auto& s) { return !s.frozen; }));
+  const size_t resumed =
+      size_t(find_from(probe.setpoints, before_resume, [](auto& s) { return !s.frozen; }));
   // (A stall of the new source beyond 50 ms on a loaded machine freezes again, rightly; so the
   // stream is checked for being mostly live, not for never freezing.)
   size_t refrozen = 0;
   for (size_t k = resumed; k < probe.setpoints.size(); ++k) {
     EXPECT_FALSE(probe.setpoints[k].active) << "control came back without an activation";
     refrozen += probe.setpoints[k].frozen;
-    EXPECT_EQ(probe.setpoints[k].phi_rad[0], held.phi_rad[0]) << "the set-point moved while control was off";
+    EXPECT_EQ(probe.setpoints[k].phi_rad[0], held.phi_rad[0])
+        << "the set-point moved while control was off";
     EXPECT_EQ(probe.setpoints[k].phi_rad[1], held.phi_rad[1]);
   }
-  EXPECT_LT(double(refrozen), 0.1 * double(probe.setpoints.size() - resumed)) << "the tracker did not resume tracking";
-  ASSERT_TRUE(probe.wait_for([&] {
-    return probe.statuses.back().state == tracker_status_t::STATE_TRACKING;
-  }, 3.0));
+  EXPECT_LT(double(refrozen), 0.1 * double(probe.setpoints.size() - resumed))
+      << "the tracker did not resume tracking";
+  ASSERT_TRUE(probe.wait_for(
+      [&] { return probe.statuses.back().state == tracker_status_t::STATE_TRACKING; }, 3.0));
   EXPECT_FALSE(probe.statuses.back().control_active);
   // A new activation does resume it.
   EXPECT_TRUE(probe.activate(5.0));
@@ -213,7 +232,9 @@ class Source {
     m.gyro_rad_s[0] = 0.4;
     m.gyro_rad_s[2] = 0.3;
     m.accel_m_s2[2] = 9.80665;
-    m.utime = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    m.utime = std::chrono::duration_cast<std::chrono::microseconds>(
+                  std::chrono::system_clock::now().time_since_epoch())
+                  .count();
     return m;
   }
   // Publishes for `seconds` at 200 Hz, handling what comes back in between.
@@ -286,7 +307,8 @@ TEST(SafetyProcess, ANonFiniteSampleOrAClockJumpHoldsTheSetpointAndTurnsControlO
   bool named = false;
   for (const auto& s : probe.statuses) {
     if (s.utime < held.utime) continue;
-    named = named || (has(s.reason, "non-finite") && has(s.reason, "seq " + std::to_string(bad.seq)));
+    named =
+        named || (has(s.reason, "non-finite") && has(s.reason, "seq " + std::to_string(bad.seq)));
   }
   EXPECT_TRUE(named) << "last reason: " << probe.statuses.back().reason;
   EXPECT_FALSE(probe.statuses.back().control_active);
@@ -309,7 +331,8 @@ TEST(SafetyProcess, ANonFiniteSampleOrAClockJumpHoldsTheSetpointAndTurnsControlO
   }
   bool jump_named = false;
   for (const auto& s : probe.statuses)
-    if (s.utime >= probe.setpoints[size_t(at_jump)].utime) jump_named = jump_named || has(s.reason, "device time jumped");
+    if (s.utime >= probe.setpoints[size_t(at_jump)].utime)
+      jump_named = jump_named || has(s.reason, "device time jumped");
   EXPECT_TRUE(jump_named) << "last reason: " << probe.statuses.back().reason;
 
   // The tracker kept running through all of it and stops cleanly.

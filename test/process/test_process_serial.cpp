@@ -94,11 +94,13 @@ TEST(SerialProcess, FramesOverAPtyWithDamageAndAnUnplugBecomeExactSamples) {
   std::thread writer([&] {
     try {
       const Bytes info = serial::encode_frame(serial::info_payload(board_config()));
-      if (!board->wait_for_info_request(10.0)) throw std::runtime_error("no info request from the host");
+      if (!board->wait_for_info_request(10.0))
+        throw std::runtime_error("no info request from the host");
       board->write(info);
       std::vector<Bytes> frames;
       for (int k = 0; k < kPhase1; ++k) {
-        const hid::RawSample s = counts(1, k, uint16_t(65400 + k), uint32_t(4294900000u + 1000u * uint32_t(k)));
+        const hid::RawSample s =
+            counts(1, k, uint16_t(65400 + k), uint32_t(4294900000u + 1000u * uint32_t(k)));
         Bytes f = serial::encode_frame(serial::sample_payload(s));
         if (k == kCut) {
           f.resize(f.size() / 2);  // the rest never comes; the next frame's delimiter ends it
@@ -119,7 +121,8 @@ TEST(SerialProcess, FramesOverAPtyWithDamageAndAnUnplugBecomeExactSamples) {
       ::unlink(link.c_str());
       std::this_thread::sleep_for(std::chrono::milliseconds(400));
       board = std::make_unique<PtyBoard>(link);  // plugged in again: a new pty, rebooted board
-      if (!board->wait_for_info_request(10.0)) throw std::runtime_error("no info request after the replug");
+      if (!board->wait_for_info_request(10.0))
+        throw std::runtime_error("no info request after the replug");
       board->write(info);
       frames.clear();
       for (int k = 0; k < kPhase2; ++k) {
@@ -136,15 +139,17 @@ TEST(SerialProcess, FramesOverAPtyWithDamageAndAnUnplugBecomeExactSamples) {
     ::kill(acquire_pid, SIGINT);
   });
   CommandOptions opts{30.0, {}, {{0.0, [&](int pid) { acquire_pid = pid; }}}};
-  const CommandResult r = run_command({bin("forearm-acquire"), "--source", "serial", "--port", link,
-                                       "--reconnect-initial", "0.05", "--reconnect-max", "0.2", "--lcm-url", url,
-                                       "--channel-prefix", prefix},
-                                      opts);
+  const CommandResult r = run_command(
+      {bin("forearm-acquire"), "--source", "serial", "--port", link, "--reconnect-initial", "0.05",
+       "--reconnect-max", "0.2", "--lcm-url", url, "--channel-prefix", prefix},
+      opts);
   writer.join();
   listener.finish();
   ASSERT_TRUE(board_error.empty()) << board_error << "\n" << r.err;
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("published " + std::to_string(expected.size()) + " IMU samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("published " + std::to_string(expected.size()) + " IMU samples"),
+            std::string::npos)
+      << r.out;
 
   ASSERT_EQ(listener.imu.size(), expected.size());
   const double gyro_lsb = 1000.0 / 32768.0 * kPiValue / 180.0, accel_lsb = 8.0 * 9.80665 / 2048.0;
@@ -186,7 +191,9 @@ TEST(SerialProcess, FramesOverAPtyWithDamageAndAnUnplugBecomeExactSamples) {
     EXPECT_EQ(s.source, "serial");
     if (s.state == acquire_status_t::STATE_DEVICE_LOST) {
       if (!lost) {
-        EXPECT_EQ(s.message.rfind("disconnected: retrying in 0.05 s; " + link + " went away", 0), 0u) << s.message;
+        EXPECT_EQ(s.message.rfind("disconnected: retrying in 0.05 s; " + link + " went away", 0),
+                  0u)
+            << s.message;
       }
       lost = true;
     }
@@ -206,7 +213,8 @@ TEST(SerialProcess, FramesOverAPtyWithDamageAndAnUnplugBecomeExactSamples) {
     if (s.state == acquire_status_t::STATE_STREAMING) streaming = &s;
   }
   ASSERT_NE(streaming, nullptr);
-  EXPECT_NE(streaming->message.find("3 corrupt frames dropped"), std::string::npos) << streaming->message;
+  EXPECT_NE(streaming->message.find("3 corrupt frames dropped"), std::string::npos)
+      << streaming->message;
   EXPECT_NE(streaming->message.find("reconnected 1 time"), std::string::npos) << streaming->message;
 }
 
@@ -223,7 +231,8 @@ TEST(SerialProcess, CsvLinesBecomeSiSamplesWithLostLinesFlagged) {
   PtyBoard board(link);
   std::thread writer([&] {
     try {
-      if (!listener.wait_for_status(10.0)) throw std::runtime_error("forearm-acquire did not start");
+      if (!listener.wait_for_status(10.0))
+        throw std::runtime_error("forearm-acquire did not start");
       board.write("t_us,gx,gy,gz,ax,ay,az\r\n");  // what a sketch prints in setup()
       const auto start = Clock::now();
       for (int k = 0; k < kLines; ++k) {
@@ -234,7 +243,8 @@ TEST(SerialProcess, CsvLinesBecomeSiSamplesWithLostLinesFlagged) {
           continue;
         }
         char line[160];
-        std::snprintf(line, sizeof line, "%d,%.3f,%d,3.25,%.4f,-1,0.5\r\n", 7000000 + 2000 * k, 0.5 * k, -k, 0.001 * k);
+        std::snprintf(line, sizeof line, "%d,%.3f,%d,3.25,%.4f,-1,0.5\r\n", 7000000 + 2000 * k,
+                      0.5 * k, -k, 0.001 * k);
         board.write(line);
         expected.push_back(k);
       }
@@ -246,10 +256,10 @@ TEST(SerialProcess, CsvLinesBecomeSiSamplesWithLostLinesFlagged) {
     ::kill(acquire_pid, SIGINT);
   });
   CommandOptions opts{30.0, {}, {{0.0, [&](int pid) { acquire_pid = pid; }}}};
-  const CommandResult r =
-      run_command({bin("forearm-acquire"), "--source", "serial", "--port", link, "--serial-format", "csv",
-                   "--csv-units", "deg/s,g", "--csv-rate", "500", "--lcm-url", url, "--channel-prefix", prefix},
-                  opts);
+  const CommandResult r = run_command(
+      {bin("forearm-acquire"), "--source", "serial", "--port", link, "--serial-format", "csv",
+       "--csv-units", "deg/s,g", "--csv-rate", "500", "--lcm-url", url, "--channel-prefix", prefix},
+      opts);
   writer.join();
   listener.finish();
   ASSERT_TRUE(board_error.empty()) << board_error << "\n" << r.err;
@@ -269,7 +279,8 @@ TEST(SerialProcess, CsvLinesBecomeSiSamplesWithLostLinesFlagged) {
     EXPECT_NEAR(m.accel_m_s2[0], 0.001 * k * g, 1e-12);
     EXPECT_NEAR(m.accel_m_s2[1], -g, 1e-12);
     EXPECT_NEAR(m.accel_m_s2[2], 0.5 * g, 1e-12);
-    EXPECT_EQ((m.flags & imu_sample_t::FLAG_GAP_BEFORE) != 0, k == kGarbled + 1 || k == kMissing + 1);
+    EXPECT_EQ((m.flags & imu_sample_t::FLAG_GAP_BEFORE) != 0,
+              k == kGarbled + 1 || k == kMissing + 1);
     EXPECT_EQ(m.flags & imu_sample_t::FLAG_TEMPERATURE_VALID, 0);
   }
   ASSERT_FALSE(listener.status.empty());
@@ -280,48 +291,57 @@ TEST(SerialProcess, CsvLinesBecomeSiSamplesWithLostLinesFlagged) {
     if (s.state == acquire_status_t::STATE_STREAMING) streaming = &s;
   }
   ASSERT_NE(streaming, nullptr);
-  EXPECT_NE(streaming->message.find("1 unreadable line skipped (last: '7120000,1.5,-2,3"), std::string::npos)
+  EXPECT_NE(streaming->message.find("1 unreadable line skipped (last: '7120000,1.5,-2,3"),
+            std::string::npos)
       << streaming->message;
-  EXPECT_NE(streaming->message.find("2 samples missing in 2 gaps"), std::string::npos) << streaming->message;
+  EXPECT_NE(streaming->message.find("2 samples missing in 2 gaps"), std::string::npos)
+      << streaming->message;
 }
 
-void expect_one_line_error(const std::vector<std::string>& args, const std::vector<std::string>& texts) {
+void expect_one_line_error(const std::vector<std::string>& args,
+                           const std::vector<std::string>& texts) {
   std::vector<std::string> argv = {bin("forearm-acquire")};
   argv.insert(argv.end(), args.begin(), args.end());
   const CommandResult r = run_command(argv, CommandOptions{20.0, {}, {}});
   EXPECT_NE(r.exit_code, 0) << r.out;
-  for (const std::string& t : texts) EXPECT_NE(r.err.find(t), std::string::npos) << t << " in " << r.err;
+  for (const std::string& t : texts)
+    EXPECT_NE(r.err.find(t), std::string::npos) << t << " in " << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(SerialProcess, BadPortIsOneLineNamingThePortAndWhatToCheck) {
-  expect_one_line_error({"--source", "serial", "--port", "/dev/ttyNOSUCH9"},
-                        {"forearm-acquire: error: cannot open serial port /dev/ttyNOSUCH9: No such file or directory",
-                         "plugged in", "dialout"});
+  expect_one_line_error(
+      {"--source", "serial", "--port", "/dev/ttyNOSUCH9"},
+      {"forearm-acquire: error: cannot open serial port /dev/ttyNOSUCH9: No such file or directory",
+       "plugged in", "dialout"});
   TempDir dir("serial-bad");
   const std::string plain = dir.path() + "/not-a-tty";
   std::fclose(std::fopen(plain.c_str(), "w"));
   expect_one_line_error({"--source", "serial", "--port", plain},
                         {"cannot open serial port " + plain + ": not a serial port", "dialout"});
-  expect_one_line_error({"--source", "serial"}, {"--source serial needs --port, e.g. --port /dev/ttyACM0"});
+  expect_one_line_error({"--source", "serial"},
+                        {"--source serial needs --port, e.g. --port /dev/ttyACM0"});
   expect_one_line_error({"--source", "serial", "--port", "/dev/ttyACM0", "--baud", "12345"},
                         {"--baud 12345 is not a standard rate"});
   expect_one_line_error({"--source", "serial", "--port", plain, "--serial-format", "csv"},
                         {"--serial-format csv needs the columns' units: --csv-units deg/s,g"});
-  expect_one_line_error({"--source", "serial", "--port", plain, "--serial-format", "csv", "--csv-units", "deg/s,furlong"},
+  expect_one_line_error({"--source", "serial", "--port", plain, "--serial-format", "csv",
+                         "--csv-units", "deg/s,furlong"},
                         {"--csv-units: unit 'furlong' is not an acceleration"});
   expect_one_line_error({"--port", "/dev/ttyACM0"}, {"--port is for --source serial"});
   // A terminal that never answers with the device info: a board that is not a forearm board.
   PtyBoard silent(dir.path() + "/ttySILENT");
-  expect_one_line_error({"--source", "serial", "--port", dir.path() + "/ttySILENT"},
-                        {"no device-info frame from " + dir.path() + "/ttySILENT within 2 s", "--serial-format csv"});
+  expect_one_line_error(
+      {"--source", "serial", "--port", dir.path() + "/ttySILENT"},
+      {"no device-info frame from " + dir.path() + "/ttySILENT within 2 s", "--serial-format csv"});
 }
 
 TEST(SerialProcess, HelpShowsTheSerialOptionsWithAnExample) {
-  const CommandResult r = run_command({bin("forearm-acquire"), "--help"}, CommandOptions{20.0, {}, {}});
+  const CommandResult r =
+      run_command({bin("forearm-acquire"), "--help"}, CommandOptions{20.0, {}, {}});
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* s : {"--port", "--baud", "--serial-format", "--csv-units", "--csv-profile", "--csv-rate",
-                        "forearm-acquire --source serial --port /dev/ttyACM0"}) {
+  for (const char* s : {"--port", "--baud", "--serial-format", "--csv-units", "--csv-profile",
+                        "--csv-rate", "forearm-acquire --source serial --port /dev/ttyACM0"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
   }
 }

@@ -22,12 +22,29 @@ namespace {
 TacSessionData run_simulated(const std::string& device, int trials, const std::string& tag) {
   TempDir root("simpart-" + tag);
   const std::string prefix = "SIMP" + std::to_string(getpid()) + tag + "_";
-  const CommandResult r = run_command(
-      {bin("forearm-lab"), "--session-root", root.path(), "--task", "cursor", "--device", device,
-       "--simulated-participant", "--participant-seed", "3", "--runs", "1", "--trials-per-run",
-       std::to_string(trials), "--autostart", "--headless", "--frame-every-s", "2", "--lcm-url",
-       isolated_lcm_url(), "--channel-prefix", prefix},
-      CommandOptions{120.0, {}, {}});
+  const CommandResult r = run_command({bin("forearm-lab"),
+                                       "--session-root",
+                                       root.path(),
+                                       "--task",
+                                       "cursor",
+                                       "--device",
+                                       device,
+                                       "--simulated-participant",
+                                       "--participant-seed",
+                                       "3",
+                                       "--runs",
+                                       "1",
+                                       "--trials-per-run",
+                                       std::to_string(trials),
+                                       "--autostart",
+                                       "--headless",
+                                       "--frame-every-s",
+                                       "2",
+                                       "--lcm-url",
+                                       isolated_lcm_url(),
+                                       "--channel-prefix",
+                                       prefix},
+                                      CommandOptions{120.0, {}, {}});
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("the task is done"), std::string::npos) << r.out;
   std::vector<fs::path> found;
@@ -39,14 +56,19 @@ TacSessionData run_simulated(const std::string& device, int trials, const std::s
   }
   // The person's sEMG and the IMU (the lab's simulator, or the person's forearm) are simulated,
   // and every sample says so.
-  const SessionLog log = read_session_log((found[0].parent_path() / "session.lcmlog").string(), bus::Channels{prefix});
+  const SessionLog log =
+      read_session_log((found[0].parent_path() / "session.lcmlog").string(), bus::Channels{prefix});
   EXPECT_FALSE(log.imu.empty());
   if (device == "emg4") EXPECT_FALSE(log.emg.empty());
-  EXPECT_EQ(std::count_if(log.imu.begin(), log.imu.end(),
-                          [](const imu_sample_t& m) { return !(m.flags & imu_sample_t::FLAG_SIMULATED); }), 0)
+  EXPECT_EQ(std::count_if(
+                log.imu.begin(), log.imu.end(),
+                [](const imu_sample_t& m) { return !(m.flags & imu_sample_t::FLAG_SIMULATED); }),
+            0)
       << device;
-  EXPECT_EQ(std::count_if(log.emg.begin(), log.emg.end(),
-                          [](const emg_sample_t& m) { return !(m.flags & emg_sample_t::FLAG_SIMULATED); }), 0)
+  EXPECT_EQ(std::count_if(
+                log.emg.begin(), log.emg.end(),
+                [](const emg_sample_t& m) { return !(m.flags & emg_sample_t::FLAG_SIMULATED); }),
+            0)
       << device;
   return read_tac_session(found[0].string());
 }

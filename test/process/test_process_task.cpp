@@ -32,9 +32,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kStepDeg = 0.5;          // scripted speed: 0.5° per 10-ms set-point (50°/s)
-constexpr double kOvershootDeg = 3.0;     // trial 2 goes this far past the far edge, then back
-constexpr double kFirstMovementDeg = 1.0; // forearm-task's default threshold
+constexpr double kStepDeg = 0.5;           // scripted speed: 0.5° per 10-ms set-point (50°/s)
+constexpr double kOvershootDeg = 3.0;      // trial 2 goes this far past the far edge, then back
+constexpr double kFirstMovementDeg = 1.0;  // forearm-task's default threshold
 
 // What the script did in one trial, in its own terms.
 struct ScriptedTrial {
@@ -69,7 +69,8 @@ ScriptMetrics script_metrics(const ScriptedTrial& t) {
   double travelled = 0;
   for (int64_t k = m.s0 + 1; k < m.s1; ++k) travelled += (t.phi_deg[k] - t.phi_deg[k - 1]).norm();
   travelled += (t.phi_deg[size_t(m.s1 - 1)] - t.target_deg).norm() - t.radius_deg;
-  const double shortest = std::max(0.0, (t.phi_deg[size_t(m.s0)] - t.target_deg).norm() - t.radius_deg);
+  const double shortest =
+      std::max(0.0, (t.phi_deg[size_t(m.s0)] - t.target_deg).norm() - t.radius_deg);
   m.path_efficiency = shortest / travelled;
   return m;
 }
@@ -91,8 +92,7 @@ class ScriptedTracker {
     const auto start = std::chrono::steady_clock::now();
     auto next = start;
     while (std::chrono::steady_clock::now() - start < std::chrono::duration<double>(limit_s)) {
-      while (lcm_->handleTimeout(0) > 0) {
-      }
+      while (lcm_->handleTimeout(0) > 0) {}
       if (done_ && ++after_done_ > 20) return;
       step();
       next += std::chrono::milliseconds(10);
@@ -217,7 +217,8 @@ struct Outcome {
   int deactivations = 0, set_setpoints = 0;
 };
 
-Outcome run_session(const TacSchedule& schedule, std::vector<bool> overshoot, const std::string& tag) {
+Outcome run_session(const TacSchedule& schedule, std::vector<bool> overshoot,
+                    const std::string& tag) {
   TempDir dir(tag);
   const std::string schedule_path = dir.path() + "/schedule.json";
   save_schedule(schedule, schedule_path);
@@ -231,17 +232,17 @@ Outcome run_session(const TacSchedule& schedule, std::vector<bool> overshoot, co
   std::thread viz([&] {
     CommandOptions opt{60.0, {}, {}};
     opt.actions.push_back({0.0, [&](int pid) { viz_pid = pid; }});
-    o.viz = run_command({bin("forearm-viz"), "--headless", "--frames-dir", dir.path() + "/frames",
-                         "--frame-every-s", "0.5", "--fps", "30", "--lcm-url", url,
-                         "--channel-prefix", prefix},
-                        opt);
+    o.viz = run_command(
+        {bin("forearm-viz"), "--headless", "--frames-dir", dir.path() + "/frames",
+         "--frame-every-s", "0.5", "--fps", "30", "--lcm-url", url, "--channel-prefix", prefix},
+        opt);
   });
   std::thread task([&] {
-    o.task = run_command({bin("forearm-task"), "--schedule", schedule_path, "--device", "imu",
-                          "--participant", "P99", "--group", "able-bodied", "--results", results,
-                          "--autostart", "--interval-s", "0.3", "--lcm-url", url, "--channel-prefix",
-                          prefix},
-                         CommandOptions{60.0, {}, {}});
+    o.task = run_command(
+        {bin("forearm-task"), "--schedule", schedule_path, "--device", "imu", "--participant",
+         "P99", "--group", "able-bodied", "--results", results, "--autostart", "--interval-s",
+         "0.3", "--lcm-url", url, "--channel-prefix", prefix},
+        CommandOptions{60.0, {}, {}});
   });
   script.run(50.0);
   task.join();
@@ -280,7 +281,8 @@ void expect_matches_script(const Outcome& o, size_t n) {
   // Recomputing every metric from the raw trajectories gives the same numbers.
   const std::vector<TacTrialRecord> again = recompute_tac_session(o.session);
   ASSERT_EQ(again.size(), n);
-  for (size_t i = 0; i < n; ++i) EXPECT_TRUE(compare_trial_records(again[i], o.session.trials[i]).empty());
+  for (size_t i = 0; i < n; ++i)
+    EXPECT_TRUE(compare_trial_records(again[i], o.session.trials[i]).empty());
   // The viz drew the session as it went.
   EXPECT_NE(o.viz.out.find("wrote"), std::string::npos) << o.viz.out << o.viz.err;
 }
@@ -331,8 +333,9 @@ namespace {
 TEST(TaskProcess, WritesTheScheduleItWouldRunAndTheLongTermLists) {
   TempDir dir("task-schedule");
   const std::string path = dir.path() + "/day2.json";
-  const CommandResult r = run_command({bin("forearm-task"), "--long-term-day", "2", "--long-term-list",
-                                       "training", "--seed", "5", "--write-schedule", path});
+  const CommandResult r =
+      run_command({bin("forearm-task"), "--long-term-day", "2", "--long-term-list", "training",
+                   "--seed", "5", "--write-schedule", path});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const TacSchedule written = load_schedule(path);
   EXPECT_EQ(schedule_id(written), schedule_id(long_term_day(5, 2).training));
@@ -353,12 +356,13 @@ TEST(TaskProcess, WritesTheScheduleItWouldRunAndTheLongTermLists) {
 
 TEST(TaskProcess, BadInputIsOneClearLine) {
   TempDir dir("task-bad");
-  const CommandResult missing = run_command({bin("forearm-task"), "--schedule", dir.path() + "/none.json",
-                                             "--results", dir.path() + "/r"});
+  const CommandResult missing =
+      run_command({bin("forearm-task"), "--schedule", dir.path() + "/none.json", "--results",
+                   dir.path() + "/r"});
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.err.find("none.json"), std::string::npos) << missing.err;
-  const CommandResult odd = run_command({bin("forearm-task"), "--task", "cursor", "--trials-per-run", "3",
-                                         "--results", dir.path() + "/r2"});
+  const CommandResult odd = run_command({bin("forearm-task"), "--task", "cursor",
+                                         "--trials-per-run", "3", "--results", dir.path() + "/r2"});
   EXPECT_NE(odd.exit_code, 0);
   EXPECT_NE(odd.err.find("trials_per_run"), std::string::npos) << odd.err;
   const CommandResult device = run_command({bin("forearm-task"), "--device", "joystick"});

@@ -25,12 +25,14 @@ TEST(ProcessReplay, CsvInOrientationBiasAndSetpointsOut) {
     std::FILE* f = std::fopen(in.c_str(), "w");
     std::fprintf(f, "t,ax,ay,az,gx,gy,gz\n");
     for (const ImuSample& s : rec.samples) {
-      std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.device_time_us * 1e-6, s.accel_m_s2.x(),
-                   s.accel_m_s2.y(), s.accel_m_s2.z(), s.gyro_rad_s.x(), s.gyro_rad_s.y(), s.gyro_rad_s.z());
+      std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.device_time_us * 1e-6,
+                   s.accel_m_s2.x(), s.accel_m_s2.y(), s.accel_m_s2.z(), s.gyro_rad_s.x(),
+                   s.gyro_rad_s.y(), s.gyro_rad_s.z());
     }
     std::fclose(f);
   }
-  const auto r = run_command({bin("forearm-track"), "--filter", "mahony", "--replay", in, "--out", out});
+  const auto r =
+      run_command({bin("forearm-track"), "--filter", "mahony", "--replay", in, "--out", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("replayed 6001 samples"), std::string::npos) << r.out;
   std::ifstream f(out);
@@ -43,8 +45,8 @@ TEST(ProcessReplay, CsvInOrientationBiasAndSetpointsOut) {
   while (std::getline(f, line)) {
     double t, w, x, y, z, bx, by, bz, p1, p2;
     int still, active;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d,%lf,%lf,%d", &t, &w, &x, &y, &z, &bx, &by,
-                          &bz, &still, &p1, &p2, &active),
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d,%lf,%lf,%d", &t, &w, &x,
+                          &y, &z, &bx, &by, &bz, &still, &p1, &p2, &active),
               12)
         << line;
     q.emplace_back(w, x, y, z);
@@ -67,7 +69,8 @@ TEST(ProcessReplay, OutIsRequiredAndUnknownFiltersAreRefused) {
   auto r = run_command({bin("forearm-track"), "--replay", in});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
-  r = run_command({bin("forearm-track"), "--filter", "kalman", "--replay", in, "--out", dir.path() + "/o.csv"});
+  r = run_command(
+      {bin("forearm-track"), "--filter", "kalman", "--replay", in, "--out", dir.path() + "/o.csv"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("kalman"), std::string::npos) << r.err;
 }

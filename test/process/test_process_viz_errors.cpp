@@ -78,8 +78,8 @@ TEST(VizProcess, UnknownOptionFails) {
 TEST(VizProcess, MalformedTargetDegFailsNamingTheOption) {
   for (const char* bad : {"abc", "30,20", "30,20,6,1", "30,,6", "30;20;6", "100,0,5", "0,0,-1",
                           "0,0,0", "nan,0,5", "1e999,0,5"}) {
-    const CommandResult r = run({"--headless", "--lcm-url", "memq://", "--duration-s", "0.2",
-                                 "--target-deg", bad});
+    const CommandResult r =
+        run({"--headless", "--lcm-url", "memq://", "--duration-s", "0.2", "--target-deg", bad});
     ASSERT_FALSE(r.timed_out) << bad;
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_NE(r.err.find("--target-deg"), std::string::npos) << bad << ": " << r.err;
@@ -136,8 +136,9 @@ void expect_valid_png(const fs::path& path, int width, int height) {
 TEST(VizProcess, HeadlessRunWritesPngFramesAndExitsZero) {
   const TempDir tmp("viz-headless");
   const std::string dir = tmp.path();
-  const CommandResult r = run({"--headless", "--lcm-url", "memq://", "--duration-s", "1",
-                               "--frames-dir", dir + "/frames", "--width", "320", "--height", "240"});
+  const CommandResult r =
+      run({"--headless", "--lcm-url", "memq://", "--duration-s", "1", "--frames-dir",
+           dir + "/frames", "--width", "320", "--height", "240"});
   ASSERT_FALSE(r.timed_out);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
@@ -153,9 +154,8 @@ TEST(VizProcess, SigtermEndsAHeadlessRunCleanly) {
   const std::string dir = tmp.path();
   CommandOptions opt = without_display();
   opt.actions.push_back({0.7, [](int pid) { kill(pid, SIGTERM); }});
-  const CommandResult r = run({"--headless", "--lcm-url", "memq://", "--frames-dir", dir,
-                               "--frame-every-s", "0.2"},
-                              opt);
+  const CommandResult r = run(
+      {"--headless", "--lcm-url", "memq://", "--frames-dir", dir, "--frame-every-s", "0.2"}, opt);
   ASSERT_FALSE(r.timed_out);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("wrote"), std::string::npos) << r.out;

@@ -40,8 +40,8 @@ TEST(VizProsthesisProcess, HeadlessRunWritesHandAndPanelFrames) {
   forearm::test::TempDir dir("viz_prosthesis");
   const CommandResult r =
       run({"--headless", "--scene", "prosthesis", "--operator-panel", "--participant", "P01",
-           "--frames-dir", dir.path(), "--frame-every-s", "0.5", "--duration-s", "1.2",
-           "--lcm-url", "memq://"});
+           "--frames-dir", dir.path(), "--frame-every-s", "0.5", "--duration-s", "1.2", "--lcm-url",
+           "memq://"});
   ASSERT_FALSE(r.timed_out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("operator panel"), std::string::npos) << r.out;
@@ -62,9 +62,8 @@ TEST(VizProsthesisProcess, HeadlessRunWritesHandAndPanelFrames) {
   const PngImage panel = forearm::test::read_png(dir.path() + "/panel_000000.png");
   EXPECT_EQ(panel.width, 560);
   const std::size_t corner = std::size_t(panel.height - 1) * panel.width * 4;  // bottom-left
-  EXPECT_GT(pixels_unlike(panel, panel.rgba[corner], panel.rgba[corner + 1],
-                          panel.rgba[corner + 2]),
-            300)
+  EXPECT_GT(
+      pixels_unlike(panel, panel.rgba[corner], panel.rgba[corner + 1], panel.rgba[corner + 2]), 300)
       << "the panel shows text and buttons";
 }
 

@@ -59,12 +59,13 @@ struct Files {
 };
 
 void write_csv_row(std::FILE* f, double t, const double* si) {
-  std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, si[3], si[4], si[5], si[0], si[1], si[2]);
+  std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, si[3], si[4], si[5], si[0],
+               si[1], si[2]);
 }
 
 Files make_files(const std::string& dir) {
-  Files out{dir + "/lab.xdf", dir + "/arm.csv", dir + "/ref.csv", dir + "/markers.xdf", dir + "/garbage.xdf",
-            dir + "/cut.xdf"};
+  Files out{dir + "/lab.xdf",     dir + "/arm.csv",     dir + "/ref.csv",
+            dir + "/markers.xdf", dir + "/garbage.xdf", dir + "/cut.xdf"};
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n01(0.0, 1.0);
   XdfStreamSpec arm;
@@ -73,13 +74,15 @@ Files make_files(const std::string& dir) {
   arm.type = "IMU";
   arm.source_id = "arm-0042";
   arm.format = "float32";
-  arm.labels_units = {{"gx", "deg/s"}, {"gy", "deg/s"}, {"gz", "deg/s"}, {"ax", "g"}, {"ay", "g"}, {"az", "g"}};
+  arm.labels_units = {{"gx", "deg/s"}, {"gy", "deg/s"}, {"gz", "deg/s"},
+                      {"ax", "g"},     {"ay", "g"},     {"az", "g"}};
   XdfStreamSpec ref = arm;
   ref.id = 2;
   ref.name = "RefIMU";
   ref.source_id = "ref-7";
   ref.format = "double64";
-  ref.labels_units = {{"gx", "rad/s"}, {"gy", "rad/s"}, {"gz", "rad/s"}, {"ax", "m/s^2"}, {"ay", "m/s^2"}, {"az", "m/s^2"}};
+  ref.labels_units = {{"gx", "rad/s"}, {"gy", "rad/s"}, {"gz", "rad/s"},
+                      {"ax", "m/s^2"}, {"ay", "m/s^2"}, {"az", "m/s^2"}};
   XdfStreamSpec emg;
   emg.id = 3;
   emg.name = "EMG";
@@ -116,7 +119,7 @@ Files make_files(const std::string& dir) {
       const double raw_t = k == 0 ? t.back() : arm_last + 1.0 / 100.0;
       arm_last = raw_t;
       double row[6];
-      for (int a = 0; a < 3; ++a) row[a] = 0.2 + 0.3 * n01(rng);                       // deg/s
+      for (int a = 0; a < 3; ++a) row[a] = 0.2 + 0.3 * n01(rng);                         // deg/s
       for (int a = 0; a < 3; ++a) row[3 + a] = (a == 2 ? 1.0 : 0.0) + 0.002 * n01(rng);  // g
       double si[6];
       for (int a = 0; a < 6; ++a) {
@@ -133,8 +136,9 @@ Files make_files(const std::string& dir) {
         const double raw_t = 5000.002 + i * 0.01 + 1e-4 * n01(rng);
         tr.push_back(raw_t);
         const double phase = i * 0.01;
-        const double si[6] = {0.8 * std::sin(phase), 0.5 * std::cos(0.7 * phase), 0.3, 0.1 * n01(rng),
-                              0.1 * n01(rng), 9.81 + 0.1 * n01(rng)};
+        const double si[6] = {
+            0.8 * std::sin(phase), 0.5 * std::cos(0.7 * phase), 0.3, 0.1 * n01(rng),
+            0.1 * n01(rng),        9.81 + 0.1 * n01(rng)};
         vr.insert(vr.end(), si, si + 6);
         write_csv_row(ref_csv, raw_t + (kRefA + kRefB * raw_t), si);
       }
@@ -182,10 +186,11 @@ TEST(ProcessXdf, AllanOfTheXdfStreamEqualsAllanOfItsCsv) {
   TempDir dir("xdf-allan");
   const Files f = make_files(dir.path());
   const std::string out_x = dir.path() + "/allan-xdf", out_c = dir.path() + "/allan-csv";
-  const auto rx = run_command({bin("forearm-allan"), f.xdf, "--xdf-stream", "name=ArmIMU", "--out", out_x, "--taus",
-                               "octave", "--plots", "off"});
+  const auto rx = run_command({bin("forearm-allan"), f.xdf, "--xdf-stream", "name=ArmIMU", "--out",
+                               out_x, "--taus", "octave", "--plots", "off"});
   ASSERT_EQ(rx.exit_code, 0) << rx.err;
-  const auto rc = run_command({bin("forearm-allan"), f.arm_csv, "--out", out_c, "--taus", "octave", "--plots", "off"});
+  const auto rc = run_command(
+      {bin("forearm-allan"), f.arm_csv, "--out", out_c, "--taus", "octave", "--plots", "off"});
   ASSERT_EQ(rc.exit_code, 0) << rc.err;
   EXPECT_NE(rx.out.find("30000 samples at"), std::string::npos) << rx.out;
   const auto jx = nlohmann::json::parse(read(out_x + "/noise.json"));
@@ -209,7 +214,8 @@ TEST(ProcessXdf, AllanOfTheXdfStreamEqualsAllanOfItsCsv) {
       if (field == 1 || field == 9) {
         EXPECT_EQ(fx, fc) << lx;
       } else {
-        EXPECT_NEAR(std::stod(fx), std::stod(fc), 1e-9 * std::fabs(std::stod(fc))) << "field " << field << ": " << lx;
+        EXPECT_NEAR(std::stod(fx), std::stod(fc), 1e-9 * std::fabs(std::stod(fc)))
+            << "field " << field << ": " << lx;
       }
     }
     ++compared;
@@ -223,10 +229,11 @@ TEST(ProcessXdf, TrackReplayOfTheXdfStreamEqualsTheCsvReplay) {
   TempDir dir("xdf-track");
   const Files f = make_files(dir.path());
   const std::string ox = dir.path() + "/x.csv", oc = dir.path() + "/c.csv";
-  const auto rx = run_command({bin("forearm-track"), "--replay", f.xdf, "--xdf-stream", "name=RefIMU", "--filter",
-                               "ekf", "--out", ox});
+  const auto rx = run_command({bin("forearm-track"), "--replay", f.xdf, "--xdf-stream",
+                               "name=RefIMU", "--filter", "ekf", "--out", ox});
   ASSERT_EQ(rx.exit_code, 0) << rx.err;
-  const auto rc = run_command({bin("forearm-track"), "--replay", f.ref_csv, "--filter", "ekf", "--out", oc});
+  const auto rc =
+      run_command({bin("forearm-track"), "--replay", f.ref_csv, "--filter", "ekf", "--out", oc});
   ASSERT_EQ(rc.exit_code, 0) << rc.err;
   EXPECT_NE(rx.out.find("replayed 3000 samples"), std::string::npos) << rx.out;
   const std::string x = read(ox), c = read(oc);
@@ -238,8 +245,8 @@ TEST(ProcessXdf, AcquireExportsTheXdfStreamAsTheCsv) {
   TempDir dir("xdf-acquire");
   const Files f = make_files(dir.path());
   const std::string ox = dir.path() + "/x.csv", oc = dir.path() + "/c.csv";
-  const auto rx1 = run_command({bin("forearm-acquire"), "--replay", f.xdf, "--xdf-stream", "source_id=arm-0042",
-                                "--export-csv", ox});
+  const auto rx1 = run_command({bin("forearm-acquire"), "--replay", f.xdf, "--xdf-stream",
+                                "source_id=arm-0042", "--export-csv", ox});
   ASSERT_EQ(rx1.exit_code, 0) << rx1.err;
   EXPECT_NE(rx1.out.find("exported 30000 IMU samples"), std::string::npos) << rx1.out;
   const auto rc = run_command({bin("forearm-acquire"), "--replay", f.arm_csv, "--export-csv", oc});
@@ -251,19 +258,23 @@ TEST(ProcessXdf, AcquireExportsTheXdfStreamAsTheCsv) {
 TEST(ProcessXdf, AcquireReplaysTheXdfStreamOntoTheBus) {
   TempDir dir("xdf-bus");
   const Files f = make_files(dir.path());
-  const std::string url = forearm::test::isolated_lcm_url(), prefix = "X" + std::to_string(getpid()) + "_";
+  const std::string url = forearm::test::isolated_lcm_url(),
+                    prefix = "X" + std::to_string(getpid()) + "_";
   const std::string log = dir.path() + "/replayed.lcmlog";
   forearm::test::CommandResult acquire;
   forearm::test::CommandOptions options;
   options.timeout_s = 60;
   options.actions.push_back({0.5, [&](int pid) {
-    acquire = run_command({bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix, "--replay", f.xdf,
-                           "--xdf-stream", "name=RefIMU", "--speed", "0"},
-                          forearm::test::CommandOptions{40.0, {}, {}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    kill(pid, SIGINT);
-  }});
-  const auto rec = run_command({bin("forearm-record"), "--lcm-url", url, "--channel", prefix + ".*", log}, options);
+                               acquire =
+                                   run_command({bin("forearm-acquire"), "--lcm-url", url,
+                                                "--channel-prefix", prefix, "--replay", f.xdf,
+                                                "--xdf-stream", "name=RefIMU", "--speed", "0"},
+                                               forearm::test::CommandOptions{40.0, {}, {}});
+                               std::this_thread::sleep_for(std::chrono::milliseconds(400));
+                               kill(pid, SIGINT);
+                             }});
+  const auto rec = run_command(
+      {bin("forearm-record"), "--lcm-url", url, "--channel", prefix + ".*", log}, options);
   ASSERT_EQ(acquire.exit_code, 0) << acquire.err;
   ASSERT_EQ(rec.exit_code, 0) << rec.err;
   const auto imu = forearm::test::read_session_log(log, bus::Channels{prefix}).imu;
@@ -308,7 +319,8 @@ TEST(ProcessXdf, CalibrateFromTheXdfStreamEqualsTheCsv) {
   s.type = "IMU";
   s.source_id = "FA055-0042";
   s.format = "double64";
-  s.labels_units = {{"ax", "m/s^2"}, {"ay", "m/s^2"}, {"az", "m/s^2"}, {"gx", "rad/s"}, {"gy", "rad/s"}, {"gz", "rad/s"}};
+  s.labels_units = {{"ax", "m/s^2"}, {"ay", "m/s^2"}, {"az", "m/s^2"},
+                    {"gx", "rad/s"}, {"gy", "rad/s"}, {"gz", "rad/s"}};
   const double offset = 0.25;  // one clock offset: a constant shift
   {
     XdfWriter w(xdf);
@@ -324,24 +336,28 @@ TEST(ProcessXdf, CalibrateFromTheXdfStreamEqualsTheCsv) {
         const double si[6] = {x.accel_m_s2.x(), x.accel_m_s2.y(), x.accel_m_s2.z(),
                               x.gyro_rad_s.x(), x.gyro_rad_s.y(), x.gyro_rad_s.z()};
         v.insert(v.end(), si, si + 6);
-        std::fprintf(c, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t.back() + (offset + 0.0 * t.back()), si[0],
-                     si[1], si[2], si[3], si[4], si[5]);
+        std::fprintf(c, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                     t.back() + (offset + 0.0 * t.back()), si[0], si[1], si[2], si[3], si[4],
+                     si[5]);
       }
       w.samples(s, t, std::vector<bool>(t.size(), true), v);
     }
     std::fclose(c);
   }
-  const auto rx = run_command({bin("forearm-calibrate"), xdf, "--quiet", "--summary", dir.path() + "/x.json", "--out",
-                               dir.path() + "/x-cal.json"});
+  const auto rx = run_command({bin("forearm-calibrate"), xdf, "--quiet", "--summary",
+                               dir.path() + "/x.json", "--out", dir.path() + "/x-cal.json"});
   ASSERT_EQ(rx.exit_code, 0) << rx.err;
-  const auto rc = run_command({bin("forearm-calibrate"), csv, "--quiet", "--summary", dir.path() + "/c.json"});
+  const auto rc =
+      run_command({bin("forearm-calibrate"), csv, "--quiet", "--summary", dir.path() + "/c.json"});
   ASSERT_EQ(rc.exit_code, 0) << rc.err;
-  const auto jx = nlohmann::json::parse(read(dir.path() + "/x.json")), jc = nlohmann::json::parse(read(dir.path() + "/c.json"));
+  const auto jx = nlohmann::json::parse(read(dir.path() + "/x.json")),
+             jc = nlohmann::json::parse(read(dir.path() + "/c.json"));
   EXPECT_EQ(jx["samples"], rec.samples.size());
   EXPECT_EQ(jx["accel"], jc["accel"]);
   EXPECT_EQ(jx["gyro"], jc["gyro"]);
   EXPECT_EQ(jx["static_detection"]["intervals_found"], 12);
-  EXPECT_NE(read(dir.path() + "/x-cal.json").find("\"FA055-0042\""), std::string::npos);  // the serial: the stream's source_id
+  EXPECT_NE(read(dir.path() + "/x-cal.json").find("\"FA055-0042\""),
+            std::string::npos);  // the serial: the stream's source_id
 }
 
 TEST(ProcessXdf, BadXdfInputIsOneLineNamingTheFile) {
@@ -353,8 +369,10 @@ TEST(ProcessXdf, BadXdfInputIsOneLineNamingTheFile) {
       {f.garbage, "'" + f.garbage + "': not an XDF file"},
       {f.truncated, "(truncated?)"},
       {f.no_imu, "no stream matches type=IMU (the default); the file has id 3 'EMG'"},
-      {f.xdf, "2 streams match type=IMU (the default): id 1 'ArmIMU' (type IMU, 6 x float32, 100 Hz, 30000 samples); "
-              "id 2 'RefIMU'"},
+      {f.xdf,
+       "2 streams match type=IMU (the default): id 1 'ArmIMU' (type IMU, 6 x float32, 100 Hz, "
+       "30000 samples); "
+       "id 2 'RefIMU'"},
   };
   for (const auto& c : cases) {
     const std::string out = dir.path() + "/out";
@@ -377,7 +395,8 @@ TEST(ProcessXdf, BadXdfInputIsOneLineNamingTheFile) {
       EXPECT_EQ(r.err.back(), '\n');
     }
   }
-  const auto r = run_command({bin("forearm-allan"), f.truncated, "--xdf-stream", "name=ArmIMU", "--out", dir.path() + "/o"});
+  const auto r = run_command({bin("forearm-allan"), f.truncated, "--xdf-stream", "name=ArmIMU",
+                              "--out", dir.path() + "/o"});
   EXPECT_NE(r.err.find("at byte"), std::string::npos) << r.err;
   const auto h = run_command({bin("forearm-allan"), "--help"});
   EXPECT_NE(h.out.find("--xdf-stream"), std::string::npos);

@@ -11,12 +11,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double settled_envelope(double amplitude, double freq_hz, double offset, double rate_hz, EmgEnvelopeSettings s = {}) {
+double settled_envelope(double amplitude, double freq_hz, double offset, double rate_hz,
+                        EmgEnvelopeSettings s = {}) {
   EmgEnvelopeState st = make_emg_envelope(s, rate_hz);
   double sum = 0;
   int n = 0;
   for (int k = 0; k < int(6 * rate_hz); ++k) {  // 6 s: the 3 Hz low-pass has settled after ~1 s
-    const double y = emg_envelope_step(st, offset + amplitude * std::sin(2 * kPi * freq_hz * k / rate_hz));
+    const double y =
+        emg_envelope_step(st, offset + amplitude * std::sin(2 * kPi * freq_hz * k / rate_hz));
     if (k >= int(3 * rate_hz)) {
       sum += y;
       ++n;

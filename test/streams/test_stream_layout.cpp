@@ -20,8 +20,14 @@ StreamShape labelled(std::vector<StreamChannel> channels) {
 }
 
 TEST(StreamLayout, FindsAxesByLabelCaseInsensitiveAnyOrderAndConvertsUnits) {
-  const StreamShape s = labelled({{"AX", "g"}, {"ay", "g"}, {"az", "G"}, {"battery", "%"},
-                                  {"gz", "deg/s"}, {"Gy", "deg/s"}, {"gx", "rad/s"}, {"temp_c", "degC"}});
+  const StreamShape s = labelled({{"AX", "g"},
+                                  {"ay", "g"},
+                                  {"az", "G"},
+                                  {"battery", "%"},
+                                  {"gz", "deg/s"},
+                                  {"Gy", "deg/s"},
+                                  {"gx", "rad/s"},
+                                  {"temp_c", "degC"}});
   const ImuLayout l = imu_layout(s, nullptr);
   EXPECT_EQ(l.gyro, (std::array<int, 3>{6, 5, 4}));
   EXPECT_EQ(l.accel, (std::array<int, 3>{0, 1, 2}));
@@ -39,8 +45,13 @@ TEST(StreamLayout, FindsAxesByLabelCaseInsensitiveAnyOrderAndConvertsUnits) {
 }
 
 TEST(StreamLayout, WithoutTemperatureChannelTheSampleHasNone) {
-  const ImuLayout l = imu_layout(labelled({{"gx", "rad/s"}, {"gy", "rad/s"}, {"gz", "rad/s"},
-                                           {"ax", "m/s^2"}, {"ay", "m/s^2"}, {"az", "m/s^2"}}), nullptr);
+  const ImuLayout l = imu_layout(labelled({{"gx", "rad/s"},
+                                           {"gy", "rad/s"},
+                                           {"gz", "rad/s"},
+                                           {"ax", "m/s^2"},
+                                           {"ay", "m/s^2"},
+                                           {"az", "m/s^2"}}),
+                                 nullptr);
   const double v[6] = {1, 2, 3, 4, 5, 6};
   EXPECT_TRUE(std::isnan(imu_sample(l, v).temperature_c));
 }
@@ -49,7 +60,8 @@ TEST(StreamLayout, AProfileNamesChannelsUnitsAndAxesOfAStreamWithoutMetadata) {
   const DeviceProfile p = parse_device_profile(R"({
     "format": "forearm-device-profile", "version": 1, "name": "test",
     "imu": {"channels": {"gx": 3, "gy": 4, "gz": 5, "ax": 0, "ay": 1, "az": 2},
-            "gyro_unit": "deg/s", "accel_unit": "m/s^2", "axes": ["y", "-x", "z"]}})", "test.json");
+            "gyro_unit": "deg/s", "accel_unit": "m/s^2", "axes": ["y", "-x", "z"]}})",
+                                               "test.json");
   StreamShape s;
   s.name = "bare";
   s.channel_count = 6;  // no desc/channels at all
@@ -68,32 +80,50 @@ TEST(StreamLayout, AProfileCanNameTheDevicesOwnLabels) {
   const DeviceProfile p = parse_device_profile(R"({
     "format": "forearm-device-profile", "version": 1, "name": "test",
     "imu": {"channels": {"gx": "GyroX", "gy": "GyroY", "gz": "GyroZ", "ax": "AccX", "ay": "AccY", "az": "AccZ"},
-            "gyro_unit": "dps", "accel_unit": "g"}})", "test.json");
-  const ImuLayout l = imu_layout(labelled({{"AccX", ""}, {"AccY", ""}, {"AccZ", ""},
-                                           {"GyroX", ""}, {"GyroY", ""}, {"GyroZ", ""}}), &*p.imu);
+            "gyro_unit": "dps", "accel_unit": "g"}})",
+                                               "test.json");
+  const ImuLayout l = imu_layout(
+      labelled(
+          {{"AccX", ""}, {"AccY", ""}, {"AccZ", ""}, {"GyroX", ""}, {"GyroY", ""}, {"GyroZ", ""}}),
+      &*p.imu);
   EXPECT_EQ(l.gyro, (std::array<int, 3>{3, 4, 5}));
   EXPECT_DOUBLE_EQ(l.accel_scale[2], 9.80665);
 }
 
 TEST(StreamLayout, ErrorsSayWhichChannelAndWhatToDo) {
   try {
-    imu_layout(labelled({{"gx", "rad/s"}, {"gy", "rad/s"}, {"ax", "g"}, {"ay", "g"}, {"az", "g"}, {"q", ""}}), nullptr);
+    imu_layout(
+        labelled(
+            {{"gx", "rad/s"}, {"gy", "rad/s"}, {"ax", "g"}, {"ay", "g"}, {"az", "g"}, {"q", ""}}),
+        nullptr);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("no channel labelled 'gz'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no channel labelled 'gz'"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("device profile"), std::string::npos) << e.what();
   }
   try {
-    imu_layout(labelled({{"gx", "rpm"}, {"gy", "rad/s"}, {"gz", "rad/s"}, {"ax", "g"}, {"ay", "g"}, {"az", "g"}}), nullptr);
+    imu_layout(labelled({{"gx", "rpm"},
+                         {"gy", "rad/s"},
+                         {"gz", "rad/s"},
+                         {"ax", "g"},
+                         {"ay", "g"},
+                         {"az", "g"}}),
+               nullptr);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("'rpm' is not an angular rate"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'rpm' is not an angular rate"), std::string::npos)
+        << e.what();
   }
   try {
-    imu_layout(labelled({{"gx", ""}, {"gy", "rad/s"}, {"gz", "rad/s"}, {"ax", "g"}, {"ay", "g"}, {"az", "g"}}), nullptr);
+    imu_layout(
+        labelled(
+            {{"gx", ""}, {"gy", "rad/s"}, {"gz", "rad/s"}, {"ax", "g"}, {"ay", "g"}, {"az", "g"}}),
+        nullptr);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("gx has no unit: give imu.gyro_unit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gx has no unit: give imu.gyro_unit"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -115,17 +145,21 @@ TEST(DeviceProfile, MisspeltOrWrongFieldsAreErrorsNamingFileAndField) {
     return std::string("no error");
   };
   EXPECT_EQ(error_of(R"({"format": "forearm-device-profile", "version": 1, "name": "x",
-                         "imu": {"gyro_units": "deg/s"}})").substr(0, 34),
+                         "imu": {"gyro_units": "deg/s"}})")
+                .substr(0, 34),
             "myo.json: imu.gyro_units: unknown ");
   EXPECT_NE(error_of(R"({"format": "forearm-device-profile", "version": 1, "name": "x",
-                         "imu": {"axes": ["x", "y", "-z"]}})").find("myo.json: imu.axes: these axes make a left-handed frame"),
+                         "imu": {"axes": ["x", "y", "-z"]}})")
+                .find("myo.json: imu.axes: these axes make a left-handed frame"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"format": "forearm-device-profile", "version": 1, "name": "x",
-                         "imu": {"channels": {"gx": -1}}})").find("myo.json: imu.channels.gx: expected a channel index"),
+                         "imu": {"channels": {"gx": -1}}})")
+                .find("myo.json: imu.channels.gx: expected a channel index"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"format": "forearm-device-profile", "version": 2, "name": "x", "imu": {}})")
-                .find("myo.json: version: this forearm reads version 1"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"format": "forearm-device-profile", "version": 2, "name": "x", "imu": {}})")
+          .find("myo.json: version: this forearm reads version 1"),
+      std::string::npos);
   EXPECT_NE(error_of("{not json").find("myo.json: not valid JSON"), std::string::npos);
 }
 

@@ -42,8 +42,7 @@ void write_bytes(const std::string& path, const std::string& bytes) {
 XdfSamples read_all(const XdfFile& file, uint32_t id) {
   XdfSampleReader r(file, id);
   XdfSamples out;
-  while (r.read(out, 7) > 0) {
-  }
+  while (r.read(out, 7) > 0) {}
   return out;
 }
 
@@ -65,8 +64,8 @@ XdfStreamSpec imu_spec(uint32_t id, const std::string& name, const std::string& 
 
 // Raw timestamps as the spec defines them: stamped ones as written, the others the previous
 // plus 1/srate.
-std::vector<double> spec_times(const std::vector<double>& t, const std::vector<bool>& stamped, double srate,
-                               double& last) {
+std::vector<double> spec_times(const std::vector<double>& t, const std::vector<bool>& stamped,
+                               double srate, double& last) {
   std::vector<double> out;
   for (size_t k = 0; k < t.size(); ++k) {
     last = stamped[k] ? t[k] : last + 1.0 / srate;
@@ -85,7 +84,8 @@ double expect_same_as_pyxdf(const std::string& path, const std::string& dir) {
                            "for s in streams:\n"
                            "    ts = s['time_series']\n"
                            "    v = ts if isinstance(ts, list) else ts.astype(float).tolist()\n"
-                           "    out[str(s['info']['stream_id'])] = {'t': [float(x) for x in s['time_stamps']], 'v': v}\n"
+                           "    out[str(s['info']['stream_id'])] = {'t': [float(x) for x in "
+                           "s['time_stamps']], 'v': v}\n"
                            "print(json.dumps(out))\n";
   const auto r = forearm::test::run_command({forearm::test::venv_python(), script, path});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -105,9 +105,11 @@ double expect_same_as_pyxdf(const std::string& path, const std::string& dir) {
       EXPECT_LT(dt, 1e-9) << s.name << " sample " << k;
       for (int ch = 0; ch < s.channel_count; ++ch) {
         if (s.format == XdfFormat::kString) {
-          EXPECT_EQ(mine.strings[k * size_t(s.channel_count) + size_t(ch)], p["v"][k][ch].get<std::string>());
+          EXPECT_EQ(mine.strings[k * size_t(s.channel_count) + size_t(ch)],
+                    p["v"][k][ch].get<std::string>());
         } else {
-          EXPECT_EQ(mine.values[k * size_t(s.channel_count) + size_t(ch)], p["v"][k][ch].get<double>())
+          EXPECT_EQ(mine.values[k * size_t(s.channel_count) + size_t(ch)],
+                    p["v"][k][ch].get<double>())
               << s.name << " sample " << k << " channel " << ch;
         }
       }
@@ -185,7 +187,8 @@ TEST(XdfFile, EveryFormatAndLengthFieldReadsBack) {
         values[size_t(f)].insert(values[size_t(f)].end(), v.begin(), v.end());
       }
       w.set_length_bytes(chunk % 2 ? 8 : 4);
-      w.string_samples(marks, {1000.05 + chunk}, {"trial " + std::to_string(chunk), chunk == 1 ? "" : "über"});
+      w.string_samples(marks, {1000.05 + chunk},
+                       {"trial " + std::to_string(chunk), chunk == 1 ? "" : "über"});
       w.set_length_bytes(0);
       w.clock_offset(10, 1000.0 + chunk * 5.0, a + b * (1000.0 + chunk * 5.0));
     }
@@ -260,7 +263,9 @@ TEST(XdfFile, AgreesWithPyxdf) {
     marks.format = "string";
     marks.channels = 1;
     marks.srate = 0;
-    for (const XdfStreamSpec* s : std::initializer_list<const XdfStreamSpec*>{&imu, &ref, &emg, &marks}) w.stream_header(*s);
+    for (const XdfStreamSpec* s :
+         std::initializer_list<const XdfStreamSpec*>{&imu, &ref, &emg, &marks})
+      w.stream_header(*s);
     for (int chunk = 0; chunk < 40; ++chunk) {
       for (const XdfStreamSpec* s : std::initializer_list<const XdfStreamSpec*>{&imu, &ref}) {
         std::vector<double> t, v;
@@ -269,7 +274,8 @@ TEST(XdfFile, AgreesWithPyxdf) {
           const int i = chunk * 25 + k;
           t.push_back(3000.0 + i * 0.01 + (s == &ref ? 0.003 : 0.0) + 2e-5 * noise(rng));
           stamped.push_back(s == &ref || k % 5 == 0);
-          for (int ch = 0; ch < 6; ++ch) v.push_back(ch < 3 ? 10 * noise(rng) : (ch == 5 ? 1.0 : 0.0) + 0.01 * noise(rng));
+          for (int ch = 0; ch < 6; ++ch)
+            v.push_back(ch < 3 ? 10 * noise(rng) : (ch == 5 ? 1.0 : 0.0) + 0.01 * noise(rng));
         }
         w.samples(*s, t, stamped, v);
       }
@@ -280,7 +286,8 @@ TEST(XdfFile, AgreesWithPyxdf) {
         ve.push_back(std::round(3000 * noise(rng)));
       }
       w.samples(emg, te, std::vector<bool>(te.size(), true), ve);
-      if (chunk % 8 == 0) w.string_samples(marks, {3000.0 + chunk * 0.25}, {"block " + std::to_string(chunk / 8)});
+      if (chunk % 8 == 0)
+        w.string_samples(marks, {3000.0 + chunk * 0.25}, {"block " + std::to_string(chunk / 8)});
       if (chunk % 2 == 0) {
         const double tc = 3000.0 + chunk * 0.25;
         // Offsets with measurement noise and one outlier (a delayed reply), as LabRecorder records them.
@@ -308,7 +315,9 @@ TEST(XdfFile, AgreesWithPyxdf) {
   }
   const double b_ls = (n * stv - st * sv) / (n * stt - st * st), a_ls = (sv - b_ls * st) / n;
   const double t = 3005.0;
-  EXPECT_GT(std::fabs((a_ls + b_ls * t) - (f.streams[0].clock_segments[0].a + f.streams[0].clock_segments[0].b * t)), 5e-5);
+  EXPECT_GT(std::fabs((a_ls + b_ls * t) -
+                      (f.streams[0].clock_segments[0].a + f.streams[0].clock_segments[0].b * t)),
+            5e-5);
 }
 
 // A clock reset (the streaming computer restarted: its clock starts again near zero) is split
@@ -438,7 +447,9 @@ TEST(XdfFile, CorruptFieldsNameTheChunkAndTheByte) {
   std::string b = bytes;
   b[size_t(samples_chunk) + 1 + 1 + 2 + 4 + 2] = 3;
   std::string e = error_of(b);
-  EXPECT_NE(e.find("chunk 3 (Samples, stream 1) at byte " + std::to_string(samples_chunk)), std::string::npos) << e;
+  EXPECT_NE(e.find("chunk 3 (Samples, stream 1) at byte " + std::to_string(samples_chunk)),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("timestamp length 3"), std::string::npos) << e;
   b = bytes;
   b[size_t(samples_chunk)] = 2;  // a length field of 2 bytes
@@ -465,7 +476,7 @@ TEST(XdfRecord, ImuChannelsByLabelAreConvertedToSi) {
   XdfStreamSpec s = imu_spec(5, "ArmIMU", "float32");
   // Channels in another order, with a temperature and an unrelated channel.
   s.channels = 8;
-  s.labels_units = {{"AX", "g"}, {"ay", "g"}, {"az", "g"}, {"temp_c", "degC"},
+  s.labels_units = {{"AX", "g"},     {"ay", "g"},     {"az", "g"},     {"temp_c", "degC"},
                     {"gx", "deg/s"}, {"gy", "deg/s"}, {"gz", "deg/s"}, {"battery", "V"}};
   std::vector<double> t, v;
   for (int i = 0; i < 50; ++i) {
@@ -486,7 +497,9 @@ TEST(XdfRecord, ImuChannelsByLabelAreConvertedToSi) {
   EXPECT_TRUE(info.present[kColTemp]);
   EXPECT_EQ(info.device_id, "ArmIMU-serial");
   std::vector<double> rows;
-  stream_xdf_record(info, rs, [&](const double* r, int64_t n, int64_t) { rows.insert(rows.end(), r, r + n * kRecordCols); });
+  stream_xdf_record(info, rs, [&](const double* r, int64_t n, int64_t) {
+    rows.insert(rows.end(), r, r + n * kRecordCols);
+  });
   ASSERT_EQ(rows.size(), 50u * kRecordCols);
   const double d2r = kPi / 180.0;
   for (int i = 0; i < 50; ++i) {
@@ -541,7 +554,9 @@ TEST(XdfRecord, MissingOrAmbiguousStreamsAreListed) {
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("no stream matches type=IMU (the default)"), std::string::npos) << m;
-    EXPECT_NE(m.find("id 7 'Markers' (type Markers, 1 x string, irregular, 0 samples)"), std::string::npos) << m;
+    EXPECT_NE(m.find("id 7 'Markers' (type Markers, 1 x string, irregular, 0 samples)"),
+              std::string::npos)
+        << m;
   }
   RecordReadSettings rs;
   rs.xdf_stream = "name=Markers";
@@ -574,17 +589,22 @@ TEST(XdfRecord, StreamWithoutMetadataIsReadThroughADeviceProfile) {
     FAIL();
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("'" + path + "': stream 'Shimmer': no channel labelled 'gx'"), std::string::npos) << m;
+    EXPECT_NE(m.find("'" + path + "': stream 'Shimmer': no channel labelled 'gx'"),
+              std::string::npos)
+        << m;
     EXPECT_NE(m.find("--device-profile"), std::string::npos) << m;
   }
   // Accelerometer first (m/s^2), then the gyro in deg/s; the device's y and z point the other way.
   rs.device_profile = dir.path() + "/shimmer.json";
-  std::ofstream(rs.device_profile) << R"({"format": "forearm-device-profile", "version": 1, "name": "test",
+  std::ofstream(rs.device_profile)
+      << R"({"format": "forearm-device-profile", "version": 1, "name": "test",
     "imu": {"channels": {"ax": 0, "ay": 1, "az": 2, "gx": 3, "gy": 4, "gz": 5},
             "gyro_unit": "deg/s", "accel_unit": "m/s^2", "axes": ["x", "-y", "-z"]}})";
   const RecordInfo info = probe_xdf_record(path, rs);
   std::vector<double> rows;
-  stream_xdf_record(info, rs, [&](const double* r, int64_t n, int64_t) { rows.insert(rows.end(), r, r + n * kRecordCols); });
+  stream_xdf_record(info, rs, [&](const double* r, int64_t n, int64_t) {
+    rows.insert(rows.end(), r, r + n * kRecordCols);
+  });
   ASSERT_EQ(rows.size(), 10u * kRecordCols);
   EXPECT_DOUBLE_EQ(rows[kColAx], 1.0);
   EXPECT_DOUBLE_EQ(rows[kColAy], -2.0);

@@ -24,7 +24,8 @@ TEST(ParticipantEmg, DriveInvertsTheProportionalLaw) {
   u = emg_envelopes(e, c, cmd);
   EXPECT_DOUBLE_EQ(u.u2_v, 0.35);
   FourChannelState st;
-  EXPECT_LT(four_channel_step(c, st, 0.0, u.u1_v, u.u2_v).velocity_rad_s, 0.0);  // channel 2 turns −
+  EXPECT_LT(four_channel_step(c, st, 0.0, u.u1_v, u.u2_v).velocity_rad_s,
+            0.0);  // channel 2 turns −
   // At zero intended speed a driving channel stays above U_on (the control must not relax).
   cmd.speed_rad_s = 0.0;
   EXPECT_DOUBLE_EQ(emg_envelopes(e, c, cmd).u2_v, c.u_on_v + e.hold_margin_v);
@@ -84,7 +85,9 @@ TEST(ParticipantEmg, SequentialStrategyDrivesFourChannelControlRotationThenFlexi
     phi[o.joint] += o.velocity_rad_s * dt;
     if (std::abs(o.velocity_rad_s) > deg_to_rad(10) && (joints.empty() || joints.back() != o.joint))
       joints.push_back(o.joint);
-    if ((phi - v.target.centre).norm() <= v.target.radius && person.phase == ParticipantPhase::kHolding) entered = t;
+    if ((phi - v.target.centre).norm() <= v.target.radius &&
+        person.phase == ParticipantPhase::kHolding)
+      entered = t;
   }
   ASSERT_GE(joints.size(), 2u);
   EXPECT_EQ(joints[0], 0);  // rotation first

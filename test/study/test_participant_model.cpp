@@ -21,7 +21,8 @@ std::pair<double, double> fit_line(const std::vector<double>& x, const std::vect
   mx /= x.size();
   my /= y.size();
   double sxy = 0, sxx = 0;
-  for (size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  for (size_t i = 0; i < x.size(); ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
   const double b = sxy / sxx;
   return {my - b * mx, b};
 }
@@ -61,7 +62,8 @@ ParticipantSettings exact_person() {
 }
 
 // The primary submovement the person plans for a target at distance d, width 2r, from 0.
-Submovement primary(const ParticipantSettings& s, ParticipantState& st, double d, double r, int64_t key) {
+Submovement primary(const ParticipantSettings& s, ParticipantState& st, double d, double r,
+                    int64_t key) {
   const ParticipantView v = view_of(Vec2(d, 0), r, Vec2::Zero(), key);
   st.intent = Vec2::Zero();
   participant_step(s, st, v, 0.0);
@@ -85,12 +87,14 @@ TEST(MinimumJerk, MidpointAndPeakSpeedAreTheClosedForms) {
   const double d = (m.to - m.from).norm();
   EXPECT_TRUE(submovement_position(m, 1.4).isApprox(0.5 * (m.from + m.to), 1e-12));
   double peak = 0;
-  for (double t = 1.0; t <= 1.8; t += 1e-4) peak = std::max(peak, submovement_velocity(m, t).norm());
+  for (double t = 1.0; t <= 1.8; t += 1e-4)
+    peak = std::max(peak, submovement_velocity(m, t).norm());
   EXPECT_NEAR(peak, 1.875 * d / 0.8, 1e-6);
   // The velocity is the derivative of the position.
   const double h = 1e-6;
   for (double t : {1.1, 1.3, 1.65}) {
-    const Vec2 numeric = (submovement_position(m, t + h) - submovement_position(m, t - h)) / (2 * h);
+    const Vec2 numeric =
+        (submovement_position(m, t + h) - submovement_position(m, t - h)) / (2 * h);
     EXPECT_TRUE(numeric.isApprox(submovement_velocity(m, t), 1e-6)) << t;
   }
   EXPECT_FALSE(submovement_done(m, 1.79));
@@ -106,7 +110,8 @@ TEST(EndPointNoise, AlongAndAcrossScaleWithAmplitude) {
   const Vec2 planned(0.3, 0.4);  // |planned| = 0.5, along (0.6, 0.8), across (−0.8, 0.6)
   EXPECT_TRUE(noisy_displacement(planned, 0.1, 0.05, 0.0, 0.0).isApprox(planned));
   EXPECT_TRUE(noisy_displacement(planned, 0.1, 0.05, 1.0, 0.0).isApprox(planned * 1.1));
-  EXPECT_TRUE(noisy_displacement(planned, 0.1, 0.05, 0.0, 2.0).isApprox(planned + 0.5 * 0.1 * Vec2(-0.8, 0.6)));
+  EXPECT_TRUE(noisy_displacement(planned, 0.1, 0.05, 0.0, 2.0)
+                  .isApprox(planned + 0.5 * 0.1 * Vec2(-0.8, 0.6)));
   EXPECT_TRUE(noisy_displacement(Vec2::Zero(), 0.1, 0.1, 1.0, 1.0).isZero());
 }
 
@@ -116,9 +121,11 @@ TEST(ParticipantModel, NoMovementBeforeTheReactionTime) {
   double first_motion = -1;
   for (int k = 0; k <= 100; ++k) {
     const double t = k / 100.0;
-    const ParticipantOutput out = participant_step(s, st, view_of(Vec2(0.6, 0.2), 0.05, st.intent), t);
+    const ParticipantOutput out =
+        participant_step(s, st, view_of(Vec2(0.6, 0.2), 0.05, st.intent), t);
     EXPECT_FALSE(out.click);  // the mouse needs no activation
-    if (first_motion < 0 && (out.intent_rad.norm() > 0 || out.phase == ParticipantPhase::kMoving)) first_motion = t;
+    if (first_motion < 0 && (out.intent_rad.norm() > 0 || out.phase == ParticipantPhase::kMoving))
+      first_motion = t;
   }
   // Shown at 0, reaction 0.3 s: the plan (and the movement) starts at the first sample at 0.3 s.
   EXPECT_NEAR(first_motion, 0.3, 1e-9);
@@ -199,7 +206,8 @@ TEST(ParticipantModel, AMissTriggersACorrectionAndAHitDoesNot) {
       // A plant that falls short by 3 radii of the first movement (a miss), or none (a hit).
       const Vec2 seen = st.submovements <= 1 && miss ? st.intent * (1.0 - 3 * r / 0.5) : st.intent;
       participant_step(s, st, view_of(centre, r, seen), t);
-      if (st.submovements == 1 && primary_end < 0) primary_end = st.movement.t_start_s + st.movement.duration_s;
+      if (st.submovements == 1 && primary_end < 0)
+        primary_end = st.movement.t_start_s + st.movement.duration_s;
       if (st.submovements == 2 && second_start < 0) second_start = t;
     }
     if (miss) {
@@ -232,7 +240,9 @@ TEST(ParticipantModel, SameSeedSamePersonOtherSeedOtherPerson) {
   auto trace = [&](uint64_t seed) {
     ParticipantState st = participant_begin(s, {TacDevice::kMouse, TacTask::kCursor}, seed);
     std::vector<double> xs;
-    for (int k = 0; k < 200; ++k) xs.push_back(participant_step(s, st, view_of(Vec2(0.6, 0.3), 0.05, st.intent), k * 0.01).intent_rad.x());
+    for (int k = 0; k < 200; ++k)
+      xs.push_back(participant_step(s, st, view_of(Vec2(0.6, 0.3), 0.05, st.intent), k * 0.01)
+                       .intent_rad.x());
     return xs;
   };
   EXPECT_EQ(trace(5), trace(5));
@@ -249,7 +259,8 @@ TEST(Learning, PowerLawOfPractice) {
   EXPECT_NEAR(day4.endpoint_sd_along, day1.endpoint_sd_along * 0.5, 1e-12);
   EXPECT_NEAR(day4.sequential_probability, s.prosthesis.sequential_probability / 4.0, 1e-12);
   // Four-channel control stays sequential: the control allows nothing else (§3.2).
-  EXPECT_EQ(effective_motor(s, TacDevice::kEmg4, TacTask::kProsthesis, 9).sequential_probability, 1.0);
+  EXPECT_EQ(effective_motor(s, TacDevice::kEmg4, TacTask::kProsthesis, 9).sequential_probability,
+            1.0);
   EXPECT_THROW(effective_motor(s, TacDevice::kImu, TacTask::kCursor, 0.5), std::invalid_argument);
 }
 
@@ -269,7 +280,9 @@ TEST(ParticipantSettingsValidation, NamesTheBadField) {
 }
 
 namespace {
-std::string default_file() { return std::string(FOREARM_SOURCE_DIR) + "/data/participant/default.json"; }
+std::string default_file() {
+  return std::string(FOREARM_SOURCE_DIR) + "/data/participant/default.json";
+}
 std::string read(const std::string& path) {
   std::ifstream f(path);
   return std::string(std::istreambuf_iterator<char>(f), {});
@@ -286,7 +299,8 @@ std::string error_of(const std::string& text) {
 
 TEST(ParticipantFile, DefaultFileIsTheCompiledDefaults) {
   const ParticipantSettings loaded = load_participant_settings(default_file());
-  EXPECT_EQ(participant_settings_values(loaded).dump(), participant_settings_values(ParticipantSettings{}).dump());
+  EXPECT_EQ(participant_settings_values(loaded).dump(),
+            participant_settings_values(ParticipantSettings{}).dump());
   EXPECT_NEAR(loaded.tremor.rms_rad, deg_to_rad(0.02), 1e-15);  // degrees in the file
   // The file describes both groups; the person's group is not a file field (default able-bodied).
   EXPECT_EQ(loaded.group, ParticipantGroup::kAbleBodied);
@@ -303,7 +317,8 @@ TEST(ParticipantFile, ErrorsNameTheField) {
 
   nlohmann::json bad = doc;
   bad["imu"]["fitts_b_s_per_bit"]["value"] = -1.0;
-  EXPECT_NE(error_of(bad.dump()).find("p.json: imu.fitts_b_s_per_bit:"), std::string::npos) << error_of(bad.dump());
+  EXPECT_NE(error_of(bad.dump()).find("p.json: imu.fitts_b_s_per_bit:"), std::string::npos)
+      << error_of(bad.dump());
 
   bad = doc;
   bad["emg4"].erase("endpoint_sd_along");
@@ -319,29 +334,36 @@ TEST(ParticipantFile, ErrorsNameTheField) {
 
   bad = doc;
   bad["tremor"]["freq_max_hz"]["value"] = 1.0;
-  EXPECT_NE(error_of(bad.dump()).find("tremor.freq_max_hz:"), std::string::npos) << error_of(bad.dump());
+  EXPECT_NE(error_of(bad.dump()).find("tremor.freq_max_hz:"), std::string::npos)
+      << error_of(bad.dump());
 
   // The groups (§5.5.1): nested one level deeper, the same rules.
   bad = doc;
   bad["groups"]["prosthesis-user"]["mouse_time_factor"]["value"] = 0.0;
-  EXPECT_NE(error_of(bad.dump()).find("p.json: groups.prosthesis-user.mouse_time_factor:"), std::string::npos)
+  EXPECT_NE(error_of(bad.dump()).find("p.json: groups.prosthesis-user.mouse_time_factor:"),
+            std::string::npos)
       << error_of(bad.dump());
   bad = doc;
   bad["groups"]["able-bodied"].erase("emg4_prior_sessions");
-  EXPECT_NE(error_of(bad.dump()).find("groups.able-bodied.emg4_prior_sessions: missing"), std::string::npos);
+  EXPECT_NE(error_of(bad.dump()).find("groups.able-bodied.emg4_prior_sessions: missing"),
+            std::string::npos);
   bad = doc;
   bad["groups"]["amputee"] = doc["groups"]["prosthesis-user"];
-  EXPECT_NE(error_of(bad.dump()).find("groups.amputee: unknown field"), std::string::npos) << error_of(bad.dump());
+  EXPECT_NE(error_of(bad.dump()).find("groups.amputee: unknown field"), std::string::npos)
+      << error_of(bad.dump());
   bad = doc;
   bad["groups"]["able-bodied"]["handedness"] = doc["groups"]["able-bodied"]["mouse_time_factor"];
-  EXPECT_NE(error_of(bad.dump()).find("groups.able-bodied.handedness: unknown field"), std::string::npos);
+  EXPECT_NE(error_of(bad.dump()).find("groups.able-bodied.handedness: unknown field"),
+            std::string::npos);
   bad = doc;
   bad.erase("groups");
-  EXPECT_NE(error_of(bad.dump()).find("groups: missing"), std::string::npos) << error_of(bad.dump());
+  EXPECT_NE(error_of(bad.dump()).find("groups: missing"), std::string::npos)
+      << error_of(bad.dump());
 
   bad = doc;
   bad["version"] = 1;  // before the groups: refused, saying why
-  EXPECT_NE(error_of(bad.dump()).find("version 1 has no \"groups\""), std::string::npos) << error_of(bad.dump());
+  EXPECT_NE(error_of(bad.dump()).find("version 1 has no \"groups\""), std::string::npos)
+      << error_of(bad.dump());
   bad["version"] = 3;
   EXPECT_NE(error_of(bad.dump()).find("version"), std::string::npos);
   EXPECT_NE(error_of("{").find("not valid JSON"), std::string::npos);

@@ -48,8 +48,8 @@ Figures study(const TacSchedule& schedule, TacDevice device, double day, int par
 constexpr double kThesisTolerance = 0.25;
 
 TEST(ParticipantStudy, ReproducesTheThesisPerGroup) {
-  const std::vector<GroupStudyCell> cells = simulate_group_study(ParticipantSettings{}, StudyPlantSettings{},
-                                                                 GroupStudyDesign{});
+  const std::vector<GroupStudyCell> cells =
+      simulate_group_study(ParticipantSettings{}, StudyPlantSettings{}, GroupStudyDesign{});
   const ParticipantGroup ab = ParticipantGroup::kAbleBodied, pu = ParticipantGroup::kProsthesisUser;
   auto ct = [&](TacTask t, TacDevice d, ParticipantGroup g) {
     const GroupStudyCell* c = find_cell(cells, t, d, g);
@@ -73,17 +73,21 @@ TEST(ParticipantStudy, ReproducesTheThesisPerGroup) {
   };
 
   std::printf("in-process study, default participant file, thesis design (GroupStudyDesign{})\n");
-  std::printf("task        device  group            day   n  CT mean of means (SD)  CT thesis   PE   completion\n");
+  std::printf(
+      "task        device  group            day   n  CT mean of means (SD)  CT thesis   PE   "
+      "completion\n");
   for (const GroupStudyCell& c : cells) {
     const double t = thesis(c);
     char ref[16];
     if (std::isnan(t))
-      std::snprintf(ref, sizeof ref, "%s", c.task == TacTask::kCursor && c.device == TacDevice::kMouse ? "< IMU" : "model");
+      std::snprintf(
+          ref, sizeof ref, "%s",
+          c.task == TacTask::kCursor && c.device == TacDevice::kMouse ? "< IMU" : "model");
     else
       std::snprintf(ref, sizeof ref, "%.2f", t);
-    std::printf("%-11s %-7s %-15s %4.0f %3d  %8.2f s (%4.2f)       %9s  %4.2f  %10.2f\n", to_string(c.task),
-                to_string(c.device), to_string(c.group), c.day, c.participants, c.ct_mean_s, c.ct_sd_s, ref,
-                c.pe_mean, c.completion);
+    std::printf("%-11s %-7s %-15s %4.0f %3d  %8.2f s (%4.2f)       %9s  %4.2f  %10.2f\n",
+                to_string(c.task), to_string(c.device), to_string(c.group), c.day, c.participants,
+                c.ct_mean_s, c.ct_sd_s, ref, c.pe_mean, c.completion);
   }
 
   ASSERT_EQ(cells.size(), 14u);
@@ -95,8 +99,10 @@ TEST(ParticipantStudy, ReproducesTheThesisPerGroup) {
     EXPECT_LT(ct(TacTask::kCursor, TacDevice::kMouse, g), ct(TacTask::kCursor, TacDevice::kImu, g));
     // Path efficiency: mouse and IMU "very similar" in the cursor task (Fig. 6.13b), lower in
     // the prosthesis task (joints moved sequentially).
-    EXPECT_NEAR(pe(TacTask::kCursor, TacDevice::kMouse, g), pe(TacTask::kCursor, TacDevice::kImu, g), 0.1);
-    EXPECT_LT(pe(TacTask::kProsthesis, TacDevice::kImu, g), pe(TacTask::kCursor, TacDevice::kImu, g));
+    EXPECT_NEAR(pe(TacTask::kCursor, TacDevice::kMouse, g),
+                pe(TacTask::kCursor, TacDevice::kImu, g), 0.1);
+    EXPECT_LT(pe(TacTask::kProsthesis, TacDevice::kImu, g),
+              pe(TacTask::kCursor, TacDevice::kImu, g));
   }
   // §6.3.1: prosthesis users are more confident with the four-channel control (experience).
   for (TacTask t : {TacTask::kCursor, TacTask::kProsthesis, TacTask::kSingleDof})
@@ -105,7 +111,8 @@ TEST(ParticipantStudy, ReproducesTheThesisPerGroup) {
   int compared = 0;
   for (const GroupStudyCell& c : cells) {
     const double t = thesis(c);
-    EXPECT_GT(c.completion, 0.9) << to_string(c.task) << " " << to_string(c.device) << " " << to_string(c.group);
+    EXPECT_GT(c.completion, 0.9) << to_string(c.task) << " " << to_string(c.device) << " "
+                                 << to_string(c.group);
     if (std::isnan(t)) continue;
     ++compared;
     EXPECT_NEAR(c.ct_mean_s, t, kThesisTolerance * t)
@@ -120,7 +127,8 @@ TEST(ParticipantStudy, GroupsDifferOnlyWhereTheFileSays) {
   pu.group = ParticipantGroup::kProsthesisUser;
   for (TacTask t : {TacTask::kCursor, TacTask::kProsthesis, TacTask::kSingleDof}) {
     // IMU control: both groups are novices (§5.5.1).
-    const EffectiveMotor ia = effective_motor(ab, TacDevice::kImu, t, 1), ip = effective_motor(pu, TacDevice::kImu, t, 1);
+    const EffectiveMotor ia = effective_motor(ab, TacDevice::kImu, t, 1),
+                         ip = effective_motor(pu, TacDevice::kImu, t, 1);
     EXPECT_EQ(ia.fitts.a_s, ip.fitts.a_s);
     EXPECT_EQ(ia.endpoint_sd_along, ip.endpoint_sd_along);
     EXPECT_EQ(ia.sequential_probability, ip.sequential_probability);
@@ -138,7 +146,8 @@ TEST(ParticipantStudy, GroupsDifferOnlyWhereTheFileSays) {
   // The mouse in the other hand.
   const EffectiveMotor ma = effective_motor(ab, TacDevice::kMouse, TacTask::kCursor, 1);
   const EffectiveMotor mp = effective_motor(pu, TacDevice::kMouse, TacTask::kCursor, 1);
-  EXPECT_NEAR(mp.fitts.b_s_per_bit, ma.fitts.b_s_per_bit * pu.prosthesis_user.mouse_time_factor, 1e-12);
+  EXPECT_NEAR(mp.fitts.b_s_per_bit, ma.fitts.b_s_per_bit * pu.prosthesis_user.mouse_time_factor,
+              1e-12);
   EXPECT_EQ(mp.endpoint_sd_along, ma.endpoint_sd_along);
 
   // The names forearm-lab and forearm-task record, and a clear error for any other.
@@ -149,7 +158,8 @@ TEST(ParticipantStudy, GroupsDifferOnlyWhereTheFileSays) {
     parse_participant_group("amputee");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("able-bodied, prosthesis-user"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("able-bodied, prosthesis-user"), std::string::npos)
+        << e.what();
   }
   // The individual draw keeps the group and is the same person (same factors) in either group.
   const ParticipantSettings a7 = individual_participant(ab, PopulationSpread{}, 7);
@@ -165,7 +175,8 @@ TEST(ParticipantStudy, PathEfficiencyRisesOverTheLongTermDays) {
   std::vector<double> pe;
   std::printf("long-term day  CT sim  PE sim\n");
   for (int day : {1, 2, 4, 8}) {
-    const Figures f = study(long_term_day(7, day).test, TacDevice::kImu, day, 2);  // two participants (§5.5.3)
+    const Figures f =
+        study(long_term_day(7, day).test, TacDevice::kImu, day, 2);  // two participants (§5.5.3)
     std::printf("%13d  %6.2f  %6.2f\n", day, f.ct, f.pe);
     pe.push_back(f.pe);
   }
@@ -183,7 +194,8 @@ TEST(ParticipantStudy, SameSeedSameStudy) {
   ASSERT_EQ(a.records.size(), b.records.size());
   EXPECT_EQ(a.summary.mean_completion_time_s, b.summary.mean_completion_time_s);
   EXPECT_EQ(a.records.back().trajectory.size(), b.records.back().trajectory.size());
-  EXPECT_THROW(simulate_block(person, plant, generate_schedule(prosthesis_preset(2)), TacDevice::kMouse, 1, 5),
+  EXPECT_THROW(simulate_block(person, plant, generate_schedule(prosthesis_preset(2)),
+                              TacDevice::kMouse, 1, 5),
                std::invalid_argument);
 }
 

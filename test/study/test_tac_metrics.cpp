@@ -32,7 +32,8 @@ TEST(TacMetrics, InsideIncludesTheEdge) {
 
 TEST(TacMetrics, StraightLineHasPathEfficiencyOne) {
   // start at sample 1; s0 = sample 2 (0.05 rad ≥ 1°); s1 = sample 6 (0.45 is inside).
-  const Trajectory t = path({{0, 0}, {0, 0}, {0.05, 0}, {0.15, 0}, {0.25, 0}, {0.35, 0}, {0.45, 0}, {0.5, 0}});
+  const Trajectory t =
+      path({{0, 0}, {0, 0}, {0.05, 0}, {0.15, 0}, {0.25, 0}, {0.35, 0}, {0.45, 0}, {0.5, 0}});
   EXPECT_EQ(first_movement_index(t, 1, kRight, kDefault), 2);
   EXPECT_EQ(final_entry_index(t, 1, kRight), 6);
   // shortest = |0.05 − 0.5| − 0.1 = 0.35; travelled = 0.05 → 0.4 (the edge) = 0.35.
@@ -46,7 +47,8 @@ TEST(TacMetrics, StraightLineHasPathEfficiencyOne) {
 TEST(TacMetrics, LShapedPath) {
   // Target at (0.3, 0.4), r 0.1. Path along x to 0.3, then up; entry at (0.3, 0.35).
   const TargetCircle target{Vec2(0.3, 0.4), 0.1};
-  const Trajectory t = path({{0, 0}, {0.1, 0}, {0.2, 0}, {0.3, 0}, {0.3, 0.1}, {0.3, 0.2}, {0.3, 0.35}});
+  const Trajectory t =
+      path({{0, 0}, {0.1, 0}, {0.2, 0}, {0.3, 0}, {0.3, 0.1}, {0.3, 0.2}, {0.3, 0.35}});
   const int64_t s0 = first_movement_index(t, 0, target, kDefault);
   const int64_t s1 = final_entry_index(t, 0, target);
   ASSERT_EQ(s0, 1);
@@ -62,7 +64,8 @@ TEST(TacMetrics, SquareLWithATinyTargetApproachesOneOverRootTwo) {
   // A corner path of legs a and a to a target of radius r ≪ a: PE = (a√2 − r)/(2a − r) → 1/√2.
   const TargetCircle target{Vec2(1.0, 1.0), 1e-3};
   const Trajectory t = path({{0, 0}, {0.5, 0}, {1.0, 0}, {1.0, 0.5}, {1.0, 1.0}});
-  const double expected = (std::sqrt(0.5 * 0.5 + 1.0) - 1e-3) / (0.5 + 1.0 - 1e-3);  // s0 = (0.5, 0)
+  const double expected =
+      (std::sqrt(0.5 * 0.5 + 1.0) - 1e-3) / (0.5 + 1.0 - 1e-3);  // s0 = (0.5, 0)
   EXPECT_NEAR(path_efficiency(t, 1, 4, target), expected, 1e-12);
   EXPECT_NEAR(path_efficiency(path({{0, 0}, {0, 0}, {1.0, 0}, {1.0, 1.0}}), 1, 3, target),
               (std::sqrt(2.0) - 1e-3) / (2.0 - 1e-3), 1e-12);

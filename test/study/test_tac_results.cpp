@@ -38,7 +38,7 @@ TacTrialRecord simulate(int run, int trial, const ScheduledTarget& st, const Tri
   const Vec2 c = target.circle.centre;
   Vec2 p = target.has_start ? target.start_rad : home;
   const Vec2 dir = (c - p).norm() > 0 ? Vec2((c - p).normalized()) : Vec2(1, 0);
-  Vec2 aim = behaviour == Behaviour::overshoot ? Vec2(c + dir * 3.0 * target.circle.radius)
+  Vec2 aim = behaviour == Behaviour::overshoot       ? Vec2(c + dir * 3.0 * target.circle.radius)
              : behaviour == Behaviour::never_arrives ? Vec2(p - dir)
                                                      : c;
   TrialState state = trial_begin(shown);
@@ -73,8 +73,11 @@ Session simulate_session(int max_trials = 1000) {
   for (size_t r = 0; r < s.schedule.runs.size(); ++r)
     for (size_t t = 0; t < s.schedule.runs[r].targets.size(); ++t) {
       if (static_cast<int>(s.records.size()) == max_trials) return s;
-      const Behaviour b = t == 1 ? Behaviour::overshoot : t == 2 ? Behaviour::never_arrives : Behaviour::direct;
-      s.records.push_back(simulate(int(r) + 1, int(t) + 1, s.schedule.runs[r].targets[t], config, home, shown, b));
+      const Behaviour b = t == 1   ? Behaviour::overshoot
+                          : t == 2 ? Behaviour::never_arrives
+                                   : Behaviour::direct;
+      s.records.push_back(
+          simulate(int(r) + 1, int(t) + 1, s.schedule.runs[r].targets[t], config, home, shown, b));
       home = s.records.back().trajectory.back().phi_rad;
       shown = s.records.back().events.back().utime + 500'000;
     }
@@ -136,8 +139,9 @@ TEST(TacResults, WriteThenRecomputeGivesIdenticalNumbers) {
   EXPECT_EQ(back.metrics_version, kTacMetricsVersion);
   EXPECT_EQ(back.metrics.first_movement_deg, 1.0);
   EXPECT_EQ(schedule_id(back.schedule), schedule_id(s.schedule));
-  expect_identical(back.trials, s.records);               // the files hold exactly what was written
-  expect_identical(recompute_tac_session(back), back.trials);  // and the metrics follow from the raw data
+  expect_identical(back.trials, s.records);  // the files hold exactly what was written
+  expect_identical(recompute_tac_session(back),
+                   back.trials);  // and the metrics follow from the raw data
 }
 
 TEST(TacResults, RecomputeNoticesAChangedTrajectory) {
@@ -219,11 +223,13 @@ TEST(TacResults, ATornLastLineIsSkippedWithAWarning) {
     TacResultsWriter writer(dir.path(), s.info, s.schedule, s.metrics);
     for (const TacTrialRecord& r : s.records) writer.append(r);
   }
-  std::ofstream(dir.path() + "/trials.jsonl", std::ios::app) << "{\"type\":\"trial\",\"run\":1,\"tri";
+  std::ofstream(dir.path() + "/trials.jsonl", std::ios::app)
+      << "{\"type\":\"trial\",\"run\":1,\"tri";
   const TacSessionData back = read_tac_session(dir.path());
   EXPECT_EQ(back.trials.size(), 3u);
   ASSERT_EQ(back.warnings.size(), 1u);
-  EXPECT_NE(back.warnings[0].find("trials.jsonl:5: incomplete last line"), std::string::npos) << back.warnings[0];
+  EXPECT_NE(back.warnings[0].find("trials.jsonl:5: incomplete last line"), std::string::npos)
+      << back.warnings[0];
 }
 
 TEST(TacResults, ResultsAreNeverOverwritten) {
@@ -251,7 +257,8 @@ TEST(TacResults, ReadErrorsNameFileAndLine) {
     read_tac_session(dir.path());
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), traj + ":4: expected utime,phi1_rad,phi2_rad, got \"12,abc,0\"");
+    EXPECT_EQ(std::string(e.what()),
+              traj + ":4: expected utime,phi1_rad,phi2_rad, got \"12,abc,0\"");
   }
   auto jl = lines(dir.path() + "/trials.jsonl");
   nlohmann::json j = nlohmann::json::parse(jl[1]);
@@ -273,10 +280,11 @@ TEST(TacResults, ReadErrorsNameFileAndLine) {
 TEST(TacResults, SummaryCountsAbortedTrialsApart) {
   Session s = simulate_session(4);
   TrialState aborted = trial_begin(1);
-  trial_step(aborted, trial_target(s.schedule.runs[0].targets[0]), trial_config(s.schedule, s.metrics),
-             {2, Vec2::Zero(), true});
+  trial_step(aborted, trial_target(s.schedule.runs[0].targets[0]),
+             trial_config(s.schedule, s.metrics), {2, Vec2::Zero(), true});
   trial_abort(aborted, 3);
-  s.records[3] = make_trial_record(1, 4, s.schedule.runs[0].targets[3], aborted, trial_config(s.schedule, s.metrics));
+  s.records[3] = make_trial_record(1, 4, s.schedule.runs[0].targets[3], aborted,
+                                   trial_config(s.schedule, s.metrics));
   const std::vector<RunSummary> sum = summarize_runs(s.records);
   ASSERT_EQ(sum.size(), 2u);  // run 1 and all
   EXPECT_EQ(sum[0].trials, 3);
@@ -284,11 +292,13 @@ TEST(TacResults, SummaryCountsAbortedTrialsApart) {
   EXPECT_EQ(sum[0].successes, 2);
   EXPECT_EQ(sum[0].timeouts, 1);
   EXPECT_DOUBLE_EQ(sum[0].completion_rate, 2.0 / 3.0);
-  const double mean_ct = (s.records[0].metrics.completion_time_s + s.records[1].metrics.completion_time_s) / 2;
+  const double mean_ct =
+      (s.records[0].metrics.completion_time_s + s.records[1].metrics.completion_time_s) / 2;
   EXPECT_DOUBLE_EQ(sum[0].mean_completion_time_s, mean_ct);
   EXPECT_EQ(sum[0].throughput.trials, 2);
-  EXPECT_THROW(make_trial_record(1, 1, s.schedule.runs[0].targets[0], trial_begin(0), TrialConfig{}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      make_trial_record(1, 1, s.schedule.runs[0].targets[0], trial_begin(0), TrialConfig{}),
+      std::invalid_argument);
 }
 
 }  // namespace

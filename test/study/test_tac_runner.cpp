@@ -32,7 +32,8 @@ TacSchedule prosthesis_schedule() {
   TacSchedule s;
   s.task = TacTask::kProsthesis;
   s.name = "test";
-  s.runs = {TacRun{{ScheduledTarget{TargetKind::kStartConfiguration, Vec2::Zero(), 9.0, Vec2(40, 30)}}}};
+  s.runs = {
+      TacRun{{ScheduledTarget{TargetKind::kStartConfiguration, Vec2::Zero(), 9.0, Vec2(40, 30)}}}};
   return s;
 }
 

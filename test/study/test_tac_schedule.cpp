@@ -26,8 +26,8 @@ bool same_targets(const TacSchedule& a, const TacSchedule& b) {
   const auto x = all_targets(a), y = all_targets(b);
   if (x.size() != y.size()) return false;
   for (size_t i = 0; i < x.size(); ++i)
-    if (x[i].kind != y[i].kind || x[i].centre_deg != y[i].centre_deg || x[i].radius_deg != y[i].radius_deg ||
-        x[i].start_deg != y[i].start_deg)
+    if (x[i].kind != y[i].kind || x[i].centre_deg != y[i].centre_deg ||
+        x[i].radius_deg != y[i].radius_deg || x[i].start_deg != y[i].start_deg)
       return false;
   return true;
 }
@@ -170,7 +170,8 @@ TEST(TacSchedule, GeneratorIsPinned) {
 
 TEST(TacSchedule, SaveLoadRoundTripIsExact) {
   test::TempDir dir("tac-schedule");
-  for (const ScheduleSettings& settings : {cursor_preset(1), prosthesis_preset(2), single_dof_preset(3)}) {
+  for (const ScheduleSettings& settings :
+       {cursor_preset(1), prosthesis_preset(2), single_dof_preset(3)}) {
     const TacSchedule s = generate_schedule(settings);
     const std::string path = dir.path() + "/s.json";
     save_schedule(s, path);
@@ -213,18 +214,23 @@ TEST(TacSchedule, BadFilesNameTheFileAndTheField) {
   EXPECT_EQ(load_error([](json& j) { j["runs"][0]["targets"][0]["centre_deg"] = "north"; }),
             "lists/day1.json: runs[0].targets[0].centre_deg: expected [x, y] (two numbers)");
   EXPECT_EQ(load_error([](json& j) { j["runs"][0]["targets"][0]["kind"] = "start_configuration"; }),
-            "lists/day1.json: runs[0].targets[0].kind: \"start_configuration\" does not belong to a cursor "
+            "lists/day1.json: runs[0].targets[0].kind: \"start_configuration\" does not belong to "
+            "a cursor "
             "schedule");
-  EXPECT_EQ(load_error([](json& j) { j["task"] = "juggling"; }),
-            "lists/day1.json: task: unknown task \"juggling\" (known: cursor, prosthesis, single_dof)");
+  EXPECT_EQ(
+      load_error([](json& j) { j["task"] = "juggling"; }),
+      "lists/day1.json: task: unknown task \"juggling\" (known: cursor, prosthesis, single_dof)");
   EXPECT_EQ(load_error([](json& j) { j["version"] = 2; }),
             "lists/day1.json: version: 2 is not supported (this build reads 1..1)");
   EXPECT_EQ(load_error([](json& j) { j["format"] = "something-else"; }),
             "lists/day1.json: format: \"something-else\" is not forearm-tac-schedule");
   EXPECT_EQ(load_error([](json& j) { j["timeout_s"] = 0.5; }),
             "lists/day1.json: timeout_s: must be longer than dwell_s");
-  EXPECT_EQ(load_error([](json& j) { j["runs"] = json::array(); }), "lists/day1.json: runs: no runs");
-  EXPECT_EQ(load_error([](json& j) { j["runs"][0]["targets"][1]["centre_deg"] = {1, 0}; }),
+  EXPECT_EQ(load_error([](json& j) { j["runs"] = json::array(); }),
+            "lists/day1.json: runs: no runs");
+  EXPECT_EQ(load_error([](json& j) {
+              j["runs"][0]["targets"][1]["centre_deg"] = {1, 0};
+            }),
             "lists/day1.json: runs[0].targets[1].centre_deg: an origin target must be at [0, 0]");
 }
 
@@ -235,7 +241,8 @@ TEST(TacSchedule, AnEditedListIsRefusedUntilItsIdIsRemoved) {
     schedule_from_json_text(j.dump(), "edited.json");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("edited.json: id: stored fnv1a64:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("edited.json: id: stored fnv1a64:"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("remove \"id\""), std::string::npos) << e.what();
   }
   j.erase("id");
@@ -261,10 +268,12 @@ TEST(TacSchedule, MissingOrBrokenFiles) {
     load_schedule(broken);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(broken + ": (top level): not valid JSON", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(broken + ": (top level): not valid JSON", 0), 0u)
+        << e.what();
   }
-  EXPECT_THROW(save_schedule(generate_schedule(cursor_preset(1)), dir.path() + "/no/such/dir/s.json"),
-               std::runtime_error);
+  EXPECT_THROW(
+      save_schedule(generate_schedule(cursor_preset(1)), dir.path() + "/no/such/dir/s.json"),
+      std::runtime_error);
 }
 
 TEST(TacSchedule, SettingsAreValidated) {

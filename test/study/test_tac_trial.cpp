@@ -57,7 +57,8 @@ TEST(TacTrial, DwellCompletesAfterOneSecondInside) {
   // Start at k = 0, inside from k = 20 (0.2 s): success at the first sample 1 s after entering.
   const Driven r = drive([](int k) { return k < 20 ? kOut : kIn; }, 0, 1000);
   EXPECT_EQ(r.state.phase, TrialPhase::kSuccess);
-  EXPECT_EQ(types(r.state), (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kSuccess}));
+  EXPECT_EQ(types(r.state),
+            (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kSuccess}));
   EXPECT_EQ(utime_of(r.state, E::kEnter), kShown + 200'000);
   EXPECT_EQ(utime_of(r.state, E::kSuccess), kShown + 1'200'000);
   EXPECT_EQ(r.state.trajectory.size(), 121u);  // k = 0 … 120
@@ -72,10 +73,11 @@ TEST(TacTrial, DwellCompletesAfterOneSecondInside) {
 
 TEST(TacTrial, LeavingBeforeTheDwellIsAnOvershootAndRestartsTheDwell) {
   // Inside 0.2 – 0.9 s, out 0.9 – 1.0 s, inside again from 1.0 s: success at 2.0 s, not 1.2 s.
-  const Driven r = drive([](int k) { return (k >= 20 && k < 90) || k >= 100 ? kIn : kOut; }, 0, 1000);
+  const Driven r =
+      drive([](int k) { return (k >= 20 && k < 90) || k >= 100 ? kIn : kOut; }, 0, 1000);
   EXPECT_EQ(r.state.phase, TrialPhase::kSuccess);
-  EXPECT_EQ(types(r.state),
-            (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kExit, E::kEnter, E::kSuccess}));
+  EXPECT_EQ(types(r.state), (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter,
+                                            E::kExit, E::kEnter, E::kSuccess}));
   EXPECT_EQ(utime_of(r.state, E::kExit), kShown + 900'000);
   EXPECT_EQ(utime_of(r.state, E::kEnter, 1), kShown + 1'000'000);
   EXPECT_EQ(utime_of(r.state, E::kSuccess), kShown + 2'000'000);
@@ -119,7 +121,8 @@ TEST(TacTrial, NoTimeoutAndNoEventsBeforeTheAttemptStarts) {
 
 TEST(TacTrial, InsideAtTheStartIsAnEntryAtTheStart) {
   const Driven r = drive([](int) { return kIn; }, 10, 1000);
-  EXPECT_EQ(types(r.state), (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kSuccess}));
+  EXPECT_EQ(types(r.state),
+            (std::vector<E>{E::kShown, E::kStart, E::kFirstMovement, E::kEnter, E::kSuccess}));
   EXPECT_EQ(utime_of(r.state, E::kEnter), kShown + 100'000);
   EXPECT_EQ(utime_of(r.state, E::kSuccess), kShown + 1'100'000);
 }
@@ -128,8 +131,9 @@ TEST(TacTrial, MouseAttemptStartsWithTheFirstMovement) {
   TrialConfig config;
   config.start_on_first_movement = true;
   // Rests at 0 for 0.3 s, then moves 0.01 rad per sample: 0.01 < 1° (0.01745), 0.02 ≥ 1°.
-  const Driven r = drive([](int k) { return k < 30 ? kOut : Vec2(std::min(0.01 * (k - 29), 0.5), 0); }, -1, 2000,
-                      config);
+  const Driven r =
+      drive([](int k) { return k < 30 ? kOut : Vec2(std::min(0.01 * (k - 29), 0.5), 0); }, -1, 2000,
+            config);
   EXPECT_EQ(utime_of(r.state, E::kStart), kShown + 310'000);
   EXPECT_EQ(utime_of(r.state, E::kFirstMovement), kShown + 310'000);
   EXPECT_EQ(r.state.phase, TrialPhase::kSuccess);
@@ -146,7 +150,8 @@ TEST(TacTrial, FirstMovementEventIsTheMetricsS0) {
 }
 
 TEST(TacTrial, EventsAreInTimeOrderAndCarryTheirSample) {
-  const Driven r = drive([](int k) { return (k >= 20 && k < 40) || k >= 60 ? kIn : kOut; }, 2, 1000);
+  const Driven r =
+      drive([](int k) { return (k >= 20 && k < 40) || k >= 60 ? kIn : kOut; }, 2, 1000);
   int64_t last = kShown;
   for (const TrialEvent& e : r.state.events) {
     EXPECT_GE(e.utime, last) << to_string(e.type);
@@ -174,7 +179,8 @@ TEST(TacTrial, AbortEndsTheTrialAndDeactivates) {
 TEST(TacTrial, StepsAfterTheEndChangeNothing) {
   Driven r = drive([](int k) { return k < 20 ? kOut : kIn; }, 0, 1000);
   const size_t samples = r.state.trajectory.size(), events = r.state.events.size();
-  const TrialStep after = trial_step(r.state, target(), TrialConfig{}, {kShown + 9'000'000, kOut, true});
+  const TrialStep after =
+      trial_step(r.state, target(), TrialConfig{}, {kShown + 9'000'000, kOut, true});
   EXPECT_FALSE(after.finished);
   EXPECT_FALSE(after.deactivate_control);
   EXPECT_EQ(r.state.trajectory.size(), samples);

@@ -11,8 +11,12 @@ constexpr double kAccelStartupMs = 1.8;
 constexpr double kGyroStartupMs = 30.0;
 
 // Registers the host may write (everything else is read-only or reserved and keeps its value).
-bool accel_writable(uint8_t r) { return r == 0x0F || r == 0x10 || r == 0x11 || r == 0x13 || r == 0x14 || r >= 0x16; }
-bool gyro_writable(uint8_t r) { return r == 0x0F || r == 0x10 || r == 0x11 || r == 0x13 || r == 0x14 || r >= 0x15; }
+bool accel_writable(uint8_t r) {
+  return r == 0x0F || r == 0x10 || r == 0x11 || r == 0x13 || r == 0x14 || r >= 0x16;
+}
+bool gyro_writable(uint8_t r) {
+  return r == 0x0F || r == 0x10 || r == 0x11 || r == 0x13 || r == 0x14 || r >= 0x15;
+}
 
 int clip(long v, long lo, long hi) { return int(std::min(hi, std::max(lo, v))); }
 
@@ -132,28 +136,41 @@ void Bmx055Model::set_gyro_counts(int x, int y, int z) {
   }
 }
 
-void Bmx055Model::set_temperature_count(int c) { accel_.regs[0x08] = uint8_t(clip(c, -128, 127) & 0xFF); }
+void Bmx055Model::set_temperature_count(int c) {
+  accel_.regs[0x08] = uint8_t(clip(c, -128, 127) & 0xFF);
+}
 
 double Bmx055Model::accel_lsb_per_g() const {
   // Sensitivity per range: 1024 LSB/g at +-2 g, 512 at 4 g, 256 at 8 g, 128 at 16 g.
   switch (accel_.regs[0x0F] & 0x0F) {
-    case 0x03: return 1024.0;
-    case 0x05: return 512.0;
-    case 0x08: return 256.0;
-    case 0x0C: return 128.0;
-    default: return 1024.0;  // reserved codes: the chip keeps +-2 g
+    case 0x03:
+      return 1024.0;
+    case 0x05:
+      return 512.0;
+    case 0x08:
+      return 256.0;
+    case 0x0C:
+      return 128.0;
+    default:
+      return 1024.0;  // reserved codes: the chip keeps +-2 g
   }
 }
 
 double Bmx055Model::gyro_lsb_per_dps() const {
   // Sensitivity per range: 16.4 LSB/(deg/s) at 2000, 32.8, 65.6, 131.2, 262.4 at 125 deg/s.
   switch (gyro_.regs[0x0F] & 0x07) {
-    case 0: return 16.4;
-    case 1: return 32.8;
-    case 2: return 65.6;
-    case 3: return 131.2;
-    case 4: return 262.4;
-    default: return 16.4;
+    case 0:
+      return 16.4;
+    case 1:
+      return 32.8;
+    case 2:
+      return 65.6;
+    case 3:
+      return 131.2;
+    case 4:
+      return 262.4;
+    default:
+      return 16.4;
   }
 }
 

@@ -21,11 +21,14 @@ class Bmx055Model {
   enum class Part { kAccel, kGyro };
   struct Write {
     uint8_t addr, reg, value;
-    bool operator==(const Write& o) const { return addr == o.addr && reg == o.reg && value == o.value; }
+    bool operator==(const Write& o) const {
+      return addr == o.addr && reg == o.reg && value == o.value;
+    }
   };
 
   // Address 0 leaves a part out (nothing answers for it).
-  explicit Bmx055Model(uint8_t accel_addr = BMX_ACCEL_ADDR_LOW, uint8_t gyro_addr = BMX_GYRO_ADDR_LOW);
+  explicit Bmx055Model(uint8_t accel_addr = BMX_ACCEL_ADDR_LOW,
+                       uint8_t gyro_addr = BMX_GYRO_ADDR_LOW);
 
   // The driver's bus, bound to this model.
   bmx_i2c bus();
@@ -42,7 +45,7 @@ class Bmx055Model {
   void set_accel_g(double x, double y, double z);
   void set_rate_dps(double x, double y, double z);
   void set_temperature_c(double t);
-  double accel_lsb_per_g() const;    // of the configured range
+  double accel_lsb_per_g() const;  // of the configured range
   double gyro_lsb_per_dps() const;
 
   // The next `n` transfers are not acknowledged (a loose wire).

@@ -18,13 +18,13 @@ struct CalibrationRecordSettings {
   double rotation_rate_deg_s = 90.0;
   uint64_t seed = 1;
   std::string preset = "bmx055";
-  double tremor_rate_rad_s = 0.0;     // peak, e.g. deg_to_rad(1.7)
-  double tremor_accel_m_s2 = 0.0;     // peak, e.g. 0.05
-  double lead_in_s = 0.0;             // extra rest before the first pose (0: none)
+  double tremor_rate_rad_s = 0.0;  // peak, e.g. deg_to_rad(1.7)
+  double tremor_accel_m_s2 = 0.0;  // peak, e.g. 0.05
+  double lead_in_s = 0.0;          // extra rest before the first pose (0: none)
   double rate_hz = 100.0;
   double g = kStandardGravity;
-  bool noise_free = false;            // systematic errors only: no noise, no quantisation
-  MotionScript motion;                // used instead of the calibration sequence when it has keyframes
+  bool noise_free = false;  // systematic errors only: no noise, no quantisation
+  MotionScript motion;      // used instead of the calibration sequence when it has keyframes
 };
 
 struct CalibrationRecord {

@@ -36,7 +36,8 @@ class ClickingParticipant {
   void on_state(const lcm::ReceiveBuffer*, const std::string&, const task_state_t* m) {
     if (m->phase == task_state_t::PHASE_DONE) ++done_states;
     const int key = m->run * 1000 + m->trial;
-    const double off = std::hypot(m->cursor_rad[0] - m->start_rad[0], m->cursor_rad[1] - m->start_rad[1]);
+    const double off =
+        std::hypot(m->cursor_rad[0] - m->start_rad[0], m->cursor_rad[1] - m->start_rad[1]);
     if (m->phase != task_state_t::PHASE_WAITING) return;
     if (when_asked_ ? m->message != "click to start" : off > 1e-6) return;
     // Like a person, click again if nothing happened (e.g. the tracker was not tracking yet).

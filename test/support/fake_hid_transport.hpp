@@ -22,8 +22,9 @@ struct FakeHidScript {
   std::deque<Event> events;
   std::optional<std::vector<uint8_t>> feature;  // nullopt: GET_REPORT fails
   int failing_opens = 0;                        // the next this many open() calls find no device
-  hid::DeviceInfo device{hid::kVendorId, hid::kProductId, "FA055-0001", "forearm lab", "forearm IMU", "/dev/fake"};
-  int opens = 0;         // open() calls
+  hid::DeviceInfo device{hid::kVendorId, hid::kProductId, "FA055-0001",
+                         "forearm lab",  "forearm IMU",   "/dev/fake"};
+  int opens = 0;  // open() calls
   int feature_reads = 0;
   bool is_open = false;
 
@@ -41,7 +42,8 @@ class FakeHidTransport : public hid::Transport {
     if (s_->device.vendor_id == vid && s_->device.product_id == pid) return {s_->device};
     return {};
   }
-  std::optional<hid::DeviceInfo> open(const hid::DeviceSelector& selector, std::string& error) override {
+  std::optional<hid::DeviceInfo> open(const hid::DeviceSelector& selector,
+                                      std::string& error) override {
     ++s_->opens;
     if (s_->failing_opens > 0 || !selector.matches(s_->device)) {
       if (s_->failing_opens > 0) --s_->failing_opens;

@@ -8,7 +8,8 @@
 
 namespace forearm::test {
 
-inline ImuSample level_sample(int64_t k, const Vec3& gyro_rad_s = Vec3::Zero(), double rate_hz = 100.0) {
+inline ImuSample level_sample(int64_t k, const Vec3& gyro_rad_s = Vec3::Zero(),
+                              double rate_hz = 100.0) {
   ImuSample s;
   s.device_time_us = int64_t(std::llround(double(k) * 1e6 / rate_hz));
   s.counter = k;

@@ -50,8 +50,9 @@ struct SimRecord {
 };
 
 // preset "bmx055" / "thesis" / "ideal"; keep_bias_instability false leaves white noise only.
-inline SimulatedImuSettings calibrated_sim(const std::string& preset, uint64_t seed, MotionScript motion,
-                                           bool keep_bias_instability = true, double rate_hz = 100.0) {
+inline SimulatedImuSettings calibrated_sim(const std::string& preset, uint64_t seed,
+                                           MotionScript motion, bool keep_bias_instability = true,
+                                           double rate_hz = 100.0) {
   SimulatedImuSettings sim;
   sim.rate_hz = rate_hz;
   sim.seed = seed;

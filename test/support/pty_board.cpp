@@ -12,7 +12,8 @@ namespace forearm::test {
 
 PtyBoard::PtyBoard(const std::string& link) {
   char name[256];
-  if (openpty(&master_, &slave_, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+  if (openpty(&master_, &slave_, name, nullptr, nullptr) != 0)
+    throw std::runtime_error("openpty failed");
   // Not inherited by forearm-acquire: a master held open there would never hang up.
   ::fcntl(master_, F_SETFD, FD_CLOEXEC);
   ::fcntl(slave_, F_SETFD, FD_CLOEXEC);

@@ -29,8 +29,10 @@ CommandResult run_command(const std::vector<std::string>& argv, const CommandOpt
     close(out_pipe[0]);
     close(err_pipe[0]);
     for (const auto& [name, value] : options.env) {
-      if (value) setenv(name.c_str(), value->c_str(), 1);
-      else unsetenv(name.c_str());
+      if (value)
+        setenv(name.c_str(), value->c_str(), 1);
+      else
+        unsetenv(name.c_str());
     }
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -44,18 +46,22 @@ CommandResult run_command(const std::vector<std::string>& argv, const CommandOpt
   CommandResult result;
   const auto started = std::chrono::steady_clock::now();
   std::vector<bool> done(options.actions.size(), false);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.timeout_s);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options.timeout_s);
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   int open_fds = 2;
   char buf[4096];
   while (open_fds > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
     if (left <= 0) {
       result.timed_out = true;
       kill(pid, SIGKILL);
       break;
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     for (size_t i = 0; i < options.actions.size(); ++i) {
       if (!done[i] && elapsed >= options.actions[i].at_s) {
         done[i] = true;
@@ -87,7 +93,8 @@ CommandResult run_command(const std::vector<std::string>& argv, const CommandOpt
 std::string bin(const std::string& name) { return std::string(FOREARM_BIN_DIR) + "/" + name; }
 
 TempDir::TempDir(const std::string& tag) {
-  std::string templ = (std::filesystem::temp_directory_path() / ("forearm-" + tag + "-XXXXXX")).string();
+  std::string templ =
+      (std::filesystem::temp_directory_path() / ("forearm-" + tag + "-XXXXXX")).string();
   if (!mkdtemp(templ.data())) throw std::runtime_error("mkdtemp failed for " + templ);
   path_ = templ;
 }

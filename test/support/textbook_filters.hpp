@@ -46,8 +46,8 @@ inline void textbook_madgwick_step(const MadgwickSettings& s, MadgwickState& st,
 }
 
 // Mahony (ref. [41] eq. 32, error at the gyro prediction), mahony.hpp.
-inline void textbook_mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro, const Vec3& accel,
-                                 double dt) {
+inline void textbook_mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
+                                 const Vec3& accel, double dt) {
   const Quat predicted = st.q * rotation_step(gyro - st.bias_rad_s, dt);
   const double a_norm = accel.norm();
   const double w = a_norm > 0.0 ? textbook_accel_weight(s.accel, a_norm) : 0.0;
@@ -57,7 +57,8 @@ inline void textbook_mahony_step(const MahonySettings& s, MahonyState& st, const
   }
   const Vec3 e = (w / a_norm) * accel.cross(up_in_sensor(predicted));
   if (e.squaredNorm() <= s.integral_error_limit * s.integral_error_limit) {
-    st.bias_rad_s = (st.bias_rad_s - s.ki * dt * e).cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
+    st.bias_rad_s =
+        (st.bias_rad_s - s.ki * dt * e).cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
   }
   const Vec3 h = (0.5 * s.kp * dt) * e;
   st.q = renormalize_near_unit(predicted * Quat(1.0, h.x(), h.y(), h.z()));

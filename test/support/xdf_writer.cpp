@@ -67,7 +67,8 @@ std::string XdfWriter::varlen(uint64_t v) const {
   int n = length_bytes_;
   if (n == 0) n = v < 256 ? 1 : v <= 0xFFFFFFFFull ? 4 : 8;
   if ((n == 1 && v >= 256) || (n == 4 && v > 0xFFFFFFFFull)) {
-    throw std::invalid_argument("XdfWriter: " + std::to_string(v) + " does not fit " + std::to_string(n) + " bytes");
+    throw std::invalid_argument("XdfWriter: " + std::to_string(v) + " does not fit " +
+                                std::to_string(n) + " bytes");
   }
   std::string out(1, char(n));
   put_le(out, v, n);
@@ -89,14 +90,18 @@ void XdfWriter::stream_header(const XdfStreamSpec& s) {
   std::string c;
   put_le(c, s.id, 4);
   c += "<?xml version=\"1.0\"?>\n<info>\n  <name>" + s.name + "</name>\n  <type>" + s.type +
-       "</type>\n  <channel_count>" + std::to_string(s.channels) + "</channel_count>\n  <nominal_srate>" +
-       number(s.srate) + "</nominal_srate>\n  <channel_format>" + s.format + "</channel_format>\n  <source_id>" +
-       s.source_id + "</source_id>\n  <version>1.1000000000000001</version>\n  <created_at>1234.5</created_at>\n"
-       "  <uid>0f2d1e3c</uid>\n  <session_id>default</session_id>\n  <hostname>lab</hostname>\n  <desc>";
+       "</type>\n  <channel_count>" + std::to_string(s.channels) +
+       "</channel_count>\n  <nominal_srate>" + number(s.srate) +
+       "</nominal_srate>\n  <channel_format>" + s.format + "</channel_format>\n  <source_id>" +
+       s.source_id +
+       "</source_id>\n  <version>1.1000000000000001</version>\n  <created_at>1234.5</created_at>\n"
+       "  <uid>0f2d1e3c</uid>\n  <session_id>default</session_id>\n  <hostname>lab</hostname>\n  "
+       "<desc>";
   if (!s.labels_units.empty()) {
     c += "\n    <channels>";
     for (const auto& [label, unit] : s.labels_units) {
-      c += "\n      <channel><label>" + label + "</label><unit>" + unit + "</unit><type>" + s.type + "</type></channel>";
+      c += "\n      <channel><label>" + label + "</label><unit>" + unit + "</unit><type>" + s.type +
+           "</type></channel>";
     }
     c += "\n    </channels>\n  ";
   }
@@ -104,8 +109,8 @@ void XdfWriter::stream_header(const XdfStreamSpec& s) {
   chunk(2, c);
 }
 
-void XdfWriter::samples(const XdfStreamSpec& s, const std::vector<double>& t, const std::vector<bool>& stamped,
-                        const std::vector<double>& values) {
+void XdfWriter::samples(const XdfStreamSpec& s, const std::vector<double>& t,
+                        const std::vector<bool>& stamped, const std::vector<double>& values) {
   std::string c;
   put_le(c, s.id, 4);
   c += varlen(t.size());
@@ -116,7 +121,8 @@ void XdfWriter::samples(const XdfStreamSpec& s, const std::vector<double>& t, co
     } else {
       c.push_back(0);
     }
-    for (int ch = 0; ch < s.channels; ++ch) put_value(c, s.format, values[k * size_t(s.channels) + size_t(ch)]);
+    for (int ch = 0; ch < s.channels; ++ch)
+      put_value(c, s.format, values[k * size_t(s.channels) + size_t(ch)]);
   }
   chunk(3, c);
 }
@@ -156,8 +162,9 @@ void XdfWriter::boundary() {
 void XdfWriter::footer(uint32_t id, double first_t, double last_t, int64_t count) {
   std::string c;
   put_le(c, id, 4);
-  c += "<?xml version=\"1.0\"?>\n<info>\n  <first_timestamp>" + number(first_t) + "</first_timestamp>\n  <last_timestamp>" +
-       number(last_t) + "</last_timestamp>\n  <sample_count>" + std::to_string(count) + "</sample_count>\n</info>\n";
+  c += "<?xml version=\"1.0\"?>\n<info>\n  <first_timestamp>" + number(first_t) +
+       "</first_timestamp>\n  <last_timestamp>" + number(last_t) +
+       "</last_timestamp>\n  <sample_count>" + std::to_string(count) + "</sample_count>\n</info>\n";
   chunk(6, c);
 }
 

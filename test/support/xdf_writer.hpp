@@ -18,8 +18,9 @@ struct XdfStreamSpec {
   std::string name, type, source_id;
   std::string format = "float32";  // float32 double64 int8 int16 int32 int64 string
   int channels = 6;
-  double srate = 100.0;            // 0: irregular
-  std::vector<std::pair<std::string, std::string>> labels_units;  // desc/channels/channel; empty: none
+  double srate = 100.0;  // 0: irregular
+  std::vector<std::pair<std::string, std::string>>
+      labels_units;  // desc/channels/channel; empty: none
 };
 
 class XdfWriter {
@@ -34,9 +35,10 @@ class XdfWriter {
   void stream_header(const XdfStreamSpec& spec);
   // Numeric samples of `spec`'s format: values row by row (spec.channels each); a sample carries
   // its timestamp when stamped[k] (a sample without one is read as the previous + 1/srate).
-  void samples(const XdfStreamSpec& spec, const std::vector<double>& t, const std::vector<bool>& stamped,
-               const std::vector<double>& values);
-  void string_samples(const XdfStreamSpec& spec, const std::vector<double>& t, const std::vector<std::string>& values);
+  void samples(const XdfStreamSpec& spec, const std::vector<double>& t,
+               const std::vector<bool>& stamped, const std::vector<double>& values);
+  void string_samples(const XdfStreamSpec& spec, const std::vector<double>& t,
+                      const std::vector<std::string>& values);
   void clock_offset(uint32_t id, double collection_time_s, double offset_s);
   void boundary();
   void footer(uint32_t id, double first_t, double last_t, int64_t count);

@@ -32,8 +32,9 @@ void write_csv(const std::string& path, const std::vector<ImuSample>& v) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   std::fprintf(f, "t,ax,ay,az,gx,gy,gz\n");
   for (const ImuSample& s : v) {
-    std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.device_time_us * 1e-6, s.accel_m_s2.x(),
-                 s.accel_m_s2.y(), s.accel_m_s2.z(), s.gyro_rad_s.x(), s.gyro_rad_s.y(), s.gyro_rad_s.z());
+    std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.device_time_us * 1e-6,
+                 s.accel_m_s2.x(), s.accel_m_s2.y(), s.accel_m_s2.z(), s.gyro_rad_s.x(),
+                 s.gyro_rad_s.y(), s.gyro_rad_s.z());
   }
   std::fclose(f);
 }
@@ -75,13 +76,15 @@ std::vector<Row> read_output(const std::string& path) {
   std::ifstream f(path);
   std::string line;
   std::getline(f, line);
-  EXPECT_EQ(line, "t,qw,qx,qy,qz,bias_gx_rad_s,bias_gy_rad_s,bias_gz_rad_s,still,phi1_rad,phi2_rad,active");
+  EXPECT_EQ(
+      line,
+      "t,qw,qx,qy,qz,bias_gx_rad_s,bias_gy_rad_s,bias_gz_rad_s,still,phi1_rad,phi2_rad,active");
   std::vector<Row> rows;
   while (std::getline(f, line)) {
     Row r;
     double w, x, y, z;
-    std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d,%lf,%lf,%d", &r.t, &w, &x, &y, &z, &r.bias.x(),
-                &r.bias.y(), &r.bias.z(), &r.still, &r.phi.x(), &r.phi.y(), &r.active);
+    std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d,%lf,%lf,%d", &r.t, &w, &x, &y, &z,
+                &r.bias.x(), &r.bias.y(), &r.bias.z(), &r.still, &r.phi.x(), &r.phi.y(), &r.active);
     r.q = Quat(w, x, y, z);
     rows.push_back(r);
   }
@@ -133,7 +136,8 @@ TEST(OfflineReplay, CsvAndLcmLogReproduceTheLiveTrackerSampleForSample) {
       // And the same code tracks the truth: the relative orientation over the last 5 s.
       const size_t a = v.size() - 501, b = v.size() - 1;
       const Quat rel_true = rec.truth[a + 30].q_ns.conjugate() * rec.truth[b + 30].q_ns;
-      EXPECT_LT(rad_to_deg(angle_between(rows[a].q.conjugate() * rows[b].q, rel_true)), 0.3) << integrator_name(kind) << input;
+      EXPECT_LT(rad_to_deg(angle_between(rows[a].q.conjugate() * rows[b].q, rel_true)), 0.3)
+          << integrator_name(kind) << input;
     }
   }
 }

@@ -31,11 +31,12 @@ struct Mj {
 Mj min_jerk(double t, double t0, double T) {
   const double u = std::clamp((t - t0) / T, 0.0, 1.0);
   if (u <= 0.0 || u >= 1.0) return {u, 0.0, 0.0};
-  return {u * u * u * (10 - 15 * u + 6 * u * u), 30 * u * u * (1 - u) * (1 - u) / T, 60 * u * (1 - u) * (1 - 2 * u) / (T * T)};
+  return {u * u * u * (10 - 15 * u + 6 * u * u), 30 * u * u * (1 - u) * (1 - u) / T,
+          60 * u * (1 - u) * (1 - 2 * u) / (T * T)};
 }
 
 struct Truth {
-  Vec3 p, a;           // position, acceleration in N
+  Vec3 p, a;  // position, acceleration in N
   double yaw, yaw_rate;
 };
 Truth truth_at(double t) {
@@ -69,8 +70,8 @@ Vec3 write_record(const std::string& path, uint64_t seed) {
     const Vec3 gyro = rotate(q_ns.conjugate(), w_n) + 0.002 * Vec3(n(rng), n(rng), n(rng));
     const Vec3 accel = rotate(q_ns.conjugate(), tr.a + Vec3(0, 0, kStandardGravity)) + accel_bias +
                        0.01 * Vec3(n(rng), n(rng), n(rng));
-    std::snprintf(line, sizeof line, "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", t, accel.x(), accel.y(), accel.z(),
-                  gyro.x(), gyro.y(), gyro.z());
+    std::snprintf(line, sizeof line, "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", t, accel.x(),
+                  accel.y(), accel.z(), gyro.x(), gyro.y(), gyro.z());
     f << line;
   }
   return truth_at(10.5).p;
@@ -101,7 +102,8 @@ std::vector<Row> read_position(const std::string& path) {
   return rows;
 }
 
-std::vector<Row> replay(const std::string& in, const std::string& out, Integrator integrator, bool zupt) {
+std::vector<Row> replay(const std::string& in, const std::string& out, Integrator integrator,
+                        bool zupt) {
   OfflineReplaySettings s;
   s.input = in;
   s.output = out;
@@ -112,7 +114,9 @@ std::vector<Row> replay(const std::string& in, const std::string& out, Integrato
   return read_position(out);
 }
 
-double horizontal_error(const Row& r, const Vec3& p) { return std::hypot(r.px - p.x(), r.py - p.y()); }
+double horizontal_error(const Row& r, const Vec3& p) {
+  return std::hypot(r.px - p.x(), r.py - p.y());
+}
 
 TEST(OfflineReplayPosition, ZeroVelocityUpdatesRecoverAKnownDisplacement) {
   test::TempDir dir("position");
@@ -130,9 +134,10 @@ TEST(OfflineReplayPosition, ZeroVelocityUpdatesRecoverAKnownDisplacement) {
     const Vec3 mid_truth = truth_at(6.0).p;
     const Row& last = rows.back();
     const double mid_err = horizontal_error(mid, mid_truth), end_err = horizontal_error(last, end);
-    std::printf("%s with ZUPT: error %.1f mm after the first slide, %.1f mm at the end (z %.1f mm), %s\n",
-                integrator_name(kind).c_str(), mid_err * 1e3, end_err * 1e3, last.pz * 1e3,
-                "updates in every rest");
+    std::printf(
+        "%s with ZUPT: error %.1f mm after the first slide, %.1f mm at the end (z %.1f mm), %s\n",
+        integrator_name(kind).c_str(), mid_err * 1e3, end_err * 1e3, last.pz * 1e3,
+        "updates in every rest");
     // The bias's horizontal part is absorbed by the levelling only until the 90° turn; after it,
     // about 2·b·sin(tilt) ≈ 0.017 m/s² acts during each slide: some 10-30 mm, against 0.30 m
     // and 0.20 m moved and 1.2 m lost without updates.

@@ -60,7 +60,8 @@ TEST(Tracker, StaleSamplesFreezeTheSetpointAndDeactivate) {
   EXPECT_TRUE(tracker.check_stale(1.08));
   EXPECT_EQ(tracker.state(), TrackerState::kFrozen);
   EXPECT_FALSE(tracker.control_active());
-  EXPECT_NE(tracker.reason().find("no IMU sample for 60 ms"), std::string::npos) << tracker.reason();
+  EXPECT_NE(tracker.reason().find("no IMU sample for 60 ms"), std::string::npos)
+      << tracker.reason();
   // Samples resume: tracking again, but control stays off until asked for, set-point held.
   const TrackerOutput out = tracker.on_imu(level_sample(3, Vec3(0, 0, 1)), 3, 1.09);
   EXPECT_EQ(tracker.state(), TrackerState::kTracking);
@@ -92,7 +93,8 @@ TEST(Tracker, ImplausibleReadingsAreRejectedLikeNonFiniteOnes) {
   EXPECT_TRUE(out.frozen);
   EXPECT_FALSE(out.active);
   EXPECT_EQ(tracker.rejected(), 1);
-  EXPECT_NE(tracker.reason().find("implausible (|gyro| 3000 deg/s"), std::string::npos) << tracker.reason();
+  EXPECT_NE(tracker.reason().find("implausible (|gyro| 3000 deg/s"), std::string::npos)
+      << tracker.reason();
   EXPECT_NEAR(Quat(tracker.orientation()).angularDistance(Quat::Identity()), 0.0, 1e-12)
       << "the glitch must not reach the orientation";
   ImuSample shock = level_sample(2);
@@ -108,7 +110,8 @@ TEST(Tracker, ImplausibleReadingsAreRejectedLikeNonFiniteOnes) {
 
 TEST(Tracker, SequenceGapsAreCounted) {
   Tracker tracker({});
-  for (int64_t seq : {0, 1, 2, 5, 6, 10, 9}) tracker.on_imu(level_sample(seq, Vec3::Zero()), seq, seq * 0.01);
+  for (int64_t seq : {0, 1, 2, 5, 6, 10, 9})
+    tracker.on_imu(level_sample(seq, Vec3::Zero()), seq, seq * 0.01);
   EXPECT_EQ(tracker.sequence().received, 7);
   EXPECT_EQ(tracker.sequence().gaps, 2);
   EXPECT_EQ(tracker.sequence().missing, 5);

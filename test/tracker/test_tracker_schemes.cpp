@@ -30,7 +30,8 @@ TEST(TrackerSchemes, FourChannelVelocityIntegratesIntoTheJoints) {
   // Channel 1 held at 0.3 V for 1 s after a slow ramp: φ1 grows at 0.5 rad/s.
   double t = 0;
   Tracker::EmgOutput out;
-  for (int k = 0; k <= 100; ++k, t += 0.01) out = tracker.on_emg(t, std::min(0.3, 0.1 + 0.1 * t), 0.0);
+  for (int k = 0; k <= 100; ++k, t += 0.01)
+    out = tracker.on_emg(t, std::min(0.3, 0.1 + 0.1 * t), 0.0);
   const double after_ramp = out.phi_rad.x();
   t -= 0.01;  // the time of the last sample
   for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, 0.3, 0.0);
@@ -69,7 +70,8 @@ TEST(TrackerSchemes, AMissingEmgChannelMovesNothingAndTheOtherStillDrives) {
   EXPECT_EQ(out.phi_rad.x(), 0.0);
   EXPECT_EQ(out.phi_rad.y(), 0.0);
   // Channel 2 at 0.3 V after a slow ramp, channel 1 missing: φ1 falls at 0.5 rad/s.
-  for (int k = 0; k <= 100; ++k) out = tracker.on_emg(t += 0.01, NAN, std::min(0.3, 0.1 + 0.001 * k));
+  for (int k = 0; k <= 100; ++k)
+    out = tracker.on_emg(t += 0.01, NAN, std::min(0.3, 0.1 + 0.001 * k));
   const double after_ramp = out.phi_rad.x();
   for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, NAN, 0.3);
   EXPECT_NEAR(out.phi_rad.x() - after_ramp, -0.5, 1e-9);
@@ -134,7 +136,8 @@ TEST(TrackerSchemes, AFirstOrderProsthesisLagsTheControlLaw) {
   tracker.activate("test");
   // 0.1 s at 1 rad/s about the forearm's z, then still: the law asks for 5 sin(0.1) at once.
   TrackerOutput out;
-  for (int i = 0; i < 10; ++i, ++k) out = tracker.on_imu(level_sample(k, Vec3(0, 0, 1.0), 100), k, k * 0.01);
+  for (int i = 0; i < 10; ++i, ++k)
+    out = tracker.on_imu(level_sample(k, Vec3(0, 0, 1.0), 100), k, k * 0.01);
   const double law = 5 * std::sin(0.1);
   EXPECT_LT(out.phi_rad.x(), 0.6 * law);
   for (int i = 0; i < 200; ++i, ++k) out = tracker.on_imu(level_sample(k), k, k * 0.01);
@@ -144,7 +147,8 @@ TEST(TrackerSchemes, AFirstOrderProsthesisLagsTheControlLaw) {
 TEST(TrackerSchemes, EmgConfigFilesAreReadAndBadFieldsNamed) {
   test::TempDir dir("emg-config");
   const std::string good = dir.path() + "/p07.json", bad = dir.path() + "/bad.json";
-  std::ofstream(good) << R"({"u_on_v": 0.15, "u_high_v": 0.7, "t_s": 0.6, "v_max_deg_s": 120, "second_mode": false})";
+  std::ofstream(good)
+      << R"({"u_on_v": 0.15, "u_high_v": 0.7, "t_s": 0.6, "v_max_deg_s": 120, "second_mode": false})";
   std::ofstream(bad) << R"({"u_on_v": "low"})";
   const FourChannelSettings s = load_four_channel_config(good);
   EXPECT_DOUBLE_EQ(s.u_on_v, 0.15);
@@ -155,7 +159,8 @@ TEST(TrackerSchemes, EmgConfigFilesAreReadAndBadFieldsNamed) {
     load_four_channel_config(bad);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.json: u_on_v: expected a number"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.json: u_on_v: expected a number"), std::string::npos)
+        << e.what();
   }
   std::ofstream(bad) << R"({"u_on_v": 0.5, "u_high_v": 0.2})";
   EXPECT_THROW(load_four_channel_config(bad), std::runtime_error);

@@ -38,7 +38,9 @@ struct ExpectedLayout {
     top = kCursorMarginTopPx + (avail_h - s) / 2;
   }
   // Pixel (column, row from the top) containing the point φ = (x°, y°).
-  int col(double phi1_deg) const { return int(std::floor(left + (phi1_deg + 90.0) / 180.0 * side)); }
+  int col(double phi1_deg) const {
+    return int(std::floor(left + (phi1_deg + 90.0) / 180.0 * side));
+  }
   int row(double phi2_deg) const { return int(std::floor(top + (90.0 - phi2_deg) / 180.0 * side)); }
   double px_per_deg() const { return side / 180.0; }
 };
@@ -192,8 +194,8 @@ TEST_F(CursorSceneImage, CursorIsDrawnWhereTheLayoutPutsPhi) {
 
 TEST_F(CursorSceneImage, CursorContrastsWithPlotAndTarget) {
   // Checks the palette the tests rely on: the cursor must differ from what it moves over.
-  for (Rgba8 other : {kCursorPlotColour, kCursorTargetOutColour, kCursorTargetInColour,
-                      kCursorGridColour})
+  for (Rgba8 other :
+       {kCursorPlotColour, kCursorTargetOutColour, kCursorTargetInColour, kCursorGridColour})
     EXPECT_FALSE(colour_near(kCursorColour, other, 60));
 }
 
@@ -209,8 +211,8 @@ TEST_F(CursorSceneImage, BackgroundAwayFromTargetAndCursorIsBackground) {
   EXPECT_TRUE(colour_near(pixel(image, kWidth - 5, kHeight / 2), kCursorBackgroundColour));
   EXPECT_TRUE(colour_near(pixel(image, 5, kHeight - 3), kCursorBackgroundColour));
   // The φ = 0 axes are drawn in their own colour.
-  EXPECT_TRUE(colour_near_somewhere(image, int(e.left + e.side / 2), e.row(-75),
-                                    kCursorAxisColour));
+  EXPECT_TRUE(
+      colour_near_somewhere(image, int(e.left + e.side / 2), e.row(-75), kCursorAxisColour));
 }
 
 TEST_F(CursorSceneImage, MovingTheSetPointMovesTheCursor) {
@@ -287,8 +289,7 @@ TEST(CursorSceneGeometry, NonFiniteInputDrawsNoCursorAndNoTarget) {
   EXPECT_FALSE(cursor_in_target(state));
   EXPECT_EQ(vertices_coloured(batch, kCursorColour), 0);
   EXPECT_EQ(vertices_coloured(batch, kCursorTargetOutColour), 0);
-  for (const Vertex2D& v : batch.vertices())
-    ASSERT_TRUE(std::isfinite(v.x) && std::isfinite(v.y));
+  for (const Vertex2D& v : batch.vertices()) ASSERT_TRUE(std::isfinite(v.x) && std::isfinite(v.y));
 }
 
 TEST(CursorInTarget, UsesTheDistanceInPhiSpace) {
@@ -319,9 +320,8 @@ TEST_F(CursorSceneImage, PngRoundTripKeepsPixelsAndOrientation) {
   struct Probe {
     int x, y;
   };
-  for (Probe p : {Probe{e.col(-45), e.row(45)}, Probe{e.col(30), e.row(20)},
-                  Probe{5, kHeight - 3}, Probe{e.col(-75), e.row(-75)}, Probe{0, 0},
-                  Probe{kWidth - 1, kHeight - 1}}) {
+  for (Probe p : {Probe{e.col(-45), e.row(45)}, Probe{e.col(30), e.row(20)}, Probe{5, kHeight - 3},
+                  Probe{e.col(-75), e.row(-75)}, Probe{0, 0}, Probe{kWidth - 1, kHeight - 1}}) {
     const Rgba8 a = png_pixel(p.x, p.y), b = pixel(image, p.x, p.y);
     EXPECT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a) << "at " << p.x << "," << p.y;
   }

@@ -77,13 +77,14 @@ TEST_F(NodePaths, MouseMotionPublishesMouseSetPointsAndIgnoresOthers) {
 
   surface_.inject(Kind::kMouseMove, 350 + 60, 230 - 40);  // (30°, 20°)
   node.step();
-  while (lcm_.handleTimeout(0) > 0) {
-  }
+  while (lcm_.handleTimeout(0) > 0) {}
   ASSERT_EQ(log.messages.size(), 1u);
   const forearm::setpoint_t& sp = log.messages.back();
   EXPECT_NEAR(rad_to_deg(sp.phi_rad[0]), 30, 1e-9);
   EXPECT_NEAR(rad_to_deg(sp.phi_rad[1]), 20, 1e-9);
-  EXPECT_EQ(sp.mode, int8_t(forearm::setpoint_t::MODE_MOUSE));  // a copy: lcm-gen constants are never defined
+  EXPECT_EQ(
+      sp.mode,
+      int8_t(forearm::setpoint_t::MODE_MOUSE));  // a copy: lcm-gen constants are never defined
   EXPECT_TRUE(sp.active);
   EXPECT_EQ(sp.source, kMouseSetpointSource);
   EXPECT_NEAR(rad_to_deg(node.scene_state().cursor_rad.x()), 30, 1e-9) << "shown at once";
@@ -114,16 +115,14 @@ TEST_F(NodePaths, MouseMovesTheHandOnFromTheStartTheTaskRunnerSets) {
   lcm_.publish("CONTROL_CMD", &cmd);
   node.step();
   node.step();
-  while (lcm_.handleTimeout(0) > 0) {
-  }
+  while (lcm_.handleTimeout(0) > 0) {}
   ASSERT_FALSE(log.messages.empty());
   EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[0]), -40, 1e-9);
   EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[1]), 10, 1e-9);
   // 10 px right and 6 px up (5°, 3°) moves it on from there.
   surface_.inject(Kind::kMouseMove, 350 + 70, 230 - 46);
   node.step();
-  while (lcm_.handleTimeout(0) > 0) {
-  }
+  while (lcm_.handleTimeout(0) > 0) {}
   EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[0]), -35, 1e-9);
   EXPECT_NEAR(rad_to_deg(log.messages.back().phi_rad[1]), 13, 1e-9);
 }
@@ -137,8 +136,7 @@ TEST_F(NodePaths, KeyboardEmgPublishesRisingEnvelopes) {
   node.step();
   surface_.inject(Kind::kKeyPress, 0, 0, 75);  // K: channel 2
   for (int i = 0; i < 5; ++i) node.step();
-  while (lcm_.handleTimeout(0) > 0) {
-  }
+  while (lcm_.handleTimeout(0) > 0) {}
   ASSERT_EQ(log.messages.size(), 6u);
   const forearm::emg_sample_t& last = log.messages.back();
   ASSERT_EQ(last.num_channels, 2);
@@ -224,8 +222,10 @@ TEST_F(NodePaths, SimulatedSamplesShowTheSimulatedSensorStripInBothScenesAndOnTh
     EXPECT_LT(simulated_pixels(im, strip_top, 480), strip_area * 97 / 100) << "no words";
     int sides = 0;
     for (int y = 0; y < strip_top; ++y) {
-      sides += im.at_top_left(1, y).r == kSimulatedColour.r && im.at_top_left(1, y).b == kSimulatedColour.b;
-      sides += im.at_top_left(638, y).r == kSimulatedColour.r && im.at_top_left(638, y).b == kSimulatedColour.b;
+      sides += im.at_top_left(1, y).r == kSimulatedColour.r &&
+               im.at_top_left(1, y).b == kSimulatedColour.b;
+      sides += im.at_top_left(638, y).r == kSimulatedColour.r &&
+               im.at_top_left(638, y).b == kSimulatedColour.b;
     }
     EXPECT_GT(sides, 2 * strip_top * 9 / 10);
     EXPECT_GT(panel(), 560 * 10) << "a strip across the panel";
@@ -286,8 +286,7 @@ TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {
   node.step();
   panel_surface.inject(Kind::kMouseRelease, cx, cy, 0);
   node.step();
-  while (lcm_.handleTimeout(0) > 0) {
-  }
+  while (lcm_.handleTimeout(0) > 0) {}
   ASSERT_EQ(commands.messages.size(), 1u);
   EXPECT_EQ(commands.messages[0].command, kTaskCommand);
   EXPECT_EQ(commands.messages[0].argument, "task:start");
@@ -303,8 +302,7 @@ TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {
   panel_surface.inject(Kind::kMouseRelease, kx, ky, 0);
   node.step();
   node.step();
-  while (lcm_.handleTimeout(0) > 0) {
-  }
+  while (lcm_.handleTimeout(0) > 0) {}
   ASSERT_EQ(commands.messages.size(), 2u);
   EXPECT_EQ(commands.messages[1].command, int8_t(forearm::control_cmd_t::CALIBRATE_START));
 }

@@ -44,7 +44,10 @@ struct Box {
   void add(double x, double y) {
     x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
   }
-  void clip() { x0 = std::max(x0, 0.0), y0 = std::max(y0, 0.0), x1 = std::min(x1, kW - 1.0), y1 = std::min(y1, kH - 1.0); }
+  void clip() {
+    x0 = std::max(x0, 0.0), y0 = std::max(y0, 0.0), x1 = std::min(x1, kW - 1.0),
+    y1 = std::min(y1, kH - 1.0);
+  }
 };
 
 Rgba8 px(const RgbaImage& im, int x, int y) { return im.at_top_left(x, y); }
@@ -99,7 +102,8 @@ class ProsthesisImage : public ::testing::Test {
     Box box;
     auto add = [&](const Mesh3D& mesh, const Eigen::Isometry3f& pose) {
       for (const Vertex3D& v : mesh.vertices) {
-        const Eigen::Vector3f p = pose * Eigen::Vector3f(v.position[0], v.position[1], v.position[2]);
+        const Eigen::Vector3f p =
+            pose * Eigen::Vector3f(v.position[0], v.position[1], v.position[2]);
         const Eigen::Vector2d q = cam.project(p.cast<double>());
         box.add(q.x(), q.y());
       }
@@ -128,10 +132,10 @@ Renderer2D* ProsthesisImage::overlay_ = nullptr;
 // φ1 turns about the forearm axis, φ2 bends at the wrist: the silhouette's bounds follow the
 // documented pose and camera for each, to a few pixels.
 TEST_F(ProsthesisImage, SilhouetteBoundsMatchTheDocumentedPoseAndCamera) {
-  for (const Vec2& phi : {deg(0, 0), deg(60, 0), deg(-70, 0), deg(0, 60), deg(0, -50),
-                          deg(30, -40), deg(-45, 45)}) {
-    SCOPED_TRACE(::testing::Message() << "phi = (" << rad_to_deg(phi.x()) << "°, "
-                                      << rad_to_deg(phi.y()) << "°)");
+  for (const Vec2& phi :
+       {deg(0, 0), deg(60, 0), deg(-70, 0), deg(0, 60), deg(0, -50), deg(30, -40), deg(-45, 45)}) {
+    SCOPED_TRACE(::testing::Message()
+                 << "phi = (" << rad_to_deg(phi.x()) << "°, " << rad_to_deg(phi.y()) << "°)");
     const Box want = expected_box(phi);
     const Box got = rendered_box(render_hand(phi));
     EXPECT_NEAR(got.x0, want.x0, 4);
@@ -263,7 +267,8 @@ TEST(HandModel, MeshIsClosedOutwardAndSmall) {
     }
     EXPECT_EQ(disagree, 0);
   }
-  EXPECT_LT(m.socket.triangle_count() + m.rotator.triangle_count() + m.hand.triangle_count(), 20000u);
+  EXPECT_LT(m.socket.triangle_count() + m.rotator.triangle_count() + m.hand.triangle_count(),
+            20000u);
 }
 
 TEST(HandModel, PoseRotatesAboutTheForearmAxisThenBendsAtTheWrist) {
