@@ -6,7 +6,7 @@ JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 DEMO_DIR ?= sessions
 
-.PHONY: all setup configure build test demo bench firmware clean
+.PHONY: all setup configure build test demo bench firmware format clean
 
 all: build
 
@@ -35,6 +35,10 @@ bench: setup
 # (FA_LINK=serial: forearm-imu-32u4-serial.hex, the serial protocol over USB CDC).
 firmware: setup
 	@$(MAKE) --no-print-directory -C firmware OUT=$(abspath $(BUILD))/firmware
+
+# The code style (.clang-format), applied to every C and C++ file; ctest 'format' checks it.
+format: setup
+	@git ls-files '*.c' '*.h' '*.cpp' '*.hpp' | grep -v '^test/\(layering\|format\)/' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

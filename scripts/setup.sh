@@ -15,8 +15,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libexpat1-dev
   # the IMU board's firmware (make firmware): compiler, C library and the Arduino core's USB code
   gcc-avr binutils-avr avr-libc arduino-core-avr
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang-format for the style check (ctest 'format', make format)
+  libgtest-dev libgmock-dev libbenchmark-dev clang-format
   # plots of the offline tools (forearm-allan); python3-venv for the LSL venv below
   python3-numpy python3-matplotlib python3-venv
   # network namespaces and process tools used by integration tests
