@@ -1,5 +1,5 @@
 #pragma once
-// LCM channel names of the forearm system, in one place (DESIGN.md "Processes and messages").
+// LCM channel names of the forearm system, in one place (docs/design.md "Processes and messages").
 // Every node takes --channel-prefix so that two rigs, or two tests running at once, never hear
 // each other: the prefix is prepended to every name ("RIG2_" + "IMU").
 

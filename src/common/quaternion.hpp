@@ -1,5 +1,5 @@
 #pragma once
-// Quaternion and frame helpers fixing the conventions of DESIGN.md in code.
+// Quaternion and frame helpers fixing the conventions of docs/design.md in code.
 //
 // Hamilton quaternions, scalar first (w, x, y, z), unit. q_AB maps coordinates in frame B to
 // frame A: (0, x_A) = q_AB ⊗ (0, x_B) ⊗ q_AB* (thesis eq. 2.9, 2.14). Eigen::Quaterniond's
@@ -23,7 +23,8 @@ constexpr double kRadPerDeg = kPi / 180.0;
 constexpr double deg_to_rad(double deg) { return deg * kRadPerDeg; }
 constexpr double rad_to_deg(double rad) { return rad * kDegPerRad; }
 
-// Standard gravity, the default for g (DESIGN.md); local gravity is configurable where it matters.
+// Standard gravity, the default for g (docs/design.md); local gravity is configurable where it
+// matters.
 constexpr double kStandardGravity = 9.80665;
 
 inline Quat from_wxyz(const double wxyz[4]) { return Quat(wxyz[0], wxyz[1], wxyz[2], wxyz[3]); }

@@ -1,5 +1,5 @@
 #pragma once
-// Activation of the IMU control mode by an sEMG co-contraction (DESIGN.md "Activation"): both
+// Activation of the IMU control mode by an sEMG co-contraction (docs/design.md "Activation"): both
 // channels rise above a threshold within a short window of each other. A refractory time keeps
 // one contraction from counting twice; the channels must relax below the threshold before the
 // next one counts.

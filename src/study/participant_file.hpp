@@ -13,7 +13,7 @@
 //
 // Every field is required and unknown fields are errors (a typo must not silently fall back to a
 // default); "unit" and "source" must be non-empty strings. Angles are degrees in the file
-// (`_deg`, DESIGN.md: files for people) and rad in the struct. Errors are one
+// (`_deg`, docs/design.md: files for people) and rad in the struct. Errors are one
 // std::runtime_error "<file>: <field path>: <what is wrong>", including validate()'s range checks.
 
 #include "study/participant_settings.hpp"

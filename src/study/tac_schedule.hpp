@@ -23,7 +23,7 @@
 //    libraries; the saved file stays the authority anyway.
 //
 // Angles in schedules are degrees with `_deg` names: the file is written for and by people
-// (DESIGN.md), and keeping the struct in the file's units makes save/load exact. Conversion to
+// (docs/design.md), and keeping the struct in the file's units makes save/load exact. Conversion to
 // rad happens once, in tac_trial (trial_target()).
 
 #include "common/quaternion.hpp"

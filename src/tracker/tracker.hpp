@@ -3,9 +3,9 @@
 // and the safety hold. The node (tracker_node) feeds it samples, commands and the time, and
 // publishes what it returns; nothing here touches the bus or a clock.
 //
-// Safety (DESIGN.md): set-points never leave the joint limits; a non-finite sample is rejected;
-// when samples stop for longer than stale_after_s the set-point freezes and control deactivates,
-// and the status says why.
+// Safety (docs/design.md): set-points never leave the joint limits; a non-finite sample is
+// rejected; when samples stop for longer than stale_after_s the set-point freezes and control
+// deactivates, and the status says why.
 //
 // Calibration (thesis §5.1, eq. 3.2-3.5): with a calibration in effect every raw sample is
 // corrected before the orientation filter, the bias estimator and the alignment see it; the

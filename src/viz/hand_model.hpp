@@ -3,7 +3,7 @@
 // (the forearm), a wrist rotator, and a hand (palm, four fingers, a two-segment thumb) as
 // boxes, capsules and cylinders. Units are metres.
 //
-// Model frame = the forearm frame B of DESIGN.md: x along the forearm towards the hand, y the
+// Model frame = the forearm frame B of docs/design.md: x along the forearm towards the hand, y the
 // elbow flexion axis, z completing a right-handed frame. The wrist joint is at the origin, the
 // socket lies along −x, the fingers along +x; at the neutral pose (φ1, φ2) = (0, 0) the palm
 // faces −z and the thumb is on the +y side.

@@ -1,5 +1,5 @@
 #pragma once
-// The "--target-deg X,Y,R" option: a cursor target given by a person, in degrees (DESIGN.md:
+// The "--target-deg X,Y,R" option: a cursor target given by a person, in degrees (docs/design.md:
 // degrees only at the UI), converted to the rad the scene and the messages use.
 
 #include "common/quaternion.hpp"

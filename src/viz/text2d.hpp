@@ -1,7 +1,7 @@
 #pragma once
 // Text as triangles in a Batch2D, from stb_easy_font's segment font (no textures, so it goes
 // through the same one-shader batch as everything else). stb_easy_font is ASCII only; the UI
-// needs φ and ° (DESIGN.md: degrees at the UI), so those two are drawn here in the same style.
+// needs φ and ° (docs/design.md: degrees at the UI), so those two are drawn here in the same style.
 // Other non-ASCII characters are shown as '?'.
 //
 // Font units: a line box is kFontLineHeight tall, capitals and digits span y = 0 … kFontCapHeight
