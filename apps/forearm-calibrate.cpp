@@ -6,7 +6,7 @@
 #include "bus/cli.hpp"
 #include "bus/imu_log_import.hpp"
 #include "calibration/calibration_file.hpp"
-#include "calibration/imu_calibration.hpp"
+#include "calibration/calibrate_imu.hpp"
 #include "noise/noise_record_files.hpp"
 #include "streams/xdf_record.hpp"
 

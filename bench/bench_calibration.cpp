@@ -7,7 +7,7 @@
 // final accelerometer + gyro fits. Then the robustness cases (10 poses, 1.5-s poses, tremor).
 // Prints a table and writes JSON (--out).
 
-#include "calibration/imu_calibration.hpp"
+#include "calibration/calibrate_imu.hpp"
 #include "support/calibration_data.hpp"
 
 #include <CLI/CLI.hpp>

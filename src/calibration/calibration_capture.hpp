@@ -16,7 +16,7 @@
 // gyro fit. If the solve refuses (e.g. rotations all about one axis), the capture asks for
 // extra_poses_on_failure more poses and tries again, up to max_poses; max_duration_s bounds it.
 
-#include "calibration/imu_calibration.hpp"
+#include "calibration/calibrate_imu.hpp"
 
 #include <optional>
 #include <string>

@@ -4,7 +4,7 @@
 // without rests or with too few poses; the bias-temperature model from a chamber sweep; the
 // calibration applied per sample.
 
-#include "calibration/imu_calibration.hpp"
+#include "calibration/calibrate_imu.hpp"
 #include "support/calibration_data.hpp"
 
 #include <gtest/gtest.h>
