@@ -26,21 +26,6 @@ std::string record_line(const CaptureRecord& r) {
   return line;
 }
 
-bool parse_hex_id(const std::string& text, uint16_t& out) {
-  if (text.empty() || text.size() > 4) return false;
-  unsigned v = 0;
-  for (char c : text) {
-    int d = (c >= '0' && c <= '9')   ? c - '0'
-            : (c >= 'a' && c <= 'f') ? c - 'a' + 10
-            : (c >= 'A' && c <= 'F') ? c - 'A' + 10
-                                     : -1;
-    if (d < 0) return false;
-    v = v * 16 + unsigned(d);
-  }
-  out = uint16_t(v);
-  return true;
-}
-
 }  // namespace
 
 Capture read_capture(const std::string& path) {
@@ -76,8 +61,8 @@ Capture read_capture(const std::string& path) {
       if (!(words >> ids >> serial)) throw bad("expected 'device VID:PID SERIAL [PRODUCT]'");
       const size_t colon = ids.find(':');
       if (colon == std::string::npos ||
-          !parse_hex_id(ids.substr(0, colon), capture.device.vendor_id) ||
-          !parse_hex_id(ids.substr(colon + 1), capture.device.product_id)) {
+          !parse_hex16(ids.substr(0, colon), capture.device.vendor_id) ||
+          !parse_hex16(ids.substr(colon + 1), capture.device.product_id)) {
         throw bad("'" + ids + "' is not VID:PID in hex");
       }
       capture.device.serial = serial == "-" ? "" : serial;
@@ -105,7 +90,7 @@ Capture read_capture(const std::string& path) {
     std::string byte;
     while (words >> byte) {
       uint16_t v = 0;
-      if (byte.size() > 2 || !parse_hex_id(byte, v)) throw bad("'" + byte + "' is not a hex byte");
+      if (byte.size() > 2 || !parse_hex16(byte, v)) throw bad("'" + byte + "' is not a hex byte");
       r.bytes.push_back(uint8_t(v));
     }
     if (r.kind == 'D' && !r.bytes.empty()) throw bad("a 'D' record has no bytes");

@@ -7,24 +7,6 @@
 #include <stdexcept>
 
 namespace forearm {
-namespace {
-
-bool parse_hex16(const std::string& text, uint16_t& out) {
-  if (text.empty() || text.size() > 4) return false;
-  unsigned v = 0;
-  for (char c : text) {
-    const int d = (c >= '0' && c <= '9')   ? c - '0'
-                  : (c >= 'a' && c <= 'f') ? c - 'a' + 10
-                  : (c >= 'A' && c <= 'F') ? c - 'A' + 10
-                                           : -1;
-    if (d < 0) return false;
-    v = v * 16 + unsigned(d);
-  }
-  out = uint16_t(v);
-  return true;
-}
-
-}  // namespace
 
 void add_hid_options(CLI::App& app, HidCliOptions& o) {
   app.add_option("--device", o.device,
@@ -58,7 +40,7 @@ hid::DeviceSelector parse_device_selector(const std::string& text) {
           ? ""
           : text.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1);
   if (c2 != std::string::npos) s.serial = text.substr(c2 + 1);
-  if (!parse_hex16(vid, s.vendor_id) || !parse_hex16(pid, s.product_id) ||
+  if (!hid::parse_hex16(vid, s.vendor_id) || !hid::parse_hex16(pid, s.product_id) ||
       (c2 != std::string::npos && s.serial.empty())) {
     throw std::invalid_argument(
         "--device: '" + text +

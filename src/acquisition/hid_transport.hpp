@@ -67,4 +67,21 @@ class Transport {
   virtual bool ended() const { return false; }
 };
 
+// A vendor or product id, or a byte, as written in options and capture files: 1–4 hex digits,
+// either case. False for anything else (out untouched).
+inline bool parse_hex16(const std::string& text, uint16_t& out) {
+  if (text.empty() || text.size() > 4) return false;
+  unsigned v = 0;
+  for (char c : text) {
+    const int d = (c >= '0' && c <= '9')   ? c - '0'
+                  : (c >= 'a' && c <= 'f') ? c - 'a' + 10
+                  : (c >= 'A' && c <= 'F') ? c - 'A' + 10
+                                           : -1;
+    if (d < 0) return false;
+    v = v * 16 + unsigned(d);
+  }
+  out = uint16_t(v);
+  return true;
+}
+
 }  // namespace forearm::hid

@@ -1,7 +1,10 @@
 #include "lsl_out/lsl_out_streams.hpp"
 
+#include "bus/message_names.hpp"
+
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -97,25 +100,12 @@ std::string marker_text(const std::string& event, const MarkerFields& fields) {
 }
 
 std::string phase_name(int8_t phase) {
-  switch (phase) {
-    case task_state_t::PHASE_IDLE:
-      return "idle";
-    case task_state_t::PHASE_WAITING:
-      return "waiting";
-    case task_state_t::PHASE_RUNNING:
-      return "running";
-    case task_state_t::PHASE_IN_TARGET:
-      return "in_target";
-    case task_state_t::PHASE_SUCCESS:
-      return "success";
-    case task_state_t::PHASE_TIMEOUT:
-      return "timeout";
-    case task_state_t::PHASE_BREAK:
-      return "break";
-    case task_state_t::PHASE_DONE:
-      return "done";
-  }
-  return std::to_string(int(phase));
+  // A marker's token: the display name (one list of names, bus/message_names.hpp) with '_' for
+  // spaces; an unknown value as its number.
+  std::string name = bus::task_phase_name(phase);
+  if (name == "?") return std::to_string(int(phase));
+  std::replace(name.begin(), name.end(), ' ', '_');
+  return name;
 }
 
 std::string command_name(const control_cmd_t& m) {

@@ -1,5 +1,7 @@
 #include "streams/stream_layout.hpp"
 
+#include "common/text.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -9,18 +11,12 @@
 namespace forearm {
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
-
 std::string stream_name(const StreamShape& s) { return "stream '" + s.name + "'"; }
 
 int find_label(const StreamShape& s, const std::string& label) {
-  const std::string want = lower(label);
+  const std::string want = to_lower(label);
   for (size_t i = 0; i < s.channels.size(); ++i) {
-    if (lower(s.channels[i].label) == want) return int(i);
+    if (to_lower(s.channels[i].label) == want) return int(i);
   }
   return -1;
 }
@@ -81,7 +77,7 @@ double scale_of(const StreamShape& s, int channel, const std::string& profile_un
 }  // namespace
 
 double unit_to_si(const std::string& unit, Quantity q) {
-  const std::string u = lower(unit);
+  const std::string u = to_lower(unit);
   switch (q) {
     case Quantity::kAngularRate:
       if (u == "rad/s") return 1.0;

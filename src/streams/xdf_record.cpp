@@ -1,5 +1,6 @@
 #include "streams/xdf_record.hpp"
 
+#include "common/text.hpp"
 #include "streams/device_profiles.hpp"
 #include "streams/stream_layout.hpp"
 
@@ -13,12 +14,6 @@
 namespace forearm {
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
 
 std::string list_streams(const std::vector<const XdfStream*>& streams) {
   std::string out;
@@ -80,7 +75,7 @@ const XdfStream& select_xdf_stream(const XdfFile& file, const std::string& selec
   std::string key = "type", value = "IMU";
   if (!selection.empty()) {
     const size_t eq = selection.find('=');
-    key = eq == std::string::npos ? "" : lower(selection.substr(0, eq));
+    key = eq == std::string::npos ? "" : to_lower(selection.substr(0, eq));
     value = eq == std::string::npos ? "" : selection.substr(eq + 1);
     if ((key != "name" && key != "type" && key != "source_id" && key != "id") || value.empty()) {
       throw std::invalid_argument(
@@ -95,7 +90,7 @@ const XdfStream& select_xdf_stream(const XdfFile& file, const std::string& selec
                              : key == "type"      ? s.type
                              : key == "source_id" ? s.source_id
                                                   : std::to_string(s.id);
-    if (lower(have) == lower(value)) match.push_back(&s);
+    if (to_lower(have) == to_lower(value)) match.push_back(&s);
   }
   const std::string criterion = key + "=" + value + (selection.empty() ? " (the default)" : "");
   if (match.empty()) {
