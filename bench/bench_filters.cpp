@@ -5,13 +5,13 @@
 // tracker's whole per-sample path (orientation_step: bias estimator + filter).
 //
 // The machine is shared, so absolute figures move with its load; three references in the same
-// process make them comparable: the textbook form of each filter step (test/support/
-// textbook_filters.hpp, the code before it was written for its dependency chain) and the float
-// Euler step of bench_orientation_update (the way a small C AHRS library does it). Read the ratios.
+// process make them comparable: the textbook form of each filter step (madgwick_step_textbook,
+// mahony_step_textbook beside the fast forms, the code before it was written for its dependency
+// chain) and the float Euler step of bench_orientation_update (the way a small C AHRS library
+// does it). Read the ratios.
 
 #include "reference_float_euler.hpp"
 #include "orientation/orientation_estimator.hpp"
-#include "support/textbook_filters.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -59,11 +59,11 @@ void BM_FilterStep(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, madgwick_step)
     ->Name("filter_step/madgwick");
-BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, test::textbook_madgwick_step)
+BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, madgwick_step_textbook)
     ->Name("reference/madgwick_textbook");
 BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step)
     ->Name("filter_step/mahony");
-BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, test::textbook_mahony_step)
+BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step_textbook)
     ->Name("reference/mahony_textbook");
 
 void BM_Ekf(benchmark::State& state) {

@@ -24,10 +24,20 @@ struct AccelWeightSettings {
   double zero_beyond = 0.10;  // | |a| − g | ≥ zero_beyond·g: the reading is ignored
 };
 
-// Weight in [0, 1] of a reading of magnitude a_norm.
-// Without a branch on the reading (during motion the weight changes sample by sample, and a
-// branch on it would be mispredicted): the fade clamped to [0, 1] is exactly 1 for e ≤ lo and 0
-// for e ≥ hi. A NaN reading gives NaN, which the filters read as "no weight" (w > 0 is false).
+// Weight in [0, 1] of a reading of magnitude a_norm, as defined above: 1 within full_within·g
+// of g, 0 from zero_beyond·g on, linear in between. Read this one first; accel_weight below is
+// its fast form, equal to it exactly (test_filter_equivalence.cpp), and the one the filters use.
+inline double accel_weight_textbook(const AccelWeightSettings& s, double a_norm) {
+  const double e = std::fabs(a_norm - s.g);
+  const double lo = s.full_within * s.g, hi = s.zero_beyond * s.g;
+  if (e <= lo) return 1.0;
+  if (e >= hi || !(hi > lo)) return 0.0;
+  return (hi - e) / (hi - lo);
+}
+
+// The same weight without a branch on the reading (during motion the weight changes sample by
+// sample, and a branch on it would be mispredicted): the fade clamped to [0, 1] is exactly 1 for
+// e ≤ lo and 0 for e ≥ hi. A NaN reading gives NaN, which the filters read as "no weight" (w > 0 is false).
 inline double accel_weight(const AccelWeightSettings& s, double a_norm) {
   const double e = std::fabs(a_norm - s.g);
   const double lo = s.full_within * s.g, hi = s.zero_beyond * s.g;

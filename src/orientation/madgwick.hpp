@@ -6,18 +6,22 @@
 // the accelerometer reads +g up at rest):
 //     q⁻ = q_{k-1} ⊗ exp(½ (0, ω_k) dt),   q_k = normalise( q⁻ − w · β · ∇f(q⁻)/|∇f(q⁻)| · dt ).
 // The gradient is taken at the gyro prediction q⁻, at t_k like a_k (ref. [38] takes it at
-// q_{k-1}, one sample old, which matters at fast rotations). The gyro part is the exact step (orientation_integration.hpp), so β = 0 or w = 0 reproduce
-// integrate_exact; w is the adaptive accelerometer weight (accel_aiding.hpp, refs. [39], [40]).
+// q_{k-1}, one sample old, which matters at fast rotations). The gyro part is the exact step
+// (orientation_integration.hpp), so β = 0 or w = 0 reproduce integrate_exact; w is the adaptive
+// accelerometer weight (accel_aiding.hpp, refs. [39], [40]).
 // One parameter: β ≈ √(3/4)·ω̃ for a gyro error ω̃ (ref. [38] eq. 50); the filter has no bias
 // state, so it cannot remove a gyro bias, only bound the tilt error it causes (about ω_b/β).
 //
 // Convention: q = q_NS, dq/dt = ½ q ⊗ (0, ω_S); sample k moves q_{k-1} to q_k with
 // dt = t_k − t_{k-1} (orientation_integration.hpp).
+//
+// The step in two forms: madgwick_step_textbook, the equations above as written (read this one
+// first), and madgwick_step, the fast form the tracker runs, equal to it up to rounding
+// (test_filter_equivalence.cpp; bench_filters times both).
 
+#include "common/quaternion.hpp"
 #include "orientation/accel_aiding.hpp"
 #include "orientation/orientation_integration.hpp"
-#include "common/quaternion.hpp"
-#include "orientation/rotation_step_estrin.hpp"
 
 #include <cmath>
 
@@ -32,16 +36,41 @@ struct MadgwickState {
   Quat q = Quat::Identity();
 };
 
-// Inline, and written for the dependency chain through q (each sample feeds the next, as in
-// the tracker), not for the operation count: what depends only on the sample (the gyro step,
+// The equations above, step by step with Eigen expressions: q⁻ from the gyro, the gradient
+// ∇f = J^T f of ref. [38] eq. 25-26 at q⁻, a step of w·β·dt down its direction, renormalised.
+inline void madgwick_step_textbook(const MadgwickSettings& s, MadgwickState& st, const Vec3& gyro,
+                                   const Vec3& accel, double dt) {
+  Quat r = st.q * rotation_step(gyro, dt);
+  const double a_norm = accel.norm();
+  const double w = a_norm > 0.0 ? accel_weight_textbook(s.accel, a_norm) : 0.0;
+  if (w > 0.0 && s.beta > 0.0) {
+    const Quat q = r;
+    const Vec3 v = accel / a_norm;
+    const Vec3 f = up_in_sensor(q) - v;
+    const double q0 = q.w(), q1 = q.x(), q2 = q.y(), q3 = q.z();
+    const double g0 = -2.0 * q2 * f.x() + 2.0 * q1 * f.y();
+    const double g1 = 2.0 * q3 * f.x() + 2.0 * q0 * f.y() - 4.0 * q1 * f.z();
+    const double g2 = -2.0 * q0 * f.x() + 2.0 * q3 * f.y() - 4.0 * q2 * f.z();
+    const double g3 = 2.0 * q1 * f.x() + 2.0 * q2 * f.y();
+    const double n2 = g0 * g0 + g1 * g1 + g2 * g2 + g3 * g3;
+    // At the minimum the gradient vanishes and its direction is noise: no correction then.
+    if (n2 > 1e-30) {
+      const double k = w * s.beta * dt / std::sqrt(n2);
+      r = Quat(r.w() - k * g0, r.x() - k * g1, r.y() - k * g2, r.z() - k * g3);
+    }
+  }
+  st.q = renormalize_near_unit(r);
+}
+
+// The fast form: inline, and written for the dependency chain through q (each sample feeds the
+// next, as in the tracker), not for the operation count: what depends only on the sample (the gyro step,
 // 1/|a|, the weight) runs ahead of the chain; on the chain are the product, the gradient in
 // closed form, one √ and one ÷ side by side, and a renormalisation whose norm is known without
-// waiting for the corrected quaternion. Equal to the equations above up to rounding
-// (test_filter_equivalence.cpp checks it against their textbook form).
+// waiting for the corrected quaternion. Equal to madgwick_step_textbook up to rounding.
 inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Vec3& gyro,
                           const Vec3& accel, double dt) {
   // --- From the sample alone. ---
-  const Quat d = rotation_step_estrin(gyro.x(), gyro.y(), gyro.z(), dt);
+  const Quat d = rotation_step_estrin(gyro.x(), gyro.y(), gyro.z(), dt);  // eq. 3.12
   const double a2 = accel.squaredNorm();
   const double a_norm = std::sqrt(a2);
   const double w = accel_weight(s.accel, a_norm);

@@ -17,10 +17,14 @@
 //
 // Convention: q = q_NS, dq/dt = ½ q ⊗ (0, ω_S); sample k moves q_{k-1} to q_k with
 // dt = t_k − t_{k-1} (orientation_integration.hpp).
+//
+// The step in two forms: mahony_step_textbook, the equations above as written (read this one
+// first), and mahony_step, the fast form the tracker runs, equal to it up to rounding
+// (test_filter_equivalence.cpp; bench_filters times both).
 
-#include "orientation/accel_aiding.hpp"
 #include "common/quaternion.hpp"
-#include "orientation/rotation_step_estrin.hpp"
+#include "orientation/accel_aiding.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <cmath>
 
@@ -43,12 +47,31 @@ struct MahonyState {
   Vec3 bias_rad_s = Vec3::Zero();  // b̂: subtracted from the rate the filter is given
 };
 
-// Inline, and written for its two dependency chains from one sample to the next (q, and b̂
-// through the gyro step), not for the operation count: what depends only on the sample (|a|,
+// The equations above, line by line with Eigen expressions.
+inline void mahony_step_textbook(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
+                                 const Vec3& accel, double dt) {
+  const Quat predicted = st.q * rotation_step(gyro - st.bias_rad_s, dt);  // q⁻
+  const double a_norm = accel.norm();
+  const double w = a_norm > 0.0 ? accel_weight_textbook(s.accel, a_norm) : 0.0;
+  if (w <= 0.0) {
+    st.q = renormalize_near_unit(predicted);
+    return;
+  }
+  const Vec3 e = (w / a_norm) * accel.cross(up_in_sensor(predicted));  // w · (v × v̂)
+  if (e.squaredNorm() <= s.integral_error_limit * s.integral_error_limit) {
+    st.bias_rad_s =
+        (st.bias_rad_s - s.ki * dt * e).cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
+  }
+  const Vec3 h = (0.5 * s.kp * dt) * e;
+  st.q = renormalize_near_unit(predicted * Quat(1.0, h.x(), h.y(), h.z()));
+}
+
+// The fast form: inline, and written for its two dependency chains from one sample to the next
+// (q, and b̂ through the gyro step), not for the operation count: what depends only on the sample (|a|,
 // the weighted measured up) runs ahead, the weight acts by selection rather than by a branch,
-// the gyro step's series is evaluated with a short chain (rotation_step_estrin.hpp), and the
-// renormalisation knows the corrected quaternion's norm from its factors'. Equal to the
-// equations above up to rounding (test_filter_equivalence.cpp checks it against their textbook form).
+// the gyro step's series is evaluated with a short chain (rotation_step_estrin,
+// orientation_integration.hpp), and the renormalisation knows the corrected quaternion's norm
+// from its factors'. Equal to mahony_step_textbook up to rounding.
 inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
                         const Vec3& accel, double dt) {
   // --- From the sample alone: u = (w/|a|) a, so that e = u × v̂. A weight of zero (also for

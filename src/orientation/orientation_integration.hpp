@@ -5,6 +5,11 @@
 // time t_k; it moves the state from q_{k-1} (at t_{k-1}) to q_k (at t_k) with dt = t_k − t_{k-1}.
 // The rate is held constant over that interval. Both steps are inline and allocation-free: the
 // tracker runs one per sample and the benchmark measures them directly.
+//
+// Eq. 3.12, the step quaternion, lives here and only here, in two forms: rotation_step, the
+// readable reference (read this one first), and rotation_step_estrin, its fast form for the
+// aided filters' dependency chains, equal to it up to rounding (test_orientation_integration.cpp
+// and test_filter_equivalence.cpp check it).
 
 #include "common/quaternion.hpp"
 
@@ -37,16 +42,20 @@ inline Quat integrate_euler(const Quat& q, const Vec3& omega, double dt) {
   return Quat(w * inv_norm, x * inv_norm, y * inv_norm, z * inv_norm);
 }
 
+// Below this a² (a = |ω| dt/2 < 0.25 rad: 14° per sample, 2800 °/s at 100 Hz) both forms of the
+// step use the Taylor series, beyond it std::cos and std::sin.
+constexpr double kRotationStepSeriesA2 = 0.0625;
+
 // The step quaternion exp(½ (0, ω) dt) = (cos(|ω|dt/2), ω/|ω| sin(|ω|dt/2)) of eq. 3.12.
 // cos(a) and sin(a)/a are both functions of a², so small steps need neither sqrt nor trig:
-// their Taylor series to a⁸ are exact to double precision for a < 0.25 rad (14° per sample,
-// 2800 °/s at 100 Hz).
+// their Taylor series to a¹⁰, in Horner's form, are exact to double precision
+// for a² < kRotationStepSeriesA2.
 inline Quat rotation_step(const Vec3& omega, double dt) {
   const double h = 0.5 * dt;
   const Vec3 half_angle = omega * h;  // axis · a, with a = |ω| dt / 2
   const double a2 = half_angle.squaredNorm();
   double c, s_over_a;
-  if (a2 < 0.0625) {
+  if (a2 < kRotationStepSeriesA2) {
     c = 1.0 +
         a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320 - a2 / 3628800))));
     s_over_a =
@@ -58,6 +67,31 @@ inline Quat rotation_step(const Vec3& omega, double dt) {
     s_over_a = std::sin(a) / a;
   }
   return Quat(c, half_angle.x() * s_over_a, half_angle.y() * s_over_a, half_angle.z() * s_over_a);
+}
+
+// rotation_step's fast form, the one madgwick_step and mahony_step use: the same series and the
+// same switch, evaluated for the filters' dependency chains: Estrin's scheme instead of Horner's
+// (three levels of the series instead of six) and reciprocal constants instead of divisions,
+// which would queue on the one divider with the filters' own square roots and divisions. The
+// rate comes as three numbers so that the bias subtraction need not form a vector first. Equal
+// to rotation_step up to rounding.
+inline Quat rotation_step_estrin(double wx, double wy, double wz, double dt) {
+  const double h = 0.5 * dt;
+  const double x = wx * h, y = wy * h, z = wz * h;  // axis · a
+  const double a2 = (x * x + y * y) + z * z;
+  double c, s_over_a;
+  if (a2 < kRotationStepSeriesA2) {
+    const double a4 = a2 * a2, a8 = a4 * a4;
+    c = ((1.0 - 0.5 * a2) + a4 * (1.0 / 24 - a2 * (1.0 / 720))) +
+        a8 * (1.0 / 40320 - a2 * (1.0 / 3628800));
+    s_over_a = ((1.0 - a2 * (1.0 / 6)) + a4 * (1.0 / 120 - a2 * (1.0 / 5040))) +
+               a8 * (1.0 / 362880 - a2 * (1.0 / 39916800));
+  } else {
+    const double a = std::sqrt(a2);
+    c = std::cos(a);
+    s_over_a = std::sin(a) / a;
+  }
+  return Quat(c, x * s_over_a, y * s_over_a, z * s_over_a);
 }
 
 // Exact constant-rate update q ⊗ q̃ (eq. 3.9-3.12 in the body-rate form of eq. 2.15). The step

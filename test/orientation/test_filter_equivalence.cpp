@@ -1,6 +1,6 @@
-// The optimised Madgwick and Mahony steps (src/orientation/madgwick.hpp, mahony.hpp, written for their
-// dependency chains) against their textbook form (test/support/textbook_filters.hpp, the code as
-// first written from the equations): the same results up to floating-point rounding, step by
+// The optimised Madgwick and Mahony steps (src/orientation/madgwick.hpp, mahony.hpp, written for
+// their dependency chains) against their textbook forms beside them in the same headers (the code
+// as first written from the equations): the same results up to floating-point rounding, step by
 // step from random states and over long runs, including the paths a benchmark never takes (the
 // accelerometer weight's fade and zero, |a| = 0, NaN readings, fast rotations beyond the series,
 // large gains whose corrected norm needs the full renormalisation, the bias clamp).
@@ -8,8 +8,6 @@
 #include "orientation/madgwick.hpp"
 #include "orientation/mahony.hpp"
 #include "orientation/orientation_integration.hpp"
-#include "orientation/rotation_step_estrin.hpp"
-#include "support/textbook_filters.hpp"
 
 #include <gtest/gtest.h>
 
@@ -64,12 +62,12 @@ TEST(FilterEquivalence, AccelWeightIsTheBranchingOneExactly) {
   const AccelWeightSettings s;
   for (double r = 0.5; r < 1.5; r += 1e-4) {
     const double a = r * kStandardGravity;
-    EXPECT_EQ(accel_weight(s, a), test::textbook_accel_weight(s, a)) << a;
+    EXPECT_EQ(accel_weight(s, a), accel_weight_textbook(s, a)) << a;
   }
   AccelWeightSettings step;  // no fade: a step at full_within
   step.full_within = step.zero_beyond = 0.05;
   for (double r : {0.9, 0.96, 1.0, 1.04, 1.06})
-    EXPECT_EQ(accel_weight(step, r * 9.8), test::textbook_accel_weight(step, r * 9.8));
+    EXPECT_EQ(accel_weight(step, r * 9.8), accel_weight_textbook(step, r * 9.8));
   EXPECT_EQ(accel_weight(s, 0.0), 0.0);
   EXPECT_TRUE(std::isnan(accel_weight(s, std::numeric_limits<double>::quiet_NaN())));
 }
@@ -99,7 +97,7 @@ TEST(FilterEquivalence, OneStepMatchesTheTextbookFormToRounding) {
     MadgwickState a, b;
     a.q = b.q = random_unit(rng);
     madgwick_step(ms, a, in.gyro, in.accel, in.dt);
-    test::textbook_madgwick_step(ms, b, in.gyro, in.accel, in.dt);
+    madgwick_step_textbook(ms, b, in.gyro, in.accel, in.dt);
     ASSERT_TRUE(a.q.coeffs().allFinite());
     worst_madgwick = std::max(worst_madgwick, angle(a.q, b.q));
 
@@ -114,7 +112,7 @@ TEST(FilterEquivalence, OneStepMatchesTheTextbookFormToRounding) {
     c.bias_rad_s = d.bias_rad_s =
         c.bias_rad_s.cwiseMax(-hs.max_bias_rad_s).cwiseMin(hs.max_bias_rad_s);
     mahony_step(hs, c, in.gyro, in.accel, in.dt);
-    test::textbook_mahony_step(hs, d, in.gyro, in.accel, in.dt);
+    mahony_step_textbook(hs, d, in.gyro, in.accel, in.dt);
     ASSERT_TRUE(c.q.coeffs().allFinite());
     worst_mahony = std::max(worst_mahony, angle(c.q, d.q));
     worst_bias = std::max(worst_bias, (c.bias_rad_s - d.bias_rad_s).cwiseAbs().maxCoeff());
@@ -137,9 +135,9 @@ TEST(FilterEquivalence, LongRunsStayTogether) {
   for (int k = 0; k < 1000000; ++k) {
     const Input in = random_input(rng, false);
     madgwick_step(ms, a, in.gyro, in.accel, in.dt);
-    test::textbook_madgwick_step(ms, b, in.gyro, in.accel, in.dt);
+    madgwick_step_textbook(ms, b, in.gyro, in.accel, in.dt);
     mahony_step(hs, c, in.gyro, in.accel, in.dt);
-    test::textbook_mahony_step(hs, d, in.gyro, in.accel, in.dt);
+    mahony_step_textbook(hs, d, in.gyro, in.accel, in.dt);
     worst_madgwick = std::max(worst_madgwick, angle(a.q, b.q));
     worst_mahony = std::max(worst_mahony, angle(c.q, d.q));
     worst_bias = std::max(worst_bias, (c.bias_rad_s - d.bias_rad_s).cwiseAbs().maxCoeff());

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace forearm;
@@ -64,6 +65,33 @@ TEST(OrientationIntegration, StepSeriesAndTrigonometryAgreeAtTheSwitch) {
     EXPECT_NEAR(step.norm(), 1.0, 1e-15);
   }
   EXPECT_EQ(rotation_step(Vec3::Zero(), 0.01).w(), 1.0);
+}
+
+// The fast form of eq. 3.12 is the reference one to rounding over the whole range of a, on both
+// sides of the switch from the series to std::sin/cos, and both are the closed form.
+TEST(OrientationIntegration, EstrinStepIsTheReferenceStepToRounding) {
+  const double dt = 0.01;
+  double worst_apart = 0, worst_closed = 0;
+  for (double a = 0.0; a < 0.6; a += 1.37e-4) {
+    for (const Vec3& axis : {Vec3(0.3, -0.4, 0.866), Vec3(-1, 0, 0), Vec3(0.1, 0.9, -0.2)}) {
+      const Vec3 omega = axis.normalized() * (2.0 * a / dt);
+      const Quat ref = rotation_step(omega, dt);
+      const Quat fast = rotation_step_estrin(omega.x(), omega.y(), omega.z(), dt);
+      worst_apart = std::max(worst_apart, (ref.coeffs() - fast.coeffs()).cwiseAbs().maxCoeff());
+      const Vec3 v = axis.normalized() * std::sin(a);  // (cos a, axis sin a)
+      const Quat closed(std::cos(a), v.x(), v.y(), v.z());
+      worst_closed =
+          std::max(worst_closed, (fast.coeffs() - closed.coeffs()).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst_apart, 4e-16);
+  EXPECT_LT(worst_closed, 1e-15);
+  for (double a : {0.2499999, 0.25, 0.2500001}) {  // the switch, a² = kRotationStepSeriesA2
+    const Vec3 omega = Vec3(0, 0, 2.0 * a / dt);
+    EXPECT_NEAR(rotation_step_estrin(0, 0, omega.z(), dt).w(), std::cos(a), 5e-16) << a;
+    EXPECT_NEAR(rotation_step_estrin(0, 0, omega.z(), dt).z(), std::sin(a), 5e-16) << a;
+  }
+  EXPECT_EQ(rotation_step_estrin(0, 0, 0, dt).w(), 1.0);
 }
 
 TEST(OrientationIntegration, StaysUnitOverAMillionSteps) {
