@@ -1,5 +1,7 @@
 #include "calibration/calibration_file.hpp"
 
+#include "common/fnv1a.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
@@ -244,12 +246,10 @@ ImuCalibration calibration_from_json(const json& j, const std::string& where) {
 }
 
 std::string calibration_id(const ImuCalibration& c) {
-  // FNV-1a: stable across runs and platforms, unlike std::hash.
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : calibration_to_json(c).dump()) {
-    h ^= ch;
-    h *= 1099511628211ull;
-  }
+  // FNV-1a: stable across runs and platforms, unlike std::hash. From a basis one decimal digit
+  // short of the published one (1469598103934665603 for 14695981039346656037): every calibration
+  // id made so far, in files and logs, was made with it, so it stays.
+  const uint64_t h = fnv1a64(calibration_to_json(c).dump(), 1469598103934665603ull);
   char hex[9];
   std::snprintf(hex, sizeof hex, "%08x", unsigned((h >> 32) ^ (h & 0xffffffffu)));
   return (c.device_serial.empty() ? std::string("unknown") : c.device_serial) + "-" + hex;

@@ -1,5 +1,6 @@
 #include "study/tac_schedule.hpp"
 
+#include "common/fnv1a.hpp"
 #include "common/json_fields.hpp"
 
 #include <nlohmann/json.hpp>
@@ -277,11 +278,7 @@ std::vector<LongTermDay> long_term_protocol(uint64_t seed, int days) {
 
 std::string schedule_id(const TacSchedule& schedule) {
   // FNV-1a: tiny, stable and enough to tell lists apart (it is an id, not a signature).
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : content_json(schedule).dump()) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
+  const uint64_t h = fnv1a64(content_json(schedule).dump());
   char buf[32];
   std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
   return buf;

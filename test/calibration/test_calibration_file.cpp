@@ -133,3 +133,15 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheField) {
         std::string::npos);
   }
 }
+
+// Calibration ids are stored in session folders, logs (TRACKER_STATUS, CALIBRATION) and files
+// made before: the hash behind them must not change. These are the ids this code gave before
+// the hash moved to common/fnv1a.hpp; any change to the hash, its basis or the JSON form that is
+// hashed shows here.
+TEST(CalibrationFile, IdsStayTheOnesAlreadyStored) {
+  EXPECT_EQ(calibration_id(example()), "BMX055-0042-8fc71410");
+  ImuCalibration plain = example();
+  plain.temperature = {};
+  EXPECT_EQ(calibration_id(plain), "BMX055-0042-7b521aaf");
+  EXPECT_EQ(calibration_id(ImuCalibration{}), "unknown-7b1105a1");
+}
