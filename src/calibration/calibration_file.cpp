@@ -1,5 +1,6 @@
 #include "calibration/calibration_file.hpp"
 
+#include "common/atomic_file.hpp"
 #include "common/fnv1a.hpp"
 
 #include <nlohmann/json.hpp>
@@ -256,17 +257,10 @@ std::string calibration_id(const ImuCalibration& c) {
 }
 
 void save_calibration_file(const std::string& path, const ImuCalibration& c) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw CalibrationFileError("cannot write '" + tmp + "': " + std::strerror(errno));
-    f << calibration_to_json(c).dump(2) << "\n";
-    if (!f) throw CalibrationFileError("cannot write '" + tmp + "': " + std::strerror(errno));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw CalibrationFileError("cannot write '" + path + "': " + why);
+  try {
+    write_file_atomically(path, calibration_to_json(c).dump(2) + "\n");
+  } catch (const AtomicFileError& e) {
+    throw CalibrationFileError(e.what());
   }
 }
 

@@ -1,5 +1,6 @@
 #include "study/tac_results.hpp"
 
+#include "common/atomic_file.hpp"
 #include "common/json_fields.hpp"
 
 #include <cinttypes>
@@ -301,11 +302,7 @@ void TacResultsWriter::write_summary() {
                   {"schedule_id", schedule_id_},          {"metrics_version", kTacMetricsVersion},
                   {"note", "run 0 is all runs together"}, {"runs", runs}};
   // Write-then-rename: a crash leaves the previous summary, never half of one.
-  const std::string path = dir_ + "/summary.json";
-  write_file(path + ".tmp", j.dump(1) + "\n");
-  std::error_code ec;
-  fs::rename(path + ".tmp", path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot replace: " + ec.message());
+  write_file_atomically(dir_ + "/summary.json", j.dump(1) + "\n");
 }
 
 TacSessionData read_tac_session(const std::string& dir) {

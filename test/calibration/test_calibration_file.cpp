@@ -145,3 +145,18 @@ TEST(CalibrationFile, IdsStayTheOnesAlreadyStored) {
   EXPECT_EQ(calibration_id(plain), "BMX055-0042-7b521aaf");
   EXPECT_EQ(calibration_id(ImuCalibration{}), "unknown-7b1105a1");
 }
+
+// A calibration that cannot be saved is a CalibrationFileError naming the file, and leaves
+// nothing behind (common/atomic_file.hpp).
+TEST(CalibrationFile, ASaveThatCannotBeWrittenNamesTheFile) {
+  forearm::test::TempDir dir("calib_file_save");
+  const std::string path = dir.path() + "/missing/calib.json";
+  try {
+    save_calibration_file(path, example());
+    FAIL() << "saved into a folder that does not exist";
+  } catch (const CalibrationFileError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("cannot write '" + path + "': ", 0), 0u) << e.what();
+  }
+  std::ifstream gone(path + ".tmp");
+  EXPECT_FALSE(gone.good());
+}
