@@ -3,6 +3,7 @@
 #include "bus/clock.hpp"
 #include "bus/convert.hpp"
 #include "bus/log_reader.hpp"
+#include "common/lcm_log_magic.hpp"
 #include "noise/noise_record_files.hpp"
 #include "streams/xdf_record.hpp"
 
@@ -350,9 +351,7 @@ ReplayFormat detect_replay_format(const std::string& path) {
   unsigned char magic[4] = {};
   const size_t got = std::fread(magic, 1, 4, f);
   std::fclose(f);
-  if (got == 4 && magic[0] == 0xED && magic[1] == 0xA1 && magic[2] == 0xDA && magic[3] == 0x01) {
-    return ReplayFormat::kLcmLog;
-  }
+  if (starts_with_lcm_log_magic(magic, got)) return ReplayFormat::kLcmLog;
   throw std::runtime_error(
       "'" + path +
       "': neither a .csv (t,ax,ay,az,gx,gy,gz[,temp_c]), an lcm-logger log nor an "

@@ -8,7 +8,6 @@ namespace forearm::bus {
 
 namespace {
 
-constexpr uint32_t kMagic = 0xEDA1DA01u;
 // magic, event number, timestamp, channel length, data length
 constexpr int64_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
 
@@ -52,7 +51,7 @@ const LogEvent* LogReader::next() {
   if (left < kHeaderBytes || std::fread(h, 1, kHeaderBytes, file_) != size_t(kHeaderBytes)) {
     return damaged("cut off in its header");
   }
-  if (uint32_t(be(h, 4)) != kMagic) return damaged("no event marker");
+  if (!starts_with_lcm_log_magic(h, sizeof h)) return damaged("no event marker");
   const int64_t timestamp = int64_t(be(h + 12, 8));
   const int32_t channel_len = int32_t(uint32_t(be(h + 20, 4)));
   const int32_t data_len = int32_t(uint32_t(be(h + 24, 4)));

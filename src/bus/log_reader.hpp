@@ -6,6 +6,10 @@
 // lcm::LogFile. It is read here rather than with lcm::LogFile because LCM 1.3.1's reader says
 // "no more events" alike at a clean end and at damage, also drops the intact event just before
 // damaged bytes, prints to stderr, and would allocate whatever a corrupt length asks for.
+// The magic's one check, starts_with_lcm_log_magic, comes with this header from
+// common/lcm_log_magic.hpp, where noise/ (which may not depend on bus/) finds it too.
+
+#include "common/lcm_log_magic.hpp"
 
 #include <cstdint>
 #include <cstdio>

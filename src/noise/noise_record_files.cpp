@@ -1,5 +1,7 @@
 #include "noise/noise_record_files.hpp"
 
+#include "common/lcm_log_magic.hpp"
+
 #include <charconv>
 #include <cerrno>
 #include <cstdio>
@@ -144,10 +146,8 @@ RecordFormat detect_record_format(const std::string& path) {
   }
   File f = open_file(path);
   unsigned char magic[4] = {};
-  if (std::fread(magic, 1, 4, f.get()) == 4 && magic[0] == 0xED && magic[1] == 0xA1 &&
-      magic[2] == 0xDA && magic[3] == 0x01) {
-    return RecordFormat::kLcmLog;
-  }
+  const size_t got = std::fread(magic, 1, 4, f.get());
+  if (starts_with_lcm_log_magic(magic, got)) return RecordFormat::kLcmLog;
   if (std::memcmp(magic, "XDF:", 4) == 0) return RecordFormat::kXdf;
   throw std::runtime_error(
       "'" + path +
