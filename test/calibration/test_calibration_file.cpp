@@ -133,3 +133,30 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheField) {
         std::string::npos);
   }
 }
+
+// Calibration ids are stored in session folders, logs (TRACKER_STATUS, CALIBRATION) and files
+// made before: the hash behind them must not change. These are the ids this code gave before
+// the hash moved to common/fnv1a.hpp; any change to the hash, its basis or the JSON form that is
+// hashed shows here.
+TEST(CalibrationFile, IdsStayTheOnesAlreadyStored) {
+  EXPECT_EQ(calibration_id(example()), "BMX055-0042-8fc71410");
+  ImuCalibration plain = example();
+  plain.temperature = {};
+  EXPECT_EQ(calibration_id(plain), "BMX055-0042-7b521aaf");
+  EXPECT_EQ(calibration_id(ImuCalibration{}), "unknown-7b1105a1");
+}
+
+// A calibration that cannot be saved is a CalibrationFileError naming the file, and leaves
+// nothing behind (common/atomic_file.hpp).
+TEST(CalibrationFile, ASaveThatCannotBeWrittenNamesTheFile) {
+  forearm::test::TempDir dir("calib_file_save");
+  const std::string path = dir.path() + "/missing/calib.json";
+  try {
+    save_calibration_file(path, example());
+    FAIL() << "saved into a folder that does not exist";
+  } catch (const CalibrationFileError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("cannot write '" + path + "': ", 0), 0u) << e.what();
+  }
+  std::ifstream gone(path + ".tmp");
+  EXPECT_FALSE(gone.good());
+}
