@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace forearm::lab {
 
 SessionSummary summarize_session_log(const std::string& log_path, const bus::Channels& ch) {
@@ -111,6 +113,31 @@ std::string summary_json(const SessionSummary& s) {
   j["events_per_channel"] = s.events_per_channel;
   j["undecodable_events"] = s.undecodable;
   return j.dump(2) + "\n";
+}
+
+std::string format_latency_line(const std::string& label, const nlohmann::json& l) {
+  if (l.is_null() || !l.contains("setpoint_to_frame")) return "";
+  return fmt::format("  {}  p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms (frame period {:.1f} ms)\n",
+                     label, l["setpoint_to_frame"].value("p50_ms", 0.0),
+                     l["setpoint_to_frame"].value("p99_ms", 0.0),
+                     l["setpoint_to_frame"].value("max_ms", 0.0), l.value("frame_period_ms", 0.0));
+}
+
+std::string format_block_lines(const nlohmann::json& r) {
+  std::string line = fmt::format("  block {:<20} {}", r.value("name", ""),
+                                 r.value("outcome", r.value("state", "")));
+  if (r.contains("results_summary")) {
+    const auto& t = r["results_summary"];
+    const auto num = [&](const char* key) {
+      return t.contains(key) && t[key].is_number() ? t[key].get<double>() : NAN;
+    };
+    line += fmt::format(": {} trials, {} successes, CT {:.2f} s, PE {:.2f}", t.value("trials", 0),
+                        t.value("successes", 0), num("mean_completion_time_s"),
+                        num("mean_path_efficiency"));
+  }
+  line += "\n";
+  if (r.contains("latency")) line += format_latency_line("  set-point -> frame", r["latency"]);
+  return line;
 }
 
 }  // namespace forearm::lab

@@ -5,6 +5,8 @@
 #include "bus/channels.hpp"
 #include "common/quaternion.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -36,5 +38,10 @@ SessionSummary summarize_session_log(const std::string& log_path, const bus::Cha
 // A human-readable block for the terminal, and the same as JSON for the session folder.
 std::string format_summary(const SessionSummary& s);
 std::string summary_json(const SessionSummary& s);
+
+// The summary's lines about the session folder's other records: a latency file's set-point to
+// frame figures ("" when it has none), and a manifest block record's outcome and results.
+std::string format_latency_line(const std::string& label, const nlohmann::json& latency);
+std::string format_block_lines(const nlohmann::json& block_record);
 
 }  // namespace forearm::lab

@@ -1,0 +1,48 @@
+#include "lab/session_bus.hpp"
+
+#include "bus/clock.hpp"
+#include "bus/lcm_connection.hpp"
+
+#include "forearm/control_cmd_t.hpp"
+
+namespace forearm::lab {
+namespace {
+double now_s() { return double(bus::monotonic_ns()) * 1e-9; }
+}  // namespace
+
+SessionBus::SessionBus(const bus::NodeOptions& options)
+    : channels_(options.channels()), lcm_(bus::open_lcm(options.lcm_url)) {
+  bus::subscribe(*lcm_, channels_.tracker_status(), &SessionBus::on_tracker, this);
+  bus::subscribe(*lcm_, channels_.acquire_status(), &SessionBus::on_acquire, this);
+}
+
+void SessionBus::pause(double seconds) {
+  const double until = now_s() + seconds;
+  while (now_s() < until) lcm_->handleTimeout(10);
+}
+
+void SessionBus::send_command(int8_t command) {
+  control_cmd_t m{};
+  m.utime = bus::host_utime();
+  m.seq = command_seq_++;
+  m.command = command;
+  m.source = "lab:script";
+  lcm_->publish(channels_.control_cmd(), &m);
+}
+
+void SessionBus::on_acquire(const lcm::ReceiveBuffer*, const std::string&,
+                            const acquire_status_t* m) {
+  session_source.on_acquire_status(*m);
+  block_source.on_acquire_status(*m);
+}
+
+void SessionBus::on_tracker(const lcm::ReceiveBuffer*, const std::string&,
+                            const tracker_status_t* m) {
+  tracker_heard_ = true;
+  if (m->state == tracker_status_t::STATE_TRACKING || m->state == tracker_status_t::STATE_ACTIVE)
+    tracker_tracking_ = true;
+  session_source.on_tracker_status(*m);
+  block_source.on_tracker_status(*m);
+}
+
+}  // namespace forearm::lab

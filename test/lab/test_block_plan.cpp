@@ -1,0 +1,218 @@
+// forearm-lab's plan (lab/block_plan.hpp): which blocks a session runs, where their files go and
+// every node's command line, checked against the command lines written out by hand from the
+// session's rules (README "forearm-lab"), without starting anything.
+#include "lab/block_plan.hpp"
+#include "support/run_command.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using namespace forearm;
+using namespace forearm::lab;
+namespace fs = std::filesystem;
+using Args = std::vector<std::string>;
+
+namespace {
+
+Protocol pilot() {
+  return parse_protocol(nlohmann::json::parse(R"({"format": "forearm-protocol", "version": 1,
+    "name": "pilot", "seed": 7, "dwell_s": 1.5,
+    "blocks": [{"name": "cursor-emg", "kind": "task", "task": "cursor", "device": "emg4",
+                "runs": 3, "trials_per_run": 30, "training": true},
+               {"name": "align", "kind": "alignment"},
+               {"name": "reposition", "kind": "task", "task": "prosthesis", "device": "mouse",
+                "seed": 9}]})"),
+                        "pilot.json");
+}
+
+LabSettings base() {
+  LabSettings s;
+  s.bin_dir = "/opt/forearm/bin";
+  s.bus.lcm_url = "udpm://239.255.76.67:7700?ttl=0";
+  s.bus.channel_prefix = "RIG2_";
+  return s;
+}
+
+TEST(BlockPlan, TheScriptedRunHasNoBlocks) { EXPECT_TRUE(plan_blocks(base()).empty()); }
+
+TEST(BlockPlan, OneTaskIsOneBlockWithoutAFolder) {
+  LabSettings s = base();
+  s.task = "cursor";
+  s.device = "mouse";
+  s.task_args = {"--runs", "1", "--autostart"};
+  const auto plans = plan_blocks(s);
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_EQ(plans[0].block.name, "cursor-mouse");
+  EXPECT_EQ(plans[0].block.kind, BlockKind::kTask);
+  EXPECT_EQ(plans[0].folder, "");
+  EXPECT_EQ(plans[0].task_args, (Args{"--task", "cursor", "--runs", "1", "--autostart"}));
+  // Its files stay at the top of tac/ and frames/, the latency next to the manifest.
+  EXPECT_EQ(results_dir("/s", plans[0]), fs::path("/s/tac/"));
+  EXPECT_EQ(frames_dir("/s", plans[0]), fs::path("/s/frames/"));
+  EXPECT_EQ(latency_file("/s", plans[0]), fs::path("/s/latency.json"));
+}
+
+TEST(BlockPlan, AProtocolsBlocksAreNumberedFoldersWithTheirScheduleAndTheShortening) {
+  LabSettings s = base();
+  s.protocol = pilot();
+  s.trials_override = 4;
+  s.task_args = {"--autostart"};
+  const auto plans = plan_blocks(s);
+  ASSERT_EQ(plans.size(), 3u);
+  EXPECT_EQ(plans[0].folder, "01-cursor-emg");
+  EXPECT_EQ(plans[1].folder, "02-align");
+  EXPECT_EQ(plans[2].folder, "03-reposition");
+  // The protocol's seed and dwell, the block's runs, the shortened trials, then the session's.
+  EXPECT_EQ(plans[0].task_args, (Args{"--task", "cursor", "--seed", "7", "--runs", "3",
+                                      "--trials-per-run", "4", "--dwell-s", "1.5", "--autostart"}));
+  // An alignment block runs no task: only the session's options (unused by it).
+  EXPECT_EQ(plans[1].task_args, (Args{"--autostart"}));
+  EXPECT_EQ(plans[2].task_args, (Args{"--task", "prosthesis", "--seed", "9", "--trials-per-run",
+                                      "4", "--dwell-s", "1.5", "--autostart"}));
+  EXPECT_EQ(block_device(plans[0]), "emg4");
+  EXPECT_EQ(block_device(plans[1]), "imu");
+  // A task block's latency is with its results; an alignment block's with its frames.
+  EXPECT_EQ(latency_file("/s", plans[0]), fs::path("/s/tac/01-cursor-emg/latency.json"));
+  EXPECT_EQ(latency_file("/s", plans[1]), fs::path("/s/frames/02-align/latency.json"));
+  EXPECT_EQ(frames_dir("/s", plans[2]), fs::path("/s/frames/03-reposition"));
+}
+
+TEST(BlockPlan, ALongTermListWithoutADayFailsBeforeAnythingStarts) {
+  LabSettings s = base();
+  s.protocol = load_protocol("long-term");
+  EXPECT_THROW(plan_blocks(s), std::invalid_argument);
+  s.day = 2;
+  EXPECT_FALSE(plan_blocks(s).empty());
+}
+
+TEST(BlockPlan, EveryNodeGetsTheBusOptionsFirst) {
+  LabSettings s = base();
+  EXPECT_EQ(node_command(s, "forearm-viz", {"--headless"}),
+            (Args{"/opt/forearm/bin/forearm-viz", "--lcm-url=udpm://239.255.76.67:7700?ttl=0",
+                  "--channel-prefix=RIG2_", "--headless"}));
+  // Without a prefix no empty "--channel-prefix=" (CLI11 would take the next argument).
+  s.bus.channel_prefix.clear();
+  EXPECT_EQ(node_command(s, "forearm-task", {}),
+            (Args{"/opt/forearm/bin/forearm-task", "--lcm-url=udpm://239.255.76.67:7700?ttl=0"}));
+}
+
+TEST(BlockPlan, TheRecorderRecordsThePrefixsChannelsWithALargeReceiveBuffer) {
+  LabSettings s = base();
+  const Args r = recorder_command(s, "/s/session.lcmlog.partial");
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(r[0], "/opt/forearm/bin/forearm-record");
+  EXPECT_NE(r[1].find("recv_buf_size="), std::string::npos) << r[1];
+  EXPECT_EQ(r[2], "--channel=RIG2_.*");
+  EXPECT_EQ(r[3], "/s/session.lcmlog.partial");
+  s.bus.channel_prefix.clear();
+  EXPECT_EQ(recorder_command(s, "x")[2], "--channel=.*");
+}
+
+TEST(BlockPlan, TheTrackerUsesTheLiveCalibrationOnceThereIsOne) {
+  LabSettings s = base();
+  EXPECT_EQ(tracker_arguments(s, "0,1,0,0", "/s", false, "imu"),
+            (Args{"--q-sb", "0,1,0,0", "--integrator", "euler", "--calibration-out",
+                  "/s/calibration-live.json"}));
+  s.calibration_file = "/cal/board.json";
+  s.integrator = "exact";
+  EXPECT_EQ(tracker_arguments(s, "1,0,0,0", "/s", false, "mouse"),
+            (Args{"--q-sb", "1,0,0,0", "--integrator", "exact", "--calibration", "/cal/board.json",
+                  "--calibration-out", "/s/calibration-live.json"}));
+  EXPECT_EQ(tracker_arguments(s, "1,0,0,0", "/s", true, "emg4"),
+            (Args{"--q-sb", "1,0,0,0", "--integrator", "exact", "--calibration",
+                  "/s/calibration-live.json", "--calibration-out", "/s/calibration-live.json",
+                  "--scheme", "emg4"}));
+}
+
+TEST(BlockPlan, SourcesOfTheScriptedRunAndOfABlock) {
+  LabSettings s = base();
+  s.rate_hz = 500;
+  s.motion_s = 8;
+  s.rest_s = 1.5;
+  EXPECT_EQ(scripted_acquire_arguments(s),
+            (Args{"--rate", "500", "--duration", "8", "--motion-duration", "8", "--rest", "1.5",
+                  "--q-sb", "1,0,0,0"}));
+  s.acquire_args = {"--source=hid"};
+  EXPECT_EQ(block_acquire_arguments(s),
+            (Args{"--rate", "500", "--q-sb", "1,0,0,0", "--motion", "static", "--source=hid"}));
+  s.acquire_args = {"--motion", "forearm"};  // a motion of its own: no static forearm
+  EXPECT_EQ(block_acquire_arguments(s),
+            (Args{"--rate", "500", "--q-sb", "1,0,0,0", "--motion", "forearm"}));
+  s.simulated_participant = true;
+  EXPECT_TRUE(participant_is_the_imu(s, "imu"));
+  EXPECT_FALSE(participant_is_the_imu(s, "mouse"));
+  s.simulated_participant = false;
+  EXPECT_FALSE(participant_is_the_imu(s, "imu"));
+}
+
+TEST(BlockPlan, TheSimulatedParticipantTrainsOnTheProtocolsDayUnlessTold) {
+  LabSettings s = base();
+  s.group = "able-bodied";
+  s.day = 3;
+  EXPECT_EQ(participant_arguments(s, "imu"),
+            (Args{"--device", "imu", "--rate-hz", "100", "--group", "able-bodied", "--day", "3"}));
+  s.participant_args = {"--day", "5", "--seed", "2"};
+  EXPECT_EQ(participant_arguments(s, "emg4"),
+            (Args{"--device", "emg4", "--group", "able-bodied", "--day", "5", "--seed", "2"}));
+}
+
+TEST(BlockPlan, TheTaskWritesToItsBlocksResults) {
+  LabSettings s = base();
+  s.protocol = pilot();
+  s.participant_id = "P07";
+  s.group = "prosthesis-user";
+  const auto plans = plan_blocks(s);
+  EXPECT_EQ(task_arguments(s, "/s", plans[2]),
+            (Args{"--device", "mouse", "--results", "/s/tac/03-reposition", "--participant", "P07",
+                  "--group", "prosthesis-user", "--task", "prosthesis", "--seed", "9", "--dwell-s",
+                  "1.5"}));
+}
+
+TEST(BlockPlan, TheVizShowsWhatTheBlocksDeviceGives) {
+  LabSettings s = base();
+  s.frame_every_s = 0.5;
+  const Args head = {"--frames-dir", "/s/f", "--frame-every-s", "0.5", "--latency-out", "/s/l"};
+  const auto with = [&](Args tail) {
+    Args a = head;
+    a.insert(a.end(), tail.begin(), tail.end());
+    return a;
+  };
+  // The scripted run: frames and latency only.
+  EXPECT_EQ(viz_arguments(s, nullptr, "/s/f", "/s/l", true), with({"--headless"}));
+  BlockPlan mouse{{}, "01-m", {}};
+  mouse.block.kind = BlockKind::kTask;
+  mouse.block.device = "mouse";
+  EXPECT_EQ(viz_arguments(s, &mouse, "/s/f", "/s/l", false),
+            with({"--input", "mouse", "--operator-panel"}));
+  s.simulated_participant = true;  // its mouse is on the bus
+  EXPECT_EQ(viz_arguments(s, &mouse, "/s/f", "/s/l", true),
+            with({"--headless", "--setpoints-from", "mouse"}));
+  BlockPlan align{{}, "02-a", {}};
+  align.block.kind = BlockKind::kAlignment;
+  s.participant_id = "P01";
+  s.group = "g";
+  EXPECT_EQ(viz_arguments(s, &align, "/s/f", "/s/l", false),
+            with({"--setpoints-from", "tracker", "--operator-panel", "--participant", "P01",
+                  "--group", "g"}));
+}
+
+TEST(BlockPlan, SessionFoldersAreNewAndAParticipantsGoUnderTheirIdAndDate) {
+  test::TempDir root("block-plan");
+  LabSettings s = base();
+  s.session_root = root.path();
+  s.label = "pilot";
+  const fs::path a = make_session_folder(s), b = make_session_folder(s);
+  EXPECT_TRUE(fs::is_directory(a));
+  EXPECT_NE(a, b);  // the same second: "-2"
+  EXPECT_EQ(a.parent_path(), fs::path(root.path()));
+  EXPECT_EQ(a.filename().string().substr(a.filename().string().size() - 6), "-pilot");
+  s.participant_id = "P01";
+  const fs::path p = make_session_folder(s);
+  EXPECT_EQ(p.parent_path().parent_path(), fs::path(root.path()) / "P01");
+  EXPECT_EQ(p.parent_path().filename().string().size(), 10u);  // YYYY-MM-DD
+}
+
+}  // namespace
