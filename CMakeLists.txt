@@ -142,7 +142,7 @@ forearm_library(task DEPENDS study bus)
 # The simulated participant's bus glue (the model itself is in study/).
 forearm_library(participant DEPENDS orientation study bus acquisition)
 
-forearm_library(lab DEPENDS common bus lsl_out LINK nlohmann_json::nlohmann_json)
+forearm_library(lab DEPENDS common calibration bus lsl_out LINK nlohmann_json::nlohmann_json)
 # The study protocols (data/protocols/*.json) are compiled in as forearm-lab's presets.
 file(GLOB protocol_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/protocols/*.json)
 set(protocol_presets_cpp ${CMAKE_BINARY_DIR}/generated/protocol_presets.cpp)
@@ -173,7 +173,7 @@ endfunction()
 forearm_app(forearm-acquire forearm_acquisition)
 forearm_app(forearm-track forearm_tracker forearm_calibration)
 forearm_app(forearm-viz forearm_viz)
-forearm_app(forearm-lab forearm_lab forearm_calibration)
+forearm_app(forearm-lab forearm_lab)
 forearm_app(forearm-task forearm_task)
 forearm_app(forearm-participant forearm_participant forearm_tracker)
 forearm_app(forearm-allan forearm_bus forearm_streams)
