@@ -1,21 +1,15 @@
 #include "lab/json_file.hpp"
 
+#include "common/atomic_file.hpp"
+
 #include <fstream>
-#include <stdexcept>
 
 namespace fs = std::filesystem;
 
 namespace forearm::lab {
 
-// Writes `j` to `path` by way of a temporary file, so a crash never leaves half a file.
 void write_json_file(const fs::path& path, const nlohmann::json& j) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(path.string(), j.dump(2) + "\n");
 }
 
 nlohmann::json read_json(const fs::path& path) {

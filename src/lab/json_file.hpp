@@ -9,7 +9,8 @@
 
 namespace forearm::lab {
 
-// Writes `j` to `path` by way of a temporary file; throws std::runtime_error naming the file.
+// Writes `j` to `path` by way of a temporary file (common/atomic_file.hpp); throws
+// AtomicFileError (a std::runtime_error) naming the file.
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& j);
 
 // A JSON file written by a node (latency, results summary), or null when there is none yet.
