@@ -5,6 +5,7 @@
 // status says why, and only a new activation turns control on again.
 #include "bus/channels.hpp"
 #include "bus/lcm_connection.hpp"
+#include "support/background_process.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/control_cmd_t.hpp"
@@ -29,32 +30,6 @@ using namespace forearm::test;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// A process run on its own thread; pid() once it has started.
-class Background {
- public:
-  Background(std::vector<std::string> argv, double timeout_s) {
-    CommandOptions o;
-    o.timeout_s = timeout_s;
-    o.actions.push_back({0.0, [this](int pid) { pid_ = pid; }});
-    thread_ = std::thread([this, argv, o] { result_ = run_command(argv, o); });
-  }
-  ~Background() { join(); }
-  int pid() const {
-    for (int i = 0; i < 500 && pid_ == 0; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    return pid_;
-  }
-  const CommandResult& join() {
-    if (thread_.joinable()) thread_.join();
-    return result_;
-  }
-
- private:
-  std::atomic<int> pid_{0};
-  CommandResult result_;
-  std::thread thread_;
-};
 
 // The test's end of the bus: what the tracker publishes, and commands and samples to it.
 class Probe {
