@@ -5,10 +5,12 @@
 #include "bus/shutdown.hpp"
 #include "study/participant_file.hpp"
 #include "study/participant_population.hpp"
+#include "study/participant_study.hpp"
 #include "participant/participant_node.hpp"
 #include "tracker/control_config.hpp"
 
 #include <cstdio>
+#include <fstream>
 
 using namespace forearm;
 
@@ -34,6 +36,8 @@ int main(int argc, char** argv) {
       "  forearm-participant --device emg4 --group prosthesis-user   (prior four-channel practice; "
       "the mouse in the left hand)\n"
       "  forearm-lab --task cursor --device mouse --simulated-participant   (the lab starts it)\n"
+      "  forearm-participant --group-study in-process.csv   (no bus: the in-process study of the "
+      "thesis' design per group, for forearm-report --in-process)\n"
       "Parameters and their sources: data/participant/default.json (the compiled-in defaults).\n");
   participant::ParticipantNodeSettings s;
   bus::add_node_options(app, s.bus);
@@ -88,7 +92,26 @@ int main(int argc, char** argv) {
                  "stop after this long (default: when the task runner says done)")
       ->check(CLI::PositiveNumber);
 
+  std::string group_study;
+  app.add_option("--group-study", group_study,
+                 "write the in-process study (study/participant_study.hpp: the thesis' design, 12 "
+                 "able-bodied and 5 prosthesis users, the population of --participant-file) to "
+                 "this CSV, one row per task, device and group, and exit without the bus");
+
   return bus::run_main(app, argc, argv, [&] {
+    if (!group_study.empty()) {
+      const ParticipantSettings population =
+          person_file.empty() ? ParticipantSettings{} : load_participant_settings(person_file);
+      const std::string csv = group_study_csv(
+          simulate_group_study(population, StudyPlantSettings{}, GroupStudyDesign{}));
+      std::ofstream out(group_study);
+      out << csv;
+      out.close();
+      if (!out) throw std::runtime_error("cannot write '" + group_study + "'");
+      std::printf("forearm-participant: in-process group study written to %s\n",
+                  group_study.c_str());
+      return 0;
+    }
     s.device = parse_tac_device(device);
     if (!person_file.empty()) s.person = load_participant_settings(person_file);
     s.person.group =

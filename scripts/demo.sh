@@ -4,7 +4,9 @@
 # cursor and repositioning tasks, the mouse), shortened to one run of a few trials per block, done
 # by one simulated participant of each group through the real processes (forearm-lab: recorder,
 # tracker, headless viz, task runner, simulated participant), then forearm-report over both
-# sessions with its summary table.
+# sessions with its summary table, and the README's "Simulated figures next to the thesis'" table
+# regenerated from this run (report/thesis_table.md: the pipeline columns from these sessions, the
+# in-process columns from forearm-participant --group-study, the model without the nodes).
 # Usage: scripts/demo.sh BUILD_DIR SESSIONS_DIR [TRIALS_PER_BLOCK]; writes SESSIONS_DIR/demo-<time>/
 set -euo pipefail
 build=${1:-build}
@@ -26,5 +28,12 @@ for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do
 done
 
 echo "== 3/3 the report =="
-"$bin/forearm-report" "$sessions" --out "$sessions/report" --title "forearm demo: two-DoF protocol, simulated participants"
-echo "demo took $(( $(date +%s) - start )) s"
+"$bin/forearm-participant" --group-study "$sessions/in-process-study.csv"
+"$bin/forearm-report" "$sessions" --out "$sessions/report" --in-process "$sessions/in-process-study.csv" \
+  --title "forearm demo: two-DoF protocol, simulated participants"
+took=$(( $(date +%s) - start ))
+printf '\nPipeline: scripts/demo.sh, %s trials per block, on %s cores; it took %s s.\n' \
+  "$trials" "$(nproc)" "$took" >>"$sessions/report/thesis_table.md"
+echo
+cat "$sessions/report/thesis_table.md"
+echo "demo took $took s"

@@ -9,7 +9,9 @@ given paths, and writes an HTML report readable offline with PNG plots and CSV t
   - completion and overshoot rates, ISO 9241-9 throughput (nominal and effective, from each
     folder's summary.json, i.e. computed by the C++ metrics that wrote the trials);
   - the learning curve of the long-term protocol (Fig. 6.20): mean PE and CT per day;
-  - latency (set-point -> frame, IMU sample -> frame) from each session's latency.json.
+  - latency (set-point -> frame, IMU sample -> frame) from each session's latency.json;
+  - with --in-process CSV (forearm-participant --group-study): thesis_table.md, the README's
+    "Simulated figures next to the thesis'" table, the pipeline columns from these results.
 
 Statistics: a participant mean is the mean over that participant's successful trials of a task
 with a device (CT and PE are defined for successful trials only, tac_metrics.hpp); the device
@@ -21,10 +23,12 @@ during training (§6.3.3).
 Example:
   forearm-report sessions/ --out report/
   forearm-report sessions/P01 sessions/P02 --out pilot-report --title "Pilot, Dec 2026"
+  forearm-participant --group-study ip.csv && forearm-report sessions/demo-X --in-process ip.csv
 """
 
 import argparse
 import csv
+import datetime
 import html
 import json
 import math
@@ -248,6 +252,97 @@ def order(sequence, value):
     return sequence.index(value) if value in sequence else len(sequence)
 
 
+# --- the thesis table ---------------------------------------------------------------------------
+
+# The README's rows: (task, device, label of the task, the thesis' figure, §6.3.4). The two-DoF
+# figures are the prosthesis users', the single-DoF ones the able-bodied participants'.
+THESIS_ROWS = [
+    ("cursor", "mouse", "cursor", "faster than IMU"),
+    ("cursor", "imu", "cursor", "1.6"),
+    ("cursor", "emg4", "cursor", "4.5"),
+    ("prosthesis", "imu", "repositioning", "2.3"),
+    ("prosthesis", "emg4", "repositioning", "3.8"),
+    ("single_dof", "imu", "single-DoF", "0.7 (able-bodied)"),
+    ("single_dof", "emg4", "single-DoF", "1.16 (able-bodied)"),
+]
+TABLE_DEVICE = {"mouse": "mouse", "imu": "IMU", "emg4": "sEMG"}
+GROUPS = ("prosthesis-user", "able-bodied")
+GROUP_NAMES = {"prosthesis-user": ("prosthesis user", "prosthesis users"),
+               "able-bodied": ("able-bodied", "able-bodied")}
+IN_PROCESS_FIELDS = ("task", "device", "group", "participants", "ct_mean_s", "pe_mean")
+
+
+def read_in_process(path):
+    """forearm-participant --group-study's CSV: (task, device, group) -> row with numbers."""
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise ReportError(f"{path}: cannot read ({e.strerror})")
+    cells = {}
+    for n, r in enumerate(rows, 2):
+        for field in IN_PROCESS_FIELDS:
+            if not r.get(field):
+                raise ReportError(f"{path}:{n}: no '{field}' (expected forearm-participant --group-study's CSV)")
+        try:
+            cell = dict(r, participants=int(r["participants"]), ct_mean_s=float(r["ct_mean_s"]),
+                        pe_mean=float(r["pe_mean"]))
+        except ValueError:
+            raise ReportError(f"{path}:{n}: participants, ct_mean_s and pe_mean must be numbers")
+        cells[(r["task"], r["device"], r["group"])] = cell
+    if not cells:
+        raise ReportError(f"{path}: no rows (expected forearm-participant --group-study's CSV)")
+    return cells
+
+
+def thesis_table(devices, trials, in_process, in_process_name, date):
+    """The Markdown table: completion time (mean of participant means, s), then cursor-task path
+    efficiency, in-process and through the pipeline, per group."""
+    pipeline = {(r["task"], r["device"], r["group"]): r for r in devices}
+    n = {g: max([r["participants"] for r in devices if r["group"] == g] or [0]) for g in GROUPS}
+    ip_n = {g: max([c["participants"] for k, c in in_process.items() if k[2] == g] or [0]) for g in GROUPS}
+
+    def cell(table, key, field):
+        r = table.get(key)
+        return fmt(r[field]) if r and r.get(field) is not None else "—"
+
+    def pipeline_header(g):
+        return f"pipeline: {GROUP_NAMES[g][0 if n[g] == 1 else 1]}"
+
+    lines = [
+        f"Written by forearm-report on {date} from {len({r['task'] for r in devices})} task(s) of "
+        f"{n['prosthesis-user']} prosthesis user(s) and {n['able-bodied']} able-bodied participant(s) "
+        f"through the pipeline ({trials} trials counted) and the in-process study `{in_process_name}` "
+        f"({ip_n['prosthesis-user']} prosthesis users, {ip_n['able-bodied']} able-bodied; "
+        "`forearm-participant --group-study`).",
+        "",
+        "Completion time, mean of participant means (s):",
+        "",
+        "| task | device | thesis | in-process: prosthesis users | in-process: able-bodied | "
+        f"{pipeline_header('prosthesis-user')} | {pipeline_header('able-bodied')} |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for task, device, label, thesis in THESIS_ROWS:
+        key = lambda g: (task, device, g)
+        lines.append(f"| {label} | {TABLE_DEVICE[device]} | {thesis} | "
+                     + " | ".join(cell(in_process, key(g), "ct_mean_s") for g in GROUPS) + " | "
+                     + " | ".join(cell(pipeline, key(g), "mean_ct_s") for g in GROUPS) + " |")
+    lines += [
+        "",
+        "Path efficiency, cursor task (thesis: mouse and IMU \"similar\", Fig. 6.13b):",
+        "",
+        "| device | in-process: prosthesis users | in-process: able-bodied | "
+        f"{pipeline_header('prosthesis-user')} | {pipeline_header('able-bodied')} |",
+        "|---|---|---|---|---|",
+    ]
+    for device in DEVICE_ORDER:
+        key = lambda g: ("cursor", device, g)
+        lines.append(f"| {TABLE_DEVICE[device]} | "
+                     + " | ".join(cell(in_process, key(g), "pe_mean") for g in GROUPS) + " | "
+                     + " | ".join(cell(pipeline, key(g), "mean_pe") for g in GROUPS) + " |")
+    return "\n".join(lines) + "\n"
+
+
 # --- output -------------------------------------------------------------------------------------
 
 def write_csv(path, rows, fields):
@@ -308,7 +403,8 @@ def html_table(rows, fields, headers):
     return "\n".join(out)
 
 
-def make_report(paths, out, title):
+def make_report(paths, out, title, in_process_path=None):
+    in_process = read_in_process(in_process_path) if in_process_path else None
     folders = find_results_folders(paths)
     if not folders:
         raise ReportError(f"no TAC results (trials.jsonl) under {', '.join(paths)}: "
@@ -427,6 +523,12 @@ def make_report(paths, out, title):
     for r in devices:
         print(f"{r['task']:<11} {r['device']:<7} {r['group'][:16]:<16} {r['participants']:>3} "
               f"{fmt(r['mean_ct_s']):>6} {fmt(r['mean_pe']):>5} {fmt(r['completion_rate']):>6}")
+    if in_process is not None:
+        date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
+        path = os.path.join(out, "thesis_table.md")
+        with open(path, "w") as f:
+            f.write(thesis_table(devices, sum(r["trials"] for r in pmeans), in_process, os.path.basename(in_process_path), date))
+        print(f"thesis table: {path}")
     print(f"report: {os.path.join(out, 'index.html')}")
 
 
@@ -439,9 +541,12 @@ def main(argv=None):
     parser.add_argument("paths", nargs="+", help="session folders, results folders, or folders holding them")
     parser.add_argument("--out", default="report", help="output folder (default: report)")
     parser.add_argument("--title", default="forearm TAC report", help="report title")
+    parser.add_argument("--in-process", metavar="CSV",
+                        help="forearm-participant --group-study's CSV: also write thesis_table.md, the "
+                             "simulated figures next to the thesis' (README), these results as the pipeline")
     args = parser.parse_args(argv)
     try:
-        make_report(args.paths, args.out, args.title)
+        make_report(args.paths, args.out, args.title, args.in_process)
     except ReportError as e:
         print(f"forearm-report: error: {e}", file=sys.stderr)
         return 2

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace forearm {
@@ -244,6 +245,18 @@ const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTas
   for (const GroupStudyCell& c : cells)
     if (c.task == task && c.device == device && c.group == group) return &c;
   return nullptr;
+}
+
+std::string group_study_csv(const std::vector<GroupStudyCell>& cells) {
+  std::string out = "task,device,group,day,participants,ct_mean_s,ct_sd_s,pe_mean,completion\n";
+  char line[256];
+  for (const GroupStudyCell& c : cells) {
+    std::snprintf(line, sizeof line, "%s,%s,%s,%.17g,%d,%.17g,%.17g,%.17g,%.17g\n",
+                  to_string(c.task), to_string(c.device), to_string(c.group), c.day, c.participants,
+                  c.ct_mean_s, c.ct_sd_s, c.pe_mean, c.completion);
+    out += line;
+  }
+  return out;
 }
 
 }  // namespace forearm

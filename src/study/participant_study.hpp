@@ -28,6 +28,7 @@
 #include "study/participant_population.hpp"
 #include "study/tac_summary.hpp"
 
+#include <string>
 #include <vector>
 
 namespace forearm {
@@ -95,5 +96,10 @@ std::vector<GroupStudyCell> simulate_group_study(const ParticipantSettings& popu
 // The cell, or nullptr.
 const GroupStudyCell* find_cell(const std::vector<GroupStudyCell>& cells, TacTask task,
                                 TacDevice device, ParticipantGroup group);
+
+// The cells as CSV (header `task,device,group,day,participants,ct_mean_s,ct_sd_s,pe_mean,
+// completion`, task/device/group by their file names, numbers with 17 digits): what
+// `forearm-participant --group-study` writes and forearm-report's thesis table reads.
+std::string group_study_csv(const std::vector<GroupStudyCell>& cells);
 
 }  // namespace forearm

@@ -4,6 +4,7 @@
 // Each trial is a straight, scripted movement whose CT and PE the state machine gives;
 // the report's participant means, device means and learning curve must equal the means computed
 // here from those records, and its HTML must name plots that exist.
+#include "study/participant_study.hpp"
 #include "study/tac_results.hpp"
 #include "study/tac_trial.hpp"
 #include "support/run_command.hpp"
@@ -230,6 +231,204 @@ TEST(ReportProcess, MeansCurvesAndPlotsFromResultsFolders) {
   }
   EXPECT_GE(images, 5);  // cursor + prosthesis CT/PE boxplots and the learning curve
   EXPECT_NE(r.out.find("cursor"), std::string::npos) << r.out;  // the stdout table
+}
+
+// The Markdown tables of a file, each as its rows: the key cells joined by '|' -> the other
+// cells. The first table's key is its first `first_key_cells` cells, the others' their first.
+using MdTable = std::map<std::string, std::vector<std::string>>;
+std::vector<MdTable> read_markdown_tables(const fs::path& path, int first_key_cells) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<MdTable> tables;
+  bool in_table = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("|", 0) != 0) {
+      in_table = false;
+      continue;
+    }
+    if (!in_table) tables.emplace_back();
+    std::vector<std::string> cells;
+    std::stringstream ss(line.substr(1));
+    std::string cell;
+    while (std::getline(ss, cell, '|')) {
+      const size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    }
+    if (in_table && !cells.empty() && cells[0].rfind("---", 0) == 0) continue;
+    std::string key;
+    const int k = std::min<int>(tables.size() == 1 ? first_key_cells : 1, int(cells.size()));
+    for (int i = 0; i < k; ++i) key += (i ? "|" : "") + cells[i];
+    tables.back()[key] = std::vector<std::string>(cells.begin() + k, cells.end());
+    in_table = true;
+  }
+  return tables;
+}
+
+// make demo's table (README "Simulated figures next to the thesis'"): forearm-report --in-process
+// on results of three participants in two groups. The pipeline cells must be the means of
+// participant means over successful trials, computed here from the records; the in-process cells
+// the CSV's numbers; cells without data a dash.
+TEST(ReportProcess, ThesisTableFromTheResultsAndTheInProcessStudy) {
+  TempDir root("report-thesis");
+  TacSchedule cursor;
+  cursor.task = TacTask::kCursor;
+  cursor.name = "thesis-table-test";
+  cursor.runs = {TacRun{{ScheduledTarget{TargetKind::kPeripheral, Vec2(40, 0), 5, Vec2::Zero()},
+                         ScheduledTarget{TargetKind::kOrigin, Vec2(0, 0), 5, Vec2::Zero()},
+                         ScheduledTarget{TargetKind::kPeripheral, Vec2(0, -30), 4, Vec2::Zero()},
+                         ScheduledTarget{TargetKind::kOrigin, Vec2(0, 0), 4, Vec2::Zero()}}}};
+  TacSchedule prosthesis = cursor;
+  prosthesis.task = TacTask::kProsthesis;
+  struct Who {
+    std::string id, group;
+    double speed;  // deg/s
+  };
+  const Who people[] = {
+      {"PU1", "prosthesis-user", 30.0}, {"AB1", "able-bodied", 50.0}, {"AB2", "able-bodied", 70.0}};
+  const std::map<std::string, double> device_speed = {{"mouse", 2.0}, {"imu", 1.0}, {"emg4", 0.4}};
+  // task|device|group -> each participant's (CT mean, PE mean) over successful trials.
+  std::map<std::string, std::vector<std::pair<double, double>>> per_participant;
+  for (const Who& p : people) {
+    for (const auto& [device, factor] : device_speed) {
+      for (const TacSchedule* s : {&cursor, &prosthesis}) {
+        if (s == &prosthesis && (device == "mouse" || p.group == "able-bodied")) continue;
+        const std::string task = to_string(s->task);
+        const std::string dir = (fs::path(root.path()) / p.id / (task + "-" + device)).string();
+        TacResultsWriter w(dir, TacSessionInfo{p.id + "-" + task + device, p.id, p.group, device},
+                           *s, {});
+        const TrialConfig config = trial_config(*s, MetricsSettings{});
+        Expected e;
+        Vec2 home = Vec2::Zero();
+        for (size_t i = 0; i < s->runs[0].targets.size(); ++i) {
+          ScheduledTarget scripted = s->runs[0].targets[i];
+          scripted.start_deg = home;
+          scripted.kind = TargetKind::kStartConfiguration;
+          const Vec2 via = i == 1 ? Vec2(10, 12) : Vec2::Zero();
+          TacTrialRecord r = scripted_trial(1, int(i) + 1, scripted, via, p.speed * factor, config);
+          ASSERT_EQ(r.outcome, TrialPhase::kSuccess);
+          r.target = s->runs[0].targets[i];
+          home = r.target.centre_deg;
+          if (i == 2) r.outcome = TrialPhase::kTimeout;  // counted, but has no CT or PE
+          w.append(r);
+          if (r.outcome != TrialPhase::kSuccess) continue;
+          e.ct.push_back(r.metrics.completion_time_s);
+          e.pe.push_back(r.metrics.path_efficiency);
+        }
+        per_participant[task + "|" + device + "|" + p.group].push_back({e.mean_ct(), e.mean_pe()});
+      }
+    }
+  }
+  auto pipeline = [&](const std::string& task, const std::string& device, const std::string& group,
+                      bool pe) {
+    const auto it = per_participant.find(task + "|" + device + "|" + group);
+    if (it == per_participant.end()) return double(NAN);
+    double sum = 0;
+    for (const auto& [ct, p] : it->second) sum += pe ? p : ct;
+    return sum / double(it->second.size());
+  };
+  // An in-process CSV as forearm-participant --group-study writes it, with made-up numbers.
+  const std::string csv = root.path() + "/in-process.csv";
+  std::ofstream(csv) << "task,device,group,day,participants,ct_mean_s,ct_sd_s,pe_mean,completion\n"
+                        "cursor,mouse,prosthesis-user,1,5,0.7012,0.1,0.9612,1\n"
+                        "cursor,imu,able-bodied,1,12,1.5549,0.1,0.8951,1\n"
+                        "single_dof,emg4,able-bodied,2,4,1.1667,0.1,0.93,1\n";
+
+  const std::string out = root.path() + "/report";
+  const CommandResult r =
+      run_command({bin("forearm-report"), root.path(), "--out", out, "--in-process", csv},
+                  CommandOptions{120.0, {}, {}});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const fs::path md = fs::path(out) / "thesis_table.md";
+  ASSERT_TRUE(fs::exists(md)) << r.out;
+  const std::vector<MdTable> tables = read_markdown_tables(md, 2);
+  ASSERT_EQ(tables.size(), 2u);
+  const MdTable& ct = tables[0];
+  const MdTable& pe = tables[1];
+  ASSERT_EQ(ct.size(), 8u);  // header + the README's seven rows
+  EXPECT_EQ(
+      ct.at("task|device"),
+      (std::vector<std::string>{"thesis", "in-process: prosthesis users", "in-process: able-bodied",
+                                "pipeline: prosthesis user", "pipeline: able-bodied"}));
+  const struct {
+    std::string label, task, device, thesis;
+  } rows[] = {{"cursor|mouse", "cursor", "mouse", "faster than IMU"},
+              {"cursor|IMU", "cursor", "imu", "1.6"},
+              {"cursor|sEMG", "cursor", "emg4", "4.5"},
+              {"repositioning|IMU", "prosthesis", "imu", "2.3"},
+              {"repositioning|sEMG", "prosthesis", "emg4", "3.8"},
+              {"single-DoF|IMU", "single_dof", "imu", "0.7 (able-bodied)"},
+              {"single-DoF|sEMG", "single_dof", "emg4", "1.16 (able-bodied)"}};
+  auto expect_cell = [](const std::string& cell, double value, const std::string& where) {
+    if (std::isnan(value)) {
+      EXPECT_EQ(cell, "—") << where;
+    } else {
+      EXPECT_NEAR(std::stod(cell), value, 0.005 + 1e-9) << where << ": " << cell;
+    }
+  };
+  int pipeline_cells = 0;
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.label);
+    ASSERT_EQ(ct.count(row.label), 1u);
+    const std::vector<std::string>& c = ct.at(row.label);
+    ASSERT_EQ(c.size(), 5u);
+    EXPECT_EQ(c[0], row.thesis);
+    for (int g = 0; g < 2; ++g) {
+      const std::string group = g == 0 ? "prosthesis-user" : "able-bodied";
+      const double v = pipeline(row.task, row.device, group, false);
+      expect_cell(c[3 + g], v, "pipeline " + group);
+      pipeline_cells += !std::isnan(v);
+    }
+  }
+  EXPECT_EQ(pipeline_cells, 8);  // cursor × 3 devices × 2 groups, repositioning × 2 for PU
+  EXPECT_EQ(ct.at("cursor|mouse")[1], "0.70");
+  EXPECT_EQ(ct.at("cursor|mouse")[2], "—");
+  EXPECT_EQ(ct.at("cursor|IMU")[2], "1.55");
+  EXPECT_EQ(ct.at("single-DoF|sEMG")[2], "1.17");
+  // Path efficiency, cursor task.
+  ASSERT_EQ(pe.size(), 4u);
+  for (const auto& [label, device] :
+       std::map<std::string, std::string>{{"mouse", "mouse"}, {"IMU", "imu"}, {"sEMG", "emg4"}}) {
+    ASSERT_EQ(pe.count(label), 1u) << label;
+    expect_cell(pe.at(label)[2], pipeline("cursor", device, "prosthesis-user", true), label);
+    expect_cell(pe.at(label)[3], pipeline("cursor", device, "able-bodied", true), label);
+  }
+  EXPECT_EQ(pe.at("mouse")[0], "0.96");
+  EXPECT_EQ(pe.at("IMU")[1], "0.90");
+
+  // A CSV that is not the study's is refused with its name and the missing field.
+  std::ofstream(root.path() + "/bad.csv") << "task,device,group\ncursor,imu,able-bodied\n";
+  const CommandResult bad = run_command(
+      {bin("forearm-report"), root.path(), "--out", out, "--in-process", root.path() + "/bad.csv"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bad.csv:2: no 'participants'"), std::string::npos) << bad.err;
+}
+
+// forearm-participant --group-study writes what simulate_group_study computes (the function the
+// in-process test checks against the thesis), cell for cell.
+TEST(ReportProcess, GroupStudyCsvIsTheInProcessStudy) {
+  TempDir root("group-study");
+  const std::string csv = root.path() + "/in-process.csv";
+  const CommandResult r = run_command({bin("forearm-participant"), "--group-study", csv},
+                                      CommandOptions{120.0, {}, {}});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::vector<GroupStudyCell> cells =
+      simulate_group_study(ParticipantSettings{}, StudyPlantSettings{}, GroupStudyDesign{});
+  const auto rows = read_csv(csv);
+  ASSERT_EQ(rows.size(), cells.size());
+  ASSERT_EQ(rows.size(), 14u);  // 5 two-DoF and 2 single-DoF cells per group
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const GroupStudyCell& c = cells[i];
+    EXPECT_EQ(rows[i].at("task"), to_string(c.task));
+    EXPECT_EQ(rows[i].at("device"), to_string(c.device));
+    EXPECT_EQ(rows[i].at("group"), to_string(c.group));
+    EXPECT_EQ(std::stoi(rows[i].at("participants")), c.participants);
+    EXPECT_DOUBLE_EQ(std::stod(rows[i].at("ct_mean_s")), c.ct_mean_s);
+    EXPECT_DOUBLE_EQ(std::stod(rows[i].at("pe_mean")), c.pe_mean);
+  }
+  const CommandResult bad =
+      run_command({bin("forearm-participant"), "--group-study", "/nonexistent-dir/x.csv"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("cannot write '/nonexistent-dir/x.csv'"), std::string::npos) << bad.err;
 }
 
 TEST(ReportProcess, NoResultsIsAClearError) {
