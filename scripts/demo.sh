@@ -16,12 +16,17 @@ start=$(date +%s)
 # One folder per demo run, so that its report is of this run only (the sessions folder keeps them).
 sessions="${2:-sessions}/demo-$(date +%Y%m%d-%H%M%S)"
 
+# A multicast port of this run's own (7600-7699, below the tests' ports), so that other forearm
+# processes on the machine (a rig on the default port, tests, another demo) neither hear nor
+# disturb it.
+url="udpm://239.255.76.67:$((7600 + $$ % 100))?ttl=0"
+
 step=0
 for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do
   read -r id group seed <<<"$who"
   step=$((step + 1))
   echo "== $step/3 two-DoF protocol, simulated participant $id ($group) =="
-  "$bin/forearm-lab" --session-root "$sessions" --protocol two-dof --simulated-participant \
+  "$bin/forearm-lab" --lcm-url "$url" --session-root "$sessions" --protocol two-dof --simulated-participant \
     --participant "$id" --group "$group" --participant-seed "$seed" \
     --runs 1 --trials-per-run "$trials" --autostart --frame-every-s 2 | grep -v '^\[lab\] started'
   echo
