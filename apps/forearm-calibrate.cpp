@@ -4,6 +4,7 @@
 // (calibration/calibration_file.hpp) and a JSON summary; prints progress and the result.
 
 #include "bus/cli.hpp"
+#include "bus/clock.hpp"
 #include "bus/imu_log_import.hpp"
 #include "calibration/calibration_file.hpp"
 #include "calibration/imu_calibration.hpp"
@@ -14,7 +15,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 
 using namespace forearm;
@@ -93,13 +93,6 @@ Record read_record(const std::string& path, const Options& o) {
   r.device_id = info.device_id;
   r.has_temperature = info.present[kColTemp];
   return r;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
 }
 
 json num(double v) { return json_number(v); }
@@ -275,7 +268,7 @@ int main(int argc, char** argv) {
     cal.device_serial = !o.serial.empty()        ? o.serial
                         : !rec.device_id.empty() ? rec.device_id
                                                  : "unknown";
-    cal.created_utc = utc_now();
+    cal.created_utc = bus::utc_now();
     cal.source = o.input;
     if (!o.sweep.empty()) {
       double ref = o.reference_c;

@@ -38,4 +38,14 @@ inline std::string local_time_text(const char* format) {
   return std::string(buf, std::strftime(buf, sizeof buf, format, &tm));
 }
 
+// The UTC wall time now as ISO 8601, "2026-03-14T09:26:53Z": the creation stamp in files
+// (calibration files), readable anywhere whatever the local time zone.
+inline std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  return std::string(buf, std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm));
+}
+
 }  // namespace forearm::bus

@@ -19,19 +19,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 
 namespace forearm {
 namespace {
 
 double host_seconds() { return double(bus::monotonic_ns()) * 1e-9; }
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
 // "sim:7" → "calibration-sim_7.json": a serial may hold characters a file name should not.
 std::string default_calibration_path(const std::string& serial) {
@@ -269,7 +261,7 @@ class TrackerNode {
     }
     ImuCalibration saved = *c;
     saved.device_serial = device_id_.empty() ? "unknown" : device_id_;
-    saved.created_utc = utc_now();
+    saved.created_utc = bus::utc_now();
     const std::string path = settings_.calibration_out.empty()
                                  ? default_calibration_path(saved.device_serial)
                                  : settings_.calibration_out;
