@@ -125,6 +125,10 @@ forearm_library(acquisition DEPENDS common orientation noise calibration streams
 
 forearm_library(tracker DEPENDS common orientation noise calibration streams bus)
 
+# The offline tools and the device stand-ins (forearm-allan, forearm-calibrate,
+# forearm-lsl-device): each run as one function, and its options (*_cli.*).
+forearm_library(tools DEPENDS common noise calibration streams bus lsl acquisition)
+
 forearm_library(viz DEPENDS common bus LINK PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 target_include_directories(forearm_viz PUBLIC /usr/include/stb)
 # The operator panel. Debian's libimgui is a static archive that also holds backends; only the
@@ -176,11 +180,11 @@ forearm_app(forearm-viz forearm_viz)
 forearm_app(forearm-lab forearm_lab forearm_calibration)
 forearm_app(forearm-task forearm_task)
 forearm_app(forearm-participant forearm_participant forearm_tracker)
-forearm_app(forearm-allan forearm_bus forearm_streams)
+forearm_app(forearm-allan forearm_tools)
 forearm_app(forearm-record forearm_lab)
-forearm_app(forearm-calibrate forearm_bus forearm_calibration forearm_streams)
+forearm_app(forearm-calibrate forearm_tools)
 forearm_app(forearm-lsl-out forearm_lsl_out)
-forearm_app(forearm-lsl-device forearm_acquisition)
+forearm_app(forearm-lsl-device forearm_tools)
 # forearm-report is Python (matplotlib): copied next to the other executables.
 configure_file(${CMAKE_SOURCE_DIR}/scripts/forearm_report.py ${CMAKE_BINARY_DIR}/bin/forearm-report COPYONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -17,7 +17,7 @@ target_include_directories(forearm_firmware_host PUBLIC ${CMAKE_SOURCE_DIR}/firm
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(forearm_test_support STATIC ${support_sources})
 target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(forearm_test_support PUBLIC forearm_lab forearm_viz forearm_tracker forearm_task forearm_participant
+target_link_libraries(forearm_test_support PUBLIC forearm_tools forearm_lab forearm_viz forearm_tracker forearm_task forearm_participant
                       forearm_acquisition forearm_lsl_out forearm_lsl forearm_bus forearm_calibration forearm_noise forearm_streams forearm_study
                       forearm_orientation forearm_common forearm_firmware_host
                       GTest::gtest Threads::Threads)
