@@ -1,0 +1,36 @@
+#pragma once
+// forearm-viz's options and what they build: the viz node's options (scene, input device, which
+// set-points to show, the default target), the surfaces (a window, or OSMesa when headless; the
+// operator panel's), and the run. Kept next to the node so the mapping is tested directly.
+
+#include "bus/node_options.hpp"
+#include "viz/viz_node.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace forearm::viz {
+
+struct VizCliOptions {
+  bus::NodeOptions bus;
+  VizNodeOptions node;  // the options that map one to one bind here
+  bool headless = false;
+  int width = 640, height = 480;
+  std::string target_deg = "30,20,6";
+  bool operator_panel = false;
+  int panel_width = 560, panel_height = 440;
+  std::string scene = "task", input = "tracker", setpoints_from = "any";
+  std::string latency_out;  // the set-point-to-frame latency figures at exit (JSON)
+};
+
+void add_viz_options(CLI::App& app, VizCliOptions& options);
+
+// The node's options for what was parsed (the target is validated by add_viz_options).
+VizNodeOptions viz_node_options(const VizCliOptions& options);
+
+// forearm-viz: opens the surfaces (the display's error first, before the bus's), runs the node
+// until stopped or the window is closed, prints its summary and writes --latency-out.
+int run_viz(const VizCliOptions& options);
+
+}  // namespace forearm::viz
