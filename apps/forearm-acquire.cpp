@@ -1,16 +1,9 @@
 // forearm-acquire: the one place where samples enter the system. Publishes IMU, IMU_TRUTH (the
-// simulator's ground truth), EMG and ACQUIRE_STATUS.
+// simulator's ground truth), EMG and ACQUIRE_STATUS. The options and the run are
+// acquisition/acquire_cli.hpp.
 
-#include "acquisition/acquire_node.hpp"
-#include "acquisition/hid_cli.hpp"
-#include "acquisition/lsl_cli.hpp"
-#include "acquisition/replay_cli.hpp"
-#include "acquisition/serial_cli.hpp"
-#include "acquisition/sim_cli.hpp"
+#include "acquisition/acquire_cli.hpp"
 #include "bus/cli.hpp"
-#include "bus/shutdown.hpp"
-
-#include <cstdio>
 
 using namespace forearm;
 
@@ -42,55 +35,7 @@ int main(int argc, char** argv) {
       "  forearm-acquire --replay lab.xdf --xdf-stream name=ArmIMU       # a LabRecorder file's "
       "IMU\n"
       "  lcm-spy   # or forearm-track, to see the IMU channel\n");
-  AcquireNodeSettings s;
-  SimCliOptions sim;
-  bus::add_node_options(app, s.bus);
-  add_acquire_node_options(app, s);
-  add_sim_options(app, sim);
-  std::string source_kind = "sim";
-  bool list = false;
-  HidCliOptions hid;
-  app.add_option("--source", source_kind,
-                 "where samples come from: sim | hid (docs/hid_protocol.md) | serial (--port) | "
-                 "lsl (Lab Streaming Layer) | replay (--replay FILE)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"sim", "hid", "serial", "lsl", "replay"}));
-  app.add_flag(
-      "--list", list,
-      "list the forearm HID boards plugged in (with --source lsl: the LSL streams), and exit");
-  add_hid_options(app, hid);
-  LslCliOptions lsl;
-  add_lsl_options(app, lsl);
-  ReplayCliOptions replay;
-  add_replay_options(app, replay);
-  SerialCliOptions serial;
-  add_serial_options(app, serial);
-
-  return bus::run_main(app, argc, argv, [&] {
-    if (list)
-      return source_kind == "lsl" ? list_lsl_streams(lsl, stdout) : list_hid_devices(hid, stdout);
-    if (!replay.file.empty() && app.count("--source") == 0) source_kind = "replay";
-    replay.xdf.device_profile = lsl.device_profile;  // one --device-profile for LSL and XDF streams
-    check_replay_options(replay, source_kind);
-    check_serial_options(serial, source_kind);
-    if (!replay.export_csv.empty()) return run_replay_export(replay, s.bus, stdout, stderr);
-    if (source_kind == "sim") {
-      // The simulator counts its samples (duration·rate + 1, in simulated time), so it ends itself.
-      sim.duration_s = s.duration_s;
-      s.duration_s = 0.0;
-    }
-    std::unique_ptr<SampleSource> source =
-        source_kind == "hid" ? make_hid_source(hid)
-        : source_kind == "serial"
-            ? make_serial_source(serial, hid.backoff_initial_s, hid.backoff_max_s)
-        : source_kind == "lsl"    ? make_lsl_source(lsl)
-        : source_kind == "replay" ? make_replay_source(replay, s.bus, &s.motion_name)
-                                  : make_sim_source(sim, &s.motion_name);
-    bus::install_shutdown_handler();
-    const AcquireNodeReport r = run_acquire_node(s, *source);
-    std::printf("forearm-acquire: published %lld IMU samples in %.2f s (%lld late wake-ups)\n",
-                (long long)r.published, r.elapsed_s, (long long)r.late_wakeups);
-    report_replay_end(*source, stderr);
-    return 0;
-  });
+  AcquireCliOptions o;
+  add_acquire_options(app, o);
+  return bus::run_main(app, argc, argv, [&] { return run_acquire(o); });
 }
