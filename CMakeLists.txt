@@ -144,7 +144,7 @@ endif()
 forearm_library(task DEPENDS study bus)
 
 # The simulated participant's bus glue (the model itself is in study/).
-forearm_library(participant DEPENDS orientation study bus acquisition)
+forearm_library(participant DEPENDS orientation study bus acquisition tracker)
 
 forearm_library(lab DEPENDS common bus lsl_out LINK nlohmann_json::nlohmann_json)
 # The study protocols (data/protocols/*.json) are compiled in as forearm-lab's presets.
