@@ -5,7 +5,7 @@
 // chunked, float32, irregular, a stream without metadata through a device profile, raw sEMG, the
 // outlet going away and coming back with another source_id, a bad profile, and --list.
 #include "bus/clock.hpp"
-#include "support/background_bus.hpp"
+#include "support/acquire_listener.hpp"
 #include "support/lsl_scope.hpp"
 #include "support/run_command.hpp"
 
@@ -60,34 +60,8 @@ std::vector<TruthRow> read_truth(const std::string& path) {
   return rows;
 }
 
-// What forearm-acquire publishes, with the host time each message arrived.
-struct Collector {
-  Collector(const std::string& url, const std::string& prefix) : bus(url, prefix, mutex) {
-    bus::subscribe(bus.lcm(), prefix + "IMU", &Collector::on_imu, this);
-    bus::subscribe(bus.lcm(), prefix + "EMG", &Collector::on_emg, this);
-    bus::subscribe(bus.lcm(), prefix + "ACQUIRE_STATUS", &Collector::on_status, this);
-    bus.start();
-  }
-  void on_imu(const lcm::ReceiveBuffer*, const std::string&, const imu_sample_t* m) {
-    std::lock_guard<std::mutex> l(mutex);
-    imu.push_back(*m);
-    imu_arrival.push_back(bus::host_utime());
-  }
-  void on_emg(const lcm::ReceiveBuffer*, const std::string&, const emg_sample_t* m) {
-    std::lock_guard<std::mutex> l(mutex);
-    emg.push_back(*m);
-  }
-  void on_status(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m) {
-    std::lock_guard<std::mutex> l(mutex);
-    status.push_back(*m);
-  }
-  std::mutex mutex;
-  std::vector<imu_sample_t> imu;
-  std::vector<int64_t> imu_arrival;
-  std::vector<emg_sample_t> emg;
-  std::vector<acquire_status_t> status;
-  BackgroundBus bus;  // last: stops before the vectors go
-};
+// What forearm-acquire publishes, with the host time each IMU message arrived.
+using Collector = AcquireListener;
 
 class LslSourceProcess : public ::testing::Test {
  protected:
@@ -155,9 +129,9 @@ class LslSourceProcess : public ::testing::Test {
       // The host time is the LSL time on the bus's epoch clock: never after the arrival, and
       // once streaming (the first samples wait in the inlet while the source starts) before it
       // by the transport only; a wrong clock mapping would be off by the machine's uptime or more.
-      EXPECT_LE(m.utime, collector_->imu_arrival[i] + 2000);
+      EXPECT_LE(m.utime, collector_->imu_received_us[i] + 2000);
       if (i >= truth.size() / 2) {
-        EXPECT_LT(collector_->imu_arrival[i] - m.utime, 200000);
+        EXPECT_LT(collector_->imu_received_us[i] - m.utime, 200000);
       }
     }
   }
