@@ -7,12 +7,12 @@
 //
 // The floor is the same data integrated exactly with the true (time-varying) bias removed;
 // target: RMS ≤ 1.15 × floor, checked for the EKF with the bias estimator (the tracker's choice
-// for this target); the others are printed for comparison. "first 2 s" takes the bias as the mean of the first 2 s only (the
-// issue's scale: about 1.3× with datasheet noise, about 2× with the thesis' noise). Windows
-// start after the initial 2 s, when control could first be activated. The simulated sensor sits
-// at the forearm's rotation centre, so its accelerometer sees no linear acceleration: the aided
-// filters' figures are the best case of accelerometer aiding, the gyro-only ones are not. The
-// gyro range is ±2000 °/s (the forearm-like submovements reach some 700 °/s).
+// for this target); the others are printed for comparison. "first 2 s" takes the bias as the mean
+// of the first 2 s only (the scale: about 1.3× with datasheet noise, about 2× with the
+// thesis' noise). Windows start after the initial 2 s, when control could first be activated. The
+// simulated sensor sits at the forearm's rotation centre, so its accelerometer sees no linear
+// acceleration: the aided filters' figures are the best case of accelerometer aiding, the gyro-only
+// ones are not. The gyro range is ±2000 °/s (the forearm-like submovements reach some 700 °/s).
 
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"  // test/support: the same synthetic data as the tests

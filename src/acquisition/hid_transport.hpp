@@ -58,7 +58,8 @@ class Transport {
   virtual std::optional<DeviceInfo> open(const DeviceSelector& selector, std::string& error) = 0;
   // Waits at most timeout_ms (0: do not wait) for one input report.
   virtual ReadStatus read(std::vector<uint8_t>& report, int timeout_ms) = 0;
-  // The feature report `report_id` (report id first); false with `error` set when it cannot be read.
+  // The feature report `report_id` (report id first); false with `error` set when it cannot be
+  // read.
   virtual bool get_feature_report(uint8_t report_id, std::vector<uint8_t>& report,
                                   std::string& error) = 0;
   virtual void close() = 0;

@@ -17,8 +17,8 @@
 namespace forearm {
 
 struct ReplayCliOptions {
-  std::string
-      file;  // --replay: an lcm-logger log, a CSV or an XDF file (told apart by content / extension)
+  // --replay: an lcm-logger log, a CSV or an XDF file (told apart by content / extension)
+  std::string file;
   double speed = 1.0;      // --speed: 1 real time, 0 as fast as possible
   std::string channel;     // --replay-channel: IMU channel in the log; empty: <prefix>IMU
   std::string export_csv;  // --export-csv: write the IMU samples to this CSV instead of the bus

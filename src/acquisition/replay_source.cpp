@@ -233,7 +233,8 @@ class LogReplayReader : public ReplayReader {
 // ---- CSV --------------------------------------------------------------------------------------
 
 // One row of a record (noise/noise_record.hpp's columns) as a reading. A CSV or an XDF stream has
-// no counter: a time step of more than gap_factor nominal periods is a gap, as the readers count it.
+// no counter: a time step of more than gap_factor nominal periods is a gap, as the readers count
+// it.
 SourceReading record_row_reading(const double* row, const RecordInfo& info, double gap_factor,
                                  int64_t counter, double last_t) {
   SourceReading out;

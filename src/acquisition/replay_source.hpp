@@ -63,7 +63,8 @@ std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::st
 
 class ReplaySource : public SampleSource {
  public:
-  // speed: 1 real time, 2 twice as fast, 0 as fast as possible. The clock starts at the first read().
+  // speed: 1 real time, 2 twice as fast, 0 as fast as possible. The clock starts at the first
+  // read().
   ReplaySource(std::unique_ptr<ReplayReader> reader, double speed);
 
   std::string kind() const override { return "replay"; }
@@ -92,9 +93,9 @@ class ReplaySource : public SampleSource {
   int64_t replayed_ = 0, gaps_ = 0, late_ = 0;
 };
 
-// Export of a log's IMU channel (or an XDF file's IMU stream, or a CSV, normalised) to the CSV that open_csv_replay reads:
-// temp_c is written when every sample has a valid temperature. Returns the rows written and,
-// in `damage`, where a damaged log stopped (empty when it was whole).
+// Export of a log's IMU channel (or an XDF file's IMU stream, or a CSV, normalised) to the CSV that
+// open_csv_replay reads: temp_c is written when every sample has a valid temperature. Returns the
+// rows written and, in `damage`, where a damaged log stopped (empty when it was whole).
 struct CsvExportReport {
   int64_t rows = 0;
   int64_t gaps = 0;

@@ -1,7 +1,7 @@
 #pragma once
-// Where samples come from: the simulator, a USB HID device, an LSL stream, or a recording. forearm-acquire
-// publishes whatever a SampleSource yields, the same way for each, so the rest of the system
-// cannot tell them apart (except by the device id and the FLAG_SIMULATED bit).
+// Where samples come from: the simulator, a USB HID device, an LSL stream, or a recording.
+// forearm-acquire publishes whatever a SampleSource yields, the same way for each, so the rest of
+// the system cannot tell them apart (except by the device id and the FLAG_SIMULATED bit).
 //
 // A source paces itself: the simulator and real-time replay wait for each sample's time, a
 // device waits for its next report. read() returns at the latest at the caller's deadline so the

@@ -47,7 +47,8 @@ struct TremorSettings {
 struct TemperatureSettings {
   enum class Profile {
     kConstant,
-    kChamber,  // thesis Fig. 6.5: 20 → 50 → −20 → 20 °C at 1 °C/min, 1 h holds at 50 and −20, 3 cycles
+    // thesis Fig. 6.5: 20 → 50 → −20 → 20 °C at 1 °C/min, 1 h holds at 50 and −20, 3 cycles
+    kChamber,
   };
   Profile profile = Profile::kConstant;
   double constant_c = 25.0;

@@ -3,13 +3,14 @@
 // per-sample state machine for the tracker: the operator turns the sensor through static poses
 // while raw samples are kept; a StaticDetector (static_detector.hpp) reports each pose as it
 // ends. Its noise floor adapts to the data: learnt from the first min_floor_windows windows,
-// after which the recording so far is judged again with it, so the first pose counts too. A pose whose gravity direction lies within min_separation_deg of
-// one already captured is rejected (it adds averaging, not information, and the operator should
-// turn on); after each accepted pose check_accel_poses() gives the coverage of directions and the
-// direction worth holding next. Once target_poses distinct poses are in and their directions
-// separate the nine accelerometer parameters, the recording is solved by the offline pipeline
-// (calibrate_imu: threshold search, Ceres accelerometer and gyro fits, held-out figures), so a
-// live calibration and forearm-calibrate on the same samples agree.
+// after which the recording so far is judged again with it, so the first pose counts too. A pose
+// whose gravity direction lies within min_separation_deg of one already captured is rejected (it
+// adds averaging, not information, and the operator should turn on); after each accepted pose
+// check_accel_poses() gives the coverage of directions and the direction worth holding next. Once
+// target_poses distinct poses are in and their directions separate the nine accelerometer
+// parameters, the recording is solved by the offline pipeline (calibrate_imu: threshold search,
+// Ceres accelerometer and gyro fits, held-out figures), so a live calibration and forearm-calibrate
+// on the same samples agree.
 //
 // The solve uses every static interval of the recording, repeated directions included: a
 // repeated pose never hurts the conditioning, and its rotation to the next pose still informs the

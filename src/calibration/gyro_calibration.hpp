@@ -103,10 +103,10 @@ Vec3 gyro_bias_from_static(const std::vector<StaticInterval>& intervals,
 // (test_calibration_gyro checks both against the script's truth). Under hand tremor the rest
 // level is the tremor's and the window stops where the rotation falls below it (~1e-4 rad left
 // out per end); the scale error still falls there, the fixed window also misses the starts the
-// detector let into its intervals. A false start at rest only widens the window. Where no motion is found (or without trimming)
-// the window runs from margin_s before the end of interval i to margin_s after the start of
-// interval i+1: a detector calls the first ~0.05 s of a gentle (minimum-jerk) start still, and
-// a rotation left out there would bias the scale factors.
+// detector let into its intervals. A false start at rest only widens the window. Where no motion is
+// found (or without trimming) the window runs from margin_s before the end of interval i to
+// margin_s after the start of interval i+1: a detector calls the first ~0.05 s of a gentle
+// (minimum-jerk) start still, and a rotation left out there would bias the scale factors.
 //
 // Gravity directions: the mean over the interval's samples outside the windows of its two
 // rotations (a detector that let the slow start of a rotation into the interval would tilt the

@@ -13,7 +13,7 @@
 // record with every compiler and standard library.
 //
 // Coefficient conventions (IEEE 952 Annex C, two-sided PSD S_Ω(f)):
-//   white noise    N  [unit·√s]:   S = N²,             σ_A(τ) = N / √τ; sample σ = N / √dt (eq. 6.3)
+// white noise    N  [unit·√s]:   S = N²,             σ_A(τ) = N / √τ; sample σ = N / √dt (eq. 6.3)
 //   bias instab.   B  [unit]:      S = B² / (2π f),    σ_A plateau = B·√(2 ln 2 / π) ≈ 0.664·B
 //   rate rand. walk K [unit/√s]:   S = K² / (2π f)²,   σ_A(τ) = K·√(τ / 3)
 //   quantisation   Q  [unit·s]:    σ_A(τ) = √3·Q / τ   (angle / velocity quantisation)

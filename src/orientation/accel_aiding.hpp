@@ -37,7 +37,8 @@ inline double accel_weight_textbook(const AccelWeightSettings& s, double a_norm)
 
 // The same weight without a branch on the reading (during motion the weight changes sample by
 // sample, and a branch on it would be mispredicted): the fade clamped to [0, 1] is exactly 1 for
-// e ≤ lo and 0 for e ≥ hi. A NaN reading gives NaN, which the filters read as "no weight" (w > 0 is false).
+// e ≤ lo and 0 for e ≥ hi. A NaN reading gives NaN, which the filters read as "no weight" (w > 0 is
+// false).
 inline double accel_weight(const AccelWeightSettings& s, double a_norm) {
   const double e = std::fabs(a_norm - s.g);
   const double lo = s.full_within * s.g, hi = s.zero_beyond * s.g;

@@ -4,8 +4,9 @@
 // each pose is captured once the forearm, having moved into it, has been still for hold_s, the
 // second only when its gravity direction differs from the first by min_separation_deg. Without
 // the motion a participant who waited a moment in the horizontal before going vertical would
-// have the horizontal taken as the vertical pose, and a wrong alignment accepted. Then align_forearm()
-// (eq. 5.15-5.16) builds A_SB or refuses with the reason. guidance() says what to do next.
+// have the horizontal taken as the vertical pose, and a wrong alignment accepted. Then
+// align_forearm() (eq. 5.15-5.16) builds A_SB or refuses with the reason. guidance() says what to
+// do next.
 
 #include "orientation/forearm_alignment.hpp"
 

@@ -63,8 +63,8 @@ inline void madgwick_step_textbook(const MadgwickSettings& s, MadgwickState& st,
 }
 
 // The fast form: inline, and written for the dependency chain through q (each sample feeds the
-// next, as in the tracker), not for the operation count: what depends only on the sample (the gyro step,
-// 1/|a|, the weight) runs ahead of the chain; on the chain are the product, the gradient in
+// next, as in the tracker), not for the operation count: what depends only on the sample (the gyro
+// step, 1/|a|, the weight) runs ahead of the chain; on the chain are the product, the gradient in
 // closed form, one √ and one ÷ side by side, and a renormalisation whose norm is known without
 // waiting for the corrected quaternion. Equal to madgwick_step_textbook up to rounding.
 inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Vec3& gyro,

@@ -67,11 +67,11 @@ inline void mahony_step_textbook(const MahonySettings& s, MahonyState& st, const
 }
 
 // The fast form: inline, and written for its two dependency chains from one sample to the next
-// (q, and b̂ through the gyro step), not for the operation count: what depends only on the sample (|a|,
-// the weighted measured up) runs ahead, the weight acts by selection rather than by a branch,
+// (q, and b̂ through the gyro step), not for the operation count: what depends only on the sample
+// (|a|, the weighted measured up) runs ahead, the weight acts by selection rather than by a branch,
 // the gyro step's series is evaluated with a short chain (rotation_step_estrin,
-// orientation_integration.hpp), and the renormalisation knows the corrected quaternion's norm
-// from its factors'. Equal to mahony_step_textbook up to rounding.
+// orientation_integration.hpp), and the renormalisation knows the corrected quaternion's norm from
+// its factors'. Equal to mahony_step_textbook up to rounding.
 inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
                         const Vec3& accel, double dt) {
   // --- From the sample alone: u = (w/|a|) a, so that e = u × v̂. A weight of zero (also for

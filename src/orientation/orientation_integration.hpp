@@ -1,5 +1,6 @@
 #pragma once
-// Gyro-only orientation integration of dq_NS/dt = ½ q_NS ⊗ (0, ω_S) (docs/design.md, thesis eq. 2.15).
+// Gyro-only orientation integration of dq_NS/dt = ½ q_NS ⊗ (0, ω_S) (docs/design.md, thesis eq.
+// 2.15).
 //
 // Sample convention, used everywhere in forearm: IMU sample k carries the rate ω_k and the device
 // time t_k; it moves the state from q_{k-1} (at t_{k-1}) to q_k (at t_k) with dt = t_k − t_{k-1}.

@@ -122,7 +122,8 @@ inline const GroupSettings& group_settings(const ParticipantSettings& settings) 
   return group_settings(settings, settings.group);
 }
 
-// Throws std::invalid_argument naming the bad field ("participant: imu.fitts_a_s must be >= 0", the file's names).
+// Throws std::invalid_argument naming the bad field ("participant: imu.fitts_a_s must be >= 0", the
+// file's names).
 void validate(const ParticipantSettings& settings);
 
 const DeviceMotorSettings& device_motor(const ParticipantSettings& settings, TacDevice device);

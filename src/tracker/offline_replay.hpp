@@ -18,9 +18,10 @@
 // click would), unless that is negative. The host time the tracker sees is the device time, so
 // staleness never fires; gaps show as restarts.
 // With `position`, three more columns px_m,py_m,pz_m and zupt: the position by double
-// integration with the tracker's bias-corrected rate and zero-velocity updates (position_tracking.hpp,
-// §3.5, eq. 5.8-5.11; an analysis output, not used for control), and whether the sample's
-// zero-velocity update applied. NaN before the position starts (the first still sample).
+// integration with the tracker's bias-corrected rate and zero-velocity updates
+// (position_tracking.hpp, §3.5, eq. 5.8-5.11; an analysis output, not used for control), and
+// whether the sample's zero-velocity update applied. NaN before the position starts (the first
+// still sample).
 
 #include "noise/position_tracking.hpp"
 #include "tracker/tracker.hpp"

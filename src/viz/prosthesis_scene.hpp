@@ -1,8 +1,9 @@
 #pragma once
 // The prosthesis repositioning scene (thesis Fig. 5.11, §5.4): the virtual hand (hand_model)
 // at the current set-point (φ1, φ2), lit; the target configuration (neutral by default) as a
-// semi-transparent blue hand (drawn after the opaque parts, see renderer3d.hpp); a square in the lower left, red while the set-point is outside
-// the tolerance and green inside; the status lines of status_overlay at the top.
+// semi-transparent blue hand (drawn after the opaque parts, see renderer3d.hpp); a square in the
+// lower left, red while the set-point is outside the tolerance and green inside; the status lines
+// of status_overlay at the top.
 //
 // Camera (world = the hand model's frame B, metres; see hand_model.hpp): a perspective camera
 // at kProsthesisEye looking at kProsthesisLookAt with +z up in the image, vertical field of view

@@ -468,7 +468,8 @@ TEST(HidSampleClock, AfterAnOutageADeviceThatKeptRunningKeepsItsExactCount) {
 }
 
 TEST(HidSampleClock, AfterAnOutageAShortRunThatLooksForwardIsStillARestart) {
-  // The counter and clock step forward, but by far less than the outage: a reboot, not the same run.
+  // The counter and clock step forward, but by far less than the outage: a reboot, not the same
+  // run.
   SampleClock c;
   step(c, 500, 500000, 1000);
   mark_interruption(c, 2000000);

@@ -64,7 +64,8 @@ TEST(CalibrationCapture, SolvesFromPosesAsTheyEndAndRecoversTheSimulatorsErrors)
 
   const CalibrationResult& res = r.state.result;
   EXPECT_GE(res.accel.poses, 14);
-  // Uncalibrated: scale 0.97-1.03, misalignment 0.5-2 deg, accel bias ~0.3 m/s², gyro bias ~0.5 deg/s.
+  // Uncalibrated: scale 0.97-1.03, misalignment 0.5-2 deg, accel bias ~0.3 m/s², gyro bias ~0.5
+  // deg/s.
   EXPECT_LT(max_rel_error(res.accel.model.scale, rec.truth.accel.scale), 300e-6);
   EXPECT_LT(max_abs_error(res.accel.model.misalignment, rec.truth.accel.misalignment),
             deg_to_rad(0.02));

@@ -115,9 +115,10 @@ TEST(GyroBiasEstimator, ASlowSteadyRotationIsNotStillness) {
 
 // An arm held in the air, on a noiseless sensor: hand tremor (1 °/s) sets the noise floor, and
 // the tracker starts during a slow pitch (about a horizontal axis) whose rate, under the 3 °/s a
-// turn-on bias may have, is steady enough to look still. Gravity turns in the sensor frame while a bias would turn nothing: no block of the turn
-// may be used, and the estimate must stay near the true (zero) bias. Without the gravity test a
-// simulated participant's settling arm gave a 1.5 °/s "bias" and a drifting cursor.
+// turn-on bias may have, is steady enough to look still. Gravity turns in the sensor frame while a
+// bias would turn nothing: no block of the turn may be used, and the estimate must stay near the
+// true (zero) bias. Without the gravity test a simulated participant's settling arm gave a 1.5 °/s
+// "bias" and a drifting cursor.
 TEST(GyroBiasEstimator, ASlowTurnOfATremblingArmIsNotTakenForBias) {
   MotionScript m;
   m.name = "settling";

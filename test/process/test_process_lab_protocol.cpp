@@ -1,8 +1,9 @@
 // A study protocol through forearm-lab with real processes: a four-block protocol (mouse cursor
-// task, the guided alignment, IMU cursor and prosthesis tasks) done by the simulated participant, in one session
-// folder with one log. The viz is killed during the first block: the lab must restart it, record
-// that, and the protocol must still finish. The IMU block's tracker must use the alignment the
-// alignment block produced, and both cursor blocks must have had the same targets (§5.5.1).
+// task, the guided alignment, IMU cursor and prosthesis tasks) done by the simulated participant,
+// in one session folder with one log. The viz is killed during the first block: the lab must
+// restart it, record that, and the protocol must still finish. The IMU block's tracker must use the
+// alignment the alignment block produced, and both cursor blocks must have had the same targets
+// (§5.5.1).
 #include "bus/channels.hpp"
 #include "calibration/calibration_file.hpp"
 #include "study/tac_results.hpp"

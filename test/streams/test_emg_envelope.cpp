@@ -1,5 +1,6 @@
 // The raw-sEMG envelope against closed forms: a settled sine of amplitude A gives 2A/π (the mean
-// of |A sin|), an offset on the electrode is removed, and the corners are where they are said to be.
+// of |A sin|), an offset on the electrode is removed, and the corners are where they are said to
+// be.
 #include "streams/emg_envelope.hpp"
 
 #include <gtest/gtest.h>

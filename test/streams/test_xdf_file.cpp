@@ -1,9 +1,9 @@
-// The XDF reader (streams/xdf_file, streams/xdf_record) on files that test/support/xdf_writer writes
-// from known samples: every numeric format and string, every length-field width, timestamps
-// present and deduced, clock offsets, unknown chunks; the same file read by pyxdf (the
-// maintained reader) gives the same timestamps and values; a file cut at any byte is an error
-// naming the file and the byte (or, cut between chunks, a shorter whole file), never a crash;
-// stream selection, unit conversion and device profiles.
+// The XDF reader (streams/xdf_file, streams/xdf_record) on files that test/support/xdf_writer
+// writes from known samples: every numeric format and string, every length-field width, timestamps
+// present and deduced, clock offsets, unknown chunks; the same file read by pyxdf (the maintained
+// reader) gives the same timestamps and values; a file cut at any byte is an error naming the file
+// and the byte (or, cut between chunks, a shorter whole file), never a crash; stream selection,
+// unit conversion and device profiles.
 
 #include "common/quaternion.hpp"
 #include "streams/xdf_file.hpp"
@@ -290,7 +290,8 @@ TEST(XdfFile, AgreesWithPyxdf) {
         w.string_samples(marks, {3000.0 + chunk * 0.25}, {"block " + std::to_string(chunk / 8)});
       if (chunk % 2 == 0) {
         const double tc = 3000.0 + chunk * 0.25;
-        // Offsets with measurement noise and one outlier (a delayed reply), as LabRecorder records them.
+        // Offsets with measurement noise and one outlier (a delayed reply), as LabRecorder records
+        // them.
         const double outlier = chunk == 14 ? 4e-3 : 0.0;
         w.clock_offset(1, tc, -0.0421 + 1.5e-6 * tc + 3e-5 * noise(rng) + outlier);
         w.clock_offset(2, tc, 0.0137 - 4e-7 * tc + 3e-5 * noise(rng));

@@ -14,7 +14,8 @@ namespace {
 constexpr int64_t kT0 = 10'000'000;  // µs
 constexpr int64_t kStep = 10'000;    // 100 Hz set-points
 
-// Two runs of two cursor targets: (30°, 0) r 5°, then the origin r 4°; then (0, −40°) r 6°, origin r 3°.
+// Two runs of two cursor targets: (30°, 0) r 5°, then the origin r 4°; then (0, −40°) r 6°, origin
+// r 3°.
 TacSchedule cursor_schedule() {
   TacSchedule s;
   s.task = TacTask::kCursor;

@@ -16,8 +16,8 @@ std::string use_machine_scope_lsl(const std::string& tag) {
   f << "; written by a forearm test: LSL on this machine only, in a session of this test's own\n"
        "[ports]\nIPv6 = disable\n"
        "[multicast]\nResolveScope = machine\n"
-       // Quicker re-resolves: with machine scope only the newest outlet answers the first query fast.
-       // (liblsl reads it from [tuning]: api_config.cpp, tuning.MulticastMinRTT.)
+       // Quicker re-resolves: with machine scope only the newest outlet answers the first query
+       // fast. (liblsl reads it from [tuning]: api_config.cpp, tuning.MulticastMinRTT.)
        "[tuning]\nMulticastMinRTT = 0.05\n"
        "[lab]\nKnownPeers = {127.0.0.1}\nSessionID = "
     << session
