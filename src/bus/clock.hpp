@@ -20,6 +20,9 @@ inline int64_t monotonic_ns() {
   return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
+// The monotonic clock in seconds, for deadlines and timeouts of the nodes' loops.
+inline double monotonic_s() { return double(monotonic_ns()) * 1e-9; }
+
 // Sleeps until an absolute monotonic deadline; pacing by absolute deadlines keeps a loop free
 // of cumulative drift however long each iteration takes.
 inline void sleep_until_monotonic_ns(int64_t deadline_ns) {

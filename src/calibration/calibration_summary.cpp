@@ -1,6 +1,7 @@
 #include "calibration/calibration_summary.hpp"
 
 #include "calibration/calibration_file.hpp"
+#include "common/atomic_file.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -126,9 +127,7 @@ json calibration_summary_json(const CalibrationResult& r, const ImuCalibration& 
 }
 
 void write_calibration_summary(const std::string& path, const json& summary) {
-  std::ofstream f(path);
-  f << summary.dump(2) << "\n";
-  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  write_file_atomically(path, summary.dump(2) + "\n");
 }
 
 }  // namespace forearm

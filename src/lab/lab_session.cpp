@@ -29,8 +29,6 @@ namespace fs = std::filesystem;
 namespace forearm::lab {
 namespace {
 
-double now_s() { return double(bus::monotonic_ns()) * 1e-9; }
-
 #ifdef FOREARM_GIT_DESCRIBE
 constexpr const char* kSourceVersion = FOREARM_GIT_DESCRIBE;
 #else
@@ -215,7 +213,8 @@ class Session {
   // the accepted alignment for the next blocks' trackers. Returns the block's outcome once there
   // is one.
   std::optional<std::string> drive_alignment(AlignmentDriver& align) {
-    const AlignmentDriver::Step st = align.step(now_s(), bus_->tracker_tracking(), *settled_);
+    const AlignmentDriver::Step st =
+        align.step(bus::monotonic_s(), bus_->tracker_tracking(), *settled_);
     if (!st.ended.empty()) say(fmt::format("alignment attempt {} {}", st.ended_attempt, st.ended));
     if (st.result == AlignmentDriver::Step::Result::kNotAccepted) {
       std::fprintf(stderr,
@@ -264,7 +263,7 @@ class Session {
 
   template <typename Condition>
   bool wait_until(Condition done, const std::string& what) {
-    const double deadline = now_s() + s_.startup_timeout_s;
+    const double deadline = bus::monotonic_s() + s_.startup_timeout_s;
     while (!done()) {
       bus_->handle(20);
       const auto exited = supervisor_.exited();
@@ -277,7 +276,7 @@ class Session {
         supervisor_.stop_all();
         return false;
       }
-      if (bus::shutdown_requested() || now_s() > deadline) {
+      if (bus::shutdown_requested() || bus::monotonic_s() > deadline) {
         std::fprintf(stderr, "forearm-lab: error: timed out after %.0f s waiting for %s\n",
                      s_.startup_timeout_s, what.c_str());
         outcome_ = "timed out waiting for " + what;

@@ -6,9 +6,6 @@
 #include "forearm/control_cmd_t.hpp"
 
 namespace forearm::lab {
-namespace {
-double now_s() { return double(bus::monotonic_ns()) * 1e-9; }
-}  // namespace
 
 SessionBus::SessionBus(const bus::NodeOptions& options)
     : channels_(options.channels()), lcm_(bus::open_lcm(options.lcm_url)) {
@@ -17,8 +14,8 @@ SessionBus::SessionBus(const bus::NodeOptions& options)
 }
 
 void SessionBus::pause(double seconds) {
-  const double until = now_s() + seconds;
-  while (now_s() < until) lcm_->handleTimeout(10);
+  const double until = bus::monotonic_s() + seconds;
+  while (bus::monotonic_s() < until) lcm_->handleTimeout(10);
 }
 
 void SessionBus::send_command(int8_t command) {

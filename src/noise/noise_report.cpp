@@ -1,5 +1,6 @@
 #include "noise/noise_report.hpp"
 
+#include "common/quaternion.hpp"
 #include "noise/drift_prediction.hpp"
 
 #include <cstdarg>
@@ -36,7 +37,7 @@ json fit_json(const SlopeFit& f, const std::string& key, double to_people,
 json axis_json(const AxisNoise& a) {
   const bool gyro = is_gyro_column(a.column);
   const NoiseTerms& t = a.terms;
-  const double deg = 180.0 / 3.14159265358979323846;
+  const double deg = kDegPerRad;
   json j;
   j["axis"] = noise_axis_label(a.column);
   j["sensor"] = gyro ? "gyro" : "accelerometer";

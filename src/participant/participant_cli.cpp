@@ -2,6 +2,7 @@
 
 #include "bus/cli.hpp"
 #include "bus/shutdown.hpp"
+#include "common/atomic_file.hpp"
 #include "study/participant_file.hpp"
 #include "study/participant_study.hpp"
 #include "tracker/control_config.hpp"
@@ -84,10 +85,7 @@ void write_group_study(const ParticipantCliOptions& o, const std::string& path) 
       o.person_file.empty() ? ParticipantSettings{} : load_participant_settings(o.person_file);
   const std::string csv =
       group_study_csv(simulate_group_study(population, StudyPlantSettings{}, GroupStudyDesign{}));
-  std::ofstream out(path);
-  out << csv;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  write_file_atomically(path, csv);
 }
 
 int run_participant(const ParticipantCliOptions& o) {

@@ -1,5 +1,6 @@
 #include "tools/allan_tool.hpp"
 
+#include "common/atomic_file.hpp"
 #include "noise/noise_report.hpp"
 #include "streams/xdf_record.hpp"
 
@@ -48,13 +49,11 @@ class Progress {
 };
 
 void write_json(const fs::path& path, const nlohmann::json& j) {
-  std::ofstream f(path);
-  f << j.dump(2) << "\n";
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+  write_file_atomically(path.string(), j.dump(2) + "\n");
 }
 
-}  // namespace
-
+// allan_plots.py: `given` when not empty, else next to the sources (bin/../../scripts when the
+// build folder is inside the source tree), else share/forearm next to bin; "" when not found.
 std::string find_plot_script(const std::string& given) {
   if (!given.empty()) return given;
   std::error_code ec;
@@ -67,6 +66,9 @@ std::string find_plot_script(const std::string& given) {
   return "";
 }
 
+// Runs `python script dir`; returns "" on success, else why not. The interpreter: `python`,
+// else Debian's /usr/bin/python3 (where python3-matplotlib is installed, even when another
+// python3 comes first on PATH), else python3 on PATH.
 std::string make_plots(const std::string& script, const std::string& dir, std::string python) {
   if (script.empty()) return "plot script scripts/allan_plots.py not found (give --plot-script)";
   if (python.empty()) python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
@@ -85,6 +87,8 @@ std::string make_plots(const std::string& script, const std::string& dir, std::s
          std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
          "; needs numpy and matplotlib: scripts/setup.sh installs them)";
 }
+
+}  // namespace
 
 int run_allan_tool(const AllanToolSettings& t) {
   using Clock = std::chrono::steady_clock;

@@ -34,13 +34,4 @@ struct AllanToolSettings {
 // The whole run; returns the exit code. Throws with a message naming the file, option or value.
 int run_allan_tool(const AllanToolSettings& settings);
 
-// allan_plots.py: `given` when not empty, else next to the sources (bin/../../scripts when the
-// build folder is inside the source tree), else share/forearm next to bin; "" when not found.
-std::string find_plot_script(const std::string& given);
-
-// Runs `python script dir`; returns "" on success, else why not. The interpreter: `python`,
-// else Debian's /usr/bin/python3 (where python3-matplotlib is installed, even when another
-// python3 comes first on PATH), else python3 on PATH.
-std::string make_plots(const std::string& script, const std::string& dir, std::string python);
-
 }  // namespace forearm

@@ -96,6 +96,7 @@ class Device {
     int run_index = 1;
     bool restarted = false;
     auto outlet = open(spec_);
+    std::vector<double> v;  // one sample in the stream's units, reused
     double run_start = lsl::local_clock();
     const double first_start = run_start;
     double next_t = 0.0;  // time of the next sample since the run's start
@@ -138,22 +139,22 @@ class Device {
       }
       // This sample's values and time.
       double t_rel;
-      std::vector<double> si;
-      if (!recorded_.empty()) {
-        t_rel = recorded_[size_t(k)].t_s - rec_t0_;
-        si = recorded_[size_t(k)].si;
-      } else {
+      std::vector<double> synthetic;
+      if (recorded_.empty()) {
         t_rel = next_t;
         const double t_signal = double(k) * period;
-        si = o_.signal == LslDeviceSignal::kImu      ? synthetic_imu(t_signal)
-             : o_.signal == LslDeviceSignal::kEmgRaw ? synthetic_raw(t_signal)
-                                                     : synthetic_envelope(t_signal);
+        synthetic = o_.signal == LslDeviceSignal::kImu      ? synthetic_imu(t_signal)
+                    : o_.signal == LslDeviceSignal::kEmgRaw ? synthetic_raw(t_signal)
+                                                            : synthetic_envelope(t_signal);
         next_t += o_.irregular ? period * jitter(rng_) : period;
+      } else {
+        t_rel = recorded_[size_t(k)].t_s - rec_t0_;
       }
+      const std::vector<double>& si = recorded_.empty() ? synthetic : recorded_[size_t(k)].si;
       const double stamp = run_start + t_rel;
       const double wait = stamp - lsl::local_clock();
       if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
-      std::vector<double> v(si.size());
+      v.resize(si.size());
       for (size_t c = 0; c < si.size(); ++c) {
         v[c] = si[c] / scale_[c];
         if (spec_.format == lsl::ChannelFormat::kFloat32)
@@ -172,6 +173,12 @@ class Device {
     flush(*outlet, chunk, stamps);
     // Let the last chunk leave before the outlet goes (a consumer reads it within milliseconds).
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    if (truth_) {  // a full disk shows in the stream's error flag or at the close
+      const bool failed = std::ferror(truth_) != 0;
+      const bool closed = std::fclose(truth_) == 0;
+      truth_ = nullptr;
+      if (failed || !closed) throw std::runtime_error(o_.truth + ": cannot write the truth file");
+    }
     std::printf("forearm-lsl-device: streamed %lld samples in %d run%s\n", (long long)k, run_index,
                 run_index > 1 ? "s" : "");
     return 0;

@@ -64,9 +64,8 @@ void add_lsl_device_options(CLI::App& app, LslDeviceCliOptions& o) {
 }
 
 double si_per_unit(const std::string& unit, const char* what) {
-  constexpr double kPi = 3.14159265358979323846;
   if (unit == "rad/s" || unit == "m/s^2" || unit == "V") return 1.0;
-  if (unit == "deg/s") return kPi / 180.0;
+  if (unit == "deg/s") return kRadPerDeg;
   if (unit == "g") return kStandardGravity;
   if (unit == "mV") return 1e-3;
   if (unit == "uV") return 1e-6;

@@ -23,8 +23,6 @@
 namespace forearm {
 namespace {
 
-double host_seconds() { return double(bus::monotonic_ns()) * 1e-9; }
-
 // "sim:7" → "calibration-sim_7.json": a serial may hold characters a file name should not.
 std::string default_calibration_path(const std::string& serial) {
   std::string name = serial.empty() ? "unknown" : serial;
@@ -72,14 +70,14 @@ class TrackerNode {
   }
 
   TrackerNodeReport run() {
-    const double start = host_seconds();
+    const double start = bus::monotonic_s();
     double next_status = start;
     if (tracker_.calibration()) publish_calibration();
     while (!bus::shutdown_requested()) {
-      if (settings_.duration_s > 0 && host_seconds() - start > settings_.duration_s) break;
+      if (settings_.duration_s > 0 && bus::monotonic_s() - start > settings_.duration_s) break;
       // Short timeout: staleness must be noticed within a few ms of the limit.
       lcm_->handleTimeout(5);
-      const double now = host_seconds();
+      const double now = bus::monotonic_s();
       if (tracker_.check_stale(now)) {  // announce the freeze, and why, at once
         publish_setpoint(now);
         publish_status(now);
@@ -92,7 +90,7 @@ class TrackerNode {
     }
     // Drain what is already queued so the last samples of a run are not lost at shutdown.
     while (lcm_->handleTimeout(20) > 0) {}
-    publish_status(host_seconds());
+    publish_status(bus::monotonic_s());
     const auto& seq = tracker_.sequence();
     return {seq.received, seq.gaps, seq.missing, tracker_.rejected()};
   }
@@ -103,7 +101,7 @@ class TrackerNode {
     last_sample_seq_ = m->seq;
     imu_simulated_ = (m->flags & imu_sample_t::FLAG_SIMULATED) != 0;
     if (m->device_id != device_id_) on_device(m->device_id);
-    const TrackerOutput out = tracker_.on_imu(bus::from_message(*m), m->seq, host_seconds());
+    const TrackerOutput out = tracker_.on_imu(bus::from_message(*m), m->seq, bus::monotonic_s());
     orientation_.utime = bus::host_utime();
     orientation_.seq = orientation_seq_++;
     orientation_.sample_utime = m->utime;
@@ -116,10 +114,10 @@ class TrackerNode {
     if (tracker_.take_calibration_finished()) finish_calibration();
     // Under the four-channel control the set-point moves with the EMG samples instead.
     if (tracker_.settings().scheme == ControlScheme::kImuOrientation)
-      publish_setpoint(host_seconds());
+      publish_setpoint(bus::monotonic_s());
     // Control switched off by the safety logic (a bad sample, a clock jump): say why at once,
     // not with the next periodic status.
-    if (was_active_ && !tracker_.control_active()) publish_status(host_seconds());
+    if (was_active_ && !tracker_.control_active()) publish_status(bus::monotonic_s());
     was_active_ = tracker_.control_active();
   }
 
@@ -133,9 +131,9 @@ class TrackerNode {
     if (tracker_.settings().scheme == ControlScheme::kFourChannelEmg) {
       last_sample_utime_ = m->utime;
       last_sample_seq_ = m->seq;
-      publish_setpoint(host_seconds());
+      publish_setpoint(bus::monotonic_s());
     }
-    if (out.activation_changed) publish_status(host_seconds());
+    if (out.activation_changed) publish_status(bus::monotonic_s());
   }
 
   // The end of a trial ends the control mode (§5.5: control deactivates after every trial).
@@ -144,8 +142,8 @@ class TrackerNode {
         m->phase == task_state_t::PHASE_SUCCESS || m->phase == task_state_t::PHASE_TIMEOUT;
     if (ended && !last_phase_ended_ && tracker_.control_active()) {
       tracker_.deactivate("trial " + std::to_string(m->trial) + " ended");
-      publish_setpoint(host_seconds());
-      publish_status(host_seconds());
+      publish_setpoint(bus::monotonic_s());
+      publish_status(bus::monotonic_s());
     }
     last_phase_ended_ = ended;
   }
@@ -173,7 +171,7 @@ class TrackerNode {
         break;
       case control_cmd_t::SET_SETPOINT:
         tracker_.set_setpoint(Vec2(m->setpoint_rad[0], m->setpoint_rad[1]));
-        publish_setpoint(host_seconds());  // the task waits for the start to show
+        publish_setpoint(bus::monotonic_s());  // the task waits for the start to show
         break;
       case control_cmd_t::ALIGN_START:
         tracker_.start_alignment();
@@ -196,7 +194,7 @@ class TrackerNode {
       default:
         return;  // commands for other nodes (e.g. the viz's CAPTURE_FRAME)
     }
-    publish_status(host_seconds());
+    publish_status(bus::monotonic_s());
   }
 
   void publish_setpoint(double now) {
@@ -233,7 +231,7 @@ class TrackerNode {
     m.stillness_vertical_rad_s = p.poses[0].rms_gyro_rad_s;
     m.stillness_horizontal_rad_s = p.poses[1].rms_gyro_rad_s;
     lcm_->publish(channels_.alignment(), &m);
-    publish_status(host_seconds());
+    publish_status(bus::monotonic_s());
   }
 
   // A calibration is per device: say so when the samples come from another one. A warning, not
@@ -256,7 +254,7 @@ class TrackerNode {
     const CalibrationCaptureState& p = tracker_.calibration_progress();
     if (!p.solved || !c) {
       std::fprintf(stderr, "forearm-track: %s\n", tracker_.reason().c_str());
-      publish_status(host_seconds());
+      publish_status(bus::monotonic_s());
       return;
     }
     ImuCalibration saved = *c;
@@ -280,7 +278,7 @@ class TrackerNode {
                    e.what());
     }
     publish_calibration();
-    publish_status(host_seconds());
+    publish_status(bus::monotonic_s());
   }
 
   void publish_calibration() {

@@ -3,6 +3,7 @@
 #include "bus/cli.hpp"
 #include "bus/lcm_connection.hpp"
 #include "bus/shutdown.hpp"
+#include "common/atomic_file.hpp"
 #include "viz/glfw_surface.hpp"
 #include "viz/osmesa_surface.hpp"
 #include "viz/target_spec.hpp"
@@ -114,11 +115,11 @@ int run_viz(const VizCliOptions& o) {
   viz_node.run();
   std::printf("forearm-viz: %s\n", viz_node.summary().c_str());
   if (!o.latency_out.empty()) {
-    std::FILE* f = std::fopen(o.latency_out.c_str(), "w");
-    const std::string json = viz_node.latency_json();
-    if (f == nullptr || std::fwrite(json.data(), 1, json.size(), f) != json.size() ||
-        std::fclose(f) != 0)
-      throw std::runtime_error("--latency-out " + o.latency_out + ": cannot write");
+    try {
+      write_file_atomically(o.latency_out, viz_node.latency_json());
+    } catch (const AtomicFileError& e) {
+      throw std::runtime_error(std::string("--latency-out: ") + e.what());
+    }
   }
   return 0;
 }
