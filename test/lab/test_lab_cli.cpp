@@ -2,12 +2,14 @@
 // of session becomes (the task's and the simulated participant's options passed on, a
 // protocol's shortening, the source passed to forearm-acquire, the label), and the one-line
 // errors for combinations that make no session, before anything starts.
+#include "calibration/calibration_file.hpp"
 #include "lab/lab_cli.hpp"
 #include "support/run_command.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -132,6 +134,13 @@ TEST(LabCli, TheCalibrationFileIsCheckedAndMadeAbsolute) {
   test::TempDir dir("lab-cli");
   const std::string missing = dir.path() + "/none.json";
   EXPECT_NE(error_of({"--calibration", missing}).find("none.json"), std::string::npos);
+  // A valid file given relative to the working folder: every tracker gets its absolute path.
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  save_calibration_file("cal.json", ImuCalibration{});
+  const std::string absolute = settings_of({"--calibration", "cal.json"}).calibration_file;
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(absolute, dir.path() + "/cal.json");
 }
 
 TEST(LabCli, WriteProtocolPrintsThePresetAndRunsNothing) {

@@ -146,7 +146,7 @@ TEST(Manifest, AProtocolSessionsBlocksGoFromToDoToDone) {
   EXPECT_EQ(written["failed_node"], "track");
   EXPECT_EQ(written["outcome"], "node 'track' exited with code 1");
   EXPECT_EQ(written["log"]["state"], "complete");
-  // The session's recorder: its exit, and no nice value once it has stopped.
+  // The session's recorder: its command and exit (a stopped node's nice value: below).
   EXPECT_EQ(written["nodes"]["recorder"],
             json({{"command", "forearm-record x"}, {"exit", "exited with code 0"}}));
   EXPECT_FALSE(fs::exists(dir.path() + "/manifest.json.tmp"));

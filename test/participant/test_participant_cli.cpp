@@ -50,5 +50,14 @@ TEST(ParticipantCli, TheSeedDrawsAnIndividualUnlessThePopulationMeanIsAsked) {
 TEST(ParticipantCli, MissingFilesAreNamed) {
   EXPECT_THROW(settings_from({"--participant-file", "/nonexistent/p.json"}), std::exception);
   EXPECT_THROW(settings_from({"--emg-config", "/nonexistent/emg.json"}), std::exception);
+  for (const auto& [option, path] :
+       {std::pair<std::string, std::string>{"--participant-file", "/nonexistent/p.json"},
+        {"--emg-config", "/nonexistent/emg.json"}}) {
+    try {
+      settings_from({option, path});
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << option << ": " << e.what();
+    }
+  }
   EXPECT_THROW(settings_from({"--group", "astronaut"}), CLI::ValidationError);
 }

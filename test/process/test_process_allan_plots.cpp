@@ -57,10 +57,11 @@ struct ColourCount {
   int64_t pixels = 0;
   int x_span = 0;
 };
-ColourCount count(const PngImage& im, Rgb c, int x0, int x1) {
+ColourCount count(const PngImage& im, Rgb c, int x0, int x1, int y0 = 0, int y1 = -1) {
   ColourCount n;
   int lo = x1, hi = x0 - 1;
-  for (int y = 0; y < im.height; ++y) {
+  if (y1 < 0) y1 = im.height;
+  for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const unsigned char* p = &im.rgba[(size_t(y) * im.width + x) * 4];
       if (std::abs(p[0] - c.r) <= 3 && std::abs(p[1] - c.g) <= 3 && std::abs(p[2] - c.b) <= 3) {
@@ -169,6 +170,12 @@ TEST(ProcessAllanPlots, EveryPromisedPngShowsTheData) {
     const PngImage im = load(out + "/drift.png").image;
     EXPECT_GT(count(im, kRed, 0, im.width).pixels, 300);
     EXPECT_GT(count(im, kYellow, 0, im.width).pixels, 300);
+    const int rows = 3;  // angle, velocity, position: figure height 4.2 in per row
+    for (int r = 0; r < rows; ++r) {
+      const int y0 = r * im.height / rows, y1 = (r + 1) * im.height / rows;
+      EXPECT_GT(count(im, kRed, 0, im.width, y0, y1).pixels, 100) << "row " << r;
+      EXPECT_GT(count(im, kYellow, 0, im.width, y0, y1).pixels, 100) << "row " << r;
+    }
   }
   // position.png: three error paths; temperature.png: a bias curve per axis.
   for (const char* name : {"position.png", "temperature.png"}) {
