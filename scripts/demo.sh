@@ -26,9 +26,24 @@ for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do
   read -r id group seed <<<"$who"
   step=$((step + 1))
   echo "== $step/3 two-DoF protocol, simulated participant $id ($group) =="
-  "$bin/forearm-lab" --lcm-url "$url" --session-root "$sessions" --protocol two-dof --simulated-participant \
-    --participant "$id" --group "$group" --participant-seed "$seed" \
-    --runs 1 --trials-per-run "$trials" --autostart --frame-every-s 2 | grep -v '^\[lab\] started'
+  # A session can stall for good (a four-channel trial waiting for an activation nothing sends
+  # again after the tracker's IMU watchdog switched control off; README "Simulated figures"):
+  # such a run is stopped after 10 minutes (SIGINT: forearm-lab stops its nodes in order), its
+  # folder removed, and the participant's protocol run once more.
+  for attempt in 1 2; do
+    set +e
+    timeout --signal=INT --kill-after=60 600 "$bin/forearm-lab" --lcm-url "$url" --session-root "$sessions" \
+      --protocol two-dof --simulated-participant --participant "$id" --group "$group" \
+      --participant-seed "$seed" --runs 1 --trials-per-run "$trials" --autostart --frame-every-s 2 |
+      grep -v '^\[lab\] started'
+    rc=${PIPESTATUS[0]}
+    set -e
+    [ "$rc" -eq 0 ] && break
+    echo "demo: the session of $id ended with code $rc (124: stalled for 10 minutes)"
+    rm -rf "${sessions:?}/$id"
+    [ "$attempt" -eq 2 ] && exit 1
+    echo "demo: running $id's protocol once more"
+  done
   echo
 done
 
