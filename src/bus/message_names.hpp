@@ -6,6 +6,7 @@
 #include "forearm/tracker_status_t.hpp"
 
 #include <cstdint>
+#include <string>
 
 namespace forearm::bus {
 
@@ -30,6 +31,15 @@ inline const char* task_phase_name(int8_t phase) {
     default:
       return "?";
   }
+}
+
+// A CONTROL_CMD from the participant's own switch rather than from the task, the lab or the
+// conductor: its source ends in ":click" ("viz:click", "forearm-participant:click"). The clutch
+// rule (orientation_control.hpp) applies to these only, so the conductor can always switch off.
+inline bool is_participant_click(const std::string& source) {
+  static const std::string suffix = ":click";
+  return source.size() >= suffix.size() &&
+         source.compare(source.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 inline const char* tracker_state_name(int8_t state) {

@@ -76,6 +76,10 @@ void add_lab_options(CLI::App& app, LabCliOptions& o) {
   app.add_option("--timeout-s", o.timeout, "task: trial timeout, s");
   app.add_option("--break-s", o.break_s, "task: break between runs, s (< 0: wait for Resume)");
   app.add_flag("--autostart", o.autostart, "task: start without the operator's Start");
+  app.add_option("--clutch", o.clutch,
+                 "task: who may switch control during a trial: one-activation-per-trial (the "
+                 "default, thesis 5.5) or free")
+      ->check(CLI::IsMember({"one-activation-per-trial", "free"}));
   app.add_flag("--simulated-participant", s.simulated_participant,
                "task: a simulated participant (forearm-participant) does it with the --device");
   app.add_option("--participant-day", o.person_day,
@@ -152,7 +156,7 @@ LabSettings lab_settings(const LabCliOptions& o) {
   const std::pair<const char*, const std::string*> pass[] = {
       {"--schedule", &o.schedule},   {"--seed", &o.seed},     {"--runs", &runs},
       {"--trials-per-run", &trials}, {"--dwell-s", &o.dwell}, {"--timeout-s", &o.timeout},
-      {"--break-s", &o.break_s}};
+      {"--break-s", &o.break_s},     {"--clutch", &o.clutch}};
   for (const auto& [flag, value] : pass) {
     if (value->empty()) continue;
     if (!tasks)

@@ -20,6 +20,7 @@ struct LabCliOptions {
   bool demo = false;
   // forearm-task's options (passed on for a task or protocol session).
   std::string schedule, seed, runs, trials, dwell, timeout, break_s;
+  std::string clutch;  // task: --clutch
   bool autostart = false;
   // forearm-participant's options (with --simulated-participant).
   std::string person_day, person_seed, person_file;

@@ -1,6 +1,19 @@
 #include "orientation/orientation_control.hpp"
 
+#include <stdexcept>
+
 namespace forearm {
+
+const char* to_string(ClutchRule rule) {
+  return rule == ClutchRule::kFree ? "free" : "one-activation-per-trial";
+}
+
+ClutchRule parse_clutch_rule(const std::string& name) {
+  if (name == "one-activation-per-trial") return ClutchRule::kOneActivationPerTrial;
+  if (name == "free") return ClutchRule::kFree;
+  throw std::invalid_argument("clutch rule '" + name +
+                              "': expected one-activation-per-trial (thesis §5.5) or free");
+}
 
 Vec3 forearm_axis_in_activation_frame(const Quat& q_sb, const Quat& q_ns_at_activation,
                                       const Quat& q_ns_now) {

@@ -14,6 +14,8 @@
 
 #include "common/quaternion.hpp"
 
+#include <string>
+
 namespace forearm {
 
 struct JointLimits {
@@ -32,6 +34,17 @@ struct Activation {
   Quat q_ns_at_activation = Quat::Identity();
   Vec2 phi0_rad = Vec2::Zero();
 };
+
+// When the participant may switch the control mode during a trial (§5.5: each attempt starts
+// with one activation; switching off or re-referencing mid-attempt would change what CT and PE
+// measure). The tracker enforces it, the task announces and records it (metrics.json).
+enum class ClutchRule {
+  kOneActivationPerTrial,  // §5.5: the default
+  kFree,                   // the participant may switch off and re-activate during a trial
+};
+const char* to_string(ClutchRule rule);
+// Throws std::invalid_argument naming the accepted names ("one-activation-per-trial", "free").
+ClutchRule parse_clutch_rule(const std::string& name);
 
 // Ba e_x of eq. 5.20: the current forearm axis in the forearm frame at activation.
 // q_sb maps forearm coordinates to sensor coordinates (A_SB of eq. 5.16).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace forearm {
 
@@ -135,6 +136,12 @@ double index_of_difficulty_bits(double distance, double width) {
 
 Throughput throughput(const std::vector<ThroughputTrial>& trials) {
   Throughput tp;
+  struct Condition {
+    std::vector<double> mts, dx, moved_along;
+  };
+  // Keyed by the nominal distance and width exactly: a schedule repeats a condition with the
+  // same numbers, and two drawn anew are different conditions however close.
+  std::map<std::pair<double, double>, Condition> conditions;
   std::vector<double> ids, mts, dx, moved_along;
   for (const ThroughputTrial& tr : trials) {
     const Vec2 to_target = tr.target.centre - tr.home;
@@ -142,20 +149,40 @@ Throughput throughput(const std::vector<ThroughputTrial>& trials) {
     // A trial without a direction (start at the centre) or a time has no place in Fitts' law.
     if (!(d > 0) || !std::isfinite(tr.movement_time_s)) continue;
     const Vec2 axis = to_target / d;
-    ids.push_back(index_of_difficulty_bits(d, 2.0 * tr.target.radius));
+    const double w = 2.0 * tr.target.radius;
+    ids.push_back(index_of_difficulty_bits(d, w));
     mts.push_back(tr.movement_time_s);
     dx.push_back((tr.end - tr.target.centre).dot(axis));
     moved_along.push_back((tr.end - tr.home).dot(axis));
+    Condition& c = conditions[{std::isfinite(tr.nominal_distance) ? tr.nominal_distance : d, w}];
+    c.mts.push_back(mts.back());
+    c.dx.push_back(dx.back());
+    c.moved_along.push_back(moved_along.back());
   }
   tp.trials = static_cast<int>(ids.size());
   if (ids.empty()) return tp;
   tp.mean_movement_time_s = mean(mts);
   tp.id_nominal_bits = mean(ids);
   tp.throughput_nominal = tp.id_nominal_bits / tp.mean_movement_time_s;
-  tp.de = mean(moved_along);
-  tp.we = kEffectiveWidthFactor * sample_sd(dx);
-  tp.id_effective_bits = index_of_difficulty_bits(tp.de, tp.we);
-  tp.throughput_effective = tp.id_effective_bits / tp.mean_movement_time_s;
+  tp.conditions = static_cast<int>(conditions.size());
+  std::vector<double> we, de, ide, tpe;
+  for (const auto& [key, c] : conditions) {
+    if (c.mts.size() < 2) continue;  // no spread from one trial
+    we.push_back(kEffectiveWidthFactor * sample_sd(c.dx));
+    de.push_back(mean(c.moved_along));
+    ide.push_back(index_of_difficulty_bits(de.back(), we.back()));
+    tpe.push_back(ide.back() / mean(c.mts));
+  }
+  tp.conditions_effective = static_cast<int>(tpe.size());
+  if (!tpe.empty()) {
+    tp.we = mean(we);
+    tp.de = mean(de);
+    tp.id_effective_bits = mean(ide);
+    tp.throughput_effective = mean(tpe);
+  }
+  tp.throughput_effective_pooled =
+      index_of_difficulty_bits(mean(moved_along), kEffectiveWidthFactor * sample_sd(dx)) /
+      tp.mean_movement_time_s;
   return tp;
 }
 
@@ -200,10 +227,24 @@ json metrics_definition(const MetricsSettings& settings) {
          "ID_i = log2(D_i / W_i + 1), D_i = |centre - phi(home)|, W_i = 2 radius; "
          "TP = mean(ID) / mean(MT)"},
         {"effective",
-         "axis u_i = (centre - phi(home)) / D_i; dx_i = (phi(dwell end) - centre) . u_i; "
-         "We = 4.133 * SD(dx) (n - 1); De = mean((phi(dwell end) - phi(home)) . u_i); "
-         "IDe = log2(De / We + 1); TPe = IDe / mean(MT); needs >= 2 trials"},
+         "per condition (nominal distance D: from the previous target's centre, or the start "
+         "configuration; width W = 2 radius) with >= 2 trials: axis u_i = (centre - phi(home)) / "
+         "|centre - phi(home)|; dx_i = (phi(dwell end) - centre) . u_i; We = 4.133 * SD(dx) "
+         "(n - 1); De = mean((phi(dwell end) - phi(home)) . u_i); IDe = log2(De / We + 1); "
+         "TPe_c = IDe / mean(MT); TPe = mean of TPe_c over the conditions (ISO 9241-9, "
+         "Soukoreff & MacKenzie 2004); we, de, id_effective_bits: means over those conditions"},
+        {"effective_pooled",
+         "the same with one We and De over all trials of the run regardless of condition "
+         "(not ISO: mixes the spreads of different widths; for schedules that never repeat a "
+         "condition)"},
         {"effective_width_factor", kEffectiveWidthFactor}}},
+      {"clutch",
+       {{"rule", to_string(settings.clutch)},
+        {"meaning",
+         settings.clutch == ClutchRule::kFree
+             ? "the participant could switch control off and on again during a trial"
+             : "thesis 5.5: one activation per attempt; the participant's click or "
+               "co-contraction during a trial could not switch control off or re-reference it"}}},
       {"undefined", "NaN in memory, null in JSON, empty in CSV"},
   };
 }

@@ -26,13 +26,19 @@
 //  - throughput:       per run over its successful trials. Nominal: ID_i = log2(D_i/W_i + 1),
 //                      D_i = |c − φ(home)|, W_i = 2 r_i, TP = mean(ID)/mean(MT). Effective:
 //                      axis u_i = (c − φ(home))/D_i, end point φ(end) at dwell completion,
-//                      dx_i = (φ(end) − c)·u_i, We = 4.133 · SD(dx) (n − 1), De = mean of
-//                      (φ(end) − φ(home))·u_i, IDe = log2(De/We + 1), TPe = IDe / mean(MT).
+//                      dx_i = (φ(end) − c)·u_i; per condition (one nominal distance and width,
+//                      as ISO 9241-9 and Soukoreff & MacKenzie 2004 compute it) with ≥ 2 trials:
+//                      We = 4.133 · SD(dx) (n − 1), De = mean of (φ(end) − φ(home))·u_i,
+//                      IDe = log2(De/We + 1), TPe_c = IDe / mean(MT); TPe = mean over the
+//                      conditions ("mean of means"). A schedule that draws every target anew
+//                      (the thesis' cursor task) has one trial per condition and so no ISO TPe;
+//                      the spread pooled over all trials is kept beside it, labelled as such.
 //                      MT = CT. Units: bit/s, with distances in whatever unit φ has.
 // Undefined values are NaN. metrics_definition() states all of this, with a version, for
 // every results file.
 
 #include "common/quaternion.hpp"
+#include "orientation/orientation_control.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -42,7 +48,7 @@
 
 namespace forearm {
 
-inline constexpr const char* kTacMetricsVersion = "forearm-tac-metrics/1";
+inline constexpr const char* kTacMetricsVersion = "forearm-tac-metrics/2";
 // ISO 9241-9: We = 4.133·SD, the width that holds 96 % of a normal end-point distribution.
 inline constexpr double kEffectiveWidthFactor = 4.133;
 
@@ -59,6 +65,9 @@ struct TargetCircle {
 
 struct MetricsSettings {
   double first_movement_deg = 1.0;  // distance from the attempt-start set-point
+  // What the participant could do with the control mode during a trial: part of what CT and PE
+  // mean, so metrics.json states it (orientation_control.hpp; the tracker enforces it).
+  ClutchRule clutch = ClutchRule::kOneActivationPerTrial;
 };
 
 bool inside(const TargetCircle& target, const Vec2& phi);
@@ -103,15 +112,21 @@ struct ThroughputTrial {
   Vec2 end = Vec2::Zero();   // set-point at dwell completion
   TargetCircle target;
   double movement_time_s = NAN;  // CT
+  // The condition's nominal distance (the schedule's: from the previous target's centre or the
+  // start configuration); NaN: |centre − home|. With the width it names the condition.
+  double nominal_distance = NAN;
 };
 struct Throughput {
   int trials = 0;
-  double id_nominal_bits = NAN;     // mean ID_i
-  double throughput_nominal = NAN;  // bit/s
-  double we = NAN;                  // effective width
-  double de = NAN;                  // effective distance
-  double id_effective_bits = NAN;
-  double throughput_effective = NAN;  // bit/s; needs ≥ 2 trials
+  double id_nominal_bits = NAN;       // mean ID_i
+  double throughput_nominal = NAN;    // bit/s
+  int conditions = 0;                 // distinct (nominal distance, width)
+  int conditions_effective = 0;       // of these, with ≥ 2 trials: the ones TPe averages
+  double we = NAN;                    // effective width, mean over those conditions
+  double de = NAN;                    // effective distance, mean over those conditions
+  double id_effective_bits = NAN;     // mean IDe over those conditions
+  double throughput_effective = NAN;  // bit/s, ISO 9241-9 per condition, mean of the conditions
+  double throughput_effective_pooled = NAN;  // bit/s, one We over all trials (not ISO)
   double mean_movement_time_s = NAN;
 };
 // A successful trial's entry: home = first sample, end = last sample (the dwell-completing one).

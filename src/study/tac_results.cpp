@@ -135,6 +135,9 @@ json throughput_json(const Throughput& t) {
           {"de", t.de},
           {"id_effective_bits", t.id_effective_bits},
           {"throughput_effective_bit_s", t.throughput_effective},
+          {"conditions", t.conditions},
+          {"conditions_effective", t.conditions_effective},
+          {"throughput_effective_pooled_bit_s", t.throughput_effective_pooled},
           {"mean_movement_time_s", t.mean_movement_time_s}};
 }
 
@@ -357,6 +360,14 @@ TacSessionData read_tac_session(const std::string& dir) {
       out.metrics_version = r.string(m, "metrics", "version");
       out.metrics.first_movement_deg = r.number(r.member(m, "metrics", "first_movement"),
                                                 "metrics.first_movement", "threshold_deg");
+      // Files from before the rule was recorded: the participant's click toggled (free).
+      out.metrics.clutch = ClutchRule::kFree;
+      if (m.contains("clutch")) {
+        const std::string rule =
+            r.string(r.member(m, "metrics", "clutch"), "metrics.clutch", "rule");
+        out.metrics.clutch =
+            r.parsed("metrics.clutch.rule", [&] { return parse_clutch_rule(rule); });
+      }
       continue;
     }
     if (type != "trial") r.fail("type", "expected \"trial\", got \"" + type + "\"");

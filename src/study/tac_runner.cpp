@@ -170,6 +170,7 @@ RunnerActions TacRunner::show_target(int64_t utime) {
   last_step_utime_ = utime;
   RunnerActions out;
   out.activate_control = settings_.device == TacDevice::kEmg4;
+  activation_asked_utime_ = utime;
   out.changed = true;
   return out;
 }
@@ -199,7 +200,13 @@ RunnerActions TacRunner::on_setpoint(const RunnerSetpoint& sp) {
     return out;
   }
   if (phase_ != RunnerPhase::kTrial) return {};
-  return step_trial({sp.utime, sp.phi_rad, attempt_started(sp)});
+  RunnerActions out = step_trial({sp.utime, sp.phi_rad, attempt_started(sp)});
+  if (phase_ == RunnerPhase::kTrial && settings_.device == TacDevice::kEmg4 && !sp.active &&
+      double(sp.utime - activation_asked_utime_) * 1e-6 >= settings_.start_retry_s) {
+    out.activate_control = true;
+    activation_asked_utime_ = sp.utime;
+  }
+  return out;
 }
 
 RunnerActions TacRunner::step_trial(const TrialInput& input) {

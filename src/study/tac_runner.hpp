@@ -14,7 +14,10 @@
 //  - imu:   the control mode switching on (the participant's click, a co-contraction or a
 //           CONTROL_CMD all show as setpoint_t.active); control is switched off at each end.
 //  - emg4:  the first EMG activity above U_on, seen as a non-zero commanded velocity; the
-//           runner switches control on when the target is shown and off at the end.
+//           runner switches control on when the target is shown and off at the end. Control
+//           that goes off during the trial (the tracker's sEMG watchdog, a stale sensor) is asked
+//           for again every start_retry_s: the participant has no switch of their own, so
+//           without this the trial would wait for ever.
 //  - mouse: the first movement (tac_metrics' rule); there is no control mode.
 // Prosthesis trials start from a configuration: the runner asks for the set-point there
 // (Actions::move_setpoint) and shows the target only once a set-point at the start has arrived,
@@ -45,7 +48,7 @@ struct TacRunnerSettings {
   double break_s = -1.0;
   double stall_s = 0.1;               // see tick()
   double start_tolerance_deg = 0.05;  // a set-point this close to the start configuration is there
-  double start_retry_s = 0.5;         // repeat an unanswered move_setpoint after this long
+  double start_retry_s = 0.5;  // repeat an unanswered move_setpoint (emg4: activation) this late
 };
 
 // Throws std::invalid_argument naming the bad field.
@@ -140,7 +143,8 @@ class TacRunner {
       0;  // when the current phase (interval, break, preparing request) began
   bool have_setpoint_ = false;
   RunnerSetpoint last_setpoint_;
-  int64_t last_step_utime_ = 0;  // of the last trial step (set-point or stall)
+  int64_t last_step_utime_ = 0;         // of the last trial step (set-point or stall)
+  int64_t activation_asked_utime_ = 0;  // emg4: when control was last asked for
   int trials_done_ = 0;
 };
 

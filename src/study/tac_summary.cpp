@@ -50,7 +50,10 @@ RunSummary summarize(int run, const std::vector<const TacTrialRecord*>& records)
   double ct_sum = 0, pe_sum = 0;
   int pe_count = 0;
   std::vector<ThroughputTrial> tp;
+  const TacTrialRecord* previous = nullptr;  // the scheduled target before this one in the run
   for (const TacTrialRecord* r : records) {
+    const TacTrialRecord* before = previous;
+    previous = r;
     if (r->outcome == TrialPhase::kAborted) {
       ++s.aborted;
       continue;
@@ -67,7 +70,15 @@ RunSummary summarize(int run, const std::vector<const TacTrialRecord*>& records)
       pe_sum += r->metrics.path_efficiency;
       ++pe_count;
     }
-    tp.push_back(throughput_trial(r->trajectory, trial_target(r->target).circle, r->metrics));
+    const TrialTarget target = trial_target(r->target);
+    tp.push_back(throughput_trial(r->trajectory, target.circle, r->metrics));
+    // The condition's distance as scheduled: from the start configuration, or from the centre
+    // of the target before (where the cursor was sent); the first of a run has none.
+    if (target.has_start)
+      tp.back().nominal_distance = (target.circle.centre - target.start_rad).norm();
+    else if (before)
+      tp.back().nominal_distance =
+          (target.circle.centre - trial_target(before->target).circle.centre).norm();
   }
   s.completion_rate = completion_rate(s.successes, s.trials);
   s.overshoot_rate = overshoot_rate(s.overshoots, s.trials);

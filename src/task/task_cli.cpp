@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <map>
 
 namespace forearm::task {
 
@@ -68,6 +69,13 @@ void add_task_options(CLI::App& app, TaskCliOptions& o) {
                  "first-movement threshold of the metrics (distance from the trial's home)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--clutch", o.node.runner.metrics.clutch,
+                 "who may switch control during a trial: one-activation-per-trial (thesis 5.5: "
+                 "the participant's second click is ignored) or free")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, ClutchRule>{
+          {"one-activation-per-trial", ClutchRule::kOneActivationPerTrial},
+          {"free", ClutchRule::kFree}}))
+      ->default_str("one-activation-per-trial");
   app.add_option("--duration-s", o.node.duration_s,
                  "stop after this long (default: when the schedule is done)")
       ->check(CLI::PositiveNumber);

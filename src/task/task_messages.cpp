@@ -70,6 +70,9 @@ task_state_t task_state_message(const RunnerView& v, const TacRunner& runner,
   m.dwell_required_s = runner.trial_config().dwell_s;
   m.timeout_s = runner.trial_config().timeout_s;
   m.control_active = v.control_active;
+  m.clutch = runner.settings().metrics.clutch == ClutchRule::kFree
+                 ? task_state_t::CLUTCH_FREE
+                 : task_state_t::CLUTCH_ONE_ACTIVATION_PER_TRIAL;
   m.message = v.message;
   return m;
 }

@@ -46,7 +46,12 @@ void add_track_options(CLI::App& app, TrackCliOptions& o) {
       ->capture_default_str()
       ->check(CLI::Range(1.0, 180.0));
   app.add_option("--stale-ms", o.stale_ms,
-                 "freeze the set-point when no IMU sample came for this long")
+                 "freeze the set-point when no IMU sample came for this long (IMU control)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--emg-stale-ms", o.emg_stale_ms,
+                 "hold the set-point and switch the four-channel control off when no sEMG sample "
+                 "came for this long")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 10000.0));
   app.add_flag("--rotation-only", o.node.tracker.control.rotation_only,
@@ -115,6 +120,7 @@ TrackerNodeSettings tracker_node_settings(const TrackCliOptions& o) {
   if (o.prosthesis_max_speed_deg_s > 0)
     s.tracker.prosthesis.max_speed_rad_s = deg_to_rad(o.prosthesis_max_speed_deg_s);
   s.tracker.stale_after_s = o.stale_ms * 1e-3;
+  s.tracker.emg_stale_after_s = o.emg_stale_ms * 1e-3;
   auto& capture = s.tracker.calibration_capture;
   capture.max_poses =
       std::max(capture.max_poses, capture.target_poses + 2 * capture.extra_poses_on_failure);

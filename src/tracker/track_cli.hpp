@@ -20,6 +20,7 @@ struct TrackCliOptions {
   std::string q_sb = "1,0,0,0";
   double limit_deg = 90.0;
   double stale_ms = 50.0;
+  double emg_stale_ms = 100.0;
   bool no_bias_estimation = false;
   std::string replay_input, replay_output;  // --replay, --out
   std::string xdf_stream, device_profile;

@@ -92,7 +92,8 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
   const std::string implausible = is_finite(sample) ? implausibility(sample) : "non-finite";
   if (!implausible.empty()) {
     ++rejected_;
-    if (active_) deactivate(implausible + " IMU sample: set-point frozen, control off");
+    if (active_ && !emg_drives())
+      deactivate(implausible + " IMU sample: set-point frozen, control off");
     frozen_ = true;
     reason_ = implausible + " IMU sample rejected (seq " + std::to_string(seq) + ")";
   } else {
@@ -103,7 +104,7 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
       out.integrated = true;
     } else if (have_sample_) {
       // A jump in device time (device restart, long gap) cannot be integrated honestly.
-      if (active_)
+      if (active_ && !emg_drives())
         deactivate("IMU device time jumped by " + std::to_string(dt) + " s: control off");
       reason_ = "IMU device time jumped by " + std::to_string(dt) + " s";
     }
@@ -161,8 +162,31 @@ void Tracker::apply_command(double t_s) {
   if (settings_.control.rotation_only) phi_.y() = 0.0;
 }
 
-Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2) {
+void Tracker::reject_emg(const std::string& why) {
+  ++emg_rejected_;
+  if (!emg_drives()) return;  // a co-contraction detector simply sees nothing
+  emg_frozen_ = true;
+  if (active_) {
+    active_ = false;
+    reason_ = why + ": set-point held, control off";
+  } else {
+    reason_ = why;
+  }
+}
+
+Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2, double now_s) {
   EmgOutput out;
+  if (std::isinf(u1) || std::isinf(u2) || !std::isfinite(t_s)) {
+    reject_emg("non-finite sEMG sample rejected");
+    out.phi_rad = phi_;
+    out.active = active_;
+    return out;
+  }
+  if (emg_frozen_ && emg_drives() && !active_)
+    reason_ = "sEMG samples resumed; control is off (" + reason_ + ")";
+  emg_frozen_ = false;
+  have_emg_ = true;
+  last_emg_host_s_ = now_s;
   const double dt = std::isnan(last_emg_t_s_) ? 0.0 : t_s - last_emg_t_s_;
   last_emg_t_s_ = t_s;
   if (settings_.scheme == ControlScheme::kFourChannelEmg) {
@@ -179,11 +203,9 @@ Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2) {
     apply_command(t_s);
   } else if (settings_.emg_cocontraction_activation &&
              cocontraction_step(settings_.cocontraction, cocontraction_, t_s, u1, u2)) {
-    if (active_)
-      deactivate("co-contraction");
-    else
-      activate("co-contraction");
-    out.activation_changed = true;
+    const bool was_active = active_;
+    participant_switch(ParticipantSwitch::kToggle, "co-contraction");
+    out.activation_changed = active_ != was_active;
   }
   out.phi_rad = phi_;
   out.active = active_;
@@ -219,9 +241,11 @@ void Tracker::activate(const std::string& why) {
               " is running";
     return;
   }
-  if (!have_sample_ || frozen_) {
-    reason_ = "activation refused (" + why +
-              "): " + (have_sample_ ? "IMU samples are stale or bad" : "no IMU samples yet");
+  if (!driving_input_fresh()) {
+    const char* what = emg_drives()   ? "sEMG samples are stale or bad"
+                       : have_sample_ ? "IMU samples are stale or bad"
+                                      : "no IMU samples yet";
+    reason_ = "activation refused (" + why + "): " + what;
     return;
   }
   activation_.q_ns_at_activation = q_ns_;
@@ -234,6 +258,36 @@ void Tracker::activate(const std::string& why) {
 void Tracker::deactivate(const std::string& why) {
   active_ = false;
   reason_ = "control deactivated: " + why;
+}
+
+bool Tracker::driving_input_fresh() const {
+  // Before the first sEMG sample the four-channel control may be switched on: it moves nothing
+  // until samples come, and the watchdog arms with the first one.
+  if (emg_drives()) return !emg_frozen_;
+  return have_sample_ && !frozen_;
+}
+
+bool Tracker::participant_switch(ParticipantSwitch request, const std::string& who) {
+  if (trial_running_ && clutch_ == ClutchRule::kOneActivationPerTrial && active_) {
+    // Off would end the attempt early, and a second "on" would re-reference q(t_a) (eq. 5.17):
+    // both are what one activation per attempt rules out.
+    ++ignored_switches_;
+    reason_ =
+        "ignored " + who + " during the trial: one activation per attempt (§5.5), control stays on";
+    return false;
+  }
+  const bool on =
+      request == ParticipantSwitch::kOn || (request == ParticipantSwitch::kToggle && !active_);
+  if (on)
+    activate(who);
+  else if (active_)
+    deactivate((request == ParticipantSwitch::kToggle ? "toggled by " : "requested by ") + who);
+  return true;
+}
+
+void Tracker::set_trial_running(bool running, ClutchRule rule) {
+  trial_running_ = running;
+  clutch_ = rule;
 }
 
 void Tracker::set_rotation_only(bool rotation_only) {
@@ -252,25 +306,46 @@ void Tracker::set_setpoint(const Vec2& phi_rad) {
   activation_.phi0_rad = phi_;
 }
 
+namespace {
+std::string silence(const char* what, double age_s, double limit_s) {
+  return std::string("no ") + what + " sample for " +
+         std::to_string(int(std::lround(age_s * 1e3))) + " ms (limit " +
+         std::to_string(int(std::lround(limit_s * 1e3))) + " ms)";
+}
+}  // namespace
+
 bool Tracker::check_stale(double now_s) {
-  if (!have_sample_ || frozen_) return false;
-  if (now_s - last_sample_host_s_ <= settings_.stale_after_s) return false;
-  frozen_ = true;
-  const std::string why =
-      "no IMU sample for " + std::to_string(int(std::lround((now_s - last_sample_host_s_) * 1e3))) +
-      " ms (limit " + std::to_string(int(std::lround(settings_.stale_after_s * 1e3))) + " ms)";
-  if (active_) {
-    active_ = false;
-    reason_ = why + ": set-point frozen, control off";
-  } else {
-    reason_ = why;
+  bool froze = false;
+  if (have_sample_ && !frozen_ && now_s - last_sample_host_s_ > settings_.stale_after_s) {
+    frozen_ = true;
+    froze = true;
+    const std::string why = silence("IMU", now_s - last_sample_host_s_, settings_.stale_after_s);
+    if (active_ && !emg_drives()) {
+      active_ = false;
+      reason_ = why + ": set-point frozen, control off";
+    } else {
+      reason_ = why;
+    }
   }
-  return true;
+  if (emg_drives() && have_emg_ && !emg_frozen_ &&
+      now_s - last_emg_host_s_ > settings_.emg_stale_after_s) {
+    emg_frozen_ = true;
+    froze = true;
+    const std::string why = silence("sEMG", now_s - last_emg_host_s_, settings_.emg_stale_after_s);
+    if (active_) {
+      active_ = false;
+      reason_ = why + ": set-point held, control off";
+    } else {
+      reason_ = why;
+    }
+  }
+  return froze;
 }
 
 TrackerState Tracker::state() const {
+  if (emg_drives() && emg_frozen_) return TrackerState::kFrozen;
   if (!have_sample_) return TrackerState::kWaitingForImu;
-  if (frozen_) return TrackerState::kFrozen;
+  if (frozen_ && !emg_drives()) return TrackerState::kFrozen;  // the IMU drives the control
   if (aligning_) return TrackerState::kAligning;
   if (calibrating_) return TrackerState::kCalibrating;
   return active_ ? TrackerState::kActive : TrackerState::kTracking;

@@ -4,8 +4,17 @@
 // publishes what it returns; nothing here touches the bus or a clock.
 //
 // Safety (docs/design.md): set-points never leave the joint limits; a non-finite sample is
-// rejected; when samples stop for longer than stale_after_s the set-point freezes and control
-// deactivates, and the status says why.
+// rejected; when the samples of the input that drives the control stop for longer than its
+// limit (IMU: stale_after_s, sEMG: emg_stale_after_s) the set-point holds and control
+// deactivates, and the status says why. A watchdog acts only on its own scheme: a stalled IMU
+// does not switch the four-channel control off (its set-points come from the sEMG), and
+// activation is refused only while the driving input is stale.
+//
+// The clutch rule (§5.5: "one activation per attempt"): while a trial runs, the participant's
+// own switch (a click, a co-contraction) can switch control on but neither off nor re-reference
+// it; such a request is ignored and counted, and the reason says so. The task runner and the
+// conductor still switch control off at any time. ClutchRule::kFree lets the participant toggle
+// during a trial, for protocols that allow it.
 //
 // Calibration (thesis §5.1, eq. 3.2-3.5): with a calibration in effect every raw sample is
 // corrected before the orientation filter, the bias estimator and the alignment see it; the
@@ -37,6 +46,9 @@ enum class ControlScheme {
   kFourChannelEmg,  // the clinical reference: four-channel sEMG velocity control (§3.2)
 };
 
+// What the participant's own switch asks for.
+enum class ParticipantSwitch { kOn, kOff, kToggle };
+
 struct TrackerSettings {
   ControlScheme scheme = ControlScheme::kImuOrientation;
   FourChannelSettings four_channel;
@@ -50,9 +62,10 @@ struct TrackerSettings {
   Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
   OrientationEstimatorSettings estimation;  // gyro bias estimator and the aided filters' settings
   OrientationControlSettings control;
-  Quat q_sb = Quat::Identity();  // sensor-to-forearm alignment A_SB
-  double stale_after_s = 0.05;   // no sample for this long: freeze
-  double max_step_s = 0.1;       // a device-time step longer than this is a break
+  Quat q_sb = Quat::Identity();    // sensor-to-forearm alignment A_SB
+  double stale_after_s = 0.05;     // no IMU sample for this long: freeze
+  double emg_stale_after_s = 0.1;  // no sEMG sample for this long (four-channel control): hold
+  double max_step_s = 0.1;         // a device-time step longer than this is a break
   // Readings no forearm makes and no wearable IMU can report (BMX055-class ranges are ±2000 °/s
   // and ±16 g): a glitch or a corrupt frame, rejected like a non-finite one.
   double max_rate_rad_s = 2500.0 * M_PI / 180.0;
@@ -76,9 +89,11 @@ class Tracker {
   // One IMU sample with its bus sequence number, received at host time now_s.
   TrackerOutput on_imu(const ImuSample& sample, int64_t seq, double now_s);
 
-  // One sample of the two electrodes' envelopes (V) at device time t_s: drives the four-channel
-  // control, or detects a co-contraction that toggles the IMU control. The output's
-  // `activation_changed` says whether it did.
+  // One sample of the two electrodes' envelopes (V) at device time t_s, received at host time
+  // now_s: drives the four-channel control, or detects a co-contraction that toggles the IMU
+  // control. The output's `activation_changed` says whether it did. NaN in a channel means "not
+  // measured" (that channel moves nothing); an infinite envelope is a bad sample: rejected, and
+  // under the four-channel control the set-point holds and control goes off.
   struct EmgOutput {
     Vec2 phi_rad = Vec2::Zero();
     bool active = false;
@@ -86,7 +101,10 @@ class Tracker {
     int joint = 0;  // four-channel control: the joint it drives now
     double velocity_rad_s = 0.0;
   };
-  EmgOutput on_emg(double t_s, double u1_v, double u2_v);
+  EmgOutput on_emg(double t_s, double u1_v, double u2_v, double now_s);
+  // A sample the node could not use (e.g. a channel NaN without FLAG_CHANNEL_MISSING): counted,
+  // and under the four-channel control the set-point holds and control goes off, with `why`.
+  void reject_emg(const std::string& why);
 
   void set_scheme(ControlScheme scheme);
 
@@ -126,14 +144,21 @@ class Tracker {
   // Control mode on: stores q(t_a) and φ0 = the set-point held now (eq. 5.17, 5.21).
   void activate(const std::string& why);
   void deactivate(const std::string& why);
+  // The participant's own switch, under the clutch rule of the running trial (see the top).
+  // Returns false when the rule ignored it.
+  bool participant_switch(ParticipantSwitch request, const std::string& who);
+  // Whether a trial runs now (the task's TASK_STATE), and the rule it runs under.
+  void set_trial_running(bool running, ClutchRule rule = ClutchRule::kOneActivationPerTrial);
+  bool trial_running() const { return trial_running_; }
+  int64_t ignored_switches() const { return ignored_switches_; }
   void set_rotation_only(bool rotation_only);
   // Moves the set-point to phi_rad (clamped to the joint limits), e.g. to a prosthesis trial's
   // start configuration; a running activation continues from there (φ0 = phi_rad, q(t_a) now).
   void set_setpoint(const Vec2& phi_rad);
   void reset_setpoint() { set_setpoint(Vec2::Zero()); }
 
-  // Call regularly with the host time; freezes when samples have gone stale. Returns true when
-  // this call froze the output.
+  // Call regularly with the host time; freezes when the IMU samples, or under the four-channel
+  // control the sEMG samples, have gone stale. Returns true when this call froze the output.
   bool check_stale(double now_s);
   // "" for a plausible sample, else why not ("implausible (|gyro| … > …)").
   std::string implausibility(const ImuSample& sample) const;
@@ -143,6 +168,8 @@ class Tracker {
   const std::string& reason() const { return reason_; }
   const SequenceStats& sequence() const { return sequence_; }
   int64_t rejected() const { return rejected_; }
+  int64_t emg_rejected() const { return emg_rejected_; }
+  bool emg_stale() const { return emg_frozen_; }
   double rate_hz() const { return rate_hz_; }
   double sample_age_s(double now_s) const;
   const Quat& orientation() const { return q_ns_; }
@@ -161,6 +188,15 @@ class Tracker {
   FourChannelState four_channel_;
   CoContractionState cocontraction_;
   double last_emg_t_s_ = NAN;
+  bool have_emg_ = false, emg_frozen_ = false;
+  double last_emg_host_s_ = 0.0;
+  int64_t emg_rejected_ = 0;
+  bool trial_running_ = false;
+  ClutchRule clutch_ = ClutchRule::kOneActivationPerTrial;
+  int64_t ignored_switches_ = 0;
+  bool emg_drives() const { return settings_.scheme == ControlScheme::kFourChannelEmg; }
+  // Whether the input the current scheme is driven by is fresh (the other may be stale).
+  bool driving_input_fresh() const;
   bool aligning_ = false;
   bool alignment_finished_ = false;
   AlignmentProcedureState alignment_;

@@ -2,6 +2,7 @@
 
 #include "bus/clock.hpp"
 #include "bus/convert.hpp"
+#include "bus/message_names.hpp"
 #include "bus/shutdown.hpp"
 
 #include "calibration/calibration_file.hpp"
@@ -124,8 +125,21 @@ class TrackerNode {
   void on_emg(const lcm::ReceiveBuffer*, const std::string&, const emg_sample_t* m) {
     emg_simulated_ = (m->flags & emg_sample_t::FLAG_SIMULATED) != 0;
     if (m->num_channels < 2 || m->envelope_v.size() < 2) return;
-    const Tracker::EmgOutput out =
-        tracker_.on_emg(double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1]);
+    const bool missing_flagged = (m->flags & emg_sample_t::FLAG_CHANNEL_MISSING) != 0;
+    if (!missing_flagged && (std::isnan(m->envelope_v[0]) || std::isnan(m->envelope_v[1]))) {
+      // NaN means "not measured" only with the flag; otherwise the source is broken.
+      const bool was_active = tracker_.control_active();
+      tracker_.reject_emg("sEMG sample " + std::to_string(m->seq) +
+                          " has a NaN envelope without FLAG_CHANNEL_MISSING");
+      if (was_active != tracker_.control_active()) {
+        publish_setpoint(bus::monotonic_s());
+        publish_status(bus::monotonic_s());
+      }
+      return;
+    }
+    const bool was_active = tracker_.control_active();
+    const Tracker::EmgOutput out = tracker_.on_emg(
+        double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1], bus::monotonic_s());
     emg_joint_ = int8_t(out.joint);
     emg_velocity_ = out.velocity_rad_s;
     if (tracker_.settings().scheme == ControlScheme::kFourChannelEmg) {
@@ -133,13 +147,21 @@ class TrackerNode {
       last_sample_seq_ = m->seq;
       publish_setpoint(bus::monotonic_s());
     }
-    if (out.activation_changed) publish_status(bus::monotonic_s());
+    if (out.activation_changed || was_active != tracker_.control_active())
+      publish_status(bus::monotonic_s());
   }
 
-  // The end of a trial ends the control mode (§5.5: control deactivates after every trial).
+  // The end of a trial ends the control mode (§5.5: control deactivates after every trial); while
+  // one runs, the task's clutch rule governs the participant's clicks.
   void on_task_state(const lcm::ReceiveBuffer*, const std::string&, const task_state_t* m) {
     const bool ended =
         m->phase == task_state_t::PHASE_SUCCESS || m->phase == task_state_t::PHASE_TIMEOUT;
+    const bool running = m->phase == task_state_t::PHASE_WAITING ||
+                         m->phase == task_state_t::PHASE_RUNNING ||
+                         m->phase == task_state_t::PHASE_IN_TARGET;
+    tracker_.set_trial_running(running, m->clutch == task_state_t::CLUTCH_FREE
+                                            ? ClutchRule::kFree
+                                            : ClutchRule::kOneActivationPerTrial);
     if (ended && !last_phase_ended_ && tracker_.control_active()) {
       tracker_.deactivate("trial " + std::to_string(m->trial) + " ended");
       publish_setpoint(bus::monotonic_s());
@@ -150,6 +172,21 @@ class TrackerNode {
 
   void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
     const std::string who = m->source.empty() ? "CONTROL_CMD" : m->source;
+    const bool participant =
+        bus::is_participant_click(m->source) &&
+        (m->command == control_cmd_t::ACTIVATE || m->command == control_cmd_t::DEACTIVATE ||
+         m->command == control_cmd_t::TOGGLE);
+    if (participant) {
+      const ParticipantSwitch request =
+          m->command == control_cmd_t::ACTIVATE     ? ParticipantSwitch::kOn
+          : m->command == control_cmd_t::DEACTIVATE ? ParticipantSwitch::kOff
+                                                    : ParticipantSwitch::kToggle;
+      if (!tracker_.participant_switch(request, who))
+        std::fprintf(stderr, "forearm-track: %s (%lld ignored so far)\n", tracker_.reason().c_str(),
+                     static_cast<long long>(tracker_.ignored_switches()));
+      publish_status(bus::monotonic_s());
+      return;
+    }
     switch (m->command) {
       case control_cmd_t::ACTIVATE:
         tracker_.activate(who);

@@ -11,6 +11,7 @@
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/imu_sample_t.hpp"
 #include "forearm/setpoint_t.hpp"
+#include "forearm/task_state_t.hpp"
 #include "forearm/tracker_status_t.hpp"
 
 #include <gtest/gtest.h>
@@ -20,6 +21,7 @@
 #include <cmath>
 #include <csignal>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -314,6 +316,107 @@ TEST(SafetyProcess, ANonFiniteSampleOrAClockJumpHoldsTheSetpointAndTurnsControlO
   ASSERT_EQ(kill(tracker.pid(), SIGINT), 0);
   const CommandResult& t = tracker.join();
   EXPECT_EQ(t.exit_code, 0) << t.out << t.err;
+}
+
+}  // namespace
+
+namespace {
+
+// The four-channel control under the sEMG watchdog: a real forearm-acquire publishing the demo's
+// IMU and sEMG is killed while the control is on; the set-point holds, control goes off with the
+// reason, and once a new source streams again an activation works. The IMU stalls at the same
+// moment: the status must name the sEMG, whose watchdog is the one that acts under this scheme.
+TEST(SafetyProcess, KillingTheEmgSourceHoldsTheFourChannelSetpointAndSaysWhy) {
+  const std::string url = isolated_lcm_url();
+  const std::string prefix = "SAFEE" + std::to_string(getpid()) + "_";
+  Probe probe(url, prefix);
+  std::vector<std::string> argv = tracker_argv(url, prefix);
+  argv.insert(argv.end(), {"--scheme", "emg4", "--emg-stale-ms", "100"});
+  Background tracker(argv, 60.0);
+  const std::vector<std::string> source = {
+      bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix, "--emg", "demo"};
+  auto acquire = std::make_unique<Background>(source, 60.0);
+  ASSERT_TRUE(probe.wait_for([&] { return !probe.setpoints.empty(); }, 20.0))
+      << "no set-point from the tracker";
+  ASSERT_TRUE(probe.activate(10.0)) << "control never became active";
+  probe.pump(0.5);
+  ASSERT_EQ(kill(acquire->pid(), SIGKILL), 0);
+  const size_t after_kill = probe.statuses.size();
+  ASSERT_TRUE(probe.wait_for(
+      [&] {
+        for (size_t k = after_kill; k < probe.statuses.size(); ++k)
+          if (has(probe.statuses[k].reason, "no sEMG sample for")) return true;
+        return false;
+      },
+      5.0))
+      << "no status naming the sEMG; last: "
+      << (probe.statuses.empty() ? "" : probe.statuses.back().reason);
+  EXPECT_FALSE(probe.statuses.back().control_active);
+  EXPECT_TRUE(has(probe.statuses.back().reason, "limit 100 ms")) << probe.statuses.back().reason;
+  const long frozen = find_from(probe.setpoints, 0, [](auto& s) { return s.frozen; });
+  ASSERT_GT(frozen, 0) << "no held set-point was published";
+  EXPECT_EQ(probe.setpoints[size_t(frozen)].phi_rad[0],
+            probe.setpoints[size_t(frozen) - 1].phi_rad[0]);
+  EXPECT_FALSE(probe.setpoints[size_t(frozen)].active);
+  // While nothing streams, activation is refused with the reason.
+  probe.command(control_cmd_t::ACTIVATE);
+  ASSERT_TRUE(probe.wait_for(
+      [&] { return has(probe.statuses.back().reason, "sEMG samples are stale"); }, 3.0))
+      << probe.statuses.back().reason;
+  acquire.reset();
+  Background again(source, 60.0);
+  EXPECT_TRUE(probe.activate(10.0))
+      << "no activation after the sEMG resumed: " << probe.statuses.back().reason;
+}
+
+// The clutch rule over the bus: while TASK_STATE says a trial runs, the participant's second
+// click (viz:click, DEACTIVATE) leaves control on and the status says it was ignored; the task's
+// own DEACTIVATE (another source) still switches it off. A task with --clutch free lets the click
+// through.
+TEST(SafetyProcess, AClickDuringATrialIsIgnoredUnderTheClutchRule) {
+  const std::string url = isolated_lcm_url();
+  const std::string prefix = "SAFEC" + std::to_string(getpid()) + "_";
+  Probe probe(url, prefix);
+  Background tracker(tracker_argv(url, prefix), 60.0);
+  Background acquire({bin("forearm-acquire"), "--lcm-url", url, "--channel-prefix", prefix}, 60.0);
+  auto lcm = bus::open_lcm(url);
+  const bus::Channels ch{prefix};
+  const auto state = [&](int8_t phase, int8_t clutch) {
+    task_state_t m{};
+    m.task = "cursor";
+    m.device = "imu";
+    m.trial = 1;
+    m.phase = phase;
+    m.clutch = clutch;
+    lcm->publish(ch.task_state(), &m);
+  };
+  const auto click = [&](int8_t command) {
+    control_cmd_t m{};
+    m.command = command;
+    m.source = "viz:click";
+    lcm->publish(ch.control_cmd(), &m);
+  };
+  ASSERT_TRUE(probe.wait_for([&] { return !probe.setpoints.empty(); }, 20.0));
+  state(task_state_t::PHASE_RUNNING, task_state_t::CLUTCH_ONE_ACTIVATION_PER_TRIAL);
+  ASSERT_TRUE(probe.activate(10.0));
+  click(control_cmd_t::DEACTIVATE);
+  ASSERT_TRUE(probe.wait_for(
+      [&] { return has(probe.statuses.back().reason, "one activation per attempt"); }, 3.0))
+      << probe.statuses.back().reason;
+  const size_t after_click = probe.setpoints.size();
+  probe.pump(0.3);
+  ASSERT_GT(probe.setpoints.size(), after_click);
+  EXPECT_EQ(find_from(probe.setpoints, after_click, [](auto& s) { return !s.active; }), -1)
+      << "control went off after the ignored click";
+  probe.command(control_cmd_t::DEACTIVATE);  // the task or the conductor: always obeyed
+  EXPECT_TRUE(probe.wait_for([&] { return !probe.setpoints.back().active; }, 3.0));
+  // Under the free rule the same click switches off.
+  state(task_state_t::PHASE_RUNNING, task_state_t::CLUTCH_FREE);
+  ASSERT_TRUE(probe.activate(10.0));
+  probe.pump(0.1);
+  click(control_cmd_t::DEACTIVATE);
+  EXPECT_TRUE(probe.wait_for([&] { return !probe.setpoints.back().active; }, 3.0))
+      << probe.statuses.back().reason;
 }
 
 }  // namespace

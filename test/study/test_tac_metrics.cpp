@@ -155,10 +155,48 @@ TEST(TacMetrics, ThroughputAgainstAHandCalculation) {
   EXPECT_NEAR(tp.throughput_nominal, 1.8219280948873622, 1e-12);
   // dx = {+0.02, −0.02}: SD (n − 1) = √0.0008 = 0.0282843, We = 4.133·SD = 0.1168989;
   // De = (0.42 + 0.28)/2 = 0.35; IDe = log2(0.35/0.1168989 + 1) = 1.9978489 bit; TPe = IDe/1 s.
-  EXPECT_NEAR(tp.we, 0.11689889306576004, 1e-12);
-  EXPECT_NEAR(tp.de, 0.35, 1e-12);
-  EXPECT_NEAR(tp.id_effective_bits, 1.9978488993856995, 1e-12);
-  EXPECT_NEAR(tp.throughput_effective, 1.9978488993856995, 1e-12);
+  // Pooled over both (not ISO: two conditions, one trial each):
+  EXPECT_NEAR(tp.throughput_effective_pooled, 1.9978488993856995, 1e-12);
+  // Per condition (ISO 9241-9) there is no spread from one trial: no TPe.
+  EXPECT_EQ(tp.conditions, 2);
+  EXPECT_EQ(tp.conditions_effective, 0);
+  EXPECT_TRUE(std::isnan(tp.throughput_effective));
+  EXPECT_TRUE(std::isnan(tp.we));
+}
+
+TEST(TacMetrics, EffectiveThroughputIsComputedPerConditionAndAveraged) {
+  // Condition A: D 0.4 along x, W 0.1; ends 0.42 and 0.38 (dx ±0.02), MT 0.5 and 0.7 s.
+  // Condition B: D 0.3 along y, W 0.2; ends 0.31 and 0.27 (dx +0.01, −0.03), MT 1 and 2 s.
+  const std::vector<ThroughputTrial> trials = {
+      {Vec2(0, 0), Vec2(0.42, 0), {Vec2(0.4, 0), 0.05}, 0.5},
+      {Vec2(0, 0), Vec2(0.38, 0), {Vec2(0.4, 0), 0.05}, 0.7},
+      {Vec2(0, 0), Vec2(0, 0.31), {Vec2(0, 0.3), 0.1}, 1.0},
+      {Vec2(0, 0), Vec2(0, 0.27), {Vec2(0, 0.3), 0.1}, 2.0},
+  };
+  const Throughput tp = throughput(trials);
+  // Both conditions: SD(dx) (n − 1) = √(2 · 0.02²) = 0.0282843, We = 4.133 · SD = 0.1168989.
+  const double we = 4.133 * std::sqrt(2 * 0.02 * 0.02);
+  const double tpe_a = std::log2(0.40 / we + 1) / 0.6;  // De 0.40, mean MT 0.6 s
+  const double tpe_b = std::log2(0.29 / we + 1) / 1.5;  // De 0.29, mean MT 1.5 s
+  EXPECT_EQ(tp.conditions, 2);
+  EXPECT_EQ(tp.conditions_effective, 2);
+  EXPECT_NEAR(tp.we, we, 1e-12);
+  EXPECT_NEAR(tp.de, (0.40 + 0.29) / 2, 1e-12);
+  EXPECT_NEAR(tp.throughput_effective, (tpe_a + tpe_b) / 2, 1e-12);
+  // Pooling instead mixes both spreads: dx = {+0.02, −0.02, +0.01, −0.03} and one We.
+  const double mean_dx = -0.005;
+  double ss = 0;
+  for (double d : {0.02, -0.02, 0.01, -0.03}) ss += (d - mean_dx) * (d - mean_dx);
+  const double we_pooled = 4.133 * std::sqrt(ss / 3);
+  EXPECT_NEAR(tp.throughput_effective_pooled,
+              std::log2((0.42 + 0.38 + 0.31 + 0.27) / 4 / we_pooled + 1) / 1.05, 1e-12);
+  // The schedule's nominal distance names the condition, not the distance from home.
+  std::vector<ThroughputTrial> shifted = trials;
+  shifted[1].home = Vec2(0.01, 0);  // started a little off: D 0.39 from home
+  shifted[0].nominal_distance = shifted[1].nominal_distance = 0.4;
+  EXPECT_EQ(throughput(shifted).conditions_effective, 2);
+  shifted[0].nominal_distance = shifted[1].nominal_distance = NAN;
+  EXPECT_EQ(throughput(shifted).conditions_effective, 1);
 }
 
 TEST(TacMetrics, ThroughputNeedsTwoTrialsForTheEffectiveWidth) {
@@ -166,6 +204,7 @@ TEST(TacMetrics, ThroughputNeedsTwoTrialsForTheEffectiveWidth) {
   EXPECT_EQ(one.trials, 1);
   EXPECT_NEAR(one.throughput_nominal, std::log2(5.0) / 0.5, 1e-12);
   EXPECT_TRUE(std::isnan(one.throughput_effective));
+  EXPECT_TRUE(std::isnan(one.throughput_effective_pooled));
   EXPECT_EQ(throughput({}).trials, 0);
   // A trial with no time (a timeout) is left out.
   EXPECT_EQ(throughput({{Vec2(0, 0), Vec2(0.4, 0), {Vec2(0.4, 0), 0.05}, NAN}}).trials, 0);

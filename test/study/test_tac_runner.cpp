@@ -248,6 +248,28 @@ TEST(TacRunner, FourChannelControlIsSwitchedOnAtShowAndStartsWithVelocity) {
   EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kRunning);
 }
 
+// The tracker's watchdog switched the four-channel control off while the target was shown (a
+// stale sensor): the runner asks again every start_retry_s, so the trial does not wait for ever;
+// once control is on it asks no more.
+TEST(TacRunner, FourChannelControlSwitchedOffByTheTrackerIsAskedForAgain) {
+  TacRunnerSettings s = imu_settings();
+  s.device = TacDevice::kEmg4;
+  s.start_retry_s = 0.5;
+  Driver d(cursor_schedule(), s);
+  d.command("task:start");
+  EXPECT_EQ(d.activations, 1);
+  d.active = false;  // the tracker refused, or its watchdog went off at once
+  d.wait(1.2);       // set-points at 100 Hz: asked again at 0.5 s and 1.0 s
+  EXPECT_EQ(d.activations, 3);
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kWaiting);
+  d.active = true;
+  d.wait(1.0);
+  EXPECT_EQ(d.activations, 3);
+  d.velocity = Vec2(0.5, 0);
+  d.step();
+  EXPECT_EQ(d.runner.view(d.now).trial_phase, TrialPhase::kRunning);
+}
+
 TEST(TacRunner, MouseStartsWithTheFirstMovementAndHasNoControlToSwitch) {
   TacRunnerSettings s = imu_settings();
   s.device = TacDevice::kMouse;

@@ -48,7 +48,7 @@ class ClickingParticipant {
     control_cmd_t c{};
     c.utime = bus::host_utime();
     c.command = control_cmd_t::ACTIVATE;
-    c.source = "test:participant";
+    c.source = "test:click";  // the participant's own switch (bus::is_participant_click)
     lcm_->publish(ch_.control_cmd(), &c);
     ++clicks;
   }

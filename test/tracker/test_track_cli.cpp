@@ -49,6 +49,7 @@ TEST(TrackCli, DefaultsAreTheThesisTracker) {
   EXPECT_NEAR(s.tracker.control.limits.max_rad.x(), kPi / 2, 1e-12);
   EXPECT_NEAR(s.tracker.control.limits.min_rad.y(), -kPi / 2, 1e-12);
   EXPECT_NEAR(s.tracker.stale_after_s, 0.05, 1e-12);
+  EXPECT_NEAR(s.tracker.emg_stale_after_s, 0.1, 1e-12);
   EXPECT_NE(s.startup_note.find("no calibration"), std::string::npos);
   EXPECT_FALSE(offline_replay_settings(parse({}), s).has_value());
 }
@@ -63,6 +64,8 @@ TEST(TrackCli, OptionsReachTheTrackerInSiUnits) {
                                                              "45",
                                                              "--stale-ms",
                                                              "20",
+                                                             "--emg-stale-ms",
+                                                             "250",
                                                              "--gain",
                                                              "7",
                                                              "--rotation-only",
@@ -85,6 +88,7 @@ TEST(TrackCli, OptionsReachTheTrackerInSiUnits) {
   EXPECT_DOUBLE_EQ(s.tracker.q_sb.z(), 1.0);
   EXPECT_NEAR(s.tracker.control.limits.max_rad.y(), kPi / 4, 1e-12);
   EXPECT_NEAR(s.tracker.stale_after_s, 0.02, 1e-12);
+  EXPECT_NEAR(s.tracker.emg_stale_after_s, 0.25, 1e-12);
   EXPECT_DOUBLE_EQ(s.tracker.control.gain, 7.0);
   EXPECT_TRUE(s.tracker.control.rotation_only);
   EXPECT_EQ(s.tracker.scheme, ControlScheme::kFourChannelEmg);

@@ -31,19 +31,25 @@ TEST(TrackerSchemes, FourChannelVelocityIntegratesIntoTheJoints) {
   double t = 0;
   Tracker::EmgOutput out;
   for (int k = 0; k <= 100; ++k, t += 0.01)
-    out = tracker.on_emg(t, std::min(0.3, 0.1 + 0.1 * t), 0.0);
+    out = tracker.on_emg(t, std::min(0.3, 0.1 + 0.1 * t), 0.0, t);
   const double after_ramp = out.phi_rad.x();
   t -= 0.01;  // the time of the last sample
-  for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, 0.3, 0.0);
+  for (int k = 0; k < 100; ++k) {
+    t += 0.01;
+    out = tracker.on_emg(t, 0.3, 0.0, t);
+  }
   EXPECT_NEAR(out.phi_rad.x() - after_ramp, 0.5 * 1.0, 1e-9);
   EXPECT_EQ(out.phi_rad.y(), 0.0);
   EXPECT_EQ(out.joint, 0);
   // Relax, then a fast contraction on channel 2: flexion, in channel 2's (negative) direction.
-  for (int k = 0; k < 10; ++k) out = tracker.on_emg(t += 0.01, 0.0, 0.0);
+  for (int k = 0; k < 10; ++k) {
+    t += 0.01;
+    out = tracker.on_emg(t, 0.0, 0.0, t);
+  }
   const Vec2 held = out.phi_rad;
   for (int k = 0; k < 100; ++k) {
     t += 0.01;
-    out = tracker.on_emg(t, 0.0, k < 30 ? 0.1 + 0.02 * k : 0.3);
+    out = tracker.on_emg(t, 0.0, k < 30 ? 0.1 + 0.02 * k : 0.3, t);
   }
   EXPECT_EQ(out.joint, 1);
   EXPECT_LT(out.phi_rad.y(), -0.2);
@@ -66,14 +72,22 @@ TEST(TrackerSchemes, AMissingEmgChannelMovesNothingAndTheOtherStillDrives) {
   tracker.activate("test");
   double t = 0;
   Tracker::EmgOutput out;
-  for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, NAN, NAN);
+  for (int k = 0; k < 100; ++k) {
+    t += 0.01;
+    out = tracker.on_emg(t, NAN, NAN, t);
+  }
   EXPECT_EQ(out.phi_rad.x(), 0.0);
   EXPECT_EQ(out.phi_rad.y(), 0.0);
   // Channel 2 at 0.3 V after a slow ramp, channel 1 missing: φ1 falls at 0.5 rad/s.
-  for (int k = 0; k <= 100; ++k)
-    out = tracker.on_emg(t += 0.01, NAN, std::min(0.3, 0.1 + 0.001 * k));
+  for (int k = 0; k <= 100; ++k) {
+    t += 0.01;
+    out = tracker.on_emg(t, NAN, std::min(0.3, 0.1 + 0.001 * k), t);
+  }
   const double after_ramp = out.phi_rad.x();
-  for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, NAN, 0.3);
+  for (int k = 0; k < 100; ++k) {
+    t += 0.01;
+    out = tracker.on_emg(t, NAN, 0.3, t);
+  }
   EXPECT_NEAR(out.phi_rad.x() - after_ramp, -0.5, 1e-9);
   EXPECT_EQ(out.joint, 0);
   EXPECT_TRUE(std::isfinite(out.phi_rad.x()));
@@ -88,7 +102,10 @@ TEST(TrackerSchemes, SingleDofDisablesTheModeSwitch) {
   tracker.activate("test");
   Tracker::EmgOutput out;
   double t = 0;
-  for (int k = 0; k < 100; ++k) out = tracker.on_emg(t += 0.01, k < 30 ? 0.1 + 0.03 * k : 0.3, 0.0);
+  for (int k = 0; k < 100; ++k) {
+    t += 0.01;
+    out = tracker.on_emg(t, k < 30 ? 0.1 + 0.03 * k : 0.3, 0.0, t);
+  }
   EXPECT_EQ(out.joint, 0);
   EXPECT_GT(out.phi_rad.x(), 0.1);
   EXPECT_EQ(out.phi_rad.y(), 0.0);
@@ -100,7 +117,7 @@ TEST(TrackerSchemes, InactiveFourChannelControlHoldsTheSetpoint) {
   Tracker tracker(settings);
   tracker.on_imu(level_sample(0), 0, 0.0);
   Tracker::EmgOutput out;
-  for (int k = 0; k < 100; ++k) out = tracker.on_emg(k * 0.01, 0.4, 0.0);
+  for (int k = 0; k < 100; ++k) out = tracker.on_emg(k * 0.01, 0.4, 0.0, k * 0.01);
   EXPECT_EQ(out.phi_rad, Vec2::Zero());
   EXPECT_EQ(out.velocity_rad_s, 0.0);
 }
@@ -114,7 +131,7 @@ TEST(TrackerSchemes, ACoContractionTogglesTheImuControl) {
   for (int k = 0; k < 400; ++k) {
     const double t = k * 0.01;
     const bool on = (t > 0.5 && t < 1.0) || (t > 2.5 && t < 3.0);
-    changes += tracker.on_emg(t, on ? 0.8 : 0.0, on ? 0.8 : 0.0).activation_changed;
+    changes += tracker.on_emg(t, on ? 0.8 : 0.0, on ? 0.8 : 0.0, t).activation_changed;
     if (k == 150) {
       EXPECT_TRUE(tracker.control_active());
     }
