@@ -193,13 +193,14 @@ def device_table(pmeans, sessions):
     groups = defaultdict(list)
     for r in pmeans:
         groups[(r["task"], r["device"], r["group"])].append(r)
-    tp = defaultdict(lambda: {"nominal": [], "effective": []})
+    tp = defaultdict(lambda: {"nominal": [], "effective": [], "pooled": []})
     for s in sessions:
         whole = [r for r in s["summary"].get("runs", []) if r.get("run") == 0]
         if whole:
             t = whole[0].get("throughput", {})
             tp[(s["task"], s["device"], s["group"])]["nominal"].append(t.get("throughput_nominal_bit_s"))
             tp[(s["task"], s["device"], s["group"])]["effective"].append(t.get("throughput_effective_bit_s"))
+            tp[(s["task"], s["device"], s["group"])]["pooled"].append(t.get("throughput_effective_pooled_bit_s"))
     rows = []
     for key in sorted(groups, key=lambda k: (order(TASK_ORDER, k[0]), order(DEVICE_ORDER, k[1]), k[2])):
         rs = groups[key]
@@ -211,6 +212,7 @@ def device_table(pmeans, sessions):
             "overshoot_rate": mean_or_none([r["overshoot_rate"] for r in rs]),
             "throughput_nominal_bit_s": mean_or_none(tp[key]["nominal"]),
             "throughput_effective_bit_s": mean_or_none(tp[key]["effective"]),
+            "throughput_effective_pooled_bit_s": mean_or_none(tp[key]["pooled"]),
         })
     return rows
 
@@ -443,7 +445,8 @@ def make_report(paths, out, title, in_process_path=None):
                "overshoot_rate", "mean_ct_s", "mean_pe"])
     write_csv(os.path.join(out, "devices.csv"), devices,
               ["task", "device", "group", "participants", "mean_ct_s", "mean_pe", "completion_rate",
-               "overshoot_rate", "throughput_nominal_bit_s", "throughput_effective_bit_s"])
+               "overshoot_rate", "throughput_nominal_bit_s", "throughput_effective_bit_s",
+               "throughput_effective_pooled_bit_s"])
     write_csv(os.path.join(out, "learning.csv"), learning,
               ["device", "day", "participants", "trials", "mean_ct_s", "mean_pe"])
     write_csv(os.path.join(out, "latency.csv"), latency,
@@ -488,9 +491,10 @@ def make_report(paths, out, title, in_process_path=None):
              "<h2>Devices</h2>",
              html_table(devices, ["task", "device", "group", "participants", "mean_ct_s", "mean_pe",
                                   "completion_rate", "overshoot_rate", "throughput_nominal_bit_s",
-                                  "throughput_effective_bit_s"],
+                                  "throughput_effective_bit_s", "throughput_effective_pooled_bit_s"],
                         ["task", "device", "group", "participants", "CT (s)", "PE", "completion",
-                         "overshoots/trial", "TP nominal (bit/s)", "TP effective (bit/s)"]),
+                         "overshoots/trial", "TP nominal (bit/s)", "TP effective, ISO per condition (bit/s)",
+                         "TP effective pooled, not ISO (bit/s)"]),
              "<p>Tables: <a href='devices.csv'>devices.csv</a>, "
              "<a href='participant_means.csv'>participant_means.csv</a>, <a href='trials.csv'>trials.csv</a>, "
              "<a href='learning.csv'>learning.csv</a>, <a href='latency.csv'>latency.csv</a>.</p>"]

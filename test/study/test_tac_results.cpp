@@ -187,7 +187,11 @@ TEST(TacResults, FolderLayoutAndCsv) {
   EXPECT_EQ(summary["runs"][0]["completion_rate"], 0.75);
   EXPECT_EQ(summary["runs"][2]["run"], 0);
   EXPECT_EQ(summary["runs"][2]["trials"], 8);
-  EXPECT_TRUE(summary["runs"][0]["throughput"]["throughput_effective_bit_s"].is_number());
+  // This run's targets never repeat a condition: no ISO TPe (null), the pooled one is there.
+  const nlohmann::json& tp = summary["runs"][0]["throughput"];
+  EXPECT_EQ(tp["conditions_effective"], 0);
+  EXPECT_TRUE(tp["throughput_effective_bit_s"].is_null());
+  EXPECT_TRUE(tp["throughput_effective_pooled_bit_s"].is_number());
   std::ifstream metrics_file(dir.path() + "/metrics.json");
   EXPECT_EQ(nlohmann::json::parse(metrics_file)["version"], kTacMetricsVersion);
 }
