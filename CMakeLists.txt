@@ -136,7 +136,9 @@ target_include_directories(forearm_viz PUBLIC /usr/include/stb)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 target_link_libraries(forearm_viz PUBLIC PkgConfig::IMGUI)
 if(FOREARM_GUI)
-  target_link_libraries(forearm_viz PUBLIC PkgConfig::GLFW)
+  # libX11: the pointer grab that confines the participant's pointer (src/viz/glfw_surface.hpp).
+  find_package(X11 REQUIRED)
+  target_link_libraries(forearm_viz PUBLIC PkgConfig::GLFW X11::X11)
   target_compile_definitions(forearm_viz PUBLIC FOREARM_HAVE_GLFW=1)
 endif()
 

@@ -11,6 +11,8 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev libeigen3-dev libceres-dev
   # rendering and devices
   libglfw3-dev libglm-dev libosmesa6-dev libgl-dev libhidapi-dev libstb-dev libimgui-dev
+  # the window's X11 handle (pointer confinement: glfw3native.h includes Xlib and Xrandr)
+  libx11-dev libxrandr-dev
   # files, options, logging
   libcli11-dev nlohmann-json3-dev libfmt-dev libexpat1-dev
   # the IMU board's firmware (make firmware): compiler, C library and the Arduino core's USB code
@@ -21,6 +23,8 @@ packages=(
   python3-numpy python3-matplotlib python3-venv
   # network namespaces and process tools used by integration tests
   iproute2 procps util-linux time
+  # the windowed tests: an X server without a screen, X input (XTest), screenshots (xwd)
+  xvfb xdotool x11-apps x11-utils
 )
 
 missing=()

@@ -56,6 +56,14 @@ class RenderSurface {
   // Shows the frame just drawn (swap buffers; a no-op offscreen).
   virtual void present() = 0;
 
+  // Keeps the pointer inside the window while on (a trial runs: the participant's clicks and
+  // pointer must not leave the task); a no-op offscreen. Idempotent, called every frame.
+  virtual void confine_pointer(bool /*on*/) {}
+  virtual bool pointer_confined() const { return false; }
+
+  // The refresh rate of the monitor the window is on, Hz; 0 offscreen or when unknown.
+  virtual double refresh_hz() const { return 0.0; }
+
   // Copies the frame drawn so far into `out`, bottom-up. Call after drawing and before
   // present(): a window's back buffer is undefined after a swap.
   void read_pixels(RgbaImage& out) const;

@@ -23,9 +23,38 @@ void add_viz_options(CLI::App& app, VizCliOptions& o) {
   app.add_option("--height", o.height, "frame height, pixels")
       ->capture_default_str()
       ->check(CLI::Range(64, 8192));
-  app.add_option("--fps", o.node.fps, "frames per second")
+  app.add_option("--fps", o.node.fps,
+                 "frames per second (default: in a window, the monitor's refresh rate, with "
+                 "vsync, or 60 when the display reports none; headless 30)")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->each([&o](const std::string&) { o.fps_given = true; });
+  app.add_flag("--fullscreen", o.fullscreen,
+               "the participant's window covers its monitor (at the monitor's current mode)");
+  app.add_option("--monitor", o.monitor,
+                 "the participant's monitor, numbered from 0 in the window system's order "
+                 "(default: the primary); the window goes to its top-left corner")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--panel-monitor", o.panel_monitor,
+                 "the operator panel's monitor (numbered like --monitor), so the conductor's "
+                 "view is on a screen of its own")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--panel-position", o.panel_position,
+                 "the operator panel's top-left corner X,Y in pixels from its monitor's "
+                 "top-left (the primary unless --panel-monitor)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return parse_position(text) ? std::string()
+                                        : "expected X,Y (two integers), got '" + text + "'";
+          },
+          "X,Y"));
+  app.add_flag("--no-vsync", o.no_vsync, "do not wait for the monitor's refresh on each frame");
+  app.add_option("--msaa", o.msaa,
+                 "samples per pixel of the windows' multisampling; 0 draws exactly as the "
+                 "headless render does (and is much faster on software GL, e.g. Xvfb)")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 1000.0));
+      ->check(CLI::Range(0, 16));
+  app.add_flag("!--free-pointer", o.node.confine_pointer_in_trial,
+               "do not confine the pointer to the participant's window while a trial runs");
   app.add_option("--frames-dir", o.node.frames_dir,
                  "write frames as PNG into this directory (frame_000000.png, …); created if "
                  "missing");
@@ -97,17 +126,50 @@ VizNodeOptions viz_node_options(const VizCliOptions& o) {
   return options;
 }
 
+std::optional<std::array<int, 2>> parse_position(const std::string& text) {
+  int x = 0, y = 0, used = 0;
+  if (std::sscanf(text.c_str(), "%d,%d%n", &x, &y, &used) != 2 || used != int(text.size()))
+    return std::nullopt;
+  return std::array<int, 2>{x, y};
+}
+
+WindowSettings participant_window(const VizCliOptions& o) {
+  WindowSettings w;
+  w.width_px = o.width;
+  w.height_px = o.height;
+  w.title = "forearm-viz: participant";
+  w.vsync = !o.no_vsync;
+  w.msaa_samples = o.msaa;
+  w.fullscreen = o.fullscreen;
+  w.monitor = o.monitor;
+  return w;
+}
+
+WindowSettings panel_window(const VizCliOptions& o) {
+  WindowSettings w;
+  w.width_px = o.panel_width;
+  w.height_px = o.panel_height;
+  w.title = "forearm-viz: operator panel";
+  w.vsync = false;  // the participant's window paces the frames
+  w.msaa_samples = o.msaa;
+  w.monitor = o.panel_monitor;
+  w.position = parse_position(o.panel_position);
+  w.monitor_option = "--panel-monitor";
+  return w;
+}
+
 int run_viz(const VizCliOptions& o) {
-  const VizNodeOptions options = viz_node_options(o);
+  VizNodeOptions options = viz_node_options(o);
   // The surface first: without a display that is the error worth reporting, not the bus.
-  std::unique_ptr<RenderSurface> surface =
-      o.headless ? make_osmesa_surface(o.width, o.height)
-                 : make_glfw_surface(o.width, o.height, "forearm-viz: participant");
+  std::unique_ptr<RenderSurface> surface = o.headless ? make_osmesa_surface(o.width, o.height)
+                                                      : make_glfw_surface(participant_window(o));
+  // A window's frames come at its monitor's refresh, each swap waiting for it (vsync).
+  if (!o.headless && !o.fps_given)
+    options.fps = surface->refresh_hz() > 0 ? surface->refresh_hz() : kDefaultWindowFps;
   std::unique_ptr<RenderSurface> panel;
   if (o.operator_panel)
     panel = o.headless ? make_osmesa_surface(o.panel_width, o.panel_height)
-                       : make_glfw_surface(o.panel_width, o.panel_height,
-                                           "forearm-viz: operator panel", /*vsync=*/false);
+                       : make_glfw_surface(panel_window(o));
   std::unique_ptr<lcm::LCM> lcm = bus::open_lcm(o.bus.lcm_url);
   VizNode viz_node(*lcm, o.bus.channels(), *surface, options, panel.get());
 

@@ -50,7 +50,8 @@ VizNode::VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
       surface_(surface),
       options_(std::move(options)),
       renderer_(made_current(surface)),
-      prosthesis_scene_(surface.gl()) {
+      prosthesis_scene_(surface.gl()),
+      pacing_(options_.fps > 0.0 ? int64_t(1e9 / options_.fps) : 0) {
   if (!(options_.fps > 0.0)) throw std::runtime_error("--fps must be positive");
   if (!options_.frames_dir.empty()) {
     std::error_code ec;
@@ -142,6 +143,13 @@ void VizNode::on_trial_result(const lcm::ReceiveBuffer*, const std::string&,
                               const forearm::trial_result_t* msg) {
   panel_info_.tally.add(*msg);
   ++stats_.trial_results_received;
+}
+
+bool VizNode::trial_running() const {
+  if (!panel_info_.task) return false;
+  const int8_t phase = panel_info_.task->phase;
+  return phase >= forearm::task_state_t::PHASE_WAITING &&
+         phase <= forearm::task_state_t::PHASE_TIMEOUT;
 }
 
 bool VizNode::showing_prosthesis() const {
@@ -347,6 +355,7 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
 void VizNode::step() {
   drain_bus();
   surface_.make_current();
+  surface_.confine_pointer(options_.confine_pointer_in_trial && trial_running());
   handle_input();
   if (options_.input == InputDevice::kMouse) publish_mouse_setpoint();
   if (options_.input == InputDevice::kKeyboardEmg) publish_keyboard_emg(bus::monotonic_ns());
@@ -363,6 +372,7 @@ void VizNode::step() {
 
   const bool wrote_frame = write_due_frames(end_ns);
   surface_.present();
+  pacing_.presented(bus::monotonic_ns());
   if (setpoint_unshown_) {
     // Bounded: an hour at 60 fps is 216 000 entries per series.
     constexpr size_t kMaxLatencySamples = 1 << 20;
@@ -417,6 +427,11 @@ std::string VizNode::summary() const {
   if (panel_)
     text += fmt::format(", operator panel {} frames ({} PNG)", stats_.panel_frames_rendered,
                         stats_.panel_frames_written);
+  const LatencySummary f = summarize_latencies(pacing_.interval_ms());
+  text += fmt::format(
+      "; {} dropped frames at {:.0f} fps (frame interval p50 {:.1f} ms, p99 {:.1f} ms, max "
+      "{:.1f} ms)",
+      pacing_.frames_dropped(), options_.fps, f.p50, f.p99, f.max);
   const LatencySummary l = summarize_latencies(stats_.setpoint_to_frame_ms);
   if (l.count > 0)
     text += fmt::format(
@@ -437,11 +452,16 @@ std::string VizNode::latency_json() const {
       "{{\"format\": \"forearm-viz-latency\", \"version\": 1, \"fps\": {}, \"frame_period_ms\": "
       "{:.3f}, "
       "\"backend\": \"{}\",\n \"setpoint_to_frame\": {},\n \"sample_to_frame\": {},\n "
+      "\"frames\": {{\"rendered\": {}, \"dropped\": {}, \"refresh_hz\": {}, \"interval\": {}}},\n "
       "\"definition\": \"host ms from the newest tracker set-point's publication "
       "(setpoint_t.utime) or "
-      "its input sample's (sample_utime) to present() of the first frame that shows it\"}}\n",
+      "its input sample's (sample_utime) to present() of the first frame that shows it; "
+      "frames.dropped: refreshes left without a new frame (an interval between presents of n "
+      "frame periods, rounded, drops n - 1)\"}}\n",
       options_.fps, 1e3 / options_.fps, surface_.backend_name(),
-      series(stats_.setpoint_to_frame_ms), series(stats_.sample_to_frame_ms));
+      series(stats_.setpoint_to_frame_ms), series(stats_.sample_to_frame_ms),
+      stats_.frames_rendered, pacing_.frames_dropped(), surface_.refresh_hz(),
+      series(pacing_.interval_ms()));
 }
 
 }  // namespace forearm::viz

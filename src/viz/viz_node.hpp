@@ -21,12 +21,19 @@
 // "task:start" / "task:pause" / "task:resume" / "task:abort" for the task runner; "Align
 // sensor" / "Calibrate" as ALIGN_START / CALIBRATE_START for the tracker. Periodic frames then
 // include panel_NNNNNN.png next to frame_NNNNNN.png.
+//
+// While a trial runs (TASK_STATE phase waiting … timeout) the participant's pointer is confined
+// to the window (RenderSurface::confine_pointer), so a click cannot land on the conductor's
+// screen; between trials, in breaks and when done it is free. Frames are paced at options.fps
+// (forearm-viz sets it to the monitor's refresh in a window), and frames that missed their
+// refresh are counted (frame_pacing.hpp), in the exit summary and latency_json().
 // Scenes and rendering stay bus-free; this class only moves data between them.
 
 #include "bus/channels.hpp"
 #include "bus/task_commands.hpp"
 #include "viz/batch2d.hpp"
 #include "viz/cursor_scene.hpp"
+#include "viz/frame_pacing.hpp"
 #include "viz/keyboard_emg.hpp"
 #include "viz/operator_panel.hpp"
 #include "viz/prosthesis_scene.hpp"
@@ -70,6 +77,7 @@ struct VizNodeOptions {
   std::string frames_dir;      // where periodic frames go; "" writes none
   double frame_every_s = 1.0;  // period of the periodic frames; 0 writes every frame
   double duration_s = 0.0;     // stop after this long; 0 runs until stopped
+  bool confine_pointer_in_trial = true;
   TargetSpec default_target{Vec2(deg_to_rad(30.0), deg_to_rad(20.0)), deg_to_rad(6.0)};
 };
 
@@ -129,9 +137,14 @@ class VizNode {
   bool showing_prosthesis() const;
   // The panel, if there is one (tests find its buttons through it).
   OperatorPanel* panel() { return panel_.get(); }
+  const FramePacing& pacing() const { return pacing_; }
+  // A trial runs (the last TASK_STATE's phase is waiting, running, in target, success or
+  // timeout): the pointer is confined to the participant's window.
+  bool trial_running() const;
   // "rendered 30 frames in 1.0 s (…), wrote 2 PNG frames to …, received …": for the exit line.
   std::string summary() const;
-  // The latency figures above as JSON (ms; p50, p99, max, count) with the frame period.
+  // The latency figures above as JSON (ms; p50, p99, max, count) with the frame period, and
+  // the frames: rendered, dropped, the interval between presents (p50, p99, max), the refresh.
   std::string latency_json() const;
 
  private:
@@ -194,6 +207,7 @@ class VizNode {
   int64_t next_frame_write_ns_ = 0;  // 0: write the first frame as soon as it is rendered
   int64_t command_seq_ = 0;
   VizStats stats_;
+  FramePacing pacing_;
 };
 
 }  // namespace forearm::viz
