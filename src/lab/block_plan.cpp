@@ -154,6 +154,7 @@ std::vector<std::string> viz_arguments(const LabSettings& s, const BlockPlan* pl
                                   "--frame-every-s", fmt::format("{}", s.frame_every_s),
                                   "--latency-out",   latency.string()};
   if (headless) viz.push_back("--headless");
+  if (!headless) viz.insert(viz.end(), s.display_args.begin(), s.display_args.end());
   if (plan && plan->block.kind == BlockKind::kTask) {
     // The participant's device: the pointer in the window, or a simulated participant's
     // mouse on the bus; the tracker's set-points otherwise.

@@ -48,6 +48,30 @@ void add_lab_options(CLI::App& app, LabCliOptions& o) {
   app.add_flag("--headless", s.headless,
                "render offscreen even with a display (automatic without one)");
   app.add_flag("!--no-viz", s.viz, "run without the viz");
+  // The two-monitor lab PC: forearm-viz's options, passed on to every windowed viz.
+  app.add_flag_callback(
+      "--fullscreen", [&s] { s.display_args.push_back("--fullscreen"); },
+      "the participant's window covers its monitor (forearm-viz --fullscreen)");
+  app.add_option_function<int>(
+         "--monitor",
+         [&s](int n) {
+           s.display_args.insert(s.display_args.end(), {"--monitor", std::to_string(n)});
+         },
+         "the participant's monitor, from 0 (forearm-viz --monitor)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option_function<int>(
+         "--panel-monitor",
+         [&s](int n) {
+           s.display_args.insert(s.display_args.end(), {"--panel-monitor", std::to_string(n)});
+         },
+         "the operator panel's monitor (forearm-viz --panel-monitor)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option_function<std::string>(
+      "--panel-position",
+      [&s](const std::string& at) {
+        s.display_args.insert(s.display_args.end(), {"--panel-position", at});
+      },
+      "the operator panel's top-left X,Y on its monitor (forearm-viz --panel-position)");
   app.add_flag("!--no-activate", s.activate, "do not switch control on");
   app.add_option("--frame-every-s", s.frame_every_s, "headless: write a PNG frame this often")
       ->capture_default_str()

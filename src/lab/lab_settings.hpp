@@ -65,6 +65,9 @@ struct LabSettings {
 
   bool viz = true;
   bool headless = false;  // forced on when there is no display
+  // forearm-viz's display options for a windowed run (--fullscreen, --monitor N,
+  // --panel-monitor N, --panel-position X,Y), passed on as given.
+  std::vector<std::string> display_args;
   double frame_every_s = 0.5;
 
   double startup_timeout_s = 10.0;

@@ -197,6 +197,11 @@ TEST(BlockPlan, TheVizShowsWhatTheBlocksDeviceGives) {
   EXPECT_EQ(viz_arguments(s, &align, "/s/f", "/s/l", false),
             with({"--setpoints-from", "tracker", "--operator-panel", "--participant", "P01",
                   "--group", "g"}));
+  // The displays of a windowed run go with it; a headless one has none.
+  s.display_args = {"--fullscreen", "--panel-monitor", "1"};
+  EXPECT_EQ(viz_arguments(s, nullptr, "/s/f", "/s/l", false),
+            with({"--fullscreen", "--panel-monitor", "1"}));
+  EXPECT_EQ(viz_arguments(s, nullptr, "/s/f", "/s/l", true), with({"--headless"}));
 }
 
 TEST(BlockPlan, SessionFoldersAreNewAndAParticipantsGoUnderTheirIdAndDate) {
