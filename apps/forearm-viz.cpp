@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
       "                                   the virtual prosthesis, driven by the mouse\n"
       "  forearm-viz --input keyboard-emg --operator-panel --participant P07 --group amputee\n"
       "                                   J/K as sEMG electrodes, and the conductor's panel\n"
+      "  forearm-viz --fullscreen --monitor 1 --operator-panel --panel-monitor 0\n"
+      "                                   two monitors: the task full screen on 1, the panel on 0\n"
       "  forearm-viz --headless --scene prosthesis --operator-panel --frames-dir /tmp/f\n"
       "                                   frame_NNNNNN.png and panel_NNNNNN.png, once a second\n"
       "Operator panel buttons publish CONTROL_CMD (source forearm-viz:panel): Start / Pause /\n"

@@ -46,6 +46,12 @@ echo "== viz frame time, headless 640x480 (prosthesis target <= 8 ms median) =="
 echo
 echo "== set-point -> displayed frame, live stack, headless prosthesis scene at 60 fps (target <= one frame) =="
 bash "$(dirname "$0")/frame_latency.sh" "$build" "${FOREARM_BENCH_FRAME_S:-20}" "$out/frame_latency.json"
+if command -v Xvfb > /dev/null; then
+  echo
+  echo "== the same with the viz in a window on Xvfb at 60 Hz: latency, frame interval, dropped frames =="
+  WINDOWED=1 bash "$(dirname "$0")/frame_latency.sh" "$build" "${FOREARM_BENCH_FRAME_S:-20}" \
+    "$out/frame_latency_windowed.json"
+fi
 echo
 echo "== serial link through a pty at 1 kHz: samples/s, bytes/s, forearm-acquire CPU =="
 "$build/bench/bench_serial" --rate 1000 --duration 10 | tee "$out/serial.txt"

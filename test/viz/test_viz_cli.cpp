@@ -56,3 +56,39 @@ TEST(VizCli, OptionsReachTheNode) {
 TEST(VizCli, BadTargetIsRefusedByTheParser) {
   EXPECT_THROW(parse({"--target-deg", "10,5"}), CLI::ValidationError);
 }
+
+TEST(VizCli, DisplayOptionsMakeTheWindows) {
+  const VizCliOptions o =
+      parse({"--fullscreen", "--monitor", "1", "--operator-panel", "--panel-monitor", "0",
+             "--panel-position", "40,-20", "--msaa", "0", "--no-vsync", "--free-pointer"});
+  const WindowSettings p = participant_window(o), panel = panel_window(o);
+  EXPECT_TRUE(p.fullscreen);
+  EXPECT_EQ(p.monitor, 1);
+  EXPECT_FALSE(p.vsync);
+  EXPECT_EQ(p.msaa_samples, 0);
+  EXPECT_FALSE(p.position.has_value());
+  EXPECT_FALSE(panel.fullscreen);
+  EXPECT_EQ(panel.monitor, 0);
+  ASSERT_TRUE(panel.position.has_value());
+  EXPECT_EQ((*panel.position)[0], 40);
+  EXPECT_EQ((*panel.position)[1], -20);
+  EXPECT_EQ(panel.monitor_option, "--panel-monitor");
+  EXPECT_FALSE(o.fps_given);  // a window then runs at its monitor's refresh
+  EXPECT_FALSE(viz_node_options(o).confine_pointer_in_trial);
+  EXPECT_TRUE(parse({"--fps", "50"}).fps_given);
+  // Without display options: a window where the window system puts it, confined in trials.
+  const VizCliOptions d = parse({});
+  EXPECT_FALSE(participant_window(d).fullscreen);
+  EXPECT_EQ(participant_window(d).monitor, -1);
+  EXPECT_TRUE(participant_window(d).vsync);
+  EXPECT_FALSE(panel_window(d).vsync);  // one window waits for the refresh, not both
+  EXPECT_TRUE(viz_node_options(d).confine_pointer_in_trial);
+}
+
+TEST(VizCli, PanelPositionIsTwoIntegers) {
+  EXPECT_EQ(parse_position("1920,0"), (std::array<int, 2>{1920, 0}));
+  for (const char* bad : {"", "10", "10,", "10,20,30", "a,b", "10;20", "10,20x"})
+    EXPECT_FALSE(parse_position(bad).has_value()) << bad;
+  EXPECT_THROW(parse({"--panel-position", "10"}), CLI::ValidationError);
+  EXPECT_THROW(parse({"--monitor", "-1"}), CLI::ValidationError);
+}
