@@ -43,10 +43,13 @@ class ClickableSurface final : public RenderSurface {
   }
   bool close_requested() const override { return false; }
   void present() override { inner_->present(); }
+  void confine_pointer(bool on) override { confined_ = on; }
+  bool pointer_confined() const override { return confined_; }
 
  private:
   std::unique_ptr<RenderSurface> inner_;
   std::vector<SurfaceEvent> pending_;
+  bool confined_ = false;
 };
 
 struct CommandLog {
@@ -251,6 +254,30 @@ TEST_F(VizNodeTest, FramesDirThatCannotBeCreatedIsAnError) {
   }
 }
 
+TEST_F(VizNodeTest, ThePointerIsConfinedWhileATrialRunsAndFreeOtherwise) {
+  using T = forearm::task_state_t;
+  for (const bool confine : {true, false}) {
+    VizNodeOptions options;
+    options.confine_pointer_in_trial = confine;  // false: --free-pointer
+    VizNode node(lcm_, bus::Channels{}, surface_, options);
+    node.step();
+    EXPECT_FALSE(surface_.pointer_confined()) << "no task runner heard";
+    const std::pair<int8_t, bool> phases[] = {{T::PHASE_IDLE, false},   {T::PHASE_WAITING, true},
+                                              {T::PHASE_RUNNING, true}, {T::PHASE_IN_TARGET, true},
+                                              {T::PHASE_SUCCESS, true}, {T::PHASE_TIMEOUT, true},
+                                              {T::PHASE_BREAK, false},  {T::PHASE_DONE, false}};
+    for (const auto& [phase, in_trial] : phases) {
+      T ts{};
+      ts.task = "cursor";
+      ts.phase = phase;
+      ts.target_radius_rad = 0.1;
+      lcm_.publish("TASK_STATE", &ts);
+      node.step();
+      EXPECT_EQ(surface_.pointer_confined(), confine && in_trial) << "phase " << int(phase);
+    }
+  }
+}
+
 TEST_F(VizNodeTest, RunStopsAfterTheDurationAtAboutTheFrameRate) {
   VizNodeOptions options;
   options.fps = 20;
@@ -261,6 +288,9 @@ TEST_F(VizNodeTest, RunStopsAfterTheDurationAtAboutTheFrameRate) {
   EXPECT_LE(node.stats().frames_rendered, 12);
   EXPECT_NEAR(node.stats().elapsed_s, 0.5, 0.2);
   EXPECT_NE(node.summary().find("rendered"), std::string::npos);
+  // Every interval between two presents is counted for the frame-time figures.
+  EXPECT_EQ(int64_t(node.pacing().interval_ms().size()), node.stats().frames_rendered - 1);
+  EXPECT_NE(node.latency_json().find("\"frames\": {\"rendered\": "), std::string::npos);
 }
 
 }  // namespace
