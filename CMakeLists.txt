@@ -111,6 +111,15 @@ add_custom_command(OUTPUT ${device_profiles_cpp}
   DEPENDS ${device_profile_files} ${CMAKE_SOURCE_DIR}/cmake/embed_device_profiles.cmake
   COMMENT "embedding the device profiles")
 target_sources(forearm_streams PRIVATE ${device_profiles_cpp})
+# The questionnaire instruments (data/questionnaires/*.json) are compiled in by name.
+file(GLOB questionnaire_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/questionnaires/*.json)
+set(questionnaires_cpp ${CMAKE_BINARY_DIR}/generated/questionnaire_presets.cpp)
+add_custom_command(OUTPUT ${questionnaires_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${questionnaires_cpp} -DIN_DIR=${CMAKE_SOURCE_DIR}/data/questionnaires
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_questionnaires.cmake
+  DEPENDS ${questionnaire_files} ${CMAKE_SOURCE_DIR}/cmake/embed_questionnaires.cmake
+  COMMENT "embedding the questionnaires")
+target_sources(forearm_study PRIVATE ${questionnaires_cpp})
 
 # The Lab Streaming Layer: liblsl behind a small C++ face (no bus, no forearm types).
 forearm_library(lsl LINK forearm_liblsl)
@@ -129,7 +138,7 @@ forearm_library(tracker DEPENDS common orientation noise calibration streams bus
 # forearm-lsl-device): each run as one function, and its options (*_cli.*).
 forearm_library(tools DEPENDS common noise calibration streams bus lsl acquisition)
 
-forearm_library(viz DEPENDS common bus LINK PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+forearm_library(viz DEPENDS common bus study LINK PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 target_include_directories(forearm_viz PUBLIC /usr/include/stb)
 # The operator panel. Debian's libimgui is a static archive that also holds backends; only the
 # core is used (the panel draws through our GL table, see src/viz/imgui_renderer.hpp).
