@@ -11,7 +11,12 @@ given paths, and writes an HTML report readable offline with PNG plots and CSV t
   - the learning curve of the long-term protocol (Fig. 6.20): mean PE and CT per day;
   - latency (set-point -> frame, IMU sample -> frame) from each session's latency.json;
   - with --in-process CSV (forearm-participant --group-study): thesis_table.md, the README's
-    "Simulated figures next to the thesis'" table, the pipeline columns from these results.
+    "Simulated figures next to the thesis'" table, the pipeline columns from these results;
+  - the questionnaire (every questionnaire.jsonl under the paths, as the operator panel writes it):
+    questionnaire_counts.json and diverging stacked bars per figure and group as Fig. 6.16-6.18
+    (questionnaire_fig<N>_<group>.png); with --thesis-reference the thesis' figures from its
+    answer counts (data/questionnaires/thesis_appendix_a_counts.json) next to them
+    (thesis_questionnaire_fig<N>_<group>.png); questionnaire_figures.json holds every bar drawn.
 
 Statistics: a participant mean is the mean over that participant's successful trials of a task
 with a device (CT and PE are defined for successful trials only, tac_metrics.hpp); the device
@@ -24,6 +29,7 @@ Example:
   forearm-report sessions/ --out report/
   forearm-report sessions/P01 sessions/P02 --out pilot-report --title "Pilot, Dec 2026"
   forearm-participant --group-study ip.csv && forearm-report sessions/demo-X --in-process ip.csv
+  forearm-report sessions/ --out report/ --thesis-reference
 """
 
 import argparse
@@ -403,11 +409,263 @@ def html_table(rows, fields, headers):
     return "\n".join(out)
 
 
-def make_report(paths, out, title, in_process_path=None):
+
+# --- the questionnaire (thesis Appendix A; Fig. 6.16-6.18) --------------------------------------
+
+GROUP_NAMES = {"able-bodied": "able-bodied participants", "prosthesis-user": "prosthesis users"}
+FIGURE_TITLES = {"6.16": "cursor positioning task", "6.17": "repositioning of the virtual prosthesis",
+                 "6.18": "prosthesis users: the two control schemes compared, and daily life"}
+
+
+def questionnaire_dirs():
+    """Where the instruments and the thesis' counts are: next to the script in the source tree
+    (scripts/ -> data/questionnaires) or in the build (bin/ -> share/forearm/questionnaires)."""
+    here = os.path.dirname(os.path.realpath(__file__))
+    return [os.path.join(here, "..", "data", "questionnaires"),
+            os.path.join(here, "..", "share", "forearm", "questionnaires")]
+
+
+def find_questionnaire_data(file_name):
+    for d in questionnaire_dirs():
+        p = os.path.join(d, file_name)
+        if os.path.isfile(p):
+            return os.path.normpath(p)
+    raise ReportError(f"{file_name} not found in {' or '.join(os.path.normpath(d) for d in questionnaire_dirs())}")
+
+
+def load_instrument(name):
+    """The instrument whose "name" is `name`, from the shipped files."""
+    for d in questionnaire_dirs():
+        if not os.path.isdir(d):
+            continue
+        for f in sorted(os.listdir(d)):
+            if f.endswith(".json") and not f.endswith("_counts.json"):
+                doc = read_json_file(os.path.join(d, f))
+                if isinstance(doc, dict) and doc.get("format") == "forearm-questionnaire" and doc.get("name") == name:
+                    return doc
+    raise ReportError(f"questionnaire instrument '{name}' (named by the answers) is not among the shipped ones")
+
+
+def find_questionnaire_files(paths):
+    found = []
+    for p in paths:
+        if os.path.isfile(p) and os.path.basename(p) == "questionnaire.jsonl":
+            found.append(p)
+            continue
+        for root, _dirs, files in os.walk(p):
+            if "questionnaire.jsonl" in files:
+                found.append(os.path.join(root, "questionnaire.jsonl"))
+    return sorted(set(os.path.normpath(f) for f in found))
+
+
+def read_questionnaire_answers(path):
+    """The lines of one questionnaire.jsonl; a torn last line (a crash while writing) is skipped."""
+    with open(path) as f:
+        lines = f.read().split("\n")
+    answers, warnings = [], []
+    for i, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            a = json.loads(line)
+        except json.JSONDecodeError as e:
+            if i >= len(lines) - 1:
+                warnings.append(f"{path}:{i}: torn last line skipped")
+                continue
+            raise ReportError(f"{path}:{i}: not valid JSON ({e})")
+        if a.get("format") != "forearm-questionnaire-answer":
+            raise ReportError(f"{path}:{i}: format: expected \"forearm-questionnaire-answer\"")
+        for k in ("instrument", "participant", "group", "part", "question", "answer"):
+            if k not in a:
+                raise ReportError(f"{path}:{i}: {k}: missing")
+        answers.append(a)
+    return answers, warnings
+
+
+def questionnaire_counts(instrument, answers):
+    """Counts per group, part, question and option over participants (each participant's last
+    answer counts), in the format of data/questionnaires/thesis_appendix_a_counts.json."""
+    last = {}
+    for a in answers:
+        last[(a["participant"], a["part"], a["question"])] = a
+    groups = {}
+    participants = defaultdict(set)
+    for a in answers:
+        participants[a["group"]].add(a["participant"])
+    parts = {p["id"]: p for p in instrument["parts"]}
+    for (participant, part_id, qid), a in sorted(last.items()):
+        part = parts.get(part_id)
+        question = next((q for q in part["questions"] if q["id"] == qid), None) if part else None
+        if question is None:
+            raise ReportError(f"answer of {participant} to {part_id}.{qid}: no such question in {instrument['name']}")
+        g = groups.setdefault(a["group"], {"participants": 0, "parts": {}, "numbers": {}})
+        if question["type"] == "choice":
+            options = instrument["scales"][question["scale"]]["options"]
+            c = g["parts"].setdefault(part_id, {}).setdefault(qid, {o: 0 for o in options})
+            if a["answer"] not in c:
+                raise ReportError(f"answer of {participant} to {part_id}.{qid}: '{a['answer']}' is not an option")
+            c[a["answer"]] += 1
+        elif question["type"] == "number":
+            g["numbers"].setdefault(part_id, {}).setdefault(qid, []).append(a["answer"])
+    for group, g in groups.items():
+        g["participants"] = len(participants[group])
+    return {"format": "forearm-questionnaire-counts", "version": 1, "instrument": instrument["name"],
+            "instrument_version": instrument["version"], "groups": groups}
+
+
+def figure_bars(instrument, counts, figure, group):
+    """The bars of one figure for one group: per diverging question of the figure's parts, one bar
+    per part (device) that asked it, in the instrument's order."""
+    parts = [p for p in instrument["parts"] if p.get("figure") == figure]
+    g = counts["groups"].get(group)
+    if not parts or g is None:
+        return []
+    order = []
+    for p in parts:
+        for q in p["questions"]:
+            if q["type"] == "choice" and instrument["scales"][q["scale"]].get("diverging", True) and q["id"] not in order:
+                order.append(q["id"])
+    bars = []
+    for qid in order:
+        for p in parts:
+            q = next((q for q in p["questions"] if q["id"] == qid), None)
+            c = g["parts"].get(p["id"], {}).get(qid)
+            if q is None or c is None or sum(c.values()) == 0:
+                continue
+            bars.append({"part": p["id"], "question": qid, "device": p.get("device", ""), "text": q["text"],
+                         "scale": q["scale"], "options": instrument["scales"][q["scale"]]["options"],
+                         "counts": {o: c.get(o, 0) for o in instrument["scales"][q["scale"]]["options"]}})
+    return bars
+
+
+def diverging_plot(path, title, bars):
+    """Diverging stacked bars (as Fig. 6.16-6.18): each bar's first half of options to the right of
+    zero, the second half to the left (the scale's first option outermost right), counts written
+    on the segments; a legend per scale under the bars."""
+    import textwrap
+    n = len(bars)
+    fig, ax = plt.subplots(figsize=(11, 0.45 * n + 2.6))
+    right = ["#c6dbef", "#6baed6", "#3182bd", "#08519c"]  # light (centre) to dark (outside)
+    left = ["#fdd0a2", "#fd8d3c", "#e6550d", "#a63603"]
+    labels = []
+    scales_seen = {}
+    for i, b in enumerate(bars):
+        y = n - 1 - i
+        options = b["options"]
+        first = options[: (len(options) + 1) // 2]
+        second = options[(len(options) + 1) // 2:]
+        for side, half, palette, text_colour in ((1, list(reversed(first)), right, "black"),
+                                                 (-1, second, left, "black")):
+            x = 0.0
+            for d, o in enumerate(half):  # d: the distance from the centre
+                v = b["counts"][o]
+                colour = palette[max(0, len(palette) - len(half)) + d] if d < len(palette) else palette[-1]
+                if v:
+                    ax.barh(y, side * v, left=side * x, color=colour, edgecolor="white")
+                    ax.text(side * (x + v / 2), y, str(v), ha="center", va="center", fontsize=7,
+                            color=text_colour)
+                x += v
+        device = DEVICE_NAMES.get(b["device"], b["device"])
+        labels.append(textwrap.shorten(b["text"], 95) + (f"  [{device}]" if device else ""))
+        scales_seen.setdefault(b["scale"], options)
+    ax.set_yticks(range(n))
+    ax.set_yticklabels(list(reversed(labels)), fontsize=7)
+    ax.axvline(0, color="black", linewidth=0.8)
+    ax.set_xlabel("participants (first half of each scale to the right, second half to the left)")
+    ax.set_title(title, fontsize=10)
+    legend = "; ".join(f"{s}: " + " | ".join(o) for s, o in scales_seen.items())
+    fig.text(0.01, 0.01, textwrap.fill(legend, 180), fontsize=6, va="bottom")
+    lim = max([sum(b["counts"].values()) for b in bars] + [1])
+    ax.set_xlim(-lim, lim)
+    ax.xaxis.set_major_formatter(plt.FuncFormatter(lambda v, _pos: f"{abs(v):g}"))
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def questionnaire_figures(instrument, counts, out, prefix, source):
+    """Draws every figure with data for every group; returns the figures' records."""
+    drawn = []
+    for figure in sorted({p["figure"] for p in instrument["parts"] if p.get("figure")}):
+        for group in sorted(counts["groups"]):
+            bars = figure_bars(instrument, counts, figure, group)
+            if not bars:
+                continue
+            name = f"{prefix}fig{figure}_{group}.png"
+            title = f"{source}: Fig. {figure}, {FIGURE_TITLES.get(figure, '')} ({GROUP_NAMES.get(group, group)}, n = {counts['groups'][group]['participants']})"
+            diverging_plot(os.path.join(out, name), title, bars)
+            drawn.append({"file": name, "figure": figure, "group": group, "source": source,
+                          "bars": [{k: b[k] for k in ("part", "question", "device", "counts")} for b in bars]})
+    return drawn
+
+
+def questionnaire_report(paths, out, thesis_reference):
+    """The questionnaire section: counts, figures and the HTML parts; [] when there is nothing."""
+    files = find_questionnaire_files(paths)
+    if not files and not thesis_reference:
+        return []
+    import_pyplot()
+    os.makedirs(out, exist_ok=True)
+    html_parts = ["<h2>Questionnaire (thesis Appendix A)</h2>"]
+    figures = []
+    instrument = None
+    if files:
+        answers = []
+        for f in files:
+            a, warnings = read_questionnaire_answers(f)
+            for w in warnings:
+                progress("warning: " + w)
+            answers.extend(a)
+        names = sorted({a["instrument"] for a in answers})
+        if len(names) > 1:
+            raise ReportError(f"the answers come from different instruments ({', '.join(names)}): report them apart")
+        if names:
+            instrument = load_instrument(names[0])
+            counts = questionnaire_counts(instrument, answers)
+            with open(os.path.join(out, "questionnaire_counts.json"), "w") as f:
+                json.dump(counts, f, indent=1, ensure_ascii=False)
+            figures += questionnaire_figures(instrument, counts, out, "questionnaire_", "these sessions")
+            html_parts.append(f"<p>{len(answers)} answers from {len(files)} questionnaire.jsonl file(s), "
+                              f"{len({a['participant'] for a in answers})} participant(s); counts in "
+                              "<a href='questionnaire_counts.json'>questionnaire_counts.json</a> "
+                              "(each participant's last answer to a question counts).</p>")
+    if thesis_reference:
+        path = find_questionnaire_data("thesis_appendix_a_counts.json") if thesis_reference is True else thesis_reference
+        reference = read_json_file(path)
+        if not isinstance(reference, dict) or reference.get("format") != "forearm-questionnaire-counts":
+            raise ReportError(f"{path}: format: expected \"forearm-questionnaire-counts\"")
+        ref_instrument = load_instrument(reference["instrument"])
+        instrument = instrument or ref_instrument
+        figures += questionnaire_figures(ref_instrument, reference, out, "thesis_questionnaire_", "thesis")
+    with open(os.path.join(out, "questionnaire_figures.json"), "w") as f:
+        json.dump({"format": "forearm-questionnaire-figures", "version": 1, "figures": figures}, f, indent=1,
+                  ensure_ascii=False)
+    for figure in sorted({d["figure"] for d in figures}):
+        html_parts.append(f"<h3>Fig. {figure}: {html.escape(FIGURE_TITLES.get(figure, ''))}</h3>")
+        for group in sorted({d["group"] for d in figures if d["figure"] == figure}):
+            row = [d for d in figures if d["figure"] == figure and d["group"] == group]
+            html_parts.append("<div>" + "".join(
+                f"<img src='{html.escape(d['file'])}' alt='{html.escape(d['file'])}' width='540'>" for d in row) + "</div>")
+    progress(f"questionnaire: {len(figures)} figure(s)")
+    return html_parts
+
+
+def write_questionnaire_only(paths, out, title, thesis_reference):
+    parts = questionnaire_report(paths, out, thesis_reference)
+    with open(os.path.join(out, "index.html"), "w") as f:
+        f.write(f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title></head><body>"
+                f"<h1>{html.escape(title)}</h1><p>No TAC results under these paths; the questionnaire only.</p>\n"
+                + "\n".join(parts) + "\n</body></html>\n")
+    print(f"report: {os.path.join(out, 'index.html')}")
+
+
+def make_report(paths, out, title, in_process_path=None, thesis_reference=None):
     in_process = read_in_process(in_process_path) if in_process_path else None
     folders = find_results_folders(paths)
+    if not folders and in_process is None and (thesis_reference or find_questionnaire_files(paths)):
+        return write_questionnaire_only(paths, out, title, thesis_reference)
     if not folders:
-        raise ReportError(f"no TAC results (trials.jsonl) under {', '.join(paths)}: "
+        raise ReportError(f"no TAC results (trials.jsonl) or questionnaire answers under {', '.join(paths)}: "
                           "run a task with forearm-task or forearm-lab --task first")
     import_pyplot()
     progress(f"reading {len(folders)} results folder(s)")
@@ -514,6 +772,7 @@ def make_report(paths, out, title, in_process_path=None):
                                  "frame period (ms)"]))
     else:
         parts.append("<p>No latency figures (latency.json) next to these results.</p>")
+    parts.extend(questionnaire_report(paths, out, thesis_reference))
     parts.append("</body></html>\n")
     with open(os.path.join(out, "index.html"), "w") as f:
         f.write("\n".join(parts))
@@ -544,9 +803,12 @@ def main(argv=None):
     parser.add_argument("--in-process", metavar="CSV",
                         help="forearm-participant --group-study's CSV: also write thesis_table.md, the "
                              "simulated figures next to the thesis' (README), these results as the pipeline")
+    parser.add_argument("--thesis-reference", nargs="?", const=True, default=None, metavar="COUNTS",
+                        help="also draw the thesis' questionnaire figures (Fig. 6.16-6.18) from its answer "
+                             "counts (default: the shipped thesis_appendix_a_counts.json) next to the sessions'")
     args = parser.parse_args(argv)
     try:
-        make_report(args.paths, args.out, args.title, args.in_process)
+        make_report(args.paths, args.out, args.title, args.in_process, args.thesis_reference)
     except ReportError as e:
         print(f"forearm-report: error: {e}", file=sys.stderr)
         return 2

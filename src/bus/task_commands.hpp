@@ -12,5 +12,7 @@ inline constexpr const char* kTaskStart = "task:start";
 inline constexpr const char* kTaskPause = "task:pause";
 inline constexpr const char* kTaskResume = "task:resume";
 inline constexpr const char* kTaskAbort = "task:abort";
+// The operator panel's questionnaire parts after a block are through (forearm-lab ends the block).
+inline constexpr const char* kQuestionnaireDone = "questionnaire:done";
 
 }  // namespace forearm::bus

@@ -70,6 +70,7 @@ class GlfwSurface final : public RenderSurface {
     glfwSetWindowUserPointer(window_, this);
     glfwSetMouseButtonCallback(window_, &GlfwSurface::on_mouse_button);
     glfwSetKeyCallback(window_, &GlfwSurface::on_key);
+    glfwSetCharCallback(window_, &GlfwSurface::on_char);
     glfwSetCursorPosCallback(window_, &GlfwSurface::on_cursor_pos);
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(vsync ? 1 : 0);  // vsync: tear-free; the node paces frames itself
@@ -147,6 +148,15 @@ class GlfwSurface final : public RenderSurface {
     event.kind =
         action == GLFW_PRESS ? SurfaceEvent::Kind::kKeyPress : SurfaceEvent::Kind::kKeyRelease;
     event.key = key;
+    self->cursor_px(event.x_px, event.y_px);
+    self->pending_.push_back(event);
+  }
+
+  static void on_char(GLFWwindow* window, unsigned codepoint) {
+    auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
+    SurfaceEvent event;
+    event.kind = SurfaceEvent::Kind::kText;
+    event.codepoint = codepoint;
     self->cursor_px(event.x_px, event.y_px);
     self->pending_.push_back(event);
   }

@@ -2,6 +2,7 @@
 
 #include "bus/message_names.hpp"
 #include "bus/task_commands.hpp"
+#include "viz/questionnaire_form.hpp"
 #include "viz/status_overlay.hpp"
 
 #include <fmt/format.h>
@@ -79,6 +80,12 @@ OperatorPanel::OperatorPanel(RenderSurface& surface) : surface_(surface) {
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // no imgui.ini in the lab's working directory
   io.LogFilename = nullptr;
+  // The keys a text field needs, as GLFW numbers them (SurfaceEvent::key).
+  const std::pair<ImGuiKey_, int> keys[] = {
+      {ImGuiKey_Tab, 258},       {ImGuiKey_LeftArrow, 263}, {ImGuiKey_RightArrow, 262},
+      {ImGuiKey_Home, 268},      {ImGuiKey_End, 269},       {ImGuiKey_Delete, 261},
+      {ImGuiKey_Backspace, 259}, {ImGuiKey_Enter, 257},     {ImGuiKey_KeyPadEnter, 335}};
+  for (const auto& [imgui_key, glfw_key] : keys) io.KeyMap[imgui_key] = glfw_key;
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 0;
   try {
@@ -103,9 +110,30 @@ void OperatorPanel::feed_input() {
     if (release_next_frame_[b]) io.MouseDown[b] = false;
     release_next_frame_[b] = false;
   }
+  for (int key : keys_release_next_frame_) io.KeysDown[key] = false;
+  keys_release_next_frame_.clear();
   surface_.poll_events(events_);
   std::array<bool, 3> pressed_now{};
+  std::vector<int> keys_pressed_now;
   for (const SurfaceEvent& e : events_) {
+    const int n_keys = int(sizeof(io.KeysDown) / sizeof(io.KeysDown[0]));
+    if (e.kind == SurfaceEvent::Kind::kText) {
+      io.AddInputCharacter(e.codepoint);
+      continue;
+    }
+    if (e.kind == SurfaceEvent::Kind::kKeyPress || e.kind == SurfaceEvent::Kind::kKeyRelease) {
+      if (e.key < 0 || e.key >= n_keys) continue;
+      if (e.kind == SurfaceEvent::Kind::kKeyPress) {
+        io.KeysDown[e.key] = true;
+        keys_pressed_now.push_back(e.key);
+      } else if (std::find(keys_pressed_now.begin(), keys_pressed_now.end(), e.key) !=
+                 keys_pressed_now.end()) {
+        keys_release_next_frame_.push_back(e.key);
+      } else {
+        io.KeysDown[e.key] = false;
+      }
+      continue;
+    }
     io.MousePos = ImVec2(float(e.x_px), float(e.y_px));
     if (e.button < 0 || e.button > 2) continue;
     if (e.kind == SurfaceEvent::Kind::kMousePress) {
@@ -140,6 +168,10 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
         simulated_sensor_text(info.tracker->imu_simulated, info.tracker->emg_simulated));
   ImGui::Separator();
   ImGui::Text("participant %s   group %s", or_dash(info.participant_id), or_dash(info.group));
+  if (info.questionnaire != nullptr && info.questionnaire->showing()) {
+    ImGui::Separator();
+    info.questionnaire->draw();
+  }
   if (info.task) {
     const forearm::task_state_t& t = *info.task;
     ImGui::Text("device %s   task %s   schedule %s", or_dash(t.device), or_dash(t.task),

@@ -26,6 +26,8 @@ struct ImGuiContext;
 
 namespace forearm::viz {
 
+class QuestionnaireForm;
+
 enum class PanelAction {
   kTaskStart,
   kTaskPause,
@@ -60,6 +62,7 @@ struct PanelInfo {
   std::optional<forearm::task_state_t> task;         // the last TASK_STATE
   std::optional<forearm::tracker_status_t> tracker;  // the last TRACKER_STATUS
   TrialTally tally;
+  QuestionnaireForm* questionnaire = nullptr;  // drawn while a part is due (questionnaire_form)
 };
 
 class OperatorPanel {
@@ -91,6 +94,7 @@ class OperatorPanel {
   std::optional<ImGuiRenderer> renderer_;
   std::vector<SurfaceEvent> events_;
   std::array<bool, 3> release_next_frame_{};  // a press and release in one poll: see feed_input
+  std::vector<int> keys_release_next_frame_;  // likewise for keys (the form's Enter, Backspace)
   std::array<std::optional<std::array<float, 4>>, kPanelActionCount> button_rects_;
 };
 

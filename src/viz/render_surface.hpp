@@ -23,10 +23,12 @@ struct SurfaceEvent {
     kMouseMove,  // the pointer moved within the window (mouse input, the panel's hover)
     kKeyPress,   // first press only; key repeats are not reported
     kKeyRelease,
+    kText,  // a character typed (the window system's text input), for the panel's text fields
   };
   Kind kind = Kind::kMousePress;
   int button = 0;  // for MousePress/MouseRelease: 0 left, 1 right, 2 middle (GLFW numbering)
   int key = 0;     // for KeyPress/KeyRelease: the GLFW key code
+  unsigned codepoint = 0;  // for Text: the Unicode code point
   double x_px = 0;
   double y_px = 0;
 };

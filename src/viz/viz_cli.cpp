@@ -78,6 +78,12 @@ void add_viz_options(CLI::App& app, VizCliOptions& o) {
                  "at exit, write the set-point-to-frame latency figures here (JSON, ms)");
   app.add_option("--participant", o.node.participant_id, "participant id, for the panel");
   app.add_option("--group", o.node.group, "participant group, for the panel");
+  app.add_option("--questionnaire", o.node.questionnaire,
+                 "questionnaire instrument (a shipped name, e.g. thesis_appendix_a, or a file) "
+                 "asked on the operator panel before/after --block");
+  app.add_option("--questionnaire-out", o.node.questionnaire_out,
+                 "the session's questionnaire.jsonl: answers appended as they are entered");
+  app.add_option("--block", o.node.block, "the protocol block shown (the questionnaire's parts)");
   bus::add_node_options(app, o.bus);
 }
 
@@ -99,6 +105,10 @@ VizNodeOptions viz_node_options(const VizCliOptions& o) {
 
 int run_viz(const VizCliOptions& o) {
   const VizNodeOptions options = viz_node_options(o);
+  if (!options.questionnaire.empty() && (!o.operator_panel || options.questionnaire_out.empty()))
+    throw std::runtime_error(
+        "--questionnaire is asked on the operator panel and saved to a file: give "
+        "--operator-panel and --questionnaire-out too");
   // The surface first: without a display that is the error worth reporting, not the bus.
   std::unique_ptr<RenderSurface> surface =
       o.headless ? make_osmesa_surface(o.width, o.height)

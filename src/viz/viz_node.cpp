@@ -68,6 +68,13 @@ VizNode::VizNode(lcm::LCM& lcm, bus::Channels channels, RenderSurface& surface,
   if (panel_surface != nullptr) {
     panel_ = std::make_unique<OperatorPanel>(*panel_surface);
     surface_.make_current();  // the panel made its own context current
+    if (!options_.questionnaire.empty()) {
+      questionnaire_ = std::make_unique<QuestionnaireForm>(
+          load_questionnaire(options_.questionnaire),
+          QuestionnaireFormSettings{options_.participant_id, options_.group, options_.block,
+                                    options_.questionnaire_out});
+      panel_info_.questionnaire = questionnaire_.get();
+    }
   }
   events_.reserve(16);
   subscriptions_.push_back(bus::subscribe(lcm_, channels_.setpoint(), &VizNode::on_setpoint, this));
@@ -118,6 +125,8 @@ void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
                   msg->message.empty() ? "" : " - ", msg->message);
   task_ = msg->task;
   panel_info_.task = *msg;
+  if (questionnaire_ && msg->phase == forearm::task_state_t::PHASE_DONE)
+    questionnaire_->block_done();
   ++stats_.task_states_received;
 }
 
@@ -211,7 +220,7 @@ void VizNode::handle_input() {
   const bool mouse = options_.input == InputDevice::kMouse;
   for (const SurfaceEvent& e : events_) {
     if (mouse && e.kind != SurfaceEvent::Kind::kKeyPress &&
-        e.kind != SurfaceEvent::Kind::kKeyRelease) {
+        e.kind != SurfaceEvent::Kind::kKeyRelease && e.kind != SurfaceEvent::Kind::kText) {
       // Every pointer event carries the position, so a click without a move counts too.
       mouse_phi_rad_ = mouse_to_phi(e.x_px, e.y_px, surface_.width_px(), surface_.height_px());
       mouse_utime_ = bus::host_utime();
@@ -330,6 +339,8 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
   }
   panel_->surface().present();
   surface_.make_current();
+  if (questionnaire_ && questionnaire_->take_finished())
+    publish_command(kTaskCommand, kPanelSource, bus::kQuestionnaireDone);
   for (PanelAction action : clicked) {
     switch (action) {
       case PanelAction::kAlignStart:

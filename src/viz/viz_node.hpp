@@ -20,7 +20,10 @@
 // on CONTROL_CMD (source kPanelSource): task buttons as command kTaskCommand with argument
 // "task:start" / "task:pause" / "task:resume" / "task:abort" for the task runner; "Align
 // sensor" / "Calibrate" as ALIGN_START / CALIBRATE_START for the tracker. Periodic frames then
-// include panel_NNNNNN.png next to frame_NNNNNN.png.
+// include panel_NNNNNN.png next to frame_NNNNNN.png. With a questionnaire (--questionnaire) the
+// panel shows questionnaire_form's parts due for the block (those after it once TASK_STATE says
+// PHASE_DONE), writes the answers to --questionnaire-out as they are entered, and when the parts
+// after the block are through publishes kTaskCommand with argument "questionnaire:done".
 // Scenes and rendering stay bus-free; this class only moves data between them.
 
 #include "bus/channels.hpp"
@@ -29,6 +32,7 @@
 #include "viz/cursor_scene.hpp"
 #include "viz/keyboard_emg.hpp"
 #include "viz/operator_panel.hpp"
+#include "viz/questionnaire_form.hpp"
 #include "viz/prosthesis_scene.hpp"
 #include "viz/render_surface.hpp"
 #include "viz/renderer2d.hpp"
@@ -66,6 +70,9 @@ struct VizNodeOptions {
   SetpointSource show_setpoints = SetpointSource::kAny;
   std::string participant_id;  // shown on the operator panel
   std::string group;
+  std::string questionnaire;      // instrument name or file; "" for none (needs the panel)
+  std::string questionnaire_out;  // the session's questionnaire.jsonl
+  std::string block;              // the protocol block shown, for the questionnaire's parts
   double fps = 30.0;
   std::string frames_dir;      // where periodic frames go; "" writes none
   double frame_every_s = 1.0;  // period of the periodic frames; 0 writes every frame
@@ -129,6 +136,8 @@ class VizNode {
   bool showing_prosthesis() const;
   // The panel, if there is one (tests find its buttons through it).
   OperatorPanel* panel() { return panel_.get(); }
+  // The questionnaire on the panel, if there is one.
+  QuestionnaireForm* questionnaire() { return questionnaire_.get(); }
   // "rendered 30 frames in 1.0 s (…), wrote 2 PNG frames to …, received …": for the exit line.
   std::string summary() const;
   // The latency figures above as JSON (ms; p50, p99, max, count) with the frame period.
@@ -165,6 +174,7 @@ class VizNode {
   Renderer2D renderer_;
   ProsthesisScene prosthesis_scene_;
   std::unique_ptr<OperatorPanel> panel_;
+  std::unique_ptr<QuestionnaireForm> questionnaire_;
   std::vector<lcm::Subscription*> subscriptions_;
 
   CursorSceneState scene_;

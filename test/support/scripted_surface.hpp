@@ -25,6 +25,16 @@ class ScriptedSurface final : public viz::RenderSurface {
     pending_.push_back(e);
   }
 
+  // One Text event per character, as a window's text input delivers typed text.
+  void type_text(const std::string& ascii) {
+    for (char c : ascii) {
+      viz::SurfaceEvent e;
+      e.kind = viz::SurfaceEvent::Kind::kText;
+      e.codepoint = static_cast<unsigned char>(c);
+      pending_.push_back(e);
+    }
+  }
+
   std::string backend_name() const override { return "scripted"; }
   const viz::GlFunctions& gl() const override { return inner_->gl(); }
   void make_current() override { inner_->make_current(); }
