@@ -155,7 +155,7 @@ forearm_library(task DEPENDS study bus)
 # The simulated participant's bus glue (the model itself is in study/).
 forearm_library(participant DEPENDS orientation study bus acquisition tracker)
 
-forearm_library(lab DEPENDS common calibration bus lsl_out LINK nlohmann_json::nlohmann_json)
+forearm_library(lab DEPENDS common calibration bus lsl_out study LINK nlohmann_json::nlohmann_json)
 # The study protocols (data/protocols/*.json) are compiled in as forearm-lab's presets.
 file(GLOB protocol_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/protocols/*.json)
 set(protocol_presets_cpp ${CMAKE_BINARY_DIR}/generated/protocol_presets.cpp)

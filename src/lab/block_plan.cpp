@@ -147,6 +147,19 @@ std::vector<std::string> task_arguments(const LabSettings& s, const fs::path& di
   return task;
 }
 
+std::vector<std::string> questionnaire_viz_arguments(const LabSettings& s, const fs::path& dir,
+                                                     const BlockPlan& plan, bool headless) {
+  if (!s.protocol || s.questionnaire.empty() || s.questionnaire == "none" || headless ||
+      s.simulated_participant || s.participant_id.empty())
+    return {};
+  return {"--questionnaire",
+          s.questionnaire,
+          "--questionnaire-out",
+          (dir / "questionnaire.jsonl").string(),
+          "--block",
+          plan.block.name};
+}
+
 std::vector<std::string> viz_arguments(const LabSettings& s, const BlockPlan* plan,
                                        const fs::path& frames, const fs::path& latency,
                                        bool headless) {

@@ -72,6 +72,13 @@ std::vector<std::string> task_arguments(const LabSettings& settings,
 
 // forearm-viz: frames and latency where given; for a block (`plan` not null) the set-points the
 // participant's device gives and, with a window, the operator panel.
+// The viz's questionnaire options for block `plan` (--questionnaire, --questionnaire-out
+// <dir>/questionnaire.jsonl, --block), or none: only in a protocol, with a participant who is
+// not simulated, and with the operator panel shown (not headless).
+std::vector<std::string> questionnaire_viz_arguments(const LabSettings& settings,
+                                                     const std::filesystem::path& dir,
+                                                     const BlockPlan& plan, bool headless);
+
 std::vector<std::string> viz_arguments(const LabSettings& settings, const BlockPlan* plan,
                                        const std::filesystem::path& frames,
                                        const std::filesystem::path& latency, bool headless);

@@ -68,6 +68,10 @@ void add_lab_options(CLI::App& app, LabCliOptions& o) {
   app.add_option("--participant", s.participant_id,
                  "participant id: the session goes to <root>/<id>/<date>/");
   app.add_option("--group", s.group, "participant group, e.g. able-bodied, prosthesis-user");
+  app.add_option("--questionnaire", s.questionnaire,
+                 "the questionnaire asked on the operator panel around a protocol's blocks (a "
+                 "shipped name, a file, or none); answers in <session>/questionnaire.jsonl")
+      ->capture_default_str();
   app.add_option("--schedule", o.schedule, "task: a saved schedule instead of the preset");
   app.add_option("--seed", o.seed, "task: seed of the preset schedule");
   app.add_option("--runs", o.runs, "task: runs of the preset schedule");

@@ -9,6 +9,7 @@
 #include "lab/session_bus.hpp"
 #include "lab/session_summary.hpp"
 #include "lab/supervisor.hpp"
+#include "study/questionnaire.hpp"
 
 #include "forearm/control_cmd_t.hpp"
 
@@ -57,6 +58,8 @@ class Session {
     }
     plans_ = plan_blocks(s_);  // fails before anything starts
     headless_ = s_.headless || std::getenv("DISPLAY") == nullptr;
+    if (!plans_.empty() && !questionnaire_viz_arguments(s_, "", plans_[0], headless_).empty())
+      questionnaire_ = load_questionnaire(s_.questionnaire);  // a bad file fails here too
     bus_ = std::make_unique<SessionBus>(s_.bus);
     dir_ = make_session_folder(s_);
     settled_ = std::make_unique<SettledWatch>(bus_->lcm(), bus_->channels(), dir_);
@@ -191,6 +194,11 @@ class Session {
             judge_block_exit(name, e.status, supervisor_.restarts_in_block(name), s_.max_restarts);
         if (verdict == ExitVerdict::kIgnore) continue;  // it leaves when the task is done
         if (verdict == ExitVerdict::kDone) {
+          if (!wait_for_questionnaire(plan)) {
+            say("stop requested: stopping the nodes");
+            end_block(i, "stopped on request");
+            return kStopped;
+          }
           say(s_.protocol ? "block '" + b.name + "' is done"
                           : "the task is done: stopping the nodes");
           end_block(i, "completed");
@@ -245,8 +253,34 @@ class Session {
   }
 
   void start_viz(const BlockPlan* plan, const fs::path& frames, const fs::path& latency) {
-    supervisor_.start("viz", node_command(s_, "forearm-viz",
-                                          viz_arguments(s_, plan, frames, latency, headless_)));
+    std::vector<std::string> args = viz_arguments(s_, plan, frames, latency, headless_);
+    if (plan && questionnaire_) {
+      const auto q = questionnaire_viz_arguments(s_, dir_, *plan, headless_);
+      args.insert(args.end(), q.begin(), q.end());
+    }
+    supervisor_.start("viz", node_command(s_, "forearm-viz", args));
+  }
+
+  // After a block's task: while the operator panel asks the questionnaire's parts after the
+  // block (thesis §6.3.1), the block's nodes stay up until the conductor's Done. False on a stop
+  // request; a viz that exits ends the wait (its answers so far are in questionnaire.jsonl).
+  bool wait_for_questionnaire(const BlockPlan& plan) {
+    if (!questionnaire_ || questionnaire_->parts_after(plan.block.name, s_.group).empty())
+      return true;
+    say("questionnaire: the operator panel asks the part(s) after '" + plan.block.name +
+        "'; the block ends on Done");
+    while (!bus_->questionnaire_done()) {
+      bus_->handle(50);
+      if (bus::shutdown_requested()) return false;
+      for (const Supervisor::Exited& e : supervisor_.exited())
+        if (e.child->name() == "viz") {
+          say("questionnaire: the viz " + e.status.describe() + " before Done");
+          return true;
+        }
+    }
+    bus_->reset_questionnaire_done();
+    say("questionnaire: done (" + (dir_ / "questionnaire.jsonl").string() + ")");
+    return true;
   }
 
   // The source starts only once the tracker is listening and the recorder is recording, so
@@ -376,6 +410,7 @@ class Session {
   Supervisor supervisor_;
   fs::path dir_, partial_log_;
   std::vector<BlockPlan> plans_;
+  std::optional<Questionnaire> questionnaire_;  // asked on the panel (questionnaire_viz_arguments)
   std::string outcome_ = "failed";
 };
 

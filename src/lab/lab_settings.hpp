@@ -63,6 +63,12 @@ struct LabSettings {
   // outlets for LabRecorder (README "Recording forearm with LabRecorder").
   bool lsl_out = false;
 
+  // The questionnaire asked on the operator panel before/after a protocol's blocks (a shipped
+  // instrument's name, or a file; "none" for none): answers in <session>/questionnaire.jsonl.
+  // Asked of a participant (not a simulated one) when the panel is shown; the block then ends
+  // when the conductor has pressed Done on the parts after it.
+  std::string questionnaire = "thesis_appendix_a";
+
   bool viz = true;
   bool headless = false;  // forced on when there is no display
   double frame_every_s = 0.5;

@@ -2,6 +2,7 @@
 
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
+#include "bus/task_commands.hpp"
 
 #include "forearm/control_cmd_t.hpp"
 
@@ -11,6 +12,12 @@ SessionBus::SessionBus(const bus::NodeOptions& options)
     : channels_(options.channels()), lcm_(bus::open_lcm(options.lcm_url)) {
   bus::subscribe(*lcm_, channels_.tracker_status(), &SessionBus::on_tracker, this);
   bus::subscribe(*lcm_, channels_.acquire_status(), &SessionBus::on_acquire, this);
+  bus::subscribe(*lcm_, channels_.control_cmd(), &SessionBus::on_command, this);
+}
+
+void SessionBus::on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
+  if (m->command == bus::kTaskCommand && m->argument == bus::kQuestionnaireDone)
+    questionnaire_done_ = true;
 }
 
 void SessionBus::pause(double seconds) {

@@ -9,6 +9,7 @@
 #include "lab/session_source.hpp"
 
 #include "forearm/acquire_status_t.hpp"
+#include "forearm/control_cmd_t.hpp"
 #include "forearm/tracker_status_t.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -39,16 +40,21 @@ class SessionBus {
   bool tracker_tracking() const { return tracker_tracking_; }
   void new_tracker() { tracker_heard_ = tracker_tracking_ = false; }
 
+  // The operator panel's "questionnaire:done" (bus/task_commands.hpp) since the last reset.
+  bool questionnaire_done() const { return questionnaire_done_; }
+  void reset_questionnaire_done() { questionnaire_done_ = false; }
+
   // What the sources and the tracker said, for the whole session and for the current block.
   SessionSource session_source, block_source;
 
  private:
   void on_acquire(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m);
   void on_tracker(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m);
+  void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m);
 
   bus::Channels channels_;
   std::unique_ptr<lcm::LCM> lcm_;
-  bool tracker_heard_ = false, tracker_tracking_ = false;
+  bool tracker_heard_ = false, tracker_tracking_ = false, questionnaire_done_ = false;
   int64_t command_seq_ = 0;
 };
 
