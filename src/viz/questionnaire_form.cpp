@@ -15,6 +15,16 @@ namespace {
 
 std::string key_of(const QuestionnairePart& p, const Question& q) { return p.id + "." + q.id; }
 
+// The thesis' typographic quotes as ASCII: ImGui's built-in font has no glyphs for them.
+std::string plain(std::string s) {
+  const std::pair<const char*, const char*> swaps[] = {
+      {"\u201c", "\""}, {"\u201d", "\""}, {"\u2019", "'"}, {"\u2018", "'"}, {"\u2013", "-"}};
+  for (const auto& [from, to] : swaps)
+    for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at))
+      s.replace(at, std::strlen(from), to);
+  return s;
+}
+
 }  // namespace
 
 QuestionnaireForm::QuestionnaireForm(Questionnaire instrument, QuestionnaireFormSettings settings)
@@ -152,9 +162,9 @@ void QuestionnaireForm::draw() {
       ++shown;
       if (i <= question_) position = shown;
     }
-  ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "Questionnaire: %s", p->title.c_str());
+  ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "Questionnaire: %s", plain(p->title).c_str());
   ImGui::Text("question %d of %d (ask it aloud; enter the participant's answer)", position, shown);
-  ImGui::TextWrapped("%s", q->text.c_str());
+  ImGui::TextWrapped("%s", plain(q->text).c_str());
   ImGui::PushID(key_of(*p, *q).c_str());
   if (q->type == QuestionType::kChoice) {
     const auto it = answers_.find(key_of(*p, *q));
