@@ -412,7 +412,6 @@ def html_table(rows, fields, headers):
 
 # --- the questionnaire (thesis Appendix A; Fig. 6.16-6.18) --------------------------------------
 
-GROUP_NAMES = {"able-bodied": "able-bodied participants", "prosthesis-user": "prosthesis users"}
 FIGURE_TITLES = {"6.16": "cursor positioning task", "6.17": "repositioning of the virtual prosthesis",
                  "6.18": "prosthesis users: the two control schemes compared, and daily life"}
 
@@ -592,7 +591,7 @@ def questionnaire_figures(instrument, counts, out, prefix, source):
             if not bars:
                 continue
             name = f"{prefix}fig{figure}_{group}.png"
-            title = f"{source}: Fig. {figure}, {FIGURE_TITLES.get(figure, '')} ({GROUP_NAMES.get(group, group)}, n = {counts['groups'][group]['participants']})"
+            title = f"{source}: Fig. {figure}, {FIGURE_TITLES.get(figure, '')} ({GROUP_NAMES[group][1] if group in GROUP_NAMES else group}, n = {counts['groups'][group]['participants']})"
             diverging_plot(os.path.join(out, name), title, bars)
             drawn.append({"file": name, "figure": figure, "group": group, "source": source,
                           "bars": [{k: b[k] for k in ("part", "question", "device", "counts")} for b in bars]})
