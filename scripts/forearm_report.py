@@ -364,7 +364,7 @@ def boxplot(path, title, ylabel, series):
     fig, ax = plt.subplots(figsize=(max(4.0, 1.3 * len(series) + 1.5), 3.6), dpi=100)
     data = [finite(v) or [float("nan")] for _, v in series]
     ax.boxplot(data, labels=[label for label, _ in series], showmeans=True)
-    ax.set_title(title, fontsize=10)
+    fig.suptitle(textwrap.fill(title, 130), fontsize=10)
     ax.set_ylabel(ylabel)
     ax.grid(axis="y", alpha=0.3)
     plt.setp(ax.get_xticklabels(), fontsize=8)
@@ -565,7 +565,10 @@ def diverging_plot(path, title, bars):
                             color=text_colour)
                 x += v
         device = DEVICE_NAMES.get(b["device"], b["device"])
-        labels.append(textwrap.shorten(b["text"], 95) + (f"  [{device}]" if device else ""))
+        text = " ".join(b["text"].split())
+        if len(text) > 95:  # the start and the end, which tells sub-questions apart
+            text = text[:52] + " … " + text[-40:]
+        labels.append(text + (f"  [{device}]" if device else ""))
         scales_seen.setdefault(b["scale"], options)
     ax.set_yticks(range(n))
     ax.set_yticklabels(list(reversed(labels)), fontsize=7)
@@ -577,7 +580,7 @@ def diverging_plot(path, title, bars):
     lim = max([sum(b["counts"].values()) for b in bars] + [1])
     ax.set_xlim(-lim, lim)
     ax.xaxis.set_major_formatter(plt.FuncFormatter(lambda v, _pos: f"{abs(v):g}"))
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.tight_layout(rect=(0, 0.08, 1, 0.96))
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
