@@ -364,7 +364,7 @@ def boxplot(path, title, ylabel, series):
     fig, ax = plt.subplots(figsize=(max(4.0, 1.3 * len(series) + 1.5), 3.6), dpi=100)
     data = [finite(v) or [float("nan")] for _, v in series]
     ax.boxplot(data, labels=[label for label, _ in series], showmeans=True)
-    fig.suptitle(textwrap.fill(title, 130), fontsize=10)
+    ax.set_title(title, fontsize=10)
     ax.set_ylabel(ylabel)
     ax.grid(axis="y", alpha=0.3)
     plt.setp(ax.get_xticklabels(), fontsize=8)
@@ -574,7 +574,7 @@ def diverging_plot(path, title, bars):
     ax.set_yticklabels(list(reversed(labels)), fontsize=7)
     ax.axvline(0, color="black", linewidth=0.8)
     ax.set_xlabel("participants (first half of each scale to the right, second half to the left)")
-    ax.set_title(title, fontsize=10)
+    fig.suptitle(textwrap.fill(title, 130), fontsize=10)
     legend = "; ".join(f"{s}: " + " | ".join(o) for s, o in scales_seen.items())
     fig.text(0.01, 0.01, textwrap.fill(legend, 180), fontsize=6, va="bottom")
     lim = max([sum(b["counts"].values()) for b in bars] + [1])
