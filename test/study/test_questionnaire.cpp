@@ -90,11 +90,12 @@ class BadInstrument : public ::testing::Test {
 
 TEST_F(BadInstrument, EachErrorNamesTheFileTheFieldAndWhatWasExpected) {
   const std::string file = dir_.path() + "/bad.json: ";
-  EXPECT_EQ(error_after([](json& d) { d["parts"][1]["questions"][0]["scale"] = "yes5"; }),
-            file +
-                "parts[1].questions[0].scale: unknown scale 'yes5' (scales: comprehensible, "
-                "compare, difficulty, experience, hand, importance, range, sex, simultaneity, "
-                "sufficient, yes-no, yes4)");
+  EXPECT_EQ(
+      error_after([](json& d) { d["parts"][1]["questions"][0]["scale"] = "yes5"; }),
+      file +
+          "parts[1].questions[0].scale: unknown scale 'yes5' (scales: compare, comprehensible, "
+          "difficulty, experience, hand, importance, range, sex, simultaneity, "
+          "sufficient, yes-no, yes4)");
   EXPECT_EQ(error_after([](json& d) { d["parts"][2]["questions"][1]["tpye"] = "text"; }),
             file +
                 "parts[2].questions[1].tpye: unknown field (known: id, text, type, scale, "
