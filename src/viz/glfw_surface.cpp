@@ -159,6 +159,15 @@ class GlfwSurface final : public RenderSurface {
     self->pending_.push_back(event);
   }
 
+  static void on_char(GLFWwindow* window, unsigned codepoint) {
+    auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
+    SurfaceEvent event;
+    event.kind = SurfaceEvent::Kind::kText;
+    event.codepoint = codepoint;
+    self->cursor_px(event.x_px, event.y_px);
+    self->pending_.push_back(event);
+  }
+
   // Window coordinates to framebuffer pixels, like cursor_px().
   static void on_cursor_pos(GLFWwindow* window, double /*x*/, double /*y*/) {
     auto* self = static_cast<GlfwSurface*>(glfwGetWindowUserPointer(window));
@@ -223,6 +232,7 @@ class GlfwSurface final : public RenderSurface {
     glfwSetWindowUserPointer(window_, this);
     glfwSetMouseButtonCallback(window_, &GlfwSurface::on_mouse_button);
     glfwSetKeyCallback(window_, &GlfwSurface::on_key);
+    glfwSetCharCallback(window_, &GlfwSurface::on_char);
     glfwSetCursorPosCallback(window_, &GlfwSurface::on_cursor_pos);
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(s.vsync ? 1 : 0);  // vsync: tear-free, paced at the monitor's refresh
