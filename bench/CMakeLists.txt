@@ -50,3 +50,8 @@ add_executable(bench_serial bench_serial.cpp)
 target_link_libraries(bench_serial PRIVATE forearm_acquisition forearm_lab CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bench_serial PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 set_target_properties(bench_serial PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# The gyro-only path's bias estimation (issue 16): drift against the floor, bias error over time.
+add_executable(bench_bias bench_bias.cpp)
+target_link_libraries(bench_bias PRIVATE forearm_acquisition forearm_orientation CLI11::CLI11)
+target_include_directories(bench_bias PRIVATE ${CMAKE_SOURCE_DIR}/test)
+set_target_properties(bench_bias PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

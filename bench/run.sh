@@ -15,6 +15,9 @@ echo
 echo "== 5-s relative-orientation drift, 10-min forearm-like motion, bmx055 and thesis noise (<= 1.15 x floor) =="
 "$build/bench/bench_drift" --seeds 3 | tee "$out/drift.txt"
 echo
+echo "== gyro-only bias estimation: 5-s drift / floor and |b_est - b| over time, with a wrong start-up (target <= 1.05 x floor) =="
+"$build/bench/bench_bias" --seeds 3 | tee "$out/bias.txt" || true
+echo
 echo "== latency IMU -> SETPOINT over LCM, 1 kHz for ${FOREARM_BENCH_LATENCY_S:-60} s =="
 "$build/bench/bench_latency" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --out "$out/latency.json"
 echo "-- the same with the full control stack (EKF + bias estimation, second-order prosthesis, control active) --"
