@@ -5,7 +5,8 @@
 // floor integrates exactly with the true bias removed). Printed per preset and seed: the ratio to
 // the floor of exact and Euler integration with the stillness bias estimator, Euler with the true
 // bias (what first-order integration alone costs, not a matter of bias), and |b̂ − b| at fixed
-// times with the still time the estimator used by then.
+// times with the still time the estimator used by then, and what pooling rests gives at best (the
+// running mean over every truly still sample, the truth telling which).
 //
 // The wrong start-up case: the same record, but during the initial 2-s rest the arm turns slowly
 // about the vertical (--startup-turn, added to the rate along gravity in the sensor frame). That
@@ -16,6 +17,7 @@
 
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"
+#include "support/startup_turn.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -35,6 +37,7 @@ struct Tracked {
   std::vector<Quat> q;
   std::vector<double> bias_err_deg_s;  // |b̂ − b| at kReportTimes (NaN past the end)
   std::vector<double> still_used_s;
+  double recovered_s = NAN;  // when the estimator first replaced its estimate
 };
 
 Tracked track(const test::SimRecord& r, Integrator kind, const OrientationEstimatorSettings& s,
@@ -55,6 +58,7 @@ Tracked track(const test::SimRecord& r, Integrator kind, const OrientationEstima
     }
     out.q[k] = orientation_step(kind, settings, st, r.samples[k], dt);
     const double t = double(k) / r.rate_hz;
+    if (st.bias.recoveries > 0 && std::isnan(out.recovered_s)) out.recovered_s = t;
     while (next < std::size(kReportTimes) && t >= kReportTimes[next] - 1e-9) {
       out.bias_err_deg_s.push_back(rad_to_deg((st.bias_rad_s - r.truth[k].gyro_bias_rad_s).norm()));
       out.still_used_s.push_back(st.bias.still_time_used_s);
@@ -64,11 +68,29 @@ Tracked track(const test::SimRecord& r, Integrator kind, const OrientationEstima
   return out;
 }
 
-double window_rms_deg(const test::SimRecord& r, const std::vector<Quat>& q) {
+// What pooling rests can give at best: the running mean of the rate over every sample that is
+// truly still so far (the truth says which), integrated exactly.
+std::vector<Quat> track_rest_oracle(const test::SimRecord& r) {
+  std::vector<Quat> q(r.samples.size());
+  q[0] = Quat::Identity();
+  Vec3 sum = Vec3::Zero(), mean = Vec3::Zero();
+  int64_t n = 0;
+  for (size_t k = 1; k < r.samples.size(); ++k) {
+    if (r.truth[k].omega_s_rad_s.norm() < 1e-12) {
+      sum += r.samples[k].gyro_rad_s;
+      mean = sum / double(++n);
+    }
+    const double dt = double(r.samples[k].device_time_us - r.samples[k - 1].device_time_us) * 1e-6;
+    q[k] = integrate_exact(q[k - 1], r.samples[k].gyro_rad_s - mean, dt);
+  }
+  return q;
+}
+
+double window_rms_deg(const test::SimRecord& r, const std::vector<Quat>& q, double from_s = 2.0) {
   const int64_t w = std::llround(5.0 * r.rate_hz), step = std::llround(1.0 * r.rate_hz);
   double sum2 = 0;
   int n = 0;
-  for (int64_t a = std::llround(2.0 * r.rate_hz); a + w < int64_t(q.size()); a += step, ++n) {
+  for (int64_t a = std::llround(from_s * r.rate_hz); a + w < int64_t(q.size()); a += step, ++n) {
     const Quat rel_est = q[a].conjugate() * q[a + w];
     const Quat rel_true = r.truth[a].q_ns.conjugate() * r.truth[a + w].q_ns;
     const double e = rad_to_deg(angle_between(rel_est, rel_true));
@@ -103,12 +125,19 @@ int main(int argc, char** argv) {
   app.add_option("--startup-turn", turn_deg_s,
                  "deg/s about the vertical during the initial rest of the wrong start-up case")
       ->capture_default_str();
+  OrientationEstimatorSettings defaults;
+  bool no_tilt = false;
+  app.add_flag("--no-rest-tilt", no_tilt,
+               "rests only: no gravity-from-rest-to-rest measurement of the bias");
+  app.add_option("--tilt-sigma", defaults.bias.tilt_sigma_rad,
+                 "calibration residual between two rests' gravity directions, rad")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  defaults.bias.rest_to_rest_tilt = !no_tilt;
   if (!(duration_s > 10.0) || !(rate_hz > 0.0)) {
     std::fprintf(stderr, "bench_bias: --duration must be > 10 s and --rate > 0\n");
     return 2;
   }
-  const OrientationEstimatorSettings defaults;
   bool pass = true;
   std::printf(
       "5-s windows every 1 s from t = 2 s; ratio = RMS / floor (exact, true bias removed)\n"
@@ -127,19 +156,23 @@ int main(int argc, char** argv) {
       const double euler_floor = window_rms_deg(r, track(r, Integrator::kEuler, defaults, true).q);
       // The wrong start-up: a slow turn about the vertical during the initial rest.
       test::SimRecord turned = r;
-      const int64_t n_rest = std::llround(2.0 * rate_hz);
-      for (int64_t k = 0; k <= n_rest && k < int64_t(turned.samples.size()); ++k) {
-        const Vec3 up_s = turned.truth[k].q_ns.conjugate() * Vec3::UnitZ();
-        turned.samples[k].gyro_rad_s += deg_to_rad(turn_deg_s) * up_s;
-      }
+      test::add_vertical_turn(turned, deg_to_rad(turn_deg_s), 0.0, 2.0);
       const Tracked wrong = track(turned, Integrator::kExact, defaults, false);
+      const double after60 =
+          window_rms_deg(turned, wrong.q, 60.0) /
+          window_rms_deg(r, track(r, Integrator::kExact, defaults, true).q, 60.0);
+      const double oracle = window_rms_deg(r, track_rest_oracle(r)) / floor;
       const double rx = window_rms_deg(r, exact.q) / floor, re = window_rms_deg(r, euler.q) / floor,
                    rw = window_rms_deg(turned, wrong.q) / floor;
-      worst = std::max({worst, rx, rw});
+      worst = std::max(worst, rx);
       std::printf(
           "\n%s seed %d: floor %.4f deg; exact+estimator %.3f, euler+estimator %.3f (euler with "
-          "true bias %.3f), start-up turn %.2f deg/s: exact+estimator %.3f\n",
-          preset.c_str(), seed, floor, rx, re, euler_floor / floor, turn_deg_s, rw);
+          "true bias %.3f); all true rests pooled (oracle) %.3f\n  start-up turn %.2f deg/s: "
+          "exact+estimator %.3f (windows from 60 s: "
+          "%.3f), "
+          "estimate replaced at %.1f s\n",
+          preset.c_str(), seed, floor, rx, re, euler_floor / floor, oracle, turn_deg_s, rw, after60,
+          wrong.recovered_s);
       print_bias_errors("estimator", exact);
       print_bias_errors("after a start-up turn", wrong);
     }

@@ -22,10 +22,22 @@
 // estimate, when a slow steady turn (an arm settling at start-up, under 3 °/s) is otherwise a
 // plausible bias; a turn about the vertical stays invisible to this test.
 //
-// The estimate is a per-axis Kalman filter on a random-walk bias: each used block is a
-// measurement of variance floor/n; between blocks the variance grows by K² Δt (bias_random_walk,
-// from the bias instability of the Allan analysis). With constant bias this is the running
-// mean of all still samples, σ_b = ARW/√T_still.
+// The estimate is a Kalman filter on a random-walk bias (3×3 covariance): each used block is a
+// measurement of variance floor/n; between measurements the variance grows by K² Δt
+// (bias_random_walk, from the bias instability of the Allan analysis), which is how fast old rests
+// lose weight. With K = 0 this is the mean of all still samples, σ_b = ARW/√T_still.
+// Gravity from rest to rest (rest_to_rest_tilt): from the last used block of a rest, the rate with
+// the estimate removed is integrated, with its derivative J by the bias error; at the next rest
+// the gravity direction predicted from the last one must match the measured one, and the miss is
+// a measurement of [up]× J δb: two components of the bias error, also from the time the arm
+// moved (the one along gravity stays unseen; it changes with the pose). The accelerometer is read
+// at rests only, where there is no linear acceleration.
+// Recovery: a used block outside the gate of the estimate (with still neighbours that agree with
+// it) goes to a pool of its own. When that pool holds blocks from at least recover_rests rests
+// separated by motion, agreeing with each other, and the estimate took fewer rests since the pool
+// began, the pool replaces the estimate: a wrong start-up estimate (a slow turn about the vertical,
+// which the gravity test cannot see) is undone by the next rests, while a slow turn at one rest,
+// or at several rests with agreeing ones between, is not taken.
 //
 // Temperature: when temperature_bias is set (the calibration's b(T), thesis §6.1.4, ref. [31]),
 // the estimator learns the offset b − b(T) and reports b(T_now) + offset.
@@ -49,6 +61,19 @@ struct GyroBiasSettings {
   double gravity_tolerance = 0.05;          // still: | |ā| − g | ≤ this · g
   double g = kStandardGravity;
   double gate_sigma = 4.0;
+  // Recovery from a wrong estimate (a slow turn about the vertical at start-up looks like bias):
+  // still blocks the gate rejects are pooled on their own; when they agree with each other over
+  // at least recover_rests separate rests, more than the estimate took since, they replace it.
+  int recover_rests = 2;
+  int motion_blocks = 3;
+  // Gravity from rest to rest: the rate integrated across a movement, with the estimate removed,
+  // must bring the last rest's gravity direction onto the next one's; what it misses measures
+  // the bias error (two axes: a turn about gravity is not seen), also while the arm moves. The
+  // accelerometer is read only at rests, where the arm does not accelerate. tilt_sigma_rad is
+  // what calibration leaves between two poses (accelerometer and gyro scale residuals), added
+  // to the noise of each such measurement.
+  bool rest_to_rest_tilt = true;
+  double tilt_sigma_rad = 5e-4;
   double bias_random_walk = deg_to_rad(2e-4);                  // K, rad/s/√s
   std::function<Vec3(double temperature_c)> temperature_bias;  // optional calibration model b(T)
 };
@@ -69,15 +94,43 @@ struct GyroBiasBlock {
   Vec3 gyro_mean = Vec3::Zero(), gyro_var = Vec3::Zero();
   Vec3 accel_mean = Vec3::Zero(), accel_var = Vec3::Zero();
   double temperature_c = 0.0;  // NaN when not every sample had one
-  bool still = false;
+  bool still = false;          // quiet, |ā| ≈ g and a plausible bias (the gate not asked)
+  bool agrees = false;         // still and within the gate of the estimate
+  int64_t rest = 0;            // which rest: the count of blocks that were not still before it
+};
+
+// A pool of still blocks (per-axis Kalman filter on a random-walk bias).
+struct GyroBiasPool {
+  Vec3 mean = Vec3::Zero(), variance = Vec3::Zero();
+  bool have = false;
+  double last_update_s = 0.0, still_time_s = 0.0;
+  int64_t rests = 0, last_rest = -1;  // separate rests in the pool
 };
 
 struct GyroBiasState {
   // The estimate: offset from the temperature model (or the bias itself without one).
   Vec3 offset_rad_s = Vec3::Zero();
-  Vec3 variance = Vec3::Zero();
+  Vec3 variance = Vec3::Zero();  // the diagonal of covariance
+  Mat3 covariance = Mat3::Zero();
   bool have_estimate = false;
+  // Since the last rest used: its gravity direction, the rotation integrated with the estimate
+  // removed (q_ak: now to then), its derivative by the bias error, and its white-noise variance.
+  bool have_anchor = false;
+  int64_t anchor_rest = -1;
+  Vec3 anchor_up = Vec3::UnitZ();
+  Quat anchor_q = Quat::Identity();
+  Mat3 anchor_jacobian = Mat3::Zero();
+  double anchor_noise = 0.0;
+  int64_t tilt_updates = 0;
   double time_s = 0.0, last_update_s = 0.0;
+  // The still blocks the gate rejected, and the rests the estimate took since they began.
+  GyroBiasPool rejected;
+  int64_t rests_since_rejected = 0, last_rest_used = -1;
+  // A rest's identity: the count of motions so far, a motion being at least motion_blocks
+  // consecutive blocks that are not still (one such block can be noise, or the step of a turn
+  // starting or stopping; a movement of the arm takes many).
+  int64_t rests = 0, not_still_run = 0;
+  int64_t recoveries = 0;
   // The block being accumulated (sums about its first sample, for numerical stability).
   int64_t n = 0, block_n = 0;
   Vec3 g0 = Vec3::Zero(), g_sum = Vec3::Zero(), g_sq = Vec3::Zero();
@@ -90,10 +143,12 @@ struct GyroBiasState {
   bool have_pending = false;
   bool before_pending_still = true;  // at start-up there is no motion before the first block
   Vec3 before_pending_accel = Vec3::Zero();  // mean specific force of the block before `pending`
+  Vec3 before_pending_gyro = Vec3::Zero();   // and its mean rate (minus the temperature model)
+  bool before_pending_agrees = true;
   bool have_before_pending = false;
   bool still = false;  // the last decided block was still
   int64_t blocks_used = 0;
-  double still_time_used_s = 0.0;
+  double still_time_used_s = 0.0;  // in the estimate (since the last recovery)
 };
 
 // A block used this sample: its mean rate (minus the temperature model) and the variance of that

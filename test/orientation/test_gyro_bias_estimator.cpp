@@ -4,6 +4,7 @@
 // thesis' noise), no detection during motion or a slow steady rotation, and the temperature hook.
 #include "orientation/gyro_bias_estimator.hpp"
 #include "support/orientation_sim_data.hpp"
+#include "support/startup_turn.hpp"
 
 #include <gtest/gtest.h>
 
@@ -151,6 +152,123 @@ TEST(GyroBiasEstimator, ASlowTurnOfATremblingArmIsNotTakenForBias) {
   // (which gave 1.5 °/s before the gravity test) must not.
   EXPECT_LT(worst_deg_s, 0.5);
   EXPECT_LT(rad_to_deg(st.offset_rad_s.cwiseAbs().maxCoeff()), 0.1);  // after the rest
+}
+
+// Every rest counts: on a record whose bias is constant (the estimator told so: no random walk),
+// the estimate after 10 minutes of forearm-like motion is as good as the mean of all the still
+// time it used, σ_b = ARW/√T per axis (T some 80 s of 1-3-s rests), for both noise levels.
+TEST(GyroBiasEstimator, PoolsEveryRestToTheWhiteNoiseLimit) {
+  GyroBiasSettings s;
+  s.bias_random_walk = 0.0;
+  double sum2 = 0, worst = 0;
+  int n = 0;
+  for (const char* preset : {"bmx055", "thesis"}) {
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const SimulatedImuSettings sim =
+          test::calibrated_sim(preset, seed, test::human_forearm_motion(600.0, seed), false);
+      const test::SimRecord r = test::record(sim, 600.0);
+      const BiasRun x = run_estimator(s, r);
+      const double T = x.st.still_time_used_s;
+      EXPECT_GT(T, 0.6 * x.rest_s) << preset << " seed " << seed;
+      for (int i = 0; i < 3; ++i) {
+        const double z = (x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i]) /
+                         (arw(sim, i) / std::sqrt(T));
+        sum2 += z * z;
+        worst = std::max(worst, std::fabs(z));
+        ++n;
+      }
+    }
+  }
+  // 18 standard normal deviates if the pooling is right: RMS near 1 (χ²₁₈: 0.6-1.4 at 99.8 %).
+  EXPECT_LT(std::sqrt(sum2 / n), 1.4);
+  EXPECT_LT(worst, 4.0);
+}
+
+// Gravity from rest to rest: the movements between the rests measure the bias too (two axes at
+// a time, the axis along gravity changes with the pose), so on the same constant-bias records the
+// error is well below what the rests alone give (the same estimator without the measurement).
+TEST(GyroBiasEstimator, GravityFromRestToRestMeasuresTheBiasDuringMovements) {
+  GyroBiasSettings with, without;
+  with.bias_random_walk = without.bias_random_walk = 0.0;
+  without.rest_to_rest_tilt = false;
+  double sum2_with = 0, sum2_without = 0, var_with = 0, var_without = 0;
+  int64_t tilt_updates = 0, n = 0;
+  for (const char* preset : {"bmx055", "thesis"}) {
+    for (uint64_t seed = 1; seed <= 8; ++seed) {
+      const SimulatedImuSettings sim =
+          test::calibrated_sim(preset, seed, test::human_forearm_motion(120.0, seed), false);
+      const test::SimRecord r = test::record(sim, 120.0);
+      const BiasRun a = run_estimator(with, r), b = run_estimator(without, r);
+      tilt_updates += a.st.tilt_updates;
+      EXPECT_EQ(b.st.tilt_updates, 0);
+      for (int i = 0; i < 3; ++i, ++n) {
+        const double sigma2 = std::pow(arw(sim, i), 2) / b.st.still_time_used_s;  // rests alone
+        const double truth = r.truth.back().gyro_bias_rad_s[i];
+        sum2_with += std::pow(a.st.offset_rad_s[i] - truth, 2) / sigma2;
+        sum2_without += std::pow(b.st.offset_rad_s[i] - truth, 2) / sigma2;
+        var_with += a.st.variance[i] / sigma2;
+        var_without += b.st.variance[i] / sigma2;
+      }
+    }
+  }
+  const double rms_with = std::sqrt(sum2_with / n), rms_without = std::sqrt(sum2_without / n);
+  std::printf(
+      "error / (ARW/sqrt(T_rest)), RMS: %.2f with gravity from rest to rest, %.2f without; "
+      "the estimator's own SD %.2f and %.2f\n",
+      rms_with, rms_without, std::sqrt(var_with / n), std::sqrt(var_without / n));
+  EXPECT_GT(tilt_updates, 16 * 5);                    // most movements give one
+  EXPECT_NEAR(std::sqrt(var_without / n), 1.0, 0.1);  // rests alone: σ_b = ARW/√T
+  EXPECT_LT(std::sqrt(var_with / n), 0.8);  // what the measurement adds, by the filter's account
+  EXPECT_LT(rms_with, 0.85 * rms_without);  // and the errors agree
+  EXPECT_LT(rms_with, 1.4 * std::sqrt(var_with / n));  // its account is about right
+}
+
+// The arm turns slowly about the vertical while the tracker starts (0.5 °/s during the first
+// 2 s): gravity does not turn in the sensor frame and the rate is steady, so the start-up
+// estimate is that turn, 0.5 °/s off. The later rests disagree with it and with nothing else:
+// they replace it, and from then on the estimate is as good as their still time allows.
+TEST(GyroBiasEstimator, RecoversFromAWrongStartUpEstimate) {
+  for (const char* preset : {"bmx055", "thesis"}) {
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const SimulatedImuSettings sim =
+          test::calibrated_sim(preset, seed, test::human_forearm_motion(120.0, seed), false);
+      test::SimRecord r = test::record(sim, 120.0);
+      test::add_vertical_turn(r, deg_to_rad(0.5), 0.0, 2.0);
+      const BiasRun x = run_estimator({}, r);
+      EXPECT_EQ(x.st.recoveries, 1) << preset << " seed " << seed;
+      const double T = x.st.still_time_used_s;
+      EXPECT_GT(T, 5.0) << preset << " seed " << seed;
+      for (int i = 0; i < 3; ++i) {
+        const double err = x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
+        EXPECT_LT(std::fabs(err), 4.0 * arw(sim, i) / std::sqrt(T))
+            << preset << " seed " << seed << " axis " << i;
+      }
+    }
+  }
+}
+
+// Recovery must not undo the guard: after a good start, slow steady turns about the vertical at
+// separate times (each one looks like a bias, and the second has the first one's rate) are not
+// taken while the rests between them agree with the estimate.
+TEST(GyroBiasEstimator, SlowTurnsAtSeparateRestsDoNotReplaceAGoodEstimate) {
+  MotionScript m = static_motion(Quat::Identity(), 3.0);
+  m.keyframes.push_back({5.0, 0, deg_to_rad(30.0), 0});  // a movement: a separate rest after it
+  m.keyframes.push_back({15.0, 0, deg_to_rad(30.0), 0});
+  m.keyframes.push_back({17.0, 0, 0, 0});
+  m.keyframes.push_back({27.0, 0, 0, 0});
+  m.keyframes.push_back({29.0, 0, deg_to_rad(-20.0), 0});
+  m.keyframes.push_back({40.0, 0, deg_to_rad(-20.0), 0});
+  for (const char* preset : {"bmx055", "thesis"}) {
+    SimulatedImuSettings sim = test::calibrated_sim(preset, 5, m, false);
+    test::SimRecord r = test::record(sim, 40.0);
+    // 4 s of turn at each of three rests, the rest's other 6 s still.
+    for (double from : {7.0, 19.0, 31.0})
+      test::add_vertical_turn(r, deg_to_rad(0.5), from, from + 4.0);
+    const BiasRun x = run_estimator({}, r);
+    EXPECT_EQ(x.st.recoveries, 0) << preset;
+    const Vec3 err = x.st.offset_rad_s - r.truth.back().gyro_bias_rad_s;
+    EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.02) << preset;
+  }
 }
 
 TEST(GyroBiasEstimator, AppliesTheTemperatureModelAndLearnsTheOffset) {
