@@ -65,8 +65,10 @@ bool tilt_update(const GyroBiasSettings& s, GyroBiasState& st, double aged, cons
   const Vec3 predicted = st.anchor_q.conjugate() * st.anchor_up;
   Mat3 h;
   for (int i = 0; i < 3; ++i) h.col(i) = predicted.cross(st.anchor_jacobian.col(i));
-  const Mat3 noise = st.anchor_noise * (Mat3::Identity() - predicted * predicted.transpose()) +
-                     (direction_var + s.tilt_sigma_rad * s.tilt_sigma_rad) * Mat3::Identity();
+  const Mat3 noise =
+      st.anchor_noise * (Mat3::Identity() - predicted * predicted.transpose()) +
+      // (1e-18: an ideal sensor with no calibration residual still gets an invertible system)
+      (direction_var + s.tilt_sigma_rad * s.tilt_sigma_rad + 1e-18) * Mat3::Identity();
   const Mat3 prior = st.covariance + aged * Mat3::Identity();
   const Mat3 innovation = h * prior * h.transpose() + noise;
   const Mat3 inv = innovation.inverse();
