@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     fast = allan_variance_axes(axes, rate, m);
     best_fast = std::min(best_fast, seconds_since(t0));
     t0 = Clock::now();
-    for (int a = 0; a < 6; ++a) allan_intervals(fast[a], n, AllanMode::kOverlapping, 0.683);
+    for (int a = 0; a < 6; ++a) allan_intervals(fast[a], cs[a].s, AllanMode::kOverlapping, 0.683);
     best_ci = std::min(best_ci, seconds_since(t0));
     if (r == 0) {  // the reference once: it is slow
       t0 = Clock::now();

@@ -9,6 +9,10 @@ namespace forearm {
 
 std::string noise_type_name(AllanNoiseType t) {
   switch (t) {
+    case AllanNoiseType::kWhitePm:
+      return "white_pm";
+    case AllanNoiseType::kFlickerPm:
+      return "flicker_pm";
     case AllanNoiseType::kWhite:
       return "white";
     case AllanNoiseType::kFlicker:
@@ -19,33 +23,276 @@ std::string noise_type_name(AllanNoiseType t) {
   return "?";
 }
 
-AllanNoiseType noise_type_from_slope(double slope) {
-  if (!(slope > -0.25)) return AllanNoiseType::kWhite;  // also NaN
-  if (slope < 0.25) return AllanNoiseType::kFlicker;
+int power_law_alpha(AllanNoiseType t) {
+  switch (t) {
+    case AllanNoiseType::kWhitePm:
+      return 2;
+    case AllanNoiseType::kFlickerPm:
+      return 1;
+    case AllanNoiseType::kWhite:
+      return 0;
+    case AllanNoiseType::kFlicker:
+      return -1;
+    case AllanNoiseType::kRandomWalk:
+      return -2;
+  }
+  return 0;
+}
+
+AllanNoiseType noise_type_from_alpha(int alpha) {
+  if (alpha >= 2) return AllanNoiseType::kWhitePm;
+  if (alpha == 1) return AllanNoiseType::kFlickerPm;
+  if (alpha == 0) return AllanNoiseType::kWhite;
+  if (alpha == -1) return AllanNoiseType::kFlicker;
   return AllanNoiseType::kRandomWalk;
 }
 
-double allan_edf(AllanNoiseType type, int64_t n_samples, int64_t m_in) {
-  // SP 1065 counts phase points: N rate samples are N+1 phase points.
-  const double N = static_cast<double>(n_samples + 1);
-  const double m = static_cast<double>(m_in);
-  double edf = 1.0;
-  switch (type) {
-    case AllanNoiseType::kWhite:
-      edf = (3.0 * (N - 1.0) / (2.0 * m) - 2.0 * (N - 2.0) / N) * 4.0 * m * m / (4.0 * m * m + 5.0);
-      break;
-    case AllanNoiseType::kFlicker:
-      edf = m_in == 1 ? 2.0 * (N - 2.0) / (2.3 * N - 4.9) : 5.0 * N * N / (4.0 * m * (N + 3.0 * m));
-      break;
-    case AllanNoiseType::kRandomWalk:
-      edf = (N - 2.0) / m * ((N - 1.0) * (N - 1.0) - 3.0 * m * (N - 1.0) + 4.0 * m * m) /
-            ((N - 3.0) * (N - 3.0));
-      break;
+std::string noise_id_method_name(NoiseIdMethod m) {
+  return m == NoiseIdMethod::kLag1Acf ? "lag1_acf" : "b1_ratio";
+}
+
+namespace {
+
+// ---- Greenhall & Riley 2003 (eq. numbers of Greenhall's 2004 write-up, as allantools' ci.py):
+// the edf of a variance built from d-th differences (d = 2 for ADEV) of the phase filtered by
+// F (F = m: unmodified) at stride τ/S, from the generalised autocovariance of power-law phase.
+using Real = long double;  // F = m up to 10⁶⁺: the second difference at 1/F needs the digits
+constexpr int kJmax = 100;
+
+Real greenhall_sw(Real t, int alpha) {  // eq. 7
+  const Real a = std::fabs(t);
+  switch (alpha) {
+    case 2:
+      return -a;
+    case 1:
+      return a == 0 ? 0 : t * t * std::log(a);
+    case 0:
+      return a * a * a;
+    case -1:
+      return a == 0 ? 0 : t * t * t * t * std::log(a);
+    default:  // −2
+      return a * a * a * a * a;
   }
-  // The formulas are fits; near the end of the record they can dip below the one difference
-  // there is. Never claim less than one degree of freedom, nor more than the terms summed.
-  const double terms = std::max(1.0, N - 2.0 * m);
-  return std::clamp(edf, 1.0, terms);
+}
+
+Real greenhall_sx(Real t, Real F, int alpha) {  // eq. 8; F = ∞ is the limit sw(t, α + 2)
+  if (std::isinf(F)) return greenhall_sw(t, alpha + 2);
+  return F * F *
+         (2 * greenhall_sw(t, alpha) - greenhall_sw(t - 1 / F, alpha) -
+          greenhall_sw(t + 1 / F, alpha));
+}
+
+Real greenhall_sz(Real t, Real F, int alpha) {  // eq. 9, d = 2
+  return 6 * greenhall_sx(t, F, alpha) - 4 * greenhall_sx(t - 1, F, alpha) -
+         4 * greenhall_sx(t + 1, F, alpha) + greenhall_sx(t - 2, F, alpha) +
+         greenhall_sx(t + 2, F, alpha);
+}
+
+Real greenhall_basic_sum(Real J, Real M, Real S, Real F, int alpha) {  // eq. 10
+  const Real z0 = greenhall_sz(0, F, alpha);
+  const Real zJ = greenhall_sz(J / S, F, alpha);
+  Real sum = z0 * z0 + (1 - J / M) * zJ * zJ;
+  for (int64_t j = 1; j < static_cast<int64_t>(J); ++j) {
+    const Real z = greenhall_sz(j / S, F, alpha);
+    sum += 2 * (1 - j / M) * z * z;
+  }
+  return sum;
+}
+
+// Greenhall's Table 2 (d = 2 column), the r → ∞ fit 1/edf = (a0 − a1/r)/r; Table 3 for α = 1.
+struct A0A1 {
+  double a0, a1;
+};
+A0A1 greenhall_table2(int alpha) {
+  switch (alpha) {
+    case 1:
+      return {790.0, 410.0};
+    case 0:
+      return {2.0 / 3.0, 1.0 / 3.0};
+    case -1:
+      return {0.852, 0.375};
+    default:
+      return {1.079, 0.368};
+  }
+}
+constexpr double kTable3B0 = 15.23, kTable3B1 = 12.0;
+
+}  // namespace
+
+double allan_edf(AllanNoiseType type, int64_t n_samples, int64_t m_in, AllanMode mode) {
+  if (m_in < 1 || 2 * m_in > n_samples)
+    throw std::invalid_argument("allan_edf: need 1 <= m <= N/2 (m = " + std::to_string(m_in) +
+                                ", N = " + std::to_string(n_samples) + ")");
+  const int alpha = power_law_alpha(type);
+  const Real m = static_cast<Real>(m_in);
+  const Real N = static_cast<Real>(n_samples + 1);  // phase points
+  const Real S = mode == AllanMode::kOverlapping ? m : 1;
+  const Real L = 1 + 2 * m;                        // m/F + m·d with F = m, d = 2
+  const Real M = 1 + std::floor(S * (N - L) / m);  // terms summed
+  const Real J = std::min(M, 3 * S);               // (d + 1)·S
+  const Real r = M / S;
+  const Real inf = std::numeric_limits<Real>::infinity();
+  Real inv = 0;
+  if (alpha == 2) {
+    // White PM: the second differences are correlated only at lags k·m, ρ_k = (−1)^k C(4, 2+k)/6,
+    // so 1/edf = (1 + 2 Σ_{k<r, k≤2} (1 − k/r) ρ_k²)/M exactly (Greenhall's case 4; its r > d
+    // form is this sum with both k).
+    const Real rho2[3] = {1, 16.0L / 36, 1.0L / 36};
+    Real sum = 1;
+    for (int k = 1; k <= 2 && k < r; ++k) sum += 2 * (1 - k / r) * rho2[k];
+    inv = sum / M;
+  } else if (alpha == 1) {
+    const Real b = kTable3B0 + kTable3B1 * std::log(m);
+    if (J <= kJmax) {
+      const Real z0 = greenhall_sz(0, m, 1);
+      inv = greenhall_basic_sum(J, M, S, m, 1) / (z0 * z0 * M);
+    } else if (r > 3) {
+      const A0A1 t = greenhall_table2(1);
+      inv = (t.a0 - t.a1 / r) / (b * b * r);
+    } else {
+      const Real mp = kJmax / r;
+      inv = greenhall_basic_sum(kJmax, kJmax, mp, mp, 1) / (b * b * kJmax);
+    }
+  } else {
+    if (J <= kJmax) {
+      const Real F = 3 * m <= kJmax ? m : inf;
+      const Real z0 = greenhall_sz(0, F, alpha);
+      inv = greenhall_basic_sum(J, M, S, F, alpha) / (z0 * z0 * M);
+    } else if (r > 3) {
+      const A0A1 t = greenhall_table2(alpha);
+      inv = (t.a0 - t.a1 / r) / r;
+    } else {
+      const Real mp = kJmax / r;
+      const Real z0 = greenhall_sz(0, inf, alpha);
+      inv = greenhall_basic_sum(kJmax, kJmax, mp, inf, alpha) / (z0 * z0 * kJmax);
+    }
+  }
+  return static_cast<double>(1 / inv);
+}
+
+namespace {
+
+// Least-squares residual of a quadratic in k (Riley: remove frequency offset and drift).
+void remove_quadratic(std::vector<Real>& x) {
+  const size_t n = x.size();
+  const Real c = 0.5L * (n - 1), h = std::max<Real>(c, 1);
+  Real A[3][4] = {};
+  for (size_t k = 0; k < n; ++k) {
+    const Real u = (k - c) / h, p[3] = {1, u, u * u};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) A[i][j] += p[i] * p[j];
+      A[i][3] += p[i] * x[k];
+    }
+  }
+  for (int i = 0; i < 3; ++i) {  // Gauss–Jordan; the basis is well conditioned on [−1, 1]
+    for (int j = 0; j < 3; ++j) {
+      if (j == i) continue;
+      const Real f = A[j][i] / A[i][i];
+      for (int k = i; k < 4; ++k) A[j][k] -= f * A[i][k];
+    }
+  }
+  const Real q[3] = {A[0][3] / A[0][0], A[1][3] / A[1][1], A[2][3] / A[2][2]};
+  for (size_t k = 0; k < n; ++k) {
+    const Real u = (k - c) / h;
+    x[k] -= q[0] + q[1] * u + q[2] * u * u;
+  }
+}
+
+Real lag1_acf(const std::vector<Real>& x) {
+  Real mean = 0;
+  for (Real v : x) mean += v;
+  mean /= x.size();
+  Real num = 0, den = 0;
+  for (size_t k = 0; k < x.size(); ++k) {
+    const Real a = x[k] - mean;
+    den += a * a;
+    if (k + 1 < x.size()) num += a * (x[k + 1] - mean);
+  }
+  return den > 0 ? num / den : 0;
+}
+
+PowerLawId lag1_acf_id(const std::vector<double>& s, int64_t m, int64_t points) {
+  std::vector<Real> x(points);
+  for (int64_t k = 0; k < points; ++k) x[k] = s[k * m];
+  remove_quadratic(x);
+  for (int d = 0;; ++d) {
+    const Real r1 = lag1_acf(x);
+    const Real rho = r1 / (1 + r1);
+    if (rho < 0.25L || d >= 2) {
+      PowerLawId id;
+      id.method = NoiseIdMethod::kLag1Acf;
+      id.alpha = static_cast<double>(-2 * (rho + d) + 2);
+      const int a = static_cast<int>(-std::nearbyint(static_cast<double>(2 * rho))) - 2 * d + 2;
+      id.type = noise_type_from_alpha(a);
+      return id;
+    }
+    for (size_t k = 0; k + 1 < x.size(); ++k) x[k] = x[k + 1] - x[k];
+    x.pop_back();
+  }
+}
+
+// Howe, Beard, Greenhall & Riley (2000) Table 3: expected B1 for n averages and ADEV exponent μ.
+double b1_theory(double n, int mu) {
+  if (mu == -1) return 1.0;
+  if (mu == 0) return n * std::log(n) / (2.0 * (n - 1.0) * std::log(2.0));
+  return n * (1.0 - std::pow(n, mu)) / (2.0 * (n - 1.0) * (1.0 - std::pow(2.0, mu)));
+}
+
+PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m) {
+  const int64_t N = static_cast<int64_t>(s.size()) - 1, n = N / m;
+  Real mean = 0;
+  std::vector<Real> y(n);
+  for (int64_t k = 0; k < n; ++k) mean += y[k] = (Real(s[(k + 1) * m]) - s[k * m]) / m;
+  mean /= n;
+  Real var = 0, avar = 0;
+  for (int64_t k = 0; k < n; ++k) {
+    var += (y[k] - mean) * (y[k] - mean);
+    if (k + 1 < n) avar += (y[k + 1] - y[k]) * (y[k + 1] - y[k]);
+  }
+  PowerLawId id;
+  id.method = NoiseIdMethod::kB1Ratio;
+  const double b1 = avar > 0 ? static_cast<double>((var / (n - 1)) / (avar / (2 * (n - 1)))) : 1;
+  int mu = -2;  // the candidate μ = −2 … 1 whose geometric-mean boundaries bracket B1
+  while (mu < 1 && b1 > std::sqrt(b1_theory(n, mu) * b1_theory(n, mu + 1))) ++mu;
+  if (mu > -2) {
+    id.type = noise_type_from_alpha(-mu - 1);
+  } else {
+    // PM: R(n) = Mod σ²/σ² is 1/m for white PM, larger for flicker PM (IEEE 1139). Mod σ² needs
+    // 3m ≤ N; beyond that white PM, the common IMU case (quantisation).
+    id.type = AllanNoiseType::kWhitePm;
+    if (3 * m <= N) {
+      const int64_t terms = N - 2 * m + 1;
+      std::vector<Real> z(terms);
+      for (int64_t i = 0; i < terms; ++i)
+        z[i] = (Real(s[i + 2 * m]) - s[i + m]) - (Real(s[i + m]) - s[i]);
+      Real w = 0, mod = 0, all = 0;
+      for (int64_t i = 0; i < m; ++i) w += z[i];
+      for (int64_t j = 0; j + m <= terms; ++j) {
+        mod += w * w;
+        if (j + m < terms) w += z[j + m] - z[j];
+      }
+      for (Real v : z) all += v * v;
+      const Real rn = (mod / (Real(m) * m * (terms - m + 1))) / (all / terms);
+      const double pi2 = M_PI * M_PI;
+      const double rn_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi2)) /
+                                ((1.038 + 3.0 * std::log(M_PI * m)) / (4.0 * pi2));
+      if (rn > std::sqrt(rn_flicker / m)) id.type = AllanNoiseType::kFlickerPm;
+    }
+  }
+  id.alpha = power_law_alpha(id.type);
+  return id;
+}
+
+}  // namespace
+
+PowerLawId identify_power_law(const std::vector<double>& s, int64_t m) {
+  const int64_t N = static_cast<int64_t>(s.size()) - 1;
+  if (m < 1 || 2 * m > N)
+    throw std::invalid_argument("identify_power_law: need 1 <= m <= N/2 (m = " + std::to_string(m) +
+                                ", N = " + std::to_string(N) + ")");
+  const int64_t points = N / m + 1;  // decimated phase
+  if (points >= 30) return lag1_acf_id(s, m, std::min(points, kNoiseIdMaxPoints));
+  return b1_ratio_id(s, m);
 }
 
 namespace {
@@ -142,10 +389,12 @@ double allan_percentage_error(int64_t n_clusters) {
   return 1.0 / std::sqrt(2.0 * double(n_clusters - 1));
 }
 
-std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve, int64_t n_samples,
-                                           AllanMode mode, double confidence) {
+std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve,
+                                           const std::vector<double>& s, AllanMode mode,
+                                           double confidence) {
   if (!(confidence > 0 && confidence < 1))
     throw std::invalid_argument("confidence must be in (0, 1)");
+  const int64_t n_samples = static_cast<int64_t>(s.size()) - 1;
   std::vector<AllanInterval> out(curve.size());
   const double p_lo = 0.5 * (1.0 - confidence), p_hi = 0.5 * (1.0 + confidence);
   for (size_t t = 0; t < curve.size(); ++t) {
@@ -153,20 +402,10 @@ std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve,
     AllanInterval& iv = out[t];
     iv.adev = std::sqrt(pt.avar);
     iv.percentage_error = allan_percentage_error(pt.n_clusters);
-    // local slope of log σ over log τ from the neighbours
-    double slope = -0.5;
-    if (curve.size() >= 2) {
-      const size_t a = t == 0 ? 0 : t - 1;
-      const size_t b = t + 1 < curve.size() ? t + 1 : t;
-      const size_t aa = a == b ? a - 1 : a;
-      if (curve[b].avar > 0 && curve[aa].avar > 0) {
-        slope = 0.5 * std::log(curve[b].avar / curve[aa].avar) /
-                std::log(curve[b].tau_s / curve[aa].tau_s);
-      }
-    }
-    iv.noise = noise_type_from_slope(slope);
-    iv.edf = mode == AllanMode::kOverlapping ? allan_edf(iv.noise, n_samples, pt.m)
-                                             : allan_edf(iv.noise, pt.n_clusters, 1);
+    const PowerLawId id = identify_power_law(s, pt.m);
+    iv.noise = id.type;
+    iv.noise_id = id.method;
+    iv.edf = allan_edf(iv.noise, n_samples, pt.m, mode);
     const double k = iv.edf;
     iv.lo = std::sqrt(pt.avar * k / chi2_quantile(p_hi, k));
     iv.hi = std::sqrt(pt.avar * k / chi2_quantile(p_lo, k));

@@ -1,14 +1,18 @@
 #pragma once
-// Confidence intervals of an Allan deviation estimate.
+// Confidence intervals of an Allan deviation estimate, as Stable32 computes them.
 //
 // Model: σ̂² · edf / σ² is χ²-distributed with `edf` equivalent degrees of freedom (NIST SP 1065
 // §5.3, eq. 52), so the interval of σ² at confidence p is
 //   [edf·σ̂² / χ²_{edf}((1+p)/2),  edf·σ̂² / χ²_{edf}((1−p)/2)].
-// edf: the empirical formulas of Howe, Allan & Barnes for the overlapping ADEV (SP 1065 Table 5)
-// for white FM (ADEV slope −1/2), flicker FM (slope 0) and random-walk FM (slope +1/2), with the
-// noise type at each τ taken from the local slope of the measured curve. A non-overlapping
-// estimate at m is the overlapping one of the decimated series at m = 1 with ⌊N/m⌋ samples, so
-// the same formulas apply with N → ⌊N/m⌋ and m → 1.
+// edf: Greenhall's generalised algorithm (C. Greenhall & W. Riley, "Uncertainty of stability
+// variances based on finite differences", PTTI 2003), which Stable32 uses for overlapping and
+// non-overlapping ADEV, for the five power-law noises of the rate data, S_y(f) ∝ f^α:
+// white PM (α = 2, an IMU's quantisation), flicker PM (1), white FM (0, ARW/VRW), flicker FM
+// (−1, bias instability), random-walk FM (−2, RRW).
+// Noise type at each τ (SP 1065 §5.6, Riley's Handbook): the lag-1 autocorrelation method of
+// Riley & Greenhall on the phase decimated by m when that gives ≥ 30 points; below that the B1
+// ratio (standard over Allan variance of the m-averages, Barnes), with R(n) = Mod σ²/σ² telling
+// white from flicker PM.
 // Also the simple percentage error of thesis eq. 3.19, I = 1/√(2(n−1)), n = ⌊N/m⌋ clusters.
 
 #include "noise/allan_deviation.hpp"
@@ -18,15 +22,34 @@
 
 namespace forearm {
 
-// Power-law noise of the rate data, named by its effect on the ADEV slope.
-enum class AllanNoiseType { kWhite, kFlicker, kRandomWalk };
-std::string noise_type_name(AllanNoiseType t);  // "white" | "flicker" | "random_walk"
+// Power-law noise of the rate data, by α of S_y(f) ∝ f^α. The names of white/flicker/random
+// walk FM are the ones the IMU literature uses for the rate (ARW, bias instability, RRW).
+enum class AllanNoiseType { kWhitePm, kFlickerPm, kWhite, kFlicker, kRandomWalk };
+// "white_pm" | "flicker_pm" | "white" | "flicker" | "random_walk"
+std::string noise_type_name(AllanNoiseType t);
+int power_law_alpha(AllanNoiseType t);            // 2, 1, 0, −1, −2
+AllanNoiseType noise_type_from_alpha(int alpha);  // clamped to ADEV's range [−2, 2]
 
-// Nearest of the three from a local log-log ADEV slope μ/2 (−1/2, 0, +1/2).
-AllanNoiseType noise_type_from_slope(double adev_slope);
+enum class NoiseIdMethod { kLag1Acf, kB1Ratio };
+std::string noise_id_method_name(NoiseIdMethod m);  // "lag1_acf" | "b1_ratio"
 
-// SP 1065 Table 5 edf for overlapping ADEV of n_samples rate samples at averaging factor m.
-double allan_edf(AllanNoiseType type, int64_t n_samples, int64_t m);
+struct PowerLawId {
+  AllanNoiseType type = AllanNoiseType::kWhite;
+  double alpha = 0.0;  // the estimate before rounding (lag-1 ACF), or the integer (B1)
+  NoiseIdMethod method = NoiseIdMethod::kLag1Acf;
+};
+
+// Lag-1 ACF (Riley & Greenhall): at most this many decimated points are used (from the start
+// of the record); the estimate's spread is ≈ 1/√n, far below the rounding step of α.
+constexpr int64_t kNoiseIdMaxPoints = 1 << 17;
+
+// The noise type at averaging factor m of the record whose cumulative sum (phase / τ0) is `s`
+// (N = s.size() − 1 samples, 1 ≤ m ≤ N/2).
+PowerLawId identify_power_law(const std::vector<double>& s, int64_t m);
+
+// Greenhall's edf of ADEV (d = 2, unmodified) of n_samples rate samples (n_samples + 1 phase
+// points) at averaging factor m, overlapping (stride τ0) or non-overlapping (stride τ).
+double allan_edf(AllanNoiseType type, int64_t n_samples, int64_t m, AllanMode mode);
 
 // Quantile of the χ² distribution with k > 0 (real) degrees of freedom: P(X ≤ x) = p.
 double chi2_quantile(double p, double k);
@@ -41,13 +64,14 @@ struct AllanInterval {
   double lo = 0.0, hi = 0.0;  // ADEV bounds
   double edf = 0.0;
   AllanNoiseType noise = AllanNoiseType::kWhite;
+  NoiseIdMethod noise_id = NoiseIdMethod::kLag1Acf;
   double percentage_error = 0.0;  // eq. 3.19
 };
 
-// Intervals at every point of one curve at confidence p (e.g. 0.683 for the thesis' 1σ).
-// n_samples is the N of the record; the noise type at each τ comes from the slope between the
-// neighbouring points (one-sided at the ends).
-std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve, int64_t n_samples,
-                                           AllanMode mode, double confidence);
+// Intervals at every point of one curve at confidence p (e.g. 0.683 for the thesis' 1σ), the
+// curve computed from the cumulative sum `s` (its N = s.size() − 1) in `mode`.
+std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve,
+                                           const std::vector<double>& s, AllanMode mode,
+                                           double confidence);
 
 }  // namespace forearm

@@ -64,7 +64,7 @@ std::vector<AxisNoise> finish_axes(NoiseAccumulator& acc, const NoiseAnalysisSet
     AxisNoise a;
     a.column = acc.columns[i];
     a.curve = curves[i];
-    a.intervals = allan_intervals(a.curve, n, s.allan.mode, s.confidence);
+    a.intervals = allan_intervals(a.curve, acc.cumsum[i].s, s.allan.mode, s.confidence);
     a.terms = identify_noise(a.curve, a.intervals, s.identification);
     out.push_back(std::move(a));
   }

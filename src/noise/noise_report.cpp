@@ -114,7 +114,7 @@ json drift_json(const DriftReport& drift, const std::string& note, const NoiseAn
 
 void write_adev_csv(const fs::path& path, const std::vector<AxisNoise>& axes) {
   std::ofstream f(path);
-  f << "axis,tau_s,m,adev,ci_lo,ci_hi,n,edf,noise_type,error_eq319\n";
+  f << "axis,tau_s,m,adev,ci_lo,ci_hi,n,edf,noise_type,noise_id,error_eq319\n";
   f.precision(10);
   for (const auto& a : axes) {
     for (size_t t = 0; t < a.curve.size(); ++t) {
@@ -122,7 +122,8 @@ void write_adev_csv(const fs::path& path, const std::vector<AxisNoise>& axes) {
       const auto& iv = a.intervals[t];
       f << noise_axis_label(a.column) << ',' << p.tau_s << ',' << p.m << ',' << iv.adev << ','
         << iv.lo << ',' << iv.hi << ',' << p.n_terms << ',' << iv.edf << ','
-        << noise_type_name(iv.noise) << ',' << iv.percentage_error << '\n';
+        << noise_type_name(iv.noise) << ',' << noise_id_method_name(iv.noise_id) << ','
+        << iv.percentage_error << '\n';
     }
   }
   check_written(f, path);

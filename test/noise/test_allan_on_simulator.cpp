@@ -40,7 +40,8 @@ std::array<NoiseTerms, 6> analyse(SimulatedImuSettings s, double hours) {
   const auto taus = tau_grid(parse_tau_grid("log:60"), n, s.rate_hz);
   for (int a = 0; a < 6; ++a) {
     const auto curve = allan_variance(sums[a].s, s.rate_hz, taus);
-    out[a] = identify_noise(curve, allan_intervals(curve, n, AllanMode::kOverlapping, 0.683));
+    out[a] =
+        identify_noise(curve, allan_intervals(curve, sums[a].s, AllanMode::kOverlapping, 0.683));
   }
   return out;
 }

@@ -1,7 +1,7 @@
 // Noise terms read off the ADEV of synthetic records with known parameters (IEEE 952 / thesis
 // §3.6): ARW and VRW within 2 % of the truth; the bias-instability read-outs reported against
 // the truth (raw minimum vs 0.664·B, and /0.664 vs B); RRW from the +1/2 line. Also the χ²
-// quantiles and SP 1065 edf that the intervals rest on, against tabulated values.
+// quantiles and edf that the intervals rest on, against tabulated values.
 
 #include "noise/allan_confidence.hpp"
 #include "noise/allan_deviation.hpp"
@@ -36,7 +36,7 @@ Identified identify(const NoiseSettings& s, double rate, double hours, uint64_t 
   for (int64_t i = 0; i < n; ++i) cumsum_push(c, noise_step(m, st, rng));
   Identified r;
   r.curve = allan_variance(c.s, rate, tau_grid(parse_tau_grid("log:60"), n, rate));
-  r.iv = allan_intervals(r.curve, n, AllanMode::kOverlapping, 0.683);
+  r.iv = allan_intervals(r.curve, c.s, AllanMode::kOverlapping, 0.683);
   r.terms = identify_noise(r.curve, r.iv, is);
   return r;
 }
@@ -119,10 +119,12 @@ TEST(AllanConfidence, ChiSquaredQuantilesMatchTables) {
 }
 
 TEST(AllanConfidence, EdfOfWhiteNoiseAtM1AndIntervalsCoverTruth) {
-  // SP 1065 Table 5 white FM: m = 1, N phase points → (3(N−1)/2 − 2(N−2)/N)·4/9.
-  const double N = 1001;
-  EXPECT_NEAR(allan_edf(AllanNoiseType::kWhite, 1000, 1), (1.5 * (N - 1) - 2 * (N - 2) / N) * 4 / 9,
-              1e-9);
+  // Greenhall's edf against SP 1065 Table 5 white FM where the two agree (away from m = 1,
+  // where Table 5's fit is 15 % lower): N phase points, (3(N−1)/(2m) − 2(N−2)/N)·4m²/(4m²+5).
+  const double N = 4097, mm = 64;
+  EXPECT_NEAR(allan_edf(AllanNoiseType::kWhite, 4096, 64, AllanMode::kOverlapping) /
+                  ((3 * (N - 1) / (2 * mm) - 2 * (N - 2) / N) * 4 * mm * mm / (4 * mm * mm + 5)),
+              1.0, 0.02);
   // Coverage: 1σ intervals of white noise records contain the true ADEV about 68 % of the time.
   int inside = 0, total = 0;
   for (uint64_t seed = 1; seed <= 60; ++seed) {
@@ -134,7 +136,7 @@ TEST(AllanConfidence, EdfOfWhiteNoiseAtM1AndIntervalsCoverTruth) {
     CumulativeSum c;
     for (int i = 0; i < 4000; ++i) cumsum_push(c, noise_step(m, st, rng));
     const auto curve = allan_variance(c.s, 100, {1, 10, 100, 400});
-    const auto iv = allan_intervals(curve, 4000, AllanMode::kOverlapping, 0.683);
+    const auto iv = allan_intervals(curve, c.s, AllanMode::kOverlapping, 0.683);
     for (size_t t = 0; t < curve.size(); ++t) {
       const double truth = model_adev(s, curve[t].tau_s);
       inside += iv[t].lo <= truth && truth <= iv[t].hi;

@@ -111,7 +111,7 @@ TEST(NoiseReport, CsvFilesHoldOneRowPerAxisAndTau) {
   std::string header, first;
   std::getline(f, header);
   std::getline(f, first);
-  EXPECT_EQ(header, "axis,tau_s,m,adev,ci_lo,ci_hi,n,edf,noise_type,error_eq319");
+  EXPECT_EQ(header, "axis,tau_s,m,adev,ci_lo,ci_hi,n,edf,noise_type,noise_id,error_eq319");
   EXPECT_EQ(first.substr(0, first.find(',')), "az");
   // Nothing for what the report does not have.
   EXPECT_FALSE(std::ifstream(dir.path() + "/drift.csv").good());

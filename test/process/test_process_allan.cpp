@@ -110,7 +110,8 @@ TEST(ProcessAllan, CsvRawAndLcmLogGiveTheSameResult) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("60000 samples at 100 Hz"), std::string::npos) << r.out;
     adev[k] = read(out + "/adev.csv");
-    ASSERT_EQ(first_line(adev[k]), "axis,tau_s,m,adev,ci_lo,ci_hi,n,edf,noise_type,error_eq319");
+    ASSERT_EQ(first_line(adev[k]),
+              "axis,tau_s,m,adev,ci_lo,ci_hi,n,edf,noise_type,noise_id,error_eq319");
     const auto j = nlohmann::json::parse(read(out + "/noise.json"));
     ASSERT_EQ(j["axes"].size(), 6u);
     for (const auto& a : j["axes"]) {

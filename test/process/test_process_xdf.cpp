@@ -211,7 +211,7 @@ TEST(ProcessXdf, AllanOfTheXdfStreamEqualsAllanOfItsCsv) {
     int field = 0;
     while (std::getline(sx, fx, ',') && std::getline(sc, fc, ',')) {
       ++field;
-      if (field == 1 || field == 9) {
+      if (field == 1 || field == 9 || field == 10) {  // axis, noise type and id method
         EXPECT_EQ(fx, fc) << lx;
       } else {
         EXPECT_NEAR(std::stod(fx), std::stod(fc), 1e-9 * std::fabs(std::stod(fc)))
