@@ -3,7 +3,7 @@
 // test/noise/data/make_allan_reference.py made both CSV files (its docstring has the command).
 // Records of each power-law noise, white PM to random-walk FM, octave τ, overlapping and
 // non-overlapping: the edf for the record's true noise type, the noise type identified at each
-// τ, and the 68.3 % interval, each within ±15 % of allantools' (the target; the edf
+// τ (lag-1 ACF from 30 decimated points, B1 ratio and R(n) below), and the 68.3 % interval, each within ±15 % of allantools' (the target; the edf
 // agree to ~1e-6 as the algorithm is the same).
 
 #include "noise/allan_confidence.hpp"
@@ -53,7 +53,7 @@ struct Ref {
   AllanMode mode;
   int64_t m;
   double adev;
-  std::string alpha_id, edf_id, edf_true, lo, hi;  // empty: allantools has none
+  std::string alpha_id, edf_id, edf_true, lo, hi, alpha_b1;  // empty: allantools has none
 };
 
 std::vector<Ref> read_reference() {
@@ -64,11 +64,11 @@ std::vector<Ref> read_reference() {
   while (std::getline(f, line)) {
     if (line.empty() || line[0] == '#' || line.rfind("noise,", 0) == 0) continue;
     const auto c = split(line);
-    EXPECT_EQ(c.size(), 9u) << line;
-    if (c.size() != 9) continue;
+    EXPECT_EQ(c.size(), 10u) << line;
+    if (c.size() != 10) continue;
     out.push_back({c[0],
                    c[1] == "overlapping" ? AllanMode::kOverlapping : AllanMode::kNonOverlapping,
-                   std::stoll(c[2]), std::stod(c[3]), c[4], c[5], c[6], c[7], c[8]});
+                   std::stoll(c[2]), std::stod(c[3]), c[4], c[5], c[6], c[7], c[8], c[9]});
   }
   return out;
 }
@@ -116,7 +116,7 @@ TEST(AllanConfidence, WhitePmEdfWhereAllantoolsHasNoFormulaIsTheExactSum) {
 TEST(AllanConfidence, NoiseTypeAndIntervalsMatchAllantoolsPerTau) {
   auto records = read_records();
   const auto refs = read_reference();
-  int ids = 0, id_agree = 0, intervals = 0, b1_right = 0, b1 = 0;
+  int ids = 0, id_agree = 0, intervals = 0, b1_agree = 0, b1 = 0;
   double worst = 0;
   for (const Ref& r : refs) {
     const auto& s = records.at(r.noise).s;
@@ -124,16 +124,17 @@ TEST(AllanConfidence, NoiseTypeAndIntervalsMatchAllantoolsPerTau) {
     ASSERT_EQ(curve.size(), 1u);
     EXPECT_NEAR(std::sqrt(curve[0].avar) / r.adev, 1.0, 1e-8) << r.noise << " m=" << r.m;
     const auto iv = allan_intervals(curve, s, r.mode, 0.683)[0];
-    if (r.alpha_id.empty()) {  // allantools identifies nothing here; Stable32 uses B1
+    if (r.alpha_id.empty()) {  // under 30 points: Stable32's B1 ratio, R(n) for PM
       EXPECT_EQ(iv.noise_id, NoiseIdMethod::kB1Ratio) << r.noise << " m=" << r.m;
-      b1_right += iv.noise == type_named(r.noise);
       ++b1;
-      continue;
+      b1_agree += power_law_alpha(iv.noise) == std::stoi(r.alpha_b1);
+      EXPECT_EQ(power_law_alpha(iv.noise), std::stoi(r.alpha_b1)) << r.noise << " m=" << r.m;
+    } else {
+      EXPECT_EQ(iv.noise_id, NoiseIdMethod::kLag1Acf);
+      ++ids;
+      id_agree += power_law_alpha(iv.noise) == std::stoi(r.alpha_id);
+      EXPECT_EQ(power_law_alpha(iv.noise), std::stoi(r.alpha_id)) << r.noise << " m=" << r.m;
     }
-    EXPECT_EQ(iv.noise_id, NoiseIdMethod::kLag1Acf);
-    ++ids;
-    id_agree += power_law_alpha(iv.noise) == std::stoi(r.alpha_id);
-    EXPECT_EQ(power_law_alpha(iv.noise), std::stoi(r.alpha_id)) << r.noise << " m=" << r.m;
     if (r.lo.empty()) continue;
     for (auto [mine, theirs] : {std::pair{iv.lo, std::stod(r.lo)}, {iv.hi, std::stod(r.hi)}}) {
       worst = std::max(worst, std::fabs(mine / theirs - 1.0));
@@ -146,10 +147,11 @@ TEST(AllanConfidence, NoiseTypeAndIntervalsMatchAllantoolsPerTau) {
   }
   std::printf(
       "lag-1 ACF ids agreeing with allantools: %d/%d; intervals compared: %d, worst "
-      "bound ratio |x−1| = %.2e; B1-ratio ids equal to the generating noise: %d/%d\n",
-      id_agree, ids, intervals, worst, b1_right, b1);
+      "bound ratio |x−1| = %.2e; B1-ratio ids agreeing: %d/%d\n",
+      id_agree, ids, intervals, worst, b1_agree, b1);
   EXPECT_GT(ids, 60);
-  EXPECT_GT(intervals, 60);
+  EXPECT_GT(intervals, 100);
+  EXPECT_EQ(b1, 30);
 }
 
 TEST(AllanConfidence, FlickerFmNonOverlappingEdfFollowsTheClusters) {

@@ -10,8 +10,9 @@ Records: 4096 rate samples at τ0 = 1 s of each power-law noise (Kasdin & Walter
 allantools.noise_kasdin, phase exponent b = α − 2), seed 16. For each record, octave m and both
 ADEV kinds: the ADEV, the noise α that allantools.autocorr_noise_id finds on the phase (empty
 when fewer than 30 decimated points: Riley's method does not apply there), Greenhall's edf for
-that α (edf_id) and for the record's true α (edf_true; empty where allantools has no formula:
-white PM with ⌈M/S⌉ ≤ 2), and the 68.3 % interval from edf_id.
+the α found (edf_id: by ACF, else by B1) and for the record's true α (edf_true; empty where allantools has no formula:
+white PM with ⌈M/S⌉ ≤ 2), the 68.3 % interval from edf_id, and below 30 points the α that
+allantools' B1 ratio and R(n) functions give by Stable32's rule (alpha_b1).
 """
 import sys
 
@@ -23,6 +24,19 @@ import numpy as np
 NOISES = [("white_pm", 2), ("flicker_pm", 1), ("white", 0), ("flicker", -1), ("random_walk", -2)]
 N = 4096
 CONF = 0.683
+
+
+def b1_noise_id(x, m):
+    """Stable32's rule below 30 points, from allantools' B1 and R(n) pieces: the B1 ratio
+    picks μ between the geometric-mean boundaries; μ = −2 (PM) is split by R(n)."""
+    n = (len(x) - 1) // m
+    b1 = ci.b1(x, m, 1.0)
+    for b_hi, alpha in ((-3, -2), (-2, -1), (-1, 0)):  # boundary below b_hi − 1's B1
+        if b1 > ci.b1_boundary(b_hi, n):
+            return alpha
+    if 3 * m > len(x) - 1:
+        return 2  # no Mod σ² here: white PM, as forearm
+    return 2 if ci.rn(x, m, 1.0) < ci.rn_boundary(m, 0) else 1
 
 
 def main(out_dir):
@@ -40,7 +54,7 @@ def main(out_dir):
             f.write(",".join("%.10g" % records[n][k] for n, _ in NOISES) + "\n")
     with open(f"{out_dir}/allan_power_law_reference.csv", "w") as f:
         f.write("# allantools %s; make_allan_reference.py\n" % at.__version__)
-        f.write("noise,mode,m,adev,alpha_id,edf_id,edf_true,ci_lo,ci_hi\n")
+        f.write("noise,mode,m,adev,alpha_id,edf_id,edf_true,ci_lo,ci_hi,alpha_b1\n")
         for name, alpha in NOISES:
             y = records[name]
             x = np.concatenate([[0.0], np.cumsum(y)])
@@ -58,6 +72,7 @@ def main(out_dir):
                         a_id = min(max(a_id, -2), 2)  # ADEV's range, as Stable32
                     except NotImplementedError:
                         a_id = None
+                    a_b1 = b1_noise_id(x, m) if a_id is None else None
 
                     def edf(a):
                         try:
@@ -65,7 +80,7 @@ def main(out_dir):
                                                     overlapping=ovl, modified=False)
                         except NotImplementedError:
                             return None
-                    e_id = edf(a_id) if a_id is not None else None
+                    e_id = edf(a_id if a_id is not None else a_b1)
                     e_true = edf(alpha)
                     lo = hi = None
                     if e_id is not None:
@@ -75,7 +90,8 @@ def main(out_dir):
                              "" if e_id is None else "%.8g" % e_id,
                              "" if e_true is None else "%.8g" % e_true,
                              "" if lo is None else "%.12g" % lo,
-                             "" if hi is None else "%.12g" % hi]
+                             "" if hi is None else "%.12g" % hi,
+                             "" if a_b1 is None else str(a_b1)]
                     f.write(",".join(cells) + "\n")
                 m *= 2
 
