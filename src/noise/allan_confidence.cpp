@@ -261,17 +261,18 @@ PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m) {
     // 3m ≤ N; beyond that white PM, the common IMU case (quantisation).
     id.type = AllanNoiseType::kWhitePm;
     if (3 * m <= N) {
+      // second differences z_i at lag m, summed m at a time in a sliding window (no copy)
       const int64_t terms = N - 2 * m + 1;
-      std::vector<Real> z(terms);
-      for (int64_t i = 0; i < terms; ++i)
-        z[i] = (Real(s[i + 2 * m]) - s[i + m]) - (Real(s[i + m]) - s[i]);
+      const auto z = [&](int64_t i) {
+        return (Real(s[i + 2 * m]) - s[i + m]) - (Real(s[i + m]) - s[i]);
+      };
       Real w = 0, mod = 0, all = 0;
-      for (int64_t i = 0; i < m; ++i) w += z[i];
+      for (int64_t i = 0; i < m; ++i) w += z(i);
       for (int64_t j = 0; j + m <= terms; ++j) {
         mod += w * w;
-        if (j + m < terms) w += z[j + m] - z[j];
+        if (j + m < terms) w += z(j + m) - z(j);
       }
-      for (Real v : z) all += v * v;
+      for (int64_t i = 0; i < terms; ++i) all += z(i) * z(i);
       const Real rn = (mod / (Real(m) * m * (terms - m + 1))) / (all / terms);
       const double pi2 = M_PI * M_PI;
       const double rn_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi2)) /

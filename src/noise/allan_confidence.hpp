@@ -40,8 +40,9 @@ struct PowerLawId {
 };
 
 // Lag-1 ACF (Riley & Greenhall): at most this many decimated points are used (from the start
-// of the record); the estimate's spread is ≈ 1/√n, far below the rounding step of α.
-constexpr int64_t kNoiseIdMaxPoints = 1 << 17;
+// of the record); the estimate's spread is ≈ 1/√n (0.008 here), far below the rounding step
+// of α, and 92 τ of six 12-hour axes stay within tens of milliseconds.
+constexpr int64_t kNoiseIdMaxPoints = 1 << 14;
 
 // The noise type at averaging factor m of the record whose cumulative sum (phase / τ0) is `s`
 // (N = s.size() − 1 samples, 1 ≤ m ≤ N/2).

@@ -3,6 +3,7 @@
 #include "noise/drift_prediction.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace forearm {
 
@@ -97,12 +98,22 @@ std::optional<DriftReport> finish_drift(const NoiseAccumulator& first,
                                         const std::vector<AxisNoise>& axes,
                                         const NoiseAnalysisSettings& s, std::string* why_not) {
   DriftReport r;
+  // The prefix holds rows only of a complete gyro or accelerometer triad; a record without one
+  // is not short, it lacks the axes.
+  if (first.gyro_prefix.empty() && first.accel_prefix.empty()) {
+    if (why_not) *why_not = "needs all three gyro or all three accelerometer axes";
+    return std::nullopt;
+  }
   const int64_t have = std::max(first.gyro_prefix.size(), first.accel_prefix.size());
   r.streams = drift_streams_available(have, first.rate_hz, s.drift);
   r.bin_samples = std::llround(s.drift.bin_s * first.rate_hz);
   if (r.streams < 2) {
-    if (why_not)
-      *why_not = "record shorter than three drift bins of " + std::to_string(s.drift.bin_s) + " s";
+    if (why_not) {
+      char bin[32];
+      std::snprintf(bin, sizeof bin, "%g", s.drift.bin_s);
+      *why_not = "record shorter than three drift bins of " + std::string(bin) + " s (" +
+                 std::to_string(have) + " samples)";
+    }
     return std::nullopt;
   }
   const double T = r.bin_samples / first.rate_hz;
