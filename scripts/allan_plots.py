@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """Plots of a forearm-allan output folder (thesis Fig. 6.1/6.8, 6.2/6.9/6.10, 6.11, 6.6).
 
-Usage: python3 scripts/allan_plots.py DIR
+Usage: python3 scripts/allan_plots.py [--wait] DIR
 Reads DIR/adev.csv, DIR/noise.json and, when present, drift.csv, drift_end.csv,
 position_paths.csv, temperature.csv; writes adev.png, drift.png, position.png, temperature.png.
+--wait: import first, then wait for a line on stdin before reading DIR (forearm-allan starts
+the script with its analysis, so matplotlib's import overlaps the ADEV; end of input without
+a line: exit without plotting). The figures are drawn in parallel processes.
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib; scripts/setup.sh).
 """
 import csv
@@ -16,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import LogLocator, NullFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 
 
@@ -57,10 +61,17 @@ def plot_adev(d, noise):
             ax.plot([bi["tau_at_min_s"]], [bi[mkey]], "o", color=line.get_color(), markersize=4)
         ax.set_xlabel("averaging time $\\tau$ (s)")
         ax.set_ylabel(f"Allan deviation ({unit})")
-        ax.set_title(f"{name}: ADEV, {conf:.3g} confidence band, fitted lines (dashed -1/2, dotted +1/2)")
+        ax.set_title(f"{name}: ADEV, {conf:.3g} confidence band, fits (dashed -1/2, dotted +1/2)",
+                     fontsize=10)
+        # Minor ticks at 2 and 5 only: each tick is an object with its grid line, and eight per
+        # decade over six decades were most of this figure's drawing time.
+        for axis_ in (ax.xaxis, ax.yaxis):
+            axis_.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+            axis_.set_minor_formatter(NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
-    fig.tight_layout()
+        ax.legend(loc="lower left")
+    # Fixed margins: tight_layout measures every log tick label first, half of this figure's time.
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.11, top=0.93, wspace=0.18)
     fig.savefig(os.path.join(d, "adev.png"), dpi=110)
     plt.close(fig)
 
@@ -93,7 +104,9 @@ def plot_drift(d):
             ax.set_xlabel(f"{q} {'xyz'[i]}")
             ax.set_ylabel(f"{q} {'xyz'[j]}")
             ax.axis("equal")
-            ax.legend(fontsize=7)
+            ax.locator_params(nbins=4)
+            if k == 0:  # one legend per row: the three scatter panels share it
+                ax.legend(fontsize=7)
         ax = row[3]
         r = [x for x in rows if x["quantity"] == q and x["axis"] == "x"]
         t = np.array([float(x["t_s"]) for x in r])
@@ -104,7 +117,7 @@ def plot_drift(d):
         ax.set_ylabel(f"std of {q}")
         ax.legend(fontsize=7)
     fig.suptitle(f"drift of {len(pts)} static streams after each bin")
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.05, right=0.99, bottom=0.06, top=0.94, wspace=0.3, hspace=0.3)
     fig.savefig(os.path.join(d, "drift.png"), dpi=90)
     plt.close(fig)
     return True
@@ -151,17 +164,42 @@ def plot_temperature(d):
 
 
 def main():
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    wait = args[:1] == ["--wait"]
+    if wait:
+        args = args[1:]
+    if len(args) != 1:
         print(__doc__, file=sys.stderr)
         return 2
-    d = sys.argv[1]
+    d = args[0]
+    if wait:
+        from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (its import, while waiting)
+        if not sys.stdin.readline():
+            return 0  # forearm-allan stopped before its output was written
     with open(os.path.join(d, "noise.json")) as f:
         noise = json.load(f)
-    plot_adev(noise=noise, d=d)
-    plot_drift(d)
-    plot_position(d)
-    plot_temperature(d)
-    return 0
+    jobs = [lambda: plot_adev(noise=noise, d=d), lambda: plot_drift(d),
+            lambda: plot_position(d), lambda: plot_temperature(d)]
+    # One process per figure after the imports (fork shares them): the figures are independent.
+    children = []
+    for job in jobs[1:]:
+        pid = os.fork()
+        if pid == 0:
+            code = 0
+            try:
+                job()
+            except BaseException:  # noqa: B036  (report, then leave the child without cleanup)
+                import traceback
+                traceback.print_exc()
+                code = 1
+            os._exit(code)
+        children.append(pid)
+    jobs[0]()
+    failed = 0
+    for pid in children:
+        _, status = os.waitpid(pid, 0)
+        failed += status != 0
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

@@ -173,12 +173,12 @@ double allan_edf(AllanNoiseType type, int64_t n_samples, int64_t m_in, AllanMode
 namespace {
 
 // Least-squares residual of a quadratic in k (Riley: remove frequency offset and drift).
-void remove_quadratic(std::vector<Real>& x) {
+void remove_quadratic(std::vector<double>& x) {
   const size_t n = x.size();
-  const Real c = 0.5L * (n - 1), h = std::max<Real>(c, 1);
-  Real A[3][4] = {};
+  const double c = 0.5 * (n - 1), h = std::max<double>(c, 1);
+  double A[3][4] = {};
   for (size_t k = 0; k < n; ++k) {
-    const Real u = (k - c) / h, p[3] = {1, u, u * u};
+    const double u = (k - c) / h, p[3] = {1, u, u * u};
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) A[i][j] += p[i] * p[j];
       A[i][3] += p[i] * x[k];
@@ -187,24 +187,24 @@ void remove_quadratic(std::vector<Real>& x) {
   for (int i = 0; i < 3; ++i) {  // Gauss–Jordan; the basis is well conditioned on [−1, 1]
     for (int j = 0; j < 3; ++j) {
       if (j == i) continue;
-      const Real f = A[j][i] / A[i][i];
+      const double f = A[j][i] / A[i][i];
       for (int k = i; k < 4; ++k) A[j][k] -= f * A[i][k];
     }
   }
-  const Real q[3] = {A[0][3] / A[0][0], A[1][3] / A[1][1], A[2][3] / A[2][2]};
+  const double q[3] = {A[0][3] / A[0][0], A[1][3] / A[1][1], A[2][3] / A[2][2]};
   for (size_t k = 0; k < n; ++k) {
-    const Real u = (k - c) / h;
+    const double u = (k - c) / h;
     x[k] -= q[0] + q[1] * u + q[2] * u * u;
   }
 }
 
-Real lag1_acf(const std::vector<Real>& x) {
-  Real mean = 0;
-  for (Real v : x) mean += v;
+double lag1_acf(const std::vector<double>& x) {
+  double mean = 0;
+  for (double v : x) mean += v;
   mean /= x.size();
-  Real num = 0, den = 0;
+  double num = 0, den = 0;
   for (size_t k = 0; k < x.size(); ++k) {
-    const Real a = x[k] - mean;
+    const double a = x[k] - mean;
     den += a * a;
     if (k + 1 < x.size()) num += a * (x[k + 1] - mean);
   }
@@ -212,13 +212,13 @@ Real lag1_acf(const std::vector<Real>& x) {
 }
 
 PowerLawId lag1_acf_id(const std::vector<double>& s, int64_t m, int64_t points) {
-  std::vector<Real> x(points);
+  std::vector<double> x(points);
   for (int64_t k = 0; k < points; ++k) x[k] = s[k * m];
   remove_quadratic(x);
   for (int d = 0;; ++d) {
-    const Real r1 = lag1_acf(x);
-    const Real rho = r1 / (1 + r1);
-    if (rho < 0.25L || d >= 2) {
+    const double r1 = lag1_acf(x);
+    const double rho = r1 / (1 + r1);
+    if (rho < 0.25 || d >= 2) {
       PowerLawId id;
       id.method = NoiseIdMethod::kLag1Acf;
       id.alpha = static_cast<double>(-2 * (rho + d) + 2);
@@ -263,17 +263,16 @@ PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m) {
     if (3 * m <= N) {
       // second differences z_i at lag m, summed m at a time in a sliding window (no copy)
       const int64_t terms = N - 2 * m + 1;
-      const auto z = [&](int64_t i) {
-        return (Real(s[i + 2 * m]) - s[i + m]) - (Real(s[i + m]) - s[i]);
-      };
-      Real w = 0, mod = 0, all = 0;
+      // in double: a ratio that picks one of two types, so its last digits do not matter
+      const auto z = [&](int64_t i) { return (s[i + 2 * m] - s[i + m]) - (s[i + m] - s[i]); };
+      double w = 0, mod = 0, all = 0;
       for (int64_t i = 0; i < m; ++i) w += z(i);
       for (int64_t j = 0; j + m <= terms; ++j) {
         mod += w * w;
         if (j + m < terms) w += z(j + m) - z(j);
       }
       for (int64_t i = 0; i < terms; ++i) all += z(i) * z(i);
-      const Real rn = (mod / (Real(m) * m * (terms - m + 1))) / (all / terms);
+      const double rn = (mod / (double(m) * m * (terms - m + 1))) / (all / terms);
       const double pi2 = M_PI * M_PI;
       const double rn_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi2)) /
                                 ((1.038 + 3.0 * std::log(M_PI * m)) / (4.0 * pi2));
@@ -406,6 +405,8 @@ std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve,
     const PowerLawId id = identify_power_law(s, pt.m);
     iv.noise = id.type;
     iv.noise_id = id.method;
+    // Two clusters: B1 is 1 whatever the noise, so the shorter τ's type is the best there is.
+    if (n_samples / pt.m < 3 && t > 0) iv.noise = out[t - 1].noise;
     iv.edf = allan_edf(iv.noise, n_samples, pt.m, mode);
     const double k = iv.edf;
     iv.lo = std::sqrt(pt.avar * k / chi2_quantile(p_hi, k));

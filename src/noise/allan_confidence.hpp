@@ -12,7 +12,8 @@
 // Noise type at each τ (SP 1065 §5.6, Riley's Handbook): the lag-1 autocorrelation method of
 // Riley & Greenhall on the phase decimated by m when that gives ≥ 30 points; below that the B1
 // ratio (standard over Allan variance of the m-averages, Barnes), with R(n) = Mod σ²/σ² telling
-// white from flicker PM.
+// white from flicker PM. With two clusters B1 is 1 for every noise: there the type of the
+// next shorter τ of the curve is kept.
 // Also the simple percentage error of thesis eq. 3.19, I = 1/√(2(n−1)), n = ⌊N/m⌋ clusters.
 
 #include "noise/allan_deviation.hpp"
@@ -40,9 +41,9 @@ struct PowerLawId {
 };
 
 // Lag-1 ACF (Riley & Greenhall): at most this many decimated points are used (from the start
-// of the record); the estimate's spread is ≈ 1/√n (0.008 here), far below the rounding step
-// of α, and 92 τ of six 12-hour axes stay within tens of milliseconds.
-constexpr int64_t kNoiseIdMaxPoints = 1 << 14;
+// of the record); the estimate's spread is ≈ 1/√n (0.016 here; α moves by twice that), far
+// below the rounding step of α, and 92 τ of six 12-hour axes take tens of milliseconds.
+constexpr int64_t kNoiseIdMaxPoints = 1 << 12;
 
 // The noise type at averaging factor m of the record whose cumulative sum (phase / τ0) is `s`
 // (N = s.size() − 1 samples, 1 ≤ m ≤ N/2).

@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
+#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -66,27 +68,83 @@ std::string find_plot_script(const std::string& given) {
   return "";
 }
 
-// Runs `python script dir`; returns "" on success, else why not. The interpreter: `python`,
-// else Debian's /usr/bin/python3 (where python3-matplotlib is installed, even when another
-// python3 comes first on PATH), else python3 on PATH.
-std::string make_plots(const std::string& script, const std::string& dir, std::string python) {
-  if (script.empty()) return "plot script scripts/allan_plots.py not found (give --plot-script)";
-  if (python.empty()) python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const pid_t pid = fork();
-  if (pid < 0) return "fork failed";
-  if (pid == 0) {
-    execlp(python.c_str(), python.c_str(), script.c_str(), dir.c_str(),
-           static_cast<char*>(nullptr));
-    _exit(127);
+// `python script --wait dir`, started before the analysis so that the interpreter and
+// matplotlib load while the ADEV is computed; go() lets it plot the written folder. The
+// interpreter: `python`, else Debian's /usr/bin/python3 (where python3-matplotlib is installed,
+// even when another python3 comes first on PATH), else python3 on PATH. Destroyed without
+// go() (the analysis failed), the script sees end of input and exits without plotting.
+class PlotProcess {
+ public:
+  PlotProcess(const std::string& script, const std::string& dir, std::string python)
+      : script_(script),
+        python_(python.empty() ? (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3")
+                               : std::move(python)) {
+    if (script.empty()) {
+      why_ = "plot script scripts/allan_plots.py not found (give --plot-script)";
+      return;
+    }
+    int fds[2];
+    if (pipe(fds) != 0) {
+      why_ = "pipe failed";
+      return;
+    }
+    pid_ = fork();
+    if (pid_ < 0) {
+      why_ = "fork failed";
+      close(fds[0]);
+      close(fds[1]);
+      return;
+    }
+    if (pid_ == 0) {
+      dup2(fds[0], 0);
+      close(fds[0]);
+      close(fds[1]);
+      execlp(python_.c_str(), python_.c_str(), script.c_str(), "--wait", dir.c_str(),
+             static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fds[0]);
+    fd_ = fds[1];
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return python + " not found";
-  return python + " " + script + " failed (exit " +
-         std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-         "; needs numpy and matplotlib: scripts/setup.sh installs them)";
-}
+  PlotProcess(const PlotProcess&) = delete;
+  PlotProcess& operator=(const PlotProcess&) = delete;
+  ~PlotProcess() { finish(); }
+
+  // Lets the script plot and waits for it: "" on success, else why not.
+  std::string go() {
+    if (!why_.empty()) return why_;
+    if (fd_ >= 0) {
+      // The script may have died already (no Python): its exit status says why, not SIGPIPE.
+      struct sigaction ign {
+      }, old{};
+      ign.sa_handler = SIG_IGN;
+      sigaction(SIGPIPE, &ign, &old);
+      const ssize_t n = write(fd_, "go\n", 3);
+      (void)n;
+      sigaction(SIGPIPE, &old, nullptr);
+    }
+    const int status = finish();
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return python_ + " not found";
+    return python_ + " " + script_ + " failed (exit " +
+           std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+           "; needs numpy and matplotlib: scripts/setup.sh installs them)";
+  }
+
+ private:
+  int finish() {
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+    int status = 0;
+    if (pid_ > 0) waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return status;
+  }
+
+  std::string script_, python_, why_;
+  pid_t pid_ = -1;
+  int fd_ = -1;
+};
 
 }  // namespace
 
@@ -104,6 +162,9 @@ int run_allan_tool(const AllanToolSettings& t) {
     throw std::runtime_error("'" + t.input + "' has no accelerometer or gyro column");
   // Fail early, before reading, when the record is too short for the τ asked.
   tau_grid(s.grid, info.rows, info.rate_hz);
+  std::optional<PlotProcess> plots;
+  if (t.plots != PlotMode::kOff)
+    plots.emplace(find_plot_script(t.plot_script), fs::path(t.out_dir).string(), t.python);
 
   // Axes per pass so that the cumulative sums fit the memory budget.
   const double per_axis_mb = (info.rows + 1) * 8.0 / 1e6;
@@ -156,7 +217,7 @@ int run_allan_tool(const AllanToolSettings& t) {
   std::string plot_note = "off";
   if (t.plots != PlotMode::kOff) {
     write_json(dir / "noise.json", j);  // the script reads it
-    const std::string why = make_plots(find_plot_script(t.plot_script), dir.string(), t.python);
+    const std::string why = plots->go();
     if (!why.empty() && t.plots == PlotMode::kOn) throw std::runtime_error("plots: " + why);
     plot_note = why.empty() ? "adev.png, drift.png, position.png" +
                                   std::string(report.temperature ? ", temperature.png" : "")
