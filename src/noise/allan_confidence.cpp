@@ -238,7 +238,7 @@ double b1_theory(double n, int mu) {
   return n * (1.0 - std::pow(n, mu)) / (2.0 * (n - 1.0) * (1.0 - std::pow(2.0, mu)));
 }
 
-PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m) {
+PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m, NoiseIdScratch* scratch) {
   const int64_t N = static_cast<int64_t>(s.size()) - 1, n = N / m;
   Real mean = 0;
   std::vector<Real> y(n);
@@ -261,18 +261,28 @@ PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m) {
     // 3m ≤ N; beyond that white PM, the common IMU case (quantisation).
     id.type = AllanNoiseType::kWhitePm;
     if (3 * m <= N) {
-      // second differences z_i at lag m, summed m at a time in a sliding window (no copy)
-      const int64_t terms = N - 2 * m + 1;
-      // in double: a ratio that picks one of two types, so its last digits do not matter
-      const auto z = [&](int64_t i) { return (s[i + 2 * m] - s[i + m]) - (s[i + m] - s[i]); };
-      double w = 0, mod = 0, all = 0;
-      for (int64_t i = 0; i < m; ++i) w += z(i);
-      for (int64_t j = 0; j + m <= terms; ++j) {
-        mod += w * w;
-        if (j + m < terms) w += z(j + m) - z(j);
+      // Mod σ² from the running sum T of s: the window sum of m second differences starting at
+      // j is T[j+3m] − 3T[j+2m] + 3T[j+m] − T[j]. Both means are taken every m/16 steps: terms
+      // closer than that are almost the same, and the cost is ~16·N/m instead of 3N.
+      if (scratch->t.empty()) {
+        scratch->t.resize(s.size() + 1);
+        Real acc = 0;
+        scratch->t[0] = 0;
+        for (size_t k = 0; k < s.size(); ++k) scratch->t[k + 1] = static_cast<double>(acc += s[k]);
       }
-      for (int64_t i = 0; i < terms; ++i) all += z(i) * z(i);
-      const double rn = (mod / (double(m) * m * (terms - m + 1))) / (all / terms);
+      const std::vector<double>& T = scratch->t;
+      const int64_t step = std::max<int64_t>(1, m / 16);
+      double mod = 0, all = 0;
+      int64_t n_mod = 0, n_all = 0;
+      for (int64_t j = 0; j + 3 * m <= N + 1; j += step, ++n_mod) {
+        const double w = (T[j + 3 * m] - T[j]) - 3.0 * (T[j + 2 * m] - T[j + m]);
+        mod += w * w;
+      }
+      for (int64_t i = 0; i + 2 * m <= N; i += step, ++n_all) {
+        const double z = (s[i + 2 * m] - s[i + m]) - (s[i + m] - s[i]);
+        all += z * z;
+      }
+      const double rn = (mod / n_mod) / (double(m) * m * (all / n_all));
       const double pi2 = M_PI * M_PI;
       const double rn_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi2)) /
                                 ((1.038 + 3.0 * std::log(M_PI * m)) / (4.0 * pi2));
@@ -285,14 +295,16 @@ PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m) {
 
 }  // namespace
 
-PowerLawId identify_power_law(const std::vector<double>& s, int64_t m) {
+PowerLawId identify_power_law(const std::vector<double>& s, int64_t m, NoiseIdScratch* scratch) {
+  NoiseIdScratch local;
+  if (!scratch) scratch = &local;
   const int64_t N = static_cast<int64_t>(s.size()) - 1;
   if (m < 1 || 2 * m > N)
     throw std::invalid_argument("identify_power_law: need 1 <= m <= N/2 (m = " + std::to_string(m) +
                                 ", N = " + std::to_string(N) + ")");
   const int64_t points = N / m + 1;  // decimated phase
   if (points >= 30) return lag1_acf_id(s, m, std::min(points, kNoiseIdMaxPoints));
-  return b1_ratio_id(s, m);
+  return b1_ratio_id(s, m, scratch);
 }
 
 namespace {
@@ -396,13 +408,14 @@ std::vector<AllanInterval> allan_intervals(const std::vector<AllanPoint>& curve,
     throw std::invalid_argument("confidence must be in (0, 1)");
   const int64_t n_samples = static_cast<int64_t>(s.size()) - 1;
   std::vector<AllanInterval> out(curve.size());
+  NoiseIdScratch scratch;
   const double p_lo = 0.5 * (1.0 - confidence), p_hi = 0.5 * (1.0 + confidence);
   for (size_t t = 0; t < curve.size(); ++t) {
     const AllanPoint& pt = curve[t];
     AllanInterval& iv = out[t];
     iv.adev = std::sqrt(pt.avar);
     iv.percentage_error = allan_percentage_error(pt.n_clusters);
-    const PowerLawId id = identify_power_law(s, pt.m);
+    const PowerLawId id = identify_power_law(s, pt.m, &scratch);
     iv.noise = id.type;
     iv.noise_id = id.method;
     // Two clusters: B1 is 1 whatever the noise, so the shorter τ's type is the best there is.

@@ -45,9 +45,16 @@ struct PowerLawId {
 // below the rounding step of α, and 92 τ of six 12-hour axes take tens of milliseconds.
 constexpr int64_t kNoiseIdMaxPoints = 1 << 12;
 
+// What identify_power_law keeps between the τ of one curve: the running sum of s, built the
+// first time R(n) is needed (8 bytes per sample while one axis' intervals are computed).
+struct NoiseIdScratch {
+  std::vector<double> t;
+};
+
 // The noise type at averaging factor m of the record whose cumulative sum (phase / τ0) is `s`
 // (N = s.size() − 1 samples, 1 ≤ m ≤ N/2).
-PowerLawId identify_power_law(const std::vector<double>& s, int64_t m);
+PowerLawId identify_power_law(const std::vector<double>& s, int64_t m,
+                              NoiseIdScratch* scratch = nullptr);
 
 // Greenhall's edf of ADEV (d = 2, unmodified) of n_samples rate samples (n_samples + 1 phase
 // points) at averaging factor m, overlapping (stride τ0) or non-overlapping (stride τ).
