@@ -36,6 +36,14 @@ if [ -x /usr/bin/time ]; then
 else
   time "${allan_cmd[@]}"   # no GNU time here: wall time only, no peak RSS
 fi
+echo "-- the same with its default plots (target <= 3 s; CPU = user + sys of it and the plot processes) --"
+allan_plots_cmd=("$build/bin/forearm-allan" "$out/imu_12h_100hz.f64" --columns 6 --rate 100 --taus log:92 \
+  --quiet --out "$out/allan")
+if [ -x /usr/bin/time ]; then
+  /usr/bin/time -f "wall %e s, CPU %U + %S s" "${allan_plots_cmd[@]}" > /dev/null
+else
+  time "${allan_plots_cmd[@]}" > /dev/null
+fi
 rm -f "$out/imu_12h_100hz.f64"
 echo
 echo "== calibration vs truth: 50 poses at 100 Hz (bmx055), 10 poses, 1.5-s poses, tremor; 5 seeds each =="
