@@ -148,3 +148,28 @@ TEST(AllanConfidence, EdfOfWhiteNoiseAtM1AndIntervalsCoverTruth) {
   EXPECT_NEAR(double(inside) / total, 0.683, 0.08);
   EXPECT_NEAR(allan_percentage_error(10), 1.0 / std::sqrt(18.0), 1e-15);  // eq. 3.19
 }
+
+TEST(AllanConfidence, QuantisationIsWhitePmAtShortTauAndWhiteFmAtLong) {
+  // σ² = 3Q²/τ² + N²/τ crosses at τ = 3Q²/N² = 3 s: quantisation (white PM, α = 2) below,
+  // white rate noise (white FM, α = 0) above; the lag-1 ACF must find each where it dominates
+  // (≥ 19:1 in variance here; near the crossing the mixture reads as flicker PM).
+  NoiseSettings s;
+  s.white_density = 1e-4;
+  s.quantization = 1e-4;
+  const double rate = 100;
+  const int64_t n = 2 * 3600 * 100;
+  const NoiseModel m = make_noise_model(s, rate);
+  NoiseRng rng = make_noise_rng(5);
+  NoiseState st = make_noise_state(m, rng);
+  CumulativeSum c;
+  cumsum_reserve(c, n);
+  for (int64_t i = 0; i < n; ++i) cumsum_push(c, noise_step(m, st, rng));
+  const auto curve = allan_variance(c.s, rate, {1, 2, 4, 8, 16, 3000, 6000, 12000, 24000});
+  const auto iv = allan_intervals(curve, c.s, AllanMode::kOverlapping, 0.683);
+  for (size_t t = 0; t < curve.size(); ++t) {
+    const AllanNoiseType want =
+        curve[t].tau_s < 0.5 ? AllanNoiseType::kWhitePm : AllanNoiseType::kWhite;
+    EXPECT_EQ(noise_type_name(iv[t].noise), noise_type_name(want)) << "tau " << curve[t].tau_s;
+    EXPECT_EQ(iv[t].noise_id, NoiseIdMethod::kLag1Acf);
+  }
+}
