@@ -4,7 +4,9 @@
 // of 30–180°. For each seed: errors of the estimated misalignment (RMS over the angles), scale
 // (RMS, ppm) and bias (RMS) against the simulator's parameters, the held-out per-pose MAE of
 // ‖a0‖ − g (and what the true parameters give on the same poses), and the solve time of the
-// final accelerometer + gyro fits. Then the robustness cases (10 poses, 1.5-s poses, tremor).
+// final accelerometer + gyro fits. Then the robustness cases (10 poses, 1.5-s poses, tremor all
+// through at 1.7 °/s / 0.05 m/s² and 2 °/s / 0.1 m/s² peak, and hand-held: 5 s on the table, then
+// tremor of 30–100 % of those peaks, drawn per pose, also with the thesis' noise).
 // Prints a table and writes JSON (--out).
 
 #include "calibration/calibrate_imu.hpp"
@@ -50,7 +52,12 @@ Figures run(const test::CalibrationRecordSettings& rs) {
   f.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   f.solve_s = r.solve_time_s;
   f.poses = r.accel.poses;
-  f.intervals_true = static_cast<int>(static_intervals(rec.motion).size());
+  // A lead-in on the table is part of the first pose: rests that touch count once.
+  double previous_end = -1.0;
+  for (const auto& [start, end] : static_intervals(rec.motion)) {
+    f.intervals_true += start != previous_end;
+    previous_end = end;
+  }
   const TriadErrorModel& ta = rec.truth.accel;
   const TriadErrorModel& tg = rec.truth.gyro;
   const Mat3& ea = r.accel.model.misalignment;
@@ -154,6 +161,23 @@ int main(int argc, char** argv) {
     tremor.tremor_rate_rad_s = deg_to_rad(1.7);
     tremor.tremor_accel_m_s2 = 0.05;
     cases.push_back({"tremor", tremor});
+    auto tremor2 = base;
+    tremor2.tremor_rate_rad_s = deg_to_rad(2.0);
+    tremor2.tremor_accel_m_s2 = 0.1;
+    cases.push_back({"tremor 2/0.1", tremor2});
+    // Hand-held: 5 s on the table, then tremor of a different strength in each pose.
+    auto hand = base;
+    hand.lead_in_s = 5.0;
+    hand.hand_tremor_rate_rad_s = deg_to_rad(1.7);
+    hand.hand_tremor_accel_m_s2 = 0.05;
+    cases.push_back({"hand 1.7/0.05", hand});
+    auto hand2 = hand;
+    hand2.hand_tremor_rate_rad_s = deg_to_rad(2.0);
+    hand2.hand_tremor_accel_m_s2 = 0.1;
+    cases.push_back({"hand 2/0.1", hand2});
+    auto thesis = hand2;
+    thesis.preset = "thesis";
+    cases.push_back({"hand thesis", thesis});
   }
   json results = json::object();
   header();
@@ -164,7 +188,17 @@ int main(int argc, char** argv) {
       s.seed = static_cast<uint64_t>(seed);
       // Holds of 3–4 s: a different hold per seed within the range.
       if (s.hold_s == 3.5) s.hold_s = 3.0 + (seed - 1) % 5 * 0.25;
-      all.push_back(run(s));
+      try {
+        all.push_back(run(s));
+      } catch (const std::exception& e) {
+        std::printf("%-14s failed: %s\n",
+                    (std::string(c.name) + " #" + std::to_string(seed)).c_str(), e.what());
+        Figures failed;
+        failed.intervals_true = s.poses;
+        failed.mae_after_g = NAN;
+        all.push_back(failed);
+        continue;
+      }
       print_row((std::string(c.name) + " #" + std::to_string(seed)).c_str(), all.back());
     }
     // The figure of a case is the RMS over its seeds (times: the maximum).
@@ -194,16 +228,17 @@ int main(int argc, char** argv) {
   std::printf(
       "\ntargets (50 poses): accel misalignment <= 0.006 deg, scale <= 60 ppm, bias <= 0.04 mg; "
       "gyro "
-      "misalignment <= 0.006 deg, scale <= 80 ppm, bias <= 0.003 deg/s; held-out MAE <= 1.1e-4 g "
-      "(tremor: <= 2e-4 g); solve <= 0.1 s\n");
+      "misalignment <= 0.006 deg, scale <= 80 ppm, bias <= 0.003 deg/s; held-out MAE <= 1.0e-4 g "
+      "(tremor: <= 2e-4 g, >= 90 %% of the poses found); solve <= 0.1 s\n");
   results["targets"] = {{"accel_misalignment_deg", 0.006},
                         {"accel_scale_ppm", 60},
                         {"accel_bias_mg", 0.04},
                         {"gyro_misalignment_deg", 0.006},
                         {"gyro_scale_ppm", 80},
                         {"gyro_bias_deg_s", 0.003},
-                        {"held_out_mae_g", 1.1e-4},
+                        {"held_out_mae_g", 1.0e-4},
                         {"held_out_mae_tremor_g", 2e-4},
+                        {"poses_found_tremor_share", 0.9},
                         {"solve_time_s", 0.1}};
   if (!out.empty()) {
     std::ofstream f(out);

@@ -97,18 +97,27 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples,
   as.g = s.g;
 
   // 1. Static intervals for each threshold; the best accelerometer fit picks the threshold.
-  const StaticNoiseFloor floor = estimate_noise_floor(samples, s.detector, res.rate_hz);
-  if (!floor.valid()) throw CalibrationError("the record is shorter than one detector window");
+  const auto no_rests = [&] {
+    std::ostringstream o;
+    o << "no static intervals found: no still period of at least " << s.detector.min_interval_s
+      << " s in " << fmt(samples.size() / res.rate_hz)
+      << " s of data (hold each pose still for 2-4 s)";
+    return CalibrationError(o.str());
+  };
+  // No window with a steady gravity direction: nothing was held still.
+  const StaticReference reference = estimate_static_reference(samples, s.detector, res.rate_hz);
+  if (!reference.valid()) throw no_rests();
   double best = INFINITY;
   int most_intervals = -1;
   StaticDetection most;
   std::string most_why;
-  for (double factor : s.threshold_factors) {
+  for (double fraction : s.rate_fractions) {
     StaticDetectorSettings ds = s.detector;
-    ds.threshold_factor = factor;
-    StaticDetection d = detect_static_intervals(samples, ds, res.rate_hz, floor);
+    ds.rate_fraction = fraction;
+    StaticDetection d = detect_static_intervals(samples, ds, res.rate_hz, reference);
     ThresholdTrial t;
-    t.factor = factor;
+    t.rate_fraction = fraction;
+    t.rate_threshold_rad_s = d.rate_threshold_rad_s;
     t.intervals = static_cast<int>(d.intervals.size());
     const PoseSetCheck check = check_accel_poses(pose_means(d.intervals), as);
     if (!check.ok) {
@@ -133,27 +142,22 @@ CalibrationResult calibrate_imu(const std::vector<ImuSample>& samples,
       best = t.residual_var_per_dof;
       res.detection = std::move(d);
     }
-    say(s, "threshold " + fmt(factor) + " x noise floor: " + std::to_string(t.intervals) +
-               " static intervals" +
+    say(s, "rate threshold " + fmt(rad_to_deg(t.rate_threshold_rad_s)) + " deg/s (" +
+               fmt(fraction) + " x the moves' " + fmt(rad_to_deg(reference.move_rate_rad_s)) +
+               "): " + std::to_string(t.intervals) + " static intervals" +
                (t.why_not.empty() ? ", accelerometer residual " +
                                         fmt(std::sqrt(t.residual_var_per_dof)) + " m/s^2"
                                   : ""));
     res.trials.push_back(t);
   }
   if (!std::isfinite(best)) {
-    if (most_intervals <= 0) {
-      std::ostringstream o;
-      o << "no static intervals found: no still period of at least " << s.detector.min_interval_s
-        << " s in " << fmt(samples.size() / res.rate_hz)
-        << " s of data (hold each pose still for 2-4 s)";
-      throw CalibrationError(o.str());
-    }
+    if (most_intervals <= 0) throw no_rests();
     throw CalibrationError(most_why);
   }
   const auto& intervals = res.detection.intervals;
   const std::vector<Vec3> means = pose_means(intervals);
-  say(s, "using threshold " + fmt(res.detection.threshold_factor) +
-             " x noise floor: " + std::to_string(intervals.size()) + " static poses");
+  say(s, "using rate threshold " + fmt(rad_to_deg(res.detection.rate_threshold_rad_s)) +
+             " deg/s: " + std::to_string(intervals.size()) + " static poses");
 
   // 2. Final fits on all poses, timed together.
   const auto t0 = std::chrono::steady_clock::now();

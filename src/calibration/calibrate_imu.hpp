@@ -3,10 +3,11 @@
 // Tedaldi et al. 2014): the front door of the calibration library.
 //
 // calibrate_imu() is the offline pipeline over one recording of static poses joined by
-// rotations: static intervals are detected for several thresholds (Tedaldi's search over
-// multiples of the noise floor) and the set whose accelerometer fit has the smallest residual
-// variance per degree of freedom is kept; then the accelerometer fit (accel_calibration.hpp), the
-// gyro bias over all intervals and the gyro fit (gyro_calibration.hpp); then a held-out
+// rotations: static intervals are detected for several rate thresholds (Tedaldi's search over
+// thresholds, here as shares of the moves' rate, static_detector.hpp) and the set whose
+// accelerometer fit has the smallest residual variance per degree of freedom is kept; then the
+// accelerometer fit (accel_calibration.hpp), the gyro bias over all intervals and the gyro fit
+// (gyro_calibration.hpp); then a held-out
 // evaluation: poses (and rotations) are split into folds, each fold is predicted by a fit to the
 // others, and the mean absolute error of ‖a0‖ − g per pose mean (eq. 6.1, Table 6.2) and the
 // gyro's gravity-direction error are reported before and after calibration.
@@ -29,8 +30,9 @@ namespace forearm {
 struct CalibrationSettings {
   double g = kStandardGravity;
   StaticDetectorSettings detector;
-  // Multiples of the noise floor tried as the static threshold; the best accelerometer fit wins.
-  std::vector<double> threshold_factors = {3, 4, 6, 8, 12, 16};
+  // Shares of the moves' rate tried as the static rate threshold (StaticDetectorSettings::
+  // rate_fraction); the best accelerometer fit wins.
+  std::vector<double> rate_fractions = {0.005, 0.01, 0.015, 0.02};
   AccelCalibrationSettings accel;  // its g is overwritten by `g`
   GyroCalibrationSettings gyro;
   bool gyro_fit = true;  // false: gyro bias only (no rotations in the record)
@@ -39,7 +41,8 @@ struct CalibrationSettings {
 };
 
 struct ThresholdTrial {
-  double factor = 0.0;
+  double rate_fraction = 0.0;
+  double rate_threshold_rad_s = 0.0;
   int intervals = 0;
   double residual_var_per_dof = NAN;  // (m/s²)², NaN when no fit was possible
   std::string why_not;                // when no fit

@@ -91,12 +91,12 @@ CaptureEvent calibration_capture_step(const CalibrationCaptureSettings& s,
   }
   CaptureEvent event = CaptureEvent::kNone;
   while (st.fed < static_cast<int64_t>(st.samples.size()) && !st.finished) {
-    if (!st.floor_fixed && st.detector->floor().valid()) {
-      // The floor is known now: judge the recording again from its start with it, so the
+    if (!st.reference_fixed && st.detector->reference().valid()) {
+      // The reference is known now: judge the recording again from its start with it, so the
       // poses held while it was being learnt (the first one, typically) count too.
-      const StaticNoiseFloor floor = st.detector->floor();
-      st.detector.emplace(s.detector, st.rate_hz, floor);
-      st.floor_fixed = true;
+      const StaticReference reference = st.detector->reference();
+      st.detector.emplace(s.detector, st.rate_hz, reference);
+      st.reference_fixed = true;
       st.fed = 0;
     }
     if (auto iv = st.detector->push(st.samples[st.fed++])) {
@@ -120,7 +120,7 @@ std::string calibration_capture_guidance(const CalibrationCaptureSettings& s,
     }
     return o.str();
   }
-  if (!st.detector || !st.detector->floor().valid()) {
+  if (!st.detector || !st.detector->reference().valid()) {
     o << "hold the sensor still in a first pose, then turn it to new poses and hold each still for "
          "2 s";
   } else if (st.detector->is_static() && st.detector->current_run_s() > 0.2) {

@@ -2,15 +2,15 @@
 // The live, guided calibration capture (thesis §5.1; Tedaldi et al. 2014, ref. [20]) as a
 // per-sample state machine for the tracker: the operator turns the sensor through static poses
 // while raw samples are kept; a StaticDetector (static_detector.hpp) reports each pose as it
-// ends. Its noise floor adapts to the data: learnt from the first min_floor_windows windows,
-// after which the recording so far is judged again with it, so the first pose counts too. A pose
-// whose gravity direction lies within min_separation_deg of one already captured is rejected (it
-// adds averaging, not information, and the operator should turn on); after each accepted pose
-// check_accel_poses() gives the coverage of directions and the direction worth holding next. Once
-// target_poses distinct poses are in and their directions separate the nine accelerometer
-// parameters, the recording is solved by the offline pipeline (calibrate_imu: threshold search,
-// Ceres accelerometer and gyro fits, held-out figures), so a live calibration and forearm-calibrate
-// on the same samples agree.
+// ends. Its reference (gyro bias, the moves' rate) is learnt from the first min_reference_windows
+// windows, after which the recording so far is judged again with it, so the first pose counts
+// too. A pose whose gravity direction lies within min_separation_deg of one already captured is
+// rejected (it adds averaging, not information, and the operator should turn on); after each
+// accepted pose check_accel_poses() gives the coverage of directions and the direction worth
+// holding next. Once target_poses distinct poses are in and their directions separate the nine
+// accelerometer parameters, the recording is solved by the offline pipeline (calibrate_imu:
+// threshold search, Ceres accelerometer and gyro fits, held-out figures), so a live calibration
+// and forearm-calibrate on the same samples agree.
 //
 // The solve uses every static interval of the recording, repeated directions included: a
 // repeated pose never hurts the conditioning, and its rotation to the next pose still informs the
@@ -35,10 +35,10 @@ struct CalibrationCaptureSettings {
   StaticDetectorSettings detector = live_detector();
   CalibrationSettings solve;  // the offline pipeline's settings (g, thresholds, folds)
 
-  // Streaming needs its floor early: 10 windows (4 s) instead of the offline 20.
+  // Streaming needs its reference early: 10 windows (4 s) instead of the offline 20.
   static StaticDetectorSettings live_detector() {
     StaticDetectorSettings d;
-    d.min_floor_windows = 10;
+    d.min_reference_windows = 10;
     return d;
   }
 };
@@ -53,8 +53,8 @@ struct CapturedPose {
 struct CalibrationCaptureState {
   std::vector<ImuSample> samples;  // raw, from the start of the capture
   std::optional<StaticDetector> detector;
-  int64_t fed = 0;           // samples given to the detector
-  bool floor_fixed = false;  // the detector runs on the floor learnt from the first windows
+  int64_t fed = 0;               // samples given to the detector
+  bool reference_fixed = false;  // the detector runs on the reference of the first windows
   double rate_hz = 0.0;
   std::vector<CapturedPose> poses;  // accepted
   int rejected = 0;

@@ -40,7 +40,8 @@ json calibration_summary_json(const CalibrationResult& r, const ImuCalibration& 
   }
   json trials = json::array();
   for (const auto& t : r.trials) {
-    trials.push_back({{"threshold_factor", t.factor},
+    trials.push_back({{"rate_fraction", t.rate_fraction},
+                      {"rate_threshold_deg_s", rad_to_deg(t.rate_threshold_rad_s)},
                       {"intervals", t.intervals},
                       {"accel_residual_var_per_dof_m2_s4",
                        num(t.residual_var_per_dof < 1e299 ? t.residual_var_per_dof : NAN)},
@@ -48,9 +49,10 @@ json calibration_summary_json(const CalibrationResult& r, const ImuCalibration& 
   }
   j["static_detection"] = {{"window_s", settings.detector.window_s},
                            {"min_interval_s", settings.detector.min_interval_s},
-                           {"noise_floor_accel_var_m2_s4", r.detection.floor.accel_var},
-                           {"noise_floor_gyro_var_rad2_s2", r.detection.floor.gyro_var},
-                           {"threshold_factor", r.detection.threshold_factor},
+                           {"gyro_bias_rad_s", vec(r.detection.reference.gyro_bias_rad_s)},
+                           {"move_rate_deg_s", rad_to_deg(r.detection.reference.move_rate_rad_s)},
+                           {"rate_fraction", r.detection.rate_fraction},
+                           {"rate_threshold_deg_s", rad_to_deg(r.detection.rate_threshold_rad_s)},
                            {"thresholds_tried", trials},
                            {"intervals_found", r.detection.intervals.size()},
                            {"intervals", ivs}};

@@ -14,7 +14,37 @@ double quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
+bool within_caps(const StaticWindow& w, const StaticDetectorSettings& s) {
+  return w.finite && w.accel_change_m_s2 <= s.max_accel_change_m_s2 &&
+         w.accel_var <= s.max_accel_std_m_s2 * s.max_accel_std_m_s2 &&
+         w.gyro_var <= s.max_gyro_std_rad_s * s.max_gyro_std_rad_s;
+}
+
+// The bias is the per-axis median of the window means where gravity is steady (holds, and the
+// rare turn about the vertical, which a median outvotes); the moves' rate a high quantile of
+// the mean rates with that bias removed.
+StaticReference reference_from(const std::vector<Vec3>& means, const std::vector<char>& steady,
+                               const StaticDetectorSettings& s) {
+  StaticReference r;
+  std::array<std::vector<double>, 3> axis;
+  for (size_t i = 0; i < means.size(); ++i) {
+    if (!steady[i]) continue;
+    for (int k = 0; k < 3; ++k) axis[k].push_back(means[i][k]);
+  }
+  if (axis[0].empty()) return r;
+  for (int k = 0; k < 3; ++k) r.gyro_bias_rad_s[k] = quantile(axis[k], 0.5);
+  std::vector<double> rates;
+  rates.reserve(means.size());
+  for (const Vec3& m : means) rates.push_back((m - r.gyro_bias_rad_s).norm());
+  r.move_rate_rad_s = quantile(rates, s.move_rate_quantile);
+  return r;
+}
+
 }  // namespace
+
+double StaticReference::rate_threshold_rad_s(const StaticDetectorSettings& s) const {
+  return std::max(s.min_rate_rad_s, s.rate_fraction * move_rate_rad_s);
+}
 
 int static_window_samples(const StaticDetectorSettings& s, double rate_hz) {
   if (!(rate_hz > 0))
@@ -25,57 +55,60 @@ int static_window_samples(const StaticDetectorSettings& s, double rate_hz) {
   return std::max(3, n);
 }
 
-void window_variance(const ImuSample* w, int n, double& accel_var, double& gyro_var) {
+StaticWindow static_window(const ImuSample* w, int n) {
   // Deviations from the first sample keep the sums small: a still accelerometer reads ~9.8 m/s²
   // with noise of 1e-2, and the plain sum of squares would lose the noise to rounding.
   const Vec3 ra = w[0].accel_m_s2, rg = w[0].gyro_rad_s;
   Vec3 sa = Vec3::Zero(), sa2 = Vec3::Zero(), sg = Vec3::Zero(), sg2 = Vec3::Zero();
+  Vec3 first_half = Vec3::Zero();
+  const int half = n / 2;
+  StaticWindow out;
   for (int i = 0; i < n; ++i) {
+    out.finite = out.finite && w[i].accel_m_s2.allFinite() && w[i].gyro_rad_s.allFinite();
     const Vec3 da = w[i].accel_m_s2 - ra, dg = w[i].gyro_rad_s - rg;
     sa += da;
     sa2 += da.cwiseProduct(da);
     sg += dg;
     sg2 += dg.cwiseProduct(dg);
+    if (i == half - 1) first_half = sa;
   }
   const double inv = 1.0 / n, bessel = double(n) / (n - 1);
-  accel_var = ((sa2 * inv) - (sa * inv).cwiseProduct(sa * inv)).sum() * bessel;
-  gyro_var = ((sg2 * inv) - (sg * inv).cwiseProduct(sg * inv)).sum() * bessel;
+  out.accel_var = ((sa2 * inv) - (sa * inv).cwiseProduct(sa * inv)).maxCoeff() * bessel;
+  out.gyro_var = ((sg2 * inv) - (sg * inv).cwiseProduct(sg * inv)).maxCoeff() * bessel;
+  out.mean_gyro_rad_s = rg + sg * inv;
+  // The halves leave the centre sample out when n is odd: the same number of samples each.
+  const Vec3 second_half = sa - first_half - (w[half].accel_m_s2 - ra) * double(n % 2);
+  out.accel_change_m_s2 = ((second_half - first_half) / double(half)).norm();
+  return out;
 }
 
-StaticNoiseFloor estimate_noise_floor(const std::vector<ImuSample>& samples,
-                                      const StaticDetectorSettings& s, double rate_hz) {
+StaticReference estimate_static_reference(const std::vector<ImuSample>& samples,
+                                          const StaticDetectorSettings& s, double rate_hz) {
   const int w = static_window_samples(s, rate_hz);
-  StaticNoiseFloor f;
-  if (static_cast<int64_t>(samples.size()) < w) return f;
-  std::vector<double> va, vg;
-  va.reserve(samples.size());
-  vg.reserve(samples.size());
+  if (static_cast<int64_t>(samples.size()) < w) return {};
+  std::vector<Vec3> means;
+  std::vector<char> steady;
   // Every centred window would be the exact batch statistic; a stride of a quarter window gives
-  // the same quantile to within its own scatter at a quarter of the cost.
+  // the same median and quantile to within their own scatter at a quarter of the cost.
   const size_t stride = std::max(1, w / 4);
   for (size_t i = 0; i + w <= samples.size(); i += stride) {
-    double a, g;
-    window_variance(samples.data() + i, w, a, g);
-    va.push_back(a);
-    vg.push_back(g);
+    const StaticWindow sw = static_window(samples.data() + i, w);
+    if (!sw.finite) continue;
+    means.push_back(sw.mean_gyro_rad_s);
+    steady.push_back(within_caps(sw, s));
   }
-  f.accel_var = quantile(va, s.floor_quantile);
-  f.gyro_var = quantile(vg, s.floor_quantile);
-  // A perfectly quiet channel (an ideal simulated sensor, a stuck axis) has zero variance;
-  // a tiny positive floor keeps the ratio test meaningful.
-  f.accel_var = std::max(f.accel_var, 1e-18);
-  f.gyro_var = std::max(f.gyro_var, 1e-22);
-  return f;
+  return reference_from(means, steady, s);
 }
 
 StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples,
                                         const StaticDetectorSettings& s, double rate_hz,
-                                        StaticNoiseFloor floor) {
+                                        StaticReference reference) {
   StaticDetection d;
-  d.threshold_factor = s.threshold_factor;
-  d.floor = floor.valid() ? floor : estimate_noise_floor(samples, s, rate_hz);
-  if (!d.floor.valid()) return d;
-  StaticDetector det(s, rate_hz, d.floor);
+  d.rate_fraction = s.rate_fraction;
+  d.reference = reference.valid() ? reference : estimate_static_reference(samples, s, rate_hz);
+  if (!d.reference.valid()) return d;
+  d.rate_threshold_rad_s = d.reference.rate_threshold_rad_s(s);
+  StaticDetector det(s, rate_hz, d.reference);
   for (const ImuSample& x : samples) {
     if (auto iv = det.push(x)) d.intervals.push_back(*iv);
   }
@@ -84,100 +117,98 @@ StaticDetection detect_static_intervals(const std::vector<ImuSample>& samples,
 }
 
 StaticDetector::StaticDetector(const StaticDetectorSettings& s, double rate_hz,
-                               StaticNoiseFloor floor)
+                               StaticReference reference)
     : settings_(s),
       rate_hz_(rate_hz),
       window_(static_window_samples(s, rate_hz)),
-      given_floor_(floor) {
-  if (!(s.threshold_factor > 0))
-    throw std::invalid_argument("static detector: threshold_factor must be positive");
+      given_(reference) {
+  if (!(s.rate_fraction > 0) || !(s.min_rate_rad_s >= 0))
+    throw std::invalid_argument(
+        "static detector: rate_fraction must be positive and min_rate_rad_s not negative");
 }
 
-StaticNoiseFloor StaticDetector::floor() const {
-  if (given_floor_.valid()) return given_floor_;
-  if (static_cast<int>(block_accel_var_.size()) < settings_.min_floor_windows) return {};
-  if (cached_blocks_ != block_accel_var_.size()) {
-    cached_floor_.accel_var = std::max(1e-18, quantile(block_accel_var_, settings_.floor_quantile));
-    cached_floor_.gyro_var = std::max(1e-22, quantile(block_gyro_var_, settings_.floor_quantile));
-    cached_blocks_ = block_accel_var_.size();
+StaticReference StaticDetector::reference() const {
+  if (given_.valid()) return given_;
+  if (static_cast<int>(block_mean_gyro_.size()) < settings_.min_reference_windows) return {};
+  if (cached_blocks_ != block_mean_gyro_.size()) {
+    cached_ = reference_from(block_mean_gyro_, block_steady_, settings_);
+    cached_blocks_ = block_mean_gyro_.size();
   }
-  return cached_floor_;
+  return cached_;
 }
 
-double StaticDetector::current_run_s() const { return in_run_ ? run_.end_s - run_.start_s : 0.0; }
+double StaticDetector::current_run_s() const {
+  if (!in_run_ || run_.samples.size() < 2) return 0.0;
+  return (run_.samples.back().device_time_us - run_.samples.front().device_time_us) * 1e-6;
+}
 
 std::optional<StaticInterval> StaticDetector::push(const ImuSample& x) {
   buffer_.push_back(x);
   ++pushed_;
   if (static_cast<int>(buffer_.size()) > window_) buffer_.pop_front();
   if (static_cast<int>(buffer_.size()) < window_) return std::nullopt;
-  // The deque is not contiguous: copy the window (a few dozen samples) for the variance.
+  // The deque is not contiguous: copy the window (a few dozen samples) for the statistics.
   thread_local std::vector<ImuSample> w;
   w.assign(buffer_.begin(), buffer_.end());
-  double va, vg;
-  window_variance(w.data(), window_, va, vg);
-  if (!given_floor_.valid() && pushed_ % window_ == 0) {
-    block_accel_var_.push_back(va);
-    block_gyro_var_.push_back(vg);
+  const StaticWindow sw = static_window(w.data(), window_);
+  if (!given_.valid() && pushed_ % window_ == 0 && sw.finite) {
+    block_mean_gyro_.push_back(sw.mean_gyro_rad_s);
+    block_steady_.push_back(within_caps(sw, settings_));
   }
   const int half = window_ / 2;
-  const int64_t centre_index = pushed_ - 1 - half;
+  const int64_t index = pushed_ - 1 - half;
+  const ImuSample c = w[half];
   const bool was = in_run_;
-  judge(w[half], centre_index, va, vg);
-  // A non-static verdict leaves the run's sums as they were: close it from them.
-  if (was && !in_run_) return close_run();
+  const StaticReference ref = reference();
+  const double threshold = ref.valid() ? ref.rate_threshold_rad_s(settings_) : 0.0;
+  const double rate = ref.valid() ? (sw.mean_gyro_rad_s - ref.gyro_bias_rad_s).norm() : INFINITY;
+  in_run_ = rate <= threshold && within_caps(sw, settings_);
+  if (!in_run_) {
+    // A non-static verdict leaves the run's sums as they were: close it from them.
+    return was ? close_run() : std::nullopt;
+  }
+  if (!was) {
+    run_ = Run{};
+    run_.first = index;
+  }
+  run_.samples.push_back(c);
+  run_.rate_share.push_back(threshold > 0 ? rate / threshold : 0.0);
   return std::nullopt;
 }
 
-void StaticDetector::judge(const ImuSample& c, int64_t index, double va, double vg) {
-  const StaticNoiseFloor f = floor();
-  const double ra = f.valid() ? va / f.accel_var : INFINITY,
-               rg = f.valid() ? vg / f.gyro_var : INFINITY;
-  const bool quiet = ra <= settings_.threshold_factor && rg <= settings_.threshold_factor &&
-                     va <= 3 * settings_.max_accel_std_m_s2 * settings_.max_accel_std_m_s2 &&
-                     vg <= 3 * settings_.max_gyro_std_rad_s * settings_.max_gyro_std_rad_s &&
-                     c.accel_m_s2.allFinite() && c.gyro_rad_s.allFinite();
-  if (!quiet) {
-    in_run_ = false;
-    return;
-  }
-  const double t = c.device_time_us * 1e-6;
-  if (!in_run_) {
-    run_ = Run{};
-    run_.first = index;
-    run_.start_s = t;
-    run_.ref_a = c.accel_m_s2;
-    run_.ref_g = c.gyro_rad_s;
-    in_run_ = true;
-  }
-  run_.last = index;
-  run_.end_s = t;
-  ++run_.n;
-  const Vec3 da = c.accel_m_s2 - run_.ref_a, dg = c.gyro_rad_s - run_.ref_g;
-  run_.sum_a += da;
-  run_.sum_a2 += da.cwiseProduct(da);
-  run_.sum_g += dg;
-  run_.sum_g2 += dg.cwiseProduct(dg);
-  run_.stillness_sum += std::max(ra, rg);
-}
-
 std::optional<StaticInterval> StaticDetector::close_run() {
-  const Run& r = run_;
   in_run_ = false;
-  if (r.n < 2 || r.end_s - r.start_s < settings_.min_interval_s) return std::nullopt;
+  // Every window containing a kept sample passed: half a window off each end.
+  const int64_t half = window_ / 2, n = static_cast<int64_t>(run_.samples.size()) - 2 * half;
+  if (n < 2) return std::nullopt;
+  const ImuSample* x = run_.samples.data() + half;
+  const double start_s = x[0].device_time_us * 1e-6, end_s = x[n - 1].device_time_us * 1e-6;
+  if (end_s - start_s < settings_.min_interval_s) return std::nullopt;
   StaticInterval iv;
-  iv.first = r.first;
-  iv.last = r.last;
-  iv.start_s = r.start_s;
-  iv.end_s = r.end_s;
-  iv.samples = r.n;
-  const double inv = 1.0 / r.n, bessel = double(r.n) / (r.n - 1);
-  const Vec3 ma = r.sum_a * inv, mg = r.sum_g * inv;
-  iv.mean_accel_m_s2 = r.ref_a + ma;
-  iv.mean_gyro_rad_s = r.ref_g + mg;
-  iv.std_accel_m_s2 = ((r.sum_a2 * inv - ma.cwiseProduct(ma)) * bessel).cwiseMax(0.0).cwiseSqrt();
-  iv.std_gyro_rad_s = ((r.sum_g2 * inv - mg.cwiseProduct(mg)) * bessel).cwiseMax(0.0).cwiseSqrt();
-  iv.stillness = r.stillness_sum * inv;
+  iv.first = run_.first + half;
+  iv.last = iv.first + n - 1;
+  iv.start_s = start_s;
+  iv.end_s = end_s;
+  iv.samples = n;
+  // Deviations from the first sample keep the sums small (see static_window()).
+  const Vec3 ra = x[0].accel_m_s2, rg = x[0].gyro_rad_s;
+  Vec3 sa = Vec3::Zero(), sa2 = Vec3::Zero(), sg = Vec3::Zero(), sg2 = Vec3::Zero();
+  double share = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    const Vec3 da = x[i].accel_m_s2 - ra, dg = x[i].gyro_rad_s - rg;
+    sa += da;
+    sa2 += da.cwiseProduct(da);
+    sg += dg;
+    sg2 += dg.cwiseProduct(dg);
+    share += run_.rate_share[half + i];
+  }
+  const double inv = 1.0 / n, bessel = double(n) / (n - 1);
+  const Vec3 ma = sa * inv, mg = sg * inv;
+  iv.mean_accel_m_s2 = ra + ma;
+  iv.mean_gyro_rad_s = rg + mg;
+  iv.std_accel_m_s2 = ((sa2 * inv - ma.cwiseProduct(ma)) * bessel).cwiseMax(0.0).cwiseSqrt();
+  iv.std_gyro_rad_s = ((sg2 * inv - mg.cwiseProduct(mg)) * bessel).cwiseMax(0.0).cwiseSqrt();
+  iv.stillness = share * inv;
   return iv;
 }
 

@@ -138,8 +138,8 @@ int run_calibrate_tool(const CalibrateToolSettings& o) {
   const auto& a = r.accel.model;
   const auto& g = r.gyro.model;
   std::printf("g used: %.6f m/s^2\n", cs.g);
-  std::printf("static poses: %zu (threshold %.3g x noise floor)\n", r.detection.intervals.size(),
-              r.detection.threshold_factor);
+  std::printf("static poses: %zu (rate threshold %.3g deg/s)\n", r.detection.intervals.size(),
+              rad_to_deg(r.detection.rate_threshold_rad_s));
   std::printf(
       "accel  K = [%.6f %.6f %.6f]  b = [%.5f %.5f %.5f] m/s^2  misalignment = [%.4f %.4f %.4f] "
       "deg\n",

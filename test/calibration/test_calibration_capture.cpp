@@ -1,8 +1,9 @@
 // The live calibration capture (calibration_capture.hpp) and the tracker around it, on the
 // simulator's calibration sequence with known errors: poses are taken as they end, a repeated
 // direction is rejected, guidance points at a new direction, the solve recovers the simulator's
-// parameters, and the tracker puts the result in effect for every later sample. Also the split
-// correction that hands the gyro's temperature model to the bias estimator.
+// parameters (also hand-held, with tremor, after a rest on the table), and the tracker puts the
+// result in effect for every later sample. Also the split correction that hands the gyro's
+// temperature model to the bias estimator.
 
 #include "calibration/calibration_capture.hpp"
 #include "calibration/calibration_file.hpp"
@@ -55,7 +56,7 @@ TEST(CalibrationCapture, SolvesFromPosesAsTheyEndAndRecoversTheSimulatorsErrors)
   const CaptureRun r = capture(rec.samples, s);
   ASSERT_EQ(r.last, CaptureEvent::kSolved) << r.state.note;
   // Solved when the 14th distinct pose ended, well before the recording did; the first pose,
-  // held while the noise floor was being learnt, counts.
+  // held while the detector's reference was being learnt, counts.
   EXPECT_EQ(r.accepted, 13);
   EXPECT_EQ(r.rejected, 0);
   EXPECT_EQ(int(r.state.poses.size()), 14);
@@ -81,6 +82,29 @@ TEST(CalibrationCapture, SolvesFromPosesAsTheyEndAndRecoversTheSimulatorsErrors)
 
 // Hold A, B, A again, C: the return to A does not count; guidance asks for a direction that is
 // not one of those held.
+TEST(CalibrationCapture, HandHeldTremorAfterARestOnTheTable) {
+  CalibrationRecordSettings rs;
+  rs.poses = 20;
+  rs.hold_s = 2.5;
+  rs.seed = 5;
+  rs.lead_in_s = 5.0;
+  rs.hand_tremor_rate_rad_s = deg_to_rad(2.0);
+  rs.hand_tremor_accel_m_s2 = 0.1;
+  const auto rec = simulate_calibration(rs);
+  CalibrationCaptureSettings s;
+  s.target_poses = 14;
+  const CaptureRun r = capture(rec.samples, s);
+  ASSERT_EQ(r.last, CaptureEvent::kSolved) << r.state.note;
+  EXPECT_EQ(int(r.state.poses.size()), 14);
+  EXPECT_EQ(r.rejected, 0);
+  const CalibrationResult& res = r.state.result;
+  EXPECT_GE(res.accel.poses, 14);
+  EXPECT_LT(max_rel_error(res.accel.model.scale, rec.truth.accel.scale), 300e-6);
+  EXPECT_LT((res.gyro.model.bias - rec.mean_gyro_bias_rad_s).cwiseAbs().maxCoeff(),
+            deg_to_rad(0.01));
+  EXPECT_LT(res.held_out.accel_mae_after_m_s2 / kStandardGravity, 2e-4);
+}
+
 TEST(CalibrationCapture, RejectsAPoseTooCloseToOneItHasAndSuggestsANewDirection) {
   CalibrationRecordSettings rs;
   rs.seed = 9;

@@ -1,6 +1,8 @@
 // The whole offline calibration (calibrate_imu) on the hard cases, against the
-// simulator's truth: only 10 poses, no initial rest longer than a pose, 1.5-s poses, hand-held
-// tremor (±1.7 °/s, ±0.05 m/s², 3–12 Hz) with held-out MAE ≤ 2e-4 g; clear errors for records
+// simulator's truth: held-out MAE ≤ 1e-4 g on 50 poses, only 10 poses, no initial rest longer
+// than a pose, 1.5-s poses, tremor (±1.7 °/s, ±0.05 m/s², 3–12 Hz) all through and hand-held
+// after a rest on the table (up to ±2 °/s, ±0.1 m/s²) with ≥ 90 % of the poses found and held-out
+// MAE ≤ 2e-4 g; clear errors for records
 // without rests or with too few poses; the bias-temperature model from a chamber sweep; the
 // calibration applied per sample.
 
@@ -35,7 +37,7 @@ TEST(CalibrationPipeline, FiftyPosesHeldOutMaeAndSolveTime) {
   EXPECT_EQ(r.held_out.folds, 5);
   EXPECT_EQ(r.held_out.test_poses, 50);
   EXPECT_GT(r.held_out.accel_mae_before_m_s2 / kStandardGravity, 0.01);
-  EXPECT_LT(r.held_out.accel_mae_after_m_s2 / kStandardGravity, 1.1e-4);
+  EXPECT_LT(r.held_out.accel_mae_after_m_s2 / kStandardGravity, 1.0e-4);
   EXPECT_LT(r.held_out.gyro_rms_after_rad, 0.2 * r.held_out.gyro_rms_bias_only_rad);
   EXPECT_LT(r.held_out.gyro_rms_bias_only_rad, r.held_out.gyro_rms_raw_rad);
   EXPECT_LT(r.solve_time_s, 0.1);
@@ -78,6 +80,27 @@ TEST(CalibrationPipeline, HandHeldTremor) {
   EXPECT_EQ(r.accel.poses, 50);
   EXPECT_LT(r.held_out.accel_mae_after_m_s2 / kStandardGravity, 2e-4);
   EXPECT_LT(scale_error(r, rec), 150e-6);
+}
+
+TEST(CalibrationPipeline, HandHeldTremorAfterARestOnTheTable) {
+  // With the thesis' noise the tremor is ~80 times the table's gyro variance.
+  for (const char* preset : {"bmx055", "thesis"}) {
+    SCOPED_TRACE(preset);
+    CalibrationRecordSettings s;
+    s.preset = preset;
+    s.lead_in_s = 5.0;
+    s.hand_tremor_rate_rad_s = deg_to_rad(2.0);
+    s.hand_tremor_accel_m_s2 = 0.1;
+    s.seed = 7;
+    const auto rec = simulate_calibration(s);
+    const CalibrationResult r = calibrate_imu(rec.samples, {});
+    EXPECT_GE(r.accel.poses, 45);
+    EXPECT_LE(r.accel.poses, 50);
+    EXPECT_LT(r.held_out.accel_mae_after_m_s2 / kStandardGravity, 2e-4);
+    EXPECT_LT(scale_error(r, rec), 150e-6);
+    EXPECT_LT((r.gyro.model.bias - rec.mean_gyro_bias_rad_s).cwiseAbs().maxCoeff(),
+              deg_to_rad(0.01));
+  }
 }
 
 TEST(CalibrationPipeline, ClearErrors) {

@@ -1,12 +1,18 @@
 #pragma once
 // Synthetic calibration recordings with known ground truth, for the calibration tests: the
 // simulator's calibration-sequence motion (static poses joined by minimum-jerk rotations) seen
-// by a sensor with a preset's errors.
+// by a sensor with a preset's errors. Tremor either as the simulator makes it (the same all
+// through) or hand-held: none while the sensor lies on the table (the lead-in), then a different
+// strength in each pose, as a hand holding the sensor has.
 
 #include "acquisition/simulated_imu.hpp"
+#include "calibration/sensor_error_model.hpp"
 #include "orientation/forearm_motion.hpp"
 #include "common/imu_sample.hpp"
 
+#include <array>
+#include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -21,6 +27,12 @@ struct CalibrationRecordSettings {
   double tremor_rate_rad_s = 0.0;  // peak, e.g. deg_to_rad(1.7)
   double tremor_accel_m_s2 = 0.0;  // peak, e.g. 0.05
   double lead_in_s = 0.0;          // extra rest before the first pose (0: none)
+  // Hand-held tremor, added to the readings through the sensor's own errors: none during the
+  // lead-in (on the table), from the first pose on a peak of hand_tremor_* × a factor drawn per
+  // pose in [hand_tremor_min_share, 1], three sines of 3–12 Hz per pose.
+  double hand_tremor_rate_rad_s = 0.0;
+  double hand_tremor_accel_m_s2 = 0.0;
+  double hand_tremor_min_share = 0.3;
   double rate_hz = 100.0;
   double g = kStandardGravity;
   bool noise_free = false;  // systematic errors only: no noise, no quantisation
@@ -35,6 +47,60 @@ struct CalibrationRecord {
   // process' mean, which no calibration can tell apart from it.
   Vec3 mean_accel_bias_m_s2 = Vec3::Zero(), mean_gyro_bias_rad_s = Vec3::Zero();
 };
+
+// Adds hand-held tremor (see CalibrationRecordSettings) to a simulated record. The tremor is in
+// S: its rotation is a few hundredths of a degree, too small to move gravity in the readings.
+inline void add_hand_tremor(const CalibrationRecordSettings& c, CalibrationRecord& r) {
+  struct Sine {
+    Vec3 axis, direction;
+    double omega, phase;
+  };
+  std::mt19937_64 rng(c.seed + 202);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> n(0.0, 1.0);
+  // Pose i's tremor runs from the start of its hold to the start of the next one.
+  std::vector<double> starts;
+  for (const auto& iv : static_intervals(r.motion)) {
+    if (iv.first >= c.lead_in_s) starts.push_back(iv.first);
+  }
+  std::vector<double> share;
+  std::vector<std::array<Sine, 3>> sines;
+  for (size_t i = 0; i < starts.size(); ++i) {
+    share.push_back(c.hand_tremor_min_share + (1.0 - c.hand_tremor_min_share) * u(rng));
+    std::array<Sine, 3> p;
+    for (Sine& x : p) {
+      x.axis = Vec3(n(rng), n(rng), n(rng)).normalized();
+      x.direction = Vec3(n(rng), n(rng), n(rng)).normalized();
+      x.omega = 2 * kPi * (3.0 + 9.0 * u(rng));
+      x.phase = 2 * kPi * u(rng);
+    }
+    sines.push_back(p);
+  }
+  const TriadErrorModel ga = [&] {
+    TriadErrorModel m = r.truth.gyro;
+    m.bias = Vec3::Zero();
+    return m;
+  }();
+  const TriadErrorModel aa = [&] {
+    TriadErrorModel m = r.truth.accel;
+    m.bias = Vec3::Zero();
+    return m;
+  }();
+  size_t pose = 0;
+  for (ImuSample& x : r.samples) {
+    const double t = x.device_time_us * 1e-6;
+    if (starts.empty() || t < starts.front()) continue;
+    while (pose + 1 < starts.size() && t >= starts[pose + 1]) ++pose;
+    Vec3 rate = Vec3::Zero(), accel = Vec3::Zero();
+    for (const Sine& s : sines[pose]) {
+      const double v = std::sin(s.omega * t + s.phase) * share[pose] / 3.0;
+      rate += v * c.hand_tremor_rate_rad_s * s.axis;
+      accel += v * c.hand_tremor_accel_m_s2 * s.direction;
+    }
+    x.gyro_rad_s += distort(ga, rate);
+    x.accel_m_s2 += distort(aa, accel);
+  }
+}
 
 inline CalibrationRecord simulate_calibration(const CalibrationRecordSettings& c) {
   SimulatedImuSettings s;
@@ -73,6 +139,7 @@ inline CalibrationRecord simulate_calibration(const CalibrationRecordSettings& c
     r.mean_accel_bias_m_s2 += truth.accel_bias_m_s2 / double(n);
     r.mean_gyro_bias_rad_s += truth.gyro_bias_rad_s / double(n);
   }
+  if (c.hand_tremor_rate_rad_s > 0 || c.hand_tremor_accel_m_s2 > 0) add_hand_tremor(c, r);
   return r;
 }
 
