@@ -150,7 +150,9 @@ TEST(GyroCalibration, ARotationWithAGapIsSkipped) {
   const Fitted f = fit(rec, rec.truth.accel);
   EXPECT_EQ(f.skipped, 1);
   EXPECT_EQ(f.gyro.transitions, 10);
-  EXPECT_LT((f.gyro.model.scale - rec.truth.gyro.scale).cwiseAbs().maxCoeff(), 1e-7);
+  // Not to 1e-7 as without the gap: the intervals end at a rate threshold (static_detector.hpp),
+  // not at the first change of a noise-free reading.
+  EXPECT_LT((f.gyro.model.scale - rec.truth.gyro.scale).cwiseAbs().maxCoeff(), 5e-6);
 }
 
 TEST(GyroCalibration, RotationsAboutOneAxisOnlyAreRefused) {

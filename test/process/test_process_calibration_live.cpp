@@ -10,6 +10,7 @@
 #include "calibration/calibration_file.hpp"
 #include "orientation/forearm_motion.hpp"
 #include "support/background_bus.hpp"
+#include "support/calibration_data.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/calibration_t.hpp"
@@ -42,6 +43,35 @@ struct Recording {
   double duration_s = 0.0;
 };
 
+void write_csv(std::ofstream& f, const ImuSample& x) {
+  f << x.device_time_us * 1e-6 << ',' << x.accel_m_s2.x() << ',' << x.accel_m_s2.y() << ','
+    << x.accel_m_s2.z() << ',' << x.gyro_rad_s.x() << ',' << x.gyro_rad_s.y() << ','
+    << x.gyro_rad_s.z() << ',' << x.temperature_c << '\n';
+}
+
+// Hand-held: 5 s on the table, then tremor of up to 2 °/s and 0.1 m/s² peak in every pose
+// (calibration_data.hpp), as a CSV.
+Recording write_hand_held_recording(const std::string& path) {
+  CalibrationRecordSettings c;
+  c.poses = kPoses;
+  c.hold_s = kHold;
+  c.seed = kSeed;
+  c.lead_in_s = 5.0;
+  c.hand_tremor_rate_rad_s = deg_to_rad(2.0);
+  c.hand_tremor_accel_m_s2 = 0.1;
+  const CalibrationRecord rec = simulate_calibration(c);
+  Recording r;
+  r.truth = rec.truth;
+  r.mean_gyro_bias = rec.mean_gyro_bias_rad_s;
+  r.mean_accel_bias = rec.mean_accel_bias_m_s2;
+  r.duration_s = rec.samples.size() / kRate;
+  std::ofstream f(path);
+  f << "t,ax,ay,az,gx,gy,gz,temp_c\n";
+  f.precision(17);
+  for (const ImuSample& x : rec.samples) write_csv(f, x);
+  return r;
+}
+
 // The calibration sequence forearm-acquire --motion calibration would simulate, as a CSV.
 Recording write_recording(const std::string& path) {
   SimulatedImuSettings s;
@@ -66,9 +96,7 @@ Recording write_recording(const std::string& path) {
     const ImuSample x = imu.sample(k, &truth);
     r.mean_gyro_bias += truth.gyro_bias_rad_s / double(n);
     r.mean_accel_bias += truth.accel_bias_m_s2 / double(n);
-    f << x.device_time_us * 1e-6 << ',' << x.accel_m_s2.x() << ',' << x.accel_m_s2.y() << ','
-      << x.accel_m_s2.z() << ',' << x.gyro_rad_s.x() << ',' << x.gyro_rad_s.y() << ','
-      << x.gyro_rad_s.z() << ',' << x.temperature_c << '\n';
+    write_csv(f, x);
   }
   return r;
 }
@@ -101,45 +129,68 @@ class Bus {
   BackgroundBus io_;  // last: its thread stops before the data above goes
 };
 
+// forearm-track waits, CALIBRATE_START, forearm-acquire replays the CSV 4× faster than real time.
+struct LiveRun {
+  CommandResult track, acquire;
+  std::vector<calibration_t> calibrations;
+  std::vector<tracker_status_t> statuses;
+  std::string url, prefix;
+};
+
+LiveRun run_live(const std::string& csv, const std::string& out, double duration_s) {
+  LiveRun run;
+  run.url = isolated_lcm_url();
+  run.prefix = "CALIB" + std::to_string(getpid()) + "_";
+  Bus bus(run.url, run.prefix);
+  std::atomic<int> track_pid{0};
+  const double speed = 4.0, budget_s = duration_s / speed + 20.0;
+  std::thread tracker([&] {
+    CommandOptions o{budget_s, {}, {{0.0, [&](int pid) { track_pid = pid; }}}};
+    run.track =
+        run_command({bin("forearm-track"), "--lcm-url", run.url, "--channel-prefix", run.prefix,
+                     "--calibration-out", out, "--calibration-poses", "11", "--stale-ms", "2000"},
+                    o);
+  });
+  const auto stop = [&] {
+    if (track_pid > 0) kill(track_pid, SIGINT);
+    tracker.join();
+    std::lock_guard<std::mutex> l(bus.mutex_);
+    run.calibrations = bus.calibrations;
+    run.statuses = bus.statuses;
+  };
+  if (!bus.wait_for([&] { return !bus.statuses.empty(); }, 10.0)) {
+    stop();
+    ADD_FAILURE() << "no TRACKER_STATUS";
+    return run;
+  }
+  bus.command(control_cmd_t::CALIBRATE_START);
+  if (!bus.wait_for([&] { return bus.statuses.back().reason == "calibration started"; }, 5.0))
+    ADD_FAILURE() << "the calibration did not start";
+  run.acquire =
+      run_command({bin("forearm-acquire"), "--source", "replay", "--replay", csv, "--speed",
+                   std::to_string(speed), "--lcm-url", run.url, "--channel-prefix", run.prefix},
+                  CommandOptions{budget_s, {}, {}});
+  bus.wait_for([&] { return !bus.calibrations.empty(); }, 5.0);
+  // Status shows the capture's progress while it ran, then the calibration in effect.
+  bus.wait_for([&] { return bus.statuses.back().state == tracker_status_t::STATE_TRACKING; }, 2.0);
+  stop();
+  return run;
+}
+
 TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCalibration) {
   TempDir dir("calib-live");
   const std::string csv = dir.path() + "/sequence.csv", out = dir.path() + "/live.json";
   const Recording rec = write_recording(csv);
-  const std::string url = isolated_lcm_url();
-  const std::string prefix = "CALIB" + std::to_string(getpid()) + "_";
-  Bus bus(url, prefix);
-
-  std::atomic<int> track_pid{0};
-  CommandResult track;
-  const double speed = 4.0, budget_s = rec.duration_s / speed + 20.0;
-  std::thread tracker([&] {
-    CommandOptions o{budget_s, {}, {{0.0, [&](int pid) { track_pid = pid; }}}};
-    track =
-        run_command({bin("forearm-track"), "--lcm-url", url, "--channel-prefix", prefix,
-                     "--calibration-out", out, "--calibration-poses", "11", "--stale-ms", "2000"},
-                    o);
-  });
-  ASSERT_TRUE(bus.wait_for([&] { return !bus.statuses.empty(); }, 10.0)) << "no TRACKER_STATUS";
-  bus.command(control_cmd_t::CALIBRATE_START);
-  ASSERT_TRUE(
-      bus.wait_for([&] { return bus.statuses.back().reason == "calibration started"; }, 5.0));
-
-  const CommandResult acquire =
-      run_command({bin("forearm-acquire"), "--source", "replay", "--replay", csv, "--speed",
-                   std::to_string(speed), "--lcm-url", url, "--channel-prefix", prefix},
-                  CommandOptions{budget_s, {}, {}});
-  EXPECT_EQ(acquire.exit_code, 0) << acquire.out << acquire.err;
-  const bool got = bus.wait_for([&] { return !bus.calibrations.empty(); }, 5.0);
-  // Status shows the capture's progress while it ran, then the calibration in effect.
-  bus.wait_for([&] { return bus.statuses.back().state == tracker_status_t::STATE_TRACKING; }, 2.0);
-  if (track_pid > 0) kill(track_pid, SIGINT);
-  tracker.join();
-  ASSERT_TRUE(got) << "no CALIBRATION\n" << track.err;
+  LiveRun run = run_live(csv, out, rec.duration_s);
+  const CommandResult& track = run.track;
+  const std::string& url = run.url;
+  const std::string& prefix = run.prefix;
+  EXPECT_EQ(run.acquire.exit_code, 0) << run.acquire.out << run.acquire.err;
+  ASSERT_FALSE(run.calibrations.empty()) << "no CALIBRATION\n" << track.err;
   EXPECT_EQ(track.exit_code, 0) << track.err;
-
   int most_poses = 0;
   bool guided = false, coverage_seen = false;
-  for (const auto& s : bus.statuses) {
+  for (const auto& s : run.statuses) {
     if (s.state != tracker_status_t::STATE_CALIBRATING) continue;
     most_poses = std::max(most_poses, s.step_done);
     guided = guided || (s.guidance.find("points up") != std::string::npos &&
@@ -154,7 +205,7 @@ TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCali
   EXPECT_TRUE(guided) << "no guidance with a direction to hold";
   EXPECT_TRUE(coverage_seen) << "coverage never reported";
 
-  const calibration_t& m = bus.calibrations.front();
+  const calibration_t& m = run.calibrations.front();
   EXPECT_EQ(m.file_path, out);
   EXPECT_EQ(m.device_id, "csv:sequence.csv");
   EXPECT_GE(m.num_poses, 11);
@@ -182,7 +233,7 @@ TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCali
     EXPECT_DOUBLE_EQ(file.accel.scale[i], m.accel_scale[i]);
     EXPECT_DOUBLE_EQ(file.gyro.bias[i], m.gyro_bias_rad_s[i]);
   }
-  EXPECT_EQ(bus.statuses.back().calibration_id, m.calibration_id);
+  EXPECT_EQ(run.statuses.back().calibration_id, m.calibration_id);
   EXPECT_NE(track.err.find("saved to " + out), std::string::npos) << track.err;
 
   // Loaded at start: the tracker says which calibration it uses.
@@ -193,6 +244,28 @@ TEST(CalibrationLiveProcess, CalibrateStartSolvesPublishesSavesAndAppliesTheCali
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("calibration " + m.calibration_id + " from " + out), std::string::npos)
       << again.err;
+}
+
+// The same with the poses hand-held after a rest on the table: the tracker's capture finds the
+// poses through the tremor and the calibration is as close to the truth.
+TEST(CalibrationLiveProcess, HandHeldWithTremorAfterARestOnTheTable) {
+  TempDir dir("calib-hand");
+  const std::string csv = dir.path() + "/hand.csv", out = dir.path() + "/hand.json";
+  const Recording rec = write_hand_held_recording(csv);
+  const LiveRun run = run_live(csv, out, rec.duration_s);
+  EXPECT_EQ(run.acquire.exit_code, 0) << run.acquire.out << run.acquire.err;
+  ASSERT_FALSE(run.calibrations.empty()) << "no CALIBRATION\n" << run.track.err;
+  const calibration_t& m = run.calibrations.front();
+  EXPECT_GE(m.num_poses, 11);
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE("axis " + std::to_string(i));
+    EXPECT_NEAR(m.accel_scale[i], rec.truth.accel.scale[i], 500e-6 * rec.truth.accel.scale[i]);
+    EXPECT_NEAR(m.gyro_bias_rad_s[i], rec.mean_gyro_bias[i], deg_to_rad(0.02));
+  }
+  // Eleven poses leave the fit of each held-out pose nine or ten: about 3e-4 g without tremor
+  // too (bench_calibration's 10-pose row); 2e-4 g is the 50-pose target (test_calibration_*).
+  EXPECT_LT(m.accel_mae_after_m_s2 / kStandardGravity, 4e-4);
+  EXPECT_LT(m.accel_mae_after_m_s2, 0.05 * m.accel_mae_before_m_s2);
 }
 
 TEST(CalibrationLiveProcess, AnUnreadableCalibrationFileIsAOneLineErrorNamingFileAndField) {
