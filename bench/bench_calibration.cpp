@@ -5,7 +5,7 @@
 // (RMS, ppm) and bias (RMS) against the simulator's parameters, the held-out per-pose MAE of
 // ‖a0‖ − g (and what the true parameters give on the same poses), and the solve time of the
 // final accelerometer + gyro fits. Then the robustness cases (10 poses, 1.5-s poses, tremor all
-// through at 1.7 °/s / 0.05 m/s² and 2 °/s / 0.1 m/s² peak, and hand-held: 5 s on the table, then
+// through at 1.7 °/s / 0.05 m/s² and 2 °/s / 0.1 m/s² peak, and hand-held: 20 s on the table, then
 // tremor of 30–100 % of those peaks, drawn per pose, also with the thesis' noise).
 // Prints a table and writes JSON (--out).
 
@@ -165,9 +165,9 @@ int main(int argc, char** argv) {
     tremor2.tremor_rate_rad_s = deg_to_rad(2.0);
     tremor2.tremor_accel_m_s2 = 0.1;
     cases.push_back({"tremor 2/0.1", tremor2});
-    // Hand-held: 5 s on the table, then tremor of a different strength in each pose.
+    // Hand-held: 20 s on the table, then tremor of a different strength in each pose.
     auto hand = base;
-    hand.lead_in_s = 5.0;
+    hand.lead_in_s = 20.0;
     hand.hand_tremor_rate_rad_s = deg_to_rad(1.7);
     hand.hand_tremor_accel_m_s2 = 0.05;
     cases.push_back({"hand 1.7/0.05", hand});

@@ -87,7 +87,7 @@ TEST(CalibrationCapture, HandHeldTremorAfterARestOnTheTable) {
   rs.poses = 20;
   rs.hold_s = 2.5;
   rs.seed = 5;
-  rs.lead_in_s = 5.0;
+  rs.lead_in_s = 20.0;
   rs.hand_tremor_rate_rad_s = deg_to_rad(2.0);
   rs.hand_tremor_accel_m_s2 = 0.1;
   const auto rec = simulate_calibration(rs);

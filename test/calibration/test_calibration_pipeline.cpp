@@ -83,12 +83,13 @@ TEST(CalibrationPipeline, HandHeldTremor) {
 }
 
 TEST(CalibrationPipeline, HandHeldTremorAfterARestOnTheTable) {
-  // With the thesis' noise the tremor is ~80 times the table's gyro variance.
+  // With the thesis' noise the tremor is ~80 times the table's gyro variance: the variance
+  // threshold this detector replaced found 8-10 of these 50 poses.
   for (const char* preset : {"bmx055", "thesis"}) {
     SCOPED_TRACE(preset);
     CalibrationRecordSettings s;
     s.preset = preset;
-    s.lead_in_s = 5.0;
+    s.lead_in_s = 20.0;
     s.hand_tremor_rate_rad_s = deg_to_rad(2.0);
     s.hand_tremor_accel_m_s2 = 0.1;
     s.seed = 7;

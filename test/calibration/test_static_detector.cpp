@@ -100,14 +100,14 @@ TEST(StaticDetector, ShortPosesAndTremor) {
 
 // Physiological tremor while the poses are held, after the sensor lay on the table: a threshold
 // at a multiple of the quietest windows' variance (up to 16×, Tedaldi's search) sees the table,
-// and every hand-held pose is far above it (the thesis' gyro noise, ~0.05 °/s per sample). The
-// detector judges the rate instead.
+// and every hand-held pose is far above it (the thesis' gyro noise, ~0.05 °/s per sample): the
+// variance threshold this detector replaced found 8-10 of 50 such poses. It judges the rate.
 TEST(StaticDetector, HandHeldTremorAfterARestOnTheTable) {
   CalibrationRecordSettings s;
   s.preset = "thesis";
   s.poses = 30;
   s.hold_s = 3.0;
-  s.lead_in_s = 5.0;
+  s.lead_in_s = 20.0;
   s.hand_tremor_rate_rad_s = deg_to_rad(2.0);
   s.hand_tremor_accel_m_s2 = 0.1;
   s.hand_tremor_min_share = 0.9;

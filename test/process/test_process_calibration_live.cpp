@@ -49,14 +49,14 @@ void write_csv(std::ofstream& f, const ImuSample& x) {
     << x.gyro_rad_s.z() << ',' << x.temperature_c << '\n';
 }
 
-// Hand-held: 5 s on the table, then tremor of up to 2 °/s and 0.1 m/s² peak in every pose
+// Hand-held: 20 s on the table, then tremor of up to 2 °/s and 0.1 m/s² peak in every pose
 // (calibration_data.hpp), as a CSV.
 Recording write_hand_held_recording(const std::string& path) {
   CalibrationRecordSettings c;
   c.poses = kPoses;
   c.hold_s = kHold;
   c.seed = kSeed;
-  c.lead_in_s = 5.0;
+  c.lead_in_s = 20.0;
   c.hand_tremor_rate_rad_s = deg_to_rad(2.0);
   c.hand_tremor_accel_m_s2 = 0.1;
   const CalibrationRecord rec = simulate_calibration(c);
