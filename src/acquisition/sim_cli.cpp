@@ -27,6 +27,16 @@ void add_sim_options(CLI::App& app, SimCliOptions& o) {
                  "sensor mounting: quaternion w,x,y,z mapping forearm B to sensor S")
       ->capture_default_str()
       ->group(group);
+  app.add_option("--lever-arm", o.lever_arm_m,
+                 "sensor's distance from the elbow along the forearm axis, m (0: rotation centre)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(group);
+  app.add_option("--translation", o.translation_m,
+                 "forearm motion: elbow displacement per submovement, up to this per axis, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.2))
+      ->group(group);
   app.add_option("--motion", o.motion, "demo | static | calibration | forearm")
       ->capture_default_str()
       ->check(CLI::IsMember({"demo", "static", "calibration", "forearm"}))
@@ -84,6 +94,7 @@ std::unique_ptr<SampleSource> make_sim_source(const SimCliOptions& o, std::strin
   sim.seed = o.seed;
   sim.g = o.g;
   sim.q_sb = bus::parse_quaternion(o.q_sb, "--q-sb");
+  sim.lever_arm_b_m = Vec3(o.lever_arm_m, 0.0, 0.0);
   apply_imu_preset(sim, o.preset);
   auto& temp = sim.errors.temperature;
   temp.constant_c = o.temperature_c;
@@ -108,6 +119,7 @@ std::unique_ptr<SampleSource> make_sim_source(const SimCliOptions& o, std::strin
     ForearmLikeSettings f;
     f.duration_s = o.motion_duration_s;
     f.seed = o.seed;
+    f.translation_range_m = o.translation_m;
     sim.motion = forearm_like_motion(f);
   }
   if (motion_name) *motion_name = sim.motion.name;

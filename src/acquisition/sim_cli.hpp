@@ -17,6 +17,8 @@ struct SimCliOptions {
   uint64_t seed = 1;
   double g = 9.80665;
   std::string q_sb = "1,0,0,0";
+  double lever_arm_m = 0.25;    // sensor from the elbow along the forearm axis (B x)
+  double translation_m = 0.02;  // forearm motion: the elbow's displacement per submovement
   std::string motion = "demo";
   double motion_duration_s = 8.0;
   double rest_s = 1.5;

@@ -141,7 +141,14 @@ int64_t SimulatedImu::device_time_us(int64_t k) const {
 }
 
 SimulatedImu::Pose SimulatedImu::pose_at(double t) const {
-  Pose p{forearm_motion_at(settings_.motion, t).q_nb, Vec3::Zero()};
+  const ForearmState f = forearm_motion_at(settings_.motion, t);
+  Pose p{f.q_nb, f.elbow_accel_n_m_s2};
+  const Vec3& lever = settings_.lever_arm_b_m;
+  if (lever.squaredNorm() > 0.0) {
+    // In B, then turned into N: α × r + ω × (ω × r).
+    const Vec3& w = f.omega_b_rad_s;
+    p.accel_n += f.q_nb * (f.alpha_b_rad_s2.cross(lever) + w.cross(w.cross(lever)));
+  }
   if (!tremor_.empty()) {
     Vec3 rotation = Vec3::Zero();
     for (const TremorComponent& c : tremor_) {

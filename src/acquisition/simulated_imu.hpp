@@ -4,8 +4,13 @@
 // Pure: no bus, no clock; a source asks for sample k and publishes it at its time.
 //
 // What it models, in the order applied to the truth:
-//  - kinematics: the sensor sits at the forearm's rotation centre; tremor (optional) adds small
-//    angular and linear oscillations. f_S = q_NS* ⊗ (a_N + (0, 0, g)) (eq. 3.1, +g up at rest).
+//  - kinematics: the sensor sits at lever_arm_b_m (in B) from the elbow, the centre of the
+//    script's rotations, which may itself move (the script's elbow displacement: the hand's
+//    translation). Its acceleration is a_N = a_elbow + α × r + ω × (ω × r) with r = q_NB r_B
+//    (tangential and centripetal parts); lever_arm_b_m = 0 puts it at the rotation centre. Tremor
+//    (optional) adds small angular and linear oscillations; its rotation turns the sensor in
+//    place (its linear part is its own setting, the hand's). f_S = q_NS* ⊗ (a_N + (0, 0, g))
+//    (eq. 3.1, +g up at rest).
 //    The gyro of sample k reads the constant rate that turns q_NS(t_{k-1}) into q_NS(t_k), as a
 //    sensor whose output filter averages over its period would; the exact integrator then
 //    reproduces the true orientation. The instantaneous rate is in the ground truth.
@@ -72,6 +77,9 @@ struct SimulatedImuSettings {
   double rate_hz = 100.0;  // the thesis' rate
   double g = kStandardGravity;
   Quat q_sb = Quat::Identity();  // mounting: maps forearm frame B to sensor frame S
+  // Where the sensor sits, from the elbow in B: on the forearm's long axis (x, the axis of
+  // pronation/supination), 20–30 cm out on a real arm.
+  Vec3 lever_arm_b_m = Vec3(0.25, 0.0, 0.0);
   uint64_t seed = 1;
   MotionScript motion;
   ImuErrorSettings errors;  // default: an ideal sensor

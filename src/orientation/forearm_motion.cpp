@@ -9,11 +9,13 @@
 namespace forearm {
 namespace {
 
-// Minimum-jerk position and velocity fraction for τ in [0, 1]: s = 10τ³ − 15τ⁴ + 6τ⁵.
-void minimum_jerk(double tau, double& s, double& ds_dtau) {
+// Minimum-jerk position fraction for τ in [0, 1], s = 10τ³ − 15τ⁴ + 6τ⁵, and its first two
+// derivatives by τ.
+void minimum_jerk(double tau, double& s, double& ds_dtau, double& d2s_dtau2) {
   const double t2 = tau * tau, t3 = t2 * tau;
   s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
   ds_dtau = t2 * (30.0 - 60.0 * tau + 30.0 * t2);
+  d2s_dtau2 = tau * (60.0 - 180.0 * tau + 120.0 * t2);
 }
 
 }  // namespace
@@ -21,25 +23,30 @@ void minimum_jerk(double tau, double& s, double& ds_dtau) {
 ForearmState forearm_motion_at(const MotionScript& script, double t_s) {
   ForearmState out;
   Vec3 angles = Vec3::Zero();  // ψ, θ, ρ
-  Vec3 rates = Vec3::Zero();
+  Vec3 rates = Vec3::Zero(), accels = Vec3::Zero();
   const auto& kf = script.keyframes;
   if (!kf.empty()) {
     if (t_s <= kf.front().t_s) {
       angles = {kf.front().yaw_rad, kf.front().pitch_rad, kf.front().roll_rad};
+      out.elbow_n_m = kf.front().elbow_n_m;
     } else if (t_s >= kf.back().t_s) {
       angles = {kf.back().yaw_rad, kf.back().pitch_rad, kf.back().roll_rad};
+      out.elbow_n_m = kf.back().elbow_n_m;
     } else {
       const auto next = std::upper_bound(
           kf.begin(), kf.end(), t_s, [](double t, const MotionKeyframe& k) { return t < k.t_s; });
       const MotionKeyframe& b = *next;
       const MotionKeyframe& a = *(next - 1);
       const double span = b.t_s - a.t_s;
-      double s, ds;
-      minimum_jerk((t_s - a.t_s) / span, s, ds);
+      double s, ds, d2s;
+      minimum_jerk((t_s - a.t_s) / span, s, ds, d2s);
       const Vec3 from(a.yaw_rad, a.pitch_rad, a.roll_rad);
       const Vec3 to(b.yaw_rad, b.pitch_rad, b.roll_rad);
       angles = from + s * (to - from);
       rates = (ds / span) * (to - from);
+      accels = (d2s / (span * span)) * (to - from);
+      out.elbow_n_m = a.elbow_n_m + s * (b.elbow_n_m - a.elbow_n_m);
+      out.elbow_accel_n_m_s2 = (d2s / (span * span)) * (b.elbow_n_m - a.elbow_n_m);
     }
   }
   out.yaw_rad = angles.x();
@@ -47,10 +54,18 @@ ForearmState forearm_motion_at(const MotionScript& script, double t_s) {
   out.roll_rad = angles.z();
   const Quat qz = rot_z(angles.x()), qy = rot_y(angles.y()), qx = rot_x(angles.z());
   out.q_nb = (script.q_nb0 * qz * qy * qx).normalized();
-  // Body rate of the z-y-x sequence: each angle rate seen through the rotations after it.
-  out.omega_b_rad_s =
-      qx.conjugate() * (qy.conjugate() * Vec3(0, 0, rates.x()) + Vec3(0, rates.y(), 0)) +
-      Vec3(rates.z(), 0, 0);
+  // Rate and acceleration of the z-y-x sequence in the frame of q_NB0: each angle's rate about its
+  // axis as turned by the rotations before it, ω = ψ' e_z + Rz θ' e_y + Rz Ry ρ' e_x; its
+  // derivative adds the turning of those axes (d(R v)/dt = ω_before × R v).
+  const Vec3 wz(0, 0, rates.x()), wy = qz * Vec3(0, rates.y(), 0),
+                                  wx = (qz * qy) * Vec3(rates.z(), 0, 0);
+  const Vec3 omega0 = wz + wy + wx;
+  const Vec3 alpha0 = Vec3(0, 0, accels.x()) + qz * Vec3(0, accels.y(), 0) + wz.cross(wy) +
+                      (qz * qy) * Vec3(accels.z(), 0, 0) + (wz + wy).cross(wx);
+  // In B: ω_B = R_0Bᵀ ω_0, and α_B = R_0Bᵀ α_0 (the d/dt of R_0B ω_B adds ω × ω = 0).
+  const Quat q_0b = qz * qy * qx;
+  out.omega_b_rad_s = q_0b.conjugate() * omega0;
+  out.alpha_b_rad_s2 = q_0b.conjugate() * alpha0;
   return out;
 }
 
@@ -142,9 +157,11 @@ MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
   auto uniform = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
+  std::mt19937_64 translation_rng(s.seed * 0x9E3779B97F4A7C15ull + 3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   MotionScript script;
   script.name = "forearm";
-  Vec3 at(0, 0, 0);
+  Vec3 at(0, 0, 0), elbow(0, 0, 0);
   double t = 0.0;
   script.keyframes.push_back({0.0, 0, 0, 0});
   t = s.initial_rest_s;
@@ -166,14 +183,16 @@ MotionScript forearm_like_motion(const ForearmLikeSettings& s) {
       moved = true;
       at = next;
       t += step;
-      script.keyframes.push_back({t, at.x(), at.y(), at.z()});
+      const Vec3 shift(unit(translation_rng), unit(translation_rng), unit(translation_rng));
+      elbow = s.translation_range_m * shift;
+      script.keyframes.push_back({t, at.x(), at.y(), at.z(), elbow});
     }
     if (t >= s.duration_s || !moved) break;
     t = std::min(s.duration_s, t + uniform(s.rest_min_s, s.rest_max_s));
-    script.keyframes.push_back({t, at.x(), at.y(), at.z()});
+    script.keyframes.push_back({t, at.x(), at.y(), at.z(), elbow});
   }
   if (script.keyframes.back().t_s < s.duration_s)
-    script.keyframes.push_back({s.duration_s, at.x(), at.y(), at.z()});
+    script.keyframes.push_back({s.duration_s, at.x(), at.y(), at.z(), elbow});
   return script;
 }
 

@@ -5,7 +5,9 @@
 // forearm's z (shoulder rotation, moves φ1), θ a rotation about its y (elbow flexion, moves φ2),
 // ρ a rotation about its x (pronation/supination of the forearm, moves neither set-point).
 // Between keyframes each angle follows a minimum-jerk profile, so rates and accelerations are
-// continuous and zero at every keyframe, like a person's point-to-point movement.
+// continuous and zero at every keyframe, like a person's point-to-point movement. The elbow (the
+// centre of these rotations) may move too, by the same profile (the hand's translation while the
+// arm moves, cm scale): the simulator puts the sensor at a lever arm from it.
 
 #include "common/quaternion.hpp"
 
@@ -18,9 +20,10 @@ namespace forearm {
 
 struct MotionKeyframe {
   double t_s = 0.0;
-  double yaw_rad = 0.0;    // ψ about B z
-  double pitch_rad = 0.0;  // θ about B y
-  double roll_rad = 0.0;   // ρ about B x
+  double yaw_rad = 0.0;           // ψ about B z
+  double pitch_rad = 0.0;         // θ about B y
+  double roll_rad = 0.0;          // ρ about B x
+  Vec3 elbow_n_m = Vec3::Zero();  // displacement of the rotation centre in N
 };
 
 struct MotionScript {
@@ -31,9 +34,12 @@ struct MotionScript {
 };
 
 struct ForearmState {
-  Quat q_nb = Quat::Identity();       // maps B to N
-  Vec3 omega_b_rad_s = Vec3::Zero();  // angular rate in B
+  Quat q_nb = Quat::Identity();        // maps B to N
+  Vec3 omega_b_rad_s = Vec3::Zero();   // angular rate in B
+  Vec3 alpha_b_rad_s2 = Vec3::Zero();  // angular acceleration in B (d/dt of omega_b)
   double yaw_rad = 0, pitch_rad = 0, roll_rad = 0;
+  Vec3 elbow_n_m = Vec3::Zero();           // the rotation centre's displacement in N
+  Vec3 elbow_accel_n_m_s2 = Vec3::Zero();  // and its acceleration
 };
 
 // The state at time t (s since the start of the script).
@@ -60,7 +66,9 @@ std::vector<std::pair<double, double>> static_intervals(const MotionScript& scri
 
 // Forearm-like use: a rest, then movements of movement_s (drawn in range) made of aimed
 // point-to-point submovements within human ranges (shoulder rotation ψ, elbow flexion θ,
-// pronation/supination ρ), separated by rests. Deterministic for a seed.
+// pronation/supination ρ), separated by rests. Each submovement also moves the elbow to a point
+// drawn within ±translation_range_m per axis of where it started (from a random stream of its
+// own, so the angles do not depend on it). Deterministic for a seed.
 struct ForearmLikeSettings {
   double duration_s = 600.0;
   double initial_rest_s = 2.0;
@@ -71,6 +79,7 @@ struct ForearmLikeSettings {
   double pitch_min_rad = deg_to_rad(-30.0), pitch_max_rad = deg_to_rad(60.0);
   double roll_range_rad = deg_to_rad(80.0);
   double max_rate_rad_s = deg_to_rad(300.0);  // peak angular rate of any one angle
+  double translation_range_m = 0.02;
   uint64_t seed = 1;
 };
 MotionScript forearm_like_motion(const ForearmLikeSettings& settings);

@@ -3,6 +3,8 @@
 #include "acquisition/simulated_imu.hpp"
 #include "orientation/orientation_integration.hpp"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -102,4 +104,56 @@ TEST(SimulatedImu, ExactIntegrationOfTheReadingsReproducesTheTruth) {
   }
   EXPECT_LT(worst, 1e-9);
 }
+
+// With the sensor at a lever arm from a moving elbow, the specific force is the second
+// derivative of the sensor's position in N (central differences of elbow + q_NB r_B, computed
+// here from the script alone), turned into S, plus gravity; an ideal sensor reads exactly that.
+TEST(SimulatedImu, SpecificForceAtALeverArmIsThePositionsSecondDerivativePlusGravity) {
+  ForearmLikeSettings f;
+  f.duration_s = 12.0;
+  f.seed = 5;
+  f.translation_range_m = 0.03;
+  SimulatedImuSettings s;
+  s.motion = forearm_like_motion(f);
+  s.motion.q_nb0 = axis_angle(Vec3(2, 1, -1), 0.4);
+  s.q_sb = axis_angle(Vec3(0.3, -1, 0.5), 0.8);
+  s.lever_arm_b_m = Vec3(0.25, 0.02, -0.03);
+  SimulatedImu imu(s);
+  auto position = [&](double t) {
+    const ForearmState m = forearm_motion_at(s.motion, t);
+    return Vec3(m.elbow_n_m + m.q_nb * s.lever_arm_b_m);
+  };
+  // Small enough that the jerk's step at a keyframe (minimum jerk is C² only) stays far below the
+  // tolerance, large enough for rounding (ε·0.25 m / h² ≈ 3e-7 m/s²).
+  const double h = 1e-5;
+  double peak_linear = 0;
+  for (int64_t k = 0; k <= 1200; ++k) {
+    ImuTruth truth;
+    const ImuSample x = imu.sample(k, &truth);
+    const double t = double(k) / s.rate_hz;
+    const Vec3 a_n = (position(t + h) - 2.0 * position(t) + position(t - h)) / (h * h);
+    const Vec3 expected = truth.q_ns.conjugate() * (a_n + Vec3(0, 0, s.g));
+    EXPECT_LT((truth.specific_force_s_m_s2 - expected).norm(), 2e-4) << "k=" << k;
+    EXPECT_LT((x.accel_m_s2 - truth.specific_force_s_m_s2).norm(), 1e-12) << "k=" << k;
+    peak_linear = std::max(peak_linear, a_n.norm());
+  }
+  EXPECT_GT(peak_linear, 2.0);  // m/s²: tangential and centripetal parts were there to check
+}
+
+// At the rotation centre (lever arm 0, elbow still) the accelerometer reads gravity alone while
+// the forearm turns.
+TEST(SimulatedImu, AtTheRotationCentreOnlyGravityIsRead) {
+  SimulatedImuSettings s;
+  s.motion = demo_motion_script(4.0, 0.5);
+  s.q_sb = axis_angle(Vec3(1, 2, 3), 0.9);
+  s.lever_arm_b_m = Vec3::Zero();
+  SimulatedImu imu(s);
+  for (int64_t k = 0; k <= 400; ++k) {
+    ImuTruth truth;
+    imu.sample(k, &truth);
+    EXPECT_NEAR((truth.specific_force_s_m_s2 - truth.q_ns.conjugate() * Vec3(0, 0, s.g)).norm(),
+                0.0, 1e-12);
+  }
+}
+
 }  // namespace

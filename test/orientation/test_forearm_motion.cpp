@@ -23,6 +23,33 @@ TEST(ForearmMotion, BodyRateIsTheDerivativeOfTheOrientation) {
   }
 }
 
+// The angular acceleration and the elbow's acceleration are the derivatives of the rate and the
+// second derivative of the displacement (central differences), on a forearm-like motion whose
+// three angles and elbow move together.
+TEST(ForearmMotion, AccelerationsAreTheDerivativesOfRateAndDisplacement) {
+  ForearmLikeSettings f;
+  f.duration_s = 20.0;
+  f.seed = 3;
+  f.translation_range_m = 0.03;
+  MotionScript script = forearm_like_motion(f);
+  script.q_nb0 = axis_angle(Vec3(1, -2, 1), 0.5);
+  const double h = 1e-4;
+  double peak_alpha = 0, peak_elbow = 0;
+  for (double t = 0.0; t < 20.0; t += 0.0113) {
+    const ForearmState s = forearm_motion_at(script, t), before = forearm_motion_at(script, t - h),
+                       after = forearm_motion_at(script, t + h);
+    const Vec3 alpha = (after.omega_b_rad_s - before.omega_b_rad_s) / (2 * h);
+    const Vec3 elbow = (after.elbow_n_m - 2.0 * s.elbow_n_m + before.elbow_n_m) / (h * h);
+    EXPECT_LT((alpha - s.alpha_b_rad_s2).norm(), 1e-4 * (1.0 + alpha.norm())) << "t=" << t;
+    EXPECT_LT((elbow - s.elbow_accel_n_m_s2).norm(), 1e-4) << "t=" << t;
+    EXPECT_LE(s.elbow_n_m.cwiseAbs().maxCoeff(), f.translation_range_m + 1e-12);
+    peak_alpha = std::max(peak_alpha, alpha.norm());
+    peak_elbow = std::max(peak_elbow, elbow.norm());
+  }
+  EXPECT_GT(peak_alpha, 10.0);  // rad/s²: the check saw real motion
+  EXPECT_GT(peak_elbow, 0.1);   // m/s²
+}
+
 TEST(ForearmMotion, KeyframesAreReachedAtRest) {
   const MotionScript script = demo_motion_script(8.0, 1.0);
   for (const MotionKeyframe& k : script.keyframes) {
