@@ -1,18 +1,22 @@
-// Drift of the relative orientation the control sees (issue 6 target): windows of 5 s starting
+// Drift of the relative orientation the control sees (issues 6 and 16): windows of 5 s starting
 // every second, the error of q(t_a)⁻¹ q(t_a + 5 s) against the truth, over a 10-minute
 // forearm-like motion (2 s still at the start, rests of 1-3 s between movements of 5-15 s) with
 // an unknown turn-on gyro bias of 0.1-0.5 °/s per axis and bias instability, for the bmx055
 // (datasheet) and thesis noise presets. The sensor is otherwise calibrated (scale, misalignment,
 // accelerometer bias removed, constant temperature): the target is about drift, not calibration.
 //
-// The floor is the same data integrated exactly with the true (time-varying) bias removed;
-// target: RMS ≤ 1.15 × floor, checked for the EKF with the bias estimator (the tracker's choice
-// for this target); the others are printed for comparison. "first 2 s" takes the bias as the mean
-// of the first 2 s only (the issue's scale: about 1.3× with datasheet noise, about 2× with the
-// thesis' noise). Windows start after the initial 2 s, when control could first be activated. The
-// simulated sensor sits at the forearm's rotation centre, so its accelerometer sees no linear
-// acceleration: the aided filters' figures are the best case of accelerometer aiding, the gyro-only
-// ones are not. The gyro range is ±2000 °/s (the forearm-like submovements reach some 700 °/s).
+// Three bodies (test/support/orientation_sim_data.hpp, Body): the sensor at the rotation centre
+// (the accelerometer sees gravity only: the best case of aiding, shown for reference), at a lever
+// arm of 0.25 m from the elbow (tangential and centripetal acceleration, several m/s² in the fast
+// submovements), and that with the hand translating by up to 2 cm per submovement.
+//
+// The floor is the same data integrated exactly with the true (time-varying) bias removed. Checked
+// on the two lever-arm bodies, every seed: 5-s RMS ≤ 1.10 × floor for ekf and mahony, ≤ 1.15 ×
+// for madgwick, and their absolute tilt RMS (angle between the estimated and the true up, from
+// t = 10 s) ≤ 0.5°. The gyro-only rows are printed for comparison (their target is issue 16's
+// item 3). "first 2 s" takes the bias as the mean of the first 2 s only. Windows start after the
+// initial 2 s, when control could first be activated. The gyro range is ±2000 °/s (the
+// forearm-like submovements reach some 700 °/s).
 
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"  // test/support: the same synthetic data as the tests
@@ -36,10 +40,10 @@ struct Run {
   double rate_hz = 100.0;
 };
 
-Run simulate(const std::string& preset, uint64_t seed, double duration_s, double rate_hz) {
-  const SimulatedImuSettings sim = test::calibrated_sim(
-      preset, seed, test::human_forearm_motion(duration_s, seed), true, rate_hz);
-  const test::SimRecord rec = test::record(sim, duration_s);
+Run simulate(const std::string& preset, uint64_t seed, double duration_s, double rate_hz,
+             test::Body body) {
+  const test::SimRecord rec =
+      test::record(test::forearm_sim(preset, seed, duration_s, body, rate_hz), duration_s);
   Run r;
   r.rate_hz = rate_hz;
   r.samples = rec.samples;
@@ -74,39 +78,30 @@ std::vector<Quat> track_estimator(const Run& r, Integrator kind,
   return q;
 }
 
-struct WindowStats {
-  double rms_deg = 0, max_deg = 0;
-  int windows = 0;
-};
-
-WindowStats windows(const Run& r, const std::vector<Quat>& q, double start_s, double window_s,
-                    double every_s) {
-  const int64_t w = std::llround(window_s * r.rate_hz), step = std::llround(every_s * r.rate_hz);
-  WindowStats s;
-  double sum2 = 0;
-  for (int64_t a = std::llround(start_s * r.rate_hz); a + w < int64_t(q.size()); a += step) {
-    const Quat rel_est = q[a].conjugate() * q[a + w];
-    const Quat rel_true = r.q_true[a].conjugate() * r.q_true[a + w];
-    const double e = rad_to_deg(angle_between(rel_est, rel_true));
-    sum2 += e * e;
-    s.max_deg = std::max(s.max_deg, e);
-    ++s.windows;
-  }
-  s.rms_deg = std::sqrt(sum2 / std::max(1, s.windows));
-  return s;
+test::WindowStats windows(const Run& r, const std::vector<Quat>& q, double start_s, double window_s,
+                          double every_s) {
+  return test::relative_windows(q, r.q_true, r.rate_hz, start_s, window_s, every_s);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "bench_drift: 5-s relative-orientation drift on a 10-min forearm-like motion (issue 6)"};
-  double duration_s = 600.0, rate_hz = 100.0, target = 1.15;
+      "bench_drift: 5-s relative-orientation drift on a 10-min forearm-like motion, sensor at the "
+      "rotation centre, at a lever arm, and with hand translation (issues 6, 16)\n"
+      "example: bench_drift --seeds 1 --duration 120"};
+  double duration_s = 600.0, rate_hz = 100.0, tilt_target_deg = 0.5;
+  double ekf_target = 1.10, mahony_target = 1.10, madgwick_target = 1.15;
   int seeds = 3;
   app.add_option("--duration", duration_s, "seconds of motion")->capture_default_str();
   app.add_option("--rate", rate_hz, "sample rate, Hz")->capture_default_str();
   app.add_option("--seeds", seeds, "independent runs per preset")->capture_default_str();
-  app.add_option("--target", target, "RMS / floor target of the selected methods")
+  app.add_option("--ekf-target", ekf_target, "RMS / floor target of ekf")->capture_default_str();
+  app.add_option("--mahony-target", mahony_target, "RMS / floor target of mahony")
+      ->capture_default_str();
+  app.add_option("--madgwick-target", madgwick_target, "RMS / floor target of madgwick")
+      ->capture_default_str();
+  app.add_option("--tilt-target", tilt_target_deg, "absolute tilt RMS target, deg")
       ->capture_default_str();
   OrientationEstimatorSettings defaults;
   double bias_rw_deg = rad_to_deg(defaults.bias.bias_random_walk);
@@ -118,67 +113,88 @@ int main(int argc, char** argv) {
   app.add_option("--mahony-kp", defaults.mahony.kp, "Mahony's k_P")->capture_default_str();
   app.add_option("--mahony-ki", defaults.mahony.ki, "Mahony's k_I")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (!(duration_s > 20.0) || seeds < 1) {
+    std::fprintf(stderr, "bench_drift: need --duration > 20 s and --seeds >= 1\n");
+    return 2;
+  }
   defaults.bias.bias_random_walk = deg_to_rad(bias_rw_deg);
   defaults.ekf.bias_random_walk = deg_to_rad(bias_rw_deg);
   struct Method {
     const char* name;
     Integrator kind;
     bool bias_estimator;
-    bool checked;  // held to the target
+    double target;  // RMS / floor, 0: printed only
   };
   const Method methods[] = {
-      {"exact, bias estimator", Integrator::kExact, true, false},
-      {"euler, bias estimator", Integrator::kEuler, true, false},
-      {"madgwick, bias estimator", Integrator::kMadgwick, true, false},
-      {"mahony, bias estimator", Integrator::kMahony, true, false},
-      {"ekf, bias estimator", Integrator::kEkf, true, true},
-      {"ekf alone", Integrator::kEkf, false, false},
+      {"exact+est", Integrator::kExact, true, 0.0},
+      {"euler+est", Integrator::kEuler, true, 0.0},
+      {"madgwick", Integrator::kMadgwick, true, madgwick_target},
+      {"mahony", Integrator::kMahony, true, mahony_target},
+      {"ekf", Integrator::kEkf, true, ekf_target},
+      {"ekf alone", Integrator::kEkf, false, 0.0},
   };
   bool pass = true;
   std::printf(
-      "5-s windows every 1 s from t = 2 s; error = angle of q_est(ta)^-1 q_est(ta+5) vs truth\n");
-  for (const std::string preset : {"bmx055", "thesis"}) {
-    for (int seed = 1; seed <= seeds; ++seed) {
-      const Run r = simulate(preset, uint64_t(seed), duration_s, rate_hz);
-      const Vec3 b0 = r.bias_true[0];
-      std::printf("\n%s seed %d: turn-on bias (%.3f, %.3f, %.3f) deg/s\n", preset.c_str(), seed,
-                  rad_to_deg(b0.x()), rad_to_deg(b0.y()), rad_to_deg(b0.z()));
-      const WindowStats floor =
-          windows(r,
-                  track(r,
-                        [&](size_t k, const Quat& q, double dt) {
-                          return integrate_exact(q, r.samples[k].gyro_rad_s - r.bias_true[k], dt);
-                        }),
-                  2.0, 5.0, 1.0);
-      std::printf("  %-28s RMS %.4f deg  max %.4f deg  (%d windows)\n", "floor (true bias removed)",
-                  floor.rms_deg, floor.max_deg, floor.windows);
-      Vec3 first2 = Vec3::Zero();
-      const int64_t n2 = std::llround(2.0 * r.rate_hz);
-      for (int64_t k = 1; k <= n2; ++k) first2 += r.samples[k].gyro_rad_s;
-      first2 /= double(n2);
-      const WindowStats fs =
-          windows(r,
-                  track(r,
-                        [&](size_t k, const Quat& q, double dt) {
-                          return integrate_exact(q, r.samples[k].gyro_rad_s - first2, dt);
-                        }),
-                  2.0, 5.0, 1.0);
-      std::printf("  %-28s RMS %.4f deg  max %.4f deg  ratio %.3f\n", "exact, bias of first 2 s",
-                  fs.rms_deg, fs.max_deg, fs.rms_deg / floor.rms_deg);
-      for (const Method& m : methods) {
-        OrientationEstimatorSettings s = defaults;
-        s.bias.enabled = m.bias_estimator;
-        const WindowStats w = windows(r, track_estimator(r, m.kind, s), 2.0, 5.0, 1.0);
-        const double ratio = w.rms_deg / floor.rms_deg;
-        const bool ok = !m.checked || ratio <= target;
-        pass = pass && ok;
-        std::printf("  %-28s RMS %.4f deg  max %.4f deg  ratio %.3f%s\n", m.name, w.rms_deg,
-                    w.max_deg, ratio,
-                    m.checked ? (ok ? "  (target met)" : "  (TARGET MISSED)") : "");
+      "5-s windows every 1 s from t = 2 s; error = angle of q_est(ta)^-1 q_est(ta+5) vs truth;\n"
+      "ratio = RMS / floor (exact, true bias removed); tilt = absolute tilt RMS from t = 10 s, "
+      "deg\n");
+  for (const test::Body body :
+       {test::Body::kRotationCentre, test::Body::kLeverArm, test::Body::kLeverArmTranslation}) {
+    const bool checked = body != test::Body::kRotationCentre;
+    std::printf("\n== %s%s ==\n", test::body_name(body),
+                checked ? "" : " (reference, not checked)");
+    std::printf("%-7s %4s %9s %7s", "preset", "seed", "floor deg", "first2s");
+    for (const Method& m : methods) std::printf(" %10s", m.name);
+    std::printf("   tilt: madgwick mahony ekf\n");
+    for (const std::string preset : {"bmx055", "thesis"}) {
+      for (int seed = 1; seed <= seeds; ++seed) {
+        const Run r = simulate(preset, uint64_t(seed), duration_s, rate_hz, body);
+        const test::WindowStats floor =
+            windows(r,
+                    track(r,
+                          [&](size_t k, const Quat& q, double dt) {
+                            return integrate_exact(q, r.samples[k].gyro_rad_s - r.bias_true[k], dt);
+                          }),
+                    2.0, 5.0, 1.0);
+        Vec3 first2 = Vec3::Zero();
+        const int64_t n2 = std::llround(2.0 * r.rate_hz);
+        for (int64_t k = 1; k <= n2; ++k) first2 += r.samples[k].gyro_rad_s;
+        first2 /= double(n2);
+        const test::WindowStats fs =
+            windows(r,
+                    track(r,
+                          [&](size_t k, const Quat& q, double dt) {
+                            return integrate_exact(q, r.samples[k].gyro_rad_s - first2, dt);
+                          }),
+                    2.0, 5.0, 1.0);
+        std::printf("%-7s %4d %9.4f %7.3f", preset.c_str(), seed, floor.rms_deg,
+                    fs.rms_deg / floor.rms_deg);
+        std::string tilts, missed;
+        for (const Method& m : methods) {
+          OrientationEstimatorSettings s = defaults;
+          s.bias.enabled = m.bias_estimator;
+          const std::vector<Quat> q = track_estimator(r, m.kind, s);
+          const double ratio = windows(r, q, 2.0, 5.0, 1.0).rms_deg / floor.rms_deg;
+          const bool over = checked && m.target > 0.0 && ratio > m.target;
+          std::printf(" %9.3f%s", ratio, over ? "!" : " ");
+          if (over) missed += std::string(" ") + m.name + " ratio";
+          if (m.target > 0.0) {
+            const double tilt = test::tilt_rms_deg(q, r.q_true, r.rate_hz, 10.0);
+            char buf[32];
+            std::snprintf(buf, sizeof buf, " %.3f", tilt);
+            tilts += buf;
+            if (checked && tilt > tilt_target_deg) missed += std::string(" ") + m.name + " tilt";
+          }
+        }
+        std::printf("  %s%s\n", tilts.c_str(),
+                    missed.empty() ? "" : ("  MISSED:" + missed).c_str());
+        pass = pass && missed.empty();
       }
     }
   }
-  std::printf("\n%s: RMS <= %.2f x floor for the checked methods\n", pass ? "PASS" : "FAIL",
-              target);
+  std::printf(
+      "\n%s: on the lever-arm bodies RMS / floor <= %.2f (ekf), %.2f (mahony), %.2f (madgwick) "
+      "and tilt RMS <= %.2f deg; '!' marks a miss\n",
+      pass ? "PASS" : "FAIL", ekf_target, mahony_target, madgwick_target, tilt_target_deg);
   return pass ? 0 : 1;
 }

@@ -34,6 +34,7 @@ struct MadgwickSettings {
 
 struct MadgwickState {
   Quat q = Quat::Identity();
+  MotionGateState gate;  // accel_aiding.hpp
 };
 
 // The equations above, step by step with Eigen expressions: q⁻ from the gyro, the gradient
@@ -42,7 +43,8 @@ inline void madgwick_step_textbook(const MadgwickSettings& s, MadgwickState& st,
                                    const Vec3& accel, double dt) {
   Quat r = st.q * rotation_step(gyro, dt);
   const double a_norm = accel.norm();
-  const double w = a_norm > 0.0 ? accel_weight_textbook(s.accel, a_norm) : 0.0;
+  const double gate = motion_gate(s.accel, st.gate, gyro, accel, dt);
+  const double w = a_norm > 0.0 ? gate * accel_weight_textbook(s.accel, a_norm) : 0.0;
   if (w > 0.0 && s.beta > 0.0) {
     const Quat q = r;
     const Vec3 v = accel / a_norm;
@@ -73,7 +75,7 @@ inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Ve
   const Quat d = rotation_step_estrin(gyro.x(), gyro.y(), gyro.z(), dt);  // eq. 3.12
   const double a2 = accel.squaredNorm();
   const double a_norm = std::sqrt(a2);
-  const double w = accel_weight(s.accel, a_norm);
+  const double w = motion_gate(s.accel, st.gate, gyro, accel, dt) * accel_weight(s.accel, a_norm);
   // A weight of zero (also for |a| = 0 or a non-finite a) makes the correction exactly zero by
   // selection, not by a branch: the weight changes sample by sample during motion, where a branch
   // on it would be mispredicted. The measured up is zeroed too, so that a NaN reading cannot leak

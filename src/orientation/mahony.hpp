@@ -45,6 +45,7 @@ struct MahonySettings {
 struct MahonyState {
   Quat q = Quat::Identity();
   Vec3 bias_rad_s = Vec3::Zero();  // b̂: subtracted from the rate the filter is given
+  MotionGateState gate;            // accel_aiding.hpp
 };
 
 // The equations above, line by line with Eigen expressions.
@@ -52,7 +53,8 @@ inline void mahony_step_textbook(const MahonySettings& s, MahonyState& st, const
                                  const Vec3& accel, double dt) {
   const Quat predicted = st.q * rotation_step(gyro - st.bias_rad_s, dt);  // q⁻
   const double a_norm = accel.norm();
-  const double w = a_norm > 0.0 ? accel_weight_textbook(s.accel, a_norm) : 0.0;
+  const double gate = motion_gate(s.accel, st.gate, gyro, accel, dt);
+  const double w = a_norm > 0.0 ? gate * accel_weight_textbook(s.accel, a_norm) : 0.0;
   if (w <= 0.0) {
     st.q = renormalize_near_unit(predicted);
     return;
@@ -77,7 +79,7 @@ inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gy
   // --- From the sample alone: u = (w/|a|) a, so that e = u × v̂. A weight of zero (also for
   // |a| = 0 or a non-finite a) gives u = 0 and e = 0: no correction and nothing integrated. ---
   const double a_norm = accel.norm();
-  const double w = accel_weight(s.accel, a_norm);
+  const double w = motion_gate(s.accel, st.gate, gyro, accel, dt) * accel_weight(s.accel, a_norm);
   const bool use = w > 0.0;
   const double wa = w / a_norm;
   const double ux = use ? wa * accel.x() : 0.0, uy = use ? wa * accel.y() : 0.0,

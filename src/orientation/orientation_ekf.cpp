@@ -65,7 +65,15 @@ void ekf_step(const EkfSettings& s, EkfState& st, const Vec3& gyro, const Vec3& 
 
   // Accelerometer update with the adaptive weight.
   const double a_norm = accel.norm();
-  const double w = a_norm > 0.0 ? accel_weight(s.accel, a_norm) : 0.0;
+  const double gate = motion_gate(s.accel, st.gate, gyro - st.bias_rad_s, accel, dt);
+  const double w = a_norm > 0.0 ? gate * accel_weight(s.accel, a_norm) : 0.0;
+  // Still: the rate reading is a measurement of the bias (zero-rate update), noise N_g²/dt, if
+  // it is within zero_rate_sigma of its noise from the estimate (not the start of a turn).
+  const double v = s.gyro_noise_density * s.gyro_noise_density / dt;
+  if (gate > 0.0 && s.zero_rate_sigma > 0.0 &&
+      (gyro - st.bias_rad_s).squaredNorm() <= 3.0 * s.zero_rate_sigma * s.zero_rate_sigma * v) {
+    ekf_bias_measurement(st, gyro, Vec3::Constant(v));
+  }
   if (w <= 0.0) return;
   const Vec3 up = up_in_sensor(st.q);
   const Mat3 H = s.accel.g * skew(up);

@@ -44,6 +44,7 @@ struct EkfSettings {
   double initial_attitude_sigma_rad = 1.0;     // roll and pitch
   double heading_sigma_rad = deg_to_rad(0.1);  // see "Heading" above
   double initial_bias_sigma_rad_s = deg_to_rad(1.0);
+  double zero_rate_sigma = 3.0;  // see "Rests" above; 0 turns the zero-rate update off
   AccelWeightSettings accel;
 };
 
@@ -51,6 +52,7 @@ struct EkfState {
   Quat q = Quat::Identity();
   Vec3 bias_rad_s = Vec3::Zero();
   Mat6 P = Mat6::Zero();  // set by ekf_reset
+  MotionGateState gate;   // accel_aiding.hpp
 };
 
 // Sets q, b̂ = 0 and the initial covariance of the settings.

@@ -56,9 +56,12 @@ TEST(OrientationFilters, RollAndPitchConvergeFromAWrongStartAtRest) {
   EXPECT_GT(worst_tilt_after(Integrator::kExact, {}, r, wrong, 10.0), 55.0);
 }
 
+// The motion gate (accel_aiding.hpp) lets the accelerometer correct only in rests, about a fifth
+// of forearm-like use: Madgwick's fixed-rate step (β = 0.033 rad/s) then needs some two minutes of
+// motion to walk 45° back.
 TEST(OrientationFilters, RollAndPitchConvergeFromAWrongStartWhileMoving) {
   const test::SimRecord r =
-      test::record(test::calibrated_sim("bmx055", 4, test::human_forearm_motion(120.0, 4)), 120.0);
+      test::record(test::calibrated_sim("bmx055", 4, test::human_forearm_motion(300.0, 4)), 300.0);
   const Quat wrong = axis_angle(Vec3(-1, 2, 0), deg_to_rad(45.0));
   for (Integrator kind : kAided) {
     OrientationEstimatorSettings s;
@@ -84,9 +87,12 @@ TEST(OrientationFilters, MahonyAndEkfEstimateAConstantGyroBias) {
     const Vec3 err = st.bias_rad_s - sim.errors.gyro.bias;
     std::printf("%s: bias error (%.4f, %.4f, %.4f) deg/s\n", integrator_name(kind).c_str(),
                 rad_to_deg(err.x()), rad_to_deg(err.y()), rad_to_deg(err.z()));
-    // Mahony's bias converges with k_I / k_P (tens of seconds per observable direction): after
-    // 10 min within 0.02 °/s, 4 % of the bias; the EKF's is well inside that.
-    EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.02) << integrator_name(kind);
+    // Mahony's bias converges with k_I / k_P (tens of seconds per observable direction), and
+    // only in the rests the motion gate passes (accel_aiding.hpp): after 10 min within
+    // 0.05 °/s, 10 % of the bias. The EKF's, with its zero-rate updates in the rests, is within
+    // 0.005 °/s.
+    EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), kind == Integrator::kEkf ? 0.005 : 0.05)
+        << integrator_name(kind);
   }
 }
 

@@ -3,10 +3,14 @@
 // benchmark (bench/bench_drift.cpp includes this too): the simulator (acquisition/simulated_imu)
 // with a preset's random errors and gyro turn-on bias but otherwise calibrated (no scale,
 // misalignment, accelerometer bias or temperature effects), and forearm-like motion whose
-// truncated submovements are removed.
+// truncated submovements are removed. The body (issue 16): the sensor at a lever arm from the
+// elbow and the elbow's translation are the simulator's defaults (0.25 m, 2 cm); Body names the
+// three cases the drift figures are given for.
 
 #include "acquisition/simulated_imu.hpp"
+#include "orientation/accel_aiding.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -24,9 +28,11 @@ inline MotionScript without_truncated_submovements(MotionScript m, double min_s)
     Vec3 a = angles(kf);
     if (a == dropped) {
       a = prev;
+      kf.elbow_n_m = m.keyframes[k - 1].elbow_n_m;
     } else if (kf.t_s - m.keyframes[k - 1].t_s < min_s - 1e-9 && a != prev) {
       dropped = a;
       a = prev;
+      kf.elbow_n_m = m.keyframes[k - 1].elbow_n_m;  // the hand holds still too
     }
     kf.yaw_rad = a.x();
     kf.pitch_rad = a.y();
@@ -36,11 +42,29 @@ inline MotionScript without_truncated_submovements(MotionScript m, double min_s)
   return m;
 }
 
-inline MotionScript human_forearm_motion(double duration_s, uint64_t seed) {
+// translation_m < 0: ForearmLikeSettings' default.
+inline MotionScript human_forearm_motion(double duration_s, uint64_t seed,
+                                         double translation_m = -1.0) {
   ForearmLikeSettings f;
   f.duration_s = duration_s;
   f.seed = seed;
+  if (translation_m >= 0.0) f.translation_range_m = translation_m;
   return without_truncated_submovements(forearm_like_motion(f), f.submovement_min_s);
+}
+
+// Where the sensor sits and whether the hand translates: the rows of bench_drift.
+enum class Body { kRotationCentre, kLeverArm, kLeverArmTranslation };
+
+inline const char* body_name(Body b) {
+  switch (b) {
+    case Body::kRotationCentre:
+      return "rotation centre";
+    case Body::kLeverArm:
+      return "lever arm 0.25 m";
+    case Body::kLeverArmTranslation:
+      return "lever arm 0.25 m + translation 2 cm";
+  }
+  return "";
 }
 
 struct SimRecord {
@@ -74,6 +98,17 @@ inline SimulatedImuSettings calibrated_sim(const std::string& preset, uint64_t s
   return sim;
 }
 
+// calibrated_sim on the human forearm motion with the body `b`.
+inline SimulatedImuSettings forearm_sim(const std::string& preset, uint64_t seed, double duration_s,
+                                        Body b, double rate_hz = 100.0) {
+  SimulatedImuSettings sim = calibrated_sim(
+      preset, seed,
+      human_forearm_motion(duration_s, seed, b == Body::kLeverArmTranslation ? 0.02 : 0.0), true,
+      rate_hz);
+  sim.lever_arm_b_m = b == Body::kRotationCentre ? Vec3::Zero() : Vec3(0.25, 0.0, 0.0);
+  return sim;
+}
+
 inline SimRecord record(const SimulatedImuSettings& sim, double duration_s) {
   SimulatedImu imu(sim);
   SimRecord r;
@@ -87,6 +122,44 @@ inline SimRecord record(const SimulatedImuSettings& sim, double duration_s) {
     r.truth.push_back(t);
   }
   return r;
+}
+
+// The error of the relative orientation the control sees: windows of window_s starting every
+// every_s from start_s, the angle between q(t_a)⁻¹ q(t_a + window) estimated and true.
+struct WindowStats {
+  double rms_deg = 0, max_deg = 0;
+  int windows = 0;
+};
+
+inline WindowStats relative_windows(const std::vector<Quat>& q, const std::vector<Quat>& q_true,
+                                    double rate_hz, double start_s = 2.0, double window_s = 5.0,
+                                    double every_s = 1.0) {
+  const int64_t w = std::llround(window_s * rate_hz), step = std::llround(every_s * rate_hz);
+  WindowStats s;
+  double sum2 = 0;
+  for (int64_t a = std::llround(start_s * rate_hz); a + w < int64_t(q.size()); a += step) {
+    const Quat rel_est = q[a].conjugate() * q[a + w];
+    const Quat rel_true = q_true[a].conjugate() * q_true[a + w];
+    const double e = rad_to_deg(angle_between(rel_est, rel_true));
+    sum2 += e * e;
+    s.max_deg = std::max(s.max_deg, e);
+    ++s.windows;
+  }
+  s.rms_deg = std::sqrt(sum2 / std::max(1, s.windows));
+  return s;
+}
+
+// RMS of the angle between the estimated and the true up direction in S (the tilt error, blind
+// to heading), from start_s on.
+inline double tilt_rms_deg(const std::vector<Quat>& q, const std::vector<Quat>& q_true,
+                           double rate_hz, double start_s) {
+  double sum2 = 0;
+  int n = 0;
+  for (size_t k = size_t(std::llround(start_s * rate_hz)); k < q.size(); ++k, ++n) {
+    const double c = std::clamp(up_in_sensor(q[k]).dot(up_in_sensor(q_true[k])), -1.0, 1.0);
+    sum2 += std::pow(rad_to_deg(std::acos(c)), 2);
+  }
+  return std::sqrt(sum2 / std::max(1, n));
 }
 
 }  // namespace forearm::test

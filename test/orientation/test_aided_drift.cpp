@@ -1,0 +1,70 @@
+// The aided filters on a forearm with a body (issue 16): the sensor 25 cm from the elbow and the
+// hand translating, so the accelerometer sees m/s² of linear acceleration in every fast movement.
+// The 5-s relative drift against the exact-integration floor (the same data integrated with the
+// true bias removed) and the absolute tilt, for both noise presets; and the same filters with the
+// motion gate off (the filters before issue 16), which follow the linear acceleration.
+#include "orientation/orientation_estimator.hpp"
+#include "support/orientation_sim_data.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+using namespace forearm;
+
+namespace {
+
+std::vector<Quat> track(Integrator kind, const OrientationEstimatorSettings& s,
+                        const test::SimRecord& r) {
+  OrientationEstimatorState st;
+  std::vector<Quat> q(r.samples.size());
+  q[0] = orientation_restart(kind, s, st, r.samples[0]);
+  for (size_t k = 1; k < r.samples.size(); ++k)
+    q[k] = orientation_step(kind, s, st, r.samples[k], 1.0 / r.rate_hz);
+  return q;
+}
+
+OrientationEstimatorSettings ungated() {
+  OrientationEstimatorSettings s;
+  for (AccelWeightSettings* a : {&s.madgwick.accel, &s.mahony.accel, &s.ekf.accel}) {
+    a->still_rate_rad_s = a->still_accel_m_s2 = std::numeric_limits<double>::infinity();
+    a->still_hold_s = 0.0;
+  }
+  s.ekf.zero_rate_sigma = 0.0;
+  return s;
+}
+
+// Issue 16's targets (1.10 x, 1.15 x for Madgwick, over 10 min) are bench_drift's; here 90 s.
+TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
+  const double duration_s = 90.0;
+  for (const char* preset : {"bmx055", "thesis"}) {
+    const test::SimRecord r = test::record(
+        test::forearm_sim(preset, 2, duration_s, test::Body::kLeverArmTranslation), duration_s);
+    std::vector<Quat> q_true, floor_q(r.samples.size());
+    for (const ImuTruth& t : r.truth) q_true.push_back(t.q_ns);
+    floor_q[0] = Quat::Identity();
+    for (size_t k = 1; k < r.samples.size(); ++k) {
+      floor_q[k] = integrate_exact(
+          floor_q[k - 1], r.samples[k].gyro_rad_s - r.truth[k].gyro_bias_rad_s, 1.0 / r.rate_hz);
+    }
+    const double floor = test::relative_windows(floor_q, q_true, r.rate_hz).rms_deg;
+    for (Integrator kind : {Integrator::kMadgwick, Integrator::kMahony, Integrator::kEkf}) {
+      const std::vector<Quat> gated = track(kind, {}, r), old = track(kind, ungated(), r);
+      const double ratio = test::relative_windows(gated, q_true, r.rate_hz).rms_deg / floor;
+      const double old_ratio = test::relative_windows(old, q_true, r.rate_hz).rms_deg / floor;
+      const double tilt = test::tilt_rms_deg(gated, q_true, r.rate_hz, 10.0);
+      std::printf("%s %s: 5-s RMS %.3f x floor (ungated %.2f x), tilt RMS %.3f deg\n", preset,
+                  integrator_name(kind).c_str(), ratio, old_ratio, tilt);
+      // 90 s is short for the bias estimate (bench_drift runs 10 min); the ungated filters are
+      // 15-50 x the floor here.
+      EXPECT_LT(ratio, kind == Integrator::kMadgwick ? 2.6 : 2.0)
+          << preset << " " << integrator_name(kind);
+      EXPECT_GT(old_ratio, 10.0) << preset << " " << integrator_name(kind);
+      EXPECT_LT(tilt, 0.5) << preset << " " << integrator_name(kind);
+    }
+  }
+}
+
+}  // namespace
