@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
   app.add_option("--madgwick-beta", defaults.madgwick.beta, "Madgwick's beta, rad/s")
       ->capture_default_str();
   app.add_option("--mahony-kp", defaults.mahony.kp, "Mahony's k_P")->capture_default_str();
+  app.add_option("--ekf-linear-sigma", defaults.ekf.linear_accel_sigma,
+                 "the EKF's linear-acceleration part of the measurement noise, m/s^2")
+      ->capture_default_str();
   app.add_option("--mahony-ki", defaults.mahony.ki, "Mahony's k_I")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (!(duration_s > 20.0) || seeds < 1) {

@@ -23,12 +23,19 @@
 #include "orientation/accel_aiding.hpp"
 #include "orientation/orientation_integration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace forearm {
 
 struct MadgwickSettings {
   double beta = 0.033;  // rad/s; ref. [38] used 0.033 for the IMU case
+  // Small errors are corrected slowly (issue 16; mahony.hpp, "Small errors"): below a gradient
+  // norm of small_gradient (|∇f| ≈ 2 sin of the tilt error, so about 2°) the step shrinks with
+  // (|∇f|/small_gradient)². Madgwick's fixed-length step would otherwise keep the estimate
+  // jittering by β·dt per sample about the accelerometer's up, and correct in a second the error
+  // a movement left: both show in 5-s windows of the relative orientation.
+  double small_gradient = 2.0 * std::sin(deg_to_rad(2.0));
   AccelWeightSettings accel;
 };
 
@@ -57,7 +64,8 @@ inline void madgwick_step_textbook(const MadgwickSettings& s, MadgwickState& st,
     const double n2 = g0 * g0 + g1 * g1 + g2 * g2 + g3 * g3;
     // At the minimum the gradient vanishes and its direction is noise: no correction then.
     if (n2 > 1e-30) {
-      const double k = w * s.beta * dt / std::sqrt(n2);
+      const double norm = std::sqrt(n2), g0 = s.small_gradient;
+      const double k = w * s.beta * dt * std::min(1.0 / norm, norm / (g0 * g0));
       r = Quat(r.w() - k * g0, r.x() - k * g1, r.y() - k * g2, r.z() - k * g3);
     }
   }
@@ -111,12 +119,16 @@ inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Ve
     st.q = renormalize_near_unit(Quat(rw, rx, ry, rz));
     return;
   }
-  // k = c/|G| as √n2 · (c/n2): the square root and the division run side by side.
-  const double k = std::sqrt(n2) * (c / n2);
-  // The corrected r' = r − k G has |r'|² = |r|² − 2k r·G + c² (as k² n2 = c²), so the Newton
-  // factor (3 − |r'|²)/2 of renormalize_near_unit follows from k at once.
+  // k = c · min(1/|G|, 16 |G|/small_gradient²) (|∇f| = 4 |G|), with 1/|G| as √n2 · (1/n2): the
+  // square root and the division run side by side.
+  const double root = std::sqrt(n2), inv_n2 = 1.0 / n2;
+  const double inv_norm = root * inv_n2,
+               small = 16.0 * root / (s.small_gradient * s.small_gradient);
+  const double k = c * (inv_norm < small ? inv_norm : small);
+  // The corrected r' = r − k G has |r'|² = |r|² − 2k r·G + k² n2, so the Newton factor
+  // (3 − |r'|²)/2 of renormalize_near_unit follows from k at once.
   const double rg = (rw * g0 + rx * g1) + (ry * g2 + rz * g3);
-  const double f = (1.5 - 0.5 * (nr + c * c)) + k * rg;
+  const double f = (1.5 - 0.5 * (nr + k * k * n2)) + k * rg;
   const Quat corrected(rw - k * g0, rx - k * g1, ry - k * g2, rz - k * g3);
   // renormalize_near_unit's choice: the Newton step for |r'|² within 1e-3 of 1, i.e. f within
   // 5e-4 of 1 (β·dt ≈ 3e-4 keeps it there), the full normalisation farther.

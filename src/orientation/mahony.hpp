@@ -26,13 +26,21 @@
 #include "orientation/accel_aiding.hpp"
 #include "orientation/orientation_integration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace forearm {
 
 struct MahonySettings {
-  double kp = 0.5;                          // rad/s per unit of e (the sine of the tilt error)
-  double ki = 0.02;                         // rad/s² per unit of e
+  double kp = 0.5;   // rad/s per unit of e (the sine of the tilt error)
+  double ki = 0.02;  // rad/s² per unit of e
+  // Small errors are corrected slowly (issue 16): a correction moves the estimate by the error
+  // it had accumulated before, and a 5-s window of the relative orientation sees whatever part
+  // of that falls inside it. The gains fade from kp, ki at |e| ≥ small_error down to kp_small,
+  // ki_small at e = 0, with (|e|/small_error)²: a wrong start or a break still converges at the
+  // full gains, the noise-sized errors of normal use (≈ 0.1°) see time constants of minutes.
+  double kp_small = 0.03, ki_small = 2e-4;  // ζ ≈ 1
+  double small_error = std::sin(deg_to_rad(2.0));
   double max_bias_rad_s = deg_to_rad(5.0);  // the integral is clamped here (anti-windup)
   // The integral acts only while |e| (the sine of the tilt error) is below this: a large error is
   // a wrong start or a disturbance, whose integral would wind up into a false bias (a 45° start
@@ -60,11 +68,14 @@ inline void mahony_step_textbook(const MahonySettings& s, MahonyState& st, const
     return;
   }
   const Vec3 e = (w / a_norm) * accel.cross(up_in_sensor(predicted));  // w · (v × v̂)
+  const double fade = std::min(1.0, e.squaredNorm() / (s.small_error * s.small_error));
+  const double kp = s.kp_small + (s.kp - s.kp_small) * fade;
+  const double ki = s.ki_small + (s.ki - s.ki_small) * fade;
   if (e.squaredNorm() <= s.integral_error_limit * s.integral_error_limit) {
     st.bias_rad_s =
-        (st.bias_rad_s - s.ki * dt * e).cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
+        (st.bias_rad_s - ki * dt * e).cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
   }
-  const Vec3 h = (0.5 * s.kp * dt) * e;
+  const Vec3 h = (0.5 * kp * dt) * e;
   st.q = renormalize_near_unit(predicted * Quat(1.0, h.x(), h.y(), h.z()));
 }
 
@@ -97,8 +108,11 @@ inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gy
   const double vx = 2.0 * (px * pz - pw * py), vy = 2.0 * (py * pz + pw * px),
                vz = 1.0 - 2.0 * (px * px + py * py);
   const double ex = uy * vz - uz * vy, ey = uz * vx - ux * vz, ez = ux * vy - uy * vx;
-  if ((ex * ex + ey * ey) + ez * ez <= s.integral_error_limit * s.integral_error_limit) {
-    const double kid = s.ki * dt;
+  const double e2 = (ex * ex + ey * ey) + ez * ez;
+  const double ratio = e2 * (1.0 / (s.small_error * s.small_error));
+  const double fade = ratio < 1.0 ? ratio : 1.0;
+  if (e2 <= s.integral_error_limit * s.integral_error_limit) {
+    const double kid = (s.ki_small + (s.ki - s.ki_small) * fade) * dt;
     Vec3 nb(b.x() - kid * ex, b.y() - kid * ey, b.z() - kid * ez);
     // The clamp (anti-windup) rarely acts: testing first keeps it off the chain. (With e = 0 the
     // bias is unchanged, as it stays inside the clamp once there.)
@@ -110,7 +124,7 @@ inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gy
   // q⁻ ⊗ (1, ½ k_P e dt) is exact to its square, far below the noise it corrects, and needs no
   // series. |q⁻ ⊗ (1, h)|² = |q⁻|² (1 + |h|²), so the Newton factor of renormalize_near_unit is
   // known without waiting for the product.
-  const double kh = 0.5 * s.kp * dt;
+  const double kh = 0.5 * (s.kp_small + (s.kp - s.kp_small) * fade) * dt;
   const double hx = kh * ex, hy = kh * ey, hz = kh * ez;
   const double n =
       ((pw * pw + px * px) + (py * py + pz * pz)) * (1.0 + ((hx * hx + hy * hy) + hz * hz));

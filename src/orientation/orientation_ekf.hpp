@@ -40,7 +40,10 @@ struct EkfSettings {
   double gyro_noise_density = deg_to_rad(0.014);  // N_g, rad/√s (ARW; BMX055 datasheet)
   double bias_random_walk = deg_to_rad(2e-4);     // K_b, rad/s/√s: how fast the bias may wander
   double accel_noise_density = 150e-6 * kStandardGravity;  // N_a, m/s²/√Hz (VRW)
-  double linear_accel_sigma = 0.05;            // σ_lin, m/s²: unmodelled motion within |a| ≈ g
+  // σ_lin, m/s²: the linear acceleration the gates miss, and what sets the EKF's tilt time
+  // constant once P has settled (≈ σ_lin/(g N_g) √dt: about a minute for the BMX055): slow enough
+  // that a 5-s window does not see the corrections (issue 16; mahony.hpp, "Small errors").
+  double linear_accel_sigma = 1.0;
   double initial_attitude_sigma_rad = 1.0;     // roll and pitch
   double heading_sigma_rad = deg_to_rad(0.1);  // see "Heading" above
   double initial_bias_sigma_rad_s = deg_to_rad(1.0);

@@ -69,7 +69,10 @@ const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings
       // without the estimator's part, and each still block the estimator uses as a direct
       // measurement of that state, so both sources of bias information meet in one covariance.
       const Vec3 model = gyro_bias_model(s.bias, sample.temperature_c);
-      if (u.used) ekf_bias_measurement(st.ekf, u.mean_rad_s, u.variance);
+      // With its own zero-rate updates (orientation_ekf.hpp) the estimator's blocks would count
+      // the same rest twice and make the bias state overconfident.
+      if (u.used && !(s.ekf.zero_rate_sigma > 0.0))
+        ekf_bias_measurement(st.ekf, u.mean_rad_s, u.variance);
       ekf_step(s.ekf, st.ekf, sample.gyro_rad_s - model, sample.accel_m_s2, dt);
       st.q = st.ekf.q;
       st.bias_rad_s = model + st.ekf.bias_rad_s;

@@ -2,7 +2,7 @@
 // hand translating, so the accelerometer sees m/s² of linear acceleration in every fast movement.
 // The 5-s relative drift against the exact-integration floor (the same data integrated with the
 // true bias removed) and the absolute tilt, for both noise presets; and the same filters with the
-// motion gate off (the filters before issue 16), which follow the linear acceleration.
+// motion gate and the slow small-error gains off (the filters before issue 16), which follow the linear acceleration.
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"
 
@@ -26,8 +26,14 @@ std::vector<Quat> track(Integrator kind, const OrientationEstimatorSettings& s,
   return q;
 }
 
+// The filters as they were before issue 16: no motion gate, full gains at any error, the EKF's
+// measurement noise for a sensor at the rotation centre.
 OrientationEstimatorSettings ungated() {
   OrientationEstimatorSettings s;
+  s.mahony.kp_small = s.mahony.kp;
+  s.mahony.ki_small = s.mahony.ki;
+  s.madgwick.small_gradient = 0.0;
+  s.ekf.linear_accel_sigma = 0.05;
   for (AccelWeightSettings* a : {&s.madgwick.accel, &s.mahony.accel, &s.ekf.accel}) {
     a->still_rate_rad_s = a->still_accel_m_s2 = std::numeric_limits<double>::infinity();
     a->still_hold_s = 0.0;

@@ -50,7 +50,9 @@ TEST(OrientationFilters, RollAndPitchConvergeFromAWrongStartAtRest) {
     const double worst = worst_tilt_after(kind, s, r, wrong, 10.0);
     std::printf("%s: tilt error in the last 10 s %.4f deg (start 60 deg)\n",
                 integrator_name(kind).c_str(), worst);
-    EXPECT_LT(worst, 0.3) << integrator_name(kind);
+    // Mahony's gains fade for errors below 2° (mahony.hpp, "Small errors"): the last of the error
+    // goes with a time constant of 1/k_P,small = 33 s.
+    EXPECT_LT(worst, kind == Integrator::kMahony ? 0.6 : 0.3) << integrator_name(kind);
   }
   // The gyro alone keeps the wrong start: the convergence is the accelerometer's doing.
   EXPECT_GT(worst_tilt_after(Integrator::kExact, {}, r, wrong, 10.0), 55.0);
@@ -68,7 +70,7 @@ TEST(OrientationFilters, RollAndPitchConvergeFromAWrongStartWhileMoving) {
     const double worst = worst_tilt_after(kind, s, r, wrong, 30.0);
     std::printf("%s: moving, tilt error in the last 30 s %.4f deg (start 45 deg)\n",
                 integrator_name(kind).c_str(), worst);
-    EXPECT_LT(worst, 0.5) << integrator_name(kind);
+    EXPECT_LT(worst, kind == Integrator::kMahony ? 0.6 : 0.5) << integrator_name(kind);
   }
 }
 
@@ -88,10 +90,10 @@ TEST(OrientationFilters, MahonyAndEkfEstimateAConstantGyroBias) {
     std::printf("%s: bias error (%.4f, %.4f, %.4f) deg/s\n", integrator_name(kind).c_str(),
                 rad_to_deg(err.x()), rad_to_deg(err.y()), rad_to_deg(err.z()));
     // Mahony's bias converges with k_I / k_P (tens of seconds per observable direction), and
-    // only in the rests the motion gate passes (accel_aiding.hpp): after 10 min within
-    // 0.05 °/s, 10 % of the bias. The EKF's, with its zero-rate updates in the rests, is within
-    // 0.005 °/s.
-    EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), kind == Integrator::kEkf ? 0.005 : 0.05)
+    // only in the rests the motion gate passes (accel_aiding.hpp), at k_I,small once the error is
+    // below 2°: after 10 min within 0.07 °/s, 15 % of the bias. The EKF's, with its zero-rate
+    // updates in the rests, is within 0.005 °/s.
+    EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), kind == Integrator::kEkf ? 0.005 : 0.07)
         << integrator_name(kind);
   }
 }
