@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -43,11 +44,19 @@ const Inputs& inputs() {
   return in;
 }
 
+// The motion gate (accel_aiding.hpp) held open, so that the moving inputs above still take the
+// full correction (the gate's own work is still done).
+void open_gate(AccelWeightSettings& a) {
+  a.still_rate_rad_s = a.still_accel_m_s2 = std::numeric_limits<double>::infinity();
+  a.still_hold_s = 0.0;
+}
+
 // One filter's step, chained: Settings and State are the filter's, kStep its step function.
 template <typename Settings, typename State, auto kStep>
 void BM_FilterStep(benchmark::State& state) {
   const Inputs& in = inputs();
   Settings s;
+  open_gate(s.accel);
   State st;
   size_t i = 0;
   for (auto _ : state) {
@@ -69,6 +78,7 @@ BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step_textb
 void BM_Ekf(benchmark::State& state) {
   const Inputs& in = inputs();
   EkfSettings s;
+  open_gate(s.accel);
   EkfState st;
   ekf_reset(s, st);
   size_t i = 0;

@@ -21,6 +21,10 @@
 // an EKF that lets it grow to radians takes spurious heading information from the accelerometer
 // through the tiny coupling its linearisation leaves (a known inconsistency of EKF attitude
 // estimators), which turned the relative heading by degrees at rest.
+// Rests: the accelerometer update runs only where the motion gate (accel_aiding.hpp) sees a rest,
+// and there each rate reading within zero_rate_sigma of its noise from b̂ is also a measurement of
+// the bias (z = ω_k, H = [0, I], R = N_g²/dt: the zero-rate update), which pools every rest in the
+// covariance; the test keeps the first, slow samples of a turn out.
 // ekf_bias_measurement adds a direct measurement of the bias (a still interval's mean rate, from
 // gyro_bias_estimator.hpp): H = [0, I], the zero-rate update of pedestrian navigation.
 //

@@ -10,8 +10,8 @@
 //     madgwick: gradient descent with the accelerometer (madgwick.hpp, ref. [38]);
 //     mahony: complementary filter whose integral term learns what bias is left (mahony.hpp, [41]);
 //     ekf: gets the rate without the estimator's bias; its own bias state learns the bias from the
-//          accelerometer, and every still block the estimator uses is a direct measurement of that
-//          state (orientation_ekf.hpp, ref. [33]).
+//          accelerometer and from zero-rate updates in the rests (orientation_ekf.hpp, ref. [33]);
+//          with those off, every still block the estimator uses is a direct measurement of it.
 // The bias reported is the total that was removed: the estimator's plus the filter's own.
 //
 // Start and breaks: orientation_restart is called for a sample that is not integrated (the first
