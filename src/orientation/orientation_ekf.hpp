@@ -21,6 +21,10 @@
 // an EKF that lets it grow to radians takes spurious heading information from the accelerometer
 // through the tiny coupling its linearisation leaves (a known inconsistency of EKF attitude
 // estimators), which turned the relative heading by degrees at rest.
+// Rests: the accelerometer update runs only where the motion gate (accel_aiding.hpp) sees a rest,
+// and there each rate reading within zero_rate_sigma of its noise from b̂ is also a measurement of
+// the bias (z = ω_k, H = [0, I], R = N_g²/dt: the zero-rate update), which pools every rest in the
+// covariance; the test keeps the first, slow samples of a turn out.
 // ekf_bias_measurement adds a direct measurement of the bias (a still interval's mean rate, from
 // gyro_bias_estimator.hpp): H = [0, I], the zero-rate update of pedestrian navigation.
 //
@@ -40,10 +44,14 @@ struct EkfSettings {
   double gyro_noise_density = deg_to_rad(0.014);  // N_g, rad/√s (ARW; BMX055 datasheet)
   double bias_random_walk = deg_to_rad(2e-4);     // K_b, rad/s/√s: how fast the bias may wander
   double accel_noise_density = 150e-6 * kStandardGravity;  // N_a, m/s²/√Hz (VRW)
-  double linear_accel_sigma = 0.05;            // σ_lin, m/s²: unmodelled motion within |a| ≈ g
+  // σ_lin, m/s²: the linear acceleration the gates miss, and what sets the EKF's tilt time
+  // constant once P has settled (≈ σ_lin/(g N_g) √dt: about a minute for the BMX055): slow enough
+  // that a 5-s window does not see the corrections (issue 16; mahony.hpp, "Small errors").
+  double linear_accel_sigma = 1.0;
   double initial_attitude_sigma_rad = 1.0;     // roll and pitch
   double heading_sigma_rad = deg_to_rad(0.1);  // see "Heading" above
   double initial_bias_sigma_rad_s = deg_to_rad(1.0);
+  double zero_rate_sigma = 3.0;  // see "Rests" above; 0 turns the zero-rate update off
   AccelWeightSettings accel;
 };
 
@@ -51,6 +59,7 @@ struct EkfState {
   Quat q = Quat::Identity();
   Vec3 bias_rad_s = Vec3::Zero();
   Mat6 P = Mat6::Zero();  // set by ekf_reset
+  MotionGateState gate;   // accel_aiding.hpp
 };
 
 // Sets q, b̂ = 0 and the initial covariance of the settings.
