@@ -56,6 +56,8 @@ inline const char* tracker_state_name(int8_t state) {
       return "aligning";
     case tracker_status_t::STATE_CALIBRATING:
       return "calibrating";
+    case tracker_status_t::STATE_ADJUSTING_EMG:
+      return "adjusting sEMG";
     default:
       return "?";
   }

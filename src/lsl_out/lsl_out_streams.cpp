@@ -134,6 +134,12 @@ std::string command_name(const control_cmd_t& m) {
       return "capture_frame";
     case control_cmd_t::SET_SETPOINT:
       return "set_setpoint";
+    case control_cmd_t::EMG_ADJUST_START:
+      return "emg_adjust_start";
+    case control_cmd_t::EMG_ADJUST_CANCEL:
+      return "emg_adjust_cancel";
+    case control_cmd_t::EMG_ADJUST_ACCEPT:
+      return "emg_adjust_accept";
     case 0:
       return m.argument.empty() ? "none"
                                 : m.argument;  // the task's buttons (bus/task_commands.hpp)
@@ -155,6 +161,8 @@ std::string tracker_state_name(int8_t state) {
       return "aligning";
     case tracker_status_t::STATE_CALIBRATING:
       return "calibrating";
+    case tracker_status_t::STATE_ADJUSTING_EMG:
+      return "adjusting_emg";
   }
   return std::to_string(int(state));
 }

@@ -63,6 +63,13 @@ void add_track_options(CLI::App& app, TrackCliOptions& o) {
   app.add_option("--emg-config", o.emg_config,
                  "four-channel parameters of the participant (JSON: u_on_v, u_high_v, t_s, "
                  "v_max_deg_s, second_mode)");
+  app.add_option("--emg-config-out", o.node.emg_config_out,
+                 "where an accepted sEMG adjustment (CONTROL_CMD EMG_ADJUST_START ... ACCEPT) is "
+                 "saved, in the --emg-config format (default: emg-config.json)");
+  app.add_option("--emg-adjust-repeats", o.node.tracker.emg_adjustment.repeats,
+                 "sEMG adjustment: maximal and moderate contractions asked for per electrode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10));
   app.add_flag(
       "--emg-activation", o.node.tracker.emg_cocontraction_activation,
       "an sEMG co-contraction (both channels above threshold together) toggles the IMU control");

@@ -174,7 +174,55 @@ void Tracker::reject_emg(const std::string& why) {
   }
 }
 
-Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2, double now_s) {
+void Tracker::start_emg_adjustment() {
+  if (active_) deactivate("sEMG adjustment started");
+  four_channel_adjustment_start(adjustment_);
+  settings_.emg_adjustment.base = settings_.four_channel;  // v_max and the second mode stay
+  adjusting_emg_ = true;
+  adjustment_finished_ = false;
+  reason_ = four_channel_adjustment_guidance(settings_.emg_adjustment, adjustment_);
+}
+
+void Tracker::cancel_emg_adjustment(const std::string& why) {
+  if (!adjusting_emg_) return;
+  adjusting_emg_ = false;
+  four_channel_adjustment_start(adjustment_);  // release the recording
+  reason_ = "sEMG adjustment cancelled: " + why;
+}
+
+bool Tracker::accept_emg_adjustment(const FourChannelSettings& s) {
+  if (!adjusting_emg_ || adjustment_.step != AdjustmentStep::kProposed) {
+    reason_ = "sEMG adjustment: no proposal to accept";
+    return false;
+  }
+  try {
+    validate(s);
+  } catch (const std::invalid_argument& e) {
+    reason_ = std::string("sEMG adjustment not accepted: ") + e.what();
+    return false;
+  }
+  settings_.four_channel = s;
+  four_channel_ = {};
+  adjusting_emg_ = false;
+  for (auto& r : adjustment_.recorded) r = {};
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "sEMG adjustment accepted: U_on %.3f V, U_high %.3f V, t_s %.2f s in effect",
+                s.u_on_v, s.u_high_v, s.t_s);
+  reason_ = text;
+  return true;
+}
+
+void Tracker::step_emg_adjustment(double t_s, double u1, double u2, bool saturated) {
+  const AdjustmentEvent e =
+      four_channel_adjustment_step(settings_.emg_adjustment, adjustment_, t_s, u1, u2, saturated);
+  if (e == AdjustmentEvent::kNone) return;
+  adjustment_finished_ = e == AdjustmentEvent::kProposed || e == AdjustmentEvent::kRefused;
+  if (e == AdjustmentEvent::kRefused) adjusting_emg_ = false;  // control may come back
+  reason_ = four_channel_adjustment_guidance(settings_.emg_adjustment, adjustment_);
+}
+
+Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2, double now_s, bool saturated) {
   EmgOutput out;
   if (std::isinf(u1) || std::isinf(u2) || !std::isfinite(t_s)) {
     reject_emg("non-finite sEMG sample rejected");
@@ -189,6 +237,7 @@ Tracker::EmgOutput Tracker::on_emg(double t_s, double u1, double u2, double now_
   last_emg_host_s_ = now_s;
   const double dt = std::isnan(last_emg_t_s_) ? 0.0 : t_s - last_emg_t_s_;
   last_emg_t_s_ = t_s;
+  if (adjusting_emg_) step_emg_adjustment(t_s, u1, u2, saturated);
   if (settings_.scheme == ControlScheme::kFourChannelEmg) {
     FourChannelSettings fc = settings_.four_channel;
     if (settings_.control.rotation_only)
@@ -236,8 +285,11 @@ void Tracker::set_scheme(ControlScheme scheme) {
 }
 
 void Tracker::activate(const std::string& why) {
-  if (aligning_ || calibrating_) {
-    reason_ = "activation refused (" + why + "): the " + (aligning_ ? "alignment" : "calibration") +
+  if (aligning_ || calibrating_ || adjusting_emg_) {
+    reason_ = "activation refused (" + why + "): the " +
+              (aligning_      ? "alignment"
+               : calibrating_ ? "calibration"
+                              : "sEMG adjustment") +
               " is running";
     return;
   }
@@ -344,6 +396,7 @@ bool Tracker::check_stale(double now_s) {
 
 TrackerState Tracker::state() const {
   if (emg_drives() && emg_frozen_) return TrackerState::kFrozen;
+  if (adjusting_emg_) return TrackerState::kAdjustingEmg;  // needs no IMU
   if (!have_sample_) return TrackerState::kWaitingForImu;
   if (frozen_ && !emg_drives()) return TrackerState::kFrozen;  // the IMU drives the control
   if (aligning_) return TrackerState::kAligning;

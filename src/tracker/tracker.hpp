@@ -21,6 +21,10 @@
 // gyro's temperature model goes to the bias estimator (imu_calibration.hpp,
 // apply_calibration_except_gyro_temperature). The guided capture (calibration_capture.hpp) records
 // raw samples, solves, and puts its result in effect from the next sample on.
+//
+// The four-channel adjustment (§6.3.1, four_channel_adjustment.hpp) runs on the sEMG samples:
+// control goes off while it runs and while its proposal awaits the conductor; accepting puts the
+// (possibly changed) thresholds in effect for the four-channel control.
 
 #include "common/imu_sample.hpp"
 #include "orientation/orientation_control.hpp"
@@ -30,6 +34,7 @@
 #include "calibration/calibration_capture.hpp"
 #include "calibration/imu_calibration.hpp"
 #include "orientation/cocontraction.hpp"
+#include "orientation/four_channel_adjustment.hpp"
 #include "orientation/four_channel_control.hpp"
 #include "orientation/joint_dynamics.hpp"
 #include "common/sequence_monitor.hpp"
@@ -57,6 +62,7 @@ struct TrackerSettings {
   JointDynamicsSettings prosthesis;  // instantaneous by default, as in the thesis
   AlignmentProcedureSettings alignment;
   CalibrationCaptureSettings calibration_capture;
+  FourChannelAdjustmentSettings emg_adjustment;
   std::optional<ImuCalibration> calibration;   // in effect from the first sample; none: raw
   std::string calibration_id;                  // its name for TRACKER_STATUS ("" with none)
   Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
@@ -72,7 +78,15 @@ struct TrackerSettings {
   double max_accel_m_s2 = 20.0 * 9.80665;
 };
 
-enum class TrackerState { kWaitingForImu, kTracking, kActive, kFrozen, kAligning, kCalibrating };
+enum class TrackerState {
+  kWaitingForImu,
+  kTracking,
+  kActive,
+  kFrozen,
+  kAligning,
+  kCalibrating,
+  kAdjustingEmg
+};
 
 struct TrackerOutput {
   Quat q_ns = Quat::Identity();
@@ -101,7 +115,8 @@ class Tracker {
     int joint = 0;  // four-channel control: the joint it drives now
     double velocity_rad_s = 0.0;
   };
-  EmgOutput on_emg(double t_s, double u1_v, double u2_v, double now_s);
+  // `saturated`: the source flagged the sample (emg_sample_t FLAG_SATURATED), for the adjustment.
+  EmgOutput on_emg(double t_s, double u1_v, double u2_v, double now_s, bool saturated = false);
   // A sample the node could not use (e.g. a channel NaN without FLAG_CHANNEL_MISSING): counted,
   // and under the four-channel control the set-point holds and control goes off, with `why`.
   void reject_emg(const std::string& why);
@@ -135,6 +150,22 @@ class Tracker {
     calibration_finished_ = false;
     return f;
   }
+  // The four-channel adjustment (see the top): started, it records the sEMG; its proposal (or the
+  // reason it was refused) is in emg_adjustment_progress().result once
+  // take_emg_adjustment_finished() says so. accept_emg_adjustment() puts `settings` (the proposal,
+  // or the conductor's changes of it) in effect; false with reason() when there is no proposal or
+  // the settings are invalid. A proposal not yet accepted keeps control off.
+  void start_emg_adjustment();
+  void cancel_emg_adjustment(const std::string& why);
+  bool accept_emg_adjustment(const FourChannelSettings& settings);
+  bool adjusting_emg() const { return adjusting_emg_; }
+  const FourChannelAdjustmentState& emg_adjustment_progress() const { return adjustment_; }
+  bool take_emg_adjustment_finished() {
+    const bool f = adjustment_finished_;
+    adjustment_finished_ = false;
+    return f;
+  }
+
   // Puts a calibration in effect (or none); the gyro bias estimate starts again, since its units
   // change. id names it in the status.
   void set_calibration(std::optional<ImuCalibration> calibration, const std::string& id);
@@ -204,6 +235,10 @@ class Tracker {
   bool calibration_finished_ = false;
   CalibrationCaptureState capture_;
   void step_calibration(const ImuSample& raw);
+  bool adjusting_emg_ = false;  // recording, or a proposal awaiting accept
+  void step_emg_adjustment(double t_s, double u1, double u2, bool saturated);
+  bool adjustment_finished_ = false;
+  FourChannelAdjustmentState adjustment_;
   double last_dynamics_t_s_ = NAN;
   void apply_command(double t_s);
   bool active_ = false;

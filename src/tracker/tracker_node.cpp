@@ -6,6 +6,7 @@
 #include "bus/shutdown.hpp"
 
 #include "calibration/calibration_file.hpp"
+#include "tracker/control_config.hpp"
 
 #include "forearm/alignment_t.hpp"
 #include "forearm/calibration_t.hpp"
@@ -47,6 +48,8 @@ int8_t status_state(TrackerState s) {
       return tracker_status_t::STATE_ALIGNING;
     case TrackerState::kCalibrating:
       return tracker_status_t::STATE_CALIBRATING;
+    case TrackerState::kAdjustingEmg:
+      return tracker_status_t::STATE_ADJUSTING_EMG;
   }
   return tracker_status_t::STATE_WAITING_FOR_IMU;
 }
@@ -138,8 +141,14 @@ class TrackerNode {
       return;
     }
     const bool was_active = tracker_.control_active();
-    const Tracker::EmgOutput out = tracker_.on_emg(
-        double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1], bus::monotonic_s());
+    const int steps_before = adjustment_steps_done();
+    const Tracker::EmgOutput out =
+        tracker_.on_emg(double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1],
+                        bus::monotonic_s(), (m->flags & emg_sample_t::FLAG_SATURATED) != 0);
+    if (tracker_.take_emg_adjustment_finished())
+      std::fprintf(stderr, "forearm-track: %s\n", tracker_.reason().c_str());
+    // A new step of the adjustment: its guidance at once, not with the next periodic status.
+    if (adjustment_steps_done() != steps_before) publish_status(bus::monotonic_s());
     emg_joint_ = int8_t(out.joint);
     emg_velocity_ = out.velocity_rad_s;
     if (tracker_.settings().scheme == ControlScheme::kFourChannelEmg) {
@@ -222,6 +231,15 @@ class TrackerNode {
       case control_cmd_t::CALIBRATE_CANCEL:
         tracker_.cancel_calibration("requested by " + who);
         break;
+      case control_cmd_t::EMG_ADJUST_START:
+        tracker_.start_emg_adjustment();
+        break;
+      case control_cmd_t::EMG_ADJUST_CANCEL:
+        tracker_.cancel_emg_adjustment("requested by " + who);
+        break;
+      case control_cmd_t::EMG_ADJUST_ACCEPT:
+        accept_emg_adjustment(m->argument, who);
+        break;
       case control_cmd_t::SET_MODE:
         if (m->mode == setpoint_t::MODE_FOUR_CHANNEL_EMG)
           tracker_.set_scheme(ControlScheme::kFourChannelEmg);
@@ -232,6 +250,43 @@ class TrackerNode {
         return;  // commands for other nodes (e.g. the viz's CAPTURE_FRAME)
     }
     publish_status(bus::monotonic_s());
+  }
+
+  // -1 when no adjustment runs; the steps done (a refusal counts as one more) otherwise.
+  int adjustment_steps_done() const {
+    if (!tracker_.adjusting_emg()) return -1;
+    return four_channel_adjustment_steps_done(tracker_.emg_adjustment_progress());
+  }
+
+  // The proposal with the conductor's changes (a JSON object in the command's argument) in
+  // effect, and saved as the participant's EMG config.
+  void accept_emg_adjustment(const std::string& changes, const std::string& who) {
+    const FourChannelAdjustmentState& p = tracker_.emg_adjustment_progress();
+    if (!tracker_.adjusting_emg() || p.step != AdjustmentStep::kProposed) {
+      tracker_.accept_emg_adjustment({});  // refused, with the reason in the status
+      return;
+    }
+    FourChannelSettings s;
+    try {
+      s = parse_four_channel_config(changes, "EMG_ADJUST_ACCEPT from " + who, p.result.proposal);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "forearm-track: %s\n", e.what());
+      return;  // the proposal keeps waiting for a valid accept
+    }
+    const std::string note = "forearm-track sEMG adjustment, " + bus::utc_now() +
+                             (changes.empty() ? "" : ", changed by " + who + ": " + changes) +
+                             "; proposal: " + p.result.reason;
+    if (!tracker_.accept_emg_adjustment(s)) return;
+    const std::string path =
+        settings_.emg_config_out.empty() ? "emg-config.json" : settings_.emg_config_out;
+    try {
+      save_four_channel_config(path, s, note);
+      std::fprintf(stderr, "forearm-track: %s; saved to %s\n", tracker_.reason().c_str(),
+                   path.c_str());
+    } catch (const std::exception& e) {
+      // In effect all the same; the conductor must know it will not survive a restart.
+      std::fprintf(stderr, "forearm-track: error: %s\n", e.what());
+    }
   }
 
   void publish_setpoint(double now) {
@@ -385,6 +440,12 @@ class TrackerNode {
       for (int i = 0; i < 3; ++i) m.guidance_direction_s[i] = up[i];
       m.poses_rejected = p.rejected;
       m.direction_coverage = p.check.coverage;
+    }
+    if (tracker_.adjusting_emg()) {
+      m.step_done = adjustment_steps_done();
+      m.step_total = kFourChannelAdjustmentSteps;
+      m.guidance = four_channel_adjustment_guidance(tracker_.settings().emg_adjustment,
+                                                    tracker_.emg_adjustment_progress());
     }
     if (tracker_.aligning()) {
       m.step_done = tracker_.alignment_progress().poses_captured;

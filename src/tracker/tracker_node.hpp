@@ -1,6 +1,7 @@
 #pragma once
 // forearm-track's node: IMU in; ORIENTATION and SETPOINT out for every sample, TRACKER_STATUS a
-// few times per second; CONTROL_CMD handled; CALIBRATION once at start when a calibration is in
+// few times per second; CONTROL_CMD handled (EMG_ADJUST_ACCEPT also saves the accepted sEMG
+// thresholds as the participant's EMG config); CALIBRATION once at start when a calibration is in
 // effect and whenever a live capture solves one (which it also saves). All logic is in Tracker;
 // this is the bus glue. TRACKER_STATUS also says whether the latest IMU and EMG samples carried
 // FLAG_SIMULATED: the tracker is the one node that hears every sample, so the viz and the lab
@@ -20,6 +21,9 @@ struct TrackerNodeSettings {
   // directory. calibration_file: the file the tracker's calibration came from, for CALIBRATION.
   std::string calibration_out;
   std::string calibration_file;
+  // Where an accepted sEMG adjustment is saved (the participant's --emg-config format); "" :
+  // emg-config.json in the working directory.
+  std::string emg_config_out;
   // Said on stderr once the bus is open (e.g. which calibration is in use), so that a bus error
   // stays the one line a failed start prints.
   std::string startup_note;

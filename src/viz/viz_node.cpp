@@ -124,11 +124,13 @@ void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
 void VizNode::on_tracker_status(const lcm::ReceiveBuffer*, const std::string&,
                                 const forearm::tracker_status_t* msg) {
   const bool guided = msg->state == forearm::tracker_status_t::STATE_ALIGNING ||
-                      msg->state == forearm::tracker_status_t::STATE_CALIBRATING;
+                      msg->state == forearm::tracker_status_t::STATE_CALIBRATING ||
+                      msg->state == forearm::tracker_status_t::STATE_ADJUSTING_EMG;
   banner_.clear();
   if (guided) {
-    const char* what =
-        msg->state == forearm::tracker_status_t::STATE_ALIGNING ? "alignment" : "calibration";
+    const char* what = msg->state == forearm::tracker_status_t::STATE_ALIGNING      ? "alignment"
+                       : msg->state == forearm::tracker_status_t::STATE_CALIBRATING ? "calibration"
+                                                                                    : "sEMG";
     banner_ = msg->step_total > 0 ? fmt::format("{} {}/{}: {}", what, msg->step_done,
                                                 msg->step_total, msg->guidance)
                                   : fmt::format("{}: {}", what, msg->guidance);

@@ -1,10 +1,11 @@
-// The four-channel adjustment procedure on simulated envelopes (acquisition/simulated_emg: a
-// keyframe script plus baseline and multiplicative noise) whose rest, moderate and maximal levels
-// are known: the proposal is checked against the rules of four_channel_adjustment.hpp computed
-// here from those levels, and bad recordings are refused with their reason.
+// The four-channel adjustment procedure on simulated envelopes (support/emg_adjustment_script: a
+// simulated_emg keyframe script plus baseline and multiplicative noise) whose rest, moderate and
+// maximal levels are known: the proposal is checked against the rules of
+// four_channel_adjustment.hpp computed here from those levels, and bad recordings are refused
+// with their reason.
 #include "orientation/four_channel_adjustment.hpp"
 
-#include "acquisition/simulated_emg.hpp"
+#include "support/emg_adjustment_script.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,53 +13,13 @@
 #include <cmath>
 
 using namespace forearm;
+using namespace forearm::test;
 
 namespace {
 
-constexpr double kBaseline = 0.02, kNoise = 0.02, kRateHz = 500.0;
-constexpr double kRamp = 0.4;  // rise of a maximal contraction from rest to its plateau
-// Plateaus above the baseline: [electrode][0 maximal, 1 moderate].
-constexpr double kLevel[2][2] = {{0.8, 0.3}, {0.6, 0.25}};
-
-// One contraction of `channel` to `level`: ramp up, hold 1 s, ramp down, rest.
-void contraction(EmgScript& s, double& t, int channel, double level, double ramp) {
-  auto key = [&](double at, double u) {
-    EmgKeyframe k;
-    k.t_s = at;
-    (channel == 0 ? k.u1_v : k.u2_v) = u;
-    s.keyframes.push_back(k);
-  };
-  key(t, 0.0);
-  key(t + ramp, level);
-  key(t + ramp + 1.0, level);
-  key(t + ramp + 1.3, 0.0);
-  t += ramp + 1.3 + 0.8;
-}
-
-// The whole procedure as a participant does it: rest, then per electrode 3 maximal and 3
-// moderate contractions. `channel_of[e]` is the channel that contracts when electrode e is asked
-// for; `skip_electrode` contracts not at all.
-EmgScript procedure_script(const int channel_of[2] = nullptr, int skip_electrode = -1) {
-  EmgScript s;
-  s.baseline_v = kBaseline;
-  s.noise_fraction = kNoise;
-  s.keyframes.push_back({0.0, 0.0, 0.0});
-  double t = 3.5;
-  for (int e = 0; e < 2; ++e) {
-    const int c = channel_of ? channel_of[e] : e;
-    for (int kind = 0; kind < 2; ++kind) {
-      for (int i = 0; i < 3; ++i) {
-        if (e == skip_electrode) {
-          t += 2.5;
-          continue;
-        }
-        contraction(s, t, c, kLevel[e][kind], kind == 0 ? kRamp : 0.6);
-      }
-    }
-  }
-  s.keyframes.push_back({t + 1.0, 0.0, 0.0});
-  return s;
-}
+constexpr double kRateHz = 500.0;
+constexpr double kBaseline = kAdjustBaseline, kNoise = kAdjustNoise, kRamp = kAdjustRamp;
+constexpr auto& kLevel = kAdjustLevel;
 
 struct Session {
   FourChannelAdjustmentState state;
@@ -93,7 +54,7 @@ FourChannelAdjustmentSettings settings() {
 
 TEST(FourChannelAdjustment, ProposesTheRulesValuesFromKnownLevels) {
   const FourChannelAdjustmentSettings s = settings();
-  const Session r = run(s, procedure_script());
+  const Session r = run(s, adjustment_script());
   ASSERT_EQ(r.last, AdjustmentEvent::kProposed) << r.state.result.reason;
   EXPECT_EQ(r.steps_seen, (std::vector<int>{1, 2, 3, 4}));
   EXPECT_EQ(four_channel_adjustment_steps_done(r.state), kFourChannelAdjustmentSteps);
@@ -146,7 +107,7 @@ TEST(FourChannelAdjustment, GuidanceFollowsTheSteps) {
 }
 
 TEST(FourChannelAdjustment, NoContractionIsRefused) {
-  const Session r = run(settings(), procedure_script(nullptr, 1));
+  const Session r = run(settings(), adjustment_script(nullptr, 1));
   ASSERT_EQ(r.last, AdjustmentEvent::kRefused);
   EXPECT_EQ(r.state.result.reason, "no maximal contraction of electrode 2 within 15 s (0 of 3)");
   EXPECT_FALSE(r.state.result.accepted);
@@ -154,14 +115,15 @@ TEST(FourChannelAdjustment, NoContractionIsRefused) {
 
 TEST(FourChannelAdjustment, SwappedElectrodesAreRefused) {
   const int swapped[2] = {1, 0};
-  const Session r = run(settings(), procedure_script(swapped));
+  const Session r = run(settings(), adjustment_script(swapped));
   ASSERT_EQ(r.last, AdjustmentEvent::kRefused);
   EXPECT_EQ(r.state.result.reason,
             "electrode 2 contracted where electrode 1 was asked for: are the electrodes swapped?");
 }
 
 TEST(FourChannelAdjustment, ASaturatingAmplifierIsRefused) {
-  const Session r = run(settings(), procedure_script(), 0.5);  // clips electrode 1's maximal 0.82 V
+  const Session r =
+      run(settings(), adjustment_script(), 0.5);  // clips electrode 1's maximal 0.82 V
   ASSERT_EQ(r.last, AdjustmentEvent::kRefused);
   EXPECT_NE(r.state.result.reason.find("electrode 1 clips at 0.500 V"), std::string::npos)
       << r.state.result.reason;
@@ -193,7 +155,7 @@ TEST(FourChannelAdjustment, SaturationFlagsAreRefused) {
 }
 
 TEST(FourChannelAdjustment, ModerateLikeMaximalIsRefused) {
-  EmgScript script = procedure_script();
+  EmgScript script = adjustment_script();
   // Electrode 2's moderate contractions at its maximal level.
   for (auto& k : script.keyframes)
     if (k.u2_v == kLevel[1][1]) k.u2_v = kLevel[1][0];
