@@ -141,6 +141,8 @@ class TrackerNode {
       return;
     }
     const bool was_active = tracker_.control_active();
+    last_envelope_v_[0] = m->envelope_v[0];
+    last_envelope_v_[1] = m->envelope_v[1];
     const int steps_before = adjustment_steps_done();
     const Tracker::EmgOutput out =
         tracker_.on_emg(double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1],
@@ -441,6 +443,15 @@ class TrackerNode {
       m.poses_rejected = p.rejected;
       m.direction_coverage = p.check.coverage;
     }
+    const FourChannelAdjustmentState& adjustment = tracker_.emg_adjustment_progress();
+    const FourChannelSettings& thresholds =
+        tracker_.adjusting_emg() && adjustment.step == AdjustmentStep::kProposed
+            ? adjustment.result.proposal
+            : tracker_.settings().four_channel;
+    m.emg_envelope_v[0] = last_envelope_v_[0];
+    m.emg_envelope_v[1] = last_envelope_v_[1];
+    m.emg_u_on_v = thresholds.u_on_v;
+    m.emg_u_high_v = thresholds.u_high_v;
     if (tracker_.adjusting_emg()) {
       m.step_done = adjustment_steps_done();
       m.step_total = kFourChannelAdjustmentSteps;
@@ -464,6 +475,7 @@ class TrackerNode {
   int64_t orientation_seq_ = 0, setpoint_seq_ = 0, status_seq_ = 0;
   int64_t last_sample_utime_ = 0, last_sample_seq_ = -1;
   int8_t emg_joint_ = 0;
+  double last_envelope_v_[2] = {NAN, NAN};
   double emg_velocity_ = 0.0;
   bool was_active_ = false;                             // control on after the previous sample
   bool imu_simulated_ = false, emg_simulated_ = false;  // FLAG_SIMULATED of the latest samples

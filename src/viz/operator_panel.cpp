@@ -71,6 +71,19 @@ void TrialTally::add(const forearm::trial_result_t& r) {
                      r.overshoots);
 }
 
+EmgBar emg_bar(double u, double u_on, double u_high) {
+  EmgBar b;
+  const double full = 1.25 * u_high;
+  if (!(full > 0)) return b;
+  auto share = [&](double v) {
+    return float(std::isfinite(v) ? std::clamp(v / full, 0.0, 1.0) : 0.0);
+  };
+  b.fill = share(u);
+  b.u_on = share(u_on);
+  b.u_high = share(u_high);
+  return b;
+}
+
 OperatorPanel::OperatorPanel(RenderSurface& surface) : surface_(surface) {
   surface_.make_current();
   IMGUI_CHECKVERSION();
@@ -125,6 +138,23 @@ bool OperatorPanel::button(const char* label, PanelAction action) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   button_rects_[int(action)] = std::array<float, 4>{a.x, a.y, b.x, b.y};
   return clicked;
+}
+
+// One bar per electrode with ticks at U_on and U_high (the adjustment's live view).
+void OperatorPanel::emg_bars(const forearm::tracker_status_t& tr) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  for (int c = 0; c < 2; ++c) {
+    const EmgBar b = emg_bar(tr.emg_envelope_v[c], tr.emg_u_on_v, tr.emg_u_high_v);
+    const std::string label = fmt::format("E{} {:.3f} V", c + 1, tr.emg_envelope_v[c]);
+    ImGui::ProgressBar(b.fill, ImVec2(-1, 0), label.c_str());
+    const ImVec2 a = ImGui::GetItemRectMin(), z = ImGui::GetItemRectMax();
+    for (const auto& [share, colour] : {std::pair{b.u_on, IM_COL32(255, 220, 0, 255)},
+                                        std::pair{b.u_high, IM_COL32(255, 60, 60, 255)}}) {
+      const float x = a.x + share * (z.x - a.x);
+      draw->AddLine(ImVec2(x, a.y), ImVec2(x, z.y), colour, 2.0f);
+    }
+  }
+  ImGui::Text("U_on %.3f V (yellow)   U_high %.3f V (red)", tr.emg_u_on_v, tr.emg_u_high_v);
 }
 
 void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clicked) {
@@ -186,6 +216,7 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
     if (!tr.reason.empty()) ImGui::TextWrapped("reason: %s", tr.reason.c_str());
     if (tr.step_total > 0 || !tr.guidance.empty())
       ImGui::TextWrapped("step %d/%d: %s", tr.step_done, tr.step_total, or_dash(tr.guidance));
+    emg_bars(tr);
   } else {
     ImGui::TextDisabled("no tracker heard yet (TRACKER_STATUS)");
   }
@@ -193,6 +224,14 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
   ImGui::SameLine();
   if (button("Calibrate", PanelAction::kCalibrateStart))
     clicked.push_back(PanelAction::kCalibrateStart);
+  const std::pair<const char*, PanelAction> emg_buttons[] = {
+      {"Adjust sEMG", PanelAction::kEmgAdjustStart},
+      {"Accept sEMG", PanelAction::kEmgAdjustAccept},
+      {"Cancel sEMG", PanelAction::kEmgAdjustCancel}};
+  for (const auto& [label, action] : emg_buttons) {
+    ImGui::SameLine();
+    if (button(label, action)) clicked.push_back(action);
+  }
   ImGui::End();
 }
 

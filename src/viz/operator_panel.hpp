@@ -2,10 +2,12 @@
 // The test conductor's operator panel (Dear ImGui), in its own window or, headless, its own
 // offscreen surface, separate from what the participant sees: participant, device, task and
 // run; buttons to start, pause, resume and abort the task and to start the tracker's guided
-// alignment and calibration; the live trial count and metrics from TRIAL_RESULT; the tracker's
-// status from TRACKER_STATUS (rates, gaps, active, reason, calibration and alignment ids,
-// guidance), and below the title a SIMULATED SENSOR strip while TRACKER_STATUS says the samples
-// are simulated. The panel only shows and reports clicks; the node turns clicks into CONTROL_CMD.
+// alignment, calibration and four-channel adjustment (start, accept the proposal, cancel); the
+// live trial count and metrics from TRIAL_RESULT; the tracker's status from TRACKER_STATUS
+// (rates, gaps, active, reason, calibration and alignment ids, guidance; two sEMG bars with the
+// U_on and U_high marks: the envelopes and the thresholds in effect, or proposed, at the status'
+// rate), and below the title a SIMULATED SENSOR strip while TRACKER_STATUS says the samples are
+// simulated. The panel only shows and reports clicks; the node turns clicks into CONTROL_CMD.
 //
 // Input comes as SurfaceEvents from the panel's surface (MouseMove, MousePress, MouseRelease),
 // so a test drives the buttons with synthetic events exactly as a GLFW window would.
@@ -33,12 +35,22 @@ enum class PanelAction {
   kTaskAbort,
   kAlignStart,
   kCalibrateStart,
+  kEmgAdjustStart,  // the tracker's four-channel adjustment (EMG_ADJUST_*)
+  kEmgAdjustAccept,
+  kEmgAdjustCancel,
 };
-inline constexpr int kPanelActionCount = 6;
+inline constexpr int kPanelActionCount = 9;
 
 // "task:start", "task:pause", "task:resume", "task:abort" for the task actions (the
 // control_cmd_t argument the task runner acts on); "" for the tracker's own commands.
 const char* panel_action_argument(PanelAction action);
+
+// One electrode's bar on the panel, as shares of its length: the bar spans 0 to 1.25 · U_high, so
+// that U_high sits at 0.8 and an envelope above it still shows. fill is 0 for NaN (not measured).
+struct EmgBar {
+  float fill = 0, u_on = 0, u_high = 0;
+};
+EmgBar emg_bar(double envelope_v, double u_on_v, double u_high_v);
 
 // Running totals over the finished trials of the session (as TRIAL_RESULT reports them).
 struct TrialTally {
@@ -85,6 +97,7 @@ class OperatorPanel {
   void feed_input();
   void layout(const PanelInfo& info, std::vector<PanelAction>& clicked);
   bool button(const char* label, PanelAction action);
+  void emg_bars(const forearm::tracker_status_t& status);
 
   RenderSurface& surface_;
   ImGuiContext* context_ = nullptr;

@@ -340,6 +340,15 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
       case PanelAction::kCalibrateStart:
         publish_command(forearm::control_cmd_t::CALIBRATE_START, kPanelSource);
         break;
+      case PanelAction::kEmgAdjustStart:
+        publish_command(forearm::control_cmd_t::EMG_ADJUST_START, kPanelSource);
+        break;
+      case PanelAction::kEmgAdjustAccept:
+        publish_command(forearm::control_cmd_t::EMG_ADJUST_ACCEPT, kPanelSource);
+        break;
+      case PanelAction::kEmgAdjustCancel:
+        publish_command(forearm::control_cmd_t::EMG_ADJUST_CANCEL, kPanelSource);
+        break;
       default:
         publish_command(kTaskCommand, kPanelSource, panel_action_argument(action));
     }

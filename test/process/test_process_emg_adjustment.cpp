@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <functional>
 #include <thread>
@@ -111,6 +112,10 @@ TEST(EmgAdjustmentProcess, TheAcceptedThresholdsAreSavedAsTheParticipantsEmgConf
   EXPECT_EQ(proposed.step_done, kFourChannelAdjustmentSteps);
   EXPECT_EQ(proposed.step_total, kFourChannelAdjustmentSteps);
   EXPECT_EQ(proposed.guidance, four_channel_adjustment_guidance(settings, own));
+  // The panel's bars get the proposal's thresholds and the envelopes heard last.
+  EXPECT_DOUBLE_EQ(proposed.emg_u_on_v, own.result.proposal.u_on_v);
+  EXPECT_DOUBLE_EQ(proposed.emg_u_high_v, own.result.proposal.u_high_v);
+  EXPECT_TRUE(std::isfinite(proposed.emg_envelope_v[0]));
   bool saw_electrode_2 = false;
   for (const auto& s : conductor.statuses)
     saw_electrode_2 =

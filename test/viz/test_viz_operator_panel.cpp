@@ -307,5 +307,56 @@ TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {
   EXPECT_EQ(commands.messages[1].command, int8_t(forearm::control_cmd_t::CALIBRATE_START));
 }
 
+TEST(EmgBar, SpansAQuarterBeyondUHigh) {
+  const EmgBar b = emg_bar(0.25, 0.1, 0.4);
+  EXPECT_FLOAT_EQ(b.fill, 0.5f);  // 0.25 / (1.25 · 0.4)
+  EXPECT_FLOAT_EQ(b.u_on, 0.2f);
+  EXPECT_FLOAT_EQ(b.u_high, 0.8f);
+  EXPECT_FLOAT_EQ(emg_bar(2.0, 0.1, 0.4).fill, 1.0f);
+  EXPECT_FLOAT_EQ(emg_bar(NAN, 0.1, 0.4).fill, 0.0f);
+}
+
+// The sEMG adjustment on the panel: the status' envelopes and thresholds reach it, and its
+// buttons publish EMG_ADJUST_START / ACCEPT / CANCEL.
+TEST_F(NodePaths, OperatorPanelAdjustsTheFourChannelControl) {
+  Log<forearm::control_cmd_t> commands;
+  lcm_.subscribe("CONTROL_CMD", &Log<forearm::control_cmd_t>::on, &commands);
+  test::ScriptedSurface panel_surface(640, 520);
+  VizNode node(lcm_, bus::Channels{}, surface_, VizNodeOptions{}, &panel_surface);
+  forearm::tracker_status_t st{};
+  st.state = forearm::tracker_status_t::STATE_ADJUSTING_EMG;
+  st.step_done = st.step_total = 5;
+  st.guidance = "sEMG adjustment proposed: U_on 0.065 V; accept or adjust";
+  st.emg_envelope_v[0] = 0.3;
+  st.emg_envelope_v[1] = 0.02;
+  st.emg_u_on_v = 0.065;
+  st.emg_u_high_v = 0.44;
+  lcm_.publish("TRACKER_STATUS", &st);
+  node.step();
+  ASSERT_TRUE(node.panel_info().tracker);
+  EXPECT_EQ(node.panel_info().tracker->emg_u_high_v, 0.44);
+  auto click = [&](PanelAction action) {
+    const auto r = node.panel()->button_rect(action);
+    ASSERT_TRUE(r);
+    const double x = ((*r)[0] + (*r)[2]) / 2, y = ((*r)[1] + (*r)[3]) / 2;
+    ASSERT_LT(y, 520);  // on the panel
+    panel_surface.inject(Kind::kMouseMove, x, y);
+    node.step();
+    panel_surface.inject(Kind::kMousePress, x, y, 0);
+    node.step();
+    panel_surface.inject(Kind::kMouseRelease, x, y, 0);
+    node.step();
+  };
+  click(PanelAction::kEmgAdjustStart);
+  click(PanelAction::kEmgAdjustAccept);
+  click(PanelAction::kEmgAdjustCancel);
+  while (lcm_.handleTimeout(0) > 0) {}
+  ASSERT_EQ(commands.messages.size(), 3u);
+  EXPECT_EQ(commands.messages[0].command, int8_t(forearm::control_cmd_t::EMG_ADJUST_START));
+  EXPECT_EQ(commands.messages[1].command, int8_t(forearm::control_cmd_t::EMG_ADJUST_ACCEPT));
+  EXPECT_EQ(commands.messages[2].command, int8_t(forearm::control_cmd_t::EMG_ADJUST_CANCEL));
+  EXPECT_EQ(commands.messages[1].source, kPanelSource);
+}
+
 }  // namespace
 }  // namespace forearm::viz
