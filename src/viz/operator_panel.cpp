@@ -148,13 +148,13 @@ void OperatorPanel::emg_bars(const forearm::tracker_status_t& tr) {
     const std::string label = fmt::format("E{} {:.3f} V", c + 1, tr.emg_envelope_v[c]);
     ImGui::ProgressBar(b.fill, ImVec2(-1, 0), label.c_str());
     const ImVec2 a = ImGui::GetItemRectMin(), z = ImGui::GetItemRectMax();
-    for (const auto& [share, colour] : {std::pair{b.u_on, IM_COL32(255, 220, 0, 255)},
+    for (const auto& [share, colour] : {std::pair{b.u_on, IM_COL32(255, 255, 255, 255)},
                                         std::pair{b.u_high, IM_COL32(255, 60, 60, 255)}}) {
       const float x = a.x + share * (z.x - a.x);
       draw->AddLine(ImVec2(x, a.y), ImVec2(x, z.y), colour, 2.0f);
     }
   }
-  ImGui::Text("U_on %.3f V (yellow)   U_high %.3f V (red)", tr.emg_u_on_v, tr.emg_u_high_v);
+  ImGui::Text("U_on %.3f V (white)   U_high %.3f V (red)", tr.emg_u_on_v, tr.emg_u_high_v);
 }
 
 void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clicked) {
