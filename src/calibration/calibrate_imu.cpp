@@ -1,4 +1,5 @@
 #include "calibration/calibrate_imu.hpp"
+#include "common/statistics.hpp"
 
 #include "calibration/calibration_file.hpp"
 
@@ -46,8 +47,7 @@ double rate_from_samples(const std::vector<ImuSample>& samples) {
   for (size_t i = 1; i < samples.size(); i += std::max<size_t>(1, samples.size() / 5000)) {
     dt.push_back((samples[i].device_time_us - samples[i - 1].device_time_us) * 1e-6);
   }
-  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
-  const double med = dt[dt.size() / 2];
+  const double med = median(dt);
   if (!(med > 0))
     throw CalibrationError("the timestamps do not increase: cannot tell the sample rate");
   return 1.0 / med;

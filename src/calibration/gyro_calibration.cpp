@@ -1,4 +1,5 @@
 #include "calibration/gyro_calibration.hpp"
+#include "common/statistics.hpp"
 
 #include "orientation/orientation_integration.hpp"
 
@@ -197,21 +198,14 @@ std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& sampl
   for (size_t i = 1; i < samples.size(); i += std::max<size_t>(1, samples.size() / 2000)) {
     periods.push_back((samples[i].device_time_us - samples[i - 1].device_time_us) * 1e-6);
   }
-  double median = 0;
-  if (!periods.empty()) {
-    std::nth_element(periods.begin(), periods.begin() + periods.size() / 2, periods.end());
-    median = periods[periods.size() / 2];
-  }
+  const double median_period = periods.empty() ? 0.0 : median(periods);
   // Gyro white noise per sample, from the static intervals (median: robust to a restless pose).
   std::vector<double> gyro_var;
   for (const auto& iv : intervals) gyro_var.push_back(iv.std_gyro_rad_s.squaredNorm() / 3.0);
-  double gyro_sample_var = 0;
-  if (!gyro_var.empty()) {
-    std::nth_element(gyro_var.begin(), gyro_var.begin() + gyro_var.size() / 2, gyro_var.end());
-    gyro_sample_var = gyro_var[gyro_var.size() / 2];
-  }
+  const double gyro_sample_var = gyro_var.empty() ? 0.0 : median(gyro_var);
   auto samples_for = [&](double seconds) {
-    return median > 0 ? static_cast<int64_t>(std::lround(seconds / median)) : int64_t{0};
+    return median_period > 0 ? static_cast<int64_t>(std::lround(seconds / median_period))
+                             : int64_t{0};
   };
 
   // 1. The integration window of each rotation.
@@ -272,7 +266,7 @@ std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& sampl
     // Samples k0+1 … k1 move the state from sample k0 (still in pose a) to k1 (already in b).
     for (int64_t k = k0 + 1; !gap && k <= k1; ++k) {
       const double dt = (samples[k].device_time_us - samples[k - 1].device_time_us) * 1e-6;
-      if (!(dt > 0) || (median > 0 && dt > s.gap_factor * median) ||
+      if (!(dt > 0) || (median_period > 0 && dt > s.gap_factor * median_period) ||
           !samples[k].gyro_rad_s.allFinite())
         gap = true;
       tr.rates_rad_s.push_back(samples[k].gyro_rad_s);
@@ -285,7 +279,7 @@ std::vector<GyroTransition> gyro_transitions(const std::vector<ImuSample>& sampl
     double duration = 0;
     for (double dt : tr.dt_s) duration += dt;
     // Angle random walk: per-axis angle variance σ_ω² dt T after T seconds.
-    const double arw_var = gyro_sample_var * (median > 0 ? median : 0.0) * duration;
+    const double arw_var = gyro_sample_var * (median_period > 0 ? median_period : 0.0) * duration;
     tr.sigma_rad = std::sqrt(std::max(1e-18, direction_var(i) + direction_var(i + 1) + arw_var));
     out.push_back(std::move(tr));
   }

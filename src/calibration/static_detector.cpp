@@ -1,4 +1,5 @@
 #include "calibration/static_detector.hpp"
+#include "common/statistics.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -6,13 +7,6 @@
 namespace forearm {
 
 namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * double(v.size())));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
 bool within_caps(const StaticWindow& w, const StaticDetectorSettings& s) {
   return w.finite && w.accel_change_m_s2 <= s.max_accel_change_m_s2 &&
@@ -32,11 +26,11 @@ StaticReference reference_from(const std::vector<Vec3>& means, const std::vector
     for (int k = 0; k < 3; ++k) axis[k].push_back(means[i][k]);
   }
   if (axis[0].empty()) return r;
-  for (int k = 0; k < 3; ++k) r.gyro_bias_rad_s[k] = quantile(axis[k], 0.5);
+  for (int k = 0; k < 3; ++k) r.gyro_bias_rad_s[k] = sample_quantile(axis[k], 0.5);
   std::vector<double> rates;
   rates.reserve(means.size());
   for (const Vec3& m : means) rates.push_back((m - r.gyro_bias_rad_s).norm());
-  r.move_rate_rad_s = quantile(rates, s.move_rate_quantile);
+  r.move_rate_rad_s = sample_quantile(rates, s.move_rate_quantile);
   return r;
 }
 

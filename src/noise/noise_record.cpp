@@ -1,4 +1,5 @@
 #include "noise/noise_record.hpp"
+#include "common/statistics.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -38,8 +39,7 @@ double rate_from_timestamps(const std::vector<double>& t, const std::string& wha
   if (t.size() < 2) throw std::runtime_error(what + ": fewer than 2 samples, cannot tell the rate");
   std::vector<double> dt;
   for (size_t i = 1; i < t.size(); ++i) dt.push_back(t[i] - t[i - 1]);
-  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
-  const double med = dt[dt.size() / 2];
+  const double med = median(dt);
   if (!(med > 0))
     throw std::runtime_error(what + ": timestamps do not increase, cannot tell the rate");
   return 1.0 / med;

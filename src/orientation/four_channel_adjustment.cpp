@@ -1,4 +1,5 @@
 #include "orientation/four_channel_adjustment.hpp"
+#include "common/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -115,12 +116,6 @@ double rise_time(const Recording& r, int c, const Contraction& k, double u_on, d
     return r[i].t_s + f * (r[i + 1].t_s - r[i].t_s);
   };
   return crossing(h - 1, u_high) - crossing(o, u_on);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 FourChannelAdjustmentResult refuse(FourChannelAdjustmentResult r, const std::string& why) {

@@ -1,4 +1,5 @@
 #include "streams/xdf_file.hpp"
+#include "common/statistics.hpp"
 
 #include <expat.h>
 
@@ -423,12 +424,6 @@ std::pair<double, double> xdf_clock_fit(const std::vector<XdfClockOffset>& offse
 }
 
 namespace {
-
-double median(std::vector<double> v) {
-  const size_t n = v.size();
-  std::sort(v.begin(), v.end());
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // pyxdf's _segment_clock_diff: steps further from the median than thresh_stds MADs and thresh_secs.
 std::vector<bool> clock_glitches(const std::vector<double>& diff, double thresh_stds,

@@ -215,6 +215,20 @@ ParticipantOutput participant_step(const ParticipantSettings& s, ParticipantStat
     if (st.phase == before && st.plan_index == index_before) break;
   }
 
+  const bool attempt_under_way = st.phase == ParticipantPhase::kMoving ||
+                                 st.phase == ParticipantPhase::kVerifying ||
+                                 st.phase == ParticipantPhase::kHolding;
+  if (st.block.device == TacDevice::kImu && attempt_under_way && !v.control_active) {
+    if (st.control_lost_s < 0) {
+      st.control_lost_s = t;
+    } else if (t - st.control_lost_s >= kNoticeControlLostS) {
+      out.click = true;
+      st.control_lost_s = t;  // and again if this one is refused too
+    }
+  } else {
+    st.control_lost_s = -1;
+  }
+
   out.phase = st.phase;
   if (st.phase == ParticipantPhase::kMoving) {
     const PlanStep& step = st.plan[st.plan_index];

@@ -16,6 +16,8 @@
 //                              ──outside──▶ plan again: a corrective submovement (Meyer et al.
 //                                           1988), its duration again from Fitts' law.
 //   The trial ending (target no longer shown) returns the person to idle.
+//   IMU control switched off during the attempt by something else than the person (a watchdog):
+//   after kNoticeControlLostS without control they click again, and again while it stays off.
 //
 // Output: the intended set-point φ and its velocity (rad, rad/s) in set-point space, a click
 // flag, and what the muscles do for four-channel control (participant_emg.hpp turns that into
@@ -65,6 +67,11 @@ struct PlanStep {
   double duration_s = 0;  // pause, relax, burst; a move's duration is set when it starts
 };
 
+// How long a person moves with the cursor no longer following before clicking again (about two
+// reaction times: the missing motion is noticed, then the button pressed). Long enough that an
+// activation on its way over the bus is not clicked twice.
+inline constexpr double kNoticeControlLostS = 0.5;
+
 struct ParticipantState {
   ParticipantBlock block;
   EffectiveMotor motor;  // settings on the block's day
@@ -73,6 +80,7 @@ struct ParticipantState {
   bool have_target = false;
   int64_t target_key = 0;
   double phase_end_s = 0;      // reacting, clicking, verifying; and the current step's end
+  double control_lost_s = -1;  // IMU: since when control is off during the attempt (< 0: it is on)
   bool sequential = false;     // this trial's strategy
   Vec2 intent = Vec2::Zero();  // the hand, in set-point space
   std::vector<PlanStep> plan;

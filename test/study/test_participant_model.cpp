@@ -151,6 +151,38 @@ TEST(ParticipantModel, ImuClicksOnceAfterTheReactionTimeThenMoves) {
   EXPECT_NEAR(first_motion, 0.4, 0.011);  // the first sample at or after 0.3 + 0.1
 }
 
+// A watchdog switching IMU control off mid-attempt (not the person): the person clicks again
+// kNoticeControlLostS later, and again while it stays off; with control on, no second click.
+TEST(ParticipantModel, ImuClicksAgainWhenControlIsSwitchedOffDuringTheAttempt) {
+  ParticipantSettings s = exact_person();
+  s.click_to_move_s = 0.1;
+  for (const bool watchdog : {false, true}) {
+    ParticipantState st = participant_begin(s, {TacDevice::kImu, TacTask::kCursor}, 1);
+    std::vector<double> clicks;
+    bool active = false;
+    for (int k = 0; k <= 300; ++k) {
+      const double t = k / 100.0;
+      if (watchdog && k == 60) active = false;  // off at 0.6 s, while moving
+      // The second click is refused (input still stale), the third accepted.
+      ParticipantView v = view_of(Vec2(2.0, 0.2), 0.05, Vec2::Zero());
+      v.control_active = active;
+      const ParticipantOutput out = participant_step(s, st, v, t);
+      if (out.click) {
+        clicks.push_back(t);
+        active = clicks.size() != 2;
+      }
+    }
+    if (!watchdog) {
+      EXPECT_EQ(clicks.size(), 1u);
+      continue;
+    }
+    ASSERT_EQ(clicks.size(), 3u);
+    EXPECT_NEAR(clicks[0], 0.3, 1e-9);
+    EXPECT_NEAR(clicks[1], 0.6 + kNoticeControlLostS, 0.011);
+    EXPECT_NEAR(clicks[2], 0.6 + 2 * kNoticeControlLostS, 0.011);
+  }
+}
+
 TEST(ParticipantModel, PrimaryMovementTimesFollowTheConfiguredFittsLaw) {
   ParticipantSettings s;
   s.mouse.fitts = {0.2, 0.3};
