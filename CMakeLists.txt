@@ -28,6 +28,7 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)  # the stream header XML of XDF files
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)  # rig files (src/lab/rig.*)
 if(FOREARM_GUI)
   pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 endif()
@@ -157,7 +158,8 @@ forearm_library(task DEPENDS study bus)
 # The simulated participant's bus glue (the model itself is in study/).
 forearm_library(participant DEPENDS orientation study bus acquisition tracker)
 
-forearm_library(lab DEPENDS common calibration bus lsl_out study LINK nlohmann_json::nlohmann_json)
+forearm_library(lab DEPENDS common calibration bus lsl_out study LINK nlohmann_json::nlohmann_json
+                PkgConfig::TOMLPLUSPLUS)
 # The study protocols (data/protocols/*.json) are compiled in as forearm-lab's presets.
 file(GLOB protocol_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/protocols/*.json)
 set(protocol_presets_cpp ${CMAKE_BINARY_DIR}/generated/protocol_presets.cpp)

@@ -14,7 +14,7 @@ packages=(
   # the window's X11 handle (pointer confinement: glfw3native.h includes Xlib and Xrandr)
   libx11-dev libxrandr-dev
   # files, options, logging
-  libcli11-dev nlohmann-json3-dev libfmt-dev libexpat1-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libexpat1-dev libtomlplusplus-dev
   # the IMU board's firmware (make firmware): compiler, C library and the Arduino core's USB code
   gcc-avr binutils-avr avr-libc arduino-core-avr
   # tests and benchmarks; clang-format for the style check (ctest 'format', make format)

@@ -22,6 +22,7 @@ struct Channels {
   std::string alignment() const { return prefix + "ALIGNMENT"; }
   std::string task_state() const { return prefix + "TASK_STATE"; }
   std::string trial_result() const { return prefix + "TRIAL_RESULT"; }
+  std::string lab_status() const { return prefix + "LAB_STATUS"; }
 };
 
 }  // namespace forearm::bus

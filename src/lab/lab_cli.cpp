@@ -5,6 +5,8 @@
 #include "calibration/calibration_file.hpp"
 #include "lab/lab_session.hpp"
 #include "lab/protocol.hpp"
+#include "lab/rig.hpp"
+#include "lab/rig_display.hpp"
 #include "lab/session_source.hpp"
 
 #include <filesystem>
@@ -141,10 +143,57 @@ void add_lab_options(CLI::App& app, LabCliOptions& o) {
                "for LabRecorder");
   app.add_option("--acquire-arg", s.acquire_args,
                  "an extra forearm-acquire option, repeatable, as --acquire-arg=--motion=forearm");
+  app.add_option("--rig", o.rig,
+                 "a rig file (rig.toml, docs/rig.md): which PC runs which node, monitors, source, "
+                 "LCM URL; run forearm-lab --rig FILE --host NAME on each PC");
+  app.add_option("--host", o.host, "with --rig: this PC's host in the rig file");
 }
 
-LabSettings lab_settings(const LabCliOptions& o) {
+namespace {
+
+// --rig: the rig file's URL, prefix, source and display options, and this PC's part. The file
+// is the one place for them, so the same options on the command line are an error.
+void apply_rig(LabCliOptions& o) {
+  const Rig rig = load_rig(o.rig);
+  const RigHost& host = rig_host(rig, o.host);
+  LabSettings& s = o.settings;
+  const auto set_in_file = [&](const std::string& option, const std::string& key) {
+    return std::invalid_argument(option + " with --rig: " + o.rig + " sets it (" + key + ")");
+  };
+  if (s.bus.lcm_url != bus::NodeOptions{}.lcm_url) throw set_in_file("--lcm-url", "lcm_url");
+  s.bus.lcm_url = rig.lcm_url;
+  if (!rig.channel_prefix.empty()) {
+    if (!s.bus.channel_prefix.empty()) throw set_in_file("--channel-prefix", "channel_prefix");
+    s.bus.channel_prefix = rig.channel_prefix;
+  }
+  if (!rig.source.empty()) {
+    if (!o.source.empty()) throw set_in_file("--source", "source.kind");
+    o.source = rig.source;
+  }
+  s.acquire_args.insert(s.acquire_args.begin(), rig.source_args.begin(), rig.source_args.end());
+  if (!s.display_args.empty()) throw set_in_file("--fullscreen/--monitor/--panel-*", "[display]");
+  s.display_args = rig_display_args(rig.display);
+  s.rig_file = o.rig;
+  s.rig_host = host.name;
+  s.rig_session_host = rig.session_host;
+  s.rig_viz_host = rig.viz_host;
+  if (rig.viz_host.empty() || s.rig_remote_viz()) s.viz = false;  // none, or that PC's lab's
+  if (s.rig_display_role() && (o.demo || !s.task.empty() || !o.protocol.empty()))
+    throw std::invalid_argument("--host " + host.name +
+                                " runs the viz only: give the session's options (--demo, --task, "
+                                "--protocol, …) to the lab of the session host '" +
+                                rig.session_host + "'");
+}
+
+}  // namespace
+
+LabSettings lab_settings(const LabCliOptions& given) {
+  LabCliOptions o = given;
+  if (!o.rig.empty()) apply_rig(o);
+  if (o.rig.empty() && !o.host.empty())
+    throw std::invalid_argument("--host is a rig option: add --rig FILE");
   LabSettings s = o.settings;
+  if (s.rig_display_role()) return s;  // the viz only; the session host checks the session
   std::string runs = o.runs, trials = o.trials;
   if (!o.protocol.empty()) {
     if (!s.task.empty())
@@ -237,6 +286,7 @@ int run_lab_cli(const LabCliOptions& o, std::FILE* out) {
   }
   const LabSettings s = lab_settings(o);
   bus::install_shutdown_handler();
+  if (s.rig_display_role()) return run_rig_display(s, s.rig_host);
   return run_lab_session(s);
 }
 

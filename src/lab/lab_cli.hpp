@@ -26,6 +26,7 @@ struct LabCliOptions {
   std::string person_day, person_seed, person_file;
   std::string protocol, write_protocol, participant_info;
   std::string source;
+  std::string rig, host;  // --rig FILE, --host NAME (rig.hpp)
 };
 
 // `options.settings.bin_dir` should be set first (executable_directory): --help shows it.

@@ -66,6 +66,7 @@ class Session {
     manifest_ = std::make_unique<Manifest>(s_, kSourceVersion, headless_, dir_);
     partial_log_ = dir_ / "session.lcmlog.partial";
     say(fmt::format("session folder {}", dir_.string()));
+    if (s_.rig_remote_viz() && !connect_display_host()) return finish(3, outcome_);
     if (s_.protocol) {
       write_json_file(dir_ / "protocol.json", s_.protocol->document);
       manifest_->plan(plans_);
@@ -106,6 +107,7 @@ class Session {
   int run_scripted() {
     supervisor_.start("track", tracker_command("imu"));
     if (s_.viz) start_viz(nullptr, dir_ / "frames", dir_ / "latency.json");
+    if (bus_->rig && !show_on_display(nullptr, 0)) return finish(3, outcome_);
     if (!wait_for_tracker()) return finish(3, outcome_);
     supervisor_.start("acquire",
                       node_command(s_, "forearm-acquire", scripted_acquire_arguments(s_)));
@@ -161,6 +163,7 @@ class Session {
       fs::create_directories(latency_file(dir_, plan).parent_path(), ec);  // forearm-task adds
       start_viz(&plan, frames_dir(dir_, plan), latency_file(dir_, plan));
     }
+    if (bus_->rig && !show_on_display(&plan, int(i))) return 3;
     if (headless_ && s_.viz && i == 0)
       say("no display: the viz renders offscreen (OSMesa) and writes PNG frames");
     if (!wait_for_tracker()) return 3;
@@ -261,6 +264,37 @@ class Session {
     supervisor_.start("viz", node_command(s_, "forearm-viz", args));
   }
 
+  // A rig with the viz on another PC: that PC's lab, waiting for a session on LAB_STATUS
+  // (rig_display.hpp), must answer before anything starts.
+  bool connect_display_host() {
+    bus_->rig =
+        std::make_unique<RigLink>(bus_->lcm(), bus_->channels(), s_.rig_host, s_.rig_viz_host);
+    bus_->rig->set_session(dir_.filename().string());
+    const std::string what = "the display host '" + s_.rig_viz_host + "' (forearm-lab --rig " +
+                             s_.rig_file + " --host " + s_.rig_viz_host + " on that PC)";
+    say("waiting for " + what);
+    return wait_until([&] { return bus_->rig->display_heard(); }, what);
+  }
+
+  // Asks the display host's lab for block `index`'s viz and waits until it runs.
+  bool show_on_display(const BlockPlan* plan, int index) {
+    bus_->rig->block(index, rig_block_json(s_, plan, index));
+    return wait_until([&] { return bus_->rig->display_shows(index); },
+                      "the viz on the display host '" + s_.rig_viz_host + "'");
+  }
+
+  // The session's end on LAB_STATUS; the display host stops its viz and answers with its counts.
+  void end_on_display() {
+    bus_->rig->end();
+    const double deadline = bus::monotonic_s() + 5.0;
+    while (!bus_->rig->display_ended() && bus::monotonic_s() < deadline) bus_->handle(20);
+    if (!bus_->rig->display_ended())
+      std::fprintf(stderr,
+                   "forearm-lab: warning: the display host '%s' did not confirm the session's "
+                   "end within 5 s (is its lab running?)\n",
+                   s_.rig_viz_host.c_str());
+  }
+
   // After a block's task: while the operator panel asks the questionnaire's parts after the
   // block (thesis §6.3.1), the block's nodes stay up until the conductor's Done. False on a stop
   // request; a viz that exits ends the wait (its answers so far are in questionnaire.jsonl).
@@ -337,6 +371,7 @@ class Session {
   }
 
   int finish(int code, const std::string& outcome = "completed") {
+    if (bus_->rig) end_on_display();
     int exit_code = code;
     std::string log_state = "missing";
     const fs::path log = dir_ / "session.lcmlog";
@@ -356,6 +391,7 @@ class Session {
             format_latency_line("set-point -> frame    ", read_json(dir_ / "latency.json")).c_str(),
             stdout);
         for (const auto& r : manifest_->blocks()) std::fputs(format_block_lines(r).c_str(), stdout);
+        if (bus_->rig) std::fputs(format_rig_lines(bus_->rig->json()).c_str(), stdout);
         if (!s_.protocol && !s_.task.empty() && fs::exists(dir_ / "tac" / "trials.jsonl"))
           std::printf("  task results           %s\n", (dir_ / "tac").c_str());
         if (manifest_->restart_count() > 0)
@@ -397,6 +433,11 @@ class Session {
     for (const auto& c : supervisor_.children()) {
       const bool running = !c->poll();
       now.nodes.push_back({c->name(), c->command_line(), running, running ? c->nice_value() : 0});
+    }
+    if (!s_.rig_file.empty()) {
+      now.rig = bus_->rig ? bus_->rig->json() : nlohmann::json::object();
+      now.rig["file"] = s_.rig_file;
+      now.rig["host"] = s_.rig_host;
     }
     manifest_->write(outcome, log_state, now);
   }

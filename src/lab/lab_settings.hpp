@@ -77,6 +77,14 @@ struct LabSettings {
   double frame_every_s = 0.5;
 
   double startup_timeout_s = 10.0;
+
+  // A rig across PCs (--rig FILE --host NAME; rig.hpp, docs/rig.md): this PC's host, the host
+  // that owns the session (runs record, track, acquire, task) and the one that runs the viz. On
+  // the session host with the viz elsewhere, the lab asks that PC's lab for each block's viz on
+  // LAB_STATUS instead of starting one; on the display host it only runs the viz (rig_display).
+  std::string rig_file, rig_host, rig_session_host, rig_viz_host;
+  bool rig_remote_viz() const { return !rig_viz_host.empty() && rig_viz_host != rig_session_host; }
+  bool rig_display_role() const { return !rig_host.empty() && rig_host != rig_session_host; }
 };
 
 }  // namespace forearm::lab

@@ -159,6 +159,7 @@ nlohmann::json Manifest::document(const std::string& outcome, const std::string&
   if (!now.calibration.is_null()) j["calibration"] = now.calibration;
   if (const nlohmann::json l = read_json(dir_ / "latency.json"); !l.is_null()) j["latency"] = l;
   j["source"] = now.source;
+  if (!now.rig.is_null()) j["rig"] = now.rig;
   if (s_.protocol && current_block_ >= 0 && blocks_[current_block_]["state"] == "running")
     blocks_[current_block_]["source"] = now.block_source;
   j["nodes"] = nodes_;

@@ -33,6 +33,7 @@ struct ManifestMoment {
     int nice = 0;
   };
   std::vector<Node> nodes;  // the children now, in the order they were started
+  nlohmann::json rig;       // null, or the rig's hosts and the display host's link (RigLink)
 };
 
 class Manifest {

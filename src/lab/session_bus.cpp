@@ -22,7 +22,7 @@ void SessionBus::on_command(const lcm::ReceiveBuffer*, const std::string&, const
 
 void SessionBus::pause(double seconds) {
   const double until = bus::monotonic_s() + seconds;
-  while (bus::monotonic_s() < until) lcm_->handleTimeout(10);
+  while (bus::monotonic_s() < until) handle(10);
 }
 
 void SessionBus::send_command(int8_t command) {

@@ -6,6 +6,7 @@
 
 #include "bus/channels.hpp"
 #include "bus/node_options.hpp"
+#include "lab/rig_link.hpp"
 #include "lab/session_source.hpp"
 
 #include "forearm/acquire_status_t.hpp"
@@ -29,7 +30,10 @@ class SessionBus {
   const bus::Channels& channels() const { return channels_; }
 
   // Serves the bus: the messages that arrive within `timeout_ms`, or for `seconds`.
-  void handle(int timeout_ms) { lcm_->handleTimeout(timeout_ms); }
+  void handle(int timeout_ms) {
+    lcm_->handleTimeout(timeout_ms);
+    if (rig) rig->tick();
+  }
   void pause(double seconds);
 
   // A CONTROL_CMD from "lab:script" (control_cmd_t::ACTIVATE, ALIGN_START, DEACTIVATE, …).
@@ -46,6 +50,10 @@ class SessionBus {
 
   // What the sources and the tracker said, for the whole session and for the current block.
   SessionSource session_source, block_source;
+
+  // With the viz on another PC of the rig (LabSettings::rig_remote_viz): the link to its lab,
+  // served by handle().
+  std::unique_ptr<RigLink> rig;
 
  private:
   void on_acquire(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m);
