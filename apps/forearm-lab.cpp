@@ -44,6 +44,12 @@ int main(int argc, char** argv) {
       "  forearm-lab --task cursor --participant P01 --source lsl --lsl-out   # LabRecorder "
       "records forearm-setpoints,\n"
       "      forearm-orientation and forearm-markers with the lab's other LSL streams (README)\n"
+      "  forearm-lab --rig data/rigs/two-pc.toml --host display        # a rig across PCs "
+      "(docs/rig.md):\n"
+      "  forearm-lab --rig data/rigs/two-pc.toml --host acquisition --protocol two-dof "
+      "--participant P07\n"
+      "      the display PC's lab runs the viz the acquisition PC's lab asks for, until the "
+      "session ends\n"
       "Protocol presets: two-dof (§5.5.1), single-dof (§5.5.2), long-term (§5.5.3).\n"
       "A task or protocol with a participant (no --simulated-participant) needs --source (or\n"
       "--acquire-arg=--source=KIND): nothing runs on a simulated sensor by accident.\n");

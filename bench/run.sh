@@ -63,6 +63,11 @@ if command -v Xvfb > /dev/null; then
   WINDOWED=1 bash "$(dirname "$0")/frame_latency.sh" "$build" "${FOREARM_BENCH_FRAME_S:-20}" \
     "$out/frame_latency_windowed.json"
 fi
+if [ "$(id -u)" -eq 0 ]; then
+  echo
+  echo "== a rig across two network namespaces: set-point round trip, set-points heard across =="
+  bash "$(dirname "$0")/rig_latency.sh" "$build" 20 1000 | tee "$out/rig_latency.txt"
+fi
 echo
 echo "== serial link through a pty at 1 kHz: samples/s, bytes/s, forearm-acquire CPU =="
 "$build/bench/bench_serial" --rate 1000 --duration 10 | tee "$out/serial.txt"
