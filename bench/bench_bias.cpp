@@ -12,11 +12,14 @@
 //    gravity" adds the accelerometer's gravity direction at those samples (what the estimator's
 //    rest-to-rest tilt uses), and its own attitude, corrected at every rest, is printed too;
 //  - oracle mean: the running mean over every truly still sample (pooling alone);
-//  - exact / Euler + estimator: the stillness bias estimator, what the tracker runs.
+//  - exact / Euler + estimator: the stillness bias estimator with the hold at rest
+//    (orientation_estimator.hpp), what the tracker runs; "not held" without the hold.
 // The floor removes the whole simulated bias, also the flicker terms with correlation times of
 // 0.1-3 s that no measurement at a rest predicts for the movement after it, so the oracle KF stays
-// above it: it says what a bias estimate can reach on this motion. Then |b̂ − b| at fixed times
-// with the still time the estimator used by then.
+// above it: it says what a bias estimate can reach on this motion. The floor is no bound on the
+// orientation, though: it integrates the noise of the rests too, which an estimator that knows the
+// arm is still need not ("held at the true rests": the oracle KF's bias with a perfect rest
+// detector). Then |b̂ − b| at fixed times with the still time the estimator used by then.
 //
 // The wrong start-up case: the same record, but during the initial 2-s rest the arm turns slowly
 // about the vertical (--startup-turn, added to the rate along gravity in the sensor frame). That
@@ -116,13 +119,14 @@ std::vector<Quat> track_rest_oracle(const test::SimRecord& r) {
 // rest-to-rest tilt). With Gaussian noise this is the best causal estimate of the bias from what
 // the rests show (to the linearisation); the accelerometer's own bias instability (some 1e-5 rad
 // of gravity direction) is left out. q_gyro integrates the gyro with the filter's bias alone, as
-// the gyro-only path does; q_attitude is the filter's own attitude, corrected at every rest.
+// the gyro-only path does (hold: not at all over a truly still sample, the estimator's hold at
+// rest with a perfect detector); q_attitude is the filter's own attitude, corrected at every rest.
 struct OracleKf {
   std::vector<Quat> q_gyro, q_attitude;
 };
 
 OracleKf oracle_kf(const test::SimRecord& r, const SimulatedImuSettings& sim,
-                   double turn_on_sigma_rad_s, bool tilt) {
+                   double turn_on_sigma_rad_s, bool tilt, bool hold = false) {
   using VecX = Eigen::VectorXd;
   using MatX = Eigen::MatrixXd;
   // State: δθ (3, attitude error in N: q = Exp(δθ) q̂), then per axis [c, m_1..m_n].
@@ -203,7 +207,9 @@ OracleKf oracle_kf(const test::SimRecord& r, const SimulatedImuSettings& sim,
       if (dth.norm() > 0) qa = (axis_angle(dth, dth.norm()) * qa).normalized();
       x.tail(n - 3) += e.tail(n - 3);
     }
-    out.q_gyro[k] = integrate_exact(out.q_gyro[k - 1], r.samples[k].gyro_rad_s - H * x, dt);
+    out.q_gyro[k] = hold && truly_still(r, k)
+                        ? out.q_gyro[k - 1]
+                        : integrate_exact(out.q_gyro[k - 1], r.samples[k].gyro_rad_s - H * x, dt);
     out.q_attitude[k] = qa;
   }
   return out;
@@ -292,10 +298,16 @@ int main(int argc, char** argv) {
       const OracleKf kft = oracle_kf(r, sim, deg_to_rad(0.5), true);
       const double kf_tilt = window_rms_deg(r, kft.q_gyro) / floor;
       const double kf_att = window_rms_deg(r, kft.q_attitude) / floor;
+      const double kf_held =
+          window_rms_deg(r, oracle_kf(r, sim, deg_to_rad(0.5), true, true).q_gyro) / floor;
+      OrientationEstimatorSettings no_hold = defaults;
+      no_hold.hold_at_rest = false;
+      const double rx_no_hold =
+          window_rms_deg(r, track(r, Integrator::kExact, no_hold, false).q) / floor;
       const double rx = window_rms_deg(r, exact.q) / floor, re = window_rms_deg(r, euler.q) / floor,
                    rw = window_rms_deg(turned, wrong.q) / floor;
       worst = std::max(worst, rx);
-      worst_bound = std::max(worst_bound, kf_tilt);
+      worst_bound = std::max(worst_bound, kf_held);
       std::printf("\n%s seed %d: floor %.4f deg\n", preset.c_str(), seed, floor);
       const std::pair<const char*, double> rows[] = {
           {"exact + true bias (the floor)", 1.0},
@@ -303,7 +315,9 @@ int main(int argc, char** argv) {
           {"oracle KF (true rests, true model)", kf},
           {"oracle KF + rest-to-rest gravity", kf_tilt},
           {"  its attitude, corrected at rests", kf_att},
+          {"  held at the true rests", kf_held},
           {"oracle mean (true rests pooled)", pooled},
+          {"exact + estimator, not held at rests", rx_no_hold},
           {"exact + estimator", rx},
           {"Euler + estimator", re},
       };
@@ -318,7 +332,8 @@ int main(int argc, char** argv) {
     const bool ok = worst <= target;
     pass = pass && ok;
     std::printf(
-        "%s: worst exact+estimator ratio %.3f (target %.2f)%s; worst oracle KF bound %.3f\n",
+        "%s: worst exact+estimator ratio %.3f (target %.2f)%s; worst oracle KF held at the true "
+        "rests %.3f\n",
         preset.c_str(), worst, target, ok ? "" : "  TARGET MISSED", worst_bound);
   }
   std::printf("\n%s\n", pass ? "PASS" : "FAIL");

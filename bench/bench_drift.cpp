@@ -10,6 +10,11 @@
 // arm of 0.25 m from the elbow (tangential and centripetal acceleration, several m/s² in the fast
 // submovements), and that with the hand translating by up to 2 cm per submovement.
 //
+// Every path holds the orientation over still samples (orientation_estimator.hpp, hold at rest),
+// which is what brings them near or below the floor: the floor integrates the rests' noise too,
+// while no estimate of the bias reaches it (bench_bias: the simulated flicker bias moves within
+// seconds; on the thesis preset even an oracle held at the true rests stays at 1.06-1.08).
+//
 // The floor is the same data integrated exactly with the true (time-varying) bias removed. Checked
 // on the two lever-arm bodies, every seed: 5-s RMS ≤ 1.10 × floor for ekf and mahony, ≤ 1.15 ×
 // for madgwick, and their absolute tilt RMS (angle between the estimated and the true up, from

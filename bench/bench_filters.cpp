@@ -2,7 +2,7 @@
 // ≥ 30 M samples/s, EKF with bias ≥ 2 M samples/s; Euler / exact are in bench_orientation_update).
 // As in the tracker, each step depends on the last, so this is the latency-bound chain. The
 // accelerometer input is near g so that every step does its full correction; "estimator" is the
-// tracker's whole per-sample path (orientation_step: bias estimator + filter).
+// tracker's whole per-sample path (orientation_step: bias estimator + filter + hold at rest).
 //
 // The machine is shared, so absolute figures move with its load; three references in the same
 // process make them comparable: the textbook form of each filter step (madgwick_step_textbook,
@@ -91,9 +91,10 @@ void BM_Ekf(benchmark::State& state) {
 }
 BENCHMARK(BM_Ekf)->Name("filter_step/ekf_with_bias");
 
-void BM_Estimator(benchmark::State& state, Integrator kind) {
+void BM_Estimator(benchmark::State& state, Integrator kind, bool hold = true) {
   const Inputs& in = inputs();
   OrientationEstimatorSettings s;
+  s.hold_at_rest = hold;
   OrientationEstimatorState st;
   ImuSample sample;
   sample.accel_m_s2 = in.accel[0];
@@ -112,6 +113,11 @@ BENCHMARK_CAPTURE(BM_Estimator, madgwick, Integrator::kMadgwick)
     ->Name("estimator_step/madgwick+bias");
 BENCHMARK_CAPTURE(BM_Estimator, mahony, Integrator::kMahony)->Name("estimator_step/mahony+bias");
 BENCHMARK_CAPTURE(BM_Estimator, ekf, Integrator::kEkf)->Name("estimator_step/ekf+bias");
+// Without the hold at rest (issue 16): what its test costs per sample.
+BENCHMARK_CAPTURE(BM_Estimator, exact_no_hold, Integrator::kExact, false)
+    ->Name("estimator_step/exact+bias,no_hold");
+BENCHMARK_CAPTURE(BM_Estimator, ekf_no_hold, Integrator::kEkf, false)
+    ->Name("estimator_step/ekf+bias,no_hold");
 
 // The float Euler step of bench_orientation_update's reference, for the ratio in this process.
 void BM_ReferenceFloatEuler(benchmark::State& state) {

@@ -32,22 +32,11 @@ void cap_heading_variance(Mat6& P, const Vec3& u, double sigma) {
   P -= (Ph * Ph.transpose()) / (p + r);
 }
 
-void ekf_reset(const EkfSettings& s, EkfState& st, const Quat& q) {
-  st.q = q.normalized();
-  st.bias_rad_s.setZero();
-  st.P.setZero();
-  const Vec3 u = up_in_sensor(st.q);
-  const double tilt2 = s.initial_attitude_sigma_rad * s.initial_attitude_sigma_rad;
-  const double heading2 = s.heading_sigma_rad * s.heading_sigma_rad;
-  st.P.topLeftCorner<3, 3>() =
-      tilt2 * (Mat3::Identity() - u * u.transpose()) + heading2 * (u * u.transpose());
-  st.P.bottomRightCorner<3, 3>().diagonal().setConstant(s.initial_bias_sigma_rad_s *
-                                                        s.initial_bias_sigma_rad_s);
-}
+namespace {
 
-void ekf_step(const EkfSettings& s, EkfState& st, const Vec3& gyro, const Vec3& accel, double dt) {
-  // Propagation. The step rotation is computed once: it moves the nominal state and, transposed,
-  // the attitude error (A = exp(−[ω̂]× dt) = R(step)ᵀ).
+// The propagation by one sample's rate. The step rotation is computed once: it moves the nominal
+// state and, transposed, the attitude error (A = exp(−[ω̂]× dt) = R(step)ᵀ).
+void ekf_propagate(const EkfSettings& s, EkfState& st, const Vec3& gyro, double dt) {
   const Quat step = rotation_step(gyro - st.bias_rad_s, dt);
   st.q = (st.q * step).normalized();
   const Mat3 A = step.toRotationMatrix().transpose();
@@ -61,6 +50,48 @@ void ekf_step(const EkfSettings& s, EkfState& st, const Vec3& gyro, const Vec3& 
   st.P.topRightCorner<3, 3>() = Ptb_new;
   st.P.bottomLeftCorner<3, 3>() = Ptb_new.transpose();
   st.P.bottomRightCorner<3, 3>().diagonal().array() += s.bias_random_walk * s.bias_random_walk * dt;
+}
+
+// A bias measurement that leaves the attitude where it is (a Schmidt update with the attitude a
+// consider state): held at rest the attitude must not move, while the correlation the filter
+// knows would carry the bias innovation into it, an absolute correction that a 5-s window sees.
+void ekf_bias_only_measurement(EkfState& st, const Vec3& mean_rate, const Vec3& variance) {
+  Mat3 S = st.P.bottomRightCorner<3, 3>();
+  S.diagonal() += variance;
+  const Mat3 K = st.P.bottomRightCorner<3, 3>() * S.inverse();
+  st.bias_rad_s += K * (mean_rate - st.bias_rad_s);
+  const Mat3 keep = Mat3::Identity() - K;
+  const Mat3 Ptb = st.P.topRightCorner<3, 3>() * keep.transpose();
+  const Mat3 Pbb = keep * st.P.bottomRightCorner<3, 3>();
+  st.P.topRightCorner<3, 3>() = Ptb;
+  st.P.bottomLeftCorner<3, 3>() = Ptb.transpose();
+  st.P.bottomRightCorner<3, 3>() = 0.5 * (Pbb + Pbb.transpose());
+}
+
+}  // namespace
+
+void ekf_reset(const EkfSettings& s, EkfState& st, const Quat& q) {
+  st.q = q.normalized();
+  st.bias_rad_s.setZero();
+  st.P.setZero();
+  const Vec3 u = up_in_sensor(st.q);
+  const double tilt2 = s.initial_attitude_sigma_rad * s.initial_attitude_sigma_rad;
+  const double heading2 = s.heading_sigma_rad * s.heading_sigma_rad;
+  st.P.topLeftCorner<3, 3>() =
+      tilt2 * (Mat3::Identity() - u * u.transpose()) + heading2 * (u * u.transpose());
+  st.P.bottomRightCorner<3, 3>().diagonal().setConstant(s.initial_bias_sigma_rad_s *
+                                                        s.initial_bias_sigma_rad_s);
+}
+
+void ekf_step(const EkfSettings& s, EkfState& st, const Vec3& gyro, const Vec3& accel, double dt,
+              bool hold) {
+  // Propagation; held, only the bias may wander.
+  if (hold) {
+    st.P.bottomRightCorner<3, 3>().diagonal().array() +=
+        s.bias_random_walk * s.bias_random_walk * dt;
+  } else {
+    ekf_propagate(s, st, gyro, dt);
+  }
   cap_heading_variance(st.P, up_in_sensor(st.q), s.heading_sigma_rad);
 
   // Accelerometer update with the adaptive weight.
@@ -72,7 +103,11 @@ void ekf_step(const EkfSettings& s, EkfState& st, const Vec3& gyro, const Vec3& 
   const double v = s.gyro_noise_density * s.gyro_noise_density / dt;
   if (gate > 0.0 && s.zero_rate_sigma > 0.0 &&
       (gyro - st.bias_rad_s).squaredNorm() <= 3.0 * s.zero_rate_sigma * s.zero_rate_sigma * v) {
-    ekf_bias_measurement(st, gyro, Vec3::Constant(v));
+    if (hold) {
+      ekf_bias_only_measurement(st, gyro, Vec3::Constant(v));
+    } else {
+      ekf_bias_measurement(st, gyro, Vec3::Constant(v));
+    }
   }
   if (w <= 0.0) return;
   const Vec3 up = up_in_sensor(st.q);

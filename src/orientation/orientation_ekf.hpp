@@ -65,8 +65,11 @@ struct EkfState {
 // Sets q, b̂ = 0 and the initial covariance of the settings.
 void ekf_reset(const EkfSettings& settings, EkfState& state, const Quat& q = Quat::Identity());
 
+// hold: the sample is known to be still (orientation_estimator.hpp, hold at rest): the attitude
+// and its uncertainty do not move with the rate, which still serves the motion gate and the
+// zero-rate update of the bias.
 void ekf_step(const EkfSettings& settings, EkfState& state, const Vec3& gyro_rad_s,
-              const Vec3& accel_m_s2, double dt);
+              const Vec3& accel_m_s2, double dt, bool hold = false);
 
 // A measurement of the bias itself: mean rate of a still interval and the variance of that mean
 // per axis.

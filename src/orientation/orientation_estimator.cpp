@@ -44,7 +44,14 @@ const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings
                                           sample.temperature_c, dt);
   st.still = st.bias.still;
   const Vec3 b = gyro_bias(s.bias, st.bias, sample.temperature_c);
-  const Vec3 gyro = sample.gyro_rad_s - b;
+  Vec3 gyro = sample.gyro_rad_s - b;
+  st.held = false;
+  if (s.hold_at_rest && s.bias.enabled && st.bias.still) {
+    const Vec3& floor = gyro_noise_floor(st.bias);
+    st.held = floor.minCoeff() > 0.0 &&
+              gyro.cwiseAbs2().cwiseQuotient(floor).sum() <= s.hold_sigma * s.hold_sigma;
+  }
+  if (st.held) gyro.setZero();
   switch (kind) {
     case Integrator::kEuler:
       st.q = integrate_euler(st.q, gyro, dt);
@@ -60,6 +67,9 @@ const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings
       st.bias_rad_s = b;
       break;
     case Integrator::kMahony:
+      // Held, its own bias b̂ still turns it (ω − b̂ = −b̂): that is how its integral, which the
+      // accelerometer error drives, learns b̂ back after a wrong start (held without it, its
+      // tilt after a 45° start took longer to settle: test_orientation_filters).
       mahony_step(s.mahony, st.mahony, gyro, sample.accel_m_s2, dt);
       st.q = st.mahony.q;
       st.bias_rad_s = b + st.mahony.bias_rad_s;
@@ -73,7 +83,7 @@ const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings
       // the same rest twice and make the bias state overconfident.
       if (u.used && !(s.ekf.zero_rate_sigma > 0.0))
         ekf_bias_measurement(st.ekf, u.mean_rad_s, u.variance);
-      ekf_step(s.ekf, st.ekf, sample.gyro_rad_s - model, sample.accel_m_s2, dt);
+      ekf_step(s.ekf, st.ekf, sample.gyro_rad_s - model, sample.accel_m_s2, dt, st.held);
       st.q = st.ekf.q;
       st.bias_rad_s = model + st.ekf.bias_rad_s;
       break;

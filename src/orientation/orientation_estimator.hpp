@@ -32,12 +32,24 @@
 
 namespace forearm {
 
+// Hold at rest: while the bias estimator's last block was still (and agreed with its estimate)
+// and this sample's rate, with the bias removed, is within hold_sigma of the per-sample noise
+// floor (Σ ω_i²/σ_i² ≤ hold_sigma², a false alarm on 0.1 % of still samples at 4), the sample
+// moves nothing: the filters step with the estimator's bias as the whole rate (the aided ones
+// still correct from the accelerometer, the EKF's bias still takes the reading, Mahony's own bias
+// term still turns it). The truth of a rest is that nothing turns, and integrating its noise is
+// what a 5-s window would see; issue 16's bench_bias shows that no estimate of the bias alone
+// reaches the floor (the simulated flicker bias moves within seconds). A movement is lost only
+// while its rate is below the test (its first tens of ms; 0.6 °/s with the BMX055's noise: well
+// under 0.01°).
 struct OrientationEstimatorSettings {
   GyroBiasSettings bias;
   MadgwickSettings madgwick;
   MahonySettings mahony;
   EkfSettings ekf;
   bool init_tilt_from_accel = true;  // aided filters only
+  bool hold_at_rest = true;
+  double hold_sigma = 4.0;
 };
 
 struct OrientationEstimatorState {
@@ -48,6 +60,7 @@ struct OrientationEstimatorState {
   EkfState ekf;
   bool started = false;
   bool still = false;              // the bias estimator's last decision
+  bool held = false;               // the last sample was held (hold at rest)
   Vec3 bias_rad_s = Vec3::Zero();  // total bias removed from the last sample
 };
 
