@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -64,8 +65,70 @@ FourChannelSettings parse_four_channel_config(const std::string& text, const std
   return from_json(parse(in, where), where, s);
 }
 
+void validate_adjustment(const FourChannelSettings& s) {
+  const std::pair<const char*, double> values[] = {
+      {"u_on_v", s.u_on_v}, {"u_high_v", s.u_high_v}, {"t_s", s.t_s}};
+  for (const auto& [field, v] : values)
+    if (!std::isfinite(v))
+      throw std::invalid_argument(std::string(field) + ": expected a finite number");
+  if (!(s.u_on_v > 0)) throw std::invalid_argument("u_on_v: expected > 0 V");
+  if (!(s.u_high_v > s.u_on_v))
+    throw std::invalid_argument("u_high_v: expected more than u_on_v (" + std::to_string(s.u_on_v) +
+                                " V)");
+  if (!(s.t_s > 0)) throw std::invalid_argument("t_s: expected > 0 s");
+  validate(s);
+}
+
+FourChannelSettings apply_adjustment_changes(const std::string& changes, const std::string& where,
+                                             const FourChannelSettings& proposal) {
+  if (changes.find_first_not_of(" \t\r\n") != std::string::npos) {
+    std::istringstream in(changes);
+    const nlohmann::json j = parse(in, where);
+    if (!j.is_object()) throw std::runtime_error(where + ": expected a JSON object");
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it.key() != "u_on_v" && it.key() != "u_high_v" && it.key() != "t_s")
+        throw std::runtime_error(where + ": " + it.key() +
+                                 ": not a field of the adjustment (expected u_on_v, u_high_v or "
+                                 "t_s)");
+  }
+  // Types and the control's own ranges first; then the adjustment's stricter ones (a threshold at
+  // 0 V drives at rest, an infinite one never).
+  const FourChannelSettings s = parse_four_channel_config(changes, where, proposal);
+  try {
+    validate_adjustment(s);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+  return s;
+}
+
+namespace {
+
+nlohmann::json adjustment_record(const FourChannelAdjustmentResult& r) {
+  nlohmann::json channels = nlohmann::json::array();
+  for (const ChannelAdjustment& c : r.channel)
+    channels.push_back({{"rest_mean_v", c.rest_mean_v},
+                        {"rest_sd_v", c.rest_sd_v},
+                        {"maximal_v", c.maximal_v},
+                        {"moderate_v", c.moderate_v},
+                        {"maximal_levels_v", c.maximal_levels_v},
+                        {"moderate_levels_v", c.moderate_levels_v},
+                        {"rise_times_s", c.rise_times_s},
+                        {"u_on_v", c.u_on_v},
+                        {"u_high_v", c.u_high_v}});
+  return {
+      {"rule", r.reason},
+      {"proposal",
+       {{"u_on_v", r.proposal.u_on_v}, {"u_high_v", r.proposal.u_high_v}, {"t_s", r.proposal.t_s}}},
+      {"rise_time_median_s", r.rise_time_median_s},
+      {"channels", channels}};
+}
+
+}  // namespace
+
 void save_four_channel_config(const std::string& path, const FourChannelSettings& s,
-                              const std::string& note) {
+                              const std::string& note,
+                              const FourChannelAdjustmentResult* adjustment) {
   nlohmann::json j;
   j["u_on_v"] = s.u_on_v;
   j["u_high_v"] = s.u_high_v;
@@ -73,6 +136,7 @@ void save_four_channel_config(const std::string& path, const FourChannelSettings
   j["v_max_deg_s"] = rad_to_deg(s.v_max_rad_s);
   j["second_mode"] = s.second_mode_enabled;
   if (!note.empty()) j["source"] = note;
+  if (adjustment != nullptr) j["adjustment"] = adjustment_record(*adjustment);
   try {
     write_file_atomically(path, j.dump(2) + "\n");
   } catch (const AtomicFileError& e) {

@@ -1,6 +1,7 @@
 #include "tracker/tracker.hpp"
 
 #include "calibration/calibration_file.hpp"
+#include "tracker/control_config.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -196,9 +197,10 @@ bool Tracker::accept_emg_adjustment(const FourChannelSettings& s) {
     return false;
   }
   try {
-    validate(s);
+    validate_adjustment(s);
   } catch (const std::invalid_argument& e) {
-    reason_ = std::string("sEMG adjustment not accepted: ") + e.what();
+    reason_ =
+        std::string("sEMG adjustment not accepted: ") + e.what() + "; the proposal still waits";
     return false;
   }
   settings_.four_channel = s;
@@ -211,6 +213,21 @@ bool Tracker::accept_emg_adjustment(const FourChannelSettings& s) {
                 s.u_on_v, s.u_high_v, s.t_s);
   reason_ = text;
   return true;
+}
+
+bool Tracker::accept_emg_adjustment_changes(const std::string& changes, const std::string& who) {
+  if (!adjusting_emg_ || adjustment_.step != AdjustmentStep::kProposed)
+    return accept_emg_adjustment(adjustment_.result.proposal);  // refused: nothing to accept
+  FourChannelSettings s;
+  try {
+    s = apply_adjustment_changes(changes, "EMG_ADJUST_ACCEPT from " + who,
+                                 adjustment_.result.proposal);
+  } catch (const std::runtime_error& e) {
+    reason_ =
+        std::string("sEMG adjustment not accepted: ") + e.what() + "; the proposal still waits";
+    return false;
+  }
+  return accept_emg_adjustment(s);
 }
 
 void Tracker::step_emg_adjustment(double t_s, double u1, double u2, bool saturated) {

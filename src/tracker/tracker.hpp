@@ -154,10 +154,14 @@ class Tracker {
   // reason it was refused) is in emg_adjustment_progress().result once
   // take_emg_adjustment_finished() says so. accept_emg_adjustment() puts `settings` (the proposal,
   // or the conductor's changes of it) in effect; false with reason() when there is no proposal or
-  // the settings are invalid. A proposal not yet accepted keeps control off.
+  // the settings are invalid (validate_adjustment). accept_emg_adjustment_changes() does the same
+  // from EMG_ADJUST_ACCEPT's argument (apply_adjustment_changes: "" or a JSON object of changes);
+  // a refusal keeps the settings in effect and the proposal waiting. A proposal not yet accepted
+  // keeps control off.
   void start_emg_adjustment();
   void cancel_emg_adjustment(const std::string& why);
   bool accept_emg_adjustment(const FourChannelSettings& settings);
+  bool accept_emg_adjustment_changes(const std::string& changes, const std::string& who);
   bool adjusting_emg() const { return adjusting_emg_; }
   const FourChannelAdjustmentState& emg_adjustment_progress() const { return adjustment_; }
   bool take_emg_adjustment_finished() {

@@ -261,28 +261,20 @@ class TrackerNode {
   }
 
   // The proposal with the conductor's changes (a JSON object in the command's argument) in
-  // effect, and saved as the participant's EMG config.
+  // effect, and saved as the participant's EMG config with the rule and the levels measured. A
+  // refused accept says why in the status; the thresholds in effect stay.
   void accept_emg_adjustment(const std::string& changes, const std::string& who) {
-    const FourChannelAdjustmentState& p = tracker_.emg_adjustment_progress();
-    if (!tracker_.adjusting_emg() || p.step != AdjustmentStep::kProposed) {
-      tracker_.accept_emg_adjustment({});  // refused, with the reason in the status
+    const FourChannelAdjustmentResult proposal = tracker_.emg_adjustment_progress().result;
+    if (!tracker_.accept_emg_adjustment_changes(changes, who)) {
+      std::fprintf(stderr, "forearm-track: %s\n", tracker_.reason().c_str());
       return;
     }
-    FourChannelSettings s;
-    try {
-      s = parse_four_channel_config(changes, "EMG_ADJUST_ACCEPT from " + who, p.result.proposal);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "forearm-track: %s\n", e.what());
-      return;  // the proposal keeps waiting for a valid accept
-    }
     const std::string note = "forearm-track sEMG adjustment, " + bus::utc_now() +
-                             (changes.empty() ? "" : ", changed by " + who + ": " + changes) +
-                             "; proposal: " + p.result.reason;
-    if (!tracker_.accept_emg_adjustment(s)) return;
+                             (changes.empty() ? "" : ", changed by " + who + ": " + changes);
     const std::string path =
         settings_.emg_config_out.empty() ? "emg-config.json" : settings_.emg_config_out;
     try {
-      save_four_channel_config(path, s, note);
+      save_four_channel_config(path, tracker_.settings().four_channel, note, &proposal);
       std::fprintf(stderr, "forearm-track: %s; saved to %s\n", tracker_.reason().c_str(),
                    path.c_str());
     } catch (const std::exception& e) {
@@ -452,6 +444,7 @@ class TrackerNode {
     m.emg_envelope_v[1] = last_envelope_v_[1];
     m.emg_u_on_v = thresholds.u_on_v;
     m.emg_u_high_v = thresholds.u_high_v;
+    m.emg_t_s = thresholds.t_s;
     if (tracker_.adjusting_emg()) {
       m.step_done = adjustment_steps_done();
       m.step_total = kFourChannelAdjustmentSteps;

@@ -9,8 +9,10 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace forearm::viz {
 
@@ -83,6 +85,26 @@ EmgBar emg_bar(double u, double u_on, double u_high) {
   b.u_on = share(u_on);
   b.u_high = share(u_high);
   return b;
+}
+
+void EmgAdjustmentEdit::update(const forearm::tracker_status_t& st) {
+  shown = st.state == forearm::tracker_status_t::STATE_ADJUSTING_EMG && st.step_total > 0 &&
+          st.step_done >= st.step_total;
+  if (!shown) {
+    std::fill(std::begin(from_), std::end(from_), NAN);  // the next proposal fills again
+    return;
+  }
+  const double proposal[3] = {st.emg_u_on_v, st.emg_u_high_v, st.emg_t_s};
+  if (std::equal(std::begin(proposal), std::end(proposal), std::begin(from_))) return;
+  std::copy(std::begin(proposal), std::end(proposal), std::begin(from_));
+  u_on_v = proposal[0];
+  u_high_v = proposal[1];
+  t_s = proposal[2];
+}
+
+std::string emg_accept_argument(const EmgAdjustmentEdit& e) {
+  if (!e.shown) return "";
+  return fmt::format(R"({{"u_on_v":{},"u_high_v":{},"t_s":{}}})", e.u_on_v, e.u_high_v, e.t_s);
 }
 
 OperatorPanel::OperatorPanel(RenderSurface& surface) : surface_(surface) {
@@ -185,6 +207,25 @@ void OperatorPanel::emg_bars(const forearm::tracker_status_t& tr) {
   ImGui::Text("U_on %.3f V (white)   U_high %.3f V (red)", tr.emg_u_on_v, tr.emg_u_high_v);
 }
 
+// The proposal's values, editable before Accept (the control has one threshold pair, §3.2).
+void OperatorPanel::emg_adjustment_fields(const forearm::tracker_status_t& tr) {
+  emg_edit_.update(tr);
+  emg_field_rects_ = {};
+  if (!emg_edit_.shown) return;
+  ImGui::Text("proposal (change before Accept):");
+  const std::tuple<const char*, double*, const char*, EmgField> fields[] = {
+      {"U_on V", &emg_edit_.u_on_v, "%.4f", EmgField::kUOn},
+      {"U_high V", &emg_edit_.u_high_v, "%.4f", EmgField::kUHigh},
+      {"t_s s", &emg_edit_.t_s, "%.3f", EmgField::kTs}};
+  for (const auto& [label, value, format, field] : fields) {
+    if (field != EmgField::kUOn) ImGui::SameLine();
+    ImGui::SetNextItemWidth(90);
+    ImGui::InputDouble(label, value, 0, 0, format);
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    emg_field_rects_[int(field)] = std::array<float, 4>{a.x, a.y, b.x, b.y};
+  }
+}
+
 void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clicked) {
   ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(0, 0));
@@ -249,6 +290,7 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
     if (tr.step_total > 0 || !tr.guidance.empty())
       ImGui::TextWrapped("step %d/%d: %s", tr.step_done, tr.step_total, or_dash(tr.guidance));
     emg_bars(tr);
+    emg_adjustment_fields(tr);
   } else {
     ImGui::TextDisabled("no tracker heard yet (TRACKER_STATUS)");
   }
@@ -285,6 +327,10 @@ std::vector<PanelAction> OperatorPanel::frame(const PanelInfo& info, double dt_s
 
 std::optional<std::array<float, 4>> OperatorPanel::button_rect(PanelAction action) const {
   return button_rects_[int(action)];
+}
+
+std::optional<std::array<float, 4>> OperatorPanel::emg_field_rect(EmgField field) const {
+  return emg_field_rects_[int(field)];
 }
 
 }  // namespace forearm::viz

@@ -7,7 +7,9 @@
 // (rates, gaps, active, reason, calibration and alignment ids, guidance; two sEMG bars with the
 // U_on and U_high marks: the envelopes and the thresholds in effect, or proposed, at the status'
 // rate), and below the title a SIMULATED SENSOR strip while TRACKER_STATUS says the samples are
-// simulated. The panel only shows and reports clicks; the node turns clicks into CONTROL_CMD.
+// simulated. While an sEMG proposal waits, three fields (U_on, U_high, t_s) prefilled with it
+// let the conductor change it before Accept. The panel only shows and reports clicks; the node
+// turns clicks into CONTROL_CMD.
 //
 // Input comes as SurfaceEvents from the panel's surface (MouseMove, MousePress, MouseRelease),
 // so a test drives the buttons with synthetic events exactly as a GLFW window would.
@@ -20,6 +22,7 @@
 #include "forearm/trial_result_t.hpp"
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +56,23 @@ struct EmgBar {
   float fill = 0, u_on = 0, u_high = 0;
 };
 EmgBar emg_bar(double envelope_v, double u_on_v, double u_high_v);
+
+// The conductor's values for a waiting sEMG proposal: shown while TRACKER_STATUS says one waits
+// (STATE_ADJUSTING_EMG with every step done; its emg_u_on_v, emg_u_high_v, emg_t_s are then the
+// proposal), filled from it when it first shows or changes, and kept while the conductor edits.
+struct EmgAdjustmentEdit {
+  bool shown = false;
+  double u_on_v = 0, u_high_v = 0, t_s = 0;
+  void update(const forearm::tracker_status_t& status);
+
+ private:
+  double from_[3] = {NAN, NAN, NAN};  // the proposal the fields were filled from
+};
+// EMG_ADJUST_ACCEPT's argument for the edit: "" while no proposal shows (the tracker then says
+// there is nothing to accept), else {"u_on_v":…,"u_high_v":…,"t_s":…} (shortest exact decimals).
+// The tracker validates it (tracker/control_config.hpp apply_adjustment_changes).
+std::string emg_accept_argument(const EmgAdjustmentEdit& edit);
+enum class EmgField { kUOn, kUHigh, kTs };
 
 // Running totals over the finished trials of the session (as TRIAL_RESULT reports them).
 struct TrialTally {
@@ -96,11 +116,17 @@ class OperatorPanel {
 
   RenderSurface& surface() { return surface_; }
 
+  // The sEMG proposal's fields as the conductor left them, and where each was drawn in the last
+  // frame (nullopt while no proposal shows).
+  const EmgAdjustmentEdit& emg_adjustment_edit() const { return emg_edit_; }
+  std::optional<std::array<float, 4>> emg_field_rect(EmgField field) const;
+
  private:
   void feed_input();
   void layout(const PanelInfo& info, std::vector<PanelAction>& clicked);
   bool button(const char* label, PanelAction action);
   void emg_bars(const forearm::tracker_status_t& status);
+  void emg_adjustment_fields(const forearm::tracker_status_t& status);
 
   RenderSurface& surface_;
   ImGuiContext* context_ = nullptr;
@@ -109,6 +135,8 @@ class OperatorPanel {
   std::array<bool, 3> release_next_frame_{};  // a press and release in one poll: see feed_input
   std::vector<int> keys_release_next_frame_;  // likewise for keys (the form's Enter, Backspace)
   std::array<std::optional<std::array<float, 4>>, kPanelActionCount> button_rects_;
+  EmgAdjustmentEdit emg_edit_;
+  std::array<std::optional<std::array<float, 4>>, 3> emg_field_rects_;
 };
 
 }  // namespace forearm::viz

@@ -363,7 +363,8 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
         publish_command(forearm::control_cmd_t::EMG_ADJUST_START, kPanelSource);
         break;
       case PanelAction::kEmgAdjustAccept:
-        publish_command(forearm::control_cmd_t::EMG_ADJUST_ACCEPT, kPanelSource);
+        publish_command(forearm::control_cmd_t::EMG_ADJUST_ACCEPT, kPanelSource,
+                        emg_accept_argument(panel_->emg_adjustment_edit()));
         break;
       case PanelAction::kEmgAdjustCancel:
         publish_command(forearm::control_cmd_t::EMG_ADJUST_CANCEL, kPanelSource);

@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
 
 using namespace forearm;
 using namespace forearm::test;
@@ -130,6 +133,117 @@ TEST(TrackerEmgAdjustment, SavedConfigLoadsBackAndChangesNameTheirSource) {
   }
   EXPECT_THROW(save_four_channel_config(dir.path() + "/no/such/dir/emg.json", s),
                std::runtime_error);
+}
+
+// EMG_ADJUST_ACCEPT's argument: the conductor's values over the proposal, and every value the
+// control cannot use refused with the field named.
+TEST(TrackerEmgAdjustment, TheConductorsChangesAreCheckedBeforeTheyApply) {
+  FourChannelSettings p;
+  p.u_on_v = 0.07;
+  p.u_high_v = 0.41;
+  p.t_s = 0.55;
+  const FourChannelSettings same = apply_adjustment_changes("", "accept", p);
+  EXPECT_EQ(same.u_on_v, 0.07);
+  EXPECT_EQ(same.t_s, 0.55);
+  const FourChannelSettings all =
+      apply_adjustment_changes(R"({"u_on_v":0.09,"u_high_v":0.5,"t_s":0.3})", "accept", p);
+  EXPECT_EQ(all.u_on_v, 0.09);
+  EXPECT_EQ(all.u_high_v, 0.5);
+  EXPECT_EQ(all.t_s, 0.3);
+  EXPECT_EQ(all.v_max_rad_s, p.v_max_rad_s);
+  const auto refused = [&](const std::string& changes) {
+    try {
+      apply_adjustment_changes(changes, "accept", p);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refused(R"({"u_on_v": 0})"), "accept: u_on_v: expected > 0 V");
+  EXPECT_EQ(refused(R"({"u_on_v": -0.1})"),
+            "accept: four-channel control: u_on_v must be >= 0");  // the control's own check
+  EXPECT_EQ(refused(R"({"t_s": 0})"), "accept: four-channel control: t_s must be positive");
+  // JSON has no infinity: an overflowing number is not JSON; the finite check guards the rest.
+  EXPECT_EQ(refused(R"({"u_high_v": 1e999})").rfind("accept: not JSON", 0), 0u);
+  EXPECT_NE(refused(R"({"u_high_v": 0.05})").find("u_high_v must exceed u_on_v"),
+            std::string::npos);
+  EXPECT_EQ(refused(R"({"u_on_v": "0.1"})"), "accept: u_on_v: expected a number");
+  EXPECT_EQ(refused(R"({"u_on_v": null})"), "accept: u_on_v: expected a number");
+  EXPECT_EQ(
+      refused(R"({"v_max_deg_s": 60})"),
+      "accept: v_max_deg_s: not a field of the adjustment (expected u_on_v, u_high_v or t_s)");
+  EXPECT_EQ(refused("[0.1]"), "accept: expected a JSON object");
+  EXPECT_EQ(refused("{u_on_v: 1").rfind("accept: not JSON", 0), 0u);
+
+  FourChannelSettings direct = p;
+  direct.u_high_v = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(validate_adjustment(direct), std::invalid_argument);
+  direct = p;
+  direct.t_s = NAN;
+  try {
+    validate_adjustment(direct);
+    ADD_FAILURE() << "NaN t_s accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "t_s: expected a finite number");
+  }
+  EXPECT_NO_THROW(validate_adjustment(p));
+}
+
+TEST(TrackerEmgAdjustment, ARefusedAcceptSaysWhyAndKeepsTheProposalWaiting) {
+  Tracker tracker(emg_settings());
+  const FourChannelSettings before = tracker.settings().four_channel;
+  EXPECT_FALSE(tracker.accept_emg_adjustment_changes("", "panel"));
+  EXPECT_EQ(tracker.reason(), "sEMG adjustment: no proposal to accept");
+  tracker.start_emg_adjustment();
+  const FourChannelAdjustmentState own = feed(tracker, adjustment_script());
+  ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
+
+  EXPECT_FALSE(
+      tracker.accept_emg_adjustment_changes(R"({"u_on_v": 0.5, "u_high_v": 0.4})", "viz:panel"));
+  EXPECT_NE(tracker.reason().find("sEMG adjustment not accepted: EMG_ADJUST_ACCEPT from viz:panel: "
+                                  "four-channel control: u_high_v must exceed u_on_v"),
+            std::string::npos)
+      << tracker.reason();
+  EXPECT_NE(tracker.reason().find("the proposal still waits"), std::string::npos);
+  EXPECT_EQ(tracker.settings().four_channel.u_on_v, before.u_on_v);
+  EXPECT_EQ(tracker.settings().four_channel.u_high_v, before.u_high_v);
+  EXPECT_EQ(tracker.state(), TrackerState::kAdjustingEmg);
+
+  ASSERT_TRUE(
+      tracker.accept_emg_adjustment_changes(R"({"u_high_v": 0.5, "t_s": 0.4})", "viz:panel"))
+      << tracker.reason();
+  EXPECT_EQ(tracker.settings().four_channel.u_on_v, own.result.proposal.u_on_v);
+  EXPECT_EQ(tracker.settings().four_channel.u_high_v, 0.5);
+  EXPECT_EQ(tracker.settings().four_channel.t_s, 0.4);
+  EXPECT_FALSE(tracker.adjusting_emg());
+}
+
+TEST(TrackerEmgAdjustment, TheSavedConfigRecordsTheRuleAndTheLevels) {
+  Tracker tracker(emg_settings());
+  tracker.start_emg_adjustment();
+  const FourChannelAdjustmentState own = feed(tracker, adjustment_script());
+  ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
+  TempDir dir("emg-adjust");
+  const std::string path = dir.path() + "/emg.json";
+  FourChannelSettings accepted = own.result.proposal;
+  accepted.t_s = 0.4;
+  save_four_channel_config(path, accepted, "test", &own.result);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(path));
+  EXPECT_EQ(j["t_s"].get<double>(), 0.4);
+  const nlohmann::json& a = j["adjustment"];
+  EXPECT_EQ(a["rule"], own.result.reason);
+  EXPECT_EQ(a["proposal"]["t_s"].get<double>(), own.result.proposal.t_s);
+  ASSERT_EQ(a["channels"].size(), 2u);
+  for (int c = 0; c < 2; ++c) {
+    // The levels measured are the script's (baseline + plateau) within its noise.
+    EXPECT_NEAR(a["channels"][c]["rest_mean_v"].get<double>(), kAdjustBaseline, 0.01);
+    EXPECT_NEAR(a["channels"][c]["maximal_v"].get<double>(), kAdjustBaseline + kAdjustLevel[c][0],
+                0.05 * kAdjustLevel[c][0]);
+    EXPECT_NEAR(a["channels"][c]["moderate_v"].get<double>(), kAdjustBaseline + kAdjustLevel[c][1],
+                0.05 * kAdjustLevel[c][1]);
+    EXPECT_EQ(a["channels"][c]["maximal_levels_v"].size(), 3u);
+  }
+  EXPECT_EQ(load_four_channel_config(path).t_s, 0.4);  // the record does not disturb loading
 }
 
 }  // namespace

@@ -2,8 +2,9 @@
 // scripted_surface.hpp): the scene follows TASK_STATE.task; the mouse publishes MODE_MOUSE
 // set-points; keyboard sEMG publishes EMG; the tracker's guidance becomes a banner; simulated
 // samples (TRACKER_STATUS imu_simulated / emg_simulated) the SIMULATED SENSOR strip in both scenes
-// and on the panel; the operator panel renders offscreen with text, counts TRIAL_RESULTs, and its
-// buttons publish CONTROL_CMD.
+// and on the panel; the operator panel renders offscreen with text, counts TRIAL_RESULTs, its
+// buttons publish CONTROL_CMD, and the sEMG proposal's fields, typed into, change what Accept
+// sends.
 
 #include "viz/status_overlay.hpp"
 #include "viz/viz_node.hpp"
@@ -13,6 +14,7 @@
 #include "forearm/emg_sample_t.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <vector>
@@ -41,6 +43,20 @@ class NodePaths : public ::testing::Test {
     ts.phase = forearm::task_state_t::PHASE_RUNNING;
     ts.target_radius_rad = deg_to_rad(9);
     lcm_.publish("TASK_STATE", &ts);
+  }
+  // A click in the middle of `rect` on the panel: move, press, release, one step each (ImGui
+  // reads the state per frame).
+  static void click(VizNode& node, test::ScriptedSurface& panel,
+                    const std::optional<std::array<float, 4>>& rect) {
+    ASSERT_TRUE(rect);
+    const double x = ((*rect)[0] + (*rect)[2]) / 2, y = ((*rect)[1] + (*rect)[3]) / 2;
+    ASSERT_LT(y, panel.height_px());  // on the panel
+    panel.inject(Kind::kMouseMove, x, y);
+    node.step();
+    panel.inject(Kind::kMousePress, x, y, 0);
+    node.step();
+    panel.inject(Kind::kMouseRelease, x, y, 0);
+    node.step();
   }
   lcm::LCM lcm_;
   test::ScriptedSurface surface_;
@@ -276,16 +292,7 @@ TEST_F(NodePaths, OperatorPanelShowsTextCountsTrialsAndItsButtonsPublish) {
     for (int x = 0; x < im.width; ++x) light += im.at_top_left(x, y).r > 150;
   EXPECT_GT(light, 300);
 
-  // Click Start: move over it, press, release, one frame each (ImGui reads the state per frame).
-  const auto rect = node.panel()->button_rect(PanelAction::kTaskStart);
-  ASSERT_TRUE(rect);
-  const double cx = ((*rect)[0] + (*rect)[2]) / 2, cy = ((*rect)[1] + (*rect)[3]) / 2;
-  panel_surface.inject(Kind::kMouseMove, cx, cy);
-  node.step();
-  panel_surface.inject(Kind::kMousePress, cx, cy, 0);
-  node.step();
-  panel_surface.inject(Kind::kMouseRelease, cx, cy, 0);
-  node.step();
+  click(node, panel_surface, node.panel()->button_rect(PanelAction::kTaskStart));
   while (lcm_.handleTimeout(0) > 0) {}
   ASSERT_EQ(commands.messages.size(), 1u);
   EXPECT_EQ(commands.messages[0].command, kTaskCommand);
@@ -335,27 +342,92 @@ TEST_F(NodePaths, OperatorPanelAdjustsTheFourChannelControl) {
   node.step();
   ASSERT_TRUE(node.panel_info().tracker);
   EXPECT_EQ(node.panel_info().tracker->emg_u_high_v, 0.44);
-  auto click = [&](PanelAction action) {
-    const auto r = node.panel()->button_rect(action);
-    ASSERT_TRUE(r);
-    const double x = ((*r)[0] + (*r)[2]) / 2, y = ((*r)[1] + (*r)[3]) / 2;
-    ASSERT_LT(y, 520);  // on the panel
-    panel_surface.inject(Kind::kMouseMove, x, y);
-    node.step();
-    panel_surface.inject(Kind::kMousePress, x, y, 0);
-    node.step();
-    panel_surface.inject(Kind::kMouseRelease, x, y, 0);
-    node.step();
-  };
-  click(PanelAction::kEmgAdjustStart);
-  click(PanelAction::kEmgAdjustAccept);
-  click(PanelAction::kEmgAdjustCancel);
+
+  click(node, panel_surface, node.panel()->button_rect(PanelAction::kEmgAdjustStart));
+  click(node, panel_surface, node.panel()->button_rect(PanelAction::kEmgAdjustAccept));
+  click(node, panel_surface, node.panel()->button_rect(PanelAction::kEmgAdjustCancel));
   while (lcm_.handleTimeout(0) > 0) {}
   ASSERT_EQ(commands.messages.size(), 3u);
   EXPECT_EQ(commands.messages[0].command, int8_t(forearm::control_cmd_t::EMG_ADJUST_START));
   EXPECT_EQ(commands.messages[1].command, int8_t(forearm::control_cmd_t::EMG_ADJUST_ACCEPT));
   EXPECT_EQ(commands.messages[2].command, int8_t(forearm::control_cmd_t::EMG_ADJUST_CANCEL));
   EXPECT_EQ(commands.messages[1].source, kPanelSource);
+}
+
+forearm::tracker_status_t proposal_status(double u_on, double u_high, double t_s) {
+  forearm::tracker_status_t st{};
+  st.state = forearm::tracker_status_t::STATE_ADJUSTING_EMG;
+  st.step_done = st.step_total = 5;
+  st.emg_u_on_v = u_on;
+  st.emg_u_high_v = u_high;
+  st.emg_t_s = t_s;
+  return st;
+}
+
+TEST(EmgAdjustmentEdit, FilledFromAWaitingProposalAndKeptWhileEdited) {
+  EmgAdjustmentEdit e;
+  forearm::tracker_status_t running = proposal_status(0.1, 0.6, 0.8);
+  running.step_done = 3;  // still recording
+  e.update(running);
+  EXPECT_FALSE(e.shown);
+  EXPECT_EQ(emg_accept_argument(e), "");
+  e.update(proposal_status(0.065, 0.44, 0.7));
+  ASSERT_TRUE(e.shown);
+  EXPECT_EQ(e.u_on_v, 0.065);
+  EXPECT_EQ(e.u_high_v, 0.44);
+  EXPECT_EQ(e.t_s, 0.7);
+  e.u_high_v = 0.5;                             // the conductor's change ...
+  e.update(proposal_status(0.065, 0.44, 0.7));  // ... survives the next status
+  EXPECT_EQ(e.u_high_v, 0.5);
+  const nlohmann::json a = nlohmann::json::parse(emg_accept_argument(e));
+  EXPECT_EQ(a, (nlohmann::json{{"u_on_v", 0.065}, {"u_high_v", 0.5}, {"t_s", 0.7}}));
+  e.update(proposal_status(0.07, 0.45, 0.6));  // a new proposal fills again
+  EXPECT_EQ(e.u_high_v, 0.45);
+  e.update(forearm::tracker_status_t{});  // accepted: the fields go
+  EXPECT_FALSE(e.shown);
+  e.update(proposal_status(0.07, 0.45, 0.6));  // the same values proposed again fill again
+  EXPECT_EQ(e.u_high_v, 0.45);
+  // Shortest exact decimals: what the conductor sees is what the tracker gets.
+  e.u_on_v = 0.1 + 0.2;
+  EXPECT_EQ(nlohmann::json::parse(emg_accept_argument(e))["u_on_v"].get<double>(), 0.1 + 0.2);
+}
+
+// The conductor types a new U_high into the panel's field and accepts: EMG_ADJUST_ACCEPT carries
+// the proposal with that change.
+TEST_F(NodePaths, TheConductorChangesTheProposalInThePanelBeforeAccepting) {
+  Log<forearm::control_cmd_t> commands;
+  lcm_.subscribe("CONTROL_CMD", &Log<forearm::control_cmd_t>::on, &commands);
+  test::ScriptedSurface panel_surface(640, 560);
+  VizNode node(lcm_, bus::Channels{}, surface_, VizNodeOptions{}, &panel_surface);
+  EXPECT_FALSE(node.panel()->emg_field_rect(EmgField::kUHigh));
+  const forearm::tracker_status_t st = proposal_status(0.065, 0.44, 0.7);
+  lcm_.publish("TRACKER_STATUS", &st);
+  node.step();
+  node.step();
+  ASSERT_TRUE(node.panel()->emg_adjustment_edit().shown);
+  click(node, panel_surface, node.panel()->emg_field_rect(EmgField::kUHigh));
+  panel_surface.inject(Kind::kKeyPress, 0, 0, 269);  // End
+  panel_surface.inject(Kind::kKeyRelease, 0, 0, 269);
+  node.step();
+  for (int i = 0; i < 12; ++i) {
+    panel_surface.inject(Kind::kKeyPress, 0, 0, 259);  // Backspace
+    node.step();
+    panel_surface.inject(Kind::kKeyRelease, 0, 0, 259);
+    node.step();
+  }
+  panel_surface.type_text("0.52");
+  node.step();
+  node.step();
+  EXPECT_DOUBLE_EQ(node.panel()->emg_adjustment_edit().u_high_v, 0.52);
+
+  click(node, panel_surface, node.panel()->button_rect(PanelAction::kEmgAdjustAccept));
+  while (lcm_.handleTimeout(0) > 0) {}
+  ASSERT_EQ(commands.messages.size(), 1u);
+  EXPECT_EQ(commands.messages[0].command, int8_t(forearm::control_cmd_t::EMG_ADJUST_ACCEPT));
+  const nlohmann::json a = nlohmann::json::parse(commands.messages[0].argument);
+  EXPECT_EQ(a["u_on_v"].get<double>(), 0.065);
+  EXPECT_EQ(a["u_high_v"].get<double>(), 0.52);
+  EXPECT_EQ(a["t_s"].get<double>(), 0.7);
 }
 
 }  // namespace
