@@ -1,5 +1,7 @@
 #include "lab/block_plan.hpp"
 
+#include "lab/emg_config_keeper.hpp"
+
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
 
@@ -89,7 +91,8 @@ std::vector<std::string> recorder_command(const LabSettings& s, const fs::path& 
 
 std::vector<std::string> tracker_arguments(const LabSettings& s, const std::string& q_sb,
                                            const fs::path& dir, bool live_calibration_saved,
-                                           const std::string& device) {
+                                           const std::string& device,
+                                           const std::string& emg_config) {
   std::vector<std::string> track = {"--q-sb", q_sb, "--integrator", s.integrator};
   const fs::path live = dir / "calibration-live.json";
   if (live_calibration_saved)
@@ -98,6 +101,8 @@ std::vector<std::string> tracker_arguments(const LabSettings& s, const std::stri
     track.insert(track.end(), {"--calibration", s.calibration_file});
   track.insert(track.end(), {"--calibration-out", live.string()});
   if (device == "emg4") track.insert(track.end(), {"--scheme", "emg4"});
+  if (!emg_config.empty()) track.insert(track.end(), {"--emg-config", emg_config});
+  track.insert(track.end(), {"--emg-config-out", (dir / kEmgConfigFile).string()});
   return track;
 }
 

@@ -48,10 +48,13 @@ std::vector<std::string> recorder_command(const LabSettings& settings,
 
 // A tracker's options: alignment `q_sb`, integrator, and the calibration in effect (a live one
 // of this session when `live_calibration_saved`, else the given file); a live calibration is
-// saved as calibration-live.json in `dir`. emg4 blocks track the four-channel scheme.
+// saved as calibration-live.json in `dir`. emg4 blocks track the four-channel scheme. The sEMG
+// config starts from `emg_config` ("" for the tracker's defaults; emg_config_keeper.hpp) and an
+// accepted adjustment is saved as emg_config.json in `dir`.
 std::vector<std::string> tracker_arguments(const LabSettings& settings, const std::string& q_sb,
                                            const std::filesystem::path& dir,
-                                           bool live_calibration_saved, const std::string& device);
+                                           bool live_calibration_saved, const std::string& device,
+                                           const std::string& emg_config = "");
 
 // The scripted demo's source: a fixed motion of motion_s after rest_s.
 std::vector<std::string> scripted_acquire_arguments(const LabSettings& settings);

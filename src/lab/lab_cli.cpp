@@ -92,6 +92,10 @@ void add_lab_options(CLI::App& app, LabCliOptions& o) {
   app.add_option("--participant", s.participant_id,
                  "participant id: the session goes to <root>/<id>/<date>/");
   app.add_option("--group", s.group, "participant group, e.g. able-bodied, prosthesis-user");
+  app.add_option("--emg-config", s.emg_config_file,
+                 "the participant's four-channel sEMG config (forearm-track --emg-config); "
+                 "default: <root>/<id>/emg_config.json, kept there by an accepted adjustment")
+      ->check(CLI::ExistingFile);
   app.add_option("--questionnaire", s.questionnaire,
                  "the questionnaire asked on the operator panel around a protocol's blocks (a "
                  "shipped name, a file, or none); answers in <session>/questionnaire.jsonl")
@@ -213,6 +217,9 @@ LabSettings lab_settings(const LabCliOptions& o) {
     load_calibration_file(s.calibration_file);  // names the file and the field if it is wrong
     s.calibration_file = std::filesystem::absolute(s.calibration_file).string();
   }
+  // Its contents the tracker checks (a wrong field fails the first block's start, naming it).
+  if (!s.emg_config_file.empty())
+    s.emg_config_file = std::filesystem::absolute(s.emg_config_file).string();
   // Before anything starts: a participant's session names its source (session_source.hpp).
   const SourceChoice choice =
       choose_session_source(o.source, s.acquire_args, tasks && !s.simulated_participant);

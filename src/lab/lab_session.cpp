@@ -4,6 +4,7 @@
 #include "bus/shutdown.hpp"
 #include "lab/alignment_driver.hpp"
 #include "lab/block_plan.hpp"
+#include "lab/emg_config_keeper.hpp"
 #include "lab/json_file.hpp"
 #include "lab/manifest.hpp"
 #include "lab/session_bus.hpp"
@@ -63,6 +64,9 @@ class Session {
     bus_ = std::make_unique<SessionBus>(s_.bus);
     dir_ = make_session_folder(s_);
     settled_ = std::make_unique<SettledWatch>(bus_->lcm(), bus_->channels(), dir_);
+    emg_watch_ = std::make_unique<EmgConfigWatch>(bus_->lcm(), bus_->channels(), dir_,
+                                                  participant_folder(s_));
+    emg_started_with_ = emg_config_to_start_with(s_, dir_);
     manifest_ = std::make_unique<Manifest>(s_, kSourceVersion, headless_, dir_);
     partial_log_ = dir_ / "session.lcmlog.partial";
     say(fmt::format("session folder {}", dir_.string()));
@@ -99,7 +103,22 @@ class Session {
   std::vector<std::string> tracker_command(const std::string& device) const {
     std::error_code ec;
     const bool live = fs::exists(dir_ / "calibration-live.json", ec);
-    return node_command(s_, "forearm-track", tracker_arguments(s_, q_sb_, dir_, live, device));
+    return node_command(
+        s_, "forearm-track",
+        tracker_arguments(s_, q_sb_, dir_, live, device, emg_config_to_start_with(s_, dir_)));
+  }
+
+  // An accepted sEMG adjustment: in the manifest at once (the keeper has kept the files).
+  void note_emg_config() {
+    if (!emg_watch_->take_changed()) return;
+    const nlohmann::json& c = emg_watch_->keeper().accepted();
+    say(fmt::format("sEMG config accepted: U_on {} V, U_high {} V, t_s {} s; kept in {}{}",
+                    c.value("u_on_v", 0.0), c.value("u_high_v", 0.0), c.value("t_s", 0.0),
+                    (dir_ / kEmgConfigFile).string(),
+                    s_.participant_id.empty()
+                        ? ""
+                        : " and " + (participant_folder(s_) / kEmgConfigFile).string()));
+    write_manifest("running");
   }
 
   // The scripted demo run: the source plays a fixed motion; the session ends when it does.
@@ -112,6 +131,7 @@ class Session {
     bool activated = !s_.activate;
     while (true) {
       bus_->handle(20);
+      note_emg_config();
       if (!activated && bus_->tracker_tracking()) {
         bus_->send_command(control_cmd_t::ACTIVATE);
         say("sent ACTIVATE (control on, during the rest)");
@@ -177,6 +197,7 @@ class Session {
     AlignmentDriver align(s_.alignment_timeout_s);
     while (true) {
       bus_->handle(20);
+      note_emg_config();
       if (bus::shutdown_requested()) {
         say("stop requested: stopping the nodes");
         end_block(i, "stopped on request");
@@ -392,6 +413,7 @@ class Session {
     now.alignment = settled_->alignment;
     now.calibration = settled_->calibration;
     now.refused_alignments = settled_->refused_alignments;
+    now.emg_config = emg_watch_->keeper().manifest_record(emg_started_with_);
     now.source = bus_->session_source.json(s_.source);
     now.block_source = bus_->block_source.json(s_.source);
     for (const auto& c : supervisor_.children()) {
@@ -406,6 +428,8 @@ class Session {
   bool headless_ = false;
   std::unique_ptr<SessionBus> bus_;
   std::unique_ptr<SettledWatch> settled_;
+  std::unique_ptr<EmgConfigWatch> emg_watch_;
+  std::string emg_started_with_;  // the sEMG config the session started with ("" none)
   std::unique_ptr<Manifest> manifest_;
   Supervisor supervisor_;
   fs::path dir_, partial_log_;

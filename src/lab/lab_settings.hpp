@@ -30,6 +30,9 @@ struct LabSettings {
   // calibration during the session (CALIBRATE_START) is saved as calibration-live.json in the
   // session folder, and the later blocks' trackers use that instead.
   std::string calibration_file;
+  // The participant's four-channel sEMG config (forearm-track --emg-config) when it is not the
+  // one in their folder (lab/emg_config_keeper.hpp: which file a tracker starts with).
+  std::string emg_config_file;
   std::string integrator = "euler";
   bool activate = true;  // send ACTIVATE once the tracker tracks (during the rest)
 

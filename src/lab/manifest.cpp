@@ -157,6 +157,7 @@ nlohmann::json Manifest::document(const std::string& outcome, const std::string&
   if (!now.alignment.is_null()) j["alignment"] = now.alignment;
   if (!now.refused_alignments.empty()) j["refused_alignments"] = now.refused_alignments;
   if (!now.calibration.is_null()) j["calibration"] = now.calibration;
+  if (!now.emg_config.is_null()) j["emg_config"] = now.emg_config;
   if (const nlohmann::json l = read_json(dir_ / "latency.json"); !l.is_null()) j["latency"] = l;
   j["source"] = now.source;
   if (s_.protocol && current_block_ >= 0 && blocks_[current_block_]["state"] == "running")

@@ -25,6 +25,7 @@ namespace forearm::lab {
 struct ManifestMoment {
   nlohmann::json alignment, calibration;  // null: none yet
   std::vector<nlohmann::json> refused_alignments;
+  nlohmann::json emg_config;    // EmgConfigKeeper::manifest_record; null: not recorded
   nlohmann::json source;        // the session's (SessionSource::json)
   nlohmann::json block_source;  // the current block's
   struct Node {

@@ -115,16 +115,18 @@ TEST(BlockPlan, TheTrackerUsesTheLiveCalibrationOnceThereIsOne) {
   LabSettings s = base();
   EXPECT_EQ(tracker_arguments(s, "0,1,0,0", "/s", false, "imu"),
             (Args{"--q-sb", "0,1,0,0", "--integrator", "euler", "--calibration-out",
-                  "/s/calibration-live.json"}));
+                  "/s/calibration-live.json", "--emg-config-out", "/s/emg_config.json"}));
   s.calibration_file = "/cal/board.json";
   s.integrator = "exact";
   EXPECT_EQ(tracker_arguments(s, "1,0,0,0", "/s", false, "mouse"),
             (Args{"--q-sb", "1,0,0,0", "--integrator", "exact", "--calibration", "/cal/board.json",
-                  "--calibration-out", "/s/calibration-live.json"}));
-  EXPECT_EQ(tracker_arguments(s, "1,0,0,0", "/s", true, "emg4"),
+                  "--calibration-out", "/s/calibration-live.json", "--emg-config-out",
+                  "/s/emg_config.json"}));
+  EXPECT_EQ(tracker_arguments(s, "1,0,0,0", "/s", true, "emg4", "/p/P07/emg_config.json"),
             (Args{"--q-sb", "1,0,0,0", "--integrator", "exact", "--calibration",
                   "/s/calibration-live.json", "--calibration-out", "/s/calibration-live.json",
-                  "--scheme", "emg4"}));
+                  "--scheme", "emg4", "--emg-config", "/p/P07/emg_config.json", "--emg-config-out",
+                  "/s/emg_config.json"}));
 }
 
 TEST(BlockPlan, SourcesOfTheScriptedRunAndOfABlock) {

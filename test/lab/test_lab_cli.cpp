@@ -143,6 +143,18 @@ TEST(LabCli, TheCalibrationFileIsCheckedAndMadeAbsolute) {
   EXPECT_EQ(absolute, dir.path() + "/cal.json");
 }
 
+TEST(LabCli, TheEmgConfigMustExistAndIsMadeAbsolute) {
+  test::TempDir dir("lab-cli");
+  EXPECT_NE(error_of({"--emg-config", dir.path() + "/none.json"}).find("none.json"),
+            std::string::npos);
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  std::ofstream("p07.json") << "{}";
+  const std::string absolute = settings_of({"--emg-config", "p07.json"}).emg_config_file;
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(absolute, dir.path() + "/p07.json");
+}
+
 TEST(LabCli, WriteProtocolPrintsThePresetAndRunsNothing) {
   LabCliOptions o;
   o.write_protocol = "single-dof";
