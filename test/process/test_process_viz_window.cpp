@@ -12,6 +12,7 @@
 #include "support/background_process.hpp"
 #include "support/png_read.hpp"
 #include "support/run_command.hpp"
+#include "support/xvfb.hpp"
 #include "viz/operator_panel.hpp"
 #include "viz/osmesa_surface.hpp"
 
@@ -45,71 +46,6 @@ using namespace forearm::test;
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kXvfb = "/usr/bin/Xvfb";
-constexpr const char* kXdotool = "/usr/bin/xdotool";
-constexpr const char* kXwd = "/usr/bin/xwd";
-constexpr int kScreenW = 1280, kScreenH = 1024;
-
-std::string missing_tools() {
-  std::string missing;
-  for (const char* tool : {kXvfb, kXdotool, kXwd})
-    if (!fs::exists(tool)) missing += std::string(missing.empty() ? "" : ", ") + tool;
-  return missing;
-}
-
-// An Xvfb of its own: -displayfd makes the server pick a free display number and write it to
-// the pipe once it accepts clients. Killed (SIGTERM, then reaped) by the destructor.
-class Xvfb {
- public:
-  Xvfb() {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      close(fds[0]);
-      // Xvfb tries display numbers in use and says so on stderr: noise in the test's output.
-      const int null = open("/dev/null", O_WRONLY);
-      if (null >= 0) dup2(null, STDERR_FILENO);
-      const std::string fd = std::to_string(fds[1]);
-      const std::string screen = std::to_string(kScreenW) + "x" + std::to_string(kScreenH) + "x24";
-      execl(kXvfb, kXvfb, "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten",
-            "tcp", "-noreset", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(fds[1]);
-    std::string number;
-    char c = 0;
-    while (read(fds[0], &c, 1) == 1 && c != '\n') number += c;
-    close(fds[0]);
-    if (!number.empty()) display_ = ":" + number;
-  }
-  ~Xvfb() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  Xvfb(const Xvfb&) = delete;
-  Xvfb& operator=(const Xvfb&) = delete;
-  const std::string& display() const { return display_; }
-
- private:
-  pid_t pid_ = -1;
-  std::string display_;
-};
-
-// Every process a test starts (viz, xdotool, xwd) talks to this test's Xvfb.
-CommandResult x_command(const std::vector<std::string>& argv, double timeout_s = 10) {
-  CommandOptions o;
-  o.timeout_s = timeout_s;
-  return run_command(argv, o);
-}
-
-std::string trimmed(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
 
 // What the test hears on its bus.
 class Bus {
@@ -195,33 +131,8 @@ class VizWindowTest : public ::testing::Test {
     return *viz_.back();
   }
 
-  // The X window id of the window named `name`, once it is mapped ("" after 10 s).
-  std::string window(const std::string& name) {
-    const CommandResult r =
-        x_command({kXdotool, "search", "--sync", "--onlyvisible", "--name", name}, 15);
-    std::istringstream lines(r.out);
-    std::string id;
-    std::getline(lines, id);
-    return trimmed(id);
-  }
-
-  // x, y, width, height of a window from xdotool getwindowgeometry --shell.
-  std::array<int, 4> geometry(const std::string& id) {
-    const CommandResult r = x_command({kXdotool, "getwindowgeometry", "--shell", id});
-    std::array<int, 4> g{-1, -1, -1, -1};
-    std::istringstream lines(r.out);
-    for (std::string line; std::getline(lines, line);) {
-      const auto eq = line.find('=');
-      if (eq == std::string::npos) continue;
-      const std::string key = line.substr(0, eq);
-      const int value = std::atoi(line.c_str() + eq + 1);
-      if (key == "X") g[0] = value;
-      if (key == "Y") g[1] = value;
-      if (key == "WIDTH") g[2] = value;
-      if (key == "HEIGHT") g[3] = value;
-    }
-    return g;
-  }
+  std::string window(const std::string& name) { return x_window(name); }
+  std::array<int, 4> geometry(const std::string& id) { return x_geometry(id); }
 
   std::array<int, 2> pointer() {
     const CommandResult r = x_command({kXdotool, "getmouselocation", "--shell"});
