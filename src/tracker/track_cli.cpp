@@ -21,6 +21,22 @@ void add_track_options(CLI::App& app, TrackCliOptions& o) {
       ->check(CLI::IsMember({"euler", "exact", "madgwick", "mahony", "ekf"}));
   app.add_flag("--no-bias-estimation", o.no_bias_estimation,
                "do not estimate the gyro bias from still periods (the thesis' plain integration)");
+  OrientationEstimatorSettings& est = o.node.tracker.estimation;
+  app.add_flag("!--no-hold-at-rest", est.hold_at_rest,
+               "integrate every sample, also those the bias estimator calls still (by default a "
+               "still sample within --hold-sigma of the noise floor moves nothing)");
+  app.add_option("--hold-sigma", est.hold_sigma,
+                 "hold at rest: a still sample's rate, bias removed, within this many sigma of the "
+                 "gyro noise floor moves nothing")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_flag("!--no-rest-to-rest-tilt", est.bias.rest_to_rest_tilt,
+               "do not measure the gyro bias from the change of gravity between two rests");
+  app.add_option("--bias-recover-rests", est.bias.recover_rests,
+                 "rests that must agree against the bias estimate before they replace it (a wrong "
+                 "start-up estimate)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   app.add_option("--replay", o.replay_input,
                  "offline: run the tracker as fast as possible on an lcm-logger log, a CSV "
                  "(t,ax,ay,az,gx,gy,gz) or an XDF file's IMU stream instead of the bus")

@@ -102,6 +102,21 @@ TEST(TrackCli, OptionsReachTheTrackerInSiUnits) {
   EXPECT_DOUBLE_EQ(s.duration_s, 3.0);
 }
 
+TEST(TrackCli, BiasEstimatorAndHoldAtRestOptionsReachTheEstimator) {
+  const OrientationEstimatorSettings defaults;
+  const TrackerNodeSettings d = tracker_node_settings(parse({}));
+  EXPECT_EQ(d.tracker.estimation.hold_at_rest, defaults.hold_at_rest);
+  EXPECT_EQ(d.tracker.estimation.bias.rest_to_rest_tilt, defaults.bias.rest_to_rest_tilt);
+  const TrackerNodeSettings s =
+      tracker_node_settings(parse({"--no-hold-at-rest", "--hold-sigma", "6",
+                                   "--no-rest-to-rest-tilt", "--bias-recover-rests", "5"}));
+  EXPECT_FALSE(s.tracker.estimation.hold_at_rest);
+  EXPECT_DOUBLE_EQ(s.tracker.estimation.hold_sigma, 6.0);
+  EXPECT_FALSE(s.tracker.estimation.bias.rest_to_rest_tilt);
+  EXPECT_EQ(s.tracker.estimation.bias.recover_rests, 5);
+  EXPECT_THROW(parse({"--bias-recover-rests", "0"}), CLI::ValidationError);
+}
+
 TEST(TrackCli, CalibrationFileIsReadAndNamed) {
   TempDir dir("track_cli");
   const std::string path = dir.path() + "/calibration.json";
