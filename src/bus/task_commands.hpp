@@ -12,6 +12,9 @@ inline constexpr const char* kTaskStart = "task:start";
 inline constexpr const char* kTaskPause = "task:pause";
 inline constexpr const char* kTaskResume = "task:resume";
 inline constexpr const char* kTaskAbort = "task:abort";
+// The conductor's next training target (forearm-task --training): control_cmd_t.setpoint_rad is
+// the spot (cursor) or the start configuration (prosthesis), rad. "Start test" is kTaskStart.
+inline constexpr const char* kTrainingTarget = "training:target";
 // The operator panel's questionnaire parts after a block are through (forearm-lab ends the block).
 inline constexpr const char* kQuestionnaireDone = "questionnaire:done";
 

@@ -308,6 +308,50 @@ void TacResultsWriter::write_summary() {
   write_file_atomically(dir_ + "/summary.json", j.dump(1) + "\n");
 }
 
+TacTrainingWriter::TacTrainingWriter(const std::string& dir, const TacSessionInfo& info,
+                                     TacTask task)
+    : dir_(dir + "/training"), info_(info), task_(task) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir_) / "trajectories", ec);
+  if (ec) throw std::runtime_error(dir_ + ": cannot create the training folder: " + ec.message());
+  const std::string path = dir_ + "/targets.jsonl";
+  jsonl_ = open_or_throw(path);
+  const json header = {{"type", "training"},
+                       {"training", true},
+                       {"format", "forearm-tac-training"},
+                       {"version", kTacResultsVersion},
+                       {"session", session_json(info)},
+                       {"task", to_string(task)},
+                       {"note", "training (thesis 6.3.1): not part of the results"}};
+  jsonl_ << header.dump() << '\n';
+  flush_or_throw(jsonl_, path);
+}
+
+void TacTrainingWriter::append(const TacTrialRecord& record) {
+  write_trajectory(dir_ + "/" + trajectory_file_name(record.run, record.trial), record.trajectory);
+  json j = trial_json(record, info_, task_, "training");
+  j["type"] = "training_target";
+  j["training"] = true;
+  jsonl_ << j.dump() << '\n';
+  flush_or_throw(jsonl_, dir_ + "/targets.jsonl");
+}
+
+void TacTrainingWriter::finish(const TrainingTally& t) {
+  const json j = {{"format", "forearm-tac-training"},
+                  {"version", kTacResultsVersion},
+                  {"training", true},
+                  {"session", session_json(info_)},
+                  {"task", to_string(task_)},
+                  {"targets_placed", t.placed},
+                  {"reached", t.reached},
+                  {"timeouts", t.timeouts},
+                  {"aborted", t.aborted},
+                  {"duration_s", t.duration_s()},
+                  {"began_utime", t.began_utime},
+                  {"ended_utime", t.ended_utime}};
+  write_file_atomically(dir_ + "/training.json", j.dump(1) + "\n");
+}
+
 TacSessionData read_tac_session(const std::string& dir) {
   TacSessionData out;
   out.schedule = load_schedule(dir + "/schedule.json");

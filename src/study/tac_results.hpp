@@ -69,6 +69,29 @@ class TacResultsWriter {
   std::vector<TacTrialRecord> records_;
 };
 
+// A training phase's records (tac_runner.hpp: nothing of it counts), beside the results and
+// named so that nothing that reads results (trials.jsonl, summary.json, forearm-report) takes
+// them for results:
+// <dir>/training/targets.jsonl   line 1 {"type":"training", "training":true, session, task};
+//                                then per target {"type":"training_target","training":true, …}
+//                                with the trial line's fields (run 0, trial = the target's number)
+// <dir>/training/trajectories/run0_trialNN.csv
+// <dir>/training/training.json   the TrainingTally ("forearm-tac-training"), written by finish()
+class TacTrainingWriter {
+ public:
+  // Creates <dir>/training and the first line. Throws std::runtime_error naming the file.
+  TacTrainingWriter(const std::string& dir, const TacSessionInfo& info, TacTask task);
+  void append(const TacTrialRecord& record);
+  void finish(const TrainingTally& tally);
+  std::string dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  TacSessionInfo info_;
+  TacTask task_;
+  std::ofstream jsonl_;
+};
+
 struct TacSessionData {
   TacSessionInfo info;
   TacSchedule schedule;

@@ -9,6 +9,8 @@ namespace {
 
 int64_t to_us(double s) { return std::llround(s * 1e6); }
 
+constexpr double kJointLimitDeg = 90.0;  // the set-points never leave ±this (the cursor plot's)
+
 }  // namespace
 
 const char* to_string(TacDevice device) {
@@ -33,6 +35,8 @@ const char* to_string(RunnerPhase phase) {
   switch (phase) {
     case RunnerPhase::kIdle:
       return "idle";
+    case RunnerPhase::kTraining:
+      return "training";
     case RunnerPhase::kPreparing:
       return "preparing";
     case RunnerPhase::kTrial:
@@ -59,6 +63,9 @@ void validate(const TacRunnerSettings& s) {
   require(std::isfinite(s.start_tolerance_deg) && s.start_tolerance_deg > 0, "start_tolerance_deg",
           "must be > 0");
   require(std::isfinite(s.start_retry_s) && s.start_retry_s > 0, "start_retry_s", "must be > 0");
+  require(std::isfinite(s.training_radius_deg) && s.training_radius_deg > 0 &&
+              s.training_radius_deg <= 90,
+          "training_radius_deg", "must be in (0, 90]");
   require(std::isfinite(s.metrics.first_movement_deg) && s.metrics.first_movement_deg > 0,
           "metrics.first_movement_deg", "must be > 0");
 }
@@ -69,6 +76,7 @@ void RunnerActions::merge(RunnerActions o) {
   if (o.rotation_only) rotation_only = o.rotation_only;
   if (o.move_setpoint) move_setpoint = o.move_setpoint;
   for (TacTrialRecord& r : o.finished) finished.push_back(std::move(r));
+  for (TacTrialRecord& r : o.training_finished) training_finished.push_back(std::move(r));
   changed = changed || o.changed;
 }
 
@@ -85,7 +93,7 @@ TacRunner::TacRunner(TacSchedule schedule, TacRunnerSettings settings)
 }
 
 const ScheduledTarget& TacRunner::current_target() const {
-  return schedule_.runs[run_index_].targets[trial_index_];
+  return training_ ? training_target_ : schedule_.runs[run_index_].targets[trial_index_];
 }
 
 RunnerActions TacRunner::command(const std::string& name, int64_t utime) {
@@ -98,14 +106,69 @@ RunnerActions TacRunner::command(const std::string& name, int64_t utime) {
 }
 
 RunnerActions TacRunner::start(int64_t utime) {
-  if (phase_ != RunnerPhase::kIdle) return {};
   RunnerActions out;
+  if (training_) {
+    if (phase_ == RunnerPhase::kTrial) out = abort_trial(utime);  // kept as a training record
+    end_training(utime);
+  }
+  if (phase_ != RunnerPhase::kIdle) return out;
   out.rotation_only = schedule_.task == TacTask::kSingleDof;
   out.merge(begin_target(utime));
   return out;
 }
 
+RunnerActions TacRunner::begin_training(int64_t utime) {
+  if (phase_ != RunnerPhase::kIdle) return {};
+  training_ = true;
+  training_tally_ = TrainingTally{};
+  training_tally_.began_utime = utime;
+  RunnerActions out;
+  out.rotation_only = schedule_.task == TacTask::kSingleDof;
+  out.merge(back_to_training(utime));
+  return out;
+}
+
+RunnerActions TacRunner::back_to_training(int64_t utime) {
+  phase_ = RunnerPhase::kTraining;
+  phase_since_utime_ = utime;
+  RunnerActions out;
+  // Free control: the four-channel participant has no switch of their own (see the test).
+  out.activate_control = settings_.device == TacDevice::kEmg4;
+  out.changed = true;
+  return out;
+}
+
+void TacRunner::end_training(int64_t utime) {
+  training_ = false;
+  training_tally_.ended_utime = utime;
+  phase_ = RunnerPhase::kIdle;
+}
+
+RunnerActions TacRunner::place_training_target(const Vec2& phi_rad, int64_t utime) {
+  if (!training_ || !phi_rad.allFinite()) return {};
+  RunnerActions out;
+  if (phase_ == RunnerPhase::kTrial) out = abort_trial(utime);  // replaced: kept as aborted
+  const double limit = kJointLimitDeg;
+  Vec2 at = (phi_rad * kDegPerRad).cwiseMax(-limit).cwiseMin(limit);
+  if (schedule_.task == TacTask::kSingleDof) at.y() = 0;  // §5.5.2: the horizontal axis only
+  ScheduledTarget t;
+  if (schedule_.task == TacTask::kProsthesis) {
+    t.kind = TargetKind::kStartConfiguration;
+    t.start_deg = at;
+    t.radius_deg = schedule_.runs[0].targets[0].radius_deg;  // the schedule's tolerance
+  } else {
+    t.kind = TargetKind::kPeripheral;
+    t.centre_deg = at;
+    t.radius_deg = settings_.training_radius_deg;
+  }
+  training_target_ = t;
+  ++training_tally_.placed;
+  out.merge(begin_target(utime));
+  return out;
+}
+
 RunnerActions TacRunner::pause(int64_t utime) {
+  if (training_) return {};  // the training has no runs to pause; Start test ends it
   RunnerActions out;
   switch (phase_) {
     case RunnerPhase::kTrial:
@@ -135,6 +198,7 @@ RunnerActions TacRunner::pause(int64_t utime) {
 }
 
 RunnerActions TacRunner::resume(int64_t utime) {
+  if (training_) return {};
   if (phase_ == RunnerPhase::kIdle) return start(utime);
   if (phase_ == RunnerPhase::kPaused || phase_ == RunnerPhase::kBreakBetweenRuns)
     return begin_target(utime);
@@ -145,6 +209,7 @@ RunnerActions TacRunner::abort(int64_t utime) {
   if (phase_ == RunnerPhase::kDone) return {};
   RunnerActions out;
   if (phase_ == RunnerPhase::kTrial) out = abort_trial(utime);
+  if (training_) end_training(utime);
   phase_ = RunnerPhase::kDone;
   phase_since_utime_ = utime;
   out.changed = true;
@@ -221,9 +286,17 @@ RunnerActions TacRunner::step_trial(const TrialInput& input) {
 
 RunnerActions TacRunner::end_trial(int64_t utime) {
   RunnerActions out;
-  out.finished.push_back(make_trial_record(int(run_index_) + 1, int(trial_index_) + 1,
-                                           current_target(), trial_, config_));
-  ++trials_done_;
+  if (training_) {
+    out.training_finished.push_back(
+        make_trial_record(0, training_tally_.placed, current_target(), trial_, config_));
+    training_tally_.reached += trial_.phase == TrialPhase::kSuccess;
+    training_tally_.timeouts += trial_.phase == TrialPhase::kTimeout;
+    training_tally_.aborted += trial_.phase == TrialPhase::kAborted;
+  } else {
+    out.finished.push_back(make_trial_record(int(run_index_) + 1, int(trial_index_) + 1,
+                                             current_target(), trial_, config_));
+    ++trials_done_;
+  }
   out.deactivate_control = settings_.device != TacDevice::kMouse;
   out.changed = true;
   phase_ = RunnerPhase::kInterval;
@@ -251,6 +324,7 @@ bool TacRunner::advance() {
 }
 
 RunnerActions TacRunner::after_interval(int64_t utime) {
+  if (training_) return back_to_training(utime);
   RunnerActions out;
   out.changed = true;
   if (!advance()) {
@@ -301,7 +375,12 @@ RunnerView TacRunner::view(int64_t utime) const {
   v.control_active = have_setpoint_ && last_setpoint_.active;
   v.cursor_rad = have_setpoint_ ? last_setpoint_.phi_rad : Vec2::Zero();
   v.trials_done = trials_done_;
-  if (phase_ != RunnerPhase::kIdle) {
+  v.training = training_;
+  v.training_targets = training_tally_.placed;
+  if (training_) {
+    v.trial = training_tally_.placed;  // run 0: the training's targets are numbered on their own
+    if (phase_ != RunnerPhase::kTraining) v.target = current_target();
+  } else if (phase_ != RunnerPhase::kIdle) {
     v.run = int(run_index_) + 1;
     v.trial = int(trial_index_) + 1;
     v.trials_in_run = int(schedule_.runs[run_index_].targets.size());
@@ -315,6 +394,9 @@ RunnerView TacRunner::view(int64_t utime) const {
   switch (phase_) {
     case RunnerPhase::kIdle:
       v.message = "waiting for the operator to start";
+      break;
+    case RunnerPhase::kTraining:
+      v.message = "training: free control; the conductor shows the next spot";
       break;
     case RunnerPhase::kPreparing:
       v.message = "moving to the start configuration";

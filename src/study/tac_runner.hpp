@@ -23,6 +23,16 @@
 // (Actions::move_setpoint) and shows the target only once a set-point at the start has arrived,
 // so that the trial's first sample is its home. The request is repeated until it is honoured.
 //
+// Training (§6.3.1, before each block's test): begin_training() from idle starts a phase of free
+// control with the task's display and no target; the conductor places targets one at a time
+// (place_training_target: a spot for the cursor, a start configuration for the prosthesis), each
+// run as a trial (same state machine, dwell and timeout) whose record goes to
+// RunnerActions::training_finished, never to `finished`: nothing of the training is counted. A
+// new placement replaces a running training target (kept as aborted). start() ("Start test")
+// ends the training, and the schedule's test runs as without it.
+//
+//   idle ──begin_training──▶ training ⇄ training target ──start──▶ the test, as above
+//
 // Time is host utime (µs) throughout: the set-points' utime and the node's clock for tick().
 // tick() lets a trial end by timeout while no set-points arrive (a frozen tracker, a mouse at
 // rest): after stall_s without one it steps the trial with the last set-point at the tick's time.
@@ -49,12 +59,26 @@ struct TacRunnerSettings {
   double stall_s = 0.1;               // see tick()
   double start_tolerance_deg = 0.05;  // a set-point this close to the start configuration is there
   double start_retry_s = 0.5;  // repeat an unanswered move_setpoint (emg4: activation) this late
+  // Training: the radius of a cursor target the conductor places (the thesis' pencil spot has
+  // none; the middle of the test targets' U(1.8°, 9°)).
+  double training_radius_deg = 5.4;
 };
 
 // Throws std::invalid_argument naming the bad field.
 void validate(const TacRunnerSettings& settings);
 
-enum class RunnerPhase { kIdle, kPreparing, kTrial, kInterval, kBreakBetweenRuns, kPaused, kDone };
+// kTraining: the training phase between its targets (free control, nothing shown); a training
+// target runs through kPreparing, kTrial and kInterval like a test trial (TacRunner::training()).
+enum class RunnerPhase {
+  kIdle,
+  kTraining,
+  kPreparing,
+  kTrial,
+  kInterval,
+  kBreakBetweenRuns,
+  kPaused,
+  kDone
+};
 const char* to_string(RunnerPhase phase);
 
 // One set-point as the runner sees it.
@@ -72,7 +96,10 @@ struct RunnerActions {
   std::optional<bool> rotation_only;     // single-DoF task (§5.5.2): hold φ2 at zero, or not
   std::optional<Vec2> move_setpoint;     // rad
   std::vector<TacTrialRecord> finished;  // trials that ended (to write and publish)
-  bool changed = false;                  // the view changed (publish TASK_STATE now)
+  // Training targets that ended (run 0, trial = the target's number): for the log and the
+  // training folder, not for the results.
+  std::vector<TacTrialRecord> training_finished;
+  bool changed = false;  // the view changed (publish TASK_STATE now)
   void merge(RunnerActions other);
 };
 
@@ -90,7 +117,9 @@ struct RunnerView {
   double dwell_s = 0;
   bool control_active = false;
   int trials_done = 0;  // finished trials in the session, aborted ones included
-  std::string message;  // for people: "break: resume when ready", "done", …
+  bool training = false;
+  int training_targets = 0;  // placed so far
+  std::string message;       // for people: "break: resume when ready", "done", …
 };
 
 class TacRunner {
@@ -98,8 +127,16 @@ class TacRunner {
   // Throws std::invalid_argument for an empty schedule or bad settings.
   TacRunner(TacSchedule schedule, TacRunnerSettings settings);
 
-  // Operator commands. start: from idle. pause/resume: anytime a trial may run. abort: ends.
+  // Operator commands. start: from idle, or from the training ("Start test"). pause/resume:
+  // anytime a test trial may run. abort: ends.
   RunnerActions start(int64_t utime);
+  // From idle: the training phase. Nothing otherwise.
+  RunnerActions begin_training(int64_t utime);
+  // During the training: the next target at φ (rad; clamped to ±90°; single-DoF: φ2 = 0).
+  // Cursor: a circle of training_radius_deg there; prosthesis: the hand starts there and is
+  // brought to neutral within the schedule's tolerance. Nothing outside the training or for a
+  // non-finite φ.
+  RunnerActions place_training_target(const Vec2& phi_rad, int64_t utime);
   RunnerActions pause(int64_t utime);
   RunnerActions resume(int64_t utime);
   RunnerActions abort(int64_t utime);
@@ -112,6 +149,8 @@ class TacRunner {
 
   RunnerView view(int64_t utime) const;
   bool done() const { return phase_ == RunnerPhase::kDone; }
+  bool training() const { return training_; }
+  const TrainingTally& training_tally() const { return training_tally_; }
   const TacSchedule& schedule() const { return schedule_; }
   const TacRunnerSettings& settings() const { return settings_; }
   const TrialConfig& trial_config() const { return config_; }
@@ -127,6 +166,8 @@ class TacRunner {
   bool advance();
   const ScheduledTarget& current_target() const;
   bool attempt_started(const RunnerSetpoint& setpoint) const;
+  RunnerActions back_to_training(int64_t utime);
+  void end_training(int64_t utime);
 
   TacSchedule schedule_;
   TacRunnerSettings settings_;
@@ -146,6 +187,9 @@ class TacRunner {
   int64_t last_step_utime_ = 0;         // of the last trial step (set-point or stall)
   int64_t activation_asked_utime_ = 0;  // emg4: when control was last asked for
   int trials_done_ = 0;
+  bool training_ = false;            // in the training phase (or one of its targets)
+  ScheduledTarget training_target_;  // the current training target
+  TrainingTally training_tally_;
 };
 
 }  // namespace forearm

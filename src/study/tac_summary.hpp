@@ -22,6 +22,16 @@ struct TacTrialRecord {
   TrialMetrics metrics;
 };
 
+// What a training phase before the test did (tac_runner.hpp), for its folder and the session
+// manifest; its trials are never part of a RunSummary.
+struct TrainingTally {
+  int placed = 0, reached = 0, timeouts = 0, aborted = 0;
+  int64_t began_utime = 0, ended_utime = 0;  // ended_utime 0 while the training runs
+  double duration_s() const {
+    return ended_utime > began_utime ? double(ended_utime - began_utime) * 1e-6 : 0.0;
+  }
+};
+
 // Throws std::invalid_argument if the trial has not ended.
 TacTrialRecord make_trial_record(int run, int trial, const ScheduledTarget& target,
                                  const TrialState& state, const TrialConfig& config);

@@ -59,6 +59,13 @@ void add_task_options(CLI::App& app, TaskCliOptions& o) {
       ->capture_default_str();
   app.add_flag("--autostart", o.node.autostart,
                "start at once instead of waiting for the operator's Start");
+  app.add_flag("--training", o.node.training,
+               "a training phase first (thesis 6.3.1): free control, the conductor places targets "
+               "(training:target), nothing counted; the conductor's Start test ends it");
+  app.add_option("--training-radius-deg", o.node.runner.training_radius_deg,
+                 "training: the radius of a cursor target the conductor places")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 90.0));
   app.add_option("--break-s", o.node.runner.break_s,
                  "break between runs: seconds, or < 0 to wait for the operator's Resume")
       ->capture_default_str();
@@ -130,8 +137,15 @@ int run_task(const TaskCliOptions& o) {
   bus::install_shutdown_handler();
   std::fprintf(stderr, "forearm-task: %s with %s, schedule %s, results in %s%s\n",
                to_string(s.schedule.task), o.device.c_str(), schedule_id(s.schedule).c_str(),
-               s.results_dir.c_str(), s.autostart ? "" : "; waiting for the operator's Start");
+               s.results_dir.c_str(),
+               s.training    ? "; training first, until the conductor's Start test"
+               : s.autostart ? ""
+                             : "; waiting for the operator's Start");
   const TaskNodeReport r = run_task_node(s);
+  if (s.training)
+    std::printf(
+        "forearm-task: training: %d targets placed, %d reached, %.1f s (not in the results)\n",
+        r.training.placed, r.training.reached, r.training.duration_s());
   std::printf("forearm-task: %d trials (%d successes, %d timeouts, %d aborted)%s; results in %s\n",
               r.trials, r.successes, r.timeouts, r.aborted,
               r.done ? "" : ", stopped before the end", r.results_dir.c_str());

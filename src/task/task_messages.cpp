@@ -22,6 +22,7 @@ void set_target(Message& m, const ScheduledTarget& target) {
 int8_t task_phase(const RunnerView& v) {
   switch (v.phase) {
     case RunnerPhase::kIdle:
+    case RunnerPhase::kTraining:
       return task_state_t::PHASE_IDLE;
     case RunnerPhase::kPreparing:
       return task_state_t::PHASE_WAITING;
@@ -70,9 +71,12 @@ task_state_t task_state_message(const RunnerView& v, const TacRunner& runner,
   m.dwell_required_s = runner.trial_config().dwell_s;
   m.timeout_s = runner.trial_config().timeout_s;
   m.control_active = v.control_active;
-  m.clutch = runner.settings().metrics.clutch == ClutchRule::kFree
+  // Training is free control (§6.3.1): the participant may switch as they like.
+  m.clutch = v.training || runner.settings().metrics.clutch == ClutchRule::kFree
                  ? task_state_t::CLUTCH_FREE
                  : task_state_t::CLUTCH_ONE_ACTIVATION_PER_TRIAL;
+  m.training = v.training;
+  m.training_targets = v.training_targets;
   m.message = v.message;
   return m;
 }

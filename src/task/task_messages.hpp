@@ -14,7 +14,8 @@ namespace forearm::task {
 
 // task_state_t.phase for the runner's view: idle, waiting (preparing, or shown and not started),
 // running, in target, success / timeout (the interval after a trial; an aborted one shows as
-// waiting), break (between runs, paused), done.
+// waiting), break (between runs, paused), done; the training between its targets is idle (with
+// task_state_t.training set, and clutch free while it lasts).
 int8_t task_phase(const RunnerView& view);
 
 task_state_t task_state_message(const RunnerView& view, const TacRunner& runner,

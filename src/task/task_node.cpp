@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <stdexcept>
 
@@ -35,7 +36,12 @@ class TaskNode {
   TaskNodeReport run() {
     const int64_t start = bus::host_utime();
     const int64_t state_period_us = std::llround(1e6 / settings_.state_rate_hz);
-    if (settings_.autostart) act(runner_.start(start));
+    if (settings_.training) {
+      training_writer_.emplace(writer_.dir(), info_, settings_.schedule.task);
+      act(runner_.begin_training(start));
+    } else if (settings_.autostart) {
+      act(runner_.start(start));
+    }
     int64_t done_since = -1;
     while (!bus::shutdown_requested()) {
       lcm_->handleTimeout(5);
@@ -50,6 +56,7 @@ class TaskNode {
     }
     report_.done = runner_.done() && !stopped_early_;
     if (!runner_.done()) act(runner_.abort(bus::host_utime()));
+    finish_training();
     publish_state(bus::host_utime());
     report_.results_dir = writer_.dir();
     return report_;
@@ -74,7 +81,18 @@ class TaskNode {
   }
 
   void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {
-    if (m->command != bus::kTaskCommand || m->argument.rfind("task:", 0) != 0) return;
+    if (m->command != bus::kTaskCommand) return;
+    if (m->argument == bus::kTrainingTarget) {
+      const Vec2 at(m->setpoint_rad[0], m->setpoint_rad[1]);
+      const bool training = runner_.training();
+      act(runner_.place_training_target(at, bus::host_utime()));
+      std::fprintf(stderr, "forearm-task: training target at (%.1f°, %.1f°) from %s%s\n",
+                   rad_to_deg(at.x()), rad_to_deg(at.y()),
+                   m->source.empty() ? "?" : m->source.c_str(),
+                   training ? "" : ": ignored, no training now");
+      return;
+    }
+    if (m->argument.rfind("task:", 0) != 0) return;
     try {
       if (m->argument == bus::kTaskAbort && !runner_.done()) stopped_early_ = true;
       act(runner_.command(m->argument, bus::host_utime()));
@@ -96,6 +114,9 @@ class TaskNode {
       msg.seq = result_seq_++;
       lcm_->publish(channels_.trial_result(), &msg);
     }
+    for (const TacTrialRecord& r : a.training_finished)
+      if (training_writer_) training_writer_->append(r);
+    if (!runner_.training()) finish_training();
     if (a.rotation_only) {
       control_cmd_t c = command(control_cmd_t::SET_DOF);
       c.dof =
@@ -131,6 +152,16 @@ class TaskNode {
     last_state_utime_ = now;
   }
 
+  // Once the training is over: its tally in <results>/training/training.json (and the report).
+  void finish_training() {
+    if (!training_writer_ || training_finished_ || runner_.training()) return;
+    training_finished_ = true;
+    report_.training = runner_.training_tally();
+    training_writer_->finish(report_.training);
+    std::fprintf(stderr, "forearm-task: training over: %d targets placed, %d reached, %.1f s\n",
+                 report_.training.placed, report_.training.reached, report_.training.duration_s());
+  }
+
   void count(const TacTrialRecord& r) {
     ++report_.trials;
     report_.successes += r.outcome == TrialPhase::kSuccess;
@@ -145,6 +176,8 @@ class TaskNode {
   std::string schedule_id_;
   TacSessionInfo info_;
   TacResultsWriter writer_;
+  std::optional<TacTrainingWriter> training_writer_;
+  bool training_finished_ = false;
   TaskNodeReport report_;
   bool stopped_early_ = false;
   int64_t last_state_utime_ = 0;

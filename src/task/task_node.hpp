@@ -7,6 +7,10 @@
 // (ACTIVATE / DEACTIVATE, SET_DOF, SET_SETPOINT). Each trial is written to the results folder
 // (tac_results.hpp) before it is published, so a crash keeps every finished trial; SIGINT/SIGTERM
 // aborts the running trial (kept as aborted) and ends the session.
+// With `training` the node begins in the runner's training phase (§6.3.1): the conductor's
+// "training:target" commands place its targets, "task:start" (Start test) ends it; its trials
+// go to <results>/training (TacTrainingWriter) and into the log as TASK_STATE, never into the
+// results or TRIAL_RESULT.
 
 #include "bus/node_options.hpp"
 #include "study/tac_results.hpp"
@@ -24,7 +28,8 @@ struct TaskNodeSettings {
   TacRunnerSettings runner;
   TacSessionInfo info;          // info.device is set from runner.device
   std::string results_dir;      // created; must not hold results already
-  bool autostart = false;       // start without the operator's task:start
+  bool autostart = false;       // start without the operator's task:start (not with training)
+  bool training = false;        // a training phase before the test
   double state_rate_hz = 30.0;  // TASK_STATE while nothing changes
   double duration_s = 0.0;      // 0: until the session is done or SIGINT/SIGTERM
   double linger_s = 0.5;        // keep announcing "done" this long before exiting
@@ -36,6 +41,7 @@ struct TaskNodeReport {
   int timeouts = 0;
   int aborted = 0;
   bool done = false;  // the schedule ran to its end (not stopped, not aborted early)
+  TrainingTally training;
   std::string results_dir;
 };
 
