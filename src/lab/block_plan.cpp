@@ -18,10 +18,15 @@ std::vector<BlockPlan> plan_blocks(const LabSettings& s) {
   if (s.protocol) {
     const Protocol& p = *s.protocol;
     for (size_t i = 0; i < p.blocks.size(); ++i) {
+      if (!s.training && p.blocks[i].training) continue;  // --no-training: folders keep numbers
       BlockPlan plan{p.blocks[i], fmt::format("{:02d}-{}", i + 1, p.blocks[i].name), {}};
+      if (!s.training) plan.block.guided_training.reset();
       if (plan.block.kind == BlockKind::kTask)
         plan.task_args =
             task_block_arguments(p, plan.block, s.day, s.runs_override, s.trials_override);
+      if (const auto& t = plan.block.guided_training)
+        plan.task_args.insert(plan.task_args.end(), {"--training", "--training-radius-deg",
+                                                     fmt::format("{}", t->radius_deg)});
       plan.task_args.insert(plan.task_args.end(), s.task_args.begin(), s.task_args.end());
       plans.push_back(std::move(plan));
     }

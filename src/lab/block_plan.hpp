@@ -22,6 +22,9 @@ struct BlockPlan {
 };
 
 // The protocol's blocks ("01-<name>", …), the one --task block, or none (the scripted run).
+// A guided training becomes forearm-task's --training; without settings.training (--no-training)
+// the guided trainings are dropped and the training blocks left out (the others keep their
+// numbers).
 // Throws what task_block_arguments throws, before anything starts.
 std::vector<BlockPlan> plan_blocks(const LabSettings& settings);
 

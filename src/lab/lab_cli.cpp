@@ -126,6 +126,13 @@ void add_lab_options(CLI::App& app, LabCliOptions& o) {
   app.add_option("--participant-info", o.participant_info,
                  "protocol: the participant's metadata (JSON object: age, sex, dominant_hand, …) "
                  "for the manifest");
+  app.add_flag("!--no-training", s.training,
+               "protocol: skip the training before the blocks (guided training, the long-term "
+               "training list)");
+  app.add_option("--training-targets", s.training_targets,
+                 "protocol with --simulated-participant: the simulated conductor places this many "
+                 "training targets per block, then starts the test (default: the block's)")
+      ->check(CLI::Range(0, 100));
   app.add_option("--max-restarts", s.max_restarts,
                  "restarts of a crashed viz, source or simulated participant "
                  "per block before the session stops")
@@ -201,6 +208,10 @@ LabSettings lab_settings(const LabCliOptions& o) {
       throw std::invalid_argument("--participant-* options need --simulated-participant");
     s.participant_args.insert(s.participant_args.end(), {flag, *value});
   }
+  if (s.training_targets >= 0 && !(s.protocol && s.simulated_participant))
+    throw std::invalid_argument(
+        "--training-targets is the simulated conductor's: add --protocol and "
+        "--simulated-participant (a conductor places the targets on the operator panel)");
   if (s.simulated_participant && !tasks)
     throw std::invalid_argument("--simulated-participant needs --task or --protocol");
   if (s.simulated_participant && (s.device == "imu" || s.protocol) && s.q_sb != "1,0,0,0")

@@ -9,7 +9,9 @@
 #include "lab/session_bus.hpp"
 #include "lab/session_summary.hpp"
 #include "lab/supervisor.hpp"
+#include "bus/task_commands.hpp"
 #include "study/questionnaire.hpp"
+#include "study/training_conductor.hpp"
 
 #include "forearm/control_cmd_t.hpp"
 
@@ -149,6 +151,14 @@ class Session {
                           ? "sensor-to-forearm alignment (§5.3.2)"
                           : b.task + " task with " + device + (b.training ? " (training)" : "")));
       if (!b.instructions.empty()) say("  " + b.instructions);
+      if (b.guided_training)
+        say(s_.simulated_participant
+                ? fmt::format("  training first: the simulated conductor places {} targets, then "
+                              "starts the test",
+                              conductor_settings(b).targets)
+                : fmt::format("  training first (§6.3.1): place about {} targets in the operator "
+                              "panel's miniature, then Start test. {}",
+                              b.guided_training->targets, b.guided_training->instructions));
       write_manifest("running");
     }
     supervisor_.new_block();
@@ -171,12 +181,17 @@ class Session {
     if (s_.simulated_participant)
       supervisor_.start("participant",
                         node_command(s_, "forearm-participant", participant_arguments(s_, device)));
+    bus_->new_task();
     if (!alignment)
       supervisor_.start("task", node_command(s_, "forearm-task", task_arguments(s_, dir_, plan)));
+    std::optional<TrainingConductor> conductor;
+    if (!alignment && b.guided_training && s_.simulated_participant)
+      conductor.emplace(conductor_settings(b));
 
     AlignmentDriver align(s_.alignment_timeout_s);
     while (true) {
       bus_->handle(20);
+      if (conductor) drive_conductor(*conductor);
       if (bus::shutdown_requested()) {
         say("stop requested: stopping the nodes");
         end_block(i, "stopped on request");
@@ -214,6 +229,35 @@ class Session {
         end_block(i, outcome_);
         return 2;
       }
+    }
+  }
+
+  // The simulated conductor of a block's guided training: the block's number of targets (or
+  // --training-targets), spots of a seed of their own (not the test's targets).
+  TrainingConductorSettings conductor_settings(const ProtocolBlock& b) const {
+    TrainingConductorSettings c;
+    c.task = parse_tac_task(b.task);
+    c.targets = s_.training_targets >= 0 ? s_.training_targets : b.guided_training->targets;
+    c.seed = b.seed.value_or(s_.protocol->seed) + 0x7261696eULL;  // "rain": not the test's
+    return c;
+  }
+
+  void drive_conductor(TrainingConductor& conductor) {
+    const std::optional<task_state_t>& t = bus_->task_state();
+    if (!t || conductor.finished()) return;
+    const TrainingConductorView view{
+        t->training, t->training && t->phase == task_state_t::PHASE_IDLE, t->training_targets};
+    const TrainingConductorStep st = conductor.step(view, bus::monotonic_s());
+    if (st.place_rad) {
+      bus_->send_task_command(bus::kTrainingTarget, st.place_rad->x(), st.place_rad->y());
+      say(fmt::format("simulated conductor: training target {} at ({:.1f}°, {:.1f}°)",
+                      conductor.sent(), rad_to_deg(st.place_rad->x()),
+                      rad_to_deg(st.place_rad->y())));
+    }
+    if (st.start_test) {
+      bus_->send_task_command(bus::kTaskStart);
+      say(fmt::format("simulated conductor: Start test after {} training targets",
+                      conductor.sent()));
     }
   }
 

@@ -55,7 +55,13 @@ struct LabSettings {
   int day = 0;
   int runs_override = 0, trials_override = 0;  // > 0: shorten every task block (pilot, CI)
   nlohmann::json participant_info =
-      nlohmann::json::object();        // metadata (protocol's participant_fields)
+      nlohmann::json::object();  // metadata (protocol's participant_fields)
+  // The protocol's training (§6.3.1 guided training before a block's test, the long-term
+  // protocol's training list): false skips it (--no-training). With a simulated participant a
+  // simulated conductor places training_targets targets (< 0: the block's number), then starts
+  // the test (study/training_conductor.hpp).
+  bool training = true;
+  int training_targets = -1;
   int max_restarts = 3;                // per restartable node and block
   double alignment_timeout_s = 120.0;  // per attempt; 3 attempts
 

@@ -21,6 +21,10 @@ nlohmann::json block_record(const BlockPlan& plan, const std::string& state) {
     r["task"] = b.task;
     r["device"] = b.device;
     r["training"] = b.training;
+    if (b.guided_training)
+      r["guided_training"] = {{"planned_targets", b.guided_training->targets},
+                              {"radius_deg", b.guided_training->radius_deg},
+                              {"results", (fs::path("tac") / plan.folder / "training").string()}};
     r["results"] = (fs::path("tac") / plan.folder).string();
     r["task_args"] = plan.task_args;
   }
@@ -55,6 +59,14 @@ void Manifest::block_ended(size_t i, const BlockPlan& plan, const std::string& o
   r["source"] = block_source;
   if (const nlohmann::json l = read_json(latency_file(dir_, plan)); !l.is_null()) r["latency"] = l;
   if (plan.block.kind == BlockKind::kAlignment && outcome == "accepted") r["alignment"] = alignment;
+  // The training phase before the test (forearm-task --training): that it took place, how many
+  // targets, how long; its trials are not in the results summary.
+  if (const nlohmann::json t = read_json(results_dir(dir_, plan) / "training" / "training.json");
+      !t.is_null() && r.contains("guided_training")) {
+    for (const char* key : {"targets_placed", "reached", "timeouts", "aborted", "duration_s"})
+      r["guided_training"][key] = t.value(key, nlohmann::json());
+    r["guided_training"]["took_place"] = true;
+  }
   if (const nlohmann::json t = read_json(results_dir(dir_, plan) / "summary.json");
       t.contains("runs")) {
     for (const auto& run : t["runs"])
@@ -100,7 +112,8 @@ nlohmann::json Manifest::document(const std::string& outcome, const std::string&
                      {"seed", s_.protocol->seed},
                      {"runs_override", s_.runs_override},
                      {"trials_per_run_override", s_.trials_override},
-                     {"shortened", s_.runs_override > 0 || s_.trials_override > 0}};
+                     {"shortened", s_.runs_override > 0 || s_.trials_override > 0},
+                     {"training", s_.training}};
     j["run"] = {{"simulated_participant", s_.simulated_participant},
                 {"participant_args", s_.participant_args},
                 {"acquire_args", s_.acquire_args},

@@ -47,7 +47,8 @@ class Manifest {
   // Block i starts: the nodes stopped from now on belong to it.
   void block_started(size_t i);
   // A protocol's block i ended with `outcome`: its source, latency, results summary (run 0 of
-  // the block's summary.json) and, for an accepted alignment block, the alignment.
+  // the block's summary.json), what its guided training did (training/training.json) and, for
+  // an accepted alignment block, the alignment.
   void block_ended(size_t i, const BlockPlan& plan, const std::string& outcome,
                    const nlohmann::json& block_source, const nlohmann::json& alignment);
   // A node stopped: its command line and exit, in the session's nodes or the current block's.

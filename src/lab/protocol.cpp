@@ -22,8 +22,10 @@ const std::set<std::string> kTopKeys = {
     "format", "version", "name",      "title",   "source", "description", "participant_fields",
     "seed",   "dwell_s", "timeout_s", "break_s", "blocks"};
 const std::set<std::string> kBlockKeys = {
-    "name",    "kind",      "instructions", "task", "device",         "runs",    "trials_per_run",
-    "dwell_s", "timeout_s", "break_s",      "seed", "long_term_list", "training"};
+    "name", "kind",           "instructions", "task",           "device",
+    "runs", "trials_per_run", "dwell_s",      "timeout_s",      "break_s",
+    "seed", "long_term_list", "training",     "guided_training"};
+const std::set<std::string> kTrainingKeys = {"targets", "radius_deg", "instructions"};
 
 std::string optional_string(const JsonFields& f, const json& obj, const std::string& path,
                             const char* key) {
@@ -72,8 +74,8 @@ ProtocolBlock parse_block(const JsonFields& f, const json& j, const std::string&
                                                                        : BlockKind::kAlignment;
   b.instructions = optional_string(f, j, path, "instructions");
   if (b.kind == BlockKind::kAlignment) {
-    for (const char* key :
-         {"task", "device", "runs", "trials_per_run", "long_term_list", "training"})
+    for (const char* key : {"task", "device", "runs", "trials_per_run", "long_term_list",
+                            "training", "guided_training"})
       if (j.contains(key)) f.fail(path + "." + key, "an alignment block has no task options");
     return b;
   }
@@ -96,6 +98,27 @@ ProtocolBlock parse_block(const JsonFields& f, const json& j, const std::string&
              "a long-term list has its own runs (3 x 15, §5.5.3); shorten with forearm-lab --runs");
   }
   if (j.contains("training")) b.training = f.boolean(j, path, "training");
+  if (j.contains("guided_training")) {
+    const std::string at = path + ".guided_training";
+    const json& g = j["guided_training"];
+    if (!g.is_object()) f.fail(at, "expected an object such as {\"targets\": 10}");
+    f.reject_unknown(g, at, kTrainingKeys);
+    GuidedTraining t;
+    if (g.contains("targets")) {
+      const int64_t n = f.integer(g, at, "targets");
+      if (n < 0 || n > 100) f.fail(at + ".targets", "must be 0 to 100, got " + std::to_string(n));
+      t.targets = int(n);
+    }
+    if (g.contains("radius_deg")) {
+      t.radius_deg = f.number(g, at, "radius_deg");
+      if (!(t.radius_deg > 0 && t.radius_deg <= 90))
+        f.fail(at + ".radius_deg", "must be in (0, 90], got " + json(t.radius_deg).dump());
+    }
+    t.instructions = optional_string(f, g, at, "instructions");
+    if (b.training)
+      f.fail(at, "a training block (\"training\": true) has no training phase of its own");
+    b.guided_training = t;
+  }
   return b;
 }
 

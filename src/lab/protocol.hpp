@@ -15,6 +15,12 @@
 //    then to forearm-task's presets (Table 5.1); `forearm-lab --runs/--trials-per-run` shorten
 //    every task block at once (a pilot, CI), and the manifest records that they did.
 //  - The long-term protocol is one day's session; the day comes from the command line.
+//  - Guided training (§6.3.1, "guided_training" on a task block): before the block's test,
+//    forearm-task runs a training phase where the conductor places targets on the operator
+//    panel and ends it with Start test; `targets` is how many the thesis names (about ten; the
+//    simulated conductor places that many), `radius_deg` the size of a cursor target placed.
+//    The long-term protocol's training is its own scheduled list instead (§5.5.3: a block with
+//    "training": true). forearm-lab --no-training skips both.
 
 #include <nlohmann/json.hpp>
 
@@ -30,6 +36,12 @@ enum class BlockKind {
   kAlignment,  // the tracker's guided sensor-to-forearm alignment (§5.3.2)
 };
 
+struct GuidedTraining {
+  int targets = 10;
+  double radius_deg = 5.4;  // the middle of the test targets' U(1.8°, 9°)
+  std::string instructions;
+};
+
 struct ProtocolBlock {
   std::string name;  // unique within the protocol; part of the block's folder name
   BlockKind kind = BlockKind::kTask;
@@ -43,6 +55,7 @@ struct ProtocolBlock {
   std::optional<uint64_t> seed;
   std::string long_term_list;  // "" | training | test: that list of the session's day
   bool training = false;       // recorded, but not part of the evaluation (§6.3.3)
+  std::optional<GuidedTraining> guided_training;  // a training phase before the test (§6.3.1)
 };
 
 struct Protocol {

@@ -13,6 +13,24 @@ SessionBus::SessionBus(const bus::NodeOptions& options)
   bus::subscribe(*lcm_, channels_.tracker_status(), &SessionBus::on_tracker, this);
   bus::subscribe(*lcm_, channels_.acquire_status(), &SessionBus::on_acquire, this);
   bus::subscribe(*lcm_, channels_.control_cmd(), &SessionBus::on_command, this);
+  bus::subscribe(*lcm_, channels_.task_state(), &SessionBus::on_task_state, this);
+}
+
+void SessionBus::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
+                               const task_state_t* m) {
+  task_state_ = *m;
+}
+
+void SessionBus::send_task_command(const std::string& argument, double phi1_rad, double phi2_rad) {
+  control_cmd_t m{};
+  m.utime = bus::host_utime();
+  m.seq = command_seq_++;
+  m.command = bus::kTaskCommand;
+  m.setpoint_rad[0] = phi1_rad;
+  m.setpoint_rad[1] = phi2_rad;
+  m.source = "lab:conductor";
+  m.argument = argument;
+  lcm_->publish(channels_.control_cmd(), &m);
 }
 
 void SessionBus::on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m) {

@@ -10,12 +10,14 @@
 
 #include "forearm/acquire_status_t.hpp"
 #include "forearm/control_cmd_t.hpp"
+#include "forearm/task_state_t.hpp"
 #include "forearm/tracker_status_t.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace forearm::lab {
@@ -40,6 +42,13 @@ class SessionBus {
   bool tracker_tracking() const { return tracker_tracking_; }
   void new_tracker() { tracker_heard_ = tracker_tracking_ = false; }
 
+  // The task runner's last TASK_STATE (the simulated conductor reads it); reset per block.
+  const std::optional<task_state_t>& task_state() const { return task_state_; }
+  void new_task() { task_state_.reset(); }
+  // A task command (bus/task_commands.hpp) from "lab:conductor", the simulated conductor's:
+  // setpoint_rad carries a training target's spot.
+  void send_task_command(const std::string& argument, double phi1_rad = 0, double phi2_rad = 0);
+
   // The operator panel's "questionnaire:done" (bus/task_commands.hpp) since the last reset.
   bool questionnaire_done() const { return questionnaire_done_; }
   void reset_questionnaire_done() { questionnaire_done_ = false; }
@@ -51,9 +60,11 @@ class SessionBus {
   void on_acquire(const lcm::ReceiveBuffer*, const std::string&, const acquire_status_t* m);
   void on_tracker(const lcm::ReceiveBuffer*, const std::string&, const tracker_status_t* m);
   void on_command(const lcm::ReceiveBuffer*, const std::string&, const control_cmd_t* m);
+  void on_task_state(const lcm::ReceiveBuffer*, const std::string&, const task_state_t* m);
 
   bus::Channels channels_;
   std::unique_ptr<lcm::LCM> lcm_;
+  std::optional<task_state_t> task_state_;
   bool tracker_heard_ = false, tracker_tracking_ = false, questionnaire_done_ = false;
   int64_t command_seq_ = 0;
 };

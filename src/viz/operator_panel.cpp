@@ -44,6 +44,7 @@ void simulated_banner(const std::string& text) {
 const char* panel_action_argument(PanelAction action) {
   switch (action) {
     case PanelAction::kTaskStart:
+    case PanelAction::kStartTest:
       return bus::kTaskStart;
     case PanelAction::kTaskPause:
       return bus::kTaskPause;
@@ -185,6 +186,60 @@ void OperatorPanel::emg_bars(const forearm::tracker_status_t& tr) {
   ImGui::Text("U_on %.3f V (white)   U_high %.3f V (red)", tr.emg_u_on_v, tr.emg_u_high_v);
 }
 
+// The training: the miniature of the participant's plot with the current target and the cursor;
+// a click in it places the next target; Start test ends the training.
+void OperatorPanel::training_section(const forearm::task_state_t& t,
+                                     std::vector<PanelAction>& clicked) {
+  ImGui::Separator();
+  ImGui::TextWrapped(
+      "TRAINING (not counted): click in the miniature to place the next %s (%d placed), then "
+      "Start test",
+      t.task == "prosthesis" ? "start configuration" : "target", t.training_targets);
+  const float side = std::clamp(ImGui::GetContentRegionAvail().x * 0.5f, 120.0f, 240.0f);
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("training-miniature", ImVec2(side, side));
+  const MiniatureRect rect{at.x, at.y, side};
+  miniature_ = rect;
+  if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+    const ImVec2 m = ImGui::GetIO().MousePos;
+    placed_training_target_ = miniature_to_phi(m.x, m.y, rect);
+  }
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->AddRectFilled(at, ImVec2(at.x + side, at.y + side), IM_COL32(255, 255, 255, 255));
+  const auto point = [&](double phi1, double phi2) {
+    float x = 0, y = 0;
+    phi_to_miniature(Vec2(phi1, phi2), rect, x, y);
+    return ImVec2(x, y);
+  };
+  const double grid_rad = deg_to_rad(30.0);
+  for (int k = -2; k <= 2; ++k) {
+    const ImU32 c = k == 0 ? IM_COL32(120, 120, 120, 255) : IM_COL32(205, 205, 205, 255);
+    draw->AddLine(point(k * grid_rad, -kPi / 2), point(k * grid_rad, kPi / 2), c);
+    draw->AddLine(point(-kPi / 2, k * grid_rad), point(kPi / 2, k * grid_rad), c);
+  }
+  const float px_per_rad = side / float(kPi);
+  const bool shown = t.phase != forearm::task_state_t::PHASE_IDLE;
+  if (shown && t.task == "prosthesis") {
+    draw->AddCircle(point(t.start_rad[0], t.start_rad[1]), 5.0f, IM_COL32(214, 39, 40, 255), 0,
+                    2.0f);
+    draw->AddCircle(point(0, 0), float(t.target_radius_rad) * px_per_rad,
+                    IM_COL32(44, 160, 44, 255), 0, 2.0f);
+  } else if (shown) {
+    draw->AddCircleFilled(point(t.target_rad[0], t.target_rad[1]),
+                          std::max(2.0f, float(t.target_radius_rad) * px_per_rad),
+                          IM_COL32(214, 39, 40, 255));
+  }
+  draw->AddCircleFilled(point(t.cursor_rad[0], t.cursor_rad[1]), 3.0f, IM_COL32(20, 40, 170, 255));
+  draw->AddRect(at, ImVec2(at.x + side, at.y + side), IM_COL32(60, 60, 60, 255));
+  if (button("Start test", PanelAction::kStartTest)) clicked.push_back(PanelAction::kStartTest);
+}
+
+std::optional<Vec2> OperatorPanel::take_training_target() {
+  std::optional<Vec2> t = placed_training_target_;
+  placed_training_target_.reset();
+  return t;
+}
+
 void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clicked) {
   ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(0, 0));
@@ -222,6 +277,8 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
     if (action != PanelAction::kTaskStart) ImGui::SameLine();
     if (button(label, action)) clicked.push_back(action);
   }
+  miniature_.reset();
+  if (info.task && info.task->training) training_section(*info.task, clicked);
 
   ImGui::Separator();
   const TrialTally& s = info.tally;

@@ -7,13 +7,17 @@
 // (rates, gaps, active, reason, calibration and alignment ids, guidance; two sEMG bars with the
 // U_on and U_high marks: the envelopes and the thresholds in effect, or proposed, at the status'
 // rate), and below the title a SIMULATED SENSOR strip while TRACKER_STATUS says the samples are
-// simulated. The panel only shows and reports clicks; the node turns clicks into CONTROL_CMD.
+// simulated. While TASK_STATE says a training phase runs (§6.3.1), a miniature of the
+// participant's plot (training_miniature.hpp) where a click places the next training target, and
+// a "Start test" button (task:start) that ends the training. The panel only shows and reports
+// clicks; the node turns clicks into CONTROL_CMD.
 //
 // Input comes as SurfaceEvents from the panel's surface (MouseMove, MousePress, MouseRelease),
 // so a test drives the buttons with synthetic events exactly as a GLFW window would.
 
 #include "viz/imgui_renderer.hpp"
 #include "viz/render_surface.hpp"
+#include "viz/training_miniature.hpp"
 
 #include "forearm/task_state_t.hpp"
 #include "forearm/tracker_status_t.hpp"
@@ -40,10 +44,11 @@ enum class PanelAction {
   kEmgAdjustStart,  // the tracker's four-channel adjustment (EMG_ADJUST_*)
   kEmgAdjustAccept,
   kEmgAdjustCancel,
+  kStartTest,  // the training's end: task:start
 };
-inline constexpr int kPanelActionCount = 9;
+inline constexpr int kPanelActionCount = 10;
 
-// "task:start", "task:pause", "task:resume", "task:abort" for the task actions (the
+// "task:start" (also kStartTest), "task:pause", "task:resume", "task:abort" for the task actions (the
 // control_cmd_t argument the task runner acts on); "" for the tracker's own commands.
 const char* panel_action_argument(PanelAction action);
 
@@ -93,6 +98,10 @@ class OperatorPanel {
   // Where a button was drawn in the last frame (x0, y0, x1, y1 in framebuffer pixels), for
   // tests that click it; nullopt before the first frame.
   std::optional<std::array<float, 4>> button_rect(PanelAction action) const;
+  // The training miniature of the last frame (nullopt when none was drawn), and the target a
+  // click in it placed (φ in rad), taken once.
+  std::optional<MiniatureRect> training_miniature() const { return miniature_; }
+  std::optional<Vec2> take_training_target();
 
   RenderSurface& surface() { return surface_; }
 
@@ -101,6 +110,7 @@ class OperatorPanel {
   void layout(const PanelInfo& info, std::vector<PanelAction>& clicked);
   bool button(const char* label, PanelAction action);
   void emg_bars(const forearm::tracker_status_t& status);
+  void training_section(const forearm::task_state_t& task, std::vector<PanelAction>& clicked);
 
   RenderSurface& surface_;
   ImGuiContext* context_ = nullptr;
@@ -109,6 +119,8 @@ class OperatorPanel {
   std::array<bool, 3> release_next_frame_{};  // a press and release in one poll: see feed_input
   std::vector<int> keys_release_next_frame_;  // likewise for keys (the form's Enter, Backspace)
   std::array<std::optional<std::array<float, 4>>, kPanelActionCount> button_rects_;
+  std::optional<MiniatureRect> miniature_;
+  std::optional<Vec2> placed_training_target_;
 };
 
 }  // namespace forearm::viz

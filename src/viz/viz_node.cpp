@@ -120,6 +120,9 @@ void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
   // Cursor: the target circle. Prosthesis: the target configuration (neutral) and tolerance.
   scene_.target_rad = prosthesis_.target_rad = Vec2(msg->target_rad[0], msg->target_rad[1]);
   scene_.target_radius_rad = prosthesis_.tolerance_rad = msg->target_radius_rad;
+  // Training between its targets: free control and nothing to reach (§6.3.1).
+  scene_.show_target = prosthesis_.show_target =
+      !(msg->training && msg->phase == forearm::task_state_t::PHASE_IDLE);
   scene_.status_detail = prosthesis_.status_detail =
       fmt::format("{} run {} trial {}/{}: {} {:.1f} s{}{}", msg->task, msg->run, msg->trial,
                   msg->trials_in_run, bus::task_phase_name(msg->phase), msg->elapsed_s,
@@ -214,8 +217,13 @@ void VizNode::wait_for_bus_until(int64_t deadline_ns) {
   }
 }
 
-void VizNode::publish_command(int8_t command, const char* source, const std::string& argument) {
+void VizNode::publish_command(int8_t command, const char* source, const std::string& argument,
+                              const std::optional<Vec2>& setpoint_rad) {
   forearm::control_cmd_t msg{};
+  if (setpoint_rad) {
+    msg.setpoint_rad[0] = setpoint_rad->x();
+    msg.setpoint_rad[1] = setpoint_rad->y();
+  }
   msg.utime = bus::host_utime();
   msg.seq = command_seq_++;
   msg.command = command;
@@ -351,6 +359,8 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
   surface_.make_current();
   if (questionnaire_ && questionnaire_->take_finished())
     publish_command(kTaskCommand, kPanelSource, bus::kQuestionnaireDone);
+  if (const std::optional<Vec2> at = panel_->take_training_target())
+    publish_command(kTaskCommand, kPanelSource, bus::kTrainingTarget, at);
   for (PanelAction action : clicked) {
     switch (action) {
       case PanelAction::kAlignStart:

@@ -19,8 +19,10 @@
 // With an operator-panel surface, each frame also draws operator_panel and publishes its clicks
 // on CONTROL_CMD (source kPanelSource): task buttons as command kTaskCommand with argument
 // "task:start" / "task:pause" / "task:resume" / "task:abort" for the task runner; "Align
-// sensor" / "Calibrate" as ALIGN_START / CALIBRATE_START for the tracker. Periodic frames then
-// include panel_NNNNNN.png next to frame_NNNNNN.png.
+// sensor" / "Calibrate" as ALIGN_START / CALIBRATE_START for the tracker; a click in the training
+// miniature as "training:target" with the spot in setpoint_rad, and Start test as "task:start".
+// Periodic frames then include panel_NNNNNN.png next to frame_NNNNNN.png. Between the targets of
+// a training phase the participant's view shows no target (free control).
 //
 // While a trial runs (TASK_STATE phase waiting … timeout) the participant's pointer is confined
 // to the window (RenderSurface::confine_pointer), so a click cannot land on the conductor's
@@ -56,6 +58,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -172,7 +175,8 @@ class VizNode {
   void wait_for_bus_until(int64_t deadline_ns);
   void handle_input();
   void publish_command(int8_t command, const char* source = "viz:click",
-                       const std::string& argument = "");
+                       const std::string& argument = "",
+                       const std::optional<Vec2>& setpoint_rad = std::nullopt);
   void set_phi(const Vec2& phi_rad, bool active, bool frozen);
   void publish_mouse_setpoint();
   void publish_keyboard_emg(int64_t now_ns);
