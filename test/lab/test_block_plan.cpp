@@ -80,6 +80,38 @@ TEST(BlockPlan, AProtocolsBlocksAreNumberedFoldersWithTheirScheduleAndTheShorten
   EXPECT_EQ(frames_dir("/s", plans[2]), fs::path("/s/frames/03-reposition"));
 }
 
+// Guided training (§6.3.1) is forearm-task's --training with the block's radius, before the
+// session's options; --no-training drops it and leaves the training blocks out, the others keeping
+// their folder numbers.
+TEST(BlockPlan, GuidedTrainingIsTheTasksTrainingAndNoTrainingSkipsAllOfIt) {
+  LabSettings s = base();
+  s.protocol = parse_protocol(nlohmann::json::parse(R"({"format": "forearm-protocol",
+    "version": 1, "name": "t", "seed": 2,
+    "blocks": [{"name": "practice", "kind": "task", "task": "cursor", "device": "imu",
+                "training": true},
+               {"name": "cursor-imu", "kind": "task", "task": "cursor", "device": "imu",
+                "guided_training": {"targets": 3, "radius_deg": 4.5}}]})"),
+                              "t.json");
+  s.task_args = {"--autostart"};
+  auto plans = plan_blocks(s);
+  ASSERT_EQ(plans.size(), 2u);
+  EXPECT_EQ(plans[0].task_args, (Args{"--task", "cursor", "--seed", "2", "--autostart"}));
+  EXPECT_EQ(plans[1].task_args, (Args{"--task", "cursor", "--seed", "2", "--training",
+                                      "--training-radius-deg", "4.5", "--autostart"}));
+  s.training = false;
+  plans = plan_blocks(s);
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_EQ(plans[0].folder, "02-cursor-imu");
+  EXPECT_FALSE(plans[0].block.guided_training);
+  EXPECT_EQ(plans[0].task_args, (Args{"--task", "cursor", "--seed", "2", "--autostart"}));
+  // The long-term protocol without its training list: the alignment and the test.
+  s.protocol = load_protocol("long-term");
+  s.day = 1;
+  plans = plan_blocks(s);
+  ASSERT_EQ(plans.size(), 2u);
+  EXPECT_EQ(plans[1].folder, "03-test");
+}
+
 TEST(BlockPlan, ALongTermListWithoutADayFailsBeforeAnythingStarts) {
   LabSettings s = base();
   s.protocol = load_protocol("long-term");

@@ -80,6 +80,15 @@ TEST(LabCli, AProtocolShortensEveryBlockInsteadOfPassingRunsOn) {
   EXPECT_EQ(s.source, "sim");  // a simulated participant's forearm is the simulated IMU
 }
 
+TEST(LabCli, TrainingIsOnUnlessToldAndTheSimulatedConductorsCountIsPassed) {
+  EXPECT_TRUE(settings_of({"--protocol", "two-dof", "--simulated-participant"}).training);
+  EXPECT_EQ(settings_of({"--protocol", "two-dof", "--simulated-participant"}).training_targets, -1);
+  const LabSettings s = settings_of({"--protocol", "two-dof", "--simulated-participant",
+                                     "--no-training", "--training-targets", "2"});
+  EXPECT_FALSE(s.training);
+  EXPECT_EQ(s.training_targets, 2);
+}
+
 TEST(LabCli, TheParticipantsMetadataIsAJsonObject) {
   test::TempDir dir("lab-cli");
   const std::string good = dir.path() + "/p.json", bad = dir.path() + "/bad.json",
@@ -118,6 +127,9 @@ TEST(LabCli, CombinationsThatMakeNoSessionAreOneLineErrors) {
       {{"--demo", "--source", "hid"},
        "--source hid: the scripted run (--demo) is the simulator; a source is for --task and "
        "--protocol sessions"},
+      {{"--protocol", "two-dof", "--source", "sim", "--training-targets", "2"},
+       "--training-targets is the simulated conductor's: add --protocol and "
+       "--simulated-participant (a conductor places the targets on the operator panel)"},
       {{"--task", "cursor", "--simulated-participant", "--source", "hid"},
        "--source hid with --simulated-participant: the simulated participant's forearm is the "
        "(simulated) IMU"},

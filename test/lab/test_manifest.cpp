@@ -153,6 +153,40 @@ TEST(Manifest, AProtocolSessionsBlocksGoFromToDoToDone) {
   EXPECT_EQ(m.blocks().size(), 2u);
 }
 
+// A guided training: planned in the block's record, and what took place read from the task's
+// training/training.json when the block ends; the test's summary stays the test's.
+TEST(Manifest, AGuidedTrainingIsRecordedWithWhatTookPlace) {
+  test::TempDir dir("manifest-training");
+  LabSettings s = protocol_settings();
+  s.protocol = parse_protocol(json::parse(R"({"format": "forearm-protocol", "version": 1,
+    "name": "t", "blocks": [{"name": "cursor-imu", "kind": "task", "task": "cursor",
+    "device": "imu", "guided_training": {"targets": 4}}]})"),
+                              "t.json");
+  const auto plans = plan_blocks(s);
+  Manifest m(s, "v", true, dir.path());
+  m.plan(plans);
+  EXPECT_EQ(m.document("running", "recording", {})["blocks"][0]["guided_training"],
+            json({{"planned_targets", 4},
+                  {"radius_deg", 5.4},
+                  {"results", "tac/01-cursor-imu/training"}}));
+  EXPECT_EQ(m.document("running", "recording", {})["protocol"]["training"], true);
+  m.block_started(0);
+  write(fs::path(dir.path()) / "tac/01-cursor-imu/training/training.json", {{"targets_placed", 3},
+                                                                            {"reached", 2},
+                                                                            {"timeouts", 1},
+                                                                            {"aborted", 0},
+                                                                            {"duration_s", 41.5}});
+  write(fs::path(dir.path()) / "tac/01-cursor-imu/summary.json",
+        {{"runs", json::array({{{"run", 0}, {"trials", 6}}})}});
+  m.block_ended(0, plans[0], "completed", json(), json());
+  const json b = m.document("completed", "complete", {})["blocks"][0];
+  EXPECT_EQ(b["guided_training"]["took_place"], true);
+  EXPECT_EQ(b["guided_training"]["targets_placed"], 3);
+  EXPECT_EQ(b["guided_training"]["reached"], 2);
+  EXPECT_EQ(b["guided_training"]["duration_s"], 41.5);
+  EXPECT_EQ(b["results_summary"]["trials"], 6);
+}
+
 TEST(Manifest, ANotAcceptedAlignmentIsNotRecordedAsTheBlocksAlignment) {
   test::TempDir dir("manifest");
   const LabSettings s = protocol_settings();

@@ -101,6 +101,26 @@ TEST(Protocol, SingleDofPresetHasBothDevicesOnTheSameTargets) {
   EXPECT_EQ(devices, (std::vector<std::string>{"emg4", "imu"}));
 }
 
+// §6.3.1: a guided training before every sEMG and IMU block of the two-DoF test (none named for
+// the mouse), about ten cursor targets; §6.3.2 likewise for both single-DoF blocks.
+TEST(Protocol, PresetsTrainBeforeTheSemgAndImuBlocks) {
+  for (const Protocol& p : {load_protocol("two-dof"), load_protocol("single-dof")}) {
+    for (const auto& b : p.blocks) {
+      if (b.kind != BlockKind::kTask) continue;
+      EXPECT_EQ(b.guided_training.has_value(), b.device != "mouse") << p.name << " " << b.name;
+      if (b.guided_training && b.task != "prosthesis")
+        EXPECT_EQ(b.guided_training->targets, 10) << b.name;
+    }
+  }
+  const Protocol one = parse_protocol(json::parse(R"({"format": "forearm-protocol", "version": 1,
+    "name": "x", "blocks": [{"name": "c", "kind": "task", "task": "cursor", "device": "imu",
+    "guided_training": {}}]})"),
+                                      "x.json");
+  ASSERT_TRUE(one.blocks[0].guided_training);
+  EXPECT_EQ(one.blocks[0].guided_training->targets, 10);
+  EXPECT_EQ(one.blocks[0].guided_training->radius_deg, 5.4);
+}
+
 TEST(Protocol, EveryPresetParsesAndNamesItself) {
   const auto names = protocol_preset_names();
   EXPECT_EQ(names, (std::vector<std::string>{"long-term", "single-dof", "two-dof"}));
@@ -136,6 +156,25 @@ TEST(Protocol, MistakesAreNamedByField) {
       {[](json& j) { j["blocks"][0]["long_term_list"] = "test"; },
        "blocks[0].long_term_list: the long-term lists are prosthesis tasks"},
       {[](json& j) { j["dwell_s"] = -1; }, "dwell_s: must be > 0, got -1"},
+      {[](json& j) { j["blocks"][0]["guided_training"] = 10; },
+       "blocks[0].guided_training: expected an object"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"target", 3}};
+       },
+       "blocks[0].guided_training.target: unknown field"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"targets", -2}};
+       },
+       "blocks[0].guided_training.targets: must be 0 to 100, got -2"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"radius_deg", 0}};
+       },
+       "blocks[0].guided_training.radius_deg: must be in (0, 90], got 0"},
+      {[](json& j) {
+         j["blocks"][0]["training"] = true;
+         j["blocks"][0]["guided_training"] = json::object();
+       },
+       "blocks[0].guided_training: a training block"},
   };
   for (const Case& c : cases) {
     json j = minimal();

@@ -359,5 +359,130 @@ TEST(TacRunner, BadInputIsRefusedWithTheName) {
   EXPECT_THROW(parse_tac_device("joystick"), std::invalid_argument);
 }
 
+// Training (§6.3.1): targets the conductor places, run like trials, recorded apart; Start test
+// runs the schedule as without a training.
+namespace training {
+
+TEST(TacRunnerTraining, TargetsAreRunButNeverCountedAndStartTestRunsTheSchedule) {
+  Driver d(cursor_schedule(), imu_settings());
+  d.take(d.runner.begin_training(d.now));
+  RunnerView v = d.runner.view(d.now);
+  EXPECT_EQ(v.phase, RunnerPhase::kTraining);
+  EXPECT_TRUE(v.training);
+  EXPECT_EQ(v.run, 0);
+  EXPECT_EQ(v.training_targets, 0);
+  d.wait(1.0);  // free control: nothing shown, nothing ends
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kTraining);
+
+  d.take(d.runner.place_training_target(deg(20, 10), d.now));
+  v = d.runner.view(d.now);
+  EXPECT_EQ(v.phase, RunnerPhase::kTrial);
+  EXPECT_EQ(v.trial, 1);
+  EXPECT_NEAR((v.target.centre_deg - Vec2(20, 10)).norm(), 0.0, 1e-9);
+  EXPECT_EQ(v.target.radius_deg, 5.4);  // the settings' default
+  d.active = true;
+  d.wait(0.1);
+  d.move_to(deg(20, 10), 1.0);
+  d.wait(1.2);  // dwell 1 s
+  ASSERT_EQ(d.all.training_finished.size(), 1u);
+  EXPECT_TRUE(d.all.finished.empty()) << "a training target is never a result";
+  EXPECT_EQ(d.all.training_finished[0].run, 0);
+  EXPECT_EQ(d.all.training_finished[0].trial, 1);
+  EXPECT_EQ(d.all.training_finished[0].outcome, TrialPhase::kSuccess);
+  d.active = false;  // the runner switched control off at the end, as after a trial
+  d.wait(0.6);       // the interval
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kTraining);
+
+  // A second target, replaced by Start test while it runs: kept as an aborted training record.
+  d.take(d.runner.place_training_target(deg(-40, 0), d.now));
+  d.active = true;
+  d.move_to(deg(-10, 0), 0.5);
+  d.command("task:start");
+  ASSERT_EQ(d.all.training_finished.size(), 2u);
+  EXPECT_EQ(d.all.training_finished[1].outcome, TrialPhase::kAborted);
+  const TrainingTally& t = d.runner.training_tally();
+  EXPECT_EQ(t.placed, 2);
+  EXPECT_EQ(t.reached, 1);
+  EXPECT_EQ(t.aborted, 1);
+  EXPECT_EQ(t.ended_utime, d.now);
+  EXPECT_NEAR(t.duration_s(), double(d.now - kT0) * 1e-6, 1e-9);
+
+  v = d.runner.view(d.now);
+  EXPECT_FALSE(v.training);
+  EXPECT_EQ(v.run, 1);
+  EXPECT_EQ(v.trial, 1);
+  EXPECT_EQ(v.target.centre_deg, Vec2(30, 0)) << "the test starts with the schedule's first";
+  EXPECT_EQ(v.trials_done, 0);
+
+  // The schedule's four trials, by timeout; then done with exactly those four records.
+  d.active = false;
+  for (int i = 0; i < 4 && !d.runner.done(); ++i) {
+    d.wait(0.2);
+    d.active = true;
+    d.wait(16.0);
+    d.active = false;
+    d.command("task:resume");  // the break after run 1
+  }
+  d.wait(1.0);
+  EXPECT_TRUE(d.runner.done());
+  EXPECT_EQ(d.all.finished.size(), 4u);
+  EXPECT_EQ(d.all.training_finished.size(), 2u);
+  EXPECT_EQ(d.runner.view(d.now).trials_done, 4);
+}
+
+TEST(TacRunnerTraining, PlacementsReplaceClampAndKeepTheSingleDofAxis) {
+  TacSchedule s = cursor_schedule();
+  s.task = TacTask::kSingleDof;
+  Driver d(s, imu_settings());
+  EXPECT_FALSE(d.runner.place_training_target(deg(10, 10), d.now).changed) << "not training yet";
+  d.take(d.runner.begin_training(d.now));
+  ASSERT_TRUE(d.all.rotation_only.has_value());
+  EXPECT_TRUE(*d.all.rotation_only);
+  d.take(d.runner.place_training_target(deg(20, 30), d.now));
+  EXPECT_NEAR((d.runner.view(d.now).target.centre_deg - Vec2(20, 0)).norm(), 0.0, 1e-9);
+  d.active = true;
+  d.wait(0.3);
+  // A new spot while this one runs: the running one is kept as aborted, the new one shown.
+  d.take(d.runner.place_training_target(deg(200, 0), d.now));
+  ASSERT_EQ(d.all.training_finished.size(), 1u);
+  EXPECT_EQ(d.all.training_finished[0].outcome, TrialPhase::kAborted);
+  EXPECT_NEAR((d.runner.view(d.now).target.centre_deg - Vec2(90, 0)).norm(), 0.0, 1e-9);
+  EXPECT_EQ(d.runner.view(d.now).training_targets, 2);
+  EXPECT_FALSE(d.runner.place_training_target(Vec2(NAN, 0), d.now).changed);
+  EXPECT_EQ(d.runner.view(d.now).training_targets, 2);
+  // Pause and resume belong to the test.
+  EXPECT_FALSE(d.runner.pause(d.now).changed);
+  EXPECT_FALSE(d.runner.resume(d.now).changed);
+  EXPECT_TRUE(d.runner.training());
+}
+
+TEST(TacRunnerTraining, ProsthesisSpotIsAStartConfigurationWithTheScheduleTolerance) {
+  Driver d(prosthesis_schedule(), imu_settings());
+  d.take(d.runner.begin_training(d.now));
+  d.take(d.runner.place_training_target(deg(-30, 20), d.now));
+  ASSERT_TRUE(d.all.move_setpoint.has_value());
+  EXPECT_NEAR((*d.all.move_setpoint - deg(-30, 20)).norm(), 0.0, 1e-12);
+  d.step();  // the obliging tracker is there: shown
+  const RunnerView v = d.runner.view(d.now);
+  EXPECT_EQ(v.phase, RunnerPhase::kTrial);
+  EXPECT_EQ(v.target.kind, TargetKind::kStartConfiguration);
+  EXPECT_EQ(v.target.radius_deg, 9.0);
+  EXPECT_EQ(v.target.centre_deg, Vec2::Zero());
+}
+
+TEST(TacRunnerTraining, FourChannelControlIsOnBetweenTrainingTargets) {
+  TacRunnerSettings s = imu_settings();
+  s.device = TacDevice::kEmg4;
+  Driver d(cursor_schedule(), s);
+  d.take(d.runner.begin_training(d.now));
+  EXPECT_EQ(d.activations, 1) << "free control with no switch of the participant's own";
+  d.take(d.runner.abort(d.now));
+  EXPECT_TRUE(d.runner.done());
+  EXPECT_FALSE(d.runner.training());
+  EXPECT_EQ(d.runner.training_tally().ended_utime, d.now);
+}
+
+}  // namespace training
+
 }  // namespace
 }  // namespace forearm
