@@ -34,7 +34,7 @@ for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do
     set +e
     timeout --signal=INT --kill-after=60 600 "$bin/forearm-lab" --lcm-url "$url" --session-root "$sessions" \
       --protocol two-dof --simulated-participant --participant "$id" --group "$group" \
-      --participant-seed "$seed" --runs 1 --trials-per-run "$trials" --autostart --frame-every-s 2 |
+      --participant-seed "$seed" --runs 1 --trials-per-run "$trials" --training-targets 2 --autostart --frame-every-s 2 |
       grep -v '^\[lab\] started'
     rc=${PIPESTATUS[0]}
     set -e

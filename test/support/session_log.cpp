@@ -28,6 +28,8 @@ SessionLog read_session_log(const std::string& path, const bus::Channels& ch) {
       decode_into(e, log.tracker_status);
     else if (*e.channel == ch.acquire_status())
       decode_into(e, log.acquire_status);
+    else if (*e.channel == ch.task_state())
+      decode_into(e, log.task_state);
   });
   return log;
 }

@@ -7,6 +7,7 @@
 #include "forearm/emg_sample_t.hpp"
 #include "forearm/imu_sample_t.hpp"
 #include "forearm/setpoint_t.hpp"
+#include "forearm/task_state_t.hpp"
 #include "forearm/tracker_status_t.hpp"
 
 #include <filesystem>
@@ -21,6 +22,7 @@ struct SessionLog {
   std::vector<setpoint_t> setpoints;
   std::vector<tracker_status_t> tracker_status;
   std::vector<acquire_status_t> acquire_status;
+  std::vector<task_state_t> task_state;
   int64_t events = 0;
 };
 
