@@ -25,6 +25,18 @@ class ScriptedSurface final : public viz::RenderSurface {
     pending_.push_back(e);
   }
 
+  // A left click at (x, y) as ImGui needs it: move, press, release, each followed by one `frame`
+  // (ImGui reads the button state once per frame).
+  template <typename Frame>
+  void click(double x, double y, Frame frame) {
+    inject(viz::SurfaceEvent::Kind::kMouseMove, x, y);
+    frame();
+    inject(viz::SurfaceEvent::Kind::kMousePress, x, y, 0);
+    frame();
+    inject(viz::SurfaceEvent::Kind::kMouseRelease, x, y, 0);
+    frame();
+  }
+
   // One Text event per character, as a window's text input delivers typed text.
   void type_text(const std::string& ascii) {
     for (char c : ascii) {

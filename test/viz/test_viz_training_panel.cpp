@@ -14,8 +14,6 @@
 namespace forearm::viz {
 namespace {
 
-using Kind = SurfaceEvent::Kind;
-
 struct Commands {
   std::vector<forearm::control_cmd_t> messages;
   void on(const lcm::ReceiveBuffer*, const std::string&, const forearm::control_cmd_t* m) {
@@ -46,12 +44,8 @@ TEST(TrainingPanel, AClickInTheMiniaturePlacesTheTargetAndStartTestEndsTheTraini
   // The spot of (30°, −45°): 120/180 of the side from the left, 135/180 from the top.
   const double x = r->left_px + 120.0 / 180.0 * r->side_px;
   const double y = r->top_px + 135.0 / 180.0 * r->side_px;
-  panel_surface.inject(Kind::kMouseMove, x, y);
-  node.step();
-  panel_surface.inject(Kind::kMousePress, x, y, 0);
-  node.step();
-  panel_surface.inject(Kind::kMouseRelease, x, y, 0);
-  node.step();
+  const auto frame = [&] { node.step(); };
+  panel_surface.click(x, y, frame);
   while (lcm.handleTimeout(0) > 0) {}
   ASSERT_EQ(commands.messages.size(), 1u);
   const forearm::control_cmd_t& placed = commands.messages[0];
@@ -64,12 +58,7 @@ TEST(TrainingPanel, AClickInTheMiniaturePlacesTheTargetAndStartTestEndsTheTraini
   const auto start = node.panel()->button_rect(PanelAction::kStartTest);
   ASSERT_TRUE(start);
   const double sx = ((*start)[0] + (*start)[2]) / 2, sy = ((*start)[1] + (*start)[3]) / 2;
-  panel_surface.inject(Kind::kMouseMove, sx, sy);
-  node.step();
-  panel_surface.inject(Kind::kMousePress, sx, sy, 0);
-  node.step();
-  panel_surface.inject(Kind::kMouseRelease, sx, sy, 0);
-  node.step();
+  panel_surface.click(sx, sy, frame);
   while (lcm.handleTimeout(0) > 0) {}
   ASSERT_EQ(commands.messages.size(), 2u);
   EXPECT_EQ(commands.messages[1].argument, "task:start");
