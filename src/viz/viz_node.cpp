@@ -124,9 +124,12 @@ void VizNode::on_task_state(const lcm::ReceiveBuffer*, const std::string&,
   scene_.show_target = prosthesis_.show_target =
       !(msg->training && msg->phase == forearm::task_state_t::PHASE_IDLE);
   scene_.status_detail = prosthesis_.status_detail =
-      fmt::format("{} run {} trial {}/{}: {} {:.1f} s{}{}", msg->task, msg->run, msg->trial,
-                  msg->trials_in_run, bus::task_phase_name(msg->phase), msg->elapsed_s,
-                  msg->message.empty() ? "" : " - ", msg->message);
+      msg->training ? fmt::format("{} training target {}: {} {:.1f} s{}{}", msg->task, msg->trial,
+                                  bus::task_phase_name(msg->phase), msg->elapsed_s,
+                                  msg->message.empty() ? "" : " - ", msg->message)
+                    : fmt::format("{} run {} trial {}/{}: {} {:.1f} s{}{}", msg->task, msg->run,
+                                  msg->trial, msg->trials_in_run, bus::task_phase_name(msg->phase),
+                                  msg->elapsed_s, msg->message.empty() ? "" : " - ", msg->message);
   task_ = msg->task;
   panel_info_.task = *msg;
   if (questionnaire_ && msg->phase == forearm::task_state_t::PHASE_DONE)
@@ -160,7 +163,8 @@ void VizNode::on_trial_result(const lcm::ReceiveBuffer*, const std::string&,
 }
 
 bool VizNode::trial_running() const {
-  if (!panel_info_.task) return false;
+  // In training the conductor places the next target whenever they like: the pointer stays free.
+  if (!panel_info_.task || panel_info_.task->training) return false;
   const int8_t phase = panel_info_.task->phase;
   return phase >= forearm::task_state_t::PHASE_WAITING &&
          phase <= forearm::task_state_t::PHASE_TIMEOUT;

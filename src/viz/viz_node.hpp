@@ -24,9 +24,9 @@
 // Periodic frames then include panel_NNNNNN.png next to frame_NNNNNN.png. Between the targets of
 // a training phase the participant's view shows no target (free control).
 //
-// While a trial runs (TASK_STATE phase waiting … timeout) the participant's pointer is confined
-// to the window (RenderSurface::confine_pointer), so a click cannot land on the conductor's
-// screen; between trials, in breaks and when done it is free. Frames are paced at options.fps
+// While a test trial runs (TASK_STATE phase waiting … timeout, not training) the participant's
+// pointer is confined to the window (RenderSurface::confine_pointer), so a click cannot land on
+// the conductor's screen; between trials, in breaks, in training and when done it is free. Frames are paced at options.fps
 // (forearm-viz sets it to the monitor's refresh in a window), and frames that missed their
 // refresh are counted (frame_pacing.hpp), in the exit summary and latency_json().
 //
