@@ -132,7 +132,7 @@ RunnerActions TacRunner::back_to_training(int64_t utime) {
   phase_ = RunnerPhase::kTraining;
   phase_since_utime_ = utime;
   RunnerActions out;
-  // Free control: the four-channel participant has no switch of their own (see the test).
+  // Free control: the four-channel participant has no switch of their own (as in a trial).
   out.activate_control = settings_.device == TacDevice::kEmg4;
   out.changed = true;
   return out;

@@ -69,6 +69,15 @@ TEST(TaskCli, DefaultSessionIdAndResultsFolder) {
   EXPECT_EQ(given.info.participant_id, "P00");
 }
 
+TEST(TaskCli, TrainingFirstWithTheRadiusGiven) {
+  const TaskNodeSettings s = task_node_settings(
+      parse({"--training", "--training-radius-deg", "3.5"}), task_schedule(parse({})));
+  EXPECT_TRUE(s.training);
+  EXPECT_DOUBLE_EQ(s.runner.training_radius_deg, 3.5);
+  EXPECT_FALSE(task_node_settings(parse({}), task_schedule(parse({}))).training);
+  EXPECT_THROW(parse({"--training-radius-deg", "0"}), CLI::ValidationError);
+}
+
 TEST(TaskCli, MissingScheduleFileIsNamed) {
   try {
     task_schedule(parse({"--schedule", "/nonexistent/schedule.json"}));
