@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # make demo: the in-silico version of the thesis' two-DoF user test (§5.5.1, §6.3.1). The
 # two-DoF protocol (four-channel sEMG cursor and repositioning tasks, the alignment, IMU control
-# cursor and repositioning tasks, the mouse), shortened to one run of a few trials per block, done
+# cursor and repositioning tasks, the mouse), shortened to one run of a few trials per block (and
+# one guided-training target before each sEMG and IMU block, placed by forearm-lab's simulated
+# conductor: enough to run the training's whole path, not enough to lengthen the demo much), done
 # by one simulated participant of each group through the real processes (forearm-lab: recorder,
 # tracker, headless viz, task runner, simulated participant), then forearm-report over both
 # sessions with its summary table, and the README's "Simulated figures next to the thesis'" table
@@ -34,7 +36,7 @@ for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do
     set +e
     timeout --signal=INT --kill-after=60 600 "$bin/forearm-lab" --lcm-url "$url" --session-root "$sessions" \
       --protocol two-dof --simulated-participant --participant "$id" --group "$group" \
-      --participant-seed "$seed" --runs 1 --trials-per-run "$trials" --training-targets 2 --autostart --frame-every-s 2 |
+      --participant-seed "$seed" --runs 1 --trials-per-run "$trials" --training-targets 1 --autostart --frame-every-s 2 |
       grep -v '^\[lab\] started'
     rc=${PIPESTATUS[0]}
     set -e
