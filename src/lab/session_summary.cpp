@@ -136,6 +136,12 @@ std::string format_block_lines(const nlohmann::json& r) {
                         num("mean_path_efficiency"));
   }
   line += "\n";
+  if (r.contains("guided_training") && r["guided_training"].value("took_place", false)) {
+    const auto& g = r["guided_training"];
+    line += fmt::format(
+        "    training             {} targets placed, {} reached, {:.1f} s (not in the results)\n",
+        g.value("targets_placed", 0), g.value("reached", 0), g.value("duration_s", 0.0));
+  }
   if (r.contains("latency")) line += format_latency_line("  set-point -> frame", r["latency"]);
   return line;
 }

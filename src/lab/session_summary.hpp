@@ -40,7 +40,8 @@ std::string format_summary(const SessionSummary& s);
 std::string summary_json(const SessionSummary& s);
 
 // The summary's lines about the session folder's other records: a latency file's set-point to
-// frame figures ("" when it has none), and a manifest block record's outcome and results.
+// frame figures ("" when it has none), and a manifest block record's outcome and results (and
+// its guided training's, which are not results).
 std::string format_latency_line(const std::string& label, const nlohmann::json& latency);
 std::string format_block_lines(const nlohmann::json& block_record);
 

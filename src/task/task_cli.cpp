@@ -144,7 +144,7 @@ int run_task(const TaskCliOptions& o) {
   const TaskNodeReport r = run_task_node(s);
   if (s.training)
     std::printf(
-        "forearm-task: training: %d targets placed, %d reached, %.1f s (not in the results)\n",
+        "forearm-task: training: targets placed %d, reached %d, %.1f s (not in the results)\n",
         r.training.placed, r.training.reached, r.training.duration_s());
   std::printf("forearm-task: %d trials (%d successes, %d timeouts, %d aborted)%s; results in %s\n",
               r.trials, r.successes, r.timeouts, r.aborted,

@@ -158,7 +158,7 @@ class TaskNode {
     training_finished_ = true;
     report_.training = runner_.training_tally();
     training_writer_->finish(report_.training);
-    std::fprintf(stderr, "forearm-task: training over: %d targets placed, %d reached, %.1f s\n",
+    std::fprintf(stderr, "forearm-task: training over: targets placed %d, reached %d, %.1f s\n",
                  report_.training.placed, report_.training.reached, report_.training.duration_s());
   }
 

@@ -3,6 +3,7 @@
 // node; what the run was asked to do, for each kind of session. Each expectation is written out
 // from the manifest's description (README "forearm-lab", lab_session.hpp).
 #include "lab/manifest.hpp"
+#include "lab/session_summary.hpp"
 #include "support/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -185,6 +186,13 @@ TEST(Manifest, AGuidedTrainingIsRecordedWithWhatTookPlace) {
   EXPECT_EQ(b["guided_training"]["reached"], 2);
   EXPECT_EQ(b["guided_training"]["duration_s"], 41.5);
   EXPECT_EQ(b["results_summary"]["trials"], 6);
+  // The end-of-session lines say it too, apart from the block's results.
+  const std::string lines = format_block_lines(b);
+  EXPECT_NE(lines.find("block cursor-imu"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("training             3 targets placed, 2 reached, 41.5 s (not in the "
+                       "results)"),
+            std::string::npos)
+      << lines;
 }
 
 TEST(Manifest, ANotAcceptedAlignmentIsNotRecordedAsTheBlocksAlignment) {
