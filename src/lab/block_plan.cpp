@@ -24,9 +24,12 @@ std::vector<BlockPlan> plan_blocks(const LabSettings& s) {
       if (plan.block.kind == BlockKind::kTask)
         plan.task_args =
             task_block_arguments(p, plan.block, s.day, s.runs_override, s.trials_override);
-      if (const auto& t = plan.block.guided_training)
+      if (const auto& t = plan.block.guided_training) {
         plan.task_args.insert(plan.task_args.end(), {"--training", "--training-radius-deg",
                                                      fmt::format("{}", t->radius_deg)});
+        if (!t->schedule.empty())
+          plan.task_args.insert(plan.task_args.end(), {"--training-schedule", t->schedule});
+      }
       plan.task_args.insert(plan.task_args.end(), s.task_args.begin(), s.task_args.end());
       plans.push_back(std::move(plan));
     }

@@ -151,14 +151,19 @@ class Session {
                           ? "sensor-to-forearm alignment (§5.3.2)"
                           : b.task + " task with " + device + (b.training ? " (training)" : "")));
       if (!b.instructions.empty()) say("  " + b.instructions);
-      if (b.guided_training)
+      if (b.guided_training) {
+        const std::string list =
+            b.guided_training->schedule.empty()
+                ? ""
+                : "the " + b.guided_training->schedule + " training list (placed by the task), ";
         say(s_.simulated_participant
-                ? fmt::format("  training first: the simulated conductor places {} targets, then "
-                              "starts the test",
-                              conductor_settings(b).targets)
-                : fmt::format("  training first (§6.3.1): place about {} targets in the operator "
-                              "panel's miniature, then Start test. {}",
-                              b.guided_training->targets, b.guided_training->instructions));
+                ? fmt::format("  training first: {}{} targets of the simulated conductor, then "
+                              "Start test",
+                              list, conductor_settings(b).targets)
+                : fmt::format("  training first (§6.3.1): {}about {} targets placed in the "
+                              "operator panel's miniature, then Start test. {}",
+                              list, b.guided_training->targets, b.guided_training->instructions));
+      }
       write_manifest("running");
     }
     supervisor_.new_block();
@@ -245,8 +250,9 @@ class Session {
   void drive_conductor(TrainingConductor& conductor) {
     const std::optional<task_state_t>& t = bus_->task_state();
     if (!t || conductor.finished()) return;
-    const TrainingConductorView view{
-        t->training, t->training && t->phase == task_state_t::PHASE_IDLE, t->training_targets};
+    const TrainingConductorView view{t->training,
+                                     t->training && t->phase == task_state_t::PHASE_IDLE,
+                                     t->training_targets, t->training ? t->trials_in_run : 0};
     const TrainingConductorStep st = conductor.step(view, bus::monotonic_s());
     if (st.place_rad) {
       bus_->send_task_command(bus::kTrainingTarget, st.place_rad->x(), st.place_rad->y());

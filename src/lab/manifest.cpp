@@ -23,6 +23,7 @@ nlohmann::json block_record(const BlockPlan& plan, const std::string& state) {
     r["training"] = b.training;
     if (b.guided_training)
       r["guided_training"] = {{"planned_targets", b.guided_training->targets},
+                              {"schedule", b.guided_training->schedule},
                               {"radius_deg", b.guided_training->radius_deg},
                               {"results", (fs::path("tac") / plan.folder / "training").string()}};
     r["results"] = (fs::path("tac") / plan.folder).string();

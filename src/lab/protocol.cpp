@@ -25,7 +25,7 @@ const std::set<std::string> kBlockKeys = {
     "name", "kind",           "instructions", "task",           "device",
     "runs", "trials_per_run", "dwell_s",      "timeout_s",      "break_s",
     "seed", "long_term_list", "training",     "guided_training"};
-const std::set<std::string> kTrainingKeys = {"targets", "radius_deg", "instructions"};
+const std::set<std::string> kTrainingKeys = {"targets", "radius_deg", "instructions", "schedule"};
 
 std::string optional_string(const JsonFields& f, const json& obj, const std::string& path,
                             const char* key) {
@@ -104,6 +104,14 @@ ProtocolBlock parse_block(const JsonFields& f, const json& j, const std::string&
     if (!g.is_object()) f.fail(at, "expected an object such as {\"targets\": 10}");
     f.reject_unknown(g, at, kTrainingKeys);
     GuidedTraining t;
+    if (g.contains("schedule")) {
+      t.schedule = one_of(f, g, at, "schedule", {"long-term"});
+      if (b.long_term_list != "test")
+        f.fail(at + ".schedule",
+               "the long-term training list goes before a long-term test "
+               "(\"long_term_list\": \"test\")");
+      t.targets = 0;
+    }
     if (g.contains("targets")) {
       const int64_t n = f.integer(g, at, "targets");
       if (n < 0 || n > 100) f.fail(at + ".targets", "must be 0 to 100, got " + std::to_string(n));

@@ -19,8 +19,10 @@
 //    forearm-task runs a training phase where the conductor places targets on the operator
 //    panel and ends it with Start test; `targets` is how many the thesis names (about ten; the
 //    simulated conductor places that many), `radius_deg` the size of a cursor target placed.
-//    The long-term protocol's training is its own scheduled list instead (§5.5.3: a block with
-//    "training": true). forearm-lab --no-training skips both.
+//    "schedule": "long-term" trains on the day's own training list instead (§5.5.3, the
+//    long-term preset), placed by the task runner, then the conductor's Start test (targets
+//    then defaults to 0). A block with "training": true is a training list of its own, run
+//    and recorded as such (kept for protocol files that have one). --no-training skips all.
 
 #include <nlohmann/json.hpp>
 
@@ -38,6 +40,7 @@ enum class BlockKind {
 
 struct GuidedTraining {
   int targets = 10;
+  std::string schedule;     // "" (the conductor places every target) | "long-term"
   double radius_deg = 5.4;  // the middle of the test targets' U(1.8°, 9°)
   std::string instructions;
 };

@@ -117,9 +117,11 @@ RunnerActions TacRunner::start(int64_t utime) {
   return out;
 }
 
-RunnerActions TacRunner::begin_training(int64_t utime) {
+RunnerActions TacRunner::begin_training(int64_t utime, std::vector<ScheduledTarget> scheduled) {
   if (phase_ != RunnerPhase::kIdle) return {};
   training_ = true;
+  training_list_ = std::move(scheduled);
+  training_next_ = 0;
   training_tally_ = TrainingTally{};
   training_tally_.began_utime = utime;
   RunnerActions out;
@@ -129,6 +131,11 @@ RunnerActions TacRunner::begin_training(int64_t utime) {
 }
 
 RunnerActions TacRunner::back_to_training(int64_t utime) {
+  if (training_next_ < training_list_.size()) {  // the training's own list first
+    training_target_ = training_list_[training_next_++];
+    ++training_tally_.placed;
+    return begin_target(utime);
+  }
   phase_ = RunnerPhase::kTraining;
   phase_since_utime_ = utime;
   RunnerActions out;
@@ -379,6 +386,7 @@ RunnerView TacRunner::view(int64_t utime) const {
   v.training_targets = training_tally_.placed;
   if (training_) {
     v.trial = training_tally_.placed;  // run 0: the training's targets are numbered on their own
+    v.training_scheduled = int(training_list_.size());
     if (phase_ != RunnerPhase::kTraining) v.target = current_target();
   } else if (phase_ != RunnerPhase::kIdle) {
     v.run = int(run_index_) + 1;

@@ -29,7 +29,9 @@
 // run as a trial (same state machine, dwell and timeout) whose record goes to
 // RunnerActions::training_finished, never to `finished`: nothing of the training is counted. A
 // new placement replaces a running training target (kept as aborted). start() ("Start test")
-// ends the training, and the schedule's test runs as without it.
+// ends the training, and the schedule's test runs as without it. A training may also have a list
+// of its own (the long-term protocol's daily training list, §5.5.3): the runner then places the
+// list's targets itself, one after another, before any the conductor places.
 //
 //   idle ──begin_training──▶ training ⇄ training target ──start──▶ the test, as above
 //
@@ -118,8 +120,9 @@ struct RunnerView {
   bool control_active = false;
   int trials_done = 0;  // finished trials in the session, aborted ones included
   bool training = false;
-  int training_targets = 0;  // placed so far
-  std::string message;       // for people: "break: resume when ready", "done", …
+  int training_targets = 0;    // placed so far
+  int training_scheduled = 0;  // of the training's own list (shown as trials_in_run)
+  std::string message;         // for people: "break: resume when ready", "done", …
 };
 
 class TacRunner {
@@ -130,8 +133,9 @@ class TacRunner {
   // Operator commands. start: from idle, or from the training ("Start test"). pause/resume:
   // anytime a test trial may run. abort: ends.
   RunnerActions start(int64_t utime);
-  // From idle: the training phase. Nothing otherwise.
-  RunnerActions begin_training(int64_t utime);
+  // From idle: the training phase, with `scheduled` targets placed one after another first.
+  // Nothing otherwise.
+  RunnerActions begin_training(int64_t utime, std::vector<ScheduledTarget> scheduled = {});
   // During the training: the next target at φ (rad; clamped to ±90°; single-DoF: φ2 = 0).
   // Cursor: a circle of training_radius_deg there; prosthesis: the hand starts there and is
   // brought to neutral within the schedule's tolerance. Nothing outside the training or for a
@@ -187,8 +191,10 @@ class TacRunner {
   int64_t last_step_utime_ = 0;         // of the last trial step (set-point or stall)
   int64_t activation_asked_utime_ = 0;  // emg4: when control was last asked for
   int trials_done_ = 0;
-  bool training_ = false;            // in the training phase (or one of its targets)
-  ScheduledTarget training_target_;  // the current training target
+  bool training_ = false;                       // in the training phase (or one of its targets)
+  ScheduledTarget training_target_;             // the current training target
+  std::vector<ScheduledTarget> training_list_;  // begin_training's scheduled targets
+  size_t training_next_ = 0;                    // the next of them to place
   TrainingTally training_tally_;
 };
 

@@ -38,8 +38,9 @@ TrainingConductorStep TrainingConductor::step(const TrainingConductorView& v, do
     between_since_s_ = -1;
     return out;
   }
+  if (v.placed < v.scheduled) return out;  // the runner is still placing its own list
   if (between_since_s_ < 0) between_since_s_ = now_s;
-  const bool waiting_for_ack = v.placed < sent_;
+  const bool waiting_for_ack = v.placed - v.scheduled < sent_;
   if (waiting_for_ack) {
     if (now_s - last_sent_s_ >= settings_.retry_s) {
       out.place_rad = spots_[size_t(sent_ - 1)];

@@ -3,7 +3,8 @@
 // conductor points at spots on the participant's screen, about ten, then the test starts), so
 // that simulated sessions run unattended: it places `targets` training targets one at a time,
 // each once the previous one has ended and settle_s has passed, then asks for the test (Start
-// test). Its spots come from the block's own distributions (tac_schedule.hpp) with a seed of
+// test), after the training's own list if it has one (the runner places that). Its spots come
+// from the block's own distributions (tac_schedule.hpp) with a seed of
 // their own, so training and test never share a target. Plain decisions on what TASK_STATE
 // says; forearm-lab sends them (training:target, task:start) as the operator panel would.
 
@@ -29,6 +30,7 @@ struct TrainingConductorView {
   bool training = false;         // task_state_t.training
   bool between_targets = false;  // training and no target shown (phase idle)
   int placed = 0;                // task_state_t.training_targets
+  int scheduled = 0;  // the training's own list, placed by the runner first (trials_in_run)
 };
 
 struct TrainingConductorStep {

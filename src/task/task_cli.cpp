@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 
 namespace forearm::task {
 
@@ -62,6 +63,10 @@ void add_task_options(CLI::App& app, TaskCliOptions& o) {
   app.add_flag("--training", o.node.training,
                "a training phase first (thesis 6.3.1): free control, the conductor places targets "
                "(training:target), nothing counted; the conductor's Start test ends it");
+  app.add_option(
+      "--training-schedule", o.training_schedule,
+      "training: a list of its own placed first, one after another: long-term (the "
+      "--long-term-day's training list, thesis 5.5.3) or a schedule file; implies --training");
   app.add_option("--training-radius-deg", o.node.runner.training_radius_deg,
                  "training: the radius of a cursor target the conductor places")
       ->capture_default_str()
@@ -89,17 +94,44 @@ void add_task_options(CLI::App& app, TaskCliOptions& o) {
   o.node.info.participant_id = "P00";  // set after --participant, so its help prints no default
 }
 
+namespace {
+
+// A shortened day (a pilot, CI): the first runs and trials of the day's list, unchanged.
+TacSchedule cut(TacSchedule schedule, const TaskCliOptions& o) {
+  if (o.runs > 0 && o.runs < int(schedule.runs.size())) schedule.runs.resize(o.runs);
+  if (o.trials_per_run > 0)
+    for (TacRun& run : schedule.runs)
+      if (o.trials_per_run < int(run.targets.size())) run.targets.resize(o.trials_per_run);
+  return schedule;
+}
+
+std::vector<ScheduledTarget> training_list(const TaskCliOptions& o, const TacSchedule& test) {
+  if (o.training_schedule.empty()) return {};
+  TacSchedule list;
+  if (o.training_schedule == "long-term") {
+    if (o.long_term_day < 1)
+      throw std::invalid_argument("--training-schedule long-term: give --long-term-day N");
+    list = cut(long_term_day(o.seed, o.long_term_day).training, o);
+  } else {
+    list = load_schedule(o.training_schedule);
+  }
+  if (list.task != test.task)
+    throw std::invalid_argument("--training-schedule " + o.training_schedule + ": a " +
+                                to_string(list.task) + " list for a " + to_string(test.task) +
+                                " test");
+  std::vector<ScheduledTarget> targets;
+  for (const TacRun& run : list.runs)
+    targets.insert(targets.end(), run.targets.begin(), run.targets.end());
+  return targets;
+}
+
+}  // namespace
+
 TacSchedule task_schedule(const TaskCliOptions& o) {
   if (!o.schedule_path.empty()) return load_schedule(o.schedule_path);
   if (o.long_term_day > 0) {
     const LongTermDay day = long_term_day(o.seed, o.long_term_day);
-    TacSchedule schedule = o.long_term_list == "training" ? day.training : day.test;
-    // A shortened day (a pilot, CI): the first runs and trials of the day's list, unchanged.
-    if (o.runs > 0 && o.runs < int(schedule.runs.size())) schedule.runs.resize(o.runs);
-    if (o.trials_per_run > 0)
-      for (TacRun& run : schedule.runs)
-        if (o.trials_per_run < int(run.targets.size())) run.targets.resize(o.trials_per_run);
-    return schedule;
+    return cut(o.long_term_list == "training" ? day.training : day.test, o);
   }
   const TacTask task = parse_tac_task(o.task_name);
   ScheduleSettings g = task == TacTask::kCursor       ? cursor_preset(o.seed)
@@ -114,6 +146,8 @@ TacSchedule task_schedule(const TaskCliOptions& o) {
 
 TaskNodeSettings task_node_settings(const TaskCliOptions& o, TacSchedule schedule) {
   TaskNodeSettings s = o.node;
+  s.training_list = training_list(o, schedule);
+  s.training = s.training || !o.training_schedule.empty();
   s.schedule = std::move(schedule);
   s.runner.device = parse_tac_device(o.device);
   if (s.info.session_id.empty())

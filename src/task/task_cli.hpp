@@ -22,6 +22,7 @@ struct TaskCliOptions {
   double dwell_s = 0, timeout_s = 0;  // 0: the preset's
   int long_term_day = 0;              // 0: not the long-term protocol
   std::string long_term_list = "test";
+  std::string training_schedule;  // --training-schedule: long-term or a schedule file
 };
 
 void add_task_options(CLI::App& app, TaskCliOptions& options);
@@ -29,8 +30,10 @@ void add_task_options(CLI::App& app, TaskCliOptions& options);
 // The schedule the options choose; throws naming the file, or what a preset cannot be.
 TacSchedule task_schedule(const TaskCliOptions& options);
 
-// The node's settings for `schedule`: the device, and the session id and results folder
-// (<results-root>/<participant>/<date>/<time>-<task>-<device>) unless given.
+// The node's settings for `schedule`: the device, the training's own list (--training-schedule:
+// the long-term day's training list, cut like the test list, or a file's targets), and the
+// session id and results folder (<results-root>/<participant>/<date>/<time>-<task>-<device>)
+// unless given. Throws naming the option when the training list does not fit the schedule.
 TaskNodeSettings task_node_settings(const TaskCliOptions& options, TacSchedule schedule);
 
 // forearm-task: writes the schedule (--write-schedule) or runs the session; prints what it did.

@@ -76,6 +76,7 @@ task_state_t task_state_message(const RunnerView& v, const TacRunner& runner,
                  ? task_state_t::CLUTCH_FREE
                  : task_state_t::CLUTCH_ONE_ACTIVATION_PER_TRIAL;
   m.training = v.training;
+  if (v.training) m.trials_in_run = v.training_scheduled;
   m.training_targets = v.training_targets;
   m.message = v.message;
   return m;

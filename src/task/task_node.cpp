@@ -38,7 +38,7 @@ class TaskNode {
     const int64_t state_period_us = std::llround(1e6 / settings_.state_rate_hz);
     if (settings_.training) {
       training_writer_.emplace(writer_.dir(), info_, settings_.schedule.task);
-      act(runner_.begin_training(start));
+      act(runner_.begin_training(start, settings_.training_list));
     } else if (settings_.autostart) {
       act(runner_.start(start));
     }

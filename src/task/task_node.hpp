@@ -17,6 +17,7 @@
 #include "study/tac_runner.hpp"
 
 #include <string>
+#include <vector>
 
 namespace forearm::task {
 
@@ -26,13 +27,14 @@ struct TaskNodeSettings {
   bus::NodeOptions bus;
   TacSchedule schedule;
   TacRunnerSettings runner;
-  TacSessionInfo info;          // info.device is set from runner.device
-  std::string results_dir;      // created; must not hold results already
-  bool autostart = false;       // start without the operator's task:start (not with training)
-  bool training = false;        // a training phase before the test
-  double state_rate_hz = 30.0;  // TASK_STATE while nothing changes
-  double duration_s = 0.0;      // 0: until the session is done or SIGINT/SIGTERM
-  double linger_s = 0.5;        // keep announcing "done" this long before exiting
+  TacSessionInfo info;      // info.device is set from runner.device
+  std::string results_dir;  // created; must not hold results already
+  bool autostart = false;   // start without the operator's task:start (not with training)
+  bool training = false;    // a training phase before the test
+  std::vector<ScheduledTarget> training_list;  // the training's own targets, placed first
+  double state_rate_hz = 30.0;                 // TASK_STATE while nothing changes
+  double duration_s = 0.0;                     // 0: until the session is done or SIGINT/SIGTERM
+  double linger_s = 0.5;                       // keep announcing "done" this long before exiting
 };
 
 struct TaskNodeReport {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -104,12 +105,22 @@ TEST(BlockPlan, GuidedTrainingIsTheTasksTrainingAndNoTrainingSkipsAllOfIt) {
   EXPECT_EQ(plans[0].folder, "02-cursor-imu");
   EXPECT_FALSE(plans[0].block.guided_training);
   EXPECT_EQ(plans[0].task_args, (Args{"--task", "cursor", "--seed", "2", "--autostart"}));
-  // The long-term protocol without its training list: the alignment and the test.
+  // The long-term protocol trains on the day's list before the test; without it, only the test.
   s.protocol = load_protocol("long-term");
   s.day = 1;
+  s.task_args.clear();
+  s.training = true;
   plans = plan_blocks(s);
   ASSERT_EQ(plans.size(), 2u);
-  EXPECT_EQ(plans[1].folder, "03-test");
+  EXPECT_EQ(plans[1].folder, "02-test");
+  EXPECT_EQ(plans[1].task_args,
+            (Args{"--long-term-day", "1", "--long-term-list", "test", "--seed", "1", "--dwell-s",
+                  "1", "--timeout-s", "15", "--break-s", "-1", "--training",
+                  "--training-radius-deg", "5.4", "--training-schedule", "long-term"}));
+  s.training = false;
+  plans = plan_blocks(s);
+  ASSERT_EQ(plans.size(), 2u);
+  EXPECT_EQ(std::count(plans[1].task_args.begin(), plans[1].task_args.end(), "--training"), 0);
 }
 
 TEST(BlockPlan, ALongTermListWithoutADayFailsBeforeAnythingStarts) {

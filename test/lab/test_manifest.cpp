@@ -168,6 +168,7 @@ TEST(Manifest, AGuidedTrainingIsRecordedWithWhatTookPlace) {
   m.plan(plans);
   EXPECT_EQ(m.document("running", "recording", {})["blocks"][0]["guided_training"],
             json({{"planned_targets", 4},
+                  {"schedule", ""},
                   {"radius_deg", 5.4},
                   {"results", "tac/01-cursor-imu/training"}}));
   EXPECT_EQ(m.document("running", "recording", {})["protocol"]["training"], true);

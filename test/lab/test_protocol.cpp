@@ -77,17 +77,17 @@ TEST(Protocol, OverridesShortenEveryTaskBlock) {
 }
 
 TEST(Protocol, LongTermBlocksUseTheDaysTwoListsAndNeedTheDay) {
+  // §5.5.3: the day's training list, then its test list, in one block (the training phase first).
   const Protocol p = load_protocol("long-term");
-  ASSERT_EQ(p.blocks.size(), 3u);
+  ASSERT_EQ(p.blocks.size(), 2u);
   EXPECT_EQ(p.blocks[0].kind, BlockKind::kAlignment);
-  EXPECT_TRUE(p.blocks[1].training);
-  EXPECT_FALSE(p.blocks[2].training);
-  const auto training = task_block_arguments(p, p.blocks[1], 4, 0, 0);
-  const auto test = task_block_arguments(p, p.blocks[2], 4, 0, 0);
-  EXPECT_EQ(value_after(training, "--long-term-day"), "4");
-  EXPECT_EQ(value_after(training, "--long-term-list"), "training");
+  ASSERT_TRUE(p.blocks[1].guided_training);
+  EXPECT_EQ(p.blocks[1].guided_training->schedule, "long-term");
+  EXPECT_EQ(p.blocks[1].guided_training->targets, 0) << "the list is the training";
+  const auto test = task_block_arguments(p, p.blocks[1], 4, 0, 0);
+  EXPECT_EQ(value_after(test, "--long-term-day"), "4");
   EXPECT_EQ(value_after(test, "--long-term-list"), "test");
-  EXPECT_THROW(task_block_arguments(p, p.blocks[2], 0, 0, 0), std::invalid_argument);
+  EXPECT_THROW(task_block_arguments(p, p.blocks[1], 0, 0, 0), std::invalid_argument);
 }
 
 TEST(Protocol, SingleDofPresetHasBothDevicesOnTheSameTargets) {
@@ -175,6 +175,15 @@ TEST(Protocol, MistakesAreNamedByField) {
          j["blocks"][0]["guided_training"] = json::object();
        },
        "blocks[0].guided_training: a training block"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"schedule", "long-term"}};
+       },
+       "blocks[0].guided_training.schedule: the long-term training list goes before a long-term "
+       "test"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"schedule", "daily"}};
+       },
+       "blocks[0].guided_training.schedule: 'daily' is not one of long-term"},
   };
   for (const Case& c : cases) {
     json j = minimal();

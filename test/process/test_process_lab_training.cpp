@@ -3,7 +3,8 @@
 // lab's simulated conductor placing 2 targets per block (--training-targets) and then starting
 // the test. The training must be in the log (TASK_STATE with training set, one target per
 // placement) and in each block's training/ folder, and nowhere in the results: the trial counts
-// are the schedule's. The same protocol with --no-training has no training at all.
+// are the schedule's. The same protocol with --no-training has no training at all. The
+// long-term preset trains on the day's own training list, which the task runner places.
 #include "bus/channels.hpp"
 #include "study/tac_results.hpp"
 #include "support/run_command.hpp"
@@ -153,6 +154,39 @@ TEST(LabTrainingProcess, TrainingIsInTheLogAndItsFolderAndNotInTheResults) {
               kTrialsPerBlock);
   }
   EXPECT_EQ(s.manifest["protocol"]["training"], true);
+}
+
+// The long-term preset (§5.5.3): the day's own training list, placed by the task runner, then the
+// test; shortened to one target each.
+TEST(LabTrainingProcess, TheLongTermProtocolTrainsOnTheDaysTrainingList) {
+  TempDir root("labtraining-lt");
+  const std::string prefix = "TRAINLT" + std::to_string(getpid()) + "_";
+  CommandOptions options;
+  options.timeout_s = 120;
+  const CommandResult r = run_command(
+      {bin("forearm-lab"), "--session-root", root.path(), "--protocol", "long-term", "--day", "2",
+       "--simulated-participant", "--runs", "1", "--trials-per-run", "1", "--autostart", "--no-viz",
+       "--lcm-url", isolated_lcm_url(), "--channel-prefix", prefix},
+      options);
+  ASSERT_FALSE(r.timed_out) << r.out << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const fs::path dir = only_session_folder(root.path());
+  const fs::path results = dir / "tac" / "02-test";
+  const TacSessionData test = read_tac_session(results.string());
+  ASSERT_EQ(test.trials.size(), 1u);
+  const LongTermDay day = long_term_day(1, 2);  // the preset's seed
+  EXPECT_EQ(test.trials[0].target.start_deg, day.test.runs[0].targets[0].start_deg);
+  const json t = read_json(results / "training" / "training.json");
+  EXPECT_EQ(t["targets_placed"], 1);
+  const SessionLog log = read_session_log((dir / "session.lcmlog").string(), bus::Channels{prefix});
+  int shown = 0;
+  for (const task_state_t& m : log.task_state) {
+    if (!m.training || m.phase == task_state_t::PHASE_IDLE) continue;
+    EXPECT_EQ(m.trials_in_run, 1) << "the list's length";
+    EXPECT_NEAR(rad_to_deg(m.start_rad[0]), day.training.runs[0].targets[0].start_deg.x(), 1e-9);
+    ++shown;
+  }
+  EXPECT_GT(shown, 0);
 }
 
 TEST(LabTrainingProcess, NoTrainingMeansNoTraining) {

@@ -470,6 +470,42 @@ TEST(TacRunnerTraining, ProsthesisSpotIsAStartConfigurationWithTheScheduleTolera
   EXPECT_EQ(v.target.centre_deg, Vec2::Zero());
 }
 
+// The long-term protocol's training list (§5.5.3): placed by the runner one after another, then
+// the conductor's targets, then Start test.
+TEST(TacRunnerTraining, ATrainingListIsPlacedFirstOneAfterAnother) {
+  const TacSchedule list = prosthesis_schedule();
+  std::vector<ScheduledTarget> scheduled = {
+      ScheduledTarget{TargetKind::kStartConfiguration, Vec2::Zero(), 9.0, Vec2(-20, 10)},
+      ScheduledTarget{TargetKind::kStartConfiguration, Vec2::Zero(), 9.0, Vec2(35, -5)}};
+  Driver d(list, imu_settings());
+  d.take(d.runner.begin_training(d.now, scheduled));
+  ASSERT_TRUE(d.all.move_setpoint.has_value());
+  EXPECT_NEAR((*d.all.move_setpoint - deg(-20, 10)).norm(), 0.0, 1e-12);
+  for (int k = 0; k < 2; ++k) {
+    d.step();  // at the start: shown
+    RunnerView v = d.runner.view(d.now);
+    EXPECT_EQ(v.phase, RunnerPhase::kTrial) << k;
+    EXPECT_EQ(v.trial, k + 1);
+    EXPECT_EQ(v.training_scheduled, 2);
+    EXPECT_EQ(v.target.start_deg, scheduled[k].start_deg);
+    d.active = true;
+    d.step();
+    d.move_to(Vec2::Zero(), 0.5);
+    d.wait(1.1);
+    d.active = false;
+    d.wait(0.6);  // the interval; then the next of the list
+  }
+  ASSERT_EQ(d.all.training_finished.size(), 2u);
+  EXPECT_EQ(d.all.training_finished[0].outcome, TrialPhase::kSuccess);
+  EXPECT_EQ(d.all.training_finished[1].outcome, TrialPhase::kSuccess);
+  EXPECT_EQ(d.runner.view(d.now).phase, RunnerPhase::kTraining) << "the list is done: waiting";
+  EXPECT_TRUE(d.all.finished.empty());
+  d.command("task:start");
+  EXPECT_EQ(d.runner.training_tally().placed, 2);
+  EXPECT_FALSE(d.runner.training());
+  EXPECT_EQ(d.runner.view(d.now).target.start_deg, Vec2(40, 30)) << "the test's first";
+}
+
 TEST(TacRunnerTraining, FourChannelControlIsOnBetweenTrainingTargets) {
   TacRunnerSettings s = imu_settings();
   s.device = TacDevice::kEmg4;

@@ -65,6 +65,21 @@ TEST(TrainingConductor, PlacesOneAtATimeThenStartsTheTestOnce) {
   EXPECT_TRUE(c.finished());
 }
 
+// A training with a list of its own: nothing until the runner has placed all of it.
+TEST(TrainingConductor, WaitsForTheTrainingsOwnListThenPlacesItsOwn) {
+  TrainingConductorSettings s;
+  s.targets = 1;
+  s.settle_s = 0;
+  TrainingConductor c(s);
+  EXPECT_FALSE(c.step({true, true, 1, 3}, 0.0).place_rad) << "list target 1 of 3";
+  EXPECT_FALSE(c.step({true, true, 2, 3}, 1.0).place_rad);
+  const TrainingConductorStep st = c.step({true, true, 3, 3}, 2.0);
+  ASSERT_TRUE(st.place_rad);
+  EXPECT_EQ(*st.place_rad, training_spots(TacTask::kCursor, 1, 1)[0]);
+  EXPECT_FALSE(c.step({true, true, 3, 3}, 2.5).place_rad) << "not yet taken, retry later";
+  EXPECT_TRUE(c.step({true, true, 4, 3}, 4.0).start_test);
+}
+
 TEST(TrainingConductor, NoTargetsStartsTheTestAtOnceAndBadSettingsAreRefused) {
   TrainingConductorSettings s;
   s.targets = 0;

@@ -76,6 +76,18 @@ TEST(TaskCli, TrainingFirstWithTheRadiusGiven) {
   EXPECT_DOUBLE_EQ(s.runner.training_radius_deg, 3.5);
   EXPECT_FALSE(task_node_settings(parse({}), task_schedule(parse({}))).training);
   EXPECT_THROW(parse({"--training-radius-deg", "0"}), CLI::ValidationError);
+  // The long-term day's training list, cut like the test list; it implies the training.
+  const TaskCliOptions lt = parse({"--long-term-day", "2", "--training-schedule", "long-term",
+                                   "--runs", "1", "--trials-per-run", "3"});
+  const TaskNodeSettings l = task_node_settings(lt, task_schedule(lt));
+  EXPECT_TRUE(l.training);
+  const LongTermDay day = long_term_day(1, 2);
+  ASSERT_EQ(l.training_list.size(), 3u);
+  for (size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(l.training_list[k].start_deg, day.training.runs[0].targets[k].start_deg);
+  EXPECT_EQ(schedule_id(l.schedule), schedule_id(task_schedule(lt))) << "the test is the test's";
+  const TaskCliOptions no_day = parse({"--training-schedule", "long-term"});
+  EXPECT_THROW(task_node_settings(no_day, task_schedule(no_day)), std::invalid_argument);
 }
 
 TEST(TaskCli, MissingScheduleFileIsNamed) {
