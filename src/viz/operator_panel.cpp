@@ -195,7 +195,9 @@ void OperatorPanel::training_section(const forearm::task_state_t& t,
       "TRAINING (not counted): click in the miniature to place the next %s (%d placed), then "
       "Start test",
       t.task == "prosthesis" ? "start configuration" : "target", t.training_targets);
-  const float side = std::clamp(ImGui::GetContentRegionAvail().x * 0.5f, 120.0f, 240.0f);
+  // Big enough to aim at, small enough to leave the rest of the panel in view.
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float side = std::clamp(std::min(avail.x * 0.5f, avail.y * 0.45f), 100.0f, 240.0f);
   const ImVec2 at = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton("training-miniature", ImVec2(side, side));
   const MiniatureRect rect{at.x, at.y, side};
