@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 
 namespace forearm::task {
 
@@ -59,6 +60,17 @@ void add_task_options(CLI::App& app, TaskCliOptions& o) {
       ->capture_default_str();
   app.add_flag("--autostart", o.node.autostart,
                "start at once instead of waiting for the operator's Start");
+  app.add_flag("--training", o.node.training,
+               "a training phase first (thesis 6.3.1): free control, the conductor places targets "
+               "(training:target), nothing counted; the conductor's Start test ends it");
+  app.add_option(
+      "--training-schedule", o.training_schedule,
+      "training: a list of its own placed first, one after another: long-term (the "
+      "--long-term-day's training list, thesis 5.5.3) or a schedule file; implies --training");
+  app.add_option("--training-radius-deg", o.node.runner.training_radius_deg,
+                 "training: the radius of a cursor target the conductor places")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 90.0));
   app.add_option("--break-s", o.node.runner.break_s,
                  "break between runs: seconds, or < 0 to wait for the operator's Resume")
       ->capture_default_str();
@@ -82,17 +94,44 @@ void add_task_options(CLI::App& app, TaskCliOptions& o) {
   o.node.info.participant_id = "P00";  // set after --participant, so its help prints no default
 }
 
+namespace {
+
+// A shortened day (a pilot, CI): the first runs and trials of the day's list, unchanged.
+TacSchedule cut(TacSchedule schedule, const TaskCliOptions& o) {
+  if (o.runs > 0 && o.runs < int(schedule.runs.size())) schedule.runs.resize(o.runs);
+  if (o.trials_per_run > 0)
+    for (TacRun& run : schedule.runs)
+      if (o.trials_per_run < int(run.targets.size())) run.targets.resize(o.trials_per_run);
+  return schedule;
+}
+
+std::vector<ScheduledTarget> training_list(const TaskCliOptions& o, const TacSchedule& test) {
+  if (o.training_schedule.empty()) return {};
+  TacSchedule list;
+  if (o.training_schedule == "long-term") {
+    if (o.long_term_day < 1)
+      throw std::invalid_argument("--training-schedule long-term: give --long-term-day N");
+    list = cut(long_term_day(o.seed, o.long_term_day).training, o);
+  } else {
+    list = load_schedule(o.training_schedule);
+  }
+  if (list.task != test.task)
+    throw std::invalid_argument("--training-schedule " + o.training_schedule + ": a " +
+                                to_string(list.task) + " list for a " + to_string(test.task) +
+                                " test");
+  std::vector<ScheduledTarget> targets;
+  for (const TacRun& run : list.runs)
+    targets.insert(targets.end(), run.targets.begin(), run.targets.end());
+  return targets;
+}
+
+}  // namespace
+
 TacSchedule task_schedule(const TaskCliOptions& o) {
   if (!o.schedule_path.empty()) return load_schedule(o.schedule_path);
   if (o.long_term_day > 0) {
     const LongTermDay day = long_term_day(o.seed, o.long_term_day);
-    TacSchedule schedule = o.long_term_list == "training" ? day.training : day.test;
-    // A shortened day (a pilot, CI): the first runs and trials of the day's list, unchanged.
-    if (o.runs > 0 && o.runs < int(schedule.runs.size())) schedule.runs.resize(o.runs);
-    if (o.trials_per_run > 0)
-      for (TacRun& run : schedule.runs)
-        if (o.trials_per_run < int(run.targets.size())) run.targets.resize(o.trials_per_run);
-    return schedule;
+    return cut(o.long_term_list == "training" ? day.training : day.test, o);
   }
   const TacTask task = parse_tac_task(o.task_name);
   ScheduleSettings g = task == TacTask::kCursor       ? cursor_preset(o.seed)
@@ -107,6 +146,8 @@ TacSchedule task_schedule(const TaskCliOptions& o) {
 
 TaskNodeSettings task_node_settings(const TaskCliOptions& o, TacSchedule schedule) {
   TaskNodeSettings s = o.node;
+  s.training_list = training_list(o, schedule);
+  s.training = s.training || !o.training_schedule.empty();
   s.schedule = std::move(schedule);
   s.runner.device = parse_tac_device(o.device);
   if (s.info.session_id.empty())
@@ -130,8 +171,15 @@ int run_task(const TaskCliOptions& o) {
   bus::install_shutdown_handler();
   std::fprintf(stderr, "forearm-task: %s with %s, schedule %s, results in %s%s\n",
                to_string(s.schedule.task), o.device.c_str(), schedule_id(s.schedule).c_str(),
-               s.results_dir.c_str(), s.autostart ? "" : "; waiting for the operator's Start");
+               s.results_dir.c_str(),
+               s.training    ? "; training first, until the conductor's Start test"
+               : s.autostart ? ""
+                             : "; waiting for the operator's Start");
   const TaskNodeReport r = run_task_node(s);
+  if (s.training)
+    std::printf(
+        "forearm-task: training: targets placed %d, reached %d, %.1f s (not in the results)\n",
+        r.training.placed, r.training.reached, r.training.duration_s());
   std::printf("forearm-task: %d trials (%d successes, %d timeouts, %d aborted)%s; results in %s\n",
               r.trials, r.successes, r.timeouts, r.aborted,
               r.done ? "" : ", stopped before the end", r.results_dir.c_str());

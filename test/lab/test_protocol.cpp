@@ -77,17 +77,17 @@ TEST(Protocol, OverridesShortenEveryTaskBlock) {
 }
 
 TEST(Protocol, LongTermBlocksUseTheDaysTwoListsAndNeedTheDay) {
+  // §5.5.3: the day's training list, then its test list, in one block (the training phase first).
   const Protocol p = load_protocol("long-term");
-  ASSERT_EQ(p.blocks.size(), 3u);
+  ASSERT_EQ(p.blocks.size(), 2u);
   EXPECT_EQ(p.blocks[0].kind, BlockKind::kAlignment);
-  EXPECT_TRUE(p.blocks[1].training);
-  EXPECT_FALSE(p.blocks[2].training);
-  const auto training = task_block_arguments(p, p.blocks[1], 4, 0, 0);
-  const auto test = task_block_arguments(p, p.blocks[2], 4, 0, 0);
-  EXPECT_EQ(value_after(training, "--long-term-day"), "4");
-  EXPECT_EQ(value_after(training, "--long-term-list"), "training");
+  ASSERT_TRUE(p.blocks[1].guided_training);
+  EXPECT_EQ(p.blocks[1].guided_training->schedule, "long-term");
+  EXPECT_EQ(p.blocks[1].guided_training->targets, 0) << "the list is the training";
+  const auto test = task_block_arguments(p, p.blocks[1], 4, 0, 0);
+  EXPECT_EQ(value_after(test, "--long-term-day"), "4");
   EXPECT_EQ(value_after(test, "--long-term-list"), "test");
-  EXPECT_THROW(task_block_arguments(p, p.blocks[2], 0, 0, 0), std::invalid_argument);
+  EXPECT_THROW(task_block_arguments(p, p.blocks[1], 0, 0, 0), std::invalid_argument);
 }
 
 TEST(Protocol, SingleDofPresetHasBothDevicesOnTheSameTargets) {
@@ -99,6 +99,26 @@ TEST(Protocol, SingleDofPresetHasBothDevicesOnTheSameTargets) {
       devices.push_back(b.device);
     }
   EXPECT_EQ(devices, (std::vector<std::string>{"emg4", "imu"}));
+}
+
+// §6.3.1: a guided training before every sEMG and IMU block of the two-DoF test (none named for
+// the mouse), about ten cursor targets; §6.3.2 likewise for both single-DoF blocks.
+TEST(Protocol, PresetsTrainBeforeTheSemgAndImuBlocks) {
+  for (const Protocol& p : {load_protocol("two-dof"), load_protocol("single-dof")}) {
+    for (const auto& b : p.blocks) {
+      if (b.kind != BlockKind::kTask) continue;
+      EXPECT_EQ(b.guided_training.has_value(), b.device != "mouse") << p.name << " " << b.name;
+      if (b.guided_training && b.task != "prosthesis")
+        EXPECT_EQ(b.guided_training->targets, 10) << b.name;
+    }
+  }
+  const Protocol one = parse_protocol(json::parse(R"({"format": "forearm-protocol", "version": 1,
+    "name": "x", "blocks": [{"name": "c", "kind": "task", "task": "cursor", "device": "imu",
+    "guided_training": {}}]})"),
+                                      "x.json");
+  ASSERT_TRUE(one.blocks[0].guided_training);
+  EXPECT_EQ(one.blocks[0].guided_training->targets, 10);
+  EXPECT_EQ(one.blocks[0].guided_training->radius_deg, 5.4);
 }
 
 TEST(Protocol, EveryPresetParsesAndNamesItself) {
@@ -136,6 +156,34 @@ TEST(Protocol, MistakesAreNamedByField) {
       {[](json& j) { j["blocks"][0]["long_term_list"] = "test"; },
        "blocks[0].long_term_list: the long-term lists are prosthesis tasks"},
       {[](json& j) { j["dwell_s"] = -1; }, "dwell_s: must be > 0, got -1"},
+      {[](json& j) { j["blocks"][0]["guided_training"] = 10; },
+       "blocks[0].guided_training: expected an object"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"target", 3}};
+       },
+       "blocks[0].guided_training.target: unknown field"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"targets", -2}};
+       },
+       "blocks[0].guided_training.targets: must be 0 to 100, got -2"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"radius_deg", 0}};
+       },
+       "blocks[0].guided_training.radius_deg: must be in (0, 90], got 0"},
+      {[](json& j) {
+         j["blocks"][0]["training"] = true;
+         j["blocks"][0]["guided_training"] = json::object();
+       },
+       "blocks[0].guided_training: a training block"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"schedule", "long-term"}};
+       },
+       "blocks[0].guided_training.schedule: the long-term training list goes before a long-term "
+       "test"},
+      {[](json& j) {
+         j["blocks"][0]["guided_training"] = {{"schedule", "daily"}};
+       },
+       "blocks[0].guided_training.schedule: 'daily' is not one of long-term"},
   };
   for (const Case& c : cases) {
     json j = minimal();
