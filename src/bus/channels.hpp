@@ -23,6 +23,7 @@ struct Channels {
   std::string task_state() const { return prefix + "TASK_STATE"; }
   std::string trial_result() const { return prefix + "TRIAL_RESULT"; }
   std::string lab_status() const { return prefix + "LAB_STATUS"; }
+  std::string questionnaire_answer() const { return prefix + "QUESTIONNAIRE_ANSWER"; }
 };
 
 }  // namespace forearm::bus

@@ -6,6 +6,7 @@
 #include "lab/block_plan.hpp"
 #include "lab/json_file.hpp"
 #include "lab/manifest.hpp"
+#include "lab/questionnaire_relay.hpp"
 #include "lab/session_bus.hpp"
 #include "lab/session_summary.hpp"
 #include "lab/supervisor.hpp"
@@ -58,7 +59,9 @@ class Session {
     }
     plans_ = plan_blocks(s_);  // fails before anything starts
     headless_ = s_.headless || std::getenv("DISPLAY") == nullptr;
-    if (!plans_.empty() && !questionnaire_viz_arguments(s_, "", plans_[0], headless_).empty())
+    // A viz on another PC asks it if that PC has a window (the display lab says so per block).
+    const bool no_panel = headless_ && !s_.rig_remote_viz();
+    if (!plans_.empty() && !questionnaire_viz_arguments(s_, "", plans_[0], no_panel).empty())
       questionnaire_ = load_questionnaire(s_.questionnaire);  // a bad file fails here too
     bus_ = std::make_unique<SessionBus>(s_.bus);
     dir_ = make_session_folder(s_);
@@ -66,6 +69,10 @@ class Session {
     manifest_ = std::make_unique<Manifest>(s_, kSourceVersion, headless_, dir_);
     partial_log_ = dir_ / "session.lcmlog.partial";
     say(fmt::format("session folder {}", dir_.string()));
+    if (s_.rig_remote_viz() && questionnaire_)
+      relay_ = std::make_unique<QuestionnaireRelay>(bus_->lcm(), bus_->channels(),
+                                                    (dir_ / "questionnaire.jsonl").string(),
+                                                    s_.participant_id);
     if (s_.rig_remote_viz() && !connect_display_host()) return finish(3, outcome_);
     if (s_.protocol) {
       write_json_file(dir_ / "protocol.json", s_.protocol->document);
@@ -301,11 +308,16 @@ class Session {
   bool wait_for_questionnaire(const BlockPlan& plan) {
     if (!questionnaire_ || questionnaire_->parts_after(plan.block.name, s_.group).empty())
       return true;
+    if (bus_->rig && !bus_->rig->display_asks_questionnaire()) return true;  // no window there
     say("questionnaire: the operator panel asks the part(s) after '" + plan.block.name +
         "'; the block ends on Done");
     while (!bus_->questionnaire_done()) {
       bus_->handle(50);
       if (bus::shutdown_requested()) return false;
+      if (bus_->rig && !bus_->rig->display_asks_questionnaire()) {
+        say("questionnaire: the display host's viz stopped before Done");
+        return true;
+      }
       for (const Supervisor::Exited& e : supervisor_.exited())
         if (e.child->name() == "viz") {
           say("questionnaire: the viz " + e.status.describe() + " before Done");
@@ -438,6 +450,7 @@ class Session {
       now.rig = bus_->rig ? bus_->rig->json() : nlohmann::json::object();
       now.rig["file"] = s_.rig_file;
       now.rig["host"] = s_.rig_host;
+      if (relay_) now.rig["questionnaire_answers_relayed"] = relay_->appended();
     }
     manifest_->write(outcome, log_state, now);
   }
@@ -452,6 +465,7 @@ class Session {
   fs::path dir_, partial_log_;
   std::vector<BlockPlan> plans_;
   std::optional<Questionnaire> questionnaire_;  // asked on the panel (questionnaire_viz_arguments)
+  std::unique_ptr<QuestionnaireRelay> relay_;   // its answers from a viz on another PC
   std::string outcome_ = "failed";
 };
 

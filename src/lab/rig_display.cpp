@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 
 namespace fs = std::filesystem;
@@ -128,7 +129,7 @@ class DisplayHost {
 
   // The viz of the block the session host runs now (its previous one stops first).
   void start_block() {
-    supervisor_.stop("viz", SIGTERM, 5.0);
+    stop_viz();
     supervisor_.new_block();
     const nlohmann::json block = nlohmann::json::parse(session_->block_json, nullptr, false);
     if (block.is_discarded())
@@ -148,6 +149,9 @@ class DisplayHost {
         if (q[i] == "--questionnaire-out") q[i + 1] = (dir_ / q[i + 1]).string();
       args.insert(args.end(), q.begin(), q.end());
     }
+    own_.viz_questionnaire =
+        !headless_ && block.contains("questionnaire_args") && !block["questionnaire_args"].empty();
+    viz_latency_ = latency;
     own_.viz_block = session_->block;
     own_.state = lab_status_t::STATE_RUNNING;
     say(fmt::format("block {}{}: starting the viz", session_->block,
@@ -156,8 +160,20 @@ class DisplayHost {
     publish();
   }
 
-  int end(int code) {
+  // Stops the viz, and puts the latency.json it wrote at its exit into LAB_STATUS for the
+  // session host's manifest.
+  void stop_viz() {
     supervisor_.stop("viz", SIGTERM, 5.0);
+    if (viz_latency_.empty()) return;
+    std::ifstream in(viz_latency_);
+    const nlohmann::json l = nlohmann::json::parse(in, nullptr, false);
+    if (!l.is_discarded()) latency_[std::to_string(own_.viz_block)] = l;
+    own_.viz_latency_json = latency_.dump();
+    viz_latency_.clear();
+  }
+
+  int end(int code) {
+    stop_viz();
     own_.state = lab_status_t::STATE_ENDED;
     own_.viz_block = -1;
     for (int i = 0; i < 3; ++i) pause(0.1);  // the final counts, more than once (UDP)
@@ -178,6 +194,8 @@ class DisplayHost {
   SequenceStats setpoints_;
   int64_t echo_arrival_utime_ = 0;
   fs::path dir_;
+  fs::path viz_latency_;                               // of the viz that runs
+  nlohmann::json latency_ = nlohmann::json::object();  // of the vizs that ran, by block
 };
 
 }  // namespace

@@ -113,7 +113,7 @@ void RigLink::on_status(const lcm::ReceiveBuffer*, const std::string&, const lab
 
 nlohmann::json RigLink::json() const {
   const LatencySummary rt = summarize_latencies(round_trip_ms_);
-  return {
+  nlohmann::json j = {
       {"display_host", display_host_},
       {"display_heard", display_heard()},
       {"display_ended", display_ended()},
@@ -124,6 +124,9 @@ nlohmann::json RigLink::json() const {
        "round trip of a tracker set-point to the display host's lab and its echo on "
        "LAB_STATUS back, on the session host's clock minus the display host's hold time, so "
        "the PCs' clock offset drops out; one way is about half of it"}};
+  const nlohmann::json latency = nlohmann::json::parse(display_.viz_latency_json, nullptr, false);
+  if (latency.is_object() && !latency.empty()) j["display_latency"] = latency;
+  return j;
 }
 
 }  // namespace forearm::lab

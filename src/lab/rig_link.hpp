@@ -53,7 +53,13 @@ class RigLink {
   bool display_ended() const {
     return display_heard() && display_.state == lab_status_t::STATE_ENDED;
   }
-  // For the manifest and the summary: the display host's counts and the round trips.
+  // The display's viz of the current block asks the questionnaire (it has a window), so the
+  // panel's Done ends the block.
+  bool display_asks_questionnaire() const {
+    return display_shows(own_.block) && display_.viz_questionnaire;
+  }
+  // For the manifest and the summary: the display host's counts, the round trips and the
+  // latency.json of each block its viz ran ("display_latency", by block index).
   nlohmann::json json() const;
 
  private:

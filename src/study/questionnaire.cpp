@@ -312,8 +312,8 @@ std::string answer_json_line(const Questionnaire& q, const QuestionnaireAnswer& 
   return line.dump();
 }
 
-void append_answer(const std::string& path, const Questionnaire& q, const QuestionnaireAnswer& a) {
-  const std::string line = answer_json_line(q, a) + "\n";
+void append_answer_line(const std::string& path, const std::string& json_line) {
+  const std::string line = json_line + "\n";
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot append to '" + path + "': " + std::strerror(errno));
   const ssize_t n = ::write(fd, line.data(), line.size());
@@ -325,6 +325,13 @@ void append_answer(const std::string& path, const Questionnaire& q, const Questi
     throw std::runtime_error("cannot append to '" + path +
                              "': " + (n < 0 ? std::strerror(write_errno) : "short write"));
   if (!synced) throw std::runtime_error("cannot sync '" + path + "': " + std::strerror(sync_errno));
+}
+
+std::string append_answer(const std::string& path, const Questionnaire& q,
+                          const QuestionnaireAnswer& a) {
+  std::string line = answer_json_line(q, a);
+  append_answer_line(path, line);
+  return line;
 }
 
 }  // namespace forearm

@@ -102,8 +102,11 @@ void check_answer(const Questionnaire& q, const QuestionnaireAnswer& a);
 // "question", "type", "answer", "option_index" (choice only), "utime_us"}.
 std::string answer_json_line(const Questionnaire& q, const QuestionnaireAnswer& a);
 
-// Checks `a`, then appends its line to `path` as described above. Throws std::runtime_error
-// naming the path and the reason.
-void append_answer(const std::string& path, const Questionnaire& q, const QuestionnaireAnswer& a);
+// Checks `a`, then appends its line to `path` as described above; returns the line (no
+// newline). Throws std::runtime_error naming the path and the reason.
+std::string append_answer(const std::string& path, const Questionnaire& q,
+                          const QuestionnaireAnswer& a);
+// Appends a line made elsewhere (a relayed answer, lab/questionnaire_relay.hpp) the same way.
+void append_answer_line(const std::string& path, const std::string& json_line);
 
 }  // namespace forearm

@@ -115,7 +115,7 @@ void QuestionnaireForm::record(const std::string& answer) {
   try {
     if (settings_.answers_path.empty())
       throw std::runtime_error("no answers file (--questionnaire-out): the answer is not saved");
-    append_answer(settings_.answers_path, instrument_, a);
+    lines_.push_back(append_answer(settings_.answers_path, instrument_, a));
   } catch (const std::exception& e) {
     error_ = e.what();
     std::fprintf(stderr, "forearm-viz: questionnaire: %s\n", e.what());

@@ -9,7 +9,8 @@
 // Which parts are due comes from the instrument (study/questionnaire.hpp): the parts asked
 // before this viz's block from the start, the parts asked after it once the block's task is done
 // (TASK_STATE PHASE_DONE), each with the questions for the participant's group whose condition
-// holds. Every answer is appended to the session's questionnaire.jsonl as it is entered. When the
+// holds. Every answer is appended to the session's questionnaire.jsonl as it is entered (and kept
+// in lines_written, which the node publishes for a session host on another PC). When the
 // parts after the block are through, Done reports it (take_finished), and the node tells the lab
 // on CONTROL_CMD, which then ends the block.
 //
@@ -60,6 +61,8 @@ class QuestionnaireForm {
   // Where an item of the current question was drawn in the last frame (kOption: `option`).
   std::optional<Rect> rect(FormItem item, const std::string& option = "") const;
   int answers_written() const { return answers_written_; }
+  // Every line written to answers_path, in order, byte for byte (the node publishes them).
+  const std::vector<std::string>& lines_written() const { return lines_; }
   const std::string& error() const { return error_; }  // the last failed write, if any
 
  private:
@@ -81,6 +84,7 @@ class QuestionnaireForm {
   std::array<char, 1024> text_{};
   bool focus_text_ = true;
   int answers_written_ = 0;
+  std::vector<std::string> lines_;
   std::string error_;
   std::map<std::pair<FormItem, std::string>, Rect> rects_;
 };

@@ -11,6 +11,7 @@
 #include "viz/status_overlay.hpp"
 
 #include "forearm/emg_sample_t.hpp"
+#include "forearm/questionnaire_answer_t.hpp"
 
 #include <fmt/format.h>
 
@@ -225,6 +226,22 @@ void VizNode::publish_command(int8_t command, const char* source, const std::str
   ++stats_.commands_published;
 }
 
+void VizNode::publish_questionnaire() {
+  const std::vector<std::string>& lines = questionnaire_->lines_written();
+  const bool finished = questionnaire_->take_finished();
+  // Each answer as it is written; at Done all of them again, ahead of the Done, so that a
+  // datagram lost on the LAN is made good before the lab ends the block (it drops repeats).
+  for (size_t i = finished ? 0 : answers_published_; i < lines.size(); ++i) {
+    forearm::questionnaire_answer_t msg{};
+    msg.utime = bus::host_utime();
+    msg.seq = int64_t(i);
+    msg.line = lines[i];
+    lcm_.publish(channels_.questionnaire_answer(), &msg);
+  }
+  answers_published_ = lines.size();
+  if (finished) publish_command(kTaskCommand, kPanelSource, bus::kQuestionnaireDone);
+}
+
 void VizNode::handle_input() {
   surface_.poll_events(events_);
   const bool mouse = options_.input == InputDevice::kMouse;
@@ -349,8 +366,7 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
   }
   panel_->surface().present();
   surface_.make_current();
-  if (questionnaire_ && questionnaire_->take_finished())
-    publish_command(kTaskCommand, kPanelSource, bus::kQuestionnaireDone);
+  if (questionnaire_) publish_questionnaire();
   for (PanelAction action : clicked) {
     switch (action) {
       case PanelAction::kAlignStart:

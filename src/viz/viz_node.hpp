@@ -29,8 +29,9 @@
 // refresh are counted (frame_pacing.hpp), in the exit summary and latency_json().
 //
 // With a questionnaire (--questionnaire) the panel shows questionnaire_form's parts due for the block (those after it once TASK_STATE says
-// PHASE_DONE), writes the answers to --questionnaire-out as they are entered, and when the parts
-// after the block are through publishes kTaskCommand with argument "questionnaire:done".
+// PHASE_DONE), writes the answers to --questionnaire-out as they are entered and publishes each
+// line on QUESTIONNAIRE_ANSWER (for a session host on another PC), and when the parts after the
+// block are through publishes them all again and kTaskCommand "questionnaire:done".
 // Scenes and rendering stay bus-free; this class only moves data between them.
 
 #include "bus/channels.hpp"
@@ -171,6 +172,7 @@ class VizNode {
   void drain_bus();
   void wait_for_bus_until(int64_t deadline_ns);
   void handle_input();
+  void publish_questionnaire();     // the new answers on the bus, and Done
   void publish_command(int8_t command, const char* source = "viz:click",
                        const std::string& argument = "");
   void set_phi(const Vec2& phi_rad, bool active, bool frozen);
@@ -217,6 +219,7 @@ class VizNode {
 
   int64_t next_frame_write_ns_ = 0;  // 0: write the first frame as soon as it is rendered
   int64_t command_seq_ = 0;
+  size_t answers_published_ = 0;  // of questionnaire_->lines_written()
   VizStats stats_;
   FramePacing pacing_;
 };

@@ -5,7 +5,8 @@
 // The session completes on both; every tracker set-point in the session's log reached the
 // display host (its count equals the log's, nothing missing by seq), every LAB_STATUS the
 // display host sent in the session is in the acquisition host's log without a seq gap, the
-// display's viz drew set-points from across, and the round trip was measured.
+// display's viz drew set-points from across (its latency.json reached the session's manifest),
+// and the round trip was measured.
 #include "bus/log_reader.hpp"
 #include "study/tac_results.hpp"
 #include "support/run_command.hpp"
@@ -162,5 +163,10 @@ TEST(RigProcess, ASessionAcrossTwoPcsCompletesWithNothingDropped) {
   ASSERT_TRUE(latency_in) << shown_dir;
   const nlohmann::json latency = nlohmann::json::parse(latency_in);
   EXPECT_GT(latency["setpoint_to_frame"].value("count", 0), 10) << latency.dump();
+  // and sent its figures back at the viz's stop: in the session's manifest, as written there.
+  ASSERT_TRUE(link.contains("display_latency")) << link.dump();
+  ASSERT_EQ(link["display_latency"].size(), 1u) << link.dump();
+  EXPECT_EQ(link["display_latency"].begin().value(), latency);
+  EXPECT_GT(link["display_latency"].begin().value()["frames"].value("rendered", 0), 10);
   EXPECT_EQ(read_tac_session((folder / "tac").string()).trials.size(), 2u);
 }

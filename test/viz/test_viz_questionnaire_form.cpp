@@ -4,9 +4,13 @@
 // participant's group, one question at a time; a click on an option, or typed text and Enter,
 // appends one line to questionnaire.jsonl at once; a condition skips its question; Done
 // publishes "questionnaire:done". Then forearm-report draws the answers: the PNGs exist and are
-// not blank, and the counts it says it drew equal the answers entered here.
+// not blank, and the counts it says it drew equal the answers entered here. With the viz on a
+// display PC of a rig, each line goes on the bus as it is written and the session host's lab
+// (lab/questionnaire_relay.hpp) appends it to the session's file: byte-equal, each once.
 
 #include "viz/viz_node.hpp"
+
+#include "lab/questionnaire_relay.hpp"
 
 #include "support/png_read.hpp"
 #include "support/run_command.hpp"
@@ -127,6 +131,7 @@ class PanelQuestionnaire {
   }
 
   VizNode& node() { return *node_; }
+  lcm::LCM& lcm() { return lcm_; }
   const Commands& commands() {
     while (lcm_.handleTimeout(0) > 0) {}
     return commands_;
@@ -279,6 +284,59 @@ TEST(PanelQuestionnaireForm, AnswersEnteredOnThePanelAreSavedAsGivenAndReported)
                   ["Rather too big"],
             1);
   EXPECT_EQ(counts["groups"]["able-bodied"]["parts"]["cursor-imu"]["pain"]["Yes"], 1);
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST(PanelQuestionnaireForm, AnswersOnADisplayPcReachTheSessionFileAsTheyAreGivenEachOnce) {
+  test::TempDir dir("panel-questionnaire-relay");
+  const std::string display = dir.path() + "/display.jsonl",
+                    session = dir.path() + "/session.jsonl";
+  PanelQuestionnaire panel("P08", "able-bodied", "cursor-imu", display);
+  lab::QuestionnaireRelay relay(panel.lcm(), bus::Channels{}, session, "P08");
+  panel.task_done("cursor", "imu");
+  const QuestionnaireForm& form = *panel.node().questionnaire();
+  // As each answer is written on the display side, the session's file has the same bytes.
+  std::vector<Entered> entered;
+  for (int guard = 0; guard < 20 && entered.size() < 3 && form.current_question() != nullptr;
+       ++guard) {
+    const Question& q = *form.current_question();
+    if (q.type != QuestionType::kChoice) {
+      panel.click(form.rect(FormItem::kSkip));
+      continue;
+    }
+    const std::string option = panel.first_option(q);
+    panel.click(form.rect(FormItem::kOption, option));
+    entered.push_back({form.current_part()->id, q.id, option});
+    panel.commands();  // serves the bus: the relay hears the line
+    ASSERT_EQ(jsonl(display).size(), entered.size());
+    EXPECT_EQ(file_text(session), file_text(display)) << "after answer " << entered.size();
+  }
+  ASSERT_EQ(entered.size(), 3u);
+  panel.answer_all({}, {}, display);
+  const size_t n = jsonl(display).size();
+  EXPECT_GT(n, entered.size());
+  EXPECT_EQ(relay.appended(), int64_t(n));
+  EXPECT_EQ(relay.repeats(), 0);
+  // Done sends every line again ahead of itself (for a datagram lost on the LAN): written once.
+  panel.click(form.rect(FormItem::kDone));
+  EXPECT_TRUE(has_done(panel.commands()));
+  EXPECT_EQ(relay.repeats(), int64_t(n));
+  EXPECT_EQ(relay.appended(), int64_t(n));
+  EXPECT_EQ(jsonl(display).size(), n) << "the viz's own file: each answer once";
+  EXPECT_EQ(file_text(session), file_text(display));
+  // A line of another participant (a viz of another session on the bus) is not written.
+  forearm::questionnaire_answer_t other{};
+  json line = json::parse(jsonl(display).front().dump());
+  line["participant"] = "P09";
+  other.line = line.dump();
+  panel.lcm().publish("QUESTIONNAIRE_ANSWER", &other);
+  panel.commands();
+  EXPECT_EQ(relay.refused(), 1);
+  EXPECT_EQ(file_text(session), file_text(display));
 }
 
 }  // namespace
