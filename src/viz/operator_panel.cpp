@@ -212,6 +212,7 @@ void OperatorPanel::layout(const PanelInfo& info, std::vector<PanelAction>& clic
   } else {
     ImGui::TextDisabled("no task runner heard yet (TASK_STATE)");
   }
+  if (info.pointer_released) ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "pointer free (F12)");
 
   // Task buttons: the task runner acts on them (CONTROL_CMD, argument task:*).
   const std::pair<const char*, PanelAction> task_buttons[] = {{"Start", PanelAction::kTaskStart},

@@ -75,6 +75,7 @@ struct PanelInfo {
   std::optional<forearm::tracker_status_t> tracker;  // the last TRACKER_STATUS
   TrialTally tally;
   QuestionnaireForm* questionnaire = nullptr;  // drawn while a part is due (questionnaire_form)
+  bool pointer_released = false;  // the conductor's F12 freed the pointer (pointer_hold.hpp)
 };
 
 class OperatorPanel {

@@ -54,7 +54,8 @@ void add_viz_options(CLI::App& app, VizCliOptions& o) {
       ->capture_default_str()
       ->check(CLI::Range(0, 16));
   app.add_flag("!--free-pointer", o.node.confine_pointer_in_trial,
-               "do not confine the pointer to the participant's window while a trial runs");
+               "do not confine the pointer to the participant's window while a trial runs "
+               "(without it, F12 in that window frees the pointer until the run's trials end)");
   app.add_option("--frames-dir", o.node.frames_dir,
                  "write frames as PNG into this directory (frame_000000.png, …); created if "
                  "missing");

@@ -24,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 namespace forearm::viz {
 
@@ -242,6 +243,18 @@ void VizNode::publish_questionnaire() {
   if (finished) publish_command(kTaskCommand, kPanelSource, bus::kQuestionnaireDone);
 }
 
+void VizNode::hold_participant_pointer() {
+  const bool was_released = pointer_hold_.released;
+  const bool hold = hold_pointer(pointer_hold_, options_.confine_pointer_in_trial, trial_running(),
+                                 std::exchange(pointer_key_presses_, 0));
+  surface_.confine_pointer(hold);
+  panel_info_.pointer_released = pointer_hold_.released && options_.confine_pointer_in_trial;
+  if (pointer_hold_.released != was_released && options_.confine_pointer_in_trial)
+    std::fprintf(stderr, "forearm-viz: %s\n",
+                 pointer_hold_.released ? "pointer free (F12) until the run's trials end"
+                                        : "pointer held in the participant's window again");
+}
+
 void VizNode::handle_input() {
   surface_.poll_events(events_);
   const bool mouse = options_.input == InputDevice::kMouse;
@@ -257,6 +270,10 @@ void VizNode::handle_input() {
     if (options_.input == InputDevice::kKeyboardEmg) {
       if (e.kind == SurfaceEvent::Kind::kKeyPress) keyboard_emg_.key_pressed(e.key);
       if (e.kind == SurfaceEvent::Kind::kKeyRelease) keyboard_emg_.key_released(e.key);
+    }
+    if (e.kind == SurfaceEvent::Kind::kKeyPress && e.key == kPointerReleaseKey) {
+      ++pointer_key_presses_;
+      continue;
     }
     if (e.kind == SurfaceEvent::Kind::kMousePress && e.button == kLeftMouseButton) {
       // Toggle from what the tracker last said, not from a local guess: the set-point's flag
@@ -393,8 +410,8 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
 void VizNode::step() {
   drain_bus();
   surface_.make_current();
-  surface_.confine_pointer(options_.confine_pointer_in_trial && trial_running());
   handle_input();
+  hold_participant_pointer();
   if (options_.input == InputDevice::kMouse) publish_mouse_setpoint();
   if (options_.input == InputDevice::kKeyboardEmg) publish_keyboard_emg(bus::monotonic_ns());
 

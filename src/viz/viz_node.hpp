@@ -24,9 +24,10 @@
 //
 // While a trial runs (TASK_STATE phase waiting … timeout) the participant's pointer is confined
 // to the window (RenderSurface::confine_pointer), so a click cannot land on the conductor's
-// screen; between trials, in breaks and when done it is free. Frames are paced at options.fps
-// (forearm-viz sets it to the monitor's refresh in a window), and frames that missed their
-// refresh are counted (frame_pacing.hpp), in the exit summary and latency_json().
+// screen; in breaks, idle and when done it is free. The conductor's F12 in that window frees it
+// during a run too (pointer_hold.hpp; the panel says "pointer free (F12)"). Frames are paced at
+// options.fps (forearm-viz sets it to the monitor's refresh in a window), and frames that missed
+// their refresh are counted (frame_pacing.hpp), in the exit summary and latency_json().
 //
 // With a questionnaire (--questionnaire) the panel shows questionnaire_form's parts due for the block (those after it once TASK_STATE says
 // PHASE_DONE), writes the answers to --questionnaire-out as they are entered and publishes each
@@ -41,6 +42,7 @@
 #include "viz/frame_pacing.hpp"
 #include "viz/keyboard_emg.hpp"
 #include "viz/operator_panel.hpp"
+#include "viz/pointer_hold.hpp"
 #include "viz/questionnaire_form.hpp"
 #include "viz/prosthesis_scene.hpp"
 #include "viz/render_surface.hpp"
@@ -172,6 +174,7 @@ class VizNode {
   void drain_bus();
   void wait_for_bus_until(int64_t deadline_ns);
   void handle_input();
+  void hold_participant_pointer();  // pointer_hold.hpp, with the conductor's F12
   void publish_questionnaire();     // the new answers on the bus, and Done
   void publish_command(int8_t command, const char* source = "viz:click",
                        const std::string& argument = "");
@@ -219,6 +222,8 @@ class VizNode {
 
   int64_t next_frame_write_ns_ = 0;  // 0: write the first frame as soon as it is rendered
   int64_t command_seq_ = 0;
+  PointerHold pointer_hold_;
+  int pointer_key_presses_ = 0;   // F12 in the participant's window since the last frame
   size_t answers_published_ = 0;  // of questionnaire_->lines_written()
   VizStats stats_;
   FramePacing pacing_;

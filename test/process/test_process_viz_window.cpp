@@ -440,6 +440,37 @@ TEST_F(VizWindowTest, PointerIsConfinedToTheWindowWhileATrialRuns) {
   EXPECT_TRUE(freed);
 }
 
+// The conductor's key (viz/pointer_hold.hpp): with one mouse, F12 in the participant's window
+// frees the pointer during a run so the operator panel can be reached; a second F12 holds it.
+TEST_F(VizWindowTest, F12FreesThePointerDuringATrialAndASecondF12HoldsItAgain) {
+  start_viz({"--msaa", "0"});
+  const std::string w = window(kParticipant);
+  ASSERT_FALSE(w.empty());
+  const std::array<int, 4> g = geometry(w);
+  const auto inside = [&](const std::array<int, 2>& p) {
+    return p[0] >= g[0] && p[0] < g[0] + g[2] && p[1] >= g[1] && p[1] < g[1] + g[3];
+  };
+  // Until the pointer, sent to (x, y) outside the window, stays in it (held) or gets there.
+  const auto held_after_move = [&](bool want_held, int x, int y) {
+    for (int i = 0; i < 50; ++i) {
+      publish_task_state(task_state_t::PHASE_RUNNING);  // the trial goes on throughout
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      x_command({kXdotool, "mousemove", std::to_string(x), std::to_string(y)});
+      const std::array<int, 2> p = pointer();
+      if (want_held ? inside(p) : p == std::array<int, 2>{x, y}) return true;
+    }
+    return false;
+  };
+  x_command({kXdotool, "mousemove", "--window", w, "300", "200"});
+  ASSERT_TRUE(held_after_move(true, 1000, 900)) << "not held in the trial";
+  x_command({kXdotool, "windowfocus", "--sync", w});
+  x_command({kXdotool, "key", "--window", w, "F12"});
+  EXPECT_TRUE(held_after_move(false, 1100, 950)) << "F12 did not free the pointer";
+  x_command({kXdotool, "mousemove", "--window", w, "300", "200"});
+  x_command({kXdotool, "key", "--window", w, "F12"});
+  EXPECT_TRUE(held_after_move(true, 1000, 900)) << "a second F12 did not hold it again";
+}
+
 // An xwd dump (X Window Dump, file version 7: a big-endian header of 25 CARD32, the window
 // name, the colour map, then the ZPixmap rows) as RGB rows top-down.
 struct XwdImage {
