@@ -17,6 +17,7 @@
 
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/emg_sample_t.hpp"
+#include "forearm/questionnaire_answer_t.hpp"
 #include "forearm/setpoint_t.hpp"
 #include "forearm/task_state_t.hpp"
 
@@ -120,6 +121,7 @@ class Bus {
     io_.lcm().subscribe(prefix + "SETPOINT", &Bus::on_setpoint, this);
     io_.lcm().subscribe(prefix + "EMG", &Bus::on_emg, this);
     io_.lcm().subscribe(prefix + "TASK_STATE", &Bus::on_task_state, this);
+    io_.lcm().subscribe(prefix + "QUESTIONNAIRE_ANSWER", &Bus::on_answer, this);
     io_.start();
   }
   template <class Pred>
@@ -151,8 +153,14 @@ class Bus {
     ++task_states;
   }
 
+  void on_answer(const lcm::ReceiveBuffer*, const std::string&, const questionnaire_answer_t* m) {
+    std::lock_guard<std::mutex> l(mutex);
+    answers.push_back(m->line);
+  }
+
   std::mutex mutex;
   std::vector<control_cmd_t> commands;
+  std::vector<std::string> answers;  // QUESTIONNAIRE_ANSWER lines
   setpoint_t setpoint{};
   emg_sample_t emg{};
   task_state_t task{};
@@ -469,6 +477,49 @@ TEST_F(VizWindowTest, F12FreesThePointerDuringATrialAndASecondF12HoldsItAgain) {
   x_command({kXdotool, "mousemove", "--window", w, "300", "200"});
   x_command({kXdotool, "key", "--window", w, "F12"});
   EXPECT_TRUE(held_after_move(true, 1000, 900)) << "a second F12 did not hold it again";
+}
+
+// The real viz's questionnaire answered with real keys on its panel: each line it appends to
+// --questionnaire-out is on the bus (QUESTIONNAIRE_ANSWER) as it is written, byte for byte, which
+// is what a rig's session host appends to the session's file (docs/rig.md).
+TEST_F(VizWindowTest, QuestionnaireAnswersTypedOnThePanelAreOnTheBusAsWritten) {
+  TempDir dir("viz-window-questionnaire");
+  const std::string instrument = dir.path() + "/q.json", out = dir.path() + "/answers.jsonl";
+  std::ofstream(instrument) << R"({"format": "forearm-questionnaire", "version": 1, "name": "t",
+    "title": "t", "groups": ["g"], "scales": {"yes-no": {"options": ["Yes", "No"]}},
+    "parts": [{"id": "about", "title": "About", "asked": {"before_block": "b"}, "questions": [
+      {"id": "age", "type": "number", "text": "Age"},
+      {"id": "note", "type": "text", "text": "Anything to add?"}]}]})";
+  start_viz({"--operator-panel", "--panel-position", "660,0", "--msaa", "0", "--questionnaire",
+             instrument, "--questionnaire-out", out, "--block", "b", "--participant", "P01"});
+  const std::string p = window(kPanel);
+  ASSERT_FALSE(p.empty()) << "no operator panel window";
+  x_command({kXdotool, "windowfocus", "--sync", p});
+  const auto lines_in_file = [&] {
+    std::ifstream in(out);
+    size_t n = 0;
+    for (std::string l; std::getline(in, l);) ++n;
+    return n;
+  };
+  const std::vector<std::string> typed = {"34", "the wrist, a little"};
+  for (size_t i = 0; i < typed.size(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the field takes the keys
+    x_command({kXdotool, "type", "--window", p, typed[i]});
+    x_command({kXdotool, "key", "--window", p, "Return"});
+    for (int k = 0; k < 50 && lines_in_file() < i + 1; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_EQ(lines_in_file(), i + 1) << "answer " << i + 1 << " not written";
+  }
+  ASSERT_TRUE(bus_->wait_for([&] { return bus_->answers.size() >= typed.size(); }, 5));
+  std::ifstream in(out, std::ios::binary);
+  const std::string file((std::istreambuf_iterator<char>(in)), {});
+  std::lock_guard<std::mutex> l(bus_->mutex);
+  EXPECT_EQ(bus_->answers.size(), typed.size()) << "each line once";
+  std::string heard;
+  for (const std::string& line : bus_->answers) heard += line + "\n";
+  EXPECT_EQ(heard, file);
+  EXPECT_NE(file.find("\"answer\":34.0,"), std::string::npos) << file;
+  EXPECT_NE(file.find("\"answer\":\"the wrist, a little\""), std::string::npos) << file;
 }
 
 // An xwd dump (X Window Dump, file version 7: a big-endian header of 25 CARD32, the window
