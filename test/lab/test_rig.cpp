@@ -1,5 +1,6 @@
 // Rig files (lab/rig.hpp): the shipped ones parse to what they say, forearm-lab --rig maps them
-// onto each PC's part, and every kind of mistake is one line naming the file and the key.
+// onto each PC's part, and every kind of mistake is one line naming the file and the key; the
+// link says what the display host's viz does (RigLink).
 #include "lab/lab_cli.hpp"
 #include "lab/rig.hpp"
 #include "lab/rig_link.hpp"
@@ -173,4 +174,44 @@ TEST(RigLink, TheRoundTripDropsTheClockOffsetBetweenThePcs) {
   const int64_t arrival_session = sent_display - offset + one_way;
   EXPECT_EQ(rig_round_trip_us(arrival_session, published, sent_display - arrival_display),
             2 * one_way);
+}
+
+// The session host's lab waits for the panel's Done only while the display host says its viz of
+// the current block asks the questionnaire (a window there); the display viz's latency.json
+// reaches the manifest's rig.display_latency as the display lab sent it.
+TEST(RigLink, TheDisplaySaysWhetherItsVizAsksTheQuestionnaireAndSendsItsLatency) {
+  lcm::LCM lcm("memq://");
+  const forearm::bus::Channels channels{"T_"};
+  RigLink link(lcm, channels, "acq", "disp");
+  link.block(1, nlohmann::json::object());
+  while (lcm.handleTimeout(0) > 0) {}
+  EXPECT_FALSE(link.display_asks_questionnaire()) << "not heard yet";
+  forearm::lab_status_t d{};
+  d.role = "display";
+  d.host = "disp";
+  d.viz_block = 1;
+  d.echo_seq = -1;
+  d.viz_questionnaire = true;
+  d.viz_latency_json = R"({"0": {"frames": {"rendered": 42}}})";
+  const auto hear = [&](const forearm::lab_status_t& m) {
+    lcm.publish(channels.lab_status(), &m);
+    while (lcm.handleTimeout(0) > 0) {}
+  };
+  hear(d);
+  EXPECT_TRUE(link.display_asks_questionnaire());
+  EXPECT_EQ(link.json()["display_latency"]["0"]["frames"]["rendered"], 42);
+  d.viz_questionnaire = false;  // a headless display: no panel, no questionnaire
+  hear(d);
+  EXPECT_FALSE(link.display_asks_questionnaire());
+  d.viz_questionnaire = true;
+  d.viz_block = 0;  // still the previous block's viz
+  hear(d);
+  EXPECT_FALSE(link.display_asks_questionnaire());
+  d.viz_block = 1;
+  hear(d);
+  EXPECT_TRUE(link.display_asks_questionnaire());
+  d.host = "other";  // another rig's display: not ours
+  d.viz_questionnaire = false;
+  hear(d);
+  EXPECT_TRUE(link.display_asks_questionnaire());
 }
