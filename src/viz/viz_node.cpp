@@ -11,6 +11,7 @@
 #include "viz/status_overlay.hpp"
 
 #include "forearm/emg_sample_t.hpp"
+#include "forearm/questionnaire_answer_t.hpp"
 
 #include <fmt/format.h>
 
@@ -23,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 namespace forearm::viz {
 
@@ -237,6 +239,34 @@ void VizNode::publish_command(int8_t command, const char* source, const std::str
   ++stats_.commands_published;
 }
 
+void VizNode::publish_questionnaire() {
+  const std::vector<std::string>& lines = questionnaire_->lines_written();
+  const bool finished = questionnaire_->take_finished();
+  // Each answer as it is written; at Done all of them again, ahead of the Done, so that a
+  // datagram lost on the LAN is made good before the lab ends the block (it drops repeats).
+  for (size_t i = finished ? 0 : answers_published_; i < lines.size(); ++i) {
+    forearm::questionnaire_answer_t msg{};
+    msg.utime = bus::host_utime();
+    msg.seq = int64_t(i);
+    msg.line = lines[i];
+    lcm_.publish(channels_.questionnaire_answer(), &msg);
+  }
+  answers_published_ = lines.size();
+  if (finished) publish_command(kTaskCommand, kPanelSource, bus::kQuestionnaireDone);
+}
+
+void VizNode::hold_participant_pointer() {
+  const bool was_released = pointer_hold_.released;
+  const bool hold = hold_pointer(pointer_hold_, options_.confine_pointer_in_trial, trial_running(),
+                                 std::exchange(pointer_key_presses_, 0));
+  surface_.confine_pointer(hold);
+  panel_info_.pointer_released = pointer_hold_.released && options_.confine_pointer_in_trial;
+  if (pointer_hold_.released != was_released && options_.confine_pointer_in_trial)
+    std::fprintf(stderr, "forearm-viz: %s\n",
+                 pointer_hold_.released ? "pointer free (F12) until the run's trials end"
+                                        : "pointer held in the participant's window again");
+}
+
 void VizNode::handle_input() {
   surface_.poll_events(events_);
   const bool mouse = options_.input == InputDevice::kMouse;
@@ -252,6 +282,10 @@ void VizNode::handle_input() {
     if (options_.input == InputDevice::kKeyboardEmg) {
       if (e.kind == SurfaceEvent::Kind::kKeyPress) keyboard_emg_.key_pressed(e.key);
       if (e.kind == SurfaceEvent::Kind::kKeyRelease) keyboard_emg_.key_released(e.key);
+    }
+    if (e.kind == SurfaceEvent::Kind::kKeyPress && e.key == kPointerReleaseKey) {
+      ++pointer_key_presses_;
+      continue;
     }
     if (e.kind == SurfaceEvent::Kind::kMousePress && e.button == kLeftMouseButton) {
       // Toggle from what the tracker last said, not from a local guess: the set-point's flag
@@ -361,8 +395,7 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
   }
   panel_->surface().present();
   surface_.make_current();
-  if (questionnaire_ && questionnaire_->take_finished())
-    publish_command(kTaskCommand, kPanelSource, bus::kQuestionnaireDone);
+  if (questionnaire_) publish_questionnaire();
   if (const std::optional<Vec2> at = panel_->take_training_target())
     publish_command(kTaskCommand, kPanelSource, bus::kTrainingTarget, at);
   for (PanelAction action : clicked) {
@@ -392,8 +425,8 @@ void VizNode::render_panel(int64_t now_ns, bool write_png_frame) {
 void VizNode::step() {
   drain_bus();
   surface_.make_current();
-  surface_.confine_pointer(options_.confine_pointer_in_trial && trial_running());
   handle_input();
+  hold_participant_pointer();
   if (options_.input == InputDevice::kMouse) publish_mouse_setpoint();
   if (options_.input == InputDevice::kKeyboardEmg) publish_keyboard_emg(bus::monotonic_ns());
 
