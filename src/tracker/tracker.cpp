@@ -231,9 +231,15 @@ bool Tracker::accept_emg_adjustment_changes(const std::string& changes, const st
 }
 
 void Tracker::step_emg_adjustment(double t_s, double u1, double u2, bool saturated) {
+  const int contractions = adjustment_.contractions;
   const AdjustmentEvent e =
       four_channel_adjustment_step(settings_.emg_adjustment, adjustment_, t_s, u1, u2, saturated);
-  if (e == AdjustmentEvent::kNone) return;
+  // A counted contraction is no event of the procedure, but the guidance's "(n of 3)" moves on.
+  if (e == AdjustmentEvent::kNone) {
+    if (adjustment_.contractions != contractions)
+      reason_ = four_channel_adjustment_guidance(settings_.emg_adjustment, adjustment_);
+    return;
+  }
   adjustment_finished_ = e == AdjustmentEvent::kProposed || e == AdjustmentEvent::kRefused;
   if (e == AdjustmentEvent::kRefused) adjusting_emg_ = false;  // control may come back
   reason_ = four_channel_adjustment_guidance(settings_.emg_adjustment, adjustment_);

@@ -84,6 +84,33 @@ TEST(TrackerEmgAdjustment, ControlOffWhileItRunsThenTheAcceptedProposalIsInEffec
   EXPECT_FALSE(tracker.accept_emg_adjustment(changed));
 }
 
+// The reason the status carries is the procedure's own guidance at every sample, so the count
+// of a contraction step moves on as each contraction is counted, not only when the step ends.
+TEST(TrackerEmgAdjustment, TheReasonFollowsTheGuidanceContractionByContraction) {
+  Tracker tracker(emg_settings());
+  tracker.start_emg_adjustment();
+  SimulatedEmg emg(adjustment_script(), 11);
+  FourChannelAdjustmentState own;
+  four_channel_adjustment_start(own);
+  int counts_seen = 0, last_count = -1;
+  for (int i = 0; i < int(60.0 * kRateHz); ++i) {
+    const double t = i / kRateHz;
+    const std::vector<double> u = emg.sample(t);
+    tracker.on_emg(t, u[0], u[1], t);
+    four_channel_adjustment_step(tracker.settings().emg_adjustment, own, t, u[0], u[1]);
+    if (own.step == AdjustmentStep::kProposed || own.step == AdjustmentStep::kRefused) break;
+    ASSERT_EQ(tracker.reason(),
+              four_channel_adjustment_guidance(tracker.settings().emg_adjustment, own))
+        << "at t = " << t << " s";
+    if (own.step != AdjustmentStep::kRest && own.contractions != last_count) {
+      last_count = own.contractions;
+      ++counts_seen;
+    }
+  }
+  ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
+  EXPECT_GE(counts_seen, 12);  // 2 electrodes × 2 steps × 3 counts at least
+}
+
 TEST(TrackerEmgAdjustment, ARefusedOrCancelledAdjustmentKeepsTheThresholds) {
   Tracker tracker(emg_settings());
   const FourChannelSettings before = tracker.settings().four_channel;
