@@ -110,6 +110,11 @@ RunnerActions TacRunner::start(int64_t utime) {
   if (training_) {
     if (phase_ == RunnerPhase::kTrial) out = abort_trial(utime);  // kept as a training record
     end_training(utime);
+    // The test starts where the schedule says its runs start (the origin; a prosthesis trial
+    // moves the hand to its own start below), not where the training left the set-point, and
+    // with control off, so the first attempt begins with its own activation.
+    out.move_setpoint = Vec2::Zero();
+    out.deactivate_control = settings_.device != TacDevice::kMouse;
   }
   if (phase_ != RunnerPhase::kIdle) return out;
   out.rotation_only = schedule_.task == TacTask::kSingleDof;

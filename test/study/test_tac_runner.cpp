@@ -397,7 +397,14 @@ TEST(TacRunnerTraining, TargetsAreRunButNeverCountedAndStartTestRunsTheSchedule)
   d.take(d.runner.place_training_target(deg(-40, 0), d.now));
   d.active = true;
   d.move_to(deg(-10, 0), 0.5);
+  d.all.move_setpoint.reset();
+  d.all.deactivate_control = false;
   d.command("task:start");
+  // The test starts from the schedule's start (the origin), not where the training left the
+  // cursor, and with control off (the first attempt is activated anew).
+  ASSERT_TRUE(d.all.move_setpoint.has_value());
+  EXPECT_EQ(*d.all.move_setpoint, Vec2::Zero());
+  EXPECT_TRUE(d.all.deactivate_control);
   ASSERT_EQ(d.all.training_finished.size(), 2u);
   EXPECT_EQ(d.all.training_finished[1].outcome, TrialPhase::kAborted);
   const TrainingTally& t = d.runner.training_tally();
