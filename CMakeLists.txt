@@ -103,24 +103,31 @@ forearm_library(noise PURE DEPENDS common orientation)
 forearm_library(calibration PURE DEPENDS common orientation noise LINK Ceres::ceres)
 forearm_library(streams PURE DEPENDS common noise LINK PkgConfig::EXPAT)
 forearm_library(study PURE DEPENDS common orientation)
-# The device profiles (data/devices/*.json) are compiled in for --device-profile NAME.
-file(GLOB device_profile_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/devices/*.json)
-set(device_profiles_cpp ${CMAKE_BINARY_DIR}/generated/device_profiles.cpp)
-add_custom_command(OUTPUT ${device_profiles_cpp}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${device_profiles_cpp} -DIN_DIR=${CMAKE_SOURCE_DIR}/data/devices
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed_device_profiles.cmake
-  DEPENDS ${device_profile_files} ${CMAKE_SOURCE_DIR}/cmake/embed_device_profiles.cmake
-  COMMENT "embedding the device profiles")
-target_sources(forearm_streams PRIVATE ${device_profiles_cpp})
-# The questionnaire instruments (data/questionnaires/*.json) are compiled in by name.
-file(GLOB questionnaire_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/questionnaires/*.json)
-set(questionnaires_cpp ${CMAKE_BINARY_DIR}/generated/questionnaire_presets.cpp)
-add_custom_command(OUTPUT ${questionnaires_cpp}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${questionnaires_cpp} -DIN_DIR=${CMAKE_SOURCE_DIR}/data/questionnaires
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed_questionnaires.cmake
-  DEPENDS ${questionnaire_files} ${CMAKE_SOURCE_DIR}/cmake/embed_questionnaires.cmake
-  COMMENT "embedding the questionnaires")
-target_sources(forearm_study PRIVATE ${questionnaires_cpp})
+# The JSON files of data/<dir> compiled into a library as strings (cmake/embed_json.cmake), so
+# every executable finds them by name wherever it runs.
+function(forearm_embed_json target dir out header namespace element function)
+  cmake_parse_arguments(E "" "EXCLUDE" "" ${ARGN})
+  file(GLOB files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/${dir}/*.json)
+  set(cpp ${CMAKE_BINARY_DIR}/generated/${out})
+  add_custom_command(OUTPUT ${cpp}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${cpp} -DIN_DIR=${CMAKE_SOURCE_DIR}/data/${dir}
+            -DHEADER=${header} -DNAMESPACE=${namespace} -DELEMENT=${element}
+            -DFUNCTION=${function} -DEXCLUDE=${E_EXCLUDE}
+            -P ${CMAKE_SOURCE_DIR}/cmake/embed_json.cmake
+    DEPENDS ${files} ${CMAKE_SOURCE_DIR}/cmake/embed_json.cmake
+    COMMENT "embedding data/${dir}"
+    VERBATIM)
+  target_sources(${target} PRIVATE ${cpp})
+endfunction()
+
+# The device profiles, for --device-profile NAME.
+forearm_embed_json(forearm_streams devices device_profiles.cpp streams/device_profiles.hpp
+                   forearm::detail "std::pair<std::string, std::string>" builtin_device_profiles)
+# The questionnaire instruments by name (not the *_counts.json reference counts).
+forearm_embed_json(forearm_study questionnaires questionnaire_presets.cpp
+                   study/questionnaire_presets.hpp forearm::detail
+                   "std::pair<std::string, std::string>" builtin_questionnaires
+                   EXCLUDE "_counts\\.json$")
 
 # The Lab Streaming Layer: liblsl behind a small C++ face (no bus, no forearm types).
 forearm_library(lsl LINK forearm_liblsl)
@@ -160,15 +167,9 @@ forearm_library(participant DEPENDS orientation study bus acquisition tracker)
 
 forearm_library(lab DEPENDS common calibration bus lsl_out study LINK nlohmann_json::nlohmann_json
                 PkgConfig::TOMLPLUSPLUS)
-# The study protocols (data/protocols/*.json) are compiled in as forearm-lab's presets.
-file(GLOB protocol_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/protocols/*.json)
-set(protocol_presets_cpp ${CMAKE_BINARY_DIR}/generated/protocol_presets.cpp)
-add_custom_command(OUTPUT ${protocol_presets_cpp}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${protocol_presets_cpp} -DIN_DIR=${CMAKE_SOURCE_DIR}/data/protocols
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed_protocols.cmake
-  DEPENDS ${protocol_files} ${CMAKE_SOURCE_DIR}/cmake/embed_protocols.cmake
-  COMMENT "embedding the protocol presets")
-target_sources(forearm_lab PRIVATE ${protocol_presets_cpp})
+# The study protocols, forearm-lab's presets.
+forearm_embed_json(forearm_lab protocols protocol_presets.cpp lab/protocol_presets.hpp
+                   forearm::lab::detail ProtocolPresetText protocol_presets)
 # The source version each session's manifest names (make reconfigures on every build).
 execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} describe --always --dirty --abbrev=12
                 OUTPUT_VARIABLE FOREARM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

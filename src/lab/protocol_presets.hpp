@@ -1,6 +1,6 @@
 #pragma once
 // The protocol presets compiled into forearm-lab: the text of each data/protocols/<name>.json,
-// embedded by the build (cmake/embed_protocols.cmake). Use protocol.hpp, not this.
+// embedded by the build (cmake/embed_json.cmake). Use protocol.hpp, not this.
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // The device profiles forearm ships (data/devices/*.json, compiled in by
-// cmake/embed_device_profiles.cmake so they are found wherever the executable runs) and the
+// cmake/embed_json.cmake so they are found wherever the executable runs) and the
 // lookup of --device-profile FILE|NAME.
 
 #include "streams/device_profile.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // The instruments compiled in: the text of each data/questionnaires/<name>.json (not the
-// *_counts.json reference files), embedded by the build (cmake/embed_questionnaires.cmake). Use
+// *_counts.json reference files), embedded by the build (cmake/embed_json.cmake). Use
 // questionnaire.hpp, not this.
 
 #include <string>
