@@ -203,6 +203,7 @@ forearm_app(forearm-lsl-device forearm_tools)
 configure_file(${CMAKE_SOURCE_DIR}/scripts/forearm_report.py ${CMAKE_BINARY_DIR}/bin/forearm-report COPYONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 # Its questionnaire instruments and the thesis' answer counts, where bin/forearm-report looks.
+file(GLOB questionnaire_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/questionnaires/*.json)
 foreach(f ${questionnaire_files})
   get_filename_component(fname ${f} NAME)
   configure_file(${f} ${CMAKE_BINARY_DIR}/share/forearm/questionnaires/${fname} COPYONLY)
