@@ -14,12 +14,17 @@
 //  - oracle mean: the running mean over every truly still sample (pooling alone);
 //  - exact / Euler + estimator: the stillness bias estimator with the hold at rest
 //    (orientation_estimator.hpp), what the tracker runs; "not held" without the hold.
-// The floor removes the whole simulated bias, also the flicker terms with correlation times of
-// 0.1-3 s that no measurement at a rest predicts for the movement after it, so the oracle KF stays
-// above it: it says what a bias estimate can reach on this motion. The floor is no bound on the
-// orientation, though: it integrates the noise of the rests too, which an estimator that knows the
-// arm is still need not ("held at the true rests": the oracle KF's bias with a perfect rest
-// detector). Then |b̂ − b| at fixed times with the still time the estimator used by then.
+// Two floors (test/support/orientation_sim_data.hpp): the causal one, checked, integrates each
+// window with the true bias at its start (what an estimate made before the window can at best
+// know); the strict one removes the true bias at every sample, also the flicker terms with
+// correlation times of 0.1-3 s that no measurement at a rest predicts for the movement after it,
+// so even the oracle KF stays above it. Each row is printed as RMS / causal floor and RMS /
+// strict floor. Neither floor is a bound on the orientation: both integrate the noise of the
+// rests too, which an estimator that knows the arm is still need not ("held at the true rests":
+// the oracle KF's bias with a perfect rest detector). The bias estimate itself is what "not held
+// at rests" measures. Then |b̂ − b| at fixed times with the still time the estimator used by then.
+// Checked, both presets, every seed: exact + estimator with and without the hold ≤ --target
+// (1.05) × the causal floor.
 //
 // The wrong start-up case: the same record, but during the initial 2-s rest the arm turns slowly
 // about the vertical (--startup-turn, added to the rate along gravity in the sensor frame). That
@@ -216,16 +221,7 @@ OracleKf oracle_kf(const test::SimRecord& r, const SimulatedImuSettings& sim,
 }
 
 double window_rms_deg(const test::SimRecord& r, const std::vector<Quat>& q, double from_s = 2.0) {
-  const int64_t w = std::llround(5.0 * r.rate_hz), step = std::llround(1.0 * r.rate_hz);
-  double sum2 = 0;
-  int n = 0;
-  for (int64_t a = std::llround(from_s * r.rate_hz); a + w < int64_t(q.size()); a += step, ++n) {
-    const Quat rel_est = q[a].conjugate() * q[a + w];
-    const Quat rel_true = r.truth[a].q_ns.conjugate() * r.truth[a + w].q_ns;
-    const double e = rad_to_deg(angle_between(rel_est, rel_true));
-    sum2 += e * e;
-  }
-  return std::sqrt(sum2 / std::max(1, n));
+  return test::relative_windows(q, test::true_orientations(r), r.rate_hz, from_s).rms_deg;
 }
 
 void print_bias_errors(const char* label, const Tracked& t) {
@@ -240,7 +236,7 @@ void print_bias_errors(const char* label, const Tracked& t) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "bench_bias: the gyro-only path's 5-s drift against the exact-integration floor and the "
+      "bench_bias: the gyro-only path's 5-s drift against the exact-integration floors and the "
       "bias error over time (issue 16)\n  example: bench_bias --seeds 3 --startup-turn 0.5"};
   double duration_s = 600.0, rate_hz = 100.0, target = 1.05, turn_deg_s = 0.5;
   int seeds = 3;
@@ -249,7 +245,7 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "independent runs per preset")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  app.add_option("--target", target, "RMS / floor target of exact with the bias estimator")
+  app.add_option("--target", target, "RMS / causal floor target of exact with the bias estimator")
       ->capture_default_str();
   app.add_option("--startup-turn", turn_deg_s,
                  "deg/s about the vertical during the initial rest of the wrong start-up case")
@@ -273,7 +269,9 @@ int main(int argc, char** argv) {
   }
   bool pass = true;
   std::printf(
-      "5-s windows every 1 s from t = 2 s; ratio = RMS / floor (exact, true bias removed)\n"
+      "5-s windows every 1 s from t = 2 s; ratio = RMS / floor: causal (exact, the true bias at\n"
+      "each window's start held over it) and strict (exact, the true bias removed at every "
+      "sample)\n"
       "bias error |b_est - b| deg/s at t (still time used by then)\n");
   for (const std::string preset : {"bmx055", "thesis"}) {
     double worst = 0.0, worst_bound = 0.0;
@@ -282,7 +280,8 @@ int main(int argc, char** argv) {
           preset, uint64_t(seed), test::human_forearm_motion(duration_s, uint64_t(seed)), true,
           rate_hz);
       const test::SimRecord r = test::record(sim, duration_s);
-      const double floor = window_rms_deg(r, track(r, Integrator::kExact, defaults, true).q);
+      const double strict = window_rms_deg(r, track(r, Integrator::kExact, defaults, true).q);
+      const double floor = test::causal_floor_windows(r).rms_deg;
       const Tracked exact = track(r, Integrator::kExact, defaults, false);
       const Tracked euler = track(r, Integrator::kEuler, defaults, false);
       const double euler_floor = window_rms_deg(r, track(r, Integrator::kEuler, defaults, true).q);
@@ -291,8 +290,7 @@ int main(int argc, char** argv) {
       test::add_vertical_turn(turned, deg_to_rad(turn_deg_s), 0.0, 2.0);
       const Tracked wrong = track(turned, Integrator::kExact, defaults, false);
       const double after60 =
-          window_rms_deg(turned, wrong.q, 60.0) /
-          window_rms_deg(r, track(r, Integrator::kExact, defaults, true).q, 60.0);
+          window_rms_deg(turned, wrong.q, 60.0) / test::causal_floor_windows(r, 60.0).rms_deg;
       const double pooled = window_rms_deg(r, track_rest_oracle(r)) / floor;
       const double kf = window_rms_deg(r, oracle_kf(r, sim, deg_to_rad(0.5), false).q_gyro) / floor;
       const OracleKf kft = oracle_kf(r, sim, deg_to_rad(0.5), true);
@@ -306,11 +304,14 @@ int main(int argc, char** argv) {
           window_rms_deg(r, track(r, Integrator::kExact, no_hold, false).q) / floor;
       const double rx = window_rms_deg(r, exact.q) / floor, re = window_rms_deg(r, euler.q) / floor,
                    rw = window_rms_deg(turned, wrong.q) / floor;
-      worst = std::max(worst, rx);
+      worst = std::max({worst, rx, rx_no_hold});
       worst_bound = std::max(worst_bound, kf_held);
-      std::printf("\n%s seed %d: floor %.4f deg\n", preset.c_str(), seed, floor);
+      std::printf("\n%s seed %d: causal floor %.4f deg, strict floor %.4f deg\n", preset.c_str(),
+                  seed, floor, strict);
+      std::printf("    %-36s %6s %7s\n", "", "causal", "strict");
       const std::pair<const char*, double> rows[] = {
-          {"exact + true bias (the floor)", 1.0},
+          {"exact + bias at each window's start", 1.0},
+          {"exact + true bias (strict floor)", strict / floor},
           {"Euler + true bias", euler_floor / floor},
           {"oracle KF (true rests, true model)", kf},
           {"oracle KF + rest-to-rest gravity", kf_tilt},
@@ -321,7 +322,8 @@ int main(int argc, char** argv) {
           {"exact + estimator", rx},
           {"Euler + estimator", re},
       };
-      for (const auto& [label, ratio] : rows) std::printf("    %-36s %.3f\n", label, ratio);
+      for (const auto& [label, ratio] : rows)
+        std::printf("    %-36s %6.3f %7.3f\n", label, ratio, ratio * floor / strict);
       std::printf(
           "  start-up turn %.2f deg/s: exact+estimator %.3f (windows from 60 s: %.3f), estimate "
           "replaced at %.1f s\n",
@@ -332,8 +334,8 @@ int main(int argc, char** argv) {
     const bool ok = worst <= target;
     pass = pass && ok;
     std::printf(
-        "%s: worst exact+estimator ratio %.3f (target %.2f)%s; worst oracle KF held at the true "
-        "rests %.3f\n",
+        "%s: worst exact+estimator ratio, held or not, %.3f of the causal floor (target %.2f)%s; "
+        "worst oracle KF held at the true rests %.3f\n",
         preset.c_str(), worst, target, ok ? "" : "  TARGET MISSED", worst_bound);
   }
   std::printf("\n%s\n", pass ? "PASS" : "FAIL");

@@ -10,18 +10,25 @@
 // arm of 0.25 m from the elbow (tangential and centripetal acceleration, several m/s² in the fast
 // submovements), and that with the hand translating by up to 2 cm per submovement.
 //
+// Two floors, both the same data integrated exactly (test/support/orientation_sim_data.hpp):
+//  - causal (the one checked): each window with the true bias at its start held over it, the best
+//    any estimate made before the window can know. What the bias does within 5 s stays in: the
+//    thesis preset's bias instability (ADEV 0.001 °/s, flicker terms with correlation times from
+//    0.1 s) is some 20 % of its RMS there, 5 % on the BMX055.
+//  - strict: the true bias removed at every sample, also its changes within the window, which no
+//    real-time estimate can know (bench_bias: even an oracle Kalman filter told the true rests and
+//    the simulator's model, held at those rests, stays at 1.06-1.08 of it on the thesis preset).
+//    Printed as "strict" (strict / causal), and each ratio / strict is that ratio × it.
 // Every path holds the orientation over still samples (orientation_estimator.hpp, hold at rest),
-// which is what brings them near or below the floor: the floor integrates the rests' noise too,
-// while no estimate of the bias reaches it (bench_bias: the simulated flicker bias moves within
-// seconds; on the thesis preset even an oracle held at the true rests stays at 1.06-1.08).
+// which brings it below both floors where the motion rests often: they integrate the rests'
+// noise too.
 //
-// The floor is the same data integrated exactly with the true (time-varying) bias removed. Checked
-// on the two lever-arm bodies, every seed: 5-s RMS ≤ 1.10 × floor for ekf and mahony, ≤ 1.15 ×
-// for madgwick, and their absolute tilt RMS (angle between the estimated and the true up, from
-// t = 10 s) ≤ 0.5°. The gyro-only rows are printed for comparison (their target is issue 16's
-// item 3). "first 2 s" takes the bias as the mean of the first 2 s only. Windows start after the
-// initial 2 s, when control could first be activated. The gyro range is ±2000 °/s (the
-// forearm-like submovements reach some 700 °/s).
+// Checked on the two lever-arm bodies, every seed: 5-s RMS ≤ 1.10 × the causal floor for ekf
+// and mahony, ≤ 1.15 × for madgwick, and their absolute tilt RMS (angle between the estimated and
+// the true up, from t = 10 s) ≤ 0.5°. The gyro-only rows are printed for comparison (their target
+// is issue 16's item 3, bench_bias). "first2s" takes the bias as the mean of the first 2 s only.
+// Windows start after the initial 2 s, when control could first be activated. The gyro range is
+// ±2000 °/s (the forearm-like submovements reach some 700 °/s).
 
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"  // test/support: the same synthetic data as the tests
@@ -41,8 +48,8 @@ namespace {
 struct Run {
   std::vector<ImuSample> samples;
   std::vector<Quat> q_true;
-  std::vector<Vec3> bias_true;
   double rate_hz = 100.0;
+  test::WindowStats causal_floor, strict_floor;
 };
 
 Run simulate(const std::string& preset, uint64_t seed, double duration_s, double rate_hz,
@@ -52,10 +59,9 @@ Run simulate(const std::string& preset, uint64_t seed, double duration_s, double
   Run r;
   r.rate_hz = rate_hz;
   r.samples = rec.samples;
-  for (const ImuTruth& t : rec.truth) {
-    r.q_true.push_back(t.q_ns);
-    r.bias_true.push_back(t.gyro_bias_rad_s);
-  }
+  for (const ImuTruth& t : rec.truth) r.q_true.push_back(t.q_ns);
+  r.causal_floor = test::causal_floor_windows(rec);
+  r.strict_floor = test::strict_floor_windows(rec);
   return r;
 }
 
@@ -144,26 +150,21 @@ int main(int argc, char** argv) {
   bool pass = true;
   std::printf(
       "5-s windows every 1 s from t = 2 s; error = angle of q_est(ta)^-1 q_est(ta+5) vs truth;\n"
-      "ratio = RMS / floor (exact, true bias removed); tilt = absolute tilt RMS from t = 10 s, "
-      "deg\n");
+      "ratio = RMS / causal floor (exact, the true bias at each window's start); strict = strict\n"
+      "floor (true bias removed at every sample) / causal floor; tilt = absolute tilt RMS from\n"
+      "t = 10 s, deg\n");
   for (const test::Body body :
        {test::Body::kRotationCentre, test::Body::kLeverArm, test::Body::kLeverArmTranslation}) {
     const bool checked = body != test::Body::kRotationCentre;
     std::printf("\n== %s%s ==\n", test::body_name(body),
                 checked ? "" : " (reference, not checked)");
-    std::printf("%-7s %4s %9s %7s", "preset", "seed", "floor deg", "first2s");
+    std::printf("%-7s %4s %9s %6s %7s", "preset", "seed", "floor deg", "strict", "first2s");
     for (const Method& m : methods) std::printf(" %10s", m.name);
     std::printf("   tilt: madgwick mahony ekf\n");
     for (const std::string preset : {"bmx055", "thesis"}) {
       for (int seed = 1; seed <= seeds; ++seed) {
         const Run r = simulate(preset, uint64_t(seed), duration_s, rate_hz, body);
-        const test::WindowStats floor =
-            windows(r,
-                    track(r,
-                          [&](size_t k, const Quat& q, double dt) {
-                            return integrate_exact(q, r.samples[k].gyro_rad_s - r.bias_true[k], dt);
-                          }),
-                    2.0, 5.0, 1.0);
+        const test::WindowStats& floor = r.causal_floor;
         Vec3 first2 = Vec3::Zero();
         const int64_t n2 = std::llround(2.0 * r.rate_hz);
         for (int64_t k = 1; k <= n2; ++k) first2 += r.samples[k].gyro_rad_s;
@@ -175,8 +176,8 @@ int main(int argc, char** argv) {
                             return integrate_exact(q, r.samples[k].gyro_rad_s - first2, dt);
                           }),
                     2.0, 5.0, 1.0);
-        std::printf("%-7s %4d %9.4f %7.3f", preset.c_str(), seed, floor.rms_deg,
-                    fs.rms_deg / floor.rms_deg);
+        std::printf("%-7s %4d %9.4f %6.3f %7.3f", preset.c_str(), seed, floor.rms_deg,
+                    r.strict_floor.rms_deg / floor.rms_deg, fs.rms_deg / floor.rms_deg);
         std::string tilts, missed;
         for (const Method& m : methods) {
           OrientationEstimatorSettings s = defaults;
@@ -201,7 +202,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "\n%s: on the lever-arm bodies RMS / floor <= %.2f (ekf), %.2f (mahony), %.2f (madgwick) "
+      "\n%s: on the lever-arm bodies RMS / causal floor <= %.2f (ekf), %.2f (mahony), %.2f "
+      "(madgwick) "
       "and tilt RMS <= %.2f deg; '!' marks a miss\n",
       pass ? "PASS" : "FAIL", ekf_target, mahony_target, madgwick_target, tilt_target_deg);
   return pass ? 0 : 1;

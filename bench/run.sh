@@ -12,11 +12,11 @@ echo "== orientation filter step throughput (one core): Madgwick/Mahony >= 30 M/
 "$build/bench/bench_filters" --benchmark_min_time=1 \
   --benchmark_out="$out/filters.json" --benchmark_out_format=json
 echo
-echo "== 5-s relative-orientation drift, 10-min forearm-like motion, bmx055 and thesis noise (<= 1.15 x floor) =="
+echo "== 5-s relative-orientation drift, 10-min forearm-like motion, bmx055 and thesis noise (ekf, mahony <= 1.10, madgwick <= 1.15 x the causal floor) =="
 "$build/bench/bench_drift" --seeds 3 | tee "$out/drift.txt"
 echo
-echo "== gyro-only bias estimation: 5-s drift / floor and |b_est - b| over time, with a wrong start-up (target <= 1.05 x floor) =="
-"$build/bench/bench_bias" --seeds 3 | tee "$out/bias.txt" || true
+echo "== gyro-only bias estimation: 5-s drift / floor and |b_est - b| over time, with a wrong start-up (target <= 1.05 x the causal floor) =="
+"$build/bench/bench_bias" --seeds 3 | tee "$out/bias.txt"
 echo
 echo "== latency IMU -> SETPOINT over LCM, 1 kHz for ${FOREARM_BENCH_LATENCY_S:-60} s =="
 "$build/bench/bench_latency" --duration "${FOREARM_BENCH_LATENCY_S:-60}" --rate 1000 --out "$out/latency.json"

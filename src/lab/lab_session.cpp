@@ -281,7 +281,7 @@ class Session {
   void drive_conductor(TrainingConductor& conductor) {
     const std::optional<task_state_t>& t = bus_->task_state();
     if (!t || conductor.finished()) return;
-    const TrainingConductorView view{t->training,
+    const TrainingConductorView view{t->training != 0,
                                      t->training && t->phase == task_state_t::PHASE_IDLE,
                                      t->training_targets, t->training ? t->trials_in_run : 0};
     const TrainingConductorStep st = conductor.step(view, bus::monotonic_s());

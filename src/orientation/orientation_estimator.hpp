@@ -39,7 +39,7 @@ namespace forearm {
 // still correct from the accelerometer, the EKF's bias still takes the reading, Mahony's own bias
 // term still turns it). The truth of a rest is that nothing turns, and integrating its noise is
 // what a 5-s window would see; issue 16's bench_bias shows that no estimate of the bias alone
-// reaches the floor (the simulated flicker bias moves within seconds). A movement is lost only
+// reaches the strict floor (the simulated flicker bias moves within seconds). A movement is lost only
 // while its rate is below the test (its first tens of ms; 0.6 °/s with the BMX055's noise: well
 // under 0.01°).
 struct OrientationEstimatorSettings {

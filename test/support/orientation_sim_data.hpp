@@ -9,6 +9,7 @@
 
 #include "acquisition/simulated_imu.hpp"
 #include "orientation/accel_aiding.hpp"
+#include "orientation/orientation_integration.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -131,22 +132,70 @@ struct WindowStats {
   int windows = 0;
 };
 
-inline WindowStats relative_windows(const std::vector<Quat>& q, const std::vector<Quat>& q_true,
-                                    double rate_hz, double start_s = 2.0, double window_s = 5.0,
-                                    double every_s = 1.0) {
+// The windows over the truth q_true: rel(a, w) is the estimated rotation from sample a to a + w.
+template <typename Relative>
+WindowStats window_errors(const std::vector<Quat>& q_true, double rate_hz, double start_s,
+                          double window_s, double every_s, Relative rel) {
   const int64_t w = std::llround(window_s * rate_hz), step = std::llround(every_s * rate_hz);
   WindowStats s;
   double sum2 = 0;
-  for (int64_t a = std::llround(start_s * rate_hz); a + w < int64_t(q.size()); a += step) {
-    const Quat rel_est = q[a].conjugate() * q[a + w];
-    const Quat rel_true = q_true[a].conjugate() * q_true[a + w];
-    const double e = rad_to_deg(angle_between(rel_est, rel_true));
+  for (int64_t a = std::llround(start_s * rate_hz); a + w < int64_t(q_true.size()); a += step) {
+    const Quat rel_true = q_true[size_t(a)].conjugate() * q_true[size_t(a + w)];
+    const double e = rad_to_deg(angle_between(rel(a, w), rel_true));
     sum2 += e * e;
     s.max_deg = std::max(s.max_deg, e);
     ++s.windows;
   }
   s.rms_deg = std::sqrt(sum2 / std::max(1, s.windows));
   return s;
+}
+
+inline WindowStats relative_windows(const std::vector<Quat>& q, const std::vector<Quat>& q_true,
+                                    double rate_hz, double start_s = 2.0, double window_s = 5.0,
+                                    double every_s = 1.0) {
+  return window_errors(q_true, rate_hz, start_s, window_s, every_s, [&](int64_t a, int64_t w) {
+    return Quat(q[size_t(a)].conjugate() * q[size_t(a + w)]);
+  });
+}
+
+inline std::vector<Quat> true_orientations(const SimRecord& r) {
+  std::vector<Quat> q;
+  q.reserve(r.truth.size());
+  for (const ImuTruth& t : r.truth) q.push_back(t.q_ns);
+  return q;
+}
+
+// The causal floor (issue 16): every window integrated exactly from its start with the true bias
+// at that start held over it, as an estimate made before the window could at best know it. What
+// the bias does within the window stays in: the simulated flicker terms with correlation times of
+// 0.1-3 s, the bias instability the thesis identified (ADEV about 0.001 deg/s at 5 s against an
+// ARW part of 0.002: some 20 % of the floor's RMS on that preset, 5 % on the BMX055's). The strict
+// floor (true bias removed at every sample) removes that too, which no real-time estimate can.
+inline WindowStats causal_floor_windows(const SimRecord& r, double start_s = 2.0,
+                                        double window_s = 5.0, double every_s = 1.0) {
+  return window_errors(
+      true_orientations(r), r.rate_hz, start_s, window_s, every_s, [&](int64_t a, int64_t w) {
+        const Vec3 b = r.truth[size_t(a)].gyro_bias_rad_s;
+        Quat rel = Quat::Identity();
+        for (size_t k = size_t(a) + 1; k <= size_t(a + w); ++k) {
+          const double dt =
+              double(r.samples[k].device_time_us - r.samples[k - 1].device_time_us) * 1e-6;
+          rel = integrate_exact(rel, r.samples[k].gyro_rad_s - b, dt);
+        }
+        return rel;
+      });
+}
+
+// The strict floor: the same data integrated exactly with the true bias removed at every sample.
+inline WindowStats strict_floor_windows(const SimRecord& r, double start_s = 2.0,
+                                        double window_s = 5.0, double every_s = 1.0) {
+  std::vector<Quat> q(r.samples.size());
+  q[0] = Quat::Identity();
+  for (size_t k = 1; k < r.samples.size(); ++k) {
+    const double dt = double(r.samples[k].device_time_us - r.samples[k - 1].device_time_us) * 1e-6;
+    q[k] = integrate_exact(q[k - 1], r.samples[k].gyro_rad_s - r.truth[k].gyro_bias_rad_s, dt);
+  }
+  return relative_windows(q, true_orientations(r), r.rate_hz, start_s, window_s, every_s);
 }
 
 // RMS of the angle between the estimated and the true up direction in S (the tilt error, blind
