@@ -249,10 +249,46 @@ SourceReading record_row_reading(const double* row, const RecordInfo& info, doub
   return out;
 }
 
-class CsvReplayReader : public ReplayReader {
+// The reading part both record formats share: rows of the record stream (CsvRecordStream or
+// XdfRecordStream, read in chunks) become readings, with a gap flag from the time step.
+template <typename Stream>
+class RecordRowReader : public ReplayReader {
+ public:
+  bool next(SourceReading& out) override {
+    if (at_ == in_buffer_) {
+      in_buffer_ = stream_->read(rows_.data(), kChunk);
+      at_ = 0;
+      if (in_buffer_ == 0) return false;
+    }
+    const double* row = rows_.data() + at_ * kRecordCols;
+    ++at_;
+    out = record_row_reading(row, info_, settings_.gap_factor, counter_++, last_t_);
+    last_t_ = row[kColTime];
+    return true;
+  }
+  double rate_hz() const override { return info_.rate_hz; }
+
+ protected:
+  RecordRowReader() { settings_.reject_gaps = false; }  // the record as it is, gaps and all
+  void open(std::unique_ptr<Stream> stream) {
+    stream_ = std::move(stream);
+    rows_.resize(kChunk * kRecordCols);
+  }
+
+  RecordReadSettings settings_;
+  RecordInfo info_;
+  std::unique_ptr<Stream> stream_;
+
+ private:
+  static constexpr int64_t kChunk = 256;
+  std::vector<double> rows_;
+  int64_t in_buffer_ = 0, at_ = 0, counter_ = 0;
+  double last_t_ = NAN;
+};
+
+class CsvReplayReader : public RecordRowReader<CsvRecordStream> {
  public:
   explicit CsvReplayReader(const std::string& path) : path_(path) {
-    settings_.reject_gaps = false;  // a replay republishes the record as it is, gaps and all
     info_ = probe_csv(path, settings_);
     static const char* kNames[] = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
     for (int c = kColTime; c <= kColGz; ++c) {
@@ -264,82 +300,37 @@ class CsvReplayReader : public ReplayReader {
     }
     // Every line is checked before the first sample goes out.
     stream_csv(info_, settings_, [](const double*, int64_t, int64_t) {});
-    stream_ = std::make_unique<CsvRecordStream>(info_, settings_);
-    rows_.resize(kChunk * kRecordCols);
-  }
-
-  bool next(SourceReading& out) override {
-    if (at_ == in_buffer_) {
-      in_buffer_ = stream_->read(rows_.data(), kChunk);
-      at_ = 0;
-      if (in_buffer_ == 0) return false;
-    }
-    const double* row = rows_.data() + at_ * kRecordCols;
-    ++at_;
-    out = record_row_reading(row, info_, settings_.gap_factor, counter_++, last_t_);
-    last_t_ = row[kColTime];
-    return true;
+    open(std::make_unique<CsvRecordStream>(info_, settings_));
   }
 
   std::string device_id() const override {
     return "csv:" + std::filesystem::path(path_).filename().string();
   }
-  double rate_hz() const override { return info_.rate_hz; }
   std::string description() const override { return "'" + path_ + "'"; }
 
  private:
-  static constexpr int64_t kChunk = 256;
   std::string path_;
-  RecordReadSettings settings_;
-  RecordInfo info_;
-  std::unique_ptr<CsvRecordStream> stream_;
-  std::vector<double> rows_;
-  int64_t in_buffer_ = 0, at_ = 0, counter_ = 0;
-  double last_t_ = NAN;
 };
 
 // ---- XDF --------------------------------------------------------------------------------------
 
-class XdfReplayReader : public ReplayReader {
+class XdfReplayReader : public RecordRowReader<XdfRecordStream> {
  public:
   XdfReplayReader(const std::string& path, const XdfReplayOptions& xdf) : path_(path) {
-    settings_.reject_gaps = false;  // as the CSV: the record as it is, gaps and all
     settings_.xdf_stream = xdf.stream;
     settings_.device_profile = xdf.device_profile;
     info_ = probe_xdf_record(path, settings_);
     // Every sample is checked before the first one goes out, as for a CSV.
     stream_xdf_record(info_, settings_, [](const double*, int64_t, int64_t) {});
-    stream_ = std::make_unique<XdfRecordStream>(info_, settings_);
+    open(std::make_unique<XdfRecordStream>(info_, settings_));
     name_ = stream_->stream().name;
-    rows_.resize(kChunk * kRecordCols);
-  }
-
-  bool next(SourceReading& out) override {
-    if (at_ == in_buffer_) {
-      in_buffer_ = stream_->read(rows_.data(), kChunk);
-      at_ = 0;
-      if (in_buffer_ == 0) return false;
-    }
-    const double* row = rows_.data() + at_ * kRecordCols;
-    ++at_;
-    out = record_row_reading(row, info_, settings_.gap_factor, counter_++, last_t_);
-    last_t_ = row[kColTime];
-    return true;
   }
 
   std::string device_id() const override { return info_.device_id; }
-  double rate_hz() const override { return info_.rate_hz; }
   std::string description() const override { return "'" + path_ + "' stream '" + name_ + "'"; }
 
  private:
-  static constexpr int64_t kChunk = 256;
   std::string path_, name_;
-  RecordReadSettings settings_;
-  RecordInfo info_;
-  std::unique_ptr<XdfRecordStream> stream_;
-  std::vector<double> rows_;
-  int64_t in_buffer_ = 0, at_ = 0, counter_ = 0;
-  double last_t_ = NAN;
 };
 
 }  // namespace
