@@ -73,4 +73,38 @@ TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
   }
 }
 
+// Issue 16's targets over the whole 10 minutes, as bench_drift and bench_bias check them: 5-s RMS
+// against the causal floor (the true bias of each window's start held over it), lever arm and
+// hand translation, both presets, the benchmarks' three seeds.
+TEST(AidedDrift, IssueTargetsHoldAgainstTheCausalFloorOverTenMinutes) {
+  const double duration_s = 600.0;
+  for (const char* preset : {"bmx055", "thesis"}) {
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const test::SimRecord r = test::record(
+          test::forearm_sim(preset, seed, duration_s, test::Body::kLeverArmTranslation),
+          duration_s);
+      const std::vector<Quat> q_true = test::true_orientations(r);
+      const double floor = test::causal_floor_windows(r).rms_deg;
+      const auto ratio = [&](Integrator kind, const OrientationEstimatorSettings& s) {
+        return test::relative_windows(track(kind, s, r), q_true, r.rate_hz).rms_deg / floor;
+      };
+      OrientationEstimatorSettings no_hold;
+      no_hold.hold_at_rest = false;
+      const double exact = ratio(Integrator::kExact, {}),
+                   bias_alone = ratio(Integrator::kExact, no_hold);
+      const double madgwick = ratio(Integrator::kMadgwick, {}),
+                   mahony = ratio(Integrator::kMahony, {}), ekf = ratio(Integrator::kEkf, {});
+      std::printf(
+          "%s seed %d: x causal floor: exact+est %.3f (not held %.3f), madgwick %.3f, "
+          "mahony %.3f, ekf %.3f\n",
+          preset, int(seed), exact, bias_alone, madgwick, mahony, ekf);
+      EXPECT_LE(exact, 1.05) << preset << " seed " << seed;
+      EXPECT_LE(bias_alone, 1.05) << preset << " seed " << seed;
+      EXPECT_LE(madgwick, 1.15) << preset << " seed " << seed;
+      EXPECT_LE(mahony, 1.10) << preset << " seed " << seed;
+      EXPECT_LE(ekf, 1.10) << preset << " seed " << seed;
+    }
+  }
+}
+
 }  // namespace
