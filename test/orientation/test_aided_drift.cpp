@@ -1,8 +1,10 @@
 // The aided filters on a forearm with a body (issue 16): the sensor 25 cm from the elbow and the
 // hand translating, so the accelerometer sees m/s² of linear acceleration in every fast movement.
-// The 5-s relative drift against the exact-integration floor (the same data integrated with the
-// true bias removed) and the absolute tilt, for both noise presets; and the same filters with the
-// motion gate and the slow small-error gains off (the filters before issue 16), which follow the linear acceleration.
+// Over 90 s, the 5-s relative drift against the strict exact-integration floor (the same data
+// integrated with the true bias removed at every sample) and the absolute tilt, for both noise
+// presets, and the same filters with the motion gate and the slow small-error gains off (the
+// filters before issue 16), which follow the linear acceleration; over 10 minutes, the issue's
+// targets against the causal floor (orientation_sim_data.hpp).
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"
 
