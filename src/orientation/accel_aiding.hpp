@@ -56,17 +56,19 @@ inline double accel_weight_textbook(const AccelWeightSettings& s, double a_norm)
   return (hi - e) / (hi - lo);
 }
 
-// The same weight without a branch on the reading (during motion the weight changes sample by
-// sample, and a branch on it would be mispredicted): the fade clamped to [0, 1] is exactly 1 for
-// e ≤ lo and 0 for e ≥ hi. A NaN reading gives NaN, which the filters read as "no weight" (w > 0 is
-// false).
+// The same weight, written for the fast filters, which ask for it only while the motion gate is
+// open (aiding_weight below), i.e. at rest, where the reading is within full_within·g of g: that
+// case is one comparison, without the division (the EKF asks every sample; a mispredicted branch
+// is small against its step). Farther readings (a knock during a rest) take
+// the fade clamped to [0, 1], exactly 0 for e ≥ hi, without a second branch. A NaN reading gives
+// NaN, which the filters read as "no weight" (w > 0 is false).
 inline double accel_weight(const AccelWeightSettings& s, double a_norm) {
   const double e = std::fabs(a_norm - s.g);
   const double lo = s.full_within * s.g, hi = s.zero_beyond * s.g;
-  if (!(hi > lo)) return e <= lo ? 1.0 : 0.0;  // a step instead of a fade (settings only)
+  if (e <= lo) return 1.0;
+  if (!(hi > lo)) return 0.0;  // a step instead of a fade (settings only)
   const double fade = (hi - e) / (hi - lo);
-  const double at_least_0 = fade < 0.0 ? 0.0 : fade;
-  return at_least_0 > 1.0 ? 1.0 : at_least_0;
+  return fade < 0.0 ? 0.0 : fade;
 }
 
 // The motion gate's state (one per filter; zero at the start).
@@ -101,6 +103,15 @@ inline double motion_gate(const AccelWeightSettings& s, MotionGateState& g, cons
   }
   g.quiet_s += dt;
   return g.quiet_s >= s.still_hold_s ? 1.0 : 0.0;
+}
+
+// The fast filters' accelerometer weight: the motion gate's (0 or 1) times accel_weight's for
+// a reading of magnitude a_norm. The weight is asked for only while the gate is open: in motion
+// the gate stays closed sample after sample (a predicted branch), and the reading's magnitude,
+// which then changes sample by sample, is not looked at.
+inline double aiding_weight(const AccelWeightSettings& s, MotionGateState& g,
+                            const Vec3& rate_rad_s, const Vec3& accel, double a_norm, double dt) {
+  return motion_gate(s, g, rate_rad_s, accel, dt) > 0.0 ? accel_weight(s, a_norm) : 0.0;
 }
 
 // Up (N z) seen in S: q_NS* e_z, the third row of the rotation matrix of q_NS.

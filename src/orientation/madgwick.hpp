@@ -83,10 +83,10 @@ inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Ve
   const Quat d = rotation_step_estrin(gyro.x(), gyro.y(), gyro.z(), dt);  // eq. 3.12
   const double a2 = accel.squaredNorm();
   const double a_norm = std::sqrt(a2);
-  const double w = motion_gate(s.accel, st.gate, gyro, accel, dt) * accel_weight(s.accel, a_norm);
+  const double w = aiding_weight(s.accel, st.gate, gyro, accel, a_norm, dt);
   // A weight of zero (also for |a| = 0 or a non-finite a) makes the correction exactly zero by
-  // selection, not by a branch: the weight changes sample by sample during motion, where a branch
-  // on it would be mispredicted. The measured up is zeroed too, so that a NaN reading cannot leak
+  // selection, not by a branch: the weight changes sample by sample when a rest is disturbed (the
+  // gate opening and closing, a knock), where a branch on it would be mispredicted. The measured up is zeroed too, so that a NaN reading cannot leak
   // into the gradient (0 · NaN).
   const bool use = w > 0.0;
   const double inv_a = a_norm * (1.0 / a2);                // 1/|a|, the √ and the ÷ side by side
@@ -119,16 +119,20 @@ inline void madgwick_step(const MadgwickSettings& s, MadgwickState& st, const Ve
     st.q = renormalize_near_unit(Quat(rw, rx, ry, rz));
     return;
   }
-  // k = c · min(1/|G|, 16 |G|/small_gradient²) (|∇f| = 4 |G|), with 1/|G| as √n2 · (1/n2): the
-  // square root and the division run side by side.
-  const double root = std::sqrt(n2), inv_n2 = 1.0 / n2;
-  const double inv_norm = root * inv_n2,
-               small = 16.0 * root / (s.small_gradient * s.small_gradient);
-  const double k = c * (inv_norm < small ? inv_norm : small);
+  // k = c · min(1/|G|, 16 |G|/small_gradient²) (|∇f| = 4 |G|) = √n2 · (c/n2 or 16 c/sg²), the
+  // branch chosen by 16 n2 against sg² (the same test, squared): the only operations after the
+  // square root are one product for k and the three below; the division runs beside the root.
+  const double sg2 = s.small_gradient * s.small_gradient;
+  const bool full = 16.0 * n2 > sg2;
+  const double c_small = c * (16.0 / sg2);
+  const double root = std::sqrt(n2), c_inv_n2 = c * (1.0 / n2);
+  const double k = root * (full ? c_inv_n2 : c_small);
   // The corrected r' = r − k G has |r'|² = |r|² − 2k r·G + k² n2, so the Newton factor
-  // (3 − |r'|²)/2 of renormalize_near_unit follows from k at once.
+  // (3 − |r'|²)/2 of renormalize_near_unit follows from k at once; k² n2 (c², or c_small² n2²)
+  // needs no root.
+  const double k2n2 = full ? c * c : c_small * c_small * (n2 * n2);
   const double rg = (rw * g0 + rx * g1) + (ry * g2 + rz * g3);
-  const double f = (1.5 - 0.5 * (nr + k * k * n2)) + k * rg;
+  const double f = (1.5 - 0.5 * (nr + k2n2)) + k * rg;
   const Quat corrected(rw - k * g0, rx - k * g1, ry - k * g2, rz - k * g3);
   // renormalize_near_unit's choice: the Newton step for |r'|² within 1e-3 of 1, i.e. f within
   // 5e-4 of 1 (β·dt ≈ 3e-4 keeps it there), the full normalisation farther.

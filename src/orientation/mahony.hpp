@@ -82,38 +82,50 @@ inline void mahony_step_textbook(const MahonySettings& s, MahonyState& st, const
 // The fast form: inline, and written for its two dependency chains from one sample to the next
 // (q, and b̂ through the gyro step), not for the operation count: what depends only on the sample
 // (|a|, the weighted measured up) runs ahead, the weight acts by selection rather than by a branch,
-// the gyro step's series is evaluated with a short chain (rotation_step_estrin,
-// orientation_integration.hpp), and the renormalisation knows the corrected quaternion's norm from
-// its factors'. Equal to mahony_step_textbook up to rounding.
+// the gyro step's series is evaluated with a short chain and overlapped with the product
+// (rotate_by_step_estrin, orientation_integration.hpp), the gains' fade costs the chains nothing
+// at full gain and one product below small_error, and the renormalisation knows the corrected
+// quaternion's norm from its factors'. Equal to mahony_step_textbook up to rounding.
 inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
                         const Vec3& accel, double dt) {
-  // --- From the sample alone: u = (w/|a|) a, so that e = u × v̂. A weight of zero (also for
+  // --- From the sample alone: u = (2w/|a|) a, so that e = u × v̂/2. A weight of zero (also for
   // |a| = 0 or a non-finite a) gives u = 0 and e = 0: no correction and nothing integrated. ---
-  const double a_norm = accel.norm();
-  const double w = motion_gate(s.accel, st.gate, gyro, accel, dt) * accel_weight(s.accel, a_norm);
+  const double a2 = accel.squaredNorm();
+  const double a_norm = std::sqrt(a2), inv_a = a_norm * (1.0 / a2);  // the √ and ÷ side by side
+  const double w = aiding_weight(s.accel, st.gate, gyro, accel, a_norm, dt);
   const bool use = w > 0.0;
-  const double wa = w / a_norm;
+  const double wa = 2.0 * w * inv_a;
   const double ux = use ? wa * accel.x() : 0.0, uy = use ? wa * accel.y() : 0.0,
                uz = use ? wa * accel.z() : 0.0;
+  const double kid_small = s.ki_small * dt;
 
   // --- The chains: predict with the gyro, compare a_k with the prediction at t_k, correct. ---
-  const Vec3 b = st.bias_rad_s;
-  const Quat d = rotation_step_estrin(gyro.x() - b.x(), gyro.y() - b.y(), gyro.z() - b.z(), dt);
-  const double q0 = st.q.w(), q1 = st.q.x(), q2 = st.q.y(), q3 = st.q.z();
-  const double pw = (q0 * d.w() - q1 * d.x()) - (q2 * d.y() + q3 * d.z());
-  const double px = (q0 * d.x() + q1 * d.w()) + (q2 * d.z() - q3 * d.y());
-  const double py = (q0 * d.y() + q2 * d.w()) + (q3 * d.x() - q1 * d.z());
-  const double pz = (q0 * d.z() + q3 * d.w()) + (q1 * d.y() - q2 * d.x());
-  // v̂ = up_in_sensor(q⁻) (accel_aiding.hpp), e = u × v̂.
-  const double vx = 2.0 * (px * pz - pw * py), vy = 2.0 * (py * pz + pw * px),
-               vz = 1.0 - 2.0 * (px * px + py * py);
+  // The bias as three numbers, not a copied Vec3 (which the compiler moves through the stack,
+  // a store and a load on the chain).
+  const double bx = st.bias_rad_s.x(), by = st.bias_rad_s.y(), bz = st.bias_rad_s.z();
+  const Quat pq = rotate_by_step_estrin(st.q, gyro.x() - bx, gyro.y() - by, gyro.z() - bz, dt);
+  const double pw = pq.w(), px = pq.x(), py = pq.y(), pz = pq.z();
+  // v̂/2 = up_in_sensor(q⁻)/2 (accel_aiding.hpp; halving is exact and saves a product on the
+  // chains), e = u × v̂/2.
+  const double vx = px * pz - pw * py, vy = py * pz + pw * px, vz = 0.5 - (px * px + py * py);
   const double ex = uy * vz - uz * vy, ey = uz * vx - ux * vz, ez = ux * vy - uy * vx;
   const double e2 = (ex * ex + ey * ey) + ez * ez;
-  const double ratio = e2 * (1.0 / (s.small_error * s.small_error));
-  const double fade = ratio < 1.0 ? ratio : 1.0;
+  // Below small_error the gains fade (k_small + (k − k_small) · |e|²/small_error², the
+  // textbook's fade with its factors taken together); at and above it they are the full k_I, k_P.
+  // A branch, not a minimum: the error stays on one side for many samples (small at rest, large
+  // after a start or a break), and the full-gain side then needs no product after |e|².
+  const bool fading = e2 < s.small_error * s.small_error;
   if (e2 <= s.integral_error_limit * s.integral_error_limit) {
-    const double kid = (s.ki_small + (s.ki - s.ki_small) * fade) * dt;
-    Vec3 nb(b.x() - kid * ex, b.y() - kid * ey, b.z() - kid * ez);
+    Vec3 nb;
+    if (fading) {
+      const double kid_slope = (s.ki - s.ki_small) * dt / (s.small_error * s.small_error);
+      nb = Vec3((bx - kid_small * ex) - (kid_slope * ex) * e2,
+                (by - kid_small * ey) - (kid_slope * ey) * e2,
+                (bz - kid_small * ez) - (kid_slope * ez) * e2);
+    } else {
+      const double kid = s.ki * dt;
+      nb = Vec3(bx - kid * ex, by - kid * ey, bz - kid * ez);
+    }
     // The clamp (anti-windup) rarely acts: testing first keeps it off the chain. (With e = 0 the
     // bias is unchanged, as it stays inside the clamp once there.)
     if (nb.cwiseAbs().maxCoeff() > s.max_bias_rad_s)
@@ -121,17 +133,21 @@ inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gy
     st.bias_rad_s = nb;
   }
   // The correction turns q by k_P·|e|·dt (≤ 0.005 rad at 100 Hz): the first-order step
-  // q⁻ ⊗ (1, ½ k_P e dt) is exact to its square, far below the noise it corrects, and needs no
-  // series. |q⁻ ⊗ (1, h)|² = |q⁻|² (1 + |h|²), so the Newton factor of renormalize_near_unit is
-  // known without waiting for the product.
-  const double kh = 0.5 * (s.kp_small + (s.kp - s.kp_small) * fade) * dt;
-  const double hx = kh * ex, hy = kh * ey, hz = kh * ez;
-  const double n =
-      ((pw * pw + px * px) + (py * py + pz * pz)) * (1.0 + ((hx * hx + hy * hy) + hz * hz));
-  const double f = std::fabs(n - 1.0) < 1e-3 ? 0.5 * (3.0 - n) : 1.0 / std::sqrt(n);
-  st.q =
-      Quat(f * ((pw - px * hx) - (py * hy + pz * hz)), f * ((px + pw * hx) + (py * hz - pz * hy)),
-           f * ((py + pw * hy) + (pz * hx - px * hz)), f * ((pz + pw * hz) + (px * hy - py * hx)));
+  // q⁻ ⊗ (1, h), h = ½ k_P e dt, is exact to its square, far below the noise it corrects, and
+  // needs no series. Written as q⁻ + k_h (q⁻ ⊗ (0, e)), the product waits for e only, not for
+  // the gain; and |q⁻ ⊗ (1, h)|² = |q⁻|² (1 + k_h² |e|²), so the Newton factor of
+  // renormalize_near_unit is known without waiting for the product.
+  const double kh_small = 0.5 * s.kp_small * dt, kh_full = 0.5 * s.kp * dt;
+  const double kh_slope = 0.5 * (s.kp - s.kp_small) * dt / (s.small_error * s.small_error);
+  const double kh = fading ? kh_small + kh_slope * e2 : kh_full;
+  const double x = fading ? kh * (kh * e2) : (kh_full * kh_full) * e2;  // k_h² |e|²
+  const double mw = -((px * ex + py * ey) + pz * ez), mx = pw * ex + (py * ez - pz * ey),
+               my = pw * ey + (pz * ex - px * ez), mz = pw * ez + (px * ey - py * ex);
+  const double np = (pw * pw + px * px) + (py * py + pz * pz);
+  const double n = np + np * x;
+  const double f =
+      std::fabs(n - 1.0) < 1e-3 ? (1.5 - 0.5 * np) - (0.5 * np) * x : 1.0 / std::sqrt(n);
+  st.q = Quat(f * (pw + kh * mw), f * (px + kh * mx), f * (py + kh * my), f * (pz + kh * mz));
 }
 
 }  // namespace forearm

@@ -9,8 +9,8 @@
 //
 // Eq. 3.12, the step quaternion, lives here and only here, in two forms: rotation_step, the
 // readable reference (read this one first), and rotation_step_estrin, its fast form for the
-// aided filters' dependency chains, equal to it up to rounding (test_orientation_integration.cpp
-// and test_filter_equivalence.cpp check it).
+// aided filters' dependency chains (with rotate_by_step_estrin, the product with it), equal to it
+// up to rounding (test_orientation_integration.cpp and test_filter_equivalence.cpp check it).
 
 #include "common/quaternion.hpp"
 
@@ -75,24 +75,46 @@ inline Quat rotation_step(const Vec3& omega, double dt) {
 // (three levels of the series instead of six) and reciprocal constants instead of divisions,
 // which would queue on the one divider with the filters' own square roots and divisions. The
 // rate comes as three numbers so that the bias subtraction need not form a vector first. Equal
-// to rotation_step up to rounding.
-inline Quat rotation_step_estrin(double wx, double wy, double wz, double dt) {
-  const double h = 0.5 * dt;
-  const double x = wx * h, y = wy * h, z = wz * h;  // axis · a
-  const double a2 = (x * x + y * y) + z * z;
+// to rotation_step up to rounding. The series' two values, before they form the quaternion
+// (rotate_by_step_estrin uses them apart):
+struct RotationStepSeries {
+  double x, y, z;  // axis · a, a = |ω| dt / 2
   double c, s_over_a;
+};
+inline RotationStepSeries rotation_step_series_estrin(double wx, double wy, double wz, double dt) {
+  const double h = 0.5 * dt;
+  RotationStepSeries r{wx * h, wy * h, wz * h, 0.0, 0.0};
+  const double a2 = (r.x * r.x + r.y * r.y) + r.z * r.z;
   if (a2 < kRotationStepSeriesA2) {
     const double a4 = a2 * a2, a8 = a4 * a4;
-    c = ((1.0 - 0.5 * a2) + a4 * (1.0 / 24 - a2 * (1.0 / 720))) +
-        a8 * (1.0 / 40320 - a2 * (1.0 / 3628800));
-    s_over_a = ((1.0 - a2 * (1.0 / 6)) + a4 * (1.0 / 120 - a2 * (1.0 / 5040))) +
-               a8 * (1.0 / 362880 - a2 * (1.0 / 39916800));
+    r.c = ((1.0 - 0.5 * a2) + a4 * (1.0 / 24 - a2 * (1.0 / 720))) +
+          a8 * (1.0 / 40320 - a2 * (1.0 / 3628800));
+    r.s_over_a = ((1.0 - a2 * (1.0 / 6)) + a4 * (1.0 / 120 - a2 * (1.0 / 5040))) +
+                 a8 * (1.0 / 362880 - a2 * (1.0 / 39916800));
   } else {
     const double a = std::sqrt(a2);
-    c = std::cos(a);
-    s_over_a = std::sin(a) / a;
+    r.c = std::cos(a);
+    r.s_over_a = std::sin(a) / a;
   }
-  return Quat(c, x * s_over_a, y * s_over_a, z * s_over_a);
+  return r;
+}
+
+inline Quat rotation_step_estrin(double wx, double wy, double wz, double dt) {
+  const RotationStepSeries r = rotation_step_series_estrin(wx, wy, wz, dt);
+  return Quat(r.c, r.x * r.s_over_a, r.y * r.s_over_a, r.z * r.s_over_a);
+}
+
+// q ⊗ rotation_step_estrin(ω, dt) for a chain that runs through ω (Mahony's bias estimate): as
+// c q + (sin a / a) (q ⊗ (0, ω dt/2)), the product with the rate waits for the rate only, not
+// for the series, which it overlaps (mahony_step: 2-3 ns a step less than q ⊗ the step,
+// bench_filters).
+inline Quat rotate_by_step_estrin(const Quat& q, double wx, double wy, double wz, double dt) {
+  const RotationStepSeries r = rotation_step_series_estrin(wx, wy, wz, dt);
+  const double q0 = q.w(), q1 = q.x(), q2 = q.y(), q3 = q.z();
+  const double mw = -((q1 * r.x + q2 * r.y) + q3 * r.z), mx = q0 * r.x + (q2 * r.z - q3 * r.y),
+               my = q0 * r.y + (q3 * r.x - q1 * r.z), mz = q0 * r.z + (q1 * r.y - q2 * r.x);
+  return Quat(r.c * q0 + r.s_over_a * mw, r.c * q1 + r.s_over_a * mx, r.c * q2 + r.s_over_a * my,
+              r.c * q3 + r.s_over_a * mz);
 }
 
 // Exact constant-rate update q ⊗ q̃ (eq. 3.9-3.12 in the body-rate form of eq. 2.15). The step

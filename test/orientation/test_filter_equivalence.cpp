@@ -74,14 +74,19 @@ TEST(FilterEquivalence, AccelWeightIsTheBranchingOneExactly) {
 
 TEST(FilterEquivalence, EstrinRotationStepIsTheHornerOneToRounding) {
   std::mt19937 rng(3);
-  double worst = 0;
+  double worst = 0, worst_product = 0;
   for (int k = 0; k < 100000; ++k) {
     const Input in = random_input(rng, true);
     const Quat a = rotation_step(in.gyro, in.dt),
                b = rotation_step_estrin(in.gyro.x(), in.gyro.y(), in.gyro.z(), in.dt);
     worst = std::max(worst, (a.coeffs() - b.coeffs()).cwiseAbs().maxCoeff());
+    // The product with the step in Mahony's form, c q + (sin a/a) (q ⊗ (0, ω dt/2)).
+    const Quat q = random_unit(rng);
+    const Quat p = rotate_by_step_estrin(q, in.gyro.x(), in.gyro.y(), in.gyro.z(), in.dt);
+    worst_product = std::max(worst_product, ((q * a).coeffs() - p.coeffs()).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 4e-16);
+  EXPECT_LT(worst_product, 1e-15);
 }
 
 // One step from a random unit state, for every kind of input; the settings include gains large
