@@ -18,7 +18,8 @@
 //  - strict: the true bias removed at every sample, also its changes within the window, which no
 //    real-time estimate can know (bench_bias: even an oracle Kalman filter told the true rests and
 //    the simulator's model, held at those rests, stays at 1.06-1.08 of it on the thesis preset).
-//    Printed as "strict" (strict / causal), and each ratio / strict is that ratio × it.
+//    Printed as "strict" (strict floor / causal floor): a ratio to the strict floor is the printed
+//    ratio divided by it.
 // Every path holds the orientation over still samples (orientation_estimator.hpp, hold at rest),
 // which brings it below both floors where the motion rests often: they integrate the rests'
 // noise too.
