@@ -94,8 +94,11 @@ inline double motion_gate(const AccelWeightSettings& s, MotionGateState& g, cons
   }
   if (g.quiet_s <= 0.0) {
     g.accel_mean = accel;
-  } else if ((accel - g.accel_mean).squaredNorm() > s.still_accel_m_s2 * s.still_accel_m_s2) {
-    g.quiet_s = 0.0;  // a step: the sensor accelerates; a rest starts afresh from this reading
+  } else if (!((accel - g.accel_mean).squaredNorm() <= s.still_accel_m_s2 * s.still_accel_m_s2)) {
+    // A step: the sensor accelerates; a rest starts afresh from this reading. A non-finite
+    // reading is a step too, so that it never becomes the rest's mean (which would then pass
+    // every later reading as still).
+    g.quiet_s = 0.0;
     g.accel_mean = accel;
     return 0.0;
   } else {
