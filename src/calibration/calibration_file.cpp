@@ -2,6 +2,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/fnv1a.hpp"
+#include "common/text_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -10,8 +11,6 @@
 #include <cstdio>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 namespace forearm {
 
@@ -265,15 +264,13 @@ void save_calibration_file(const std::string& path, const ImuCalibration& c) {
 }
 
 ImuCalibration load_calibration_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f)
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text)
     throw CalibrationFileError("cannot open calibration file '" + path +
                                "': " + std::strerror(errno));
-  std::stringstream text;
-  text << f.rdbuf();
   json j;
   try {
-    j = json::parse(text.str());
+    j = json::parse(*text);
   } catch (const json::parse_error& e) {
     throw CalibrationFileError(path + ": not valid JSON: " + e.what());
   }

@@ -2,10 +2,9 @@
 
 #include "bus/lcm_connection.hpp"
 #include "common/atomic_file.hpp"
+#include "common/text_file.hpp"
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -32,11 +31,9 @@ std::optional<nlohmann::json> EmgConfigKeeper::check() {
   const fs::file_time_type written = fs::last_write_time(file, ec);
   if (ec || (seen_ && *seen_ == written)) return std::nullopt;
   seen_ = written;
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
-  if (!in || j.is_discarded() || !j.is_object()) {
+  const std::optional<std::string> text = read_text_file(file.string());
+  const nlohmann::json j = text ? nlohmann::json::parse(*text, nullptr, false) : nlohmann::json();
+  if (j.is_discarded() || !j.is_object()) {
     std::fprintf(stderr, "forearm-lab: warning: %s is not a JSON object; not kept\n", file.c_str());
     return std::nullopt;
   }
@@ -45,7 +42,7 @@ std::optional<nlohmann::json> EmgConfigKeeper::check() {
     const fs::path copy = participant_dir_ / kEmgConfigFile;
     try {
       fs::create_directories(participant_dir_);
-      write_file_atomically(copy.string(), text.str());
+      write_file_atomically(copy.string(), *text);
       participant_copy_ = copy.string();
     } catch (const std::exception& e) {
       std::fprintf(stderr,

@@ -1,13 +1,13 @@
 #include "lab/rig.hpp"
 
+#include "common/text_file.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <regex>
-#include <sstream>
 #include <stdexcept>
 
 namespace forearm::lab {
@@ -233,11 +233,9 @@ Rig parse_rig(const std::string& text, const std::string& file) {
 }
 
 Rig load_rig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the rig file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_rig(text.str(), path);
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text) throw std::invalid_argument(path + ": cannot open the rig file");
+  return parse_rig(*text, path);
 }
 
 const RigHost& rig_host(const Rig& rig, const std::string& name) {

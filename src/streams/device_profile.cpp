@@ -1,9 +1,8 @@
 #include "streams/device_profile.hpp"
 
 #include "common/json_fields.hpp"
+#include "common/text_file.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace forearm {
@@ -146,11 +145,9 @@ DeviceProfile parse_device_profile(const std::string& text, const std::string& w
 }
 
 DeviceProfile load_device_profile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read the device profile");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_device_profile(ss.str(), path);
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text) throw std::runtime_error(path + ": cannot read the device profile");
+  return parse_device_profile(*text, path);
 }
 
 }  // namespace forearm

@@ -1,10 +1,9 @@
 #include "study/participant_file.hpp"
 
 #include "common/json_fields.hpp"
+#include "common/text_file.hpp"
 
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -170,11 +169,9 @@ ParticipantSettings participant_settings_from_json_text(const std::string& text,
 }
 
 ParticipantSettings load_participant_settings(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error(path + ": cannot be read");
-  std::stringstream text;
-  text << file.rdbuf();
-  return participant_settings_from_json_text(text.str(), path);
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text) throw std::runtime_error(path + ": cannot be read");
+  return participant_settings_from_json_text(*text, path);
 }
 
 json participant_settings_values(const ParticipantSettings& settings) {

@@ -1,6 +1,7 @@
 #include "study/questionnaire.hpp"
 
 #include "common/json_fields.hpp"
+#include "common/text_file.hpp"
 #include "study/questionnaire_presets.hpp"
 
 #include <fcntl.h>
@@ -10,9 +11,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 namespace forearm {
@@ -249,14 +248,12 @@ std::vector<std::string> questionnaire_names() {
 Questionnaire load_questionnaire(const std::string& name_or_path) {
   for (const auto& [name, text] : detail::builtin_questionnaires())
     if (name == name_or_path) return parse_questionnaire(text, name + ".json (shipped)");
-  std::ifstream in(name_or_path);
-  if (!in)
+  const std::optional<std::string> text = read_text_file(name_or_path);
+  if (!text)
     throw std::runtime_error("questionnaire '" + name_or_path +
                              "': no such file, and no shipped instrument of that name (shipped: " +
                              joined(questionnaire_names()) + ")");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_questionnaire(text.str(), name_or_path);
+  return parse_questionnaire(*text, name_or_path);
 }
 
 void check_answer(const Questionnaire& q, const QuestionnaireAnswer& a) {

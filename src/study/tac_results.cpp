@@ -2,6 +2,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/json_fields.hpp"
+#include "common/text_file.hpp"
 
 #include <cinttypes>
 #include <cstdio>
@@ -356,11 +357,9 @@ TacSessionData read_tac_session(const std::string& dir) {
   TacSessionData out;
   out.schedule = load_schedule(dir + "/schedule.json");
   const std::string path = dir + "/trials.jsonl";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string all = text.str();
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text) throw std::runtime_error(path + ": cannot open");
+  const std::string& all = *text;
 
   size_t pos = 0;
   for (int64_t n = 1; pos < all.size(); ++n) {

@@ -2,6 +2,7 @@
 
 #include "common/fnv1a.hpp"
 #include "common/json_fields.hpp"
+#include "common/text_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +10,6 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 namespace forearm {
@@ -351,11 +351,9 @@ void save_schedule(const TacSchedule& schedule, const std::string& path) {
 }
 
 TacSchedule load_schedule(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return schedule_from_json_text(text.str(), path);
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text) throw std::runtime_error(path + ": cannot open");
+  return schedule_from_json_text(*text, path);
 }
 
 }  // namespace forearm
