@@ -280,7 +280,7 @@ int main(int argc, char** argv) {
           preset, uint64_t(seed), test::human_forearm_motion(duration_s, uint64_t(seed)), true,
           rate_hz);
       const test::SimRecord r = test::record(sim, duration_s);
-      const double strict = window_rms_deg(r, track(r, Integrator::kExact, defaults, true).q);
+      const double strict = test::strict_floor_windows(r).rms_deg;
       const double floor = test::causal_floor_windows(r).rms_deg;
       const Tracked exact = track(r, Integrator::kExact, defaults, false);
       const Tracked euler = track(r, Integrator::kEuler, defaults, false);

@@ -50,14 +50,8 @@ TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
   for (const char* preset : {"bmx055", "thesis"}) {
     const test::SimRecord r = test::record(
         test::forearm_sim(preset, 2, duration_s, test::Body::kLeverArmTranslation), duration_s);
-    std::vector<Quat> q_true, floor_q(r.samples.size());
-    for (const ImuTruth& t : r.truth) q_true.push_back(t.q_ns);
-    floor_q[0] = Quat::Identity();
-    for (size_t k = 1; k < r.samples.size(); ++k) {
-      floor_q[k] = integrate_exact(
-          floor_q[k - 1], r.samples[k].gyro_rad_s - r.truth[k].gyro_bias_rad_s, 1.0 / r.rate_hz);
-    }
-    const double floor = test::relative_windows(floor_q, q_true, r.rate_hz).rms_deg;
+    const std::vector<Quat> q_true = test::true_orientations(r);
+    const double floor = test::strict_floor_windows(r).rms_deg;
     for (Integrator kind : {Integrator::kMadgwick, Integrator::kMahony, Integrator::kEkf}) {
       const std::vector<Quat> gated = track(kind, {}, r), old = track(kind, ungated(), r);
       const double ratio = test::relative_windows(gated, q_true, r.rate_hz).rms_deg / floor;
