@@ -75,12 +75,20 @@ target_link_libraries(forearm_lcmtypes INTERFACE PkgConfig::LCM)
 # file includes from a folder its library did not declare. PURE libraries are the algorithms:
 # they may not include LCM, GL, device or LSL headers (DESIGN: algorithms never touch the bus).
 set(FOREARM_LAYERS "")
+# PURE libraries live in src/core/<dir>, the others in src/<dir>; both roots are on the include
+# path, so an include names the library's folder either way ("orientation/…", "bus/…").
 function(forearm_library dir)
   cmake_parse_arguments(arg "PURE" "" "DEPENDS;LINK" ${ARGN})
   set(name forearm_${dir})
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+  set(kind "nodes")
+  set(root ${CMAKE_SOURCE_DIR}/src)
+  if(arg_PURE)
+    set(kind "pure")
+    set(root ${CMAKE_SOURCE_DIR}/src/core)
+  endif()
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${root}/${dir}/*.cpp)
   add_library(${name} STATIC ${srcs})
-  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/src/core)
   foreach(dep ${arg_DEPENDS})
     if(NOT TARGET forearm_${dep})
       message(FATAL_ERROR "forearm_library(${dir}): DEPENDS ${dep} is not a library declared before it")
@@ -88,21 +96,21 @@ function(forearm_library dir)
     target_link_libraries(${name} PUBLIC forearm_${dep})
   endforeach()
   target_link_libraries(${name} PUBLIC ${arg_LINK})
-  set(kind "nodes")
-  if(arg_PURE)
-    set(kind "pure")
-  endif()
   string(REPLACE ";" "," deps "${arg_DEPENDS}")
   set(FOREARM_LAYERS "${FOREARM_LAYERS}${dir} ${kind} ${deps}\n" PARENT_SCOPE)
 endfunction()
 
 # The algorithms, by domain (each folder's README names its equations and its front door).
 forearm_library(common PURE LINK Eigen3::Eigen nlohmann_json::nlohmann_json)
+forearm_library(records PURE DEPENDS common)
 forearm_library(orientation PURE DEPENDS common)
-forearm_library(noise PURE DEPENDS common orientation)
-forearm_library(calibration PURE DEPENDS common orientation noise LINK Ceres::ceres)
-forearm_library(streams PURE DEPENDS common noise LINK PkgConfig::EXPAT)
-forearm_library(study PURE DEPENDS common orientation)
+forearm_library(simulation PURE DEPENDS common)
+forearm_library(calibration PURE DEPENDS common orientation LINK Ceres::ceres)
+forearm_library(noise PURE DEPENDS common records orientation calibration)
+forearm_library(streams PURE DEPENDS common records LINK PkgConfig::EXPAT)
+forearm_library(tac PURE DEPENDS common orientation)
+forearm_library(questionnaire PURE DEPENDS common)
+forearm_library(participant_model PURE DEPENDS common orientation tac)
 # The JSON files of data/<dir> compiled into a library as strings (cmake/embed_json.cmake), so
 # every executable finds them by name wherever it runs.
 function(forearm_embed_json target dir out header namespace element function)
@@ -124,8 +132,8 @@ endfunction()
 forearm_embed_json(forearm_streams devices device_profiles.cpp streams/device_profiles.hpp
                    forearm::detail "std::pair<std::string, std::string>" builtin_device_profiles)
 # The questionnaire instruments by name (not the *_counts.json reference counts).
-forearm_embed_json(forearm_study questionnaires questionnaire_presets.cpp
-                   study/questionnaire_presets.hpp forearm::detail
+forearm_embed_json(forearm_questionnaire questionnaires questionnaire_presets.cpp
+                   questionnaire/questionnaire_presets.hpp forearm::detail
                    "std::pair<std::string, std::string>" builtin_questionnaires
                    EXCLUDE "_counts\\.json$")
 
@@ -133,39 +141,39 @@ forearm_embed_json(forearm_study questionnaires questionnaire_presets.cpp
 forearm_library(lsl LINK forearm_liblsl)
 
 # LCM glue shared by the nodes: channels, clocks, message conversion.
-forearm_library(bus DEPENDS common noise LINK forearm_lcmtypes fmt::fmt)
+forearm_library(bus DEPENDS common records LINK forearm_lcmtypes fmt::fmt)
 
 # forearm's own signals on LSL (forearm-lsl-out): the mapping, and the node that pushes them.
 forearm_library(lsl_out DEPENDS bus lsl)
 
-forearm_library(acquisition DEPENDS common orientation noise calibration streams bus lsl LINK PkgConfig::HIDAPI)
+forearm_library(acquisition DEPENDS common records orientation simulation noise calibration streams bus lsl LINK PkgConfig::HIDAPI)
 
-forearm_library(tracker DEPENDS common orientation noise calibration streams bus)
+forearm_library(tracker DEPENDS common records orientation calibration streams bus)
 
 # The offline tools and the device stand-ins (forearm-allan, forearm-calibrate,
 # forearm-lsl-device): each run as one function, and its options (*_cli.*).
-forearm_library(tools DEPENDS common noise calibration streams bus lsl acquisition)
+forearm_library(tools DEPENDS common records noise calibration streams bus lsl acquisition)
 
-forearm_library(viz DEPENDS common bus study LINK PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+forearm_library(viz DEPENDS common bus questionnaire LINK PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 target_include_directories(forearm_viz PUBLIC /usr/include/stb)
 # The operator panel. Debian's libimgui is a static archive that also holds backends; only the
-# core is used (the panel draws through our GL table, see src/viz/imgui_renderer.hpp).
+# core is used (the panel draws through our GL table, see src/viz/panel/imgui_renderer.hpp).
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 target_link_libraries(forearm_viz PUBLIC PkgConfig::IMGUI)
 if(FOREARM_GUI)
-  # libX11: the pointer grab that confines the participant's pointer (src/viz/glfw_surface.hpp).
+  # libX11: the pointer grab that confines the participant's pointer (src/viz/gl/glfw_surface.hpp).
   find_package(X11 REQUIRED)
   target_link_libraries(forearm_viz PUBLIC PkgConfig::GLFW X11::X11)
   target_compile_definitions(forearm_viz PUBLIC FOREARM_HAVE_GLFW=1)
 endif()
 
-# The TAC task runner's bus glue (the runner itself is in study/).
-forearm_library(task DEPENDS study bus)
+# The TAC task runner's bus glue (the runner itself is in core/tac/).
+forearm_library(task DEPENDS tac bus)
 
-# The simulated participant's bus glue (the model itself is in study/).
-forearm_library(participant DEPENDS orientation study bus acquisition tracker)
+# The simulated participant's bus glue (the model itself is in core/participant_model/).
+forearm_library(participant DEPENDS common orientation tac participant_model bus acquisition)
 
-forearm_library(lab DEPENDS common calibration bus lsl_out study LINK nlohmann_json::nlohmann_json
+forearm_library(lab DEPENDS common orientation calibration bus lsl_out tac questionnaire LINK nlohmann_json::nlohmann_json
                 PkgConfig::TOMLPLUSPLUS)
 # The study protocols, forearm-lab's presets.
 forearm_embed_json(forearm_lab protocols protocol_presets.cpp lab/protocol_presets.hpp

@@ -3,10 +3,10 @@
 // frame = scene build + draw + glFinish, as forearm-viz counts it; the set-point changes every
 // frame so nothing is cached. Prints median, p90 and max per scene, and writes JSON with --out.
 
-#include "viz/cursor_scene.hpp"
-#include "viz/osmesa_surface.hpp"
-#include "viz/prosthesis_scene.hpp"
-#include "viz/renderer2d.hpp"
+#include "viz/scenes/cursor_scene.hpp"
+#include "viz/gl/osmesa_surface.hpp"
+#include "viz/scenes/prosthesis_scene.hpp"
+#include "viz/gl/renderer2d.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

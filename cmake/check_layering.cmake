@@ -1,7 +1,8 @@
-# The layering test: every #include "<folder>/…" in src/<lib>/ must name the library's own folder
+# The layering test: every #include "<folder>/…" in a library must name the library's own folder
 # or one it may use (DEPENDS in the top CMakeLists.txt, transitively), and a PURE library (the
-# algorithms) includes no LCM, GL, GLFW, hidapi, LSL or generated message header. Every folder of
-# src/ must be a declared library. Prints every violation with its file and line, then fails.
+# algorithms) includes no LCM, GL, GLFW, hidapi, LSL or generated message header. PURE libraries
+# live in src/core/<lib>/, the others in src/<lib>/, and every folder of either must be a
+# declared library of that kind. Prints every violation with its file, then fails.
 #   cmake -DSRC=<src dir> -DLAYERS=<build>/layers.txt -P cmake/check_layering.cmake
 # layers.txt: one line per library, "<folder> <pure|nodes> <dep,dep,…>", in declaration order.
 cmake_minimum_required(VERSION 3.18)  # IN_LIST
@@ -30,15 +31,37 @@ endforeach()
 
 set(violations 0)
 set(checked 0)
-file(GLOB folders LIST_DIRECTORIES true RELATIVE "${SRC}" "${SRC}/*")
+# src/<folder>: a node library (or core/); src/core/<folder>: a pure library.
+file(GLOB folders LIST_DIRECTORIES true RELATIVE "${SRC}" "${SRC}/*" "${SRC}/core/*")
 foreach(folder ${folders})
-  if(IS_DIRECTORY "${SRC}/${folder}" AND NOT folder IN_LIST libs)
-    message("src/${folder}/: a folder that is no declared library (add forearm_library(${folder} …))")
+  if(NOT IS_DIRECTORY "${SRC}/${folder}" OR folder STREQUAL "core")
+    continue()
+  endif()
+  get_filename_component(name "${folder}" NAME)
+  if(folder MATCHES "^core/")
+    set(expected "pure")
+  else()
+    set(expected "nodes")
+  endif()
+  if(NOT name IN_LIST libs)
+    message("src/${folder}/: a folder that is no declared library (add forearm_library(${name} …))")
+    math(EXPR violations "${violations} + 1")
+  elseif(NOT kind_${name} STREQUAL expected)
+    if(expected STREQUAL "pure")
+      message("src/${folder}/: holds the node library ${name}: node libraries live in src/${name}/")
+    else()
+      message("src/${folder}/: holds the pure library ${name}: pure libraries live in src/core/${name}/")
+    endif()
     math(EXPR violations "${violations} + 1")
   endif()
 endforeach()
 foreach(lib ${libs})
-  file(GLOB files RELATIVE "${SRC}" "${SRC}/${lib}/*.hpp" "${SRC}/${lib}/*.cpp" "${SRC}/${lib}/*.h")
+  if(kind_${lib} STREQUAL "pure")
+    set(dir "core/${lib}")
+  else()
+    set(dir "${lib}")
+  endif()
+  file(GLOB_RECURSE files RELATIVE "${SRC}" "${SRC}/${dir}/*.hpp" "${SRC}/${dir}/*.cpp" "${SRC}/${dir}/*.h")
   foreach(f ${files})
     math(EXPR checked "${checked} + 1")
     file(STRINGS "${SRC}/${f}" includes REGEX "^[ \t]*#[ \t]*include")

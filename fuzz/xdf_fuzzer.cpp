@@ -1,4 +1,4 @@
-// libFuzzer target for the XDF reader (src/streams/xdf_file.*). The input follows a fixed prologue
+// libFuzzer target for the XDF reader (src/core/streams/xdf_file.*). The input follows a fixed prologue
 // ("XDF:", a FileHeader and the headers of a float32 IMU stream, id 1, and a string stream,
 // id 2), so that the fuzzer's bytes are chunks the reader walks and decodes. A rejected file must
 // be a std::runtime_error with a message; anything else escaping, a crash, an out-of-bounds read

@@ -16,9 +16,10 @@ target_compile_options(forearm_firmware_host PRIVATE -pedantic)
 target_include_directories(forearm_firmware_host PUBLIC ${CMAKE_SOURCE_DIR}/firmware)
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(forearm_test_support STATIC ${support_sources})
-target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(forearm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src
+                           ${CMAKE_SOURCE_DIR}/src/core)
 target_link_libraries(forearm_test_support PUBLIC forearm_tools forearm_lab forearm_viz forearm_tracker forearm_task forearm_participant
-                      forearm_acquisition forearm_lsl_out forearm_lsl forearm_bus forearm_calibration forearm_noise forearm_streams forearm_study
+                      forearm_acquisition forearm_lsl_out forearm_lsl forearm_bus forearm_calibration forearm_noise forearm_streams forearm_participant_model forearm_questionnaire forearm_tac forearm_simulation forearm_records
                       forearm_orientation forearm_common forearm_firmware_host
                       GTest::gtest Threads::Threads)
 target_compile_definitions(forearm_test_support PUBLIC
@@ -58,9 +59,9 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/src
          -DLAYERS=${CMAKE_BINARY_DIR}/layers.txt -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
 add_test(NAME layering_finds_violations COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/layering/src
          -DLAYERS=${CMAKE_CURRENT_SOURCE_DIR}/layering/layers.txt -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
-# All three planted violations, in order, and a failing exit (the final count); high.hpp is clean.
+# All four planted violations, in order, and a failing exit (the final count); high.hpp is clean.
 set_tests_properties(layering_finds_violations PROPERTIES
-  PASS_REGULAR_EXPRESSION "src/stray/: a folder that is no declared library.*src/low/other.hpp: includes #include \"high/high.hpp\", but low may use only: low.*src/low/other.hpp: includes #include <lcm/lcm-cpp.hpp>: bus, GL.*3 layering violation"
+  PASS_REGULAR_EXPRESSION "src/core/misplaced/: holds the node library misplaced: node libraries live in src/misplaced/.*src/stray/: a folder that is no declared library.*src/core/low/other.hpp: includes #include \"high/high.hpp\", but low may use only: low.*src/core/low/other.hpp: includes #include <lcm/lcm-cpp.hpp>: bus, GL.*4 layering violation"
   FAIL_REGULAR_EXPRESSION "src/high/")
 
 # The code style (.clang-format): every C/C++ file as clang-format writes it (make format fixes).

@@ -4,7 +4,7 @@
 #include "bus/convert.hpp"
 #include "bus/log_reader.hpp"
 #include "common/lcm_log_magic.hpp"
-#include "noise/noise_record_files.hpp"
+#include "records/imu_record_files.hpp"
 #include "streams/xdf_record.hpp"
 
 #include "forearm/emg_sample_t.hpp"
@@ -232,7 +232,7 @@ class LogReplayReader : public ReplayReader {
 
 // ---- CSV --------------------------------------------------------------------------------------
 
-// One row of a record (noise/noise_record.hpp's columns) as a reading. A CSV or an XDF stream has
+// One row of a record (records/imu_record.hpp's columns) as a reading. A CSV or an XDF stream has
 // no counter: a time step of more than gap_factor nominal periods is a gap, as the readers count
 // it.
 SourceReading record_row_reading(const double* row, const RecordInfo& info, double gap_factor,

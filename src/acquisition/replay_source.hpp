@@ -5,7 +5,7 @@
 //    channel, with the IMU_TRUTH and EMG events beside it (same prefix) attached to the sample
 //    of the same device time when the log has them;
 //  - a CSV of t,ax,ay,az,gx,gy,gz[,temp_c] (s, m/s², rad/s, °C; header required; '#' comments;
-//    the reader of noise/noise_record_files.hpp, with gaps allowed). t becomes device_time_us,
+//    the reader of records/imu_record_files.hpp, with gaps allowed). t becomes device_time_us,
 //    the counter is the row index;
 //  - an XDF file's IMU stream (LabRecorder; streams/xdf_record.hpp, with gaps allowed): the same,
 //    with t the clock-corrected XDF timestamp.

@@ -20,7 +20,7 @@
 //  - the ADC: quantisation to the LSB of the configured range and bits, saturation at the range;
 //  - timing: jitter of the device timestamps (dropped samples are the source's business).
 
-#include "orientation/forearm_motion.hpp"
+#include "simulation/forearm_motion.hpp"
 #include "common/imu_sample.hpp"
 #include "noise/noise_processes.hpp"
 #include "calibration/sensor_error_model.hpp"

@@ -1,13 +1,13 @@
 #pragma once
 // Reading a static IMU record from an lcm-logger log: the imu_sample_t events of one channel
-// (default "IMU", or prefix + "IMU"), as canonical noise-record rows (noise/noise_record.hpp):
+// (default "IMU", or prefix + "IMU"), as canonical noise-record rows (records/imu_record.hpp):
 // t = device_time_us (the device clock, not the host's), specific force, rate, and temperature
 // when every sample has FLAG_TEMPERATURE_VALID. Events of other channels are skipped. An event
 // that does not decode, a non-finite value, a device-clock step back or gap, or a
 // FLAG_GAP_BEFORE sample is an error naming the file and the event number (unless allow_gaps).
 // probe_imu_log also reports the device_id of the first sample.
 
-#include "noise/noise_record.hpp"
+#include "records/imu_record.hpp"
 
 #include <string>
 

@@ -5,7 +5,7 @@
 // recorded in the manifest and copied into the participant's folder, so that the participant's
 // next session starts with it without being asked.
 //
-// Files: <session>/emg_config.json (forearm-track's format, tracker/control_config.hpp, with the
+// Files: <session>/emg_config.json (forearm-track's format, orientation/four_channel_config.hpp, with the
 // rule and the levels measured) and <root>/<id>/emg_config.json (the same bytes). A tracker
 // starts with the first of: this session's accepted file, the lab's --emg-config, the
 // participant's file, none (the tracker's defaults).

@@ -12,8 +12,8 @@
 #include "lab/session_summary.hpp"
 #include "lab/supervisor.hpp"
 #include "bus/task_commands.hpp"
-#include "study/questionnaire.hpp"
-#include "study/training_conductor.hpp"
+#include "questionnaire/questionnaire.hpp"
+#include "tac/training_conductor.hpp"
 
 #include "forearm/control_cmd_t.hpp"
 

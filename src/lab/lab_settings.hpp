@@ -62,7 +62,7 @@ struct LabSettings {
   // The protocol's training (§6.3.1 guided training before a block's test, the long-term
   // protocol's training list): false skips it (--no-training). With a simulated participant a
   // simulated conductor places training_targets targets (< 0: the block's number), then starts
-  // the test (study/training_conductor.hpp).
+  // the test (tac/training_conductor.hpp).
   bool training = true;
   int training_targets = -1;
   int max_restarts = 3;                // per restartable node and block

@@ -1,7 +1,7 @@
 #include "lab/questionnaire_relay.hpp"
 
 #include "bus/lcm_connection.hpp"
-#include "study/questionnaire.hpp"
+#include "questionnaire/questionnaire.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -3,9 +3,9 @@
 #include "bus/cli.hpp"
 #include "bus/shutdown.hpp"
 #include "common/atomic_file.hpp"
-#include "study/participant_file.hpp"
-#include "study/participant_study.hpp"
-#include "tracker/control_config.hpp"
+#include "participant_model/participant_file.hpp"
+#include "participant_model/participant_study.hpp"
+#include "orientation/four_channel_config.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -56,7 +56,7 @@ void add_participant_options(CLI::App& app, ParticipantCliOptions& o) {
       ->capture_default_str();
   app.add_flag("--population-mean", o.population_mean,
                "be the population's mean person instead of the individual the seed draws "
-               "(study/participant_population.hpp: between-person spread of speed and precision)");
+               "(participant_model/participant_population.hpp: between-person spread of speed and precision)");
   app.add_option("--rate-hz", o.node.rate_hz,
                  "model steps per second (mouse set-points / EMG samples)")
       ->capture_default_str()
@@ -65,7 +65,7 @@ void add_participant_options(CLI::App& app, ParticipantCliOptions& o) {
                  "stop after this long (default: when the task runner says done)")
       ->check(CLI::PositiveNumber);
   app.add_option("--group-study", o.group_study,
-                 "write the in-process study (study/participant_study.hpp: the thesis' design, 12 "
+                 "write the in-process study (participant_model/participant_study.hpp: the thesis' design, 12 "
                  "able-bodied and 5 prosthesis users, the population of --participant-file) to "
                  "this CSV, one row per task, device and group, and exit without the bus");
 }

@@ -4,7 +4,7 @@
 // through, and the run of the node. Kept next to the node so the mapping is tested directly.
 
 #include "participant/participant_node.hpp"
-#include "study/participant_population.hpp"
+#include "participant_model/participant_population.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -30,7 +30,7 @@ ParticipantNodeSettings participant_node_settings(const ParticipantCliOptions& o
 // --group-study, writes the in-process study instead (write_group_study) and exits.
 int run_participant(const ParticipantCliOptions& options);
 
-// The in-process study of the thesis' design (study/participant_study.hpp) over the population
+// The in-process study of the thesis' design (participant_model/participant_study.hpp) over the population
 // of --participant-file (default: the compiled-in one), as CSV at `path`; throws naming the file
 // when it cannot be written.
 void write_group_study(const ParticipantCliOptions& options, const std::string& path);

@@ -6,10 +6,10 @@
 #include "bus/lcm_connection.hpp"
 #include "bus/shutdown.hpp"
 #include "orientation/alignment_procedure.hpp"
-#include "study/participant_emg.hpp"
-#include "study/participant_imu.hpp"
-#include "study/participant_model.hpp"
-#include "study/participant_random.hpp"
+#include "participant_model/participant_emg.hpp"
+#include "participant_model/participant_imu.hpp"
+#include "participant_model/participant_model.hpp"
+#include "participant_model/participant_random.hpp"
 
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/emg_sample_t.hpp"
@@ -25,7 +25,7 @@
 namespace forearm::participant {
 namespace {
 
-// The mouse's reach: the cursor plot's ±90° (viz/mouse_input.hpp), the joint limits.
+// The mouse's reach: the cursor plot's ±90° (viz/input/mouse_input.hpp), the joint limits.
 constexpr double kMouseLimitRad = M_PI / 2;
 constexpr double kRelaxTimeConstantS = 0.4;  // the arm's drift back to neutral between trials
 // The guided alignment: a deliberate movement of the whole forearm to the pose asked for.

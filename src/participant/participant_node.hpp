@@ -1,5 +1,5 @@
 #pragma once
-// forearm-participant's node: the simulated participant (study/participant_model.hpp) on the bus,
+// forearm-participant's node: the simulated participant (participant_model/participant_model.hpp) on the bus,
 // so that a whole TAC session runs without anyone present (issue 8). It sees what a person sees:
 // TASK_STATE (the target) and SETPOINT (the cursor or the hand); it acts through the device:
 //  - mouse: publishes SETPOINT as forearm-viz's mouse would (MODE_MOUSE, source kMouseSource),
@@ -19,8 +19,8 @@
 
 #include "bus/node_options.hpp"
 #include "orientation/four_channel_control.hpp"
-#include "study/participant_settings.hpp"
-#include "study/tac_runner.hpp"
+#include "participant_model/participant_settings.hpp"
+#include "tac/tac_runner.hpp"
 
 #include <cstdint>
 #include <string>

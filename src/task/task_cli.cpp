@@ -3,7 +3,7 @@
 #include "bus/cli.hpp"
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
-#include "study/tac_schedule.hpp"
+#include "tac/tac_schedule.hpp"
 
 #include <fmt/format.h>
 

@@ -2,8 +2,8 @@
 // The task runner's state and finished trials as LCM messages (TASK_STATE, TRIAL_RESULT): plain
 // conversions, so that what the bus carries and what the results folder holds are one record.
 
-#include "study/tac_results.hpp"
-#include "study/tac_runner.hpp"
+#include "tac/tac_results.hpp"
+#include "tac/tac_runner.hpp"
 
 #include "forearm/task_state_t.hpp"
 #include "forearm/trial_result_t.hpp"

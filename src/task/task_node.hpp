@@ -13,8 +13,8 @@
 // results or TRIAL_RESULT.
 
 #include "bus/node_options.hpp"
-#include "study/tac_results.hpp"
-#include "study/tac_runner.hpp"
+#include "tac/tac_results.hpp"
+#include "tac/tac_runner.hpp"
 
 #include <string>
 #include <vector>

@@ -7,7 +7,7 @@
 
 #include "bus/imu_log_import.hpp"
 #include "noise/noise_analysis.hpp"
-#include "noise/noise_record_files.hpp"
+#include "records/imu_record_files.hpp"
 
 #include <string>
 

@@ -4,7 +4,7 @@
 #include "bus/imu_log_import.hpp"
 #include "calibration/calibration_file.hpp"
 #include "calibration/calibration_summary.hpp"
-#include "noise/noise_record_files.hpp"
+#include "records/imu_record_files.hpp"
 #include "streams/xdf_record.hpp"
 
 #include <cmath>

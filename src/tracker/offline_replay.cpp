@@ -1,7 +1,7 @@
 #include "tracker/offline_replay.hpp"
 
 #include "bus/imu_log_import.hpp"
-#include "noise/noise_record_files.hpp"
+#include "records/imu_record_files.hpp"
 #include "streams/xdf_record.hpp"
 
 #include <chrono>

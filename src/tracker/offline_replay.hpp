@@ -6,7 +6,7 @@
 //
 // Input: an lcm-logger log (the IMU channel's imu_sample_t events), a CSV with a header naming
 // t (s, device clock), ax ay az (m/s²), gx gy gz (rad/s) and optionally temp_c, or an XDF file's
-// IMU stream, read by the existing readers (bus/imu_log_import.hpp, noise/noise_record_files.hpp,
+// IMU stream, read by the existing readers (bus/imu_log_import.hpp, records/imu_record_files.hpp,
 // streams/xdf_record.hpp) with gaps allowed: the
 // tracker itself decides what a gap means (a step longer than max_step_s restarts integration).
 // Data may move: the readers do not ask for stillness.
@@ -23,7 +23,7 @@
 // whether the sample's zero-velocity update applied. NaN before the position starts (the first
 // still sample).
 
-#include "noise/position_tracking.hpp"
+#include "orientation/position_tracking.hpp"
 #include "tracker/tracker.hpp"
 
 #include <cstdint>

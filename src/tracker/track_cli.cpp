@@ -4,7 +4,7 @@
 #include "bus/parse.hpp"
 #include "bus/shutdown.hpp"
 #include "calibration/calibration_file.hpp"
-#include "tracker/control_config.hpp"
+#include "orientation/four_channel_config.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,7 +1,7 @@
 #include "tracker/tracker.hpp"
 
 #include "calibration/calibration_file.hpp"
-#include "tracker/control_config.hpp"
+#include "orientation/four_channel_config.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -6,7 +6,7 @@
 #include "bus/shutdown.hpp"
 
 #include "calibration/calibration_file.hpp"
-#include "tracker/control_config.hpp"
+#include "orientation/four_channel_config.hpp"
 
 #include "forearm/alignment_t.hpp"
 #include "forearm/calibration_t.hpp"

@@ -4,9 +4,9 @@
 #include "bus/lcm_connection.hpp"
 #include "bus/shutdown.hpp"
 #include "common/atomic_file.hpp"
-#include "viz/glfw_surface.hpp"
-#include "viz/osmesa_surface.hpp"
-#include "viz/target_spec.hpp"
+#include "viz/gl/glfw_surface.hpp"
+#include "viz/gl/osmesa_surface.hpp"
+#include "viz/scenes/target_spec.hpp"
 
 #include <cstdio>
 #include <memory>

@@ -4,7 +4,7 @@
 // operator panel's), and the run. Kept next to the node so the mapping is tested directly.
 
 #include "bus/node_options.hpp"
-#include "viz/glfw_surface.hpp"
+#include "viz/gl/glfw_surface.hpp"
 #include "viz/viz_node.hpp"
 
 #include <CLI/CLI.hpp>

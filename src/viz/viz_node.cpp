@@ -6,9 +6,9 @@
 #include "bus/clock.hpp"
 #include "bus/shutdown.hpp"
 #include "common/latency_stats.hpp"
-#include "viz/mouse_input.hpp"
-#include "viz/png_writer.hpp"
-#include "viz/status_overlay.hpp"
+#include "viz/input/mouse_input.hpp"
+#include "viz/gl/png_writer.hpp"
+#include "viz/scenes/status_overlay.hpp"
 
 #include "forearm/emg_sample_t.hpp"
 #include "forearm/questionnaire_answer_t.hpp"

@@ -1,7 +1,7 @@
 // The motion generators: a calibration sequence covers the sphere of gravity directions with
 // the asked number of static poses; forearm-like motion stays in its ranges and has rests.
 #include "acquisition/simulated_imu.hpp"
-#include "orientation/forearm_motion.hpp"
+#include "simulation/forearm_motion.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include "lab/block_plan.hpp"
 #include "lab/protocol.hpp"
 #include "lab/session_bus.hpp"
-#include "study/questionnaire.hpp"
+#include "questionnaire/questionnaire.hpp"
 #include "bus/task_commands.hpp"
 
 #include <gtest/gtest.h>

@@ -6,7 +6,7 @@
 #include "noise/allan_deviation.hpp"
 #include "noise/allan_tau_grid.hpp"
 #include "noise/noise_identification.hpp"
-#include "noise/temperature_bias.hpp"
+#include "calibration/temperature_bias.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The optimised Madgwick and Mahony steps (src/orientation/madgwick.hpp, mahony.hpp, written for
+// The optimised Madgwick and Mahony steps (src/core/orientation/madgwick.hpp, mahony.hpp, written for
 // their dependency chains) against their textbook forms beside them in the same headers (the code
 // as first written from the equations): the same results up to floating-point rounding, step by
 // step from random states and over long runs, including the paths a benchmark never takes (the

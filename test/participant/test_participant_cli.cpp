@@ -2,7 +2,7 @@
 // device, the group kept through the individual's draw, and the population's mean person.
 
 #include "participant/participant_cli.hpp"
-#include "study/participant_file.hpp"
+#include "participant_model/participant_file.hpp"
 
 #include <gtest/gtest.h>
 

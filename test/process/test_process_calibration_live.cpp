@@ -8,7 +8,7 @@
 #include "acquisition/simulated_imu.hpp"
 #include "bus/lcm_connection.hpp"
 #include "calibration/calibration_file.hpp"
-#include "orientation/forearm_motion.hpp"
+#include "simulation/forearm_motion.hpp"
 #include "support/background_bus.hpp"
 #include "support/calibration_data.hpp"
 #include "support/run_command.hpp"

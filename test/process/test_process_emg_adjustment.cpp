@@ -7,7 +7,7 @@
 #include "support/background_process.hpp"
 #include "support/emg_conductor.hpp"
 #include "support/run_command.hpp"
-#include "tracker/control_config.hpp"
+#include "orientation/four_channel_config.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 // (§5.5.1).
 #include "bus/channels.hpp"
 #include "calibration/calibration_file.hpp"
-#include "study/tac_results.hpp"
+#include "tac/tac_results.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"
 

@@ -13,8 +13,8 @@
 #include "support/run_command.hpp"
 #include "support/scripted_surface.hpp"
 #include "support/xvfb.hpp"
-#include "viz/operator_panel.hpp"
-#include "viz/questionnaire_form.hpp"
+#include "viz/panel/operator_panel.hpp"
+#include "viz/panel/questionnaire_form.hpp"
 
 #include "bus/channels.hpp"
 #include "bus/lcm_connection.hpp"

@@ -8,7 +8,7 @@
 #include "support/png_read.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"
-#include "viz/status_overlay.hpp"
+#include "viz/scenes/status_overlay.hpp"
 
 #include "forearm/imu_sample_t.hpp"
 

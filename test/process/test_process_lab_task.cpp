@@ -8,7 +8,7 @@
 #include "bus/channels.hpp"
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
-#include "study/tac_results.hpp"
+#include "tac/tac_results.hpp"
 #include "support/clicking_participant.hpp"
 #include "support/run_command.hpp"
 

@@ -6,7 +6,7 @@
 // are the schedule's. The same protocol with --no-training has no training at all. The
 // long-term preset trains on the day's own training list, which the task runner places.
 #include "bus/channels.hpp"
-#include "study/tac_results.hpp"
+#include "tac/tac_results.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"
 

@@ -2,7 +2,7 @@
 // forearm-track, a headless forearm-viz and forearm-acquire (simulated demo motion at 1 kHz) on
 // a multicast port of this test's own. The log must show every published sample tracked, and
 // set-points equal to the control law's closed form for the known motion.
-#include "orientation/forearm_motion.hpp"
+#include "simulation/forearm_motion.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"
 

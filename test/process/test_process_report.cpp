@@ -4,9 +4,9 @@
 // Each trial is a straight, scripted movement whose CT and PE the state machine gives;
 // the report's participant means, device means and learning curve must equal the means computed
 // here from those records, and its HTML must name plots that exist.
-#include "study/participant_study.hpp"
-#include "study/tac_results.hpp"
-#include "study/tac_trial.hpp"
+#include "participant_model/participant_study.hpp"
+#include "tac/tac_results.hpp"
+#include "tac/tac_trial.hpp"
 #include "support/run_command.hpp"
 
 #include <gtest/gtest.h>

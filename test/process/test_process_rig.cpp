@@ -8,7 +8,7 @@
 // display's viz drew set-points from across (its latency.json reached the session's manifest),
 // and the round trip was measured.
 #include "bus/log_reader.hpp"
-#include "study/tac_results.hpp"
+#include "tac/tac_results.hpp"
 #include "support/run_command.hpp"
 #include "support/background_process.hpp"
 #include "support/session_log.hpp"

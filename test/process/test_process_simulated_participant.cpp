@@ -4,7 +4,7 @@
 // four-channel sEMG control) or the mouse path, and the headless viz. Every trial must end in
 // success, the results must be in the session folder, and the thesis' ordering must hold
 // (§6.3.4: the mouse faster than IMU control, 1.6 s, faster than four-channel control, 4.5 s).
-#include "study/tac_results.hpp"
+#include "tac/tac_results.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"
 

@@ -9,8 +9,8 @@
 #include "bus/channels.hpp"
 #include "bus/clock.hpp"
 #include "bus/lcm_connection.hpp"
-#include "study/tac_results.hpp"
-#include "study/tac_schedule.hpp"
+#include "tac/tac_results.hpp"
+#include "tac/tac_schedule.hpp"
 #include "support/run_command.hpp"
 
 #include "forearm/control_cmd_t.hpp"

@@ -13,8 +13,8 @@
 #include "support/png_read.hpp"
 #include "support/run_command.hpp"
 #include "support/xvfb.hpp"
-#include "viz/operator_panel.hpp"
-#include "viz/osmesa_surface.hpp"
+#include "viz/panel/operator_panel.hpp"
+#include "viz/gl/osmesa_surface.hpp"
 
 #include "forearm/control_cmd_t.hpp"
 #include "forearm/emg_sample_t.hpp"
@@ -203,7 +203,7 @@ TEST_F(VizWindowTest, MouseSetpointsFollowThePointer) {
   start_viz({"--input", "mouse", "--msaa", "0"});
   const std::string w = window(kParticipant);
   ASSERT_FALSE(w.empty());
-  // The documented mapping at 640x480 (src/viz/mouse_input.hpp): 2 px/deg around the plot's
+  // The documented mapping at 640x480 (src/viz/input/mouse_input.hpp): 2 px/deg around the plot's
   // centre; the plot is the 360 px square left 90 + (520 - 360) / 2 = 170, top 50 (the margins
   // 90, 30, 50, 70 of cursor_scene.hpp), so its centre is (350, 230).
   for (const auto& [x, y] : {std::pair<int, int>{400, 200}, {250, 330}, {350, 230}}) {
@@ -359,7 +359,7 @@ TEST_F(VizWindowTest, PointerIsConfinedToTheWindowWhileATrialRuns) {
   EXPECT_TRUE(freed);
 }
 
-// The conductor's key (viz/pointer_hold.hpp): with one mouse, F12 in the participant's window
+// The conductor's key (viz/input/pointer_hold.hpp): with one mouse, F12 in the participant's window
 // frees the pointer during a run so the operator panel can be reached; a second F12 holds it.
 TEST_F(VizWindowTest, F12FreesThePointerDuringATrialAndASecondF12HoldsItAgain) {
   start_viz({"--msaa", "0"});

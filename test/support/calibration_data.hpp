@@ -7,7 +7,7 @@
 
 #include "acquisition/simulated_imu.hpp"
 #include "calibration/sensor_error_model.hpp"
-#include "orientation/forearm_motion.hpp"
+#include "simulation/forearm_motion.hpp"
 #include "common/imu_sample.hpp"
 
 #include <array>

@@ -2,8 +2,8 @@
 // An offscreen (OSMesa) surface that reports the input events a test injects, through the same
 // poll_events() path a GLFW window uses: clicks, pointer motion, keys.
 
-#include "viz/osmesa_surface.hpp"
-#include "viz/render_surface.hpp"
+#include "viz/gl/osmesa_surface.hpp"
+#include "viz/gl/render_surface.hpp"
 
 #include <memory>
 #include <string>

@@ -2,7 +2,7 @@
 // Writes XDF 1.0 files for the tests, following the spec (github.com/sccn/xdf/wiki/Specifications)
 // as LabRecorder does: "XDF:", a FileHeader, StreamHeader chunks with the LSL stream info XML,
 // Samples chunks (each sample with or without its 8-byte timestamp), ClockOffset, Boundary and
-// StreamFooter chunks. Independent of forearm's reader (nothing is shared with src/streams/xdf_*),
+// StreamFooter chunks. Independent of forearm's reader (nothing is shared with src/core/streams/xdf_*),
 // so that reading back what it wrote, and pyxdf reading it too, checks the reader.
 
 #include <cstdint>

@@ -2,7 +2,7 @@
 // proposal waits, the proposal the pure procedure makes from the same samples, accepted
 // thresholds in effect for the four-channel control; the EMG config file written the way
 // --emg-config reads it.
-#include "tracker/control_config.hpp"
+#include "orientation/four_channel_config.hpp"
 #include "tracker/tracker.hpp"
 #include "support/emg_adjustment_script.hpp"
 #include "support/imu_samples.hpp"

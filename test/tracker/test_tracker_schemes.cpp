@@ -1,7 +1,7 @@
 // The tracker's control schemes and prosthesis model: four-channel sEMG velocity control moving
 // the joints, a co-contraction toggling the IMU control, and the joint dynamics between the
 // control law and the prosthesis.
-#include "tracker/control_config.hpp"
+#include "orientation/four_channel_config.hpp"
 #include "tracker/tracker.hpp"
 #include "support/imu_samples.hpp"
 #include "support/run_command.hpp"

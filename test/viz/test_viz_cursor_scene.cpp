@@ -1,13 +1,13 @@
 // Image tests of the cursor-task scene (thesis Fig. 5.10), rendered offscreen with OSMesa and
 // read back. Expected pixel positions are computed here from the layout documented in
-// viz/cursor_scene.hpp (its named margins and the mapping written out there), not through the
+// viz/scenes/cursor_scene.hpp (its named margins and the mapping written out there), not through the
 // scene's own CursorLayout, so a wrong mapping fails. Colours are compared with a tolerance:
 // software rasterisers differ by a pixel or so, and no golden files are kept.
 
-#include "viz/cursor_scene.hpp"
-#include "viz/osmesa_surface.hpp"
-#include "viz/png_writer.hpp"
-#include "viz/renderer2d.hpp"
+#include "viz/scenes/cursor_scene.hpp"
+#include "viz/gl/osmesa_surface.hpp"
+#include "viz/gl/png_writer.hpp"
+#include "viz/gl/renderer2d.hpp"
 
 #include "support/png_read.hpp"
 #include "support/run_command.hpp"

@@ -1,8 +1,8 @@
 // The GL function table: every entry comes from the context's get-proc-address, a missing one
 // is named in the error, and a context older than 3.3 is refused rather than drawing nothing.
 
-#include "viz/gl_functions.hpp"
-#include "viz/osmesa_surface.hpp"
+#include "viz/gl/gl_functions.hpp"
+#include "viz/gl/osmesa_surface.hpp"
 
 #include <gtest/gtest.h>
 

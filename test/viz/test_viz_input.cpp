@@ -1,11 +1,11 @@
-// The input devices without a window: the mouse mapping of viz/mouse_input.hpp (the pointer
+// The input devices without a window: the mouse mapping of viz/input/mouse_input.hpp (the pointer
 // over the cursor plot's square, ±90°, 2 px/° at 640 × 480) and the keyboard sEMG emulation's
-// ramps (viz/keyboard_emg.hpp), also fed into the real four-channel control law to show that a
+// ramps (viz/input/keyboard_emg.hpp), also fed into the real four-channel control law to show that a
 // plain hold drives rotation and a Shift hold switches to flexion.
 
 #include "orientation/four_channel_control.hpp"
-#include "viz/keyboard_emg.hpp"
-#include "viz/mouse_input.hpp"
+#include "viz/input/keyboard_emg.hpp"
+#include "viz/input/mouse_input.hpp"
 
 #include <gtest/gtest.h>
 

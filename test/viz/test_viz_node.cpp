@@ -4,7 +4,7 @@
 // injected through a surface wrapping the offscreen one, since there is no window here.
 
 #include "bus/clock.hpp"
-#include "viz/osmesa_surface.hpp"
+#include "viz/gl/osmesa_surface.hpp"
 #include "viz/viz_node.hpp"
 
 #include <gtest/gtest.h>

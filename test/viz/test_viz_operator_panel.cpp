@@ -6,7 +6,7 @@
 // buttons publish CONTROL_CMD, and the sEMG proposal's fields, typed into, change what Accept
 // sends.
 
-#include "viz/status_overlay.hpp"
+#include "viz/scenes/status_overlay.hpp"
 #include "viz/viz_node.hpp"
 
 #include "support/scripted_surface.hpp"

@@ -1,8 +1,8 @@
-// When the participant's pointer is held in its window (viz/pointer_hold.hpp): during the run's
+// When the participant's pointer is held in its window (viz/input/pointer_hold.hpp): during the run's
 // trials, unless the conductor's F12 freed it; a second F12 holds it again, and the release ends
 // with the run (break, idle, done), so the next run holds the pointer again.
 
-#include "viz/pointer_hold.hpp"
+#include "viz/input/pointer_hold.hpp"
 
 #include "forearm/task_state_t.hpp"
 

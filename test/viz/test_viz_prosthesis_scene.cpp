@@ -1,13 +1,13 @@
 // Image tests of the prosthesis scene (thesis Fig. 5.11), rendered offscreen with OSMesa. The
 // expected silhouettes come from projecting the posed mesh through the camera documented in
-// viz/prosthesis_scene.hpp, with the look-at and perspective written out here (not through the
+// viz/scenes/prosthesis_scene.hpp, with the look-at and perspective written out here (not through the
 // scene's own matrices), so a wrong pose or camera fails. Comparisons are tolerant: edges may
 // move by a pixel or two between rasterisers; no golden images are kept.
 
-#include "viz/osmesa_surface.hpp"
-#include "viz/png_writer.hpp"
-#include "viz/prosthesis_scene.hpp"
-#include "viz/renderer2d.hpp"
+#include "viz/gl/osmesa_surface.hpp"
+#include "viz/gl/png_writer.hpp"
+#include "viz/scenes/prosthesis_scene.hpp"
+#include "viz/gl/renderer2d.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The questionnaire on the operator panel (viz/questionnaire_form.hpp), driven headlessly with
+// The questionnaire on the operator panel (viz/panel/questionnaire_form.hpp), driven headlessly with
 // injected panel events the way a window delivers them (test/support/scripted_surface.hpp):
 // nothing is asked before the block's task is done; then the parts after the block, for the
 // participant's group, one question at a time; a click on an option, or typed text and Enter,

@@ -1,6 +1,6 @@
 // "--target-deg X,Y,R": degrees in, rad out, and a clear reason for every malformed input.
 
-#include "viz/target_spec.hpp"
+#include "viz/scenes/target_spec.hpp"
 
 #include <gtest/gtest.h>
 

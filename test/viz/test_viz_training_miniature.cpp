@@ -1,10 +1,10 @@
 // The operator panel's training miniature: a click maps to the φ whose spot on the participant's
 // plot is the same spot of the square, checked against the participant's own pixel mapping
 // (cursor_scene's CursorLayout, mouse_input's mouse_to_phi), an independent implementation.
-#include "viz/training_miniature.hpp"
+#include "viz/panel/training_miniature.hpp"
 
-#include "viz/cursor_scene.hpp"
-#include "viz/mouse_input.hpp"
+#include "viz/scenes/cursor_scene.hpp"
+#include "viz/input/mouse_input.hpp"
 
 #include <gtest/gtest.h>
 
