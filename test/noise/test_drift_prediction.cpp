@@ -6,7 +6,7 @@
 #include "noise/drift_prediction.hpp"
 #include "noise/drift_verification.hpp"
 #include "noise/noise_processes.hpp"
-#include "orientation/position_tracking.hpp"
+#include "noise/position_error.hpp"
 
 #include <gtest/gtest.h>
 

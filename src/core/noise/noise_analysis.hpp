@@ -15,7 +15,7 @@
 #include "noise/drift_verification.hpp"
 #include "noise/noise_identification.hpp"
 #include "records/imu_record.hpp"
-#include "orientation/position_tracking.hpp"
+#include "noise/position_error.hpp"
 #include "calibration/temperature_bias.hpp"
 
 #include <optional>

@@ -1,4 +1,4 @@
-#include "orientation/position_tracking.hpp"
+#include "noise/position_error.hpp"
 
 #include "noise/noise_processes.hpp"
 
