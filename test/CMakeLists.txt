@@ -1,10 +1,11 @@
-# Every test/<folder>/test_*.cpp is one GoogleTest binary linked against all forearm libraries, and each
-# of its tests is registered with ctest. Tests that start processes find the executables
-# through FOREARM_BIN_DIR.
+# One GoogleTest binary per test/<folder>/ (test_<folder>: the tests of one library, or of the
+# processes), linked against all forearm libraries; each of its tests is registered with ctest and
+# runs in a process of its own. Tests that start processes find the executables through
+# FOREARM_BIN_DIR.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB test_folders LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 # The firmware's portable C (report encoder, BMX055 driver, board logic), compiled for the host
 # so test_firmware_* run it against the host's parser and the register model. The AVR build is
 # firmware/Makefile's, not CMake's.
@@ -26,15 +27,24 @@ target_compile_definitions(forearm_test_support PUBLIC
   FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FOREARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FOREARM_VENV_PYTHON="${FOREARM_PYTHON_VENV}")
 
-foreach(src ${test_sources})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+# Headers that nearly every test includes, parsed once per test binary.
+set(FOREARM_TEST_PCH <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <string>
+    <vector> <map> <memory> <functional> <filesystem>)
+foreach(folder ${test_folders})
+  file(GLOB sources CONFIGURE_DEPENDS ${folder}/test_*.cpp)
+  if(NOT IS_DIRECTORY ${folder} OR NOT sources)
+    continue()
+  endif()
+  get_filename_component(folder_name ${folder} NAME)
+  set(name test_${folder_name})
+  add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE forearm_test_support GTest::gtest_main)
+  target_precompile_headers(${name} PRIVATE ${FOREARM_TEST_PCH})
   add_dependencies(${name} forearm-acquire forearm-track forearm-viz forearm-lab forearm-record forearm-allan
                    forearm-calibrate forearm-task forearm-participant forearm-lsl-out
                    forearm-lsl-device)
-  # Tests named *_process_* start real processes on a real bus: run them one at a time.
-  if(name MATCHES "_process_")
+  # test/process/ starts real processes on a real bus: its tests run one at a time.
+  if(folder_name STREQUAL "process")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
@@ -42,14 +52,14 @@ foreach(src ${test_sources})
 endforeach()
 
 # The hidapi test double (test/hidapi_double/hidapi_double.c): a shared library that
-# test_process_hid_double loads into the real forearm-acquire with LD_PRELOAD.
+# process/test_process_hid_double.cpp loads into the real forearm-acquire with LD_PRELOAD.
 add_library(forearm_hidapi_double SHARED ${CMAKE_CURRENT_SOURCE_DIR}/hidapi_double/hidapi_double.c
             ${CMAKE_SOURCE_DIR}/firmware/protocol/forearm_hid_report.c)
 set_target_properties(forearm_hidapi_double PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_include_directories(forearm_hidapi_double PRIVATE ${CMAKE_SOURCE_DIR}/firmware ${HIDAPI_INCLUDE_DIRS})
-if(TARGET test_process_hid_double)
-  add_dependencies(test_process_hid_double forearm_hidapi_double)
-  target_compile_definitions(test_process_hid_double PRIVATE
+if(TARGET test_process)
+  add_dependencies(test_process forearm_hidapi_double)
+  target_compile_definitions(test_process PRIVATE
     FOREARM_HIDAPI_DOUBLE="$<TARGET_FILE:forearm_hidapi_double>")
 endif()
 
