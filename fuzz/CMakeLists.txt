@@ -22,7 +22,7 @@ target_link_libraries(hid_report_fuzzer PRIVATE Eigen3::Eigen)
 # The XDF reader fuzzer (src/core/streams/xdf_file.*: needs only expat).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)
-set(xdf_srcs xdf_fuzzer.cpp ${root}/src/core/streams/xdf_file.cpp)
+set(xdf_srcs xdf_fuzzer.cpp ${root}/src/core/streams/xdf_file.cpp ${root}/src/core/streams/xdf_clock.cpp)
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_executable(xdf_fuzzer ${xdf_srcs})
   target_compile_options(xdf_fuzzer PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)

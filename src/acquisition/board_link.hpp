@@ -1,13 +1,19 @@
 #pragma once
-// When a lost device (an unplugged HID board, a vanished serial port) is tried again: first after
-// `initial_s`, then after twice as long each time, up to `max_s`, so a board that comes back is
-// found within a fraction of a second while one that stays away costs almost nothing. One home
-// for the rule both board sources follow.
+// The link to a board, as both board sources (HID and serial) keep it: whether it is up, when a
+// lost board is tried again, why the last try failed and how long its data has been missing.
+// One home for the reconnect rule: first after `initial_s`, then after twice as long each time,
+// up to `max_s`, so a board that comes back is found within a fraction of a second while one that
+// stays away costs almost nothing; the outage is handed to the board's clock
+// (hid::mark_interruption) so the samples after it are timed across the gap.
 
+#include "acquisition/board_sample.hpp"
+#include "acquisition/hid_sample_clock.hpp"
 #include "bus/clock.hpp"
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 namespace forearm {
 
@@ -30,6 +36,50 @@ struct ReconnectBackoff {
     if (bus::monotonic_ns() >= next_try_ns) return true;
     bus::sleep_until_monotonic_ns(std::min(next_try_ns, deadline_ns));
     return bus::monotonic_ns() >= next_try_ns;
+  }
+};
+
+enum class ReconnectResult { kNotYet, kFailed, kReconnected };
+
+struct BoardLink {
+  ReconnectBackoff backoff;
+  bool connected = false;
+  int64_t last_data_ns = 0;     // host time of the last data, to size an outage
+  std::string last_open_error;  // of the last failed try, for the status text
+
+  void data_received() { last_data_ns = bus::monotonic_ns(); }
+
+  void lost(int64_t now_ns, BoardSampleStats& stats) {
+    connected = false;
+    ++stats.disconnects;
+    backoff.lost(now_ns);
+    last_open_error.clear();
+  }
+
+  // Waits towards the next try (not past deadline_ns), then calls open(error), which returns true
+  // once the board is open again (and sets `connected`).
+  template <typename Open>
+  ReconnectResult reconnect(int64_t deadline_ns, hid::SampleClock& clock, BoardSampleStats& stats,
+                            Open&& open) {
+    if (!backoff.wait_for_try(deadline_ns)) return ReconnectResult::kNotYet;
+    const int64_t now = bus::monotonic_ns();
+    if (!open(last_open_error)) {
+      backoff.try_failed(bus::monotonic_ns());
+      return ReconnectResult::kFailed;
+    }
+    ++stats.reconnects;
+    hid::mark_interruption(clock, (now - last_data_ns) / 1000);
+    return ReconnectResult::kReconnected;
+  }
+
+  // "disconnected: retrying in 0.4 s[; <what>][; last attempt: <error>]".
+  std::string retry_message(const std::string& what = "") const {
+    char wait[32];
+    std::snprintf(wait, sizeof wait, "%g s", backoff.current_s);
+    std::string m = std::string("disconnected: retrying in ") + wait;
+    if (!what.empty()) m += "; " + what;
+    if (!last_open_error.empty()) m += "; last attempt: " + last_open_error;
+    return m;
   }
 };
 

@@ -15,11 +15,13 @@
 namespace forearm {
 
 struct BoardSampleStats {
-  int64_t samples = 0;     // samples yielded
-  int64_t duplicates = 0;  // samples dropped for repeating the last counter
-  int64_t gaps = 0;        // places where samples were missing
-  int64_t missing = 0;     // samples missing in all (estimated across device restarts)
-  int64_t restarts = 0;    // device counter/clock restarts seen
+  int64_t samples = 0;      // samples yielded
+  int64_t duplicates = 0;   // samples dropped for repeating the last counter
+  int64_t gaps = 0;         // places where samples were missing
+  int64_t missing = 0;      // samples missing in all (estimated across device restarts)
+  int64_t restarts = 0;     // device counter/clock restarts seen
+  int64_t disconnects = 0;  // board lost (unplugged, port gone)
+  int64_t reconnects = 0;   // board found again
 };
 
 // Accounts for one sample and appends its reading to `out`, unless it is a duplicate.

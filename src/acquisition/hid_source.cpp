@@ -10,12 +10,6 @@
 namespace forearm {
 namespace {
 
-std::string seconds(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g s", s);
-  return buf;
-}
-
 // At most this many reports per read() call, so the node gets to publish its status even when
 // a backlog is waiting.
 constexpr int kMaxReportsPerRead = 64;
@@ -24,8 +18,8 @@ constexpr int kMaxReportsPerRead = 64;
 
 HidSource::HidSource(std::unique_ptr<hid::Transport> transport, HidSourceSettings settings)
     : transport_(std::move(transport)), settings_(std::move(settings)) {
-  backoff_.initial_s = settings_.backoff_initial_s;
-  backoff_.max_s = settings_.backoff_max_s;
+  link_.backoff.initial_s = settings_.backoff_initial_s;
+  link_.backoff.max_s = settings_.backoff_max_s;
 }
 
 bool HidSource::try_open(std::string& error) {
@@ -46,7 +40,7 @@ bool HidSource::try_open(std::string& error) {
   }
   config_ = parsed.value;
   device_ = *info;
-  connected_ = true;
+  link_.connected = true;
   return true;
 }
 
@@ -58,29 +52,25 @@ void HidSource::start() {
   if (settings_.device.serial.empty() && !device_.serial.empty())
     settings_.device.serial = device_.serial;
   device_id_ = !serial.empty() ? serial : "hid:" + to_string(settings_.device);
-  last_data_ns_ = bus::monotonic_ns();
+  link_.data_received();
 }
 
 void HidSource::on_disconnect(int64_t now_ns) {
   transport_->close();
-  connected_ = false;
-  ++stats_.disconnects;
-  backoff_.lost(now_ns);
-  last_open_error_.clear();
+  link_.lost(now_ns, stats_);
 }
 
 SourceState HidSource::read(std::vector<SourceReading>& out, int64_t deadline_ns) {
-  if (!connected_) {
-    if (!backoff_.wait_for_try(deadline_ns)) return SourceState::kDeviceLost;
-    const int64_t now = bus::monotonic_ns();
-    if (!try_open(last_open_error_)) {
-      if (transport_->ended()) return SourceState::kFinished;
-      backoff_.try_failed(now);
-      return SourceState::kDeviceLost;
+  if (!link_.connected) {
+    switch (link_.reconnect(deadline_ns, clock_, stats_,
+                            [this](std::string& error) { return try_open(error); })) {
+      case ReconnectResult::kNotYet:
+        return SourceState::kDeviceLost;
+      case ReconnectResult::kFailed:
+        return transport_->ended() ? SourceState::kFinished : SourceState::kDeviceLost;
+      case ReconnectResult::kReconnected:
+        return SourceState::kStreaming;
     }
-    ++stats_.reconnects;
-    hid::mark_interruption(clock_, (now - last_data_ns_) / 1000);
-    return SourceState::kStreaming;
   }
   const size_t before = out.size();
   for (int n = 0; n < kMaxReportsPerRead; ++n) {
@@ -90,7 +80,7 @@ SourceState HidSource::read(std::vector<SourceReading>& out, int64_t deadline_ns
     const int timeout_ms = int((left_ns + 999999) / 1000000);
     switch (transport_->read(buffer_, timeout_ms)) {
       case hid::ReadStatus::kData:
-        last_data_ns_ = bus::monotonic_ns();
+        link_.data_received();
         handle_report(buffer_, out);
         continue;
       case hid::ReadStatus::kTimeout:
@@ -120,11 +110,7 @@ void HidSource::handle_report(const std::vector<uint8_t>& bytes, std::vector<Sou
 }
 
 std::string HidSource::message() const {
-  if (!connected_) {
-    std::string m = "disconnected: retrying in " + seconds(backoff_.current_s);
-    if (!last_open_error_.empty()) m += "; last attempt: " + last_open_error_;
-    return m;
-  }
+  if (!link_.connected) return link_.retry_message();
   std::string m;
   const auto add = [&m](const std::string& part) {
     m += (m.empty() ? "streaming; " : "; ") + part;

@@ -13,7 +13,7 @@
 #include "acquisition/hid_report.hpp"
 #include "acquisition/hid_sample_clock.hpp"
 #include "acquisition/hid_transport.hpp"
-#include "acquisition/reconnect_backoff.hpp"
+#include "acquisition/board_link.hpp"
 #include "acquisition/sample_source.hpp"
 
 #include <memory>
@@ -31,8 +31,6 @@ struct HidSourceStats : BoardSampleStats {
   int64_t reports = 0;    // input reports received
   int64_t malformed = 0;  // reports skipped as malformed
   std::string last_malformed;
-  int64_t disconnects = 0;
-  int64_t reconnects = 0;
 };
 
 class HidSource : public SampleSource {
@@ -68,10 +66,7 @@ class HidSource : public SampleSource {
   HidSourceStats stats_;
   std::vector<uint8_t> buffer_;
 
-  bool connected_ = false;
-  ReconnectBackoff backoff_;
-  int64_t last_data_ns_ = 0;  // host time of the last report, to size an outage
-  std::string last_open_error_;
+  BoardLink link_;
 };
 
 }  // namespace forearm

@@ -22,7 +22,7 @@ struct ReplayCliOptions {
   double speed = 1.0;      // --speed: 1 real time, 0 as fast as possible
   std::string channel;     // --replay-channel: IMU channel in the log; empty: <prefix>IMU
   std::string export_csv;  // --export-csv: write the IMU samples to this CSV instead of the bus
-  XdfReplayOptions xdf;    // --xdf-stream, --device-profile: an XDF recording's IMU stream
+  XdfStreamSettings xdf;   // --xdf-stream, --device-profile: an XDF recording's IMU stream
 };
 
 void add_replay_options(CLI::App& app, ReplayCliOptions& options);

@@ -4,6 +4,7 @@
 #include "bus/convert.hpp"
 #include "bus/log_reader.hpp"
 #include "common/lcm_log_magic.hpp"
+#include "common/text.hpp"
 #include "records/imu_record_files.hpp"
 #include "streams/xdf_record.hpp"
 
@@ -24,11 +25,6 @@
 namespace forearm {
 
 namespace {
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 std::string format_double(double v) {
   std::ostringstream o;
@@ -316,13 +312,11 @@ class CsvReplayReader : public RecordRowReader<CsvRecordStream> {
 
 class XdfReplayReader : public RecordRowReader<XdfRecordStream> {
  public:
-  XdfReplayReader(const std::string& path, const XdfReplayOptions& xdf) : path_(path) {
-    settings_.xdf_stream = xdf.stream;
-    settings_.device_profile = xdf.device_profile;
-    info_ = probe_xdf_record(path, settings_);
+  XdfReplayReader(const std::string& path, const XdfStreamSettings& xdf) : path_(path) {
+    info_ = probe_xdf_record(path, settings_, xdf);
     // Every sample is checked before the first one goes out, as for a CSV.
-    stream_xdf_record(info_, settings_, [](const double*, int64_t, int64_t) {});
-    open(std::make_unique<XdfRecordStream>(info_, settings_));
+    stream_xdf_record(info_, settings_, xdf, [](const double*, int64_t, int64_t) {});
+    open(std::make_unique<XdfRecordStream>(info_, settings_, xdf));
     name_ = stream_->stream().name;
   }
 
@@ -360,12 +354,12 @@ std::unique_ptr<ReplayReader> open_csv_replay(const std::string& path) {
 }
 
 std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path,
-                                              const XdfReplayOptions& xdf) {
+                                              const XdfStreamSettings& xdf) {
   return std::make_unique<XdfReplayReader>(path, xdf);
 }
 
 std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel,
-                                          const XdfReplayOptions& xdf) {
+                                          const XdfStreamSettings& xdf) {
   switch (detect_replay_format(path)) {
     case ReplayFormat::kCsv:
       return open_csv_replay(path);
@@ -460,7 +454,7 @@ std::string ReplaySource::message() const {
 // ---- export -----------------------------------------------------------------------------------
 
 CsvExportReport export_replay_csv(const std::string& input, const std::string& imu_channel,
-                                  const std::string& csv_path, const XdfReplayOptions& xdf) {
+                                  const std::string& csv_path, const XdfStreamSettings& xdf) {
   // The header must say whether there is a temperature column before the first row is out.
   bool all_temperature = true;
   {

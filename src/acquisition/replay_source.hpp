@@ -15,6 +15,7 @@
 // A truncated or corrupt log replays what is intact; message() then says where it stopped.
 
 #include "acquisition/sample_source.hpp"
+#include "streams/xdf_record.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -28,14 +29,6 @@ enum class ReplayFormat { kLcmLog, kCsv, kXdf };
 // .csv → CSV; .xdf or a file starting with "XDF:" → XDF; a file starting with the LCM log magic
 // → log; anything else is an error naming the file and what was expected.
 ReplayFormat detect_replay_format(const std::string& path);
-
-// Which stream of an XDF recording is the IMU (streams/xdf_record.hpp): "name=…", "type=…",
-// "source_id=…", "id=N", or empty for the one stream of type IMU; and a device profile file for
-// a stream without channel metadata.
-struct XdfReplayOptions {
-  std::string stream;
-  std::string device_profile;
-};
 
 // A recording read in order, one reading at a time; ReplaySource paces it.
 class ReplayReader {
@@ -57,9 +50,10 @@ class ReplayReader {
 std::unique_ptr<ReplayReader> open_log_replay(const std::string& path,
                                               const std::string& imu_channel);
 std::unique_ptr<ReplayReader> open_csv_replay(const std::string& path);
-std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path, const XdfReplayOptions& xdf);
+std::unique_ptr<ReplayReader> open_xdf_replay(const std::string& path,
+                                              const XdfStreamSettings& xdf);
 std::unique_ptr<ReplayReader> open_replay(const std::string& path, const std::string& imu_channel,
-                                          const XdfReplayOptions& xdf = {});
+                                          const XdfStreamSettings& xdf = {});
 
 class ReplaySource : public SampleSource {
  public:
@@ -102,6 +96,6 @@ struct CsvExportReport {
   std::string damage;
 };
 CsvExportReport export_replay_csv(const std::string& input, const std::string& imu_channel,
-                                  const std::string& csv_path, const XdfReplayOptions& xdf = {});
+                                  const std::string& csv_path, const XdfStreamSettings& xdf = {});
 
 }  // namespace forearm

@@ -32,8 +32,8 @@ std::string plural(int64_t n, const std::string& what) {
 
 SerialSource::SerialSource(std::unique_ptr<serial::Port> port, SerialSourceSettings settings)
     : port_(std::move(port)), settings_(std::move(settings)) {
-  backoff_.initial_s = settings_.backoff_initial_s;
-  backoff_.max_s = settings_.backoff_max_s;
+  link_.backoff.initial_s = settings_.backoff_initial_s;
+  link_.backoff.max_s = settings_.backoff_max_s;
 }
 
 double SerialSource::rate_hz() const {
@@ -104,7 +104,7 @@ bool SerialSource::try_open(std::string& error) {
     return false;
   }
   skip_line_ = true;
-  connected_ = true;
+  link_.connected = true;
   return true;
 }
 
@@ -113,28 +113,19 @@ void SerialSource::start() {
   if (!try_open(error)) throw std::runtime_error(error);
   if (settings_.format == SerialFormat::kFrames) serial_ = config_.serial;
   device_id_ = !serial_.empty() ? serial_ : "serial:" + port_->name();
-  last_data_ns_ = bus::monotonic_ns();
+  link_.data_received();
 }
 
 void SerialSource::on_disconnect(int64_t now_ns) {
   port_->close();
-  connected_ = false;
-  ++stats_.disconnects;
-  backoff_.lost(now_ns);
-  last_open_error_.clear();
+  link_.lost(now_ns, stats_);
 }
 
 SourceState SerialSource::read(std::vector<SourceReading>& out, int64_t deadline_ns) {
-  if (!connected_) {
-    if (!backoff_.wait_for_try(deadline_ns)) return SourceState::kDeviceLost;
-    const int64_t now = bus::monotonic_ns();
-    if (!try_open(last_open_error_)) {
-      backoff_.try_failed(bus::monotonic_ns());
-      return SourceState::kDeviceLost;
-    }
-    ++stats_.reconnects;
-    hid::mark_interruption(clock_, (now - last_data_ns_) / 1000);
-  }
+  if (!link_.connected && link_.reconnect(deadline_ns, clock_, stats_, [this](std::string& error) {
+        return try_open(error);
+      }) != ReconnectResult::kReconnected)
+    return SourceState::kDeviceLost;
   for (const auto& p : early_) handle_payload(p, out);
   early_.clear();
   const size_t before = out.size();
@@ -145,7 +136,7 @@ SourceState SerialSource::read(std::vector<SourceReading>& out, int64_t deadline
     bytes_.clear();
     switch (port_->read(bytes_, int((left_ns + 999999) / 1000000))) {
       case serial::ReadStatus::kData:
-        last_data_ns_ = bus::monotonic_ns();
+        link_.data_received();
         handle_bytes(out);
         continue;
       case serial::ReadStatus::kTimeout:
@@ -236,11 +227,8 @@ void SerialSource::handle_line(const std::string& line, std::vector<SourceReadin
 }
 
 std::string SerialSource::message() const {
-  if (!connected_) {
-    std::string m = "disconnected: retrying in " + seconds(backoff_.current_s) + "; " +
-                    port_->name() + " went away (end of file, read error or hang-up)";
-    if (!last_open_error_.empty()) m += "; last attempt: " + last_open_error_;
-    return m;
+  if (!link_.connected) {
+    return link_.retry_message(port_->name() + " went away (end of file, read error or hang-up)");
   }
   std::string m;
   const auto add = [&m](const std::string& part) {

@@ -16,7 +16,7 @@
 #include "acquisition/board_sample.hpp"
 #include "acquisition/hid_report.hpp"
 #include "acquisition/hid_sample_clock.hpp"
-#include "acquisition/reconnect_backoff.hpp"
+#include "acquisition/board_link.hpp"
 #include "acquisition/sample_source.hpp"
 #include "acquisition/serial_frame.hpp"
 #include "acquisition/serial_port.hpp"
@@ -46,8 +46,6 @@ struct SerialSourceStats : BoardSampleStats {
   int64_t lines = 0;           // CSV lines read
   int64_t bad_lines = 0;       // CSV lines skipped
   std::string last_bad_line;
-  int64_t disconnects = 0;
-  int64_t reconnects = 0;
 };
 
 class SerialSource : public SampleSource {
@@ -96,10 +94,7 @@ class SerialSource : public SampleSource {
   std::vector<std::string> text_;
   std::vector<double> values_;
 
-  bool connected_ = false;
-  ReconnectBackoff backoff_;
-  int64_t last_data_ns_ = 0;
-  std::string last_open_error_;
+  BoardLink link_;
 };
 
 }  // namespace forearm

@@ -15,7 +15,7 @@ struct SimCliOptions {
   double duration_s = 0.0;  // forearm-acquire's --duration (AcquireNodeSettings), in simulated time
   std::string preset = "ideal";
   uint64_t seed = 1;
-  double g = 9.80665;
+  double g = kStandardGravity;
   std::string q_sb = "1,0,0,0";
   double lever_arm_m = 0.25;    // sensor from the elbow along the forearm axis (B x)
   double translation_m = 0.02;  // forearm motion: the elbow's displacement per submovement

@@ -3,8 +3,9 @@
 // errors that name the option and say what was expected.
 
 #include "common/quaternion.hpp"
+#include "common/text.hpp"
 
-#include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -18,15 +19,12 @@ inline std::vector<double> parse_numbers(const std::string& text, size_t count,
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    try {
-      size_t used = 0;
-      const double v = std::stod(item, &used);
-      if (item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v)) throw 0;
-      values.push_back(v);
-    } catch (...) {
+    const std::optional<double> v = to_double(item);
+    if (!v) {
       throw std::invalid_argument(what + ": '" + text + "' is not " + std::to_string(count) +
                                   " comma-separated numbers");
     }
+    values.push_back(*v);
   }
   if (values.size() != count) {
     throw std::invalid_argument(what + ": '" + text + "' has " + std::to_string(values.size()) +

@@ -3,6 +3,7 @@
 #include "bus/lcm_connection.hpp"
 #include "common/atomic_file.hpp"
 #include "common/text_file.hpp"
+#include "orientation/four_channel_config.hpp"
 
 #include <cstdio>
 
@@ -35,6 +36,14 @@ std::optional<nlohmann::json> EmgConfigKeeper::check() {
   const nlohmann::json j = text ? nlohmann::json::parse(*text, nullptr, false) : nlohmann::json();
   if (j.is_discarded() || !j.is_object()) {
     std::fprintf(stderr, "forearm-lab: warning: %s is not a JSON object; not kept\n", file.c_str());
+    return std::nullopt;
+  }
+  // The tracker's own format (orientation/four_channel_config.hpp): a file that would not start
+  // the next session's tracker is not passed on to it.
+  try {
+    parse_four_channel_config(*text, file.string());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "forearm-lab: warning: %s; not kept\n", e.what());
     return std::nullopt;
   }
   accepted_ = j;

@@ -33,7 +33,8 @@ std::string emg_config_to_start_with(const LabSettings& settings, const std::fil
 
 // Looks at <dir>/emg_config.json: when it is new or rewritten since the last look, reads it,
 // copies it to `participant_dir` (if not empty) and returns its contents. Plain files, so tested
-// without a bus; a file that is not JSON is reported once on stderr and not copied.
+// without a bus; a file that is not in forearm-track's format (not JSON, or a field of the wrong
+// type) is reported once on stderr and not copied.
 class EmgConfigKeeper {
  public:
   EmgConfigKeeper(std::filesystem::path dir, std::filesystem::path participant_dir)

@@ -56,7 +56,8 @@ void add_participant_options(CLI::App& app, ParticipantCliOptions& o) {
       ->capture_default_str();
   app.add_flag("--population-mean", o.population_mean,
                "be the population's mean person instead of the individual the seed draws "
-               "(participant_model/participant_population.hpp: between-person spread of speed and precision)");
+               "(participant_model/participant_population.hpp: between-person spread of speed and "
+               "precision)");
   app.add_option("--rate-hz", o.node.rate_hz,
                  "model steps per second (mouse set-points / EMG samples)")
       ->capture_default_str()
@@ -64,10 +65,11 @@ void add_participant_options(CLI::App& app, ParticipantCliOptions& o) {
   app.add_option("--duration-s", o.node.duration_s,
                  "stop after this long (default: when the task runner says done)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--group-study", o.group_study,
-                 "write the in-process study (participant_model/participant_study.hpp: the thesis' design, 12 "
-                 "able-bodied and 5 prosthesis users, the population of --participant-file) to "
-                 "this CSV, one row per task, device and group, and exit without the bus");
+  app.add_option(
+      "--group-study", o.group_study,
+      "write the in-process study (participant_model/participant_study.hpp: the thesis' design, 12 "
+      "able-bodied and 5 prosthesis users, the population of --participant-file) to "
+      "this CSV, one row per task, device and group, and exit without the bus");
 }
 
 ParticipantNodeSettings participant_node_settings(const ParticipantCliOptions& o) {

@@ -26,7 +26,7 @@ namespace forearm::participant {
 namespace {
 
 // The mouse's reach: the cursor plot's ±90° (viz/input/mouse_input.hpp), the joint limits.
-constexpr double kMouseLimitRad = M_PI / 2;
+constexpr double kMouseLimitRad = kPi / 2;
 constexpr double kRelaxTimeConstantS = 0.4;  // the arm's drift back to neutral between trials
 // The guided alignment: a deliberate movement of the whole forearm to the pose asked for.
 constexpr double kAlignMoveS = 1.0;

@@ -1,6 +1,7 @@
 #include "tools/allan_cli.hpp"
 
 #include "bus/cli.hpp"
+#include "common/text.hpp"
 
 #include <sstream>
 #include <stdexcept>
@@ -65,12 +66,10 @@ void add_allan_options(CLI::App& app, AllanCliOptions& o) {
 std::optional<TauRange> parse_tau_range(const std::string& text, const std::string& what) {
   if (text.empty()) return std::nullopt;
   const auto parts = split(text, ':');
-  try {
-    if (parts.size() == 2) {
-      TauRange r{std::stod(parts[0]), std::stod(parts[1])};
-      if (r.lo_s > 0 && r.hi_s >= r.lo_s) return r;
-    }
-  } catch (...) {}
+  if (parts.size() == 2) {
+    const std::optional<double> lo = to_double(parts[0]), hi = to_double(parts[1]);
+    if (lo && hi && *lo > 0 && *hi >= *lo) return TauRange{*lo, *hi};
+  }
   throw std::invalid_argument(what + " '" + text + "': expected LO:HI in seconds, 0 < LO <= HI");
 }
 
@@ -89,8 +88,7 @@ AllanToolSettings allan_tool_settings(const AllanCliOptions& o) {
   t.record.rate_hz = o.rate_hz;
   t.record.raw_columns = o.columns;
   if (!o.names.empty()) t.record.raw_names = split(o.names, ',');
-  t.record.xdf_stream = o.xdf_stream;
-  t.record.device_profile = o.device_profile;
+  t.xdf = {o.xdf_stream, o.device_profile};
   t.log.channel = o.channel;
   t.log.rate_hz = o.rate_hz;
 

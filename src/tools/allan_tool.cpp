@@ -155,7 +155,7 @@ int run_allan_tool(const AllanToolSettings& t) {
   const RecordFormat format = detect_record_format(t.input);
   RecordInfo info = format == RecordFormat::kCsv      ? probe_csv(t.input, t.record)
                     : format == RecordFormat::kRawF64 ? probe_raw(t.input, t.record)
-                    : format == RecordFormat::kXdf    ? probe_xdf_record(t.input, t.record)
+                    : format == RecordFormat::kXdf    ? probe_xdf_record(t.input, t.record, t.xdf)
                                                       : bus::probe_imu_log(t.input, t.log);
   const std::vector<int> columns = analysable_columns(info);
   if (columns.empty())
@@ -189,8 +189,9 @@ int run_allan_tool(const AllanToolSettings& t) {
     };
     const int64_t rows = format == RecordFormat::kCsv      ? stream_csv(info, t.record, sink)
                          : format == RecordFormat::kRawF64 ? stream_raw(info, t.record, sink)
-                         : format == RecordFormat::kXdf    ? stream_xdf_record(info, t.record, sink)
-                                                           : bus::stream_imu_log(info, t.log, sink);
+                         : format == RecordFormat::kXdf
+                             ? stream_xdf_record(info, t.record, t.xdf, sink)
+                             : bus::stream_imu_log(info, t.log, sink);
     progress.update(info.rows);
     info.rows = rows;  // exact now (the CSV probe counts lines)
     auto done = finish_axes(acc, s);

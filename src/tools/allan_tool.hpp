@@ -8,6 +8,7 @@
 #include "bus/imu_log_import.hpp"
 #include "noise/noise_analysis.hpp"
 #include "records/imu_record_files.hpp"
+#include "streams/xdf_record.hpp"
 
 #include <string>
 
@@ -23,6 +24,7 @@ struct AllanToolSettings {
   std::string input, out_dir;
   NoiseAnalysisSettings analysis;
   RecordReadSettings record;    // CSV, raw and XDF inputs
+  XdfStreamSettings xdf;        // XDF inputs: the stream and its device profile
   bus::ImuLogReadSettings log;  // LCM log inputs
   double max_memory_mb = 8192;  // budget for the cumulative sums: more axes take more passes
   PlotMode plots = PlotMode::kAuto;

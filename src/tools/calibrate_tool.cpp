@@ -55,11 +55,10 @@ Record read_record(const std::string& path, const CalibrateToolSettings& o) {
     RecordReadSettings rs;
     rs.gap_factor = INFINITY;
     rs.reject_gaps = false;
-    rs.xdf_stream = o.xdf_stream;
-    rs.device_profile = o.device_profile;
-    info = probe_xdf_record(path, rs);
+    const XdfStreamSettings xdf{o.xdf_stream, o.device_profile};
+    info = probe_xdf_record(path, rs, xdf);
     r.samples.reserve(info.rows);
-    stream_xdf_record(info, rs, sink);
+    stream_xdf_record(info, rs, xdf, sink);
   } else if (format == RecordFormat::kLcmLog) {
     bus::ImuLogReadSettings ls;
     ls.channel = channel;

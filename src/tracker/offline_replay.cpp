@@ -35,14 +35,13 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
   // The tracker decides about gaps; the readers only refuse what cannot be used at all.
   RecordReadSettings csv;
   csv.gap_factor = INFINITY;
-  csv.xdf_stream = s.xdf_stream;
-  csv.device_profile = s.device_profile;
+  const XdfStreamSettings xdf{s.xdf_stream, s.device_profile};
   bus::ImuLogReadSettings log;
   log.channel = s.channel;
   log.gap_factor = INFINITY;
   log.allow_gaps = true;
   const RecordInfo info = format == RecordFormat::kCsv   ? probe_csv(s.input, csv)
-                          : format == RecordFormat::kXdf ? probe_xdf_record(s.input, csv)
+                          : format == RecordFormat::kXdf ? probe_xdf_record(s.input, csv, xdf)
                                                          : bus::probe_imu_log(s.input, log);
   for (int c = kColTime; c <= kColGz; ++c) {
     if (!info.present[c]) {
@@ -110,7 +109,7 @@ OfflineReplayReport run_offline_replay(const OfflineReplaySettings& s) {
   if (format == RecordFormat::kCsv) {
     stream_csv(info, csv, sink);
   } else if (format == RecordFormat::kXdf) {
-    stream_xdf_record(info, csv, sink);
+    stream_xdf_record(info, csv, xdf, sink);
   } else {
     bus::stream_imu_log(info, log, sink);
   }

@@ -74,8 +74,8 @@ struct TrackerSettings {
   double max_step_s = 0.1;         // a device-time step longer than this is a break
   // Readings no forearm makes and no wearable IMU can report (BMX055-class ranges are ±2000 °/s
   // and ±16 g): a glitch or a corrupt frame, rejected like a non-finite one.
-  double max_rate_rad_s = 2500.0 * M_PI / 180.0;
-  double max_accel_m_s2 = 20.0 * 9.80665;
+  double max_rate_rad_s = 2500.0 * kRadPerDeg;
+  double max_accel_m_s2 = 20.0 * kStandardGravity;
 };
 
 enum class TrackerState {

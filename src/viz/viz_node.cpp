@@ -14,11 +14,13 @@
 #include "forearm/questionnaire_answer_t.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <poll.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -512,26 +514,31 @@ std::string VizNode::summary() const {
 }
 
 std::string VizNode::latency_json() const {
-  const auto series = [](const std::vector<double>& v) {
+  const auto ms = [](double v) { return std::round(v * 1e3) / 1e3; };  // µs are noise here
+  const auto series = [&](const std::vector<double>& v) {
     const LatencySummary l = summarize_latencies(v);
-    return fmt::format(
-        "{{\"count\": {}, \"p50_ms\": {:.3f}, \"p99_ms\": {:.3f}, \"max_ms\": {:.3f}}}", l.count,
-        l.p50, l.p99, l.max);
+    return nlohmann::json{
+        {"count", l.count}, {"p50_ms", ms(l.p50)}, {"p99_ms", ms(l.p99)}, {"max_ms", ms(l.max)}};
   };
-  return fmt::format(
-      "{{\"format\": \"forearm-viz-latency\", \"version\": 1, \"fps\": {}, \"frame_period_ms\": "
-      "{:.3f}, "
-      "\"backend\": \"{}\",\n \"setpoint_to_frame\": {},\n \"sample_to_frame\": {},\n "
-      "\"frames\": {{\"rendered\": {}, \"dropped\": {}, \"refresh_hz\": {}, \"interval\": {}}},\n "
-      "\"definition\": \"host ms from the newest tracker set-point's publication "
-      "(setpoint_t.utime) or "
-      "its input sample's (sample_utime) to present() of the first frame that shows it; "
-      "frames.dropped: refreshes left without a new frame (an interval between presents of n "
-      "frame periods, rounded, drops n - 1)\"}}\n",
-      options_.fps, 1e3 / options_.fps, surface_.backend_name(),
-      series(stats_.setpoint_to_frame_ms), series(stats_.sample_to_frame_ms),
-      stats_.frames_rendered, pacing_.frames_dropped(), surface_.refresh_hz(),
-      series(pacing_.interval_ms()));
+  const nlohmann::json j = {
+      {"format", "forearm-viz-latency"},
+      {"version", 1},
+      {"fps", options_.fps},
+      {"frame_period_ms", ms(1e3 / options_.fps)},
+      {"backend", surface_.backend_name()},
+      {"setpoint_to_frame", series(stats_.setpoint_to_frame_ms)},
+      {"sample_to_frame", series(stats_.sample_to_frame_ms)},
+      {"frames",
+       {{"rendered", stats_.frames_rendered},
+        {"dropped", pacing_.frames_dropped()},
+        {"refresh_hz", surface_.refresh_hz()},
+        {"interval", series(pacing_.interval_ms())}}},
+      {"definition",
+       "host ms from the newest tracker set-point's publication (setpoint_t.utime) or its input "
+       "sample's (sample_utime) to present() of the first frame that shows it; frames.dropped: "
+       "refreshes left without a new frame (an interval between presents of n frame periods, "
+       "rounded, drops n - 1)"}};
+  return j.dump(1) + "\n";
 }
 
 }  // namespace forearm::viz

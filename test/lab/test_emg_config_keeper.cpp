@@ -82,6 +82,13 @@ TEST(EmgConfigKeeper, EachWriteOfTheAcceptedFileIsCopiedToTheParticipantOnce) {
   write_text(session / "emg_config.json", "{broken");
   EXPECT_FALSE(keeper.check());
   EXPECT_EQ(read_text(participant / "emg_config.json"), second);
+
+  // JSON, but not a config the tracker would start with: not kept either.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  write_text(session / "emg_config.json", R"({"u_on_v": "low", "t_s": 0.6})");
+  EXPECT_FALSE(keeper.check());
+  EXPECT_EQ(read_text(participant / "emg_config.json"), second);
+  EXPECT_EQ(keeper.accepted()["u_on_v"].get<double>(), 0.08);
 }
 
 TEST(EmgConfigKeeper, WithoutAParticipantOnlyTheSessionKeepsIt) {

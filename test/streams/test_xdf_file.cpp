@@ -397,9 +397,10 @@ TEST(XdfFile, CutAtAnyByteIsAnErrorNamingTheByteOrAShorterWholeFile) {
       const XdfFile f = probe_xdf(cut);
       for (const auto& s : f.streams) read_all(f, s.id);
       RecordReadSettings rs;
+      XdfStreamSettings xdf;
       rs.reject_gaps = false;
-      const RecordInfo info = probe_xdf_record(cut, rs);
-      stream_xdf_record(info, rs, [](const double*, int64_t, int64_t) {});
+      const RecordInfo info = probe_xdf_record(cut, rs, xdf);
+      stream_xdf_record(info, rs, xdf, [](const double*, int64_t, int64_t) {});
     } catch (const std::runtime_error& e) {
       error = e.what();
     }
@@ -491,14 +492,15 @@ TEST(XdfRecord, ImuChannelsByLabelAreConvertedToSi) {
     w.samples(s, t, std::vector<bool>(t.size(), true), v);
   }
   RecordReadSettings rs;
-  const RecordInfo info = probe_xdf_record(path, rs);
+  XdfStreamSettings xdf;
+  const RecordInfo info = probe_xdf_record(path, rs, xdf);
   EXPECT_EQ(info.format, RecordFormat::kXdf);
   EXPECT_EQ(info.rows, 50);
   EXPECT_NEAR(info.rate_hz, 100.0, 1e-6);
   EXPECT_TRUE(info.present[kColTemp]);
   EXPECT_EQ(info.device_id, "ArmIMU-serial");
   std::vector<double> rows;
-  stream_xdf_record(info, rs, [&](const double* r, int64_t n, int64_t) {
+  stream_xdf_record(info, rs, xdf, [&](const double* r, int64_t n, int64_t) {
     rows.insert(rows.end(), r, r + n * kRecordCols);
   });
   ASSERT_EQ(rows.size(), 50u * kRecordCols);
@@ -560,9 +562,10 @@ TEST(XdfRecord, MissingOrAmbiguousStreamsAreListed) {
         << m;
   }
   RecordReadSettings rs;
-  rs.xdf_stream = "name=Markers";
+  XdfStreamSettings xdf;
+  xdf.stream = "name=Markers";
   try {
-    probe_xdf_record(none, rs);
+    probe_xdf_record(none, rs, xdf);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("holds strings (markers)"), std::string::npos) << e.what();
@@ -585,8 +588,9 @@ TEST(XdfRecord, StreamWithoutMetadataIsReadThroughADeviceProfile) {
     w.samples(s, t, std::vector<bool>(t.size(), true), v);
   }
   RecordReadSettings rs;
+  XdfStreamSettings xdf;
   try {
-    probe_xdf_record(path, rs);
+    probe_xdf_record(path, rs, xdf);
     FAIL();
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
@@ -596,14 +600,14 @@ TEST(XdfRecord, StreamWithoutMetadataIsReadThroughADeviceProfile) {
     EXPECT_NE(m.find("--device-profile"), std::string::npos) << m;
   }
   // Accelerometer first (m/s^2), then the gyro in deg/s; the device's y and z point the other way.
-  rs.device_profile = dir.path() + "/shimmer.json";
-  std::ofstream(rs.device_profile)
+  xdf.device_profile = dir.path() + "/shimmer.json";
+  std::ofstream(xdf.device_profile)
       << R"({"format": "forearm-device-profile", "version": 1, "name": "test",
     "imu": {"channels": {"ax": 0, "ay": 1, "az": 2, "gx": 3, "gy": 4, "gz": 5},
             "gyro_unit": "deg/s", "accel_unit": "m/s^2", "axes": ["x", "-y", "-z"]}})";
-  const RecordInfo info = probe_xdf_record(path, rs);
+  const RecordInfo info = probe_xdf_record(path, rs, xdf);
   std::vector<double> rows;
-  stream_xdf_record(info, rs, [&](const double* r, int64_t n, int64_t) {
+  stream_xdf_record(info, rs, xdf, [&](const double* r, int64_t n, int64_t) {
     rows.insert(rows.end(), r, r + n * kRecordCols);
   });
   ASSERT_EQ(rows.size(), 10u * kRecordCols);

@@ -89,7 +89,7 @@ TEST(AllanCli, OptionsReachTheirSettings) {
   EXPECT_EQ(s.plots, PlotMode::kOff);
   EXPECT_EQ(s.log.channel, "ARM");
   EXPECT_DOUBLE_EQ(s.max_memory_mb, 16);
-  EXPECT_EQ(s.record.xdf_stream, "name=ArmIMU");
+  EXPECT_EQ(s.xdf.stream, "name=ArmIMU");
   EXPECT_TRUE(s.quiet);
 }
 

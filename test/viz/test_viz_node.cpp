@@ -8,6 +8,7 @@
 #include "viz/viz_node.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -122,8 +123,12 @@ TEST_F(VizNodeTest, LatencyIsMeasuredFromTheShownSetPointToItsFrame) {
   EXPECT_GE(node.stats().sample_to_frame_ms[0], 25.0);
   node.step();  // nothing new shown: nothing counted
   EXPECT_EQ(node.stats().setpoint_to_frame_ms.size(), 1u);
-  EXPECT_NE(node.latency_json().find("\"setpoint_to_frame\": {\"count\": 1"), std::string::npos)
-      << node.latency_json();
+  const nlohmann::json latency = nlohmann::json::parse(node.latency_json());
+  EXPECT_EQ(latency["format"], "forearm-viz-latency");
+  EXPECT_EQ(latency["setpoint_to_frame"]["count"], 1) << latency.dump(1);
+  EXPECT_NEAR(latency["setpoint_to_frame"]["p50_ms"].get<double>(),
+              node.stats().setpoint_to_frame_ms[0], 5e-4);
+  EXPECT_EQ(latency["sample_to_frame"]["count"], 1);
 }
 
 TEST_F(VizNodeTest, AllPendingMessagesAreHandledInOneFrame) {
@@ -290,7 +295,9 @@ TEST_F(VizNodeTest, RunStopsAfterTheDurationAtAboutTheFrameRate) {
   EXPECT_NE(node.summary().find("rendered"), std::string::npos);
   // Every interval between two presents is counted for the frame-time figures.
   EXPECT_EQ(int64_t(node.pacing().interval_ms().size()), node.stats().frames_rendered - 1);
-  EXPECT_NE(node.latency_json().find("\"frames\": {\"rendered\": "), std::string::npos);
+  const nlohmann::json latency = nlohmann::json::parse(node.latency_json());
+  EXPECT_EQ(latency["frames"]["rendered"], node.stats().frames_rendered);
+  EXPECT_EQ(latency["frames"]["interval"]["count"], node.stats().frames_rendered - 1);
 }
 
 }  // namespace

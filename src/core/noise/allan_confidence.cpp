@@ -1,5 +1,8 @@
 #include "noise/allan_confidence.hpp"
 
+#include "common/enum_names.hpp"
+#include "common/quaternion.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,21 +10,14 @@
 
 namespace forearm {
 
-std::string noise_type_name(AllanNoiseType t) {
-  switch (t) {
-    case AllanNoiseType::kWhitePm:
-      return "white_pm";
-    case AllanNoiseType::kFlickerPm:
-      return "flicker_pm";
-    case AllanNoiseType::kWhite:
-      return "white";
-    case AllanNoiseType::kFlicker:
-      return "flicker";
-    case AllanNoiseType::kRandomWalk:
-      return "random_walk";
-  }
-  return "?";
-}
+constexpr EnumNames<AllanNoiseType, 5> kAllanNoiseTypeNames{
+    {{AllanNoiseType::kWhitePm, "white_pm"},
+     {AllanNoiseType::kFlickerPm, "flicker_pm"},
+     {AllanNoiseType::kWhite, "white"},
+     {AllanNoiseType::kFlicker, "flicker"},
+     {AllanNoiseType::kRandomWalk, "random_walk"}}};
+
+std::string noise_type_name(AllanNoiseType t) { return enum_name(kAllanNoiseTypeNames, t); }
 
 int power_law_alpha(AllanNoiseType t) {
   switch (t) {
@@ -47,9 +43,10 @@ AllanNoiseType noise_type_from_alpha(int alpha) {
   return AllanNoiseType::kRandomWalk;
 }
 
-std::string noise_id_method_name(NoiseIdMethod m) {
-  return m == NoiseIdMethod::kLag1Acf ? "lag1_acf" : "b1_ratio";
-}
+constexpr EnumNames<NoiseIdMethod, 2> kNoiseIdMethodNames{
+    {{NoiseIdMethod::kLag1Acf, "lag1_acf"}, {NoiseIdMethod::kB1Ratio, "b1_ratio"}}};
+
+std::string noise_id_method_name(NoiseIdMethod m) { return enum_name(kNoiseIdMethodNames, m); }
 
 namespace {
 
@@ -283,9 +280,9 @@ PowerLawId b1_ratio_id(const std::vector<double>& s, int64_t m, NoiseIdScratch* 
         all += z * z;
       }
       const double rn = (mod / n_mod) / (double(m) * m * (all / n_all));
-      const double pi2 = M_PI * M_PI;
+      const double pi2 = kPi * kPi;
       const double rn_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi2)) /
-                                ((1.038 + 3.0 * std::log(M_PI * m)) / (4.0 * pi2));
+                                ((1.038 + 3.0 * std::log(kPi * m)) / (4.0 * pi2));
       if (rn > std::sqrt(rn_flicker / m)) id.type = AllanNoiseType::kFlickerPm;
     }
   }

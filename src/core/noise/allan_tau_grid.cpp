@@ -1,5 +1,7 @@
 #include "noise/allan_tau_grid.hpp"
 
+#include "common/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -36,16 +38,10 @@ TauGridSpec parse_tau_grid(const std::string& text) {
     std::stringstream in(text.substr(5));
     std::string item;
     while (std::getline(in, item, ',')) {
-      size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(item, &used);
-      } catch (...) {
-        throw bad("'" + item + "' is not a number");
-      }
-      if (used != item.size() || !(v > 0) || !std::isfinite(v))
-        throw bad("'" + item + "' is not a positive number");
-      spec.taus_s.push_back(v);
+      const std::optional<double> v = to_double(item);
+      if (!v) throw bad("'" + item + "' is not a number");
+      if (!(*v > 0)) throw bad("'" + item + "' is not a positive number");
+      spec.taus_s.push_back(*v);
     }
     if (spec.taus_s.empty()) throw bad("empty list");
   } else {

@@ -1,4 +1,6 @@
 #include "orientation/four_channel_adjustment.hpp"
+
+#include "common/enum_names.hpp"
 #include "common/statistics.hpp"
 
 #include <algorithm>
@@ -126,21 +128,14 @@ FourChannelAdjustmentResult refuse(FourChannelAdjustmentResult r, const std::str
 
 }  // namespace
 
-const char* to_string(AdjustmentStep step) {
-  switch (step) {
-    case AdjustmentStep::kRest:
-      return "rest";
-    case AdjustmentStep::kMaximal:
-      return "maximal";
-    case AdjustmentStep::kModerate:
-      return "moderate";
-    case AdjustmentStep::kProposed:
-      return "proposed";
-    case AdjustmentStep::kRefused:
-      return "refused";
-  }
-  return "?";
-}
+constexpr EnumNames<AdjustmentStep, 5> kAdjustmentStepNames{
+    {{AdjustmentStep::kRest, "rest"},
+     {AdjustmentStep::kMaximal, "maximal"},
+     {AdjustmentStep::kModerate, "moderate"},
+     {AdjustmentStep::kProposed, "proposed"},
+     {AdjustmentStep::kRefused, "refused"}}};
+
+const char* to_string(AdjustmentStep step) { return enum_name(kAdjustmentStepNames, step); }
 
 void validate(const FourChannelAdjustmentSettings& s) {
   auto positive = [](double v, const char* field) {

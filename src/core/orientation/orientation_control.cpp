@@ -1,16 +1,19 @@
 #include "orientation/orientation_control.hpp"
 
+#include "common/enum_names.hpp"
+
 #include <stdexcept>
 
 namespace forearm {
 
-const char* to_string(ClutchRule rule) {
-  return rule == ClutchRule::kFree ? "free" : "one-activation-per-trial";
-}
+constexpr EnumNames<ClutchRule, 2> kClutchRuleNames{
+    {{ClutchRule::kOneActivationPerTrial, "one-activation-per-trial"},
+     {ClutchRule::kFree, "free"}}};
+
+const char* to_string(ClutchRule rule) { return enum_name(kClutchRuleNames, rule); }
 
 ClutchRule parse_clutch_rule(const std::string& name) {
-  if (name == "one-activation-per-trial") return ClutchRule::kOneActivationPerTrial;
-  if (name == "free") return ClutchRule::kFree;
+  if (const std::optional<ClutchRule> r = enum_from_name(kClutchRuleNames, name)) return *r;
   throw std::invalid_argument("clutch rule '" + name +
                               "': expected one-activation-per-trial (thesis §5.5) or free");
 }

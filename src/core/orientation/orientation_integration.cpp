@@ -1,30 +1,23 @@
 #include "orientation/orientation_integration.hpp"
 
+#include "common/enum_names.hpp"
+
 #include <stdexcept>
 
 namespace forearm {
 
+constexpr EnumNames<Integrator, 5> kIntegratorNames{{{Integrator::kEuler, "euler"},
+                                                     {Integrator::kExact, "exact"},
+                                                     {Integrator::kMadgwick, "madgwick"},
+                                                     {Integrator::kMahony, "mahony"},
+                                                     {Integrator::kEkf, "ekf"}}};
+
 std::string integrator_name(Integrator integrator) {
-  switch (integrator) {
-    case Integrator::kEuler:
-      return "euler";
-    case Integrator::kExact:
-      return "exact";
-    case Integrator::kMadgwick:
-      return "madgwick";
-    case Integrator::kMahony:
-      return "mahony";
-    case Integrator::kEkf:
-      return "ekf";
-  }
-  return "?";
+  return enum_name(kIntegratorNames, integrator);
 }
 
 Integrator parse_integrator(const std::string& name) {
-  for (Integrator i : {Integrator::kEuler, Integrator::kExact, Integrator::kMadgwick,
-                       Integrator::kMahony, Integrator::kEkf}) {
-    if (name == integrator_name(i)) return i;
-  }
+  if (const std::optional<Integrator> i = enum_from_name(kIntegratorNames, name)) return *i;
   throw std::invalid_argument(
       "unknown integrator '" + name +
       "': expected 'euler' or 'exact' (gyro only) or 'madgwick', 'mahony', 'ekf' "

@@ -1,5 +1,7 @@
 #include "participant_model/participant_emg.hpp"
 
+#include "common/enum_names.hpp"
+
 #include "participant_model/participant_random.hpp"
 
 #include <algorithm>
@@ -9,17 +11,11 @@
 
 namespace forearm {
 
-const char* to_string(EmgMode mode) {
-  switch (mode) {
-    case EmgMode::kRelax:
-      return "relax";
-    case EmgMode::kDrive:
-      return "drive";
-    case EmgMode::kSwitchBurst:
-      return "switch_burst";
-  }
-  return "?";
-}
+constexpr EnumNames<EmgMode, 3> kEmgModeNames{{{EmgMode::kRelax, "relax"},
+                                               {EmgMode::kDrive, "drive"},
+                                               {EmgMode::kSwitchBurst, "switch_burst"}}};
+
+const char* to_string(EmgMode mode) { return enum_name(kEmgModeNames, mode); }
 
 EmgEnvelopes emg_envelopes(const ParticipantEmgSettings& s, const FourChannelSettings& c,
                            const EmgCommand& cmd) {

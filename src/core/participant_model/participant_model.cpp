@@ -1,5 +1,7 @@
 #include "participant_model/participant_model.hpp"
 
+#include "common/enum_names.hpp"
+
 #include "participant_model/participant_random.hpp"
 
 #include <algorithm>
@@ -8,23 +10,15 @@
 
 namespace forearm {
 
-const char* to_string(ParticipantPhase phase) {
-  switch (phase) {
-    case ParticipantPhase::kIdle:
-      return "idle";
-    case ParticipantPhase::kReacting:
-      return "reacting";
-    case ParticipantPhase::kClicking:
-      return "clicking";
-    case ParticipantPhase::kMoving:
-      return "moving";
-    case ParticipantPhase::kVerifying:
-      return "verifying";
-    case ParticipantPhase::kHolding:
-      return "holding";
-  }
-  return "?";
-}
+constexpr EnumNames<ParticipantPhase, 6> kParticipantPhaseNames{
+    {{ParticipantPhase::kIdle, "idle"},
+     {ParticipantPhase::kReacting, "reacting"},
+     {ParticipantPhase::kClicking, "clicking"},
+     {ParticipantPhase::kMoving, "moving"},
+     {ParticipantPhase::kVerifying, "verifying"},
+     {ParticipantPhase::kHolding, "holding"}}};
+
+const char* to_string(ParticipantPhase phase) { return enum_name(kParticipantPhaseNames, phase); }
 
 namespace {
 

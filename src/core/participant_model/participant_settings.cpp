@@ -1,5 +1,7 @@
 #include "participant_model/participant_settings.hpp"
 
+#include "common/enum_names.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -39,21 +41,17 @@ void validate_group(const GroupSettings& g, const std::string& name) {
 
 }  // namespace
 
-const char* to_string(ParticipantGroup group) {
-  switch (group) {
-    case ParticipantGroup::kProsthesisUser:
-      return "prosthesis-user";
-    case ParticipantGroup::kAbleBodied:
-      break;
-  }
-  return "able-bodied";
-}
+constexpr EnumNames<ParticipantGroup, 2> kParticipantGroupTable{
+    {{ParticipantGroup::kAbleBodied, "able-bodied"},
+     {ParticipantGroup::kProsthesisUser, "prosthesis-user"}}};
+
+const char* to_string(ParticipantGroup group) { return enum_name(kParticipantGroupTable, group); }
 
 ParticipantGroup parse_participant_group(const std::string& name) {
-  for (ParticipantGroup g : {ParticipantGroup::kAbleBodied, ParticipantGroup::kProsthesisUser})
-    if (name == to_string(g)) return g;
+  if (const std::optional<ParticipantGroup> g = enum_from_name(kParticipantGroupTable, name))
+    return *g;
   throw std::invalid_argument("participant group '" + name + "': expected one of " +
-                              kParticipantGroupNames);
+                              enum_name_list(kParticipantGroupTable));
 }
 
 const GroupSettings& group_settings(const ParticipantSettings& s, ParticipantGroup group) {

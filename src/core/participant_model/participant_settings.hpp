@@ -53,7 +53,6 @@ namespace forearm {
 // The thesis' two participant groups (§5.5.1). The names are what forearm-lab and forearm-task
 // record as the participant's group.
 enum class ParticipantGroup { kAbleBodied, kProsthesisUser };
-inline constexpr const char* kParticipantGroupNames = "able-bodied, prosthesis-user";
 const char* to_string(ParticipantGroup group);  // "able-bodied" | "prosthesis-user"
 // Throws std::invalid_argument naming the accepted names for anything else.
 ParticipantGroup parse_participant_group(const std::string& name);

@@ -2,6 +2,7 @@
 
 #include "common/json_fields.hpp"
 #include "common/text_file.hpp"
+#include "common/text.hpp"
 #include "questionnaire/questionnaire_presets.hpp"
 
 #include <fcntl.h>
@@ -269,14 +270,7 @@ void check_answer(const Questionnaire& q, const QuestionnaireAnswer& a) {
       throw std::invalid_argument(where + "expected one of " + joined(s.options) + ", got '" +
                                   a.answer + "'");
   } else if (question->type == QuestionType::kNumber) {
-    size_t used = 0;
-    double x = NAN;
-    try {
-      x = std::stod(a.answer, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != a.answer.size() || !std::isfinite(x))
+    if (!to_double(a.answer))
       throw std::invalid_argument(where + "expected a number, got '" + a.answer + "'");
   }
 }

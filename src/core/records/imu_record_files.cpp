@@ -1,6 +1,7 @@
 #include "records/imu_record_files.hpp"
 
 #include "common/lcm_log_magic.hpp"
+#include "common/text.hpp"
 
 #include <charconv>
 #include <cerrno>
@@ -26,18 +27,6 @@ File open_file(const std::string& path) {
   File f(std::fopen(path.c_str(), "rb"));
   if (!f) throw std::runtime_error("cannot open '" + path + "': " + std::strerror(errno));
   return f;
-}
-
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r\n");
-  if (a == std::string::npos) return "";
-  const size_t b = s.find_last_not_of(" \t\r\n");
-  return s.substr(a, b - a + 1);
-}
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // One line without its newline; false at end of file.

@@ -26,8 +26,6 @@ struct RecordReadSettings {
   int64_t chunk_rows = 1 << 16;
   double gap_factor = 1.5;  // a timestamp step longer than this many periods is a gap
   bool reject_gaps = true;  // false: gaps pass (replay); steps back are still errors
-  std::string xdf_stream;  // XDF: which stream (streams/xdf_record.hpp); empty: the one of type IMU
-  std::string device_profile;  // XDF: a device profile file for a stream without channel metadata
 };
 
 // By extension: .csv, .f64/.bin, otherwise an lcm-logger log when the file starts with the LCM

@@ -22,6 +22,8 @@
 // Damage (a truncated or corrupt file) is a std::runtime_error naming the file, the chunk and
 // the byte offset; unknown chunk tags are skipped, as the spec asks.
 
+#include "streams/xdf_clock.hpp"
+
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -35,11 +37,6 @@ const char* xdf_format_name(XdfFormat f);
 
 struct XdfChannel {
   std::string label, unit, type;
-};
-
-struct XdfClockOffset {
-  double collection_time_s = 0.0;  // on the stream's clock
-  double offset_s = 0.0;           // add to the stream's time to get the recorder's
 };
 
 struct XdfStream {
@@ -74,13 +71,6 @@ struct XdfFile {
 // Throws std::runtime_error "'<path>': chunk N (<tag>) at byte B: …" for anything that is not
 // XDF or is damaged, including a Samples chunk of a stream whose header has not come yet.
 XdfFile probe_xdf(const std::string& path);
-
-// pyxdf's _robust_fit of offsets over collection times with its default winsor threshold
-// (1e-4 s): returns {a, b} with offset ≈ a + b·t. Exposed for its test.
-std::pair<double, double> xdf_clock_fit(const std::vector<XdfClockOffset>& offsets);
-// pyxdf's _detect_clock_resets with its defaults: [first, last] offset indices of each segment.
-std::vector<std::pair<size_t, size_t>> xdf_clock_segments(
-    const std::vector<XdfClockOffset>& offsets);
 
 // "t_s": decoded, clock-corrected times; "values": channel_count per sample, numbers as double
 // (string streams leave it empty and fill "strings").

@@ -31,10 +31,10 @@ struct Opened {
   ImuLayout layout;
 };
 
-Opened open_imu(const std::string& path, const RecordReadSettings& s) {
+Opened open_imu(const std::string& path, const XdfStreamSettings& s) {
   Opened o;
   o.file = probe_xdf(path);
-  o.stream = &select_xdf_stream(o.file, s.xdf_stream);
+  o.stream = &select_xdf_stream(o.file, s.stream);
   const XdfStream& st = *o.stream;
   const std::string what = "'" + path + "': stream " + st.describe();
   if (st.format == XdfFormat::kString)
@@ -114,10 +114,11 @@ struct XdfRecordStream::State {
   int64_t row = 0;
 };
 
-XdfRecordStream::XdfRecordStream(const RecordInfo& info, const RecordReadSettings& s)
+XdfRecordStream::XdfRecordStream(const RecordInfo& info, const RecordReadSettings& s,
+                                 const XdfStreamSettings& xdf)
     : state_(std::make_unique<State>()) {
   State& st = *state_;
-  st.opened = open_imu(info.path, s);
+  st.opened = open_imu(info.path, xdf);
   st.reader = std::make_unique<XdfSampleReader>(st.opened.file, st.opened.stream->id);
   st.tc.period_s = info.rate_hz > 0 ? 1.0 / info.rate_hz : 0.0;
   st.tc.gap_factor = s.gap_factor;
@@ -172,8 +173,9 @@ int64_t XdfRecordStream::read(double* rows, int64_t max_rows) {
   return n;
 }
 
-RecordInfo probe_xdf_record(const std::string& path, const RecordReadSettings& s) {
-  const Opened o = open_imu(path, s);
+RecordInfo probe_xdf_record(const std::string& path, const RecordReadSettings& s,
+                            const XdfStreamSettings& xdf) {
+  const Opened o = open_imu(path, xdf);
   const XdfStream& st = *o.stream;
   RecordInfo info;
   info.path = path;
@@ -203,8 +205,8 @@ RecordInfo probe_xdf_record(const std::string& path, const RecordReadSettings& s
 }
 
 int64_t stream_xdf_record(const RecordInfo& info, const RecordReadSettings& s,
-                          const RecordSink& sink) {
-  XdfRecordStream stream(info, s);
+                          const XdfStreamSettings& xdf, const RecordSink& sink) {
+  XdfRecordStream stream(info, s, xdf);
   const int64_t chunk = std::max<int64_t>(1, s.chunk_rows);
   std::vector<double> rows(size_t(chunk) * kRecordCols, NAN);
   int64_t total = 0, got;

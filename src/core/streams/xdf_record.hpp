@@ -7,9 +7,9 @@
 // clock, s). Like the other readers: streamed chunk by chunk, non-finite values and timestamps
 // that go back are errors naming the file and the chunk, and gaps are errors unless allowed.
 //
-// The stream is picked by RecordReadSettings::xdf_stream: "name=ArmIMU", "type=IMU",
-// "source_id=…" or "id=N" (values compared case-insensitively); empty picks the one stream of
-// type IMU. None or several matching is an error listing the file's streams.
+// The stream is picked by XdfStreamSettings::stream: "name=ArmIMU", "type=IMU", "source_id=…" or
+// "id=N" (values compared case-insensitively); empty picks the one stream of type IMU. None or
+// several matching is an error listing the file's streams.
 
 #include "records/imu_record_files.hpp"
 #include "streams/xdf_file.hpp"
@@ -18,6 +18,13 @@
 #include <string>
 
 namespace forearm {
+
+// Which stream of an XDF file is the IMU (see the top), and a device profile (a name or a file)
+// for a stream without channel metadata; the rest of the reading is RecordReadSettings'.
+struct XdfStreamSettings {
+  std::string stream;
+  std::string device_profile;
+};
 
 // A file starting with "XDF:" (the extension does not matter).
 bool is_xdf_file(const std::string& path);
@@ -29,14 +36,16 @@ const XdfStream& select_xdf_stream(const XdfFile& file, const std::string& selec
 // Header, rate (from the first timestamps, checked against settings.rate_hz when given), the
 // exact row count and the device id (the stream's source_id, else "xdf:" + its name), from one pass
 // over the chunk headers and the first samples.
-RecordInfo probe_xdf_record(const std::string& path, const RecordReadSettings& settings);
+RecordInfo probe_xdf_record(const std::string& path, const RecordReadSettings& settings,
+                            const XdfStreamSettings& xdf);
 int64_t stream_xdf_record(const RecordInfo& info, const RecordReadSettings& settings,
-                          const RecordSink& sink);
+                          const XdfStreamSettings& xdf, const RecordSink& sink);
 
 // The same reader, pulled a few rows at a time (replay).
 class XdfRecordStream {
  public:
-  XdfRecordStream(const RecordInfo& info, const RecordReadSettings& settings);
+  XdfRecordStream(const RecordInfo& info, const RecordReadSettings& settings,
+                  const XdfStreamSettings& xdf);
   ~XdfRecordStream();
   XdfRecordStream(const XdfRecordStream&) = delete;
   XdfRecordStream& operator=(const XdfRecordStream&) = delete;

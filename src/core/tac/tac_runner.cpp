@@ -1,5 +1,7 @@
 #include "tac/tac_runner.hpp"
 
+#include "common/enum_names.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -13,45 +15,27 @@ constexpr double kJointLimitDeg = 90.0;  // the set-points never leave ±this (t
 
 }  // namespace
 
-const char* to_string(TacDevice device) {
-  switch (device) {
-    case TacDevice::kImu:
-      return "imu";
-    case TacDevice::kEmg4:
-      return "emg4";
-    case TacDevice::kMouse:
-      return "mouse";
-  }
-  return "?";
-}
+constexpr EnumNames<TacDevice, 3> kTacDeviceNames{
+    {{TacDevice::kImu, "imu"}, {TacDevice::kEmg4, "emg4"}, {TacDevice::kMouse, "mouse"}}};
+
+const char* to_string(TacDevice device) { return enum_name(kTacDeviceNames, device); }
 
 TacDevice parse_tac_device(const std::string& name) {
-  for (TacDevice d : {TacDevice::kImu, TacDevice::kEmg4, TacDevice::kMouse})
-    if (name == to_string(d)) return d;
-  throw std::invalid_argument("unknown device \"" + name + "\" (known: imu, emg4, mouse)");
+  if (const std::optional<TacDevice> d = enum_from_name(kTacDeviceNames, name)) return *d;
+  throw std::invalid_argument("unknown device \"" + name +
+                              "\" (known: " + enum_name_list(kTacDeviceNames) + ")");
 }
 
-const char* to_string(RunnerPhase phase) {
-  switch (phase) {
-    case RunnerPhase::kIdle:
-      return "idle";
-    case RunnerPhase::kTraining:
-      return "training";
-    case RunnerPhase::kPreparing:
-      return "preparing";
-    case RunnerPhase::kTrial:
-      return "trial";
-    case RunnerPhase::kInterval:
-      return "interval";
-    case RunnerPhase::kBreakBetweenRuns:
-      return "break";
-    case RunnerPhase::kPaused:
-      return "paused";
-    case RunnerPhase::kDone:
-      return "done";
-  }
-  return "?";
-}
+constexpr EnumNames<RunnerPhase, 8> kRunnerPhaseNames{{{RunnerPhase::kIdle, "idle"},
+                                                       {RunnerPhase::kTraining, "training"},
+                                                       {RunnerPhase::kPreparing, "preparing"},
+                                                       {RunnerPhase::kTrial, "trial"},
+                                                       {RunnerPhase::kInterval, "interval"},
+                                                       {RunnerPhase::kBreakBetweenRuns, "break"},
+                                                       {RunnerPhase::kPaused, "paused"},
+                                                       {RunnerPhase::kDone, "done"}}};
+
+const char* to_string(RunnerPhase phase) { return enum_name(kRunnerPhaseNames, phase); }
 
 void validate(const TacRunnerSettings& s) {
   auto require = [](bool ok, const char* field, const char* what) {

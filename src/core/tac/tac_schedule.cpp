@@ -1,5 +1,7 @@
 #include "tac/tac_schedule.hpp"
 
+#include "common/enum_names.hpp"
+
 #include "common/fnv1a.hpp"
 #include "common/json_fields.hpp"
 #include "common/text_file.hpp"
@@ -146,43 +148,29 @@ ScheduleSettings read_generator(const JsonFields& r, const json& j, const std::s
 
 }  // namespace
 
-const char* to_string(TacTask task) {
-  switch (task) {
-    case TacTask::kCursor:
-      return "cursor";
-    case TacTask::kProsthesis:
-      return "prosthesis";
-    case TacTask::kSingleDof:
-      return "single_dof";
-  }
-  return "?";
-}
+constexpr EnumNames<TacTask, 3> kTacTaskNames{{{TacTask::kCursor, "cursor"},
+                                               {TacTask::kProsthesis, "prosthesis"},
+                                               {TacTask::kSingleDof, "single_dof"}}};
 
-const char* to_string(TargetKind kind) {
-  switch (kind) {
-    case TargetKind::kPeripheral:
-      return "peripheral";
-    case TargetKind::kOrigin:
-      return "origin";
-    case TargetKind::kStartConfiguration:
-      return "start_configuration";
-  }
-  return "?";
-}
+const char* to_string(TacTask task) { return enum_name(kTacTaskNames, task); }
+
+constexpr EnumNames<TargetKind, 3> kTargetKindNames{
+    {{TargetKind::kPeripheral, "peripheral"},
+     {TargetKind::kOrigin, "origin"},
+     {TargetKind::kStartConfiguration, "start_configuration"}}};
+
+const char* to_string(TargetKind kind) { return enum_name(kTargetKindNames, kind); }
 
 TacTask parse_tac_task(const std::string& name) {
-  for (TacTask t : {TacTask::kCursor, TacTask::kProsthesis, TacTask::kSingleDof})
-    if (name == to_string(t)) return t;
+  if (const std::optional<TacTask> t = enum_from_name(kTacTaskNames, name)) return *t;
   throw std::invalid_argument("unknown task \"" + name +
-                              "\" (known: cursor, prosthesis, single_dof)");
+                              "\" (known: " + enum_name_list(kTacTaskNames) + ")");
 }
 
 TargetKind parse_target_kind(const std::string& name) {
-  for (TargetKind k :
-       {TargetKind::kPeripheral, TargetKind::kOrigin, TargetKind::kStartConfiguration})
-    if (name == to_string(k)) return k;
+  if (const std::optional<TargetKind> k = enum_from_name(kTargetKindNames, name)) return *k;
   throw std::invalid_argument("unknown target kind \"" + name +
-                              "\" (known: peripheral, origin, start_configuration)");
+                              "\" (known: " + enum_name_list(kTargetKindNames) + ")");
 }
 
 ScheduleSettings cursor_preset(uint64_t seed) {

@@ -1,5 +1,7 @@
 #include "tac/tac_trial.hpp"
 
+#include "common/enum_names.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -44,45 +46,26 @@ TrialStep finish(TrialState& st, TrialPhase phase, TrialEventType type, int64_t 
 
 }  // namespace
 
-const char* to_string(TrialPhase phase) {
-  switch (phase) {
-    case TrialPhase::kWaiting:
-      return "waiting";
-    case TrialPhase::kRunning:
-      return "running";
-    case TrialPhase::kInTarget:
-      return "in_target";
-    case TrialPhase::kSuccess:
-      return "success";
-    case TrialPhase::kTimeout:
-      return "timeout";
-    case TrialPhase::kAborted:
-      return "aborted";
-  }
-  return "?";
-}
+constexpr EnumNames<TrialPhase, 6> kTrialPhaseNames{{{TrialPhase::kWaiting, "waiting"},
+                                                     {TrialPhase::kRunning, "running"},
+                                                     {TrialPhase::kInTarget, "in_target"},
+                                                     {TrialPhase::kSuccess, "success"},
+                                                     {TrialPhase::kTimeout, "timeout"},
+                                                     {TrialPhase::kAborted, "aborted"}}};
 
-const char* to_string(TrialEventType type) {
-  switch (type) {
-    case TrialEventType::kShown:
-      return "shown";
-    case TrialEventType::kStart:
-      return "start";
-    case TrialEventType::kFirstMovement:
-      return "first_movement";
-    case TrialEventType::kEnter:
-      return "enter";
-    case TrialEventType::kExit:
-      return "exit";
-    case TrialEventType::kSuccess:
-      return "success";
-    case TrialEventType::kTimeout:
-      return "timeout";
-    case TrialEventType::kAborted:
-      return "aborted";
-  }
-  return "?";
-}
+const char* to_string(TrialPhase phase) { return enum_name(kTrialPhaseNames, phase); }
+
+constexpr EnumNames<TrialEventType, 8> kTrialEventTypeNames{
+    {{TrialEventType::kShown, "shown"},
+     {TrialEventType::kStart, "start"},
+     {TrialEventType::kFirstMovement, "first_movement"},
+     {TrialEventType::kEnter, "enter"},
+     {TrialEventType::kExit, "exit"},
+     {TrialEventType::kSuccess, "success"},
+     {TrialEventType::kTimeout, "timeout"},
+     {TrialEventType::kAborted, "aborted"}}};
+
+const char* to_string(TrialEventType type) { return enum_name(kTrialEventTypeNames, type); }
 
 TrialEventType parse_trial_event_type(const std::string& name) {
   for (int i = 0; i <= static_cast<int>(TrialEventType::kAborted); ++i)

@@ -1,10 +1,10 @@
 #include "viz/scenes/target_spec.hpp"
 
+#include "common/text.hpp"
+
 #include <fmt/format.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <vector>
 
 namespace forearm::viz {
@@ -12,17 +12,6 @@ namespace forearm::viz {
 namespace {
 
 constexpr double kMaxDeg = 90.0;
-
-// A whole field as one finite number (surrounding spaces allowed).
-bool parse_number(const std::string& field, double& value) {
-  const char* begin = field.c_str();
-  char* stop = nullptr;
-  errno = 0;
-  value = std::strtod(begin, &stop);
-  if (stop == begin || errno == ERANGE || !std::isfinite(value)) return false;
-  while (*stop == ' ' || *stop == '\t') ++stop;
-  return *stop == '\0';
-}
 
 }  // namespace
 
@@ -36,7 +25,11 @@ std::optional<TargetSpec> parse_target_deg(const std::string& text, std::string&
   }
   double values[3] = {0, 0, 0};
   bool ok = fields.size() == 3;
-  for (std::size_t i = 0; ok && i < 3; ++i) ok = parse_number(fields[i], values[i]);
+  for (std::size_t i = 0; ok && i < 3; ++i) {
+    const std::optional<double> v = to_double(fields[i]);
+    ok = v.has_value();
+    if (ok) values[i] = *v;
+  }
   if (!ok) {
     error = fmt::format(
         "expected X,Y,R in degrees (target centre φ1,φ2 and radius, e.g. 30,20,6), got '{}'", text);
