@@ -79,10 +79,10 @@ Tracked track(const test::SimRecord& r, Integrator kind, const OrientationEstima
     }
     out.q[k] = orientation_step(kind, settings, st, r.samples[k], dt);
     const double t = double(k) / r.rate_hz;
-    if (st.bias.recoveries > 0 && std::isnan(out.recovered_s)) out.recovered_s = t;
+    if (st.bias.recovery.recoveries > 0 && std::isnan(out.recovered_s)) out.recovered_s = t;
     while (next < std::size(kReportTimes) && t >= kReportTimes[next] - 1e-9) {
       out.bias_err_deg_s.push_back(rad_to_deg((st.bias_rad_s - r.truth[k].gyro_bias_rad_s).norm()));
-      out.still_used_s.push_back(st.bias.still_time_used_s);
+      out.still_used_s.push_back(st.bias.estimate.still_time_used_s);
       ++next;
     }
   }

@@ -55,15 +55,16 @@ TEST(GyroBiasEstimator, StartUpCaptureIsAsGoodAsTheNoiseAllows) {
           test::calibrated_sim(preset, seed, static_motion(rot_x(0.2), 10.0), false);
       const test::SimRecord r = test::record(sim, 10.0);
       const BiasRun x = run_estimator({}, r);
-      ASSERT_TRUE(x.st.have_estimate) << preset;
-      const double T = x.st.still_time_used_s;
+      ASSERT_TRUE(x.st.estimate.have) << preset;
+      const double T = x.st.estimate.still_time_used_s;
       EXPECT_GT(T, 9.0) << preset << ": most of the 10 s of stillness is used";
       for (int i = 0; i < 3; ++i) {
         const double sigma = arw(sim, i) / std::sqrt(T);  // σ_b = ARW/√T
-        const double err = x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
+        const double err = x.st.estimate.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
         EXPECT_LT(std::fabs(err), 4.0 * sigma) << preset << " seed " << seed << " axis " << i;
         // The estimator's own variance says the same.
-        EXPECT_NEAR(std::sqrt(x.st.variance[i]) / sigma, 1.0, 0.25) << preset << " axis " << i;
+        EXPECT_NEAR(std::sqrt(x.st.estimate.variance[i]) / sigma, 1.0, 0.25)
+            << preset << " axis " << i;
       }
     }
   }
@@ -78,7 +79,7 @@ TEST(GyroBiasEstimator, RefinesAtRestsAndNeverDuringMotionForBothNoiseLevels) {
         test::calibrated_sim(preset, 7, test::human_forearm_motion(300.0, 7), false);
     const test::SimRecord r = test::record(sim, 300.0);
     const BiasRun x = run_estimator({}, r);
-    const double T = x.st.still_time_used_s;
+    const double T = x.st.estimate.still_time_used_s;
     std::printf(
         "%s: %lld blocks used, %.1f s of %.1f s of rest, floor sigma %.4f deg/s (ARW*sqrt(rate) "
         "%.4f)\n",
@@ -90,7 +91,7 @@ TEST(GyroBiasEstimator, RefinesAtRestsAndNeverDuringMotionForBothNoiseLevels) {
       EXPECT_NEAR(std::sqrt(gyro_noise_floor(x.st)[i]) / (arw(sim, i) * std::sqrt(r.rate_hz)), 1.0,
                   0.15)
           << preset;
-      const double err = x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
+      const double err = x.st.estimate.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
       EXPECT_LT(std::fabs(err), 4.0 * arw(sim, i) / std::sqrt(T)) << preset << " axis " << i;
     }
   }
@@ -110,7 +111,7 @@ TEST(GyroBiasEstimator, ASlowSteadyRotationIsNotStillness) {
   const BiasRun x = run_estimator({}, r, deg_to_rad(0.2));
   EXPECT_EQ(x.used_in_motion, 0);
   EXPECT_GT(x.used, 30);  // the rests before and after
-  const Vec3 err = x.st.offset_rad_s - r.truth.back().gyro_bias_rad_s;
+  const Vec3 err = x.st.estimate.offset_rad_s - r.truth.back().gyro_bias_rad_s;
   EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.02);
 }
 
@@ -144,14 +145,14 @@ TEST(GyroBiasEstimator, ASlowTurnOfATremblingArmIsNotTakenForBias) {
   for (size_t k = 250; k < r.samples.size(); ++k) {
     const ImuSample& x = r.samples[k];
     used += gyro_bias_step(s, st, x.gyro_rad_s, x.accel_m_s2, x.temperature_c, 0.01).used;
-    worst_deg_s = std::max(worst_deg_s, rad_to_deg(st.offset_rad_s.cwiseAbs().maxCoeff()));
+    worst_deg_s = std::max(worst_deg_s, rad_to_deg(st.estimate.offset_rad_s.cwiseAbs().maxCoeff()));
   }
   EXPECT_GT(used, 5);  // the rest after it
   // Over the 0.2 s between a block's neighbours the tremor lets the accelerometer resolve some
   // 0.1° of turn: the end of the turn, slower than about 0.5 °/s, still passes; the faster part
   // (which gave 1.5 °/s before the gravity test) must not.
   EXPECT_LT(worst_deg_s, 0.5);
-  EXPECT_LT(rad_to_deg(st.offset_rad_s.cwiseAbs().maxCoeff()), 0.1);  // after the rest
+  EXPECT_LT(rad_to_deg(st.estimate.offset_rad_s.cwiseAbs().maxCoeff()), 0.1);  // after the rest
 }
 
 // Every rest counts: on a record whose bias is constant (the estimator told so: no random walk),
@@ -168,10 +169,10 @@ TEST(GyroBiasEstimator, PoolsEveryRestToTheWhiteNoiseLimit) {
           test::calibrated_sim(preset, seed, test::human_forearm_motion(600.0, seed), false);
       const test::SimRecord r = test::record(sim, 600.0);
       const BiasRun x = run_estimator(s, r);
-      const double T = x.st.still_time_used_s;
+      const double T = x.st.estimate.still_time_used_s;
       EXPECT_GT(T, 0.6 * x.rest_s) << preset << " seed " << seed;
       for (int i = 0; i < 3; ++i) {
-        const double z = (x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i]) /
+        const double z = (x.st.estimate.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i]) /
                          (arw(sim, i) / std::sqrt(T));
         sum2 += z * z;
         worst = std::max(worst, std::fabs(z));
@@ -199,15 +200,16 @@ TEST(GyroBiasEstimator, GravityFromRestToRestMeasuresTheBiasDuringMovements) {
           test::calibrated_sim(preset, seed, test::human_forearm_motion(120.0, seed), false);
       const test::SimRecord r = test::record(sim, 120.0);
       const BiasRun a = run_estimator(with, r), b = run_estimator(without, r);
-      tilt_updates += a.st.tilt_updates;
-      EXPECT_EQ(b.st.tilt_updates, 0);
+      tilt_updates += a.st.estimate.tilt_updates;
+      EXPECT_EQ(b.st.estimate.tilt_updates, 0);
       for (int i = 0; i < 3; ++i, ++n) {
-        const double sigma2 = std::pow(arw(sim, i), 2) / b.st.still_time_used_s;  // rests alone
+        const double sigma2 =
+            std::pow(arw(sim, i), 2) / b.st.estimate.still_time_used_s;  // rests alone
         const double truth = r.truth.back().gyro_bias_rad_s[i];
-        sum2_with += std::pow(a.st.offset_rad_s[i] - truth, 2) / sigma2;
-        sum2_without += std::pow(b.st.offset_rad_s[i] - truth, 2) / sigma2;
-        var_with += a.st.variance[i] / sigma2;
-        var_without += b.st.variance[i] / sigma2;
+        sum2_with += std::pow(a.st.estimate.offset_rad_s[i] - truth, 2) / sigma2;
+        sum2_without += std::pow(b.st.estimate.offset_rad_s[i] - truth, 2) / sigma2;
+        var_with += a.st.estimate.variance[i] / sigma2;
+        var_without += b.st.estimate.variance[i] / sigma2;
       }
     }
   }
@@ -235,11 +237,11 @@ TEST(GyroBiasEstimator, RecoversFromAWrongStartUpEstimate) {
       test::SimRecord r = test::record(sim, 120.0);
       test::add_vertical_turn(r, deg_to_rad(0.5), 0.0, 2.0);
       const BiasRun x = run_estimator({}, r);
-      EXPECT_EQ(x.st.recoveries, 1) << preset << " seed " << seed;
-      const double T = x.st.still_time_used_s;
+      EXPECT_EQ(x.st.recovery.recoveries, 1) << preset << " seed " << seed;
+      const double T = x.st.estimate.still_time_used_s;
       EXPECT_GT(T, 5.0) << preset << " seed " << seed;
       for (int i = 0; i < 3; ++i) {
-        const double err = x.st.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
+        const double err = x.st.estimate.offset_rad_s[i] - r.truth.back().gyro_bias_rad_s[i];
         EXPECT_LT(std::fabs(err), 4.0 * arw(sim, i) / std::sqrt(T))
             << preset << " seed " << seed << " axis " << i;
       }
@@ -265,8 +267,8 @@ TEST(GyroBiasEstimator, SlowTurnsAtSeparateRestsDoNotReplaceAGoodEstimate) {
     for (double from : {7.0, 19.0, 31.0})
       test::add_vertical_turn(r, deg_to_rad(0.5), from, from + 4.0);
     const BiasRun x = run_estimator({}, r);
-    EXPECT_EQ(x.st.recoveries, 0) << preset;
-    const Vec3 err = x.st.offset_rad_s - r.truth.back().gyro_bias_rad_s;
+    EXPECT_EQ(x.st.recovery.recoveries, 0) << preset;
+    const Vec3 err = x.st.estimate.offset_rad_s - r.truth.back().gyro_bias_rad_s;
     EXPECT_LT(rad_to_deg(err.cwiseAbs().maxCoeff()), 0.02) << preset;
   }
 }

@@ -2,7 +2,7 @@
 // Gyro bias from stillness: captured in the first still interval after start-up and refined at
 // every later one (rests between movements, the dwell of a trial), for the orientation filters
 // of orientation_estimator.hpp (thesis §3.4 "the constant bias term can be determined with
-// little effort by measuring the sensor output under idle state", eq. 3.7; issue 6).
+// little effort by measuring the sensor output under idle state", eq. 3.7).
 //
 // Stillness detection adapts to the sensor: samples are cut into blocks of block_s; a block is
 // still when the per-sample variance of its rate (and of its specific force) is at most
@@ -41,6 +41,30 @@
 //
 // Temperature: when temperature_bias is set (the calibration's b(T), thesis §6.1.4, ref. [31]),
 // the estimator learns the offset b − b(T) and reports b(T_now) + offset.
+//
+// One step per sample runs these stages (x̄, s² a block's mean and per-sample variance of n
+// samples, c = still_factor, k = gate_sigma, K = bias_random_walk, b̂ and P the estimate and its
+// covariance, t_u the time of its last update):
+//  accumulate:  sums of x − x₀ and (x − x₀)² over the block, x₀ its first sample               (B1)
+//               x̄ = x₀ + Σ(x − x₀)/n,  s² = (Σ(x − x₀)² − (Σ(x − x₀))²/n)/(n − 1)              (B2)
+//  decide still: σ²_fl = the lowest mean s² of floor_blocks consecutive quiet blocks           (B3)
+//               m = ω̄ − b(T̄);  still: Σs²_ω ≤ c Σσ²_fl,ω, Σs²_a ≤ c Σσ²_fl,a,
+//               | ‖ā‖ − g | ≤ tol·g, ‖m‖∞ ≤ max_bias                                           (B4)
+//               agrees: still and |m − b̂| ≤ k √(σ²_fl,ω/n + diag P + K²(t − t_u))              (B5)
+//  use the block (the one before this, when it and both neighbours agree and
+//               ∠(ā_before, ā_after) ≤ max(k √(2 σ²_fl,a/n)/g, 10⁻⁶)):                         (B6)
+//               P⁻ = P + K²(t − t_u) I,  G = P⁻ (P⁻ + σ²_fl,ω/n)⁻¹,
+//               b̂ ← b̂ + G (m − b̂),  P ← (I − G) P⁻                                             (B7)
+//               and, with rest_to_rest_tilt, first the gravity of the last rest used,
+//               carried by q_a ← q_a Exp(ω̃ dt), J ← R_stepᵀ J − J_r dt, N ← N + σ̄²_fl,ω dt²:
+//               û = q_a* u_a,  H = [û]× J,  S = H P⁻ Hᵀ + N (I − ûûᵀ) + σ²_dir I,
+//               if (u − û)ᵀ S⁻¹ (u − û) ≤ k²:  G = P⁻ Hᵀ S⁻¹,
+//               b̂ ← b̂ + G (u − û),  P ← (I − G H) P⁻                                           (B8)
+//  pool rejected (a still block outside the gate whose neighbours agree with it): the
+//               same per-axis filter (B7) on a pool of its own, restarted when a block
+//               falls outside the pool's gate                                                  (B9)
+//  recover:     the pool replaces b̂, P when it spans ≥ recover_rests rests, more than
+//               b̂ took since the pool began                                                   (B10)
 
 #include "common/quaternion.hpp"
 
@@ -93,10 +117,11 @@ struct GyroBiasBlock {
   int64_t n = 0;
   Vec3 gyro_mean = Vec3::Zero(), gyro_var = Vec3::Zero();
   Vec3 accel_mean = Vec3::Zero(), accel_var = Vec3::Zero();
-  double temperature_c = 0.0;  // NaN when not every sample had one
-  bool still = false;          // quiet, |ā| ≈ g and a plausible bias (the gate not asked)
-  bool agrees = false;         // still and within the gate of the estimate
-  int64_t rest = 0;            // which rest: the count of blocks that were not still before it
+  double temperature_c = 0.0;      // NaN when not every sample had one
+  Vec3 rate_rad_s = Vec3::Zero();  // m of (B4): the mean rate minus the temperature model
+  bool still = false;              // quiet, |ā| ≈ g and a plausible bias (the gate not asked)
+  bool agrees = false;             // still and within the gate of the estimate
+  int64_t rest = 0;                // which rest: the count of blocks that were not still before it
 };
 
 // A pool of still blocks (per-axis Kalman filter on a random-walk bias).
@@ -107,48 +132,75 @@ struct GyroBiasPool {
   int64_t rests = 0, last_rest = -1;  // separate rests in the pool
 };
 
-struct GyroBiasState {
-  // The estimate: offset from the temperature model (or the bias itself without one).
-  Vec3 offset_rad_s = Vec3::Zero();
-  Vec3 variance = Vec3::Zero();  // the diagonal of covariance
-  Mat3 covariance = Mat3::Zero();
-  bool have_estimate = false;
-  // Since the last rest used: its gravity direction, the rotation integrated with the estimate
-  // removed (q_ak: now to then), its derivative by the bias error, and its white-noise variance.
-  bool have_anchor = false;
-  int64_t anchor_rest = -1;
-  Vec3 anchor_up = Vec3::UnitZ();
-  Quat anchor_q = Quat::Identity();
-  Mat3 anchor_jacobian = Mat3::Zero();
-  double anchor_noise = 0.0;
-  int64_t tilt_updates = 0;
-  double time_s = 0.0, last_update_s = 0.0;
-  // The still blocks the gate rejected, and the rests the estimate took since they began.
-  GyroBiasPool rejected;
-  int64_t rests_since_rejected = 0, last_rest_used = -1;
-  // A rest's identity: the count of motions so far, a motion being at least motion_blocks
-  // consecutive blocks that are not still (one such block can be noise, or the step of a turn
-  // starting or stopping; a movement of the arm takes many).
-  int64_t rests = 0, not_still_run = 0;
-  int64_t recoveries = 0;
-  // The block being accumulated (sums about its first sample, for numerical stability).
+// accumulate: the block being summed (about its first sample, for numerical stability), (B1).
+struct GyroBiasAccumulator {
   int64_t n = 0, block_n = 0;
   Vec3 g0 = Vec3::Zero(), g_sum = Vec3::Zero(), g_sq = Vec3::Zero();
   Vec3 a0 = Vec3::Zero(), a_sum = Vec3::Zero(), a_sq = Vec3::Zero();
   double temp_sum = 0.0;
   int64_t temp_n = 0;
+};
+
+// decide still: the noise floors, and a rest's identity: the count of motions so far, a motion
+// being at least motion_blocks consecutive blocks that are not still (one such block can be
+// noise, or the step of a turn starting or stopping; a movement of the arm takes many).
+struct GyroBiasStillness {
   NoiseFloor gyro_floor, accel_floor;
-  // The last decided block, used once the block after it is decided too.
+  int64_t rests = 0, not_still_run = 0;
+  bool still = false;  // the last decided block was still and agreed with the estimate
+};
+
+// use the block: the last decided block, used once the block after it is decided too, and what
+// is kept of the block before it.
+struct GyroBiasNeighbours {
   GyroBiasBlock pending;
   bool have_pending = false;
-  bool before_pending_still = true;  // at start-up there is no motion before the first block
-  Vec3 before_pending_accel = Vec3::Zero();  // mean specific force of the block before `pending`
-  Vec3 before_pending_gyro = Vec3::Zero();   // and its mean rate (minus the temperature model)
-  bool before_pending_agrees = true;
-  bool have_before_pending = false;
-  bool still = false;  // the last decided block was still
-  int64_t blocks_used = 0;
-  double still_time_used_s = 0.0;  // in the estimate (since the last recovery)
+  bool before_still = true;  // at start-up there is no motion before the first block
+  bool before_agrees = true;
+  Vec3 before_accel = Vec3::Zero();  // mean specific force of the block before `pending`
+  Vec3 before_rate = Vec3::Zero();   // and its mean rate (minus the temperature model)
+  bool have_before = false;
+};
+
+// The estimate: offset from the temperature model (or the bias itself without one), (B7, B8).
+struct GyroBiasEstimate {
+  Vec3 offset_rad_s = Vec3::Zero();
+  Vec3 variance = Vec3::Zero();  // the diagonal of covariance
+  Mat3 covariance = Mat3::Zero();
+  bool have = false;
+  double last_update_s = 0.0;
+  int64_t blocks_used = 0, tilt_updates = 0;
+  double still_time_used_s = 0.0;  // since the last recovery
+};
+
+// Since the last rest used, for (B8): its gravity direction, the rotation integrated with the
+// estimate removed (q_a: now to then), its derivative J by the bias error, and its white-noise
+// variance N.
+struct GyroBiasAnchor {
+  bool have = false;
+  int64_t rest = -1;
+  Vec3 up = Vec3::UnitZ();
+  Quat q = Quat::Identity();
+  Mat3 jacobian = Mat3::Zero();
+  double noise = 0.0;
+};
+
+// pool rejected, recover: the still blocks the gate rejected (B9), and the rests the estimate
+// took since they began (B10).
+struct GyroBiasRecovery {
+  GyroBiasPool rejected;
+  int64_t rests_since_rejected = 0, last_rest_used = -1;
+  int64_t recoveries = 0;
+};
+
+struct GyroBiasState {
+  double time_s = 0.0;
+  GyroBiasAccumulator block;
+  GyroBiasStillness stillness;
+  GyroBiasNeighbours neighbours;
+  GyroBiasEstimate estimate;
+  GyroBiasAnchor anchor;
+  GyroBiasRecovery recovery;
 };
 
 // A block used this sample: its mean rate (minus the temperature model) and the variance of that
@@ -176,6 +228,8 @@ Vec3 gyro_bias_model(const GyroBiasSettings& settings, double temperature_c);
 Vec3 gyro_bias(const GyroBiasSettings& settings, const GyroBiasState& state, double temperature_c);
 
 // Per-sample rate variance per axis of the current noise floor (negative components: none yet).
-inline const Vec3& gyro_noise_floor(const GyroBiasState& state) { return state.gyro_floor.floor; }
+inline const Vec3& gyro_noise_floor(const GyroBiasState& state) {
+  return state.stillness.gyro_floor.floor;
+}
 
 }  // namespace forearm

@@ -42,11 +42,11 @@ const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings
   if (!st.started) orientation_restart(kind, s, st, sample);
   const GyroBiasUpdate u = gyro_bias_step(s.bias, st.bias, sample.gyro_rad_s, sample.accel_m_s2,
                                           sample.temperature_c, dt);
-  st.still = st.bias.still;
+  st.still = st.bias.stillness.still;
   const Vec3 b = gyro_bias(s.bias, st.bias, sample.temperature_c);
   Vec3 gyro = sample.gyro_rad_s - b;
   st.held = false;
-  if (s.hold_at_rest && s.bias.enabled && st.bias.still) {
+  if (s.hold_at_rest && s.bias.enabled && st.bias.stillness.still) {
     const Vec3& floor = gyro_noise_floor(st.bias);
     st.held = floor.minCoeff() > 0.0 &&
               gyro.cwiseAbs2().cwiseQuotient(floor).sum() <= s.hold_sigma * s.hold_sigma;
