@@ -12,6 +12,20 @@
 // others, and the mean absolute error of ‖a0‖ − g per pose mean (eq. 6.1, Table 6.2) and the
 // gyro's gravity-direction error are reported before and after calibration.
 //
+// The three stages (a_i the mean specific force of pose i of N, e_i = ‖a0_i‖ − g its residual,
+// F = max_folds, M the rotations between the poses):
+//  threshold selection: for each share f in rate_fractions the static intervals I(f) and the
+//     accelerometer fit to their means; f* = argmin Σ e_i² / (N − 9)   (eq. 5.1 per degree of
+//     freedom; an exact fit, N = 9, ranks last)                                                (C1)
+//  final fits on I(f*): T_a, K_a, b_a (eq. 5.1–5.3), b_g the sample-weighted mean rate over
+//     the intervals (eq. 3.7), then T_g, K_g from the rotations (eq. 3.3–3.5)                  (C2)
+//  held-out evaluation: folds = ⌈N/s⌉ of size s = max(1, min(⌈N/F⌉, N − 9)), pose i in fold
+//     i mod folds, each fold predicted by the fit to the others;
+//     MAE = the mean of |e_i| over the held-out poses, before (a0_i = a_i) and after
+//     (eq. 6.1, Table 6.2)                                                                     (C3)
+//     gyro: min(folds, ⌊M/4⌋) folds of the rotations, RMS of the gravity-direction
+//     error raw, with the bias only and with the fold's fit                                    (C4)
+//
 // A live node uses the parts instead: StaticDetector per sample, calibrate_accel() on the pose
 // means, then gyro_transitions()/calibrate_gyro() on the samples it kept.
 
