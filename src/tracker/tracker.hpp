@@ -25,6 +25,20 @@
 // The four-channel adjustment (§6.3.1, four_channel_adjustment.hpp) runs on the sEMG samples:
 // control goes off while it runs and while its proposal awaits the conductor; accepting puts the
 // (possibly changed) thresholds in effect for the four-channel control.
+//
+// The tracker's mode is four small states; TrackerState, what the status shows, is made of them:
+//
+//   procedure   none ──start(p)──▶ p ──its result (accepted, solved, refused)──▶ none
+//                                  │    sEMG adjustment: proposed ──accept──▶ none
+//                                  └──cancel(p)──▶ none;  start(q) cancels p first: one at a time
+//   control     off ──activate (no procedure runs, the driving input is fresh)──▶ on
+//               on ──deactivate, its watchdog, a bad sample of its input, a start(p)──▶ off
+//   watchdog    waiting ──usable sample──▶ fresh ──silent past its limit, or a bad sample──▶ frozen
+//   (per input) frozen ──usable sample──▶ fresh;  a bad sample freezes from waiting too
+//   trial       none ⇄ running under a clutch rule (one activation per attempt, or free)
+//
+// Every change of state comes with a reason: a code for programs (TrackerReason) and a sentence
+// for people that names the details (which sample, how long, which procedure).
 
 #include "common/imu_sample.hpp"
 #include "orientation/orientation_control.hpp"
@@ -42,6 +56,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace forearm {
 
@@ -76,6 +91,42 @@ struct TrackerSettings {
   // and ±16 g): a glitch or a corrupt frame, rejected like a non-finite one.
   double max_rate_rad_s = 2500.0 * M_PI / 180.0;
   double max_accel_m_s2 = 20.0 * 9.80665;
+};
+
+// Why the last change of state happened (TRACKER_STATUS.reason_code, its REASON_* constants).
+enum class TrackerReason {
+  kWaitingForImu,
+  kTracking,  // the first IMU sample
+  kActivated,
+  kDeactivated,
+  kActivationRefusedProcedure,  // a guided procedure runs
+  kActivationRefusedInput,      // the input that drives the control is stale, bad or not there yet
+  kSwitchIgnored,               // the participant's switch, under the clutch rule
+  kImuRejected,                 // a non-finite or implausible sample
+  kImuTimeJump,                 // a device-time step that cannot be integrated
+  kImuStale,
+  kImuResumed,
+  kEmgRejected,
+  kEmgStale,
+  kEmgResumed,
+  kAlignmentStarted,
+  kAlignmentProgress,
+  kAlignmentAccepted,
+  kAlignmentRefused,
+  kAlignmentCancelled,
+  kCalibrationStarted,
+  kCalibrationProgress,
+  kCalibrationSolved,
+  kCalibrationRefused,
+  kCalibrationCancelled,
+  kEmgAdjustmentStarted,
+  kEmgAdjustmentProgress,
+  kEmgAdjustmentProposed,
+  kEmgAdjustmentRefused,
+  kEmgAdjustmentCancelled,
+  kEmgAdjustmentAccepted,
+  kEmgAdjustmentNotAccepted,  // the conductor's settings are invalid; the proposal still waits
+  kEmgAdjustmentNoProposal,   // an accept with nothing to accept
 };
 
 enum class TrackerState {
@@ -123,52 +174,33 @@ class Tracker {
 
   void set_scheme(ControlScheme scheme);
 
-  // The guided alignment (§5.3.2): control goes off; the next two held poses give A_SB. The
-  // result of the last one is in alignment_result(); an accepted one replaces q_sb.
-  void start_alignment();
-  void cancel_alignment(const std::string& why);
-  bool aligning() const { return aligning_; }
+  // The guided procedures, one at a time: the alignment (§5.3.2: the next two held poses give
+  // A_SB; an accepted one replaces q_sb), the calibration capture (§5.1: held poses are
+  // collected until the set is solvable, then the result is in effect, calibration(); a refused
+  // or cancelled capture leaves the calibration before it in effect) and the four-channel
+  // adjustment (see the top). Starting one switches control off and cancels the one running;
+  // while one runs, activation is refused.
+  enum class Procedure { kNone, kAlignment, kCalibration, kEmgAdjustment };
+  void start(Procedure procedure);
+  // Nothing unless `procedure` is the one running.
+  void cancel(Procedure procedure, const std::string& why);
+  // The one running; the sEMG adjustment also while its proposal awaits accept.
+  Procedure procedure() const { return procedure_; }
+  // The procedure whose result came since the last call (the alignment accepted or refused, the
+  // calibration solved or refused, the sEMG adjustment proposed or refused), once; else kNone.
+  Procedure take_finished() { return std::exchange(finished_, Procedure::kNone); }
   const AlignmentProcedureState& alignment_progress() const { return alignment_; }
-  // True once after an alignment finished (accepted or refused); clears the flag.
-  bool take_alignment_finished() {
-    const bool f = alignment_finished_;
-    alignment_finished_ = false;
-    return f;
-  }
   const AlignmentResult& alignment_result() const { return alignment_.result; }
-
-  // The guided calibration capture (§5.1): control goes off; held poses are collected until the
-  // set is solvable, then the result is in effect (calibration()) and
-  // take_calibration_finished() says so once. A refused or cancelled capture leaves the
-  // calibration in effect before it unchanged. Not while aligning, and vice versa.
-  void start_calibration();
-  void cancel_calibration(const std::string& why);
-  bool calibrating() const { return calibrating_; }
   const CalibrationCaptureState& calibration_progress() const { return capture_; }
-  bool take_calibration_finished() {
-    const bool f = calibration_finished_;
-    calibration_finished_ = false;
-    return f;
-  }
-  // The four-channel adjustment (see the top): started, it records the sEMG; its proposal (or the
-  // reason it was refused) is in emg_adjustment_progress().result once
-  // take_emg_adjustment_finished() says so. accept_emg_adjustment() puts `settings` (the proposal,
-  // or the conductor's changes of it) in effect; false with reason() when there is no proposal or
-  // the settings are invalid (validate_adjustment). accept_emg_adjustment_changes() does the same
-  // from EMG_ADJUST_ACCEPT's argument (apply_adjustment_changes: "" or a JSON object of changes);
-  // a refusal keeps the settings in effect and the proposal waiting. A proposal not yet accepted
-  // keeps control off.
-  void start_emg_adjustment();
-  void cancel_emg_adjustment(const std::string& why);
+  const FourChannelAdjustmentState& emg_adjustment_progress() const { return adjustment_; }
+  // The sEMG adjustment's proposal (or the reason it was refused) is in
+  // emg_adjustment_progress().result once it finished. accept_emg_adjustment() puts `settings`
+  // (the proposal, or the conductor's changes of it) in effect; false with reason() when there is
+  // no proposal or the settings are invalid (validate_adjustment). accept_emg_adjustment_changes()
+  // does the same from EMG_ADJUST_ACCEPT's argument (apply_adjustment_changes: "" or a JSON object
+  // of changes); a refusal keeps the settings in effect and the proposal waiting.
   bool accept_emg_adjustment(const FourChannelSettings& settings);
   bool accept_emg_adjustment_changes(const std::string& changes, const std::string& who);
-  bool adjusting_emg() const { return adjusting_emg_; }
-  const FourChannelAdjustmentState& emg_adjustment_progress() const { return adjustment_; }
-  bool take_emg_adjustment_finished() {
-    const bool f = adjustment_finished_;
-    adjustment_finished_ = false;
-    return f;
-  }
 
   // Puts a calibration in effect (or none); the gyro bias estimate starts again, since its units
   // change. id names it in the status.
@@ -176,15 +208,20 @@ class Tracker {
   const std::optional<ImuCalibration>& calibration() const { return settings_.calibration; }
   const std::string& calibration_id() const { return settings_.calibration_id; }
 
+  // The control mode (§5.3.1): off, or on from the reference of its activation.
+  enum class Control { kOff, kOn };
   // Control mode on: stores q(t_a) and φ0 = the set-point held now (eq. 5.17, 5.21).
   void activate(const std::string& why);
   void deactivate(const std::string& why);
   // The participant's own switch, under the clutch rule of the running trial (see the top).
   // Returns false when the rule ignored it.
   bool participant_switch(ParticipantSwitch request, const std::string& who);
+  // The clutch rule in force: none between trials, else the running trial's.
+  enum class Clutch { kNoTrial, kOneActivationPerTrial, kFree };
   // Whether a trial runs now (the task's TASK_STATE), and the rule it runs under.
   void set_trial_running(bool running, ClutchRule rule = ClutchRule::kOneActivationPerTrial);
-  bool trial_running() const { return trial_running_; }
+  bool trial_running() const { return clutch_ != Clutch::kNoTrial; }
+  Clutch clutch() const { return clutch_; }
   int64_t ignored_switches() const { return ignored_switches_; }
   void set_rotation_only(bool rotation_only);
   // Moves the set-point to phi_rad (clamped to the joint limits), e.g. to a prosthesis trial's
@@ -195,16 +232,21 @@ class Tracker {
   // Call regularly with the host time; freezes when the IMU samples, or under the four-channel
   // control the sEMG samples, have gone stale. Returns true when this call froze the output.
   bool check_stale(double now_s);
+  // What each input's watchdog sees (see the top). The sEMG's freezes only under the
+  // four-channel control: a co-contraction detector without samples simply sees nothing.
+  enum class Watch { kWaiting, kFresh, kFrozen };
+  Watch imu_watch() const { return imu_; }
+  Watch emg_watch() const { return emg_; }
   // "" for a plausible sample, else why not ("implausible (|gyro| … > …)").
   std::string implausibility(const ImuSample& sample) const;
 
   TrackerState state() const;
-  bool control_active() const { return active_; }
-  const std::string& reason() const { return reason_; }
+  bool control_active() const { return control_ == Control::kOn; }
+  TrackerReason reason_code() const { return reason_code_; }
+  const std::string& reason() const { return reason_; }  // the reason for people
   const SequenceStats& sequence() const { return sequence_; }
   int64_t rejected() const { return rejected_; }
   int64_t emg_rejected() const { return emg_rejected_; }
-  bool emg_stale() const { return emg_frozen_; }
   double rate_hz() const { return rate_hz_; }
   double sample_age_s(double now_s) const;
   const Quat& orientation() const { return q_ns_; }
@@ -216,43 +258,47 @@ class Tracker {
   TrackerSettings settings_;
   Quat q_ns_ = Quat::Identity();  // q(t0) = identity: the start orientation is irrelevant (§5.3.2)
   OrientationEstimatorState estimator_;
+  Control control_ = Control::kOff;
   Activation activation_;
   Vec2 phi_ = Vec2::Zero();      // the prosthesis' joints (after the dynamics model)
   Vec2 command_ = Vec2::Zero();  // what the control law asks for
   JointDynamicsState joints_;
   FourChannelState four_channel_;
   CoContractionState cocontraction_;
-  double last_emg_t_s_ = NAN;
-  bool have_emg_ = false, emg_frozen_ = false;
-  double last_emg_host_s_ = 0.0;
-  int64_t emg_rejected_ = 0;
-  bool trial_running_ = false;
-  ClutchRule clutch_ = ClutchRule::kOneActivationPerTrial;
+  Clutch clutch_ = Clutch::kNoTrial;
   int64_t ignored_switches_ = 0;
   bool emg_drives() const { return settings_.scheme == ControlScheme::kFourChannelEmg; }
   // Whether the input the current scheme is driven by is fresh (the other may be stale).
   bool driving_input_fresh() const;
-  bool aligning_ = false;
-  bool alignment_finished_ = false;
-  AlignmentProcedureState alignment_;
-  bool calibrating_ = false;
-  bool calibration_finished_ = false;
-  CalibrationCaptureState capture_;
-  void step_calibration(const ImuSample& raw);
-  bool adjusting_emg_ = false;  // recording, or a proposal awaiting accept
-  void step_emg_adjustment(double t_s, double u1, double u2, bool saturated);
-  bool adjustment_finished_ = false;
-  FourChannelAdjustmentState adjustment_;
-  double last_dynamics_t_s_ = NAN;
-  void apply_command(double t_s);
-  bool active_ = false;
-  bool frozen_ = false;
-  bool have_sample_ = false;
-  int64_t last_device_time_us_ = 0;
+
+  Watch imu_ = Watch::kWaiting;
+  // Of the last usable IMU sample; none before the first (a rejected one is not a time base).
+  std::optional<int64_t> last_device_time_us_;
   double last_sample_host_s_ = 0.0;
   double rate_hz_ = 0.0;
   int64_t rejected_ = 0;
   SequenceStats sequence_;
+  Watch emg_ = Watch::kWaiting;
+  double last_emg_t_s_ = NAN;
+  double last_emg_host_s_ = 0.0;
+  int64_t emg_rejected_ = 0;
+
+  Procedure procedure_ = Procedure::kNone;
+  Procedure finished_ = Procedure::kNone;  // see take_finished()
+  // The end of the running procedure's recording with its result: take_finished() reports it,
+  // and control may come back unless the result awaits the conductor (the sEMG proposal).
+  void finish(TrackerReason code, std::string reason, bool awaits_accept = false);
+  AlignmentProcedureState alignment_;
+  void step_alignment(const ImuSample& sample, double dt);
+  CalibrationCaptureState capture_;
+  void step_calibration(const ImuSample& raw);
+  FourChannelAdjustmentState adjustment_;
+  void step_emg_adjustment(double t_s, double u1, double u2, bool saturated);
+
+  double last_dynamics_t_s_ = NAN;
+  void apply_command(double t_s);
+  void say(TrackerReason code, std::string reason);
+  TrackerReason reason_code_ = TrackerReason::kWaitingForImu;
   std::string reason_ = "waiting for IMU samples";
 };
 

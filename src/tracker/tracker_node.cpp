@@ -54,7 +54,79 @@ int8_t status_state(TrackerState s) {
   return tracker_status_t::STATE_WAITING_FOR_IMU;
 }
 
+int8_t status_reason(TrackerReason r) {
+  switch (r) {
+    case TrackerReason::kWaitingForImu:
+      return tracker_status_t::REASON_WAITING_FOR_IMU;
+    case TrackerReason::kTracking:
+      return tracker_status_t::REASON_TRACKING;
+    case TrackerReason::kActivated:
+      return tracker_status_t::REASON_ACTIVATED;
+    case TrackerReason::kDeactivated:
+      return tracker_status_t::REASON_DEACTIVATED;
+    case TrackerReason::kActivationRefusedProcedure:
+      return tracker_status_t::REASON_ACTIVATION_REFUSED_PROCEDURE;
+    case TrackerReason::kActivationRefusedInput:
+      return tracker_status_t::REASON_ACTIVATION_REFUSED_INPUT;
+    case TrackerReason::kSwitchIgnored:
+      return tracker_status_t::REASON_SWITCH_IGNORED;
+    case TrackerReason::kImuRejected:
+      return tracker_status_t::REASON_IMU_REJECTED;
+    case TrackerReason::kImuTimeJump:
+      return tracker_status_t::REASON_IMU_TIME_JUMP;
+    case TrackerReason::kImuStale:
+      return tracker_status_t::REASON_IMU_STALE;
+    case TrackerReason::kImuResumed:
+      return tracker_status_t::REASON_IMU_RESUMED;
+    case TrackerReason::kEmgRejected:
+      return tracker_status_t::REASON_EMG_REJECTED;
+    case TrackerReason::kEmgStale:
+      return tracker_status_t::REASON_EMG_STALE;
+    case TrackerReason::kEmgResumed:
+      return tracker_status_t::REASON_EMG_RESUMED;
+    case TrackerReason::kAlignmentStarted:
+      return tracker_status_t::REASON_ALIGNMENT_STARTED;
+    case TrackerReason::kAlignmentProgress:
+      return tracker_status_t::REASON_ALIGNMENT_PROGRESS;
+    case TrackerReason::kAlignmentAccepted:
+      return tracker_status_t::REASON_ALIGNMENT_ACCEPTED;
+    case TrackerReason::kAlignmentRefused:
+      return tracker_status_t::REASON_ALIGNMENT_REFUSED;
+    case TrackerReason::kAlignmentCancelled:
+      return tracker_status_t::REASON_ALIGNMENT_CANCELLED;
+    case TrackerReason::kCalibrationStarted:
+      return tracker_status_t::REASON_CALIBRATION_STARTED;
+    case TrackerReason::kCalibrationProgress:
+      return tracker_status_t::REASON_CALIBRATION_PROGRESS;
+    case TrackerReason::kCalibrationSolved:
+      return tracker_status_t::REASON_CALIBRATION_SOLVED;
+    case TrackerReason::kCalibrationRefused:
+      return tracker_status_t::REASON_CALIBRATION_REFUSED;
+    case TrackerReason::kCalibrationCancelled:
+      return tracker_status_t::REASON_CALIBRATION_CANCELLED;
+    case TrackerReason::kEmgAdjustmentStarted:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_STARTED;
+    case TrackerReason::kEmgAdjustmentProgress:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_PROGRESS;
+    case TrackerReason::kEmgAdjustmentProposed:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_PROPOSED;
+    case TrackerReason::kEmgAdjustmentRefused:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_REFUSED;
+    case TrackerReason::kEmgAdjustmentCancelled:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_CANCELLED;
+    case TrackerReason::kEmgAdjustmentAccepted:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_ACCEPTED;
+    case TrackerReason::kEmgAdjustmentNotAccepted:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_NOT_ACCEPTED;
+    case TrackerReason::kEmgAdjustmentNoProposal:
+      return tracker_status_t::REASON_EMG_ADJUSTMENT_NO_PROPOSAL;
+  }
+  return tracker_status_t::REASON_WAITING_FOR_IMU;
+}
+
 class TrackerNode {
+  using Procedure = Tracker::Procedure;
+
  public:
   explicit TrackerNode(const TrackerNodeSettings& s)
       : settings_(s),
@@ -114,8 +186,7 @@ class TrackerNode {
     to_wxyz(out.q_ns * tracker_.settings().q_sb, orientation_.q_nb);
     orientation_.has_position = false;
     lcm_->publish(channels_.orientation(), &orientation_);
-    if (tracker_.take_alignment_finished()) publish_alignment();
-    if (tracker_.take_calibration_finished()) finish_calibration();
+    on_finished(tracker_.take_finished());
     // Under the four-channel control the set-point moves with the EMG samples instead.
     if (tracker_.settings().scheme == ControlScheme::kImuOrientation)
       publish_setpoint(bus::monotonic_s());
@@ -147,8 +218,7 @@ class TrackerNode {
     const Tracker::EmgOutput out =
         tracker_.on_emg(double(m->device_time_us) * 1e-6, m->envelope_v[0], m->envelope_v[1],
                         bus::monotonic_s(), (m->flags & emg_sample_t::FLAG_SATURATED) != 0);
-    if (tracker_.take_emg_adjustment_finished())
-      std::fprintf(stderr, "forearm-track: %s\n", tracker_.reason().c_str());
+    on_finished(tracker_.take_finished());
     // A new step of the adjustment: its guidance at once, not with the next periodic status.
     if (adjustment_steps_done() != steps_before) publish_status(bus::monotonic_s());
     emg_joint_ = int8_t(out.joint);
@@ -222,22 +292,22 @@ class TrackerNode {
         publish_setpoint(bus::monotonic_s());  // the task waits for the start to show
         break;
       case control_cmd_t::ALIGN_START:
-        tracker_.start_alignment();
+        tracker_.start(Procedure::kAlignment);
         break;
       case control_cmd_t::ALIGN_CANCEL:
-        tracker_.cancel_alignment("requested by " + who);
+        tracker_.cancel(Procedure::kAlignment, "requested by " + who);
         break;
       case control_cmd_t::CALIBRATE_START:
-        tracker_.start_calibration();
+        tracker_.start(Procedure::kCalibration);
         break;
       case control_cmd_t::CALIBRATE_CANCEL:
-        tracker_.cancel_calibration("requested by " + who);
+        tracker_.cancel(Procedure::kCalibration, "requested by " + who);
         break;
       case control_cmd_t::EMG_ADJUST_START:
-        tracker_.start_emg_adjustment();
+        tracker_.start(Procedure::kEmgAdjustment);
         break;
       case control_cmd_t::EMG_ADJUST_CANCEL:
-        tracker_.cancel_emg_adjustment("requested by " + who);
+        tracker_.cancel(Procedure::kEmgAdjustment, "requested by " + who);
         break;
       case control_cmd_t::EMG_ADJUST_ACCEPT:
         accept_emg_adjustment(m->argument, who);
@@ -254,9 +324,27 @@ class TrackerNode {
     publish_status(bus::monotonic_s());
   }
 
+  // What a procedure's result asks of the bus: the alignment and the calibration are published
+  // (and the calibration saved); the sEMG proposal or refusal is said on stderr for the log.
+  void on_finished(Procedure p) {
+    switch (p) {
+      case Procedure::kAlignment:
+        publish_alignment();
+        break;
+      case Procedure::kCalibration:
+        finish_calibration();
+        break;
+      case Procedure::kEmgAdjustment:
+        std::fprintf(stderr, "forearm-track: %s\n", tracker_.reason().c_str());
+        break;
+      case Procedure::kNone:
+        break;
+    }
+  }
+
   // -1 when no adjustment runs; the steps done (a refusal counts as one more) otherwise.
   int adjustment_steps_done() const {
-    if (!tracker_.adjusting_emg()) return -1;
+    if (tracker_.procedure() != Procedure::kEmgAdjustment) return -1;
     return four_channel_adjustment_steps_done(tracker_.emg_adjustment_progress());
   }
 
@@ -408,6 +496,7 @@ class TrackerNode {
                  ? setpoint_t::MODE_FOUR_CHANNEL_EMG
                  : setpoint_t::MODE_IMU_ORIENTATION;
     m.reason = tracker_.reason();
+    m.reason_code = status_reason(tracker_.reason_code());
     m.imu_rate_hz = tracker_.rate_hz();
     const double age = tracker_.sample_age_s(now);
     m.sample_age_ms = std::isfinite(age) ? age * 1e3 : -1.0;
@@ -422,9 +511,10 @@ class TrackerNode {
     m.calibration_id = tracker_.calibration_id();
     m.imu_simulated = imu_simulated_;
     m.emg_simulated = emg_simulated_;
-    if (!serial_warning_.empty() && !tracker_.calibrating())
+    const Procedure procedure = tracker_.procedure();
+    if (!serial_warning_.empty() && procedure != Procedure::kCalibration)
       m.reason = serial_warning_ + "; " + m.reason;
-    if (tracker_.calibrating()) {
+    if (procedure == Procedure::kCalibration) {
       const CalibrationCaptureState& p = tracker_.calibration_progress();
       const CalibrationCaptureSettings& cs = tracker_.settings().calibration_capture;
       m.step_done = int32_t(p.poses.size());
@@ -437,7 +527,7 @@ class TrackerNode {
     }
     const FourChannelAdjustmentState& adjustment = tracker_.emg_adjustment_progress();
     const FourChannelSettings& thresholds =
-        tracker_.adjusting_emg() && adjustment.step == AdjustmentStep::kProposed
+        procedure == Procedure::kEmgAdjustment && adjustment.step == AdjustmentStep::kProposed
             ? adjustment.result.proposal
             : tracker_.settings().four_channel;
     m.emg_envelope_v[0] = last_envelope_v_[0];
@@ -445,13 +535,13 @@ class TrackerNode {
     m.emg_u_on_v = thresholds.u_on_v;
     m.emg_u_high_v = thresholds.u_high_v;
     m.emg_t_s = thresholds.t_s;
-    if (tracker_.adjusting_emg()) {
+    if (procedure == Procedure::kEmgAdjustment) {
       m.step_done = adjustment_steps_done();
       m.step_total = kFourChannelAdjustmentSteps;
       m.guidance = four_channel_adjustment_guidance(tracker_.settings().emg_adjustment,
                                                     tracker_.emg_adjustment_progress());
     }
-    if (tracker_.aligning()) {
+    if (procedure == Procedure::kAlignment) {
       m.step_done = tracker_.alignment_progress().poses_captured;
       m.step_total = 2;
       m.guidance = alignment_guidance(tracker_.alignment_progress());

@@ -175,20 +175,22 @@ TEST(CalibrationCapture, TheTrackerSolvesAppliesAndReportsTheCalibration) {
   tracker.on_imu(rec.samples[0], 0, 0.0);
   tracker.activate("test");
   ASSERT_TRUE(tracker.control_active());
-  tracker.start_calibration();
+  tracker.start(Tracker::Procedure::kCalibration);
   EXPECT_FALSE(tracker.control_active());
   EXPECT_EQ(tracker.state(), TrackerState::kCalibrating);
   tracker.activate("test");
   EXPECT_FALSE(tracker.control_active());  // not while calibrating
-  EXPECT_NE(tracker.reason().find("calibration is running"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kActivationRefusedProcedure);
   int64_t k = 1;
-  for (; k < int64_t(rec.samples.size()) && !tracker.take_calibration_finished(); ++k) {
+  for (; k < int64_t(rec.samples.size()) &&
+         tracker.take_finished() != Tracker::Procedure::kCalibration;
+       ++k) {
     tracker.on_imu(rec.samples[k], k, k * 0.01);
   }
   ASSERT_TRUE(tracker.calibration().has_value()) << tracker.reason();
   EXPECT_EQ(tracker.state(), TrackerState::kTracking);
   EXPECT_EQ(tracker.calibration_id(), forearm::calibration_id(*tracker.calibration()));
-  EXPECT_NE(tracker.reason().find("in effect"), std::string::npos) << tracker.reason();
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kCalibrationSolved) << tracker.reason();
 
   // From now on every sample is corrected before the filter: a still sensor's raw reading,
   // distorted by the truth, integrates to (almost) no rotation once the bias is out; uncorrected
@@ -217,11 +219,11 @@ TEST(CalibrationCapture, CancelKeepsTheCalibrationInEffect) {
   s.gyro_rad_s = Vec3(0.01, 0, 0);  // exactly the bias: no rotation once corrected
   s.accel_m_s2 = Vec3(0, 0, kStandardGravity);
   tracker.on_imu(at(s, 0), 0, 0.0);
-  tracker.start_calibration();
+  tracker.start(Tracker::Procedure::kCalibration);
   for (int64_t k = 1; k < 100; ++k) tracker.on_imu(at(s, k), k, k * 0.01);
-  tracker.cancel_calibration("test");
+  tracker.cancel(Tracker::Procedure::kCalibration, "test");
   EXPECT_EQ(tracker.state(), TrackerState::kTracking);
-  EXPECT_NE(tracker.reason().find("cancelled"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kCalibrationCancelled);
   EXPECT_EQ(tracker.calibration_id(), "X-1");
   EXPECT_TRUE(tracker.calibration_progress().samples.empty());
   EXPECT_LT(angle_between(tracker.orientation(), Quat::Identity()), 1e-12);

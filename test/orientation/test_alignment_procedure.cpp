@@ -99,19 +99,20 @@ TEST(AlignmentProcedure, TheTrackerAppliesAnAcceptedAlignment) {
   settings.integrator = Integrator::kExact;
   Tracker tracker(settings);
   tracker.on_imu(imu.sample(0), 0, 0.0);
-  tracker.start_alignment();
+  tracker.start(Tracker::Procedure::kAlignment);
   EXPECT_EQ(tracker.state(), TrackerState::kAligning);
   tracker.activate("test");
   EXPECT_FALSE(tracker.control_active());  // not while aligning
   int64_t k = 1;
-  for (; k < 1100 && tracker.aligning(); ++k) tracker.on_imu(imu.sample(k), k, k * 0.01);
-  ASSERT_FALSE(tracker.aligning());
-  ASSERT_TRUE(tracker.take_alignment_finished());
+  for (; k < 1100 && tracker.procedure() == Tracker::Procedure::kAlignment; ++k)
+    tracker.on_imu(imu.sample(k), k, k * 0.01);
+  ASSERT_EQ(tracker.procedure(), Tracker::Procedure::kNone);
+  ASSERT_EQ(tracker.take_finished(), Tracker::Procedure::kAlignment);
   ASSERT_TRUE(tracker.alignment_result().accepted) << tracker.alignment_result().reason;
   // The still windows take in the slow tail of each movement (below the stillness limit), which
   // costs a few hundredths of a degree even for an ideal sensor.
   EXPECT_LT(rad_to_deg(angle_between(tracker.settings().q_sb, q_sb)), 0.1);
-  EXPECT_NE(tracker.reason().find("alignment accepted"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kAlignmentAccepted);
 }
 
 }  // namespace

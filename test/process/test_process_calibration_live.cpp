@@ -164,7 +164,11 @@ LiveRun run_live(const std::string& csv, const std::string& out, double duration
     return run;
   }
   bus.command(control_cmd_t::CALIBRATE_START);
-  if (!bus.wait_for([&] { return bus.statuses.back().reason == "calibration started"; }, 5.0))
+  if (!bus.wait_for(
+          [&] {
+            return bus.statuses.back().reason_code == tracker_status_t::REASON_CALIBRATION_STARTED;
+          },
+          5.0))
     ADD_FAILURE() << "the calibration did not start";
   run.acquire =
       run_command({bin("forearm-acquire"), "--source", "replay", "--replay", csv, "--speed",

@@ -34,7 +34,7 @@ TEST(EmgAdjustmentProcess, TheAcceptedThresholdsAreSavedAsTheParticipantsEmgConf
   ASSERT_TRUE(conductor.wait_for(
       [&] {
         return conductor.statuses.back().state == tracker_status_t::STATE_ADJUSTING_EMG &&
-               conductor.status_says("relax both muscles");
+               conductor.status_is(tracker_status_t::REASON_EMG_ADJUSTMENT_STARTED);
       },
       5.0));
 
@@ -43,7 +43,7 @@ TEST(EmgAdjustmentProcess, TheAcceptedThresholdsAreSavedAsTheParticipantsEmgConf
   const FourChannelAdjustmentState own = conductor.play_adjustment(23);
   ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
   ASSERT_TRUE(conductor.wait_for(
-      [&] { return conductor.status_says("sEMG adjustment proposed: U_on"); }, 5.0))
+      [&] { return conductor.status_is(tracker_status_t::REASON_EMG_ADJUSTMENT_PROPOSED); }, 5.0))
       << conductor.statuses.back().reason;
   const tracker_status_t proposed = conductor.statuses.back();
   EXPECT_EQ(proposed.step_done, kFourChannelAdjustmentSteps);
@@ -62,8 +62,8 @@ TEST(EmgAdjustmentProcess, TheAcceptedThresholdsAreSavedAsTheParticipantsEmgConf
 
   // The conductor lowers t_s and accepts.
   conductor.command(control_cmd_t::EMG_ADJUST_ACCEPT, R"({"t_s": 0.3})");
-  ASSERT_TRUE(
-      conductor.wait_for([&] { return conductor.status_says("sEMG adjustment accepted"); }, 5.0))
+  ASSERT_TRUE(conductor.wait_for(
+      [&] { return conductor.status_is(tracker_status_t::REASON_EMG_ADJUSTMENT_ACCEPTED); }, 5.0))
       << conductor.statuses.back().reason;
   EXPECT_EQ(int(conductor.statuses.back().state), int(tracker_status_t::STATE_WAITING_FOR_IMU));
   EXPECT_DOUBLE_EQ(conductor.statuses.back().emg_t_s, 0.3);  // the values in effect now

@@ -61,7 +61,7 @@ TEST(LabEmgConfigProcess, TheAcceptedConfigIsKeptForTheParticipantsNextSession) 
     const FourChannelAdjustmentState own = conductor.play_adjustment(31);
     ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
     ASSERT_TRUE(conductor.wait_for(
-        [&] { return conductor.status_says("sEMG adjustment proposed: U_on"); }, 5.0))
+        [&] { return conductor.status_is(tracker_status_t::REASON_EMG_ADJUSTMENT_PROPOSED); }, 5.0))
         << conductor.statuses.back().reason;
     const FourChannelSettings& p = own.result.proposal;
 
@@ -69,7 +69,8 @@ TEST(LabEmgConfigProcess, TheAcceptedConfigIsKeptForTheParticipantsNextSession) 
     conductor.command(control_cmd_t::EMG_ADJUST_ACCEPT,
                       nlohmann::json{{"u_on_v", p.u_high_v}, {"u_high_v", p.u_on_v}}.dump());
     ASSERT_TRUE(conductor.wait_for(
-        [&] { return conductor.status_says("sEMG adjustment not accepted"); }, 5.0))
+        [&] { return conductor.status_is(tracker_status_t::REASON_EMG_ADJUSTMENT_NOT_ACCEPTED); },
+        5.0))
         << conductor.statuses.back().reason;
     EXPECT_NE(conductor.statuses.back().reason.find("u_high_v must exceed u_on_v"),
               std::string::npos);
@@ -81,8 +82,8 @@ TEST(LabEmgConfigProcess, TheAcceptedConfigIsKeptForTheParticipantsNextSession) 
     u_high = p.u_high_v - 0.0456;
     conductor.command(control_cmd_t::EMG_ADJUST_ACCEPT,
                       nlohmann::json{{"u_on_v", u_on}, {"u_high_v", u_high}, {"t_s", t_s}}.dump());
-    ASSERT_TRUE(
-        conductor.wait_for([&] { return conductor.status_says("sEMG adjustment accepted"); }, 5.0))
+    ASSERT_TRUE(conductor.wait_for(
+        [&] { return conductor.status_is(tracker_status_t::REASON_EMG_ADJUSTMENT_ACCEPTED); }, 5.0))
         << conductor.statuses.back().reason;
     EXPECT_DOUBLE_EQ(conductor.statuses.back().emg_u_on_v, u_on);  // in effect
     EXPECT_DOUBLE_EQ(conductor.statuses.back().emg_u_high_v, u_high);

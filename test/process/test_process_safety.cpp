@@ -150,7 +150,7 @@ TEST(SafetyProcess, KillingAcquireFreezesTheSetpointAndOnlyANewActivationResumes
       },
       3.0));
   EXPECT_FALSE(probe.statuses.back().control_active);
-  EXPECT_TRUE(has(probe.statuses.back().reason, "no IMU sample for"))
+  EXPECT_EQ(int(probe.statuses.back().reason_code), int(tracker_status_t::REASON_IMU_STALE))
       << probe.statuses.back().reason;
   EXPECT_TRUE(has(probe.statuses.back().reason, "limit 50 ms")) << probe.statuses.back().reason;
   // Frozen stays frozen and inactive while nothing comes.
@@ -309,7 +309,7 @@ TEST(SafetyProcess, ANonFiniteSampleOrAClockJumpHoldsTheSetpointAndTurnsControlO
   bool jump_named = false;
   for (const auto& s : probe.statuses)
     if (s.utime >= probe.setpoints[size_t(at_jump)].utime)
-      jump_named = jump_named || has(s.reason, "device time jumped");
+      jump_named = jump_named || s.reason_code == tracker_status_t::REASON_IMU_TIME_JUMP;
   EXPECT_TRUE(jump_named) << "last reason: " << probe.statuses.back().reason;
 
   // The tracker kept running through all of it and stops cleanly.
@@ -345,7 +345,7 @@ TEST(SafetyProcess, KillingTheEmgSourceHoldsTheFourChannelSetpointAndSaysWhy) {
   ASSERT_TRUE(probe.wait_for(
       [&] {
         for (size_t k = after_kill; k < probe.statuses.size(); ++k)
-          if (has(probe.statuses[k].reason, "no sEMG sample for")) return true;
+          if (probe.statuses[k].reason_code == tracker_status_t::REASON_EMG_STALE) return true;
         return false;
       },
       5.0))
@@ -361,7 +361,11 @@ TEST(SafetyProcess, KillingTheEmgSourceHoldsTheFourChannelSetpointAndSaysWhy) {
   // While nothing streams, activation is refused with the reason.
   probe.command(control_cmd_t::ACTIVATE);
   ASSERT_TRUE(probe.wait_for(
-      [&] { return has(probe.statuses.back().reason, "sEMG samples are stale"); }, 3.0))
+      [&] {
+        return probe.statuses.back().reason_code ==
+               tracker_status_t::REASON_ACTIVATION_REFUSED_INPUT;
+      },
+      3.0))
       << probe.statuses.back().reason;
   acquire.reset();
   Background again(source, 60.0);
@@ -401,7 +405,8 @@ TEST(SafetyProcess, AClickDuringATrialIsIgnoredUnderTheClutchRule) {
   ASSERT_TRUE(probe.activate(10.0));
   click(control_cmd_t::DEACTIVATE);
   ASSERT_TRUE(probe.wait_for(
-      [&] { return has(probe.statuses.back().reason, "one activation per attempt"); }, 3.0))
+      [&] { return probe.statuses.back().reason_code == tracker_status_t::REASON_SWITCH_IGNORED; },
+      3.0))
       << probe.statuses.back().reason;
   const size_t after_click = probe.setpoints.size();
   probe.pump(0.3);

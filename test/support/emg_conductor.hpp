@@ -40,8 +40,9 @@ class EmgConductor {
     m.argument = argument;
     lcm_->publish(channels_.control_cmd(), &m);
   }
-  bool status_says(const std::string& part) const {
-    return !statuses.empty() && statuses.back().reason.find(part) != std::string::npos;
+  // Whether the last TRACKER_STATUS gives this reason (tracker_status_t::REASON_*).
+  bool status_is(int8_t reason_code) const {
+    return !statuses.empty() && statuses.back().reason_code == reason_code;
   }
 
   // Publishes the adjustment script (seed `seed`) at rate_hz until the procedure here proposes

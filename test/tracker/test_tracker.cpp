@@ -44,7 +44,7 @@ TEST(Tracker, ActivationNeedsLiveSamples) {
   Tracker tracker({});
   tracker.activate("test");
   EXPECT_FALSE(tracker.control_active());
-  EXPECT_NE(tracker.reason().find("no IMU samples yet"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kActivationRefusedInput);
 }
 
 TEST(Tracker, StaleSamplesFreezeTheSetpointAndDeactivate) {
@@ -60,7 +60,9 @@ TEST(Tracker, StaleSamplesFreezeTheSetpointAndDeactivate) {
   EXPECT_TRUE(tracker.check_stale(1.08));
   EXPECT_EQ(tracker.state(), TrackerState::kFrozen);
   EXPECT_FALSE(tracker.control_active());
-  EXPECT_NE(tracker.reason().find("no IMU sample for 60 ms"), std::string::npos)
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kImuStale);
+  // For people the sentence says how long the silence was and the limit it passed.
+  EXPECT_NE(tracker.reason().find("no IMU sample for 60 ms (limit 50 ms)"), std::string::npos)
       << tracker.reason();
   // Samples resume: tracking again, but control stays off until asked for, set-point held.
   const TrackerOutput out = tracker.on_imu(level_sample(3, Vec3(0, 0, 1)), 3, 1.09);
@@ -93,15 +95,14 @@ TEST(Tracker, ImplausibleReadingsAreRejectedLikeNonFiniteOnes) {
   EXPECT_TRUE(out.frozen);
   EXPECT_FALSE(out.active);
   EXPECT_EQ(tracker.rejected(), 1);
-  EXPECT_NE(tracker.reason().find("implausible (|gyro| 3000 deg/s"), std::string::npos)
-      << tracker.reason();
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kImuRejected) << tracker.reason();
   EXPECT_NEAR(Quat(tracker.orientation()).angularDistance(Quat::Identity()), 0.0, 1e-12)
       << "the glitch must not reach the orientation";
   ImuSample shock = level_sample(2);
   shock.accel_m_s2 = Vec3(0, 0, 30 * kStandardGravity);
   tracker.on_imu(shock, 2, 0.02);
   EXPECT_EQ(tracker.rejected(), 2);
-  EXPECT_NE(tracker.reason().find("|accel|"), std::string::npos) << tracker.reason();
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kImuRejected) << tracker.reason();
   // A fast but possible rotation (1000 °/s) is tracked.
   tracker.on_imu(level_sample(3, Vec3(0, 0, deg_to_rad(1000))), 3, 0.03);
   EXPECT_EQ(tracker.rejected(), 2);
@@ -116,6 +117,42 @@ TEST(Tracker, SequenceGapsAreCounted) {
   EXPECT_EQ(tracker.sequence().gaps, 2);
   EXPECT_EQ(tracker.sequence().missing, 5);
   EXPECT_EQ(tracker.sequence().out_of_order, 1);
+}
+
+// The guided procedures share one path: starting one switches control off and cancels the one
+// running (its recording released), a cancel names the procedure it was meant for, and while one
+// runs activation is refused.
+TEST(Tracker, OneProcedureRunsAtATime) {
+  using Procedure = Tracker::Procedure;
+  Tracker tracker({});
+  for (int64_t k = 0; k < 10; ++k) tracker.on_imu(level_sample(k), k, k * 0.01);
+  tracker.activate("test");
+  tracker.start(Procedure::kCalibration);
+  EXPECT_FALSE(tracker.control_active());
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kCalibrationStarted);
+  for (int64_t k = 10; k < 20; ++k) tracker.on_imu(level_sample(k), k, k * 0.01);
+  EXPECT_FALSE(tracker.calibration_progress().samples.empty());
+
+  tracker.start(Procedure::kAlignment);
+  EXPECT_EQ(tracker.procedure(), Procedure::kAlignment);
+  EXPECT_EQ(tracker.state(), TrackerState::kAligning);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kAlignmentStarted);
+  EXPECT_TRUE(tracker.calibration_progress().samples.empty());
+  tracker.cancel(Procedure::kCalibration, "test");  // not the one running: nothing
+  EXPECT_EQ(tracker.procedure(), Procedure::kAlignment);
+
+  tracker.start(Procedure::kEmgAdjustment);
+  EXPECT_EQ(tracker.state(), TrackerState::kAdjustingEmg);
+  tracker.activate("test");
+  EXPECT_FALSE(tracker.control_active());
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kActivationRefusedProcedure);
+  EXPECT_EQ(tracker.reason(), "activation refused (test): the sEMG adjustment is running");
+  tracker.cancel(Procedure::kEmgAdjustment, "test");
+  EXPECT_EQ(tracker.procedure(), Procedure::kNone);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgAdjustmentCancelled);
+  EXPECT_EQ(tracker.take_finished(), Procedure::kNone);  // a cancelled procedure has no result
+  tracker.activate("test");
+  EXPECT_TRUE(tracker.control_active());
 }
 
 // The simulator and the tracker together: the scripted sweep about the forearm's z seen through

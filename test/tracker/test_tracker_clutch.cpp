@@ -49,8 +49,7 @@ TEST(TrackerClutch, ASecondClickDuringATrialIsIgnoredAndTheReferenceKept) {
     if (with_clicks) {
       EXPECT_FALSE(tracker.participant_switch(ParticipantSwitch::kOff, "viz:click"));
       EXPECT_TRUE(tracker.control_active());
-      EXPECT_NE(tracker.reason().find("one activation per attempt"), std::string::npos)
-          << tracker.reason();
+      EXPECT_EQ(tracker.reason_code(), TrackerReason::kSwitchIgnored) << tracker.reason();
       EXPECT_FALSE(tracker.participant_switch(ParticipantSwitch::kOn, "viz:click"));
       EXPECT_EQ(tracker.ignored_switches(), 2);
     }
@@ -101,7 +100,7 @@ TEST(TrackerWatchdogs, AStaleImuDoesNotSwitchTheFourChannelControlOff) {
     tracker.check_stale(t);
   }
   EXPECT_TRUE(tracker.control_active()) << tracker.reason();
-  EXPECT_NE(tracker.reason().find("no IMU sample"), std::string::npos) << tracker.reason();
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kImuStale) << tracker.reason();
   EXPECT_EQ(tracker.state(), TrackerState::kActive);
 }
 
@@ -124,11 +123,10 @@ TEST(TrackerWatchdogs, StaleSemgHoldsTheSetpointSwitchesOffAndRefusesActivationU
   EXPECT_TRUE(tracker.check_stale(last + 0.12));
   EXPECT_FALSE(tracker.control_active());
   EXPECT_EQ(tracker.state(), TrackerState::kFrozen);
-  EXPECT_NE(tracker.reason().find("no sEMG sample for 120 ms"), std::string::npos)
-      << tracker.reason();
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgStale) << tracker.reason();
   tracker.activate("forearm-task");
   EXPECT_FALSE(tracker.control_active());
-  EXPECT_NE(tracker.reason().find("sEMG samples are stale"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kActivationRefusedInput);
   EXPECT_EQ(tracker.setpoint(), held);
   // Samples resume: activation works again and the set-point continues from where it was held.
   t += 0.5;
@@ -152,7 +150,7 @@ TEST(TrackerWatchdogs, AnInfiniteSemgSampleIsRejectedAndHoldsTheSetpoint) {
   EXPECT_FALSE(out.active);
   EXPECT_EQ(out.phi_rad, before);
   EXPECT_EQ(tracker.emg_rejected(), 1);
-  EXPECT_NE(tracker.reason().find("non-finite sEMG sample"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgRejected);
   // The node's rejection (a NaN without FLAG_CHANNEL_MISSING) does the same.
   tracker.on_emg(0.03, 0.0, 0.0, 0.03);
   tracker.activate("forearm-task");

@@ -51,16 +51,17 @@ TEST(TrackerEmgAdjustment, ControlOffWhileItRunsThenTheAcceptedProposalIsInEffec
   tracker.on_imu(level_sample(0), 0, 0.0);
   tracker.activate("test");
   ASSERT_TRUE(tracker.control_active());
-  tracker.start_emg_adjustment();
+  tracker.start(Tracker::Procedure::kEmgAdjustment);
   EXPECT_FALSE(tracker.control_active());
   EXPECT_EQ(tracker.state(), TrackerState::kAdjustingEmg);
   tracker.activate("test");
   EXPECT_FALSE(tracker.control_active());
-  EXPECT_NE(tracker.reason().find("the sEMG adjustment is running"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kActivationRefusedProcedure);
 
   const FourChannelAdjustmentState own = feed(tracker, adjustment_script());
   ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
-  EXPECT_TRUE(tracker.take_emg_adjustment_finished());
+  EXPECT_EQ(tracker.take_finished(), Tracker::Procedure::kEmgAdjustment);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgAdjustmentProposed);
   const FourChannelAdjustmentState& p = tracker.emg_adjustment_progress();
   ASSERT_EQ(p.step, AdjustmentStep::kProposed) << p.result.reason;
   EXPECT_DOUBLE_EQ(p.result.proposal.u_on_v, own.result.proposal.u_on_v);
@@ -88,7 +89,7 @@ TEST(TrackerEmgAdjustment, ControlOffWhileItRunsThenTheAcceptedProposalIsInEffec
 // of a contraction step moves on as each contraction is counted, not only when the step ends.
 TEST(TrackerEmgAdjustment, TheReasonFollowsTheGuidanceContractionByContraction) {
   Tracker tracker(emg_settings());
-  tracker.start_emg_adjustment();
+  tracker.start(Tracker::Procedure::kEmgAdjustment);
   SimulatedEmg emg(adjustment_script(), 11);
   FourChannelAdjustmentState own;
   four_channel_adjustment_start(own);
@@ -114,19 +115,18 @@ TEST(TrackerEmgAdjustment, TheReasonFollowsTheGuidanceContractionByContraction) 
 TEST(TrackerEmgAdjustment, ARefusedOrCancelledAdjustmentKeepsTheThresholds) {
   Tracker tracker(emg_settings());
   const FourChannelSettings before = tracker.settings().four_channel;
-  tracker.start_emg_adjustment();
+  tracker.start(Tracker::Procedure::kEmgAdjustment);
   const FourChannelAdjustmentState own = feed(tracker, adjustment_script(nullptr, 0));
   ASSERT_EQ(own.step, AdjustmentStep::kRefused);
-  EXPECT_FALSE(tracker.adjusting_emg());
-  EXPECT_EQ(tracker.reason(),
-            "sEMG adjustment refused: no maximal contraction of electrode 1 within 15 s (0 of 3)");
+  EXPECT_EQ(tracker.procedure(), Tracker::Procedure::kNone);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgAdjustmentRefused) << tracker.reason();
   EXPECT_FALSE(tracker.accept_emg_adjustment(before));
   EXPECT_EQ(tracker.settings().four_channel.u_on_v, before.u_on_v);
 
-  tracker.start_emg_adjustment();
-  tracker.cancel_emg_adjustment("test");
-  EXPECT_FALSE(tracker.adjusting_emg());
-  EXPECT_EQ(tracker.reason(), "sEMG adjustment cancelled: test");
+  tracker.start(Tracker::Procedure::kEmgAdjustment);
+  tracker.cancel(Tracker::Procedure::kEmgAdjustment, "test");
+  EXPECT_EQ(tracker.procedure(), Tracker::Procedure::kNone);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgAdjustmentCancelled);
 }
 
 TEST(TrackerEmgAdjustment, SavedConfigLoadsBackAndChangesNameTheirSource) {
@@ -220,18 +220,19 @@ TEST(TrackerEmgAdjustment, ARefusedAcceptSaysWhyAndKeepsTheProposalWaiting) {
   Tracker tracker(emg_settings());
   const FourChannelSettings before = tracker.settings().four_channel;
   EXPECT_FALSE(tracker.accept_emg_adjustment_changes("", "panel"));
-  EXPECT_EQ(tracker.reason(), "sEMG adjustment: no proposal to accept");
-  tracker.start_emg_adjustment();
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgAdjustmentNoProposal);
+  tracker.start(Tracker::Procedure::kEmgAdjustment);
   const FourChannelAdjustmentState own = feed(tracker, adjustment_script());
   ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
 
   EXPECT_FALSE(
       tracker.accept_emg_adjustment_changes(R"({"u_on_v": 0.5, "u_high_v": 0.4})", "viz:panel"));
-  EXPECT_NE(tracker.reason().find("sEMG adjustment not accepted: EMG_ADJUST_ACCEPT from viz:panel: "
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kEmgAdjustmentNotAccepted);
+  // The conductor reads which value the control cannot use, and from whom it came.
+  EXPECT_NE(tracker.reason().find("EMG_ADJUST_ACCEPT from viz:panel: "
                                   "four-channel control: u_high_v must exceed u_on_v"),
             std::string::npos)
       << tracker.reason();
-  EXPECT_NE(tracker.reason().find("the proposal still waits"), std::string::npos);
   EXPECT_EQ(tracker.settings().four_channel.u_on_v, before.u_on_v);
   EXPECT_EQ(tracker.settings().four_channel.u_high_v, before.u_high_v);
   EXPECT_EQ(tracker.state(), TrackerState::kAdjustingEmg);
@@ -242,12 +243,12 @@ TEST(TrackerEmgAdjustment, ARefusedAcceptSaysWhyAndKeepsTheProposalWaiting) {
   EXPECT_EQ(tracker.settings().four_channel.u_on_v, own.result.proposal.u_on_v);
   EXPECT_EQ(tracker.settings().four_channel.u_high_v, 0.5);
   EXPECT_EQ(tracker.settings().four_channel.t_s, 0.4);
-  EXPECT_FALSE(tracker.adjusting_emg());
+  EXPECT_EQ(tracker.procedure(), Tracker::Procedure::kNone);
 }
 
 TEST(TrackerEmgAdjustment, TheSavedConfigRecordsTheRuleAndTheLevels) {
   Tracker tracker(emg_settings());
-  tracker.start_emg_adjustment();
+  tracker.start(Tracker::Procedure::kEmgAdjustment);
   const FourChannelAdjustmentState own = feed(tracker, adjustment_script());
   ASSERT_EQ(own.step, AdjustmentStep::kProposed) << own.result.reason;
   TempDir dir("emg-adjust");

@@ -138,7 +138,7 @@ TEST(TrackerSchemes, ACoContractionTogglesTheImuControl) {
   }
   EXPECT_EQ(changes, 2);
   EXPECT_FALSE(tracker.control_active());
-  EXPECT_NE(tracker.reason().find("co-contraction"), std::string::npos);
+  EXPECT_EQ(tracker.reason_code(), TrackerReason::kDeactivated);
 }
 
 TEST(TrackerSchemes, AFirstOrderProsthesisLagsTheControlLaw) {
