@@ -36,8 +36,9 @@ struct FourChannelOutput {
   bool relaxed = false;         // both channels below U_on
 };
 
-// One EMG sample (u1, u2 in V) at time t_s. Throws std::invalid_argument for settings with
-// U_high ≤ U_on or a non-positive t_s (checked by validate()).
+// One EMG sample (u1, u2 in V) at time t_s. Throws std::invalid_argument for settings validate()
+// refuses (e.g. U_high ≤ U_on or a non-positive t_s): they would not fail visibly, only drive
+// v_max at any activation or never switch, and a check per sample costs a few comparisons.
 FourChannelOutput four_channel_step(const FourChannelSettings& settings, FourChannelState& state,
                                     double t_s, double u1_v, double u2_v);
 
