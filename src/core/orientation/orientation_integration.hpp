@@ -106,8 +106,8 @@ inline Quat rotation_step_estrin(double wx, double wy, double wz, double dt) {
 
 // q ⊗ rotation_step_estrin(ω, dt) for a chain that runs through ω (Mahony's bias estimate): as
 // c q + (sin a / a) (q ⊗ (0, ω dt/2)), the product with the rate waits for the rate only, not
-// for the series, which it overlaps (mahony_step: 2-3 ns a step less than q ⊗ the step,
-// bench_filters).
+// for the series, which it overlaps, so the chain is shorter than through q ⊗ the step
+// (bench_filters times mahony_step).
 inline Quat rotate_by_step_estrin(const Quat& q, double wx, double wy, double wz, double dt) {
   const RotationStepSeries r = rotation_step_series_estrin(wx, wy, wz, dt);
   const double q0 = q.w(), q1 = q.x(), q2 = q.y(), q3 = q.z();
@@ -117,17 +117,19 @@ inline Quat rotate_by_step_estrin(const Quat& q, double wx, double wy, double wz
               r.c * q3 + r.s_over_a * mz);
 }
 
-// Exact constant-rate update q ⊗ q̃ (eq. 3.9-3.12 in the body-rate form of eq. 2.15). The step
-// is unit to rounding, so the norm drifts only by rounding; one Newton step of 1/√n about n = 1,
-// (3 − n)/2, removes that drift to double precision without a square root or a division.
-// q/|q| for a q whose norm is already close to 1 (|q|² within 1e-3 of 1: the Newton step's
-// error is then below 1e-6², i.e. double precision); a farther one is normalised in full.
+// q/|q|, for a q whose norm is close to 1 (|q|² within 1e-3 of 1) by one Newton step of 1/√n
+// about n = 1, (3 − n)/2, without a square root or a division: its error is quadratic in |q|² − 1
+// (below 1e-6 at the limit, double precision for the rounding-sized drift of a filter step); a
+// farther one is normalised in full.
 inline Quat renormalize_near_unit(const Quat& r) {
   const double n = r.w() * r.w() + r.vec().squaredNorm();
   const double s = std::fabs(n - 1.0) < 1e-3 ? 0.5 * (3.0 - n) : 1.0 / std::sqrt(n);
   return Quat(r.w() * s, r.x() * s, r.y() * s, r.z() * s);
 }
 
+// Exact constant-rate update q ⊗ q̃ (eq. 3.9-3.12 in the body-rate form of eq. 2.15). The step
+// is unit to rounding, so the norm drifts only by rounding; one Newton step of 1/√n about n = 1,
+// (3 − n)/2, removes that drift to double precision without a square root or a division.
 inline Quat integrate_exact(const Quat& q, const Vec3& omega, double dt) {
   const Quat r = q * rotation_step(omega, dt);
   const double s = 0.5 * (3.0 - (r.w() * r.w() + r.vec().squaredNorm()));
