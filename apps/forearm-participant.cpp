@@ -1,5 +1,5 @@
-// forearm-participant: the simulated participant on the bus (issue 8), for sessions without
-// anyone present: in CI, in the demo, and to pilot a protocol before recruiting. The options and
+// forearm-participant: the simulated participant on the bus, for sessions without anyone
+// present: in CI, in the demo, and to pilot a protocol before recruiting. The options and
 // the run are participant/participant_cli.hpp.
 
 #include "bus/cli.hpp"

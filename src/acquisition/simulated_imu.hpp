@@ -91,7 +91,7 @@ struct SimulatedImuSettings {
   double timestamp_jitter_us = 0.0;
 };
 
-// The presets of issue 3, with systematic parameters drawn from `seed`:
+// The sensor presets, with systematic parameters drawn from `seed`:
 //  "ideal"  no errors;
 //  "bmx055" datasheet noise (gyro 0.014 °/s/√Hz, accelerometer 150 µg/√Hz), misalignment
 //           0.5–2°, scale 0.97–1.03, accelerometer bias ~0.03 g, gyro turn-on bias ~0.5 °/s,

@@ -1,8 +1,7 @@
 #pragma once
 // Where a session's samples come from, said and recorded, so that no session runs on simulated
-// data by accident (issue 13). forearm-lab used to start forearm-acquire's default, a static
-// simulated forearm, under a real participant unless an --acquire-arg said otherwise, and nothing
-// showed it. Now:
+// data by accident: forearm-acquire's default source is a static simulated forearm, and under a
+// real participant nothing would show it. Hence:
 //  - choose_session_source: the rule for forearm-lab's --source. A session with a participant
 //    (a task or protocol without --simulated-participant) must name its IMU source, by --source
 //    or by an --acquire-arg (--source=KIND, or --replay FILE, which is forearm-acquire's replay);

@@ -1,6 +1,6 @@
 #pragma once
-// forearm-participant's node: the simulated participant (participant_model/participant_model.hpp) on the bus,
-// so that a whole TAC session runs without anyone present (issue 8). It sees what a person sees:
+// forearm-participant's node: the simulated participant (participant_model/participant_model.hpp)
+// on the bus, so that a whole TAC session runs without anyone present. It sees what a person sees:
 // TASK_STATE (the target) and SETPOINT (the cursor or the hand); it acts through the device:
 //  - mouse: publishes SETPOINT as forearm-viz's mouse would (MODE_MOUSE, source kMouseSource),
 //    and obeys the task runner's SET_SETPOINT (a prosthesis trial's start) by moving its cursor;

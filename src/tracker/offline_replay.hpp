@@ -1,8 +1,8 @@
 #pragma once
 // forearm-track --replay: the tracker's code (Tracker: the selected orientation filter, the
 // gyro bias estimator, the control law) run as fast as possible over a recorded session, so a
-// new filter or control law can be tried on recorded data (issue 6, docs/design.md "developer of
-// control schemes").
+// new filter or control law can be tried on recorded data (docs/design.md "developer of control
+// schemes").
 //
 // Input: an lcm-logger log (the IMU channel's imu_sample_t events), a CSV with a header naming
 // t (s, device clock), ax ay az (m/s²), gx gy gz (rad/s) and optionally temp_c, or an XDF file's

@@ -18,8 +18,8 @@
 // The integration window is the rotation itself, found in the gyro rates (beyond Tedaldi, who
 // integrates between the detected intervals): every rest sample inside it adds the gyro's angle
 // random walk (σ_ω² dt per axis) and nothing else, and that random walk is what limits K_g. The
-// detector's intervals lie about half its window inside the rest and a fixed margin had to be
-// added for gentle starts, so a fixed window carries ~0.3 s of rest per rotation; the window
+// detector's intervals lie about half its window inside the rest and a fixed window needs a margin
+// for gentle starts (margin_s), so it carries tenths of a second of rest per rotation; the window
 // found here carries a few samples (see gyro_transitions()).
 //
 // A transition whose timestamps have a gap is skipped: the rotation during the gap is unknown.
@@ -98,15 +98,16 @@ Vec3 gyro_bias_from_static(const std::vector<StaticInterval>& intervals,
 // windows stay above motion_leave, i.e. until the rate is about the noise (≈ 1 σ per axis). The
 // state moves from the first sample of the first quiet window before the rotation to the last
 // of the first quiet window after it. What a smooth start below the noise leaves out is small
-// (~1e-5 rad per end, ~1 ppm of scale on the benchmark's minimum-jerk rotations), against
-// 0.3 s less rest per rotation than the fixed window, i.e. ~8% less angle-random-walk variance
-// (test_calibration_gyro checks both against the script's truth). Under hand tremor the rest
-// level is the tremor's and the window stops where the rotation falls below it (~1e-4 rad left
-// out per end); the scale error still falls there, the fixed window also misses the starts the
-// detector let into its intervals. A false start at rest only widens the window. Where no motion is
-// found (or without trimming) the window runs from margin_s before the end of interval i to
-// margin_s after the start of interval i+1: a detector calls the first ~0.05 s of a gentle
-// (minimum-jerk) start still, and a rotation left out there would bias the scale factors.
+// beside a rotation's own angle random walk, and each rotation carries less rest, so less angle
+// random walk, than in the fixed window (test_calibration_gyro checks both against the script's
+// truth: at most 1e-4 rad left out per end; on average at most 0.1 s of rest per rotation, the
+// fixed window 0.3 s or more). Under hand tremor the rest level is the tremor's and the window
+// stops where the rotation falls below it, leaving out more per end; the scale error still falls
+// there, the fixed window also misses the starts the detector let into its intervals. A false start
+// at rest only widens the window. Where no motion is found (or without trimming) the window runs
+// from margin_s before the end of interval i to margin_s after the start of interval i+1: a
+// detector calls the first samples of a gentle (minimum-jerk) start still, and a rotation left out
+// there would bias the scale factors.
 //
 // Gravity directions: the mean over the interval's samples outside the windows of its two
 // rotations (a detector that let the slow start of a rotation into the interval would tilt the

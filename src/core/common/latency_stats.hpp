@@ -1,7 +1,7 @@
 #pragma once
-// Latency figures as the project reports them (issue 8 "Latency"): p50, p99 and max of a set of
-// measured delays. Nearest-rank percentiles of the samples themselves, no interpolation, so a
-// reported p99 is a delay that actually happened.
+// Latency figures as forearm reports them everywhere: p50, p99 and max of a set of measured delays.
+// Nearest-rank percentiles of the samples themselves, no interpolation, so a reported p99 is a
+// delay that actually happened.
 
 #include <cstdint>
 #include <vector>

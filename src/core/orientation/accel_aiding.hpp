@@ -16,8 +16,9 @@
 // tilts the measured up by a_⊥/g (5.8°). With the sensor 25 cm from the elbow, tangential and
 // centripetal acceleration reach m/s² in every fast movement, and a filter that follows them
 // turns the relative orientation by tenths of a degree within seconds, many times the gyro's
-// own 5-s drift (issue 16: 15-55× the exact-integration floor). Hence the motion gate: the
-// accelerometer counts only once the rate has stayed below still_rate_rad_s for still_hold_s.
+// own 5-s drift (the exact-integration floor; test_aided_drift.cpp runs the ungated filters
+// against it). Hence the motion gate: the accelerometer counts only once the rate has stayed
+// below still_rate_rad_s for still_hold_s.
 // A person's point-to-point movements pass through zero rate only for an instant between
 // submovements (where the angular acceleration, and with it the tangential part, is largest),
 // while rests last a second or more: the hold separates the two, and in a rest the specific force

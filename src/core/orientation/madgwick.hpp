@@ -30,11 +30,11 @@ namespace forearm {
 
 struct MadgwickSettings {
   double beta = 0.033;  // rad/s; ref. [38] used 0.033 for the IMU case
-  // Small errors are corrected slowly (issue 16; mahony.hpp, "Small errors"): below a gradient
-  // norm of small_gradient (|∇f| ≈ 2 sin of the tilt error, so about 2°) the step shrinks with
+  // Small errors are corrected slowly (mahony.hpp, "Small errors"): below a gradient norm of
+  // small_gradient (|∇f| ≈ 2 sin of the tilt error, so about 2°) the step shrinks with
   // (|∇f|/small_gradient)². Madgwick's fixed-length step would otherwise keep the estimate
-  // jittering by β·dt per sample about the accelerometer's up, and correct in a second the error
-  // a movement left: both show in 5-s windows of the relative orientation.
+  // jittering by β·dt per sample about the accelerometer's up, and correct in a second the error a
+  // movement left: both show in 5-s windows of the relative orientation.
   double small_gradient = 2.0 * std::sin(deg_to_rad(2.0));
   AccelWeightSettings accel;
 };

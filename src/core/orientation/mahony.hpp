@@ -34,17 +34,17 @@ namespace forearm {
 struct MahonySettings {
   double kp = 0.5;   // rad/s per unit of e (the sine of the tilt error)
   double ki = 0.02;  // rad/s² per unit of e
-  // Small errors are corrected slowly (issue 16): a correction moves the estimate by the error
-  // it had accumulated before, and a 5-s window of the relative orientation sees whatever part
-  // of that falls inside it. The gains fade from kp, ki at |e| ≥ small_error down to kp_small,
-  // ki_small at e = 0, with (|e|/small_error)²: a wrong start or a break still converges at the
-  // full gains, the noise-sized errors of normal use (≈ 0.1°) see time constants of minutes.
+  // Small errors are corrected slowly: a correction moves the estimate by the error it had
+  // accumulated before, and a 5-s window of the relative orientation sees whatever part of that
+  // falls inside it. The gains fade from kp, ki at |e| ≥ small_error down to kp_small, ki_small at
+  // e = 0, with (|e|/small_error)²: a wrong start or a break still converges at the full gains, the
+  // noise-sized errors of normal use (≈ 0.1°) see time constants of minutes.
   double kp_small = 0.03, ki_small = 2e-4;  // ζ ≈ 1
   double small_error = std::sin(deg_to_rad(2.0));
   double max_bias_rad_s = deg_to_rad(5.0);  // the integral is clamped here (anti-windup)
   // The integral acts only while |e| (the sine of the tilt error) is below this: a large error is
-  // a wrong start or a disturbance, whose integral would wind up into a false bias (a 45° start
-  // would leave some 2 °/s that then takes minutes to decay), while a real bias b leaves only
+  // a wrong start or a disturbance, whose integral would wind up into a false bias (after a 45°
+  // start, degrees per second that then take minutes to decay), while a real bias b leaves only
   // |e| ≈ b/k_P (0.6° for 5 °/s).
   double integral_error_limit = std::sin(deg_to_rad(5.0));
   AccelWeightSettings accel;

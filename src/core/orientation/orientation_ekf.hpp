@@ -46,7 +46,7 @@ struct EkfSettings {
   double accel_noise_density = 150e-6 * kStandardGravity;  // N_a, m/s²/√Hz (VRW)
   // σ_lin, m/s²: the linear acceleration the gates miss, and what sets the EKF's tilt time
   // constant once P has settled (≈ σ_lin/(g N_g) √dt: about a minute for the BMX055): slow enough
-  // that a 5-s window does not see the corrections (issue 16; mahony.hpp, "Small errors").
+  // that a 5-s window does not see the corrections (mahony.hpp, "Small errors").
   double linear_accel_sigma = 1.0;
   double initial_attitude_sigma_rad = 1.0;     // roll and pitch
   double heading_sigma_rad = deg_to_rad(0.1);  // see "Heading" above

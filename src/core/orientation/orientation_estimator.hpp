@@ -1,7 +1,7 @@
 #pragma once
-// The one selection point of the orientation estimate (issue 6): the tracker names an Integrator
-// ("euler", "exact", "madgwick", "mahony", "ekf") and steps this per sample; the offline replay,
-// the tests and the drift benchmark step the same code.
+// The one selection point of the orientation estimate: the tracker names an Integrator ("euler",
+// "exact", "madgwick", "mahony", "ekf") and steps this per sample; the offline replay, the tests
+// and the drift benchmark step the same code.
 //
 // Per sample, in this order:
 //  1. the stillness-based gyro bias estimator (gyro_bias_estimator.hpp) sees the raw sample;
@@ -38,10 +38,10 @@ namespace forearm {
 // moves nothing: the filters step with the estimator's bias as the whole rate (the aided ones
 // still correct from the accelerometer, the EKF's bias still takes the reading, Mahony's own bias
 // term still turns it). The truth of a rest is that nothing turns, and integrating its noise is
-// what a 5-s window would see; issue 16's bench_bias shows that no estimate of the bias alone
-// reaches the strict floor (the simulated flicker bias moves within seconds). A movement is lost only
-// while its rate is below the test (its first tens of ms; 0.6 °/s with the BMX055's noise: well
-// under 0.01°).
+// what a 5-s window would see; no estimate of the bias alone reaches the strict floor, since the
+// flicker bias moves within seconds (bench_bias prints both). A movement is lost only while its
+// rate is below the test (its first tens of ms; 0.6 °/s with the BMX055's noise: well under
+// 0.01°).
 struct OrientationEstimatorSettings {
   GyroBiasSettings bias;
   MadgwickSettings madgwick;

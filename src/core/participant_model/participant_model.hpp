@@ -1,7 +1,7 @@
 #pragma once
-// The simulated participant of the TAC tests (thesis §3.7, §5.5; issue #8): what a person
-// intends, and when, given what they see. One step per sample; plain state, no hidden globals,
-// a seeded generator in the state, so a seed gives the same person on every platform.
+// The simulated participant of the TAC tests (thesis §3.7, §5.5): what a person intends, and when,
+// given what they see. One step per sample; plain state, no hidden globals, a seeded generator in
+// the state, so a seed gives the same person on every platform.
 //
 // What the person does with each target (times in s of the caller's clock):
 //   idle ──target shown──▶ reacting (reaction time) ──▶ [IMU: click, click_to_move] ──▶ plan

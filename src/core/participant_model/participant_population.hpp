@@ -1,5 +1,5 @@
 #pragma once
-// Different people (issue 8: "every seed is the same person" was the gap): one individual drawn
+// Different people, so that the seeds of a study are not all the same person: one individual drawn
 // from the population the default parameters describe. Each of the person's speed and precision
 // parameters is multiplied by a lognormal factor with mean 1, so the population mean — what the
 // in-silico study is calibrated to (participant_settings.hpp) — is kept, and the spread between

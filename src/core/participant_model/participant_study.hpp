@@ -1,7 +1,7 @@
 #pragma once
-// An in-silico TAC study in one process (issue #8): the simulated participant
-// (participant_model.hpp) does a schedule with one device through the real trial state machine
-// (tac_trial.hpp) and metrics, with a simple plant per device in place of the nodes:
+// An in-silico TAC study in one process: the simulated participant (participant_model.hpp) does a
+// schedule with one device through the real trial state machine (tac_trial.hpp) and metrics, with a
+// simple plant per device in place of the nodes:
 //  - mouse: the cursor is the intent (relative to the trial's home); the attempt starts with
 //           the first movement (TrialConfig::start_on_first_movement), as in the runner.
 //  - imu:   the person's click activates control; the intent becomes forearm angles through the

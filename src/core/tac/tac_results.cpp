@@ -403,7 +403,7 @@ TacSessionData read_tac_session(const std::string& dir) {
       out.metrics_version = r.string(m, "metrics", "version");
       out.metrics.first_movement_deg = r.number(r.member(m, "metrics", "first_movement"),
                                                 "metrics.first_movement", "threshold_deg");
-      // Files from before the rule was recorded: the participant's click toggled (free).
+      // A file without the rule was written under the free one: the participant's click toggled.
       out.metrics.clutch = ClutchRule::kFree;
       if (m.contains("clutch")) {
         const std::string rule =

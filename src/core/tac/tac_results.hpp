@@ -1,7 +1,7 @@
 #pragma once
-// The TAC results of one session folder (issue 7 "Results"), written as the trials happen so
-// that an aborted or crashed session keeps every finished trial, and read back to recompute
-// every metric from the raw trajectories (which must give the same numbers).
+// The TAC results of one session folder, written as the trials happen so that an aborted or crashed
+// session keeps every finished trial, and read back to recompute every metric from the raw
+// trajectories (which must give the same numbers).
 //
 // <dir>/schedule.json            the target list used (tac_schedule.hpp format)
 // <dir>/metrics.json             metrics_definition(): how each metric is computed, version
