@@ -8,7 +8,7 @@ add_executable(bench_latency bench_latency.cpp)
 target_link_libraries(bench_latency PRIVATE forearm_lab forearm_bus CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bench_latency PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
-# The LSL source (issue 13): LSL sample -> IMU message latency and CPU at 1 kHz.
+# The LSL source: LSL sample -> IMU message latency and CPU at 1 kHz.
 add_executable(bench_lsl_source bench_lsl_source.cpp)
 target_link_libraries(bench_lsl_source PRIVATE forearm_lab forearm_bus CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bench_lsl_source PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -25,7 +25,7 @@ target_link_libraries(bench_calibration PRIVATE forearm_calibration forearm_acqu
 target_include_directories(bench_calibration PRIVATE ${CMAKE_SOURCE_DIR}/test)
 set_target_properties(bench_calibration PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
-# Orientation filters (issue 6): throughput of each step, and the 5-s drift target.
+# Orientation filters: throughput of each step, and the 5-s drift target.
 add_executable(bench_filters bench_filters.cpp)
 target_link_libraries(bench_filters PRIVATE forearm_orientation benchmark::benchmark)
 target_include_directories(bench_filters PRIVATE ${CMAKE_SOURCE_DIR}/test)
@@ -45,12 +45,12 @@ target_include_directories(bench_lsl_out PRIVATE ${CMAKE_SOURCE_DIR}/test)
 target_compile_definitions(bench_lsl_out PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            FOREARM_VENV_PYTHON="${FOREARM_PYTHON_VENV}")
 set_target_properties(bench_lsl_out PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-# Serial link (issue 14): throughput through a pty into forearm-acquire.
+# Serial link: throughput through a pty into forearm-acquire.
 add_executable(bench_serial bench_serial.cpp)
 target_link_libraries(bench_serial PRIVATE forearm_acquisition forearm_lab CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bench_serial PRIVATE FOREARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 set_target_properties(bench_serial PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-# The gyro-only path's bias estimation (issue 16): drift against the floor, bias error over time.
+# The gyro-only path's bias estimation: drift against the floor, bias error over time.
 add_executable(bench_bias bench_bias.cpp)
 target_link_libraries(bench_bias PRIVATE forearm_acquisition forearm_orientation CLI11::CLI11)
 target_include_directories(bench_bias PRIVATE ${CMAKE_SOURCE_DIR}/test)

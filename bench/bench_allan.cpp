@@ -1,10 +1,10 @@
-// Speed of the overlapping Allan deviation on the issue's benchmark record: 12 h at 100 Hz,
+// Speed of the overlapping Allan deviation on the benchmark record: 12 h at 100 Hz,
 // 6 axes (4.32 M samples each), 92 log-spaced τ, confidence intervals at every τ.
 //  - in-process: the library path (blocked, SIMD, both cores) against the plain single-threaded
 //    cumulative-sum loop (allan_variance_reference) on the same cumulative sums; the ratio.
 //  - the record is also written as raw float64 (207 MB) for the whole-process figure, which
 //    bench/run.sh takes with /usr/bin/time on forearm-allan (wall time and peak RSS).
-// Target (issue 5): ≤ 1.0 s of computation, ≤ 1.5 s whole process, peak memory ≤ 1.5 × input.
+// Target: ≤ 1.0 s of computation, ≤ 1.5 s whole process, peak memory ≤ 1.5 × input.
 
 #include "noise/allan_confidence.hpp"
 #include "noise/allan_deviation.hpp"

@@ -1,4 +1,4 @@
-// The gyro-only path's bias estimation against its floor (issue 16 item 3): the 10-minute
+// The gyro-only path's bias estimation against its floor: the 10-minute
 // forearm-like motion of bench_drift (the same records: test/support/orientation_sim_data.hpp,
 // unknown turn-on bias, bias instability, both noise presets), measured as bench_drift measures
 // (5-s windows every 1 s from t = 2 s, RMS angle of q(ta)⁻¹ q(ta + 5 s) against the truth; the
@@ -237,7 +237,7 @@ void print_bias_errors(const char* label, const Tracked& t) {
 int main(int argc, char** argv) {
   CLI::App app{
       "bench_bias: the gyro-only path's 5-s drift against the exact-integration floors and the "
-      "bias error over time (issue 16)\n  example: bench_bias --seeds 3 --startup-turn 0.5"};
+      "bias error over time\n  example: bench_bias --seeds 3 --startup-turn 0.5"};
   double duration_s = 600.0, rate_hz = 100.0, target = 1.05, turn_deg_s = 0.5;
   int seeds = 3;
   app.add_option("--duration", duration_s, "seconds of motion")->capture_default_str();

@@ -1,12 +1,14 @@
-// Calibration accuracy and speed against issue 4's targets, on synthetic recordings with known
-// truth: 100 Hz, bmx055 preset (datasheet noise, misalignment 0.5–2°, scale 0.97–1.03,
-// accelerometer bias ~0.03 g, gyro bias ~0.5 °/s), 50 static poses of 3–4 s joined by rotations
-// of 30–180°. For each seed: errors of the estimated misalignment (RMS over the angles), scale
-// (RMS, ppm) and bias (RMS) against the simulator's parameters, the held-out per-pose MAE of
-// ‖a0‖ − g (and what the true parameters give on the same poses), and the solve time of the
-// final accelerometer + gyro fits. Then the robustness cases (10 poses, 1.5-s poses, tremor all
-// through at 1.7 °/s / 0.05 m/s² and 2 °/s / 0.1 m/s² peak, and hand-held: 20 s on the table, then
-// tremor of 30–100 % of those peaks, drawn per pose, also with the thesis' noise).
+// Calibration accuracy and speed against its targets (printed at the end: for 50 poses,
+// misalignment ≤ 0.006°, scale ≤ 60 ppm accelerometer / 80 ppm gyro, held-out MAE ≤ 1e-4 g,
+// solve ≤ 0.1 s, …), on synthetic recordings with known truth: 100 Hz, bmx055 preset (datasheet
+// noise, misalignment 0.5–2°, scale 0.97–1.03, accelerometer bias ~0.03 g, gyro bias ~0.5 °/s), 50
+// static poses of 3–4 s joined by rotations of 30–180°. For each seed: errors of the estimated
+// misalignment (RMS over the angles), scale (RMS, ppm) and bias (RMS) against the simulator's
+// parameters, the held-out per-pose MAE of ‖a0‖ − g (and what the true parameters give on the same
+// poses), and the solve time of the final accelerometer + gyro fits. Then the robustness cases (10
+// poses, 1.5-s poses, tremor all through at 1.7 °/s / 0.05 m/s² and 2 °/s / 0.1 m/s² peak, and
+// hand-held: 20 s on the table, then tremor of 30–100 % of those peaks, drawn per pose, also with
+// the thesis' noise).
 // Prints a table and writes JSON (--out).
 
 #include "calibration/calibrate_imu.hpp"
@@ -134,7 +136,7 @@ void header() {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Calibration accuracy and speed on synthetic data with known truth (issue 4 targets)\n"
+      "Calibration accuracy and speed on synthetic data with known truth, against the targets\n"
       "Example: bench_calibration --seeds 5 --out calibration.json"};
   int seeds = 5;
   std::string out;

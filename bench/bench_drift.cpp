@@ -1,7 +1,7 @@
-// Drift of the relative orientation the control sees (issues 6 and 16): windows of 5 s starting
-// every second, the error of q(t_a)⁻¹ q(t_a + 5 s) against the truth, over a 10-minute
-// forearm-like motion (2 s still at the start, rests of 1-3 s between movements of 5-15 s) with
-// an unknown turn-on gyro bias of 0.1-0.5 °/s per axis and bias instability, for the bmx055
+// Drift of the relative orientation the control sees, against the targets checked below: windows of
+// 5 s starting every second, the error of q(t_a)⁻¹ q(t_a + 5 s) against the truth, over a 10-minute
+// forearm-like motion (2 s still at the start, rests of 1-3 s between movements of 5-15 s) with an
+// unknown turn-on gyro bias of 0.1-0.5 °/s per axis and bias instability, for the bmx055
 // (datasheet) and thesis noise presets. The sensor is otherwise calibrated (scale, misalignment,
 // accelerometer bias removed, constant temperature): the target is about drift, not calibration.
 //
@@ -13,11 +13,11 @@
 // Two floors, both the same data integrated exactly (test/support/orientation_sim_data.hpp):
 //  - causal (the one checked): each window with the true bias at its start held over it, the best
 //    any estimate made before the window can know. What the bias does within 5 s stays in: the
-//    thesis preset's bias instability (ADEV 0.001 °/s, flicker terms with correlation times from
-//    0.1 s) is some 20 % of its RMS there, 5 % on the BMX055.
+//    bias instability (ADEV 0.001 °/s on the thesis preset, flicker terms with correlation times
+//    from 0.1 s), a larger part of the floor on the thesis preset than on the BMX055.
 //  - strict: the true bias removed at every sample, also its changes within the window, which no
-//    real-time estimate can know (bench_bias: even an oracle Kalman filter told the true rests and
-//    the simulator's model, held at those rests, stays at 1.06-1.08 of it on the thesis preset).
+//    real-time estimate can know (bench_bias prints how far above it even an oracle Kalman filter
+//    stays that is told the true rests and the simulator's model and holds at those rests).
 //    Printed as "strict" (strict floor / causal floor): a ratio to the strict floor is the printed
 //    ratio divided by it.
 // Every path holds the orientation over still samples (orientation_estimator.hpp, hold at rest),
@@ -26,10 +26,10 @@
 //
 // Checked on the two lever-arm bodies, every seed: 5-s RMS ≤ 1.10 × the causal floor for ekf
 // and mahony, ≤ 1.15 × for madgwick, and their absolute tilt RMS (angle between the estimated and
-// the true up, from t = 10 s) ≤ 0.5°. The gyro-only rows are printed for comparison (their target
-// is issue 16's item 3, bench_bias). "first2s" takes the bias as the mean of the first 2 s only.
-// Windows start after the initial 2 s, when control could first be activated. The gyro range is
-// ±2000 °/s (the forearm-like submovements reach some 700 °/s).
+// the true up, from t = 10 s) ≤ 0.5°. The gyro-only rows are printed for comparison (their target,
+// ≤ 1.05 × the causal floor, is bench_bias's). "first2s" takes the bias as the mean of the first
+// 2 s only. Windows start after the initial 2 s, when control could first be activated. The gyro
+// range is ±2000 °/s, so that the fast forearm-like submovements never clip.
 
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"  // test/support: the same synthetic data as the tests
@@ -100,7 +100,7 @@ test::WindowStats windows(const Run& r, const std::vector<Quat>& q, double start
 int main(int argc, char** argv) {
   CLI::App app{
       "bench_drift: 5-s relative-orientation drift on a 10-min forearm-like motion, sensor at the "
-      "rotation centre, at a lever arm, and with hand translation (issues 6, 16)\n"
+      "rotation centre, at a lever arm, and with hand translation\n"
       "example: bench_drift --seeds 1 --duration 120"};
   double duration_s = 600.0, rate_hz = 100.0, tilt_target_deg = 0.5;
   double ekf_target = 1.10, mahony_target = 1.10, madgwick_target = 1.15;

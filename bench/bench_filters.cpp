@@ -1,4 +1,4 @@
-// Throughput of one orientation-filter step on one core (issue 6 targets: Madgwick / Mahony
+// Throughput of one orientation-filter step on one core (targets: Madgwick / Mahony
 // ≥ 30 M samples/s, EKF with bias ≥ 2 M samples/s; Euler / exact are in bench_orientation_update).
 // As in the tracker, each step depends on the last, so this is the latency-bound chain. The
 // accelerometer input is near g so that every step does its full correction; "estimator" is the
@@ -6,9 +6,9 @@
 //
 // The machine is shared, so absolute figures move with its load; three references in the same
 // process make them comparable: the textbook form of each filter step (madgwick_step_textbook,
-// mahony_step_textbook beside the fast forms, the code before it was written for its dependency
-// chain) and the float Euler step of bench_orientation_update (the way a small C AHRS library
-// does it). Read the ratios.
+// mahony_step_textbook, the same arithmetic as the fast forms without their scheduling for the
+// dependency chain) and the float Euler step of bench_orientation_update (the way a small C AHRS
+// library does it). Read the ratios.
 
 #include "reference_float_euler.hpp"
 #include "orientation/orientation_estimator.hpp"
@@ -113,7 +113,7 @@ BENCHMARK_CAPTURE(BM_Estimator, madgwick, Integrator::kMadgwick)
     ->Name("estimator_step/madgwick+bias");
 BENCHMARK_CAPTURE(BM_Estimator, mahony, Integrator::kMahony)->Name("estimator_step/mahony+bias");
 BENCHMARK_CAPTURE(BM_Estimator, ekf, Integrator::kEkf)->Name("estimator_step/ekf+bias");
-// Without the hold at rest (issue 16): what its test costs per sample.
+// Without the hold at rest: what its test costs per sample.
 BENCHMARK_CAPTURE(BM_Estimator, exact_no_hold, Integrator::kExact, false)
     ->Name("estimator_step/exact+bias,no_hold");
 BENCHMARK_CAPTURE(BM_Estimator, ekf_no_hold, Integrator::kEkf, false)

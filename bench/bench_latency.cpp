@@ -1,9 +1,9 @@
 // End-to-end latency of the live loop over LCM on loopback: IMU sample published by
 // forearm-acquire → SETPOINT received here from forearm-track, at 1 kHz. The one-hop latency of
 // the IMU message itself (acquire → here) is measured in the same run as the reference.
-// Issue target: p99 ≤ 1 ms and 0 drops on an idle machine. Also the source's soak figures (issue
-// 3: run with --duration 600): IMU gaps seen by a subscriber, and the publish-time jitter, the
-// deviation of each sample's publication from its schedule start + k / rate.
+// Target: p99 ≤ 1 ms and 0 drops on an idle machine. Also the source's soak figures (run with
+// --duration 600): IMU gaps seen by a subscriber, and the publish-time jitter, the deviation of
+// each sample's publication from its schedule start + k / rate.
 //
 // --full-stack runs the tracker as in a study instead of with its defaults (Euler, no control):
 // an accelerometer-aided filter (--filter, EKF by default) after the gyro bias estimator, the

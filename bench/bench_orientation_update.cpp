@@ -1,4 +1,4 @@
-// Orientation update throughput on one core (issue target: ≥ 40 M samples/s for both
+// Orientation update throughput on one core (target: ≥ 40 M samples/s for both
 // integrators). Each update depends on the last, as in the tracker, so this measures the
 // latency-bound chain, not independent streams. The reference is the same Euler step in float,
 // the way a small C AHRS library (x-io Fusion's gyro-only path) does it; read the ratios.

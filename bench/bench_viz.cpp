@@ -1,5 +1,5 @@
 // Frame time of the participant's scenes rendered headless (OSMesa, llvmpipe): the prosthesis
-// scene (issue 7 target: median ≤ 8 ms at 640 × 480) and the cursor scene for reference. One
+// scene (target: median ≤ 8 ms at 640 × 480) and the cursor scene for reference. One
 // frame = scene build + draw + glFinish, as forearm-viz counts it; the set-point changes every
 // frame so nothing is cached. Prints median, p90 and max per scene, and writes JSON with --out.
 

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Set-point → displayed frame latency of the live stack (issue 7 target: ≤ one frame; issue 8:
-# IMU sample → set-point → frame, p50 / p99 / max): forearm-acquire (simulated, 1 kHz) →
-# forearm-track → forearm-viz (headless OSMesa, prosthesis scene, 60 fps) on a multicast port of
-# its own, for DURATION seconds. The viz measures each frame that shows a new set-point (see
-# VizStats in src/viz/viz_node.hpp) and writes the figures as JSON.
+# Set-point → displayed frame latency of the live stack (target: ≤ one frame; also IMU sample →
+# set-point → frame, p50 / p99 / max): forearm-acquire (simulated, 1 kHz) → forearm-track →
+# forearm-viz (headless OSMesa, prosthesis scene, 60 fps) on a multicast port of its own, for
+# DURATION seconds. The viz measures each frame that shows a new set-point (see VizStats in
+# src/viz/viz_node.hpp) and writes the figures as JSON.
 # With WINDOWED=1 the viz is a real window (GLFW, vsync, no multisampling) on an Xvfb of its own
 # (a free display from -displayfd), and the figures include its frame interval and dropped
 # frames at 60 Hz; MSAA=4 draws with multisampling as a lab monitor would.

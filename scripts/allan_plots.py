@@ -63,14 +63,14 @@ def plot_adev(d, noise):
         ax.set_ylabel(f"Allan deviation ({unit})")
         ax.set_title(f"{name}: ADEV, {conf:.3g} confidence band, fits (dashed -1/2, dotted +1/2)",
                      fontsize=10)
-        # Minor ticks at 2 and 5 only: each tick is an object with its grid line, and eight per
-        # decade over six decades were most of this figure's drawing time.
+        # Minor ticks at 2 and 5 only: each tick is an object with its grid line, and the default
+        # eight per decade over six decades are slow to draw.
         for axis_ in (ax.xaxis, ax.yaxis):
             axis_.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
             axis_.set_minor_formatter(NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(loc="lower left")
-    # Fixed margins: tight_layout measures every log tick label first, half of this figure's time.
+    # Fixed margins: tight_layout would measure every log tick label first, which is slow.
     fig.subplots_adjust(left=0.07, right=0.98, bottom=0.11, top=0.93, wspace=0.18)
     fig.savefig(os.path.join(d, "adev.png"), dpi=110)
     plt.close(fig)

@@ -28,10 +28,9 @@ for who in "SIM-AB01 able-bodied 1" "SIM-PU01 prosthesis-user 2"; do
   read -r id group seed <<<"$who"
   step=$((step + 1))
   echo "== $step/3 two-DoF protocol, simulated participant $id ($group) =="
-  # A last guard: a session that has not ended after 10 minutes (none should; the four-channel
-  # wait after a watchdog that once stalled it is fixed, README "Simulated figures") is stopped
-  # (SIGINT: forearm-lab stops its nodes in order), its folder removed, and the participant's
-  # protocol run once more.
+  # A last guard: a session that has not ended after 10 minutes (none should) is stopped (SIGINT:
+  # forearm-lab stops its nodes in order), its folder removed, and the participant's protocol run
+  # once more.
   for attempt in 1 2; do
     set +e
     timeout --signal=INT --kill-after=60 600 "$bin/forearm-lab" --lcm-url "$url" --session-root "$sessions" \

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""forearm-report: the TAC study report from one or many session folders (issue 8).
+"""forearm-report: the TAC study report from one or many session folders.
 
 Finds every TAC results folder (a folder with trials.jsonl, as forearm-task writes it) under the
 given paths, and writes an HTML report readable offline with PNG plots and CSV tables:

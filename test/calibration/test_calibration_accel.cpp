@@ -79,8 +79,8 @@ TEST(AccelCalibration, SimulatedBmx055SequenceWithinTargetsAndHonestUncertainty)
   for (const auto& iv : d.intervals) means.push_back(iv.mean_accel_m_s2);
   const AccelCalibration c = calibrate_accel(means, {});
   const TriadErrorModel& t = rec.truth.accel;
-  // Issue 4's targets with some room for a single seed: misalignment 0.006°, scale 60 ppm,
-  // bias 0.04 mg (RMS over the bench's seeds).
+  // The targets (RMS over bench_calibration's seeds: misalignment 0.006°, scale 60 ppm, bias
+  // 0.04 mg), with room for a single seed.
   const Vec3 mis(c.model.misalignment(0, 1) - t.misalignment(0, 1),
                  c.model.misalignment(0, 2) - t.misalignment(0, 2),
                  c.model.misalignment(1, 2) - t.misalignment(1, 2));

@@ -1,8 +1,8 @@
-// Gyro calibration (Tedaldi et al.): bias from all static intervals; T_g and K_g from the
-// rotations between poses. Checked against the simulator's truth: exact recovery without noise
-// (the simulated gyro reads the mean rate over each period, which the exact update integrates
-// without error), the bmx055 preset within the targets, the integration window found in
-// the rates against the script's true rotation times, a rotation with a timestamp gap skipped,
+// Gyro calibration (Tedaldi et al.): bias from all static intervals; T_g and K_g from the rotations
+// between poses. Checked against the simulator's truth: exact recovery without noise (the simulated
+// gyro reads the mean rate over each period, which the exact update integrates without error), the
+// bmx055 preset within the calibration targets (bench_calibration's), the integration window found
+// in the rates against the script's true rotation times, a rotation with a timestamp gap skipped,
 // rotations about one axis only refused.
 
 #include "calibration/accel_calibration.hpp"

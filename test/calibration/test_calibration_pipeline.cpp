@@ -1,10 +1,9 @@
-// The whole offline calibration (calibrate_imu) on the hard cases, against the
-// simulator's truth: held-out MAE ≤ 1e-4 g on 50 poses, only 10 poses, no initial rest longer
-// than a pose, 1.5-s poses, tremor (±1.7 °/s, ±0.05 m/s², 3–12 Hz) all through and hand-held
-// after a rest on the table (up to ±2 °/s, ±0.1 m/s²) with ≥ 90 % of the poses found and held-out
-// MAE ≤ 2e-4 g; clear errors for records
-// without rests or with too few poses; the bias-temperature model from a chamber sweep; the
-// calibration applied per sample.
+// The whole offline calibration (calibrate_imu) on its hard cases, against the simulator's truth:
+// held-out MAE ≤ 1e-4 g on 50 poses, only 10 poses, no initial rest longer than a pose, 1.5-s
+// poses, tremor (±1.7 °/s, ±0.05 m/s², 3–12 Hz) all through and hand-held after a rest on the table
+// (up to ±2 °/s, ±0.1 m/s²) with ≥ 90 % of the poses found and held-out MAE ≤ 2e-4 g; clear errors
+// for records without rests or with too few poses; the bias-temperature model from a chamber sweep;
+// the calibration applied per sample.
 
 #include "calibration/calibrate_imu.hpp"
 #include "support/calibration_data.hpp"
@@ -84,8 +83,8 @@ TEST(CalibrationPipeline, HandHeldTremor) {
 }
 
 TEST(CalibrationPipeline, HandHeldTremorAfterARestOnTheTable) {
-  // With the thesis' noise the tremor is ~80 times the table's gyro variance: the variance
-  // threshold this detector replaced found 8-10 of these 50 poses.
+  // With the thesis' noise the tremor is many times the table's gyro variance, so a threshold at
+  // a multiple of the quietest windows' variance would find few of these 50 poses.
   for (const char* preset : {"bmx055", "thesis"}) {
     SCOPED_TRACE(preset);
     CalibrationRecordSettings s;

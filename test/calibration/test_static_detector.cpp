@@ -100,8 +100,8 @@ TEST(StaticDetector, ShortPosesAndTremor) {
 
 // Physiological tremor while the poses are held, after the sensor lay on the table: a threshold
 // at a multiple of the quietest windows' variance (up to 16×, Tedaldi's search) sees the table,
-// and every hand-held pose is far above it (the thesis' gyro noise, ~0.05 °/s per sample): the
-// variance threshold this detector replaced found 8-10 of 50 such poses. It judges the rate.
+// and every hand-held pose is far above it (the thesis' gyro noise, ~0.05 °/s per sample), so such
+// a variance threshold finds few of them. It judges the rate.
 TEST(StaticDetector, HandHeldTremorAfterARestOnTheTable) {
   CalibrationRecordSettings s;
   s.preset = "thesis";

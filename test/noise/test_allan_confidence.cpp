@@ -3,8 +3,8 @@
 // test/noise/data/make_allan_reference.py made both CSV files (its docstring has the command).
 // Records of each power-law noise, white PM to random-walk FM, octave τ, overlapping and
 // non-overlapping: the edf for the record's true noise type, the noise type identified at each
-// τ (lag-1 ACF from 30 decimated points, B1 ratio and R(n) below), and the 68.3 % interval, each within ±15 % of allantools' (the target; the edf
-// agree to ~1e-6 as the algorithm is the same).
+// τ (lag-1 ACF from 30 decimated points, B1 ratio and R(n) below), and the 68.3 % interval, each
+// within ±15 % of allantools' (the target; the edf within 1e-5, as the algorithm is the same).
 
 #include "noise/allan_confidence.hpp"
 #include "noise/allan_deviation.hpp"
@@ -155,7 +155,7 @@ TEST(AllanConfidence, NoiseTypeAndIntervalsMatchAllantoolsPerTau) {
 }
 
 TEST(AllanConfidence, FlickerFmNonOverlappingEdfFollowsTheClusters) {
-  // The old SP 1065 Table 5 flicker formula at m = 1 on the decimated series gave edf ≈ 1 at
+  // SP 1065's Table 5 flicker formula, applied at m = 1 to the decimated series, gives edf ≈ 1 at
   // every τ; Greenhall's edf follows the number of terms summed, ⌊N/m⌋ − 1.
   const int64_t N = 100000;
   double prev = 1e300;

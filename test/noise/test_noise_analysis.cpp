@@ -1,6 +1,6 @@
 // The drift check's reasons for not running: a record shorter than three drift bins says so,
-// a long record without a complete gyro or accelerometer triad says that instead (it used to
-// be called short: issue 16 saw it for 20 000 s at 1 Hz), and 20 000 s at 1 Hz runs it.
+// a long record (20 000 s at 1 Hz) without a complete gyro or accelerometer triad says that and
+// not that it is short, and 20 000 s at 1 Hz with both triads runs it.
 
 #include "noise/noise_analysis.hpp"
 #include "noise/noise_processes.hpp"

@@ -1,10 +1,10 @@
-// The aided filters on a forearm with a body (issue 16): the sensor 25 cm from the elbow and the
-// hand translating, so the accelerometer sees m/s² of linear acceleration in every fast movement.
+// The aided filters on a forearm with a body: the sensor 25 cm from the elbow and the hand
+// translating, so the accelerometer sees m/s² of linear acceleration in every fast movement.
 // Over 90 s, the 5-s relative drift against the strict exact-integration floor (the same data
 // integrated with the true bias removed at every sample) and the absolute tilt, for both noise
-// presets, and the same filters with the motion gate and the slow small-error gains off (the
-// filters before issue 16), which follow the linear acceleration; over 10 minutes, the issue's
-// targets against the causal floor (orientation_sim_data.hpp).
+// presets, and the same filters with the motion gate and the slow small-error gains off
+// (ungated(), below), which follow the linear acceleration; over 10 minutes, the drift targets
+// against the causal floor (orientation_sim_data.hpp).
 #include "orientation/orientation_estimator.hpp"
 #include "support/orientation_sim_data.hpp"
 
@@ -28,8 +28,8 @@ std::vector<Quat> track(Integrator kind, const OrientationEstimatorSettings& s,
   return q;
 }
 
-// The filters as they were before issue 16: no motion gate, full gains at any error, the EKF's
-// measurement noise for a sensor at the rotation centre.
+// The filters without what keeps them off the linear acceleration: no motion gate, full gains at
+// any error, the EKF's measurement noise for a sensor at the rotation centre.
 OrientationEstimatorSettings ungated() {
   OrientationEstimatorSettings s;
   s.mahony.kp_small = s.mahony.kp;
@@ -44,7 +44,8 @@ OrientationEstimatorSettings ungated() {
   return s;
 }
 
-// Issue 16's targets (1.10 x, 1.15 x for Madgwick, over 10 min) are bench_drift's; here 90 s.
+// The drift targets (≤ 1.10 x the causal floor, 1.15 x for Madgwick, over 10 min) are bench_drift's
+// and the next test's; here 90 s against the strict floor, with room.
 TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
   const double duration_s = 90.0;
   for (const char* preset : {"bmx055", "thesis"}) {
@@ -59,8 +60,8 @@ TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
       const double tilt = test::tilt_rms_deg(gated, q_true, r.rate_hz, 10.0);
       std::printf("%s %s: 5-s RMS %.3f x floor (ungated %.2f x), tilt RMS %.3f deg\n", preset,
                   integrator_name(kind).c_str(), ratio, old_ratio, tilt);
-      // 90 s is short for the bias estimate (bench_drift runs 10 min); the ungated filters are
-      // 15-50 x the floor here.
+      // 90 s is short for the bias estimate (bench_drift runs 10 min); the ungated filters, which
+      // follow the linear acceleration, must stay far above the floor.
       EXPECT_LT(ratio, kind == Integrator::kMadgwick ? 2.6 : 2.0)
           << preset << " " << integrator_name(kind);
       EXPECT_GT(old_ratio, 10.0) << preset << " " << integrator_name(kind);
@@ -69,9 +70,10 @@ TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
   }
 }
 
-// Issue 16's targets over the whole 10 minutes, as bench_drift and bench_bias check them: 5-s RMS
-// against the causal floor (the true bias of each window's start held over it), lever arm and
-// hand translation, both presets, the benchmarks' three seeds.
+// The drift targets over the whole 10 minutes, as bench_drift and bench_bias check them: 5-s RMS
+// ≤ 1.05 x the causal floor (the true bias of each window's start held over it) for the gyro-only
+// path with and without the hold at rest, ≤ 1.10 x for Mahony and the EKF, ≤ 1.15 x for Madgwick;
+// lever arm and hand translation, both presets, the benchmarks' three seeds.
 TEST(AidedDrift, IssueTargetsHoldAgainstTheCausalFloorOverTenMinutes) {
   const double duration_s = 600.0;
   for (const char* preset : {"bmx055", "thesis"}) {

@@ -1,9 +1,9 @@
-// The two floors the drift figures are given against (test/support/orientation_sim_data.hpp,
-// issue 16): the strict one removes the true bias at every sample, the causal one holds the true
-// bias of each window's start over the window. Checked against the noise model itself: on a still
-// sensor each window's error is the integrated noise, whose variance follows from the white
-// term and the Gauss-Markov terms of the flicker approximation (noise_processes.hpp) in closed
-// form, independently of the integration the floors do.
+// The two floors the drift figures are given against (test/support/orientation_sim_data.hpp): the
+// strict one removes the true bias at every sample, the causal one holds the true bias of each
+// window's start over the window. Checked against the noise model itself: on a still sensor each
+// window's error is the integrated noise, whose variance follows from the white term and the
+// Gauss-Markov terms of the flicker approximation (noise_processes.hpp) in closed form,
+// independently of the integration the floors do.
 #include "noise/noise_processes.hpp"
 #include "support/orientation_sim_data.hpp"
 

@@ -1,7 +1,7 @@
-// The in-silico user study (issue #8, thesis §6.3.4): the simulated participant through the real
-// trial state machine and metrics, with a simple plant per device, on the Table 5.1 presets, per
-// participant group (§5.5.1). It checks the thesis' orderings and prints the simulated means next
-// to the thesis' ones, each thesis figure against the group it belongs to.
+// The in-silico user study (thesis §6.3.4): the simulated participant through the real trial state
+// machine and metrics, with a simple plant per device, on the Table 5.1 presets, per participant
+// group (§5.5.1). It checks the thesis' orderings and prints the simulated means next to the
+// thesis' ones, each thesis figure against the group it belongs to.
 #include "participant_model/participant_study.hpp"
 
 #include <gtest/gtest.h>
@@ -41,10 +41,10 @@ Figures study(const TacSchedule& schedule, TacDevice device, double day, int par
 // Tolerance for the thesis' means: 25 %. Each thesis figure is a mean of 5 (or 4) participants'
 // means; with the between-person spread the model assumes (movement-time CV 15 %, end-point CV
 // 20 %) such a mean has a standard error of about 7 %, so the thesis' own figure is uncertain by
-// ±14 % (2 SE), and the simulated mean over as few people by as much again; the hand calibration
-// left residuals of up to ~10 % (e.g. prosthesis-user sEMG cursor 4.3 vs 4.5 s). 25 % covers
-// that and still fails for any change that moves a cell by a quarter (e.g. the able-bodied
-// novices' sEMG parameters in place of the prosthesis users': 6.2 vs 4.5 s).
+// ±14 % (2 SE), and the simulated mean over as few people by as much again; the model's
+// parameters, set by hand to the thesis' means, leave residuals of their own. 25 % covers that and
+// still fails for any change that moves a cell by a quarter (e.g. the able-bodied novices' sEMG
+// parameters in place of the prosthesis users').
 constexpr double kThesisTolerance = 0.25;
 
 TEST(ParticipantStudy, ReproducesTheThesisPerGroup) {

@@ -1,10 +1,10 @@
-// Sessions never run on simulated data by accident (issue 13, item 3), through the real
-// processes: a participant's forearm-lab session without a source is a one-line error before
-// anything starts; with --source sim the samples in the log carry FLAG_SIMULATED, the tracker
-// reports it, the headless viz's frames show the SIMULATED SENSOR strip and the manifest names
-// the source; a replay of a recording without the flag (a CSV) shows no strip and the manifest
-// says so. Each session is stopped with SIGTERM after a few seconds: the task (IMU control,
-// nobody clicking) would wait for its first click.
+// Sessions never run on simulated data by accident, through the real processes: a participant's
+// forearm-lab session without a source is a one-line error before anything starts; with --source
+// sim the samples in the log carry FLAG_SIMULATED, the tracker reports it, the headless viz's
+// frames show the SIMULATED SENSOR strip and the manifest names the source; a replay of a recording
+// without the flag (a CSV) shows no strip and the manifest says so. Each session is stopped with
+// SIGTERM after a few seconds: the task (IMU control, nobody clicking) would wait for its first
+// click.
 #include "support/png_read.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"

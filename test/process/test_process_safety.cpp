@@ -1,8 +1,8 @@
-// The tracker's safety hold over a real bus (issue 6, docs/design.md "Safety"): a real
-// forearm-track, fed by a real forearm-acquire that is killed mid-session (SIGKILL: no last
-// message, the samples just stop), or by this test publishing samples itself with a NaN rate or a
-// jump of the device clock. In every case the set-point holds its last value, control goes off, the
-// status says why, and only a new activation turns control on again.
+// The tracker's safety hold over a real bus (docs/design.md "Safety"): a real forearm-track, fed by
+// a real forearm-acquire that is killed mid-session (SIGKILL: no last message, the samples just
+// stop), or by this test publishing samples itself with a NaN rate or a jump of the device clock.
+// In every case the set-point holds its last value, control goes off, the status says why, and only
+// a new activation turns control on again.
 #include "bus/channels.hpp"
 #include "bus/lcm_connection.hpp"
 #include "support/background_process.hpp"

@@ -1,9 +1,9 @@
-// The whole loop without anyone present (issue 8): forearm-lab runs a TAC task with the
-// simulated participant (forearm-participant) as the person, through the real task runner, the
-// real tracker (IMU orientation control from the simulated IMU the person's forearm moves, or
-// four-channel sEMG control) or the mouse path, and the headless viz. Every trial must end in
-// success, the results must be in the session folder, and the thesis' ordering must hold
-// (§6.3.4: the mouse faster than IMU control, 1.6 s, faster than four-channel control, 4.5 s).
+// The whole loop without anyone present: forearm-lab runs a TAC task with the simulated participant
+// (forearm-participant) as the person, through the real task runner, the real tracker (IMU
+// orientation control from the simulated IMU the person's forearm moves, or four-channel sEMG
+// control) or the mouse path, and the headless viz. Every trial must end in success, the results
+// must be in the session folder, and the thesis' ordering must hold (§6.3.4: the mouse faster than
+// IMU control, 1.6 s, faster than four-channel control, 4.5 s).
 #include "tac/tac_results.hpp"
 #include "support/run_command.hpp"
 #include "support/session_log.hpp"

@@ -1,6 +1,6 @@
-// The TAC task runner as a real process on a real bus, with a headless forearm-viz beside it
-// (issue 7 "A full headless run of a short cursor schedule and a short prosthesis schedule in
-// CI, driven by scripted set-points, with the metrics checked against the script"). This test
+// The TAC task runner as a real process on a real bus, with a headless forearm-viz beside it: a
+// full headless run in CI of a short cursor schedule and a short prosthesis schedule, driven by
+// scripted set-points, with the metrics checked against the script. This test
 // plays the tracker: it publishes the set-points of a scripted participant (a click, then a
 // straight movement, one with an overshoot), obeys the runner's DEACTIVATE / SET_SETPOINT, and
 // computes CT, PE and overshoots from what it published, independently of tac_metrics. The

@@ -2,10 +2,10 @@
 // Synthetic IMU records with ground truth for the orientation filters' tests and the drift
 // benchmark (bench/bench_drift.cpp includes this too): the simulator (acquisition/simulated_imu)
 // with a preset's random errors and gyro turn-on bias but otherwise calibrated (no scale,
-// misalignment, accelerometer bias or temperature effects), and forearm-like motion whose
-// truncated submovements are removed. The body (issue 16): the sensor at a lever arm from the
-// elbow and the elbow's translation are the simulator's defaults (0.25 m, 2 cm); Body names the
-// three cases the drift figures are given for.
+// misalignment, accelerometer bias or temperature effects), and forearm-like motion whose truncated
+// submovements are removed. The body: the sensor at a lever arm from the elbow and the elbow's
+// translation are the simulator's defaults (0.25 m, 2 cm); Body names the three cases the drift
+// figures are given for.
 
 #include "acquisition/simulated_imu.hpp"
 #include "orientation/accel_aiding.hpp"
@@ -84,7 +84,7 @@ inline SimulatedImuSettings calibrated_sim(const std::string& preset, uint64_t s
   sim.q_sb = axis_angle(Vec3(0.3, -1.0, 0.5), 0.7 + 0.1 * double(seed));
   sim.motion = std::move(motion);
   apply_imu_preset(sim, preset);
-  // Fast forearm-like submovements reach some 700 °/s: the BMX055 at its ±2000 °/s range.
+  // Fast forearm-like submovements would clip at ±500 °/s: the BMX055 at its ±2000 °/s range.
   sim.gyro_range = {deg_to_rad(2000.0), 16};
   const ImuErrorSettings full = sim.errors;
   sim.errors = ImuErrorSettings{};
@@ -165,11 +165,11 @@ inline std::vector<Quat> true_orientations(const SimRecord& r) {
   return q;
 }
 
-// The causal floor (issue 16): every window integrated exactly from its start with the true bias
+// The causal floor: every window integrated exactly from its start with the true bias
 // at that start held over it, as an estimate made before the window could at best know it. What
 // the bias does within the window stays in: the simulated flicker terms with correlation times of
 // 0.1-3 s, the bias instability the thesis identified (ADEV about 0.001 deg/s at 5 s against an
-// ARW part of 0.002: some 20 % of the floor's RMS on that preset, 5 % on the BMX055's). The strict
+// ARW part of 0.002: a larger part of the floor on that preset than on the BMX055's). The strict
 // floor (true bias removed at every sample) removes that too, which no real-time estimate can.
 inline WindowStats causal_floor_windows(const SimRecord& r, double start_s = 2.0,
                                         double window_s = 5.0, double every_s = 1.0) {
