@@ -1,6 +1,6 @@
-// The optimised Madgwick and Mahony steps (src/core/orientation/madgwick.hpp, mahony.hpp, written for
-// their dependency chains) against their textbook forms beside them in the same headers (the code
-// as first written from the equations): the same results up to floating-point rounding, step by
+// The optimised Madgwick and Mahony steps (src/core/orientation/madgwick.hpp, mahony.hpp, scheduled
+// for their dependency chains) against their textbook forms beside them in the same headers (the
+// equations in the order they read): the same results up to floating-point rounding, step by
 // step from random states and over long runs, including the paths a benchmark never takes (the
 // accelerometer weight's fade and zero, |a| = 0, NaN readings, fast rotations beyond the series,
 // large gains whose corrected norm needs the full renormalisation, the bias clamp).
