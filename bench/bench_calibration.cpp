@@ -136,7 +136,8 @@ void header() {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Calibration accuracy and speed on synthetic data with known truth, against the targets\n"
+      "Calibration accuracy and speed on synthetic data with known truth, against its targets "
+      "(printed at the end)\n"
       "Example: bench_calibration --seeds 5 --out calibration.json"};
   int seeds = 5;
   std::string out;
