@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   app.footer(
       "Example:\n"
       "  forearm-acquire --duration 10 &\n"
-      "  forearm-track --integrator exact --gain 5\n"
+      "  forearm-track --filter exact --gain 5\n"
       "  forearm-track --filter ekf --replay session.lcmlog --out orientation.csv\n"
       "  forearm-track --replay lab.xdf --xdf-stream name=ArmIMU --out orientation.csv\n"
       "  forearm-track --calibration calibration-FA055-0042.json\n"

@@ -61,7 +61,7 @@ struct Tracked {
   double recovered_s = NAN;  // when the estimator first replaced its estimate
 };
 
-Tracked track(const test::SimRecord& r, Integrator kind, const OrientationEstimatorSettings& s,
+Tracked track(const test::SimRecord& r, Filter kind, const OrientationEstimatorSettings& s,
               bool true_bias) {
   OrientationEstimatorSettings settings = s;
   settings.bias.enabled = !true_bias;
@@ -282,13 +282,13 @@ int main(int argc, char** argv) {
       const test::SimRecord r = test::record(sim, duration_s);
       const double strict = test::strict_floor_windows(r).rms_deg;
       const double floor = test::causal_floor_windows(r).rms_deg;
-      const Tracked exact = track(r, Integrator::kExact, defaults, false);
-      const Tracked euler = track(r, Integrator::kEuler, defaults, false);
-      const double euler_floor = window_rms_deg(r, track(r, Integrator::kEuler, defaults, true).q);
+      const Tracked exact = track(r, Filter::kExact, defaults, false);
+      const Tracked euler = track(r, Filter::kEuler, defaults, false);
+      const double euler_floor = window_rms_deg(r, track(r, Filter::kEuler, defaults, true).q);
       // The wrong start-up: a slow turn about the vertical during the initial rest.
       test::SimRecord turned = r;
       test::add_vertical_turn(turned, deg_to_rad(turn_deg_s), 0.0, 2.0);
-      const Tracked wrong = track(turned, Integrator::kExact, defaults, false);
+      const Tracked wrong = track(turned, Filter::kExact, defaults, false);
       const double after60 =
           window_rms_deg(turned, wrong.q, 60.0) / test::causal_floor_windows(r, 60.0).rms_deg;
       const double pooled = window_rms_deg(r, track_rest_oracle(r)) / floor;
@@ -301,7 +301,7 @@ int main(int argc, char** argv) {
       OrientationEstimatorSettings no_hold = defaults;
       no_hold.hold_at_rest = false;
       const double rx_no_hold =
-          window_rms_deg(r, track(r, Integrator::kExact, no_hold, false).q) / floor;
+          window_rms_deg(r, track(r, Filter::kExact, no_hold, false).q) / floor;
       const double rx = window_rms_deg(r, exact.q) / floor, re = window_rms_deg(r, euler.q) / floor,
                    rw = window_rms_deg(turned, wrong.q) / floor;
       worst = std::max({worst, rx, rx_no_hold});

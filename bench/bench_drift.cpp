@@ -78,7 +78,7 @@ std::vector<Quat> track(const Run& r, Step step) {
   return q;
 }
 
-std::vector<Quat> track_estimator(const Run& r, Integrator kind,
+std::vector<Quat> track_estimator(const Run& r, Filter kind,
                                   const OrientationEstimatorSettings& s) {
   OrientationEstimatorState st;
   std::vector<Quat> q(r.samples.size());
@@ -136,17 +136,17 @@ int main(int argc, char** argv) {
   defaults.ekf.bias_random_walk = deg_to_rad(bias_rw_deg);
   struct Method {
     const char* name;
-    Integrator kind;
+    Filter kind;
     bool bias_estimator;
     double target;  // RMS / floor, 0: printed only
   };
   const Method methods[] = {
-      {"exact+est", Integrator::kExact, true, 0.0},
-      {"euler+est", Integrator::kEuler, true, 0.0},
-      {"madgwick", Integrator::kMadgwick, true, madgwick_target},
-      {"mahony", Integrator::kMahony, true, mahony_target},
-      {"ekf", Integrator::kEkf, true, ekf_target},
-      {"ekf alone", Integrator::kEkf, false, 0.0},
+      {"exact+est", Filter::kExact, true, 0.0},
+      {"euler+est", Filter::kEuler, true, 0.0},
+      {"madgwick", Filter::kMadgwick, true, madgwick_target},
+      {"mahony", Filter::kMahony, true, mahony_target},
+      {"ekf", Filter::kEkf, true, ekf_target},
+      {"ekf alone", Filter::kEkf, false, 0.0},
   };
   bool pass = true;
   std::printf(

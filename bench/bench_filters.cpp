@@ -1,13 +1,12 @@
-// Throughput of one orientation-filter step on one core (targets: Madgwick / Mahony
-// ≥ 30 M samples/s, EKF with bias ≥ 2 M samples/s; Euler / exact are in bench_orientation_update).
-// As in the tracker, each step depends on the last, so this is the latency-bound chain. The
-// accelerometer input is near g so that every step does its full correction; "estimator" is the
-// tracker's whole per-sample path (orientation_step: bias estimator + filter + hold at rest).
+// Throughput of one orientation-filter step on one core (target: every filter and the whole
+// estimator step ≥ 1 M samples/s, i.e. at most a thousandth of a core at the tracker's 1 kHz;
+// Euler / exact are in bench_orientation_update). As in the tracker, each step depends on the
+// last, so this is the latency-bound chain. The accelerometer input is near g so that every step
+// does its full correction; "estimator" is the tracker's whole per-sample path (orientation_step:
+// bias estimator + filter + hold at rest).
 //
-// The machine is shared, so absolute figures move with its load; three references in the same
-// process make them comparable: the textbook form of each filter step (madgwick_step_textbook,
-// mahony_step_textbook, the same arithmetic as the fast forms without their scheduling for the
-// dependency chain) and the float Euler step of bench_orientation_update (the way a small C AHRS
+// The machine is shared, so absolute figures move with its load; a reference in the same process
+// makes them comparable: the float Euler step of bench_orientation_update (the way a small C AHRS
 // library does it). Read the ratios.
 
 #include "reference_float_euler.hpp"
@@ -68,12 +67,8 @@ void BM_FilterStep(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, madgwick_step)
     ->Name("filter_step/madgwick");
-BENCHMARK_TEMPLATE(BM_FilterStep, MadgwickSettings, MadgwickState, madgwick_step_textbook)
-    ->Name("reference/madgwick_textbook");
 BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step)
     ->Name("filter_step/mahony");
-BENCHMARK_TEMPLATE(BM_FilterStep, MahonySettings, MahonyState, mahony_step_textbook)
-    ->Name("reference/mahony_textbook");
 
 void BM_Ekf(benchmark::State& state) {
   const Inputs& in = inputs();
@@ -91,7 +86,7 @@ void BM_Ekf(benchmark::State& state) {
 }
 BENCHMARK(BM_Ekf)->Name("filter_step/ekf_with_bias");
 
-void BM_Estimator(benchmark::State& state, Integrator kind, bool hold = true) {
+void BM_Estimator(benchmark::State& state, Filter kind, bool hold = true) {
   const Inputs& in = inputs();
   OrientationEstimatorSettings s;
   s.hold_at_rest = hold;
@@ -108,15 +103,14 @@ void BM_Estimator(benchmark::State& state, Integrator kind, bool hold = true) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(BM_Estimator, exact, Integrator::kExact)->Name("estimator_step/exact+bias");
-BENCHMARK_CAPTURE(BM_Estimator, madgwick, Integrator::kMadgwick)
-    ->Name("estimator_step/madgwick+bias");
-BENCHMARK_CAPTURE(BM_Estimator, mahony, Integrator::kMahony)->Name("estimator_step/mahony+bias");
-BENCHMARK_CAPTURE(BM_Estimator, ekf, Integrator::kEkf)->Name("estimator_step/ekf+bias");
+BENCHMARK_CAPTURE(BM_Estimator, exact, Filter::kExact)->Name("estimator_step/exact+bias");
+BENCHMARK_CAPTURE(BM_Estimator, madgwick, Filter::kMadgwick)->Name("estimator_step/madgwick+bias");
+BENCHMARK_CAPTURE(BM_Estimator, mahony, Filter::kMahony)->Name("estimator_step/mahony+bias");
+BENCHMARK_CAPTURE(BM_Estimator, ekf, Filter::kEkf)->Name("estimator_step/ekf+bias");
 // Without the hold at rest: what its test costs per sample.
-BENCHMARK_CAPTURE(BM_Estimator, exact_no_hold, Integrator::kExact, false)
+BENCHMARK_CAPTURE(BM_Estimator, exact_no_hold, Filter::kExact, false)
     ->Name("estimator_step/exact+bias,no_hold");
-BENCHMARK_CAPTURE(BM_Estimator, ekf_no_hold, Integrator::kEkf, false)
+BENCHMARK_CAPTURE(BM_Estimator, ekf_no_hold, Filter::kEkf, false)
     ->Name("estimator_step/ekf+bias,no_hold");
 
 // The float Euler step of bench_orientation_update's reference, for the ratio in this process.

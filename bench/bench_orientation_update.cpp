@@ -24,7 +24,7 @@ std::vector<Vec3> rates() {
   return v;
 }
 
-template <Integrator kIntegrator>
+template <Filter kIntegrator>
 void BM_OrientationUpdate(benchmark::State& state) {
   const std::vector<Vec3> omega = rates();
   Quat q = Quat::Identity();
@@ -36,8 +36,8 @@ void BM_OrientationUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_TEMPLATE(BM_OrientationUpdate, Integrator::kEuler)->Name("orientation_update/euler");
-BENCHMARK_TEMPLATE(BM_OrientationUpdate, Integrator::kExact)->Name("orientation_update/exact");
+BENCHMARK_TEMPLATE(BM_OrientationUpdate, Filter::kEuler)->Name("orientation_update/euler");
+BENCHMARK_TEMPLATE(BM_OrientationUpdate, Filter::kExact)->Name("orientation_update/exact");
 
 void BM_ReferenceFloatEuler(benchmark::State& state) {
   const std::vector<Vec3> omega64 = rates();

@@ -8,7 +8,7 @@ echo "== orientation update throughput (one core) =="
 "$build/bench/bench_orientation_update" --benchmark_min_time=1 \
   --benchmark_out="$out/orientation_update.json" --benchmark_out_format=json
 echo
-echo "== orientation filter step throughput (one core): Madgwick/Mahony >= 30 M/s, EKF >= 2 M/s (ratios: textbook form, float Euler) =="
+echo "== orientation filter step throughput (one core): every filter and the estimator step >= 1 M/s (ratio: float Euler) =="
 "$build/bench/bench_filters" --benchmark_min_time=1 \
   --benchmark_out="$out/filters.json" --benchmark_out_format=json
 echo

@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  build-essential cmake pkg-config git python3
+  build-essential cmake pkg-config git python3 ccache
   # buses and algorithms
   liblcm-dev liblcm-bin libglib2.0-dev libeigen3-dev libceres-dev
   # rendering and devices

@@ -74,6 +74,17 @@ set_tests_properties(layering_finds_violations PROPERTIES
   PASS_REGULAR_EXPRESSION "src/core/misplaced/: holds the node library misplaced: node libraries live in src/misplaced/.*src/stray/: a folder that is no declared library.*src/core/low/other.hpp: includes #include \"high/high.hpp\", but low may use only: low.*src/core/low/other.hpp: includes #include <lcm/lcm-cpp.hpp>: bus, GL.*4 layering violation"
   FAIL_REGULAR_EXPRESSION "src/high/")
 
+# docs/design.md's library graph as CMakeLists.txt declares it.
+add_test(NAME docs_library_graph COMMAND ${CMAKE_COMMAND} -DLAYERS=${CMAKE_BINARY_DIR}/layers.txt
+         -DDOC=${CMAKE_SOURCE_DIR}/docs/design.md -P ${CMAKE_SOURCE_DIR}/cmake/check_docs_graph.cmake)
+# … and the check itself against a graph with one library's uses gone stale (test/layering/).
+add_test(NAME docs_library_graph_finds_stale COMMAND ${CMAKE_COMMAND}
+         -DLAYERS=${CMAKE_CURRENT_SOURCE_DIR}/layering/layers.txt
+         -DDOC=${CMAKE_CURRENT_SOURCE_DIR}/layering/stale_graph.md
+         -P ${CMAKE_SOURCE_DIR}/cmake/check_docs_graph.cmake)
+set_tests_properties(docs_library_graph_finds_stale PROPERTIES
+  PASS_REGULAR_EXPRESSION "stale_graph.md: the library graph lacks 'high  low'.*1 line")
+
 # The code style (.clang-format): every C/C++ file as clang-format writes it (make format fixes).
 find_program(CLANG_FORMAT clang-format)
 add_test(NAME format COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DCLANG_FORMAT=${CLANG_FORMAT}

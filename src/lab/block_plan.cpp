@@ -101,7 +101,7 @@ std::vector<std::string> tracker_arguments(const LabSettings& s, const std::stri
                                            const fs::path& dir, bool live_calibration_saved,
                                            const std::string& device,
                                            const std::string& emg_config) {
-  std::vector<std::string> track = {"--q-sb", q_sb, "--integrator", s.integrator};
+  std::vector<std::string> track = {"--q-sb", q_sb, "--filter", s.filter};
   const fs::path live = dir / "calibration-live.json";
   if (live_calibration_saved)
     track.insert(track.end(), {"--calibration", live.string()});

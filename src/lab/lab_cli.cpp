@@ -44,7 +44,8 @@ void add_lab_options(CLI::App& app, LabCliOptions& o) {
   app.add_option(
       "--calibration", s.calibration_file,
       "the IMU's calibration file (forearm-calibrate --out), used by every tracker of the session");
-  app.add_option("--integrator", s.integrator, "euler | exact")
+  app.add_option("--filter,--integrator", s.filter,
+                 "the trackers' orientation filter: euler | exact")
       ->capture_default_str()
       ->check(CLI::IsMember({"euler", "exact"}));
   app.add_flag("--headless", s.headless,

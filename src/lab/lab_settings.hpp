@@ -33,7 +33,7 @@ struct LabSettings {
   // The participant's four-channel sEMG config (forearm-track --emg-config) when it is not the
   // one in their folder (lab/emg_config_keeper.hpp: which file a tracker starts with).
   std::string emg_config_file;
-  std::string integrator = "euler";
+  std::string filter = "euler";
   bool activate = true;  // send ACTIVATE once the tracker tracks (during the rest)
 
   // A TAC task run by forearm-task instead of the scripted motion (the source then streams until

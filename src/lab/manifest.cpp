@@ -120,19 +120,13 @@ nlohmann::json Manifest::document(const std::string& outcome, const std::string&
                 {"acquire_args", s_.acquire_args},
                 {"rate_hz", s_.rate_hz},
                 {"q_sb_wxyz", s_.q_sb},
-                {"integrator", s_.integrator},
+                {"integrator", s_.filter},
                 {"headless", headless_},
                 {"results", "tac/"}};
   } else if (s_.task.empty()) {
-    j["run"] = {{"source", "sim"},
-                {"motion", "demo"},
-                {"rate_hz", s_.rate_hz},
-                {"motion_s", s_.motion_s},
-                {"rest_s", s_.rest_s},
-                {"q_sb_wxyz", s_.q_sb},
-                {"integrator", s_.integrator},
-                {"activate", s_.activate},
-                {"headless", headless_}};
+    j["run"] = {{"source", "sim"},         {"motion", "demo"},        {"rate_hz", s_.rate_hz},
+                {"motion_s", s_.motion_s}, {"rest_s", s_.rest_s},     {"q_sb_wxyz", s_.q_sb},
+                {"integrator", s_.filter}, {"activate", s_.activate}, {"headless", headless_}};
   } else {
     j["run"] = {{"task", s_.task},
                 {"device", s_.device},
@@ -142,7 +136,7 @@ nlohmann::json Manifest::document(const std::string& outcome, const std::string&
                 {"acquire_args", s_.acquire_args},
                 {"rate_hz", s_.rate_hz},
                 {"q_sb_wxyz", s_.q_sb},
-                {"integrator", s_.integrator},
+                {"integrator", s_.filter},
                 {"headless", headless_},
                 {"results", "tac/"}};
   }

@@ -14,7 +14,7 @@ namespace forearm {
 
 void add_track_options(CLI::App& app, TrackCliOptions& o) {
   bus::add_node_options(app, o.node.bus);
-  app.add_option("--integrator,--filter", o.integrator,
+  app.add_option("--filter,--integrator", o.filter,
                  "euler (thesis eq. 5.13-5.14) | exact (eq. 3.9-3.12) | madgwick | mahony | ekf "
                  "(accelerometer-aided, thesis §3.4)")
       ->capture_default_str()
@@ -128,7 +128,7 @@ void add_track_options(CLI::App& app, TrackCliOptions& o) {
 
 TrackerNodeSettings tracker_node_settings(const TrackCliOptions& o) {
   TrackerNodeSettings s = o.node;
-  s.tracker.integrator = parse_integrator(o.integrator);
+  s.tracker.filter = parse_filter(o.filter);
   s.tracker.estimation.bias.enabled = !o.no_bias_estimation;
   s.tracker.q_sb = bus::parse_quaternion(o.q_sb, "--q-sb");
   s.tracker.scheme =
@@ -198,7 +198,7 @@ int run_track(const TrackCliOptions& o) {
         "forearm-track: replayed %lld samples (%.1f s of data, %lld restarts) in %.2f s with "
         "%s\n",
         (long long)rep.samples, rep.duration_s, (long long)rep.restarts, rep.wall_s,
-        o.integrator.c_str());
+        o.filter.c_str());
     return 0;
   }
   bus::install_shutdown_handler();

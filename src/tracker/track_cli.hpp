@@ -16,7 +16,7 @@ namespace forearm {
 
 struct TrackCliOptions {
   TrackerNodeSettings node;  // the options that map one to one bind here
-  std::string integrator = "euler";
+  std::string filter = "euler";
   std::string q_sb = "1,0,0,0";
   double limit_deg = 90.0;
   double stale_ms = 50.0;

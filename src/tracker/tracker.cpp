@@ -32,6 +32,7 @@ ProcedureWords words(Tracker::Procedure p) {
 }  // namespace
 
 Tracker::Tracker(TrackerSettings settings) : settings_(std::move(settings)) {
+  validate(settings_.four_channel);  // four_channel_step relies on it
   settings_.q_sb.normalize();
   set_calibration(settings_.calibration, settings_.calibration_id);
 }
@@ -224,7 +225,7 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
     const double dt =
         last_device_time_us_ ? double(sample.device_time_us - *last_device_time_us_) * 1e-6 : 0.0;
     if (last_device_time_us_ && dt > 0.0 && dt <= settings_.max_step_s) {
-      q_ns_ = orientation_step(settings_.integrator, settings_.estimation, estimator_, sample, dt);
+      q_ns_ = orientation_step(settings_.filter, settings_.estimation, estimator_, sample, dt);
       rate_hz_ = rate_hz_ == 0.0 ? 1.0 / dt : 0.99 * rate_hz_ + 0.01 / dt;
       out.integrated = true;
     } else if (last_device_time_us_) {
@@ -235,7 +236,7 @@ TrackerOutput Tracker::on_imu(const ImuSample& raw, int64_t seq, double now_s) {
     }
     if (procedure_ == Procedure::kAlignment && out.integrated) step_alignment(sample, dt);
     if (!out.integrated)
-      q_ns_ = orientation_restart(settings_.integrator, settings_.estimation, estimator_, sample);
+      q_ns_ = orientation_restart(settings_.filter, settings_.estimation, estimator_, sample);
     if (imu_ != Watch::kFresh) {
       // Keep the cause: the next sample comes within milliseconds, before any status is sent.
       if (!control_active()) {

@@ -78,10 +78,10 @@ struct TrackerSettings {
   AlignmentProcedureSettings alignment;
   CalibrationCaptureSettings calibration_capture;
   FourChannelAdjustmentSettings emg_adjustment;
-  std::optional<ImuCalibration> calibration;   // in effect from the first sample; none: raw
-  std::string calibration_id;                  // its name for TRACKER_STATUS ("" with none)
-  Integrator integrator = Integrator::kEuler;  // the thesis' choice (§5.3.2)
-  OrientationEstimatorSettings estimation;  // gyro bias estimator and the aided filters' settings
+  std::optional<ImuCalibration> calibration;  // in effect from the first sample; none: raw
+  std::string calibration_id;                 // its name for TRACKER_STATUS ("" with none)
+  Filter filter = Filter::kEuler;             // the thesis' choice (§5.3.2)
+  OrientationEstimatorSettings estimation;    // gyro bias estimator and the aided filters' settings
   OrientationControlSettings control;
   Quat q_sb = Quat::Identity();    // sensor-to-forearm alignment A_SB
   double stale_after_s = 0.05;     // no IMU sample for this long: freeze

@@ -141,7 +141,7 @@ class TrackerNode {
     bus::subscribe(*lcm_, channels_.task_state(), &TrackerNode::on_task_state, this);
     setpoint_.source = "forearm-track";
     setpoint_.mode = setpoint_t::MODE_IMU_ORIENTATION;
-    orientation_.filter = integrator_name(s.tracker.integrator);
+    orientation_.filter = filter_name(s.tracker.filter);
     calibration_file_ = s.calibration_file;
   }
 
@@ -506,7 +506,7 @@ class TrackerNode {
     m.gaps = seq.gaps;
     m.samples_missing = seq.missing;
     m.samples_out_of_order = seq.out_of_order;
-    m.filter = integrator_name(tracker_.settings().integrator);
+    m.filter = filter_name(tracker_.settings().filter);
     m.alignment_id = alignment_id_;
     m.calibration_id = tracker_.calibration_id();
     m.imu_simulated = imu_simulated_;

@@ -213,7 +213,7 @@ TEST(CalibrationCapture, CancelKeepsTheCalibrationInEffect) {
   ts.calibration = c;
   ts.calibration_id = "X-1";
   ts.estimation.bias.enabled = false;
-  ts.integrator = Integrator::kExact;
+  ts.filter = Filter::kExact;
   Tracker tracker(ts);
   ImuSample s;
   s.gyro_rad_s = Vec3(0.01, 0, 0);  // exactly the bias: no rotation once corrected
@@ -238,7 +238,7 @@ TEST(CalibrationCapture, ALoadedCalibrationCorrectsEverySampleBeforeTheFilter) {
   const auto rec = simulate_calibration(rs);
   const ImuCalibration c = calibrate_imu(rec.samples, {}).calibration();
   TrackerSettings plain;
-  plain.integrator = Integrator::kExact;
+  plain.filter = Filter::kExact;
   plain.estimation.bias.enabled = false;
   TrackerSettings with = plain;
   with.calibration = c;

@@ -157,19 +157,19 @@ TEST(BlockPlan, TheRecorderRecordsThePrefixsChannelsWithALargeReceiveBuffer) {
 TEST(BlockPlan, TheTrackerUsesTheLiveCalibrationOnceThereIsOne) {
   LabSettings s = base();
   EXPECT_EQ(tracker_arguments(s, "0,1,0,0", "/s", false, "imu"),
-            (Args{"--q-sb", "0,1,0,0", "--integrator", "euler", "--calibration-out",
+            (Args{"--q-sb", "0,1,0,0", "--filter", "euler", "--calibration-out",
                   "/s/calibration-live.json", "--emg-config-out", "/s/emg_config.json"}));
   s.calibration_file = "/cal/board.json";
-  s.integrator = "exact";
+  s.filter = "exact";
   EXPECT_EQ(tracker_arguments(s, "1,0,0,0", "/s", false, "mouse"),
-            (Args{"--q-sb", "1,0,0,0", "--integrator", "exact", "--calibration", "/cal/board.json",
+            (Args{"--q-sb", "1,0,0,0", "--filter", "exact", "--calibration", "/cal/board.json",
                   "--calibration-out", "/s/calibration-live.json", "--emg-config-out",
                   "/s/emg_config.json"}));
-  EXPECT_EQ(tracker_arguments(s, "1,0,0,0", "/s", true, "emg4", "/p/P07/emg_config.json"),
-            (Args{"--q-sb", "1,0,0,0", "--integrator", "exact", "--calibration",
-                  "/s/calibration-live.json", "--calibration-out", "/s/calibration-live.json",
-                  "--scheme", "emg4", "--emg-config", "/p/P07/emg_config.json", "--emg-config-out",
-                  "/s/emg_config.json"}));
+  EXPECT_EQ(
+      tracker_arguments(s, "1,0,0,0", "/s", true, "emg4", "/p/P07/emg_config.json"),
+      (Args{"--q-sb", "1,0,0,0", "--filter", "exact", "--calibration", "/s/calibration-live.json",
+            "--calibration-out", "/s/calibration-live.json", "--scheme", "emg4", "--emg-config",
+            "/p/P07/emg_config.json", "--emg-config-out", "/s/emg_config.json"}));
 }
 
 TEST(BlockPlan, SourcesOfTheScriptedRunAndOfABlock) {

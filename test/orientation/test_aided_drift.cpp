@@ -18,7 +18,7 @@ using namespace forearm;
 
 namespace {
 
-std::vector<Quat> track(Integrator kind, const OrientationEstimatorSettings& s,
+std::vector<Quat> track(Filter kind, const OrientationEstimatorSettings& s,
                         const test::SimRecord& r) {
   OrientationEstimatorState st;
   std::vector<Quat> q(r.samples.size());
@@ -53,19 +53,18 @@ TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
         test::forearm_sim(preset, 2, duration_s, test::Body::kLeverArmTranslation), duration_s);
     const std::vector<Quat> q_true = test::true_orientations(r);
     const double floor = test::strict_floor_windows(r).rms_deg;
-    for (Integrator kind : {Integrator::kMadgwick, Integrator::kMahony, Integrator::kEkf}) {
+    for (Filter kind : {Filter::kMadgwick, Filter::kMahony, Filter::kEkf}) {
       const std::vector<Quat> gated = track(kind, {}, r), old = track(kind, ungated(), r);
       const double ratio = test::relative_windows(gated, q_true, r.rate_hz).rms_deg / floor;
       const double old_ratio = test::relative_windows(old, q_true, r.rate_hz).rms_deg / floor;
       const double tilt = test::tilt_rms_deg(gated, q_true, r.rate_hz, 10.0);
       std::printf("%s %s: 5-s RMS %.3f x floor (ungated %.2f x), tilt RMS %.3f deg\n", preset,
-                  integrator_name(kind).c_str(), ratio, old_ratio, tilt);
+                  filter_name(kind).c_str(), ratio, old_ratio, tilt);
       // 90 s is short for the bias estimate (bench_drift runs 10 min); the ungated filters, which
       // follow the linear acceleration, must stay far above the floor.
-      EXPECT_LT(ratio, kind == Integrator::kMadgwick ? 2.6 : 2.0)
-          << preset << " " << integrator_name(kind);
-      EXPECT_GT(old_ratio, 10.0) << preset << " " << integrator_name(kind);
-      EXPECT_LT(tilt, 0.5) << preset << " " << integrator_name(kind);
+      EXPECT_LT(ratio, kind == Filter::kMadgwick ? 2.6 : 2.0) << preset << " " << filter_name(kind);
+      EXPECT_GT(old_ratio, 10.0) << preset << " " << filter_name(kind);
+      EXPECT_LT(tilt, 0.5) << preset << " " << filter_name(kind);
     }
   }
 }
@@ -74,7 +73,7 @@ TEST(AidedDrift, GatedFiltersStayNearTheFloorWithALeverArmAndTranslation) {
 // ≤ 1.05 x the causal floor (the true bias of each window's start held over it) for the gyro-only
 // path with and without the hold at rest, ≤ 1.10 x for Mahony and the EKF, ≤ 1.15 x for Madgwick;
 // lever arm and hand translation, both presets, the benchmarks' three seeds.
-TEST(AidedDrift, IssueTargetsHoldAgainstTheCausalFloorOverTenMinutes) {
+TEST(AidedDrift, DriftTargetsHoldAgainstTheCausalFloorOverTenMinutes) {
   const double duration_s = 600.0;
   for (const char* preset : {"bmx055", "thesis"}) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
@@ -83,15 +82,14 @@ TEST(AidedDrift, IssueTargetsHoldAgainstTheCausalFloorOverTenMinutes) {
           duration_s);
       const std::vector<Quat> q_true = test::true_orientations(r);
       const double floor = test::causal_floor_windows(r).rms_deg;
-      const auto ratio = [&](Integrator kind, const OrientationEstimatorSettings& s) {
+      const auto ratio = [&](Filter kind, const OrientationEstimatorSettings& s) {
         return test::relative_windows(track(kind, s, r), q_true, r.rate_hz).rms_deg / floor;
       };
       OrientationEstimatorSettings no_hold;
       no_hold.hold_at_rest = false;
-      const double exact = ratio(Integrator::kExact, {}),
-                   bias_alone = ratio(Integrator::kExact, no_hold);
-      const double madgwick = ratio(Integrator::kMadgwick, {}),
-                   mahony = ratio(Integrator::kMahony, {}), ekf = ratio(Integrator::kEkf, {});
+      const double exact = ratio(Filter::kExact, {}), bias_alone = ratio(Filter::kExact, no_hold);
+      const double madgwick = ratio(Filter::kMadgwick, {}), mahony = ratio(Filter::kMahony, {}),
+                   ekf = ratio(Filter::kEkf, {});
       std::printf(
           "%s seed %d: x causal floor: exact+est %.3f (not held %.3f), madgwick %.3f, "
           "mahony %.3f, ekf %.3f\n",

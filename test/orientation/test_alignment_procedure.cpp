@@ -96,7 +96,7 @@ TEST(AlignmentProcedure, TheTrackerAppliesAnAcceptedAlignment) {
   sim.tremor = {};
   SimulatedImu imu(sim);
   TrackerSettings settings;
-  settings.integrator = Integrator::kExact;
+  settings.filter = Filter::kExact;
   Tracker tracker(settings);
   tracker.on_imu(imu.sample(0), 0, 0.0);
   tracker.start(Tracker::Procedure::kAlignment);

@@ -133,19 +133,6 @@ TEST(FourChannelControl, BadSettingsAreNamed) {
   }
 }
 
-// The step refuses what validate() refuses rather than running with it: U_high ≤ U_on would drive
-// v_max at any activation, a non-positive t_s would never switch.
-TEST(FourChannelControl, TheStepRefusesBadSettings) {
-  FourChannelSettings equal = settings();
-  equal.u_high_v = equal.u_on_v;
-  FourChannelSettings no_window = settings();
-  no_window.t_s = 0.0;
-  for (const FourChannelSettings& s : {equal, no_window}) {
-    FourChannelState st;
-    EXPECT_THROW(four_channel_step(s, st, 0.0, 0.3, 0.0), std::invalid_argument);
-  }
-}
-
 }  // namespace
 
 namespace {

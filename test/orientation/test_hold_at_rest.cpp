@@ -18,7 +18,7 @@ struct Tracked {
   int64_t held = 0;
 };
 
-Tracked run(Integrator kind, bool hold, const test::SimRecord& r) {
+Tracked run(Filter kind, bool hold, const test::SimRecord& r) {
   OrientationEstimatorSettings s;
   s.hold_at_rest = hold;
   OrientationEstimatorState st;
@@ -47,14 +47,13 @@ TEST(HoldAtRest, ARestIntegratesNoNoise) {
   const double arw = std::sqrt(0.005 * 0.005 + 0.007 * 0.007 + 0.0037 * 0.0037);
   const double integrated_deg = arw * std::sqrt(30.0);
   const size_t a = size_t(10.0 * r.rate_hz), b = r.samples.size() - 1;
-  for (Integrator kind :
-       {Integrator::kExact, Integrator::kMadgwick, Integrator::kMahony, Integrator::kEkf}) {
+  for (Filter kind : {Filter::kExact, Filter::kMadgwick, Filter::kMahony, Filter::kEkf}) {
     const Tracked held = run(kind, true, r);
-    EXPECT_GT(double(held.held), 0.9 * double(r.samples.size())) << integrator_name(kind);
+    EXPECT_GT(double(held.held), 0.9 * double(r.samples.size())) << filter_name(kind);
     // Held, the aided filters still correct from the accelerometer: Madgwick's fixed-rate step
     // and Mahony's own bias term (learnt over minutes) move them; not checked here.
-    if (kind == Integrator::kMahony || kind == Integrator::kMadgwick) continue;
-    EXPECT_LT(relative_error_deg(held, r, a, b), 0.2 * integrated_deg) << integrator_name(kind);
+    if (kind == Filter::kMahony || kind == Filter::kMadgwick) continue;
+    EXPECT_LT(relative_error_deg(held, r, a, b), 0.2 * integrated_deg) << filter_name(kind);
   }
 }
 
@@ -72,10 +71,10 @@ TEST(HoldAtRest, ASlowTurnAfterARestIsTrackedWhole) {
     sim.errors.gyro.bias.setZero();  // the turn-on bias is learnt from the first 5 s only
     const test::SimRecord r = test::record(sim, 11.0);
     const size_t a = size_t(4.0 * r.rate_hz), b = r.samples.size() - 1;
-    for (Integrator kind : {Integrator::kExact, Integrator::kEkf}) {
+    for (Filter kind : {Filter::kExact, Filter::kEkf}) {
       const Tracked held = run(kind, true, r);
       // The noise of 7 s with the rests held: well under 0.05°; the turn lost would be 10°.
-      EXPECT_LT(relative_error_deg(held, r, a, b), 0.05) << preset << " " << integrator_name(kind);
+      EXPECT_LT(relative_error_deg(held, r, a, b), 0.05) << preset << " " << filter_name(kind);
     }
   }
 }

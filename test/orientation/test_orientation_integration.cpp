@@ -10,7 +10,7 @@ using namespace forearm;
 
 namespace {
 
-Quat run(Integrator integrator, Quat q, const Vec3& omega, double dt, int steps) {
+Quat run(Filter integrator, Quat q, const Vec3& omega, double dt, int steps) {
   for (int i = 0; i < steps; ++i) q = integrate(integrator, q, omega, dt);
   return q;
 }
@@ -21,7 +21,7 @@ TEST_P(ConstantRate, ExactUpdateMatchesTheClosedForm) {
   const Vec3 axis = GetParam().normalized();
   const double rate = 2.0, dt = 0.01;
   const int steps = 157;
-  const Quat q = run(Integrator::kExact, Quat::Identity(), rate * axis, dt, steps);
+  const Quat q = run(Filter::kExact, Quat::Identity(), rate * axis, dt, steps);
   const Quat expected = axis_angle(axis, rate * dt * steps);
   EXPECT_LT(angle_between(q, expected), 1e-12);
 }
@@ -33,7 +33,7 @@ TEST_P(ConstantRate, EulerUpdateAdvancesByTheRenormalisedChord) {
   const Vec3 axis = GetParam().normalized();
   const double rate = 2.0, dt = 0.01;
   const int steps = 157;
-  const Quat q = run(Integrator::kEuler, Quat::Identity(), rate * axis, dt, steps);
+  const Quat q = run(Filter::kEuler, Quat::Identity(), rate * axis, dt, steps);
   const double per_step = 2.0 * std::atan(rate * dt / 2.0);
   EXPECT_LT(angle_between(q, axis_angle(axis, per_step * steps)), 1e-12);
   const double deficit = angle_between(q, axis_angle(axis, rate * dt * steps));
@@ -47,10 +47,10 @@ INSTANTIATE_TEST_SUITE_P(EachAxis, ConstantRate,
 // dq_NS/dt = ½ q_NS ⊗ (0, ω_S): the rate is in the sensor frame, so it composes on the right.
 TEST(OrientationIntegration, BodyRateComposesOnTheRight) {
   const Quat q0 = rot_x(kPi / 2);
-  for (Integrator integrator : {Integrator::kEuler, Integrator::kExact}) {
+  for (Filter integrator : {Filter::kEuler, Filter::kExact}) {
     const Quat q = run(integrator, q0, Vec3(0, 0, 1.0), 1e-4, 10000);  // 1 rad about S z
-    EXPECT_LT(angle_between(q, q0 * rot_z(1.0)), 1e-6) << integrator_name(integrator);
-    EXPECT_GT(angle_between(q, rot_z(1.0) * q0), 0.5) << integrator_name(integrator);
+    EXPECT_LT(angle_between(q, q0 * rot_z(1.0)), 1e-6) << filter_name(integrator);
+    EXPECT_GT(angle_between(q, rot_z(1.0) * q0), 0.5) << filter_name(integrator);
   }
 }
 
@@ -67,45 +67,18 @@ TEST(OrientationIntegration, StepSeriesAndTrigonometryAgreeAtTheSwitch) {
   EXPECT_EQ(rotation_step(Vec3::Zero(), 0.01).w(), 1.0);
 }
 
-// The fast form of eq. 3.12 is the reference one to rounding over the whole range of a, on both
-// sides of the switch from the series to std::sin/cos, and both are the closed form.
-TEST(OrientationIntegration, EstrinStepIsTheReferenceStepToRounding) {
-  const double dt = 0.01;
-  double worst_apart = 0, worst_closed = 0;
-  for (double a = 0.0; a < 0.6; a += 1.37e-4) {
-    for (const Vec3& axis : {Vec3(0.3, -0.4, 0.866), Vec3(-1, 0, 0), Vec3(0.1, 0.9, -0.2)}) {
-      const Vec3 omega = axis.normalized() * (2.0 * a / dt);
-      const Quat ref = rotation_step(omega, dt);
-      const Quat fast = rotation_step_estrin(omega.x(), omega.y(), omega.z(), dt);
-      worst_apart = std::max(worst_apart, (ref.coeffs() - fast.coeffs()).cwiseAbs().maxCoeff());
-      const Vec3 v = axis.normalized() * std::sin(a);  // (cos a, axis sin a)
-      const Quat closed(std::cos(a), v.x(), v.y(), v.z());
-      worst_closed =
-          std::max(worst_closed, (fast.coeffs() - closed.coeffs()).cwiseAbs().maxCoeff());
-    }
-  }
-  EXPECT_LT(worst_apart, 4e-16);
-  EXPECT_LT(worst_closed, 1e-15);
-  for (double a : {0.2499999, 0.25, 0.2500001}) {  // the switch, a² = kRotationStepSeriesA2
-    const Vec3 omega = Vec3(0, 0, 2.0 * a / dt);
-    EXPECT_NEAR(rotation_step_estrin(0, 0, omega.z(), dt).w(), std::cos(a), 5e-16) << a;
-    EXPECT_NEAR(rotation_step_estrin(0, 0, omega.z(), dt).z(), std::sin(a), 5e-16) << a;
-  }
-  EXPECT_EQ(rotation_step_estrin(0, 0, 0, dt).w(), 1.0);
-}
-
 TEST(OrientationIntegration, StaysUnitOverAMillionSteps) {
-  for (Integrator integrator : {Integrator::kEuler, Integrator::kExact}) {
+  for (Filter integrator : {Filter::kEuler, Filter::kExact}) {
     const Quat q = run(integrator, Quat::Identity(), Vec3(0.7, -1.3, 2.1), 1e-3, 1000000);
-    EXPECT_NEAR(q.norm(), 1.0, 1e-12) << integrator_name(integrator);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-12) << filter_name(integrator);
   }
 }
 
 TEST(OrientationIntegration, IntegratorNamesRoundTripAndBadNamesSayWhatIsAccepted) {
-  EXPECT_EQ(parse_integrator(integrator_name(Integrator::kEuler)), Integrator::kEuler);
-  EXPECT_EQ(parse_integrator(integrator_name(Integrator::kExact)), Integrator::kExact);
+  EXPECT_EQ(parse_filter(filter_name(Filter::kEuler)), Filter::kEuler);
+  EXPECT_EQ(parse_filter(filter_name(Filter::kExact)), Filter::kExact);
   try {
-    parse_integrator("rk4");
+    parse_filter("rk4");
     FAIL() << "expected an exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'euler' or 'exact'"), std::string::npos);

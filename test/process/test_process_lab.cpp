@@ -90,7 +90,8 @@ TEST(LabProcess, BadInputGetsOneClearLine) {
       {{bin("forearm-lab"), "--rate", "5000"}, "--rate"},
       {{bin("forearm-acquire"), "--rate", "50"}, "--rate"},
       {{bin("forearm-track"), "--q-sb", "1,2,x,4"}, "--q-sb"},
-      {{bin("forearm-track"), "--integrator", "rk9"}, "--integrator"},
+      {{bin("forearm-track"), "--filter", "rk9"}, "--filter"},
+      {{bin("forearm-track"), "--integrator", "rk9"}, "rk9"},  // the old spelling
   };
   for (const Case& c : cases) {
     const CommandResult r = run_command(c.argv, CommandOptions{10.0, {}, {}});

@@ -98,9 +98,9 @@ TEST(OfflineReplay, CsvAndLcmLogReproduceTheLiveTrackerSampleForSample) {
   TempDir dir("replay");
   write_csv(dir.path() + "/in.csv", v);
   write_lcm_log(dir.path() + "/in.lcmlog", v);
-  for (Integrator kind : {Integrator::kEuler, Integrator::kEkf}) {
+  for (Filter kind : {Filter::kEuler, Filter::kEkf}) {
     TrackerSettings ts;
-    ts.integrator = kind;
+    ts.filter = kind;
     ts.q_sb = rec.truth[0].q_sb;
     // The live tracker: the node hands it each sample with its sequence number and arrival time.
     Tracker live(ts);
@@ -130,14 +130,14 @@ TEST(OfflineReplay, CsvAndLcmLogReproduceTheLiveTrackerSampleForSample) {
         worst_bias = std::max(worst_bias, (rows[i].bias - expected_bias[i]).cwiseAbs().maxCoeff());
         EXPECT_EQ(rows[i].active, expected_active[i] ? 1 : 0) << i;
       }
-      EXPECT_LT(worst_q, 1e-9) << integrator_name(kind) << input;
-      EXPECT_LT(worst_phi, 1e-7) << integrator_name(kind) << input;
-      EXPECT_LT(worst_bias, 1e-9) << integrator_name(kind) << input;
+      EXPECT_LT(worst_q, 1e-9) << filter_name(kind) << input;
+      EXPECT_LT(worst_phi, 1e-7) << filter_name(kind) << input;
+      EXPECT_LT(worst_bias, 1e-9) << filter_name(kind) << input;
       // And the same code tracks the truth: the relative orientation over the last 5 s.
       const size_t a = v.size() - 501, b = v.size() - 1;
       const Quat rel_true = rec.truth[a + 30].q_ns.conjugate() * rec.truth[b + 30].q_ns;
       EXPECT_LT(rad_to_deg(angle_between(rows[a].q.conjugate() * rows[b].q, rel_true)), 0.3)
-          << integrator_name(kind) << input;
+          << filter_name(kind) << input;
     }
   }
 }

@@ -102,12 +102,12 @@ std::vector<Row> read_position(const std::string& path) {
   return rows;
 }
 
-std::vector<Row> replay(const std::string& in, const std::string& out, Integrator integrator,
+std::vector<Row> replay(const std::string& in, const std::string& out, Filter integrator,
                         bool zupt) {
   OfflineReplaySettings s;
   s.input = in;
   s.output = out;
-  s.tracker.integrator = integrator;
+  s.tracker.filter = integrator;
   s.position = true;
   s.position_tracking.zero_velocity_updates = zupt;
   run_offline_replay(s);
@@ -122,7 +122,7 @@ TEST(OfflineReplayPosition, ZeroVelocityUpdatesRecoverAKnownDisplacement) {
   test::TempDir dir("position");
   const std::string in = dir.path() + "/slide.csv";
   const Vec3 end = write_record(in, 3);
-  for (Integrator kind : {Integrator::kExact, Integrator::kMadgwick}) {
+  for (Filter kind : {Filter::kExact, Filter::kMadgwick}) {
     const std::vector<Row> rows = replay(in, dir.path() + "/out.csv", kind, true);
     ASSERT_EQ(rows.size(), size_t(10.5 * kRate) + 1);
     // Starts at the first still sample, within the first rest; NaN before.
@@ -136,7 +136,7 @@ TEST(OfflineReplayPosition, ZeroVelocityUpdatesRecoverAKnownDisplacement) {
     const double mid_err = horizontal_error(mid, mid_truth), end_err = horizontal_error(last, end);
     std::printf(
         "%s with ZUPT: error %.1f mm after the first slide, %.1f mm at the end (z %.1f mm), %s\n",
-        integrator_name(kind).c_str(), mid_err * 1e3, end_err * 1e3, last.pz * 1e3,
+        filter_name(kind).c_str(), mid_err * 1e3, end_err * 1e3, last.pz * 1e3,
         "updates in every rest");
     // The bias's horizontal part is absorbed by the levelling only until the 90° turn; after it,
     // about 2·b·sin(tilt) ≈ 0.017 m/s² acts during each slide: some 10-30 mm, against 0.30 m
@@ -163,7 +163,7 @@ TEST(OfflineReplayPosition, WithoutZeroVelocityUpdatesTheBiasIntegratesToMetres)
   test::TempDir dir("position_nozupt");
   const std::string in = dir.path() + "/slide.csv";
   const Vec3 end = write_record(in, 4);
-  const std::vector<Row> rows = replay(in, dir.path() + "/out.csv", Integrator::kExact, false);
+  const std::vector<Row> rows = replay(in, dir.path() + "/out.csv", Filter::kExact, false);
   ASSERT_FALSE(rows.empty());
   EXPECT_FALSE(std::isnan(rows[1].px)) << "without updates the integration starts at once";
   const Row& last = rows.back();

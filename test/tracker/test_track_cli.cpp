@@ -42,7 +42,7 @@ std::string error_of(const TrackCliOptions& o) {
 
 TEST(TrackCli, DefaultsAreTheThesisTracker) {
   const TrackerNodeSettings s = tracker_node_settings(parse({}));
-  EXPECT_EQ(s.tracker.integrator, Integrator::kEuler);
+  EXPECT_EQ(s.tracker.filter, Filter::kEuler);
   EXPECT_TRUE(s.tracker.estimation.bias.enabled);
   EXPECT_EQ(s.tracker.scheme, ControlScheme::kImuOrientation);
   EXPECT_EQ(s.tracker.prosthesis.model, JointDynamicsSettings::Model::kInstantaneous);
@@ -83,7 +83,7 @@ TEST(TrackCli, OptionsReachTheTrackerInSiUnits) {
                                                              "9.81",
                                                              "--duration",
                                                              "3"}));
-  EXPECT_EQ(s.tracker.integrator, Integrator::kEkf);
+  EXPECT_EQ(s.tracker.filter, Filter::kEkf);
   EXPECT_FALSE(s.tracker.estimation.bias.enabled);
   EXPECT_DOUBLE_EQ(s.tracker.q_sb.z(), 1.0);
   EXPECT_NEAR(s.tracker.control.limits.max_rad.y(), kPi / 4, 1e-12);

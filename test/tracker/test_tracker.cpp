@@ -16,7 +16,7 @@ using test::level_sample;
 
 TEST(Tracker, ConstantRateAboutForearmZDrivesPhi1FromTheActivationSetpoint) {
   TrackerSettings settings;
-  settings.integrator = Integrator::kExact;
+  settings.filter = Filter::kExact;
   settings.q_sb = axis_angle(Vec3(1, -1, 2), 1.0);
   Tracker tracker(settings);
   const Vec3 omega_s = settings.q_sb * Vec3(0, 0, 0.2);  // 0.2 rad/s about the forearm's z
@@ -163,9 +163,9 @@ TEST(Tracker, FollowsTheSimulatedDemoMotion) {
   sim.q_sb = axis_angle(Vec3(0.2, 1, -0.4), 2.0);
   sim.motion = demo_motion_script(6.0, 1.0);
   SimulatedImu imu(sim);
-  for (Integrator integrator : {Integrator::kEuler, Integrator::kExact}) {
+  for (Filter integrator : {Filter::kEuler, Filter::kExact}) {
     TrackerSettings settings;
-    settings.integrator = integrator;
+    settings.filter = integrator;
     settings.q_sb = sim.q_sb;
     Tracker tracker(settings);
     SimulatedImu fresh(sim);
@@ -180,8 +180,8 @@ TEST(Tracker, FollowsTheSimulatedDemoMotion) {
                           -5 * std::sin(truth.pitch_rad));
       worst = std::max(worst, (out.phi_rad - expected).cwiseAbs().maxCoeff());
     }
-    std::printf("%s: worst %.5f deg\n", integrator_name(integrator).c_str(), rad_to_deg(worst));
-    EXPECT_LT(rad_to_deg(worst), 0.005) << integrator_name(integrator);
+    std::printf("%s: worst %.5f deg\n", filter_name(integrator).c_str(), rad_to_deg(worst));
+    EXPECT_LT(rad_to_deg(worst), 0.005) << filter_name(integrator);
   }
   (void)imu;
 }

@@ -29,7 +29,7 @@ struct ImuFeed {
 
 TrackerSettings exact_settings() {
   TrackerSettings s;
-  s.integrator = Integrator::kExact;
+  s.filter = Filter::kExact;
   s.estimation.bias.enabled = false;
   return s;
 }

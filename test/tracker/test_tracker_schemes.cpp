@@ -17,6 +17,24 @@ namespace {
 
 using test::level_sample;
 
+// Four-channel settings the control cannot run with are refused when the tracker is made, with the
+// field named, rather than driving v_max at any activation (U_high ≤ U_on) or never switching
+// (t_s ≤ 0) once samples arrive.
+TEST(TrackerSchemes, UnusableFourChannelSettingsAreRefusedAtTheStart) {
+  TrackerSettings equal;
+  equal.four_channel.u_high_v = equal.four_channel.u_on_v;
+  TrackerSettings no_window;
+  no_window.four_channel.t_s = 0.0;
+  for (const auto& [settings, field] : {std::pair{equal, "u_high_v"}, {no_window, "t_s"}}) {
+    try {
+      Tracker tracker(settings);
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TrackerSchemes, FourChannelVelocityIntegratesIntoTheJoints) {
   TrackerSettings settings;
   settings.scheme = ControlScheme::kFourChannelEmg;
@@ -144,7 +162,7 @@ TEST(TrackerSchemes, ACoContractionTogglesTheImuControl) {
 TEST(TrackerSchemes, AFirstOrderProsthesisLagsTheControlLaw) {
   TrackerSettings settings;
   settings.estimation.bias.enabled = false;
-  settings.integrator = Integrator::kExact;
+  settings.filter = Filter::kExact;
   settings.prosthesis.model = JointDynamicsSettings::Model::kFirstOrder;
   settings.prosthesis.time_constant_s = 0.2;
   Tracker tracker(settings);

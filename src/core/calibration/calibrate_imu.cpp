@@ -256,7 +256,7 @@ ImuCalibration CalibrationResult::calibration() const {
   c.accel_mae_after_m_s2 = held_out.accel_mae_after_m_s2;
   c.gyro_rms_before_rad = held_out.gyro_rms_bias_only_rad;
   c.gyro_rms_after_rad = held_out.gyro_rms_after_rad;
-  // Literally as a file holds it: the file keeps some figures in degrees, and ~5% of doubles do
+  // Literally as a file holds it: the file keeps some figures in degrees, and some doubles do
   // not survive rad → deg → rad to the last bit, which would give the calibration in memory
   // another calibration_id than the same calibration loaded from its file. (One pass through the
   // file's form is stable.) A result the file reader refuses is returned as it is.

@@ -47,29 +47,13 @@ struct AccelWeightSettings {
 };
 
 // Weight in [0, 1] of a reading of magnitude a_norm, as defined above: 1 within full_within·g
-// of g, 0 from zero_beyond·g on, linear in between. Read this one first; accel_weight below is
-// its fast form, equal to it exactly (test_filter_equivalence.cpp), and the one the filters use.
-inline double accel_weight_textbook(const AccelWeightSettings& s, double a_norm) {
-  const double e = std::fabs(a_norm - s.g);
-  const double lo = s.full_within * s.g, hi = s.zero_beyond * s.g;
-  if (e <= lo) return 1.0;
-  if (e >= hi || !(hi > lo)) return 0.0;
-  return (hi - e) / (hi - lo);
-}
-
-// The same weight, written for the fast filters, which ask for it only while the motion gate is
-// open (aiding_weight below), i.e. at rest, where the reading is within full_within·g of g: that
-// case is one comparison, without the division (the EKF asks every sample; a mispredicted branch
-// is small against its step). Farther readings (a knock during a rest) take
-// the fade clamped to [0, 1], exactly 0 for e ≥ hi, without a second branch. A NaN reading gives
-// NaN, which the filters read as "no weight" (w > 0 is false).
+// of g, 0 from zero_beyond·g on, linear in between. A NaN reading gives 0.
 inline double accel_weight(const AccelWeightSettings& s, double a_norm) {
   const double e = std::fabs(a_norm - s.g);
   const double lo = s.full_within * s.g, hi = s.zero_beyond * s.g;
   if (e <= lo) return 1.0;
-  if (!(hi > lo)) return 0.0;  // a step instead of a fade (settings only)
-  const double fade = (hi - e) / (hi - lo);
-  return fade < 0.0 ? 0.0 : fade;
+  if (!(e < hi) || !(hi > lo)) return 0.0;
+  return (hi - e) / (hi - lo);
 }
 
 // The motion gate's state (one per filter; zero at the start).
@@ -83,9 +67,7 @@ struct MotionGateState {
 // sample starts it). The rate grows only with the square of the time from a movement's start
 // while the angular (and the tangential) acceleration grows with the time itself, so the rate
 // alone would let the first samples of each movement through; the reading's step from the rest's
-// mean sees them at once. Returns 1 once still for still_hold_s, else 0. One form for the
-// textbook and the fast filters: the state changes at the start and end of a rest, so its
-// branches are predicted.
+// mean sees them at once. Returns 1 once still for still_hold_s, else 0.
 inline double motion_gate(const AccelWeightSettings& s, MotionGateState& g, const Vec3& rate_rad_s,
                           const Vec3& accel, double dt) {
   const bool quiet = rate_rad_s.squaredNorm() <= s.still_rate_rad_s * s.still_rate_rad_s;
@@ -107,15 +89,6 @@ inline double motion_gate(const AccelWeightSettings& s, MotionGateState& g, cons
   }
   g.quiet_s += dt;
   return g.quiet_s >= s.still_hold_s ? 1.0 : 0.0;
-}
-
-// The fast filters' accelerometer weight: the motion gate's (0 or 1) times accel_weight's for
-// a reading of magnitude a_norm. The weight is asked for only while the gate is open: in motion
-// the gate stays closed sample after sample (a predicted branch), and the reading's magnitude,
-// which then changes sample by sample, is not looked at.
-inline double aiding_weight(const AccelWeightSettings& s, MotionGateState& g,
-                            const Vec3& rate_rad_s, const Vec3& accel, double a_norm, double dt) {
-  return motion_gate(s, g, rate_rad_s, accel, dt) > 0.0 ? accel_weight(s, a_norm) : 0.0;
 }
 
 // Up (N z) seen in S: q_NS* e_z, the third row of the rotation matrix of q_NS.

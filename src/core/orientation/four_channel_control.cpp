@@ -23,7 +23,6 @@ double four_channel_speed(const FourChannelSettings& s, double u) {
 
 FourChannelOutput four_channel_step(const FourChannelSettings& s, FourChannelState& st, double t,
                                     double u1, double u2) {
-  validate(s);
   FourChannelOutput out;
   const double u[2] = {std::isfinite(u1) ? u1 : 0.0, std::isfinite(u2) ? u2 : 0.0};
   for (int c = 0; c < 2; ++c) {

@@ -36,9 +36,11 @@ struct FourChannelOutput {
   bool relaxed = false;         // both channels below U_on
 };
 
-// One EMG sample (u1, u2 in V) at time t_s. Throws std::invalid_argument for settings validate()
-// refuses (e.g. U_high ≤ U_on or a non-positive t_s): they would not fail visibly, only drive
-// v_max at any activation or never switch, and a check per sample costs a few comparisons.
+// One EMG sample (u1, u2 in V) at time t_s. The settings must pass validate(): U_high ≤ U_on or a
+// non-positive t_s would not fail visibly, only drive v_max at any activation or never switch.
+// Whoever sets them checks them once (the tracker when it is made and when it accepts an
+// adjustment, the config file's reader, the in-process study), so that the step, run for every
+// sample in the real-time loop, never throws.
 FourChannelOutput four_channel_step(const FourChannelSettings& settings, FourChannelState& state,
                                     double t_s, double u1_v, double u2_v);
 

@@ -18,9 +18,8 @@
 // Convention: q = q_NS, dq/dt = ½ q ⊗ (0, ω_S); sample k moves q_{k-1} to q_k with
 // dt = t_k − t_{k-1} (orientation_integration.hpp).
 //
-// The step in two forms: mahony_step_textbook, the equations above as written (read this one
-// first), and mahony_step, the fast form the tracker runs, equal to it up to rounding
-// (test_filter_equivalence.cpp; bench_filters times both).
+// One form of the step, the equations above as written: a step costs some tens of nanoseconds
+// against the tracker's 1-ms period at 1 kHz, so nothing is gained by scheduling it by hand.
 
 #include "common/quaternion.hpp"
 #include "orientation/accel_aiding.hpp"
@@ -56,13 +55,13 @@ struct MahonyState {
   MotionGateState gate;            // accel_aiding.hpp
 };
 
-// The equations above, line by line with Eigen expressions.
-inline void mahony_step_textbook(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
-                                 const Vec3& accel, double dt) {
+// The equations above, line by line.
+inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
+                        const Vec3& accel, double dt) {
   const Quat predicted = st.q * rotation_step(gyro - st.bias_rad_s, dt);  // q⁻
   const double a_norm = accel.norm();
   const double gate = motion_gate(s.accel, st.gate, gyro, accel, dt);
-  const double w = a_norm > 0.0 ? gate * accel_weight_textbook(s.accel, a_norm) : 0.0;
+  const double w = gate > 0.0 && a_norm > 0.0 ? accel_weight(s.accel, a_norm) : 0.0;
   if (w <= 0.0) {
     st.q = renormalize_near_unit(predicted);
     return;
@@ -77,77 +76,6 @@ inline void mahony_step_textbook(const MahonySettings& s, MahonyState& st, const
   }
   const Vec3 h = (0.5 * kp * dt) * e;
   st.q = renormalize_near_unit(predicted * Quat(1.0, h.x(), h.y(), h.z()));
-}
-
-// The fast form: inline, and written for its two dependency chains from one sample to the next
-// (q, and b̂ through the gyro step), not for the operation count: what depends only on the sample
-// (|a|, the weighted measured up) runs ahead, the weight acts by selection rather than by a branch,
-// the gyro step's series is evaluated with a short chain and overlapped with the product
-// (rotate_by_step_estrin, orientation_integration.hpp), the gains' fade costs the chains nothing
-// at full gain and one product below small_error, and the renormalisation knows the corrected
-// quaternion's norm from its factors'. Equal to mahony_step_textbook up to rounding.
-inline void mahony_step(const MahonySettings& s, MahonyState& st, const Vec3& gyro,
-                        const Vec3& accel, double dt) {
-  // --- From the sample alone: u = (2w/|a|) a, so that e = u × v̂/2. A weight of zero (also for
-  // |a| = 0 or a non-finite a) gives u = 0 and e = 0: no correction and nothing integrated. ---
-  const double a2 = accel.squaredNorm();
-  const double a_norm = std::sqrt(a2), inv_a = a_norm * (1.0 / a2);  // the √ and ÷ side by side
-  const double w = aiding_weight(s.accel, st.gate, gyro, accel, a_norm, dt);
-  const bool use = w > 0.0;
-  const double wa = 2.0 * w * inv_a;
-  const double ux = use ? wa * accel.x() : 0.0, uy = use ? wa * accel.y() : 0.0,
-               uz = use ? wa * accel.z() : 0.0;
-  const double kid_small = s.ki_small * dt;
-
-  // --- The chains: predict with the gyro, compare a_k with the prediction at t_k, correct. ---
-  // The bias as three numbers, not a copied Vec3 (which the compiler moves through the stack,
-  // a store and a load on the chain).
-  const double bx = st.bias_rad_s.x(), by = st.bias_rad_s.y(), bz = st.bias_rad_s.z();
-  const Quat pq = rotate_by_step_estrin(st.q, gyro.x() - bx, gyro.y() - by, gyro.z() - bz, dt);
-  const double pw = pq.w(), px = pq.x(), py = pq.y(), pz = pq.z();
-  // v̂/2 = up_in_sensor(q⁻)/2 (accel_aiding.hpp; halving is exact and saves a product on the
-  // chains), e = u × v̂/2.
-  const double vx = px * pz - pw * py, vy = py * pz + pw * px, vz = 0.5 - (px * px + py * py);
-  const double ex = uy * vz - uz * vy, ey = uz * vx - ux * vz, ez = ux * vy - uy * vx;
-  const double e2 = (ex * ex + ey * ey) + ez * ez;
-  // Below small_error the gains fade (k_small + (k − k_small) · |e|²/small_error², the
-  // textbook's fade with its factors taken together); at and above it they are the full k_I, k_P.
-  // A branch, not a minimum: the error stays on one side for many samples (small at rest, large
-  // after a start or a break), and the full-gain side then needs no product after |e|².
-  const bool fading = e2 < s.small_error * s.small_error;
-  if (e2 <= s.integral_error_limit * s.integral_error_limit) {
-    Vec3 nb;
-    if (fading) {
-      const double kid_slope = (s.ki - s.ki_small) * dt / (s.small_error * s.small_error);
-      nb = Vec3((bx - kid_small * ex) - (kid_slope * ex) * e2,
-                (by - kid_small * ey) - (kid_slope * ey) * e2,
-                (bz - kid_small * ez) - (kid_slope * ez) * e2);
-    } else {
-      const double kid = s.ki * dt;
-      nb = Vec3(bx - kid * ex, by - kid * ey, bz - kid * ez);
-    }
-    // The clamp (anti-windup) rarely acts: testing first keeps it off the chain. (With e = 0 the
-    // bias is unchanged, as it stays inside the clamp once there.)
-    if (nb.cwiseAbs().maxCoeff() > s.max_bias_rad_s)
-      nb = nb.cwiseMax(-s.max_bias_rad_s).cwiseMin(s.max_bias_rad_s);
-    st.bias_rad_s = nb;
-  }
-  // The correction turns q by k_P·|e|·dt (≤ 0.005 rad at 100 Hz): the first-order step
-  // q⁻ ⊗ (1, h), h = ½ k_P e dt, is exact to its square, far below the noise it corrects, and
-  // needs no series. Written as q⁻ + k_h (q⁻ ⊗ (0, e)), the product waits for e only, not for
-  // the gain; and |q⁻ ⊗ (1, h)|² = |q⁻|² (1 + k_h² |e|²), so the Newton factor of
-  // renormalize_near_unit is known without waiting for the product.
-  const double kh_small = 0.5 * s.kp_small * dt, kh_full = 0.5 * s.kp * dt;
-  const double kh_slope = 0.5 * (s.kp - s.kp_small) * dt / (s.small_error * s.small_error);
-  const double kh = fading ? kh_small + kh_slope * e2 : kh_full;
-  const double x = fading ? kh * (kh * e2) : (kh_full * kh_full) * e2;  // k_h² |e|²
-  const double mw = -((px * ex + py * ey) + pz * ez), mx = pw * ex + (py * ez - pz * ey),
-               my = pw * ey + (pz * ex - px * ez), mz = pw * ez + (px * ey - py * ex);
-  const double np = (pw * pw + px * px) + (py * py + pz * pz);
-  const double n = np + np * x;
-  const double f =
-      std::fabs(n - 1.0) < 1e-3 ? (1.5 - 0.5 * np) - (0.5 * np) * x : 1.0 / std::sqrt(n);
-  st.q = Quat(f * (pw + kh * mw), f * (px + kh * mx), f * (py + kh * my), f * (pz + kh * mz));
 }
 
 }  // namespace forearm

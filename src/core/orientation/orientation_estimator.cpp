@@ -17,7 +17,7 @@ void set_orientation(const OrientationEstimatorSettings& s, OrientationEstimator
   }
 }
 
-const Quat& orientation_restart(Integrator kind, const OrientationEstimatorSettings& s,
+const Quat& orientation_restart(Filter kind, const OrientationEstimatorSettings& s,
                                 OrientationEstimatorState& st, const ImuSample& sample) {
   const bool from_accel =
       is_aided(kind) && s.init_tilt_from_accel && sample.accel_m_s2.norm() > 0.0;
@@ -37,7 +37,7 @@ const Quat& orientation_restart(Integrator kind, const OrientationEstimatorSetti
   return st.q;
 }
 
-const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings& s,
+const Quat& orientation_step(Filter kind, const OrientationEstimatorSettings& s,
                              OrientationEstimatorState& st, const ImuSample& sample, double dt) {
   if (!st.started) orientation_restart(kind, s, st, sample);
   const GyroBiasUpdate u = gyro_bias_step(s.bias, st.bias, sample.gyro_rad_s, sample.accel_m_s2,
@@ -53,20 +53,20 @@ const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings
   }
   if (st.held) gyro.setZero();
   switch (kind) {
-    case Integrator::kEuler:
+    case Filter::kEuler:
       st.q = integrate_euler(st.q, gyro, dt);
       st.bias_rad_s = b;
       break;
-    case Integrator::kExact:
+    case Filter::kExact:
       st.q = integrate_exact(st.q, gyro, dt);
       st.bias_rad_s = b;
       break;
-    case Integrator::kMadgwick:
+    case Filter::kMadgwick:
       madgwick_step(s.madgwick, st.madgwick, gyro, sample.accel_m_s2, dt);
       st.q = st.madgwick.q;
       st.bias_rad_s = b;
       break;
-    case Integrator::kMahony:
+    case Filter::kMahony:
       // Held, its own bias b̂ still turns it (ω − b̂ = −b̂): that is how its integral, which the
       // accelerometer error drives, learns b̂ back after a wrong start (held without it, its
       // tilt after a 45° start took longer to settle: test_orientation_filters).
@@ -74,7 +74,7 @@ const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings
       st.q = st.mahony.q;
       st.bias_rad_s = b + st.mahony.bias_rad_s;
       break;
-    case Integrator::kEkf: {
+    case Filter::kEkf: {
       // The EKF's bias state is the whole offset from the temperature model: it gets the rate
       // without the estimator's part, and each still block the estimator uses as a direct
       // measurement of that state, so both sources of bias information meet in one covariance.

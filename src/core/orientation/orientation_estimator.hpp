@@ -1,5 +1,5 @@
 #pragma once
-// The one selection point of the orientation estimate: the tracker names an Integrator ("euler",
+// The one selection point of the orientation estimate: the tracker names an Filter ("euler",
 // "exact", "madgwick", "mahony", "ekf") and steps this per sample; the offline replay, the tests
 // and the drift benchmark step the same code.
 //
@@ -64,16 +64,16 @@ struct OrientationEstimatorState {
   Vec3 bias_rad_s = Vec3::Zero();  // total bias removed from the last sample
 };
 
-inline bool is_aided(Integrator kind) {
-  return kind == Integrator::kMadgwick || kind == Integrator::kMahony || kind == Integrator::kEkf;
+inline bool is_aided(Filter kind) {
+  return kind == Filter::kMadgwick || kind == Filter::kMahony || kind == Filter::kEkf;
 }
 
 // Sample k with dt = t_k − t_{k-1} > 0; returns q_k.
-const Quat& orientation_step(Integrator kind, const OrientationEstimatorSettings& settings,
+const Quat& orientation_step(Filter kind, const OrientationEstimatorSettings& settings,
                              OrientationEstimatorState& state, const ImuSample& sample, double dt);
 
 // A sample that is not integrated: the first, or the first after a break.
-const Quat& orientation_restart(Integrator kind, const OrientationEstimatorSettings& settings,
+const Quat& orientation_restart(Filter kind, const OrientationEstimatorSettings& settings,
                                 OrientationEstimatorState& state, const ImuSample& sample);
 
 // Sets the orientation of every filter (tests: a deliberately wrong start); the EKF's attitude

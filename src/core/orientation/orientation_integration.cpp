@@ -6,20 +6,18 @@
 
 namespace forearm {
 
-constexpr EnumNames<Integrator, 5> kIntegratorNames{{{Integrator::kEuler, "euler"},
-                                                     {Integrator::kExact, "exact"},
-                                                     {Integrator::kMadgwick, "madgwick"},
-                                                     {Integrator::kMahony, "mahony"},
-                                                     {Integrator::kEkf, "ekf"}}};
+constexpr EnumNames<Filter, 5> kFilterNames{{{Filter::kEuler, "euler"},
+                                             {Filter::kExact, "exact"},
+                                             {Filter::kMadgwick, "madgwick"},
+                                             {Filter::kMahony, "mahony"},
+                                             {Filter::kEkf, "ekf"}}};
 
-std::string integrator_name(Integrator integrator) {
-  return enum_name(kIntegratorNames, integrator);
-}
+std::string filter_name(Filter filter) { return enum_name(kFilterNames, filter); }
 
-Integrator parse_integrator(const std::string& name) {
-  if (const std::optional<Integrator> i = enum_from_name(kIntegratorNames, name)) return *i;
+Filter parse_filter(const std::string& name) {
+  if (const std::optional<Filter> f = enum_from_name(kFilterNames, name)) return *f;
   throw std::invalid_argument(
-      "unknown integrator '" + name +
+      "unknown filter '" + name +
       "': expected 'euler' or 'exact' (gyro only) or 'madgwick', 'mahony', 'ekf' "
       "(accelerometer-aided)");
 }

@@ -7,10 +7,7 @@
 // The rate is held constant over that interval. Both steps are inline and allocation-free: the
 // tracker runs one per sample and the benchmark measures them directly.
 //
-// Eq. 3.12, the step quaternion, lives here and only here, in two forms: rotation_step, the
-// readable reference (read this one first), and rotation_step_estrin, its fast form for the
-// aided filters' dependency chains (with rotate_by_step_estrin, the product with it), equal to it
-// up to rounding (test_orientation_integration.cpp and test_filter_equivalence.cpp check it).
+// Eq. 3.12, the step quaternion, lives here and only here (rotation_step); every filter uses it.
 
 #include "common/quaternion.hpp"
 
@@ -22,7 +19,7 @@ namespace forearm {
 // The tracker's one selection point for the orientation estimate. The first two integrate the
 // gyro alone (this header); the others also use the accelerometer and are stepped through
 // orientation_estimator.hpp, which dispatches on this value.
-enum class Integrator {
+enum class Filter {
   kEuler,     // first-order Euler with renormalisation, as in the thesis (eq. 5.13-5.14)
   kExact,     // exact update for a rate constant over the step (eq. 3.9-3.12)
   kMadgwick,  // gradient-descent filter (ref. [38]), madgwick.hpp
@@ -70,53 +67,6 @@ inline Quat rotation_step(const Vec3& omega, double dt) {
   return Quat(c, half_angle.x() * s_over_a, half_angle.y() * s_over_a, half_angle.z() * s_over_a);
 }
 
-// rotation_step's fast form, the one madgwick_step and mahony_step use: the same series and the
-// same switch, evaluated for the filters' dependency chains: Estrin's scheme instead of Horner's
-// (three levels of the series instead of six) and reciprocal constants instead of divisions,
-// which would queue on the one divider with the filters' own square roots and divisions. The
-// rate comes as three numbers so that the bias subtraction need not form a vector first. Equal
-// to rotation_step up to rounding. The series' two values, before they form the quaternion
-// (rotate_by_step_estrin uses them apart):
-struct RotationStepSeries {
-  double x, y, z;  // axis · a, a = |ω| dt / 2
-  double c, s_over_a;
-};
-inline RotationStepSeries rotation_step_series_estrin(double wx, double wy, double wz, double dt) {
-  const double h = 0.5 * dt;
-  RotationStepSeries r{wx * h, wy * h, wz * h, 0.0, 0.0};
-  const double a2 = (r.x * r.x + r.y * r.y) + r.z * r.z;
-  if (a2 < kRotationStepSeriesA2) {
-    const double a4 = a2 * a2, a8 = a4 * a4;
-    r.c = ((1.0 - 0.5 * a2) + a4 * (1.0 / 24 - a2 * (1.0 / 720))) +
-          a8 * (1.0 / 40320 - a2 * (1.0 / 3628800));
-    r.s_over_a = ((1.0 - a2 * (1.0 / 6)) + a4 * (1.0 / 120 - a2 * (1.0 / 5040))) +
-                 a8 * (1.0 / 362880 - a2 * (1.0 / 39916800));
-  } else {
-    const double a = std::sqrt(a2);
-    r.c = std::cos(a);
-    r.s_over_a = std::sin(a) / a;
-  }
-  return r;
-}
-
-inline Quat rotation_step_estrin(double wx, double wy, double wz, double dt) {
-  const RotationStepSeries r = rotation_step_series_estrin(wx, wy, wz, dt);
-  return Quat(r.c, r.x * r.s_over_a, r.y * r.s_over_a, r.z * r.s_over_a);
-}
-
-// q ⊗ rotation_step_estrin(ω, dt) for a chain that runs through ω (Mahony's bias estimate): as
-// c q + (sin a / a) (q ⊗ (0, ω dt/2)), the product with the rate waits for the rate only, not
-// for the series, which it overlaps, so the chain is shorter than through q ⊗ the step
-// (bench_filters times mahony_step).
-inline Quat rotate_by_step_estrin(const Quat& q, double wx, double wy, double wz, double dt) {
-  const RotationStepSeries r = rotation_step_series_estrin(wx, wy, wz, dt);
-  const double q0 = q.w(), q1 = q.x(), q2 = q.y(), q3 = q.z();
-  const double mw = -((q1 * r.x + q2 * r.y) + q3 * r.z), mx = q0 * r.x + (q2 * r.z - q3 * r.y),
-               my = q0 * r.y + (q3 * r.x - q1 * r.z), mz = q0 * r.z + (q1 * r.y - q2 * r.x);
-  return Quat(r.c * q0 + r.s_over_a * mw, r.c * q1 + r.s_over_a * mx, r.c * q2 + r.s_over_a * my,
-              r.c * q3 + r.s_over_a * mz);
-}
-
 // q/|q|, for a q whose norm is close to 1 (|q|² within 1e-3 of 1) by one Newton step of 1/√n
 // about n = 1, (3 − n)/2, without a square root or a division: its error is quadratic in |q|² − 1
 // (below 1e-6 at the limit, double precision for the rounding-sized drift of a filter step); a
@@ -138,14 +88,13 @@ inline Quat integrate_exact(const Quat& q, const Vec3& omega, double dt) {
 
 // Gyro-only step; the aided kinds fall back to the exact update here (their correction needs the
 // accelerometer and a filter state: orientation_step in orientation_estimator.hpp).
-inline Quat integrate(Integrator integrator, const Quat& q, const Vec3& omega, double dt) {
-  return integrator == Integrator::kEuler ? integrate_euler(q, omega, dt)
-                                          : integrate_exact(q, omega, dt);
+inline Quat integrate(Filter filter, const Quat& q, const Vec3& omega, double dt) {
+  return filter == Filter::kEuler ? integrate_euler(q, omega, dt) : integrate_exact(q, omega, dt);
 }
 
-// "euler" / "exact" / "madgwick" / "mahony" / "ekf"; parse_integrator throws
+// "euler" / "exact" / "madgwick" / "mahony" / "ekf"; parse_filter throws
 // std::invalid_argument naming the accepted values.
-std::string integrator_name(Integrator integrator);
-Integrator parse_integrator(const std::string& name);
+std::string filter_name(Filter filter);
+Filter parse_filter(const std::string& name);
 
 }  // namespace forearm
