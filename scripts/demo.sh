@@ -6,7 +6,7 @@
 # conductor: enough to run the training's whole path, not enough to lengthen the demo much), done
 # by one simulated participant of each group through the real processes (forearm-lab: recorder,
 # tracker, headless viz, task runner, simulated participant), then forearm-report over both
-# sessions with its summary table, and the README's "Simulated figures next to the thesis'" table
+# sessions with its summary table, and the "Simulated figures next to the thesis'" table (docs/study.md)
 # regenerated from this run (report/thesis_table.md: the pipeline columns from these sessions, the
 # in-process columns from forearm-participant --group-study, the model without the nodes).
 # Usage: scripts/demo.sh BUILD_DIR SESSIONS_DIR [TRIALS_PER_BLOCK]; writes SESSIONS_DIR/demo-<time>/

@@ -10,7 +10,7 @@ given paths, and writes an HTML report readable offline with PNG plots and CSV t
     folder's summary.json, i.e. computed by the C++ metrics that wrote the trials);
   - the learning curve of the long-term protocol (Fig. 6.20): mean PE and CT per day;
   - latency (set-point -> frame, IMU sample -> frame) from each session's latency.json;
-  - with --in-process CSV (forearm-participant --group-study): thesis_table.md, the README's
+  - with --in-process CSV (forearm-participant --group-study): thesis_table.md, docs/study.md's
     "Simulated figures next to the thesis'" table, the pipeline columns from these results;
   - the questionnaire (every questionnaire.jsonl under the paths, as the operator panel writes it):
     questionnaire_counts.json and diverging stacked bars per figure and group as Fig. 6.16-6.18
@@ -262,7 +262,7 @@ def order(sequence, value):
 
 # --- the thesis table ---------------------------------------------------------------------------
 
-# The README's rows: (task, device, label of the task, the thesis' figure, §6.3.4). The two-DoF
+# The rows of docs/study.md's table: (task, device, label of the task, the thesis' figure, §6.3.4). The two-DoF
 # figures are the prosthesis users', the single-DoF ones the able-bodied participants'.
 THESIS_ROWS = [
     ("cursor", "mouse", "cursor", "faster than IMU"),
@@ -808,7 +808,7 @@ def main(argv=None):
     parser.add_argument("--title", default="forearm TAC report", help="report title")
     parser.add_argument("--in-process", metavar="CSV",
                         help="forearm-participant --group-study's CSV: also write thesis_table.md, the "
-                             "simulated figures next to the thesis' (README), these results as the pipeline")
+                             "simulated figures next to the thesis' (docs/study.md), these results as the pipeline")
     parser.add_argument("--thesis-reference", nargs="?", const=True, default=None, metavar="COUNTS",
                         help="also draw the thesis' questionnaire figures (Fig. 6.16-6.18) from its answer "
                              "counts (default: the shipped thesis_appendix_a_counts.json) next to the sessions'")

@@ -69,7 +69,7 @@ struct LabSettings {
   double alignment_timeout_s = 120.0;  // per attempt; 3 attempts
 
   // forearm-lsl-out for the whole session: set-points, orientation and task events as LSL
-  // outlets for LabRecorder (README "Recording forearm with LabRecorder").
+  // outlets for LabRecorder (docs/sessions.md, "Recording forearm with LabRecorder").
   bool lsl_out = false;
 
   // The questionnaire asked on the operator panel before/after a protocol's blocks (a shipped

@@ -1,7 +1,7 @@
 #pragma once
 // What forearm-lsl-out puts on LSL, without the bus or liblsl's network: the outlets' stream
 // infos (channel labels, units, types), one LSL sample per bus message, the LSL timestamp of
-// each, and the marker strings for the task's and the control's events. README "Recording
+// each, and the marker strings for the task's and the control's events. docs/sessions.md, "Recording
 // forearm with LabRecorder" and docs/lsl.md describe the result for users.
 //
 // Timestamps. A set-point is stamped with its own utime: it is a command, in force from the

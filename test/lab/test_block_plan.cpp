@@ -1,6 +1,6 @@
 // forearm-lab's plan (lab/block_plan.hpp): which blocks a session runs, where their files go and
 // every node's command line, checked against the command lines written out by hand from the
-// session's rules (README "forearm-lab"), without starting anything.
+// session's rules (docs/sessions.md, "forearm-lab"), without starting anything.
 #include "lab/block_plan.hpp"
 #include "support/run_command.hpp"
 

@@ -1,7 +1,7 @@
 // The session's manifest (lab/manifest.hpp) as a session builds it up: the blocks from "to do" to
 // "done" with their nodes, results and latency; the session's nodes; restarts and the failed
 // node; what the run was asked to do, for each kind of session. Each expectation is written out
-// from the manifest's description (README "forearm-lab", lab_session.hpp).
+// from the manifest's description (docs/sessions.md, "forearm-lab"; lab_session.hpp).
 #include "lab/manifest.hpp"
 #include "lab/session_summary.hpp"
 #include "support/run_command.hpp"

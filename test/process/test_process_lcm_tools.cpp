@@ -1,4 +1,4 @@
-// LCM's own tools with forearm, as the README's "Recording and replaying" promises: a session
+// LCM's own tools with forearm, as docs/sessions.md's "Recording and replaying" promises: a session
 // recorded with the real lcm-logger while forearm-acquire and forearm-track run is read back by
 // forearm's log reader with every IMU sample and its set-point in it; and a forearm log played
 // with the real lcm-logplayer into a live forearm-track gives the orientation and set-points

@@ -264,7 +264,7 @@ std::vector<MdTable> read_markdown_tables(const fs::path& path, int first_key_ce
   return tables;
 }
 
-// make demo's table (README "Simulated figures next to the thesis'"): forearm-report --in-process
+// make demo's table (docs/study.md, "Simulated figures next to the thesis'"): forearm-report --in-process
 // on results of three participants in two groups. The pipeline cells must be the means of
 // participant means over successful trials, computed here from the records; the in-process cells
 // the CSV's numbers; cells without data a dash.
@@ -344,7 +344,7 @@ TEST(ReportProcess, ThesisTableFromTheResultsAndTheInProcessStudy) {
   ASSERT_EQ(tables.size(), 2u);
   const MdTable& ct = tables[0];
   const MdTable& pe = tables[1];
-  ASSERT_EQ(ct.size(), 8u);  // header + the README's seven rows
+  ASSERT_EQ(ct.size(), 8u);  // header + docs/study.md's seven rows
   EXPECT_EQ(
       ct.at("task|device"),
       (std::vector<std::string>{"thesis", "in-process: prosthesis users", "in-process: able-bodied",

@@ -12,7 +12,7 @@
 //           is integrated on its joint, clamped to the joint limits. The attempt starts with the
 //           first non-zero velocity (the runner's rule).
 // Single-DoF blocks hold φ2 at zero and disable the second mode (§5.5.2). It is meant for
-// tests, for piloting a protocol and for the README's figures; the nodes do the same for real.
+// tests, for piloting a protocol and for docs/study.md's figures; the nodes do the same for real.
 //
 // simulate_group_study() runs the thesis' design per participant group (§5.5.1, §5.5.2): each
 // group's individuals (participant_population.hpp, one per seed) do the two-DoF test on day 1
